@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.25)
+project(mixme VERSION 0.1.0 LANGUAGES C CXX)
+
+# Build options, prefixed with the project name.
+option(MIXME_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(MIXME_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(MIXME_WITH_MPI "Build the MPI evaluator (needs Open MPI)" ON)
+option(MIXME_WITH_RENDER "Build offscreen rendering (needs OSMesa)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Threads REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(hwy REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(PkgConfig REQUIRED)
+
+if(MIXME_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(WARNING "MPI not found: building without the MPI evaluator")
+    set(MIXME_WITH_MPI OFF)
+  endif()
+endif()
+if(MIXME_WITH_RENDER)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  if(NOT OSMESA_FOUND)
+    message(WARNING "OSMesa not found: building without offscreen rendering")
+    set(MIXME_WITH_RENDER OFF)
+  endif()
+endif()
+
+include(cmake/MixmeComponent.cmake)
+
+# One static library per folder of src/mixme; every .cc in the folder belongs to it.
+# Dependencies follow the architecture (docs/ARCHITECTURE.md).
+mixme_component(core      DEPS fmt::fmt Threads::Threads)
+mixme_component(archive   DEPS mixme_core nanoflann::nanoflann)
+mixme_component(variation DEPS mixme_core)
+mixme_component(emitter   DEPS mixme_archive mixme_variation)
+mixme_component(algorithm DEPS mixme_emitter mixme_archive)
+mixme_component(benchmarks DEPS mixme_core)
+mixme_component(robots    DEPS mixme_core mujoco::mujoco)
+mixme_component(policy    DEPS mixme_core hwy::hwy)
+set(_rollout_deps mixme_robots mixme_policy Threads::Threads)
+set(_rollout_defs "")
+if(MIXME_WITH_MPI)
+  list(APPEND _rollout_deps MPI::MPI_CXX)
+  set(_rollout_defs MIXME_WITH_MPI=1)
+endif()
+mixme_component(rollout   DEPS ${_rollout_deps} DEFINES ${_rollout_defs})
+if(NOT MIXME_WITH_MPI)
+  mixme_exclude_sources(rollout "mpi_")
+endif()
+mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout
+                yaml-cpp fmt::fmt ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES}
+                INCLUDES ${HDF5_INCLUDE_DIRS})
+if(MIXME_WITH_RENDER)
+  mixme_component(render DEPS mixme_robots mixme_policy PkgConfig::OSMESA
+                  DEFINES MIXME_WITH_RENDER=1)
+endif()
+
+# The umbrella target others link: mixme::mixme.
+add_library(mixme INTERFACE)
+target_link_libraries(mixme INTERFACE mixme_experiment $<$<BOOL:${MIXME_WITH_RENDER}>:mixme_render>)
+add_library(mixme::mixme ALIAS mixme)
+
+# The command-line tool.
+file(GLOB _cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mixme/cli/*.cc)
+add_executable(mixme_cli ${_cli_sources})
+set_target_properties(mixme_cli PROPERTIES OUTPUT_NAME mixme RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(mixme_cli PRIVATE mixme::mixme CLI11::CLI11)
+target_compile_definitions(mixme_cli PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+install(TARGETS mixme_cli RUNTIME DESTINATION bin)
+install(DIRECTORY models/ DESTINATION share/mixme/models)
+install(DIRECTORY configs/ DESTINATION share/mixme/configs)
+install(DIRECTORY python/ DESTINATION share/mixme/python)
+
+if(MIXME_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MIXME_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

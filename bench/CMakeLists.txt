@@ -1,0 +1,19 @@
+find_package(benchmark REQUIRED)
+
+# One program per file: bench/NAME_bench.cc -> mixme_bench_NAME. Each also gets a short
+# smoke run in the test suite (label "bench"), so a broken benchmark fails CI.
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(_src ${_benches})
+  get_filename_component(_name ${_src} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" _name ${_name})
+  add_executable(mixme_bench_${_name} ${_src})
+  target_link_libraries(mixme_bench_${_name} PRIVATE mixme::mixme benchmark::benchmark)
+  target_compile_definitions(mixme_bench_${_name} PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(mixme_bench_${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  if(MIXME_BUILD_TESTS)
+    add_test(NAME bench_smoke.${_name}
+             COMMAND mixme_bench_${_name} --benchmark_min_time=0.001 --benchmark_filter=.)
+    set_tests_properties(bench_smoke.${_name} PROPERTIES LABELS bench
+                         ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models;MIXME_BENCH_SMOKE=1")
+  endif()
+endforeach()

@@ -1,0 +1,18 @@
+#pragma once
+// One function per subcommand, each defined in its own <name>_command.cc. main.cc calls them
+// all; a subcommand's callback throws InputError for bad input (main prints it, exit 2).
+
+#include <CLI/CLI.hpp>
+
+namespace mixme::cli {
+
+void add_train_command(CLI::App& app);       // train_command.cc
+void add_eval_command(CLI::App& app);        // eval_command.cc
+void add_generalise_command(CLI::App& app);  // generalise_command.cc
+void add_sweep_command(CLI::App& app);       // sweep_command.cc
+void add_envs_command(CLI::App& app);        // envs_command.cc
+void add_bench_command(CLI::App& app);       // bench_command.cc
+void add_plot_command(CLI::App& app);        // plot_command.cc
+void add_render_command(CLI::App& app);      // render_command.cc
+
+}  // namespace mixme::cli

@@ -1,0 +1,85 @@
+#pragma once
+// A robot: an MJCF model plus its step rules (reward terms, termination), its Gymnasium v5
+// observation, its joint graph for factorisation, its feet and its dysfunction leg.
+// A Robot is immutable after construction and shared by all threads; each thread owns its
+// mjData (make_data()).
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mixme/core/rng.h"
+#include "mixme/robots/joint_graph.h"
+#include "mixme/robots/observation.h"
+#include "mixme/robots/perturbation.h"
+
+namespace mixme {
+
+struct RobotOptions {
+  bool contact_forces = false;  // Ant: append clip(cfrc_ext[1:], +-1) to the observation
+  Perturbation perturbation;
+};
+
+struct StepResult {
+  double reward = 0.0;      // sum of the terms written by step()
+  bool terminated = false;  // unhealthy or non-finite state
+  unsigned feet_mask = 0;   // bit f set if foot f touched the floor at any substep
+};
+
+using ModelPtr = std::unique_ptr<mjModel, void (*)(mjModel*)>;
+using DataPtr = std::unique_ptr<mjData, void (*)(mjData*)>;
+
+class Robot {
+ public:
+  virtual ~Robot() = default;
+
+  const std::string& name() const { return name_; }
+  const mjModel* model() const { return model_.get(); }
+  DataPtr make_data() const;
+  int frame_skip() const { return frame_skip_; }
+  double dt() const { return model_->opt.timestep * frame_skip_; }
+  int num_actuators() const { return model_->nu; }
+
+  // Reward term names, e.g. {"forward", "healthy", "control", "contact"}.
+  const std::vector<std::string>& term_names() const { return term_names_; }
+  // The single-agent view: Gymnasium v5 observation, all actuators in ctrl order.
+  const AgentView& full_view() const { return full_view_; }
+  const JointGraph& joint_graph() const { return graph_; }
+  // Body ids of the feet, in descriptor order.
+  const std::vector<int>& foot_bodies() const { return foot_bodies_; }
+  // Actuator ids of the leg scaled by Perturbation::leg_strength.
+  const std::vector<int>& leg_actuators() const { return leg_actuators_; }
+  // Lower bound of the reward per control step (so qd offset = episode_length x this).
+  double min_reward_per_step() const { return min_reward_per_step_; }
+
+  // Resets d to a random initial state (Gymnasium-style noise) and calls mj_forward.
+  virtual void reset(mjData* d, Rng& rng) const = 0;
+  // ctrl = action (num_actuators values), frame_skip substeps, then the reward terms
+  // (term_names() order) into terms. A non-finite state terminates.
+  virtual StepResult step(mjData* d, const double* action, double* terms) const = 0;
+
+ protected:
+  Robot() : model_(nullptr, mj_deleteModel) {}
+  // Loads models/<file> (see model_path.h), applies options.perturbation. Throws InputError
+  // with MuJoCo's message if the model does not compile.
+  void load_model(const std::string& file, const RobotOptions& options);
+  // Resolves foot body names and leg actuator names to ids; throws if one is missing.
+  void set_feet(const std::vector<std::string>& bodies);
+  void set_leg(const std::vector<std::string>& actuators);
+  // Runs frame_skip substeps of mj_step with ctrl = action, ORing feet contacts.
+  unsigned simulate(mjData* d, const double* action) const;
+
+  std::string name_;
+  ModelPtr model_;
+  int frame_skip_ = 1;
+  std::vector<std::string> term_names_;
+  AgentView full_view_;
+  JointGraph graph_;
+  std::vector<int> foot_bodies_;
+  std::vector<int> leg_actuators_;
+  double min_reward_per_step_ = 0.0;
+};
+
+}  // namespace mixme
