@@ -25,6 +25,7 @@ struct RobotOptions {
 struct StepResult {
   double reward = 0.0;      // sum of the terms written by step()
   bool terminated = false;  // unhealthy or non-finite state
+  bool diverged = false;    // the state became non-finite (or MuJoCo reset it); implies terminated
   unsigned feet_mask = 0;   // bit f set if foot f touched the floor at any substep
 };
 
