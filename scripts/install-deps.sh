@@ -4,7 +4,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
-  libmujoco-dev libeigen3-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev
+  libmujoco-dev libqhull-dev libeigen3-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev
   libfmt-dev libspdlog-dev libhdf5-dev nlohmann-json3-dev libhwy-dev
   libopenmpi-dev openmpi-bin
   libosmesa6-dev ffmpeg

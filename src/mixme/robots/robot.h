@@ -6,6 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,6 +55,11 @@ class Robot {
   const std::vector<int>& leg_actuators() const { return leg_actuators_; }
   // Lower bound of the reward per control step (so qd offset = episode_length x this).
   double min_reward_per_step() const { return min_reward_per_step_; }
+  // The options the robot was built with (perturbation already applied to model()).
+  const RobotOptions& options() const { return options_; }
+  // True if step() leaves cfrc_ext valid (simulate() ran mj_rnePostConstraint). A caller whose
+  // views read cfrc_ext while this is false must call mj_rnePostConstraint itself.
+  bool computes_contact_forces() const { return computes_contact_forces_; }
 
   // Resets d to a random initial state (Gymnasium-style noise) and calls mj_forward.
   virtual void reset(mjData* d, Rng& rng) const = 0;
@@ -69,8 +75,15 @@ class Robot {
   // Resolves foot body names and leg actuator names to ids; throws if one is missing.
   void set_feet(const std::vector<std::string>& bodies);
   void set_leg(const std::vector<std::string>& actuators);
-  // Runs frame_skip substeps of mj_step with ctrl = action, ORing feet contacts.
-  unsigned simulate(mjData* d, const double* action) const;
+  // Runs frame_skip substeps of mj_step with ctrl = action, ORing the feet contacts seen after
+  // each substep into feet_mask. Divergence (diverged = terminated = true, reward 0): a
+  // non-finite action entry (nothing is stepped), a non-finite qpos/qvel/qacc after a substep,
+  // or MuJoCo's automatic reset on a bad qpos/qvel/qacc (its warning counters; simulate zeroes
+  // them before each substep). Stops at the first diverged substep. Then, if not diverged and
+  // computes_contact_forces_, one mj_rnePostConstraint. Allocates nothing.
+  // step() starts from this result: if diverged it writes zero terms and returns it as is,
+  // else it adds its reward terms and its healthy termination.
+  StepResult simulate(mjData* d, const double* action) const;
 
   std::string name_;
   ModelPtr model_;
@@ -81,6 +94,13 @@ class Robot {
   std::vector<int> foot_bodies_;
   std::vector<int> leg_actuators_;
   double min_reward_per_step_ = 0.0;
+  RobotOptions options_;
+  // Set by a subclass whose reward or observation reads cfrc_ext.
+  bool computes_contact_forces_ = false;
 };
+
+// Number of MuJoCo warnings raised in this process (all threads). Robot routes MuJoCo's
+// warning callback so only the first few are printed to stderr; the rest are only counted.
+std::uint64_t mujoco_warning_count();
 
 }  // namespace mixme

@@ -1,0 +1,130 @@
+#include "mixme/robots/robot.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "mixme/core/error.h"
+#include "mixme/robots/feet_contact.h"
+#include "mixme/robots/model_path.h"
+
+namespace mixme {
+namespace {
+
+// MuJoCo's warning callback is one process-wide pointer. Diverging episodes on many threads
+// would each print; instead the first few are printed and every one is counted.
+constexpr std::uint64_t kPrintedWarnings = 5;
+std::atomic<std::uint64_t> g_warning_count{0};
+
+void route_warning(const char* message) {
+  const std::uint64_t n = g_warning_count.fetch_add(1, std::memory_order_relaxed);
+  if (n < kPrintedWarnings) {
+    std::fprintf(stderr, "MuJoCo warning: %s\n", message);
+  } else if (n == kPrintedWarnings) {
+    std::fprintf(stderr, "MuJoCo warning: further warnings are counted, not printed\n");
+  }
+}
+
+void install_warning_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_warning = route_warning; });
+}
+
+bool all_finite(const mjtNum* values, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i])) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> names_of(const mjModel* m, mjtObj type, int count) {
+  std::vector<std::string> names;
+  for (int i = 0; i < count; ++i) {
+    const char* name = mj_id2name(m, type, i);
+    names.push_back(name ? std::string(name) : std::string("#").append(std::to_string(i)));
+  }
+  return names;
+}
+
+// MuJoCo resets the data (mj_resetData clears warnings, then counts the one it raised) when
+// it meets a bad qpos, qvel or qacc.
+constexpr int kDivergenceWarnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+
+}  // namespace
+
+std::uint64_t mujoco_warning_count() { return g_warning_count.load(std::memory_order_relaxed); }
+
+DataPtr Robot::make_data() const { return DataPtr(mj_makeData(model_.get()), mj_deleteData); }
+
+void Robot::load_model(const std::string& file, const RobotOptions& options) {
+  install_warning_handler();
+  const Perturbation& p = options.perturbation;
+  if (!std::isfinite(p.gravity) || p.gravity < 0.0) {
+    throw InputError("perturbation.gravity must be a finite multiplier >= 0, got " +
+                     std::to_string(p.gravity));
+  }
+  if (!std::isfinite(p.leg_strength) || p.leg_strength < 0.0) {
+    throw InputError("perturbation.leg_strength must be a finite multiplier >= 0, got " +
+                     std::to_string(p.leg_strength));
+  }
+  const std::string path = find_model_file(file);
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  if (!m) throw InputError("model " + path + " does not compile: " + error);
+  model_.reset(m);
+  options_ = options;
+  for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= p.gravity;
+}
+
+void Robot::set_feet(const std::vector<std::string>& bodies) {
+  foot_bodies_.clear();
+  for (const std::string& name : bodies) {
+    const int id = mj_name2id(model_.get(), mjOBJ_BODY, name.c_str());
+    if (id < 0)
+      fail_unknown(name_ + " foot body", name, names_of(model_.get(), mjOBJ_BODY, model_->nbody));
+    foot_bodies_.push_back(id);
+  }
+}
+
+void Robot::set_leg(const std::vector<std::string>& actuators) {
+  leg_actuators_.clear();
+  for (const std::string& name : actuators) {
+    const int id = mj_name2id(model_.get(), mjOBJ_ACTUATOR, name.c_str());
+    if (id < 0) {
+      fail_unknown(name_ + " leg actuator", name,
+                   names_of(model_.get(), mjOBJ_ACTUATOR, model_->nu));
+    }
+    leg_actuators_.push_back(id);
+  }
+  const double strength = options_.perturbation.leg_strength;
+  for (int id : leg_actuators_) {
+    for (int k = 0; k < 6; ++k) model_->actuator_gear[6 * id + k] *= strength;
+  }
+}
+
+StepResult Robot::simulate(mjData* d, const double* action) const {
+  const mjModel* m = model_.get();
+  StepResult result;
+  if (!all_finite(action, m->nu)) {
+    result.diverged = result.terminated = true;
+    return result;
+  }
+  for (int i = 0; i < m->nu; ++i) d->ctrl[i] = action[i];
+  for (int s = 0; s < frame_skip_; ++s) {
+    for (int w : kDivergenceWarnings) d->warning[w].number = 0;
+    mj_step(m, d);
+    bool reset_by_mujoco = false;
+    for (int w : kDivergenceWarnings) reset_by_mujoco |= d->warning[w].number > 0;
+    if (reset_by_mujoco || !all_finite(d->qpos, m->nq) || !all_finite(d->qvel, m->nv) ||
+        !all_finite(d->qacc, m->nv)) {
+      result.diverged = result.terminated = true;
+      return result;
+    }
+    result.feet_mask |= feet_touching_floor(m, d, foot_bodies_);
+  }
+  if (computes_contact_forces_) mj_rnePostConstraint(m, d);
+  return result;
+}
+
+}  // namespace mixme
