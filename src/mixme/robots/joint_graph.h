@@ -24,6 +24,14 @@ struct JointGraph {
   // Appended to every agent's observation (root height, orientation, velocities).
   std::vector<ObsSource> globals;
   int obsk = 1;
+  // Bodies a node reads for the body categories (cinert, cvel, cfrc_ext), by body name. A node
+  // not listed reads its joint's own body. Within one agent each body is read at most once per
+  // category (first node in order wins), as in MaMuJoCo; e.g. Humanoid's abdomen_y reads
+  // torso, lwaist, pelvis, which gives its 242/170 observation sizes.
+  std::map<std::string, std::vector<std::string>> node_bodies;
+  // Clip per field for the node categories (globals carry their own clip), e.g. Hopper
+  // {kQvel: 10}; a field not listed is not clipped.
+  std::map<ObsField, double> field_clip;
 };
 
 }  // namespace mixme
