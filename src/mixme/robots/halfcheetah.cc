@@ -1,0 +1,98 @@
+#include "mixme/robots/halfcheetah.h"
+
+#include <cmath>
+
+namespace mixme {
+namespace {
+
+// Gymnasium HalfCheetah-v5 constants.
+constexpr int kFrameSkip = 5;                 // timestep 0.01 -> dt 0.05
+constexpr double kForwardWeight = 1.0;        // forward_reward_weight
+constexpr double kControlWeight = 0.1;        // ctrl_cost_weight
+constexpr double kPositionNoise = 0.1;        // qpos += U(-0.1, 0.1)
+constexpr double kVelocityNoise = 0.1;        // qvel = 0.1 N(0, 1)
+// Bound on the root's mean backward speed over an episode (m/s), see docs/ROBOTS-robots-b.md:
+// the fastest backward gait found by a random search over open-loop bang-bang and sinusoidal
+// controllers, rounded up with a margin.
+constexpr double kBackwardSpeedBound = 3.0;
+
+class HalfCheetah final : public Robot {
+ public:
+  explicit HalfCheetah(const RobotOptions& options) {
+    load_model("halfcheetah.xml", options);
+    name_ = "halfcheetah";
+    frame_skip_ = kFrameSkip;
+    term_names_ = {"forward", "control"};
+
+    const mjModel* m = model_.get();
+    // v5 observation: qpos[1:] (rootz, rooty, six joints) then qvel (all nine), unclipped.
+    full_view_.name = "halfcheetah";
+    for (int i = 1; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
+    for (int i = 0; i < m->nu; ++i) full_view_.actuators.push_back(i);
+
+    // MaMuJoCo chain bfoot - bshin - bthigh - fthigh - fshin - ffoot.
+    graph_.nodes = {"bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"};
+    graph_.hyperedges = {{"bfoot", "bshin"},
+                         {"bshin", "bthigh"},
+                         {"bthigh", "fthigh"},
+                         {"fthigh", "fshin"},
+                         {"fshin", "ffoot"}};
+    graph_.partitions = {
+        {"6x1", {{"bthigh"}, {"bshin"}, {"bfoot"}, {"fthigh"}, {"fshin"}, {"ffoot"}}},
+        {"2x3", {{"bfoot", "bshin", "bthigh"}, {"ffoot", "fshin", "fthigh"}}},
+    };
+    graph_.default_partition = "6x1";
+    graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
+    // Root height and pitch, root velocities (x, z, pitch).
+    graph_.globals = {{ObsField::kQpos, 1},
+                      {ObsField::kQpos, 2},
+                      {ObsField::kQvel, 0},
+                      {ObsField::kQvel, 1},
+                      {ObsField::kQvel, 2}};
+    graph_.obsk = 1;
+
+    set_feet({"bfoot", "ffoot"});
+    set_leg({"fthigh", "fshin", "ffoot"});
+
+    // Lower bound of one step's reward for actions in [-1, 1] (tanh policies):
+    //   forward >= -kBackwardSpeedBound (mean over an episode, see above),
+    //   control >= -kControlWeight * nu * 1^2 = -0.6.
+    // So min_reward_per_step = -(3.0 + 0.6) = -3.6 and the episode offset 300 x 3.6 = 1080.
+    min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound + kControlWeight * m->nu);
+  }
+
+  void reset(mjData* d, Rng& rng) const override {
+    const mjModel* m = model_.get();
+    mj_resetData(m, d);
+    for (int i = 0; i < m->nq; ++i) {
+      d->qpos[i] = m->qpos0[i] + rng.uniform(-kPositionNoise, kPositionNoise);
+    }
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = kVelocityNoise * rng.normal();
+    mj_forward(m, d);
+  }
+
+  StepResult step(mjData* d, const double* action, double* terms) const override {
+    const mjModel* m = model_.get();
+    const double x_before = d->qpos[0];
+    StepResult result = simulate(d, action);
+    if (result.diverged) {
+      terms[0] = terms[1] = 0.0;
+      return result;
+    }
+    double action_norm2 = 0.0;
+    for (int i = 0; i < m->nu; ++i) action_norm2 += action[i] * action[i];
+    terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
+    terms[1] = -kControlWeight * action_norm2;
+    result.reward = terms[0] + terms[1];
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Robot> make_halfcheetah(const RobotOptions& options) {
+  return std::make_unique<HalfCheetah>(options);
+}
+
+}  // namespace mixme

@@ -1,0 +1,162 @@
+#include "mixme/robots/humanoid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mixme {
+namespace {
+
+// Gymnasium Humanoid-v5 constants.
+constexpr int kFrameSkip = 5;              // timestep 0.003 -> dt 0.015
+constexpr double kForwardWeight = 1.25;    // forward_reward_weight
+constexpr double kHealthyReward = 5.0;     // healthy_reward, paid only while healthy
+constexpr double kControlWeight = 0.1;     // ctrl_cost_weight
+constexpr double kContactWeight = 5e-7;    // contact_cost_weight
+constexpr double kContactCostMax = 10.0;   // contact_cost_range upper end
+constexpr double kHealthyZMin = 1.0;       // healthy_z_range, torso qpos[2]
+constexpr double kHealthyZMax = 2.0;
+constexpr double kResetNoise = 0.01;       // qpos, qvel += U(-0.01, 0.01)
+// Bound on the centre of mass's mean backward speed over an episode (m/s), see
+// docs/ROBOTS-robots-b.md: the fastest backward motion found by a random search over
+// open-loop controllers, rounded up with a margin.
+constexpr double kBackwardSpeedBound = 3.0;
+// Largest |action| entry of a tanh policy. MuJoCo clamps ctrl to +-0.4, the cost is on the
+// raw action (Gymnasium).
+constexpr double kMaxAction = 1.0;
+
+class Humanoid final : public Robot {
+ public:
+  explicit Humanoid(const RobotOptions& options) {
+    load_model("humanoid.xml", options);
+    name_ = "humanoid";
+    frame_skip_ = kFrameSkip;
+    term_names_ = {"forward", "healthy", "control", "contact"};
+    computes_contact_forces_ = true;
+
+    const mjModel* m = model_.get();
+    // v5 observation (348): qpos[2:], qvel, cinert[1:], cvel[1:], qfrc_actuator[6:],
+    // cfrc_ext[1:] (world body rows and the free joint's actuator forces dropped), unclipped.
+    full_view_.name = "humanoid";
+    auto add_range = [this](ObsField field, int begin, int end) {
+      for (int i = begin; i < end; ++i) full_view_.observation.push_back({field, i});
+    };
+    add_range(ObsField::kQpos, 2, m->nq);
+    add_range(ObsField::kQvel, 0, m->nv);
+    add_range(ObsField::kCinert, 10, 10 * m->nbody);
+    add_range(ObsField::kCvel, 6, 6 * m->nbody);
+    add_range(ObsField::kQfrcActuator, 6, m->nv);
+    add_range(ObsField::kCfrcExt, 6, 6 * m->nbody);
+    for (int i = 0; i < m->nu; ++i) full_view_.actuators.push_back(i);
+
+    // MaMuJoCo "9|8": upper body (abdomen, arms) | legs.
+    graph_.nodes = {"abdomen_y",      "abdomen_z",       "abdomen_x",      "right_hip_x",
+                    "right_hip_z",    "right_hip_y",     "right_knee",     "left_hip_x",
+                    "left_hip_z",     "left_hip_y",      "left_knee",      "right_shoulder1",
+                    "right_shoulder2", "right_elbow",    "left_shoulder1", "left_shoulder2",
+                    "left_elbow"};
+    const std::vector<std::string> abdomen = {"abdomen_x", "abdomen_y", "abdomen_z"};
+    const std::vector<std::string> right_hip = {"right_hip_x", "right_hip_y", "right_hip_z"};
+    const std::vector<std::string> left_hip = {"left_hip_x", "left_hip_y", "left_hip_z"};
+    auto join = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+      a.insert(a.end(), b.begin(), b.end());
+      return a;
+    };
+    graph_.hyperedges = {
+        abdomen,
+        right_hip,
+        left_hip,
+        {"left_elbow", "left_shoulder1", "left_shoulder2"},
+        {"right_elbow", "right_shoulder1", "right_shoulder2"},
+        join({"left_knee"}, left_hip),
+        join({"right_knee"}, right_hip),
+        join({"left_shoulder1", "left_shoulder2"}, abdomen),
+        join({"right_shoulder1", "right_shoulder2"}, abdomen),
+        join(abdomen, left_hip),
+        join(abdomen, right_hip),
+    };
+    graph_.partitions = {
+        {"9|8",
+         {{"abdomen_x", "abdomen_y", "abdomen_z", "right_shoulder1", "right_shoulder2",
+           "right_elbow", "left_shoulder1", "left_shoulder2", "left_elbow"},
+          {"left_hip_x", "left_hip_y", "left_hip_z", "right_hip_x", "right_hip_y", "right_hip_z",
+           "right_knee", "left_knee"}}},
+    };
+    graph_.default_partition = "9|8";
+    graph_.categories = {{ObsField::kQpos, ObsField::kQvel, ObsField::kCinert, ObsField::kCvel,
+                          ObsField::kQfrcActuator, ObsField::kCfrcExt},
+                         {ObsField::kQpos}};
+    // Torso height and orientation quaternion qpos[2:7], free-joint velocities qvel[0:6].
+    for (int i = 2; i < 7; ++i) graph_.globals.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < 6; ++i) graph_.globals.push_back({ObsField::kQvel, i});
+    graph_.obsk = 1;
+
+    set_feet({"right_foot", "left_foot"});
+    set_leg({"left_hip_x", "left_hip_z", "left_hip_y", "left_knee"});
+
+    // Lower bound of one step's reward for actions in [-1, 1] (tanh policies):
+    //   forward >= -1.25 x kBackwardSpeedBound (mean over an episode, see above),
+    //   healthy >= 0 (the terminal step pays nothing),
+    //   control >= -0.1 x nu x 1^2 = -1.7,
+    //   contact >= -10 (clipped).
+    // So min_reward_per_step = -(3.75 + 1.7 + 10) = -15.45 (episode offset 300 x 15.45).
+    min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound +
+                             kControlWeight * m->nu * kMaxAction * kMaxAction + kContactCostMax);
+  }
+
+  void reset(mjData* d, Rng& rng) const override {
+    const mjModel* m = model_.get();
+    mj_resetData(m, d);
+    for (int i = 0; i < m->nq; ++i) {
+      d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
+    }
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
+    mj_forward(m, d);
+    // cfrc_ext is part of the observation; keep it consistent with the reset state.
+    mj_rnePostConstraint(m, d);
+  }
+
+  StepResult step(mjData* d, const double* action, double* terms) const override {
+    const mjModel* m = model_.get();
+    // xipos is the kinematics of the last mj_forward / mj_step, as Gymnasium reads it.
+    const double x_before = humanoid_mass_center_x(m, d);
+    StepResult result = simulate(d, action);
+    if (result.diverged) {
+      std::fill(terms, terms + 4, 0.0);
+      return result;
+    }
+    const double x_after = humanoid_mass_center_x(m, d);
+    const double z = d->qpos[2];
+    const bool healthy = z > kHealthyZMin && z < kHealthyZMax;
+
+    double action_norm2 = 0.0;
+    for (int i = 0; i < m->nu; ++i) action_norm2 += action[i] * action[i];
+    double contact_norm2 = 0.0;
+    for (int i = 0; i < 6 * m->nbody; ++i) contact_norm2 += d->cfrc_ext[i] * d->cfrc_ext[i];
+
+    terms[0] = kForwardWeight * (x_after - x_before) / dt();
+    terms[1] = healthy ? kHealthyReward : 0.0;
+    terms[2] = -kControlWeight * action_norm2;
+    terms[3] = -std::min(kContactWeight * contact_norm2, kContactCostMax);
+    result.reward = terms[0] + terms[1] + terms[2] + terms[3];
+    result.terminated = !healthy;
+    return result;
+  }
+};
+
+}  // namespace
+
+double humanoid_mass_center_x(const mjModel* m, const mjData* d) {
+  double mass = 0.0;
+  double moment = 0.0;
+  for (int b = 0; b < m->nbody; ++b) {
+    mass += m->body_mass[b];
+    moment += m->body_mass[b] * d->xipos[3 * b];
+  }
+  return moment / mass;
+}
+
+std::unique_ptr<Robot> make_humanoid(const RobotOptions& options) {
+  return std::make_unique<Humanoid>(options);
+}
+
+}  // namespace mixme
