@@ -1,0 +1,130 @@
+#include "mixme/robots/ant.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mixme/core/error.h"
+
+namespace mixme {
+namespace {
+
+// Gymnasium v5 Ant-v5 constants.
+constexpr double kForwardWeight = 1.0;
+constexpr double kHealthyReward = 1.0;
+constexpr double kControlWeight = 0.5;
+constexpr double kContactWeight = 5e-4;
+constexpr double kContactClip = 1.0;
+constexpr double kMinHealthyZ = 0.2;
+constexpr double kMaxHealthyZ = 1.0;
+constexpr double kQposNoise = 0.1;  // qpos += U(-0.1, 0.1)
+constexpr double kQvelNoise = 0.1;  // qvel = 0.1 N(0, 1)
+constexpr int kTorso = 1;           // body id of the torso (the main body)
+// Largest average backward torso speed (m/s) over an episode that min_reward_per_step allows
+// for; see docs/ROBOTS.md ("Ant", offsets) for the measurement behind it.
+constexpr double kBackwardSpeedBound = 1.0;
+
+class Ant : public Robot {
+ public:
+  explicit Ant(const RobotOptions& options) {
+    name_ = "ant";
+    load_model("ant.xml", options);
+    frame_skip_ = 5;
+    term_names_ = {"forward", "healthy", "control", "contact"};
+    // The contact cost is part of the v5 reward whether or not the observation has cfrc_ext.
+    computes_contact_forces_ = true;
+    const mjModel* m = model_.get();
+    init_key_ = mj_name2id(m, mjOBJ_KEY, "init");
+    if (init_key_ < 0) throw InputError("ant.xml: missing keyframe 'init' (the initial pose)");
+
+    full_view_.name = "ant";
+    for (int i = 2; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
+    if (options.contact_forces) {
+      for (int i = 6; i < 6 * m->nbody; ++i)
+        full_view_.observation.push_back({ObsField::kCfrcExt, i, kContactClip});
+    }
+    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+
+    graph_.nodes = {"hip_1", "ankle_1", "hip_2", "ankle_2", "hip_3", "ankle_3", "hip_4", "ankle_4"};
+    graph_.hyperedges = {{"hip_1", "ankle_1"},
+                         {"hip_2", "ankle_2"},
+                         {"hip_3", "ankle_3"},
+                         {"hip_4", "ankle_4"},
+                         {"hip_1", "hip_2", "hip_3", "hip_4"}};
+    graph_.partitions = {
+        {"4x2", {{"hip_1", "ankle_1"}, {"hip_2", "ankle_2"}, {"hip_3", "ankle_3"},
+                 {"hip_4", "ankle_4"}}},
+        // MaMuJoCo's "2x4": neighbouring legs together, front (1, 2) | back (3, 4).
+        {"2x4", {{"hip_1", "ankle_1", "hip_2", "ankle_2"}, {"hip_3", "ankle_3", "hip_4", "ankle_4"}}},
+        // MaMuJoCo's "2x4d": diagonal legs together, (1, 3) | (2, 4).
+        {"2x4d",
+         {{"hip_1", "ankle_1", "hip_3", "ankle_3"}, {"hip_2", "ankle_2", "hip_4", "ankle_4"}}},
+        {"8x1",
+         {{"hip_1"}, {"ankle_1"}, {"hip_2"}, {"ankle_2"}, {"hip_3"}, {"ankle_3"}, {"hip_4"},
+          {"ankle_4"}}}};
+    graph_.default_partition = "4x2";
+    graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
+    // Torso height and orientation quaternion, then its linear and angular velocity.
+    for (int i = 2; i < 7; ++i) graph_.globals.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < 6; ++i) graph_.globals.push_back({ObsField::kQvel, i});
+
+    set_feet({"front_left_foot", "front_right_foot", "back_foot", "right_back_foot"});
+    set_leg({"hip_4", "ankle_4"});
+
+    // One step's reward is forward + healthy - control - contact with
+    //   forward >= -kBackwardSpeedBound on average over an episode (the forward terms of an
+    //            episode telescope to its x displacement / dt),
+    //   healthy >= 0,
+    //   control <= 0.5 * nu * 1^2 = 4 for actions in the ctrlrange [-1, 1] (policy outputs),
+    //   contact <= 5e-4 * 6 * (nbody - 1) * 1^2 = 0.039 (each clipped entry is at most 1; the
+    //              world row of cfrc_ext is always 0),
+    // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
+    min_reward_per_step_ = -(kBackwardSpeedBound + kControlWeight * m->nu +
+                             kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
+  }
+
+  void reset(mjData* d, Rng& rng) const override {
+    const mjModel* m = model_.get();
+    mj_resetDataKeyframe(m, d, init_key_);
+    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = kQvelNoise * rng.normal();
+    mj_forward(m, d);
+  }
+
+  StepResult step(mjData* d, const double* action, double* terms) const override {
+    const mjModel* m = model_.get();
+    const double x_before = d->xpos[3 * kTorso];
+    StepResult result = simulate(d, action);
+    if (result.diverged) {
+      std::fill(terms, terms + 4, 0.0);
+      return result;
+    }
+    double control = 0.0;
+    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
+    double contact = 0.0;
+    for (int i = 0; i < 6 * m->nbody; ++i) {
+      const double f = std::clamp(d->cfrc_ext[i], -kContactClip, kContactClip);
+      contact += f * f;
+    }
+    const double z = d->qpos[2];
+    const bool healthy = kMinHealthyZ <= z && z <= kMaxHealthyZ;
+    terms[0] = kForwardWeight * (d->xpos[3 * kTorso] - x_before) / dt();
+    terms[1] = healthy ? kHealthyReward : 0.0;
+    terms[2] = -kControlWeight * control;
+    terms[3] = -kContactWeight * contact;
+    result.reward = terms[0] + terms[1] + terms[2] + terms[3];
+    result.terminated = !healthy;
+    return result;
+  }
+
+ private:
+  int init_key_ = -1;
+};
+
+}  // namespace
+
+std::unique_ptr<Robot> make_ant(const RobotOptions& options) {
+  return std::make_unique<Ant>(options);
+}
+
+}  // namespace mixme

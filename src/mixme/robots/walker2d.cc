@@ -1,0 +1,105 @@
+#include "mixme/robots/walker2d.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mixme {
+namespace {
+
+// Gymnasium v5 Walker2d-v5 constants.
+constexpr double kForwardWeight = 1.0;
+constexpr double kHealthyReward = 1.0;
+constexpr double kControlWeight = 1e-3;
+constexpr double kMinHealthyZ = 0.8;      // 0.8 < qpos[1] < 2.0 while healthy
+constexpr double kMaxHealthyZ = 2.0;
+constexpr double kMaxHealthyAngle = 1.0;  // -1 < qpos[2] < 1
+constexpr double kVelocityClip = 10.0;    // observed qvel clipped to +-10
+constexpr double kResetNoise = 5e-3;      // qpos += U(+-5e-3), qvel = U(+-5e-3)
+// Largest average backward speed (m/s) over an episode that min_reward_per_step allows for;
+// see docs/ROBOTS.md ("Walker2d", offsets) for the measurement behind it.
+constexpr double kBackwardSpeedBound = 1.0;
+
+class Walker2d : public Robot {
+ public:
+  explicit Walker2d(const RobotOptions& options) {
+    name_ = "walker2d";
+    load_model("walker2d.xml", options);
+    frame_skip_ = 4;
+    term_names_ = {"forward", "healthy", "control"};
+    const mjModel* m = model_.get();
+
+    full_view_.name = "walker2d";
+    for (int i = 1; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < m->nv; ++i)
+      full_view_.observation.push_back({ObsField::kQvel, i, kVelocityClip});
+    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+
+    graph_.nodes = {"thigh_joint",      "leg_joint",      "foot_joint",
+                    "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
+    graph_.hyperedges = {{"foot_joint", "leg_joint"},
+                         {"leg_joint", "thigh_joint"},
+                         {"thigh_joint", "thigh_left_joint"},
+                         {"thigh_left_joint", "leg_left_joint"},
+                         {"leg_left_joint", "foot_left_joint"}};
+    // MaMuJoCo's "2x3": right leg | left leg, each listed foot, leg, thigh.
+    graph_.partitions = {{"2x3",
+                          {{"foot_joint", "leg_joint", "thigh_joint"},
+                           {"foot_left_joint", "leg_left_joint", "thigh_left_joint"}}}};
+    graph_.default_partition = "2x3";
+    graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
+    // Torso height and pitch, then the root velocities (x, z, pitch).
+    graph_.globals = {{ObsField::kQpos, 1},
+                      {ObsField::kQpos, 2},
+                      {ObsField::kQvel, 0},
+                      {ObsField::kQvel, 1},
+                      {ObsField::kQvel, 2}};
+
+    set_feet({"foot", "foot_left"});
+    set_leg({"thigh_left_joint", "leg_left_joint", "foot_left_joint"});
+
+    // One step's reward is forward + healthy - control with
+    //   forward >= -kBackwardSpeedBound on average over an episode (the forward terms of an
+    //            episode telescope to its x displacement / dt),
+    //   healthy >= 0,
+    //   control <= 1e-3 * nu * 1^2 = 0.006 for actions in the ctrlrange [-1, 1],
+    // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
+    min_reward_per_step_ = -(kBackwardSpeedBound + kControlWeight * m->nu);
+  }
+
+  void reset(mjData* d, Rng& rng) const override {
+    const mjModel* m = model_.get();
+    mj_resetData(m, d);
+    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kResetNoise, kResetNoise);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
+    mj_forward(m, d);
+  }
+
+  StepResult step(mjData* d, const double* action, double* terms) const override {
+    const mjModel* m = model_.get();
+    const double x_before = d->qpos[0];
+    StepResult result = simulate(d, action);
+    if (result.diverged) {
+      std::fill(terms, terms + 3, 0.0);
+      return result;
+    }
+    double control = 0.0;
+    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
+    const double z = d->qpos[1];
+    const double angle = d->qpos[2];
+    const bool healthy = kMinHealthyZ < z && z < kMaxHealthyZ && std::abs(angle) < kMaxHealthyAngle;
+    terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
+    terms[1] = healthy ? kHealthyReward : 0.0;
+    terms[2] = -kControlWeight * control;
+    result.reward = terms[0] + terms[1] + terms[2];
+    result.terminated = !healthy;
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Robot> make_walker2d(const RobotOptions& options) {
+  return std::make_unique<Walker2d>(options);
+}
+
+}  // namespace mixme
