@@ -1,0 +1,285 @@
+"""Read Mix-ME run folders (docs/FORMATS.md) from Python.
+
+    import mixme_read as mr
+    run = mr.read_run("runs/ant-mixme-s1")
+    run.metrics            # pandas.DataFrame, one row per iteration
+    run.config             # dict: the resolved config.yaml
+    ckpt = run.checkpoint()  # Checkpoint: archive arrays and attributes
+
+Needs numpy, pandas, h5py and PyYAML (Debian: python3-numpy python3-pandas python3-h5py
+python3-yaml; run with /usr/bin/python3).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Any, Iterable, Optional
+
+import numpy as np
+
+METRICS_COLUMNS = [
+    "iteration", "evaluations", "env_steps", "wall_time", "qd_score", "qd_score_raw",
+    "coverage", "max_fitness", "mean_fitness", "num_elites", "emitted_mutation",
+    "emitted_isoline", "emitted_crossover", "added_mutation", "added_isoline",
+    "added_crossover", "added_total",
+]
+CHECKPOINT_FORMAT = "mixme-checkpoint"
+
+# Config keys looked up by last path component, in order of preference. The resolved
+# config may nest them (e.g. task.robot, policy.hidden); find_config_value searches.
+TASK_KEYS = ("robot", "task", "env")
+METHOD_KEYS = ("method",)
+SEED_KEYS = ("seed",)
+HIDDEN_KEYS = ("hidden", "hidden_size", "hidden_sizes", "hidden_layers")
+PARTITION_KEYS = ("partition",)
+
+
+class RunError(Exception):
+    """A path is not a readable run folder / file; the message names the path and what is
+    wrong with it."""
+
+
+def _require(path: str, what: str) -> str:
+    if not os.path.exists(path):
+        raise RunError(f"{what} not found: {path}")
+    return path
+
+
+def is_run_folder(path: str) -> bool:
+    """True if path is a directory holding config.yaml or metrics.csv."""
+    return os.path.isdir(path) and (
+        os.path.isfile(os.path.join(path, "config.yaml"))
+        or os.path.isfile(os.path.join(path, "metrics.csv")))
+
+
+def find_runs(paths: Iterable[str], max_depth: int = 3) -> list[str]:
+    """Expands each path into run folders: a run folder itself, or every run folder below a
+    directory (up to max_depth levels, sorted). Raises RunError for a missing path or a
+    directory without runs."""
+    found: list[str] = []
+    for path in paths:
+        if not os.path.exists(path):
+            raise RunError(f"run folder not found: {path}")
+        if is_run_folder(path):
+            found.append(os.path.normpath(path))
+            continue
+        if not os.path.isdir(path):
+            raise RunError(f"not a run folder (expected a directory with config.yaml and "
+                           f"metrics.csv): {path}")
+        below = []
+        base_depth = os.path.normpath(path).count(os.sep)
+        for root, dirs, _ in os.walk(path):
+            dirs.sort()
+            if root.count(os.sep) - base_depth >= max_depth:
+                dirs[:] = []
+            for d in dirs:
+                full = os.path.join(root, d)
+                if is_run_folder(full):
+                    below.append(os.path.normpath(full))
+        if not below:
+            raise RunError(f"no run folders (directories with config.yaml and metrics.csv) "
+                           f"in: {path}")
+        found.extend(sorted(set(below)))
+    return found
+
+
+def read_config(run_dir: str) -> dict:
+    """The resolved config.yaml of a run as a dict."""
+    import yaml
+    path = _require(os.path.join(run_dir, "config.yaml"), "config.yaml")
+    with open(path) as f:
+        data = yaml.safe_load(f)
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise RunError(f"config.yaml is not a mapping: {path}")
+    return data
+
+
+def find_config_value(config: dict, keys: Iterable[str], default: Any = None) -> Any:
+    """First value whose key (at any nesting depth, shallowest first) is one of keys.
+    Dotted keys ("policy.hidden") are matched exactly as paths."""
+    keys = list(keys)
+    for key in keys:
+        if "." in key:
+            node: Any = config
+            for part in key.split("."):
+                if not isinstance(node, dict) or part not in node:
+                    break
+                node = node[part]
+            else:
+                return node
+    level = [config]
+    while level:
+        for key in keys:
+            for node in level:
+                if key in node:
+                    return node[key]
+        level = [v for node in level for v in node.values() if isinstance(v, dict)]
+    return default
+
+
+def read_metrics(run_dir: str):
+    """metrics.csv as a pandas.DataFrame (one row per iteration). Raises RunError if the file
+    is missing, empty or lacks the documented columns."""
+    import pandas as pd
+    path = _require(os.path.join(run_dir, "metrics.csv"), "metrics.csv")
+    try:
+        frame = pd.read_csv(path)
+    except pd.errors.EmptyDataError as e:
+        raise RunError(f"metrics.csv is empty: {path}") from e
+    needed = ["iteration", "evaluations", "env_steps", "qd_score", "coverage", "max_fitness"]
+    missing = [c for c in needed if c not in frame.columns]
+    if missing:
+        raise RunError(f"metrics.csv lacks columns {', '.join(missing)} "
+                       f"(has: {', '.join(map(str, frame.columns))}): {path}")
+    if frame.empty:
+        raise RunError(f"metrics.csv has no rows: {path}")
+    return frame
+
+
+@dataclasses.dataclass
+class Checkpoint:
+    """The archive stored in checkpoint.h5 (empty cells: filled 0, fitness/descriptors NaN)."""
+    path: str
+    attrs: dict
+    centroids: np.ndarray    # [cells, D]
+    filled: np.ndarray       # [cells] bool
+    fitness: np.ndarray      # [cells]
+    descriptors: np.ndarray  # [cells, D]
+    agents: list             # agent i -> float32 [cells, P_i]
+
+    @property
+    def archive_type(self) -> str:
+        return str(self.attrs.get("archive_type", "cvt"))
+
+    @property
+    def descriptor_dim(self) -> int:
+        return int(self.centroids.shape[1])
+
+    @property
+    def num_agents(self) -> int:
+        return len(self.agents)
+
+    @property
+    def config(self) -> dict:
+        import yaml
+        text = self.attrs.get("config", "")
+        return yaml.safe_load(text) if text else {}
+
+    def best_cell(self) -> int:
+        """Index of the filled cell with the highest fitness."""
+        if not self.filled.any():
+            raise RunError(f"archive is empty: {self.path}")
+        return int(np.nanargmax(np.where(self.filled, self.fitness, -np.inf)))
+
+    def team(self, cell: int) -> list:
+        """Per-agent parameter vectors of the elite in `cell`."""
+        if not 0 <= cell < len(self.filled):
+            raise RunError(f"cell {cell} out of range [0, {len(self.filled)}): {self.path}")
+        if not self.filled[cell]:
+            raise RunError(f"cell {cell} is empty: {self.path}")
+        return [a[cell] for a in self.agents]
+
+
+def _attr_value(value: Any) -> Any:
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray):
+        return value.tolist() if value.size > 1 else value.reshape(-1)[0].item()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def read_checkpoint(path: str) -> Checkpoint:
+    """Reads checkpoint.h5 (path to the file or to its run folder)."""
+    import h5py
+    if os.path.isdir(path):
+        path = os.path.join(path, "checkpoint.h5")
+    _require(path, "checkpoint.h5")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        raise RunError(f"not an HDF5 file: {path} ({e})") from e
+    with f:
+        attrs = {k: _attr_value(v) for k, v in f.attrs.items()}
+        if attrs.get("format") != CHECKPOINT_FORMAT:
+            raise RunError(f"not a Mix-ME checkpoint (attribute /format is "
+                           f"{attrs.get('format')!r}, expected {CHECKPOINT_FORMAT!r}): {path}")
+        for name in ("centroids", "filled", "fitness", "descriptors"):
+            if name not in f:
+                raise RunError(f"checkpoint lacks dataset /{name}: {path}")
+        centroids = np.asarray(f["centroids"][...], dtype=float)
+        if centroids.ndim == 1:
+            centroids = centroids[:, None]
+        descriptors = np.asarray(f["descriptors"][...], dtype=float).reshape(centroids.shape)
+        agents = []
+        if "agents" in f:
+            names = sorted(f["agents"].keys(), key=int)
+            agents = [np.asarray(f["agents"][n][...]) for n in names]
+        return Checkpoint(path=path, attrs=attrs, centroids=centroids,
+                          filled=np.asarray(f["filled"][...]).astype(bool),
+                          fitness=np.asarray(f["fitness"][...], dtype=float),
+                          descriptors=descriptors, agents=agents)
+
+
+def read_status(run_dir: str) -> Optional[str]:
+    """The status word (running, interrupted, finished, failed), or None without a file."""
+    path = os.path.join(run_dir, "status")
+    if not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        return f.read().strip()
+
+
+def hidden_size(config: dict) -> Optional[int]:
+    """Units per hidden layer (first layer if a list is given)."""
+    value = find_config_value(config, HIDDEN_KEYS)
+    if isinstance(value, (list, tuple)):
+        value = value[0] if value else None
+    return int(value) if value is not None else None
+
+
+@dataclasses.dataclass
+class Run:
+    """One run folder: its config and metrics; the checkpoint is read on demand."""
+    path: str
+    config: dict
+    metrics: Any  # pandas.DataFrame
+
+    @property
+    def task(self) -> str:
+        return str(find_config_value(self.config, TASK_KEYS, "task"))
+
+    @property
+    def method(self) -> str:
+        return str(find_config_value(self.config, METHOD_KEYS, "method"))
+
+    @property
+    def seed(self) -> Optional[int]:
+        value = find_config_value(self.config, SEED_KEYS)
+        return int(value) if value is not None else None
+
+    @property
+    def hidden(self) -> Optional[int]:
+        return hidden_size(self.config)
+
+    def checkpoint(self) -> Checkpoint:
+        return read_checkpoint(self.path)
+
+    def final(self, column: str) -> float:
+        return float(self.metrics[column].iloc[-1])
+
+
+def read_run(run_dir: str) -> Run:
+    """Config and metrics of one run folder (RunError if either is missing or malformed)."""
+    if not os.path.isdir(run_dir):
+        raise RunError(f"run folder not found: {run_dir}")
+    return Run(path=run_dir, config=read_config(run_dir), metrics=read_metrics(run_dir))
+
+
+def read_runs(paths: Iterable[str]) -> list[Run]:
+    """Every run folder found under paths (see find_runs)."""
+    return [read_run(p) for p in find_runs(paths)]
