@@ -24,6 +24,8 @@ struct MapElitesOptions {
 
 class MapElites {
  public:
+  // Throws InputError if batch_size is 0, the archive layout differs from spec.layout, or
+  // the emitter cannot vary this layout (crossover on one agent).
   MapElites(const TaskSpec& spec, std::unique_ptr<Archive> archive, Emitter emitter,
             MapElitesOptions options);
 
@@ -31,7 +33,8 @@ class MapElites {
   IterationMetrics initialise(Task& task);
   // Offspring of the next iteration (iteration() + 1).
   const TeamBatch& ask();
-  // Inserts the evaluations of the last ask() and advances the iteration.
+  // Inserts the evaluations of the last ask() and advances the iteration. Throws
+  // std::logic_error without a pending ask() or if evals.size() differs from the batch.
   IterationMetrics tell(const Evaluations& evals);
   // ask + task.evaluator().evaluate + tell.
   IterationMetrics step(Task& task);
@@ -56,6 +59,7 @@ class MapElites {
   std::uint64_t iteration_ = 0;
   Counters counters_;
   TeamBatch offspring_;
+  Evaluations evals_;  // reused by step(), so the loop does not allocate per iteration
   std::vector<Operator> ops_;
   std::vector<AddOutcome> outcomes_;
   bool asked_ = false;

@@ -34,13 +34,21 @@ class Emitter {
   // Fills `out` (resized to batch_size, layout of the archive) with offspring of iteration
   // `iteration`; ops[b] records the operator that made offspring b. Slot counts per
   // operator are the proportions rounded deterministically. Archive must not be empty.
+  // Offspring b depends only on (seed, iteration, b, archive content): its parents come from
+  // Rng::stream(seed, kParents, iteration, b), its operator draws from
+  // Rng::stream(seed, kMutation or kIsoline, iteration, b) (crossover needs no draws beyond
+  // its parents). Mutation and isoline vary the whole team vector (every agent).
   void ask(const Archive& archive, std::uint64_t seed, std::uint64_t iteration,
            std::size_t batch_size, TeamBatch* out, std::vector<Operator>* ops) const;
 
   const VariationParams& params() const { return params_; }
   const Proportions& proportions() const { return proportions_; }
-  // Number of slots each operator gets in a batch of batch_size.
+  // Number of slots each operator gets in a batch of batch_size: largest remainder rounding
+  // of batch_size * share; equal remainders (within 1e-9) go to the earlier operator. Slots
+  // are laid out in Operator order: mutation first, then isoline, then crossover.
   std::array<std::size_t, kNumOperators> split(std::size_t batch_size) const;
+  // Throws InputError naming mix.crossover if crossover has a share and layout has one agent.
+  void check_layout(const TeamLayout& layout) const;
 
  private:
   VariationParams params_;

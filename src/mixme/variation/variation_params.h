@@ -14,4 +14,8 @@ struct VariationParams {
   double line_sigma = 0.05;     // [line_sigma]
 };
 
+// Throws InputError naming the field: eta >= 0, mutation_rate in [0, 1], gene_low < gene_high,
+// iso_sigma >= 0, line_sigma >= 0, all finite.
+void validate(const VariationParams& params);
+
 }  // namespace mixme

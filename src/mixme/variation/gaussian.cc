@@ -1,0 +1,82 @@
+#include "mixme/variation/gaussian.h"
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+
+namespace mixme {
+namespace {
+
+constexpr std::size_t kPairs = kNormalBlock / 2;
+
+// Natural log of u in (0, 1]: u = m 2^e with m in [sqrt(1/2), sqrt(2)), then
+// ln m = 2 atanh(t), t = (m - 1) / (m + 1), |t| < 0.172 (series to t^9, error < 1e-9).
+inline float fast_log(float u) {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(u);
+  std::int32_t e = static_cast<std::int32_t>(bits >> 23) - 127;
+  float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);
+  const bool high = m > 1.41421356f;
+  m = high ? m * 0.5f : m;
+  e = high ? e + 1 : e;
+  const float t = (m - 1.0f) / (m + 1.0f);
+  const float t2 = t * t;
+  const float series =
+      1.0f + t2 * (1.0f / 3.0f + t2 * (1.0f / 5.0f + t2 * (1.0f / 7.0f + t2 * (1.0f / 9.0f))));
+  return static_cast<float>(e) * 0.693147180f + 2.0f * t * series;
+}
+
+// One block: pair k uses word w = bits[k]; the high 23 bits of w give the radius uniform,
+// the low word the angle (2 bits of quadrant, 23 bits of position inside the quadrant).
+void block(const std::uint64_t* bits, float* out) {
+  float cos_out[kPairs], sin_out[kPairs];
+  for (std::size_t k = 0; k < kPairs; ++k) {
+    const std::uint32_t hi = static_cast<std::uint32_t>(bits[k] >> 32);
+    const std::uint32_t lo = static_cast<std::uint32_t>(bits[k]);
+    // u in [2^-24, 1 - 2^-24]: never 0, so the log is finite.
+    const float u = (static_cast<float>(hi >> 9) + 0.5f) * 0x1.0p-23f;
+    const float r2 = -2.0f * fast_log(u);
+    const float r = __builtin_sqrtf(r2);
+    // Angle = quadrant * pi/2 + x with x uniform in (-pi/4, pi/4): uniform on the circle.
+    const float f = (static_cast<float>((lo >> 7) & 0x7fffffu) + 0.5f) * 0x1.0p-23f - 0.5f;
+    const float x = f * 1.57079633f;
+    const float x2 = x * x;
+    const float s =
+        x * (1.0f - x2 * (1.0f / 6.0f -
+                          x2 * (1.0f / 120.0f - x2 * (1.0f / 5040.0f - x2 * (1.0f / 362880.0f)))));
+    const float c =
+        1.0f - x2 * (0.5f - x2 * (1.0f / 24.0f -
+                                  x2 * (1.0f / 720.0f -
+                                        x2 * (1.0f / 40320.0f - x2 * (1.0f / 3628800.0f)))));
+    const std::uint32_t q = lo >> 30;
+    const bool odd = (q & 1u) != 0;
+    const float a = odd ? s : c;
+    const float b = odd ? c : s;
+    const float cos_theta = (q == 1u || q == 2u) ? -a : a;
+    const float sin_theta = (q >= 2u) ? -b : b;
+    cos_out[k] = r * cos_theta;
+    sin_out[k] = r * sin_theta;
+  }
+  std::memcpy(out, cos_out, sizeof(cos_out));
+  std::memcpy(out + kPairs, sin_out, sizeof(sin_out));
+}
+
+}  // namespace
+
+void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
+  std::uint64_t bits[kPairs];
+  std::size_t done = 0;
+  while (done < n) {
+    for (auto& w : bits) w = rng.next();
+    if (n - done >= kNormalBlock) {
+      block(bits, out + done);
+      done += kNormalBlock;
+    } else {
+      float tail[kNormalBlock];
+      block(bits, tail);
+      std::memcpy(out + done, tail, (n - done) * sizeof(float));
+      done = n;
+    }
+  }
+}
+
+}  // namespace mixme

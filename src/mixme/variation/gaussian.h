@@ -1,0 +1,19 @@
+#pragma once
+// Fast standard-normal fill for the variation operators. Rng::normal (polar method) costs
+// tens of ns per draw; the operators need ~10^9 draws per run, so they use this instead.
+
+#include <cstddef>
+
+#include "mixme/core/rng.h"
+
+namespace mixme {
+
+// Fills out[0, n) with independent standard normals drawn from rng. Deterministic in (rng
+// state, n) and portable: plain IEEE float arithmetic (Box-Muller with polynomial log and
+// sin/cos, relative error < 1e-6), no libm calls, vectorised by the compiler. Draws come in
+// blocks of kNormalBlock from kNormalBlock / 2 calls of rng.next(); a partial last block
+// still consumes a whole block. Tails are cut at |z| < 5.8 (uniforms have 24 bits).
+inline constexpr std::size_t kNormalBlock = 32;
+void fill_standard_normal(Rng& rng, float* out, std::size_t n);
+
+}  // namespace mixme
