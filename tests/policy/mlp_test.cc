@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "hwy/targets.h"
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/policy/mlp_shape.h"
@@ -157,6 +158,29 @@ TEST(MlpTest, SimdAgreesWithScalarReference) {
       }
     }
   }
+}
+
+// Every target compiled into the binary (SSE4, AVX2, AVX-512, ...) that this CPU runs.
+TEST(MlpTest, EveryCompiledTargetAgreesWithScalarReference) {
+  const MlpShape shape{17, {64, 64}, 6};
+  const std::vector<Gene> params = lecun(shape, 11);
+  const std::vector<double> low(6, -1.0), high(6, 1.0);
+  const std::vector<float> x = random_input(shape.input, 3);
+  std::vector<double> scalar(6);
+  mlp_forward_reference(shape, params.data(), x.data(), low.data(), high.data(), scalar.data());
+  int tested = 0;
+  for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    EXPECT_EQ(mlp_simd_target(), hwy::TargetName(target));
+    Mlp mlp(shape, low, high);
+    mlp.set_parameters(params.data());
+    std::vector<double> simd(6);
+    mlp.forward(x.data(), simd.data());
+    for (int o = 0; o < 6; ++o) EXPECT_NEAR(simd[o], scalar[o], 1e-5) << hwy::TargetName(target);
+    ++tested;
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(tested, 1);
 }
 
 TEST(MlpTest, ReportsDispatchedTarget) {
