@@ -1,0 +1,62 @@
+#include "mixme/variation/gaussian.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+namespace mixme {
+namespace {
+
+double phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+TEST(FillStandardNormal, MomentsAndQuantilesMatchTheStandardNormal) {
+  Rng rng = Rng::stream(7, Purpose::kIsoline, 1, 2);
+  const std::size_t n = 1 << 20;
+  std::vector<float> z(n);
+  fill_standard_normal(rng, z.data(), n);
+  double m1 = 0, m2 = 0, m3 = 0, m4 = 0;
+  for (float v : z) {
+    ASSERT_TRUE(std::isfinite(v));
+    m1 += v;
+    m2 += double(v) * v;
+    m3 += double(v) * v * v;
+    m4 += double(v) * v * v * v;
+  }
+  m1 /= n, m2 /= n, m3 /= n, m4 /= n;
+  // Standard errors: mean 1e-3, variance 1.4e-3, skew 2.4e-3, kurtosis 4.7e-3 (x5 here).
+  EXPECT_NEAR(m1, 0.0, 5e-3);
+  EXPECT_NEAR(m2, 1.0, 7e-3);
+  EXPECT_NEAR(m3, 0.0, 1.2e-2);
+  EXPECT_NEAR(m4, 3.0, 5e-2);
+  // Empirical CDF at several points against Phi (std error <= 5e-4).
+  for (double q : {-3.0, -2.0, -1.0, -0.5, 0.0, 0.3, 1.0, 2.0, 3.0}) {
+    std::size_t below = 0;
+    for (float v : z) below += v < q;
+    EXPECT_NEAR(static_cast<double>(below) / n, phi(q), 3e-3) << "q = " << q;
+  }
+}
+
+TEST(FillStandardNormal, DeterministicAndPrefixStable) {
+  Rng a = Rng::stream(1, Purpose::kIsoline, 3, 4);
+  Rng b = Rng::stream(1, Purpose::kIsoline, 3, 4);
+  std::vector<float> full(kNormalBlock), part(10);
+  fill_standard_normal(a, full.data(), full.size());
+  fill_standard_normal(b, part.data(), part.size());
+  EXPECT_EQ(std::memcmp(full.data(), part.data(), part.size() * sizeof(float)), 0);
+  // Both consumed one block, so the streams are still in step.
+  EXPECT_EQ(a.next(), b.next());
+}
+
+TEST(FillStandardNormal, DistinctStreamsDiffer) {
+  Rng a = Rng::stream(1, Purpose::kIsoline, 3, 4);
+  Rng b = Rng::stream(1, Purpose::kIsoline, 3, 5);
+  std::vector<float> x(100), y(100);
+  fill_standard_normal(a, x.data(), x.size());
+  fill_standard_normal(b, y.data(), y.size());
+  EXPECT_NE(x, y);
+}
+
+}  // namespace
+}  // namespace mixme
