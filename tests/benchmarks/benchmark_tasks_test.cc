@@ -1,0 +1,167 @@
+#include "mixme/benchmarks/benchmark_tasks.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "mixme/benchmarks/functions.h"
+#include "mixme/core/error.h"
+
+namespace mixme {
+namespace {
+
+using ::testing::HasSubstr;
+
+Evaluations evaluate_one(Task& task, const std::vector<Gene>& genes) {
+  TeamBatch batch(task.spec().layout, 1);
+  std::copy(genes.begin(), genes.end(), batch.team(0));
+  Evaluations out;
+  task.evaluator().evaluate(batch, {}, &out);
+  return out;
+}
+
+TEST(LinearProjection, SphereIsHundredAtTheOptimumAndZeroAtTheCorner) {
+  auto task = make_benchmark_task("sphere");
+  EXPECT_EQ(task->spec().layout.total(), 100u);
+  auto at_opt = evaluate_one(*task, std::vector<Gene>(100, 2.048f));
+  EXPECT_NEAR(at_opt.fitness[0], 100.0, 1e-9);
+  // Descriptor at the optimum: 50 * 2.048 on each half.
+  EXPECT_NEAR(at_opt.descriptor(0)[0], 50 * 2.048, 1e-4);
+  EXPECT_NEAR(at_opt.descriptor(0)[1], 50 * 2.048, 1e-4);
+  auto at_corner = evaluate_one(*task, std::vector<Gene>(100, -5.12f));
+  EXPECT_NEAR(at_corner.fitness[0], 0.0, 1e-5);
+  // x = 0: cost 100 * 2.048^2, worst 100 * 7.168^2.
+  auto at_zero = evaluate_one(*task, std::vector<Gene>(100, 0.0f));
+  EXPECT_NEAR(at_zero.fitness[0], 100.0 * (1.0 - (2.048 * 2.048) / (7.168 * 7.168)), 1e-9);
+}
+
+TEST(LinearProjection, RastriginIsHundredAtTheOptimumAndZeroAtTheCorner) {
+  auto task = make_benchmark_task("rastrigin", {.dimension = 10});
+  EXPECT_NEAR(evaluate_one(*task, std::vector<Gene>(10, 2.048f)).fitness[0], 100.0, 1e-4);
+  EXPECT_NEAR(evaluate_one(*task, std::vector<Gene>(10, -5.12f)).fitness[0], 0.0, 1e-4);
+  // Hand value of the normaliser per gene: 7.168^2 - 10 cos(2 pi 7.168) + 10.
+  const double per_gene = 7.168 * 7.168 - 10 * std::cos(2 * std::numbers::pi * 7.168) + 10;
+  EXPECT_NEAR(rastrigin_worst_cost(10), 10 * per_gene, 1e-9);
+  // x = 2.048 + 0.5 on every gene: y^2 - 10 cos(pi) + 10 = 20.25 per gene.
+  const double cost = rastrigin_cost(std::vector<Gene>(10, 2.548f).data(), 10);
+  EXPECT_NEAR(cost, 10 * 20.25, 1e-3);
+}
+
+TEST(LinearProjection, DescriptorFoldsGenesOutsideTheDomain) {
+  // Folded: 1, 5.12 / 10 = 0.512 | -3, 5.12 / -20 = -0.256.
+  const std::vector<Gene> x = {1.0f, 10.0f, -3.0f, -20.0f};
+  double d[2];
+  linear_projection(x.data(), 4, d);
+  EXPECT_NEAR(d[0], 1.512, 1e-7);
+  EXPECT_NEAR(d[1], -3.256, 1e-7);
+  EXPECT_DOUBLE_EQ(fold_gene(5.12), 5.12);
+  EXPECT_DOUBLE_EQ(fold_gene(-5.12), -5.12);
+  EXPECT_NEAR(fold_gene(5.13), 5.12 / 5.13, 1e-15);
+}
+
+TEST(LinearProjection, DefaultArchiveBoundsAreHalfDimensionTimes512) {
+  auto task = make_benchmark_task("sphere");
+  const auto& spec = task->spec();
+  ASSERT_EQ(spec.descriptor_dim, 2u);
+  EXPECT_DOUBLE_EQ(spec.descriptor_low[0], -256.0);
+  EXPECT_DOUBLE_EQ(spec.descriptor_high[1], 256.0);
+  EXPECT_DOUBLE_EQ(spec.qd_offset, 0.0);
+}
+
+TEST(Arm, StraightArmHasZeroVarianceAndReachesFullLength) {
+  auto task = make_benchmark_task("arm");
+  const auto& spec = task->spec();
+  EXPECT_EQ(spec.layout.total(), 12u);
+  EXPECT_DOUBLE_EQ(spec.descriptor_high[0], 12.0);
+  EXPECT_DOUBLE_EQ(spec.descriptor_low[1], -12.0);
+  EXPECT_DOUBLE_EQ(spec.qd_offset, std::numbers::pi * std::numbers::pi);
+  auto e = evaluate_one(*task, std::vector<Gene>(12, 0.0f));
+  EXPECT_DOUBLE_EQ(e.fitness[0], 0.0);
+  EXPECT_NEAR(e.descriptor(0)[0], 12.0, 1e-12);
+  EXPECT_NEAR(e.descriptor(0)[1], 0.0, 1e-12);
+}
+
+TEST(Arm, HandComputedTwoJointArm) {
+  auto task = make_benchmark_task("arm", {.dimension = 2, .link_length = 2.0});
+  // Angles pi/2 then -pi/2: links point up then right: end at (2, 2).
+  const float half_pi = static_cast<float>(std::numbers::pi / 2);
+  auto e = evaluate_one(*task, {half_pi, -half_pi});
+  EXPECT_NEAR(e.descriptor(0)[0], 2.0, 1e-6);
+  EXPECT_NEAR(e.descriptor(0)[1], 2.0, 1e-6);
+  // Variance of {a, -a} is a^2.
+  EXPECT_NEAR(e.fitness[0], -double(half_pi) * half_pi, 1e-12);
+}
+
+TEST(Arm, AnglesOutsidePlusMinusPiAreClamped) {
+  const std::vector<Gene> wild = {10.0f, -10.0f};
+  const std::vector<Gene> clamped = {static_cast<Gene>(std::numbers::pi),
+                                     static_cast<Gene>(-std::numbers::pi)};
+  EXPECT_NEAR(arm_fitness(wild.data(), 2), -std::numbers::pi * std::numbers::pi, 1e-12);
+  double a[2], b[2];
+  arm_end_effector(wild.data(), 2, 1.0, a);
+  arm_end_effector(clamped.data(), 2, 1.0, b);
+  EXPECT_NEAR(a[0], b[0], 1e-6);
+  EXPECT_NEAR(a[1], b[1], 1e-6);
+}
+
+TEST(BenchmarkTasks, InitialTeamsFollowPyribsConventions) {
+  auto sphere = make_benchmark_task("sphere");
+  TeamBatch batch(sphere->spec().layout, 50);
+  sphere->initialise(&batch, 3);
+  double sum = 0, sum2 = 0;
+  for (Gene g : batch.data()) {
+    sum += g;
+    sum2 += double(g) * g;
+  }
+  const double n = batch.data().size();
+  EXPECT_NEAR(sum / n, 0.0, 5 * 0.01 / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.001);
+  TeamBatch again(sphere->spec().layout, 50);
+  sphere->initialise(&again, 3);
+  EXPECT_EQ(batch.data(), again.data());
+
+  auto arm = make_benchmark_task("arm");
+  TeamBatch arms(arm->spec().layout, 500);
+  arm->initialise(&arms, 1);
+  double lo = 10, hi = -10;
+  for (Gene g : arms.data()) lo = std::min<double>(lo, g), hi = std::max<double>(hi, g);
+  EXPECT_GE(lo, -std::numbers::pi);
+  EXPECT_LE(hi, std::numbers::pi);
+  EXPECT_LT(lo, -3.0);
+  EXPECT_GT(hi, 3.0);
+}
+
+TEST(BenchmarkTasks, GenesSplitIntoAgents) {
+  auto task = make_benchmark_task("sphere", {.dimension = 10, .num_agents = 3});
+  EXPECT_EQ(task->spec().layout.agent_sizes(), (std::vector<std::size_t>{4, 3, 3}));
+}
+
+TEST(BenchmarkTasks, NamesAndErrors) {
+  EXPECT_EQ(benchmark_task_names(), (std::vector<std::string>{"sphere", "rastrigin", "arm"}));
+  try {
+    make_benchmark_task("sphree");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sphree"));
+    EXPECT_THAT(e.what(), HasSubstr("sphere, rastrigin, arm"));
+  }
+  EXPECT_THROW(make_benchmark_task("sphere", {.dimension = 1}), InputError);
+  try {
+    make_benchmark_task("arm", {.dimension = 4, .num_agents = 5});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("num_agents"));
+  }
+  try {
+    make_benchmark_task("arm", {.link_length = -1});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("link_length"));
+  }
+}
+
+}  // namespace
+}  // namespace mixme
