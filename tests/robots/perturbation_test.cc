@@ -1,0 +1,149 @@
+#include "mixme/robots/perturbation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fixture_robot.h"
+#include "mixme/core/error.h"
+#include "mixme/robots/registry.h"
+
+namespace mixme {
+namespace {
+
+using testing_fixture::FixtureRobot;
+
+RobotOptions perturbed(double gravity, double leg_strength) {
+  RobotOptions options;
+  options.perturbation.gravity = gravity;
+  options.perturbation.leg_strength = leg_strength;
+  return options;
+}
+
+// Whole-model centre of mass height after `steps` zero-action control steps from qpos0.
+double com_height_drop(const Robot& robot, int steps) {
+  auto data = robot.make_data();
+  mjData* d = data.get();
+  mj_resetData(robot.model(), d);
+  mj_forward(robot.model(), d);
+  const double z0 = d->subtree_com[2];
+  const std::vector<double> zero(robot.num_actuators(), 0.0);
+  std::vector<double> terms(robot.term_names().size() + 1);
+  for (int s = 0; s < steps; ++s) robot.step(d, zero.data(), terms.data());
+  mj_forward(robot.model(), d);
+  return z0 - d->subtree_com[2];
+}
+
+TEST(PerturbationFixture, ZeroGravityDoesNotFall) {
+  EXPECT_GT(com_height_drop(FixtureRobot(), 10), 0.01);
+  EXPECT_NEAR(com_height_drop(FixtureRobot(perturbed(0.0, 1.0)), 10), 0.0, 1e-12);
+}
+
+TEST(PerturbationFixture, LegStrengthScalesOnlyTheLegActuators) {
+  FixtureRobot normal;
+  FixtureRobot weak(perturbed(1.0, 0.0));
+  FixtureRobot strong(perturbed(1.0, 2.5));
+  const mjModel* m = normal.model();
+  auto forces = [](const Robot& robot) {
+    auto data = robot.make_data();
+    mj_resetData(robot.model(), data.get());
+    for (int a = 0; a < robot.num_actuators(); ++a) data->ctrl[a] = 0.7;
+    mj_forward(robot.model(), data.get());
+    return std::vector<double>(data->qfrc_actuator, data->qfrc_actuator + robot.model()->nv);
+  };
+  const auto f1 = forces(normal), f0 = forces(weak), f25 = forces(strong);
+  auto dof = [&](const char* joint) { return m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, joint)]; };
+  // Leg = m_knee, m_ankle (gears 2, 4); hip and wag keep theirs (5, 3).
+  EXPECT_DOUBLE_EQ(f1[dof("knee")], 0.7 * 2);
+  EXPECT_EQ(f0[dof("knee")], 0.0);
+  EXPECT_EQ(f0[dof("ankle")], 0.0);
+  EXPECT_DOUBLE_EQ(f25[dof("ankle")], 2.5 * f1[dof("ankle")]);
+  for (const char* joint : {"hip", "wag"}) {
+    EXPECT_NE(f0[dof(joint)], 0.0) << joint;
+    EXPECT_DOUBLE_EQ(f0[dof(joint)], f1[dof(joint)]) << joint;
+    EXPECT_DOUBLE_EQ(f25[dof(joint)], f1[dof(joint)]) << joint;
+  }
+}
+
+TEST(PerturbationFixture, GravityScalesAllComponents) {
+  FixtureRobot robot(perturbed(2.5, 1.0));
+  EXPECT_DOUBLE_EQ(robot.model()->opt.gravity[2], -9.81 * 2.5);
+  EXPECT_EQ(robot.options().perturbation.gravity, 2.5);
+}
+
+TEST(PerturbationFixture, RejectsInvalidMultipliers) {
+  for (double bad : std::vector<double>{-1.0, std::nan(""), INFINITY}) {
+    EXPECT_THROW(FixtureRobot(perturbed(bad, 1.0)), InputError) << bad;
+    EXPECT_THROW(FixtureRobot(perturbed(1.0, bad)), InputError) << bad;
+  }
+  try {
+    FixtureRobot(perturbed(1.0, -0.5));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("perturbation.leg_strength"));
+  }
+}
+
+class RobotPerturbation : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RobotPerturbation, ZeroGravityNoFall) {
+  const auto normal = make_robot(GetParam());
+  const auto floating = make_robot(GetParam(), perturbed(0.0, 1.0));
+  EXPECT_EQ(floating->model()->opt.gravity[2], 0.0);
+  const int steps = static_cast<int>(std::ceil(0.5 / normal->dt()));  // 0.5 s
+  // Under gravity the centre of mass sinks (the robots start above or on the floor and
+  // settle); without it, internal forces cannot move the centre of mass.
+  EXPECT_GT(com_height_drop(*normal, steps), 1e-3);
+  EXPECT_NEAR(com_height_drop(*floating, steps), 0.0, 1e-3);
+}
+
+TEST_P(RobotPerturbation, ZeroLegStrengthSilencesTheLegOnly) {
+  const auto normal = make_robot(GetParam());
+  const auto broken = make_robot(GetParam(), perturbed(1.0, 0.0));
+  ASSERT_FALSE(broken->leg_actuators().empty());
+  const mjModel* m = broken->model();
+  auto data = broken->make_data();
+  mj_resetData(m, data.get());
+  for (int a = 0; a < m->nu; ++a) data->ctrl[a] = 0.3;
+  mj_forward(m, data.get());
+  std::vector<bool> leg(m->nu, false);
+  for (int a : broken->leg_actuators()) leg[a] = true;
+  for (int a = 0; a < m->nu; ++a) {
+    ASSERT_EQ(m->actuator_trntype[a], mjTRN_JOINT);
+    const int dof = m->jnt_dofadr[m->actuator_trnid[2 * a]];
+    if (leg[a]) {
+      EXPECT_EQ(data->qfrc_actuator[dof], 0.0) << a;
+    } else {
+      EXPECT_NE(data->qfrc_actuator[dof], 0.0) << a;
+      EXPECT_EQ(m->actuator_gear[6 * a], normal->model()->actuator_gear[6 * a]) << a;
+    }
+  }
+}
+
+// The public implementation crashed building perturbed hopper and humanoid; every robot must
+// build and run an episode under the study's extreme multipliers.
+TEST_P(RobotPerturbation, ExtremesBuildAndStep) {
+  for (const auto& [g, leg] : std::vector<std::pair<double, double>>{{0.25, 1.0}, {4.75, 1.0},
+                                                                     {1.0, 0.0}, {1.0, 4.5}}) {
+    const auto robot = make_robot(GetParam(), perturbed(g, leg));
+    auto data = robot->make_data();
+    Rng rng = Rng::stream(7, Purpose::kEnvReset);
+    robot->reset(data.get(), rng);
+    std::vector<double> action(robot->num_actuators());
+    std::vector<double> terms(robot->term_names().size());
+    for (int s = 0; s < 50; ++s) {
+      for (double& a : action) a = rng.uniform(-1.0, 1.0);
+      const StepResult r = robot->step(data.get(), action.data(), terms.data());
+      EXPECT_TRUE(std::isfinite(r.reward));
+      if (r.terminated) break;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, RobotPerturbation,
+                         ::testing::Values("ant", "halfcheetah", "hopper", "walker2d", "humanoid"));
+
+}  // namespace
+}  // namespace mixme

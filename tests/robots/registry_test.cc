@@ -1,0 +1,100 @@
+#include "mixme/robots/registry.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "fixture_robot.h"
+#include "mixme/core/error.h"
+#include "mixme/robots/model_path.h"
+#include "mixme/robots/summary.h"
+
+namespace mixme {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+TEST(Registry, NamesTheFiveRobots) {
+  EXPECT_THAT(robot_names(), ElementsAre("ant", "halfcheetah", "hopper", "walker2d", "humanoid"));
+}
+
+TEST(Registry, UnknownRobotListsValidNames) {
+  try {
+    make_robot("cheetah");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'cheetah'"));
+    EXPECT_THAT(e.what(), HasSubstr("ant, halfcheetah, hopper, walker2d, humanoid"));
+  }
+}
+
+TEST(Registry, MakesEveryRobotByName) {
+  for (const std::string& name : robot_names()) {
+    const auto robot = make_robot(name);
+    EXPECT_EQ(robot->name(), name);
+    EXPECT_GT(robot->num_actuators(), 0);
+    EXPECT_FALSE(robot->foot_bodies().empty());
+    EXPECT_LT(robot->min_reward_per_step(), 0.0) << name;
+  }
+}
+
+TEST(Summary, DescribesEveryRobot) {
+  const auto summaries = robot_summaries();
+  ASSERT_EQ(summaries.size(), 5u);
+  const RobotSummary& ant = summaries[0];
+  EXPECT_EQ(ant.name, "ant");
+  EXPECT_EQ(ant.default_partition, "4x2");
+  EXPECT_THAT(ant.agent_obs_sizes, ElementsAre(18, 18, 18, 18));
+  EXPECT_THAT(ant.agent_act_sizes, ElementsAre(2, 2, 2, 2));
+  EXPECT_EQ(ant.full_obs_size, 27);
+  EXPECT_EQ(ant.num_actuators, 8);
+  EXPECT_EQ(ant.descriptor_dim, 4);
+  const std::vector<int> dims = {4, 2, 1, 2, 2};
+  for (size_t i = 0; i < summaries.size(); ++i) {
+    EXPECT_EQ(summaries[i].descriptor_dim, dims[i]) << summaries[i].name;
+    EXPECT_EQ(summaries[i].feet.size(), static_cast<size_t>(dims[i]));
+    EXPECT_GT(summaries[i].qd_offset_per_step, 0.0);
+  }
+  const std::string table = format_robot_table(summaries, 300);
+  for (const auto& s : summaries) EXPECT_THAT(table, HasSubstr(s.name));
+  EXPECT_THAT(table, HasSubstr("18,18,18,18"));
+  EXPECT_THAT(table, HasSubstr("242,170"));
+  EXPECT_THAT(table, HasSubstr("offset/300"));
+}
+
+TEST(ModelPath, MissingFileListsSearchedPlaces) {
+  testing_fixture::ScopedModelsDir models;
+  try {
+    find_model_file("no_such_robot.xml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_THAT(what, HasSubstr("no_such_robot.xml"));
+    EXPECT_THAT(what, HasSubstr(std::filesystem::path(models.dir()).lexically_normal().string()));
+    EXPECT_THAT(what, HasSubstr("share/mixme/models"));
+    EXPECT_THAT(what, HasSubstr(std::string(MIXME_SOURCE_DIR) + "/models"));
+    EXPECT_THAT(what, HasSubstr("MIXME_MODELS"));
+  }
+}
+
+TEST(ModelPath, EnvironmentFolderWinsThenSourceTree) {
+  {
+    testing_fixture::ScopedModelsDir models;
+    const std::string found = find_model_file("mixme_fixture.xml");
+    EXPECT_EQ(std::filesystem::path(found),
+              std::filesystem::absolute(std::filesystem::path(models.dir()) / "mixme_fixture.xml")
+                  .lexically_normal());
+  }
+  const char* old = std::getenv("MIXME_MODELS");
+  const std::string saved = old ? old : "";
+  unsetenv("MIXME_MODELS");
+  const std::string ant = find_model_file("ant.xml");
+  if (!saved.empty()) setenv("MIXME_MODELS", saved.c_str(), 1);
+  EXPECT_TRUE(std::filesystem::is_regular_file(ant));
+  EXPECT_THAT(ant, HasSubstr("models/ant.xml"));
+}
+
+}  // namespace
+}  // namespace mixme
