@@ -1,0 +1,65 @@
+#pragma once
+// A MuJoCo robot as a MAP-Elites task: teams of per-agent MLPs (one per agent view of the
+// chosen partition, or one over the full view for the single-agent baseline), descriptor =
+// feet contact fractions in [0, 1]^feet, scored by the threaded rollout evaluator.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mixme/core/task.h"
+#include "mixme/robots/perturbation.h"
+#include "mixme/robots/robot.h"
+#include "mixme/rollout/rollout_evaluator.h"
+
+namespace mixme {
+
+struct RobotTaskOptions {
+  std::string robot;
+  bool single_agent = false;
+  std::string partition;  // empty = robot default
+  int episode_length = 300;
+  std::vector<std::size_t> hidden = {64, 64};
+  int threads = 0;  // 0 = all cores
+  int episodes = 1;
+  RobotOptions robot_options;
+};
+
+class RobotTask : public Task {
+ public:
+  // Throws InputError for an unknown robot or partition, or invalid options.
+  explicit RobotTask(const RobotTaskOptions& options);
+  // The same task on a perturbed robot (replaces options.robot_options.perturbation).
+  RobotTask(const RobotTaskOptions& options, const Perturbation& perturbation);
+
+  // name "<robot>/<partition>" or "<robot>/single"; layout = per-agent parameter counts;
+  // descriptor_dim = number of feet, bounds [0, 1];
+  // qd_offset = episode_length * max(0, -robot.min_reward_per_step()).
+  const TaskSpec& spec() const override { return spec_; }
+  // Team b: every agent's MLP lecun-uniform from stream (seed, kInitialTeams, 0, b), agents
+  // in order.
+  void initialise(TeamBatch* teams, std::uint64_t seed) const override;
+  Evaluator& evaluator() override { return *evaluator_; }
+
+  const RobotTaskOptions& options() const { return options_; }
+  const Robot& robot() const { return *robot_; }
+  const std::vector<AgentView>& views() const { return evaluator_->views(); }
+  RolloutEvaluator& rollout() { return *evaluator_; }
+
+  // Every episode of each team for `episodes` fresh initial states, episode e of team t
+  // drawn from Rng::stream(seed, Purpose::kEvaluation, cells[t], e) (generalisation study).
+  EpisodeResults evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
+                                   std::uint64_t seed, int episodes);
+  // One team (team_genes: spec().layout.total() genes) as archive cell `cell`.
+  EpisodeResults evaluate_episodes(const Gene* team_genes, std::uint64_t cell, std::uint64_t seed,
+                                   int episodes);
+
+ private:
+  RobotTaskOptions options_;
+  std::shared_ptr<const Robot> robot_;
+  std::unique_ptr<RolloutEvaluator> evaluator_;
+  TaskSpec spec_;
+};
+
+}  // namespace mixme

@@ -1,0 +1,287 @@
+#include "mixme/rollout/rollout_evaluator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "mixme/core/error.h"
+#include "mixme/core/rng.h"
+#include "mixme/policy/team_policy.h"
+
+namespace mixme {
+
+namespace {
+
+// What one thread owns: its simulation state, its policy (bound to that state) and the
+// scratch arrays of one episode, all sized once.
+struct Worker {
+  Worker(const Robot& robot, const std::vector<AgentView>& views,
+         const std::vector<std::size_t>& hidden)
+      : data(robot.make_data()),
+        policy(robot.model(), views, hidden),
+        action(robot.num_actuators(), 0.0),
+        step_terms(robot.term_names().size(), 0.0),
+        episode_terms(robot.term_names().size(), 0.0),
+        episode_descriptor(robot.foot_bodies().size(), 0.0),
+        feet_steps(robot.foot_bodies().size(), 0) {
+    if (!data) throw std::runtime_error("rollout: MuJoCo could not allocate mjData");
+    policy.bind(data.get());
+    const bool views_read_contact_forces =
+        std::any_of(views.begin(), views.end(),
+                    [](const AgentView& v) { return v.needs_contact_forces(); });
+    contact_forces_after_reset = views_read_contact_forces;
+    contact_forces_after_step = views_read_contact_forces && !robot.computes_contact_forces();
+  }
+  DataPtr data;
+  TeamPolicy policy;
+  std::vector<double> action;
+  std::vector<double> step_terms;
+  std::vector<double> episode_terms;
+  std::vector<double> episode_descriptor;
+  std::vector<std::int64_t> feet_steps;
+  bool contact_forces_after_reset = false;
+  bool contact_forces_after_step = false;
+};
+
+struct EpisodeOutcome {
+  double fitness = 0.0;  // NaN if diverged
+  std::int32_t length = 0;
+};
+
+// One episode of the team loaded in w.policy, from the initial state drawn from reset_rng.
+// Fills w.episode_descriptor and w.episode_terms.
+EpisodeOutcome run_episode(const Robot& robot, Worker& w, Rng& reset_rng, int episode_length) {
+  const mjModel* m = robot.model();
+  mjData* d = w.data.get();
+  robot.reset(d, reset_rng);
+  if (w.contact_forces_after_reset) mj_rnePostConstraint(m, d);
+  std::fill(w.feet_steps.begin(), w.feet_steps.end(), 0);
+  std::fill(w.episode_terms.begin(), w.episode_terms.end(), 0.0);
+  const std::size_t num_terms = w.step_terms.size();
+  const std::size_t num_feet = w.feet_steps.size();
+  double fitness = 0.0;
+  bool diverged = false;
+  int steps = 0;
+  while (steps < episode_length) {
+    w.policy.act(w.action.data());
+    const StepResult result = robot.step(d, w.action.data(), w.step_terms.data());
+    ++steps;
+    if (result.diverged) {
+      diverged = true;
+      break;
+    }
+    fitness += result.reward;
+    for (std::size_t t = 0; t < num_terms; ++t) w.episode_terms[t] += w.step_terms[t];
+    for (std::size_t f = 0; f < num_feet; ++f) w.feet_steps[f] += (result.feet_mask >> f) & 1u;
+    if (result.terminated) break;
+    if (w.contact_forces_after_step) mj_rnePostConstraint(m, d);
+  }
+  for (std::size_t f = 0; f < num_feet; ++f) {
+    w.episode_descriptor[f] = static_cast<double>(w.feet_steps[f]) / steps;
+  }
+  EpisodeOutcome outcome;
+  outcome.fitness = diverged ? std::numeric_limits<double>::quiet_NaN() : fitness;
+  outcome.length = steps;
+  return outcome;
+}
+
+}  // namespace
+
+// Persistent threads that share out the items of one job at a time; the calling thread works
+// too (as worker 0), so a pool of one thread runs everything inline.
+class RolloutEvaluator::Pool {
+ public:
+  using Task = std::function<void(Worker&, std::size_t)>;
+
+  Pool(int threads, const Robot& robot, const std::vector<AgentView>& views,
+       const std::vector<std::size_t>& hidden) {
+    for (int t = 0; t < threads; ++t) {
+      workers_.push_back(std::make_unique<Worker>(robot, views, hidden));
+    }
+    for (int t = 1; t < threads; ++t) helpers_.emplace_back([this, t] { helper_loop(t); });
+  }
+
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (std::thread& thread : helpers_) thread.join();
+  }
+
+  // Runs task(worker, item) for every item in [0, items), then rethrows the first exception.
+  void run(std::size_t items, const Task& task) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      task_ = &task;
+      items_ = items;
+      next_.store(0);
+      error_ = nullptr;
+      running_ = static_cast<int>(helpers_.size());
+      ++generation_;
+    }
+    start_.notify_all();
+    drain(*workers_[0]);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return running_ == 0; });
+    task_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void helper_loop(int index) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      drain(*workers_[index]);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (--running_ == 0) done_.notify_one();
+    }
+  }
+
+  void drain(Worker& worker) {
+    for (;;) {
+      const std::size_t item = next_.fetch_add(1);
+      if (item >= items_) return;
+      try {
+        (*task_)(worker, item);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+        next_.store(items_);
+      }
+    }
+  }
+
+  std::vector<std::unique_ptr<Worker>> workers_;
+  std::vector<std::thread> helpers_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+  int running_ = 0;
+  const Task* task_ = nullptr;
+  std::size_t items_ = 0;
+  std::atomic<std::size_t> next_{0};
+  std::exception_ptr error_;
+};
+
+RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot,
+                                   std::vector<AgentView> views, RolloutOptions options)
+    : robot_(std::move(robot)), views_(std::move(views)), options_(std::move(options)) {
+  if (!robot_) throw std::invalid_argument("rollout: no robot");
+  if (options_.episode_length < 1) {
+    throw InputError("episode_length must be >= 1, got " +
+                     std::to_string(options_.episode_length));
+  }
+  if (options_.episodes < 1) {
+    throw InputError("episodes must be >= 1, got " + std::to_string(options_.episodes));
+  }
+  if (options_.threads < 0) {
+    throw InputError("threads must be >= 0 (0 = all cores), got " +
+                     std::to_string(options_.threads));
+  }
+  if (robot_->foot_bodies().size() > 32) {
+    throw InputError("rollout: robot '" + robot_->name() + "' has more than 32 feet");
+  }
+  layout_ = team_policy_layout(views_, options_.hidden);
+  threads_ = options_.threads;
+  if (threads_ == 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  pool_ = std::make_unique<Pool>(threads_, *robot_, views_, options_.hidden);
+}
+
+RolloutEvaluator::~RolloutEvaluator() = default;
+
+void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key,
+                                Evaluations* out) {
+  if (!(teams.layout() == layout_)) {
+    throw InputError("rollout: the batch's team layout does not match the task's (" +
+                     std::to_string(teams.layout().total()) + " vs " +
+                     std::to_string(layout_.total()) + " genes per team)");
+  }
+  const std::size_t batch = teams.size();
+  const std::size_t dim = descriptor_dim();
+  const std::size_t num_terms = robot_->term_names().size();
+  const int episodes = options_.episodes;
+  out->term_names = robot_->term_names();
+  out->resize(batch, dim);
+  std::vector<std::int64_t> steps(batch, 0);
+  const Robot& robot = *robot_;
+  const int episode_length = options_.episode_length;
+  pool_->run(batch, [&](Worker& w, std::size_t b) {
+    w.policy.set_team(teams.team(b));
+    double fitness = 0.0;
+    double* descriptor = out->descriptor(b);
+    double* terms = out->terms.data() + b * num_terms;
+    for (int e = 0; e < episodes; ++e) {
+      Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, key.iteration,
+                            (key.first_index + b) * episodes + e);
+      const EpisodeOutcome outcome = run_episode(robot, w, rng, episode_length);
+      fitness += outcome.fitness;
+      steps[b] += outcome.length;
+      for (std::size_t f = 0; f < dim; ++f) descriptor[f] += w.episode_descriptor[f];
+      for (std::size_t t = 0; t < num_terms; ++t) terms[t] += w.episode_terms[t];
+    }
+    if (episodes > 1) {
+      fitness /= episodes;
+      for (std::size_t f = 0; f < dim; ++f) descriptor[f] /= episodes;
+      for (std::size_t t = 0; t < num_terms; ++t) terms[t] /= episodes;
+    }
+    out->fitness[b] = fitness;
+    out->length[b] = static_cast<std::int32_t>(steps[b] / episodes);
+  });
+  std::uint64_t env_steps = 0;
+  for (std::int64_t s : steps) env_steps += static_cast<std::uint64_t>(s);
+  out->env_steps = env_steps;
+}
+
+void RolloutEvaluator::evaluate_episodes(const TeamBatch& teams,
+                                         const std::vector<std::uint64_t>& cells,
+                                         std::uint64_t seed, int episodes, EpisodeResults* out) {
+  if (!(teams.layout() == layout_)) {
+    throw InputError("rollout: the teams' layout does not match the task's");
+  }
+  if (cells.size() != teams.size()) {
+    throw std::invalid_argument("rollout: one cell id per team expected");
+  }
+  if (episodes < 1) throw InputError("episodes must be >= 1, got " + std::to_string(episodes));
+  const std::size_t num_teams = teams.size();
+  const std::size_t per_team = static_cast<std::size_t>(episodes);
+  const std::size_t dim = descriptor_dim();
+  out->num_teams = num_teams;
+  out->episodes = per_team;
+  out->descriptor_dim = dim;
+  out->fitness.assign(num_teams * per_team, 0.0);
+  out->descriptors.assign(num_teams * per_team * dim, 0.0);
+  out->length.assign(num_teams * per_team, 0);
+  const Robot& robot = *robot_;
+  const int episode_length = options_.episode_length;
+  pool_->run(num_teams * per_team, [&](Worker& w, std::size_t item) {
+    const std::size_t t = item / per_team, e = item % per_team;
+    w.policy.set_team(teams.team(t));
+    Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], e);
+    const EpisodeOutcome outcome = run_episode(robot, w, rng, episode_length);
+    out->fitness[item] = outcome.fitness;
+    out->length[item] = outcome.length;
+    std::copy(w.episode_descriptor.begin(), w.episode_descriptor.end(),
+              out->descriptors.begin() + item * dim);
+  });
+  std::uint64_t env_steps = 0;
+  for (std::int32_t l : out->length) env_steps += static_cast<std::uint64_t>(l);
+  out->env_steps = env_steps;
+}
+
+}  // namespace mixme

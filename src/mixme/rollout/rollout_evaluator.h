@@ -1,0 +1,90 @@
+#pragma once
+// The threaded MuJoCo rollout evaluator: each team of a batch drives a robot for up to
+// episode_length control steps with its team policy (one MLP per agent view).
+//
+// Per team: fitness = sum of the rewards up to and including the terminal step; descriptor
+// f = fraction of the control steps taken in which foot f touched the floor; length = control
+// steps taken; terms = each reward term summed. With episodes K > 1 these are means over
+// the K episodes (length: the integer mean). A diverged episode makes the fitness NaN.
+//
+// Episode e of team b of a batch starts from the state Robot::reset draws from
+// Rng::stream(key.seed, Purpose::kEnvReset, key.iteration, (key.first_index + b) * K + e),
+// so every offspring of every iteration gets fresh initial states and the results do not
+// depend on the thread count or on how a batch is split.
+//
+// A persistent pool of threads (the caller's thread is one of them) takes teams from an
+// atomic counter; each thread owns its mjData and policy, reused across episodes. The step
+// loop allocates nothing, and a terminated episode costs nothing further.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mixme/core/evaluator.h"
+#include "mixme/core/team.h"
+#include "mixme/robots/observation.h"
+#include "mixme/robots/robot.h"
+
+namespace mixme {
+
+struct RolloutOptions {
+  int episode_length = 300;                  // control steps per episode, >= 1
+  std::vector<std::size_t> hidden = {64, 64};  // hidden layers of every agent's MLP
+  int threads = 0;                           // 0 = std::thread::hardware_concurrency()
+  int episodes = 1;                          // episodes per team in evaluate(), >= 1
+};
+
+// Every episode of a set of teams (the generalisation study), row-major [team x episode].
+struct EpisodeResults {
+  std::size_t num_teams = 0;
+  std::size_t episodes = 0;
+  std::size_t descriptor_dim = 0;
+  std::vector<double> fitness;        // [teams x episodes]; NaN for a diverged episode
+  std::vector<double> descriptors;    // [teams x episodes x descriptor_dim]
+  std::vector<std::int32_t> length;   // [teams x episodes]
+  std::uint64_t env_steps = 0;
+
+  double episode_fitness(std::size_t team, std::size_t episode) const {
+    return fitness[team * episodes + episode];
+  }
+  const double* episode_descriptor(std::size_t team, std::size_t episode) const {
+    return descriptors.data() + (team * episodes + episode) * descriptor_dim;
+  }
+};
+
+class RolloutEvaluator : public Evaluator {
+ public:
+  // views: agent_views(*robot, ...); throws InputError for invalid options or views.
+  RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vector<AgentView> views,
+                   RolloutOptions options);
+  ~RolloutEvaluator() override;
+  RolloutEvaluator(const RolloutEvaluator&) = delete;
+  RolloutEvaluator& operator=(const RolloutEvaluator&) = delete;
+
+  const Robot& robot() const { return *robot_; }
+  const std::vector<AgentView>& views() const { return views_; }
+  const RolloutOptions& options() const { return options_; }
+  // Per-agent parameter counts of the teams this evaluator scores.
+  const TeamLayout& layout() const { return layout_; }
+  int threads() const { return threads_; }
+  std::size_t descriptor_dim() const { return robot_->foot_bodies().size(); }
+
+  void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) override;
+
+  // Team t of `teams` for `episodes` episodes; episode e starts from the state drawn from
+  // Rng::stream(seed, Purpose::kEvaluation, cells[t], e). Episodes run in parallel.
+  void evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
+                         std::uint64_t seed, int episodes, EpisodeResults* out);
+
+ private:
+  class Pool;
+  std::shared_ptr<const Robot> robot_;
+  std::vector<AgentView> views_;
+  RolloutOptions options_;
+  TeamLayout layout_;
+  int threads_ = 1;
+  std::unique_ptr<Pool> pool_;
+};
+
+}  // namespace mixme
