@@ -82,6 +82,26 @@ class Humanoid final : public Robot {
            "right_knee", "left_knee"}}},
     };
     graph_.default_partition = "9|8";
+    // MaMuJoCo v1 body lists: a node reads the bodies its joint moves and their neighbours.
+    graph_.node_bodies = {
+        {"abdomen_y", {"torso", "lwaist", "pelvis"}},
+        {"abdomen_z", {"torso", "lwaist", "pelvis"}},
+        {"abdomen_x", {"pelvis", "right_thigh", "left_thigh"}},
+        {"right_hip_x", {"right_thigh", "right_shin"}},
+        {"right_hip_z", {"right_thigh", "right_shin"}},
+        {"right_hip_y", {"right_thigh", "right_shin"}},
+        {"right_knee", {"right_shin", "right_foot"}},
+        {"left_hip_x", {"left_thigh", "left_shin"}},
+        {"left_hip_z", {"left_thigh", "left_shin"}},
+        {"left_hip_y", {"left_thigh", "left_shin"}},
+        {"left_knee", {"left_shin", "left_foot"}},
+        {"right_shoulder1", {"torso", "right_upper_arm", "right_lower_arm"}},
+        {"right_shoulder2", {"torso", "right_upper_arm", "right_lower_arm"}},
+        {"right_elbow", {"right_lower_arm"}},
+        {"left_shoulder1", {"torso", "left_upper_arm", "left_lower_arm"}},
+        {"left_shoulder2", {"torso", "left_upper_arm", "left_lower_arm"}},
+        {"left_elbow", {"left_lower_arm"}},
+    };
     graph_.categories = {{ObsField::kQpos, ObsField::kQvel, ObsField::kCinert, ObsField::kCvel,
                           ObsField::kQfrcActuator, ObsField::kCfrcExt},
                          {ObsField::kQpos}};

@@ -1,0 +1,209 @@
+#include "mixme/robots/halfcheetah.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "mixme/robots/factorisation.h"
+
+namespace mixme {
+namespace {
+
+// A fixed, varied action sequence: every actuator follows its own sinusoid in [-1, 1].
+std::vector<double> cheetah_action(int t, int nu) {
+  std::vector<double> action(nu);
+  for (int i = 0; i < nu; ++i) action[i] = std::sin(0.3 * t + 1.1 * i);
+  return action;
+}
+
+class HalfCheetahTest : public ::testing::Test {
+ protected:
+  std::unique_ptr<Robot> robot_ = make_halfcheetah({});
+  const mjModel* m_ = robot_->model();
+};
+
+TEST_F(HalfCheetahTest, ModelMatchesTheReferenceSizesAndMass) {
+  EXPECT_EQ(robot_->name(), "halfcheetah");
+  EXPECT_EQ(m_->nq, 9);
+  EXPECT_EQ(m_->nv, 9);
+  EXPECT_EQ(m_->nbody, 8);
+  EXPECT_EQ(m_->nu, 6);
+  EXPECT_NEAR(mj_getTotalmass(m_), 14.0, 0.14);
+  EXPECT_EQ(m_->opt.timestep, 0.01);
+  EXPECT_EQ(m_->opt.integrator, mjINT_EULER);
+  EXPECT_EQ(robot_->frame_skip(), 5);
+  EXPECT_DOUBLE_EQ(robot_->dt(), 0.05);
+  EXPECT_EQ(mj_name2id(m_, mjOBJ_GEOM, "floor"), 0);
+  const char* actuators[] = {"bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"};
+  const double gears[] = {120, 90, 60, 120, 60, 30};
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(mj_name2id(m_, mjOBJ_ACTUATOR, actuators[i]), i);
+    EXPECT_EQ(m_->actuator_gear[6 * i], gears[i]);
+  }
+}
+
+TEST_F(HalfCheetahTest, FullViewIsTheV5Observation) {
+  const AgentView& view = robot_->full_view();
+  ASSERT_EQ(view.obs_size(), 17);
+  EXPECT_EQ(view.act_size(), 6);
+  EXPECT_FALSE(view.needs_contact_forces());
+  auto d = robot_->make_data();
+  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
+  robot_->reset(d.get(), rng);
+  std::vector<double> obs(17);
+  gather_observation(d.get(), view, obs.data());
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(obs[i], d->qpos[i + 1]);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(obs[8 + i], d->qvel[i]);
+  EXPECT_EQ(robot_->term_names(), (std::vector<std::string>{"forward", "control"}));
+}
+
+TEST_F(HalfCheetahTest, FactorisationGivesMaMuJoCoSizes) {
+  const auto six = factorise(*robot_, "6x1");
+  ASSERT_EQ(six.size(), 6u);
+  const int sizes[] = {9, 9, 8, 9, 9, 8};
+  for (int a = 0; a < 6; ++a) {
+    EXPECT_EQ(six[a].obs_size(), sizes[a]) << "agent " << a;
+    ASSERT_EQ(six[a].act_size(), 1);
+    EXPECT_EQ(six[a].actuators[0], a);  // 6x1 order is the actuator order
+  }
+  EXPECT_EQ(robot_->joint_graph().default_partition, "6x1");
+  const auto legs = factorise(*robot_, "2x3");
+  ASSERT_EQ(legs.size(), 2u);
+  EXPECT_EQ(legs[0].obs_size(), 12);
+  EXPECT_EQ(legs[1].obs_size(), 12);
+  EXPECT_EQ(legs[0].act_size(), 3);
+  EXPECT_EQ(legs[1].act_size(), 3);
+}
+
+TEST_F(HalfCheetahTest, ResetAddsBoundedNoise) {
+  auto d = robot_->make_data();
+  Rng rng = Rng::stream(5, Purpose::kEnvReset, 1, 2);
+  robot_->reset(d.get(), rng);
+  double spread = 0.0;
+  for (int i = 0; i < m_->nq; ++i) {
+    EXPECT_LE(std::abs(d->qpos[i] - m_->qpos0[i]), 0.1);
+    spread += std::abs(d->qpos[i] - m_->qpos0[i]);
+  }
+  EXPECT_GT(spread, 0.0);
+  for (int i = 0; i < m_->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.1 * 6);
+  EXPECT_EQ(d->time, 0.0);
+}
+
+TEST_F(HalfCheetahTest, SameSeedGivesTheSameTrajectoryBitForBit) {
+  auto run = [&](std::uint64_t seed) {
+    auto d = robot_->make_data();
+    Rng rng = Rng::stream(seed, Purpose::kEnvReset, 7, 11);
+    robot_->reset(d.get(), rng);
+    std::vector<double> terms(2);
+    for (int t = 0; t < 60; ++t) robot_->step(d.get(), cheetah_action(t, 6).data(), terms.data());
+    return std::vector<double>(d->qpos, d->qpos + m_->nq);
+  };
+  const auto a = run(42), b = run(42), c = run(43);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  EXPECT_NE(a, c);
+}
+
+TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
+  auto d = robot_->make_data();
+  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
+  robot_->reset(d.get(), rng);
+  std::vector<double> terms(2);
+  double moved = 0.0;
+  for (int t = 0; t < 40; ++t) {
+    const auto action = cheetah_action(t, 6);
+    const double x_before = d->qpos[0];
+    const StepResult result = robot_->step(d.get(), action.data(), terms.data());
+    double norm2 = 0.0;
+    for (double a : action) norm2 += a * a;
+    EXPECT_DOUBLE_EQ(terms[0], (d->qpos[0] - x_before) / 0.05);
+    EXPECT_DOUBLE_EQ(terms[1], -0.1 * norm2);
+    EXPECT_DOUBLE_EQ(result.reward, terms[0] + terms[1]);
+    EXPECT_FALSE(result.terminated);
+    moved += std::abs(terms[0]);
+  }
+  EXPECT_GT(moved, 0.0);
+}
+
+TEST_F(HalfCheetahTest, NeverTerminatesOnAFiniteState) {
+  auto d = robot_->make_data();
+  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
+  robot_->reset(d.get(), rng);
+  d->qpos[1] = 5.0;    // far above the floor
+  d->qpos[2] = 3.14;   // upside down
+  d->qvel[0] = -20.0;  // flying backwards
+  mj_forward(m_, d.get());
+  std::vector<double> terms(2), zero(6, 0.0);
+  for (int t = 0; t < 20; ++t) {
+    const StepResult result = robot_->step(d.get(), zero.data(), terms.data());
+    EXPECT_FALSE(result.terminated);
+    EXPECT_FALSE(result.diverged);
+  }
+}
+
+TEST_F(HalfCheetahTest, ZeroActionSettlesOnBothFeet) {
+  auto d = robot_->make_data();
+  Rng rng = Rng::stream(9, Purpose::kEnvReset, 0, 0);
+  robot_->reset(d.get(), rng);
+  std::vector<double> terms(2), zero(6, 0.0);
+  unsigned last_mask = 0;
+  for (int t = 0; t < 200; ++t) {  // 10 s
+    const StepResult result = robot_->step(d.get(), zero.data(), terms.data());
+    ASSERT_FALSE(result.terminated) << "step " << t;
+    last_mask = result.feet_mask;
+  }
+  EXPECT_EQ(last_mask, 0b11u);  // bfoot and ffoot on the floor
+  for (int i = 0; i < m_->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-2) << "dof " << i;
+  EXPECT_LT(std::abs(d->qpos[2]), 0.5);  // upright
+  EXPECT_LT(std::abs(terms[0]), 1e-2);
+}
+
+TEST_F(HalfCheetahTest, NonFiniteActionOrStateDiverges) {
+  auto d = robot_->make_data();
+  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
+  robot_->reset(d.get(), rng);
+  std::vector<double> terms(2, 7.0), action(6, 0.0);
+  action[4] = std::numeric_limits<double>::quiet_NaN();
+  StepResult result = robot_->step(d.get(), action.data(), terms.data());
+  EXPECT_TRUE(result.diverged);
+  EXPECT_TRUE(result.terminated);
+  EXPECT_EQ(result.reward, 0.0);
+  EXPECT_EQ(terms, (std::vector<double>{0.0, 0.0}));
+
+  robot_->reset(d.get(), rng);
+  action[4] = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(robot_->step(d.get(), action.data(), terms.data()).diverged);
+
+  robot_->reset(d.get(), rng);
+  d->qvel[3] = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> zero(6, 0.0);
+  result = robot_->step(d.get(), zero.data(), terms.data());
+  EXPECT_TRUE(result.diverged);
+  EXPECT_TRUE(result.terminated);
+  EXPECT_TRUE(std::isfinite(result.reward));
+}
+
+TEST_F(HalfCheetahTest, FeetLegAndOffset) {
+  ASSERT_EQ(robot_->foot_bodies().size(), 2u);
+  EXPECT_EQ(robot_->foot_bodies()[0], mj_name2id(m_, mjOBJ_BODY, "bfoot"));
+  EXPECT_EQ(robot_->foot_bodies()[1], mj_name2id(m_, mjOBJ_BODY, "ffoot"));
+  EXPECT_EQ(robot_->leg_actuators(), (std::vector<int>{3, 4, 5}));
+  EXPECT_LT(robot_->min_reward_per_step(), -0.6);  // at least the largest control cost
+}
+
+TEST_F(HalfCheetahTest, LegStrengthScalesTheFrontLegGears) {
+  RobotOptions options;
+  options.perturbation.leg_strength = 0.5;
+  options.perturbation.gravity = 2.0;
+  const auto weak = make_halfcheetah(options);
+  for (int i = 0; i < 6; ++i) {
+    const double expected = m_->actuator_gear[6 * i] * (i >= 3 ? 0.5 : 1.0);
+    EXPECT_DOUBLE_EQ(weak->model()->actuator_gear[6 * i], expected);
+  }
+  EXPECT_DOUBLE_EQ(weak->model()->opt.gravity[2], 2.0 * m_->opt.gravity[2]);
+}
+
+}  // namespace
+}  // namespace mixme
