@@ -1,0 +1,267 @@
+#include "mixme/experiment/checkpoint.h"
+
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/run_folder.h"
+
+namespace mixme {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr const char* kFormat = "mixme-checkpoint";
+
+H5::StrType string_type() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
+
+void write_string_attr(H5::H5Object& obj, const char* name, const std::string& value) {
+  H5::Attribute attr = obj.createAttribute(name, string_type(), H5::DataSpace(H5S_SCALAR));
+  attr.write(string_type(), value);
+}
+
+template <typename T>
+void write_scalar_attr(H5::H5Object& obj, const char* name, const H5::PredType& type, T value) {
+  H5::Attribute attr = obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attr.write(type, &value);
+}
+
+template <typename T>
+void write_dataset(H5::Group& parent, const std::string& name, const H5::PredType& type,
+                   const std::vector<T>& data, std::vector<hsize_t> dims) {
+  H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
+  H5::DataSet ds = parent.createDataSet(name, type, space);
+  if (!data.empty()) ds.write(data.data(), type);
+}
+
+std::string read_string_attr(const H5::H5Object& obj, const char* name) {
+  H5::Attribute attr = obj.openAttribute(name);
+  std::string value;
+  attr.read(attr.getStrType(), value);
+  return value;
+}
+
+template <typename T>
+T read_scalar_attr(const H5::H5Object& obj, const char* name, const H5::PredType& type) {
+  H5::Attribute attr = obj.openAttribute(name);
+  if (attr.getSpace().getSimpleExtentNpoints() != 1) {
+    throw InputError(std::string("attribute /") + name + " is not a scalar");
+  }
+  T value{};
+  attr.read(type, &value);
+  return value;
+}
+
+template <typename T>
+std::vector<T> read_dataset(const H5::Group& parent, const std::string& name,
+                            const H5::PredType& type, std::vector<hsize_t>* dims_out) {
+  H5::DataSet ds = parent.openDataSet(name);
+  H5::DataSpace space = ds.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  std::vector<hsize_t> dims(rank);
+  space.getSimpleExtentDims(dims.data());
+  std::vector<T> data(space.getSimpleExtentNpoints());
+  if (!data.empty()) ds.read(data.data(), type);
+  if (dims_out) *dims_out = dims;
+  return data;
+}
+
+void check(bool ok, const std::string& path, const std::string& what) {
+  if (!ok) throw InputError("checkpoint '" + path + "' is inconsistent: " + what);
+}
+
+}  // namespace
+
+void capture_archive(const Archive& archive, Checkpoint* ckpt) {
+  const std::size_t cells = archive.num_cells();
+  const std::size_t dim = archive.descriptor_dim();
+  const TeamLayout& layout = archive.layout();
+  ckpt->archive_type = archive.tessellation().type();
+  ckpt->num_cells = cells;
+  ckpt->descriptor_dim = dim;
+  ckpt->centroids = archive.tessellation().centroids();
+  ckpt->filled.assign(cells, 0);
+  ckpt->fitness.assign(cells, std::numeric_limits<double>::quiet_NaN());
+  ckpt->descriptors.assign(cells * dim, std::numeric_limits<double>::quiet_NaN());
+  ckpt->agent_sizes = layout.agent_sizes();
+  ckpt->agents.assign(layout.num_agents(), {});
+  for (std::size_t i = 0; i < layout.num_agents(); ++i) {
+    ckpt->agents[i].assign(cells * layout.agent_size(i), Gene{0});
+  }
+  ckpt->fill_order.assign(archive.filled_cells().begin(), archive.filled_cells().end());
+  for (CellIndex c : archive.filled_cells()) {
+    ckpt->filled[c] = 1;
+    ckpt->fitness[c] = archive.fitness(c);
+    const double* d = archive.descriptor(c);
+    std::copy(d, d + dim, ckpt->descriptors.begin() + c * dim);
+    const Gene* team = archive.team(c);
+    for (std::size_t i = 0; i < layout.num_agents(); ++i) {
+      const Gene* agent = team + layout.agent_offset(i);
+      std::copy(agent, agent + layout.agent_size(i),
+                ckpt->agents[i].begin() + c * layout.agent_size(i));
+    }
+  }
+}
+
+void restore_archive(const Checkpoint& ckpt, Archive* archive) {
+  const TeamLayout& layout = archive->layout();
+  if (ckpt.num_cells != archive->num_cells() || ckpt.descriptor_dim != archive->descriptor_dim()) {
+    throw InputError("checkpoint archive has " + std::to_string(ckpt.num_cells) + " cells of " +
+                     std::to_string(ckpt.descriptor_dim) + "-D descriptors; the run's archive has " +
+                     std::to_string(archive->num_cells()) + " of " +
+                     std::to_string(archive->descriptor_dim()) + "-D");
+  }
+  if (ckpt.archive_type != archive->tessellation().type()) {
+    throw InputError("checkpoint archive is '" + ckpt.archive_type + "', the run's is '" +
+                     archive->tessellation().type() + "'");
+  }
+  if (ckpt.agent_sizes != layout.agent_sizes()) {
+    throw InputError("checkpoint team layout differs from the run's (agent sizes)");
+  }
+  if (ckpt.centroids != archive->tessellation().centroids()) {
+    throw InputError("checkpoint centroids differ from the run's tessellation");
+  }
+  archive->clear();
+  std::vector<Gene> genes(layout.total());
+  for (std::int64_t c : ckpt.fill_order) {
+    for (std::size_t i = 0; i < layout.num_agents(); ++i) {
+      const std::size_t size = layout.agent_size(i);
+      std::copy(ckpt.agents[i].begin() + c * size, ckpt.agents[i].begin() + (c + 1) * size,
+                genes.begin() + layout.agent_offset(i));
+    }
+    archive->set_cell(c, ckpt.fitness[c], ckpt.descriptors.data() + c * ckpt.descriptor_dim,
+                      genes.data());
+  }
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
+  const std::string tmp = path + ".tmp";
+  const hsize_t cells = ckpt.num_cells;
+  const hsize_t dim = ckpt.descriptor_dim;
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File file(tmp, H5F_ACC_TRUNC);
+    H5::Group root = file.openGroup("/");
+    write_string_attr(root, "format", kFormat);
+    write_scalar_attr(root, "version", H5::PredType::NATIVE_INT, kCheckpointVersion);
+    write_string_attr(root, "config", ckpt.config_yaml);
+    write_scalar_attr(root, "iteration", H5::PredType::NATIVE_UINT64, ckpt.iteration);
+    write_scalar_attr(root, "seed", H5::PredType::NATIVE_UINT64, ckpt.seed);
+    write_scalar_attr(root, "evaluations", H5::PredType::NATIVE_UINT64,
+                      ckpt.counters.evaluations);
+    write_scalar_attr(root, "env_steps", H5::PredType::NATIVE_UINT64, ckpt.counters.env_steps);
+    write_scalar_attr(root, "wall_time", H5::PredType::NATIVE_DOUBLE, ckpt.wall_time);
+    write_scalar_attr(root, "qd_offset", H5::PredType::NATIVE_DOUBLE, ckpt.qd_offset);
+    write_string_attr(root, "archive_type", ckpt.archive_type);
+
+    write_dataset(root, "centroids", H5::PredType::NATIVE_DOUBLE, ckpt.centroids, {cells, dim});
+    write_dataset(root, "filled", H5::PredType::NATIVE_UINT8, ckpt.filled, {cells});
+    write_dataset(root, "fitness", H5::PredType::NATIVE_DOUBLE, ckpt.fitness, {cells});
+    write_dataset(root, "descriptors", H5::PredType::NATIVE_DOUBLE, ckpt.descriptors,
+                  {cells, dim});
+    write_dataset(root, "fill_order", H5::PredType::NATIVE_INT64, ckpt.fill_order,
+                  {static_cast<hsize_t>(ckpt.fill_order.size())});
+
+    std::vector<std::uint64_t> sizes(ckpt.agent_sizes.begin(), ckpt.agent_sizes.end());
+    const hsize_t num_agents = sizes.size();
+    H5::Attribute sizes_attr = root.createAttribute(
+        "agent_sizes", H5::PredType::NATIVE_UINT64, H5::DataSpace(1, &num_agents));
+    sizes_attr.write(H5::PredType::NATIVE_UINT64, sizes.data());
+    H5::Group agents = file.createGroup("agents");
+    for (std::size_t i = 0; i < ckpt.agents.size(); ++i) {
+      write_dataset(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, ckpt.agents[i],
+                    {cells, static_cast<hsize_t>(ckpt.agent_sizes[i])});
+    }
+    file.close();
+  } catch (const H5::Exception& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw std::runtime_error("writing checkpoint '" + tmp + "' failed: " + e.getDetailMsg());
+  }
+  fsync_path(tmp);
+  fs::rename(tmp, path);
+  const fs::path parent = fs::path(path).parent_path();
+  fsync_path(parent.empty() ? std::string(".") : parent.string());
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError("checkpoint '" + path + "' does not exist");
+  H5::Exception::dontPrint();
+  bool is_hdf5 = false;
+  try {
+    is_hdf5 = H5::H5File::isHdf5(path);
+  } catch (const H5::Exception&) {
+    is_hdf5 = false;
+  }
+  if (!is_hdf5) {
+    throw InputError("checkpoint '" + path + "' is not an HDF5 file (truncated or foreign)");
+  }
+  Checkpoint ckpt;
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::Group root = file.openGroup("/");
+    if (!root.attrExists("format") || read_string_attr(root, "format") != kFormat) {
+      throw InputError("'" + path + "' is an HDF5 file but not a Mix-ME checkpoint (no /format = " +
+                       kFormat + ")");
+    }
+    const int version = read_scalar_attr<int>(root, "version", H5::PredType::NATIVE_INT);
+    if (version != kCheckpointVersion) {
+      throw InputError("checkpoint '" + path + "' has version " + std::to_string(version) +
+                       "; this build reads version " + std::to_string(kCheckpointVersion));
+    }
+    ckpt.config_yaml = read_string_attr(root, "config");
+    ckpt.iteration = read_scalar_attr<std::uint64_t>(root, "iteration", H5::PredType::NATIVE_UINT64);
+    ckpt.seed = read_scalar_attr<std::uint64_t>(root, "seed", H5::PredType::NATIVE_UINT64);
+    ckpt.counters.evaluations =
+        read_scalar_attr<std::uint64_t>(root, "evaluations", H5::PredType::NATIVE_UINT64);
+    ckpt.counters.env_steps =
+        read_scalar_attr<std::uint64_t>(root, "env_steps", H5::PredType::NATIVE_UINT64);
+    ckpt.wall_time = read_scalar_attr<double>(root, "wall_time", H5::PredType::NATIVE_DOUBLE);
+    ckpt.qd_offset = read_scalar_attr<double>(root, "qd_offset", H5::PredType::NATIVE_DOUBLE);
+    ckpt.archive_type = read_string_attr(root, "archive_type");
+
+    std::vector<hsize_t> dims;
+    ckpt.centroids = read_dataset<double>(root, "centroids", H5::PredType::NATIVE_DOUBLE, &dims);
+    check(dims.size() == 2, path, "/centroids is not 2-D");
+    ckpt.num_cells = dims[0];
+    ckpt.descriptor_dim = dims[1];
+    const std::size_t cells = ckpt.num_cells;
+    const std::size_t dim = ckpt.descriptor_dim;
+    ckpt.filled = read_dataset<std::uint8_t>(root, "filled", H5::PredType::NATIVE_UINT8, &dims);
+    check(ckpt.filled.size() == cells, path, "/filled size");
+    ckpt.fitness = read_dataset<double>(root, "fitness", H5::PredType::NATIVE_DOUBLE, &dims);
+    check(ckpt.fitness.size() == cells, path, "/fitness size");
+    ckpt.descriptors = read_dataset<double>(root, "descriptors", H5::PredType::NATIVE_DOUBLE, &dims);
+    check(ckpt.descriptors.size() == cells * dim, path, "/descriptors size");
+    ckpt.fill_order = read_dataset<std::int64_t>(root, "fill_order", H5::PredType::NATIVE_INT64,
+                                                 &dims);
+    std::size_t num_filled = 0;
+    for (auto f : ckpt.filled) num_filled += f != 0;
+    check(ckpt.fill_order.size() == num_filled, path, "/fill_order does not match /filled");
+    for (auto c : ckpt.fill_order) {
+      check(c >= 0 && static_cast<std::size_t>(c) < cells && ckpt.filled[c], path,
+            "/fill_order names a cell that is not filled");
+    }
+
+    H5::Attribute sizes_attr = root.openAttribute("agent_sizes");
+    std::vector<std::uint64_t> sizes(sizes_attr.getSpace().getSimpleExtentNpoints());
+    if (!sizes.empty()) sizes_attr.read(H5::PredType::NATIVE_UINT64, sizes.data());
+    ckpt.agent_sizes.assign(sizes.begin(), sizes.end());
+    H5::Group agents = file.openGroup("agents");
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+      ckpt.agents.push_back(
+          read_dataset<Gene>(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, &dims));
+      check(ckpt.agents.back().size() == cells * sizes[i], path,
+            "/agents/" + std::to_string(i) + " size");
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError("checkpoint '" + path + "' cannot be read (truncated or corrupt): " +
+                     e.getDetailMsg());
+  }
+  return ckpt;
+}
+
+}  // namespace mixme

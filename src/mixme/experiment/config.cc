@@ -1,0 +1,458 @@
+#include "mixme/experiment/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "mixme/benchmarks/benchmark_tasks.h"
+#include "mixme/core/error.h"
+#include "mixme/emitter/method.h"
+#include "mixme/robots/registry.h"
+
+namespace mixme {
+namespace {
+
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+// ---- scalar parsing: strict, whole string, named key in every error ----
+
+[[noreturn]] void fail_type(const std::string& key, const std::string& origin,
+                            const std::string& expected, const std::string& got) {
+  throw InputError(origin + ": config key '" + key + "' expects " + expected + ", got '" + got +
+                   "'");
+}
+
+std::string scalar_text(const YAML::Node& node, const std::string& key, const std::string& origin,
+                        const std::string& expected) {
+  if (!node.IsScalar()) {
+    fail_type(key, origin, expected, node.IsSequence() ? "a list" : node.IsMap() ? "a mapping"
+                                                                                 : "nothing");
+  }
+  return node.Scalar();
+}
+
+std::uint64_t parse_uint(const std::string& text, const std::string& key,
+                         const std::string& origin) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || text.empty()) {
+    fail_type(key, origin, "a non-negative integer", text);
+  }
+  return value;
+}
+
+double parse_double(const std::string& text, const std::string& key, const std::string& origin) {
+  double value = 0.0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (!text.empty() && *begin == '+') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec != std::errc() || ptr != end || text.empty() || !std::isfinite(value)) {
+    fail_type(key, origin, "a finite number", text);
+  }
+  return value;
+}
+
+bool parse_bool(const std::string& text, const std::string& key, const std::string& origin) {
+  std::string t = text;
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (t == "true" || t == "yes" || t == "on" || t == "1") return true;
+  if (t == "false" || t == "no" || t == "off" || t == "0") return false;
+  fail_type(key, origin, "true or false", text);
+}
+
+// A list value: a YAML sequence, or a scalar "a,b,c" (the form --set uses).
+std::vector<std::string> list_items(const YAML::Node& node, const std::string& key,
+                                    const std::string& origin) {
+  std::vector<std::string> items;
+  if (node.IsNull()) return items;
+  if (node.IsSequence()) {
+    for (const auto& item : node) {
+      items.push_back(scalar_text(item, key, origin, "a list of scalars"));
+    }
+    return items;
+  }
+  std::string text = scalar_text(node, key, origin, "a list");
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+// Shortest text that reads back as the same double.
+std::string format_double(double v) {
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, ptr);
+  // Keep it a float in YAML's eyes (1 -> 1.0) unless it uses an exponent.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+// ---- the key table ----
+
+struct KeyDef {
+  std::string name;
+  std::string help;
+  std::function<void(ExperimentConfig&, const YAML::Node&, const std::string& origin)> set;
+  std::function<YAML::Node(const ExperimentConfig&)> get;
+};
+
+template <typename Field>
+KeyDef uint_key(std::string name, std::string help, Field field) {
+  return {name, std::move(help),
+          [name, field](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
+            c.*field = parse_uint(scalar_text(n, name, o, "a non-negative integer"), name, o);
+          },
+          [field](const ExperimentConfig& c) { return YAML::Node(std::to_string(c.*field)); }};
+}
+
+// allow_auto: the value "auto" (or nothing) leaves the key unset (NaN) for later resolution.
+KeyDef double_key(std::string name, std::string help,
+                  std::function<double&(ExperimentConfig&)> ref, bool allow_auto = false) {
+  return {name, std::move(help),
+          [name, ref, allow_auto](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
+            if (allow_auto && (n.IsNull() || (n.IsScalar() && n.Scalar() == "auto"))) {
+              ref(c) = kUnset;
+              return;
+            }
+            ref(c) = parse_double(scalar_text(n, name, o, "a number"), name, o);
+          },
+          [ref](const ExperimentConfig& c) {
+            double v = ref(const_cast<ExperimentConfig&>(c));
+            return YAML::Node(std::isnan(v) ? std::string("auto") : format_double(v));
+          }};
+}
+
+template <typename Field>
+KeyDef string_key(std::string name, std::string help, Field field) {
+  return {name, std::move(help),
+          [name, field](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
+            c.*field = n.IsNull() ? std::string() : scalar_text(n, name, o, "a name");
+          },
+          [field](const ExperimentConfig& c) { return YAML::Node(c.*field); }};
+}
+
+template <typename Field>
+KeyDef uint_list_key(std::string name, std::string help, Field field) {
+  return {name, std::move(help),
+          [name, field](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
+            std::vector<std::uint64_t> values;
+            for (const auto& item : list_items(n, name, o)) values.push_back(parse_uint(item, name, o));
+            c.*field = values;
+          },
+          [field](const ExperimentConfig& c) {
+            YAML::Node list(YAML::NodeType::Sequence);
+            for (auto v : c.*field) list.push_back(std::to_string(v));
+            return list;
+          }};
+}
+
+template <typename Field>
+KeyDef double_list_key(std::string name, std::string help, Field field) {
+  return {name, std::move(help),
+          [name, field](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
+            std::vector<double> values;
+            for (const auto& item : list_items(n, name, o)) values.push_back(parse_double(item, name, o));
+            c.*field = values;
+          },
+          [field](const ExperimentConfig& c) {
+            YAML::Node list(YAML::NodeType::Sequence);
+            for (auto v : c.*field) list.push_back(format_double(v));
+            return list;
+          }};
+}
+
+const std::vector<KeyDef>& key_table() {
+  using C = ExperimentConfig;
+  static const std::vector<KeyDef> table = [] {
+    std::vector<KeyDef> t;
+    t.push_back(string_key("env", "robot to train (see `mixme envs`); excludes task", &C::env));
+    t.push_back(string_key("task", "benchmark task (sphere, rastrigin, arm); excludes env", &C::task));
+    t.push_back(string_key("method", "single | naive | mixme", &C::method));
+    t.push_back(string_key("partition", "robot partition into agents; empty = robot default",
+                           &C::partition));
+    t.push_back(uint_key("seed", "run seed; every random stream derives from it", &C::seed));
+    t.push_back(uint_key("iterations", "iterations after the initial batch", &C::iterations));
+    t.push_back(uint_key("batch_size", "offspring per iteration", &C::batch_size));
+    t.push_back(uint_key("initial_batch_size", "random teams at iteration 0; 0 = batch_size",
+                         &C::initial_batch_size));
+    t.push_back(uint_key("checkpoint_every", "iterations between checkpoints; 0 = only at the end",
+                         &C::checkpoint_every));
+    t.push_back(double_key("iso_sigma", "isoline: isotropic Gaussian sigma",
+                           [](C& c) -> double& { return c.variation.iso_sigma; }));
+    t.push_back(double_key("line_sigma", "isoline: sigma along the line between parents",
+                           [](C& c) -> double& { return c.variation.line_sigma; }));
+    t.push_back(double_key("eta", "polynomial mutation distribution index",
+                           [](C& c) -> double& { return c.variation.eta; }));
+    t.push_back(double_key("mutation_rate", "polynomial mutation: probability per gene",
+                           [](C& c) -> double& { return c.variation.mutation_rate; }));
+    t.push_back(double_key("gene_low", "polynomial mutation lower bound",
+                           [](C& c) -> double& { return c.variation.gene_low; }));
+    t.push_back(double_key("gene_high", "polynomial mutation upper bound",
+                           [](C& c) -> double& { return c.variation.gene_high; }));
+    t.push_back(double_key("mix.mutation", "batch share of polynomial mutation (default: method)",
+                           [](C& c) -> double& { return c.mix_mutation; }, true));
+    t.push_back(double_key("mix.isoline", "batch share of isoline (default: method)",
+                           [](C& c) -> double& { return c.mix_isoline; }, true));
+    t.push_back(double_key("mix.crossover", "batch share of team crossover (default: method)",
+                           [](C& c) -> double& { return c.mix_crossover; }, true));
+    t.push_back(string_key("archive.type", "auto | grid | cvt (auto: grid for benchmarks, cvt "
+                           "for robots)", &C::archive_type));
+    t.push_back(uint_key("archive.cells", "CVT cells", &C::archive_cells));
+    t.push_back(uint_list_key("archive.grid_shape", "grid cells per descriptor dimension; "
+                              "empty = task default", &C::archive_grid_shape));
+    t.push_back(double_list_key("archive.low", "descriptor lower bounds; empty = task default",
+                                &C::archive_low));
+    t.push_back(double_list_key("archive.high", "descriptor upper bounds; empty = task default",
+                                &C::archive_high));
+    t.push_back(uint_key("archive.cvt_samples", "uniform samples for the CVT k-means",
+                         &C::archive_cvt_samples));
+    t.push_back(uint_key("episode_length", "control steps per episode", &C::episode_length));
+    t.push_back(uint_list_key("policy.hidden", "hidden layer sizes of each agent's MLP",
+                              &C::policy_hidden));
+    t.push_back(uint_key("threads", "evaluation threads; 0 = all hardware threads", &C::threads));
+    t.push_back(uint_key("episodes", "episodes per evaluation (fitness = mean)", &C::episodes));
+    t.push_back({"contact_forces", "Ant: append contact forces to the observation",
+                 [](C& c, const YAML::Node& n, const std::string& o) {
+                   c.contact_forces = parse_bool(scalar_text(n, "contact_forces", o, "true or false"),
+                                                 "contact_forces", o);
+                 },
+                 [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
+    t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
+    t.push_back(uint_key("agents", "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
+                         "4 otherwise", &C::agents));
+    return t;
+  }();
+  return table;
+}
+
+const KeyDef* find_key(const std::string& name) {
+  for (const auto& k : key_table()) {
+    if (k.name == name) return &k;
+  }
+  return nullptr;
+}
+
+void set_key(const std::string& key, const YAML::Node& value, const std::string& origin,
+             ExperimentConfig* cfg) {
+  const KeyDef* def = find_key(key);
+  if (!def) {
+    throw InputError(origin + ": unknown config key '" + key + "' (valid: " +
+                     join_choices(config_keys()) + ")");
+  }
+  def->set(*cfg, value, origin);
+}
+
+void apply_node(const YAML::Node& node, const std::string& prefix, const std::string& origin,
+                ExperimentConfig* cfg) {
+  for (const auto& item : node) {
+    const std::string key = prefix + item.first.as<std::string>();
+    if (item.second.IsMap()) {
+      apply_node(item.second, key + ".", origin, cfg);
+    } else {
+      set_key(key, item.second, origin, cfg);
+    }
+  }
+}
+
+void require(bool ok, const std::string& key, const std::string& what) {
+  if (!ok) throw InputError("config key '" + key + "' " + what);
+}
+
+}  // namespace
+
+ExperimentConfig::ExperimentConfig()
+    : mix_mutation(kUnset), mix_isoline(kUnset), mix_crossover(kUnset) {}
+
+std::string ExperimentConfig::target() const {
+  return is_robot() ? "env " + env : "task " + task;
+}
+
+const std::vector<std::string>& config_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& def : key_table()) k.push_back(def.name);
+    return k;
+  }();
+  return keys;
+}
+
+std::string config_key_help(const std::string& key) {
+  const KeyDef* def = find_key(key);
+  if (!def) fail_unknown("config key", key, config_keys());
+  return def->help;
+}
+
+void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
+                       ExperimentConfig* cfg) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(origin + ": not valid YAML: " + e.what());
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw InputError(origin + ": expected a mapping of config keys");
+  apply_node(root, "", origin, cfg);
+}
+
+void apply_config_file(const std::string& path, ExperimentConfig* cfg) {
+  std::ifstream in(path);
+  if (!in) throw InputError("config file '" + path + "' cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  apply_config_yaml(text.str(), "config file '" + path + "'", cfg);
+}
+
+std::string override_key(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set '" + assignment + "': expected key=value");
+  }
+  return assignment.substr(0, eq);
+}
+
+void apply_config_override(const std::string& assignment, ExperimentConfig* cfg) {
+  const std::string key = override_key(assignment);
+  const std::string value = assignment.substr(key.size() + 1);
+  const std::string origin = "--set " + assignment;
+  YAML::Node node;
+  if (!value.empty() && value.front() == '[') {
+    try {
+      node = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      throw InputError(origin + ": not a valid YAML list: " + e.what());
+    }
+  } else {
+    node = YAML::Node(value);
+  }
+  set_key(key, node, origin, cfg);
+}
+
+void validate_config(ExperimentConfig* cfg) {
+  ExperimentConfig& c = *cfg;
+  if (c.env.empty() == c.task.empty()) {
+    throw InputError(c.env.empty()
+                         ? "no env or task given: set env (robots: " + join_choices(robot_names()) +
+                               ") or task (benchmarks: " + join_choices(benchmark_task_names()) + ")"
+                         : "both env '" + c.env + "' and task '" + c.task +
+                               "' are set; choose one");
+  }
+  if (!c.env.empty()) {
+    const auto names = robot_names();
+    if (std::find(names.begin(), names.end(), c.env) == names.end()) {
+      fail_unknown("env (robot)", c.env, names);
+    }
+  } else {
+    const auto names = benchmark_task_names();
+    if (std::find(names.begin(), names.end(), c.task) == names.end()) {
+      fail_unknown("task", c.task, names);
+    }
+  }
+  const Method method = parse_method(c.method);
+
+  require(c.batch_size > 0, "batch_size", "must be at least 1");
+  require(c.episode_length > 0, "episode_length", "must be at least 1");
+  require(c.episodes > 0, "episodes", "must be at least 1");
+  require(!c.policy_hidden.empty(), "policy.hidden", "needs at least one hidden layer size");
+  for (auto h : c.policy_hidden) require(h > 0, "policy.hidden", "sizes must be at least 1");
+  require(c.threads <= 4096, "threads", "must be at most 4096");
+
+  const VariationParams& v = c.variation;
+  require(v.eta >= 0.0, "eta", "must be >= 0");
+  require(v.mutation_rate >= 0.0 && v.mutation_rate <= 1.0, "mutation_rate",
+          "must be in [0, 1]");
+  require(v.gene_low < v.gene_high, "gene_low", "must be below gene_high");
+  require(v.iso_sigma >= 0.0, "iso_sigma", "must be >= 0");
+  require(v.line_sigma >= 0.0, "line_sigma", "must be >= 0");
+
+  const bool any_mix =
+      !std::isnan(c.mix_mutation) || !std::isnan(c.mix_isoline) || !std::isnan(c.mix_crossover);
+  const Proportions defaults = default_proportions(method);
+  auto resolve = [any_mix](double* share, double fallback) {
+    if (std::isnan(*share)) *share = any_mix ? 0.0 : fallback;
+  };
+  resolve(&c.mix_mutation, defaults.mutation);
+  resolve(&c.mix_isoline, defaults.isoline);
+  resolve(&c.mix_crossover, defaults.crossover);
+  require(c.mix_mutation >= 0.0, "mix.mutation", "must be >= 0");
+  require(c.mix_isoline >= 0.0, "mix.isoline", "must be >= 0");
+  require(c.mix_crossover >= 0.0, "mix.crossover", "must be >= 0");
+  require(c.mix_mutation + c.mix_isoline + c.mix_crossover > 0.0, "mix.mutation",
+          "+ mix.isoline + mix.crossover must be > 0");
+  if (method == Method::kSingle) {
+    require(c.agents <= 1, "agents", "must be 0 or 1 for method single");
+    require(c.mix_crossover == 0.0, "mix.crossover",
+            "must be 0 for method single (a team of one agent has nothing to cross over)");
+  }
+
+  if (c.archive_type != "auto" && c.archive_type != "grid" && c.archive_type != "cvt") {
+    fail_unknown("archive.type", c.archive_type, {"auto", "grid", "cvt"});
+  }
+  require(c.archive_cells > 0, "archive.cells", "must be at least 1");
+  for (auto s : c.archive_grid_shape) require(s > 0, "archive.grid_shape", "sizes must be >= 1");
+  require(c.archive_low.size() == c.archive_high.size() || c.archive_low.size() <= 1 ||
+              c.archive_high.size() <= 1,
+          "archive.low", "and archive.high must have the same length");
+  require(c.archive_cvt_samples > 0, "archive.cvt_samples", "must be at least 1");
+}
+
+std::string config_to_yaml(const ExperimentConfig& cfg) {
+  // Group "a.b" keys under "a", keeping the table order of first appearance.
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  std::map<std::string, bool> emitted_groups;
+  const auto& table = key_table();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const auto dot = table[i].name.find('.');
+    if (dot == std::string::npos) {
+      out << YAML::Key << table[i].name << YAML::Value;
+      YAML::Node v = table[i].get(cfg);
+      if (v.IsSequence()) {
+        out << YAML::Flow << v;
+      } else {
+        out << v;
+      }
+      continue;
+    }
+    const std::string group = table[i].name.substr(0, dot);
+    if (emitted_groups[group]) continue;
+    emitted_groups[group] = true;
+    out << YAML::Key << group << YAML::Value << YAML::BeginMap;
+    for (std::size_t j = i; j < table.size(); ++j) {
+      if (table[j].name.rfind(group + ".", 0) != 0) continue;
+      out << YAML::Key << table[j].name.substr(dot + 1) << YAML::Value;
+      YAML::Node v = table[j].get(cfg);
+      if (v.IsSequence()) {
+        out << YAML::Flow << v;
+      } else {
+        out << v;
+      }
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+ExperimentConfig config_from_yaml(const std::string& yaml_text, const std::string& origin) {
+  ExperimentConfig cfg;
+  apply_config_yaml(yaml_text, origin, &cfg);
+  validate_config(&cfg);
+  return cfg;
+}
+
+}  // namespace mixme

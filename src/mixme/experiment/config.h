@@ -1,0 +1,85 @@
+#pragma once
+// The experiment configuration: typed defaults in code < YAML file < command line (--set
+// key=value), validated once, then written back into the run folder as resolved YAML.
+// Keys are flat names with dots ("archive.type"); YAML files may nest them
+// ("archive: {type: cvt}") or spell them flat.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mixme/variation/variation_params.h"
+
+namespace mixme {
+
+struct ExperimentConfig {
+  // What to optimise: exactly one of env (a robot) and task (a benchmark) is set.
+  std::string env;
+  std::string task;
+  std::string method = "mixme";  // single | naive | mixme
+  std::string partition;         // robot partition; "" = the robot's default
+
+  std::uint64_t seed = 0;
+  std::uint64_t iterations = 100;          // iterations after the initial batch (iteration 0)
+  std::uint64_t batch_size = 128;          // offspring per iteration
+  std::uint64_t initial_batch_size = 0;    // random teams of iteration 0; 0 = batch_size
+  std::uint64_t checkpoint_every = 50;     // iterations between checkpoints; 0 = only at the end
+
+  VariationParams variation;
+  // Batch shares per operator. NaN until resolved: if none is set, the method's defaults;
+  // if some are set, the unset ones are 0 (the user described the whole mix).
+  double mix_mutation;
+  double mix_isoline;
+  double mix_crossover;
+
+  // Archive. "auto" / empty fields are filled from the task by resolve_archive_defaults():
+  // benchmarks use their own grid, robots a CVT over [0,1]^feet.
+  std::string archive_type = "auto";             // auto | grid | cvt
+  std::uint64_t archive_cells = 1024;            // CVT cells
+  std::vector<std::uint64_t> archive_grid_shape;  // cells per descriptor dimension (grid)
+  std::vector<double> archive_low;               // descriptor bounds; one value = every dim
+  std::vector<double> archive_high;
+  std::uint64_t archive_cvt_samples = 50000;     // uniform samples for the CVT k-means
+
+  // Robots.
+  std::uint64_t episode_length = 300;
+  std::vector<std::uint64_t> policy_hidden = {64, 64};
+  std::uint64_t threads = 0;   // evaluation threads; 0 = all hardware threads
+  std::uint64_t episodes = 1;  // episodes per evaluation (fitness = mean)
+  bool contact_forces = false;  // Ant: observe contact forces
+
+  // Benchmarks.
+  std::uint64_t dimension = 0;  // genotype size; 0 = the task's default
+  std::uint64_t agents = 0;     // agents the genotype is split into; 0 = 1 for single, else 4
+
+  ExperimentConfig();
+  bool is_robot() const { return !env.empty(); }
+  // "env ant" or "task sphere".
+  std::string target() const;
+};
+
+// Every config key, in the order config.yaml lists them.
+const std::vector<std::string>& config_keys();
+// One-line description of a key (for docs and --help).
+std::string config_key_help(const std::string& key);
+
+// Applies a YAML document (mapping) onto cfg. origin names the source in messages.
+// Throws InputError for unknown keys (listing the valid ones) and type errors (naming the key).
+void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
+                       ExperimentConfig* cfg);
+void apply_config_file(const std::string& path, ExperimentConfig* cfg);
+// Applies one "key=value" override (value in YAML syntax; lists may be "a,b,c").
+void apply_config_override(const std::string& assignment, ExperimentConfig* cfg);
+// The key of a "key=value" assignment; throws InputError if there is no '='.
+std::string override_key(const std::string& assignment);
+
+// Checks every value (ranges, names of methods, tasks, robots) and resolves the operator mix.
+// Throws InputError naming the key and, for names, listing the valid choices.
+void validate_config(ExperimentConfig* cfg);
+
+// The configuration as YAML (nested by prefix), every key; doubles round-trip exactly.
+std::string config_to_yaml(const ExperimentConfig& cfg);
+// Defaults + yaml_text, validated.
+ExperimentConfig config_from_yaml(const std::string& yaml_text, const std::string& origin);
+
+}  // namespace mixme

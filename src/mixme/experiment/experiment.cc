@@ -1,0 +1,134 @@
+#include "mixme/experiment/experiment.h"
+
+#include <algorithm>
+
+#include "mixme/core/error.h"
+#include "mixme/emitter/method.h"
+
+namespace mixme {
+
+RobotTaskOptions robot_task_options(const ExperimentConfig& cfg) {
+  RobotTaskOptions o;
+  o.robot = cfg.env;
+  o.single_agent = parse_method(cfg.method) == Method::kSingle;
+  o.partition = cfg.partition;
+  o.episode_length = static_cast<int>(cfg.episode_length);
+  o.hidden.assign(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
+  o.threads = static_cast<int>(cfg.threads);
+  o.episodes = static_cast<int>(cfg.episodes);
+  o.robot_options.contact_forces = cfg.contact_forces;
+  return o;
+}
+
+BenchmarkOptions benchmark_options(const ExperimentConfig& cfg) {
+  BenchmarkOptions o;
+  o.dimension = cfg.dimension;
+  const bool single = parse_method(cfg.method) == Method::kSingle;
+  o.num_agents = cfg.agents > 0 ? cfg.agents : (single ? 1 : 4);
+  return o;
+}
+
+std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation& perturbation) {
+  if (cfg.is_robot()) {
+    return std::make_unique<RobotTask>(robot_task_options(cfg), perturbation);
+  }
+  if (!perturbation.is_identity()) {
+    throw InputError("perturbations apply to robots only; task '" + cfg.task + "' is a benchmark");
+  }
+  return make_benchmark_task(cfg.task, benchmark_options(cfg));
+}
+
+void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg) {
+  ExperimentConfig& c = *cfg;
+  const std::size_t dim = spec.descriptor_dim;
+  if (c.archive_type == "auto") c.archive_type = c.is_robot() ? "cvt" : "grid";
+  if (c.archive_low.empty()) c.archive_low = spec.descriptor_low;
+  if (c.archive_high.empty()) c.archive_high = spec.descriptor_high;
+  if (c.archive_type == "grid" && c.archive_grid_shape.empty() && !c.is_robot()) {
+    c.archive_grid_shape.assign(dim, kBenchmarkGridCells);
+  }
+  const ArchiveConfig resolved = resolve_archive_config(archive_config(c), dim);
+  c.archive_low = resolved.low;
+  c.archive_high = resolved.high;
+  if (c.archive_type == "grid") {
+    c.archive_grid_shape.assign(resolved.grid_shape.begin(), resolved.grid_shape.end());
+  }
+}
+
+ArchiveConfig archive_config(const ExperimentConfig& cfg) {
+  ArchiveConfig a;
+  a.type = cfg.archive_type;
+  a.cells = cfg.archive_cells;
+  a.grid_shape.assign(cfg.archive_grid_shape.begin(), cfg.archive_grid_shape.end());
+  a.low = cfg.archive_low;
+  a.high = cfg.archive_high;
+  a.cvt_samples = cfg.archive_cvt_samples;
+  a.centroid_seed = kCentroidSeed;
+  return a;
+}
+
+Emitter make_emitter(const ExperimentConfig& cfg) {
+  Proportions p;
+  p.mutation = cfg.mix_mutation;
+  p.isoline = cfg.mix_isoline;
+  p.crossover = cfg.mix_crossover;
+  return Emitter(cfg.variation, p);
+}
+
+namespace {
+
+MapElitesOptions loop_options(const ExperimentConfig& cfg) {
+  MapElitesOptions o;
+  o.seed = cfg.seed;
+  o.batch_size = cfg.batch_size;
+  o.initial_batch_size = cfg.initial_batch_size;
+  return o;
+}
+
+}  // namespace
+
+Experiment build_experiment(ExperimentConfig cfg) {
+  Experiment exp;
+  exp.task = make_task(cfg);
+  const TaskSpec& spec = exp.task->spec();
+  resolve_archive_defaults(spec, &cfg);
+  auto archive = std::make_unique<Archive>(
+      make_tessellation(archive_config(cfg), spec.descriptor_dim), spec.layout);
+  exp.algorithm =
+      std::make_unique<MapElites>(spec, std::move(archive), make_emitter(cfg), loop_options(cfg));
+  exp.config = std::move(cfg);
+  return exp;
+}
+
+Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg) {
+  Experiment exp;
+  exp.config = cfg;
+  exp.task = make_task(cfg);
+  const TaskSpec& spec = exp.task->spec();
+  if (ckpt.descriptor_dim != spec.descriptor_dim) {
+    throw InputError("checkpoint descriptors are " + std::to_string(ckpt.descriptor_dim) +
+                     "-D but " + cfg.target() + " has " + std::to_string(spec.descriptor_dim));
+  }
+  auto archive = std::make_unique<Archive>(
+      tessellation_from_centroids(archive_config(cfg), spec.descriptor_dim, ckpt.centroids),
+      spec.layout);
+  restore_archive(ckpt, archive.get());
+  exp.algorithm =
+      std::make_unique<MapElites>(spec, std::move(archive), make_emitter(cfg), loop_options(cfg));
+  exp.algorithm->restore(ckpt.iteration, ckpt.counters);
+  return exp;
+}
+
+Checkpoint make_checkpoint(const Experiment& exp, double wall_time) {
+  Checkpoint ckpt;
+  ckpt.config_yaml = config_to_yaml(exp.config);
+  ckpt.iteration = exp.algorithm->iteration();
+  ckpt.seed = exp.config.seed;
+  ckpt.counters = exp.algorithm->counters();
+  ckpt.wall_time = wall_time;
+  ckpt.qd_offset = exp.task->spec().qd_offset;
+  capture_archive(exp.algorithm->archive(), &ckpt);
+  return ckpt;
+}
+
+}  // namespace mixme

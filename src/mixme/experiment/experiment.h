@@ -1,0 +1,52 @@
+#pragma once
+// Turns a validated config into the parts of a run: the task (benchmark or robot), the
+// archive (auto fields resolved from the task) and the MAP-Elites loop.
+
+#include <cstdint>
+#include <memory>
+
+#include "mixme/algorithm/map_elites.h"
+#include "mixme/archive/archive_factory.h"
+#include "mixme/benchmarks/benchmark_tasks.h"
+#include "mixme/core/task.h"
+#include "mixme/experiment/checkpoint.h"
+#include "mixme/experiment/config.h"
+#include "mixme/robots/perturbation.h"
+#include "mixme/rollout/robot_task.h"
+
+namespace mixme {
+
+// CVT centroids are part of the problem, not of a run: every seed of an experiment shares
+// them (and the on-disk centroid cache), so archives of different seeds compare cell by cell.
+inline constexpr std::uint64_t kCentroidSeed = 0;
+
+RobotTaskOptions robot_task_options(const ExperimentConfig& cfg);
+BenchmarkOptions benchmark_options(const ExperimentConfig& cfg);
+// The task cfg names (cfg validated). perturbation applies to robots only.
+std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation& perturbation = {});
+
+// Resolves the archive.* fields left "auto" / empty from the task: benchmarks a 100 per
+// dimension grid over their descriptor box, robots a CVT of archive.cells over [0,1]^feet;
+// then broadcasts low/high and fills grid_shape as the archive factory does. Throws
+// InputError naming the archive.* key for inconsistent values.
+void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg);
+// The archive config of a resolved cfg.
+ArchiveConfig archive_config(const ExperimentConfig& cfg);
+Emitter make_emitter(const ExperimentConfig& cfg);
+
+struct Experiment {
+  ExperimentConfig config;  // resolved: every auto field filled
+  std::unique_ptr<Task> task;
+  std::unique_ptr<MapElites> algorithm;
+};
+
+// A fresh run (nothing evaluated yet); cfg must be validated.
+Experiment build_experiment(ExperimentConfig cfg);
+// The run a checkpoint holds, its archive and counters restored; the tessellation is rebuilt
+// from the stored centroids. cfg is the checkpoint's config (possibly with a new iterations).
+Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg);
+
+// A checkpoint of exp's current state; wall_time in seconds.
+Checkpoint make_checkpoint(const Experiment& exp, double wall_time);
+
+}  // namespace mixme

@@ -1,0 +1,152 @@
+#include "mixme/experiment/config.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "mixme/core/error.h"
+
+namespace mixme {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(ConfigTest, DefaultsFileThenSetInPrecedence) {
+  const auto dir = std::filesystem::temp_directory_path() / "mixme_config_test";
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "c.yaml").string();
+  std::ofstream(file) << "task: sphere\nbatch_size: 64\niterations: 7\n"
+                         "archive:\n  type: grid\n  grid_shape: [10, 20]\n";
+  ExperimentConfig cfg;
+  EXPECT_EQ(cfg.batch_size, 128u);
+  apply_config_file(file, &cfg);
+  EXPECT_EQ(cfg.batch_size, 64u);
+  EXPECT_EQ(cfg.iterations, 7u);
+  apply_config_override("batch_size=555", &cfg);
+  apply_config_override("archive.grid_shape=5,6", &cfg);
+  validate_config(&cfg);
+  EXPECT_EQ(cfg.batch_size, 555u);       // --set wins over the file
+  EXPECT_EQ(cfg.iterations, 7u);         // the file wins over the default
+  EXPECT_EQ(cfg.episode_length, 300u);   // default untouched
+  EXPECT_EQ(cfg.archive_type, "grid");
+  EXPECT_EQ(cfg.archive_grid_shape, (std::vector<std::uint64_t>{5, 6}));
+}
+
+TEST(ConfigTest, FlatAndNestedKeysAreTheSame) {
+  ExperimentConfig a, b;
+  apply_config_yaml("policy: {hidden: [16, 16]}\n", "t", &a);
+  apply_config_yaml("policy.hidden: [16, 16]\n", "t", &b);
+  EXPECT_EQ(a.policy_hidden, b.policy_hidden);
+  EXPECT_EQ(a.policy_hidden, (std::vector<std::uint64_t>{16, 16}));
+}
+
+TEST(ConfigTest, TypeErrorsNameTheKey) {
+  ExperimentConfig cfg;
+  EXPECT_THAT(error_of([&] { apply_config_override("batch_size=abc", &cfg); }),
+              HasSubstr("'batch_size'"));
+  EXPECT_THAT(error_of([&] { apply_config_override("batch_size=-3", &cfg); }),
+              HasSubstr("non-negative integer"));
+  EXPECT_THAT(error_of([&] { apply_config_override("iso_sigma=fast", &cfg); }),
+              HasSubstr("'iso_sigma'"));
+  EXPECT_THAT(error_of([&] { apply_config_yaml("policy: {hidden: [8, x]}", "f.yaml", &cfg); }),
+              AllOf(HasSubstr("'policy.hidden'"), HasSubstr("f.yaml")));
+  EXPECT_THAT(error_of([&] { apply_config_override("contact_forces=maybe", &cfg); }),
+              HasSubstr("'contact_forces'"));
+  EXPECT_THAT(error_of([&] { apply_config_override("batch_size", &cfg); }),
+              HasSubstr("key=value"));
+}
+
+TEST(ConfigTest, UnknownKeyListsValidKeys) {
+  ExperimentConfig cfg;
+  const std::string msg = error_of([&] { apply_config_override("batchsize=3", &cfg); });
+  EXPECT_THAT(msg, HasSubstr("unknown config key 'batchsize'"));
+  EXPECT_THAT(msg, HasSubstr("batch_size"));
+  EXPECT_THAT(msg, HasSubstr("archive.cvt_samples"));
+  EXPECT_THAT(error_of([&] { apply_config_yaml("archive: {kind: grid}", "f", &cfg); }),
+              HasSubstr("'archive.kind'"));
+}
+
+TEST(ConfigTest, ValidationNamesKeysAndChoices) {
+  ExperimentConfig cfg;
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }), HasSubstr("no env or task"));
+  cfg.task = "sphere";
+  cfg.method = "greedy";
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }),
+              AllOf(HasSubstr("greedy"), HasSubstr("mixme"), HasSubstr("naive")));
+  cfg.method = "mixme";
+  cfg.task = "cube";
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }),
+              AllOf(HasSubstr("cube"), HasSubstr("sphere"), HasSubstr("rastrigin")));
+  cfg.task = "";
+  cfg.env = "spider";
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }),
+              AllOf(HasSubstr("spider"), HasSubstr("ant"), HasSubstr("walker2d")));
+  cfg.env = "ant";
+  cfg.batch_size = 0;
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }), HasSubstr("batch_size"));
+  cfg.batch_size = 8;
+  cfg.archive_type = "hex";
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }), AllOf(HasSubstr("hex"), HasSubstr("cvt")));
+}
+
+TEST(ConfigTest, MixDefaultsFromMethodUnlessSet) {
+  ExperimentConfig cfg;
+  cfg.task = "sphere";
+  cfg.method = "naive";
+  validate_config(&cfg);
+  EXPECT_DOUBLE_EQ(cfg.mix_mutation, 0.5);
+  EXPECT_DOUBLE_EQ(cfg.mix_isoline, 0.5);
+  EXPECT_DOUBLE_EQ(cfg.mix_crossover, 0.0);
+
+  ExperimentConfig mixed;
+  mixed.task = "sphere";
+  apply_config_override("mix.isoline=1", &mixed);
+  apply_config_override("mix.mutation=0", &mixed);
+  validate_config(&mixed);
+  EXPECT_EQ(mixed.mix_isoline, 1.0);
+  EXPECT_EQ(mixed.mix_mutation, 0.0);
+  EXPECT_EQ(mixed.mix_crossover, 0.0);  // unset shares are 0 once any share is given
+}
+
+TEST(ConfigTest, ResolvedYamlRoundTripsExactly) {
+  ExperimentConfig cfg;
+  cfg.env = "hopper";
+  cfg.variation.iso_sigma = 0.1;
+  cfg.variation.line_sigma = 1.0 / 3.0;
+  cfg.archive_low = {0.0, -0.25};
+  cfg.archive_high = {1.0, 2.5};
+  cfg.policy_hidden = {32, 16};
+  cfg.contact_forces = true;
+  cfg.seed = 18446744073709551615ull;
+  validate_config(&cfg);
+  const std::string yaml = config_to_yaml(cfg);
+  EXPECT_THAT(yaml, HasSubstr("archive:"));
+  const ExperimentConfig back = config_from_yaml(yaml, "round trip");
+  EXPECT_EQ(config_to_yaml(back), yaml);
+  EXPECT_EQ(back.variation.line_sigma, 1.0 / 3.0);
+  EXPECT_EQ(back.mix_crossover, cfg.mix_crossover);
+  EXPECT_EQ(back.seed, cfg.seed);
+  EXPECT_EQ(back.archive_low, cfg.archive_low);
+  EXPECT_TRUE(back.contact_forces);
+  EXPECT_EQ(back.env, "hopper");
+  // Every key appears in the resolved file.
+  for (const auto& key : config_keys()) {
+    const auto leaf = key.substr(key.find('.') + 1);
+    EXPECT_THAT(yaml, HasSubstr(leaf + ":")) << key;
+  }
+}
+
+}  // namespace
+}  // namespace mixme

@@ -1,0 +1,217 @@
+#include "mixme/experiment/train.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/checkpoint.h"
+#include "mixme/experiment/metrics_csv.h"
+#include "mixme/experiment/stop_signal.h"
+
+namespace mixme {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("mixme_train_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ExperimentConfig sphere_config(std::uint64_t iterations) {
+  ExperimentConfig cfg;
+  cfg.task = "sphere";
+  cfg.dimension = 20;
+  cfg.batch_size = 64;
+  cfg.iterations = iterations;
+  cfg.checkpoint_every = 3;
+  cfg.seed = 11;
+  cfg.archive_grid_shape = {20, 20};
+  validate_config(&cfg);
+  return cfg;
+}
+
+ExperimentConfig hopper_config(std::uint64_t iterations) {
+  ExperimentConfig cfg;
+  cfg.env = "hopper";
+  cfg.batch_size = 8;
+  cfg.iterations = iterations;
+  cfg.episode_length = 50;
+  cfg.policy_hidden = {8};
+  cfg.archive_cells = 16;
+  cfg.archive_cvt_samples = 500;
+  cfg.threads = 2;
+  cfg.seed = 5;
+  validate_config(&cfg);
+  return cfg;
+}
+
+// Two checkpoints hold the same run state (everything but the wall time).
+void expect_same_state(const std::string& a_path, const std::string& b_path) {
+  const Checkpoint a = read_checkpoint(a_path);
+  const Checkpoint b = read_checkpoint(b_path);
+  EXPECT_EQ(a.iteration, b.iteration);
+  EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
+  EXPECT_EQ(a.counters.env_steps, b.counters.env_steps);
+  EXPECT_EQ(a.config_yaml, b.config_yaml);
+  EXPECT_EQ(a.filled, b.filled);
+  EXPECT_EQ(a.fill_order, b.fill_order);
+  EXPECT_EQ(a.agents, b.agents);  // genes bit for bit
+  ASSERT_EQ(a.fitness.size(), b.fitness.size());
+  EXPECT_EQ(0, std::memcmp(a.fitness.data(), b.fitness.data(), a.fitness.size() * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(a.descriptors.data(), b.descriptors.data(),
+                           a.descriptors.size() * sizeof(double)));
+}
+
+// metrics.csv without the wall_time column.
+std::string metrics_without_time(const fs::path& p) {
+  std::stringstream in(slurp(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    f.erase(f.begin() + 3);
+    for (auto& c : f) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(TrainTest, NewRunWritesTheRunFolder) {
+  const fs::path dir = fresh_dir("new");
+  const TrainResult r = train_new_run(sphere_config(4), dir.string(), {.quiet = true});
+  EXPECT_EQ(r.status, RunStatus::kFinished);
+  EXPECT_EQ(r.iteration, 4u);
+  EXPECT_EQ(slurp(dir / "status"), "finished\n");
+  const std::string metrics = slurp(dir / "metrics.csv");
+  EXPECT_EQ(metrics.substr(0, metrics.find('\n')), metrics_csv_header());
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 5);  // header + iterations 0..4
+  EXPECT_THAT(slurp(dir / "config.yaml"), HasSubstr("type: grid"));
+  EXPECT_THAT(slurp(dir / "log.txt"), HasSubstr("iter=4/4"));
+  const Checkpoint ckpt = read_checkpoint((dir / "checkpoint.h5").string());
+  EXPECT_EQ(ckpt.iteration, 4u);
+  EXPECT_EQ(ckpt.counters.evaluations, 5u * 64u);
+  EXPECT_GT(r.last.stats.num_elites, 0u);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.h5.tmp"));
+}
+
+TEST(TrainTest, ExistingNonEmptyFolderIsNeverClobbered) {
+  const fs::path dir = fresh_dir("clobber");
+  fs::create_directories(dir);
+  std::ofstream(dir / "precious.txt") << "keep me";
+  EXPECT_THROW(train_new_run(sphere_config(2), dir.string(), {.quiet = true}), InputError);
+  EXPECT_EQ(slurp(dir / "precious.txt"), "keep me");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+}
+
+TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
+  const fs::path whole = fresh_dir("sphere_whole");
+  const fs::path parts = fresh_dir("sphere_parts");
+  train_new_run(sphere_config(10), whole.string(), {.quiet = true});
+  train_new_run(sphere_config(5), parts.string(), {.quiet = true});
+  const TrainResult r = resume_run(parts.string(), {"iterations=10"}, {.quiet = true});
+  EXPECT_EQ(r.status, RunStatus::kFinished);
+  EXPECT_EQ(r.iteration, 10u);
+  expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"), metrics_without_time(parts / "metrics.csv"));
+  EXPECT_EQ(slurp(whole / "config.yaml"), slurp(parts / "config.yaml"));
+}
+
+TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
+  const fs::path whole = fresh_dir("signal_whole");
+  const fs::path parts = fresh_dir("signal_parts");
+  train_new_run(sphere_config(9), whole.string(), {.quiet = true});
+
+  install_stop_handlers();
+  TrainOptions stop_at_4{.quiet = true};
+  stop_at_4.on_iteration = [](const IterationMetrics& m) {
+    if (m.iteration == 4) std::raise(SIGINT);
+  };
+  const TrainResult stopped = train_new_run(sphere_config(9), parts.string(), stop_at_4);
+  EXPECT_EQ(stopped.status, RunStatus::kInterrupted);
+  EXPECT_EQ(stopped.signal, SIGINT);
+  EXPECT_EQ(stopped.iteration, 4u);
+  EXPECT_EQ(slurp(parts / "status"), "interrupted\n");
+  EXPECT_EQ(read_checkpoint((parts / "checkpoint.h5").string()).iteration, 4u);
+
+  install_stop_handlers();  // clears the flag
+  const TrainResult resumed = resume_run(parts.string(), {}, {.quiet = true});
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  EXPECT_EQ(resumed.status, RunStatus::kFinished);
+  expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"), metrics_without_time(parts / "metrics.csv"));
+}
+
+TEST(TrainTest, ResumeAcceptsOnlyIterations) {
+  const fs::path dir = fresh_dir("resume_keys");
+  train_new_run(sphere_config(2), dir.string(), {.quiet = true});
+  const std::string before = slurp(dir / "metrics.csv");
+  try {
+    resume_run(dir.string(), {"batch_size=3"}, {.quiet = true});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("batch_size"));
+    EXPECT_THAT(e.what(), HasSubstr("only iterations"));
+  }
+  // Already finished: nothing to do, nothing touched.
+  EXPECT_EQ(resume_run(dir.string(), {}, {.quiet = true}).status, RunStatus::kFinished);
+  EXPECT_EQ(slurp(dir / "metrics.csv"), before);
+}
+
+TEST(TrainTest, BadCheckpointFailsWithoutTouchingTheFolder) {
+  const fs::path dir = fresh_dir("bad_ckpt");
+  train_new_run(sphere_config(3), dir.string(), {.quiet = true});
+  const auto ckpt = dir / "checkpoint.h5";
+  fs::resize_file(ckpt, fs::file_size(ckpt) / 2);
+  const std::string metrics = slurp(dir / "metrics.csv");
+  const std::string config = slurp(dir / "config.yaml");
+  const auto size = fs::file_size(ckpt);
+  try {
+    resume_run(dir.string(), {"iterations=6"}, {.quiet = true});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("checkpoint.h5"));
+  }
+  EXPECT_EQ(slurp(dir / "metrics.csv"), metrics);
+  EXPECT_EQ(slurp(dir / "config.yaml"), config);
+  EXPECT_EQ(slurp(dir / "status"), "finished\n");
+  EXPECT_EQ(fs::file_size(ckpt), size);
+
+  fs::remove(ckpt);
+  EXPECT_THROW(resume_run(dir.string(), {}, {.quiet = true}), InputError);
+  EXPECT_THROW(resume_run((dir / "nowhere").string(), {}, {.quiet = true}), InputError);
+}
+
+TEST(TrainTest, RobotResumeEqualsUninterruptedBitForBit) {
+  const fs::path whole = fresh_dir("hopper_whole");
+  const fs::path parts = fresh_dir("hopper_parts");
+  const TrainResult w = train_new_run(hopper_config(3), whole.string(), {.quiet = true});
+  EXPECT_EQ(w.status, RunStatus::kFinished);
+  EXPECT_GT(w.last.counters.env_steps, 0u);
+  train_new_run(hopper_config(1), parts.string(), {.quiet = true});
+  resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
+  expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"), metrics_without_time(parts / "metrics.csv"));
+  EXPECT_THAT(slurp(whole / "config.yaml"), HasSubstr("type: cvt"));
+}
+
+}  // namespace
+}  // namespace mixme
