@@ -143,7 +143,8 @@ TEST_P(RobotPerturbation, ExtremesBuildAndStep) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, RobotPerturbation,
-                         ::testing::Values("ant", "halfcheetah", "hopper", "walker2d", "humanoid"));
+                         ::testing::Values("ant", "halfcheetah", "hopper", "walker2d", "humanoid"),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace mixme

@@ -62,6 +62,7 @@ TEST(Summary, DescribesEveryRobot) {
   EXPECT_THAT(table, HasSubstr("18,18,18,18"));
   EXPECT_THAT(table, HasSubstr("242,170"));
   EXPECT_THAT(table, HasSubstr("offset/300"));
+  EXPECT_THAT(table, HasSubstr("front_left_foot"));
 }
 
 TEST(ModelPath, MissingFileListsSearchedPlaces) {

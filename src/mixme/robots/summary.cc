@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
 
@@ -49,27 +51,35 @@ std::vector<RobotSummary> robot_summaries() {
 }
 
 std::string format_robot_table(const std::vector<RobotSummary>& summaries, int episode_length) {
-  const bool with_episode = episode_length > 0;
-  std::string out = fmt::format("{:<12} {:<10} {:>7} {:<22} {:<14} {:>4} {:<32} {:<28} {:>9}",
-                                "robot", "partition", "agents", "obs per agent", "act per agent",
-                                "full", "feet (descriptor)", "leg (dysfunction)", "offset/st");
-  if (with_episode) out += fmt::format(" {:>10}", fmt::format("offset/{}", episode_length));
-  out += "\n";
+  std::vector<std::vector<std::string>> rows = {{"robot", "partition", "agents", "obs/agent",
+                                                 "act/agent", "full obs", "actuators", "feet",
+                                                 "leg (dysfunction)", "offset/step"}};
+  if (episode_length > 0) rows[0].push_back(fmt::format("offset/{}", episode_length));
   for (const RobotSummary& s : summaries) {
-    out += fmt::format("{:<12} {:<10} {:>7} {:<22} {:<14} {:>4} {:<32} {:<28} {:>9.4g}", s.name,
-                       s.default_partition, s.agent_obs_sizes.size(), join(s.agent_obs_sizes, ","),
-                       join(s.agent_act_sizes, ","),
-                       fmt::format("{}/{}", s.full_obs_size, s.num_actuators),
-                       fmt::format("{} ({})", join(s.feet, ","), s.descriptor_dim),
-                       join(s.leg_actuators, ","), s.qd_offset_per_step);
-    if (with_episode) out += fmt::format(" {:>10.6g}", s.qd_offset_per_step * episode_length);
-    out += "\n";
+    rows.push_back({s.name, s.default_partition, std::to_string(s.agent_obs_sizes.size()),
+                    join(s.agent_obs_sizes, ","), join(s.agent_act_sizes, ","),
+                    std::to_string(s.full_obs_size), std::to_string(s.num_actuators),
+                    join(s.feet, ","), join(s.leg_actuators, ","),
+                    fmt::format("{:.4g}", s.qd_offset_per_step)});
+    if (episode_length > 0)
+      rows.back().push_back(fmt::format("{:.6g}", s.qd_offset_per_step * episode_length));
+  }
+  std::vector<size_t> width(rows[0].size(), 0);
+  for (const auto& row : rows) {
+    for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line;
+    for (size_t c = 0; c < row.size(); ++c) line += fmt::format("{:<{}}  ", row[c], width[c]);
+    out += line.substr(0, line.find_last_not_of(' ') + 1) + "\n";
   }
   out +=
-      "full = single-agent observation size / actuators; offset/st = QD offset per step "
+      "obs/act per agent: default partition (MaMuJoCo obsk=1); full obs: single-agent view; "
+      "descriptor = fraction of steps each foot touches the floor; offset = QD score offset "
       "(-min reward per step)\n";
   for (const RobotSummary& s : summaries) {
-    out += fmt::format("{}: partitions {}\n", s.name, join(s.partitions, ", "));
+    out += fmt::format("{} partitions: {}\n", s.name, join(s.partitions, ", "));
   }
   return out;
 }
