@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -17,6 +20,60 @@ std::vector<double> cheetah_action(int t, int nu) {
   std::vector<double> action(nu);
   for (int i = 0; i < nu; ++i) action[i] = std::sin(0.3 * t + 1.1 * i);
   return action;
+}
+
+// Mean backward speed (m/s, positive = backwards) of an open-loop controller: actuator i
+// follows clamp(amp_i sin(2 pi f t + phase_i) + bias_i, -1, 1); params = (amp, phase, bias) x nu,
+// then f. For humanoid the mean is over the steps taken before the episode ends.
+double backward_speed(const Robot& robot, mjData* d, const std::vector<double>& params,
+                      std::uint64_t seed) {
+  const mjModel* m = robot.model();
+  Rng rng = Rng::stream(seed, Purpose::kTask, 0, 0);
+  robot.reset(d, rng);
+  const int nu = m->nu;
+  const double x0 = d->qpos[0];
+  std::vector<double> action(nu), terms(robot.term_names().size());
+  int t = 0;
+  while (t < 300) {
+    for (int i = 0; i < nu; ++i) {
+      const double phase = 2 * M_PI * params[3 * nu] * t * robot.dt() + params[3 * i + 1];
+      action[i] = std::clamp(params[3 * i] * std::sin(phase) + params[3 * i + 2], -1.0, 1.0);
+    }
+    const StepResult result = robot.step(d, action.data(), terms.data());
+    ++t;
+    if (result.terminated) break;
+  }
+  return -(d->qpos[0] - x0) / (t * robot.dt());
+}
+
+// The search behind kBackwardSpeedBound: random controllers, then a (1+1)-ES from the best.
+double fastest_backward_speed(const Robot& robot, int trials) {
+  auto d = robot.make_data();
+  const int nu = robot.num_actuators();
+  Rng rng = Rng::stream(12345, Purpose::kTask, 1, 0);
+  std::vector<double> best;
+  double best_speed = -1e9;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> params = best;
+    if (k < trials / 10) {
+      params.assign(3 * nu + 1, 0.0);
+      for (int i = 0; i < nu; ++i) {
+        params[3 * i] = rng.uniform(0.0, 1.5);
+        params[3 * i + 1] = rng.uniform(0.0, 2 * M_PI);
+        params[3 * i + 2] = rng.uniform(-1.0, 1.0);
+      }
+      params[3 * nu] = rng.uniform(0.3, 5.0);
+    } else {
+      for (double& v : params) v += 0.1 * rng.normal();
+      params[3 * nu] = std::clamp(params[3 * nu], 0.1, 8.0);
+    }
+    const double speed = backward_speed(robot, d.get(), params, k);
+    if (speed > best_speed) {
+      best_speed = speed;
+      best = params;
+    }
+  }
+  return best_speed;
 }
 
 class HalfCheetahTest : public ::testing::Test {
@@ -190,7 +247,7 @@ TEST_F(HalfCheetahTest, FeetLegAndOffset) {
   EXPECT_EQ(robot_->foot_bodies()[0], mj_name2id(m_, mjOBJ_BODY, "bfoot"));
   EXPECT_EQ(robot_->foot_bodies()[1], mj_name2id(m_, mjOBJ_BODY, "ffoot"));
   EXPECT_EQ(robot_->leg_actuators(), (std::vector<int>{3, 4, 5}));
-  EXPECT_LT(robot_->min_reward_per_step(), -0.6);  // at least the largest control cost
+  EXPECT_DOUBLE_EQ(robot_->min_reward_per_step(), -(10.0 + 0.6));  // backward speed + control
 }
 
 TEST_F(HalfCheetahTest, LegStrengthScalesTheFrontLegGears) {
@@ -203,6 +260,17 @@ TEST_F(HalfCheetahTest, LegStrengthScalesTheFrontLegGears) {
     EXPECT_DOUBLE_EQ(weak->model()->actuator_gear[6 * i], expected);
   }
   EXPECT_DOUBLE_EQ(weak->model()->opt.gravity[2], 2.0 * m_->opt.gravity[2]);
+}
+
+// Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds stays well inside the
+// bound min_reward_per_step allows for.
+TEST_F(HalfCheetahTest, BackwardSpeedSearchStaysInsideTheOffsetBound) {
+  const char* long_tests = std::getenv("MIXME_LONG_TESTS");
+  if (!long_tests || std::string(long_tests) != "1") GTEST_SKIP() << "set MIXME_LONG_TESTS=1";
+  const double speed = fastest_backward_speed(*robot_, 600);
+  std::printf("halfcheetah: fastest backward speed found %.3f m/s (bound %.1f)\n", speed, 10.0);
+  EXPECT_GT(speed, 0.0);
+  EXPECT_LT(speed, 0.75 * 10.0);
 }
 
 }  // namespace

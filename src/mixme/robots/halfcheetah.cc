@@ -11,10 +11,10 @@ constexpr double kForwardWeight = 1.0;        // forward_reward_weight
 constexpr double kControlWeight = 0.1;        // ctrl_cost_weight
 constexpr double kPositionNoise = 0.1;        // qpos += U(-0.1, 0.1)
 constexpr double kVelocityNoise = 0.1;        // qvel = 0.1 N(0, 1)
-// Bound on the root's mean backward speed over an episode (m/s), see docs/ROBOTS-robots-b.md:
-// the fastest backward gait found by a random search over open-loop bang-bang and sinusoidal
-// controllers, rounded up with a margin.
-constexpr double kBackwardSpeedBound = 3.0;
+// Largest average backward root speed (m/s) over an episode that min_reward_per_step allows
+// for: twice the fastest backward gait measured (4.9 m/s over 300 steps, a random search plus
+// (1+1)-ES over open-loop sinusoid controllers; docs/ROBOTS-robots-b.md), rounded up.
+constexpr double kBackwardSpeedBound = 10.0;
 
 class HalfCheetah final : public Robot {
  public:
@@ -55,10 +55,12 @@ class HalfCheetah final : public Robot {
     set_feet({"bfoot", "ffoot"});
     set_leg({"fthigh", "fshin", "ffoot"});
 
-    // Lower bound of one step's reward for actions in [-1, 1] (tanh policies):
-    //   forward >= -kBackwardSpeedBound (mean over an episode, see above),
-    //   control >= -kControlWeight * nu * 1^2 = -0.6.
-    // So min_reward_per_step = -(3.0 + 0.6) = -3.6 and the episode offset 300 x 3.6 = 1080.
+    // One step's reward is forward - control with
+    //   forward >= -kBackwardSpeedBound on average over an episode (the forward terms of an
+    //            episode telescope to its x displacement / dt),
+    //   control <= 0.1 * nu * 1^2 = 0.6 for actions in the ctrlrange [-1, 1] (policy outputs),
+    // so min_reward_per_step = -10.6 and episode_length * 10.6 (3180 for 300 steps) keeps an
+    // episode's return non-negative.
     min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound + kControlWeight * m->nu);
   }
 

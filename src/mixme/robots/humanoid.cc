@@ -16,9 +16,11 @@ constexpr double kContactCostMax = 10.0;   // contact_cost_range upper end
 constexpr double kHealthyZMin = 1.0;       // healthy_z_range, torso qpos[2]
 constexpr double kHealthyZMax = 2.0;
 constexpr double kResetNoise = 0.01;       // qpos, qvel += U(-0.01, 0.01)
-// Bound on the centre of mass's mean backward speed over an episode (m/s), see
-// docs/ROBOTS-robots-b.md: the fastest backward motion found by a random search over
-// open-loop controllers, rounded up with a margin.
+// Largest average backward speed (m/s) of the centre of mass over an episode that
+// min_reward_per_step allows for: about twice the fastest backward centre-of-mass speed
+// measured in any single step (1.34 m/s; episode means reached 0.57 m/s before the fall ends
+// the episode), from a random search plus (1+1)-ES over open-loop sinusoid controllers
+// (docs/ROBOTS-robots-b.md), rounded up.
 constexpr double kBackwardSpeedBound = 3.0;
 // Largest |action| entry of a tanh policy. MuJoCo clamps ctrl to +-0.4, the cost is on the
 // raw action (Gymnasium).
@@ -113,12 +115,15 @@ class Humanoid final : public Robot {
     set_feet({"right_foot", "left_foot"});
     set_leg({"left_hip_x", "left_hip_z", "left_hip_y", "left_knee"});
 
-    // Lower bound of one step's reward for actions in [-1, 1] (tanh policies):
-    //   forward >= -1.25 x kBackwardSpeedBound (mean over an episode, see above),
+    // One step's reward is forward + healthy - control - contact with
+    //   forward >= -1.25 * kBackwardSpeedBound on average over an episode (the forward terms
+    //            of an episode telescope to its centre-of-mass displacement / dt),
     //   healthy >= 0 (the terminal step pays nothing),
-    //   control >= -0.1 x nu x 1^2 = -1.7,
-    //   contact >= -10 (clipped).
-    // So min_reward_per_step = -(3.75 + 1.7 + 10) = -15.45 (episode offset 300 x 15.45).
+    //   control <= 0.1 * nu * 1^2 = 1.7 for policy outputs in [-1, 1] (the cost is on the raw
+    //            action although MuJoCo clamps ctrl to +-0.4),
+    //   contact <= 10 (Gymnasium's clip),
+    // so min_reward_per_step = -(3.75 + 1.7 + 10) = -15.45 and episode_length * 15.45 (4635
+    // for 300 steps) keeps an episode's return non-negative.
     min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound +
                              kControlWeight * m->nu * kMaxAction * kMaxAction + kContactCostMax);
   }
