@@ -1,0 +1,19 @@
+# MPI job: 2 ranks must give bitwise the results of one process; a failing rank must abort
+# the job with its message instead of hanging (TIMEOUT catches a hang).
+if(MIXME_WITH_MPI AND TARGET mixme_rollout AND MPIEXEC_EXECUTABLE)
+  add_executable(mixme_mpi_check ${CMAKE_CURRENT_LIST_DIR}/mpi_check_main.cc)
+  target_link_libraries(mixme_mpi_check PRIVATE mixme_rollout)
+  target_compile_definitions(mixme_mpi_check PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(_mpirun ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --allow-run-as-root --oversubscribe)
+  add_test(NAME rollout.mpi_matches_one_process
+           COMMAND ${_mpirun} $<TARGET_FILE:mixme_mpi_check>)
+  set_tests_properties(rollout.mpi_matches_one_process PROPERTIES
+      LABELS "rollout;mpi" TIMEOUT 120 PASS_REGULAR_EXPRESSION "MPI CHECK PASSED"
+      ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  add_test(NAME rollout.mpi_failing_rank_aborts
+           COMMAND ${_mpirun} $<TARGET_FILE:mixme_mpi_check> --fail-on-rank 1)
+  set_tests_properties(rollout.mpi_failing_rank_aborts PROPERTIES
+      LABELS "rollout;mpi" TIMEOUT 60
+      PASS_REGULAR_EXPRESSION "MPI rank 1: deliberate failure in the evaluator"
+      ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+endif()
