@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "fixture_robot.h"
@@ -110,6 +111,30 @@ TEST(RobotBase, BadStateIsDivergenceAndMuJoCoWarningsAreCounted) {
   // A healthy step after reset is not divergence, even though warnings were raised before.
   mj_resetData(robot.model(), d);
   EXPECT_FALSE(robot.step(d, zero.data(), nullptr).diverged);
+}
+
+// One robot shared by threads, each with its own mjData, all diverging at once: every
+// thread sees its divergence and the warning route counts them without crashing.
+TEST(RobotBase, ConcurrentDivergenceIsReportedPerThread) {
+  const FixtureRobot robot;
+  constexpr int kThreads = 4;
+  const std::uint64_t before = mujoco_warning_count();
+  std::vector<int> diverged(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      auto data = robot.make_data();
+      const std::vector<double> zero(4, 0.0);
+      for (int episode = 0; episode < 25; ++episode) {
+        mj_resetData(robot.model(), data.get());
+        data->qvel[5] = std::numeric_limits<double>::infinity();
+        diverged[t] += robot.step(data.get(), zero.data(), nullptr).diverged;
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(diverged[t], 25);
+  EXPECT_GE(mujoco_warning_count() - before, 100u);
 }
 
 }  // namespace
