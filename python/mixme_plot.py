@@ -149,13 +149,16 @@ def _group_value(run, group_by: str) -> str:
 
 
 def descriptor_bounds(ckpt, config: dict) -> tuple[np.ndarray, np.ndarray]:
-    """Descriptor box: from the config (descriptor_low/high) if given, else [0, 1]^D when every
+    """Descriptor box: from the config (archive.low/high) if given, else [0, 1]^D when every
     centroid lies in it (feet contact), else the centroids' range."""
     dim = ckpt.descriptor_dim
-    low = mr.find_config_value(config, ["descriptor_low", "low"])
-    high = mr.find_config_value(config, ["descriptor_high", "high"])
-    if isinstance(low, list) and isinstance(high, list) and len(low) == len(high) == dim:
-        return np.asarray(low, float), np.asarray(high, float)
+    low = mr.find_config_value(config, ["archive.low", "descriptor_low"])
+    high = mr.find_config_value(config, ["archive.high", "descriptor_high"])
+    if isinstance(low, list) and isinstance(high, list) and len(low) == len(high) and \
+            len(low) in (1, dim):
+        # one value = every dimension
+        return (np.broadcast_to(np.asarray(low, float), (dim,)).copy(),
+                np.broadcast_to(np.asarray(high, float), (dim,)).copy())
     c = ckpt.centroids
     if np.all(c >= 0.0) and np.all(c <= 1.0):
         return np.zeros(dim), np.ones(dim)

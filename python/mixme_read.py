@@ -28,10 +28,10 @@ CHECKPOINT_FORMAT = "mixme-checkpoint"
 
 # Config keys looked up by last path component, in order of preference. The resolved
 # config may nest them (e.g. task.robot, policy.hidden); find_config_value searches.
-TASK_KEYS = ("robot", "task", "env")
+TASK_KEYS = ("env", "task", "robot")
 METHOD_KEYS = ("method",)
 SEED_KEYS = ("seed",)
-HIDDEN_KEYS = ("hidden", "hidden_size", "hidden_sizes", "hidden_layers")
+HIDDEN_KEYS = ("policy.hidden", "hidden", "hidden_size", "hidden_sizes", "hidden_layers")
 PARTITION_KEYS = ("partition",)
 
 
@@ -97,26 +97,34 @@ def read_config(run_dir: str) -> dict:
     return data
 
 
+def _present(value: Any) -> bool:
+    return value is not None and value != ""
+
+
 def find_config_value(config: dict, keys: Iterable[str], default: Any = None) -> Any:
-    """First value whose key (at any nesting depth, shallowest first) is one of keys.
-    Dotted keys ("policy.hidden") are matched exactly as paths."""
-    keys = list(keys)
+    """First non-empty value whose key is one of keys, in the order of keys. A dotted key
+    ("policy.hidden") is a path from the top (nested or spelled flat); a plain key matches at
+    any nesting depth, shallowest first. Empty strings count as absent (the resolved config
+    writes `task: ""` for robot runs)."""
     for key in keys:
         if "." in key:
+            if _present(config.get(key)):
+                return config[key]
             node: Any = config
             for part in key.split("."):
                 if not isinstance(node, dict) or part not in node:
                     break
                 node = node[part]
             else:
-                return node
-    level = [config]
-    while level:
-        for key in keys:
+                if _present(node):
+                    return node
+            continue
+        level = [config]
+        while level:
             for node in level:
-                if key in node:
+                if _present(node.get(key)):
                     return node[key]
-        level = [v for node in level for v in node.values() if isinstance(v, dict)]
+            level = [v for node in level for v in node.values() if isinstance(v, dict)]
     return default
 
 

@@ -34,10 +34,11 @@ def write_run(folder, task, method, seed, hidden, rng):
     dim, archive_type, agents = TASKS[task]
     num_agents = 1 if method == "single" else agents
     os.makedirs(folder, exist_ok=True)
-    config = {"task": task, "method": method, "seed": seed,
-              "iterations": ITERATIONS, "batch_size": BATCH, "episode_length": EPISODE,
-              "policy": {"hidden": hidden},
-              "archive": {"type": archive_type, "cells": CELLS}}
+    # the shape of the resolved config `mixme train` writes (docs/FORMATS.md)
+    config = {"env": task, "task": "", "method": method, "partition": "", "seed": seed,
+              "iterations": ITERATIONS, "batch_size": BATCH,
+              "archive": {"type": archive_type, "cells": CELLS, "low": [0.0], "high": [1.0]},
+              "episode_length": EPISODE, "policy": {"hidden": [hidden, hidden]}}
     text = yaml.safe_dump(config, sort_keys=False)
     with open(os.path.join(folder, "config.yaml"), "w") as f:
         f.write(text)
@@ -95,12 +96,14 @@ def write_run(folder, task, method, seed, hidden, rng):
         for i, p in enumerate(sizes):
             group[str(i)] = np.where(filled[:, None], rng.normal(size=(cells, p)), 0) \
                 .astype(np.float32)
-    with open(os.path.join(folder, "generalisation.csv"), "w") as f:
-        f.write("perturbation,multiplier,max_median_fitness\n")
-        for pert in ("gravity", "leg"):
+    # as `mixme generalise` writes them: <run>/generalise_<perturbation>.csv
+    for pert in ("gravity", "leg"):
+        with open(os.path.join(folder, f"generalise_{pert}.csv"), "w") as f:
+            f.write("perturbation,multiplier,max_median_fitness,best_cell,best_archived_fitness,"
+                    "mean_median,median_median,num_elites,episodes,diverged\n")
             for m in GENERALISATION_MULTIPLIERS:
                 value = 100 * scale * np.exp(-abs(m - 1.0) * (1.5 if pert == "leg" else 1.0))
-                f.write(f"{pert},{m},{value}\n")
+                f.write(f"{pert},{m},{value},0,{value},{value / 2},{value / 2},{cells},10,0\n")
 
 
 def main(out):

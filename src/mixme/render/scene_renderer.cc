@@ -1,11 +1,34 @@
 #include "mixme/render/scene_renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace mixme {
+namespace {
+
+// Radius around the tracked body that holds every geom of the robot (not the floor) in the
+// model's initial pose; the default camera distance frames it.
+double robot_radius(const mjModel* m, int track_body) {
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  double radius = 0.0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] == 0) continue;
+    double dist = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double delta = d->geom_xpos[3 * g + k] - d->xpos[3 * track_body + k];
+      dist += delta * delta;
+    }
+    radius = std::max(radius, std::sqrt(dist) + m->geom_rbound[g]);
+  }
+  mj_deleteData(d);
+  return radius > 0.0 ? radius : m->stat.extent;
+}
+
+}  // namespace
 
 SceneRenderer::SceneRenderer(const mjModel* model, int width, int height,
                              const CameraOptions& camera)
@@ -31,7 +54,9 @@ SceneRenderer::SceneRenderer(const mjModel* model, int width, int height,
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   camera_.type = mjCAMERA_TRACKING;
   camera_.trackbodyid = std::clamp(camera.track_body, 0, model_->nbody - 1);
-  camera_.distance = camera.distance > 0.0 ? camera.distance : 2.5 * model_->stat.extent;
+  camera_.distance = camera.distance > 0.0
+                         ? camera.distance
+                         : std::clamp(3.0 * robot_radius(model_, camera_.trackbodyid), 1.0, 20.0);
   camera_.azimuth = camera.azimuth;
   camera_.elevation = camera.elevation;
 }
