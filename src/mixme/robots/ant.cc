@@ -21,7 +21,7 @@ constexpr double kQvelNoise = 0.1;  // qvel = 0.1 N(0, 1)
 constexpr int kTorso = 1;           // body id of the torso (the main body)
 // Largest average backward torso speed (m/s) over an episode that min_reward_per_step allows
 // for; see docs/ROBOTS.md ("Ant", offsets) for the measurement behind it.
-constexpr double kBackwardSpeedBound = 1.0;
+constexpr double kBackwardSpeedBound = 2.0;
 
 class Ant : public Robot {
  public:

@@ -17,7 +17,7 @@ constexpr double kVelocityClip = 10.0;    // observed qvel clipped to +-10
 constexpr double kResetNoise = 5e-3;      // qpos += U(+-5e-3), qvel = U(+-5e-3)
 // Largest average backward speed (m/s) over an episode that min_reward_per_step allows for;
 // see docs/ROBOTS.md ("Walker2d", offsets) for the measurement behind it.
-constexpr double kBackwardSpeedBound = 1.0;
+constexpr double kBackwardSpeedBound = 3.0;
 
 class Walker2d : public Robot {
  public:

@@ -1,0 +1,310 @@
+#include "mixme/robots/ant.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "mixme/robots/factorisation.h"
+
+namespace mixme {
+namespace {
+
+using ::testing::ElementsAre;
+
+constexpr int kTorso = 1;
+
+// A fixed, seeded action sequence in [-1, 1]: step t, actuator i.
+double scripted_action(int t, int i) { return std::sin(0.37 * t + 1.3 * i); }
+
+TEST(Ant, ModelMatchesTheFacts) {
+  const auto robot = make_ant({});
+  const mjModel* m = robot->model();
+  EXPECT_EQ(robot->name(), "ant");
+  EXPECT_EQ(m->nq, 15);
+  EXPECT_EQ(m->nv, 14);
+  EXPECT_EQ(m->nbody, 14);
+  EXPECT_EQ(m->nu, 8);
+  EXPECT_NEAR(mj_getTotalmass(m), 0.911, 0.01 * 0.911);
+  EXPECT_EQ(m->opt.integrator, mjINT_RK4);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.01);
+  EXPECT_EQ(robot->frame_skip(), 5);
+  EXPECT_DOUBLE_EQ(robot->dt(), 0.05);
+  const char* actuators[] = {"hip_4", "ankle_4", "hip_1", "ankle_1",
+                             "hip_2", "ankle_2", "hip_3", "ankle_3"};
+  for (int a = 0; a < 8; ++a) {
+    EXPECT_STREQ(mj_id2name(m, mjOBJ_ACTUATOR, a), actuators[a]);
+    EXPECT_DOUBLE_EQ(m->actuator_gear[6 * a], 150.0);
+    // Each motor drives the joint of the same name.
+    EXPECT_STREQ(mj_id2name(m, mjOBJ_JOINT, m->actuator_trnid[2 * a]), actuators[a]);
+  }
+  EXPECT_EQ(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
+  EXPECT_EQ(m->geom_bodyid[0], 0);
+}
+
+TEST(Ant, ViewsTermsFeetAndLeg) {
+  const auto robot = make_ant({});
+  EXPECT_THAT(robot->term_names(), ElementsAre("forward", "healthy", "control", "contact"));
+  EXPECT_EQ(robot->full_view().obs_size(), 27);
+  EXPECT_THAT(robot->full_view().actuators, ElementsAre(0, 1, 2, 3, 4, 5, 6, 7));
+  EXPECT_FALSE(robot->full_view().needs_contact_forces());
+  EXPECT_TRUE(robot->computes_contact_forces());
+
+  RobotOptions with_forces;
+  with_forces.contact_forces = true;
+  EXPECT_EQ(make_ant(with_forces)->full_view().obs_size(), 105);
+
+  const mjModel* m = robot->model();
+  std::vector<std::string> feet;
+  for (int b : robot->foot_bodies()) feet.push_back(mj_id2name(m, mjOBJ_BODY, b));
+  EXPECT_THAT(feet,
+              ElementsAre("front_left_foot", "front_right_foot", "back_foot", "right_back_foot"));
+  EXPECT_THAT(robot->leg_actuators(), ElementsAre(0, 1));  // hip_4, ankle_4
+}
+
+TEST(Ant, FactorisedViewsHaveMaMuJoCoSizes) {
+  const auto robot = make_ant({});
+  EXPECT_EQ(robot->joint_graph().default_partition, "4x2");
+  const auto legs = factorise(*robot, "4x2");
+  ASSERT_EQ(legs.size(), 4u);
+  for (const AgentView& v : legs) {
+    EXPECT_EQ(v.obs_size(), 18);
+    EXPECT_EQ(v.act_size(), 2);
+  }
+  EXPECT_THAT(legs[0].actuators, ElementsAre(2, 3));  // hip_1, ankle_1
+  EXPECT_THAT(legs[3].actuators, ElementsAre(0, 1));  // hip_4, ankle_4
+  const auto front_back = factorise(*robot, "2x4");
+  ASSERT_EQ(front_back.size(), 2u);
+  EXPECT_THAT(front_back[0].actuators, ElementsAre(2, 3, 4, 5));
+  EXPECT_THAT(front_back[1].actuators, ElementsAre(6, 7, 0, 1));
+  const auto diagonal = factorise(*robot, "2x4d");
+  ASSERT_EQ(diagonal.size(), 2u);
+  EXPECT_THAT(diagonal[0].actuators, ElementsAre(2, 3, 6, 7));
+  EXPECT_THAT(diagonal[1].actuators, ElementsAre(4, 5, 0, 1));
+  // Own 2 joints (qpos, qvel), the other 3 hips (qpos), then 11 globals; 4 own joints + 2 hips.
+  EXPECT_EQ(front_back[0].obs_size(), 8 + 2 + 11);
+  EXPECT_EQ(diagonal[1].obs_size(), 8 + 2 + 11);
+}
+
+TEST(Ant, ResetStartsNearTheStandingPose) {
+  const auto robot = make_ant({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  const double pose[15] = {0, 0, 0.55, 1, 0, 0, 0, 0, 1, 0, -1, 0, -1, 0, 1};
+  for (int i = 0; i < 15; ++i) EXPECT_NEAR(d->qpos[i], pose[i], 0.1) << "qpos " << i;
+  double sum_sq = 0.0;
+  for (int i = 0; i < 14; ++i) sum_sq += d->qvel[i] * d->qvel[i];
+  EXPECT_GT(sum_sq, 0.0);
+  EXPECT_LT(std::sqrt(sum_sq / 14), 0.5);  // 0.1 N(0, 1): a 5-sigma RMS bound
+  EXPECT_DOUBLE_EQ(d->time, 0.0);
+}
+
+std::vector<double> trajectory(const Robot& robot, std::uint64_t seed, int steps) {
+  auto d = robot.make_data();
+  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 4, 2);
+  robot.reset(d.get(), rng);
+  std::vector<double> action(robot.num_actuators()), terms(robot.term_names().size());
+  std::vector<double> qpos;
+  for (int t = 0; t < steps; ++t) {
+    for (int i = 0; i < robot.num_actuators(); ++i) action[i] = scripted_action(t, i);
+    robot.step(d.get(), action.data(), terms.data());
+    qpos.insert(qpos.end(), d->qpos, d->qpos + robot.model()->nq);
+  }
+  return qpos;
+}
+
+TEST(Ant, SameSeedSameTrajectoryBitForBit) {
+  const auto robot = make_ant({});
+  const auto a = trajectory(*robot, 11, 40);
+  const auto b = trajectory(*robot, 11, 40);
+  EXPECT_EQ(a, b);  // exact equality of every double
+  EXPECT_NE(a, trajectory(*robot, 12, 40));
+  // Another Robot instance gives the same bits too.
+  EXPECT_EQ(a, trajectory(*make_ant({}), 11, 40));
+}
+
+TEST(Ant, RewardTermsEqualARecomputationFromTheState) {
+  const auto robot = make_ant({});
+  const mjModel* m = robot->model();
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  double action[8], terms[4];
+  double largest_contact = 0.0;
+  for (int t = 0; t < 60; ++t) {
+    for (int i = 0; i < 8; ++i) action[i] = 1.2 * scripted_action(t, i);  // some outside +-1
+    const double x_before = d->xpos[3 * kTorso];
+    const StepResult r = robot->step(d.get(), action, terms);
+    ASSERT_FALSE(r.diverged);
+    const double forward = (d->xpos[3 * kTorso] - x_before) / 0.05;
+    const double z = d->qpos[2];
+    const bool healthy = z >= 0.2 && z <= 1.0;
+    double control = 0.0;
+    for (double a : action) control += a * a;  // on the raw action, not the clamped ctrl
+    double contact = 0.0;
+    for (int i = 0; i < 6 * m->nbody; ++i) {
+      const double f = std::clamp(d->cfrc_ext[i], -1.0, 1.0);
+      contact += f * f;
+    }
+    EXPECT_NEAR(terms[0], forward, 1e-12);
+    EXPECT_EQ(terms[1], healthy ? 1.0 : 0.0);
+    EXPECT_NEAR(terms[2], -0.5 * control, 1e-12);
+    EXPECT_NEAR(terms[3], -5e-4 * contact, 1e-15);
+    EXPECT_NEAR(r.reward, terms[0] + terms[1] + terms[2] + terms[3], 1e-12);
+    EXPECT_EQ(r.terminated, !healthy);
+    largest_contact = std::max(largest_contact, -terms[3]);
+    if (r.terminated) break;
+  }
+  // The feet stand on the floor, so cfrc_ext (mj_rnePostConstraint) is really computed.
+  EXPECT_GT(largest_contact, 1e-4);
+}
+
+TEST(Ant, ContactCostDoesNotDependOnTheObservationFlag) {
+  RobotOptions with_forces;
+  with_forces.contact_forces = true;
+  const auto plain = make_ant({});
+  const auto observed = make_ant(with_forces);
+  auto d1 = plain->make_data();
+  auto d2 = observed->make_data();
+  Rng r1 = Rng::stream(6, Purpose::kEnvReset, 0, 0);
+  Rng r2 = Rng::stream(6, Purpose::kEnvReset, 0, 0);
+  plain->reset(d1.get(), r1);
+  observed->reset(d2.get(), r2);
+  double action[8], t1[4], t2[4];
+  for (int t = 0; t < 10; ++t) {
+    for (int i = 0; i < 8; ++i) action[i] = scripted_action(t, i);
+    plain->step(d1.get(), action, t1);
+    observed->step(d2.get(), action, t2);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(t1[k], t2[k]);
+  }
+  // The observed contact forces are the clipped cfrc_ext rows of the bodies (no world row).
+  std::vector<double> obs(105);
+  gather_observation(d2.get(), observed->full_view(), obs.data());
+  for (int i = 0; i < 78; ++i) EXPECT_EQ(obs[27 + i], std::clamp(d2->cfrc_ext[6 + i], -1.0, 1.0));
+}
+
+// Sets the state to the standing pose with the torso at height z (and vertical speed vz).
+void place_torso(const Robot& robot, mjData* d, double z, double vz) {
+  Rng rng = Rng::stream(7, Purpose::kEnvReset, 0, 0);
+  robot.reset(d, rng);
+  mju_zero(d->qvel, robot.model()->nv);
+  d->qpos[2] = z;
+  d->qvel[2] = vz;
+  mj_forward(robot.model(), d);
+}
+
+TEST(Ant, TerminatesOutsideTheHealthyHeights) {
+  const auto robot = make_ant({});
+  auto d = robot->make_data();
+  const double zero[8] = {};
+  double terms[4];
+
+  place_torso(*robot, d.get(), 1.5, 0.0);  // in the air above z 1.0
+  StepResult r = robot->step(d.get(), zero, terms);
+  EXPECT_GT(d->qpos[2], 1.0);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_EQ(terms[1], 0.0);  // no healthy reward once unhealthy
+
+  place_torso(*robot, d.get(), 0.95, 0.0);  // in the air, inside the range
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(terms[1], 1.0);
+
+  // Flying up through z 1.0 within one step.
+  place_torso(*robot, d.get(), 0.98, 2.0);
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_GT(d->qpos[2], 1.0);
+  EXPECT_TRUE(r.terminated);
+
+  // Below z 0.2 the torso sphere (radius 0.25) is inside the floor, which pushes it out within
+  // a step from shallow depths; started 3 m deep it is still below 0.2 after one step.
+  place_torso(*robot, d.get(), -3.0, 0.0);
+  r = robot->step(d.get(), zero, terms);
+  ASSERT_FALSE(r.diverged);
+  EXPECT_LT(d->qpos[2], 0.2);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(terms[1], 0.0);
+}
+
+TEST(Ant, ZeroActionStandsStillOnFourFeet) {
+  const auto robot = make_ant({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(8, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  const double zero[8] = {};
+  double terms[4];
+  unsigned late_feet = 0;
+  for (int t = 0; t < 300; ++t) {
+    const StepResult r = robot->step(d.get(), zero, terms);
+    ASSERT_FALSE(r.terminated) << "step " << t;
+    if (t >= 250) late_feet |= r.feet_mask;
+  }
+  EXPECT_EQ(late_feet, 0xfu);
+  EXPECT_GT(d->qpos[2], 0.25);
+  EXPECT_LT(d->qpos[2], 0.6);
+  for (int i = 0; i < 14; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
+}
+
+TEST(Ant, NonFiniteActionOrStateDivergesWithoutCrashing) {
+  const auto robot = make_ant({});
+  auto d = robot->make_data();
+  double action[8] = {};
+  double terms[4] = {1, 1, 1, 1};
+  Rng rng = Rng::stream(9, Purpose::kEnvReset, 0, 0);
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity()};
+  for (double value : bad) {
+    robot->reset(d.get(), rng);
+    action[3] = value;
+    StepResult r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+    EXPECT_TRUE(r.terminated);
+    EXPECT_EQ(r.reward, 0.0);
+    EXPECT_THAT(terms, ElementsAre(0, 0, 0, 0));
+    action[3] = 0.0;
+
+    robot->reset(d.get(), rng);
+    d->qvel[5] = value;
+    r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+    EXPECT_TRUE(r.terminated);
+
+    robot->reset(d.get(), rng);
+    d->qpos[9] = value;
+    r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+  }
+  // The same data is usable after a reset.
+  robot->reset(d.get(), rng);
+  EXPECT_FALSE(robot->step(d.get(), action, terms).diverged);
+}
+
+TEST(Ant, OffsetKeepsRandomEpisodeReturnsNonNegative) {
+  const auto robot = make_ant({});
+  EXPECT_NEAR(robot->min_reward_per_step(), -(2.0 + 0.5 * 8 + 5e-4 * 78), 1e-12);
+  auto d = robot->make_data();
+  double action[8], terms[4];
+  constexpr int kLength = 300;
+  for (int episode = 0; episode < 6; ++episode) {
+    Rng reset_rng = Rng::stream(10, Purpose::kEnvReset, 0, episode);
+    Rng action_rng = Rng::stream(10, Purpose::kTask, 0, episode);
+    robot->reset(d.get(), reset_rng);
+    double episode_return = 0.0;
+    for (int t = 0; t < kLength; ++t) {
+      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+      const StepResult r = robot->step(d.get(), action, terms);
+      episode_return += r.reward;
+      if (r.terminated) break;
+    }
+    EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace mixme

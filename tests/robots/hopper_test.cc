@@ -1,0 +1,285 @@
+#include "mixme/robots/hopper.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "mixme/robots/factorisation.h"
+
+namespace mixme {
+namespace {
+
+using ::testing::ElementsAre;
+
+// A fixed action sequence in [-1, 1]: step t, actuator i.
+double scripted_action(int t, int i) { return std::sin(0.41 * t + 2.1 * i); }
+
+TEST(Hopper, ModelMatchesTheFacts) {
+  const auto robot = make_hopper({});
+  const mjModel* m = robot->model();
+  EXPECT_EQ(robot->name(), "hopper");
+  EXPECT_EQ(m->nq, 6);
+  EXPECT_EQ(m->nv, 6);
+  EXPECT_EQ(m->nbody, 5);
+  EXPECT_EQ(m->nu, 3);
+  const double masses[] = {0.0, 3.665, 4.058, 2.781, 5.316};
+  for (int b = 1; b < 5; ++b) EXPECT_NEAR(m->body_mass[b], masses[b], 0.01 * masses[b]);
+  EXPECT_NEAR(mj_getTotalmass(m), 15.82, 0.01 * 15.82);
+  EXPECT_EQ(m->opt.integrator, mjINT_RK4);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.002);
+  EXPECT_EQ(robot->frame_skip(), 4);
+  EXPECT_DOUBLE_EQ(robot->dt(), 0.008);
+  const char* actuators[] = {"thigh_joint", "leg_joint", "foot_joint"};
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_STREQ(mj_id2name(m, mjOBJ_ACTUATOR, a), actuators[a]);
+    EXPECT_STREQ(mj_id2name(m, mjOBJ_JOINT, m->actuator_trnid[2 * a]), actuators[a]);
+    EXPECT_DOUBLE_EQ(m->actuator_gear[6 * a], 200.0);
+  }
+  EXPECT_DOUBLE_EQ(m->qpos0[1], 1.25);  // rootz ref: qpos[1] is the torso height
+  EXPECT_EQ(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
+}
+
+TEST(Hopper, ViewsTermsFeetAndLeg) {
+  const auto robot = make_hopper({});
+  const mjModel* m = robot->model();
+  EXPECT_THAT(robot->term_names(), ElementsAre("forward", "healthy", "control"));
+  EXPECT_EQ(robot->full_view().obs_size(), 11);
+  EXPECT_THAT(robot->full_view().actuators, ElementsAre(0, 1, 2));
+  ASSERT_EQ(robot->foot_bodies().size(), 1u);
+  EXPECT_STREQ(mj_id2name(m, mjOBJ_BODY, robot->foot_bodies()[0]), "foot");
+  EXPECT_THAT(robot->leg_actuators(), ElementsAre(2));  // foot_joint
+
+  // Observation: qpos[1:], then qvel clipped to +-10.
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  d->qvel[0] = 25.0;
+  d->qvel[4] = -12.0;
+  std::vector<double> obs(11);
+  gather_observation(d.get(), robot->full_view(), obs.data());
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(obs[i], d->qpos[1 + i]);
+  EXPECT_EQ(obs[5], 10.0);
+  EXPECT_EQ(obs[9], -10.0);
+  EXPECT_EQ(obs[6], d->qvel[1]);
+}
+
+TEST(Hopper, FactorisedViewsHaveMaMuJoCoSizes) {
+  const auto robot = make_hopper({});
+  const auto views = factorise(*robot, robot->joint_graph().default_partition);
+  ASSERT_EQ(views.size(), 3u);
+  EXPECT_EQ(views[0].obs_size(), 8);
+  EXPECT_EQ(views[1].obs_size(), 9);
+  EXPECT_EQ(views[2].obs_size(), 8);
+  EXPECT_THAT(views[0].actuators, ElementsAre(0));
+  EXPECT_THAT(views[1].actuators, ElementsAre(1));
+  EXPECT_THAT(views[2].actuators, ElementsAre(2));
+  // The globals end every view: torso height, pitch, root velocities clipped to +-10.
+  const auto& tail = views[1].observation;
+  EXPECT_EQ(tail[tail.size() - 5].field, ObsField::kQpos);
+  EXPECT_EQ(tail[tail.size() - 5].index, 1);
+  EXPECT_EQ(tail.back().field, ObsField::kQvel);
+  EXPECT_EQ(tail.back().index, 2);
+  EXPECT_EQ(tail.back().clip, 10.0);
+}
+
+TEST(Hopper, ResetAddsSmallUniformNoise) {
+  const auto robot = make_hopper({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  const double qpos0[] = {0, 1.25, 0, 0, 0, 0};
+  bool any_noise = false;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LE(std::abs(d->qpos[i] - qpos0[i]), 5e-3);
+    EXPECT_LE(std::abs(d->qvel[i]), 5e-3);
+    any_noise = any_noise || d->qpos[i] != qpos0[i];
+  }
+  EXPECT_TRUE(any_noise);
+}
+
+std::vector<double> trajectory(const Robot& robot, std::uint64_t seed, int steps) {
+  auto d = robot.make_data();
+  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 1, 3);
+  robot.reset(d.get(), rng);
+  double action[3], terms[3];
+  std::vector<double> qpos;
+  for (int t = 0; t < steps; ++t) {
+    for (int i = 0; i < 3; ++i) action[i] = scripted_action(t, i);
+    robot.step(d.get(), action, terms);
+    qpos.insert(qpos.end(), d->qpos, d->qpos + robot.model()->nq);
+  }
+  return qpos;
+}
+
+TEST(Hopper, SameSeedSameTrajectoryBitForBit) {
+  const auto robot = make_hopper({});
+  const auto a = trajectory(*robot, 21, 100);
+  EXPECT_EQ(a, trajectory(*robot, 21, 100));
+  EXPECT_EQ(a, trajectory(*make_hopper({}), 21, 100));
+  EXPECT_NE(a, trajectory(*robot, 22, 100));
+}
+
+bool healthy_rule(const mjData* d) {
+  bool ok = d->qpos[1] > 0.7 && std::abs(d->qpos[2]) < 0.2;
+  for (int i = 2; i < 6; ++i) ok = ok && std::abs(d->qpos[i]) < 100.0;
+  for (int i = 0; i < 6; ++i) ok = ok && std::abs(d->qvel[i]) < 100.0;
+  return ok;
+}
+
+TEST(Hopper, RewardTermsEqualARecomputationFromTheState) {
+  const auto robot = make_hopper({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  double action[3], terms[3];
+  int steps = 0;
+  for (; steps < 200; ++steps) {
+    for (int i = 0; i < 3; ++i) action[i] = 1.5 * scripted_action(steps, i);  // raw, may exceed 1
+    const double x_before = d->qpos[0];
+    const StepResult r = robot->step(d.get(), action, terms);
+    ASSERT_FALSE(r.diverged);
+    const bool healthy = healthy_rule(d.get());
+    double control = 0.0;
+    for (double a : action) control += a * a;
+    EXPECT_NEAR(terms[0], (d->qpos[0] - x_before) / 0.008, 1e-12);
+    EXPECT_EQ(terms[1], healthy ? 1.0 : 0.0);
+    EXPECT_NEAR(terms[2], -1e-3 * control, 1e-15);
+    EXPECT_NEAR(r.reward, terms[0] + terms[1] + terms[2], 1e-12);
+    EXPECT_EQ(r.terminated, !healthy);
+    if (r.terminated) break;
+  }
+  EXPECT_GT(steps, 10);
+}
+
+// Puts the hopper at rest in a given pose, in the air.
+void place(const Robot& robot, mjData* d, double z, double pitch, double thigh, double leg) {
+  Rng rng = Rng::stream(4, Purpose::kEnvReset, 0, 0);
+  robot.reset(d, rng);
+  mju_zero(d->qvel, robot.model()->nv);
+  d->qpos[1] = z;
+  d->qpos[2] = pitch;
+  d->qpos[3] = thigh;
+  d->qpos[4] = leg;
+  d->qpos[5] = 0.0;
+  mj_forward(robot.model(), d);
+}
+
+TEST(Hopper, TerminatesAtTheHealthyBounds) {
+  const auto robot = make_hopper({});
+  auto d = robot->make_data();
+  const double zero[3] = {};
+  double terms[3];
+
+  place(*robot, d.get(), 1.3, 0.0, 0.0, 0.0);  // upright in the air: healthy
+  StepResult r = robot->step(d.get(), zero, terms);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(terms[1], 1.0);
+
+  place(*robot, d.get(), 1.3, 0.25, 0.0, 0.0);  // pitched beyond 0.2 rad
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_GT(d->qpos[2], 0.2);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(terms[1], 0.0);
+
+  place(*robot, d.get(), 1.3, -0.25, 0.0, 0.0);
+  EXPECT_TRUE(robot->step(d.get(), zero, terms).terminated);
+
+  // Legs folded (thigh -1.5 rad, knee -2 rad) so the torso is at 0.5 m without touching.
+  place(*robot, d.get(), 0.5, 0.0, -1.5, -2.0);
+  ASSERT_EQ(d->ncon, 0);
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_LT(d->qpos[1], 0.7);
+  EXPECT_LT(std::abs(d->qpos[2]), 0.2);
+  EXPECT_TRUE(r.terminated);
+
+  // |qvel| >= 100 (sliding at 150 m/s in the air).
+  place(*robot, d.get(), 1.3, 0.0, 0.0, 0.0);
+  d->qvel[0] = 150.0;
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_NEAR(terms[0], 150.0, 1e-6);
+}
+
+TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
+  const auto robot = make_hopper({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  const double zero[3] = {};
+  double terms[3];
+  int first_termination = -1;
+  unsigned late_feet = 0;
+  for (int t = 0; t < 1500; ++t) {  // keeps stepping after the termination on purpose
+    const StepResult r = robot->step(d.get(), zero, terms);
+    ASSERT_FALSE(r.diverged) << "step " << t;
+    if (r.terminated && first_termination < 0) first_termination = t;
+    if (t >= 1400) late_feet |= r.feet_mask;
+  }
+  // An unactuated hopper tips over: it stands for a while, then the episode ends.
+  EXPECT_GT(first_termination, 20);
+  EXPECT_LT(first_termination, 300);
+  EXPECT_LT(d->qpos[1], 0.7);  // lying down
+  EXPECT_EQ(late_feet, 1u);    // with the foot on the floor
+  for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-3) << "qvel " << i;
+}
+
+TEST(Hopper, NonFiniteActionOrStateDivergesWithoutCrashing) {
+  const auto robot = make_hopper({});
+  auto d = robot->make_data();
+  double action[3] = {};
+  double terms[3] = {1, 1, 1};
+  Rng rng = Rng::stream(6, Purpose::kEnvReset, 0, 0);
+  for (double value : {std::numeric_limits<double>::quiet_NaN(),
+                       -std::numeric_limits<double>::infinity()}) {
+    robot->reset(d.get(), rng);
+    action[1] = value;
+    StepResult r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+    EXPECT_TRUE(r.terminated);
+    EXPECT_EQ(r.reward, 0.0);
+    EXPECT_THAT(terms, ElementsAre(0, 0, 0));
+    action[1] = 0.0;
+
+    robot->reset(d.get(), rng);
+    d->qpos[3] = value;
+    r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+
+    robot->reset(d.get(), rng);
+    d->qvel[0] = value;
+    r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+  }
+  robot->reset(d.get(), rng);
+  EXPECT_FALSE(robot->step(d.get(), action, terms).diverged);
+}
+
+TEST(Hopper, OffsetKeepsRandomEpisodeReturnsNonNegative) {
+  const auto robot = make_hopper({});
+  EXPECT_NEAR(robot->min_reward_per_step(), -(1.5 + 1e-3 * 3), 1e-12);
+  auto d = robot->make_data();
+  double action[3], terms[3];
+  constexpr int kLength = 300;
+  for (int episode = 0; episode < 20; ++episode) {
+    Rng reset_rng = Rng::stream(7, Purpose::kEnvReset, 0, episode);
+    Rng action_rng = Rng::stream(7, Purpose::kTask, 0, episode);
+    robot->reset(d.get(), reset_rng);
+    double episode_return = 0.0;
+    for (int t = 0; t < kLength; ++t) {
+      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+      const StepResult r = robot->step(d.get(), action, terms);
+      episode_return += r.reward;
+      if (r.terminated) break;
+    }
+    EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace mixme

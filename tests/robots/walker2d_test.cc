@@ -1,0 +1,267 @@
+#include "mixme/robots/walker2d.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "mixme/robots/factorisation.h"
+
+namespace mixme {
+namespace {
+
+using ::testing::ElementsAre;
+
+// A fixed action sequence in [-1, 1]: step t, actuator i.
+double scripted_action(int t, int i) { return std::sin(0.29 * t + 0.9 * i); }
+
+TEST(Walker2d, ModelMatchesTheFacts) {
+  const auto robot = make_walker2d({});
+  const mjModel* m = robot->model();
+  EXPECT_EQ(robot->name(), "walker2d");
+  EXPECT_EQ(m->nq, 9);
+  EXPECT_EQ(m->nv, 9);
+  EXPECT_EQ(m->nbody, 8);
+  EXPECT_EQ(m->nu, 6);
+  // Torso 3.665 + 2 x (thigh 4.058 + leg 2.781 + foot 3.167): capsules at density 1000.
+  EXPECT_NEAR(mj_getTotalmass(m), 23.677, 0.01 * 23.677);
+  EXPECT_EQ(m->opt.integrator, mjINT_RK4);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.002);
+  EXPECT_EQ(robot->frame_skip(), 4);
+  EXPECT_DOUBLE_EQ(robot->dt(), 0.008);
+  const char* actuators[] = {"thigh_joint",      "leg_joint",      "foot_joint",
+                             "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
+  for (int a = 0; a < 6; ++a) {
+    EXPECT_STREQ(mj_id2name(m, mjOBJ_ACTUATOR, a), actuators[a]);
+    EXPECT_STREQ(mj_id2name(m, mjOBJ_JOINT, m->actuator_trnid[2 * a]), actuators[a]);
+    EXPECT_DOUBLE_EQ(m->actuator_gear[6 * a], 100.0);
+  }
+  // v5 feet friction 1.9.
+  EXPECT_DOUBLE_EQ(m->geom_friction[3 * mj_name2id(m, mjOBJ_GEOM, "foot_geom")], 1.9);
+  EXPECT_DOUBLE_EQ(m->geom_friction[3 * mj_name2id(m, mjOBJ_GEOM, "foot_left_geom")], 1.9);
+  EXPECT_EQ(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
+}
+
+TEST(Walker2d, ViewsTermsFeetAndLeg) {
+  const auto robot = make_walker2d({});
+  const mjModel* m = robot->model();
+  EXPECT_THAT(robot->term_names(), ElementsAre("forward", "healthy", "control"));
+  EXPECT_EQ(robot->full_view().obs_size(), 17);
+  EXPECT_THAT(robot->full_view().actuators, ElementsAre(0, 1, 2, 3, 4, 5));
+  std::vector<std::string> feet;
+  for (int b : robot->foot_bodies()) feet.push_back(mj_id2name(m, mjOBJ_BODY, b));
+  EXPECT_THAT(feet, ElementsAre("foot", "foot_left"));
+  EXPECT_THAT(robot->leg_actuators(), ElementsAre(3, 4, 5));  // the left leg
+
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  d->qvel[2] = -30.0;
+  std::vector<double> obs(17);
+  gather_observation(d.get(), robot->full_view(), obs.data());
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(obs[i], d->qpos[1 + i]);
+  EXPECT_EQ(obs[8 + 2], -10.0);
+  EXPECT_EQ(obs[8 + 5], d->qvel[5]);
+}
+
+TEST(Walker2d, FactorisedViewsHaveMaMuJoCoSizes) {
+  const auto robot = make_walker2d({});
+  EXPECT_EQ(robot->joint_graph().default_partition, "2x3");
+  const auto views = factorise(*robot, "2x3");
+  ASSERT_EQ(views.size(), 2u);
+  // Own 3 joints (qpos, qvel) + the other thigh (qpos) + 5 globals, torso pitch included.
+  EXPECT_EQ(views[0].obs_size(), 12);
+  EXPECT_EQ(views[1].obs_size(), 12);
+  EXPECT_THAT(views[0].actuators, ElementsAre(2, 1, 0));  // foot, leg, thigh (MaMuJoCo order)
+  EXPECT_THAT(views[1].actuators, ElementsAre(5, 4, 3));
+  bool sees_pitch = false;
+  for (const ObsSource& s : views[1].observation)
+    sees_pitch = sees_pitch || (s.field == ObsField::kQpos && s.index == 2);
+  EXPECT_TRUE(sees_pitch);
+}
+
+TEST(Walker2d, ResetAddsSmallUniformNoise) {
+  const auto robot = make_walker2d({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  const mjModel* m = robot->model();
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_LE(std::abs(d->qpos[i] - m->qpos0[i]), 5e-3);
+    EXPECT_LE(std::abs(d->qvel[i]), 5e-3);
+  }
+  EXPECT_NEAR(d->qpos[1], 1.25, 5e-3);
+}
+
+std::vector<double> trajectory(const Robot& robot, std::uint64_t seed, int steps) {
+  auto d = robot.make_data();
+  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 2, 5);
+  robot.reset(d.get(), rng);
+  double action[6], terms[3];
+  std::vector<double> qpos;
+  for (int t = 0; t < steps; ++t) {
+    for (int i = 0; i < 6; ++i) action[i] = scripted_action(t, i);
+    robot.step(d.get(), action, terms);
+    qpos.insert(qpos.end(), d->qpos, d->qpos + robot.model()->nq);
+  }
+  return qpos;
+}
+
+TEST(Walker2d, SameSeedSameTrajectoryBitForBit) {
+  const auto robot = make_walker2d({});
+  const auto a = trajectory(*robot, 31, 100);
+  EXPECT_EQ(a, trajectory(*robot, 31, 100));
+  EXPECT_EQ(a, trajectory(*make_walker2d({}), 31, 100));
+  EXPECT_NE(a, trajectory(*robot, 32, 100));
+}
+
+TEST(Walker2d, RewardTermsEqualARecomputationFromTheState) {
+  const auto robot = make_walker2d({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  double action[6], terms[3];
+  int steps = 0;
+  for (; steps < 200; ++steps) {
+    for (int i = 0; i < 6; ++i) action[i] = 1.3 * scripted_action(steps, i);  // raw, may exceed 1
+    const double x_before = d->qpos[0];
+    const StepResult r = robot->step(d.get(), action, terms);
+    ASSERT_FALSE(r.diverged);
+    const double z = d->qpos[1];
+    const bool healthy = z > 0.8 && z < 2.0 && d->qpos[2] > -1.0 && d->qpos[2] < 1.0;
+    double control = 0.0;
+    for (double a : action) control += a * a;
+    EXPECT_NEAR(terms[0], (d->qpos[0] - x_before) / 0.008, 1e-12);
+    EXPECT_EQ(terms[1], healthy ? 1.0 : 0.0);
+    EXPECT_NEAR(terms[2], -1e-3 * control, 1e-15);
+    EXPECT_NEAR(r.reward, terms[0] + terms[1] + terms[2], 1e-12);
+    EXPECT_EQ(r.terminated, !healthy);
+    if (r.terminated) break;
+  }
+  EXPECT_GT(steps, 10);
+}
+
+// Puts the walker at rest in the air, both legs in the same pose.
+void place(const Robot& robot, mjData* d, double z, double pitch, double thigh, double leg) {
+  Rng rng = Rng::stream(4, Purpose::kEnvReset, 0, 0);
+  robot.reset(d, rng);
+  mju_zero(d->qvel, robot.model()->nv);
+  const double pose[9] = {0.0, z, pitch, thigh, leg, 0.0, thigh, leg, 0.0};
+  mju_copy(d->qpos, pose, 9);
+  mj_forward(robot.model(), d);
+}
+
+TEST(Walker2d, TerminatesAtTheHealthyBounds) {
+  const auto robot = make_walker2d({});
+  auto d = robot->make_data();
+  const double zero[6] = {};
+  double terms[3];
+
+  place(*robot, d.get(), 1.3, 0.0, 0.0, 0.0);
+  StepResult r = robot->step(d.get(), zero, terms);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(terms[1], 1.0);
+
+  place(*robot, d.get(), 1.3, 0.9, 0.0, 0.0);  // pitched, still inside (-1, 1)
+  EXPECT_FALSE(robot->step(d.get(), zero, terms).terminated);
+
+  for (double pitch : {1.05, -1.05}) {
+    place(*robot, d.get(), 1.3, pitch, 0.0, 0.0);
+    r = robot->step(d.get(), zero, terms);
+    EXPECT_GT(std::abs(d->qpos[2]), 1.0);
+    EXPECT_TRUE(r.terminated);
+    EXPECT_EQ(terms[1], 0.0);
+  }
+
+  place(*robot, d.get(), 2.1, 0.0, 0.0, 0.0);  // above 2.0
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_GT(d->qpos[1], 2.0);
+  EXPECT_TRUE(r.terminated);
+
+  // Legs folded so the torso is at 0.5 m without touching the floor.
+  place(*robot, d.get(), 0.5, 0.0, -1.5, -2.0);
+  ASSERT_EQ(d->ncon, 0);
+  r = robot->step(d.get(), zero, terms);
+  EXPECT_LT(d->qpos[1], 0.8);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_FALSE(r.diverged);
+}
+
+TEST(Walker2d, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
+  const auto robot = make_walker2d({});
+  auto d = robot->make_data();
+  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
+  robot->reset(d.get(), rng);
+  const double zero[6] = {};
+  double terms[3];
+  int first_termination = -1;
+  unsigned late_feet = 0;
+  for (int t = 0; t < 1500; ++t) {  // keeps stepping after the termination on purpose
+    const StepResult r = robot->step(d.get(), zero, terms);
+    ASSERT_FALSE(r.diverged) << "step " << t;
+    if (r.terminated && first_termination < 0) first_termination = t;
+    if (t >= 1400) late_feet |= r.feet_mask;
+  }
+  EXPECT_GT(first_termination, 20);
+  EXPECT_LT(first_termination, 300);
+  EXPECT_LT(d->qpos[1], 0.8);  // collapsed
+  EXPECT_EQ(late_feet, 3u);    // both feet on the floor
+  for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
+}
+
+TEST(Walker2d, NonFiniteActionOrStateDivergesWithoutCrashing) {
+  const auto robot = make_walker2d({});
+  auto d = robot->make_data();
+  double action[6] = {};
+  double terms[3] = {1, 1, 1};
+  Rng rng = Rng::stream(6, Purpose::kEnvReset, 0, 0);
+  for (double value : {std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::infinity()}) {
+    robot->reset(d.get(), rng);
+    action[4] = value;
+    StepResult r = robot->step(d.get(), action, terms);
+    EXPECT_TRUE(r.diverged);
+    EXPECT_TRUE(r.terminated);
+    EXPECT_EQ(r.reward, 0.0);
+    EXPECT_THAT(terms, ElementsAre(0, 0, 0));
+    action[4] = 0.0;
+
+    robot->reset(d.get(), rng);
+    d->qpos[7] = value;
+    EXPECT_TRUE(robot->step(d.get(), action, terms).diverged);
+
+    robot->reset(d.get(), rng);
+    d->qvel[2] = value;
+    EXPECT_TRUE(robot->step(d.get(), action, terms).diverged);
+  }
+  robot->reset(d.get(), rng);
+  EXPECT_FALSE(robot->step(d.get(), action, terms).diverged);
+}
+
+TEST(Walker2d, OffsetKeepsRandomEpisodeReturnsNonNegative) {
+  const auto robot = make_walker2d({});
+  EXPECT_NEAR(robot->min_reward_per_step(), -(3.0 + 1e-3 * 6), 1e-12);
+  auto d = robot->make_data();
+  double action[6], terms[3];
+  constexpr int kLength = 300;
+  for (int episode = 0; episode < 20; ++episode) {
+    Rng reset_rng = Rng::stream(7, Purpose::kEnvReset, 0, episode);
+    Rng action_rng = Rng::stream(7, Purpose::kTask, 0, episode);
+    robot->reset(d.get(), reset_rng);
+    double episode_return = 0.0;
+    for (int t = 0; t < kLength; ++t) {
+      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+      const StepResult r = robot->step(d.get(), action, terms);
+      episode_return += r.reward;
+      if (r.terminated) break;
+    }
+    EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace mixme
