@@ -262,6 +262,26 @@ TEST_F(HalfCheetahTest, LegStrengthScalesTheFrontLegGears) {
   EXPECT_DOUBLE_EQ(weak->model()->opt.gravity[2], 2.0 * m_->opt.gravity[2]);
 }
 
+TEST_F(HalfCheetahTest, OffsetKeepsRandomEpisodeReturnsNonNegative) {
+  auto d = robot_->make_data();
+  const double offset = -300 * robot_->min_reward_per_step();
+  std::vector<double> action(6), terms(robot_->term_names().size());
+  for (std::uint64_t episode = 0; episode < 4; ++episode) {
+    Rng reset_rng = Rng::stream(77, Purpose::kEnvReset, 0, episode);
+    robot_->reset(d.get(), reset_rng);
+    Rng action_rng = Rng::stream(77, Purpose::kTask, 0, episode);
+    double episode_return = 0.0;
+    for (int t = 0; t < 300; ++t) {
+      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+      const StepResult result = robot_->step(d.get(), action.data(), terms.data());
+      ASSERT_FALSE(result.diverged);
+      episode_return += result.reward;
+      if (result.terminated) break;
+    }
+    EXPECT_GE(episode_return + offset, 0.0) << "episode " << episode;
+  }
+}
+
 // Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds stays well inside the
 // bound min_reward_per_step allows for.
 TEST_F(HalfCheetahTest, BackwardSpeedSearchStaysInsideTheOffsetBound) {
