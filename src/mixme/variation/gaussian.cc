@@ -9,20 +9,39 @@ namespace {
 
 constexpr std::size_t kPairs = kNormalBlock / 2;
 
+// pick ? a : b through bit masks (pick is 0 or 1), which the vectoriser accepts.
+inline float select(std::uint32_t pick, float a, float b) {
+  const std::uint32_t mask = 0u - pick;
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) |
+                              (std::bit_cast<std::uint32_t>(b) & ~mask));
+}
+
 // Natural log of u in (0, 1]: u = m 2^e with m in [sqrt(1/2), sqrt(2)), then
 // ln m = 2 atanh(t), t = (m - 1) / (m + 1), |t| < 0.172 (series to t^9, error < 1e-9).
 inline float fast_log(float u) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(u);
   std::int32_t e = static_cast<std::int32_t>(bits >> 23) - 127;
   float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);
-  const bool high = m > 1.41421356f;
-  m = high ? m * 0.5f : m;
-  e = high ? e + 1 : e;
+  const std::int32_t high = m > 1.41421356f;
+  m = select(static_cast<std::uint32_t>(high), m * 0.5f, m);
+  e += high;
   const float t = (m - 1.0f) / (m + 1.0f);
   const float t2 = t * t;
   const float series =
       1.0f + t2 * (1.0f / 3.0f + t2 * (1.0f / 5.0f + t2 * (1.0f / 7.0f + t2 * (1.0f / 9.0f))));
   return static_cast<float>(e) * 0.693147180f + 2.0f * t * series;
+}
+
+// sqrt(x) for normal x > 0 as x / sqrt(x), with 1 / sqrt(x) from the bit-level estimate
+// and three Newton steps (relative error a few ulp). Used instead of sqrtf, whose errno
+// path keeps GCC from vectorising the block loop.
+inline float sqrt_positive(float x) {
+  float y = std::bit_cast<float>(0x5f375a86u - (std::bit_cast<std::uint32_t>(x) >> 1));
+  const float half_x = 0.5f * x;
+  y = y * (1.5f - half_x * y * y);
+  y = y * (1.5f - half_x * y * y);
+  y = y * (1.5f - half_x * y * y);
+  return x * y;
 }
 
 // One block: pair k uses word w = bits[k]; the high 23 bits of w give the radius uniform,
@@ -32,12 +51,12 @@ void block(const std::uint64_t* bits, float* out) {
   for (std::size_t k = 0; k < kPairs; ++k) {
     const std::uint32_t hi = static_cast<std::uint32_t>(bits[k] >> 32);
     const std::uint32_t lo = static_cast<std::uint32_t>(bits[k]);
-    // u in [2^-24, 1 - 2^-24]: never 0, so the log is finite.
-    const float u = (static_cast<float>(hi >> 9) + 0.5f) * 0x1.0p-23f;
+    // u in [2^-24, 1 - 2^-24]: never 0 or 1, so r2 is finite and > 0.
+    const float u = (static_cast<float>(static_cast<std::int32_t>(hi >> 9)) + 0.5f) * 0x1.0p-23f;
     const float r2 = -2.0f * fast_log(u);
-    const float r = __builtin_sqrtf(r2);
+    const float r = sqrt_positive(r2);
     // Angle = quadrant * pi/2 + x with x uniform in (-pi/4, pi/4): uniform on the circle.
-    const float f = (static_cast<float>((lo >> 7) & 0x7fffffu) + 0.5f) * 0x1.0p-23f - 0.5f;
+    const float f = (static_cast<float>(static_cast<std::int32_t>((lo >> 7) & 0x7fffffu)) + 0.5f) * 0x1.0p-23f - 0.5f;
     const float x = f * 1.57079633f;
     const float x2 = x * x;
     const float s =
@@ -47,14 +66,15 @@ void block(const std::uint64_t* bits, float* out) {
         1.0f - x2 * (0.5f - x2 * (1.0f / 24.0f -
                                   x2 * (1.0f / 720.0f -
                                         x2 * (1.0f / 40320.0f - x2 * (1.0f / 3628800.0f)))));
+    // Rotate (c, s) by q quarter turns: q odd swaps, q in {1, 2} negates the cosine,
+    // q in {2, 3} negates the sine. Written branch-free (sign-bit xor) so it vectorises.
     const std::uint32_t q = lo >> 30;
-    const bool odd = (q & 1u) != 0;
-    const float a = odd ? s : c;
-    const float b = odd ? c : s;
-    const float cos_theta = (q == 1u || q == 2u) ? -a : a;
-    const float sin_theta = (q >= 2u) ? -b : b;
-    cos_out[k] = r * cos_theta;
-    sin_out[k] = r * sin_theta;
+    const float a = select(q & 1u, s, c);
+    const float b = select(q & 1u, c, s);
+    const std::uint32_t cos_sign = ((q ^ (q >> 1)) & 1u) << 31;
+    const std::uint32_t sin_sign = (q >> 1) << 31;
+    cos_out[k] = r * std::bit_cast<float>(std::bit_cast<std::uint32_t>(a) ^ cos_sign);
+    sin_out[k] = r * std::bit_cast<float>(std::bit_cast<std::uint32_t>(b) ^ sin_sign);
   }
   std::memcpy(out, cos_out, sizeof(cos_out));
   std::memcpy(out + kPairs, sin_out, sizeof(sin_out));
