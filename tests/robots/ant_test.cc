@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -304,6 +306,61 @@ TEST(Ant, OffsetKeepsRandomEpisodeReturnsNonNegative) {
     }
     EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
   }
+}
+
+TEST(Ant, ZeroLegStrengthDisablesTheDysfunctionLeg) {
+  RobotOptions weak;
+  weak.perturbation.leg_strength = 0.0;
+  const auto robot = make_ant(weak);
+  // Driving only the dysfunction leg then changes nothing: same bits as zero action.
+  std::vector<double> driven_qpos, idle_qpos;
+  for (bool drive : {true, false}) {
+    auto d = robot->make_data();
+    Rng rng = Rng::stream(12, Purpose::kEnvReset, 0, 0);
+    robot->reset(d.get(), rng);
+    double action[8] = {}, terms[4];
+    for (int t = 0; t < 30; ++t) {
+      for (int i = 0; i < 8; ++i) action[i] = drive && (i == 0 || i == 1) ? scripted_action(t, i) : 0.0;
+      robot->step(d.get(), action, terms);
+    }
+    (drive ? driven_qpos : idle_qpos).assign(d->qpos, d->qpos + robot->model()->nq);
+  }
+  EXPECT_EQ(driven_qpos, idle_qpos);
+  // The other actuators keep their strength.
+  EXPECT_GT(robot->model()->actuator_gear[6 * 2], 0.0);
+}
+
+// Long check (MIXME_LONG_TESTS=1): over 600 random-action episodes of up to 1000 steps (new
+// action every step, one constant action, or a new action every 10 steps), the average
+// forward speed never falls below -kBackwardSpeedBound, so the offset holds with margin.
+TEST(Ant, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
+  const char* long_tests = std::getenv("MIXME_LONG_TESTS");
+  if (long_tests == nullptr || std::string(long_tests) != "1") GTEST_SKIP() << "MIXME_LONG_TESTS=1";
+  const auto robot = make_ant({});
+  const double bound = -robot->min_reward_per_step() - (0.5 * 8 + 5e-4 * 78);
+  auto d = robot->make_data();
+  double action[8], terms[4];
+  double slowest = 0.0;
+  for (int episode = 0; episode < 600; ++episode) {
+    Rng reset_rng = Rng::stream(2, Purpose::kEnvReset, 0, episode);
+    Rng action_rng = Rng::stream(2, Purpose::kTask, 0, episode);
+    robot->reset(d.get(), reset_rng);
+    const double x0 = d->xpos[3];
+    const int mode = episode % 3;
+    for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+    int steps = 0;
+    while (steps < 1000) {
+      if (mode == 0 || (mode == 2 && steps % 10 == 0))
+        for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+      const StepResult r = robot->step(d.get(), action, terms);
+      ++steps;
+      ASSERT_FALSE(r.diverged);
+      if (r.terminated) break;
+    }
+    slowest = std::min(slowest, (d->xpos[3] - x0) / (steps * robot->dt()));
+  }
+  std::printf("ant: slowest average forward speed %.4f m/s (bound -%.2f)\n", slowest, bound);
+  EXPECT_GE(slowest, -bound);
 }
 
 }  // namespace
