@@ -158,7 +158,7 @@ TEST_F(HumanoidTest, FactorisationGivesMaMuJoCoSizes) {
   for (int i = 0; i < 17; ++i) EXPECT_EQ(all[i], i);  // every actuator driven exactly once
   for (const AgentView& agent : agents) {
     for (const ObsSource& s : agent.observation) {  // every source inside its mjData array
-      const int limit = s.field == ObsField::kQpos   ? m_->nq
+      const int limit = s.field == ObsField::kQpos     ? m_->nq
                         : s.field == ObsField::kCinert ? 10 * m_->nbody
                         : (s.field == ObsField::kCvel || s.field == ObsField::kCfrcExt)
                             ? 6 * m_->nbody

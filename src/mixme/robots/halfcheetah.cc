@@ -6,11 +6,11 @@ namespace mixme {
 namespace {
 
 // Gymnasium HalfCheetah-v5 constants.
-constexpr int kFrameSkip = 5;                 // timestep 0.01 -> dt 0.05
-constexpr double kForwardWeight = 1.0;        // forward_reward_weight
-constexpr double kControlWeight = 0.1;        // ctrl_cost_weight
-constexpr double kPositionNoise = 0.1;        // qpos += U(-0.1, 0.1)
-constexpr double kVelocityNoise = 0.1;        // qvel = 0.1 N(0, 1)
+constexpr int kFrameSkip = 5;           // timestep 0.01 -> dt 0.05
+constexpr double kForwardWeight = 1.0;  // forward_reward_weight
+constexpr double kControlWeight = 0.1;  // ctrl_cost_weight
+constexpr double kPositionNoise = 0.1;  // qpos += U(-0.1, 0.1)
+constexpr double kVelocityNoise = 0.1;  // qvel = 0.1 N(0, 1)
 // Largest average backward root speed (m/s) over an episode that min_reward_per_step allows
 // for: twice the fastest backward gait measured (4.9 m/s over 300 steps, a random search plus
 // (1+1)-ES over open-loop sinusoid controllers; docs/ROBOTS-robots-b.md), rounded up.

@@ -7,15 +7,15 @@ namespace mixme {
 namespace {
 
 // Gymnasium Humanoid-v5 constants.
-constexpr int kFrameSkip = 5;              // timestep 0.003 -> dt 0.015
-constexpr double kForwardWeight = 1.25;    // forward_reward_weight
-constexpr double kHealthyReward = 5.0;     // healthy_reward, paid only while healthy
-constexpr double kControlWeight = 0.1;     // ctrl_cost_weight
-constexpr double kContactWeight = 5e-7;    // contact_cost_weight
-constexpr double kContactCostMax = 10.0;   // contact_cost_range upper end
-constexpr double kHealthyZMin = 1.0;       // healthy_z_range, torso qpos[2]
+constexpr int kFrameSkip = 5;             // timestep 0.003 -> dt 0.015
+constexpr double kForwardWeight = 1.25;   // forward_reward_weight
+constexpr double kHealthyReward = 5.0;    // healthy_reward, paid only while healthy
+constexpr double kControlWeight = 0.1;    // ctrl_cost_weight
+constexpr double kContactWeight = 5e-7;   // contact_cost_weight
+constexpr double kContactCostMax = 10.0;  // contact_cost_range upper end
+constexpr double kHealthyZMin = 1.0;      // healthy_z_range, torso qpos[2]
 constexpr double kHealthyZMax = 2.0;
-constexpr double kResetNoise = 0.01;       // qpos, qvel += U(-0.01, 0.01)
+constexpr double kResetNoise = 0.01;  // qpos, qvel += U(-0.01, 0.01)
 // Largest average backward speed (m/s) of the centre of mass over an episode that
 // min_reward_per_step allows for: about twice the fastest backward centre-of-mass speed
 // measured in any single step (1.34 m/s; episode means reached 0.57 m/s before the fall ends
@@ -51,10 +51,10 @@ class Humanoid final : public Robot {
     for (int i = 0; i < m->nu; ++i) full_view_.actuators.push_back(i);
 
     // MaMuJoCo "9|8": upper body (abdomen, arms) | legs.
-    graph_.nodes = {"abdomen_y",      "abdomen_z",       "abdomen_x",      "right_hip_x",
-                    "right_hip_z",    "right_hip_y",     "right_knee",     "left_hip_x",
-                    "left_hip_z",     "left_hip_y",      "left_knee",      "right_shoulder1",
-                    "right_shoulder2", "right_elbow",    "left_shoulder1", "left_shoulder2",
+    graph_.nodes = {"abdomen_y",       "abdomen_z",   "abdomen_x",      "right_hip_x",
+                    "right_hip_z",     "right_hip_y", "right_knee",     "left_hip_x",
+                    "left_hip_z",      "left_hip_y",  "left_knee",      "right_shoulder1",
+                    "right_shoulder2", "right_elbow", "left_shoulder1", "left_shoulder2",
                     "left_elbow"};
     const std::vector<std::string> abdomen = {"abdomen_x", "abdomen_y", "abdomen_z"};
     const std::vector<std::string> right_hip = {"right_hip_x", "right_hip_y", "right_hip_z"};
