@@ -1,9 +1,12 @@
 #include "mixme/robots/robot.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <stdexcept>
+#include <utility>
 
 #include "mixme/core/error.h"
 #include "mixme/robots/feet_contact.h"
@@ -78,6 +81,7 @@ void Robot::load_model(const std::string& file, const RobotOptions& options) {
 }
 
 void Robot::set_feet(const std::vector<std::string>& bodies) {
+  if (!model_) throw std::logic_error("Robot::set_feet before load_model");
   foot_bodies_.clear();
   for (const std::string& name : bodies) {
     const int id = mj_name2id(model_.get(), mjOBJ_BODY, name.c_str());
@@ -88,15 +92,22 @@ void Robot::set_feet(const std::vector<std::string>& bodies) {
 }
 
 void Robot::set_leg(const std::vector<std::string>& actuators) {
-  leg_actuators_.clear();
+  if (!model_) throw std::logic_error("Robot::set_leg before load_model");
+  std::vector<int> ids;
   for (const std::string& name : actuators) {
     const int id = mj_name2id(model_.get(), mjOBJ_ACTUATOR, name.c_str());
     if (id < 0) {
       fail_unknown(name_ + " leg actuator", name,
                    names_of(model_.get(), mjOBJ_ACTUATOR, model_->nu));
     }
-    leg_actuators_.push_back(id);
+    if (std::find(ids.begin(), ids.end(), id) != ids.end()) {
+      throw InputError(name_ + " leg actuator '" + name + "' listed twice");
+    }
+    ids.push_back(id);
   }
+  // The gears are scaled in place, so a second call would scale them again.
+  if (!leg_actuators_.empty()) throw std::logic_error("Robot::set_leg called twice");
+  leg_actuators_ = std::move(ids);
   const double strength = options_.perturbation.leg_strength;
   for (int id : leg_actuators_) {
     for (int k = 0; k < 6; ++k) model_->actuator_gear[6 * id + k] *= strength;

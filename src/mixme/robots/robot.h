@@ -72,7 +72,8 @@ class Robot {
   // Loads models/<file> (see model_path.h), applies options.perturbation. Throws InputError
   // with MuJoCo's message if the model does not compile.
   void load_model(const std::string& file, const RobotOptions& options);
-  // Resolves foot body names and leg actuator names to ids; throws if one is missing.
+  // Resolves foot body names and leg actuator names to ids; throws if one is missing. Call
+  // after load_model; set_leg scales the leg's gears, so it is called once.
   void set_feet(const std::vector<std::string>& bodies);
   void set_leg(const std::vector<std::string>& actuators);
   // Runs frame_skip substeps of mj_step with ctrl = action, ORing the feet contacts seen after
