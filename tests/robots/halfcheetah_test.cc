@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "mixme/robots/factorisation.h"
@@ -279,6 +280,28 @@ TEST_F(HalfCheetahTest, OffsetKeepsRandomEpisodeReturnsNonNegative) {
       if (result.terminated) break;
     }
     EXPECT_GE(episode_return + offset, 0.0) << "episode " << episode;
+  }
+}
+
+// The generalisation study's extreme perturbations step without diverging.
+TEST_F(HalfCheetahTest, ExtremePerturbationsStayFinite) {
+  for (const auto& [gravity, leg] : {std::pair{0.25, 1.0}, {4.75, 1.0}, {1.0, 0.0}, {1.0, 4.5}}) {
+    RobotOptions options;
+    options.perturbation.gravity = gravity;
+    options.perturbation.leg_strength = leg;
+    const auto robot = make_halfcheetah(options);
+    auto d = robot->make_data();
+    Rng reset_rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
+    robot->reset(d.get(), reset_rng);
+    Rng action_rng = Rng::stream(3, Purpose::kTask, 0, 0);
+    std::vector<double> action(robot->num_actuators()), terms(robot->term_names().size());
+    for (int t = 0; t < 300; ++t) {
+      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
+      const StepResult result = robot->step(d.get(), action.data(), terms.data());
+      ASSERT_FALSE(result.diverged) << "gravity " << gravity << " leg " << leg << " step " << t;
+      ASSERT_TRUE(std::isfinite(result.reward));
+      if (result.terminated) break;
+    }
   }
 }
 
