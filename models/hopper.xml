@@ -41,12 +41,12 @@
       <body name="thigh" pos="0 0 -0.2">
         <joint name="thigh_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
         <!-- z 1.05 -> 0.6 -->
-        <geom name="thigh_geom" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05"/>
+        <geom name="thigh_geom" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05" friction="0.9"/>
         <!-- leg joint at z 0.6 -->
         <body name="leg" pos="0 0 -0.45">
           <joint name="leg_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
           <!-- z 0.6 -> 0.1 -->
-          <geom name="leg_geom" type="capsule" fromto="0 0 0 0 0 -0.5" size="0.04"/>
+          <geom name="leg_geom" type="capsule" fromto="0 0 0 0 0 -0.5" size="0.04" friction="0.9"/>
           <!-- foot joint at z 0.1 -->
           <body name="foot" pos="0 0 -0.5">
             <joint name="foot_joint" type="hinge" axis="0 -1 0" range="-45 45"/>

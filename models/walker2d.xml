@@ -42,11 +42,11 @@
       <!-- Right leg: hips at z 1.05, knee at 0.6, ankle at 0.1. -->
       <body name="thigh" pos="0 0 -0.2">
         <joint name="thigh_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
-        <geom name="thigh_geom" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05"
+        <geom name="thigh_geom" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05" friction="0.9"
               material="right"/>
         <body name="leg" pos="0 0 -0.45">
           <joint name="leg_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
-          <geom name="leg_geom" type="capsule" fromto="0 0 0 0 0 -0.5" size="0.04"
+          <geom name="leg_geom" type="capsule" fromto="0 0 0 0 0 -0.5" size="0.04" friction="0.9"
                 material="right"/>
           <body name="foot" pos="0 0 -0.5">
             <joint name="foot_joint" type="hinge" axis="0 -1 0" range="-45 45"/>
@@ -58,11 +58,11 @@
       <!-- Left leg: identical bodies, also a child of the torso. -->
       <body name="thigh_left" pos="0 0 -0.2">
         <joint name="thigh_left_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
-        <geom name="thigh_left_geom" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05"
+        <geom name="thigh_left_geom" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05" friction="0.9"
               material="left"/>
         <body name="leg_left" pos="0 0 -0.45">
           <joint name="leg_left_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
-          <geom name="leg_left_geom" type="capsule" fromto="0 0 0 0 0 -0.5" size="0.04"
+          <geom name="leg_left_geom" type="capsule" fromto="0 0 0 0 0 -0.5" size="0.04" friction="0.9"
                 material="left"/>
           <body name="foot_left" pos="0 0 -0.5">
             <joint name="foot_left_joint" type="hinge" axis="0 -1 0" range="-45 45"/>
