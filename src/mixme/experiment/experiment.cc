@@ -92,6 +92,10 @@ Experiment build_experiment(ExperimentConfig cfg) {
   exp.task = make_task(cfg);
   const TaskSpec& spec = exp.task->spec();
   resolve_archive_defaults(spec, &cfg);
+  if (!cfg.is_robot()) {  // record the benchmark's actual size in the resolved config
+    cfg.dimension = spec.layout.total();
+    cfg.agents = spec.layout.num_agents();
+  }
   auto archive = std::make_unique<Archive>(
       make_tessellation(archive_config(cfg), spec.descriptor_dim), spec.layout);
   exp.algorithm =

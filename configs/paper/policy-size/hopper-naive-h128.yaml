@@ -1,0 +1,16 @@
+# Mix-ME paper, policy-size study: Hopper, naive MA-ME, hidden 128x128, batch 1024;
+# sigma_iso/sigma_line/eta from the paper's appendix table for Hopper at hidden 128.
+env: hopper
+method: naive
+iterations: 1000
+batch_size: 1024
+episode_length: 300
+policy:
+  hidden: [128, 128]
+iso_sigma: 0.001
+line_sigma: 0.1
+eta: 64
+archive:
+  type: cvt
+  cells: 1024
+checkpoint_every: 50

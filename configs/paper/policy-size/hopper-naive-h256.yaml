@@ -1,0 +1,16 @@
+# Mix-ME paper, policy-size study: Hopper, naive MA-ME, hidden 256x256, batch 1024;
+# sigma_iso/sigma_line/eta from the paper's appendix table for Hopper at hidden 256.
+env: hopper
+method: naive
+iterations: 1000
+batch_size: 1024
+episode_length: 300
+policy:
+  hidden: [256, 256]
+iso_sigma: 0.001
+line_sigma: 0.1
+eta: 128
+archive:
+  type: cvt
+  cells: 1024
+checkpoint_every: 50

@@ -1,0 +1,22 @@
+// `mixme envs`: the table of robots (agents, observation and action sizes, feet, QD offset).
+
+#include <cstdio>
+#include <memory>
+
+#include "mixme/cli/commands.h"
+#include "mixme/robots/summary.h"
+
+namespace mixme::cli {
+
+void add_envs_command(CLI::App& app) {
+  auto episode_length = std::make_shared<int>(300);
+  CLI::App* cmd = app.add_subcommand("envs", "list the robots and their multi-agent partitions");
+  cmd->add_option("--episode-length", *episode_length,
+                  "episode length for the QD offset column (0 hides it)")
+      ->capture_default_str();
+  cmd->callback([episode_length] {
+    std::fputs(format_robot_table(robot_summaries(), *episode_length).c_str(), stdout);
+  });
+}
+
+}  // namespace mixme::cli

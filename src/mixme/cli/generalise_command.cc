@@ -1,0 +1,96 @@
+// `mixme generalise`: the paper's few-shot generalisation protocol on a trained run.
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mixme/cli/commands.h"
+#include "mixme/core/error.h"
+#include "mixme/experiment/reevaluate.h"
+#include "mixme/experiment/run_folder.h"
+
+namespace mixme::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct GeneraliseCommand {
+  std::string run;
+  std::string perturbation;
+  std::string multipliers;
+  int episodes = 100;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> threads;
+  std::string out;
+};
+
+std::vector<double> parse_multipliers(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError("--multipliers: '" + item + "' is not a number (e.g. 0.25,0.75,1.25)");
+    }
+  }
+  return values;
+}
+
+void run_generalise(const GeneraliseCommand& c) {
+  StoredRun run = load_run(c.run);
+  if (c.threads) run.config.threads = *c.threads;
+  const std::vector<double> multipliers =
+      c.multipliers.empty() ? default_multipliers(c.perturbation) : parse_multipliers(c.multipliers);
+  const std::uint64_t seed = c.seed.value_or(run.checkpoint.seed);
+  const std::string out =
+      c.out.empty() ? (fs::path(c.run) / ("generalise_" + c.perturbation + ".csv")).string() : c.out;
+  std::printf("%s: %s, method %s; %s x {%s}, %d episodes per elite\n", c.run.c_str(),
+              run.config.target().c_str(), run.config.method.c_str(), c.perturbation.c_str(),
+              c.multipliers.empty() ? "defaults" : c.multipliers.c_str(), c.episodes);
+  std::printf("%10s %18s %9s %14s %8s %8s\n", "multiplier", "max_median_fitness", "best_cell",
+              "mean_median", "elites", "diverged");
+  std::fflush(stdout);
+  const auto rows = generalise(run, c.perturbation, multipliers, c.episodes, seed,
+                               [](const GeneralisationRow& r) {
+                                 std::printf("%10.3f %18.4f %9lld %14.4f %8zu %8zu\n", r.multiplier,
+                                             r.max_median_fitness,
+                                             static_cast<long long>(r.best_cell), r.mean_median,
+                                             r.num_elites, r.diverged);
+                                 std::fflush(stdout);
+                               });
+  write_file_atomically(out, generalisation_csv(c.perturbation, rows));
+  std::printf("wrote %s\n", out.c_str());
+}
+
+}  // namespace
+
+void add_generalise_command(CLI::App& app) {
+  auto c = std::make_shared<GeneraliseCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "generalise",
+      "few-shot generalisation: every elite under scaled gravity or a weakened leg, median "
+      "fitness per elite, max over elites, per multiplier");
+  cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
+  cmd->add_option("--perturbation", c->perturbation, "gravity or leg")
+      ->required()
+      ->check(CLI::IsMember({"gravity", "leg"}));
+  cmd->add_option("--multipliers", c->multipliers,
+                  "comma-separated multipliers (default gravity 0.25,0.75,...,4.75; leg "
+                  "0.0,0.5,...,4.5)");
+  cmd->add_option("--episodes", c->episodes, "episodes per elite and multiplier")
+      ->capture_default_str();
+  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)");
+  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)");
+  cmd->add_option("--out", c->out, "CSV file (default: RUN/generalise_<perturbation>.csv)");
+  cmd->callback([c] { run_generalise(*c); });
+}
+
+}  // namespace mixme::cli

@@ -1,0 +1,186 @@
+// `mixme train`: a new run (one seed, or several in DIR/seed_<s>) or the resume of one.
+
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <filesystem>
+#include <memory>
+
+#include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
+#include "mixme/core/error.h"
+#include "mixme/experiment/stop_signal.h"
+#include "mixme/experiment/sweep.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/reevaluate.h"
+#include "mixme/experiment/train.h"
+#ifdef MIXME_WITH_MPI
+#include "mixme/rollout/mpi_evaluator.h"
+#include "mixme/rollout/mpi_session.h"
+#endif
+
+namespace mixme::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TrainCommand {
+  ConfigOptions config;
+  std::string out;
+  std::string resume;
+  std::string seeds;
+  bool quiet = false;
+};
+
+void print_summary(const RunSummary& s) {
+  std::printf("%s: iteration %llu, qd_score %.6g, coverage %.4f, max_fitness %.6g, elites %zu\n",
+              s.dir.c_str(), static_cast<unsigned long long>(s.iteration), s.stats.qd_score,
+              s.stats.coverage, s.stats.max_fitness, s.stats.num_elites);
+  std::fflush(stdout);
+}
+
+[[noreturn]] void exit_interrupted(const TrainResult& r) {
+  std::fprintf(stderr, "mixme: interrupted (signal %d) at iteration %llu; checkpoint written. "
+               "Continue with: mixme train --resume %s\n",
+               r.signal, static_cast<unsigned long long>(r.iteration), r.dir.c_str());
+  throw CLI::RuntimeError(exit_code_for_signal(r.signal));
+}
+
+void finish(const TrainResult& r) {
+  if (r.status == RunStatus::kInterrupted) exit_interrupted(r);
+  print_summary(summarise_run(r.dir));
+}
+
+// A folder of seed_<s> runs (from --seeds) rather than a run itself.
+std::vector<std::string> seed_folders(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / "checkpoint.h5", ec)) return out;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.is_directory() && entry.path().filename().string().rfind("seed_", 0) == 0 &&
+        fs::exists(entry.path() / "checkpoint.h5")) {
+      out.push_back(entry.path().string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Runs one training run; under mpirun with several ranks, rank 0 runs it with an
+// MpiEvaluator while the other ranks serve evaluations with the same task (and write nothing).
+// cfg_for_workers gives the config the workers build their task from.
+TrainResult run_maybe_distributed(const std::function<TrainResult(const TrainOptions&)>& train,
+                                  const std::function<ExperimentConfig()>& cfg_for_workers,
+                                  TrainOptions options) {
+#ifdef MIXME_WITH_MPI
+  if (MpiSession::launched_by_mpi()) {
+    MpiSession session;
+    if (session.size() > 1) {
+      if (session.rank() != 0) {
+        install_stop_handlers();  // a forwarded signal is rank 0's to act on
+        std::unique_ptr<Task> task = make_task(cfg_for_workers());
+        mpi_worker_loop(task->evaluator());
+        TrainResult none;
+        none.status = RunStatus::kFinished;
+        return none;
+      }
+      std::unique_ptr<MpiEvaluator> mpi;
+      options.evaluator_for = [&mpi](Task& task) -> Evaluator* {
+        mpi = std::make_unique<MpiEvaluator>(task.evaluator());
+        return mpi.get();
+      };
+      try {
+        TrainResult r = train(options);
+        if (mpi) mpi->stop();
+        return r;
+      } catch (const std::exception& e) {
+        // The workers wait for batches: end the whole job rather than leave them hanging.
+        mpi_abort_job(e.what());
+      }
+    }
+  }
+#else
+  (void)cfg_for_workers;
+#endif
+  return train(options);
+}
+
+bool is_mpi_worker() {
+#ifdef MIXME_WITH_MPI
+  if (!MpiSession::launched_by_mpi()) return false;
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "SLURM_PROCID"}) {
+    if (const char* v = std::getenv(var)) return std::string(v) != "0";
+  }
+#endif
+  return false;
+}
+
+// True under a launcher that started more than one rank.
+bool under_mpi() {
+#ifdef MIXME_WITH_MPI
+  if (!MpiSession::launched_by_mpi()) return false;
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_NTASKS"}) {
+    if (const char* v = std::getenv(var)) return std::atoi(v) > 1;
+  }
+#endif
+  return false;
+}
+
+void run_train(const TrainCommand& c) {
+  TrainOptions options;
+  options.quiet = c.quiet || is_mpi_worker();
+  if (!c.resume.empty()) {
+    if (has_config_input(c.config) || !c.out.empty() || !c.seeds.empty()) {
+      throw InputError("--resume continues a run with its own config: only --set iterations=N "
+                       "and --quiet may accompany it");
+    }
+    install_stop_handlers();
+    const auto seeds = seed_folders(c.resume);
+    if (seeds.empty()) {
+      const TrainResult r = run_maybe_distributed(
+          [&](const TrainOptions& o) { return resume_run(c.resume, c.config.sets, o); },
+          [&] { return load_run(c.resume).config; }, options);
+      if (!is_mpi_worker()) finish(r);
+      return;
+    }
+    if (under_mpi()) throw InputError("--resume of several seeds: run one mpirun job per seed_<s>");
+    for (const auto& dir : seeds) finish(resume_run(dir, c.config.sets, options));
+    return;
+  }
+  if (c.out.empty()) throw InputError("--out DIR is required (or --resume DIR)");
+  if (!c.seeds.empty() && c.config.seed) {
+    throw InputError("give either --seed S (one run in --out) or --seeds (runs in --out/seed_<s>)");
+  }
+  const ExperimentConfig cfg = build_config(c.config);
+  install_stop_handlers();
+  if (c.seeds.empty()) {
+    const TrainResult r = run_maybe_distributed(
+        [&](const TrainOptions& o) { return train_new_run(cfg, c.out, o); }, [&] { return cfg; },
+        options);
+    if (!is_mpi_worker()) finish(r);
+    return;
+  }
+  if (under_mpi()) throw InputError("--seeds under mpirun: run one mpirun job per seed");
+  TrainResult interrupted;
+  run_seeds(cfg, parse_seeds(c.seeds), c.out, options, print_summary, &interrupted);
+  if (interrupted.status == RunStatus::kInterrupted) exit_interrupted(interrupted);
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto c = std::make_shared<TrainCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "train", "run MAP-Elites (single, naive or mixme) on a robot or a benchmark task");
+  add_config_options(cmd, &c->config, true);
+  cmd->add_option("--out", c->out, "run folder to create (must not exist or be empty)");
+  cmd->add_option("--seeds", c->seeds,
+                  "several seeds: a count (3 = seeds 1,2,3) or a list (4,7,9); runs go to "
+                  "--out/seed_<s>");
+  cmd->add_option("--resume", c->resume,
+                  "continue the run in this folder (or every --out/seed_<s> in it) exactly");
+  cmd->add_flag("--quiet", c->quiet, "no progress lines on stderr (log.txt still has them)");
+  cmd->callback([c] { run_train(*c); });
+}
+
+}  // namespace mixme::cli

@@ -1,0 +1,217 @@
+#include "mixme/experiment/reevaluate.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/run_folder.h"
+#include "mixme/rollout/robot_task.h"
+
+namespace mixme {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, ptr);
+}
+
+}  // namespace
+
+StoredRun load_run(const std::string& dir) {
+  RunFolder folder = RunFolder::open_existing(dir);
+  StoredRun run;
+  run.dir = dir;
+  run.checkpoint = read_checkpoint(folder.checkpoint_path());
+  run.config = config_from_yaml(run.checkpoint.config_yaml, "checkpoint config of " + dir);
+  return run;
+}
+
+std::vector<CellIndex> stored_elites(const Checkpoint& ckpt) {
+  std::vector<CellIndex> cells;
+  for (std::size_t c = 0; c < ckpt.num_cells; ++c) {
+    if (ckpt.filled[c]) cells.push_back(static_cast<CellIndex>(c));
+  }
+  return cells;
+}
+
+CellIndex best_stored_elite(const Checkpoint& ckpt) {
+  CellIndex best = -1;
+  for (CellIndex c : stored_elites(ckpt)) {
+    if (best < 0 || ckpt.fitness[c] > ckpt.fitness[best]) best = c;
+  }
+  return best;
+}
+
+TeamBatch stored_teams(const Checkpoint& ckpt, const std::vector<CellIndex>& cells) {
+  TeamLayout layout(ckpt.agent_sizes);
+  TeamBatch teams(layout, cells.size());
+  for (std::size_t b = 0; b < cells.size(); ++b) {
+    const CellIndex c = cells[b];
+    if (c < 0 || static_cast<std::size_t>(c) >= ckpt.num_cells || !ckpt.filled[c]) {
+      throw InputError("cell " + std::to_string(c) + " holds no elite (the archive has " +
+                       std::to_string(ckpt.num_cells) + " cells, " +
+                       std::to_string(stored_elites(ckpt).size()) + " filled)");
+    }
+    for (std::size_t i = 0; i < layout.num_agents(); ++i) {
+      const std::size_t n = layout.agent_size(i);
+      std::copy(ckpt.agents[i].begin() + c * n, ckpt.agents[i].begin() + (c + 1) * n,
+                teams.agent(b, i));
+    }
+  }
+  return teams;
+}
+
+SampleStats sample_stats(std::vector<double> values) {
+  SampleStats s;
+  if (values.empty()) return s;
+  for (double& v : values) {
+    if (std::isnan(v)) v = -std::numeric_limits<double>::infinity();
+  }
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  s.min = values.front();
+  s.max = values.back();
+  s.median = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  double sum = 0;
+  for (double v : values) sum += v;
+  s.mean = sum / static_cast<double>(n);
+  double sq = 0;
+  for (double v : values) sq += (v - s.mean) * (v - s.mean);
+  s.std = std::isfinite(s.mean) ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  return s;
+}
+
+std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
+                                             const std::vector<CellIndex>& cells, int episodes,
+                                             std::uint64_t seed,
+                                             const Perturbation& perturbation) {
+  if (episodes < 1) throw InputError("--episodes must be at least 1");
+  const Checkpoint& ckpt = run.checkpoint;
+  const TeamBatch teams = stored_teams(ckpt, cells);
+  const std::size_t dim = ckpt.descriptor_dim;
+  std::vector<EliteEvaluation> out(cells.size());
+  for (std::size_t t = 0; t < cells.size(); ++t) {
+    out[t].cell = cells[t];
+    out[t].archived_fitness = ckpt.fitness[cells[t]];
+    out[t].archived_descriptor.assign(ckpt.descriptors.begin() + cells[t] * dim,
+                                      ckpt.descriptors.begin() + (cells[t] + 1) * dim);
+    out[t].episodes = static_cast<std::size_t>(episodes);
+  }
+  if (cells.empty()) return out;
+
+  std::unique_ptr<Task> task = make_task(run.config, perturbation);
+  if (!(task->spec().layout == teams.layout())) {
+    throw InputError("run " + run.dir + ": the stored teams do not fit " + run.config.target() +
+                     " as this build defines it (agent parameter counts differ)");
+  }
+  if (auto* robot = dynamic_cast<RobotTask*>(task.get())) {
+    const std::vector<std::uint64_t> ids(cells.begin(), cells.end());
+    const EpisodeResults r = robot->evaluate_episodes(teams, ids, seed, episodes);
+    for (std::size_t t = 0; t < cells.size(); ++t) {
+      std::vector<double> f(episodes);
+      out[t].mean_descriptor.assign(dim, 0.0);
+      for (int e = 0; e < episodes; ++e) {
+        f[e] = r.episode_fitness(t, e);
+        if (!std::isfinite(f[e])) ++out[t].diverged;
+        const double* d = r.episode_descriptor(t, e);
+        for (std::size_t k = 0; k < dim; ++k) out[t].mean_descriptor[k] += d[k] / episodes;
+      }
+      out[t].fitness = sample_stats(f);
+    }
+  } else {
+    Evaluations evals;
+    task->evaluator().evaluate(teams, EvaluationKey{seed, 0, 0}, &evals);
+    for (std::size_t t = 0; t < cells.size(); ++t) {
+      out[t].fitness = sample_stats(std::vector<double>(episodes, evals.fitness[t]));
+      out[t].diverged = std::isfinite(evals.fitness[t]) ? 0 : episodes;
+      out[t].mean_descriptor.assign(evals.descriptor(t), evals.descriptor(t) + dim);
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> perturbation_names() { return {"gravity", "leg"}; }
+
+std::vector<double> default_multipliers(const std::string& perturbation) {
+  std::vector<double> m;
+  if (perturbation == "gravity") {
+    for (int i = 0; i < 10; ++i) m.push_back(0.25 + 0.5 * i);
+  } else if (perturbation == "leg") {
+    for (int i = 0; i < 10; ++i) m.push_back(0.5 * i);
+  } else {
+    fail_unknown("perturbation", perturbation, perturbation_names());
+  }
+  return m;
+}
+
+Perturbation make_perturbation(const std::string& perturbation, double multiplier) {
+  if (!std::isfinite(multiplier) || multiplier < 0) {
+    throw InputError("--multipliers: " + num(multiplier) + " is not a finite value >= 0");
+  }
+  Perturbation p;
+  if (perturbation == "gravity") {
+    p.gravity = multiplier;
+  } else if (perturbation == "leg") {
+    p.leg_strength = multiplier;
+  } else {
+    fail_unknown("perturbation", perturbation, perturbation_names());
+  }
+  return p;
+}
+
+std::vector<GeneralisationRow> generalise(
+    const StoredRun& run, const std::string& perturbation, const std::vector<double>& multipliers,
+    int episodes, std::uint64_t seed, const std::function<void(const GeneralisationRow&)>& on_row) {
+  if (!run.config.is_robot()) {
+    throw InputError("generalise needs a robot run; " + run.dir + " trained " +
+                     run.config.target());
+  }
+  if (multipliers.empty()) throw InputError("--multipliers is empty");
+  for (double m : multipliers) make_perturbation(perturbation, m);  // validate all first
+  const std::vector<CellIndex> cells = stored_elites(run.checkpoint);
+  if (cells.empty()) throw InputError("run " + run.dir + " has no elites to generalise");
+  std::vector<GeneralisationRow> rows;
+  for (double m : multipliers) {
+    const auto evals = evaluate_elites(run, cells, episodes, seed, make_perturbation(perturbation, m));
+    GeneralisationRow row;
+    row.multiplier = m;
+    row.num_elites = evals.size();
+    row.episodes = static_cast<std::size_t>(episodes);
+    std::vector<double> medians;
+    for (const auto& e : evals) {
+      medians.push_back(e.fitness.median);
+      row.diverged += e.diverged;
+      if (row.best_cell < 0 || e.fitness.median > row.max_median_fitness) {
+        row.best_cell = e.cell;
+        row.max_median_fitness = e.fitness.median;
+        row.best_archived_fitness = e.archived_fitness;
+      }
+    }
+    const SampleStats s = sample_stats(medians);
+    row.mean_median = s.mean;
+    row.median_median = s.median;
+    rows.push_back(row);
+    if (on_row) on_row(row);
+  }
+  return rows;
+}
+
+std::string generalisation_csv(const std::string& perturbation,
+                               const std::vector<GeneralisationRow>& rows) {
+  std::string csv =
+      "perturbation,multiplier,max_median_fitness,best_cell,best_archived_fitness,mean_median,"
+      "median_median,num_elites,episodes,diverged\n";
+  for (const auto& r : rows) {
+    csv += perturbation + "," + num(r.multiplier) + "," + num(r.max_median_fitness) + "," +
+           std::to_string(r.best_cell) + "," + num(r.best_archived_fitness) + "," +
+           num(r.mean_median) + "," + num(r.median_median) + "," + std::to_string(r.num_elites) +
+           "," + std::to_string(r.episodes) + "," + std::to_string(r.diverged) + "\n";
+  }
+  return csv;
+}
+
+}  // namespace mixme

@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# End-to-end checks of the mixme command: e2e.sh <mixme binary> <source dir> <scratch dir> <case>.
+set -uo pipefail
+MIXME="$1"; SRC="$2"; WORK="$3/$4"; CASE="$4"
+rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
+
+fail() { echo "FAIL ($CASE): $*" >&2; exit 1; }
+# expect_exit CODE cmd...: runs cmd, stdout -> out.txt, stderr -> err.txt, checks its exit code.
+expect_exit() {
+  local want="$1"; shift
+  "$@" >out.txt 2>err.txt; local got=$?
+  [ "$got" = "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
+}
+lines() { wc -l <"$1" | tr -d ' '; }
+
+case "$CASE" in
+  train_sphere)
+    expect_exit 0 "$MIXME" train --task sphere --set iterations=6 --set batch_size=32 \
+      --set checkpoint_every=2 --seed 1 --out run --quiet
+    header="$(grep -m1 '^iteration,evaluations' "$SRC/docs/FORMATS.md")"
+    [ "$(head -1 run/metrics.csv)" = "$header" ] || fail "metrics.csv header differs from docs/FORMATS.md"
+    [ "$(lines run/metrics.csv)" = 8 ] || fail "expected header + 7 rows (iterations 0..6)"
+    [ "$(cat run/status)" = finished ] || fail "status is not finished"
+    for f in config.yaml checkpoint.h5 log.txt; do [ -s "run/$f" ] || fail "run/$f missing"; done
+    grep -q '^task: sphere' run/config.yaml || fail "config.yaml lacks the task"
+    grep -q 'qd_score' out.txt || fail "no summary printed"
+    ;;
+  paper_example)
+    # The README's example, verbatim apart from the folder.
+    expect_exit 0 "$MIXME" train --task sphere --set iterations=10000 --set batch_size=555 \
+      --set mix.isoline=1 --set mix.mutation=0 --set iso_sigma=0.1 --set line_sigma=0.2 \
+      --seed 1 --out runs/sphere --quiet
+    [ "$(lines runs/sphere/metrics.csv)" = 10002 ] || fail "expected 10001 rows"
+    tail -1 runs/sphere/metrics.csv | grep -q '^10000,5550555,0,' || fail "last row: $(tail -1 runs/sphere/metrics.csv)"
+    ;;
+  no_clobber)
+    mkdir run && echo precious >run/notes.txt
+    expect_exit 2 "$MIXME" train --task sphere --set iterations=2 --out run --quiet
+    grep -q 'mixme: error: .*--resume' err.txt || fail "message does not point to --resume: $(cat err.txt)"
+    [ "$(cat run/notes.txt)" = precious ] || fail "notes.txt changed"
+    [ "$(ls run)" = notes.txt ] || fail "files were added to the folder"
+    ;;
+  unknown_env)
+    expect_exit 2 "$MIXME" train --env spider --out run
+    for r in ant halfcheetah hopper walker2d humanoid; do
+      grep -q "$r" err.txt || fail "error does not list $r: $(cat err.txt)"
+    done
+    [ ! -e run ] || fail "a run folder was created for a bad config"
+    expect_exit 2 "$MIXME" train --task sphere --set batchsize=3 --out run
+    grep -q "unknown config key 'batchsize'.*batch_size" err.txt || fail "unknown key: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --task sphere --method greedy --out run
+    grep -q "single, naive, mixme" err.txt || fail "unknown method: $(cat err.txt)"
+    ;;
+  envs)
+    expect_exit 0 "$MIXME" envs
+    for r in ant halfcheetah hopper walker2d humanoid; do
+      grep -q "$r" out.txt || fail "envs does not show $r"
+    done
+    ;;
+  resume)
+    expect_exit 0 "$MIXME" train --task rastrigin --set iterations=3 --set batch_size=16 --out run --quiet
+    expect_exit 2 "$MIXME" train --resume run --set batch_size=4
+    grep -q "batch_size" err.txt || fail "resume error does not name the key"
+    expect_exit 0 "$MIXME" train --resume run --set iterations=6 --quiet
+    [ "$(lines run/metrics.csv)" = 8 ] || fail "expected header + 7 rows after resume"
+    grep -q '^iterations: 6' run/config.yaml || fail "config.yaml not updated to 6 iterations"
+    # A truncated checkpoint: a clear error, nothing changed.
+    cp run/metrics.csv before.csv
+    truncate -s 100 run/checkpoint.h5
+    expect_exit 2 "$MIXME" train --resume run --set iterations=9
+    grep -q "checkpoint" err.txt || fail "truncated checkpoint: $(cat err.txt)"
+    cmp -s before.csv run/metrics.csv || fail "metrics.csv changed"
+    ;;
+  interrupt)
+    "$MIXME" train --task sphere --set iterations=1000000 --set batch_size=64 --out run \
+      --quiet >out.txt 2>err.txt &
+    pid=$!
+    for _ in $(seq 200); do
+      [ -f run/metrics.csv ] && [ "$(lines run/metrics.csv)" -ge 3 ] && break
+      sleep 0.05
+    done
+    kill -INT "$pid"; wait "$pid"; code=$?
+    [ "$code" = 130 ] || fail "SIGINT exit code $code, expected 130"
+    [ "$(cat run/status)" = interrupted ] || fail "status: $(cat run/status)"
+    grep -q -- "--resume" err.txt || fail "no resume hint"
+    expect_exit 0 "$MIXME" train --resume run --set iterations=3 --quiet
+    ;;
+  eval)
+    expect_exit 0 "$MIXME" train --task arm --set iterations=3 --set batch_size=32 --out run --quiet
+    expect_exit 0 "$MIXME" eval --run run --best --episodes 3 --csv best.csv
+    grep -q 'median' out.txt || fail "eval prints no statistics"
+    [ "$(lines best.csv)" = 2 ] || fail "eval csv rows"
+    expect_exit 2 "$MIXME" eval --run nowhere
+    ;;
+  robot)
+    expect_exit 0 "$MIXME" train --env hopper --method mixme --set iterations=2 --set batch_size=8 \
+      --set episode_length=20 --set policy.hidden=8 --set archive.cells=16 \
+      --set archive.cvt_samples=400 --set threads=2 --out run --quiet
+    expect_exit 0 "$MIXME" eval --run run --all --episodes 2
+    expect_exit 0 "$MIXME" generalise --run run --perturbation gravity --multipliers 0.5,1 \
+      --episodes 2 --out gen.csv
+    [ "$(lines gen.csv)" = 3 ] || fail "generalise csv: $(cat gen.csv)"
+    head -1 gen.csv | grep -q '^perturbation,multiplier,max_median_fitness,best_cell' || fail "header"
+    expect_exit 0 "$MIXME" generalise --run run --perturbation leg --multipliers 0 --episodes 1
+    [ -s run/generalise_leg.csv ] || fail "default generalise output missing"
+    ;;
+  sweep)
+    expect_exit 0 "$MIXME" sweep --task sphere --set iterations=2 --set batch_size=16 \
+      --grid iso_sigma=0.01,0.1 --grid eta=8,128 --seeds 2 --out sw
+    [ "$(lines sw/sweep.csv)" = 5 ] || fail "sweep.csv: $(cat sw/sweep.csv)"
+    head -1 sw/sweep.csv | grep -q '^rank,iso_sigma,eta,mean_qd_score' || fail "sweep header"
+    [ -f sw/iso_sigma_0.1-eta_128/seed_2/checkpoint.h5 ] || fail "run folder layout"
+    # Running it again reuses the finished runs.
+    expect_exit 0 "$MIXME" sweep --task sphere --set iterations=2 --set batch_size=16 \
+      --grid iso_sigma=0.01,0.1 --grid eta=8,128 --seeds 2 --out sw
+    ;;
+  seeds)
+    expect_exit 0 "$MIXME" train --task sphere --set iterations=2 --set batch_size=16 --seeds 1,5 \
+      --out multi --quiet
+    [ -f multi/seed_1/metrics.csv ] && [ -f multi/seed_5/metrics.csv ] || fail "seed folders"
+    grep -q '^seed: 5' multi/seed_5/config.yaml || fail "seed not applied"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok $CASE"

@@ -1,0 +1,10 @@
+# End-to-end runs of the mixme command (tests/cli/e2e.sh <case>), label "cli".
+set(_mixme_e2e_cases train_sphere paper_example no_clobber unknown_env envs resume interrupt
+    eval robot sweep seeds)
+foreach(_case ${_mixme_e2e_cases})
+  add_test(NAME cli.${_case}
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/e2e.sh $<TARGET_FILE:mixme_cli>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli_e2e ${_case})
+  set_tests_properties(cli.${_case} PROPERTIES LABELS cli TIMEOUT 120
+                       ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+endforeach()
