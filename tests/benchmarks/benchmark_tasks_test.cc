@@ -9,6 +9,7 @@
 
 #include "mixme/benchmarks/functions.h"
 #include "mixme/core/error.h"
+#include "mixme/core/rng.h"
 
 namespace mixme {
 namespace {
@@ -60,6 +61,20 @@ TEST(LinearProjection, DescriptorFoldsGenesOutsideTheDomain) {
   EXPECT_DOUBLE_EQ(fold_gene(5.12), 5.12);
   EXPECT_DOUBLE_EQ(fold_gene(-5.12), -5.12);
   EXPECT_NEAR(fold_gene(5.13), 5.12 / 5.13, 1e-15);
+}
+
+TEST(LinearProjection, FusedSphereAgreesWithTheReferenceFunctions) {
+  Rng rng(4);
+  for (std::size_t n : {2u, 7u, 16u, 100u, 333u}) {
+    std::vector<Gene> x(n);
+    for (auto& g : x) g = static_cast<Gene>(rng.uniform(-12.0, 12.0));  // some folded
+    double fused[2], reference[2];
+    const double f = sphere_objective_and_projection(x.data(), n, fused);
+    linear_projection(x.data(), n, reference);
+    EXPECT_NEAR(f, normalised_objective(sphere_cost(x.data(), n), sphere_worst_cost(n)), 1e-10);
+    EXPECT_NEAR(fused[0], reference[0], 1e-10);
+    EXPECT_NEAR(fused[1], reference[1], 1e-10);
+  }
 }
 
 TEST(LinearProjection, DefaultArchiveBoundsAreHalfDimensionTimes512) {

@@ -60,3 +60,20 @@ TEST(FillStandardNormal, DistinctStreamsDiffer) {
 
 }  // namespace
 }  // namespace mixme
+
+namespace mixme {
+namespace {
+
+TEST(FillStandardNormal, DispatchedCopyMatchesBaselineBitForBit) {
+  for (std::size_t n : {1u, 15u, 16u, 17u, 100u, 1000u}) {
+    Rng a = Rng::stream(5, Purpose::kIsoline, n, 1);
+    Rng b = Rng::stream(5, Purpose::kIsoline, n, 1);
+    std::vector<float> x(n), y(n);
+    fill_standard_normal(a, x.data(), n);
+    detail::fill_standard_normal_baseline(b, y.data(), n);
+    EXPECT_EQ(std::memcmp(x.data(), y.data(), n * sizeof(float)), 0) << n;
+  }
+}
+
+}  // namespace
+}  // namespace mixme

@@ -59,9 +59,73 @@ double linear_projection_bound(std::size_t n) {
   return kProjectionBound * static_cast<double>(n - n / 2);
 }
 
+namespace {
+
+constexpr std::size_t kLanes = 8;
+
+// Adds sum (x - 2.048)^2 and the sum of folded genes over [begin, end) to lane accumulators.
+// Lane k sees genes begin + k, begin + k + 8, ...: the same operations in the same order
+// whatever the vector width, so the SSE2 and AVX2 copies give the same bits.
+inline __attribute__((always_inline)) void sphere_lanes(const Gene* x, std::size_t begin,
+                                                        std::size_t end, double* cost,
+                                                        double* fold) {
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes) {
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      const double v = x[i + k];
+      const double y = v - kOptimumShift;
+      cost[k] += y * y;
+      const double inverse = kProjectionBound / v;  // always computed: no branch to vectorise
+      fold[k] += (v >= -kProjectionBound && v <= kProjectionBound) ? v : inverse;
+    }
+  }
+  for (std::size_t k = 0; i < end; ++i, ++k) {
+    const double v = x[i];
+    const double y = v - kOptimumShift;
+    cost[k] += y * y;
+    fold[k] += fold_gene(v);
+  }
+}
+
+inline double lane_sum(const double* acc) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < kLanes; ++k) s += acc[k];
+  return s;
+}
+
+inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::size_t n,
+                                                          double* descriptor) {
+  double cost[kLanes] = {}, first[kLanes] = {}, second[kLanes] = {};
+  sphere_lanes(x, 0, n / 2, cost, first);
+  sphere_lanes(x, n / 2, n, cost, second);
+  descriptor[0] = lane_sum(first);
+  descriptor[1] = lane_sum(second);
+  return normalised_objective(lane_sum(cost), sphere_worst_cost(n));
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// AVX2 without FMA: bit-identical to the baseline copy (see above).
+__attribute__((target("avx2,no-fma"))) double sphere_fused_avx2(const Gene* x, std::size_t n,
+                                                                double* descriptor) {
+  return sphere_fused(x, n, descriptor);
+}
+
+bool cpu_has_avx2() {
+  static const bool avx2 = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return avx2;
+}
+#endif
+
+}  // namespace
+
 double sphere_objective_and_projection(const Gene* x, std::size_t n, double* descriptor) {
-  linear_projection(x, n, descriptor);
-  return normalised_objective(sphere_cost(x, n), sphere_worst_cost(n));
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (cpu_has_avx2()) return sphere_fused_avx2(x, n, descriptor);
+#endif
+  return sphere_fused(x, n, descriptor);
 }
 
 double arm_fitness(const Gene* angles, std::size_t n) {

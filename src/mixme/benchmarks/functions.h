@@ -35,7 +35,8 @@ void linear_projection(const Gene* x, std::size_t n, double* descriptor);
 double linear_projection_bound(std::size_t n);
 
 // Sphere objective and descriptor in one pass over the genes (the hot loop of the sphere
-// benchmark); same values as the functions above.
+// benchmark). Sums in eight interleaved lanes, so values agree with the functions above to
+// rounding (~1e-12 relative), not bit for bit; results are the same bits on every CPU.
 double sphere_objective_and_projection(const Gene* x, std::size_t n, double* descriptor);
 
 // Planar arm (Cully et al. 2015, Vassiliades et al. 2018, pyribs' arm_repertoire): gene j is

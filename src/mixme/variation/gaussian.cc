@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "mixme/variation/cpu_dispatch.h"
+
 namespace mixme {
 namespace {
 
@@ -46,7 +48,7 @@ inline float sqrt_positive(float x) {
 
 // One block: pair k uses word w = bits[k]; the high 23 bits of w give the radius uniform,
 // the low word the angle (2 bits of quadrant, 23 bits of position inside the quadrant).
-void block(const std::uint64_t* bits, float* out) {
+inline __attribute__((always_inline)) void block(const std::uint64_t* bits, float* out) {
   float cos_out[kPairs], sin_out[kPairs];
   for (std::size_t k = 0; k < kPairs; ++k) {
     const std::uint32_t hi = static_cast<std::uint32_t>(bits[k] >> 32);
@@ -80,9 +82,8 @@ void block(const std::uint64_t* bits, float* out) {
   std::memcpy(out + kPairs, sin_out, sizeof(sin_out));
 }
 
-}  // namespace
-
-void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
+// The fill loop, instantiated once per target (see cpu_dispatch.h).
+inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_t n) {
   std::uint64_t bits[kPairs];
   std::size_t done = 0;
   while (done < n) {
@@ -96,6 +97,22 @@ void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
       std::memcpy(out + done, tail, (n - done) * sizeof(float));
       done = n;
     }
+  }
+}
+
+MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+
+}  // namespace
+
+namespace detail {
+void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+}  // namespace detail
+
+void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
+  if (use_avx2()) {
+    fill_avx2(rng, out, n);
+  } else {
+    fill(rng, out, n);
   }
 }
 

@@ -13,7 +13,13 @@ namespace mixme {
 // sin/cos, relative error < 1e-6), no libm calls, vectorised by the compiler. Draws come in
 // blocks of kNormalBlock from kNormalBlock / 2 calls of rng.next(); a partial last block
 // still consumes a whole block. Tails are cut at |z| < 5.8 (uniforms have 24 bits).
-inline constexpr std::size_t kNormalBlock = 32;
+inline constexpr std::size_t kNormalBlock = 16;
+// Runs the AVX2 copy where the CPU has it; the result is the same bits either way.
 void fill_standard_normal(Rng& rng, float* out, std::size_t n);
+
+namespace detail {
+// The baseline-ISA copy, for the test that both copies agree bit for bit.
+void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n);
+}  // namespace detail
 
 }  // namespace mixme

@@ -9,9 +9,10 @@
 namespace mixme {
 
 // child = x1 + iso_sigma N(0, I) + line_sigma N(0, 1) (x2 - x1), one line scalar per child.
-// x1, x2 and child have the same length; child may alias x1 or x2 only if it equals it
-// element for element (it is written in one pass). Draws: the line scalar (Rng::normal)
-// first, then the isotropic noise (fill_standard_normal, in blocks). Nothing is clipped.
+// x1, x2 and child have the same length and must not overlap. Draws: fill_standard_normal,
+// in chunks; the first value is the line scalar, the rest the isotropic noise in gene order.
+// Computed in float, without FMA, so the result is the same bits on every CPU (see
+// cpu_dispatch.h). Nothing is clipped.
 void isoline(std::span<const Gene> x1, std::span<const Gene> x2, std::span<Gene> child,
              double iso_sigma, double line_sigma, Rng& rng);
 
