@@ -1,0 +1,111 @@
+// mixme bench: rollout throughput per robot against the physics limit measured in the same
+// run (rollout/throughput.h), or with --mpi (under mpirun) the MPI evaluator's throughput.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mixme/cli/commands.h"
+#include "mixme/core/error.h"
+#include "mixme/robots/registry.h"
+#include "mixme/rollout/throughput.h"
+#ifdef MIXME_WITH_MPI
+#include "mixme/rollout/mpi_session.h"
+#include "mixme/rollout/mpi_throughput.h"
+#endif
+
+namespace mixme::cli {
+
+namespace {
+
+struct BenchArgs {
+  std::string robot = "all";
+  double seconds = 2.0;
+  int threads = 0;
+  int episode_length = 300;
+  std::vector<std::size_t> hidden = {64, 64};
+  bool single_agent = false;
+  bool mpi = false;
+};
+
+std::vector<std::string> robots_to_measure(const std::string& robot) {
+  if (robot == "all") return robot_names();
+  std::vector<std::string> valid = robot_names();
+  for (const std::string& name : valid) {
+    if (name == robot) return {robot};
+  }
+  valid.push_back("all");
+  fail_unknown("robot", robot, valid);
+}
+
+ThroughputOptions throughput_options(const BenchArgs& args, const std::string& robot) {
+  ThroughputOptions options;
+  options.robot = robot;
+  options.single_agent = args.single_agent;
+  options.hidden = args.hidden;
+  options.episode_length = args.episode_length;
+  options.seconds = args.seconds;
+  options.threads = args.threads;
+  return options;
+}
+
+void run_bench(const BenchArgs& args) {
+  if (!(args.seconds > 0.0)) throw InputError("--seconds must be > 0");
+  if (args.threads < 0) throw InputError("--threads must be >= 0 (0 = all cores)");
+  const std::vector<std::string> robots = robots_to_measure(args.robot);
+  if (args.mpi) {
+#ifdef MIXME_WITH_MPI
+    MpiSession session;
+    if (session.rank() == 0) {
+      std::printf("%-12s %6s %9s %12s %12s %8s\n", "robot", "ranks", "thr/rank", "(a) phys/s",
+                  "mpi/s", "scaling");
+    }
+    for (const std::string& robot : robots) {
+      BenchArgs per_rank = args;
+      if (per_rank.threads == 0) per_rank.threads = 1;
+      const auto result = measure_mpi_throughput(throughput_options(per_rank, robot));
+      if (result) {
+        std::printf("%-12s %6d %9d %12.0f %12.0f %8.3f\n", result->robot.c_str(), result->ranks,
+                    result->threads_per_rank, result->physics_steps_per_second,
+                    result->mpi_steps_per_second, result->scaling());
+        std::fflush(stdout);
+      }
+    }
+    return;
+#else
+    throw InputError("--mpi: this mixme was built without MPI (MIXME_WITH_MPI=OFF)");
+#endif
+  }
+  std::vector<ThroughputResult> results;
+  for (const std::string& robot : robots) {
+    results.push_back(measure_throughput(throughput_options(args, robot)));
+    std::fprintf(stderr, "measured %s\n", robot.c_str());
+  }
+  std::fputs(format_throughput_table(results, args.episode_length).c_str(), stdout);
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
+               "on all threads (c), ratios and the paper workload's core-hours");
+  cmd->add_option("--robot", args->robot, "robot name or 'all'")->capture_default_str();
+  cmd->add_option("--seconds", args->seconds, "seconds per measurement")->capture_default_str();
+  cmd->add_option("--threads", args->threads,
+                  "threads for (c), or per rank with --mpi (0 = all cores; --mpi: 1)")
+      ->capture_default_str();
+  cmd->add_option("--episode-length", args->episode_length, "control steps per episode")
+      ->capture_default_str();
+  cmd->add_option("--hidden", args->hidden, "hidden layer sizes of every agent's MLP")
+      ->capture_default_str();
+  cmd->add_flag("--single-agent", args->single_agent,
+                "one MLP over the full observation instead of the default partition");
+  cmd->add_flag("--mpi", args->mpi,
+                "run under mpirun: the MPI evaluator over all ranks vs rank 0's physics limit");
+  cmd->callback([args] { run_bench(*args); });
+}
+
+}  // namespace mixme::cli

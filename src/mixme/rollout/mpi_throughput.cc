@@ -1,0 +1,58 @@
+#include "mixme/rollout/mpi_throughput.h"
+
+#include <mpi.h>
+
+#include <chrono>
+
+#include "mixme/rollout/mpi_evaluator.h"
+#include "mixme/rollout/robot_task.h"
+
+namespace mixme {
+
+std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOptions& options) {
+  int initialised = 0, rank = 0, size = 1;
+  MPI_Initialized(&initialised);
+  if (initialised) {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  RobotTaskOptions task_options;
+  task_options.robot = options.robot;
+  task_options.single_agent = options.single_agent;
+  task_options.partition = options.partition;
+  task_options.hidden = options.hidden;
+  task_options.episode_length = options.episode_length;
+  task_options.threads = options.threads;
+  RobotTask task(task_options);
+  if (rank != 0) {
+    mpi_worker_loop(task.evaluator());
+    return std::nullopt;
+  }
+  MpiThroughputResult result;
+  result.robot = task.robot().name();
+  result.ranks = size;
+  result.threads_per_rank = task.rollout().threads();
+  result.frame_skip = task.robot().frame_skip();
+
+  // Rank 0 measures (a) while the other ranks wait for their first command.
+  result.physics_steps_per_second = measure_physics_limit(options);
+
+  MpiEvaluator mpi(task.evaluator());
+  TeamBatch teams(task.spec().layout, 16 * static_cast<std::size_t>(size) * result.threads_per_rank);
+  task.initialise(&teams, options.seed);
+  Evaluations out;
+  mpi.evaluate(teams, {options.seed, 0, 0}, &out);  // warm-up
+  std::uint64_t steps = 0, iteration = 0;
+  const auto start = std::chrono::steady_clock::now();
+  double elapsed = 0.0;
+  do {
+    mpi.evaluate(teams, {options.seed, iteration++, 0}, &out);
+    steps += out.env_steps;
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  } while (elapsed < options.seconds);
+  result.mpi_steps_per_second = static_cast<double>(steps) * result.frame_skip / elapsed;
+  mpi.stop();
+  return result;
+}
+
+}  // namespace mixme

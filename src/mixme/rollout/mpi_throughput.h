@@ -1,0 +1,29 @@
+#pragma once
+// MPI throughput (compiled only with MIXME_WITH_MPI): the rollout engine distributed by
+// MpiEvaluator over every rank of the job, against rank 0's one-thread physics limit.
+
+#include <optional>
+#include <string>
+
+#include "mixme/rollout/throughput.h"
+
+namespace mixme {
+
+struct MpiThroughputResult {
+  std::string robot;
+  int ranks = 1;
+  int threads_per_rank = 1;
+  int frame_skip = 1;
+  double physics_steps_per_second = 0.0;  // (a) on rank 0, one thread
+  double mpi_steps_per_second = 0.0;      // the whole job
+  // mpi / (a x ranks x threads per rank).
+  double scaling() const {
+    return mpi_steps_per_second / (physics_steps_per_second * ranks * threads_per_rank);
+  }
+};
+
+// Collective: every rank calls it with the same options (options.threads = threads per rank,
+// 0 = all cores). Rank 0 gets the result; the other ranks serve it and get nullopt.
+std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOptions& options);
+
+}  // namespace mixme

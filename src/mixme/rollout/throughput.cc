@@ -1,0 +1,185 @@
+#include "mixme/rollout/throughput.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "mixme/core/rng.h"
+#include "mixme/policy/team_policy.h"
+#include "mixme/rollout/robot_task.h"
+
+namespace mixme {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Teams per evaluate() call and thread: enough for the atomic counter to balance the load.
+constexpr std::size_t kTeamsPerThread = 16;
+
+// Physics steps per second of task.evaluator() on `teams`, new iteration each call.
+double rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed, double seconds) {
+  Evaluations out;
+  task.evaluator().evaluate(teams, {seed, 0, 0}, &out);  // warm-up, same as iteration 0
+  std::uint64_t steps = 0;
+  const Clock::time_point start = Clock::now();
+  std::uint64_t iteration = 0;
+  double elapsed = 0.0;
+  do {
+    task.evaluator().evaluate(teams, {seed, iteration++, 0}, &out);
+    steps += out.env_steps;
+    elapsed = seconds_since(start);
+  } while (elapsed < seconds);
+  return static_cast<double>(steps) * task.robot().frame_skip() / elapsed;
+}
+
+// The actions a team policy took in each episode of iteration 0 (the first rollout call).
+struct Recording {
+  std::vector<std::vector<double>> actions;  // per episode: length x nu
+  std::uint64_t steps = 0;
+};
+
+Recording record_actions(RobotTask& task, const TeamBatch& teams, std::uint64_t seed) {
+  const Robot& robot = task.robot();
+  const mjModel* m = robot.model();
+  TeamPolicy policy(m, task.views(), task.options().hidden);
+  DataPtr data = robot.make_data();
+  mjData* d = data.get();
+  policy.bind(d);
+  const bool contact_forces = std::any_of(task.views().begin(), task.views().end(),
+                                          [](const AgentView& v) { return v.needs_contact_forces(); });
+  std::vector<double> action(m->nu, 0.0), terms(robot.term_names().size());
+  Recording recording;
+  for (std::size_t b = 0; b < teams.size(); ++b) {
+    policy.set_team(teams.team(b));
+    Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, b);
+    robot.reset(d, rng);
+    if (contact_forces) mj_rnePostConstraint(m, d);
+    std::vector<double>& episode = recording.actions.emplace_back();
+    for (int t = 0; t < task.options().episode_length; ++t) {
+      policy.act(action.data());
+      episode.insert(episode.end(), action.begin(), action.end());
+      const StepResult r = robot.step(d, action.data(), terms.data());
+      ++recording.steps;
+      if (r.terminated) break;
+      if (contact_forces && !robot.computes_contact_forces()) mj_rnePostConstraint(m, d);
+    }
+  }
+  return recording;
+}
+
+// (a): the recorded episodes replayed through Robot::step, cycling until `seconds` pass.
+double replay_rate(const RobotTask& task, const Recording& recording, std::uint64_t seed,
+                   double seconds) {
+  const Robot& robot = task.robot();
+  const int nu = robot.num_actuators();
+  DataPtr data = robot.make_data();
+  mjData* d = data.get();
+  std::vector<double> terms(robot.term_names().size());
+  std::uint64_t steps = 0;
+  const Clock::time_point start = Clock::now();
+  double elapsed = 0.0;
+  do {
+    for (std::size_t b = 0; b < recording.actions.size(); ++b) {
+      Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, b);
+      robot.reset(d, rng);
+      const std::vector<double>& episode = recording.actions[b];
+      const std::size_t length = episode.size() / nu;
+      for (std::size_t t = 0; t < length; ++t) robot.step(d, episode.data() + t * nu, terms.data());
+      steps += length;
+    }
+    elapsed = seconds_since(start);
+  } while (elapsed < seconds);
+  return static_cast<double>(steps) * robot.frame_skip() / elapsed;
+}
+
+}  // namespace
+
+ThroughputResult measure_throughput(const ThroughputOptions& options) {
+  RobotTaskOptions task_options;
+  task_options.robot = options.robot;
+  task_options.single_agent = options.single_agent;
+  task_options.partition = options.partition;
+  task_options.hidden = options.hidden;
+  task_options.episode_length = options.episode_length;
+  task_options.threads = 1;
+  RobotTask one_thread(task_options);
+  task_options.threads = options.threads;
+  RobotTask all_threads(task_options);
+
+  ThroughputResult result;
+  result.robot = one_thread.robot().name();
+  result.partition = options.single_agent ? "single"
+                     : options.partition.empty()
+                         ? one_thread.robot().joint_graph().default_partition
+                         : options.partition;
+  result.agents = one_thread.spec().layout.num_agents();
+  result.frame_skip = one_thread.robot().frame_skip();
+  result.threads = all_threads.rollout().threads();
+
+  TeamBatch teams(one_thread.spec().layout, kTeamsPerThread * result.threads);
+  one_thread.initialise(&teams, options.seed);
+  TeamBatch first(one_thread.spec().layout, kTeamsPerThread);
+  std::copy_n(teams.team(0), first.data().size(), first.team(0));
+
+  const Recording recording = record_actions(one_thread, first, options.seed);
+  Evaluations check;
+  one_thread.evaluator().evaluate(first, {options.seed, 0, 0}, &check);
+  if (check.env_steps != recording.steps) {
+    throw std::logic_error("throughput: the replay does not reproduce the rollout");
+  }
+  result.mean_episode_length = static_cast<double>(recording.steps) / first.size();
+
+  result.physics_steps_per_second = replay_rate(one_thread, recording, options.seed, options.seconds);
+  result.rollout_steps_per_second_1 = rollout_rate(one_thread, first, options.seed, options.seconds);
+  result.rollout_steps_per_second_n = rollout_rate(all_threads, teams, options.seed, options.seconds);
+  return result;
+}
+
+double measure_physics_limit(const ThroughputOptions& options) {
+  RobotTaskOptions task_options;
+  task_options.robot = options.robot;
+  task_options.single_agent = options.single_agent;
+  task_options.partition = options.partition;
+  task_options.hidden = options.hidden;
+  task_options.episode_length = options.episode_length;
+  task_options.threads = 1;
+  RobotTask task(task_options);
+  TeamBatch teams(task.spec().layout, kTeamsPerThread);
+  task.initialise(&teams, options.seed);
+  return replay_rate(task, record_actions(task, teams, options.seed), options.seed,
+                     options.seconds);
+}
+
+std::string format_throughput_table(const std::vector<ThroughputResult>& results,
+                                    int episode_length) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof(line), "%-12s %-9s %6s %4s %4s %7s %12s %12s %6s %12s %8s %9s %9s\n",
+                "robot", "partition", "agents", "skip", "thr", "ep_len", "(a) phys/s",
+                "(b) 1thr/s", "b/a", "(c) all/s", "c/(a*T)", "evals/s", "core-h");
+  out += line;
+  for (const ThroughputResult& r : results) {
+    std::snprintf(line, sizeof(line),
+                  "%-12s %-9s %6zu %4d %4d %7.1f %12.0f %12.0f %6.3f %12.0f %8.3f %9.1f %9.0f\n",
+                  r.robot.c_str(), r.partition.c_str(), r.agents, r.frame_skip, r.threads,
+                  r.mean_episode_length, r.physics_steps_per_second, r.rollout_steps_per_second_1,
+                  r.engine_efficiency(), r.rollout_steps_per_second_n, r.thread_scaling(),
+                  r.evaluations_per_second(episode_length), r.core_hours(1000, 4096, episode_length));
+    out += line;
+  }
+  std::snprintf(line, sizeof(line),
+                "rates in physics steps (mj_step) per second; evals/s = full %d-step episodes per "
+                "second on all threads;\ncore-h = core-hours of 1000 iterations x 4096 offspring x "
+                "%d control steps at the one-thread rate (b)\n",
+                episode_length, episode_length);
+  out += line;
+  return out;
+}
+
+}  // namespace mixme

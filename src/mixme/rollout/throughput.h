@@ -1,0 +1,64 @@
+#pragma once
+// Throughput of the rollout engine against the physics limit measured in the same run.
+//
+// (a) physics limit: one thread replays, through Robot::step, the action sequences a random
+//     team produced (same initial states, same terminations), so it simulates exactly the
+//     steps of (b) without the policy or the engine;
+// (b) the rollout evaluator with that real MLP team (default partition) on one thread;
+// (c) the same on `threads` threads.
+// Rates are physics steps (mj_step calls) per second = control steps x frame_skip / s.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mixme {
+
+struct ThroughputOptions {
+  std::string robot;
+  bool single_agent = false;
+  std::string partition;                       // empty = robot default
+  std::vector<std::size_t> hidden = {64, 64};
+  int episode_length = 300;
+  double seconds = 2.0;                        // per measurement (a, b and c)
+  int threads = 0;                             // for (c); 0 = all cores
+  std::uint64_t seed = 1;
+};
+
+struct ThroughputResult {
+  std::string robot;
+  std::string partition;  // "single" for the single-agent view
+  std::size_t agents = 0;
+  int frame_skip = 1;
+  int threads = 1;
+  double mean_episode_length = 0.0;       // control steps, random teams
+  double physics_steps_per_second = 0.0;  // (a)
+  double rollout_steps_per_second_1 = 0.0;  // (b)
+  double rollout_steps_per_second_n = 0.0;  // (c)
+
+  double engine_efficiency() const { return rollout_steps_per_second_1 / physics_steps_per_second; }
+  double thread_scaling() const {
+    return rollout_steps_per_second_n / (physics_steps_per_second * threads);
+  }
+  // Full-length (episode_length) evaluations per second on all threads.
+  double evaluations_per_second(int episode_length) const {
+    return rollout_steps_per_second_n / (static_cast<double>(frame_skip) * episode_length);
+  }
+  // Core-hours of iterations x batch full-length episodes at the one-thread rate (b).
+  double core_hours(double iterations, double batch, int episode_length) const {
+    return iterations * batch * episode_length * frame_skip / rollout_steps_per_second_1 / 3600.0;
+  }
+};
+
+// Measures (a), (b) and (c) for one robot; about 3 x seconds of wall time.
+ThroughputResult measure_throughput(const ThroughputOptions& options);
+// (a) alone: physics steps per second of one thread replaying a random team's episodes.
+double measure_physics_limit(const ThroughputOptions& options);
+
+// The table `mixme bench` prints: one row per result, plus the paper-workload projection
+// (1000 iterations x 4096 offspring x episode_length control steps).
+std::string format_throughput_table(const std::vector<ThroughputResult>& results,
+                                    int episode_length);
+
+}  // namespace mixme
