@@ -168,14 +168,15 @@ ArchiveStats random_search(Task& task, std::size_t evaluations, std::size_t batc
 
 TEST(MapElites, BeatsRandomSearchOnSphere) {
   auto task = make_benchmark_task("sphere");  // 100-D, 100 x 100 grid over [-256, 256]^2
-  const std::size_t batch = 555, iterations = 400;
+  const std::size_t batch = 555, iterations = 1000;
   auto loop = make_loop(*task, {0, 1, 0}, 5, batch);  // isoline, pyribs' sigmas
   loop.initialise(*task);
   IterationMetrics m;
   for (std::size_t i = 0; i < iterations; ++i) m = loop.step(*task);
   const ArchiveStats random = random_search(*task, m.counters.evaluations, batch);
-  EXPECT_GT(m.stats.qd_score, 1.3 * random.qd_score);
-  EXPECT_GT(m.stats.coverage, 1.3 * random.coverage);
+  EXPECT_GT(m.stats.qd_score, 1.4 * random.qd_score);  // seeds 1-5: 1.63x-1.83x
+  EXPECT_GT(m.stats.coverage, 1.25 * random.coverage);  // seeds 1-5: 1.47x-1.67x
+  EXPECT_GT(m.stats.max_fitness, random.max_fitness);
   RecordProperty("map_elites_qd", std::to_string(m.stats.qd_score));
   RecordProperty("random_qd", std::to_string(random.qd_score));
   std::printf("evaluations %llu: MAP-Elites qd %.1f coverage %.4f max %.2f | random qd %.1f "

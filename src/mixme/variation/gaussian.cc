@@ -1,5 +1,6 @@
 #include "mixme/variation/gaussian.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -46,19 +47,25 @@ inline float sqrt_positive(float x) {
   return x * y;
 }
 
-// One block: pair k uses word w = bits[k]; the high 23 bits of w give the radius uniform,
-// the low word the angle (2 bits of quadrant, 23 bits of position inside the quadrant).
-inline __attribute__((always_inline)) void block(const std::uint64_t* bits, float* out) {
-  float cos_out[kPairs], sin_out[kPairs];
-  for (std::size_t k = 0; k < kPairs; ++k) {
-    const std::uint32_t hi = static_cast<std::uint32_t>(bits[k] >> 32);
-    const std::uint32_t lo = static_cast<std::uint32_t>(bits[k]);
+// Box-Muller on `count` pairs: pair p takes its radius from radius_bits[p] (top 23 bits)
+// and its angle from angle_bits[p] (2 bits of quadrant, 23 bits of position inside it).
+// One flat loop, so the vectorised iterations are independent and overlap in the core.
+inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __restrict radius_bits,
+                                                      const std::uint32_t* __restrict angle_bits,
+                                                      std::size_t count, float* __restrict cos_out,
+                                                      float* __restrict sin_out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t hi = radius_bits[k];
+    const std::uint32_t lo = angle_bits[k];
     // u in [2^-24, 1 - 2^-24]: never 0 or 1, so r2 is finite and > 0.
-    const float u = (static_cast<float>(static_cast<std::int32_t>(hi >> 9)) + 0.5f) * 0x1.0p-23f;
-    const float r2 = -2.0f * fast_log(u);
-    const float r = sqrt_positive(r2);
+    const float u =
+        (static_cast<float>(static_cast<std::int32_t>(hi >> 9)) + 0.5f) * 0x1.0p-23f;
+    const float r = sqrt_positive(-2.0f * fast_log(u));
     // Angle = quadrant * pi/2 + x with x uniform in (-pi/4, pi/4): uniform on the circle.
-    const float f = (static_cast<float>(static_cast<std::int32_t>((lo >> 7) & 0x7fffffu)) + 0.5f) * 0x1.0p-23f - 0.5f;
+    const float f =
+        (static_cast<float>(static_cast<std::int32_t>((lo >> 7) & 0x7fffffu)) + 0.5f) *
+            0x1.0p-23f -
+        0.5f;
     const float x = f * 1.57079633f;
     const float x2 = x * x;
     const float s =
@@ -69,7 +76,7 @@ inline __attribute__((always_inline)) void block(const std::uint64_t* bits, floa
                                   x2 * (1.0f / 720.0f -
                                         x2 * (1.0f / 40320.0f - x2 * (1.0f / 3628800.0f)))));
     // Rotate (c, s) by q quarter turns: q odd swaps, q in {1, 2} negates the cosine,
-    // q in {2, 3} negates the sine. Written branch-free (sign-bit xor) so it vectorises.
+    // q in {2, 3} negates the sine. Branch-free (sign-bit xor) so it vectorises.
     const std::uint32_t q = lo >> 30;
     const float a = select(q & 1u, s, c);
     const float b = select(q & 1u, c, s);
@@ -78,23 +85,31 @@ inline __attribute__((always_inline)) void block(const std::uint64_t* bits, floa
     cos_out[k] = r * std::bit_cast<float>(std::bit_cast<std::uint32_t>(a) ^ cos_sign);
     sin_out[k] = r * std::bit_cast<float>(std::bit_cast<std::uint32_t>(b) ^ sin_sign);
   }
-  std::memcpy(out, cos_out, sizeof(cos_out));
-  std::memcpy(out + kPairs, sin_out, sizeof(sin_out));
 }
 
-// The fill loop, instantiated once per target (see cpu_dispatch.h).
+// The fill loop, instantiated once per target (see cpu_dispatch.h). Each round makes P pairs
+// (P a multiple of kNormalBlock / 2, at most kMaxPairs, just enough for what is left) from P
+// rng words: of their 2P 32-bit halves in memory order the first P give the radii, the next
+// P the angles. The round's 2P normals are its P cosines, then its P sines.
+constexpr std::size_t kMaxPairs = 128;
+
 inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_t n) {
-  std::uint64_t bits[kPairs];
+  std::uint64_t words[kMaxPairs];
+  std::uint32_t halves[2 * kMaxPairs];
   std::size_t done = 0;
   while (done < n) {
-    for (auto& w : bits) w = rng.next();
-    if (n - done >= kNormalBlock) {
-      block(bits, out + done);
-      done += kNormalBlock;
+    const std::size_t left = n - done;
+    const std::size_t blocks = (left + kNormalBlock - 1) / kNormalBlock;
+    const std::size_t pairs = std::min(kMaxPairs, blocks * kPairs);
+    for (std::size_t w = 0; w < pairs; ++w) words[w] = rng.next();
+    std::memcpy(halves, words, pairs * sizeof(std::uint64_t));
+    if (left >= 2 * pairs) {
+      box_muller(halves, halves + pairs, pairs, out + done, out + done + pairs);
+      done += 2 * pairs;
     } else {
-      float tail[kNormalBlock];
-      block(bits, tail);
-      std::memcpy(out + done, tail, (n - done) * sizeof(float));
+      float tail[2 * kMaxPairs];
+      box_muller(halves, halves + pairs, pairs, tail, tail + pairs);
+      std::memcpy(out + done, tail, left * sizeof(float));
       done = n;
     }
   }

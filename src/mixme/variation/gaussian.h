@@ -9,10 +9,11 @@
 namespace mixme {
 
 // Fills out[0, n) with independent standard normals drawn from rng. Deterministic in (rng
-// state, n) and portable: plain IEEE float arithmetic (Box-Muller with polynomial log and
-// sin/cos, relative error < 1e-6), no libm calls, vectorised by the compiler. Draws come in
-// blocks of kNormalBlock from kNormalBlock / 2 calls of rng.next(); a partial last block
-// still consumes a whole block. Tails are cut at |z| < 5.8 (uniforms have 24 bits).
+// state, n) and portable: plain IEEE float arithmetic (Box-Muller with polynomial log, sqrt
+// and sin/cos, relative error ~1e-7), no libm calls, vectorised by the compiler. Normals
+// come in rounds of up to 256 from one rng.next() per two normals, rounded up to whole
+// blocks of kNormalBlock (so a fill of 1 consumes kNormalBlock / 2 words). Tails are cut at
+// |z| < 5.8 (uniforms have 23 bits).
 inline constexpr std::size_t kNormalBlock = 16;
 // Runs the AVX2 copy where the CPU has it; the result is the same bits either way.
 void fill_standard_normal(Rng& rng, float* out, std::size_t n);
