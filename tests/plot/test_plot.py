@@ -244,6 +244,113 @@ class FixtureTest(unittest.TestCase):
         self.assertAlmostEqual(mp.confidence_halfwidth(np.array([0.0, 2.0])), 12.7062, 3)
 
 
+@unittest.skipUnless(os.environ.get("MIXME_BIN") and os.path.isfile(os.environ["MIXME_BIN"]),
+                     "MIXME_BIN (the mixme binary) not set")
+class CliTest(unittest.TestCase):
+    """`mixme plot` / `mixme render` end to end on small real runs of `mixme train`."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.bin = os.environ["MIXME_BIN"]
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.runs = os.path.join(cls.tmp.name, "runs")
+        small = ["--set", "iterations=4", "--set", "batch_size=16", "--quiet"]
+        robot = small + ["--set", "episode_length=40", "--set", "archive.cells=16",
+                         "--set", "archive.cvt_samples=1000", "--set", "policy.hidden=8,8"]
+        cls.train("arm-mixme", "--task", "arm", "--method", "mixme", *small)
+        for method in ("single", "mixme"):
+            for seed in (1, 2):
+                cls.train(f"hopper-{method}-s{seed}", "--env", "hopper", "--method", method,
+                          "--seed", str(seed), *robot)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    @classmethod
+    def train(cls, name, *args):
+        result = subprocess.run([cls.bin, "train", *args, "--out",
+                                 os.path.join(cls.runs, name)], capture_output=True, text=True)
+        if result.returncode != 0:
+            raise AssertionError(f"mixme train {' '.join(args)} failed: {result.stderr}")
+
+    def plot(self, kind, *runs):
+        out = os.path.join(self.tmp.name, "figures")
+        result = subprocess.run([self.bin, "plot", "--kind", kind, "--out", out, "--runs",
+                                 *runs], capture_output=True, text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(out, f"{kind.replace('-', '_')}.json")) as f:
+            return json.load(f)
+
+    def run_dir(self, name):
+        return os.path.join(self.runs, name)
+
+    def test_curves_from_real_runs(self):
+        doc = self.plot("curves", self.runs)
+        titles = [a["title"] for a in doc["axes"]]
+        self.assertEqual(titles, ["arm: QD score", "arm: Coverage", "arm: Max fitness",
+                                  "hopper: QD score", "hopper: Coverage", "hopper: Max fitness"])
+        arm, hopper = doc["axes"][0], doc["axes"][3]
+        self.assertEqual(arm["xlabel"], "Evaluations")  # benchmarks simulate no env steps
+        self.assertEqual(arm["lines"], [{"label": "Mix-ME (n=1)", "points": 5}])
+        self.assertEqual(hopper["xlabel"], "Environment steps")
+        self.assertEqual(sorted(s["label"] for s in hopper["lines"]),
+                         ["Mix-ME (n=2)", "SA-ME (n=2)"])
+
+    def test_archive_from_real_runs(self):
+        doc = self.plot("archive", self.run_dir("arm-mixme"), self.run_dir("hopper-mixme-s1"))
+        arm, hopper = doc["axes"]
+        arm_ckpt = mr.read_checkpoint(self.run_dir("arm-mixme"))
+        self.assertIn("arm", arm["title"])
+        self.assertEqual(arm_ckpt.archive_type, "grid")
+        self.assertEqual(arm["images"][0]["filled"], int(arm_ckpt.filled.sum()))
+        self.assertEqual(hopper["images"][0]["shape"][0], 1)  # 1-D strip
+        self.assertGreater(hopper["images"][0]["filled"], 0)
+
+    def test_relative_from_real_runs(self):
+        doc = self.plot("relative", *[self.run_dir(f"hopper-{m}-s{s}")
+                                      for m in ("single", "mixme") for s in (1, 2)])
+        (ax,) = doc["axes"]
+        self.assertEqual(ax["xticklabels"], ["hopper\n(3 agents)"])
+        runs = mr.read_runs([self.runs])
+        final = {m: np.mean([r.final("qd_score") for r in runs
+                             if r.task == "hopper" and r.method == m]) for m in ("single", "mixme")}
+        self.assertAlmostEqual(ax["bars"][0]["heights"][0],
+                               100 * (final["mixme"] / final["single"] - 1), places=6)
+
+    def test_plot_errors_exit_2(self):
+        result = subprocess.run([self.bin, "plot", "--kind", "pie", "--runs", self.runs,
+                                 "--out", self.tmp.name], capture_output=True, text=True)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("unknown --kind 'pie'", result.stderr)
+        self.assertIn("policy-size", result.stderr)
+        result = subprocess.run([self.bin, "plot", "--kind", "relative", "--runs",
+                                 self.run_dir("arm-mixme"), "--out", self.tmp.name],
+                                capture_output=True, text=True)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("baseline method 'single'", result.stderr)
+
+    def test_render_frames_of_real_elite(self):
+        frames = os.path.join(self.tmp.name, "frames")
+        result = subprocess.run([self.bin, "render", "--run", self.run_dir("hopper-mixme-s1"),
+                                 "--best", "--frames-dir", frames, "--width", "64",
+                                 "--height", "48", "--length", "15"],
+                                capture_output=True, text=True)
+        if "without offscreen rendering" in result.stderr:
+            self.skipTest("mixme built without MIXME_WITH_RENDER")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        steps = int(result.stdout.split(" steps")[0].rsplit(" ", 1)[1])
+        pngs = sorted(f for f in os.listdir(frames) if f.endswith(".png"))
+        self.assertEqual(len(pngs), steps + 1)
+        with open(os.path.join(frames, pngs[0]), "rb") as a, \
+                open(os.path.join(frames, pngs[-1]), "rb") as b:
+            self.assertNotEqual(a.read(), b.read())
+        result = subprocess.run([self.bin, "render", "--run", self.run_dir("arm-mixme"),
+                                 "--frames-dir", frames], capture_output=True, text=True)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("only robot runs can be rendered", result.stderr)
+
+
 class RealRunsTest(unittest.TestCase):
     """Figures from real run folders made by `mixme train` (MIXME_PLOT_RUNS, ':'-separated)."""
 
