@@ -55,6 +55,14 @@ void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg) {
   }
 }
 
+void resolve_defaults(const TaskSpec& spec, ExperimentConfig* cfg) {
+  resolve_archive_defaults(spec, cfg);
+  if (!cfg->is_robot()) {
+    cfg->dimension = spec.layout.total();
+    cfg->agents = spec.layout.num_agents();
+  }
+}
+
 ArchiveConfig archive_config(const ExperimentConfig& cfg) {
   ArchiveConfig a;
   a.type = cfg.archive_type;
@@ -91,11 +99,7 @@ Experiment build_experiment(ExperimentConfig cfg) {
   Experiment exp;
   exp.task = make_task(cfg);
   const TaskSpec& spec = exp.task->spec();
-  resolve_archive_defaults(spec, &cfg);
-  if (!cfg.is_robot()) {  // record the benchmark's actual size in the resolved config
-    cfg.dimension = spec.layout.total();
-    cfg.agents = spec.layout.num_agents();
-  }
+  resolve_defaults(spec, &cfg);
   auto archive = std::make_unique<Archive>(
       make_tessellation(archive_config(cfg), spec.descriptor_dim), spec.layout);
   exp.algorithm =

@@ -30,6 +30,8 @@ std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation&
 // then broadcasts low/high and fills grid_shape as the archive factory does. Throws
 // InputError naming the archive.* key for inconsistent values.
 void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg);
+// Every auto field: the archive (above) and, for benchmarks, dimension and agents as built.
+void resolve_defaults(const TaskSpec& spec, ExperimentConfig* cfg);
 // The archive config of a resolved cfg.
 ArchiveConfig archive_config(const ExperimentConfig& cfg);
 Emitter make_emitter(const ExperimentConfig& cfg);

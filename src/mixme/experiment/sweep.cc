@@ -30,7 +30,7 @@ bool is_list_key(const std::string& key) {
 ExperimentConfig resolved(const ExperimentConfig& cfg) {
   ExperimentConfig out = cfg;
   auto task = make_task(out);
-  resolve_archive_defaults(task->spec(), &out);
+  resolve_defaults(task->spec(), &out);
   return out;
 }
 

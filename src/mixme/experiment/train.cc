@@ -18,10 +18,12 @@ namespace fs = std::filesystem;
 
 // Runs iterations until cfg.iterations, a stop signal or an error; keeps the run folder's
 // status, metrics, log and checkpoint current.
+using Clock = std::chrono::steady_clock;
+
+// start: when this session began (before the initial batch of a new run).
 TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double wall_offset,
-                     std::optional<IterationMetrics> initial, const TrainOptions& options) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
+                     Clock::time_point start, std::optional<IterationMetrics> initial,
+                     const TrainOptions& options) {
   auto wall = [&] {
     return wall_offset + std::chrono::duration<double>(Clock::now() - start).count();
   };
@@ -97,6 +99,7 @@ TrainResult train_new_run(const ExperimentConfig& cfg, const std::string& dir,
              " genes=" + std::to_string(exp.task->spec().layout.total()) +
              " cells=" + std::to_string(exp.algorithm->archive().num_cells()));
   MetricsCsv csv = MetricsCsv::create(folder.metrics_path());
+  const auto start = Clock::now();
   std::optional<IterationMetrics> initial;
   try {
     initial = exp.algorithm->initialise(*exp.task);
@@ -105,7 +108,7 @@ TrainResult train_new_run(const ExperimentConfig& cfg, const std::string& dir,
     folder.write_status(RunStatus::kFailed);
     throw;
   }
-  return run_loop(exp, folder, csv, 0.0, initial, options);
+  return run_loop(exp, folder, csv, 0.0, start, initial, options);
 }
 
 TrainResult resume_run(const std::string& dir, const std::vector<std::string>& overrides,
@@ -137,7 +140,7 @@ TrainResult resume_run(const std::string& dir, const std::vector<std::string>& o
   folder.write_status(RunStatus::kRunning);
   folder.log("resumed at iteration " + std::to_string(ckpt.iteration) + " of " +
              std::to_string(cfg.iterations));
-  return run_loop(exp, folder, csv, ckpt.wall_time, std::nullopt, options);
+  return run_loop(exp, folder, csv, ckpt.wall_time, Clock::now(), std::nullopt, options);
 }
 
 }  // namespace mixme
