@@ -1,6 +1,8 @@
 #include "mixme/benchmarks/functions.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 
@@ -63,28 +65,55 @@ namespace {
 
 constexpr std::size_t kLanes = 8;
 
-// Adds sum (x - 2.048)^2 and the sum of folded genes over [begin, end) to lane accumulators.
-// Lane k sees genes begin + k, begin + k + 8, ...: the same operations in the same order
-// whatever the vector width, so the SSE2 and AVX2 copies give the same bits.
-inline __attribute__((always_inline)) void sphere_lanes(const Gene* x, std::size_t begin,
-                                                        std::size_t end, double* cost,
-                                                        double* fold) {
+// Adds sum (x - 2.048)^2 and the sum of in-domain genes over [begin, end) to lane
+// accumulators; returns whether a gene lies outside the domain (|x| > 5.12). Lane k sees genes
+// begin + k, begin + k + 8, ...: the same operations in the same order whatever the vector
+// width, so the SSE2 and AVX2 copies give the same bits.
+// One gene into lane accumulators. |x| <= 5.12 is tested on the bits of the double (sign
+// cleared, so a signed integer compare orders them; NaN and inf compare as outside): float
+// comparisons may trap on NaN, which keeps GCC from vectorising them.
+inline __attribute__((always_inline)) void sphere_gene(Gene g, double& cost, double& fold,
+                                                       std::int64_t& outside) {
+  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
+  const double v = g;
+  const double y = v - kOptimumShift;
+  cost += y * y;
+  const std::int64_t bits = std::bit_cast<std::int64_t>(v);
+  const std::int64_t keep = -static_cast<std::int64_t>((bits & INT64_MAX) <= kBoundBits);
+  fold += std::bit_cast<double>(bits & keep);
+  outside |= ~keep;
+}
+
+// Lane sums over [begin, end) into cost_out / fold_out (kLanes each, overwritten); returns
+// whether a gene lies outside the domain. Local accumulators, so nothing aliases the genes.
+inline __attribute__((always_inline)) bool sphere_lanes(const Gene* __restrict x,
+                                                        std::size_t begin, std::size_t end,
+                                                        double* cost_out, double* fold_out) {
+  double cost[kLanes] = {}, fold[kLanes] = {};
+  std::int64_t outside[kLanes] = {};
   std::size_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
-    for (std::size_t k = 0; k < kLanes; ++k) {
-      const double v = x[i + k];
-      const double y = v - kOptimumShift;
-      cost[k] += y * y;
-      const double inverse = kProjectionBound / v;  // always computed: no branch to vectorise
-      fold[k] += (v >= -kProjectionBound && v <= kProjectionBound) ? v : inverse;
-    }
+    for (std::size_t k = 0; k < kLanes; ++k) sphere_gene(x[i + k], cost[k], fold[k], outside[k]);
   }
-  for (std::size_t k = 0; i < end; ++i, ++k) {
+  for (std::size_t k = 0; i < end; ++i, ++k) sphere_gene(x[i], cost[k], fold[k], outside[k]);
+  std::int64_t any = 0;
+  for (std::size_t k = 0; k < kLanes; ++k) {
+    cost_out[k] = cost[k];
+    fold_out[k] = fold[k];
+    any |= outside[k];
+  }
+  return any != 0;
+}
+
+// Sum of 5.12 / x over the genes of [begin, end) outside the domain (rare: a separate pass
+// keeps the division out of the vector loop).
+double folded_outside(const Gene* x, std::size_t begin, std::size_t end) {
+  double sum = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
     const double v = x[i];
-    const double y = v - kOptimumShift;
-    cost[k] += y * y;
-    fold[k] += fold_gene(v);
+    if (!(v >= -kProjectionBound && v <= kProjectionBound)) sum += kProjectionBound / v;
   }
+  return sum;
 }
 
 inline double lane_sum(const double* acc) {
@@ -95,12 +124,16 @@ inline double lane_sum(const double* acc) {
 
 inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::size_t n,
                                                           double* descriptor) {
-  double cost[kLanes] = {}, first[kLanes] = {}, second[kLanes] = {};
-  sphere_lanes(x, 0, n / 2, cost, first);
-  sphere_lanes(x, n / 2, n, cost, second);
+  double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
+  const std::size_t half = n / 2;
+  const bool outside_first = sphere_lanes(x, 0, half, cost_first, first);
+  const bool outside_second = sphere_lanes(x, half, n, cost_second, second);
   descriptor[0] = lane_sum(first);
   descriptor[1] = lane_sum(second);
-  return normalised_objective(lane_sum(cost), sphere_worst_cost(n));
+  if (outside_first) descriptor[0] += folded_outside(x, 0, half);
+  if (outside_second) descriptor[1] += folded_outside(x, half, n);
+  const double cost = lane_sum(cost_first) + lane_sum(cost_second);
+  return normalised_objective(cost, sphere_worst_cost(n));
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
