@@ -120,6 +120,26 @@ case "$CASE" in
     [ -f multi/seed_1/metrics.csv ] && [ -f multi/seed_5/metrics.csv ] || fail "seed folders"
     grep -q '^seed: 5' multi/seed_5/config.yaml || fail "seed not applied"
     ;;
+  mpi_train)
+    # 2 ranks (MIXME_MPIEXEC) give the same run as one process; only rank 0 writes.
+    args=(train --env walker2d --method mixme --set iterations=3 --set batch_size=12
+          --set episode_length=30 --set policy.hidden=8 --set archive.cells=32
+          --set archive.cvt_samples=800 --set threads=1 --seed 4 --quiet)
+    expect_exit 0 "$MIXME" "${args[@]}" --out one
+    expect_exit 0 $MIXME_MPIEXEC -n 2 --allow-run-as-root --oversubscribe "$MIXME" "${args[@]}" --out two
+    [ "$(cat two/status)" = finished ] || fail "mpi run status"
+    cut -d, -f1-3,5- one/metrics.csv >one.csv; cut -d, -f1-3,5- two/metrics.csv >two.csv
+    cmp -s one.csv two.csv || { diff one.csv two.csv >&2; fail "metrics differ between 1 and 2 ranks"; }
+    expect_exit 0 "$MIXME" eval --run one --all --episodes 1 --csv one_elites.csv
+    expect_exit 0 "$MIXME" eval --run two --all --episodes 1 --csv two_elites.csv
+    cmp -s one_elites.csv two_elites.csv || fail "archives differ between 1 and 2 ranks"
+    # Resume under MPI continues the same run.
+    expect_exit 0 $MIXME_MPIEXEC -n 2 --allow-run-as-root --oversubscribe "$MIXME" train --resume two \
+      --set iterations=4 --quiet
+    expect_exit 0 "$MIXME" train --resume one --set iterations=4 --quiet
+    cut -d, -f1-3,5- one/metrics.csv >one.csv; cut -d, -f1-3,5- two/metrics.csv >two.csv
+    cmp -s one.csv two.csv || fail "metrics differ after resume"
+    ;;
   *) fail "unknown case" ;;
 esac
 echo "ok $CASE"

@@ -8,3 +8,10 @@ foreach(_case ${_mixme_e2e_cases})
   set_tests_properties(cli.${_case} PROPERTIES LABELS cli TIMEOUT 120
                        ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 endforeach()
+if(MIXME_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cli.mpi_train
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/e2e.sh $<TARGET_FILE:mixme_cli>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli_e2e mpi_train)
+  set_tests_properties(cli.mpi_train PROPERTIES LABELS "cli;mpi" TIMEOUT 180
+                       ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models;MIXME_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+endif()
