@@ -136,9 +136,9 @@ TEST(MlpTest, RejectsBadBounds) {
 TEST(MlpTest, SimdAgreesWithScalarReference) {
   const bool fma_target = mlp_simd_target() != "SSE4" && mlp_simd_target() != "SSSE3" &&
                           mlp_simd_target() != "EMU128" && mlp_simd_target() != "SCALAR";
-  const std::vector<MlpShape> shapes = {
-      {9, {64, 64}, 1}, {17, {64, 64}, 6},   {242, {64, 64}, 9}, {3, {16}, 2},
-      {11, {256, 256}, 3}, {5, {37, 129}, 17}, {1, {}, 1},        {27, {128, 32}, 8}};
+  const std::vector<MlpShape> shapes = {{9, {64, 64}, 1}, {17, {64, 64}, 6},   {242, {64, 64}, 9},
+                                        {3, {16}, 2},     {11, {256, 256}, 3}, {5, {37, 129}, 17},
+                                        {1, {}, 1},       {27, {128, 32}, 8}};
   for (const MlpShape& shape : shapes) {
     const std::vector<Gene> params = lecun(shape, shape.input * 131 + shape.output);
     std::vector<double> low(shape.output, -1.0), high(shape.output, 1.0);
@@ -150,8 +150,7 @@ TEST(MlpTest, SimdAgreesWithScalarReference) {
       const std::vector<float> x = random_input(shape.input, trial);
       std::vector<double> simd(shape.output), scalar(shape.output);
       mlp.forward(x.data(), simd.data());
-      mlp_forward_reference(shape, params.data(), x.data(), low.data(), high.data(),
-                            scalar.data());
+      mlp_forward_reference(shape, params.data(), x.data(), low.data(), high.data(), scalar.data());
       for (std::size_t o = 0; o < shape.output; ++o) {
         EXPECT_NEAR(simd[o], scalar[o], 1e-5) << "in " << shape.input << " out " << o;
         if (fma_target) EXPECT_EQ(simd[o], scalar[o]) << "target " << mlp_simd_target();

@@ -54,8 +54,10 @@ class FixtureRobot final : public Robot {
     </body>
   </worldbody>
   <actuator>
-    <motor joint="front_hip" gear=")" + gear + R"(" ctrllimited="true" ctrlrange="-1 1"/>
-    <motor joint="back_hip" gear=")" + gear + R"(" ctrllimited="true" ctrlrange="-0.5 0.5"/>
+    <motor joint="front_hip" gear=")" +
+                            gear + R"(" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="back_hip" gear=")" +
+                            gear + R"(" ctrllimited="true" ctrlrange="-0.5 0.5"/>
   </actuator>
 </mujoco>)";
     const std::filesystem::path path = std::filesystem::temp_directory_path() /

@@ -23,8 +23,11 @@ RobotTaskOptions options_for(const std::string& robot, bool single = false, int 
 
 TEST(RobotTaskTest, SpecFollowsTheRobot) {
   const std::map<std::string, std::pair<std::size_t, std::size_t>> expected = {
-      {"ant", {4, 4}},      {"halfcheetah", {6, 2}}, {"hopper", {3, 1}},
-      {"walker2d", {2, 2}}, {"humanoid", {2, 2}}};
+      {"ant", {4, 4}},
+      {"halfcheetah", {6, 2}},
+      {"hopper", {3, 1}},
+      {"walker2d", {2, 2}},
+      {"humanoid", {2, 2}}};
   for (const auto& [name, agents_and_feet] : expected) {
     RobotTask task(options_for(name, false, 1));
     const TaskSpec& spec = task.spec();
@@ -36,9 +39,9 @@ TEST(RobotTaskTest, SpecFollowsTheRobot) {
     EXPECT_EQ(spec.name, name + "/" + task.robot().joint_graph().default_partition);
     for (std::size_t i = 0; i < spec.layout.num_agents(); ++i) {
       const AgentView& view = task.views()[i];
-      EXPECT_EQ(spec.layout.agent_size(i),
-                (MlpShape{view.observation.size(), {64, 64}, view.actuators.size()}
-                     .parameter_count()));
+      EXPECT_EQ(
+          spec.layout.agent_size(i),
+          (MlpShape{view.observation.size(), {64, 64}, view.actuators.size()}.parameter_count()));
     }
     RobotTask single(options_for(name, true, 1));
     EXPECT_EQ(single.spec().layout.num_agents(), 1u);
@@ -100,7 +103,8 @@ TEST(RobotTaskTest, PerturbationChangesThePhysicsNotTheLayout) {
   RobotTask heavy(options, Perturbation{3.0, 1.0});
   RobotTask weak(options, Perturbation{1.0, 0.0});
   EXPECT_TRUE(plain.spec().layout == heavy.spec().layout);
-  EXPECT_DOUBLE_EQ(heavy.robot().model()->opt.gravity[2], 3.0 * plain.robot().model()->opt.gravity[2]);
+  EXPECT_DOUBLE_EQ(heavy.robot().model()->opt.gravity[2],
+                   3.0 * plain.robot().model()->opt.gravity[2]);
   TeamBatch teams(plain.spec().layout, 2);
   plain.initialise(&teams, 3);
   Evaluations a, b, c;

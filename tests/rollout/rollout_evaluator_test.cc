@@ -22,8 +22,8 @@ using testing::make_fixture;
 
 const std::vector<std::size_t> kHidden = {16, 16};
 
-TeamBatch random_teams(const std::vector<AgentView>& views, std::size_t size,
-                       std::uint64_t seed, float scale = 1.0f) {
+TeamBatch random_teams(const std::vector<AgentView>& views, std::size_t size, std::uint64_t seed,
+                       float scale = 1.0f) {
   TeamBatch teams(team_policy_layout(views, kHidden), size);
   for (std::size_t b = 0; b < size; ++b) {
     Rng rng = Rng::stream(seed, Purpose::kInitialTeams, 0, b);
@@ -129,9 +129,8 @@ TEST(RolloutEvaluatorTest, FitnessIsTheSumOfPerStepRewards) {
     EXPECT_EQ(out.term_names, robot->term_names());
     std::uint64_t steps = 0;
     for (std::size_t b = 0; b < teams.size(); ++b) {
-      const PlainEpisode plain =
-          plain_episode(*robot, views, teams.team(b),
-                        Rng::stream(9, Purpose::kEnvReset, 2, 40 + b), 150);
+      const PlainEpisode plain = plain_episode(*robot, views, teams.team(b),
+                                               Rng::stream(9, Purpose::kEnvReset, 2, 40 + b), 150);
       EXPECT_NEAR(out.fitness[b], plain.fitness, 1e-9 * (1 + std::abs(plain.fitness)));
       EXPECT_EQ(out.length[b], plain.length);
       for (std::size_t f = 0; f < plain.descriptor.size(); ++f) {
@@ -269,9 +268,9 @@ TEST(RolloutEvaluatorTest, SeveralEpisodesPerTeamAverage) {
     double mean = 0.0;
     std::uint64_t steps = 0;
     for (int e = 0; e < 3; ++e) {
-      const PlainEpisode plain = plain_episode(
-          *robot, views, teams.team(b), Rng::stream(2, Purpose::kEnvReset, 1, (10 + b) * 3 + e),
-          100);
+      const PlainEpisode plain =
+          plain_episode(*robot, views, teams.team(b),
+                        Rng::stream(2, Purpose::kEnvReset, 1, (10 + b) * 3 + e), 100);
       mean += plain.fitness / 3;
       steps += plain.length;
     }
@@ -301,7 +300,8 @@ TEST(RolloutEvaluatorTest, EpisodesApiGivesOneResultPerFreshState) {
   }
   for (std::int32_t l : r.length) steps += l;
   EXPECT_EQ(r.env_steps, steps);
-  RolloutEvaluator(robot, views, options_with(1)).evaluate_episodes(teams, {17, 4}, 1234, 10, &again);
+  RolloutEvaluator(robot, views, options_with(1))
+      .evaluate_episodes(teams, {17, 4}, 1234, 10, &again);
   EXPECT_EQ(r.fitness, again.fitness);
   EXPECT_EQ(r.descriptors, again.descriptors);
 }

@@ -90,8 +90,9 @@ void run_bench(const BenchArgs& args) {
 void add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "bench", "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
-               "on all threads (c), ratios and the paper workload's core-hours");
+      "bench",
+      "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
+      "on all threads (c), ratios and the paper workload's core-hours");
   cmd->add_option("--robot", args->robot, "robot name or 'all'")->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "seconds per measurement")->capture_default_str();
   cmd->add_option("--threads", args->threads,

@@ -15,8 +15,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 // Outputs [o, o + K * N) of one layer: K accumulators stay in registers while the inputs
 // stream by; each adds x_i times a contiguous slice of kernel row i.
 template <std::size_t K>
-HWY_INLINE void DenseBlock(const PackedLayer& layer, const float* HWY_RESTRICT x,
-                           std::size_t o, float* HWY_RESTRICT y) {
+HWY_INLINE void DenseBlock(const PackedLayer& layer, const float* HWY_RESTRICT x, std::size_t o,
+                           float* HWY_RESTRICT y) {
   const hn::ScalableTag<float> d;
   const std::size_t n = hn::Lanes(d);
   using V = hn::Vec<decltype(d)>;
@@ -44,8 +44,8 @@ void DenseLayer(const PackedLayer& layer, const float* HWY_RESTRICT x, float* HW
   for (; o < layer.padded_out; o += n) DenseBlock<1>(layer, x, o, y);
 }
 
-const float* RunPackedLayers(const PackedLayer* layers, std::size_t num_layers,
-                             const float* input, float* a, float* b) {
+const float* RunPackedLayers(const PackedLayer* layers, std::size_t num_layers, const float* input,
+                             float* a, float* b) {
   const float* x = input;
   float* y = a;
   for (std::size_t l = 0; l < num_layers; ++l) {

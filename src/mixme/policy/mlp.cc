@@ -74,8 +74,7 @@ void Mlp::set_parameters(const Gene* params) {
 }
 
 void Mlp::forward(const float* input, double* action) {
-  const float* pre =
-      run_packed_layers(layers_.data(), layers_.size(), input, buffer_a_, buffer_b_);
+  const float* pre = run_packed_layers(layers_.data(), layers_.size(), input, buffer_a_, buffer_b_);
   for (std::size_t o = 0; o < shape_.output; ++o) {
     action[o] = scale_action(pre[o], low_[o], high_[o]);
   }

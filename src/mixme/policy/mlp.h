@@ -61,4 +61,3 @@ std::string mlp_simd_target();
 std::size_t mlp_simd_lanes();
 
 }  // namespace mixme
-

@@ -58,7 +58,7 @@ class TeamPolicy {
   std::vector<const double*> sources_;   // every agent's sources, resolved against the bound d
   std::vector<double> clip_;             // per source
   hwy::AlignedFreeUniquePtr<float[]> observation_;
-  std::vector<double> agent_action_;     // widest agent's action
+  std::vector<double> agent_action_;  // widest agent's action
 };
 
 }  // namespace mixme

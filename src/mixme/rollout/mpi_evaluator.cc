@@ -161,8 +161,7 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
     broadcast_header(&header);
     std::vector<std::uint64_t> sizes(teams.layout().agent_sizes().begin(),
                                      teams.layout().agent_sizes().end());
-    MPI_Bcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, 0,
-              MPI_COMM_WORLD);
+    MPI_Bcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, 0, MPI_COMM_WORLD);
 
     std::vector<double> gathered;
     std::vector<int> offsets;

@@ -38,7 +38,8 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   result.physics_steps_per_second = measure_physics_limit(options);
 
   MpiEvaluator mpi(task.evaluator());
-  TeamBatch teams(task.spec().layout, 16 * static_cast<std::size_t>(size) * result.threads_per_rank);
+  TeamBatch teams(task.spec().layout,
+                  16 * static_cast<std::size_t>(size) * result.threads_per_rank);
   task.initialise(&teams, options.seed);
   Evaluations out;
   mpi.evaluate(teams, {options.seed, 0, 0}, &out);  // warm-up

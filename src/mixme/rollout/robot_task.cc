@@ -36,10 +36,9 @@ RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
   rollout.episodes = options_.episodes;
   evaluator_ = std::make_unique<RolloutEvaluator>(robot_, std::move(views), rollout);
 
-  const std::string method = options_.single_agent ? "single"
-                             : options_.partition.empty()
-                                 ? robot_->joint_graph().default_partition
-                                 : options_.partition;
+  const std::string method = options_.single_agent        ? "single"
+                             : options_.partition.empty() ? robot_->joint_graph().default_partition
+                                                          : options_.partition;
   spec_.name = robot_->name() + "/" + method;
   spec_.layout = evaluator_->layout();
   spec_.descriptor_dim = robot_->foot_bodies().size();

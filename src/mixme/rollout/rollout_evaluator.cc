@@ -33,9 +33,8 @@ struct Worker {
         feet_steps(robot.foot_bodies().size(), 0) {
     if (!data) throw std::runtime_error("rollout: MuJoCo could not allocate mjData");
     policy.bind(data.get());
-    const bool views_read_contact_forces =
-        std::any_of(views.begin(), views.end(),
-                    [](const AgentView& v) { return v.needs_contact_forces(); });
+    const bool views_read_contact_forces = std::any_of(
+        views.begin(), views.end(), [](const AgentView& v) { return v.needs_contact_forces(); });
     contact_forces_after_reset = views_read_contact_forces;
     contact_forces_after_step = views_read_contact_forces && !robot.computes_contact_forces();
   }
@@ -179,13 +178,12 @@ class RolloutEvaluator::Pool {
   std::exception_ptr error_;
 };
 
-RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot,
-                                   std::vector<AgentView> views, RolloutOptions options)
+RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vector<AgentView> views,
+                                   RolloutOptions options)
     : robot_(std::move(robot)), views_(std::move(views)), options_(std::move(options)) {
   if (!robot_) throw std::invalid_argument("rollout: no robot");
   if (options_.episode_length < 1) {
-    throw InputError("episode_length must be >= 1, got " +
-                     std::to_string(options_.episode_length));
+    throw InputError("episode_length must be >= 1, got " + std::to_string(options_.episode_length));
   }
   if (options_.episodes < 1) {
     throw InputError("episodes must be >= 1, got " + std::to_string(options_.episodes));

@@ -29,10 +29,10 @@
 namespace mixme {
 
 struct RolloutOptions {
-  int episode_length = 300;                  // control steps per episode, >= 1
+  int episode_length = 300;                    // control steps per episode, >= 1
   std::vector<std::size_t> hidden = {64, 64};  // hidden layers of every agent's MLP
-  int threads = 0;                           // 0 = std::thread::hardware_concurrency()
-  int episodes = 1;                          // episodes per team in evaluate(), >= 1
+  int threads = 0;                             // 0 = std::thread::hardware_concurrency()
+  int episodes = 1;                            // episodes per team in evaluate(), >= 1
 };
 
 // Every episode of a set of teams (the generalisation study), row-major [team x episode].
@@ -40,9 +40,9 @@ struct EpisodeResults {
   std::size_t num_teams = 0;
   std::size_t episodes = 0;
   std::size_t descriptor_dim = 0;
-  std::vector<double> fitness;        // [teams x episodes]; NaN for a diverged episode
-  std::vector<double> descriptors;    // [teams x episodes x descriptor_dim]
-  std::vector<std::int32_t> length;   // [teams x episodes]
+  std::vector<double> fitness;       // [teams x episodes]; NaN for a diverged episode
+  std::vector<double> descriptors;   // [teams x episodes x descriptor_dim]
+  std::vector<std::int32_t> length;  // [teams x episodes]
   std::uint64_t env_steps = 0;
 
   double episode_fitness(std::size_t team, std::size_t episode) const {

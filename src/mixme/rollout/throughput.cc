@@ -1,5 +1,7 @@
 #include "mixme/rollout/throughput.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,15 +21,29 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// CPU time of the calling thread: unaffected by time slices given to other processes.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Physics steps per second by wall clock and by the calling thread's CPU time.
+struct Rate {
+  double wall = 0.0;
+  double cpu = 0.0;
+};
+
 // Teams per evaluate() call and thread: enough for the atomic counter to balance the load.
 constexpr std::size_t kTeamsPerThread = 16;
 
 // Physics steps per second of task.evaluator() on `teams`, new iteration each call.
-double rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed, double seconds) {
+Rate rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed, double seconds) {
   Evaluations out;
   task.evaluator().evaluate(teams, {seed, 0, 0}, &out);  // warm-up, same as iteration 0
   std::uint64_t steps = 0;
   const Clock::time_point start = Clock::now();
+  const double cpu_start = thread_cpu_seconds();
   std::uint64_t iteration = 0;
   double elapsed = 0.0;
   do {
@@ -35,7 +51,8 @@ double rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed,
     steps += out.env_steps;
     elapsed = seconds_since(start);
   } while (elapsed < seconds);
-  return static_cast<double>(steps) * task.robot().frame_skip() / elapsed;
+  const double physics_steps = static_cast<double>(steps) * task.robot().frame_skip();
+  return {physics_steps / elapsed, physics_steps / (thread_cpu_seconds() - cpu_start)};
 }
 
 // The actions a team policy took in each episode of iteration 0 (the first rollout call).
@@ -51,8 +68,9 @@ Recording record_actions(RobotTask& task, const TeamBatch& teams, std::uint64_t 
   DataPtr data = robot.make_data();
   mjData* d = data.get();
   policy.bind(d);
-  const bool contact_forces = std::any_of(task.views().begin(), task.views().end(),
-                                          [](const AgentView& v) { return v.needs_contact_forces(); });
+  const bool contact_forces =
+      std::any_of(task.views().begin(), task.views().end(),
+                  [](const AgentView& v) { return v.needs_contact_forces(); });
   std::vector<double> action(m->nu, 0.0), terms(robot.term_names().size());
   Recording recording;
   for (std::size_t b = 0; b < teams.size(); ++b) {
@@ -74,8 +92,8 @@ Recording record_actions(RobotTask& task, const TeamBatch& teams, std::uint64_t 
 }
 
 // (a): the recorded episodes replayed through Robot::step, cycling until `seconds` pass.
-double replay_rate(const RobotTask& task, const Recording& recording, std::uint64_t seed,
-                   double seconds) {
+Rate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_t seed,
+                 double seconds) {
   const Robot& robot = task.robot();
   const int nu = robot.num_actuators();
   DataPtr data = robot.make_data();
@@ -83,6 +101,7 @@ double replay_rate(const RobotTask& task, const Recording& recording, std::uint6
   std::vector<double> terms(robot.term_names().size());
   std::uint64_t steps = 0;
   const Clock::time_point start = Clock::now();
+  const double cpu_start = thread_cpu_seconds();
   double elapsed = 0.0;
   do {
     for (std::size_t b = 0; b < recording.actions.size(); ++b) {
@@ -95,7 +114,32 @@ double replay_rate(const RobotTask& task, const Recording& recording, std::uint6
     }
     elapsed = seconds_since(start);
   } while (elapsed < seconds);
-  return static_cast<double>(steps) * robot.frame_skip() / elapsed;
+  const double physics_steps = static_cast<double>(steps) * robot.frame_skip();
+  return {physics_steps / elapsed, physics_steps / (thread_cpu_seconds() - cpu_start)};
+}
+
+// Seconds per TeamPolicy::act on a fixed state, best of a few repeats.
+double policy_step_time(const RobotTask& task, const TeamBatch& teams) {
+  const Robot& robot = task.robot();
+  TeamPolicy policy(robot.model(), task.views(), task.options().hidden);
+  DataPtr data = robot.make_data();
+  Rng rng = Rng::stream(0, Purpose::kEnvReset, 0, 0);
+  robot.reset(data.get(), rng);
+  policy.bind(data.get());
+  policy.set_team(teams.team(0));
+  std::vector<double> action(robot.num_actuators());
+  constexpr int kCalls = 20000;
+  double best = 1e9;
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    const Clock::time_point start = Clock::now();
+    for (int i = 0; i < kCalls; ++i) {
+      policy.act(action.data());
+      // Feed the output back so the calls cannot be elided or overlapped.
+      data->qvel[0] = action[0] * 1e-3;
+    }
+    best = std::min(best, seconds_since(start) / kCalls);
+  }
+  return best;
 }
 
 }  // namespace
@@ -135,9 +179,19 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
   }
   result.mean_episode_length = static_cast<double>(recording.steps) / first.size();
 
-  result.physics_steps_per_second = replay_rate(one_thread, recording, options.seed, options.seconds);
-  result.rollout_steps_per_second_1 = rollout_rate(one_thread, first, options.seed, options.seconds);
-  result.rollout_steps_per_second_n = rollout_rate(all_threads, teams, options.seed, options.seconds);
+  const int rounds = std::max(1, options.rounds);
+  const double slice = options.seconds / rounds;
+  for (int round = 0; round < rounds; ++round) {
+    const Rate a = replay_rate(one_thread, recording, options.seed, slice);
+    const Rate b = rollout_rate(one_thread, first, options.seed, slice);
+    const Rate c = rollout_rate(all_threads, teams, options.seed, slice);
+    result.physics_steps_per_second = std::max(result.physics_steps_per_second, a.wall);
+    result.rollout_steps_per_second_1 = std::max(result.rollout_steps_per_second_1, b.wall);
+    result.rollout_steps_per_second_n = std::max(result.rollout_steps_per_second_n, c.wall);
+    result.physics_steps_per_cpu_second = std::max(result.physics_steps_per_cpu_second, a.cpu);
+    result.rollout_steps_per_cpu_second_1 = std::max(result.rollout_steps_per_cpu_second_1, b.cpu);
+  }
+  result.policy_seconds_per_step = policy_step_time(one_thread, first);
   return result;
 }
 
@@ -152,32 +206,38 @@ double measure_physics_limit(const ThroughputOptions& options) {
   RobotTask task(task_options);
   TeamBatch teams(task.spec().layout, kTeamsPerThread);
   task.initialise(&teams, options.seed);
-  return replay_rate(task, record_actions(task, teams, options.seed), options.seed,
-                     options.seconds);
+  return replay_rate(task, record_actions(task, teams, options.seed), options.seed, options.seconds)
+      .wall;
 }
 
 std::string format_throughput_table(const std::vector<ThroughputResult>& results,
-                                    int episode_length) {
+                                    int episode_length, int rounds) {
   std::string out;
-  char line[512];
-  std::snprintf(line, sizeof(line), "%-12s %-9s %6s %4s %4s %7s %12s %12s %6s %12s %8s %9s %9s\n",
-                "robot", "partition", "agents", "skip", "thr", "ep_len", "(a) phys/s",
-                "(b) 1thr/s", "b/a", "(c) all/s", "c/(a*T)", "evals/s", "core-h");
+  char line[1024];
+  std::snprintf(line, sizeof(line),
+                "%-12s %-9s %6s %4s %4s %7s %12s %12s %6s %7s %12s %8s %9s %9s %9s\n", "robot",
+                "partition", "agents", "skip", "thr", "ep_len", "(a) phys/s", "(b) 1thr/s", "b/a",
+                "b/a cpu", "(c) all/s", "c/(a*T)", "evals/s", "core-h", "policy_us");
   out += line;
   for (const ThroughputResult& r : results) {
-    std::snprintf(line, sizeof(line),
-                  "%-12s %-9s %6zu %4d %4d %7.1f %12.0f %12.0f %6.3f %12.0f %8.3f %9.1f %9.0f\n",
-                  r.robot.c_str(), r.partition.c_str(), r.agents, r.frame_skip, r.threads,
-                  r.mean_episode_length, r.physics_steps_per_second, r.rollout_steps_per_second_1,
-                  r.engine_efficiency(), r.rollout_steps_per_second_n, r.thread_scaling(),
-                  r.evaluations_per_second(episode_length), r.core_hours(1000, 4096, episode_length));
+    std::snprintf(
+        line, sizeof(line),
+        "%-12s %-9s %6zu %4d %4d %7.1f %12.0f %12.0f %6.3f %7.3f %12.0f %8.3f %9.1f %9.0f %9.2f\n",
+        r.robot.c_str(), r.partition.c_str(), r.agents, r.frame_skip, r.threads,
+        r.mean_episode_length, r.physics_steps_per_second, r.rollout_steps_per_second_1,
+        r.engine_efficiency(), r.engine_efficiency_cpu(), r.rollout_steps_per_second_n,
+        r.thread_scaling(), r.evaluations_per_second(episode_length),
+        r.core_hours(1000, 4096, episode_length), r.policy_seconds_per_step * 1e6);
     out += line;
   }
-  std::snprintf(line, sizeof(line),
-                "rates in physics steps (mj_step) per second; evals/s = full %d-step episodes per "
-                "second on all threads;\ncore-h = core-hours of 1000 iterations x 4096 offspring x "
-                "%d control steps at the one-thread rate (b)\n",
-                episode_length, episode_length);
+  std::snprintf(
+      line, sizeof(line),
+      "rates in physics steps (mj_step) per second (wall clock, best of %d rounds); b/a cpu = "
+      "the same ratio by thread CPU time;\nevals/s = full %d-step episodes per "
+      "second on all threads;\ncore-h = core-hours of 1000 iterations x 4096 offspring x "
+      "%d control steps at the one-thread rate (b); policy_us = one control step of the team "
+      "policy alone\n",
+      rounds, episode_length, episode_length);
   out += line;
   return out;
 }

@@ -7,6 +7,8 @@
 // (b) the rollout evaluator with that real MLP team (default partition) on one thread;
 // (c) the same on `threads` threads.
 // Rates are physics steps (mj_step calls) per second = control steps x frame_skip / s.
+// The three run interleaved in `rounds` rounds of seconds / rounds each, and each rate is the
+// best of its rounds, so a burst of load from other processes hurts one round, not a ratio.
 
 #include <cstddef>
 #include <cstdint>
@@ -18,11 +20,12 @@ namespace mixme {
 struct ThroughputOptions {
   std::string robot;
   bool single_agent = false;
-  std::string partition;                       // empty = robot default
+  std::string partition;  // empty = robot default
   std::vector<std::size_t> hidden = {64, 64};
   int episode_length = 300;
-  double seconds = 2.0;                        // per measurement (a, b and c)
-  int threads = 0;                             // for (c); 0 = all cores
+  double seconds = 2.0;  // per measurement (a, b and c)
+  int rounds = 5;
+  int threads = 0;  // for (c); 0 = all cores
   std::uint64_t seed = 1;
 };
 
@@ -32,12 +35,19 @@ struct ThroughputResult {
   std::size_t agents = 0;
   int frame_skip = 1;
   int threads = 1;
-  double mean_episode_length = 0.0;       // control steps, random teams
-  double physics_steps_per_second = 0.0;  // (a)
+  double mean_episode_length = 0.0;         // control steps, random teams
+  double physics_steps_per_second = 0.0;    // (a)
   double rollout_steps_per_second_1 = 0.0;  // (b)
   double rollout_steps_per_second_n = 0.0;  // (c)
+  double policy_seconds_per_step = 0.0;     // TeamPolicy::act alone (gather + every MLP)
+  // (a) and (b) per second of the measuring thread's CPU time (robust to other load).
+  double physics_steps_per_cpu_second = 0.0;
+  double rollout_steps_per_cpu_second_1 = 0.0;
 
   double engine_efficiency() const { return rollout_steps_per_second_1 / physics_steps_per_second; }
+  double engine_efficiency_cpu() const {
+    return rollout_steps_per_cpu_second_1 / physics_steps_per_cpu_second;
+  }
   double thread_scaling() const {
     return rollout_steps_per_second_n / (physics_steps_per_second * threads);
   }
@@ -59,6 +69,6 @@ double measure_physics_limit(const ThroughputOptions& options);
 // The table `mixme bench` prints: one row per result, plus the paper-workload projection
 // (1000 iterations x 4096 offspring x episode_length control steps).
 std::string format_throughput_table(const std::vector<ThroughputResult>& results,
-                                    int episode_length);
+                                    int episode_length, int rounds = 5);
 
 }  // namespace mixme
