@@ -9,7 +9,16 @@ namespace {
 std::atomic<int> g_stop_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs a lock-free atomic");
 
-extern "C" void on_stop_signal(int sig) { g_stop_signal.store(sig, std::memory_order_relaxed); }
+// The first signal asks for a clean stop; a second one (the user insisting) terminates at
+// once with the default action. Only async-signal-safe calls here.
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal.load(std::memory_order_relaxed) != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal.store(sig, std::memory_order_relaxed);
+}
 
 }  // namespace
 

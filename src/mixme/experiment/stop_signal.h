@@ -4,7 +4,8 @@
 
 namespace mixme {
 
-// Installs the handlers (idempotent) and clears any recorded signal.
+// Installs the handlers (idempotent) and clears any recorded signal. A second signal while
+// one is recorded ends the process at once (default action).
 void install_stop_handlers();
 // The signal received since install_stop_handlers(), or 0.
 int stop_signal();
