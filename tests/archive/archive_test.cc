@@ -2,12 +2,26 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <memory>
 #include <vector>
 
+#include "mixme/archive/cvt.h"
 #include "mixme/archive/grid.h"
+
+// Counts heap allocations of this test program (for the no-allocation-per-add check).
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mixme {
 namespace {
@@ -221,6 +235,25 @@ TEST(ArchiveTest, SetCellRejectsBadInput) {
   EXPECT_THROW(archive->set_cell(10, 1.0, d, genes), std::out_of_range);
   EXPECT_THROW(archive->set_cell(-1, 1.0, d, genes), std::out_of_range);
   EXPECT_THROW(archive->set_cell(0, kNaN, d, genes), std::invalid_argument);
+}
+
+TEST(ArchiveTest, AddAndStatsDoNotAllocateAfterTheFirstCall) {
+  const auto centroids = compute_cvt_centroids(256, 2, {0.0, 0.0}, {1.0, 1.0}, 2000, 1);
+  Archive archive(std::make_unique<CvtTessellation>(centroids, 2), TeamLayout({8, 8}));
+  TeamBatch teams(TeamLayout({8, 8}), 512);
+  Evaluations evals;
+  evals.resize(512, 2);
+  std::vector<AddOutcome> out;
+  for (int round = 0; round < 3; ++round) {
+    Rng rng = Rng::stream(3, Purpose::kTask, static_cast<std::uint64_t>(round));
+    for (double& d : evals.descriptors) d = rng.uniform();
+    for (double& f : evals.fitness) f = rng.uniform();
+    const long before = g_allocations.load();
+    archive.add(teams, evals, &out);
+    const ArchiveStats s = archive.stats(0.0);
+    if (round > 0) EXPECT_EQ(g_allocations.load(), before) << "round " << round;
+    EXPECT_GT(s.num_elites, 0u);
+  }
 }
 
 TEST(ArchiveTest, SampleIsUniformOverFilledCells) {

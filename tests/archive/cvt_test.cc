@@ -73,7 +73,7 @@ std::vector<double> uniform_points(std::size_t n, std::size_t dim, std::uint64_t
 }
 
 TEST(NearestCentroidTest, KdTreeEqualsBruteForceOnRandomQueries) {
-  for (std::size_t dim : {1u, 2u, 4u}) {
+  for (std::size_t dim : {1u, 2u, 4u, 13u}) {  // 13: the run-time-dimension tree
     const auto centroids = uniform_points(1000, dim, 100 + dim, 0.0, 1.0);
     const NearestCentroid tree(centroids, dim, NearestSearch::kKdTree);
     const NearestCentroid scan(centroids, dim, NearestSearch::kBruteForce);
@@ -84,6 +84,15 @@ TEST(NearestCentroidTest, KdTreeEqualsBruteForceOnRandomQueries) {
     scan.nearest(queries.data(), 10000, b.data());
     EXPECT_EQ(a, b) << "dim " << dim;
   }
+}
+
+TEST(NearestCentroidTest, AutoPicksScanForFewPointsAndTreeForMany) {
+  EXPECT_EQ(NearestCentroid::choose(16, 2), NearestSearch::kBruteForce);
+  EXPECT_EQ(NearestCentroid::choose(1024, 2), NearestSearch::kKdTree);
+  EXPECT_EQ(NearestCentroid::choose(10000, 4), NearestSearch::kKdTree);
+  EXPECT_EQ(NearestCentroid::choose(10000, 32), NearestSearch::kBruteForce);
+  const NearestCentroid automatic(uniform_points(1024, 4, 1, 0.0, 1.0), 4);
+  EXPECT_EQ(automatic.method(), NearestSearch::kKdTree);
 }
 
 TEST(NearestCentroidTest, TiesGoToLowestIndex) {

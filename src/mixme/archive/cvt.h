@@ -33,7 +33,7 @@ class CvtTessellation : public Tessellation {
 
 struct KMeansOptions {
   // Lloyd iterations stop when no sample changes cell, or after this many.
-  std::size_t max_iterations = 100;
+  std::size_t max_iterations = 300;  // sklearn's default; 1,024-10,000 cells converge in < 100
 };
 
 // What Lloyd's k-means did (for logs and tests).

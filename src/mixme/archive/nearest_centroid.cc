@@ -121,39 +121,91 @@ bool all_finite(const double* v, std::size_t dim) {
   return true;
 }
 
+// Leaf sizes: the fastest of 4/8/16/32 in BM_CellsOf (128-10,000 points): 4 in dim 1,
+// 8 in dim 2 (4 and 16 within noise), 16 in dims >= 3.
+std::size_t leaf_size(std::size_t dim) { return dim == 1 ? 4 : (dim == 2 ? 8 : 16); }
+
+// 1e-12 of the squared extent of the points: far above the rounding of nanoflann's bound,
+// far below any real distance gap that matters.
+double absolute_slack(const double* data, std::size_t count, std::size_t dim) {
+  double extent_squared = 0.0;
+  for (std::size_t d = 0; d < dim; ++d) {
+    double lo = data[d], hi = data[d];
+    for (std::size_t i = 1; i < count; ++i) {
+      lo = std::min(lo, data[i * dim + d]);
+      hi = std::max(hi, data[i * dim + d]);
+    }
+    extent_squared += (hi - lo) * (hi - lo);
+  }
+  return 1e-12 * extent_squared + std::numeric_limits<double>::denorm_min();
+}
+
 }  // namespace
 
+// A nanoflann tree; kDim > 0 fixes the dimension at compile time, which also keeps
+// findNeighbors from allocating its per-query distance vector (it does for kDim = -1).
 struct NearestCentroid::KdTree {
-  using Metric = nanoflann::L2_Simple_Adaptor<double, PointsView, double, std::uint32_t>;
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<Metric, PointsView, -1, std::uint32_t>;
-  // Leaf size 8: measured fastest among 4/8/16/32 for 1,024-10,000 centroids in dims 1-6.
-  KdTree(const double* data, std::size_t count, std::size_t dim)
-      : view{data, count, dim},
-        tree(static_cast<int>(dim), view, nanoflann::KDTreeSingleIndexAdaptorParams(8)) {
-    double extent_squared = 0.0;
-    for (std::size_t d = 0; d < dim; ++d) {
-      double lo = data[d], hi = data[d];
-      for (std::size_t i = 1; i < count; ++i) {
-        lo = std::min(lo, data[i * dim + d]);
-        hi = std::max(hi, data[i * dim + d]);
-      }
-      extent_squared += (hi - lo) * (hi - lo);
-    }
-    absolute_slack = 1e-12 * extent_squared + std::numeric_limits<double>::denorm_min();
-  }
-  PointsView view;
-  Tree tree;
-  double absolute_slack = 0.0;
+  virtual ~KdTree() = default;
+  virtual CellIndex nearest(const double* query, double* squared_distance) const = 0;
 };
 
+namespace {
+
+template <int kDim>
+class FixedKdTree : public NearestCentroid::KdTree {
+ public:
+  FixedKdTree(const double* data, std::size_t count, std::size_t dim)
+      : view_{data, count, dim},
+        tree_(static_cast<int>(dim), view_,
+              nanoflann::KDTreeSingleIndexAdaptorParams(leaf_size(dim))),
+        absolute_slack_(absolute_slack(data, count, dim)) {}
+
+  CellIndex nearest(const double* query, double* squared_distance) const override {
+    NearestResult result(absolute_slack_);
+    tree_.findNeighbors(result, query, nanoflann::SearchParams());
+    if (squared_distance) *squared_distance = result.distance();
+    return static_cast<CellIndex>(result.index());
+  }
+
+ private:
+  using Metric = nanoflann::L2_Simple_Adaptor<double, PointsView, double, std::uint32_t>;
+  PointsView view_;
+  nanoflann::KDTreeSingleIndexAdaptor<Metric, PointsView, kDim, std::uint32_t> tree_;
+  double absolute_slack_;
+};
+
+template <int kDim>
+std::unique_ptr<NearestCentroid::KdTree> make_tree_up_to(const double* data, std::size_t count,
+                                                         std::size_t dim) {
+  if constexpr (kDim == 0) {
+    return std::make_unique<FixedKdTree<-1>>(data, count, dim);
+  } else {
+    if (dim == kDim) return std::make_unique<FixedKdTree<kDim>>(data, count, dim);
+    return make_tree_up_to<kDim - 1>(data, count, dim);
+  }
+}
+
+}  // namespace
+
 NearestSearch NearestCentroid::choose(std::size_t num_points, std::size_t dim) {
-  // Crossover measured with bench/archive_bench.cc (BM_CellsOf, 4,096 uniform queries):
-  // see the table there. The scan wins only for few points; the k-d tree's advantage shrinks
-  // as dim grows.
-  if (dim <= 2) return num_points <= 32 ? NearestSearch::kBruteForce : NearestSearch::kKdTree;
-  if (dim <= 4) return num_points <= 64 ? NearestSearch::kBruteForce : NearestSearch::kKdTree;
-  if (dim <= 8) return num_points <= 256 ? NearestSearch::kBruteForce : NearestSearch::kKdTree;
-  return NearestSearch::kBruteForce;
+  // Crossover measured with BM_CellsOf in bench/archive_bench.cc (4,096 uniform queries,
+  // uniform points, CPU ns per query, g++ 12 -O3, x86-64 baseline):
+  //   dim 1-4:  brute faster up to 64 points (dim 4: 64 -> 99 vs 152, 128 -> 197 vs 176)
+  //   dim 6-8:  up to 128 (dim 6: 128 -> 283 vs 331, 256 -> 571 vs 444; dim 8 ties at 256)
+  //   dim 12:   up to 1,024 (1,024 -> 3.6 vs 4.6 us; 10,000 -> 60 vs 22 us)
+  //   dim 16:   always (10,000 -> 48 vs 78 us)
+  // At 10,000 points in dim 2 / 4 the tree is 46x / 27x faster (263 / 569 ns per query).
+  std::size_t brute_up_to;
+  if (dim <= 4) {
+    brute_up_to = 64;
+  } else if (dim <= 8) {
+    brute_up_to = 128;
+  } else if (dim <= 12) {
+    brute_up_to = 1024;
+  } else {
+    return NearestSearch::kBruteForce;
+  }
+  return num_points <= brute_up_to ? NearestSearch::kBruteForce : NearestSearch::kKdTree;
 }
 
 NearestCentroid::NearestCentroid(std::vector<double> points, std::size_t dim,
@@ -169,7 +221,7 @@ NearestCentroid::NearestCentroid(std::vector<double> points, std::size_t dim,
   }
   method_ = method == NearestSearch::kAuto ? choose(num_points_, dim_) : method;
   if (method_ == NearestSearch::kKdTree) {
-    tree_ = std::make_unique<KdTree>(points_.data(), num_points_, dim_);
+    tree_ = make_tree_up_to<12>(points_.data(), num_points_, dim_);
   }
 }
 
@@ -186,10 +238,7 @@ CellIndex NearestCentroid::brute_force(const double* query, double* squared_dist
 
 CellIndex NearestCentroid::nearest(const double* query, double* squared_distance) const {
   if (!tree_) return brute_force(query, squared_distance);
-  NearestResult result(tree_->absolute_slack);
-  tree_->tree.findNeighbors(result, query, nanoflann::SearchParams());
-  if (squared_distance) *squared_distance = result.distance();
-  return static_cast<CellIndex>(result.index());
+  return tree_->nearest(query, squared_distance);
 }
 
 void NearestCentroid::nearest(const double* queries, std::size_t n, CellIndex* out) const {

@@ -22,6 +22,8 @@ class NearestCentroid {
   NearestCentroid(std::vector<double> points, std::size_t dim,
                   NearestSearch method = NearestSearch::kAuto);
   ~NearestCentroid();
+  // The k-d tree behind kKdTree (defined in the .cc).
+  struct KdTree;
   NearestCentroid(NearestCentroid&&) noexcept;
   NearestCentroid& operator=(NearestCentroid&&) noexcept;
 
@@ -40,7 +42,6 @@ class NearestCentroid {
   void nearest(const double* queries, std::size_t n, CellIndex* out) const;
 
  private:
-  struct KdTree;
   CellIndex brute_force(const double* query, double* squared_distance) const;
 
   std::vector<double> points_;
