@@ -17,8 +17,7 @@ std::array<double, kNumOperators> shares(const Proportions& p) {
   return {p.mutation, p.isoline, p.crossover};
 }
 
-constexpr const char* kMixFields[kNumOperators] = {"mix.mutation", "mix.isoline",
-                                                   "mix.crossover"};
+constexpr const char* kMixFields[kNumOperators] = {"mix.mutation", "mix.isoline", "mix.crossover"};
 
 }  // namespace
 
@@ -108,37 +107,61 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   ops->resize(batch_size);
   const std::size_t genes = layout.total();
   const auto counts = split(batch_size);
-  std::vector<const Gene*> crossover_parents;
-  if (counts[2] > 0) crossover_parents.resize(layout.num_agents());
+  const std::size_t agents = layout.num_agents();
+  // Parents per slot: mutation 1, isoline 2, crossover one per agent.
+  auto parents_of = [agents](std::size_t k) -> std::size_t {
+    return k == 0 ? 1 : k == 1 ? 2 : agents;
+  };
+  const std::size_t stride = std::max<std::size_t>(2, agents);
 
-  std::size_t b = 0;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
-    const auto op = static_cast<Operator>(k);
+  // Pass 1: slot operators and parents (stream kParents, iteration, b).
+  parent_cells_.resize(batch_size * stride);
+  parent_teams_.resize(agents);
+  for (std::size_t k = 0, b = 0; k < kNumOperators; ++k) {
+    const std::size_t num_parents = parents_of(k);
     for (std::size_t j = 0; j < counts[k]; ++j, ++b) {
-      (*ops)[b] = op;
-      Rng parents = Rng::stream(seed, Purpose::kParents, iteration, b);
-      Gene* child = out->team(b);
-      switch (op) {
-        case Operator::kMutation: {
-          const Gene* parent = archive.team(archive.sample(parents));
-          std::copy(parent, parent + genes, child);
-          Rng rng = Rng::stream(seed, Purpose::kMutation, iteration, b);
-          polynomial_mutation({child, genes}, params_, rng);
-          break;
-        }
-        case Operator::kIsoline: {
-          const Gene* x1 = archive.team(archive.sample(parents));
-          const Gene* x2 = archive.team(archive.sample(parents));
-          Rng rng = Rng::stream(seed, Purpose::kIsoline, iteration, b);
-          isoline({x1, genes}, {x2, genes}, {child, genes}, params_.iso_sigma,
-                  params_.line_sigma, rng);
-          break;
-        }
-        case Operator::kCrossover: {
-          for (auto& p : crossover_parents) p = archive.team(archive.sample(parents));
-          team_crossover(layout, crossover_parents, child);
-          break;
-        }
+      (*ops)[b] = static_cast<Operator>(k);
+      Rng rng = Rng::stream(seed, Purpose::kParents, iteration, b);
+      for (std::size_t p = 0; p < num_parents; ++p) {
+        parent_cells_[b * stride + p] = archive.sample(rng);
+      }
+    }
+  }
+
+  // Pass 2: the offspring; the parents of slot b + kLookahead are fetched meanwhile.
+  constexpr std::size_t kLookahead = 4;
+  constexpr std::size_t kPrefetchBytes = 1024;  // the hardware prefetcher does the rest
+  auto prefetch = [&](std::size_t b) {
+    const std::size_t num_parents = parents_of(static_cast<std::size_t>((*ops)[b]));
+    for (std::size_t p = 0; p < num_parents; ++p) {
+      const auto* team = reinterpret_cast<const char*>(archive.team(parent_cells_[b * stride + p]));
+      const std::size_t bytes = std::min(kPrefetchBytes, genes * sizeof(Gene));
+      for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(team + off);
+    }
+  };
+  for (std::size_t b = 0; b < std::min(kLookahead, batch_size); ++b) prefetch(b);
+  for (std::size_t b = 0; b < batch_size; ++b) {
+    if (b + kLookahead < batch_size) prefetch(b + kLookahead);
+    const CellIndex* parents = parent_cells_.data() + b * stride;
+    Gene* child = out->team(b);
+    switch ((*ops)[b]) {
+      case Operator::kMutation: {
+        const Gene* parent = archive.team(parents[0]);
+        std::copy(parent, parent + genes, child);
+        Rng rng = Rng::stream(seed, Purpose::kMutation, iteration, b);
+        polynomial_mutation({child, genes}, params_, rng);
+        break;
+      }
+      case Operator::kIsoline: {
+        Rng rng = Rng::stream(seed, Purpose::kIsoline, iteration, b);
+        isoline({archive.team(parents[0]), genes}, {archive.team(parents[1]), genes},
+                {child, genes}, params_.iso_sigma, params_.line_sigma, rng);
+        break;
+      }
+      case Operator::kCrossover: {
+        for (std::size_t i = 0; i < agents; ++i) parent_teams_[i] = archive.team(parents[i]);
+        team_crossover(layout, parent_teams_, child);
+        break;
       }
     }
   }

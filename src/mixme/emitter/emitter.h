@@ -53,6 +53,11 @@ class Emitter {
  private:
   VariationParams params_;
   Proportions proportions_;
+  // Scratch of ask(): the parent cells of every slot, drawn before any offspring is made so
+  // that the parents of later slots can be prefetched. ask() is not safe to call
+  // concurrently on one Emitter.
+  mutable std::vector<CellIndex> parent_cells_;
+  mutable std::vector<const Gene*> parent_teams_;  // crossover parents of one slot
 };
 
 }  // namespace mixme
