@@ -320,7 +320,8 @@ TEST(Ant, ZeroLegStrengthDisablesTheDysfunctionLeg) {
     robot->reset(d.get(), rng);
     double action[8] = {}, terms[4];
     for (int t = 0; t < 30; ++t) {
-      for (int i = 0; i < 8; ++i) action[i] = drive && (i == 0 || i == 1) ? scripted_action(t, i) : 0.0;
+      for (int i = 0; i < 8; ++i)
+        action[i] = drive && (i == 0 || i == 1) ? scripted_action(t, i) : 0.0;
       robot->step(d.get(), action, terms);
     }
     (drive ? driven_qpos : idle_qpos).assign(d->qpos, d->qpos + robot->model()->nq);
@@ -429,9 +430,11 @@ TEST(Ant, BackwardSpeedSearchStaysWithinTheBound) {
     consider(c, episode++);
   }
   double fresh = 0.0;  // the best controller from 20 other initial states
-  for (int k = 0; k < 20; ++k) fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
-  std::printf("ant: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound %.2f)\n",
-              best_speed, fresh, bound);
+  for (int k = 0; k < 20; ++k)
+    fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
+  std::printf(
+      "ant: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound %.2f)\n",
+      best_speed, fresh, bound);
   EXPECT_LT(std::max(best_speed, fresh), bound);
 }
 

@@ -237,8 +237,8 @@ TEST(Hopper, NonFiniteActionOrStateDivergesWithoutCrashing) {
   double action[3] = {};
   double terms[3] = {1, 1, 1};
   Rng rng = Rng::stream(6, Purpose::kEnvReset, 0, 0);
-  for (double value : {std::numeric_limits<double>::quiet_NaN(),
-                       -std::numeric_limits<double>::infinity()}) {
+  for (double value :
+       {std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::infinity()}) {
     robot->reset(d.get(), rng);
     action[1] = value;
     StepResult r = robot->step(d.get(), action, terms);
@@ -404,9 +404,12 @@ TEST(Hopper, BackwardSpeedSearchStaysWithinTheBound) {
     consider(c, episode++);
   }
   double fresh = 0.0;  // the best controller from 20 other initial states
-  for (int k = 0; k < 20; ++k) fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
-  std::printf("hopper: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound %.2f)\n",
-              best_speed, fresh, bound);
+  for (int k = 0; k < 20; ++k)
+    fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
+  std::printf(
+      "hopper: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
+      "%.2f)\n",
+      best_speed, fresh, bound);
   EXPECT_LT(std::max(best_speed, fresh), bound);
 }
 

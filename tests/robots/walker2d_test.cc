@@ -221,8 +221,8 @@ TEST(Walker2d, NonFiniteActionOrStateDivergesWithoutCrashing) {
   double action[6] = {};
   double terms[3] = {1, 1, 1};
   Rng rng = Rng::stream(6, Purpose::kEnvReset, 0, 0);
-  for (double value : {std::numeric_limits<double>::quiet_NaN(),
-                       std::numeric_limits<double>::infinity()}) {
+  for (double value :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     robot->reset(d.get(), rng);
     action[4] = value;
     StepResult r = robot->step(d.get(), action, terms);
@@ -277,7 +277,8 @@ TEST(Walker2d, ZeroLegStrengthDisablesTheDysfunctionLeg) {
     robot->reset(d.get(), rng);
     double action[6] = {}, terms[3];
     for (int t = 0; t < 30; ++t) {
-      for (int i = 0; i < 6; ++i) action[i] = drive && (i == 3 || i == 4 || i == 5) ? scripted_action(t, i) : 0.0;
+      for (int i = 0; i < 6; ++i)
+        action[i] = drive && (i == 3 || i == 4 || i == 5) ? scripted_action(t, i) : 0.0;
       robot->step(d.get(), action, terms);
     }
     (drive ? driven_qpos : idle_qpos).assign(d->qpos, d->qpos + robot->model()->nq);
@@ -386,9 +387,12 @@ TEST(Walker2d, BackwardSpeedSearchStaysWithinTheBound) {
     consider(c, episode++);
   }
   double fresh = 0.0;  // the best controller from 20 other initial states
-  for (int k = 0; k < 20; ++k) fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
-  std::printf("walker2d: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound %.2f)\n",
-              best_speed, fresh, bound);
+  for (int k = 0; k < 20; ++k)
+    fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
+  std::printf(
+      "walker2d: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
+      "%.2f)\n",
+      best_speed, fresh, bound);
   EXPECT_LT(std::max(best_speed, fresh), bound);
 }
 

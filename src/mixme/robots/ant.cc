@@ -52,15 +52,22 @@ class Ant : public Robot {
                          {"hip_4", "ankle_4"},
                          {"hip_1", "hip_2", "hip_3", "hip_4"}};
     graph_.partitions = {
-        {"4x2", {{"hip_1", "ankle_1"}, {"hip_2", "ankle_2"}, {"hip_3", "ankle_3"},
-                 {"hip_4", "ankle_4"}}},
+        {"4x2",
+         {{"hip_1", "ankle_1"}, {"hip_2", "ankle_2"}, {"hip_3", "ankle_3"}, {"hip_4", "ankle_4"}}},
         // MaMuJoCo's "2x4": neighbouring legs together, front (1, 2) | back (3, 4).
-        {"2x4", {{"hip_1", "ankle_1", "hip_2", "ankle_2"}, {"hip_3", "ankle_3", "hip_4", "ankle_4"}}},
+        {"2x4",
+         {{"hip_1", "ankle_1", "hip_2", "ankle_2"}, {"hip_3", "ankle_3", "hip_4", "ankle_4"}}},
         // MaMuJoCo's "2x4d": diagonal legs together, (1, 3) | (2, 4).
         {"2x4d",
          {{"hip_1", "ankle_1", "hip_3", "ankle_3"}, {"hip_2", "ankle_2", "hip_4", "ankle_4"}}},
         {"8x1",
-         {{"hip_1"}, {"ankle_1"}, {"hip_2"}, {"ankle_2"}, {"hip_3"}, {"ankle_3"}, {"hip_4"},
+         {{"hip_1"},
+          {"ankle_1"},
+          {"hip_2"},
+          {"ankle_2"},
+          {"hip_3"},
+          {"ankle_3"},
+          {"hip_4"},
           {"ankle_4"}}}};
     graph_.default_partition = "4x2";
     graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};

@@ -10,7 +10,7 @@ namespace {
 constexpr double kForwardWeight = 1.0;
 constexpr double kHealthyReward = 1.0;
 constexpr double kControlWeight = 1e-3;
-constexpr double kMinHealthyZ = 0.8;      // 0.8 < qpos[1] < 2.0 while healthy
+constexpr double kMinHealthyZ = 0.8;  // 0.8 < qpos[1] < 2.0 while healthy
 constexpr double kMaxHealthyZ = 2.0;
 constexpr double kMaxHealthyAngle = 1.0;  // -1 < qpos[2] < 1
 constexpr double kVelocityClip = 10.0;    // observed qvel clipped to +-10
