@@ -7,9 +7,9 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 
 #include "mixme/algorithm/map_elites.h"
@@ -45,8 +45,8 @@ void BM_SphereLoop(benchmark::State& state) {
   for (auto _ : state) {
     auto archive = std::make_unique<Archive>(
         std::make_unique<GridTessellation>(
-            std::vector<std::size_t>{kBenchmarkGridCells, kBenchmarkGridCells},
-            spec.descriptor_low, spec.descriptor_high),
+            std::vector<std::size_t>{kBenchmarkGridCells, kBenchmarkGridCells}, spec.descriptor_low,
+            spec.descriptor_high),
         spec.layout);
     MapElites loop(spec, std::move(archive), Emitter(params, {0.0, 1.0, 0.0}),
                    {.seed = 0, .batch_size = batch});
@@ -63,11 +63,12 @@ void BM_SphereLoop(benchmark::State& state) {
   state.counters["qd_score"] = last.stats.qd_score;
   state.counters["coverage"] = last.stats.coverage;
   state.counters["max_fitness"] = last.stats.max_fitness;
-  std::printf("sphere 100-D, %zu iterations x %zu: %.3g evaluations/s wall, %.3g per CPU "
-              "second, QD score %.1f, coverage %.4f, max %.3f\n",
-              iterations, batch, static_cast<double>(evaluations) / seconds,
-              static_cast<double>(evaluations) / cpu_seconds, last.stats.qd_score,
-              last.stats.coverage, last.stats.max_fitness);
+  std::printf(
+      "sphere 100-D, %zu iterations x %zu: %.3g evaluations/s wall, %.3g per CPU "
+      "second, QD score %.1f, coverage %.4f, max %.3f\n",
+      iterations, batch, static_cast<double>(evaluations) / seconds,
+      static_cast<double>(evaluations) / cpu_seconds, last.stats.qd_score, last.stats.coverage,
+      last.stats.max_fitness);
 }
 BENCHMARK(BM_SphereLoop)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 

@@ -174,16 +174,16 @@ TEST(MapElites, BeatsRandomSearchOnSphere) {
   IterationMetrics m;
   for (std::size_t i = 0; i < iterations; ++i) m = loop.step(*task);
   const ArchiveStats random = random_search(*task, m.counters.evaluations, batch);
-  EXPECT_GT(m.stats.qd_score, 1.4 * random.qd_score);  // seeds 1-5: 1.63x-1.83x
+  EXPECT_GT(m.stats.qd_score, 1.4 * random.qd_score);   // seeds 1-5: 1.63x-1.83x
   EXPECT_GT(m.stats.coverage, 1.25 * random.coverage);  // seeds 1-5: 1.47x-1.67x
   EXPECT_GT(m.stats.max_fitness, random.max_fitness);
   RecordProperty("map_elites_qd", std::to_string(m.stats.qd_score));
   RecordProperty("random_qd", std::to_string(random.qd_score));
-  std::printf("evaluations %llu: MAP-Elites qd %.1f coverage %.4f max %.2f | random qd %.1f "
-              "coverage %.4f max %.2f\n",
-              static_cast<unsigned long long>(m.counters.evaluations), m.stats.qd_score,
-              m.stats.coverage, m.stats.max_fitness, random.qd_score, random.coverage,
-              random.max_fitness);
+  std::printf(
+      "evaluations %llu: MAP-Elites qd %.1f coverage %.4f max %.2f | random qd %.1f "
+      "coverage %.4f max %.2f\n",
+      static_cast<unsigned long long>(m.counters.evaluations), m.stats.qd_score, m.stats.coverage,
+      m.stats.max_fitness, random.qd_score, random.coverage, random.max_fitness);
 }
 
 TEST(MapElites, MixMeRunsOnArmAndUsesCrossover) {

@@ -20,8 +20,7 @@ using ::testing::HasSubstr;
 std::unique_ptr<Archive> make_archive(const TeamLayout& layout, std::size_t cells,
                                       std::size_t filled) {
   auto archive = std::make_unique<Archive>(
-      std::make_unique<GridTessellation>(std::vector<std::size_t>{cells},
-                                         std::vector<double>{0.0},
+      std::make_unique<GridTessellation>(std::vector<std::size_t>{cells}, std::vector<double>{0.0},
                                          std::vector<double>{static_cast<double>(cells)}),
       layout);
   std::vector<Gene> genes(layout.total());
@@ -134,8 +133,8 @@ TEST(Emitter, OffspringAreDeterministicInSeedIterationAndArchive) {
   e.ask(*a, 9, 5, 30, &out_a, &ops_a);
   e.ask(*b, 9, 5, 30, &out_b, &ops_b);
   ASSERT_EQ(out_a.size(), 30u);
-  EXPECT_EQ(0, std::memcmp(out_a.data().data(), out_b.data().data(),
-                           out_a.data().size() * sizeof(Gene)));
+  EXPECT_EQ(
+      0, std::memcmp(out_a.data().data(), out_b.data().data(), out_a.data().size() * sizeof(Gene)));
   EXPECT_EQ(ops_a, ops_b);
   // Another iteration or seed gives other offspring.
   e.ask(*b, 9, 6, 30, &out_b, &ops_b);
@@ -153,8 +152,8 @@ TEST(Emitter, OffspringOfAnOperatorDoNotDependOnBatchSizeBeyondTheirSlot) {
   std::vector<Operator> ops;
   e.ask(*archive, 4, 2, 10, &small, &ops);
   e.ask(*archive, 4, 2, 50, &large, &ops);
-  EXPECT_EQ(0, std::memcmp(small.data().data(), large.data().data(),
-                           small.data().size() * sizeof(Gene)));
+  EXPECT_EQ(
+      0, std::memcmp(small.data().data(), large.data().data(), small.data().size() * sizeof(Gene)));
 }
 
 TEST(Emitter, SlotsFollowOperatorOrderAndEachOperatorDoesItsJob) {
@@ -181,7 +180,7 @@ TEST(Emitter, SlotsFollowOperatorOrderAndEachOperatorDoesItsJob) {
   };
   std::size_t distinct_sources = 0;
   for (std::size_t b = 0; b < 30; ++b) {
-    const Operator expected = b < 10 ? Operator::kMutation
+    const Operator expected = b < 10   ? Operator::kMutation
                               : b < 20 ? Operator::kIsoline
                                        : Operator::kCrossover;
     ASSERT_EQ(ops[b], expected) << b;

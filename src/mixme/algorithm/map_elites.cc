@@ -10,10 +10,7 @@ namespace mixme {
 
 MapElites::MapElites(const TaskSpec& spec, std::unique_ptr<Archive> archive, Emitter emitter,
                      MapElitesOptions options)
-    : spec_(spec),
-      archive_(std::move(archive)),
-      emitter_(std::move(emitter)),
-      options_(options) {
+    : spec_(spec), archive_(std::move(archive)), emitter_(std::move(emitter)), options_(options) {
   if (options_.batch_size == 0) throw InputError("batch_size = 0 is invalid (must be >= 1)");
   if (!archive_) throw std::invalid_argument("MapElites: archive is null");
   if (!(archive_->layout() == spec_.layout)) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace mixme {
@@ -86,9 +86,9 @@ inline __attribute__((always_inline)) void sphere_gene(Gene g, double& cost, dou
 
 // Lane sums over [begin, end) into cost_out / fold_out (kLanes each, overwritten); returns
 // whether a gene lies outside the domain. Local accumulators, so nothing aliases the genes.
-inline __attribute__((always_inline)) bool sphere_lanes(const Gene* __restrict x,
-                                                        std::size_t begin, std::size_t end,
-                                                        double* cost_out, double* fold_out) {
+inline __attribute__((always_inline)) bool sphere_lanes(const Gene* __restrict x, std::size_t begin,
+                                                        std::size_t end, double* cost_out,
+                                                        double* fold_out) {
   double cost[kLanes] = {}, fold[kLanes] = {};
   std::int64_t outside[kLanes] = {};
   std::size_t i = begin;
@@ -105,15 +105,26 @@ inline __attribute__((always_inline)) bool sphere_lanes(const Gene* __restrict x
   return any != 0;
 }
 
-// Sum of 5.12 / x over the genes of [begin, end) outside the domain (rare: a separate pass
-// keeps the division out of the vector loop).
-double folded_outside(const Gene* x, std::size_t begin, std::size_t end) {
-  double sum = 0.0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const double v = x[i];
-    if (!(v >= -kProjectionBound && v <= kProjectionBound)) sum += kProjectionBound / v;
+// Sum of 5.12 / x over the genes of [begin, end) outside the domain; only run when the
+// vector pass saw one, so the common case has no division. Lane-wise and branch-free.
+inline __attribute__((always_inline)) double folded_outside(const Gene* __restrict x,
+                                                            std::size_t begin, std::size_t end) {
+  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
+  double sum[kLanes] = {};
+  auto add = [&](Gene g, double& acc) {
+    const double v = g;
+    const std::int64_t bits = std::bit_cast<std::int64_t>(v);
+    const std::int64_t outside = -static_cast<std::int64_t>((bits & INT64_MAX) > kBoundBits);
+    acc += std::bit_cast<double>(std::bit_cast<std::int64_t>(kProjectionBound / v) & outside);
+  };
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes) {
+    for (std::size_t k = 0; k < kLanes; ++k) add(x[i + k], sum[k]);
   }
-  return sum;
+  for (std::size_t k = 0; i < end; ++i, ++k) add(x[i], sum[k]);
+  double total = 0.0;
+  for (std::size_t k = 0; k < kLanes; ++k) total += sum[k];
+  return total;
 }
 
 inline double lane_sum(const double* acc) {

@@ -58,13 +58,11 @@ inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __res
     const std::uint32_t hi = radius_bits[k];
     const std::uint32_t lo = angle_bits[k];
     // u in [2^-24, 1 - 2^-24]: never 0 or 1, so r2 is finite and > 0.
-    const float u =
-        (static_cast<float>(static_cast<std::int32_t>(hi >> 9)) + 0.5f) * 0x1.0p-23f;
+    const float u = (static_cast<float>(static_cast<std::int32_t>(hi >> 9)) + 0.5f) * 0x1.0p-23f;
     const float r = sqrt_positive(-2.0f * fast_log(u));
     // Angle = quadrant * pi/2 + x with x uniform in (-pi/4, pi/4): uniform on the circle.
     const float f =
-        (static_cast<float>(static_cast<std::int32_t>((lo >> 7) & 0x7fffffu)) + 0.5f) *
-            0x1.0p-23f -
+        (static_cast<float>(static_cast<std::int32_t>((lo >> 7) & 0x7fffffu)) + 0.5f) * 0x1.0p-23f -
         0.5f;
     const float x = f * 1.57079633f;
     const float x2 = x * x;
@@ -72,9 +70,9 @@ inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __res
         x * (1.0f - x2 * (1.0f / 6.0f -
                           x2 * (1.0f / 120.0f - x2 * (1.0f / 5040.0f - x2 * (1.0f / 362880.0f)))));
     const float c =
-        1.0f - x2 * (0.5f - x2 * (1.0f / 24.0f -
-                                  x2 * (1.0f / 720.0f -
-                                        x2 * (1.0f / 40320.0f - x2 * (1.0f / 3628800.0f)))));
+        1.0f -
+        x2 * (0.5f - x2 * (1.0f / 24.0f - x2 * (1.0f / 720.0f - x2 * (1.0f / 40320.0f -
+                                                                      x2 * (1.0f / 3628800.0f)))));
     // Rotate (c, s) by q quarter turns: q odd swaps, q in {1, 2} negates the cosine,
     // q in {2, 3} negates the sine. Branch-free (sign-bit xor) so it vectorises.
     const std::uint32_t q = lo >> 30;

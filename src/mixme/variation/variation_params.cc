@@ -26,8 +26,8 @@ void validate(const VariationParams& params) {
   require(std::isfinite(params.gene_low), "gene_low", params.gene_low, "must be finite");
   require(std::isfinite(params.gene_high) && params.gene_high > params.gene_low, "gene_high",
           params.gene_high, "must be finite and > gene_low");
-  require(std::isfinite(params.iso_sigma) && params.iso_sigma >= 0.0, "iso_sigma",
-          params.iso_sigma, "must be finite and >= 0");
+  require(std::isfinite(params.iso_sigma) && params.iso_sigma >= 0.0, "iso_sigma", params.iso_sigma,
+          "must be finite and >= 0");
   require(std::isfinite(params.line_sigma) && params.line_sigma >= 0.0, "line_sigma",
           params.line_sigma, "must be finite and >= 0");
 }
