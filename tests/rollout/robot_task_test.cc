@@ -97,6 +97,22 @@ TEST(RobotTaskTest, EvaluatesEveryRobot) {
   }
 }
 
+TEST(RobotTaskTest, RealRobotsAreBitIdenticalAcrossThreadCounts) {
+  for (const std::string name : {"ant", "humanoid"}) {
+    RobotTask one(options_for(name, false, 1)), three(options_for(name, false, 3));
+    TeamBatch teams(one.spec().layout, 5);
+    one.initialise(&teams, 4);
+    Evaluations a, b;
+    one.evaluator().evaluate(teams, {6, 2, 30}, &a);
+    three.evaluator().evaluate(teams, {6, 2, 30}, &b);
+    EXPECT_EQ(a.fitness, b.fitness) << name;
+    EXPECT_EQ(a.descriptors, b.descriptors) << name;
+    EXPECT_EQ(a.length, b.length) << name;
+    EXPECT_EQ(a.terms, b.terms) << name;
+    EXPECT_EQ(a.env_steps, b.env_steps) << name;
+  }
+}
+
 TEST(RobotTaskTest, PerturbationChangesThePhysicsNotTheLayout) {
   RobotTaskOptions options = options_for("halfcheetah");
   RobotTask plain(options);

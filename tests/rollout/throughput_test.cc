@@ -11,7 +11,8 @@ namespace {
 TEST(ThroughputTest, MeasuresEveryRateAndFormatsTheTable) {
   ThroughputOptions options;
   options.robot = "hopper";
-  options.seconds = 0.05;
+  options.seconds = 0.02;
+  options.rounds = 1;
   options.threads = 2;
   const ThroughputResult r = measure_throughput(options);
   EXPECT_EQ(r.robot, "hopper");
