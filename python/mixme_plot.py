@@ -234,7 +234,7 @@ def plot_archives(runs: list, nested_bins: int = 5) -> plt.Figure:
     the same task share one colour scale."""
     if not runs:
         raise PlotError("no runs to plot")
-    ckpts = [r.checkpoint() for r in runs]
+    ckpts = [r.checkpoint(with_agents=False) for r in runs]
     images = [archive_image(c, r.config, nested_bins=nested_bins) for c, r in zip(ckpts, runs)]
     cols = min(3, len(runs))
     rows = math.ceil(len(runs) / cols)
@@ -293,14 +293,11 @@ def plot_archives(runs: list, nested_bins: int = 5) -> plt.Figure:
 
 
 def run_num_agents(run) -> int:
-    """Agents of a run's team (from its checkpoint)."""
+    """Agents of a run's team (attribute /agent_sizes of its checkpoint)."""
     try:
-        ckpt_sizes = run.checkpoint().attrs.get("agent_sizes")
+        return run.num_agents()
     except mr.RunError as e:
         raise PlotError(f"the number of agents comes from checkpoint.h5: {e}") from e
-    if isinstance(ckpt_sizes, list):
-        return len(ckpt_sizes)
-    return 1 if ckpt_sizes is not None else 0
 
 
 def plot_relative(runs: list, baseline: str = "single", metric: str = "qd_score") -> plt.Figure:

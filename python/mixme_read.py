@@ -201,8 +201,7 @@ def _attr_value(value: Any) -> Any:
     return value
 
 
-def read_checkpoint(path: str) -> Checkpoint:
-    """Reads checkpoint.h5 (path to the file or to its run folder)."""
+def _open_checkpoint(path: str):
     import h5py
     if os.path.isdir(path):
         path = os.path.join(path, "checkpoint.h5")
@@ -211,11 +210,34 @@ def read_checkpoint(path: str) -> Checkpoint:
         f = h5py.File(path, "r")
     except OSError as e:
         raise RunError(f"not an HDF5 file: {path} ({e})") from e
+    attrs = {k: _attr_value(v) for k, v in f.attrs.items()}
+    if attrs.get("format") != CHECKPOINT_FORMAT:
+        f.close()
+        raise RunError(f"not a Mix-ME checkpoint (attribute /format is "
+                       f"{attrs.get('format')!r}, expected {CHECKPOINT_FORMAT!r}): {path}")
+    return path, f, attrs
+
+
+def read_checkpoint_attrs(path: str) -> dict:
+    """The attributes of checkpoint.h5 only (cheap: no arrays are read)."""
+    _, f, attrs = _open_checkpoint(path)
+    f.close()
+    return attrs
+
+
+def checkpoint_agent_sizes(path: str) -> list[int]:
+    """P_i of each agent (attribute /agent_sizes)."""
+    sizes = read_checkpoint_attrs(path).get("agent_sizes")
+    if sizes is None:
+        raise RunError(f"checkpoint lacks attribute /agent_sizes: {path}")
+    return [int(s) for s in (sizes if isinstance(sizes, list) else [sizes])]
+
+
+def read_checkpoint(path: str, with_agents: bool = True) -> Checkpoint:
+    """Reads checkpoint.h5 (path to the file or to its run folder); with_agents=False skips
+    the parameters (agents is then empty)."""
+    path, f, attrs = _open_checkpoint(path)
     with f:
-        attrs = {k: _attr_value(v) for k, v in f.attrs.items()}
-        if attrs.get("format") != CHECKPOINT_FORMAT:
-            raise RunError(f"not a Mix-ME checkpoint (attribute /format is "
-                           f"{attrs.get('format')!r}, expected {CHECKPOINT_FORMAT!r}): {path}")
         for name in ("centroids", "filled", "fitness", "descriptors"):
             if name not in f:
                 raise RunError(f"checkpoint lacks dataset /{name}: {path}")
@@ -224,7 +246,7 @@ def read_checkpoint(path: str) -> Checkpoint:
             centroids = centroids[:, None]
         descriptors = np.asarray(f["descriptors"][...], dtype=float).reshape(centroids.shape)
         agents = []
-        if "agents" in f:
+        if with_agents and "agents" in f:
             names = sorted(f["agents"].keys(), key=int)
             agents = [np.asarray(f["agents"][n][...]) for n in names]
         return Checkpoint(path=path, attrs=attrs, centroids=centroids,
@@ -274,8 +296,11 @@ class Run:
     def hidden(self) -> Optional[int]:
         return hidden_size(self.config)
 
-    def checkpoint(self) -> Checkpoint:
-        return read_checkpoint(self.path)
+    def checkpoint(self, with_agents: bool = True) -> Checkpoint:
+        return read_checkpoint(self.path, with_agents)
+
+    def num_agents(self) -> int:
+        return len(checkpoint_agent_sizes(self.path))
 
     def final(self, column: str) -> float:
         return float(self.metrics[column].iloc[-1])

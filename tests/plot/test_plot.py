@@ -51,11 +51,12 @@ class FixtureTest(unittest.TestCase):
     def run_dir(self, name):
         return os.path.join(self.runs, name)
 
-    def sidecar(self, kind, *runs):
-        result = run_script("--kind", kind, "--runs", *runs, "--out", self.out)
+    def sidecar(self, kind, *runs, formats=("png",)):
+        result = run_script("--kind", kind, "--runs", *runs, "--out", self.out,
+                            "--formats", ",".join(formats))
         self.assertEqual(result.returncode, 0, result.stderr)
         stem = kind.replace("-", "_")
-        for ext in ("png", "svg", "json"):
+        for ext in (*formats, "json"):
             path = os.path.join(self.out, f"{stem}.{ext}")
             self.assertGreater(os.path.getsize(path), 1000 if ext != "json" else 10, path)
         with open(os.path.join(self.out, f"{stem}.json")) as f:
@@ -114,7 +115,7 @@ class FixtureTest(unittest.TestCase):
     # --- figures ------------------------------------------------------------------------
 
     def test_curves_panels_and_series(self):
-        doc = self.sidecar("curves", self.runs)
+        doc = self.sidecar("curves", self.runs, formats=("png", "svg"))
         self.assertEqual(doc["kind"], "curves")
         axes = doc["axes"]
         self.assertEqual(len(axes), 3 * 3)  # 3 tasks x 3 metrics
