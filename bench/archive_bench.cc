@@ -82,9 +82,9 @@ void BM_ArchiveAdd(benchmark::State& state) {
     benchmark::DoNotOptimize(outcomes.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * batch));
-  state.counters["per_offspring"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * batch),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_offspring"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * batch),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["genes"] = static_cast<double>(layout.total());
   state.counters["filled"] = static_cast<double>(archive.num_filled());
 }
@@ -113,9 +113,9 @@ void BM_CellsOf(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
-  state.counters["per_query"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * n),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_query"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * n),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 void cells_of_args(benchmark::internal::Benchmark* b) {
   for (std::int64_t dim : {1, 2, 3, 4, 6, 8, 12, 16}) {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <memory>
+#include <new>
 #include <vector>
 
 #include "mixme/archive/cvt.h"

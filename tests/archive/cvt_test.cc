@@ -64,8 +64,8 @@ TEST(CvtCentroidsTest, RejectsInconsistentArguments) {
   EXPECT_THROW(compute_cvt_centroids(10, 1, {1.0}, {1.0}, 50, 0), std::invalid_argument);
 }
 
-std::vector<double> uniform_points(std::size_t n, std::size_t dim, std::uint64_t seed,
-                                   double lo, double hi) {
+std::vector<double> uniform_points(std::size_t n, std::size_t dim, std::uint64_t seed, double lo,
+                                   double hi) {
   Rng rng = Rng::stream(seed, Purpose::kTask, 0, 0);
   std::vector<double> p(n * dim);
   for (double& v : p) v = rng.uniform(lo, hi);
@@ -165,9 +165,9 @@ class CentroidCacheTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("mixme_archive_cache_test_" + std::to_string(::testing::UnitTest::GetInstance()
-                                                             ->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("mixme_archive_cache_test_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }

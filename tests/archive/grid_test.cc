@@ -28,12 +28,12 @@ TEST(GridTessellationTest, RowMajorIndexing) {
 
 TEST(GridTessellationTest, EdgesAndOutsideBounds) {
   const GridTessellation grid({4}, {0.0}, {1.0});
-  EXPECT_EQ(cell_of(grid, {0.0}), 0);     // low edge is inside the first bin
-  EXPECT_EQ(cell_of(grid, {0.25}), 1);    // an inner edge belongs to the upper bin
+  EXPECT_EQ(cell_of(grid, {0.0}), 0);   // low edge is inside the first bin
+  EXPECT_EQ(cell_of(grid, {0.25}), 1);  // an inner edge belongs to the upper bin
   EXPECT_EQ(cell_of(grid, {0.2499}), 0);
-  EXPECT_EQ(cell_of(grid, {1.0}), 3);     // high edge clamps to the last bin
-  EXPECT_EQ(cell_of(grid, {-0.01}), 0);   // below: nearest cell
-  EXPECT_EQ(cell_of(grid, {1e300}), 3);   // far above: no integer overflow
+  EXPECT_EQ(cell_of(grid, {1.0}), 3);    // high edge clamps to the last bin
+  EXPECT_EQ(cell_of(grid, {-0.01}), 0);  // below: nearest cell
+  EXPECT_EQ(cell_of(grid, {1e300}), 3);  // far above: no integer overflow
   EXPECT_EQ(cell_of(grid, {-1e300}), 0);
   EXPECT_EQ(cell_of(grid, {std::numeric_limits<double>::quiet_NaN()}), -1);
   EXPECT_EQ(cell_of(grid, {std::numeric_limits<double>::infinity()}), -1);
@@ -51,7 +51,7 @@ TEST(GridTessellationTest, CentroidsAreCellCentresAndMapBack) {
   ASSERT_EQ(centres.size(), 12u);
   EXPECT_DOUBLE_EQ(centres[0], 0.25);
   EXPECT_DOUBLE_EQ(centres[1], 0.5);
-  EXPECT_DOUBLE_EQ(centres[2 * 5], 0.75);      // cell 5 = (1, 2)
+  EXPECT_DOUBLE_EQ(centres[2 * 5], 0.75);  // cell 5 = (1, 2)
   EXPECT_DOUBLE_EQ(centres[2 * 5 + 1], 2.5);
   std::vector<CellIndex> cells(6);
   grid.cells_of(centres.data(), 6, cells.data());

@@ -86,8 +86,7 @@ void Archive::add(const TeamBatch& teams, const Evaluations& evals,
   }
 }
 
-void Archive::set_cell(CellIndex c, double fitness, const double* descriptor,
-                       const Gene* genes) {
+void Archive::set_cell(CellIndex c, double fitness, const double* descriptor, const Gene* genes) {
   if (c < 0 || static_cast<std::size_t>(c) >= num_cells()) {
     throw std::out_of_range("Archive::set_cell: cell out of range");
   }

@@ -13,13 +13,13 @@
 namespace mixme {
 
 struct ArchiveConfig {
-  std::string type = "cvt";               // grid or cvt
-  std::size_t cells = 1024;               // cvt: centroids; grid: used if grid_shape is empty
-  std::vector<std::size_t> grid_shape;    // grid: bins per dimension (product = cells)
-  std::vector<double> low, high;          // descriptor box: dim values, or one broadcast
-  std::size_t cvt_samples = 50000;        // uniform samples for k-means, >= cells
-  std::uint64_t centroid_seed = 0;        // seed of the k-means samples
-  bool use_cache = true;                  // read/write centroids in the on-disk cache
+  std::string type = "cvt";             // grid or cvt
+  std::size_t cells = 1024;             // cvt: centroids; grid: used if grid_shape is empty
+  std::vector<std::size_t> grid_shape;  // grid: bins per dimension (product = cells)
+  std::vector<double> low, high;        // descriptor box: dim values, or one broadcast
+  std::size_t cvt_samples = 50000;      // uniform samples for k-means, >= cells
+  std::uint64_t centroid_seed = 0;      // seed of the k-means samples
+  bool use_cache = true;                // read/write centroids in the on-disk cache
 };
 
 // The valid values of archive.type.

@@ -22,8 +22,8 @@ constexpr std::uint64_t kFormatVersion = 1;
 
 // The header: every key field as 64-bit words (doubles by bit pattern).
 std::vector<std::uint64_t> key_words(const CvtKey& key) {
-  std::vector<std::uint64_t> words = {kFormatVersion, key.num_cells, key.dim, key.num_samples,
-                                      key.seed, key.options.max_iterations};
+  std::vector<std::uint64_t> words = {kFormatVersion,  key.num_cells, key.dim,
+                                      key.num_samples, key.seed,      key.options.max_iterations};
   for (double v : key.low) words.push_back(std::bit_cast<std::uint64_t>(v));
   for (double v : key.high) words.push_back(std::bit_cast<std::uint64_t>(v));
   return words;
@@ -131,9 +131,8 @@ std::vector<double> cvt_centroids(const CvtKey& key,
     }
   }
   if (cache_hit) *cache_hit = false;
-  std::vector<double> centroids = compute_cvt_centroids(key.num_cells, key.dim, key.low,
-                                                        key.high, key.num_samples, key.seed,
-                                                        key.options);
+  std::vector<double> centroids = compute_cvt_centroids(key.num_cells, key.dim, key.low, key.high,
+                                                        key.num_samples, key.seed, key.options);
   if (dir) write_cached_centroids(*dir, key, centroids);
   return centroids;
 }

@@ -24,16 +24,15 @@ CvtTessellation::CvtTessellation(std::vector<double> centroids, std::size_t dim,
                                  NearestSearch method)
     : index_(finite_or_throw(std::move(centroids)), dim, method) {}
 
-void CvtTessellation::cells_of(const double* descriptors, std::size_t n,
-                               CellIndex* cells) const {
+void CvtTessellation::cells_of(const double* descriptors, std::size_t n, CellIndex* cells) const {
   index_.nearest(descriptors, n, cells);
 }
 
 std::vector<double> compute_cvt_centroids(std::size_t num_cells, std::size_t dim,
                                           const std::vector<double>& low,
-                                          const std::vector<double>& high,
-                                          std::size_t num_samples, std::uint64_t seed,
-                                          const KMeansOptions& options, KMeansReport* report) {
+                                          const std::vector<double>& high, std::size_t num_samples,
+                                          std::uint64_t seed, const KMeansOptions& options,
+                                          KMeansReport* report) {
   if (num_cells == 0 || dim == 0) {
     throw std::invalid_argument("compute_cvt_centroids: need num_cells > 0 and dim > 0");
   }

@@ -51,9 +51,8 @@ struct KMeansReport {
 // inconsistent arguments.
 std::vector<double> compute_cvt_centroids(std::size_t num_cells, std::size_t dim,
                                           const std::vector<double>& low,
-                                          const std::vector<double>& high,
-                                          std::size_t num_samples, std::uint64_t seed,
-                                          const KMeansOptions& options = {},
+                                          const std::vector<double>& high, std::size_t num_samples,
+                                          std::uint64_t seed, const KMeansOptions& options = {},
                                           KMeansReport* report = nullptr);
 
 }  // namespace mixme

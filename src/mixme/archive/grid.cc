@@ -19,8 +19,8 @@ GridTessellation::GridTessellation(std::vector<std::size_t> shape, std::vector<d
     if (!(std::isfinite(low_[i]) && std::isfinite(high_[i]) && low_[i] < high_[i])) {
       throw std::invalid_argument("GridTessellation: need finite low < high");
     }
-    if (num_cells_ > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) /
-                         shape_[i]) {
+    if (num_cells_ >
+        static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) / shape_[i]) {
       throw std::invalid_argument("GridTessellation: too many cells");
     }
     num_cells_ *= shape_[i];
@@ -37,8 +37,7 @@ GridTessellation::GridTessellation(std::vector<std::size_t> shape, std::vector<d
   }
 }
 
-void GridTessellation::cells_of(const double* descriptors, std::size_t n,
-                                CellIndex* cells) const {
+void GridTessellation::cells_of(const double* descriptors, std::size_t n, CellIndex* cells) const {
   const std::size_t dim = shape_.size();
   for (std::size_t b = 0; b < n; ++b) {
     const double* d = descriptors + b * dim;

@@ -63,13 +63,20 @@ CellIndex scan_fixed(const double* points, std::size_t n, const double* q, doubl
 CellIndex scan(const double* points, std::size_t n, std::size_t dim, const double* q,
                double* best_out) {
   switch (dim) {
-    case 1: return scan_fixed<1>(points, n, q, best_out);
-    case 2: return scan_fixed<2>(points, n, q, best_out);
-    case 3: return scan_fixed<3>(points, n, q, best_out);
-    case 4: return scan_fixed<4>(points, n, q, best_out);
-    case 5: return scan_fixed<5>(points, n, q, best_out);
-    case 6: return scan_fixed<6>(points, n, q, best_out);
-    default: break;
+    case 1:
+      return scan_fixed<1>(points, n, q, best_out);
+    case 2:
+      return scan_fixed<2>(points, n, q, best_out);
+    case 3:
+      return scan_fixed<3>(points, n, q, best_out);
+    case 4:
+      return scan_fixed<4>(points, n, q, best_out);
+    case 5:
+      return scan_fixed<5>(points, n, q, best_out);
+    case 6:
+      return scan_fixed<6>(points, n, q, best_out);
+    default:
+      break;
   }
   double best = std::numeric_limits<double>::infinity();
   CellIndex best_index = 0;
@@ -208,8 +215,7 @@ NearestSearch NearestCentroid::choose(std::size_t num_points, std::size_t dim) {
   return num_points <= brute_up_to ? NearestSearch::kBruteForce : NearestSearch::kKdTree;
 }
 
-NearestCentroid::NearestCentroid(std::vector<double> points, std::size_t dim,
-                                 NearestSearch method)
+NearestCentroid::NearestCentroid(std::vector<double> points, std::size_t dim, NearestSearch method)
     : points_(std::move(points)), dim_(dim) {
   if (dim == 0) throw std::invalid_argument("NearestCentroid: dim must be > 0");
   if (points_.empty() || points_.size() % dim != 0) {
