@@ -13,9 +13,9 @@
 namespace mixme {
 namespace {
 
-using testing_fixture::FixtureRobot;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using testing_fixture::FixtureRobot;
 
 // (field, index) pairs of a view, for compact expectations.
 std::vector<std::pair<ObsField, int>> sources(const AgentView& view) {
@@ -165,11 +165,11 @@ TEST_P(RobotFactorisation, SizesAndActuatorOwnership) {
     for (const ObsSource& s : v.observation) {
       ASSERT_GE(s.index, 0);
       const mjModel* m = robot->model();
-      const int limit = s.field == ObsField::kQpos       ? m->nq
-                        : s.field == ObsField::kCinert   ? 10 * m->nbody
-                        : s.field == ObsField::kCvel     ? 6 * m->nbody
-                        : s.field == ObsField::kCfrcExt  ? 6 * m->nbody
-                                                         : m->nv;
+      const int limit = s.field == ObsField::kQpos      ? m->nq
+                        : s.field == ObsField::kCinert  ? 10 * m->nbody
+                        : s.field == ObsField::kCvel    ? 6 * m->nbody
+                        : s.field == ObsField::kCfrcExt ? 6 * m->nbody
+                                                        : m->nv;
       ASSERT_LT(s.index, limit) << "source past the end of its field";
     }
   }

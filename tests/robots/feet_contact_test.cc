@@ -22,7 +22,8 @@ TEST(FeetContactFixture, FootReadsZeroInTheAirThenOneOnTheFloor) {
   EXPECT_EQ(feet_touching_floor(robot.model(), d, {foot}), 0u);
   const std::vector<double> zero(robot.num_actuators(), 0.0);
   unsigned mask = 0;
-  for (int step = 0; step < 40 && mask == 0; ++step) mask = robot.step(d, zero.data(), nullptr).feet_mask;
+  for (int step = 0; step < 40 && mask == 0; ++step)
+    mask = robot.step(d, zero.data(), nullptr).feet_mask;
   EXPECT_EQ(mask, 1u);  // only the foot; the base never reaches the floor
   EXPECT_EQ(feet_touching_floor(robot.model(), d, {foot}), 1u);
   // Bit order follows the list given.

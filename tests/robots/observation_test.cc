@@ -25,9 +25,9 @@ TEST(Observation, GatherReadsFlatIndicesOfEachField) {
   mj_forward(m, d);
   mj_rnePostConstraint(m, d);
   AgentView view;
-  view.observation = {{ObsField::kQpos, 6},          {ObsField::kQvel, 5},
-                      {ObsField::kCinert, 10 * 3 + 4}, {ObsField::kCvel, 6 * 2 + 5},
-                      {ObsField::kQfrcActuator, 4},  {ObsField::kCfrcExt, 6 * 5 + 2}};
+  view.observation = {
+      {ObsField::kQpos, 6},         {ObsField::kQvel, 5},         {ObsField::kCinert, 10 * 3 + 4},
+      {ObsField::kCvel, 6 * 2 + 5}, {ObsField::kQfrcActuator, 4}, {ObsField::kCfrcExt, 6 * 5 + 2}};
   std::vector<double> out(view.obs_size());
   gather_observation(d, view, out.data());
   EXPECT_EQ(out[0], d->qpos[6]);
@@ -48,8 +48,10 @@ TEST(Observation, ClipBoundsBothSides) {
   data->qvel[1] = -25.0;
   data->qvel[2] = 3.0;
   AgentView view;
-  view.observation = {{ObsField::kQvel, 0, 10.0}, {ObsField::kQvel, 1, 10.0},
-                      {ObsField::kQvel, 2, 10.0}, {ObsField::kQvel, 0}};
+  view.observation = {{ObsField::kQvel, 0, 10.0},
+                      {ObsField::kQvel, 1, 10.0},
+                      {ObsField::kQvel, 2, 10.0},
+                      {ObsField::kQvel, 0}};
   std::vector<double> out(4);
   gather_observation(data.get(), view, out.data());
   EXPECT_THAT(out, ::testing::ElementsAre(10.0, -10.0, 3.0, 25.0));

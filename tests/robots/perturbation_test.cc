@@ -125,8 +125,8 @@ TEST_P(RobotPerturbation, ZeroLegStrengthSilencesTheLegOnly) {
 // The public implementation crashed building perturbed hopper and humanoid; every robot must
 // build and run an episode under the study's extreme multipliers.
 TEST_P(RobotPerturbation, ExtremesBuildAndStep) {
-  for (const auto& [g, leg] : std::vector<std::pair<double, double>>{{0.25, 1.0}, {4.75, 1.0},
-                                                                     {1.0, 0.0}, {1.0, 4.5}}) {
+  for (const auto& [g, leg] :
+       std::vector<std::pair<double, double>>{{0.25, 1.0}, {4.75, 1.0}, {1.0, 0.0}, {1.0, 4.5}}) {
     const auto robot = make_robot(GetParam(), perturbed(g, leg));
     auto data = robot->make_data();
     Rng rng = Rng::stream(7, Purpose::kEnvReset);

@@ -16,8 +16,8 @@
 namespace mixme {
 namespace {
 
-using testing_fixture::FixtureRobot;
 using ::testing::HasSubstr;
+using testing_fixture::FixtureRobot;
 
 class BrokenRobot : public Robot {
  public:
