@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +148,20 @@ TEST(NearestCentroidTest, NonFiniteQueryGivesMinusOne) {
   EXPECT_EQ(out[2], 0);
 }
 
+TEST(NearestCentroidTest, FarAwayQueriesStillFindTheNearestPoint) {
+  // Squared distances overflow to +inf here; both methods must still pick the right point.
+  const std::vector<double> points = {0.0, 0.0, 1.0, 1.0, -1.0, 2.0};
+  for (NearestSearch method : {NearestSearch::kKdTree, NearestSearch::kBruteForce}) {
+    const NearestCentroid index(points, 2, method);
+    const double q[6] = {1e300, 1e300, -1e300, 1e300, -1e300, -1e300};
+    CellIndex out[3];
+    index.nearest(q, 3, out);
+    EXPECT_EQ(out[0], 1);
+    EXPECT_EQ(out[1], 2);
+    EXPECT_EQ(out[2], 0);
+  }
+}
+
 TEST(CvtTessellationTest, RestoredFromCentroidsGivesIdenticalLookups) {
   const auto centroids = compute_cvt_centroids(200, 4, {0, 0, 0, 0}, {1, 1, 1, 1}, 4000, 5);
   const CvtTessellation original(centroids, 4);
@@ -159,6 +174,27 @@ TEST(CvtTessellationTest, RestoredFromCentroidsGivesIdenticalLookups) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(restored.num_cells(), 200u);
   EXPECT_EQ(restored.type(), "cvt");
+}
+
+TEST(CvtCentroidsTest, PaperSizeKMeansIsQuickAndTreeMatchesScan) {
+  if (std::getenv("MIXME_LONG_TESTS") == nullptr ||
+      std::string(std::getenv("MIXME_LONG_TESTS")) != "1") {
+    GTEST_SKIP() << "set MIXME_LONG_TESTS=1";
+  }
+  for (std::size_t dim : {2u, 4u}) {
+    KMeansReport report;
+    const auto centroids =
+        compute_cvt_centroids(10000, dim, std::vector<double>(dim, 0.0),
+                              std::vector<double>(dim, 1.0), 50000, 0, {}, &report);
+    EXPECT_TRUE(report.converged) << dim;
+    const NearestCentroid tree(centroids, dim, NearestSearch::kKdTree);
+    const NearestCentroid scan(centroids, dim, NearestSearch::kBruteForce);
+    const auto queries = uniform_points(10000, dim, 300 + dim, 0.0, 1.0);
+    std::vector<CellIndex> a(10000), b(10000);
+    tree.nearest(queries.data(), 10000, a.data());
+    scan.nearest(queries.data(), 10000, b.data());
+    EXPECT_EQ(a, b) << dim;
+  }
 }
 
 class CentroidCacheTest : public ::testing::Test {

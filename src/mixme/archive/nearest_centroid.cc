@@ -243,8 +243,35 @@ CellIndex NearestCentroid::brute_force(const double* query, double* squared_dist
 }
 
 CellIndex NearestCentroid::nearest(const double* query, double* squared_distance) const {
-  if (!tree_) return brute_force(query, squared_distance);
-  return tree_->nearest(query, squared_distance);
+  double best;
+  const CellIndex index = tree_ ? tree_->nearest(query, &best) : brute_force(query, &best);
+  if (best < std::numeric_limits<double>::infinity()) {
+    if (squared_distance) *squared_distance = best;
+    return index;
+  }
+  // The squared distances overflowed (a finite query around 1e154 or beyond). With
+  // s = max |q_d| and u = q / s, |q - p|^2 = s * (s |u|^2 - 2 u.p + |p|^2 / s), so the
+  // nearest point minimises |p|^2 / s - 2 u.p, which stays finite.
+  double scale = 0.0;
+  for (std::size_t d = 0; d < dim_; ++d) scale = std::max(scale, std::abs(query[d]));
+  const double inverse = 1.0 / scale;
+  double best_score = std::numeric_limits<double>::infinity();
+  CellIndex best_index = 0;
+  for (std::size_t i = 0; i < num_points_; ++i) {
+    const double* p = points_.data() + i * dim_;
+    double norm = 0.0, dot = 0.0;
+    for (std::size_t d = 0; d < dim_; ++d) {
+      norm += p[d] * p[d];
+      dot += query[d] * inverse * p[d];
+    }
+    const double score = norm * inverse - 2.0 * dot;
+    if (score < best_score) {
+      best_score = score;
+      best_index = static_cast<CellIndex>(i);
+    }
+  }
+  if (squared_distance) *squared_distance = std::numeric_limits<double>::infinity();
+  return best_index;
 }
 
 void NearestCentroid::nearest(const double* queries, std::size_t n, CellIndex* out) const {

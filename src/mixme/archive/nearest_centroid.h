@@ -36,7 +36,8 @@ class NearestCentroid {
   const std::vector<double>& points() const { return points_; }
 
   // Index of the point nearest to query (dim values, all finite); writes the squared
-  // distance to *squared_distance if non-null.
+  // distance to *squared_distance if non-null (+inf if it overflows; the index is then still
+  // the nearest point, found in rescaled coordinates).
   CellIndex nearest(const double* query, double* squared_distance = nullptr) const;
   // Nearest point of each of n queries (n x dim); -1 for a query with a non-finite value.
   void nearest(const double* queries, std::size_t n, CellIndex* out) const;
