@@ -27,6 +27,7 @@ struct BenchArgs {
   std::vector<std::size_t> hidden = {64, 64};
   bool single_agent = false;
   bool mpi = false;
+  bool simd = false;
 };
 
 std::vector<std::string> robots_to_measure(const std::string& robot) {
@@ -77,6 +78,19 @@ void run_bench(const BenchArgs& args) {
     throw InputError("--mpi: this mixme was built without MPI (MIXME_WITH_MPI=OFF)");
 #endif
   }
+  if (args.simd) {
+    std::printf("%-12s %-10s %12s\n", "robot", "target", "policy_us");
+    for (const std::string& robot : robots) {
+      for (const PolicyCost& cost : measure_policy_targets(throughput_options(args, robot))) {
+        std::printf("%-12s %-10s %12.2f\n", robot.c_str(), cost.target.c_str(),
+                    cost.seconds_per_step * 1e6);
+      }
+    }
+    std::printf(
+        "policy_us = thread CPU microseconds of one control step of the team policy "
+        "(reference: the scalar MLP loops alone, std::fma)\n");
+    return;
+  }
   std::vector<ThroughputResult> results;
   for (const std::string& robot : robots) {
     results.push_back(measure_throughput(throughput_options(args, robot)));
@@ -106,6 +120,8 @@ void add_bench_command(CLI::App& app) {
                 "one MLP over the full observation instead of the default partition");
   cmd->add_flag("--mpi", args->mpi,
                 "run under mpirun: the MPI evaluator over all ranks vs rank 0's physics limit");
+  cmd->add_flag("--simd", args->simd,
+                "instead: the team policy's cost on every SIMD target this CPU runs");
   cmd->callback([args] { run_bench(*args); });
 }
 

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "hwy/targets.h"
 #include "mixme/core/rng.h"
+#include "mixme/policy/mlp.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/rollout/robot_task.h"
 
@@ -118,7 +120,7 @@ Rate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_
   return {physics_steps / elapsed, physics_steps / (thread_cpu_seconds() - cpu_start)};
 }
 
-// Seconds per TeamPolicy::act on a fixed state, best of a few repeats.
+// Thread CPU seconds per TeamPolicy::act on a fixed state, best of a few repeats.
 double policy_step_time(const RobotTask& task, const TeamBatch& teams) {
   const Robot& robot = task.robot();
   TeamPolicy policy(robot.model(), task.views(), task.options().hidden);
@@ -131,13 +133,13 @@ double policy_step_time(const RobotTask& task, const TeamBatch& teams) {
   constexpr int kCalls = 20000;
   double best = 1e9;
   for (int repeat = 0; repeat < 5; ++repeat) {
-    const Clock::time_point start = Clock::now();
+    const double start = thread_cpu_seconds();
     for (int i = 0; i < kCalls; ++i) {
       policy.act(action.data());
       // Feed the output back so the calls cannot be elided or overlapped.
       data->qvel[0] = action[0] * 1e-3;
     }
-    best = std::min(best, seconds_since(start) / kCalls);
+    best = std::min(best, (thread_cpu_seconds() - start) / kCalls);
   }
   return best;
 }
@@ -208,6 +210,55 @@ double measure_physics_limit(const ThroughputOptions& options) {
   task.initialise(&teams, options.seed);
   return replay_rate(task, record_actions(task, teams, options.seed), options.seed, options.seconds)
       .wall;
+}
+
+std::vector<PolicyCost> measure_policy_targets(const ThroughputOptions& options) {
+  RobotTaskOptions task_options;
+  task_options.robot = options.robot;
+  task_options.single_agent = options.single_agent;
+  task_options.partition = options.partition;
+  task_options.hidden = options.hidden;
+  task_options.threads = 1;
+  RobotTask task(task_options);
+  TeamBatch teams(task.spec().layout, 1);
+  task.initialise(&teams, options.seed);
+  std::vector<PolicyCost> costs;
+  for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    costs.push_back({hwy::TargetName(target), policy_step_time(task, teams)});
+  }
+  hwy::SetSupportedTargetsForTest(0);
+
+  // The scalar reference on observations gathered once (so this is the MLPs alone).
+  const mjModel* m = task.robot().model();
+  const std::vector<AgentView>& views = task.views();
+  std::vector<std::vector<float>> inputs;
+  std::vector<std::vector<double>> low, high;
+  for (const AgentView& view : views) {
+    inputs.emplace_back(view.observation.size(), 0.1f);
+    low.emplace_back();
+    high.emplace_back();
+    for (int a : view.actuators) {
+      low.back().push_back(m->actuator_ctrlrange[2 * a]);
+      high.back().push_back(m->actuator_ctrlrange[2 * a + 1]);
+    }
+  }
+  std::vector<double> out(m->nu);
+  constexpr int kCalls = 2000;
+  double best = 1e9;
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    const double start = thread_cpu_seconds();
+    for (int i = 0; i < kCalls; ++i) {
+      for (std::size_t k = 0; k < views.size(); ++k) {
+        mlp_forward_reference(agent_mlp_shape(views[k], options.hidden), teams.agent(0, k),
+                              inputs[k].data(), low[k].data(), high[k].data(), out.data());
+        inputs[k][0] = static_cast<float>(out[0] * 1e-3);
+      }
+    }
+    best = std::min(best, (thread_cpu_seconds() - start) / kCalls);
+  }
+  costs.push_back({"reference", best});
+  return costs;
 }
 
 std::string format_throughput_table(const std::vector<ThroughputResult>& results,

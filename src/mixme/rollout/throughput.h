@@ -66,6 +66,14 @@ ThroughputResult measure_throughput(const ThroughputOptions& options);
 // (a) alone: physics steps per second of one thread replaying a random team's episodes.
 double measure_physics_limit(const ThroughputOptions& options);
 
+// One control step of the team policy (gather + every agent's MLP) on each SIMD target
+// compiled in and supported by this CPU, plus the plain scalar reference loops.
+struct PolicyCost {
+  std::string target;  // Highway target name, or "reference" for mlp_forward_reference
+  double seconds_per_step = 0.0;
+};
+std::vector<PolicyCost> measure_policy_targets(const ThroughputOptions& options);
+
 // The table `mixme bench` prints: one row per result, plus the paper-workload projection
 // (1000 iterations x 4096 offspring x episode_length control steps).
 std::string format_throughput_table(const std::vector<ThroughputResult>& results,
