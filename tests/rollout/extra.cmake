@@ -17,3 +17,20 @@ if(MIXME_WITH_MPI AND TARGET mixme_rollout AND MPIEXEC_EXECUTABLE)
       PASS_REGULAR_EXPRESSION "MPI rank 1: deliberate failure in the evaluator"
       ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 endif()
+
+# `mixme bench` end to end (short): the table, and the MPI mode under mpirun.
+if(TARGET mixme_cli)
+  add_test(NAME rollout.bench_command
+           COMMAND $<TARGET_FILE:mixme_cli> bench --robot hopper --seconds 0.1 --threads 2)
+  set_tests_properties(rollout.bench_command PROPERTIES
+      LABELS rollout TIMEOUT 120 PASS_REGULAR_EXPRESSION "hopper +3x1 +3 +4 +2"
+      ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  if(MIXME_WITH_MPI AND MPIEXEC_EXECUTABLE)
+    add_test(NAME rollout.bench_command_mpi
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --allow-run-as-root
+                     --oversubscribe $<TARGET_FILE:mixme_cli> bench --mpi --robot hopper --seconds 0.1)
+    set_tests_properties(rollout.bench_command_mpi PROPERTIES
+        LABELS "rollout;mpi" TIMEOUT 120 PASS_REGULAR_EXPRESSION "hopper +2 +1 "
+        ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  endif()
+endif()
