@@ -41,7 +41,8 @@ TEST(RunFolderTest, CreatesNewAndRefusesNonEmpty) {
   EXPECT_FALSE(fs::exists(dir / "status.tmp"));
   folder.log("hello");
   folder.log("world");
-  EXPECT_EQ(slurp(dir / "log.txt"), "hello\nworld\n");
+  const std::string log = slurp(dir / "log.txt");
+  EXPECT_THAT(log, ::testing::MatchesRegex("[0-9T:-]+Z hello\n[0-9T:-]+Z world\n"));
 
   try {
     RunFolder::create(dir.string());

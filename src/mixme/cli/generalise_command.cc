@@ -49,6 +49,11 @@ void run_generalise(const GeneraliseCommand& c) {
   if (c.threads) run.config.threads = *c.threads;
   const std::vector<double> multipliers =
       c.multipliers.empty() ? default_multipliers(c.perturbation) : parse_multipliers(c.multipliers);
+  if (!run.config.is_robot()) {
+    throw InputError("generalise needs a robot run; " + c.run + " trained " + run.config.target());
+  }
+  for (double m : multipliers) make_perturbation(c.perturbation, m);
+  if (c.episodes < 1) throw InputError("--episodes must be at least 1");
   const std::uint64_t seed = c.seed.value_or(run.checkpoint.seed);
   const std::string out =
       c.out.empty() ? (fs::path(c.run) / ("generalise_" + c.perturbation + ".csv")).string() : c.out;

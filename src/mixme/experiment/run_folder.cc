@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -99,7 +100,12 @@ void RunFolder::write_config(const std::string& yaml) const {
 
 void RunFolder::log(const std::string& line) {
   if (!log_.is_open()) log_.open(log_path(), std::ios::app);
-  log_ << line << '\n';
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  log_ << stamp << ' ' << line << '\n';
   log_.flush();
 }
 

@@ -33,7 +33,7 @@ class RunFolder {
   std::string read_status() const;
   // Replaces config.yaml atomically.
   void write_config(const std::string& yaml) const;
-  // Appends one line to log.txt (flushed).
+  // Appends one line to log.txt, prefixed with the UTC time (flushed).
   void log(const std::string& line);
 
  private:

@@ -66,6 +66,7 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
     throw;
   }
   if (me.iteration() < cfg.iterations) {
+    progress.update(result.last, true);  // the iteration the run stopped at
     result.signal = stop_signal();
     result.status = RunStatus::kInterrupted;
     folder.log("interrupted by signal " + std::to_string(result.signal) + " at iteration " +
