@@ -49,6 +49,9 @@ void print_summary(const RunSummary& s) {
 void finish(const TrainResult& r) {
   if (r.status == RunStatus::kInterrupted) exit_interrupted(r);
   print_summary(summarise_run(r.dir));
+  std::printf("  metrics %s/metrics.csv, archive %s/checkpoint.h5; plot: mixme plot --kind curves "
+              "--runs %s --out %s/figures\n",
+              r.dir.c_str(), r.dir.c_str(), r.dir.c_str(), r.dir.c_str());
 }
 
 // A folder of seed_<s> runs (from --seeds) rather than a run itself.
