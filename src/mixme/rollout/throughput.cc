@@ -94,8 +94,10 @@ Recording record_actions(RobotTask& task, const TeamBatch& teams, std::uint64_t 
 }
 
 // (a): the recorded episodes replayed through Robot::step, cycling until `seconds` pass.
+// bare: through ctrl + frame_skip x mj_step only (same states: the robot's rules do not
+// change the trajectory), without the robot's reward, contact and termination code.
 Rate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_t seed,
-                 double seconds) {
+                 double seconds, bool bare = false) {
   const Robot& robot = task.robot();
   const int nu = robot.num_actuators();
   DataPtr data = robot.make_data();
@@ -111,7 +113,18 @@ Rate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_
       robot.reset(d, rng);
       const std::vector<double>& episode = recording.actions[b];
       const std::size_t length = episode.size() / nu;
-      for (std::size_t t = 0; t < length; ++t) robot.step(d, episode.data() + t * nu, terms.data());
+      if (bare) {
+        const mjModel* m = robot.model();
+        const int substeps = robot.frame_skip();
+        for (std::size_t t = 0; t < length; ++t) {
+          std::copy_n(episode.data() + t * nu, nu, d->ctrl);
+          for (int s = 0; s < substeps; ++s) mj_step(m, d);
+        }
+      } else {
+        for (std::size_t t = 0; t < length; ++t) {
+          robot.step(d, episode.data() + t * nu, terms.data());
+        }
+      }
       steps += length;
     }
     elapsed = seconds_since(start);
@@ -185,6 +198,9 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
   const double slice = options.seconds / rounds;
   for (int round = 0; round < rounds; ++round) {
     const Rate a = replay_rate(one_thread, recording, options.seed, slice);
+    const Rate a0 = replay_rate(one_thread, recording, options.seed, slice, true);
+    result.bare_steps_per_second = std::max(result.bare_steps_per_second, a0.wall);
+    result.bare_steps_per_cpu_second = std::max(result.bare_steps_per_cpu_second, a0.cpu);
     const Rate b = rollout_rate(one_thread, first, options.seed, slice);
     const Rate c = rollout_rate(all_threads, teams, options.seed, slice);
     result.physics_steps_per_second = std::max(result.physics_steps_per_second, a.wall);
@@ -266,25 +282,29 @@ std::string format_throughput_table(const std::vector<ThroughputResult>& results
   std::string out;
   char line[1024];
   std::snprintf(line, sizeof(line),
-                "%-12s %-9s %6s %4s %4s %7s %12s %12s %6s %7s %12s %8s %9s %9s %9s\n", "robot",
-                "partition", "agents", "skip", "thr", "ep_len", "(a) phys/s", "(b) 1thr/s", "b/a",
-                "b/a cpu", "(c) all/s", "c/(a*T)", "evals/s", "core-h", "policy_us");
+                "%-12s %-9s %6s %4s %4s %7s %12s %12s %12s %6s %7s %7s %12s %8s %9s %9s %9s\n",
+                "robot", "partition", "agents", "skip", "thr", "ep_len", "(a0) bare/s",
+                "(a) phys/s", "(b) 1thr/s", "b/a", "b/a cpu", "b/a0 cpu", "(c) all/s", "c/(a*T)",
+                "evals/s", "core-h", "policy_us");
   out += line;
   for (const ThroughputResult& r : results) {
-    std::snprintf(
-        line, sizeof(line),
-        "%-12s %-9s %6zu %4d %4d %7.1f %12.0f %12.0f %6.3f %7.3f %12.0f %8.3f %9.1f %9.0f %9.2f\n",
-        r.robot.c_str(), r.partition.c_str(), r.agents, r.frame_skip, r.threads,
-        r.mean_episode_length, r.physics_steps_per_second, r.rollout_steps_per_second_1,
-        r.engine_efficiency(), r.engine_efficiency_cpu(), r.rollout_steps_per_second_n,
-        r.thread_scaling(), r.evaluations_per_second(episode_length),
-        r.core_hours(1000, 4096, episode_length), r.policy_seconds_per_step * 1e6);
+    std::snprintf(line, sizeof(line),
+                  "%-12s %-9s %6zu %4d %4d %7.1f %12.0f %12.0f %12.0f %6.3f %7.3f %7.3f %12.0f "
+                  "%8.3f %9.1f %9.0f %9.2f\n",
+                  r.robot.c_str(), r.partition.c_str(), r.agents, r.frame_skip, r.threads,
+                  r.mean_episode_length, r.bare_steps_per_second, r.physics_steps_per_second,
+                  r.rollout_steps_per_second_1, r.engine_efficiency(), r.engine_efficiency_cpu(),
+                  r.rollout_steps_per_cpu_second_1 / r.bare_steps_per_cpu_second,
+                  r.rollout_steps_per_second_n, r.thread_scaling(),
+                  r.evaluations_per_second(episode_length),
+                  r.core_hours(1000, 4096, episode_length), r.policy_seconds_per_step * 1e6);
     out += line;
   }
   std::snprintf(
       line, sizeof(line),
-      "rates in physics steps (mj_step) per second (wall clock, best of %d rounds); b/a cpu = "
-      "the same ratio by thread CPU time;\nevals/s = full %d-step episodes per "
+      "rates in physics steps (mj_step) per second (wall clock, best of %d rounds); a0 = bare "
+      "mj_step replay, a = replay through Robot::step;\nb/a cpu, b/a0 cpu = the ratios by thread "
+      "CPU time; evals/s = full %d-step episodes per "
       "second on all threads;\ncore-h = core-hours of 1000 iterations x 4096 offspring x "
       "%d control steps at the one-thread rate (b); policy_us = one control step of the team "
       "policy alone\n",

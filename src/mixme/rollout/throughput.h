@@ -6,6 +6,7 @@
 //     steps of (b) without the policy or the engine;
 // (b) the rollout evaluator with that real MLP team (default partition) on one thread;
 // (c) the same on `threads` threads.
+// Also (a0): the same replay as bare ctrl + mj_step calls, without the robot's own rules.
 // Rates are physics steps (mj_step calls) per second = control steps x frame_skip / s.
 // The three run interleaved in `rounds` rounds of seconds / rounds each, and each rate is the
 // best of its rounds, so a burst of load from other processes hurts one round, not a ratio.
@@ -36,12 +37,14 @@ struct ThroughputResult {
   int frame_skip = 1;
   int threads = 1;
   double mean_episode_length = 0.0;         // control steps, random teams
+  double bare_steps_per_second = 0.0;       // (a0): the replay as bare mj_step calls
   double physics_steps_per_second = 0.0;    // (a)
   double rollout_steps_per_second_1 = 0.0;  // (b)
   double rollout_steps_per_second_n = 0.0;  // (c)
   double policy_seconds_per_step = 0.0;     // TeamPolicy::act alone (gather + every MLP)
   // (a) and (b) per second of the measuring thread's CPU time (robust to other load).
   double physics_steps_per_cpu_second = 0.0;
+  double bare_steps_per_cpu_second = 0.0;
   double rollout_steps_per_cpu_second_1 = 0.0;
 
   double engine_efficiency() const { return rollout_steps_per_second_1 / physics_steps_per_second; }
