@@ -1,7 +1,8 @@
 #!/bin/bash
 # Makes the example pictures of docs/FIGURES.md from small real runs (a few minutes on two
 # cores). Usage: docs/images/make_images.sh [MIXME_BINARY] [WORK_DIR]
-# The runs are tiny (30 iterations of 64 offspring, 100-step episodes, 64 CVT cells), so the
+# The runs are tiny (30 iterations of 64 offspring, Ant/HalfCheetah 15 of 32, 100-step episodes,
+# 64 CVT cells), so the
 # pictures show what each figure looks like, not the paper's results.
 set -euo pipefail
 
@@ -19,13 +20,21 @@ train() {  # env method seed hidden [extra --set ...]
   shift 4
   local dir=$runs/$env-$method-h$hidden-s$seed
   [ -f "$dir/checkpoint.h5" ] && return
+  rm -rf "$dir"  # an unfinished run
   "$mixme" train --env "$env" --method "$method" --seed "$seed" \
     --set policy.hidden="$hidden,$hidden" "${small[@]}" "$@" --out "$dir" > /dev/null
 }
 
+# Ant and HalfCheetah never stop early: fewer, smaller iterations keep them quick.
+quick=(--set iterations=15 --set batch_size=32)
 for env in hopper walker2d ant halfcheetah; do
   for method in single naive mixme; do
-    for seed in 1 2; do train "$env" "$method" "$seed" 16; done
+    for seed in 1 2; do
+      case $env in
+        ant | halfcheetah) train "$env" "$method" "$seed" 16 "${quick[@]}" ;;
+        *) train "$env" "$method" "$seed" 16 ;;
+      esac
+    done
   done
 done
 for method in single naive mixme; do
@@ -33,8 +42,10 @@ for method in single naive mixme; do
     for hidden in 8 32; do train hopper "$method" "$seed" "$hidden"; done
   done
 done
-train walker2d mixme 1 16 --set archive.type=grid --set archive.grid_shape=10,10
-mv -n "$runs/walker2d-mixme-h16-s1" "$work/walker2d-grid" 2>/dev/null || true
+grid=$work/walker2d-grid  # outside runs/: a grid archive for the heatmap picture
+[ -f "$grid/checkpoint.h5" ] || "$mixme" train --env walker2d --method mixme --seed 1 \
+  --set policy.hidden=16,16 "${small[@]}" --set archive.type=grid \
+  --set archive.grid_shape=10,10 --out "$grid" > /dev/null
 
 for method in single naive mixme; do
   for seed in 1 2; do
