@@ -25,8 +25,9 @@ TEST(ThroughputTest, MeasuresEveryRateAndFormatsTheTable) {
   EXPECT_GT(r.physics_steps_per_second, 0.0);
   EXPECT_GT(r.rollout_steps_per_second_1, 0.0);
   EXPECT_GT(r.rollout_steps_per_second_n, 0.0);
-  // The engine cannot beat the replay of its own physics by much (timing noise only).
-  EXPECT_LT(r.engine_efficiency(), 1.5);
+  EXPECT_GT(r.bare_steps_per_second, 0.0);
+  EXPECT_GT(r.policy_seconds_per_step, 0.0);
+  // (Ratios are timing; the long test below checks them on an idle machine.)
   EXPECT_DOUBLE_EQ(r.core_hours(1000, 4096, 300),
                    1000.0 * 4096 * 300 * 4 / r.rollout_steps_per_second_1 / 3600);
   const std::string table = format_throughput_table({r}, 300);
