@@ -37,9 +37,9 @@ TEST(ConfigTest, DefaultsFileThenSetInPrecedence) {
   apply_config_override("batch_size=555", &cfg);
   apply_config_override("archive.grid_shape=5,6", &cfg);
   validate_config(&cfg);
-  EXPECT_EQ(cfg.batch_size, 555u);       // --set wins over the file
-  EXPECT_EQ(cfg.iterations, 7u);         // the file wins over the default
-  EXPECT_EQ(cfg.episode_length, 300u);   // default untouched
+  EXPECT_EQ(cfg.batch_size, 555u);      // --set wins over the file
+  EXPECT_EQ(cfg.iterations, 7u);        // the file wins over the default
+  EXPECT_EQ(cfg.episode_length, 300u);  // default untouched
   EXPECT_EQ(cfg.archive_type, "grid");
   EXPECT_EQ(cfg.archive_grid_shape, (std::vector<std::uint64_t>{5, 6}));
 }
@@ -64,8 +64,7 @@ TEST(ConfigTest, TypeErrorsNameTheKey) {
               AllOf(HasSubstr("'policy.hidden'"), HasSubstr("f.yaml")));
   EXPECT_THAT(error_of([&] { apply_config_override("contact_forces=maybe", &cfg); }),
               HasSubstr("'contact_forces'"));
-  EXPECT_THAT(error_of([&] { apply_config_override("batch_size", &cfg); }),
-              HasSubstr("key=value"));
+  EXPECT_THAT(error_of([&] { apply_config_override("batch_size", &cfg); }), HasSubstr("key=value"));
 }
 
 TEST(ConfigTest, UnknownKeyListsValidKeys) {

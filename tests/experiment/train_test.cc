@@ -130,7 +130,8 @@ TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.iteration, 10u);
   expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"), metrics_without_time(parts / "metrics.csv"));
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
+            metrics_without_time(parts / "metrics.csv"));
   EXPECT_EQ(slurp(whole / "config.yaml"), slurp(parts / "config.yaml"));
 }
 
@@ -157,7 +158,8 @@ TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
   std::signal(SIGTERM, SIG_DFL);
   EXPECT_EQ(resumed.status, RunStatus::kFinished);
   expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"), metrics_without_time(parts / "metrics.csv"));
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
+            metrics_without_time(parts / "metrics.csv"));
 }
 
 TEST(TrainTest, ResumeAcceptsOnlyIterations) {
@@ -209,7 +211,8 @@ TEST(TrainTest, RobotResumeEqualsUninterruptedBitForBit) {
   train_new_run(hopper_config(1), parts.string(), {.quiet = true});
   resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
   expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"), metrics_without_time(parts / "metrics.csv"));
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
+            metrics_without_time(parts / "metrics.csv"));
   EXPECT_THAT(slurp(whole / "config.yaml"), HasSubstr("type: cvt"));
 }
 

@@ -71,9 +71,8 @@ void run_eval(const EvalCommand& c) {
                 vector_text(r.archived_descriptor).c_str(), vector_text(r.mean_descriptor).c_str());
     char row[512];
     std::snprintf(row, sizeof(row), "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%zu,",
-                  static_cast<long long>(r.cell), r.archived_fitness, r.fitness.mean,
-                  r.fitness.std, r.fitness.median, r.fitness.min, r.fitness.max, r.episodes,
-                  r.diverged);
+                  static_cast<long long>(r.cell), r.archived_fitness, r.fitness.mean, r.fitness.std,
+                  r.fitness.median, r.fitness.min, r.fitness.max, r.episodes, r.diverged);
     csv += row + vector_text(r.archived_descriptor) + "," + vector_text(r.mean_descriptor) + "\n";
   }
   if (!c.csv.empty()) {

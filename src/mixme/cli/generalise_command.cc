@@ -47,8 +47,9 @@ std::vector<double> parse_multipliers(const std::string& text) {
 void run_generalise(const GeneraliseCommand& c) {
   StoredRun run = load_run(c.run);
   if (c.threads) run.config.threads = *c.threads;
-  const std::vector<double> multipliers =
-      c.multipliers.empty() ? default_multipliers(c.perturbation) : parse_multipliers(c.multipliers);
+  const std::vector<double> multipliers = c.multipliers.empty()
+                                              ? default_multipliers(c.perturbation)
+                                              : parse_multipliers(c.multipliers);
   if (!run.config.is_robot()) {
     throw InputError("generalise needs a robot run; " + c.run + " trained " + run.config.target());
   }
@@ -56,21 +57,20 @@ void run_generalise(const GeneraliseCommand& c) {
   if (c.episodes < 1) throw InputError("--episodes must be at least 1");
   const std::uint64_t seed = c.seed.value_or(run.checkpoint.seed);
   const std::string out =
-      c.out.empty() ? (fs::path(c.run) / ("generalise_" + c.perturbation + ".csv")).string() : c.out;
+      c.out.empty() ? (fs::path(c.run) / ("generalise_" + c.perturbation + ".csv")).string()
+                    : c.out;
   std::printf("%s: %s, method %s; %s x {%s}, %d episodes per elite\n", c.run.c_str(),
               run.config.target().c_str(), run.config.method.c_str(), c.perturbation.c_str(),
               c.multipliers.empty() ? "defaults" : c.multipliers.c_str(), c.episodes);
   std::printf("%10s %18s %9s %14s %8s %8s\n", "multiplier", "max_median_fitness", "best_cell",
               "mean_median", "elites", "diverged");
   std::fflush(stdout);
-  const auto rows = generalise(run, c.perturbation, multipliers, c.episodes, seed,
-                               [](const GeneralisationRow& r) {
-                                 std::printf("%10.3f %18.4f %9lld %14.4f %8zu %8zu\n", r.multiplier,
-                                             r.max_median_fitness,
-                                             static_cast<long long>(r.best_cell), r.mean_median,
-                                             r.num_elites, r.diverged);
-                                 std::fflush(stdout);
-                               });
+  const auto rows = generalise(
+      run, c.perturbation, multipliers, c.episodes, seed, [](const GeneralisationRow& r) {
+        std::printf("%10.3f %18.4f %9lld %14.4f %8zu %8zu\n", r.multiplier, r.max_median_fitness,
+                    static_cast<long long>(r.best_cell), r.mean_median, r.num_elites, r.diverged);
+        std::fflush(stdout);
+      });
   write_file_atomically(out, generalisation_csv(c.perturbation, rows));
   std::printf("wrote %s\n", out.c_str());
 }

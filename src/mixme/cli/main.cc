@@ -9,9 +9,10 @@
 #include "mixme/core/error.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Mix-ME: MAP-Elites quality-diversity search over teams of cooperating agents.\n"
-               "Guide: docs/USAGE.md",
-               "mixme"};
+  CLI::App app{
+      "Mix-ME: MAP-Elites quality-diversity search over teams of cooperating agents.\n"
+      "Guide: docs/USAGE.md",
+      "mixme"};
   app.require_subcommand(1);
   mixme::cli::add_train_command(app);
   mixme::cli::add_eval_command(app);

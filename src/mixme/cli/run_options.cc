@@ -8,7 +8,8 @@ void add_config_options(CLI::App* cmd, ConfigOptions* o, bool with_seed) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--env", o->env, "robot (see `mixme envs`); same as --set env=NAME");
-  cmd->add_option("--task", o->task, "benchmark: sphere, rastrigin or arm; same as --set task=NAME");
+  cmd->add_option("--task", o->task,
+                  "benchmark: sphere, rastrigin or arm; same as --set task=NAME");
   cmd->add_option("--method", o->method, "single, naive or mixme; same as --set method=NAME");
   if (with_seed) cmd->add_option("--seed", o->seed, "run seed; same as --set seed=S");
 }

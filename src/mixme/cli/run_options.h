@@ -26,5 +26,4 @@ ExperimentConfig build_config(const ConfigOptions& options);
 // True if any option that shapes a new config was given (not allowed with --resume).
 bool has_config_input(const ConfigOptions& options);
 
-
 }  // namespace mixme::cli

@@ -2,17 +2,17 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "mixme/cli/commands.h"
 #include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
-#include "mixme/experiment/stop_signal.h"
-#include "mixme/experiment/sweep.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/reevaluate.h"
+#include "mixme/experiment/stop_signal.h"
+#include "mixme/experiment/sweep.h"
 #include "mixme/experiment/train.h"
 #ifdef MIXME_WITH_MPI
 #include "mixme/rollout/mpi_evaluator.h"
@@ -40,7 +40,8 @@ void print_summary(const RunSummary& s) {
 }
 
 [[noreturn]] void exit_interrupted(const TrainResult& r) {
-  std::fprintf(stderr, "mixme: interrupted (signal %d) at iteration %llu; checkpoint written. "
+  std::fprintf(stderr,
+               "mixme: interrupted (signal %d) at iteration %llu; checkpoint written. "
                "Continue with: mixme train --resume %s\n",
                r.signal, static_cast<unsigned long long>(r.iteration), r.dir.c_str());
   throw CLI::RuntimeError(exit_code_for_signal(r.signal));
@@ -49,9 +50,10 @@ void print_summary(const RunSummary& s) {
 void finish(const TrainResult& r) {
   if (r.status == RunStatus::kInterrupted) exit_interrupted(r);
   print_summary(summarise_run(r.dir));
-  std::printf("  metrics %s/metrics.csv, archive %s/checkpoint.h5; plot: mixme plot --kind curves "
-              "--runs %s --out %s/figures\n",
-              r.dir.c_str(), r.dir.c_str(), r.dir.c_str(), r.dir.c_str());
+  std::printf(
+      "  metrics %s/metrics.csv, archive %s/checkpoint.h5; plot: mixme plot --kind curves "
+      "--runs %s --out %s/figures\n",
+      r.dir.c_str(), r.dir.c_str(), r.dir.c_str(), r.dir.c_str());
 }
 
 // A folder of seed_<s> runs (from --seeds) rather than a run itself.
@@ -134,8 +136,9 @@ void run_train(const TrainCommand& c) {
   options.quiet = c.quiet || is_mpi_worker();
   if (!c.resume.empty()) {
     if (has_config_input(c.config) || !c.out.empty() || !c.seeds.empty()) {
-      throw InputError("--resume continues a run with its own config: only --set iterations=N "
-                       "and --quiet may accompany it");
+      throw InputError(
+          "--resume continues a run with its own config: only --set iterations=N "
+          "and --quiet may accompany it");
     }
     install_stop_handlers();
     const auto seeds = seed_folders(c.resume);
@@ -157,9 +160,9 @@ void run_train(const TrainCommand& c) {
   const ExperimentConfig cfg = build_config(c.config);
   install_stop_handlers();
   if (c.seeds.empty()) {
-    const TrainResult r = run_maybe_distributed(
-        [&](const TrainOptions& o) { return train_new_run(cfg, c.out, o); }, [&] { return cfg; },
-        options);
+    const TrainResult r =
+        run_maybe_distributed([&](const TrainOptions& o) { return train_new_run(cfg, c.out, o); },
+                              [&] { return cfg; }, options);
     if (!is_mpi_worker()) finish(r);
     return;
   }

@@ -109,7 +109,8 @@ void restore_archive(const Checkpoint& ckpt, Archive* archive) {
   const TeamLayout& layout = archive->layout();
   if (ckpt.num_cells != archive->num_cells() || ckpt.descriptor_dim != archive->descriptor_dim()) {
     throw InputError("checkpoint archive has " + std::to_string(ckpt.num_cells) + " cells of " +
-                     std::to_string(ckpt.descriptor_dim) + "-D descriptors; the run's archive has " +
+                     std::to_string(ckpt.descriptor_dim) +
+                     "-D descriptors; the run's archive has " +
                      std::to_string(archive->num_cells()) + " of " +
                      std::to_string(archive->descriptor_dim()) + "-D");
   }
@@ -149,8 +150,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
     write_string_attr(root, "config", ckpt.config_yaml);
     write_scalar_attr(root, "iteration", H5::PredType::NATIVE_UINT64, ckpt.iteration);
     write_scalar_attr(root, "seed", H5::PredType::NATIVE_UINT64, ckpt.seed);
-    write_scalar_attr(root, "evaluations", H5::PredType::NATIVE_UINT64,
-                      ckpt.counters.evaluations);
+    write_scalar_attr(root, "evaluations", H5::PredType::NATIVE_UINT64, ckpt.counters.evaluations);
     write_scalar_attr(root, "env_steps", H5::PredType::NATIVE_UINT64, ckpt.counters.env_steps);
     write_scalar_attr(root, "wall_time", H5::PredType::NATIVE_DOUBLE, ckpt.wall_time);
     write_scalar_attr(root, "qd_offset", H5::PredType::NATIVE_DOUBLE, ckpt.qd_offset);
@@ -159,15 +159,14 @@ void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
     write_dataset(root, "centroids", H5::PredType::NATIVE_DOUBLE, ckpt.centroids, {cells, dim});
     write_dataset(root, "filled", H5::PredType::NATIVE_UINT8, ckpt.filled, {cells});
     write_dataset(root, "fitness", H5::PredType::NATIVE_DOUBLE, ckpt.fitness, {cells});
-    write_dataset(root, "descriptors", H5::PredType::NATIVE_DOUBLE, ckpt.descriptors,
-                  {cells, dim});
+    write_dataset(root, "descriptors", H5::PredType::NATIVE_DOUBLE, ckpt.descriptors, {cells, dim});
     write_dataset(root, "fill_order", H5::PredType::NATIVE_INT64, ckpt.fill_order,
                   {static_cast<hsize_t>(ckpt.fill_order.size())});
 
     std::vector<std::uint64_t> sizes(ckpt.agent_sizes.begin(), ckpt.agent_sizes.end());
     const hsize_t num_agents = sizes.size();
-    H5::Attribute sizes_attr = root.createAttribute(
-        "agent_sizes", H5::PredType::NATIVE_UINT64, H5::DataSpace(1, &num_agents));
+    H5::Attribute sizes_attr = root.createAttribute("agent_sizes", H5::PredType::NATIVE_UINT64,
+                                                    H5::DataSpace(1, &num_agents));
     sizes_attr.write(H5::PredType::NATIVE_UINT64, sizes.data());
     H5::Group agents = file.createGroup("agents");
     for (std::size_t i = 0; i < ckpt.agents.size(); ++i) {
@@ -213,7 +212,8 @@ Checkpoint read_checkpoint(const std::string& path) {
                        "; this build reads version " + std::to_string(kCheckpointVersion));
     }
     ckpt.config_yaml = read_string_attr(root, "config");
-    ckpt.iteration = read_scalar_attr<std::uint64_t>(root, "iteration", H5::PredType::NATIVE_UINT64);
+    ckpt.iteration =
+        read_scalar_attr<std::uint64_t>(root, "iteration", H5::PredType::NATIVE_UINT64);
     ckpt.seed = read_scalar_attr<std::uint64_t>(root, "seed", H5::PredType::NATIVE_UINT64);
     ckpt.counters.evaluations =
         read_scalar_attr<std::uint64_t>(root, "evaluations", H5::PredType::NATIVE_UINT64);
@@ -234,10 +234,11 @@ Checkpoint read_checkpoint(const std::string& path) {
     check(ckpt.filled.size() == cells, path, "/filled size");
     ckpt.fitness = read_dataset<double>(root, "fitness", H5::PredType::NATIVE_DOUBLE, &dims);
     check(ckpt.fitness.size() == cells, path, "/fitness size");
-    ckpt.descriptors = read_dataset<double>(root, "descriptors", H5::PredType::NATIVE_DOUBLE, &dims);
+    ckpt.descriptors =
+        read_dataset<double>(root, "descriptors", H5::PredType::NATIVE_DOUBLE, &dims);
     check(ckpt.descriptors.size() == cells * dim, path, "/descriptors size");
-    ckpt.fill_order = read_dataset<std::int64_t>(root, "fill_order", H5::PredType::NATIVE_INT64,
-                                                 &dims);
+    ckpt.fill_order =
+        read_dataset<std::int64_t>(root, "fill_order", H5::PredType::NATIVE_INT64, &dims);
     std::size_t num_filled = 0;
     for (auto f : ckpt.filled) num_filled += f != 0;
     check(ckpt.fill_order.size() == num_filled, path, "/fill_order does not match /filled");
@@ -258,8 +259,8 @@ Checkpoint read_checkpoint(const std::string& path) {
             "/agents/" + std::to_string(i) + " size");
     }
   } catch (const H5::Exception& e) {
-    throw InputError("checkpoint '" + path + "' cannot be read (truncated or corrupt): " +
-                     e.getDetailMsg());
+    throw InputError("checkpoint '" + path +
+                     "' cannot be read (truncated or corrupt): " + e.getDetailMsg());
   }
   return ckpt;
 }

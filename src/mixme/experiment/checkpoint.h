@@ -26,12 +26,12 @@ struct Checkpoint {
   std::string archive_type;
   std::size_t num_cells = 0;
   std::size_t descriptor_dim = 0;
-  std::vector<double> centroids;        // [cells x dim]
-  std::vector<std::uint8_t> filled;     // [cells]
-  std::vector<double> fitness;          // [cells], NaN where empty
-  std::vector<double> descriptors;      // [cells x dim], NaN where empty
-  std::vector<std::int64_t> fill_order;  // filled cells in the archive's insertion order
-  std::vector<std::size_t> agent_sizes;  // [agents]
+  std::vector<double> centroids;          // [cells x dim]
+  std::vector<std::uint8_t> filled;       // [cells]
+  std::vector<double> fitness;            // [cells], NaN where empty
+  std::vector<double> descriptors;        // [cells x dim], NaN where empty
+  std::vector<std::int64_t> fill_order;   // filled cells in the archive's insertion order
+  std::vector<std::size_t> agent_sizes;   // [agents]
   std::vector<std::vector<Gene>> agents;  // [agent][cells x agent_size], 0 where empty
 };
 

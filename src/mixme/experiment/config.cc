@@ -32,8 +32,10 @@ constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 std::string scalar_text(const YAML::Node& node, const std::string& key, const std::string& origin,
                         const std::string& expected) {
   if (!node.IsScalar()) {
-    fail_type(key, origin, expected, node.IsSequence() ? "a list" : node.IsMap() ? "a mapping"
-                                                                                 : "nothing");
+    fail_type(key, origin, expected,
+              node.IsSequence() ? "a list"
+              : node.IsMap()    ? "a mapping"
+                                : "nothing");
   }
   return node.Scalar();
 }
@@ -120,8 +122,8 @@ KeyDef uint_key(std::string name, std::string help, Field field) {
 }
 
 // allow_auto: the value "auto" (or nothing) leaves the key unset (NaN) for later resolution.
-KeyDef double_key(std::string name, std::string help,
-                  std::function<double&(ExperimentConfig&)> ref, bool allow_auto = false) {
+KeyDef double_key(std::string name, std::string help, std::function<double&(ExperimentConfig&)> ref,
+                  bool allow_auto = false) {
   return {name, std::move(help),
           [name, ref, allow_auto](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
             if (allow_auto && (n.IsNull() || (n.IsScalar() && n.Scalar() == "auto"))) {
@@ -150,7 +152,8 @@ KeyDef uint_list_key(std::string name, std::string help, Field field) {
   return {name, std::move(help),
           [name, field](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
             std::vector<std::uint64_t> values;
-            for (const auto& item : list_items(n, name, o)) values.push_back(parse_uint(item, name, o));
+            for (const auto& item : list_items(n, name, o))
+              values.push_back(parse_uint(item, name, o));
             c.*field = values;
           },
           [field](const ExperimentConfig& c) {
@@ -165,7 +168,8 @@ KeyDef double_list_key(std::string name, std::string help, Field field) {
   return {name, std::move(help),
           [name, field](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
             std::vector<double> values;
-            for (const auto& item : list_items(n, name, o)) values.push_back(parse_double(item, name, o));
+            for (const auto& item : list_items(n, name, o))
+              values.push_back(parse_double(item, name, o));
             c.*field = values;
           },
           [field](const ExperimentConfig& c) {
@@ -180,7 +184,8 @@ const std::vector<KeyDef>& key_table() {
   static const std::vector<KeyDef> table = [] {
     std::vector<KeyDef> t;
     t.push_back(string_key("env", "robot to train (see `mixme envs`); excludes task", &C::env));
-    t.push_back(string_key("task", "benchmark task (sphere, rastrigin, arm); excludes env", &C::task));
+    t.push_back(
+        string_key("task", "benchmark task (sphere, rastrigin, arm); excludes env", &C::task));
     t.push_back(string_key("method", "single | naive | mixme", &C::method));
     t.push_back(string_key("partition", "robot partition into agents; empty = robot default",
                            &C::partition));
@@ -203,17 +208,24 @@ const std::vector<KeyDef>& key_table() {
                            [](C& c) -> double& { return c.variation.gene_low; }));
     t.push_back(double_key("gene_high", "polynomial mutation upper bound",
                            [](C& c) -> double& { return c.variation.gene_high; }));
-    t.push_back(double_key("mix.mutation", "batch share of polynomial mutation (default: method)",
-                           [](C& c) -> double& { return c.mix_mutation; }, true));
-    t.push_back(double_key("mix.isoline", "batch share of isoline (default: method)",
-                           [](C& c) -> double& { return c.mix_isoline; }, true));
-    t.push_back(double_key("mix.crossover", "batch share of team crossover (default: method)",
-                           [](C& c) -> double& { return c.mix_crossover; }, true));
-    t.push_back(string_key("archive.type", "auto | grid | cvt (auto: grid for benchmarks, cvt "
-                           "for robots)", &C::archive_type));
+    t.push_back(double_key(
+        "mix.mutation", "batch share of polynomial mutation (default: method)",
+        [](C& c) -> double& { return c.mix_mutation; }, true));
+    t.push_back(double_key(
+        "mix.isoline", "batch share of isoline (default: method)",
+        [](C& c) -> double& { return c.mix_isoline; }, true));
+    t.push_back(double_key(
+        "mix.crossover", "batch share of team crossover (default: method)",
+        [](C& c) -> double& { return c.mix_crossover; }, true));
+    t.push_back(string_key("archive.type",
+                           "auto | grid | cvt (auto: grid for benchmarks, cvt "
+                           "for robots)",
+                           &C::archive_type));
     t.push_back(uint_key("archive.cells", "CVT cells", &C::archive_cells));
-    t.push_back(uint_list_key("archive.grid_shape", "grid cells per descriptor dimension; "
-                              "empty = task default", &C::archive_grid_shape));
+    t.push_back(uint_list_key("archive.grid_shape",
+                              "grid cells per descriptor dimension; "
+                              "empty = task default",
+                              &C::archive_grid_shape));
     t.push_back(double_list_key("archive.low", "descriptor lower bounds; empty = task default",
                                 &C::archive_low));
     t.push_back(double_list_key("archive.high", "descriptor upper bounds; empty = task default",
@@ -227,13 +239,15 @@ const std::vector<KeyDef>& key_table() {
     t.push_back(uint_key("episodes", "episodes per evaluation (fitness = mean)", &C::episodes));
     t.push_back({"contact_forces", "Ant: append contact forces to the observation",
                  [](C& c, const YAML::Node& n, const std::string& o) {
-                   c.contact_forces = parse_bool(scalar_text(n, "contact_forces", o, "true or false"),
-                                                 "contact_forces", o);
+                   c.contact_forces = parse_bool(
+                       scalar_text(n, "contact_forces", o, "true or false"), "contact_forces", o);
                  },
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
-    t.push_back(uint_key("agents", "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
-                         "4 otherwise", &C::agents));
+    t.push_back(uint_key("agents",
+                         "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
+                         "4 otherwise",
+                         &C::agents));
     return t;
   }();
   return table;
@@ -250,8 +264,8 @@ void set_key(const std::string& key, const YAML::Node& value, const std::string&
              ExperimentConfig* cfg) {
   const KeyDef* def = find_key(key);
   if (!def) {
-    throw InputError(origin + ": unknown config key '" + key + "' (valid: " +
-                     join_choices(config_keys()) + ")");
+    throw InputError(origin + ": unknown config key '" + key +
+                     "' (valid: " + join_choices(config_keys()) + ")");
   }
   def->set(*cfg, value, origin);
 }
@@ -277,9 +291,7 @@ void require(bool ok, const std::string& key, const std::string& what) {
 ExperimentConfig::ExperimentConfig()
     : mix_mutation(kUnset), mix_isoline(kUnset), mix_crossover(kUnset) {}
 
-std::string ExperimentConfig::target() const {
-  return is_robot() ? "env " + env : "task " + task;
-}
+std::string ExperimentConfig::target() const { return is_robot() ? "env " + env : "task " + task; }
 
 const std::vector<std::string>& config_keys() {
   static const std::vector<std::string> keys = [] {
@@ -345,11 +357,10 @@ void apply_config_override(const std::string& assignment, ExperimentConfig* cfg)
 void validate_config(ExperimentConfig* cfg) {
   ExperimentConfig& c = *cfg;
   if (c.env.empty() == c.task.empty()) {
-    throw InputError(c.env.empty()
-                         ? "no env or task given: set env (robots: " + join_choices(robot_names()) +
-                               ") or task (benchmarks: " + join_choices(benchmark_task_names()) + ")"
-                         : "both env '" + c.env + "' and task '" + c.task +
-                               "' are set; choose one");
+    throw InputError(
+        c.env.empty() ? "no env or task given: set env (robots: " + join_choices(robot_names()) +
+                            ") or task (benchmarks: " + join_choices(benchmark_task_names()) + ")"
+                      : "both env '" + c.env + "' and task '" + c.task + "' are set; choose one");
   }
   if (!c.env.empty()) {
     const auto names = robot_names();
@@ -373,8 +384,7 @@ void validate_config(ExperimentConfig* cfg) {
 
   const VariationParams& v = c.variation;
   require(v.eta >= 0.0, "eta", "must be >= 0");
-  require(v.mutation_rate >= 0.0 && v.mutation_rate <= 1.0, "mutation_rate",
-          "must be in [0, 1]");
+  require(v.mutation_rate >= 0.0 && v.mutation_rate <= 1.0, "mutation_rate", "must be in [0, 1]");
   require(v.gene_low < v.gene_high, "gene_low", "must be below gene_high");
   require(v.iso_sigma >= 0.0, "iso_sigma", "must be >= 0");
   require(v.line_sigma >= 0.0, "line_sigma", "must be >= 0");

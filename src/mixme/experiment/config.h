@@ -20,10 +20,10 @@ struct ExperimentConfig {
   std::string partition;         // robot partition; "" = the robot's default
 
   std::uint64_t seed = 0;
-  std::uint64_t iterations = 100;          // iterations after the initial batch (iteration 0)
-  std::uint64_t batch_size = 128;          // offspring per iteration
-  std::uint64_t initial_batch_size = 0;    // random teams of iteration 0; 0 = batch_size
-  std::uint64_t checkpoint_every = 50;     // iterations between checkpoints; 0 = only at the end
+  std::uint64_t iterations = 100;        // iterations after the initial batch (iteration 0)
+  std::uint64_t batch_size = 128;        // offspring per iteration
+  std::uint64_t initial_batch_size = 0;  // random teams of iteration 0; 0 = batch_size
+  std::uint64_t checkpoint_every = 50;   // iterations between checkpoints; 0 = only at the end
 
   VariationParams variation;
   // Batch shares per operator. NaN until resolved: if none is set, the method's defaults;
@@ -34,18 +34,18 @@ struct ExperimentConfig {
 
   // Archive. "auto" / empty fields are filled from the task by resolve_archive_defaults():
   // benchmarks use their own grid, robots a CVT over [0,1]^feet.
-  std::string archive_type = "auto";             // auto | grid | cvt
-  std::uint64_t archive_cells = 1024;            // CVT cells
+  std::string archive_type = "auto";              // auto | grid | cvt
+  std::uint64_t archive_cells = 1024;             // CVT cells
   std::vector<std::uint64_t> archive_grid_shape;  // cells per descriptor dimension (grid)
-  std::vector<double> archive_low;               // descriptor bounds; one value = every dim
+  std::vector<double> archive_low;                // descriptor bounds; one value = every dim
   std::vector<double> archive_high;
-  std::uint64_t archive_cvt_samples = 50000;     // uniform samples for the CVT k-means
+  std::uint64_t archive_cvt_samples = 50000;  // uniform samples for the CVT k-means
 
   // Robots.
   std::uint64_t episode_length = 300;
   std::vector<std::uint64_t> policy_hidden = {64, 64};
-  std::uint64_t threads = 0;   // evaluation threads; 0 = all hardware threads
-  std::uint64_t episodes = 1;  // episodes per evaluation (fitness = mean)
+  std::uint64_t threads = 0;    // evaluation threads; 0 = all hardware threads
+  std::uint64_t episodes = 1;   // episodes per evaluation (fitness = mean)
   bool contact_forces = false;  // Ant: observe contact forces
 
   // Benchmarks.

@@ -87,8 +87,7 @@ SampleStats sample_stats(std::vector<double> values) {
 
 std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
                                              const std::vector<CellIndex>& cells, int episodes,
-                                             std::uint64_t seed,
-                                             const Perturbation& perturbation) {
+                                             std::uint64_t seed, const Perturbation& perturbation) {
   if (episodes < 1) throw InputError("--episodes must be at least 1");
   const Checkpoint& ckpt = run.checkpoint;
   const TeamBatch teams = stored_teams(ckpt, cells);
@@ -176,7 +175,8 @@ std::vector<GeneralisationRow> generalise(
   if (cells.empty()) throw InputError("run " + run.dir + " has no elites to generalise");
   std::vector<GeneralisationRow> rows;
   for (double m : multipliers) {
-    const auto evals = evaluate_elites(run, cells, episodes, seed, make_perturbation(perturbation, m));
+    const auto evals =
+        evaluate_elites(run, cells, episodes, seed, make_perturbation(perturbation, m));
     GeneralisationRow row;
     row.multiplier = m;
     row.num_elites = evals.size();

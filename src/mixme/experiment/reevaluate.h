@@ -44,13 +44,14 @@ struct EliteEvaluation {
   SampleStats fitness;
   std::vector<double> mean_descriptor;  // over the episodes
   std::size_t episodes = 0;
-  std::size_t diverged = 0;             // episodes whose state became non-finite
+  std::size_t diverged = 0;  // episodes whose state became non-finite
 };
 
 // Evaluates each cell's elite `episodes` times, episode e of cell c from the initial state of
 // stream (seed, kEvaluation, c, e). Benchmarks are deterministic: every episode is the same.
-std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run, const std::vector<CellIndex>& cells,
-                                             int episodes, std::uint64_t seed,
+std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
+                                             const std::vector<CellIndex>& cells, int episodes,
+                                             std::uint64_t seed,
                                              const Perturbation& perturbation = {});
 
 // The perturbations of the generalisation study and their default multipliers:
@@ -64,11 +65,11 @@ struct GeneralisationRow {
   double max_median_fitness = 0;  // the protocol's number: max over elites of the median
   CellIndex best_cell = -1;       // the elite that attains it
   double best_archived_fitness = 0;
-  double mean_median = 0;         // mean over elites of the median
+  double mean_median = 0;  // mean over elites of the median
   double median_median = 0;
   std::size_t num_elites = 0;
   std::size_t episodes = 0;
-  std::size_t diverged = 0;       // diverged episodes over all elites
+  std::size_t diverged = 0;  // diverged episodes over all elites
 };
 
 // Every filled cell evaluated `episodes` times under each multiplier of the perturbation;

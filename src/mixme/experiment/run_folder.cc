@@ -64,7 +64,8 @@ RunFolder RunFolder::create(const std::string& dir) {
     if (!fs::is_empty(dir, ec)) {
       throw InputError("run folder '" + dir +
                        "' already exists and is not empty; nothing was changed. Use "
-                       "`mixme train --resume " + dir + "` to continue it, or choose another --out");
+                       "`mixme train --resume " +
+                       dir + "` to continue it, or choose another --out");
     }
   }
   fs::create_directories(dir, ec);

@@ -83,7 +83,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     std::uint64_t s = 0;
     auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), s);
     if (item.empty() || ec != std::errc() || ptr != item.data() + item.size()) {
-      throw InputError("--seeds '" + text + "': expected a count (3 = seeds 1,2,3) or a list "
+      throw InputError("--seeds '" + text +
+                       "': expected a count (3 = seeds 1,2,3) or a list "
                        "(4,7,9) of non-negative integers");
     }
     seeds.push_back(s);
@@ -183,8 +184,7 @@ std::vector<RunSummary> run_seeds(const ExperimentConfig& cfg,
   return done;
 }
 
-std::vector<SweepResult> run_sweep(const ExperimentConfig& base,
-                                   const std::vector<SweepAxis>& axes,
+std::vector<SweepResult> run_sweep(const ExperimentConfig& base, const std::vector<SweepAxis>& axes,
                                    const std::vector<std::uint64_t>& seeds,
                                    const std::string& out_dir, const TrainOptions& options,
                                    const std::function<void(const RunSummary&)>& on_run,
@@ -216,7 +216,8 @@ std::vector<SweepResult> run_sweep(const ExperimentConfig& base,
       r.mean_max_fitness += s.stats.max_fitness / n;
     }
     double sq = 0;
-    for (const auto& s : r.runs) sq += (s.stats.qd_score - r.mean_qd_score) * (s.stats.qd_score - r.mean_qd_score);
+    for (const auto& s : r.runs)
+      sq += (s.stats.qd_score - r.mean_qd_score) * (s.stats.qd_score - r.mean_qd_score);
     r.std_qd_score = std::sqrt(sq / n);
     results.push_back(r);
   }

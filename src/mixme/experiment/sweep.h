@@ -44,7 +44,8 @@ RunSummary summarise_run(const std::string& dir);
 // Runs (or, for a folder left unfinished, resumes; for a finished one, reuses) every seed of
 // cfg in out_dir/seed_<s>. Stops early, returning what is done, if a run is interrupted.
 // on_run sees each finished run.
-std::vector<RunSummary> run_seeds(const ExperimentConfig& cfg, const std::vector<std::uint64_t>& seeds,
+std::vector<RunSummary> run_seeds(const ExperimentConfig& cfg,
+                                  const std::vector<std::uint64_t>& seeds,
                                   const std::string& out_dir, const TrainOptions& options,
                                   const std::function<void(const RunSummary&)>& on_run = {},
                                   TrainResult* interrupted = nullptr);

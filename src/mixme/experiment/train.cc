@@ -70,8 +70,10 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
     result.signal = stop_signal();
     result.status = RunStatus::kInterrupted;
     folder.log("interrupted by signal " + std::to_string(result.signal) + " at iteration " +
-               std::to_string(me.iteration()) + "; checkpoint written, continue with "
-               "`mixme train --resume " + folder.dir() + "`");
+               std::to_string(me.iteration()) +
+               "; checkpoint written, continue with "
+               "`mixme train --resume " +
+               folder.dir() + "`");
   } else {
     result.status = RunStatus::kFinished;
     folder.log("finished at iteration " + std::to_string(me.iteration()) + " after " +
@@ -120,7 +122,8 @@ TrainResult resume_run(const std::string& dir, const std::vector<std::string>& o
   for (const std::string& assignment : overrides) {
     const std::string key = override_key(assignment);
     if (key != "iterations") {
-      throw InputError("--set " + key + ": a resumed run keeps its config; only iterations may "
+      throw InputError("--set " + key +
+                       ": a resumed run keeps its config; only iterations may "
                        "change");
     }
     apply_config_override(assignment, &cfg);
