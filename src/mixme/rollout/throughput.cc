@@ -36,8 +36,11 @@ struct Rate {
   double cpu = 0.0;
 };
 
-// Teams per evaluate() call and thread: enough for the atomic counter to balance the load.
+// Teams per evaluate() call for (a) and (b).
 constexpr std::size_t kTeamsPerThread = 16;
+// (c) uses more teams per thread, so the wait for the last episode of a batch (at most one
+// episode per thread) stays small, as it is in a 4096-team batch.
+constexpr std::size_t kTeamsPerThreadAllThreads = 64;
 
 // Physics steps per second of task.evaluator() on `teams`, new iteration each call.
 Rate rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed, double seconds) {
@@ -181,7 +184,7 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
   result.frame_skip = one_thread.robot().frame_skip();
   result.threads = all_threads.rollout().threads();
 
-  TeamBatch teams(one_thread.spec().layout, kTeamsPerThread * result.threads);
+  TeamBatch teams(one_thread.spec().layout, kTeamsPerThreadAllThreads * result.threads);
   one_thread.initialise(&teams, options.seed);
   TeamBatch first(one_thread.spec().layout, kTeamsPerThread);
   std::copy_n(teams.team(0), first.data().size(), first.team(0));
