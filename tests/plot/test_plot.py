@@ -335,7 +335,7 @@ class CliTest(unittest.TestCase):
         frames = os.path.join(self.tmp.name, "frames")
         result = subprocess.run([self.bin, "render", "--run", self.run_dir("hopper-mixme-s1"),
                                  "--best", "--frames-dir", frames, "--width", "64",
-                                 "--height", "48", "--length", "15"],
+                                 "--height", "48"],
                                 capture_output=True, text=True)
         if "without offscreen rendering" in result.stderr:
             self.skipTest("mixme built without MIXME_WITH_RENDER")
@@ -346,6 +346,18 @@ class CliTest(unittest.TestCase):
         with open(os.path.join(frames, pngs[0]), "rb") as a, \
                 open(os.path.join(frames, pngs[-1]), "rb") as b:
             self.assertNotEqual(a.read(), b.read())
+        # The replay is the episode `mixme eval` plays for that cell (same initial-state stream).
+        eval_csv = os.path.join(self.tmp.name, "eval.csv")
+        cell = int(result.stdout.split(" cell ")[1].split(" ")[0])
+        replay_return = float(result.stdout.split("return ")[1].split(" ")[0].rstrip(","))
+        evaluated = subprocess.run([self.bin, "eval", "--run", self.run_dir("hopper-mixme-s1"),
+                                    "--cell", str(cell), "--episodes", "1", "--csv", eval_csv],
+                                   capture_output=True, text=True)
+        self.assertEqual(evaluated.returncode, 0, evaluated.stderr)
+        import pandas as pd
+        row = pd.read_csv(eval_csv).iloc[0]
+        self.assertEqual(int(row["cell"]), cell)
+        self.assertAlmostEqual(float(row["mean"]), replay_return, places=3)
         result = subprocess.run([self.bin, "render", "--run", self.run_dir("arm-mixme"),
                                  "--frames-dir", frames], capture_output=True, text=True)
         self.assertEqual(result.returncode, 2)

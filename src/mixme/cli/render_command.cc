@@ -136,7 +136,7 @@ void run_render(const RenderCommandOptions& o) {
   const EpisodeSummary summary = render_episode(*robot, policy, team.data(), episode, video);
 
   std::cout << fmt::format(
-      "{} {} cell {} (archived fitness {:.2f}): {} steps, return {:.2f}{}, {} frames", cfg.env,
+      "{} {} cell {} (archived fitness {:.4f}): {} steps, return {:.4f}{}, {} frames", cfg.env,
       cfg.method, cell, ckpt.fitness[cell], summary.steps, summary.total_reward,
       summary.terminated ? " (terminated)" : "", summary.steps + 1);
   if (!o.out.empty()) std::cout << " -> " << o.out;
