@@ -57,9 +57,10 @@ std::vector<fs::path> pngs_in(const fs::path& dir) {
 
 // Frames of a video counted by ffprobe (decoding every frame).
 int ffprobe_frames(const fs::path& video) {
-  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 "
-                          "-show_entries stream=nb_read_frames -of csv=p=0 '" +
-                          video.string() + "'";
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 "
+      "-show_entries stream=nb_read_frames -of csv=p=0 '" +
+      video.string() + "'";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return -1;
   int frames = -1;

@@ -116,14 +116,14 @@ void run_plot(const PlotOptions& o) {
     const char* env = std::getenv("MIXME_PYTHON");
     python = env ? env : "/usr/bin/python3";
   }
-  std::vector<std::string> args = {python,        find_plot_script().string(),
-                                   "--kind",      o.kind,
-                                   "--out",       o.out,
-                                   "--x",         o.x,
-                                   "--group-by",  o.group_by,
-                                   "--baseline",  o.baseline,
-                                   "--metric",    o.metric,
-                                   "--formats",   o.formats,
+  std::vector<std::string> args = {python,          find_plot_script().string(),
+                                   "--kind",        o.kind,
+                                   "--out",         o.out,
+                                   "--x",           o.x,
+                                   "--group-by",    o.group_by,
+                                   "--baseline",    o.baseline,
+                                   "--metric",      o.metric,
+                                   "--formats",     o.formats,
                                    "--nested-bins", std::to_string(o.nested_bins)};
   if (!o.name.empty()) args.insert(args.end(), {"--name", o.name});
   args.push_back("--runs");

@@ -66,7 +66,8 @@ void run_render(const RenderCommandOptions& o) {
   if (!fs::is_directory(o.run)) throw InputError("--run: run folder '" + o.run + "' not found");
   const fs::path ckpt_path = fs::path(o.run) / "checkpoint.h5";
   if (!fs::exists(ckpt_path)) {
-    throw InputError("--run: '" + o.run + "' has no checkpoint.h5 (is it a run folder of "
+    throw InputError("--run: '" + o.run +
+                     "' has no checkpoint.h5 (is it a run folder of "
                      "`mixme train --out`?)");
   }
   const Checkpoint ckpt = read_checkpoint(ckpt_path.string());
@@ -108,8 +109,8 @@ void run_render(const RenderCommandOptions& o) {
   if (policy.layout().agent_sizes() != ckpt.agent_sizes) {
     throw InputError("checkpoint agent sizes " + join_sizes(ckpt.agent_sizes) +
                      " differ from the policy its config describes " +
-                     join_sizes(policy.layout().agent_sizes()) + " (env " + cfg.env +
-                     ", method " + cfg.method + ")");
+                     join_sizes(policy.layout().agent_sizes()) + " (env " + cfg.env + ", method " +
+                     cfg.method + ")");
   }
   std::vector<Gene> team(policy.layout().total());
   for (std::size_t i = 0; i < ckpt.agent_sizes.size(); ++i) {
@@ -147,9 +148,10 @@ void run_render(const RenderCommandOptions& o) {
 #else
 
 void run_render(const RenderCommandOptions&) {
-  throw InputError("this mixme was built without offscreen rendering (OSMesa was not found "
-                   "when it was configured); install libosmesa6-dev, reconfigure with "
-                   "-DMIXME_WITH_RENDER=ON and rebuild");
+  throw InputError(
+      "this mixme was built without offscreen rendering (OSMesa was not found "
+      "when it was configured); install libosmesa6-dev, reconfigure with "
+      "-DMIXME_WITH_RENDER=ON and rebuild");
 }
 
 #endif
@@ -164,8 +166,9 @@ void add_render_command(CLI::App& app) {
   auto* cell = cmd->add_option("--cell", o->cell, "archive cell of the elite");
   auto* best = cmd->add_flag("--best", o->best, "the best elite (default if --cell is not given)");
   cell->excludes(best);
-  cmd->add_option("--out", o->out, "video file (.mp4 = H.264; other extensions as ffmpeg "
-                                   "infers them)");
+  cmd->add_option("--out", o->out,
+                  "video file (.mp4 = H.264; other extensions as ffmpeg "
+                  "infers them)");
   cmd->add_option("--frames-dir", o->frames_dir, "also write PNG frames frame_00000.png, ...");
   cmd->add_option("--width", o->width, "image width")->capture_default_str();
   cmd->add_option("--height", o->height, "image height")->capture_default_str();
@@ -182,8 +185,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--distance", o->distance, "camera distance (0 = 3 x the robot's radius)")
       ->capture_default_str();
   cmd->add_option("--azimuth", o->azimuth, "camera azimuth (degrees)")->capture_default_str();
-  cmd->add_option("--elevation", o->elevation, "camera elevation (degrees)")
-      ->capture_default_str();
+  cmd->add_option("--elevation", o->elevation, "camera elevation (degrees)")->capture_default_str();
   cmd->callback([o] { run_render(*o); });
 }
 

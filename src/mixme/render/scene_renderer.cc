@@ -70,8 +70,7 @@ SceneRenderer::~SceneRenderer() {
 void SceneRenderer::render(const mjData* d, std::uint8_t* rgb) {
   const mjrRect viewport = {0, 0, width_, height_};
   // mjv_updateScene only reads d; its signature is not const-correct.
-  mjv_updateScene(model_, const_cast<mjData*>(d), &option_, nullptr, &camera_, mjCAT_ALL,
-                  &scene_);
+  mjv_updateScene(model_, const_cast<mjData*>(d), &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
   mjr_render(viewport, &scene_, &context_);
   mjr_readPixels(bottom_up_.data(), nullptr, viewport, &context_);
   const std::size_t row = static_cast<std::size_t>(width_) * 3;

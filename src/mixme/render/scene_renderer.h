@@ -11,10 +11,10 @@
 namespace mixme {
 
 struct CameraOptions {
-  int track_body = 1;         // body the camera follows (1 = the robot's root body)
-  double distance = 0.0;      // 0 = 3 x the radius of the robot around the tracked body
-  double azimuth = 90.0;      // degrees; 90 looks at the x-z plane the 2-D robots move in
-  double elevation = -15.0;   // degrees
+  int track_body = 1;        // body the camera follows (1 = the robot's root body)
+  double distance = 0.0;     // 0 = 3 x the radius of the robot around the tracked body
+  double azimuth = 90.0;     // degrees; 90 looks at the x-z plane the 2-D robots move in
+  double elevation = -15.0;  // degrees
 };
 
 class SceneRenderer {

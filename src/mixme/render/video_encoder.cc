@@ -33,15 +33,26 @@ std::string format_fps(double fps) {
 }  // namespace
 
 std::vector<std::string> ffmpeg_arguments(const VideoOutput& o) {
-  std::vector<std::string> args = {o.ffmpeg, "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24",
-                                   "-s", std::to_string(o.width) + "x" + std::to_string(o.height),
-                                   "-framerate", format_fps(o.fps), "-i", "-"};
+  std::vector<std::string> args = {o.ffmpeg,
+                                   "-hide_banner",
+                                   "-loglevel",
+                                   "error",
+                                   "-y",
+                                   "-f",
+                                   "rawvideo",
+                                   "-pix_fmt",
+                                   "rgb24",
+                                   "-s",
+                                   std::to_string(o.width) + "x" + std::to_string(o.height),
+                                   "-framerate",
+                                   format_fps(o.fps),
+                                   "-i",
+                                   "-"};
   if (!o.video_path.empty()) {
     if (wants_h264(o.video_path)) {
       // yuv420p (what players expect) needs even sizes: pad odd ones by a pixel.
-      args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264",
-                               "-preset", "veryfast", "-crf", "20", "-pix_fmt", "yuv420p"});
+      args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset",
+                               "veryfast", "-crf", "20", "-pix_fmt", "yuv420p"});
     }
     args.push_back(o.video_path);
   }
@@ -54,8 +65,9 @@ std::vector<std::string> ffmpeg_arguments(const VideoOutput& o) {
 
 VideoEncoder::VideoEncoder(const VideoOutput& output) : output_(output) {
   if (output.video_path.empty() && output.frames_dir.empty()) {
-    throw InputError("nothing to write: give a video file (--out) and/or a frames folder "
-                     "(--frames-dir)");
+    throw InputError(
+        "nothing to write: give a video file (--out) and/or a frames folder "
+        "(--frames-dir)");
   }
   if (output.width < 16 || output.height < 16 || output.width > 8192 || output.height > 8192) {
     throw InputError("image size " + std::to_string(output.width) + "x" +
@@ -105,7 +117,8 @@ VideoEncoder::~VideoEncoder() {
 void VideoEncoder::add_frame(const std::uint8_t* rgb) {
   if (pipe_fd_ < 0) throw std::runtime_error("video encoder already finished");
   // A write to a pipe ffmpeg has closed must fail with EPIPE, not kill the process.
-  struct sigaction ignore {}, previous {};
+  struct sigaction ignore {
+  }, previous{};
   ignore.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ignore, &previous);
   std::size_t left = static_cast<std::size_t>(output_.width) * output_.height * 3;
@@ -135,11 +148,10 @@ void VideoEncoder::finish() {
   }
   pid_ = -1;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("ffmpeg failed (exit status " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                             ") writing " +
-                             (output_.video_path.empty() ? output_.frames_dir
-                                                         : output_.video_path));
+    throw std::runtime_error(
+        "ffmpeg failed (exit status " +
+        std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ") writing " +
+        (output_.video_path.empty() ? output_.frames_dir : output_.video_path));
   }
 }
 
