@@ -22,6 +22,7 @@ namespace {
 struct BenchArgs {
   std::string robot = "all";
   double seconds = 2.0;
+  int rounds = 5;
   int threads = 0;
   int episode_length = 300;
   std::vector<std::size_t> hidden = {64, 64};
@@ -47,6 +48,7 @@ ThroughputOptions throughput_options(const BenchArgs& args, const std::string& r
   options.hidden = args.hidden;
   options.episode_length = args.episode_length;
   options.seconds = args.seconds;
+  options.rounds = args.rounds;
   options.threads = args.threads;
   return options;
 }
@@ -54,6 +56,7 @@ ThroughputOptions throughput_options(const BenchArgs& args, const std::string& r
 void run_bench(const BenchArgs& args) {
   if (!(args.seconds > 0.0)) throw InputError("--seconds must be > 0");
   if (args.threads < 0) throw InputError("--threads must be >= 0 (0 = all cores)");
+  if (args.rounds < 1) throw InputError("--rounds must be >= 1");
   const std::vector<std::string> robots = robots_to_measure(args.robot);
   if (args.mpi) {
 #ifdef MIXME_WITH_MPI
@@ -96,7 +99,7 @@ void run_bench(const BenchArgs& args) {
     results.push_back(measure_throughput(throughput_options(args, robot)));
     std::fprintf(stderr, "measured %s\n", robot.c_str());
   }
-  std::fputs(format_throughput_table(results, args.episode_length).c_str(), stdout);
+  std::fputs(format_throughput_table(results, args.episode_length, args.rounds).c_str(), stdout);
 }
 
 }  // namespace
@@ -109,6 +112,9 @@ void add_bench_command(CLI::App& app) {
       "on all threads (c), ratios and the paper workload's core-hours");
   cmd->add_option("--robot", args->robot, "robot name or 'all'")->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "seconds per measurement")->capture_default_str();
+  cmd->add_option("--rounds", args->rounds,
+                  "interleaved rounds per measurement; each rate is the best round")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads,
                   "threads for (c), or per rank with --mpi (0 = all cores; --mpi: 1)")
       ->capture_default_str();
