@@ -99,12 +99,40 @@ class RolloutEvaluator::Pool {
  public:
   using Task = std::function<void(Worker&, std::size_t)>;
 
+  // Each helper thread builds its own Worker, so that worker's memory comes from that
+  // thread's malloc arena: no cache line is shared between two threads' step-loop data.
   Pool(int threads, const Robot& robot, const std::vector<AgentView>& views,
-       const std::vector<std::size_t>& hidden) {
-    for (int t = 0; t < threads; ++t) {
-      workers_.push_back(std::make_unique<Worker>(robot, views, hidden));
+       const std::vector<std::size_t>& hidden)
+      : workers_(threads) {
+    workers_[0] = std::make_unique<Worker>(robot, views, hidden);
+    for (int t = 1; t < threads; ++t) {
+      helpers_.emplace_back([this, t, &robot, &views, &hidden] {
+        try {
+          auto worker = std::make_unique<Worker>(robot, views, hidden);
+          std::lock_guard<std::mutex> lock(mutex_);
+          workers_[t] = std::move(worker);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (!error_) error_ = std::current_exception();
+        }
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++constructed_;
+        }
+        done_.notify_all();
+        helper_loop(t);
+      });
     }
-    for (int t = 1; t < threads; ++t) helpers_.emplace_back([this, t] { helper_loop(t); });
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [&] { return constructed_ == threads - 1; });
+    if (error_) {
+      const std::exception_ptr error = error_;
+      stop_ = true;
+      lock.unlock();
+      start_.notify_all();
+      for (std::thread& thread : helpers_) thread.join();
+      std::rethrow_exception(error);
+    }
   }
 
   ~Pool() {
@@ -172,6 +200,7 @@ class RolloutEvaluator::Pool {
   std::uint64_t generation_ = 0;
   bool stop_ = false;
   int running_ = 0;
+  int constructed_ = 0;  // helper threads done building their Worker
   const Task* task_ = nullptr;
   std::size_t items_ = 0;
   std::atomic<std::size_t> next_{0};
