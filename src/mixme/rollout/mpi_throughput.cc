@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "mixme/rollout/mpi_evaluator.h"
@@ -37,21 +38,28 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   // Rank 0 measures (a) while the other ranks wait for their first command.
   result.physics_steps_per_second = measure_physics_limit(options);
 
+  // Large batches: MPI slices are static, so their episode lengths only even out over many
+  // teams (as in the paper's 4096-team batches).
   MpiEvaluator mpi(task.evaluator());
   TeamBatch teams(task.spec().layout,
-                  16 * static_cast<std::size_t>(size) * result.threads_per_rank);
+                  64 * static_cast<std::size_t>(size) * result.threads_per_rank);
   task.initialise(&teams, options.seed);
   Evaluations out;
   mpi.evaluate(teams, {options.seed, 0, 0}, &out);  // warm-up
-  std::uint64_t steps = 0, iteration = 0;
-  const auto start = std::chrono::steady_clock::now();
-  double elapsed = 0.0;
-  do {
-    mpi.evaluate(teams, {options.seed, iteration++, 0}, &out);
-    steps += out.env_steps;
-    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  } while (elapsed < options.seconds);
-  result.mpi_steps_per_second = static_cast<double>(steps) * result.frame_skip / elapsed;
+  std::uint64_t iteration = 0;
+  const int rounds = std::max(1, options.rounds);
+  for (int round = 0; round < rounds; ++round) {
+    std::uint64_t steps = 0;
+    const auto start = std::chrono::steady_clock::now();
+    double elapsed = 0.0;
+    do {
+      mpi.evaluate(teams, {options.seed, iteration++, 0}, &out);
+      steps += out.env_steps;
+      elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    } while (elapsed < options.seconds / rounds);
+    result.mpi_steps_per_second = std::max(
+        result.mpi_steps_per_second, static_cast<double>(steps) * result.frame_skip / elapsed);
+  }
   mpi.stop();
   return result;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // MPI throughput (compiled only with MIXME_WITH_MPI): the rollout engine distributed by
 // MpiEvaluator over every rank of the job, against rank 0's one-thread physics limit.
+// Batches of 64 teams per rank and thread; the rate is the best of options.rounds rounds.
 
 #include <optional>
 #include <string>
