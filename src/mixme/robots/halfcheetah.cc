@@ -13,7 +13,7 @@ constexpr double kPositionNoise = 0.1;  // qpos += U(-0.1, 0.1)
 constexpr double kVelocityNoise = 0.1;  // qvel = 0.1 N(0, 1)
 // Largest average backward root speed (m/s) over an episode that min_reward_per_step allows
 // for: twice the fastest backward gait measured (4.9 m/s over 300 steps, a random search plus
-// (1+1)-ES over open-loop sinusoid controllers; docs/ROBOTS-robots-b.md), rounded up.
+// (1+1)-ES over open-loop sinusoid controllers; docs/ROBOTS.md), rounded up.
 constexpr double kBackwardSpeedBound = 10.0;
 
 class HalfCheetah final : public Robot {

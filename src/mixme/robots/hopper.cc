@@ -39,6 +39,8 @@ class Hopper : public Robot {
     graph_.partitions = {{"3x1", {{"thigh_joint"}, {"leg_joint"}, {"foot_joint"}}}};
     graph_.default_partition = "3x1";
     graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
+    // MaMuJoCo clips Hopper's joint velocities as Gymnasium clips the single-agent qvel.
+    graph_.field_clip = {{ObsField::kQvel, kVelocityClip}};
     // Torso height and pitch, then the root velocities (x, z, pitch), clipped as observed.
     graph_.globals = {{ObsField::kQpos, 1},
                       {ObsField::kQpos, 2},

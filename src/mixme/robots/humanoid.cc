@@ -20,7 +20,7 @@ constexpr double kResetNoise = 0.01;  // qpos, qvel += U(-0.01, 0.01)
 // min_reward_per_step allows for: about twice the fastest backward centre-of-mass speed
 // measured in any single step (1.34 m/s; episode means reached 0.57 m/s before the fall ends
 // the episode), from a random search plus (1+1)-ES over open-loop sinusoid controllers
-// (docs/ROBOTS-robots-b.md), rounded up.
+// (docs/ROBOTS.md), rounded up.
 constexpr double kBackwardSpeedBound = 3.0;
 // Largest |action| entry of a tanh policy. MuJoCo clamps ctrl to +-0.4, the cost is on the
 // raw action (Gymnasium).
