@@ -8,7 +8,7 @@ PACKAGES=(
   libfmt-dev libspdlog-dev libhdf5-dev nlohmann-json3-dev libhwy-dev
   libopenmpi-dev openmpi-bin
   libosmesa6-dev ffmpeg
-  python3 python3-matplotlib python3-h5py python3-pandas python3-numpy
+  python3 python3-matplotlib python3-h5py python3-pandas python3-numpy python3-yaml
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -24,4 +24,4 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+$SUDO apt-get install -y -qq "${missing[@]}"
