@@ -19,12 +19,14 @@ MapElites::MapElites(const TaskSpec& spec, std::unique_ptr<Archive> archive, Emi
   emitter_.check_layout(spec_.layout);
 }
 
-IterationMetrics MapElites::initialise(Task& task) {
+IterationMetrics MapElites::initialise(Task& task) { return initialise(task, task.evaluator()); }
+
+IterationMetrics MapElites::initialise(Task& task, Evaluator& evaluator) {
   const std::size_t n =
       options_.initial_batch_size > 0 ? options_.initial_batch_size : options_.batch_size;
   TeamBatch initial(spec_.layout, n);
   task.initialise(&initial, options_.seed);
-  task.evaluator().evaluate(initial, EvaluationKey{options_.seed, 0, 0}, &evals_);
+  evaluator.evaluate(initial, EvaluationKey{options_.seed, 0, 0}, &evals_);
   archive_->add(initial, evals_, &outcomes_);
   iteration_ = 0;
   asked_ = false;

@@ -31,6 +31,8 @@ class MapElites {
 
   // Iteration 0: random initial teams from task.initialise, evaluated and inserted.
   IterationMetrics initialise(Task& task);
+  // The same, scored by `evaluator` (e.g. the MPI evaluator spreading the batch over ranks).
+  IterationMetrics initialise(Task& task, Evaluator& evaluator);
   // Offspring of the next iteration (iteration() + 1).
   const TeamBatch& ask();
   // Inserts the evaluations of the last ask() and advances the iteration. Throws

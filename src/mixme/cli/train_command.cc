@@ -91,7 +91,7 @@ TrainResult run_maybe_distributed(const std::function<TrainResult(const TrainOpt
       }
       std::unique_ptr<MpiEvaluator> mpi;
       options.evaluator_for = [&mpi](Task& task) -> Evaluator* {
-        mpi = std::make_unique<MpiEvaluator>(task.evaluator());
+        if (!mpi) mpi = std::make_unique<MpiEvaluator>(task.evaluator());
         return mpi.get();
       };
       try {

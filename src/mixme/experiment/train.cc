@@ -105,7 +105,9 @@ TrainResult train_new_run(const ExperimentConfig& cfg, const std::string& dir,
   const auto start = Clock::now();
   std::optional<IterationMetrics> initial;
   try {
-    initial = exp.algorithm->initialise(*exp.task);
+    Evaluator* evaluator =
+        options.evaluator_for ? options.evaluator_for(*exp.task) : &exp.task->evaluator();
+    initial = exp.algorithm->initialise(*exp.task, *evaluator);
   } catch (const std::exception& e) {
     folder.log(std::string("error: ") + e.what());
     folder.write_status(RunStatus::kFailed);

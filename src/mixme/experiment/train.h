@@ -21,8 +21,8 @@ struct TrainOptions {
   bool quiet = false;  // no progress on stderr (log.txt still gets it)
   // Called after each iteration's metrics row is written (tests, sweeps).
   std::function<void(const IterationMetrics&)> on_iteration;
-  // Scores the offspring instead of the task's own evaluator (MPI rank 0); the initial
-  // batch is always scored by the task's evaluator.
+  // Scores the initial batch and the offspring instead of the task's own evaluator (MPI
+  // rank 0). May be called more than once per run and must return the same evaluator.
   std::function<Evaluator*(Task&)> evaluator_for;
 };
 
