@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "hwy/targets.h"
@@ -175,7 +176,12 @@ TEST(MlpTest, EveryCompiledTargetAgreesWithScalarReference) {
     mlp.set_parameters(params.data());
     std::vector<double> simd(6);
     mlp.forward(x.data(), simd.data());
-    for (int o = 0; o < 6; ++o) EXPECT_NEAR(simd[o], scalar[o], 1e-5) << hwy::TargetName(target);
+    const std::string name = hwy::TargetName(target);
+    const bool fma = name.rfind("AVX", 0) == 0 || name == "NEON" || name.rfind("SVE", 0) == 0;
+    for (int o = 0; o < 6; ++o) {
+      EXPECT_NEAR(simd[o], scalar[o], 1e-5) << name;
+      if (fma) EXPECT_EQ(simd[o], scalar[o]) << name;  // same FMA sequence per output
+    }
     ++tested;
   }
   hwy::SetSupportedTargetsForTest(0);
