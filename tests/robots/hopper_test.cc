@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mixme/robots/factorisation.h"
+#include "backward_speed.h"
 
 namespace mixme {
 namespace {
@@ -305,112 +306,33 @@ TEST(Hopper, ZeroLegStrengthDisablesTheDysfunctionLeg) {
   EXPECT_GT(robot->model()->actuator_gear[6 * 0], 0.0);
 }
 
-// Long check (MIXME_LONG_TESTS=1): over 600 random-action episodes of up to 1000 steps (new
-// action every step, one constant action, or a new action every 10 steps), the average
-// forward speed never falls below -kBackwardSpeedBound, so the offset holds with margin.
+// The forward position the reward differentiates.
+double forward_position(const mjData* d) { return d->qpos[0]; }
+
+// Long check (MIXME_LONG_TESTS=1): over 600 random-action episodes, the average forward speed
+// never falls below -kBackwardSpeedBound, so the offset holds with margin.
 TEST(Hopper, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
-  const char* long_tests = std::getenv("MIXME_LONG_TESTS");
-  if (long_tests == nullptr || std::string(long_tests) != "1") GTEST_SKIP() << "MIXME_LONG_TESTS=1";
+  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_hopper({});
   const double bound = -robot->min_reward_per_step() - (1e-3 * 3);
-  auto d = robot->make_data();
-  double action[3], terms[3];
-  double slowest = 0.0;
-  for (int episode = 0; episode < 600; ++episode) {
-    Rng reset_rng = Rng::stream(2, Purpose::kEnvReset, 0, episode);
-    Rng action_rng = Rng::stream(2, Purpose::kTask, 0, episode);
-    robot->reset(d.get(), reset_rng);
-    const double x0 = d->qpos[0];
-    const int mode = episode % 3;
-    for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-    int steps = 0;
-    while (steps < 1000) {
-      if (mode == 0 || (mode == 2 && steps % 10 == 0))
-        for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult r = robot->step(d.get(), action, terms);
-      ++steps;
-      ASSERT_FALSE(r.diverged);
-      if (r.terminated) break;
-    }
-    slowest = std::min(slowest, (d->qpos[0] - x0) / (steps * robot->dt()));
-  }
+  const double slowest = testing::slowest_random_forward_speed(*robot, forward_position);
   std::printf("hopper: slowest average forward speed %.4f m/s (bound -%.2f)\n", slowest, bound);
   EXPECT_GE(slowest, -bound);
 }
 
-// An open-loop controller a_i(t) = clamp(A_i sin(2 pi f t + phi_i) + b_i, -1, 1).
-struct OpenLoop {
-  double frequency = 1.0;  // Hz
-  std::vector<double> amplitude, phase, bias;
-};
-
-// Backward x displacement of one 300-step episode divided by the full 300-step duration
-// (what the offset must cover), positive when moving backwards.
-double backward_speed(const Robot& robot, mjData* d, const OpenLoop& c, std::uint64_t episode) {
-  constexpr int kLength = 300;
-  Rng rng = Rng::stream(13, Purpose::kEnvReset, 0, episode);
-  robot.reset(d, rng);
-  const double x0 = d->qpos[0];
-  std::vector<double> action(robot.num_actuators()), terms(robot.term_names().size());
-  for (int t = 0; t < kLength; ++t) {
-    for (int i = 0; i < robot.num_actuators(); ++i) {
-      const double wave = std::sin(2.0 * M_PI * c.frequency * t * robot.dt() + c.phase[i]);
-      action[i] = std::clamp(c.amplitude[i] * wave + c.bias[i], -1.0, 1.0);
-    }
-    if (robot.step(d, action.data(), terms.data()).terminated) break;
-  }
-  return (x0 - d->qpos[0]) / (kLength * robot.dt());
-}
-
-// Long check (MIXME_LONG_TESTS=1): random open-loop controllers, then a (1+1)-ES (step 0.1)
-// from the best, searching for the fastest sustained backward motion; it must stay within
-// the backward-speed bound behind min_reward_per_step.
+// Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
+// stay within the backward-speed bound behind min_reward_per_step.
 TEST(Hopper, BackwardSpeedSearchStaysWithinTheBound) {
-  const char* long_tests = std::getenv("MIXME_LONG_TESTS");
-  if (long_tests == nullptr || std::string(long_tests) != "1") GTEST_SKIP() << "MIXME_LONG_TESTS=1";
+  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_hopper({});
   const double bound = -robot->min_reward_per_step() - (1e-3 * 3);
-  const int nu = robot->num_actuators();
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(13, Purpose::kTask, 0, 0);
-  OpenLoop best;
-  double best_speed = -1e9;
-  auto consider = [&](const OpenLoop& c, std::uint64_t episode) {
-    const double speed = backward_speed(*robot, d.get(), c, episode);
-    if (speed > best_speed) {
-      best_speed = speed;
-      best = c;
-    }
-  };
-  std::uint64_t episode = 0;
-  for (int k = 0; k < 1000; ++k) {
-    OpenLoop c;
-    c.frequency = rng.uniform(0.5, 5.0);
-    for (int i = 0; i < nu; ++i) {
-      c.amplitude.push_back(rng.uniform(0.0, 1.0));
-      c.phase.push_back(rng.uniform(0.0, 2.0 * M_PI));
-      c.bias.push_back(rng.uniform(-1.0, 1.0));
-    }
-    consider(c, episode++);
-  }
-  for (int k = 0; k < 3000; ++k) {
-    OpenLoop c = best;
-    c.frequency = std::clamp(c.frequency + 0.1 * 4.5 * rng.normal(), 0.5, 5.0);
-    for (int i = 0; i < nu; ++i) {
-      c.amplitude[i] = std::clamp(c.amplitude[i] + 0.1 * rng.normal(), 0.0, 1.0);
-      c.phase[i] += 0.1 * 2.0 * M_PI * rng.normal();
-      c.bias[i] = std::clamp(c.bias[i] + 0.1 * 2.0 * rng.normal(), -1.0, 1.0);
-    }
-    consider(c, episode++);
-  }
-  double fresh = 0.0;  // the best controller from 20 other initial states
-  for (int k = 0; k < 20; ++k)
-    fresh = std::max(fresh, backward_speed(*robot, d.get(), best, 100000 + k));
+  const testing::BackwardSearchResult r =
+      testing::search_backward_speed(*robot, forward_position, 1000, 3000);
   std::printf(
       "hopper: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
       "%.2f)\n",
-      best_speed, fresh, bound);
-  EXPECT_LT(std::max(best_speed, fresh), bound);
+      r.best_speed, r.fresh_speed, bound);
+  EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
 }
 
 }  // namespace
