@@ -67,6 +67,15 @@ endif()
 mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout
                 yaml-cpp fmt::fmt ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES}
                 INCLUDES ${HDF5_INCLUDE_DIRS})
+# build_commit(): the source tree's git commit, refreshed at every build.
+set(_commit_cc ${PROJECT_BINARY_DIR}/generated/build_commit.cc)
+add_custom_target(mixme_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_commit_cc}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${_commit_cc}
+  COMMENT "Recording the git commit")
+target_sources(mixme_experiment PRIVATE ${_commit_cc})
+add_dependencies(mixme_experiment mixme_build_commit)
 if(MIXME_WITH_RENDER)
   mixme_component(render DEPS mixme_robots mixme_policy PkgConfig::OSMESA
                   DEFINES MIXME_WITH_RENDER=1)

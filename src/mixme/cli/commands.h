@@ -14,5 +14,6 @@ void add_envs_command(CLI::App& app);        // envs_command.cc
 void add_bench_command(CLI::App& app);       // bench_command.cc
 void add_plot_command(CLI::App& app);        // plot_command.cc
 void add_render_command(CLI::App& app);      // render_command.cc
+void add_study_command(CLI::App& app);       // study_command.cc
 
 }  // namespace mixme::cli

@@ -46,6 +46,16 @@ CellIndex best_stored_elite(const Checkpoint& ckpt) {
   return best;
 }
 
+std::vector<CellIndex> top_stored_elites(const Checkpoint& ckpt, std::size_t max_elites) {
+  std::vector<CellIndex> cells = stored_elites(ckpt);
+  if (max_elites == 0 || max_elites >= cells.size()) return cells;
+  std::stable_sort(cells.begin(), cells.end(),
+                   [&](CellIndex a, CellIndex b) { return ckpt.fitness[a] > ckpt.fitness[b]; });
+  cells.resize(max_elites);
+  std::sort(cells.begin(), cells.end());
+  return cells;
+}
+
 TeamBatch stored_teams(const Checkpoint& ckpt, const std::vector<CellIndex>& cells) {
   TeamLayout layout(ckpt.agent_sizes);
   TeamBatch teams(layout, cells.size());
@@ -164,14 +174,15 @@ Perturbation make_perturbation(const std::string& perturbation, double multiplie
 
 std::vector<GeneralisationRow> generalise(
     const StoredRun& run, const std::string& perturbation, const std::vector<double>& multipliers,
-    int episodes, std::uint64_t seed, const std::function<void(const GeneralisationRow&)>& on_row) {
+    int episodes, std::uint64_t seed, const std::function<void(const GeneralisationRow&)>& on_row,
+    std::size_t max_elites) {
   if (!run.config.is_robot()) {
     throw InputError("generalise needs a robot run; " + run.dir + " trained " +
                      run.config.target());
   }
   if (multipliers.empty()) throw InputError("--multipliers is empty");
   for (double m : multipliers) make_perturbation(perturbation, m);  // validate all first
-  const std::vector<CellIndex> cells = stored_elites(run.checkpoint);
+  const std::vector<CellIndex> cells = top_stored_elites(run.checkpoint, max_elites);
   if (cells.empty()) throw InputError("run " + run.dir + " has no elites to generalise");
   std::vector<GeneralisationRow> rows;
   for (double m : multipliers) {

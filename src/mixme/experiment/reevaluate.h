@@ -72,12 +72,18 @@ struct GeneralisationRow {
   std::size_t diverged = 0;  // diverged episodes over all elites
 };
 
-// Every filled cell evaluated `episodes` times under each multiplier of the perturbation;
-// median per elite, max over elites. on_row sees each row as it is done.
+// The max_elites filled cells of highest archived fitness (ties: lower cell first), in cell
+// order; every filled cell when max_elites is 0 or at least the number of elites.
+std::vector<CellIndex> top_stored_elites(const Checkpoint& ckpt, std::size_t max_elites);
+
+// Every filled cell (or the max_elites best, see top_stored_elites) evaluated `episodes`
+// times under each multiplier of the perturbation; median per elite, max over elites. An
+// elite's episodes do not depend on which other elites are evaluated. on_row sees each row as
+// it is done.
 std::vector<GeneralisationRow> generalise(
     const StoredRun& run, const std::string& perturbation, const std::vector<double>& multipliers,
     int episodes, std::uint64_t seed,
-    const std::function<void(const GeneralisationRow&)>& on_row = {});
+    const std::function<void(const GeneralisationRow&)>& on_row = {}, std::size_t max_elites = 0);
 
 // CSV with a header (columns in docs/FORMATS.md).
 std::string generalisation_csv(const std::string& perturbation,
