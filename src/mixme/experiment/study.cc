@@ -281,8 +281,9 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     const fs::path cost_path = unit_run.string() + ".cost.json";
     if (is_recorded(unit_results)) continue;
     if (options.max_units > 0 && out.recorded_now >= options.max_units) break;
-    const std::string tag = "[" + std::to_string(out.recorded_total + 1) + "/" +
-                            std::to_string(units.size()) + "] " + unit.id();
+    std::string tag = "[";
+    tag += std::to_string(out.recorded_total + 1);
+    tag += "/" + std::to_string(units.size()) + "] " + unit.id();
     ExperimentConfig cfg = unit.config;
     if (options.threads > 0) cfg.threads = options.threads;
     fs::create_directories(unit_run.parent_path());
