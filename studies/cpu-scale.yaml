@@ -19,9 +19,12 @@
 #     humanoid    128 x  70 iterations x 100 steps =  9.1k evaluations, <= 0.9M steps
 #   Ant and Humanoid are 3-10x dearer per step, so their episodes are cut to 100 steps to
 #   keep enough iterations for MAP-Elites to act (a 300-step episode would leave ~25).
-#   The archive keeps the paper's 1024 CVT cells: at these budgets no method comes near full
-#   coverage on any robot (Hopper's 1-D descriptor has at most ~300 reachable values at
-#   300 steps), so coverage and QD score can still separate the methods.
+#   Archive: the paper's 1024 CVT cells, except where they fill up within the budget, which
+#   would leave coverage and QD score unable to separate the methods: HalfCheetah's 2-D
+#   descriptor filled 0.89 of 1024 cells within 40 of 100 iterations (single-agent ME,
+#   seed 1, a first try of this plan), so it gets 4096 cells; Walker2d's 2-D descriptor is
+#   known to fill 256 cells within 100 small iterations, so it gets 2048. Hopper (1-D, at
+#   most ~300 reachable values at 300 steps), Ant (4-D) and Humanoid keep 1024.
 # Generalisation (paper: every elite x 100 episodes x 10 multipliers x 2 perturbations):
 #   here the 8 elites of highest archived fitness x 7 episodes x the paper's 10 multipliers
 #   x 2 perturbations; the statistic is the paper's (median per elite, max over elites).
@@ -34,9 +37,9 @@ base: ../configs/paper/{robot}-{method}.yaml
 set:
   checkpoint_every: 10
 budget:
-  halfcheetah: {iterations: 100, batch_size: 256, episode_length: 300}
+  halfcheetah: {iterations: 100, batch_size: 256, episode_length: 300, archive.cells: 4096}
   hopper: {iterations: 100, batch_size: 128, episode_length: 300}
-  walker2d: {iterations: 80, batch_size: 128, episode_length: 300}
+  walker2d: {iterations: 80, batch_size: 128, episode_length: 300, archive.cells: 2048}
   ant: {iterations: 70, batch_size: 128, episode_length: 100}
   humanoid: {iterations: 70, batch_size: 128, episode_length: 100}
 generalisation:
