@@ -22,8 +22,9 @@ constexpr double kResetNoise = 0.01;  // qpos, qvel += U(-0.01, 0.01)
 // the episode), from a random search plus (1+1)-ES over open-loop sinusoid controllers
 // (docs/ROBOTS.md), rounded up.
 constexpr double kBackwardSpeedBound = 3.0;
-// Largest |action| entry of a tanh policy. MuJoCo clamps ctrl to +-0.4, the cost is on the
-// raw action (Gymnasium).
+// Bound on |action| used by the QD offset. The team policy scales its tanh outputs to each
+// actuator's ctrlrange (+-0.4 here), so actions never exceed 0.4; the offset keeps the looser
+// bound 1.0 (any action in [-1, 1] Robot::step accepts), which is valid, only not tight.
 constexpr double kMaxAction = 1.0;
 
 class Humanoid final : public Robot {
@@ -119,8 +120,8 @@ class Humanoid final : public Robot {
     //   forward >= -1.25 * kBackwardSpeedBound on average over an episode (the forward terms
     //            of an episode telescope to its centre-of-mass displacement / dt),
     //   healthy >= 0 (the terminal step pays nothing),
-    //   control <= 0.1 * nu * 1^2 = 1.7 for policy outputs in [-1, 1] (the cost is on the raw
-    //            action although MuJoCo clamps ctrl to +-0.4),
+    //   control <= 0.1 * nu * 1^2 = 1.7 for actions in [-1, 1] (the policy's actions lie in
+    //            the ctrlrange +-0.4, so the real bound is 0.272; the loose one is kept),
     //   contact <= 10 (Gymnasium's clip),
     // so min_reward_per_step = -(3.75 + 1.7 + 10) = -15.45 and episode_length * 15.45 (4635
     // for 300 steps) keeps an episode's return non-negative.
