@@ -1,0 +1,1596 @@
+#!/usr/bin/python3
+"""The study report: RESULTS.md with statistics, verdicts and figures, rebuilt from the files a
+study records (plan.yaml, and per unit summary.json, metrics.csv, generalise_*.csv) alone.
+
+    /usr/bin/python3 python/mixme_study.py report --results results/cpu-scale \\
+        [--results results/policy-size] --out RESULTS.md --figures results/figures
+
+Works on a partial study: units the plan lists but that have no summary.json yet are reported
+as pending, and every statistic says how many seeds it rests on. docs/STUDY.md describes the
+inputs, the statistics and the verdict rule.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import itertools
+import json
+import math
+import os
+import re
+import sys
+from collections import OrderedDict
+from typing import Any, Iterable, Optional
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import mixme_plot as mp  # noqa: E402
+
+# ---------------------------------------------------------------------------------------------
+# Command templates (the study driver's flags; {plan_file} is studies/<plan>.yaml, {unit} is
+# <robot>/<method>[-<variant>]/seed<k>).
+
+PLAN_FILE = "studies/{plan}.yaml"
+RUN_STUDY = "mixme study run --plan {plan_file}"
+RUN_UNIT = "mixme study run --plan {plan_file} --only {unit}"
+REPORT = "mixme study report {results} --out {out} --figures {figures}"
+
+# ---------------------------------------------------------------------------------------------
+# Statistics settings
+
+BOOTSTRAP_SEED = 20231101
+BOOTSTRAP_RESAMPLES = 10_000
+CONFIDENCE = 0.95
+ALPHA = 0.05
+END_WINDOW = 0.2         # the last 20% of the budget decides whether an ordering is stable
+EQUIVALENCE_MARGIN = 0.05  # |relative difference| CI inside +-5%: "equal"
+CURVE_POINTS = 200
+BAND_RESAMPLES = 2_000   # bands drawn in figures (per curve point); tables use 10,000
+MIN_SEEDS = 2            # fewer seeds on either side: no test, the comparison is pending
+
+METHOD_ORDER = ("single", "naive", "mixme")
+METHOD_LABELS = {"single": "SA-ME", "naive": "Naive MA-ME", "mixme": "Mix-ME"}
+METHOD_COLOURS = {"single": "#1f77b4", "naive": "#ff7f0e", "mixme": "#2ca02c"}
+EXTRA_COLOURS = ("#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf")
+METRICS = (("qd_score", "QD score"), ("coverage", "coverage"), ("max_fitness", "max fitness"))
+PERTURBATIONS = ("gravity", "leg")
+PERTURBATION_LABELS = {"gravity": "gravity multiplier", "leg": "leg strength multiplier"}
+SUMMARY_KEYS = ("robot", "method", "seed", "qd_score", "coverage", "max_fitness")
+METRICS_NEEDED = ("iteration", "evaluations", "env_steps", "qd_score", "coverage",
+                  "max_fitness")
+GENERALISATION_NEEDED = ("perturbation", "multiplier", "max_median_fitness")
+
+
+class StudyError(Exception):
+    """Bad input: the message names the file and what is wrong with it."""
+
+
+# ---------------------------------------------------------------------------------------------
+# Statistics
+
+
+def _rng() -> np.random.Generator:
+    # every statistic draws from a fresh generator: results do not depend on call order
+    return np.random.default_rng(BOOTSTRAP_SEED)
+
+
+def _percentiles(samples: np.ndarray, level: float = CONFIDENCE) -> tuple[float, float]:
+    lo, hi = np.percentile(samples, [50 * (1 - level), 50 * (1 + level)], axis=0)
+    return float(lo), float(hi)
+
+
+def bootstrap_means(values: np.ndarray, resamples: int = BOOTSTRAP_RESAMPLES,
+                    rng: Optional[np.random.Generator] = None) -> np.ndarray:
+    """Means of `resamples` resamples (with replacement) of values; values may be [n] or
+    [n, points] (then one mean per point)."""
+    values = np.asarray(values, dtype=float)
+    rng = rng or _rng()
+    idx = rng.integers(0, len(values), size=(resamples, len(values)))
+    return values[idx].mean(axis=1)
+
+
+def bootstrap_ci(values, resamples: int = BOOTSTRAP_RESAMPLES) -> tuple[float, float]:
+    """95% percentile bootstrap confidence interval of the mean (NaN for no values)."""
+    values = np.asarray(values, dtype=float)
+    if len(values) == 0:
+        return math.nan, math.nan
+    return _percentiles(bootstrap_means(values, resamples))
+
+
+@dataclasses.dataclass
+class Difference:
+    """a - b: difference of means and relative difference (a - b) / |b|, each with a 95%
+    bootstrap CI (the two groups resampled independently)."""
+    mean_a: float
+    mean_b: float
+    diff: float
+    diff_ci: tuple
+    rel: float
+    rel_ci: tuple
+
+
+def bootstrap_difference(a, b, resamples: int = BOOTSTRAP_RESAMPLES) -> Difference:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    rng = _rng()
+    ma, mb = bootstrap_means(a, resamples, rng), bootstrap_means(b, resamples, rng)
+    diff = a.mean() - b.mean()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel_samples = (ma - mb) / np.abs(mb)
+        rel = diff / abs(b.mean()) if b.mean() != 0 else math.nan
+    rel_ci = _percentiles(rel_samples) if np.all(np.isfinite(rel_samples)) else \
+        (math.nan, math.nan)
+    return Difference(float(a.mean()), float(b.mean()), float(diff), _percentiles(ma - mb),
+                      float(rel), rel_ci)
+
+
+def _exact_u_counts(n1: int, n2: int) -> np.ndarray:
+    """counts[u] = number of orderings of n1 + n2 distinct values whose U statistic (pairs with
+    the first sample above the second) is u; sums to C(n1 + n2, n1)."""
+    # f(i, j) over u via the recursion f(i, j)[u] = f(i - 1, j)[u - j] + f(i, j - 1)[u]
+    table = [[None] * (n2 + 1) for _ in range(n1 + 1)]
+    for i in range(n1 + 1):
+        for j in range(n2 + 1):
+            if i == 0 or j == 0:
+                table[i][j] = np.ones(1, dtype=object)
+                continue
+            out = np.zeros(i * j + 1, dtype=object)
+            up = table[i - 1][j]
+            out[j:j + len(up)] += up
+            left = table[i][j - 1]
+            out[:len(left)] += left
+            table[i][j] = out
+    return table[n1][n2]
+
+
+@dataclasses.dataclass
+class UTest:
+    u: float        # U of the first sample: pairs a > b, ties counting 1/2
+    p: float        # two-sided p-value
+    method: str     # "exact" (no ties) or "normal" (tie-corrected, continuity-corrected)
+
+
+def mann_whitney_u(a, b) -> UTest:
+    """Two-sided Mann-Whitney U test. Exact null distribution without ties; with ties the
+    normal approximation with tie correction and continuity correction (as scipy's
+    mannwhitneyu with method='asymptotic', use_continuity=True)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    n1, n2 = len(a), len(b)
+    if n1 == 0 or n2 == 0:
+        return UTest(math.nan, math.nan, "none")
+    u = float((a[:, None] > b[None, :]).sum() + 0.5 * (a[:, None] == b[None, :]).sum())
+    _, counts = np.unique(np.concatenate([a, b]), return_counts=True)
+    if np.all(counts == 1):
+        dist = _exact_u_counts(n1, n2)
+        total = sum(dist)
+        k = int(round(u))
+        low = sum(dist[:k + 1]) / total
+        high = sum(dist[k:]) / total
+        return UTest(u, float(min(1.0, 2 * min(low, high))), "exact")
+    n = n1 + n2
+    mu = n1 * n2 / 2
+    var = n1 * n2 / 12 * ((n + 1) - float((counts ** 3 - counts).sum()) / (n * (n - 1)))
+    if var <= 0:
+        return UTest(u, 1.0, "normal")
+    z = max(abs(u - mu) - 0.5, 0.0) / math.sqrt(var)
+    return UTest(u, float(min(1.0, math.erfc(z / math.sqrt(2)))), "normal")
+
+
+def min_exact_p(n1: int, n2: int) -> float:
+    """Smallest two-sided p-value the exact U test can give for these sample sizes."""
+    return 2.0 / math.comb(n1 + n2, n1) if n1 and n2 else math.nan
+
+
+def spearman_rho(x, y) -> float:
+    """Spearman rank correlation (average ranks for ties)."""
+    def ranks(v):
+        v = np.asarray(v, dtype=float)
+        order = np.argsort(v, kind="stable")
+        r = np.empty(len(v))
+        r[order] = np.arange(1, len(v) + 1)
+        for value in np.unique(v):
+            r[v == value] = r[v == value].mean()
+        return r
+    rx, ry = ranks(x), ranks(y)
+    if rx.std() == 0 or ry.std() == 0:
+        return math.nan
+    return float(np.corrcoef(rx, ry)[0, 1])
+
+
+def spearman_permutation_p(x, y) -> float:
+    """Two-sided exact permutation p-value of Spearman's rho (every permutation of y)."""
+    rho = spearman_rho(x, y)
+    if math.isnan(rho):
+        return math.nan
+    perms = [spearman_rho(x, p) for p in itertools.permutations(y)]
+    return float(np.mean([abs(r) >= abs(rho) - 1e-12 for r in perms]))
+
+
+# ---------------------------------------------------------------------------------------------
+# End-of-budget trend
+
+
+@dataclasses.dataclass
+class Trend:
+    """How two mean curves (a - b) behave over the last END_WINDOW of the budget."""
+    status: str          # stable, converging, crossing, or n/a
+    gap_end: float       # a - b at the end
+    slope_a: float       # change of a's mean per 10% of the budget, over the window
+    slope_b: float
+    detail: str
+
+
+def _slope_per_tenth(t: np.ndarray, y: np.ndarray) -> float:
+    if len(t) < 2 or np.ptp(t) == 0:
+        return 0.0
+    return float(np.polyfit(t, y, 1)[0] * 0.1)
+
+
+def curve_trend(t: np.ndarray, a: np.ndarray, b: np.ndarray) -> Trend:
+    """t is the budget fraction in [0, 1], a and b the mean curves on it. crossing: the sign
+    of a - b changes inside the window; converging: the gap shrinks fast enough to close
+    within another window at the window's linear rate; stable otherwise."""
+    window = t >= t[-1] - END_WINDOW * (t[-1] - t[0])
+    tw, d = t[window], a[window] - b[window]
+    slope_a, slope_b = _slope_per_tenth(tw, a[window]), _slope_per_tenth(tw, b[window])
+    gap = float(d[-1])
+    signs = np.sign(d)
+    if gap == 0 or np.any(signs != signs[-1]):
+        return Trend("crossing", gap, slope_a, slope_b,
+                     "the sign of the difference changes in the last "
+                     f"{END_WINDOW:.0%} of the budget")
+    gap_slope = slope_a - slope_b  # per tenth
+    closing = -gap_slope * np.sign(gap)
+    horizon = END_WINDOW / 0.1  # tenths in one window
+    if closing > 0 and closing * horizon >= abs(gap):
+        return Trend("converging", gap, slope_a, slope_b,
+                     f"the gap closes by {closing:.3g} per 10% of the budget and would vanish "
+                     f"within another {END_WINDOW:.0%}")
+    return Trend("stable", gap, slope_a, slope_b,
+                 f"same sign over the last {END_WINDOW:.0%} of the budget")
+
+
+# ---------------------------------------------------------------------------------------------
+# Reading a study
+
+
+@dataclasses.dataclass
+class Unit:
+    """One finished unit: robot x method x seed [x variant]."""
+    path: str
+    summary: dict
+    metrics: Any                 # pandas.DataFrame
+    generalisation: dict         # perturbation -> DataFrame(multiplier, value)
+
+    @property
+    def robot(self) -> str:
+        return str(self.summary["robot"])
+
+    @property
+    def method(self) -> str:
+        return str(self.summary["method"])
+
+    @property
+    def variant(self) -> Optional[str]:
+        v = self.summary.get("variant")
+        return None if v in (None, "") else str(v)
+
+    @property
+    def group(self) -> str:
+        return unit_group(self.method, self.variant)
+
+    @property
+    def seed(self) -> int:
+        return int(self.summary["seed"])
+
+    @property
+    def agents(self) -> Optional[int]:
+        v = self.summary.get("agents")
+        return int(v) if v is not None else None
+
+    @property
+    def hidden(self) -> Optional[int]:
+        v = self.summary.get("hidden")
+        if isinstance(v, (list, tuple)):
+            v = v[0] if v else None
+        return int(v) if v is not None else None
+
+    def core_seconds(self, part: str) -> float:
+        v = (self.summary.get("core_seconds") or {}).get(part)
+        return float(v) if v is not None else 0.0
+
+    @property
+    def unit_id(self) -> str:
+        return f"{self.robot}/{self.group}/seed{self.seed}"
+
+
+def unit_group(method: str, variant: Optional[str]) -> str:
+    return f"{method}-{variant}" if variant else method
+
+
+@dataclasses.dataclass
+class Study:
+    name: str
+    folder: str
+    plan: dict
+    plan_text: str
+    units: list
+    expected: list            # unit ids the plan lists
+    unfinished: list          # unit folders without summary.json
+    generalisation_missing: list  # (unit id, perturbation) the plan asks for but are absent
+
+    @property
+    def pending(self) -> list:
+        have = {u.unit_id for u in self.units}
+        return [e for e in self.expected if e not in have]
+
+    def robots(self) -> list:
+        listed = [r for r in plan_robots(self.plan)]
+        seen = listed + sorted({u.robot for u in self.units} - set(listed))
+        return seen
+
+    def groups(self) -> list:
+        found = {u.group for u in self.units}
+        listed = [unit_group(m, v) for m in plan_methods(self.plan)
+                  for v in (plan_variants(self.plan) or [None])]
+        return sorted(set(listed) | found, key=group_sort_key)
+
+    def select(self, robot: Optional[str] = None, group: Optional[str] = None) -> list:
+        return sorted([u for u in self.units if (robot is None or u.robot == robot)
+                       and (group is None or u.group == group)], key=lambda u: u.seed)
+
+    def agents(self, robot: str) -> Optional[int]:
+        counts = [u.agents for u in self.units if u.robot == robot and u.agents is not None]
+        return max(counts) if counts else None
+
+    @property
+    def is_policy_size(self) -> bool:
+        return len({u.hidden for u in self.units if u.hidden is not None}) >= 2
+
+
+def group_sort_key(group: str):
+    method, _, variant = group.partition("-")
+    m = METHOD_ORDER.index(method) if method in METHOD_ORDER else len(METHOD_ORDER)
+    num = re.findall(r"\d+", variant)
+    return (m, method, int(num[0]) if num else -1, variant)
+
+
+def group_label(group: str) -> str:
+    method, _, variant = group.partition("-")
+    label = METHOD_LABELS.get(method, method)
+    return f"{label} {variant}" if variant else label
+
+
+def colour_of(group: str, groups: Iterable[str]) -> str:
+    method = group.partition("-")[0]
+    if method in METHOD_COLOURS and "-" not in group:
+        return METHOD_COLOURS[method]
+    others = sorted({g for g in groups if g not in METHOD_COLOURS}, key=group_sort_key)
+    return EXTRA_COLOURS[others.index(group) % len(EXTRA_COLOURS)] if group in others else \
+        METHOD_COLOURS.get(method, EXTRA_COLOURS[0])
+
+
+def _names(value, what: str, plan_path: str) -> list:
+    """A plan list of names: a list of strings, a list of mappings with a name, or a mapping
+    name -> settings."""
+    if value is None:
+        return []
+    if isinstance(value, dict):
+        return [str(k) for k in value]
+    if isinstance(value, (list, tuple)):
+        out = []
+        for item in value:
+            if isinstance(item, dict):
+                name = next((item[k] for k in ("name", "robot", "method", "variant", "id")
+                             if k in item), None)
+                if name is None:
+                    raise StudyError(f"{plan_path}: an entry of '{what}' has no name: {item}")
+                out.append(str(name))
+            else:
+                out.append(str(item))
+        return out
+    if isinstance(value, str):
+        return [s.strip() for s in value.split(",") if s.strip()]
+    raise StudyError(f"{plan_path}: '{what}' must be a list or mapping, not {value!r}")
+
+
+def plan_robots(plan: dict) -> list:
+    return _names(plan.get("robots"), "robots", plan.get("_path", "plan.yaml"))
+
+
+def plan_methods(plan: dict) -> list:
+    return _names(plan.get("methods"), "methods", plan.get("_path", "plan.yaml"))
+
+
+def plan_variants(plan: dict) -> list:
+    return _names(plan.get("variants"), "variants", plan.get("_path", "plan.yaml"))
+
+
+def plan_seeds(plan: dict) -> list:
+    value = plan.get("seeds")
+    path = plan.get("_path", "plan.yaml")
+    if value is None:
+        return []
+    if isinstance(value, bool):
+        raise StudyError(f"{path}: 'seeds' must be a count, a list or a range 'a-b'")
+    if isinstance(value, int):
+        return list(range(1, value + 1))
+    if isinstance(value, (list, tuple)):
+        try:
+            return [int(s) for s in value]
+        except (TypeError, ValueError):
+            raise StudyError(f"{path}: 'seeds' must list integers, not {value!r}") from None
+    if isinstance(value, str):
+        out = []
+        for part in value.split(","):
+            part = part.strip()
+            m = re.fullmatch(r"(\d+)\s*-\s*(\d+)", part)
+            if m:
+                out.extend(range(int(m.group(1)), int(m.group(2)) + 1))
+            elif part.isdigit():
+                out.append(int(part))
+            else:
+                raise StudyError(f"{path}: bad seed '{part}' in 'seeds' (valid: a count, a "
+                                 f"list, or ranges like 1-10)")
+        return out
+    raise StudyError(f"{path}: 'seeds' must be a count, a list or a range 'a-b'")
+
+
+def plan_generalisation(plan: dict) -> dict:
+    """perturbation -> multipliers (empty when the plan has no generalisation)."""
+    g = plan.get("generalisation") or plan.get("generalization") or {}
+    if not isinstance(g, dict) or not g:
+        return {}
+    mult = g.get("multipliers")
+    if isinstance(mult, dict):
+        return {str(k): list(v) if isinstance(v, (list, tuple)) else v for k, v in mult.items()}
+    perts = g.get("perturbations") or list(PERTURBATIONS)
+    return {str(p): mult for p in _names(perts, "generalisation.perturbations", "plan.yaml")}
+
+
+def _read_yaml(path: str) -> tuple[Any, str]:
+    import yaml
+    try:
+        with open(path) as f:
+            text = f.read()
+        return yaml.safe_load(text), text
+    except OSError as e:
+        raise StudyError(f"cannot read {path}: {e.strerror}") from None
+    except yaml.YAMLError as e:
+        raise StudyError(f"{path} is not valid YAML: {str(e).splitlines()[0]}") from None
+
+
+def _read_csv(path: str, needed: Iterable[str]):
+    import pandas as pd
+    try:
+        frame = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        raise StudyError(f"{path} is empty") from None
+    except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as e:
+        raise StudyError(f"{path} is not a readable CSV: {str(e).splitlines()[0]}") from None
+    missing = [c for c in needed if c not in frame.columns]
+    if missing:
+        raise StudyError(f"{path} lacks columns {', '.join(missing)} "
+                         f"(has: {', '.join(map(str, frame.columns))})")
+    if frame.empty:
+        raise StudyError(f"{path} has no rows")
+    numeric = [c for c in needed if c != "perturbation"]
+    for c in numeric:
+        values = pd.to_numeric(frame[c], errors="coerce")
+        bad = values.isna() & frame[c].notna()
+        if bad.any() or values.isna().all():
+            row = int(np.flatnonzero(bad.to_numpy())[0]) + 2 if bad.any() else 2
+            raise StudyError(f"{path}: column '{c}' is not numeric (line {row}: "
+                             f"{frame[c].iloc[row - 2]!r})")
+        frame[c] = values.astype(float)
+    return frame
+
+
+def read_unit(folder: str, perturbations: Iterable[str]) -> tuple[Unit, list]:
+    """A finished unit folder (with summary.json); returns it and the perturbations whose
+    generalise_<p>.csv is absent."""
+    path = os.path.join(folder, "summary.json")
+    try:
+        with open(path) as f:
+            summary = json.load(f)
+    except json.JSONDecodeError as e:
+        raise StudyError(f"{path} is not valid JSON: {e.msg} (line {e.lineno})") from None
+    except OSError as e:
+        raise StudyError(f"cannot read {path}: {e.strerror}") from None
+    if not isinstance(summary, dict):
+        raise StudyError(f"{path} is not a JSON object")
+    missing = [k for k in SUMMARY_KEYS if summary.get(k) is None]
+    if missing:
+        raise StudyError(f"{path} lacks {', '.join(missing)}")
+    for k in ("seed", "qd_score", "coverage", "max_fitness"):
+        if not isinstance(summary[k], (int, float)) or isinstance(summary[k], bool):
+            raise StudyError(f"{path}: '{k}' must be a number, not {summary[k]!r}")
+    metrics_path = os.path.join(folder, "metrics.csv")
+    if not os.path.isfile(metrics_path):
+        raise StudyError(f"finished unit lacks metrics.csv: {metrics_path}")
+    metrics = _read_csv(metrics_path, METRICS_NEEDED)
+    generalisation, absent = {}, []
+    found = sorted(f for f in os.listdir(folder) if re.fullmatch(r"generalise_\w+\.csv", f))
+    for name in found:
+        frame = _read_csv(os.path.join(folder, name), GENERALISATION_NEEDED)
+        for pert, sub in frame.groupby(frame["perturbation"].astype(str)):
+            values = sub["max_median_fitness"].to_numpy(dtype=float)
+            generalisation[pert] = {"multiplier": sub["multiplier"].to_numpy(dtype=float),
+                                    "value": np.where(np.isfinite(values), values, np.nan)}
+    for pert in perturbations:
+        if pert not in generalisation:
+            absent.append(pert)
+    return Unit(folder, summary, metrics, generalisation), absent
+
+
+def read_study(folder: str) -> Study:
+    folder = os.path.normpath(folder)
+    if not os.path.isdir(folder):
+        raise StudyError(f"results folder not found: {folder}")
+    plan_path = os.path.join(folder, "plan.yaml")
+    if not os.path.isfile(plan_path):
+        raise StudyError(f"results folder lacks plan.yaml (expected "
+                         f"results/<plan>/plan.yaml): {plan_path}")
+    plan, plan_text = _read_yaml(plan_path)
+    if plan is None:
+        plan = {}
+    if not isinstance(plan, dict):
+        raise StudyError(f"{plan_path} is not a mapping")
+    plan["_path"] = plan_path
+    name = str(plan.get("name") or os.path.basename(folder))
+    perturbations = list(plan_generalisation(plan))
+    units, unfinished, gen_missing = [], [], []
+    for root, dirs, files in os.walk(folder):
+        dirs.sort()
+        if not re.fullmatch(r"seed\d+", os.path.basename(root)):
+            continue
+        dirs[:] = []
+        if "summary.json" not in files:
+            unfinished.append(os.path.relpath(root, folder))
+            continue
+        unit, absent = read_unit(root, perturbations)
+        rel = os.path.relpath(root, folder).replace(os.sep, "/")
+        if rel != unit.unit_id:
+            raise StudyError(f"{root}/summary.json describes unit {unit.unit_id}, but the "
+                             f"folder is {rel}")
+        units.append(unit)
+        gen_missing.extend((unit.unit_id, p) for p in absent)
+    robots, methods, seeds = plan_robots(plan), plan_methods(plan), plan_seeds(plan)
+    variants = plan_variants(plan) or [None]
+    expected = [f"{r}/{unit_group(m, v)}/seed{s}" for r in robots for m in methods
+                for v in variants for s in seeds]
+    if not units and not expected:
+        raise StudyError(f"{folder}: no finished units (seed<k>/summary.json) and the plan "
+                         f"lists no robots x methods x seeds")
+    return Study(name, folder, plan, plan_text, units, expected, unfinished, gen_missing)
+
+
+# ---------------------------------------------------------------------------------------------
+# Curves
+
+
+def seed_curves(units: list, x: str, metric: str) -> tuple[np.ndarray, np.ndarray]:
+    """(grid, table[seed, point]): each unit's metric interpolated onto CURVE_POINTS points
+    over the x range every unit covers. x = 'budget' uses iteration / final iteration."""
+    xs, ys = [], []
+    for u in units:
+        m = u.metrics
+        if x == "budget":
+            it = m["iteration"].to_numpy(dtype=float)
+            xs.append(it / it[-1] if it[-1] > 0 else it)
+        else:
+            xs.append(m[x].to_numpy(dtype=float))
+        ys.append(m[metric].to_numpy(dtype=float))
+    lo, hi = max(a[0] for a in xs), min(a[-1] for a in xs)
+    if hi <= lo:
+        lo, hi = min(a[0] for a in xs), max(a[-1] for a in xs)
+    grid = np.linspace(lo, hi, CURVE_POINTS)
+    return grid, np.vstack([np.interp(grid, a, b) for a, b in zip(xs, ys)])
+
+
+def mean_band(table: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean over seeds and its 95% bootstrap band, point by point."""
+    mean = table.mean(axis=0)
+    if len(table) < 2:
+        return mean, mean, mean
+    samples = bootstrap_means(table, BAND_RESAMPLES)
+    lo, hi = np.percentile(samples, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)], axis=0)
+    return mean, lo, hi
+
+
+def pair_trend(a_units: list, b_units: list, metric: str) -> Trend:
+    if not a_units or not b_units:
+        return Trend("n/a", math.nan, math.nan, math.nan, "no curves")
+    ga, ta = seed_curves(a_units, "budget", metric)
+    gb, tb = seed_curves(b_units, "budget", metric)
+    grid = np.linspace(max(ga[0], gb[0]), min(ga[-1], gb[-1]), CURVE_POINTS)
+    a = np.interp(grid, ga, ta.mean(axis=0))
+    b = np.interp(grid, gb, tb.mean(axis=0))
+    return curve_trend(grid, a, b)
+
+
+# ---------------------------------------------------------------------------------------------
+# Comparisons and verdicts
+
+REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+A_HIGHER, B_HIGHER, EQUAL = "A higher", "B higher", "equal"  # outcomes of "direction"
+
+
+@dataclasses.dataclass
+class Comparison:
+    """One test of a claim: on `robot`, `a` is `relation` than `b` in `quantity`."""
+    robot: str
+    quantity: str
+    a: str
+    b: str
+    relation: str                 # "greater" (a > b), "at least" (a >= b within margin) or
+                                  # "direction" (which is higher)
+    values_a: np.ndarray
+    values_b: np.ndarray
+    trend: Trend
+    diff: Optional[Difference] = None
+    test: Optional[UTest] = None
+    verdict: str = INCONCLUSIVE
+    reason: str = ""
+
+
+def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
+    """Applies the verdict rule (docs/STUDY.md) to one comparison."""
+    na, nb = len(c.values_a), len(c.values_b)
+    if na < MIN_SEEDS or nb < MIN_SEEDS:
+        c.verdict, c.reason = INCONCLUSIVE, f"pending: {na} vs {nb} seeds (need {MIN_SEEDS})"
+        return c
+    c.diff = bootstrap_difference(c.values_a, c.values_b)
+    c.test = mann_whitney_u(c.values_a, c.values_b)
+    d, p = c.diff, c.test.p
+    significant = p < alpha
+    above, below = d.diff_ci[0] > 0, d.diff_ci[1] < 0
+    equal = (math.isfinite(d.rel_ci[0]) and -EQUIVALENCE_MARGIN <= d.rel_ci[0]
+             and d.rel_ci[1] <= EQUIVALENCE_MARGIN)
+    changing = c.trend.status in ("crossing", "converging")
+    if c.relation == "greater":
+        if d.diff > 0 and above and significant:
+            outcome, why = REPRODUCED, "claimed direction, CI excludes 0, p < alpha"
+        elif d.diff < 0 and below and significant:
+            outcome, why = NOT_REPRODUCED, "opposite direction, CI excludes 0, p < alpha"
+        elif equal:
+            outcome, why = NOT_REPRODUCED, (f"equal: relative CI within "
+                                            f"+-{EQUIVALENCE_MARGIN:.0%}")
+        else:
+            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
+    elif c.relation == "direction":  # which of a, b is higher, if either (claim 8)
+        if above and significant:
+            outcome, why = A_HIGHER, "CI excludes 0, p < alpha"
+        elif below and significant:
+            outcome, why = B_HIGHER, "CI excludes 0, p < alpha"
+        elif equal:
+            outcome, why = EQUAL, f"relative CI within +-{EQUIVALENCE_MARGIN:.0%}"
+        else:
+            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
+    else:  # at least: a matches (relative CI within the margin) or beats b
+        if d.diff > 0 and above and significant:
+            outcome, why = REPRODUCED, "beats: CI excludes 0, p < alpha"
+        elif math.isfinite(d.rel_ci[0]) and d.rel_ci[0] >= -EQUIVALENCE_MARGIN:
+            outcome, why = REPRODUCED, (f"matches: relative CI lower bound "
+                                        f"{d.rel_ci[0]:+.1%} >= -{EQUIVALENCE_MARGIN:.0%}")
+        elif d.diff < 0 and below and significant:
+            outcome, why = NOT_REPRODUCED, "worse: CI excludes 0, p < alpha"
+        else:
+            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
+    if outcome != INCONCLUSIVE and changing:
+        outcome, why = INCONCLUSIVE, f"{why}, but the curves are {c.trend.status} at the end"
+    c.verdict, c.reason = outcome, why
+    return c
+
+
+def _weak_reason(d: Difference, p: float, alpha: float) -> str:
+    parts = []
+    if d.diff_ci[0] <= 0 <= d.diff_ci[1]:
+        parts.append("CI includes 0")
+    if not p < alpha:
+        parts.append(f"p = {p:.3g} >= {alpha:g}")
+    return ", ".join(parts) or "direction and significance disagree"
+
+
+def combine(verdicts: list) -> str:
+    """A claim holding on every comparison: not reproduced if any comparison is, reproduced if
+    all are, inconclusive otherwise (also when it has no comparison)."""
+    if not verdicts:
+        return INCONCLUSIVE
+    if NOT_REPRODUCED in verdicts:
+        return NOT_REPRODUCED
+    if all(v == REPRODUCED for v in verdicts):
+        return REPRODUCED
+    return INCONCLUSIVE
+
+
+@dataclasses.dataclass
+class Claim:
+    number: int
+    text: str
+    figure: str                   # figure file stem and panel description
+    comparisons: list = dataclasses.field(default_factory=list)
+    verdict: str = INCONCLUSIVE
+    rule: str = ""                # how the comparisons combine, when not "all must hold"
+    extra: list = dataclasses.field(default_factory=list)   # further Markdown lines
+    note: str = ""                # why no comparison could be made
+    unscoped: list = dataclasses.field(default_factory=list)  # robots of unknown agent count
+
+
+def finals(units: list, key: str) -> np.ndarray:
+    return np.array([float(u.summary[key]) for u in units], dtype=float)
+
+
+def metric_comparison(study: Study, robot: str, metric: str, a: str, b: str,
+                      relation: str = "greater", alpha: float = ALPHA) -> Comparison:
+    ua, ub = study.select(robot, a), study.select(robot, b)
+    c = Comparison(robot, metric, a, b, relation, finals(ua, metric), finals(ub, metric),
+                   pair_trend(ua, ub, metric))
+    return decide(c, alpha)
+
+
+def generalisation_values(units: list, perturbation: str, how: str) -> np.ndarray:
+    """Per unit: 'mean' = mean over multipliers of the max-of-median fitness; 'drop' =
+    (f(1) - mean of f at the other multipliers) / |f(1)|, f(1) taken at the multiplier nearest
+    1. Units without the perturbation are left out."""
+    out = []
+    for u in units:
+        g = u.generalisation.get(perturbation)
+        if g is None:
+            continue
+        mult, value = g["multiplier"], g["value"]
+        if how == "mean":
+            v = np.nanmean(value) if np.isfinite(value).any() else math.nan
+        else:
+            at_one = int(np.argmin(np.abs(mult - 1.0)))
+            f1, rest = value[at_one], np.delete(value, at_one)
+            v = (f1 - np.nanmean(rest)) / abs(f1) if f1 and np.isfinite(f1) and \
+                np.isfinite(rest).any() else math.nan
+        if math.isfinite(v):
+            out.append(v)
+    return np.array(out, dtype=float)
+
+
+def generalisation_comparison(study: Study, robot: str, perturbation: str, how: str, a: str,
+                              b: str, alpha: float = ALPHA,
+                              relation: str = "greater") -> Comparison:
+    ua, ub = study.select(robot, a), study.select(robot, b)
+    quantity = (f"{perturbation}: mean max-of-median fitness" if how == "mean" else
+                f"{perturbation}: relative drop from multiplier 1")
+    # the trend of the archives' best fitness stands in for the generalisation ordering
+    c = Comparison(robot, quantity, a, b, relation,
+                   generalisation_values(ua, perturbation, how),
+                   generalisation_values(ub, perturbation, how),
+                   pair_trend(ua, ub, "max_fitness"))
+    return decide(c, alpha)
+
+
+def robots_where(study: Study, test) -> list:
+    return [r for r in study.robots() if study.agents(r) is not None and test(study.agents(r))]
+
+
+def build_claims(study: Study, policy: Optional[Study], alpha: float = ALPHA) -> list:
+    claims = []
+    many = robots_where(study, lambda n: n > 2)
+    two = robots_where(study, lambda n: n == 2)
+    unknown = [r for r in study.robots() if study.agents(r) is None]
+    unknown_note = (f" Robots without finished units (agent count unknown, left out): "
+                    f"{', '.join(unknown)}." if unknown else "")
+
+    c = Claim(1, "Mix-ME beats naive MA-ME on QD score, coverage and max fitness on robots "
+                 "with more than 2 agents (Ant, HalfCheetah, Hopper).",
+              "learning_curves (rows of those robots, all three columns)")
+    c.comparisons = [metric_comparison(study, r, m, "mixme", "naive", alpha=alpha)
+                     for r in many for m, _ in METRICS]
+    c.note, c.unscoped = unknown_note, unknown
+    claims.append(c)
+
+    c = Claim(2, "On Walker2d (2 agents) naive MA-ME matches or beats Mix-ME: slightly on QD "
+                 "score, clearly on coverage and max fitness.",
+              "learning_curves (Walker2d row)")
+    c.comparisons = [metric_comparison(study, r, "qd_score", "naive", "mixme", "at least",
+                                       alpha)
+                     for r in two] + \
+                    [metric_comparison(study, r, m, "naive", "mixme", alpha=alpha)
+                     for r in two for m in ("coverage", "max_fitness")]
+    c.note, c.unscoped = unknown_note, unknown
+    claims.append(c)
+
+    c = Claim(3, "Both multi-agent methods beat single-agent ME on QD score on robots with "
+                 "more than 2 agents.", "learning_curves (QD score column); relative_qd")
+    c.comparisons = [metric_comparison(study, r, "qd_score", m, "single", alpha=alpha)
+                     for r in many for m in ("naive", "mixme")]
+    c.note, c.unscoped = unknown_note, unknown
+    claims.append(c)
+
+    claims.append(claim_agents_trend(study, alpha))
+
+    c = Claim(5, "Single-agent ME reaches a higher max fitness than the multi-agent methods.",
+              "learning_curves (max fitness column)")
+    c.comparisons = [metric_comparison(study, r, "max_fitness", "single", m, alpha=alpha)
+                     for r in study.robots() for m in ("naive", "mixme")]
+    claims.append(c)
+
+    perts = [p for p in PERTURBATIONS if p in plan_generalisation(study.plan)] or \
+        sorted({p for u in study.units for p in u.generalisation})
+    c = Claim(6, "Mix-ME generalises better than naive MA-ME on robots with more than 2 "
+                 "agents, worse on Walker2d.",
+              "generalisation (every panel)")
+    c.comparisons = [generalisation_comparison(study, r, p, "mean", "mixme", "naive", alpha)
+                     for r in many for p in perts] + \
+                    [generalisation_comparison(study, r, p, "mean", "naive", "mixme", alpha)
+                     for r in two for p in perts]
+    c.note = unknown_note + ("" if perts else " The plan has no generalisation protocol.")
+    c.unscoped = unknown
+    claims.append(c)
+
+    c = Claim(7, "Under leg dysfunction, single-agent ME's performance drops faster than the "
+                 "multi-agent methods' as the multiplier departs from 1.",
+              "generalisation (leg column)")
+    if "leg" in perts:
+        c.comparisons = [generalisation_comparison(study, r, "leg", "drop", "single", m, alpha)
+                         for r in study.robots() for m in ("naive", "mixme")]
+    else:
+        c.note = " No leg-dysfunction generalisation in this study."
+    claims.append(c)
+
+    claims.append(claim_gravity_mixed(study, alpha))
+    claims.append(claim_policy_size(policy, alpha))
+    return claims
+
+
+def claim_agents_trend(study: Study, alpha: float) -> Claim:
+    """Claim 4: the relative QD advantage over SA-ME grows with the number of agents."""
+    c = Claim(4, "The multi-agent advantage in QD score (relative to single-agent ME) grows "
+                 "with the number of agents.", "relative_qd (bars ordered by agents)")
+    c.rule = ("Per multi-agent method: Spearman's rho between the number of agents and the "
+              "relative final QD score (mean / SA-ME mean - 1) across robots, with a two-sided "
+              "exact permutation p-value and a 95% bootstrap CI of rho (seeds resampled within "
+              "each robot and method). Reproduced: rho > 0, CI above 0, p < alpha and every "
+              "robot's MA-vs-SA QD ordering stable at the end of the budget; not reproduced: "
+              "rho < 0 with CI below 0 and p < alpha; inconclusive otherwise.")
+    c.unscoped = [r for r in study.robots() if study.agents(r) is None]
+    verdicts = []
+    rows = ["| method | robots (agents: relative QD) | rho | 95% CI | p | end of budget | "
+            "verdict |", "|---|---|---|---|---|---|---|"]
+    for method in ("naive", "mixme"):
+        points = []
+        trends = []
+        for r in study.robots():
+            sa, ma = study.select(r, "single"), study.select(r, method)
+            if len(sa) >= MIN_SEEDS and len(ma) >= MIN_SEEDS and study.agents(r):
+                points.append((study.agents(r), r, finals(ma, "qd_score"),
+                               finals(sa, "qd_score")))
+                trends.append((r, pair_trend(ma, sa, "qd_score")))
+        desc = ", ".join(f"{r} ({n}: {np.mean(m) / np.mean(s) - 1:+.1%})"
+                         for n, r, m, s in sorted(points))
+        agents = [p[0] for p in points]
+        if len(set(agents)) < 3:
+            verdicts.append(INCONCLUSIVE)
+            rows.append(f"| {group_label(method)} | {desc or '-'} | - | - | - | - | "
+                        f"inconclusive (pending: {len(set(agents))} distinct agent counts "
+                        f"with >= {MIN_SEEDS} seeds, need 3) |")
+            continue
+        rel = [np.mean(m) / np.mean(s) - 1 for _, _, m, s in points]
+        rho = spearman_rho(agents, rel)
+        p = spearman_permutation_p(agents, rel)
+        rng = _rng()
+        samples = []
+        for _ in range(2000):
+            rs = [rng.choice(m, len(m)).mean() / rng.choice(s, len(s)).mean() - 1
+                  for _, _, m, s in points]
+            samples.append(spearman_rho(agents, rs))
+        samples = np.array([s for s in samples if math.isfinite(s)])
+        lo, hi = _percentiles(samples) if len(samples) else (math.nan, math.nan)
+        changing = [r for r, t in trends if t.status in ("crossing", "converging")]
+        if rho > 0 and lo > 0 and p < alpha:
+            v = REPRODUCED if not changing else INCONCLUSIVE
+        elif rho < 0 and hi < 0 and p < alpha:
+            v = NOT_REPRODUCED if not changing else INCONCLUSIVE
+        else:
+            v = INCONCLUSIVE
+        verdicts.append(v)
+        trend_text = ("stable on every robot" if not changing else
+                      "still changing on " + ", ".join(changing))
+        rows.append(f"| {group_label(method)} | {desc} | {rho:+.2f} | [{lo:+.2f}, {hi:+.2f}] "
+                    f"| {p:.3g} | {trend_text} | {v} |")
+    c.verdict = combine(verdicts)
+    c.extra = rows + ["", f"With k robots the smallest two-sided permutation p-value is "
+                          f"2/k!: {', '.join(f'k={k}: {2 / math.factorial(k):.3g}' for k in (3, 4, 5))}."]
+    return c
+
+
+def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
+    """Claim 8: under changed gravity the ordering of SA-ME and the multi-agent methods
+    depends on the robot."""
+    c = Claim(8, "Under changed gravity the picture is mixed and depends on the robot.",
+              "generalisation (gravity column)")
+    c.rule = ("Per robot and multi-agent method, SA-ME's relative drop from multiplier 1 is "
+              "compared with the multi-agent method's (two-sided; A higher / B higher: CI "
+              "excluding 0, p < alpha and a stable ordering; equal: relative CI within +-5%). "
+              "Reproduced: on one robot SA-ME drops significantly more and on another robot "
+              "significantly less; not reproduced: every comparison decided and none of the "
+              "robots disagree in direction (one direction everywhere, or equal); "
+              "inconclusive otherwise.")
+    if "gravity" not in plan_generalisation(study.plan) and \
+            not any("gravity" in u.generalisation for u in study.units):
+        c.note = " No gravity generalisation in this study."
+        return c
+    c.comparisons = [generalisation_comparison(study, r, "gravity", "drop", "single", m, alpha,
+                                               relation="direction")
+                     for r in study.robots() for m in ("naive", "mixme")]
+    directions = {}
+    for comp in c.comparisons:
+        if comp.verdict in (A_HIGHER, B_HIGHER):
+            directions.setdefault(comp.robot, set()).add(
+                "SA-ME drops more" if comp.verdict == A_HIGHER else "SA-ME drops less")
+    seen = set().union(*directions.values()) if directions else set()
+    decided = all(comp.verdict != INCONCLUSIVE for comp in c.comparisons)
+    more = {r for r, d in directions.items() if "SA-ME drops more" in d}
+    less = {r for r, d in directions.items() if "SA-ME drops less" in d}
+    if any(r1 != r2 for r1 in more for r2 in less):
+        c.verdict = REPRODUCED
+    elif decided and c.comparisons and len(seen) <= 1 and \
+            set(directions) | {x.robot for x in c.comparisons if x.verdict == EQUAL} == \
+            set(study.robots()) and not any(len(d) > 1 for d in directions.values()):
+        # every robot decided and all point the same way (or are equal): no mixed picture
+        c.verdict = NOT_REPRODUCED
+    else:
+        c.verdict = INCONCLUSIVE
+    c.extra = ["Significant directions per robot: " + (
+        "; ".join(f"{r}: {', '.join(sorted(d))}" for r, d in sorted(directions.items()))
+        or "none") + ". Here A = SA-ME, B = the multi-agent method; 'A higher' means SA-ME's "
+        "relative drop is larger."]
+    return c
+
+
+def claim_policy_size(policy: Optional[Study], alpha: float) -> Claim:
+    """Claim 9: SA-ME with a larger policy does not overtake the multi-agent methods with a
+    smaller one."""
+    c = Claim(9, "A larger single-agent policy does not overtake the multi-agent methods "
+                 "with smaller ones.", "policy_size (every panel)")
+    c.rule = ("Per robot and multi-agent method: the multi-agent method at its smallest "
+              "hidden size against SA-ME at the larger hidden size where SA-ME's mean final QD "
+              "score is highest; the multi-agent method must match (relative CI lower bound "
+              ">= -5%) or beat it. All comparisons must hold.")
+    if policy is None:
+        c.note = (" No policy-size study given (a --results folder whose units differ in "
+                  "'hidden').")
+        return c
+    for robot in policy.robots():
+        by_group = {}
+        for u in policy.select(robot):
+            if u.hidden is not None:
+                by_group.setdefault((u.method, u.hidden), []).append(u)
+        sa_sizes = sorted({h for m, h in by_group if m == "single"})
+        for method in ("naive", "mixme"):
+            sizes = sorted({h for m, h in by_group if m == method})
+            if not sizes or not sa_sizes:
+                continue
+            small = sizes[0]
+            larger = [h for h in sa_sizes if h > small]
+            if not larger:
+                continue
+            best = max(larger, key=lambda h: finals(by_group[("single", h)], "qd_score").mean())
+            ua, ub = by_group[(method, small)], by_group[("single", best)]
+            comp = Comparison(robot, "qd_score", f"{method}-h{small}", f"single-h{best}",
+                              "at least", finals(ua, "qd_score"), finals(ub, "qd_score"),
+                              pair_trend(ua, ub, "qd_score"))
+            c.comparisons.append(decide(comp, alpha))
+    if not c.comparisons:
+        c.note = " The policy-size study has no single-agent size larger than a multi-agent one."
+    return c
+
+
+def finish_claims(claims: list) -> None:
+    for c in claims:
+        if c.number not in (4, 8):
+            c.verdict = combine([x.verdict for x in c.comparisons])
+        if c.verdict == REPRODUCED and c.unscoped:
+            # a robot that may belong to the claim's scope has no finished unit yet
+            c.verdict = INCONCLUSIVE
+
+
+# ---------------------------------------------------------------------------------------------
+# Figures
+
+
+FIGURE_FORMATS = ["png", "svg"]
+
+
+def _save(fig, out_dir: str, name: str, kind: str) -> list:
+    return mp.save_figure(fig, out_dir, name, kind, formats=FIGURE_FORMATS)
+
+
+def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> list:
+    robots = [r for r in study.robots() if study.select(r)]
+    if not robots:
+        return []
+    groups = study.groups()
+    fig, axes = plt.subplots(len(robots), len(METRICS), squeeze=False,
+                             figsize=(4.2 * len(METRICS), 3.1 * len(robots)))
+    x_label = {"env_steps": "environment steps", "evaluations": "evaluations"}[x]
+    for row, robot in enumerate(robots):
+        for col, (metric, label) in enumerate(METRICS):
+            ax = axes[row][col]
+            for g in groups:
+                units = study.select(robot, g)
+                if not units:
+                    continue
+                grid, table = seed_curves(units, x, metric)
+                mean, lo, hi = mean_band(table)
+                colour = colour_of(g, groups)
+                ax.plot(grid, mean, color=colour, lw=1.5, label=f"{group_label(g)} "
+                                                                 f"(n={len(units)})")
+                if len(units) > 1:
+                    ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
+            agents = study.agents(robot)
+            ax.set_title(f"{robot} ({agents} agents): {label}" if agents else
+                         f"{robot}: {label}")
+            ax.set_xlabel(x_label)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+            ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+        axes[row][0].legend(fontsize="small")
+    fig.tight_layout()
+    return _save(fig, out_dir, "learning_curves", "study-curves")
+
+
+def relative_rows(study: Study, baseline: str = "single") -> list:
+    """(agents, robot, method, relative mean %, CI low %, CI high %, n) per robot and
+    multi-agent method with a baseline."""
+    rows = []
+    for robot in study.robots():
+        base = study.select(robot, baseline)
+        agents = study.agents(robot)
+        if not base or agents is None:
+            continue
+        for g in study.groups():
+            if g == baseline or g.partition("-")[0] == baseline:
+                continue
+            units = study.select(robot, g)
+            if not units:
+                continue
+            d = bootstrap_difference(finals(units, "qd_score"), finals(base, "qd_score"))
+            lo, hi = d.rel_ci if len(units) > 1 or len(base) > 1 else (d.rel, d.rel)
+            rows.append((agents, robot, g, 100 * d.rel, 100 * lo, 100 * hi, len(units)))
+    rows.sort(key=lambda r: (r[0], r[1], group_sort_key(r[2])))
+    return rows
+
+
+def figure_relative(study: Study, out_dir: str) -> list:
+    rows = relative_rows(study)
+    if not rows:
+        return []
+    keys = list(OrderedDict.fromkeys((r[0], r[1]) for r in rows))
+    groups = sorted({r[2] for r in rows}, key=group_sort_key)
+    width = 0.8 / len(groups)
+    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(keys) + 2), 3.6))
+    for j, g in enumerate(groups):
+        xs, hs, errs = [], [], [[], []]
+        for i, key in enumerate(keys):
+            for agents, robot, gg, value, lo, hi, _ in rows:
+                if (agents, robot) == key and gg == g:
+                    xs.append(i + (j - (len(groups) - 1) / 2) * width)
+                    hs.append(value)
+                    errs[0].append(max(value - lo, 0))
+                    errs[1].append(max(hi - value, 0))
+        ax.bar(xs, hs, width, yerr=errs, capsize=3, color=colour_of(g, groups),
+               label=group_label(g))
+    ax.axhline(0.0, color="black", lw=0.8)
+    ax.set_xticks(range(len(keys)), [f"{robot}\n({agents} agents)" for agents, robot in keys])
+    ax.set_ylabel("final QD score vs SA-ME (%)")
+    ax.set_title("Final QD score relative to SA-ME (95% bootstrap CI)")
+    ax.legend(fontsize="small")
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, out_dir, "relative_qd", "study-relative")
+
+
+def generalisation_table(units: list, perturbation: str) -> tuple[np.ndarray, np.ndarray]:
+    """(multipliers, table[unit, multiplier]) over the multipliers every unit has."""
+    gs = [u.generalisation[perturbation] for u in units if perturbation in u.generalisation]
+    if not gs:
+        return np.array([]), np.zeros((0, 0))
+    common = sorted(set.intersection(*[set(np.round(g["multiplier"], 9)) for g in gs]))
+    table = []
+    for g in gs:
+        lookup = dict(zip(np.round(g["multiplier"], 9), g["value"]))
+        table.append([lookup[m] for m in common])
+    return np.array(common, dtype=float), np.array(table, dtype=float)
+
+
+def figure_generalisation(study: Study, out_dir: str) -> list:
+    perts = [p for p in PERTURBATIONS if any(p in u.generalisation for u in study.units)]
+    perts += sorted({p for u in study.units for p in u.generalisation} - set(perts))
+    robots = [r for r in study.robots()
+              if any(u.generalisation for u in study.select(r))]
+    if not perts or not robots:
+        return []
+    groups = study.groups()
+    fig, axes = plt.subplots(len(robots), len(perts), squeeze=False,
+                             figsize=(4.4 * len(perts), 3.2 * len(robots)))
+    for row, robot in enumerate(robots):
+        for col, pert in enumerate(perts):
+            ax = axes[row][col]
+            for g in groups:
+                mult, table = generalisation_table(study.select(robot, g), pert)
+                if not len(mult):
+                    continue
+                finite = np.isfinite(table).all(axis=1)
+                table = table[finite] if finite.any() else table
+                mean, lo, hi = mean_band(table)
+                colour = colour_of(g, groups)
+                ax.plot(mult, mean, marker="o", ms=3, color=colour,
+                        label=f"{group_label(g)} (n={len(table)})")
+                if len(table) > 1:
+                    ax.fill_between(mult, lo, hi, color=colour, alpha=0.2, lw=0)
+            ax.axvline(1.0, color="0.5", ls=":", lw=1)
+            ax.set_title(f"{robot}: {pert}")
+            ax.set_xlabel(PERTURBATION_LABELS.get(pert, f"{pert} multiplier"))
+            ax.set_ylabel("max of median fitness")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize="small")
+    fig.tight_layout()
+    return _save(fig, out_dir, "generalisation", "study-generalisation")
+
+
+def figure_policy_size(policy: Study, out_dir: str) -> list:
+    robots = [r for r in policy.robots() if any(u.hidden for u in policy.select(r))]
+    if not robots:
+        return []
+    methods = sorted({u.method for u in policy.units}, key=group_sort_key)
+    fig, axes = plt.subplots(1, len(robots), squeeze=False, figsize=(4.4 * len(robots), 3.4))
+    for k, robot in enumerate(robots):
+        ax = axes[0][k]
+        for method in methods:
+            units = [u for u in policy.select(robot) if u.method == method and u.hidden]
+            sizes = sorted({u.hidden for u in units})
+            if not sizes:
+                continue
+            means, errs = [], [[], []]
+            for h in sizes:
+                v = finals([u for u in units if u.hidden == h], "qd_score")
+                lo, hi = bootstrap_ci(v) if len(v) > 1 else (v.mean(), v.mean())
+                means.append(v.mean())
+                errs[0].append(v.mean() - lo)
+                errs[1].append(hi - v.mean())
+            ax.errorbar(sizes, means, yerr=errs, marker="o", ms=4, capsize=3,
+                        color=colour_of(method, methods), label=group_label(method))
+        ax.set_xscale("log", base=2)
+        sizes = sorted({u.hidden for u in policy.select(robot) if u.hidden})
+        ax.set_xticks(sizes, [str(s) for s in sizes])
+        ax.set_title(f"{robot}: final QD score")
+        ax.set_xlabel("hidden units per layer")
+        ax.set_ylabel("final QD score")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="small")
+    fig.tight_layout()
+    return _save(fig, out_dir, "policy_size", "study-policy-size")
+
+
+# ---------------------------------------------------------------------------------------------
+# Markdown
+
+
+def fmt(v: float, digits: int = 4) -> str:
+    if v is None or not math.isfinite(v):
+        return "-"
+    return f"{v:.{digits}g}" if abs(v) < 1e6 else f"{v:.3e}"
+
+
+def fmt_ci(ci: tuple, digits: int = 4) -> str:
+    return f"[{fmt(ci[0], digits)}, {fmt(ci[1], digits)}]"
+
+
+def fmt_pct(v: float) -> str:
+    return f"{v:+.1%}" if math.isfinite(v) else "-"
+
+
+def hours(seconds: float) -> str:
+    return f"{seconds / 3600:.2f}"
+
+
+def plan_summary_lines(study: Study) -> list:
+    plan = study.plan
+    lines = [f"- Robots: {', '.join(plan_robots(plan)) or '(not listed)'}; methods: "
+             f"{', '.join(plan_methods(plan)) or '(not listed)'}"
+             + (f"; variants: {', '.join(plan_variants(plan))}" if plan_variants(plan) else "")
+             + f"; seeds: {', '.join(map(str, plan_seeds(plan))) or '(not listed)'}."]
+    budget = plan.get("budget")
+    if isinstance(budget, dict) and budget:
+        lines.append("- Budget: " + ", ".join(f"{k} = {v}" for k, v in budget.items()) + ".")
+    gen = plan.get("generalisation") or plan.get("generalization")
+    if isinstance(gen, dict) and gen:
+        parts = []
+        for k, v in gen.items():
+            if isinstance(v, dict):
+                parts.append(f"{k}: " + "; ".join(f"{kk} = {vv}" for kk, vv in v.items()))
+            else:
+                parts.append(f"{k} = {v}")
+        lines.append("- Generalisation: " + ", ".join(parts) + ".")
+    configs = sorted({(u.summary.get("iterations"), u.summary.get("cells"),
+                       u.summary.get("hidden") if not isinstance(u.summary.get("hidden"), list)
+                       else tuple(u.summary.get("hidden"))) for u in study.units})
+    if configs:
+        lines.append("- Recorded per unit (summary.json): " + "; ".join(
+            f"iterations {i}, cells {c}, hidden {h}" for i, c, h in configs) + ".")
+    return lines
+
+
+def cost_lines(study: Study) -> list:
+    units = study.units
+    if not units:
+        return ["No unit has finished yet."]
+    total_train = sum(u.core_seconds("train") for u in units)
+    total_gen = sum(u.core_seconds("generalise") for u in units)
+    groups = [g for g in study.groups() if study.select(group=g)]
+    lines = [f"Core-hours of the {len(units)} finished units (summary.json core_seconds): "
+             f"**{hours(total_train + total_gen)}** in total ({hours(total_train)} training, "
+             f"{hours(total_gen)} generalisation). Wall-clock hours: "
+             f"{hours(sum((u.summary.get('wall_seconds') or {}).get(k) or 0 for u in units for k in ('train', 'generalise')))}.",
+             "", "| robot | " + " | ".join(group_label(g) for g in groups) + " | total |",
+             "|---|" + "---|" * (len(groups) + 1)]
+    for robot in study.robots():
+        cells = []
+        for g in groups:
+            us = study.select(robot, g)
+            cells.append(f"{hours(sum(u.core_seconds('train') + u.core_seconds('generalise') for u in us))}"
+                         f" ({len(us)})" if us else "-")
+        rs = study.select(robot)
+        lines.append(f"| {robot} | " + " | ".join(cells) +
+                     f" | {hours(sum(u.core_seconds('train') + u.core_seconds('generalise') for u in rs))} |")
+    per_unit = []
+    for g in groups:
+        us = study.select(group=g)
+        per_unit.append(f"{hours(np.mean([u.core_seconds('train') + u.core_seconds('generalise') for u in us]))}")
+    lines.append("| mean per unit | " + " | ".join(per_unit) + " | |")
+    lines += ["", "Cells: core-hours of the finished units (their number). "]
+    pending = study.pending
+    if pending:
+        est = 0.0
+        for pid in pending:
+            robot, group, _ = pid.split("/")
+            same = study.select(robot, group) or study.select(group=group)
+            if same:
+                est += np.mean([u.core_seconds("train") + u.core_seconds("generalise")
+                                for u in same])
+        lines[-1] += (f"Estimated cost of the {len(pending)} pending units (mean of finished "
+                      f"units of the same robot and method, else the same method): "
+                      f"{hours(est)} core-hours.")
+    return lines
+
+
+def results_table(study: Study, robot: str) -> list:
+    lines = ["| method | n | QD score mean [95% CI] | coverage mean [95% CI] | "
+             "max fitness mean [95% CI] | pending seeds |", "|---|---|---|---|---|---|"]
+    pending = study.pending
+    for g in study.groups():
+        units = study.select(robot, g)
+        waiting = [p.split("/")[2][4:] for p in pending if p.startswith(f"{robot}/{g}/")]
+        cells = []
+        for metric, _ in METRICS:
+            v = finals(units, metric)
+            if len(v) == 0:
+                cells.append("missing")
+            elif len(v) == 1:
+                cells.append(f"{fmt(v[0])} (one seed)")
+            else:
+                cells.append(f"{fmt(v.mean())} {fmt_ci(bootstrap_ci(v))}")
+        lines.append(f"| {group_label(g)} | {len(units)} | " + " | ".join(cells) +
+                     f" | {', '.join(waiting) or '-'} |")
+    return lines
+
+
+def comparison_rows(comps: list) -> list:
+    lines = ["| robot | quantity | claim | mean A (n) | mean B (n) | A - B [95% CI] | "
+             "relative [95% CI] | U | p | end of budget | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for c in comps:
+        rel = {"greater": ">", "at least": ">="}.get(c.relation, "vs")
+        claim = f"{group_label(c.a)} {rel} {group_label(c.b)}"
+        na, nb = len(c.values_a), len(c.values_b)
+        ma = fmt(c.values_a.mean()) if na else "-"
+        mb = fmt(c.values_b.mean()) if nb else "-"
+        if c.diff is not None:
+            d = c.diff
+            diff = f"{fmt(d.diff)} {fmt_ci(d.diff_ci)}"
+            relative = f"{fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, {fmt_pct(d.rel_ci[1])}]"
+            u = f"{c.test.u:g}"
+            p = f"{c.test.p:.3g}" + (" (normal)" if c.test.method == "normal" else "")
+        else:
+            diff = relative = u = p = "-"
+        t = c.trend
+        if t.status == "n/a":
+            trend = "n/a"
+        else:
+            trend = (f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B "
+                     f"{fmt(t.slope_b, 3)})")
+        lines.append(f"| {c.robot} | {c.quantity} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
+                     f"{diff} | {relative} | {u} | {p} | {trend} | **{c.verdict}**: "
+                     f"{c.reason} |")
+    return lines
+
+
+def read_notes(path: Optional[str]) -> dict:
+    """'## Claim N' sections of a notes file: N -> the section text (heading excluded)."""
+    if not path or not os.path.isfile(path):
+        return {}
+    with open(path) as f:
+        text = f.read()
+    notes, current, buf = {}, None, []
+    for line in text.splitlines():
+        m = re.match(r"^##\s+Claim\s+(\d+)\b", line)
+        if m or re.match(r"^##\s", line):
+            if current is not None:
+                notes[current] = "\n".join(buf).strip()
+            current, buf = (int(m.group(1)) if m else None), []
+            continue
+        if current is not None:
+            buf.append(line)
+    if current is not None:
+        notes[current] = "\n".join(buf).strip()
+    return notes
+
+
+def claim_pending(claim: Claim, study: Study, policy: Optional[Study]) -> list:
+    """Pending units of the robots and method groups a claim compares."""
+    if claim.number == 9:
+        return policy.pending if policy is not None else []
+    if claim.number == 4:
+        return [p for p in study.pending if p.split("/")[1] in ("single", "naive", "mixme")]
+    pairs = {(c.robot, g) for c in claim.comparisons for g in (c.a, c.b)}
+    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs]
+
+
+def verdict_rule_lines(alpha: float) -> list:
+    return [
+        "Each claim is split into comparisons (robot x quantity x pair of methods). A "
+        "comparison compares the final values of the seeds of method A and method B:",
+        "",
+        f"- **Effect**: difference of means A - B and relative difference (A - B) / |B| with "
+        f"{CONFIDENCE:.0%} percentile bootstrap confidence intervals ({BOOTSTRAP_RESAMPLES:,} "
+        f"resamples of each method's seeds, independently, generator seed {BOOTSTRAP_SEED}).",
+        "- **Test**: two-sided Mann-Whitney U over seeds (U counts pairs with A above B, ties "
+        "1/2); exact null distribution without ties, else the normal approximation with tie "
+        "and continuity correction.",
+        f"- **End of budget**: mean curves over seeds (metrics.csv against iteration / final "
+        f"iteration) over the last {END_WINDOW:.0%} of the budget: *crossing* if the sign of "
+        f"A - B changes there, *converging* if the gap shrinks at a rate (linear fit) that "
+        f"would close it within another {END_WINDOW:.0%}, else *stable*. Slopes are the "
+        f"change of each mean curve per 10% of the budget. Generalisation comparisons use "
+        f"the max-fitness curves (the archives whose elites are re-evaluated).",
+        f"- **reproduced**: A > B claimed: A - B > 0, its CI excludes 0 and p < {alpha:g}; "
+        f"A >= B claimed ('matches or beats'): that, or the lower CI bound of the relative "
+        f"difference >= -{EQUIVALENCE_MARGIN:.0%}.",
+        f"- **not reproduced**: the opposite direction with CI excluding 0 and "
+        f"p < {alpha:g}, or, where the claim is a difference, equal: the relative CI inside "
+        f"+-{EQUIVALENCE_MARGIN:.0%}.",
+        "- **inconclusive**: otherwise; also any outcome whose curves are crossing or "
+        f"converging at the end of the budget, and any comparison with fewer than "
+        f"{MIN_SEEDS} seeds on a side (pending units).",
+        "- A claim is reproduced when all its comparisons are, not reproduced when any is, "
+        "inconclusive otherwise (claims 4, 8 and 9 state their own rule below).",
+    ]
+
+
+def min_p_note(study: Study) -> str:
+    ns = sorted({len(study.select(r, g)) for r in study.robots() for g in study.groups()
+                 if study.select(r, g)})
+    if not ns:
+        return ""
+    n = max(ns)
+    return (f"With n seeds per method the exact U test cannot go below 2 / C(2n, n): "
+            f"n = {n} gives p >= {min_exact_p(n, n):.3g}"
+            + (f" (so no comparison can reach p < {ALPHA:g} with this many seeds)"
+               if min_exact_p(n, n) >= ALPHA else "") + ".")
+
+
+def render_report(study: Study, policy: Optional[Study], figures: dict, out_path: str,
+                  command: str, notes: dict, deviations: Optional[str],
+                  alpha: float = ALPHA) -> str:
+    claims = build_claims(study, policy, alpha)
+    finish_claims(claims)
+    out_dir = os.path.dirname(os.path.abspath(out_path))
+
+    def link(name: str) -> str:
+        path = figures.get(name)
+        if not path:
+            return ""
+        rel = os.path.relpath(path, out_dir).replace(os.sep, "/")
+        return f"![{name}]({rel})"
+
+    plan_file = PLAN_FILE.format(plan=study.name)
+    latest = max((str(u.summary.get("finished_utc") or "") for u in study.units), default="")
+    commits = sorted({str(u.summary["commit"]) for u in study.units if u.summary.get("commit")})
+    done, expected = len(study.units), len(study.expected)
+    L = [f"# Mix-ME study results: {study.name}", "",
+         f"Generated from the recorded files alone by `{command}`."
+         + (f" Data as of the last finished unit, {latest}." if latest else ""),
+         f"Finished units: {done}" + (f" of {expected} the plan lists" if expected else "")
+         + (f"; pending: {len(study.pending)}" if study.pending else "") + "."
+         + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), "",
+         "## How to rerun", "",
+         "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
+                f"(finished units are kept)",
+         f"{RUN_UNIT.format(plan_file=plan_file, unit='ant/mixme/seed3')}   # one unit: "
+         f"<robot>/<method>[-<variant>]/seed<k>",
+         f"{command}   # this report", "```", "",
+         "## Protocol and cost", ""]
+    L += plan_summary_lines(study)
+    L += ["", *cost_lines(study), ""]
+    if policy is not None and policy is not study:
+        L += [f"Policy-size study `{policy.name}`:", "", *plan_summary_lines(policy), "",
+              *cost_lines(policy), ""]
+    L += ["<details><summary>plan.yaml</summary>", "", "```yaml", study.plan_text.rstrip(),
+          "```", "", "</details>", ""]
+    pending = study.pending + (policy.pending if policy is not None and policy is not study
+                               else [])
+    if pending or study.unfinished or study.generalisation_missing:
+        L += ["## Pending units", ""]
+        if pending:
+            L.append(f"{len(pending)} units have no summary.json yet: " +
+                     ", ".join(f"`{p}`" for p in pending) + ".")
+        if study.unfinished:
+            L.append("Started, unfinished: " + ", ".join(f"`{p}`" for p in study.unfinished)
+                     + ".")
+        if study.generalisation_missing:
+            L.append("Finished but without the plan's generalisation CSV: " + ", ".join(
+                f"`{u}` ({p})" for u, p in study.generalisation_missing) + ".")
+        L.append("")
+    L += ["## Final results per robot", "",
+          "Final values from summary.json; mean over seeds with its 95% bootstrap CI "
+          f"({BOOTSTRAP_RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED}); n = seeds finished.",
+          ""]
+    for robot in study.robots():
+        agents = study.agents(robot)
+        L += [f"### {robot}" + (f" ({agents} agents)" if agents else ""), "",
+              *results_table(study, robot), ""]
+    L += ["## Figures", ""]
+    for name, caption in (
+            ("learning_curves", "Learning curves: rows robots, columns QD score, coverage, max "
+                                "fitness; mean over seeds with a 95% bootstrap band "
+                                f"({BAND_RESAMPLES:,} resamples per point)."),
+            ("relative_qd", "Final QD score relative to SA-ME, robots ordered by number of "
+                            "agents (95% bootstrap CI)."),
+            ("generalisation", "Generalisation: max of the per-elite median fitness against the "
+                               "multiplier, per robot and perturbation; mean with a 95% band."),
+            ("policy_size", "Policy size: final QD score against hidden units per layer, per "
+                            "method (95% bootstrap CI).")):
+        if figures.get(name):
+            L += [f"**{name}** — {caption}", "", link(name), ""]
+        else:
+            L += [f"**{name}** — not drawn (no data yet).", ""]
+    L += ["## The paper's claims", "", "### Verdict rule", "", *verdict_rule_lines(alpha)]
+    note = min_p_note(study)
+    if note:
+        L += ["", note]
+    L += ["", "| claim | verdict | pending units it needs | figure |", "|---|---|---|---|"]
+    waiting = {c.number: claim_pending(c, study, policy) for c in claims}
+    for c in claims:
+        L.append(f"| {c.number}. {c.text} | **{c.verdict}** | {len(waiting[c.number])} | "
+                 f"{c.figure} |")
+    L.append("")
+    for c in claims:
+        L += [f"### Claim {c.number}: {c.verdict}", "", f"{c.text} Figure: {c.figure}.", ""]
+        if waiting[c.number]:
+            L += [f"Provisional: {len(waiting[c.number])} units this claim needs are pending "
+                  f"({', '.join(f'`{p}`' for p in waiting[c.number])}).", ""]
+        if c.rule:
+            L += [f"Rule: {c.rule}", ""]
+        if c.comparisons:
+            L += comparison_rows(c.comparisons) + [""]
+        elif c.number not in (4,):
+            L += [f"No comparison could be made.{c.note}", ""]
+        elif c.note:
+            L += [c.note.strip(), ""]
+        if c.comparisons and c.note:
+            L += [c.note.strip(), ""]
+        if c.extra:
+            L += c.extra + [""]
+        changing = [x for x in c.comparisons if x.trend.status in ("crossing", "converging")]
+        if c.comparisons:
+            L += [("End of budget: " + (
+                "every ordering is stable over the last 20% of the budget." if not changing
+                else "still changing on " + "; ".join(
+                    f"{x.robot} {x.quantity} ({x.trend.status}: {x.trend.detail})"
+                    for x in changing) + ".")), ""]
+        if c.number in notes:
+            L += [f"Notes (studies/{study.name}-notes.md):", "", notes[c.number], ""]
+    L += ["## Deviations the results depend on", ""]
+    L += [deviations.strip() if deviations else
+          f"No deviations file (studies/{study.name}-deviations.md) was found.", ""]
+    return "\n".join(L)
+
+
+# ---------------------------------------------------------------------------------------------
+# Command line
+
+
+def _studies_dir(results: str, override: Optional[str]) -> Optional[str]:
+    if override:
+        return override
+    # results/<plan> lives in the repository beside studies/
+    for candidate in (os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(results))),
+                                   "studies"),
+                      os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                   "studies")):
+        if os.path.isdir(candidate):
+            return candidate
+    return None
+
+
+def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
+           studies_dir: Optional[str] = None, alpha: float = ALPHA) -> dict:
+    """Reads the study folders, writes figures and the Markdown report; returns the paths."""
+    studies = [read_study(r) for r in results]
+    main_study = next((s for s in studies if not s.is_policy_size), studies[0])
+    policy = next((s for s in studies if s.is_policy_size), None)
+    figures = {}
+    for name, make in (("learning_curves", lambda: figure_learning_curves(main_study,
+                                                                          figures_dir, x)),
+                       ("relative_qd", lambda: figure_relative(main_study, figures_dir)),
+                       ("generalisation", lambda: figure_generalisation(main_study,
+                                                                        figures_dir)),
+                       ("policy_size", lambda: figure_policy_size(policy, figures_dir)
+                        if policy else [])):
+        written = make()
+        png = next((p for p in written if p.endswith(".png")), None)
+        if png:
+            figures[name] = png
+    sdir = _studies_dir(main_study.folder, studies_dir)
+    notes = read_notes(os.path.join(sdir, f"{main_study.name}-notes.md")) if sdir else {}
+    deviations = None
+    if sdir and os.path.isfile(os.path.join(sdir, f"{main_study.name}-deviations.md")):
+        with open(os.path.join(sdir, f"{main_study.name}-deviations.md")) as f:
+            deviations = f.read()
+    command = REPORT.format(results=" ".join(f"--results {r}" for r in results), out=out,
+                            figures=figures_dir)
+    text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha)
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    with open(out, "w") as f:
+        f.write(text)
+    return {"report": out, **figures}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"mixme: error: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+def main(argv: Optional[list] = None) -> int:
+    parser = _Parser(prog="mixme_study.py", description=__doc__.split("\n\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    rep = sub.add_parser("report", help="rebuild RESULTS.md and its figures")
+    rep.add_argument("--results", action="append", required=True,
+                     help="a study folder results/<plan> (repeat: e.g. the policy-size plan)")
+    rep.add_argument("--out", required=True, help="the Markdown report to write")
+    rep.add_argument("--figures", required=True, help="folder for the figures (PNG + SVG)")
+    rep.add_argument("--x", default="env_steps", choices=("env_steps", "evaluations"),
+                     help="x axis of the learning curves")
+    rep.add_argument("--studies", help="folder with <plan>-notes.md and <plan>-deviations.md "
+                                       "(default: studies/ beside results/)")
+    rep.add_argument("--alpha", type=float, default=ALPHA, help="significance level")
+    args = parser.parse_args(argv)
+    if not 0 < args.alpha < 1:
+        parser.error(f"--alpha must be in (0, 1), not {args.alpha}")
+    try:
+        written = report(args.results, args.out, args.figures, args.x, args.studies,
+                         args.alpha)
+    except StudyError as e:
+        print(f"mixme: error: {e}", file=sys.stderr)
+        return 2
+    for path in written.values():
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,536 @@
+#!/usr/bin/python3
+"""Checks python/mixme_study.py (the study report) on synthetic results folders written by
+make_study.py: the statistics against hand-computed values, the verdict rule on constructed
+cases, the tables of a partial study, the figures (through their JSON descriptions), notes and
+deviations, and the errors on bad input. Run with Debian's python (unittest; pytest runs these
+too where it is installed):
+
+    /usr/bin/python3 -m unittest discover -s tests/study -p 'test_*.py'
+"""
+
+import contextlib
+import io
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(SOURCE, "python"))
+sys.path.insert(0, HERE)
+
+import numpy as np  # noqa: E402
+
+import make_study as ms  # noqa: E402
+import mixme_study as st  # noqa: E402
+
+SCRIPT = os.path.join(SOURCE, "python", "mixme_study.py")
+
+
+def run_report(*args):
+    return subprocess.run([sys.executable, SCRIPT, "report", *args], capture_output=True,
+                          text=True)
+
+
+def run_in_process(*args, figures=False):
+    """st.main in this process (faster than a subprocess); figures=False writes only the
+    JSON descriptions. Returns (exit code, stderr)."""
+    saved = list(st.FIGURE_FORMATS)
+    if not figures:
+        st.FIGURE_FORMATS[:] = []
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            try:
+                code = st.main(["report", *args])
+            except SystemExit as e:
+                code = e.code
+    finally:
+        st.FIGURE_FORMATS[:] = saved
+    return code, err.getvalue()
+
+
+def section(text, heading):
+    """The Markdown from `heading` to the next heading of the same or a higher level."""
+    level = len(heading) - len(heading.lstrip("#"))
+    start = text.index(heading)
+    rest = text[start + len(heading):]
+    m = re.search(r"^#{1,%d} " % level, rest, flags=re.M)
+    return heading + (rest[:m.start()] if m else rest)
+
+
+class StatisticsTest(unittest.TestCase):
+    def test_exact_u_without_ties(self):
+        # all 20 orderings of 3 vs 3 equally likely; U = 0 is the single most extreme one
+        t = st.mann_whitney_u([1, 2, 3], [4, 5, 6])
+        self.assertEqual((t.u, t.method), (0.0, "exact"))
+        self.assertAlmostEqual(t.p, 2 / 20)
+        t = st.mann_whitney_u([6, 5, 4], [1, 2, 3])
+        self.assertEqual(t.u, 9.0)
+        self.assertAlmostEqual(t.p, 0.1)
+        # 5 vs 5 fully separated: 2 / C(10, 5)
+        self.assertAlmostEqual(st.mann_whitney_u(range(5), range(5, 10)).p, 2 / 252)
+        # a = [1, 4], b = [2, 3]: U = 2 = the mean, p = 1
+        t = st.mann_whitney_u([1, 4], [2, 3])
+        self.assertEqual(t.u, 2.0)
+        self.assertAlmostEqual(t.p, 1.0)
+        # a = [1, 2, 5], b = [3, 4, 6]: U = 2; P(U <= 2) = (1 + 1 + 2) / 20
+        t = st.mann_whitney_u([1, 2, 5], [3, 4, 6])
+        self.assertEqual(t.u, 2.0)
+        self.assertAlmostEqual(t.p, 2 * 4 / 20)
+
+    def test_exact_null_distribution(self):
+        self.assertEqual(list(st._exact_u_counts(2, 2)), [1, 1, 2, 1, 1])
+        counts = st._exact_u_counts(4, 6)
+        self.assertEqual(sum(counts), math.comb(10, 4))
+        self.assertEqual(list(counts), list(counts[::-1]))
+        self.assertAlmostEqual(st.min_exact_p(3, 3), 0.1)
+        self.assertAlmostEqual(st.min_exact_p(4, 4), 2 / 70)
+
+    def test_normal_u_with_ties(self):
+        # a = [1, 2, 2], b = [2, 3, 3]: U = 0 + 0.5 + 0.5 = 1; ties: 2 (x3), 3 (x2)
+        # var = 9/12 * (7 - (24 + 6) / 30) = 4.5, mu = 4.5, z = (3.5 - 0.5) / sqrt(4.5) = sqrt 2
+        # p = 2 * (1 - Phi(sqrt 2)) = erfc(1)
+        t = st.mann_whitney_u([1, 2, 2], [2, 3, 3])
+        self.assertEqual((t.u, t.method), (1.0, "normal"))
+        self.assertAlmostEqual(t.p, math.erfc(1.0), places=12)
+        t = st.mann_whitney_u([5, 5], [5, 5])
+        self.assertEqual((t.u, t.p), (2.0, 1.0))
+
+    def test_bootstrap_ci(self):
+        # two values: resample means 0, 1/2, 1 with probabilities 1/4, 1/2, 1/4
+        self.assertEqual(st.bootstrap_ci([0.0, 1.0]), (0.0, 1.0))
+        self.assertEqual(st.bootstrap_ci([3.0, 3.0, 3.0]), (3.0, 3.0))
+        self.assertTrue(all(math.isnan(v) for v in st.bootstrap_ci([])))
+        values = np.random.default_rng(5).normal(10.0, 2.0, 400)
+        lo, hi = st.bootstrap_ci(values)
+        half = 1.96 * values.std(ddof=1) / math.sqrt(len(values))
+        self.assertAlmostEqual((hi - lo) / 2, half, delta=0.1 * half)
+        self.assertAlmostEqual((hi + lo) / 2, values.mean(), delta=0.1 * half)
+        self.assertEqual(st.bootstrap_ci(values), (lo, hi))  # fixed seed: reproducible
+
+    def test_bootstrap_difference(self):
+        d = st.bootstrap_difference([12.0, 12.0], [10.0, 10.0])
+        self.assertEqual((d.diff, d.diff_ci), (2.0, (2.0, 2.0)))
+        self.assertAlmostEqual(d.rel, 0.2)
+        self.assertAlmostEqual(d.rel_ci[0], 0.2)
+        d = st.bootstrap_difference([1.0, 3.0], [0.0, 0.0])
+        self.assertEqual(d.diff_ci, (1.0, 3.0))
+        self.assertTrue(math.isnan(d.rel))
+
+    def test_spearman(self):
+        self.assertAlmostEqual(st.spearman_rho([2, 3, 4, 6], [0.1, 0.2, 0.5, 0.9]), 1.0)
+        self.assertAlmostEqual(st.spearman_rho([1, 2, 3], [3, 2, 1]), -1.0)
+        self.assertAlmostEqual(st.spearman_permutation_p([2, 3, 4, 6], [1, 2, 3, 4]), 2 / 24)
+        self.assertAlmostEqual(st.spearman_permutation_p(range(5), range(5)), 2 / 120)
+
+
+class TrendTest(unittest.TestCase):
+    t = np.linspace(0, 1, 101)
+
+    def test_stable(self):
+        tr = st.curve_trend(self.t, 2 * (1 - np.exp(-5 * self.t)), 1 - np.exp(-5 * self.t))
+        self.assertEqual(tr.status, "stable")
+        self.assertGreater(tr.gap_end, 0)
+        self.assertGreater(tr.slope_a, tr.slope_b)
+
+    def test_crossing(self):
+        tr = st.curve_trend(self.t, 10 * self.t ** 4, 9 * (1 - np.exp(-8 * self.t)))
+        self.assertEqual(tr.status, "crossing")
+
+    def test_converging(self):
+        # a leads by 0.1 at the end, b gains 0.1 per 10% of the budget: closes in one window
+        tr = st.curve_trend(self.t, np.full_like(self.t, 5.0), 4.9 - (1 - self.t) * 1.0)
+        self.assertEqual(tr.status, "converging")
+        self.assertAlmostEqual(tr.slope_b, 0.1)
+        self.assertAlmostEqual(tr.slope_a, 0.0)
+        # the same gap closing ten times slower stays stable
+        tr = st.curve_trend(self.t, np.full_like(self.t, 5.0), 4.9 - (1 - self.t) * 0.1)
+        self.assertEqual(tr.status, "stable")
+
+
+def comparison(a, b, relation="greater", trend="stable"):
+    tr = st.Trend(trend, 0.0, 0.0, 0.0, "")
+    return st.decide(st.Comparison("ant", "qd_score", "mixme", "naive", relation,
+                                   np.asarray(a, float), np.asarray(b, float), tr))
+
+
+class VerdictTest(unittest.TestCase):
+    win = [110, 111, 112, 113, 114]
+    base = [100, 101, 102, 103, 104]
+
+    def test_clear_win(self):
+        c = comparison(self.win, self.base)
+        self.assertEqual(c.verdict, st.REPRODUCED)
+        self.assertAlmostEqual(c.test.p, 2 / 252)
+        self.assertAlmostEqual(c.diff.diff, 10.0)
+        self.assertGreater(c.diff.diff_ci[0], 0)
+
+    def test_clear_loss(self):
+        self.assertEqual(comparison(self.base, self.win).verdict, st.NOT_REPRODUCED)
+
+    def test_crossing_or_converging_is_inconclusive(self):
+        for trend in ("crossing", "converging"):
+            c = comparison(self.win, self.base, trend=trend)
+            self.assertEqual(c.verdict, st.INCONCLUSIVE)
+            self.assertIn(trend, c.reason)
+            self.assertEqual(comparison(self.base, self.win, trend=trend).verdict,
+                             st.INCONCLUSIVE)
+
+    def test_missing_units(self):
+        c = comparison([110], self.base)
+        self.assertEqual(c.verdict, st.INCONCLUSIVE)
+        self.assertIn("pending", c.reason)
+        self.assertIsNone(c.test)
+        self.assertEqual(comparison([], []).verdict, st.INCONCLUSIVE)
+
+    def test_too_few_seeds_for_significance(self):
+        # fully separated but 3 vs 3: p = 0.1 cannot pass
+        c = comparison([110, 111, 112], [100, 101, 102])
+        self.assertEqual(c.verdict, st.INCONCLUSIVE)
+        self.assertIn("p = 0.1", c.reason)
+
+    def test_equal_with_tight_ci(self):
+        c = comparison([100.0, 100.5, 101.0, 99.5, 100.2], [100.1, 100.4, 99.8, 100.9, 99.9])
+        self.assertEqual(c.verdict, st.NOT_REPRODUCED)
+        self.assertIn("equal", c.reason)
+
+    def test_noisy_overlap_is_inconclusive(self):
+        c = comparison([80, 130, 95, 120, 105], [90, 125, 100, 85, 110])
+        self.assertEqual(c.verdict, st.INCONCLUSIVE)
+
+    def test_at_least(self):
+        # matches within 5%: reproduced even without significance
+        self.assertEqual(comparison([100.0, 100.5, 101.0], [100.1, 100.4, 99.8],
+                                    "at least").verdict, st.REPRODUCED)
+        self.assertEqual(comparison(self.base, self.win, "at least").verdict,
+                         st.NOT_REPRODUCED)
+        self.assertEqual(comparison(self.win, self.base, "at least").verdict, st.REPRODUCED)
+
+    def test_direction(self):
+        self.assertEqual(comparison(self.win, self.base, "direction").verdict, st.A_HIGHER)
+        self.assertEqual(comparison(self.base, self.win, "direction").verdict, st.B_HIGHER)
+
+    def test_combine(self):
+        R, N, I = st.REPRODUCED, st.NOT_REPRODUCED, st.INCONCLUSIVE
+        self.assertEqual(st.combine([R, R]), R)
+        self.assertEqual(st.combine([R, I]), I)
+        self.assertEqual(st.combine([R, I, N]), N)
+        self.assertEqual(st.combine([]), I)
+
+
+class ToyStudyTest(unittest.TestCase):
+    """The partial toy study (3 seeds planned, 3 units pending) and its policy-size plan."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+        cls.toy, cls.policy = ms.main(cls.tmp)
+        studies = os.path.join(cls.tmp, "studies")
+        os.makedirs(studies)
+        cls.note3 = "The toy study has 3 seeds.\n\n- a *list* item\n\n#### sub-heading kept"
+        with open(os.path.join(studies, "toy-notes.md"), "w") as f:
+            f.write(f"# Notes\n\nIntro.\n\n## Claim 3\n\n{cls.note3}\n\n## Claim 5\n\nFive.\n")
+        with open(os.path.join(studies, "toy-deviations.md"), "w") as f:
+            f.write("- 40 iterations instead of 1000.\n")
+        cls.out = os.path.join(cls.tmp, "RESULTS.md")
+        cls.figures = os.path.join(cls.tmp, "results", "figures")
+        cls.result = run_report("--results", cls.toy, "--results", cls.policy, "--out",
+                                cls.out, "--figures", cls.figures)
+        with open(cls.out) as f:
+            cls.text = f.read()
+
+    def figure(self, name):
+        for ext in ("png", "svg"):
+            path = os.path.join(self.figures, f"{name}.{ext}")
+            self.assertGreater(os.path.getsize(path), 1000, path)
+        with open(os.path.join(self.figures, f"{name}.json")) as f:
+            return json.load(f)["axes"]
+
+    def test_runs(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        self.assertIn(self.out, self.result.stdout)
+
+    def test_results_table(self):
+        ant = section(self.text, "### ant (4 agents)")
+        # seeds 1-3 scale by 0.99, 1.00, 1.01: mean 100, bootstrap CI inside [99, 101]
+        row = next(l for l in ant.splitlines() if l.startswith("| SA-ME |"))
+        self.assertRegex(row, r"^\| SA-ME \| 3 \| 100 \[99(\.\d+)?, 101\] \|")
+        row = next(l for l in ant.splitlines() if l.startswith("| Mix-ME |"))
+        self.assertRegex(row, r"^\| Mix-ME \| 2 \| 159.2 \[158.4, 160\] \|")
+        self.assertTrue(row.endswith("| 3 |"), row)  # pending seed
+        walker = section(self.text, "### walker2d (2 agents)")
+        row = next(l for l in walker.splitlines() if l.startswith("| Naive MA-ME |"))
+        self.assertIn("| 2 |", row)
+
+    def test_pending_units(self):
+        pending = section(self.text, "## Pending units")
+        for unit in ("ant/mixme/seed3", "walker2d/single/seed3", "walker2d/naive/seed3"):
+            self.assertIn(f"`{unit}`", pending)
+        self.assertIn("Started, unfinished: `walker2d/naive/seed3`", pending)
+        self.assertIn("Finished units: 15 of 18 the plan lists; pending: 3.", self.text)
+
+    def test_protocol_and_cost(self):
+        cost = section(self.text, "## Protocol and cost")
+        # 15 finished units of 60 + 6 core-seconds
+        self.assertIn(f"**{15 * 66 / 3600:.2f}** in total ({15 * 60 / 3600:.2f} training, "
+                      f"{15 * 6 / 3600:.2f} generalisation)", cost)
+        self.assertIn(f"| ant | {3 * 66 / 3600:.2f} (3) | {3 * 66 / 3600:.2f} (3) | "
+                      f"{2 * 66 / 3600:.2f} (2) | {8 * 66 / 3600:.2f} |", cost)
+        self.assertIn("multipliers: gravity = [0.5, 1.0, 1.5]", cost)
+        self.assertIn("mixme study run --plan studies/toy.yaml --only ant/mixme/seed3",
+                      self.text)
+        self.assertIn("Policy-size study `toy-policy`", cost)
+
+    def test_claims(self):
+        for n in range(1, 10):
+            self.assertIn(f"### Claim {n}: ", self.text)
+        self.assertIn("no comparison can reach p < 0.05", self.text)
+        # 3 seeds at most: nothing can be reproduced by a U test, except a "matches" claim
+        claim1 = section(self.text, "### Claim 1: ")
+        self.assertTrue(claim1.startswith("### Claim 1: inconclusive"))
+        self.assertIn("Provisional: 1 units this claim needs are pending (`ant/mixme/seed3`)",
+                      claim1)
+        self.assertEqual(claim1.count("| ant | "), 3)
+        claim9 = section(self.text, "### Claim 9: ")
+        self.assertTrue(claim9.startswith("### Claim 9: reproduced"), claim9)
+        self.assertIn("Mix-ME h16 >= SA-ME h64", claim9)
+
+    def test_notes_and_deviations(self):
+        claim3 = section(self.text, "### Claim 3: ")
+        self.assertIn(self.note3, claim3)
+        self.assertNotIn("Five.", claim3)
+        self.assertIn("Five.", section(self.text, "### Claim 5: "))
+        self.assertNotIn("Intro.", self.text)
+        self.assertIn("- 40 iterations instead of 1000.",
+                      section(self.text, "## Deviations the results depend on"))
+
+    def test_figures_linked(self):
+        for name in ("learning_curves", "relative_qd", "generalisation", "policy_size"):
+            self.assertIn(f"![{name}](results/figures/{name}.png)", self.text)
+
+    def test_learning_curves_figure(self):
+        axes = self.figure("learning_curves")
+        titles = [a["title"] for a in axes]
+        self.assertEqual(titles, [f"{r}: {m}" for r in ("ant (4 agents)", "walker2d (2 agents)")
+                                  for m in ("QD score", "coverage", "max fitness")])
+        for a in axes:
+            self.assertEqual(a["xlabel"], "environment steps")
+            self.assertEqual(a["bands"], 3)
+            self.assertEqual([ln["points"] for ln in a["lines"]], [st.CURVE_POINTS] * 3)
+        self.assertEqual([ln["label"] for ln in axes[0]["lines"]],
+                         ["SA-ME (n=3)", "Naive MA-ME (n=3)", "Mix-ME (n=2)"])
+
+    def test_relative_figure(self):
+        (ax,) = self.figure("relative_qd")
+        # ordered by agents: walker2d (2) before ant (4)
+        self.assertEqual(ax["xticklabels"], ["walker2d\n(2 agents)", "ant\n(4 agents)"])
+        heights = {b["label"]: b["heights"] for b in ax["bars"]}
+        self.assertAlmostEqual(heights["Naive MA-ME"][1], 30.0, places=6)
+        self.assertAlmostEqual(heights["Mix-ME"][0], 100 * (110 / 89.55 - 1), places=6)
+
+    def test_generalisation_figure(self):
+        axes = self.figure("generalisation")
+        self.assertEqual([a["title"] for a in axes],
+                         ["ant: gravity", "ant: leg", "walker2d: gravity", "walker2d: leg"])
+        self.assertEqual([ln["points"] for ln in axes[0]["lines"]], [3, 3, 3])
+        self.assertEqual(axes[1]["xlabel"], "leg strength multiplier")
+
+    def test_policy_size_figure(self):
+        (ax,) = self.figure("policy_size")
+        self.assertEqual(ax["title"], "ant: final QD score")
+        self.assertEqual(ax["errorbars"], ["SA-ME", "Mix-ME"])
+        self.assertEqual(ax["xticklabels"], ["16", "64"])
+
+    def test_deterministic(self):
+        out = os.path.join(self.tmp, "again.md")
+        r = run_report("--results", self.toy, "--results", self.policy, "--out", out,
+                       "--figures", self.figures)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out) as f:
+            again = f.read()
+        strip = lambda t: re.sub(r"--out \S+", "", t)  # noqa: E731
+        self.assertEqual(strip(again), strip(self.text))
+
+
+def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()):
+    """ant (4), hopper (3), walker2d (2) with 5 seeds where the paper's claims 1-3 and 5 hold;
+    Mix-ME's final QD on ant and its curve shape are parameters."""
+    ms.write_plan(root, "clear", ["ant", "hopper", "walker2d"], ["single", "naive", "mixme"],
+                  list(range(1, seeds + 1)), generalisation=False)
+    qd = {"ant": (100, 130, mixme_ant), "hopper": (100, 120, 140), "walker2d": (100, 130, 128)}
+    cov = {"ant": (0.2, 0.3, 0.4), "hopper": (0.2, 0.3, 0.35), "walker2d": (0.2, 0.4, 0.3)}
+    fit = {"ant": (20, 12, 14), "hopper": (20, 12, 14), "walker2d": (20, 16, 12)}
+    agents = {"ant": 4, "hopper": 3, "walker2d": 2}
+    for robot in qd:
+        for k, method in enumerate(("single", "naive", "mixme")):
+            for seed in range(1, seeds + 1):
+                if (robot, method, seed) in skip:
+                    continue
+                j = 1 + 0.004 * (seed - 3)
+                kind = mixme_kind if (robot, method) == ("ant", "mixme") else "saturating"
+                ms.write_unit(root, robot, method, seed, plan="clear",
+                              agents=1 if method == "single" else agents[robot],
+                              qd=qd[robot][k] * j, coverage=cov[robot][k] * j,
+                              max_fitness=fit[robot][k] * j, kind=kind)
+
+
+def claim_verdict(text, n):
+    return re.search(rf"^### Claim {n}: (.+)$", text, flags=re.M).group(1)
+
+
+class VerdictEndToEndTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+
+    def report(self, **kw):
+        root = os.path.join(self.tmp, "results", "clear")
+        clear_study(root, **kw)
+        out = os.path.join(self.tmp, "RESULTS.md")
+        code, err = run_in_process("--results", root, "--out", out, "--figures",
+                                   os.path.join(self.tmp, "figures"))
+        self.assertEqual(code, 0, err)
+        with open(out) as f:
+            return f.read()
+
+    def test_clear_win(self):
+        text = self.report()
+        for n in (1, 2, 3, 5):
+            self.assertEqual(claim_verdict(text, n), "reproduced", section(
+                text, f"### Claim {n}: "))
+        # 3 robots: the permutation test of rho cannot reach 0.05
+        self.assertEqual(claim_verdict(text, 4), "inconclusive")
+        self.assertIn("No comparison could be made. The plan has no generalisation",
+                      section(text, "### Claim 6: "))
+        self.assertIn("No policy-size study given", section(text, "### Claim 9: "))
+
+    def test_clear_loss(self):
+        text = self.report(mixme_ant=110.0)
+        self.assertEqual(claim_verdict(text, 1), "not reproduced")
+        claim1 = section(text, "### Claim 1: ")
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | qd_score"))
+        self.assertIn("**not reproduced**: opposite direction", row)
+
+    def test_crossing_curves(self):
+        # Mix-ME ends above naive MA-ME on ant, but only overtakes it in the last 10%
+        text = self.report(mixme_kind="late")
+        self.assertEqual(claim_verdict(text, 1), "inconclusive")
+        claim1 = section(text, "### Claim 1: ")
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | qd_score"))
+        self.assertIn("crossing", row)
+        self.assertIn("but the curves are crossing at the end", row)
+        self.assertIn("End of budget: still changing on ant qd_score (crossing", claim1)
+
+    def test_missing_units(self):
+        skip = {("hopper", "mixme", s) for s in range(1, 6)} | {("ant", "naive", 5)}
+        text = self.report(skip=skip)
+        # hopper's Mix-ME has no seed: its comparisons are pending, so claim 1 cannot hold
+        self.assertEqual(claim_verdict(text, 1), "inconclusive")
+        claim1 = section(text, "### Claim 1: ")
+        self.assertIn("pending: 0 vs 5 seeds", claim1)
+        self.assertIn("`hopper/mixme/seed1`", claim1)
+        hopper = section(text, "### hopper (3 agents)")
+        self.assertIn("| Mix-ME | 0 | missing | missing | missing | 1, 2, 3, 4, 5 |", hopper)
+
+    def test_robot_without_units_blocks_reproduced(self):
+        skip = {("hopper", m, s) for m in ("single", "naive", "mixme") for s in range(1, 6)}
+        text = self.report(skip=skip)
+        self.assertEqual(claim_verdict(text, 1), "inconclusive")
+        self.assertIn("agent count unknown, left out): hopper", text)
+
+
+class ErrorTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+        self.root = os.path.join(self.tmp, "results", "toy")
+        ms.make_toy(os.path.join(self.tmp, "results"))
+
+    def assertError(self, fragment, *args, root=None):
+        code, err = run_in_process("--results", root or self.root, "--out",
+                                   os.path.join(self.tmp, "R.md"), "--figures",
+                                   os.path.join(self.tmp, "f"), *args)
+        self.assertEqual(code, 2, err)
+        self.assertIn("mixme: error: ", err)
+        self.assertIn(fragment, err)
+        self.assertNotIn("Traceback", err)
+
+    def test_error_from_the_command_line(self):
+        with open(self.unit_file("metrics.csv"), "wb") as f:
+            f.write(b"\x00\x01garbage\xff\n\x02,\x03\n")
+        r = run_report("--results", self.root, "--out", os.path.join(self.tmp, "R.md"),
+                       "--figures", os.path.join(self.tmp, "f"))
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertTrue(r.stderr.startswith("mixme: error: "), r.stderr)
+        self.assertIn("metrics.csv", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "R.md")))
+
+    def unit_file(self, name, unit=("ant", "single", "seed1")):
+        return os.path.join(self.root, *unit, name)
+
+    def test_missing_folder(self):
+        self.assertError("results folder not found", root=os.path.join(self.tmp, "nope"))
+
+    def test_missing_plan(self):
+        os.remove(os.path.join(self.root, "plan.yaml"))
+        self.assertError("lacks plan.yaml")
+
+    def test_bad_plan(self):
+        with open(os.path.join(self.root, "plan.yaml"), "w") as f:
+            f.write("robots: [ant\n  - : :\n")
+        self.assertError("is not valid YAML")
+        with open(os.path.join(self.root, "plan.yaml"), "w") as f:
+            f.write("robots: [ant]\nseeds: one-two\n")
+        self.assertError("bad seed 'one-two'")
+
+    def test_garbage_metrics(self):
+        with open(self.unit_file("metrics.csv"), "wb") as f:
+            f.write(b"\x00\x01garbage\xff\n\x02,\x03\n")
+        self.assertError("metrics.csv")
+        with open(self.unit_file("metrics.csv"), "w") as f:
+            f.write(",".join(ms.COLUMNS) + "\n" + ",".join(["abc"] * len(ms.COLUMNS)) + "\n")
+        self.assertError("column 'iteration' is not numeric")
+        with open(self.unit_file("metrics.csv"), "w") as f:
+            f.write("")
+        self.assertError("metrics.csv is empty")
+
+    def test_missing_metrics(self):
+        os.remove(self.unit_file("metrics.csv"))
+        self.assertError("finished unit lacks metrics.csv")
+
+    def test_bad_summary(self):
+        with open(self.unit_file("summary.json"), "w") as f:
+            f.write("{not json")
+        self.assertError("summary.json is not valid JSON")
+        with open(self.unit_file("summary.json"), "w") as f:
+            json.dump({"robot": "ant", "method": "single", "seed": 1}, f)
+        self.assertError("lacks qd_score, coverage, max_fitness")
+
+    def test_summary_in_wrong_folder(self):
+        with open(self.unit_file("summary.json")) as f:
+            summary = json.load(f)
+        summary["seed"] = 7
+        with open(self.unit_file("summary.json"), "w") as f:
+            json.dump(summary, f)
+        self.assertError("describes unit ant/single/seed7, but the folder is ant/single/seed1")
+
+    def test_garbage_generalisation(self):
+        with open(self.unit_file("generalise_leg.csv"), "w") as f:
+            f.write("multiplier,value\n1,2\n")
+        self.assertError("generalise_leg.csv lacks columns perturbation, max_median_fitness")
+
+    def test_bad_arguments(self):
+        self.assertError("--alpha must be in (0, 1)", "--alpha", "3")
+        r = subprocess.run([sys.executable, SCRIPT, "report", "--out", "x"],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("mixme: error: ", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
