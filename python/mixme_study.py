@@ -202,6 +202,22 @@ def spearman_rho(x, y) -> float:
     return float(np.corrcoef(rx, ry)[0, 1])
 
 
+def bootstrap_spearman(x, groups: list) -> np.ndarray:
+    """Bootstrap distribution of Spearman's rho between x and y_k = mean(a_k) / mean(b_k) - 1,
+    each group (a_k, b_k) resampled independently (resamples with tied y are ranked in order;
+    x ranks are averaged over ties)."""
+    rng = _rng()
+    y = np.column_stack([bootstrap_means(a, rng=rng) / bootstrap_means(b, rng=rng) - 1
+                         for a, b in groups])
+    x = np.asarray(x, dtype=float)
+    rx = np.array([np.mean(np.flatnonzero(np.sort(x) == v)) for v in x]) + 1
+    ry = np.argsort(np.argsort(y, axis=1), axis=1) + 1.0
+    rx, ry = rx - rx.mean(), ry - ry.mean(axis=1, keepdims=True)
+    denom = np.sqrt((rx ** 2).sum() * (ry ** 2).sum(axis=1))
+    rho = (ry * rx).sum(axis=1) / np.where(denom > 0, denom, np.nan)
+    return rho[np.isfinite(rho)]
+
+
 def spearman_permutation_p(x, y) -> float:
     """Two-sided exact permutation p-value of Spearman's rho (every permutation of y)."""
     rho = spearman_rho(x, y)
@@ -350,7 +366,9 @@ class Study:
 
     @property
     def is_policy_size(self) -> bool:
-        return len({u.hidden for u in self.units if u.hidden is not None}) >= 2
+        # the policy-size plan's variants are hidden sizes
+        return bool(plan_variants(self.plan)) or \
+            len({u.hidden for u in self.units if u.hidden is not None}) >= 2
 
 
 def group_sort_key(group: str):
@@ -850,8 +868,8 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
                  "with the number of agents.", "relative_qd (bars ordered by agents)")
     c.rule = ("Per multi-agent method: Spearman's rho between the number of agents and the "
               "relative final QD score (mean / SA-ME mean - 1) across robots, with a two-sided "
-              "exact permutation p-value and a 95% bootstrap CI of rho (seeds resampled within "
-              "each robot and method). Reproduced: rho > 0, CI above 0, p < alpha and every "
+              "exact permutation p-value and a 95% bootstrap CI of rho (10,000 resamples of the "
+              "seeds within each robot and method). Reproduced: rho > 0, CI above 0, p < alpha and every "
               "robot's MA-vs-SA QD ordering stable at the end of the budget; not reproduced: "
               "rho < 0 with CI below 0 and p < alpha; inconclusive otherwise.")
     c.unscoped = [r for r in study.robots() if study.agents(r) is None]
@@ -879,13 +897,7 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
         rel = [np.mean(m) / np.mean(s) - 1 for _, _, m, s in points]
         rho = spearman_rho(agents, rel)
         p = spearman_permutation_p(agents, rel)
-        rng = _rng()
-        samples = []
-        for _ in range(2000):
-            rs = [rng.choice(m, len(m)).mean() / rng.choice(s, len(s)).mean() - 1
-                  for _, _, m, s in points]
-            samples.append(spearman_rho(agents, rs))
-        samples = np.array([s for s in samples if math.isfinite(s)])
+        samples = bootstrap_spearman(agents, [(m, s) for _, _, m, s in points])
         lo, hi = _percentiles(samples) if len(samples) else (math.nan, math.nan)
         changing = [r for r, t in trends if t.status in ("crossing", "converging")]
         if rho > 0 and lo > 0 and p < alpha:
@@ -900,8 +912,9 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
         rows.append(f"| {group_label(method)} | {desc} | {rho:+.2f} | [{lo:+.2f}, {hi:+.2f}] "
                     f"| {p:.3g} | {trend_text} | {v} |")
     c.verdict = combine(verdicts)
+    floors = ", ".join(f"k = {k}: {2 / math.factorial(k):.3g}" for k in (3, 4, 5))
     c.extra = rows + ["", f"With k robots the smallest two-sided permutation p-value is "
-                          f"2/k!: {', '.join(f'k={k}: {2 / math.factorial(k):.3g}' for k in (3, 4, 5))}."]
+                          f"2 / k!: {floors}."]
     return c
 
 
@@ -1011,6 +1024,8 @@ def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> 
     robots = [r for r in study.robots() if study.select(r)]
     if not robots:
         return []
+    if x == "env_steps" and any(u.metrics["env_steps"].iloc[-1] <= 0 for u in study.units):
+        x = "evaluations"  # benchmark tasks simulate no environment steps
     groups = study.groups()
     fig, axes = plt.subplots(len(robots), len(METRICS), squeeze=False,
                              figsize=(4.2 * len(METRICS), 3.1 * len(robots)))
@@ -1223,32 +1238,33 @@ def plan_summary_lines(study: Study) -> list:
     return lines
 
 
+def unit_core_seconds(units: list) -> float:
+    return sum(u.core_seconds("train") + u.core_seconds("generalise") for u in units)
+
+
 def cost_lines(study: Study) -> list:
     units = study.units
     if not units:
         return ["No unit has finished yet."]
     total_train = sum(u.core_seconds("train") for u in units)
     total_gen = sum(u.core_seconds("generalise") for u in units)
+    wall = sum((u.summary.get("wall_seconds") or {}).get(k) or 0.0 for u in units
+               for k in ("train", "generalise"))
     groups = [g for g in study.groups() if study.select(group=g)]
     lines = [f"Core-hours of the {len(units)} finished units (summary.json core_seconds): "
              f"**{hours(total_train + total_gen)}** in total ({hours(total_train)} training, "
-             f"{hours(total_gen)} generalisation). Wall-clock hours: "
-             f"{hours(sum((u.summary.get('wall_seconds') or {}).get(k) or 0 for u in units for k in ('train', 'generalise')))}.",
+             f"{hours(total_gen)} generalisation). Wall-clock hours: {hours(wall)}.",
              "", "| robot | " + " | ".join(group_label(g) for g in groups) + " | total |",
              "|---|" + "---|" * (len(groups) + 1)]
     for robot in study.robots():
         cells = []
         for g in groups:
             us = study.select(robot, g)
-            cells.append(f"{hours(sum(u.core_seconds('train') + u.core_seconds('generalise') for u in us))}"
-                         f" ({len(us)})" if us else "-")
-        rs = study.select(robot)
+            cells.append(f"{hours(unit_core_seconds(us))} ({len(us)})" if us else "-")
         lines.append(f"| {robot} | " + " | ".join(cells) +
-                     f" | {hours(sum(u.core_seconds('train') + u.core_seconds('generalise') for u in rs))} |")
-    per_unit = []
-    for g in groups:
-        us = study.select(group=g)
-        per_unit.append(f"{hours(np.mean([u.core_seconds('train') + u.core_seconds('generalise') for u in us]))}")
+                     f" | {hours(unit_core_seconds(study.select(robot)))} |")
+    per_unit = [hours(unit_core_seconds(study.select(group=g)) / len(study.select(group=g)))
+                for g in groups]
     lines.append("| mean per unit | " + " | ".join(per_unit) + " | |")
     lines += ["", "Cells: core-hours of the finished units (their number). "]
     pending = study.pending
@@ -1258,8 +1274,7 @@ def cost_lines(study: Study) -> list:
             robot, group, _ = pid.split("/")
             same = study.select(robot, group) or study.select(group=group)
             if same:
-                est += np.mean([u.core_seconds("train") + u.core_seconds("generalise")
-                                for u in same])
+                est += unit_core_seconds(same) / len(same)
         lines[-1] += (f"Estimated cost of the {len(pending)} pending units (mean of finished "
                       f"units of the same robot and method, else the same method): "
                       f"{hours(est)} core-hours.")
@@ -1379,7 +1394,7 @@ def verdict_rule_lines(alpha: float) -> list:
     ]
 
 
-def min_p_note(study: Study) -> str:
+def min_p_note(study: Study, alpha: float) -> str:
     ns = sorted({len(study.select(r, g)) for r in study.robots() for g in study.groups()
                  if study.select(r, g)})
     if not ns:
@@ -1387,8 +1402,8 @@ def min_p_note(study: Study) -> str:
     n = max(ns)
     return (f"With n seeds per method the exact U test cannot go below 2 / C(2n, n): "
             f"n = {n} gives p >= {min_exact_p(n, n):.3g}"
-            + (f" (so no comparison can reach p < {ALPHA:g} with this many seeds)"
-               if min_exact_p(n, n) >= ALPHA else "") + ".")
+            + (f" (so no comparison can reach p < {alpha:g} with this many seeds)"
+               if min_exact_p(n, n) >= alpha else "") + ".")
 
 
 def render_report(study: Study, policy: Optional[Study], figures: dict, out_path: str,
@@ -1467,7 +1482,7 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         else:
             L += [f"**{name}** — not drawn (no data yet).", ""]
     L += ["## The paper's claims", "", "### Verdict rule", "", *verdict_rule_lines(alpha)]
-    note = min_p_note(study)
+    note = min_p_note(study, alpha)
     if note:
         L += ["", note]
     L += ["", "| claim | verdict | pending units it needs | figure |", "|---|---|---|---|"]

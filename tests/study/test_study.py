@@ -128,6 +128,13 @@ class StatisticsTest(unittest.TestCase):
         self.assertAlmostEqual(st.spearman_rho([1, 2, 3], [3, 2, 1]), -1.0)
         self.assertAlmostEqual(st.spearman_permutation_p([2, 3, 4, 6], [1, 2, 3, 4]), 2 / 24)
         self.assertAlmostEqual(st.spearman_permutation_p(range(5), range(5)), 2 / 120)
+        # constant groups: every resample gives y = 0.1, 0.2, 0.3 in the order of x
+        rho = st.bootstrap_spearman([2, 3, 4], [([1.1, 1.1], [1.0]), ([1.2], [1.0, 1.0]),
+                                                ([1.3, 1.3], [1.0, 1.0])])
+        self.assertEqual(len(rho), st.BOOTSTRAP_RESAMPLES)
+        self.assertTrue(np.allclose(rho, 1.0))
+        rho = st.bootstrap_spearman([4, 3, 2], [([1.1], [1.0]), ([1.2], [1.0]), ([1.3], [1.0])])
+        self.assertTrue(np.allclose(rho, -1.0))
 
 
 class TrendTest(unittest.TestCase):
@@ -442,6 +449,70 @@ class VerdictEndToEndTest(unittest.TestCase):
         text = self.report(skip=skip)
         self.assertEqual(claim_verdict(text, 1), "inconclusive")
         self.assertIn("agent count unknown, left out): hopper", text)
+
+
+class ClaimRulesEndToEndTest(unittest.TestCase):
+    """Claims 4, 6, 7 and 8 on studies built to make them hold."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+
+    def report(self, root):
+        out = os.path.join(self.tmp, "RESULTS.md")
+        code, err = run_in_process("--results", root, "--out", out, "--figures",
+                                   os.path.join(self.tmp, "figures"))
+        self.assertEqual(code, 0, err)
+        with open(out) as f:
+            return f.read()
+
+    def test_advantage_grows_with_agents(self):
+        root = os.path.join(self.tmp, "results", "agents")
+        robots = {f"r{n}": n for n in (2, 3, 4, 5, 6)}
+        ms.write_plan(root, "agents", list(robots), ["single", "naive", "mixme"],
+                      [1, 2, 3, 4, 5], generalisation=False)
+        for robot, n in robots.items():
+            for method, gain in (("single", 0.0), ("naive", 0.05), ("mixme", 0.1)):
+                for seed in range(1, 6):
+                    ms.write_unit(root, robot, method, seed, plan="agents",
+                                  agents=1 if method == "single" else n,
+                                  qd=100 * (1 + gain * n) * (1 + 0.002 * seed))
+        text = self.report(root)
+        self.assertEqual(claim_verdict(text, 4), "reproduced", section(text, "### Claim 4: "))
+        claim4 = section(text, "### Claim 4: ")
+        self.assertIn("| +1.00 | [+1.00, +1.00] | 0.0167 | stable on every robot | reproduced |",
+                      claim4)
+        self.assertIn("r2 (2: +10.0%)", claim4)
+
+    def test_generalisation_claims(self):
+        root = os.path.join(self.tmp, "results", "gen")
+        ms.write_plan(root, "gen", ["ant", "hopper"], ["single", "naive", "mixme"],
+                      [1, 2, 3, 4, 5])
+        agents = {"ant": 4, "hopper": 3}
+        # multipliers: gravity 0.5, 1, 1.5; leg 0, 0.5, 1
+        for robot in agents:
+            for method in ("single", "naive", "mixme"):
+                for seed in range(1, 6):
+                    j = 1 + 0.01 * seed
+                    f1 = {"single": 20, "naive": 12, "mixme": 14}[method] * j
+                    leg_keep = 0.2 if method == "single" else 0.7
+                    # gravity: SA-ME drops more on ant, less on hopper
+                    sa_drops_more = (robot == "ant") == (method == "single")
+                    g_keep = 0.5 if sa_drops_more else 0.9
+                    gen = {"gravity": [g_keep * f1, f1, g_keep * f1],
+                           "leg": [leg_keep * f1, leg_keep * f1, f1]}
+                    ms.write_unit(root, robot, method, seed, plan="gen",
+                                  agents=1 if method == "single" else agents[robot],
+                                  max_fitness=f1, generalisation=gen)
+        text = self.report(root)
+        for n in (6, 7, 8):
+            self.assertEqual(claim_verdict(text, n), "reproduced",
+                             section(text, f"### Claim {n}: "))
+        claim8 = section(text, "### Claim 8: ")
+        self.assertIn("ant: SA-ME drops more; hopper: SA-ME drops less", claim8)
+        # drops: SA-ME (1 - (0.2 + 0.2) / 2) = 0.8, MA 0.3
+        row = next(l for l in section(text, "### Claim 7: ").splitlines()
+                   if l.startswith("| ant | leg") and "Naive" in l)
+        self.assertIn("| 0.8 (5) | 0.3 (5) | 0.5 [0.5, 0.5] |", row)
 
 
 class ErrorTest(unittest.TestCase):
