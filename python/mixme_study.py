@@ -39,7 +39,7 @@ import mixme_plot as mp  # noqa: E402
 PLAN_FILE = "studies/{plan}.yaml"
 RUN_STUDY = "mixme study run --plan {plan_file}"
 RUN_UNIT = "mixme study run --plan {plan_file} --only {unit}"
-REPORT = "mixme study report {results} --out {out} --figures {figures}"
+REPORT = "mixme study report {plans} --out {out} --figures {figures}"  # {plans}: --plan FILE...
 
 # ---------------------------------------------------------------------------------------------
 # Statistics settings
@@ -573,7 +573,7 @@ def read_study(folder: str) -> Study:
             continue
         unit, absent = read_unit(root, perturbations)
         rel = os.path.relpath(root, folder).replace(os.sep, "/")
-        if rel != unit.unit_id:
+        if rel != unit.unit_id or unit.summary.get("unit", rel) != rel:
             raise StudyError(f"{root}/summary.json describes unit {unit.unit_id}, but the "
                              f"folder is {rel}")
         units.append(unit)
@@ -1217,21 +1217,42 @@ def plan_summary_lines(study: Study) -> list:
              f"{', '.join(plan_methods(plan)) or '(not listed)'}"
              + (f"; variants: {', '.join(plan_variants(plan))}" if plan_variants(plan) else "")
              + f"; seeds: {', '.join(map(str, plan_seeds(plan))) or '(not listed)'}."]
+    if plan.get("description"):
+        lines.insert(0, f"- {plan['description']}.")
+
+    def settings(mapping: dict) -> str:
+        return ", ".join(f"{k} = {v}" for k, v in mapping.items())
+
     budget = plan.get("budget")
     if isinstance(budget, dict) and budget:
-        lines.append("- Budget: " + ", ".join(f"{k} = {v}" for k, v in budget.items()) + ".")
+        if all(isinstance(v, dict) for v in budget.values()):  # per robot
+            lines.append("- Budget per robot: " + "; ".join(
+                f"{robot}: {settings(v)}" for robot, v in budget.items()) + ".")
+        else:
+            lines.append(f"- Budget: {settings(budget)}.")
     gen = plan.get("generalisation") or plan.get("generalization")
     if isinstance(gen, dict) and gen:
         parts = []
         for k, v in gen.items():
             if isinstance(v, dict):
                 parts.append(f"{k}: " + "; ".join(f"{kk} = {vv}" for kk, vv in v.items()))
+            elif isinstance(v, list):
+                parts.append(f"{k} = {', '.join(map(str, v))}")
             else:
                 parts.append(f"{k} = {v}")
-        lines.append("- Generalisation: " + ", ".join(parts) + ".")
-    configs = sorted({(u.summary.get("iterations"), u.summary.get("cells"),
-                       u.summary.get("hidden") if not isinstance(u.summary.get("hidden"), list)
-                       else tuple(u.summary.get("hidden"))) for u in study.units})
+        if "multipliers" not in gen:
+            parts.append("multipliers = the defaults of `mixme generalise`")
+        lines.append("- Generalisation: " + "; ".join(parts) + ".")
+    recorded = sorted({(u.robot, u.summary.get("batch_size"), u.summary.get("episode_length"))
+                       for u in study.units if u.summary.get("batch_size")})
+    if recorded:
+        lines.append("- Recorded batch size x episode length (summary.json): " + "; ".join(
+            f"{r} {b} x {e}" for r, b, e in recorded) + ".")
+    def hidden_text(v) -> str:
+        return "x".join(map(str, v)) if isinstance(v, (list, tuple)) else str(v)
+
+    configs = sorted({(str(u.summary.get("iterations")), str(u.summary.get("cells")),
+                       hidden_text(u.summary.get("hidden"))) for u in study.units})
     if configs:
         lines.append("- Recorded per unit (summary.json): " + "; ".join(
             f"iterations {i}, cells {c}, hidden {h}" for i, c, h in configs) + ".")
@@ -1360,7 +1381,13 @@ def claim_pending(claim: Claim, study: Study, policy: Optional[Study]) -> list:
     if claim.number == 4:
         return [p for p in study.pending if p.split("/")[1] in ("single", "naive", "mixme")]
     pairs = {(c.robot, g) for c in claim.comparisons for g in (c.a, c.b)}
-    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs]
+    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs
+            or p.split("/")[0] in claim.unscoped]
+
+
+def unit_list(ids: list, limit: int = 12) -> str:
+    shown = ", ".join(f"`{p}`" for p in ids[:limit])
+    return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
 
 
 def verdict_rule_lines(alpha: float) -> list:
@@ -1421,6 +1448,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         return f"![{name}]({rel})"
 
     plan_file = PLAN_FILE.format(plan=study.name)
+    example_unit = next(iter(study.pending + study.expected + [u.unit_id for u in study.units]),
+                        "ant/mixme/seed3")
     latest = max((str(u.summary.get("finished_utc") or "") for u in study.units), default="")
     commits = sorted({str(u.summary["commit"]) for u in study.units if u.summary.get("commit")})
     done, expected = len(study.units), len(study.expected)
@@ -1433,7 +1462,7 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
          "## How to rerun", "",
          "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
                 f"(finished units are kept)",
-         f"{RUN_UNIT.format(plan_file=plan_file, unit='ant/mixme/seed3')}   # one unit: "
+         f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
          f"<robot>/<method>[-<variant>]/seed<k>",
          f"{command}   # this report", "```", "",
          "## Protocol and cost", ""]
@@ -1495,7 +1524,7 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         L += [f"### Claim {c.number}: {c.verdict}", "", f"{c.text} Figure: {c.figure}.", ""]
         if waiting[c.number]:
             L += [f"Provisional: {len(waiting[c.number])} units this claim needs are pending "
-                  f"({', '.join(f'`{p}`' for p in waiting[c.number])}).", ""]
+                  f"({unit_list(waiting[c.number])}).", ""]
         if c.rule:
             L += [f"Rule: {c.rule}", ""]
         if c.comparisons:
@@ -1564,8 +1593,8 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
     if sdir and os.path.isfile(os.path.join(sdir, f"{main_study.name}-deviations.md")):
         with open(os.path.join(sdir, f"{main_study.name}-deviations.md")) as f:
             deviations = f.read()
-    command = REPORT.format(results=" ".join(f"--results {r}" for r in results), out=out,
-                            figures=figures_dir)
+    plans = " ".join(f"--plan {PLAN_FILE.format(plan=x.name)}" for x in studies)
+    command = REPORT.format(plans=plans, out=out, figures=figures_dir)
     text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as f:
@@ -1587,7 +1616,8 @@ def main(argv: Optional[list] = None) -> int:
     rep.add_argument("--results", action="append", required=True,
                      help="a study folder results/<plan> (repeat: e.g. the policy-size plan)")
     rep.add_argument("--out", required=True, help="the Markdown report to write")
-    rep.add_argument("--figures", required=True, help="folder for the figures (PNG + SVG)")
+    rep.add_argument("--figures", help="folder for the figures (PNG + SVG; default: "
+                                        "figures/ beside --out)")
     rep.add_argument("--x", default="env_steps", choices=("env_steps", "evaluations"),
                      help="x axis of the learning curves")
     rep.add_argument("--studies", help="folder with <plan>-notes.md and <plan>-deviations.md "
@@ -1596,9 +1626,9 @@ def main(argv: Optional[list] = None) -> int:
     args = parser.parse_args(argv)
     if not 0 < args.alpha < 1:
         parser.error(f"--alpha must be in (0, 1), not {args.alpha}")
+    figures = args.figures or os.path.join(os.path.dirname(args.out), "figures")
     try:
-        written = report(args.results, args.out, args.figures, args.x, args.studies,
-                         args.alpha)
+        written = report(args.results, args.out, figures, args.x, args.studies, args.alpha)
     except StudyError as e:
         print(f"mixme: error: {e}", file=sys.stderr)
         return 2

@@ -80,7 +80,8 @@ def write_unit(root, robot, method, seed, *, variant=None, agents=1, qd=100.0, c
                "core_seconds": {"train": core[0], "generalise": core[1]},
                "wall_seconds": {"train": core[0] / 2, "generalise": core[1] / 2},
                "commit": "0123456789abcdef0123", "finished_utc": f"2026-12-16T1{seed}:00:00Z",
-               "hidden": [hidden]}
+               "hidden": [hidden, hidden], "unit": f"{robot}/{group}/seed{seed}",
+               "batch_size": BATCH, "episode_length": EPISODE}
     summary.update(summary_extra or {})
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
@@ -89,13 +90,17 @@ def write_unit(root, robot, method, seed, *, variant=None, agents=1, qd=100.0, c
 
 def write_plan(root, name, robots, methods, seeds, variants=None, generalisation=True):
     os.makedirs(root, exist_ok=True)
-    plan = {"name": name, "robots": robots, "methods": methods, "seeds": seeds,
-            "budget": {"iterations": ITERATIONS, "batch_size": BATCH,
-                       "episode_length": EPISODE}}
+    # the shape of studies/*.yaml: a budget per robot, variants as name -> settings
+    plan = {"name": name, "description": f"synthetic study {name}", "robots": robots,
+            "methods": methods, "seeds": seeds, "base": "../configs/paper/{robot}-{method}.yaml",
+            "budget": {r: {"iterations": ITERATIONS, "batch_size": BATCH,
+                           "episode_length": EPISODE} for r in robots}}
     if variants:
-        plan["variants"] = variants
+        plan["variants"] = {v: {"base": f"../configs/paper/policy-size/{{robot}}-{{method}}-{v}"
+                                        ".yaml"} for v in variants}
     if generalisation:
-        plan["generalisation"] = {"episodes": 5, "elites": "all", "multipliers": MULTIPLIERS}
+        plan["generalisation"] = {"perturbations": list(MULTIPLIERS), "episodes": 5,
+                                  "elites": 8, "multipliers": MULTIPLIERS}
     with open(os.path.join(root, "plan.yaml"), "w") as f:
         yaml.safe_dump(plan, f, sort_keys=False)
 

@@ -293,6 +293,12 @@ class ToyStudyTest(unittest.TestCase):
         self.assertIn("mixme study run --plan studies/toy.yaml --only ant/mixme/seed3",
                       self.text)
         self.assertIn("Policy-size study `toy-policy`", cost)
+        self.assertIn("- Budget per robot: ant: iterations = 40, batch_size = 32, "
+                      "episode_length = 100; walker2d: ", cost)
+        self.assertIn("iterations 40, cells 128, hidden 16x16; iterations 40, cells 128, "
+                      "hidden 64x64", cost)
+        self.assertIn("mixme study report --plan studies/toy.yaml --plan "
+                      "studies/toy-policy.yaml --out", self.text)
 
     def test_claims(self):
         for n in range(1, 10):
@@ -415,6 +421,30 @@ class VerdictEndToEndTest(unittest.TestCase):
         self.assertIn("No comparison could be made. The plan has no generalisation",
                       section(text, "### Claim 6: "))
         self.assertIn("No policy-size study given", section(text, "### Claim 9: "))
+
+    def test_x_axis_evaluations(self):
+        root = os.path.join(self.tmp, "results", "clear")
+        clear_study(root, seeds=2)
+        code, err = run_in_process("--results", root, "--out", os.path.join(self.tmp, "R.md"),
+                                   "--figures", os.path.join(self.tmp, "figures"), "--x",
+                                   "evaluations")
+        self.assertEqual(code, 0, err)
+        with open(os.path.join(self.tmp, "figures", "learning_curves.json")) as f:
+            axes = json.load(f)["axes"]
+        self.assertEqual(len(axes), 9)
+        self.assertEqual({a["xlabel"] for a in axes}, {"evaluations"})
+
+    def test_x_axis_evaluations(self):
+        root = os.path.join(self.tmp, "results", "clear")
+        clear_study(root, seeds=2)
+        code, err = run_in_process("--results", root, "--out", os.path.join(self.tmp, "R.md"),
+                                   "--figures", os.path.join(self.tmp, "figures"), "--x",
+                                   "evaluations")
+        self.assertEqual(code, 0, err)
+        with open(os.path.join(self.tmp, "figures", "learning_curves.json")) as f:
+            axes = json.load(f)["axes"]
+        self.assertEqual(len(axes), 9)
+        self.assertEqual({a["xlabel"] for a in axes}, {"evaluations"})
 
     def test_clear_loss(self):
         text = self.report(mixme_ant=110.0)
