@@ -125,8 +125,11 @@ def bootstrap_difference(a, b, resamples: int = BOOTSTRAP_RESAMPLES) -> Differen
         rel = diff / abs(b.mean()) if b.mean() != 0 else math.nan
     rel_ci = _percentiles(rel_samples) if np.all(np.isfinite(rel_samples)) else \
         (math.nan, math.nan)
-    return Difference(float(a.mean()), float(b.mean()), float(diff), _percentiles(ma - mb),
-                      float(rel), rel_ci)
+    scale = max(abs(a.mean()), abs(b.mean()))
+    diff_ci = tuple(_clean(v, scale) for v in _percentiles(ma - mb))
+    rel_ci = tuple(_clean(v, 1.0) for v in rel_ci)
+    return Difference(float(a.mean()), float(b.mean()), _clean(diff, scale), diff_ci,
+                      _clean(rel, 1.0) if math.isfinite(rel) else rel, rel_ci)
 
 
 def _exact_u_counts(n1: int, n2: int) -> np.ndarray:
@@ -241,10 +244,15 @@ class Trend:
     detail: str
 
 
+def _clean(v: float, scale: float) -> float:
+    """v with floating-point noise (below 1e-9 of scale) set to 0."""
+    return 0.0 if abs(v) <= 1e-9 * abs(scale) else float(v)
+
+
 def _slope_per_tenth(t: np.ndarray, y: np.ndarray) -> float:
     if len(t) < 2 or np.ptp(t) == 0:
         return 0.0
-    return float(np.polyfit(t, y, 1)[0] * 0.1)
+    return _clean(np.polyfit(t, y, 1)[0] * 0.1, np.max(np.abs(y)))
 
 
 def curve_trend(t: np.ndarray, a: np.ndarray, b: np.ndarray) -> Trend:
@@ -604,6 +612,10 @@ def seed_curves(units: list, x: str, metric: str) -> tuple[np.ndarray, np.ndarra
         else:
             xs.append(m[x].to_numpy(dtype=float))
         ys.append(m[metric].to_numpy(dtype=float))
+        keep = np.isfinite(xs[-1]) & np.isfinite(ys[-1])
+        if not keep.any():
+            raise StudyError(f"{u.path}/metrics.csv: no finite values of {x} and {metric}")
+        xs[-1], ys[-1] = xs[-1][keep], ys[-1][keep]
     lo, hi = max(a[0] for a in xs), min(a[-1] for a in xs)
     if hi <= lo:
         lo, hi = min(a[0] for a in xs), max(a[-1] for a in xs)
@@ -651,6 +663,8 @@ class Comparison:
     values_a: np.ndarray
     values_b: np.ndarray
     trend: Trend
+    relative: bool = True         # False: values are fractions already (drops); "equal"
+                                  # then means |A - B| CI within the margin itself
     diff: Optional[Difference] = None
     test: Optional[UTest] = None
     verdict: str = INCONCLUSIVE
@@ -668,8 +682,9 @@ def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
     d, p = c.diff, c.test.p
     significant = p < alpha
     above, below = d.diff_ci[0] > 0, d.diff_ci[1] < 0
-    equal = (math.isfinite(d.rel_ci[0]) and -EQUIVALENCE_MARGIN <= d.rel_ci[0]
-             and d.rel_ci[1] <= EQUIVALENCE_MARGIN)
+    bounds = d.rel_ci if c.relative else d.diff_ci
+    equal = (math.isfinite(bounds[0]) and -EQUIVALENCE_MARGIN <= bounds[0]
+             and bounds[1] <= EQUIVALENCE_MARGIN)
     changing = c.trend.status in ("crossing", "converging")
     if c.relation == "greater":
         if d.diff > 0 and above and significant:
@@ -677,8 +692,8 @@ def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
         elif d.diff < 0 and below and significant:
             outcome, why = NOT_REPRODUCED, "opposite direction, CI excludes 0, p < alpha"
         elif equal:
-            outcome, why = NOT_REPRODUCED, (f"equal: relative CI within "
-                                            f"+-{EQUIVALENCE_MARGIN:.0%}")
+            outcome, why = NOT_REPRODUCED, (f"equal: {'relative ' if c.relative else ''}CI "
+                                            f"within +-{EQUIVALENCE_MARGIN:.0%}")
         else:
             outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
     elif c.relation == "direction":  # which of a, b is higher, if either (claim 8)
@@ -687,15 +702,16 @@ def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
         elif below and significant:
             outcome, why = B_HIGHER, "CI excludes 0, p < alpha"
         elif equal:
-            outcome, why = EQUAL, f"relative CI within +-{EQUIVALENCE_MARGIN:.0%}"
+            outcome, why = EQUAL, (f"{'relative ' if c.relative else ''}CI within "
+                                   f"+-{EQUIVALENCE_MARGIN:.0%}")
         else:
             outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
     else:  # at least: a matches (relative CI within the margin) or beats b
         if d.diff > 0 and above and significant:
             outcome, why = REPRODUCED, "beats: CI excludes 0, p < alpha"
-        elif math.isfinite(d.rel_ci[0]) and d.rel_ci[0] >= -EQUIVALENCE_MARGIN:
-            outcome, why = REPRODUCED, (f"matches: relative CI lower bound "
-                                        f"{d.rel_ci[0]:+.1%} >= -{EQUIVALENCE_MARGIN:.0%}")
+        elif math.isfinite(bounds[0]) and bounds[0] >= -EQUIVALENCE_MARGIN:
+            outcome, why = REPRODUCED, (f"matches: {'relative ' if c.relative else ''}CI lower "
+                                        f"bound {bounds[0]:+.1%} >= -{EQUIVALENCE_MARGIN:.0%}")
         elif d.diff < 0 and below and significant:
             outcome, why = NOT_REPRODUCED, "worse: CI excludes 0, p < alpha"
         else:
@@ -784,7 +800,7 @@ def generalisation_comparison(study: Study, robot: str, perturbation: str, how: 
     c = Comparison(robot, quantity, a, b, relation,
                    generalisation_values(ua, perturbation, how),
                    generalisation_values(ub, perturbation, how),
-                   pair_trend(ua, ub, "max_fitness"))
+                   pair_trend(ua, ub, "max_fitness"), relative=how != "drop")
     return decide(c, alpha)
 
 
@@ -1196,7 +1212,9 @@ def figure_policy_size(policy: Study, out_dir: str) -> list:
 def fmt(v: float, digits: int = 4) -> str:
     if v is None or not math.isfinite(v):
         return "-"
-    return f"{v:.{digits}g}" if abs(v) < 1e6 else f"{v:.3e}"
+    if abs(v) >= 1e9:
+        return f"{v:.3e}"
+    return f"{v:.0f}" if abs(v) >= 10 ** digits else f"{v:.{digits}g}"
 
 
 def fmt_ci(ci: tuple, digits: int = 4) -> str:
@@ -1208,7 +1226,8 @@ def fmt_pct(v: float) -> str:
 
 
 def hours(seconds: float) -> str:
-    return f"{seconds / 3600:.2f}"
+    h = seconds / 3600
+    return f"{h:.2f}" if h >= 0.1 else f"{h:.2g}"
 
 
 def plan_summary_lines(study: Study) -> list:
@@ -1336,7 +1355,8 @@ def comparison_rows(comps: list) -> list:
         if c.diff is not None:
             d = c.diff
             diff = f"{fmt(d.diff)} {fmt_ci(d.diff_ci)}"
-            relative = f"{fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, {fmt_pct(d.rel_ci[1])}]"
+            relative = f"{fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, {fmt_pct(d.rel_ci[1])}]" \
+                if c.relative else "n/a (a fraction already)"
             u = f"{c.test.u:g}"
             p = f"{c.test.p:.3g}" + (" (normal)" if c.test.method == "normal" else "")
         else:
@@ -1412,7 +1432,8 @@ def verdict_rule_lines(alpha: float) -> list:
         f"difference >= -{EQUIVALENCE_MARGIN:.0%}.",
         f"- **not reproduced**: the opposite direction with CI excluding 0 and "
         f"p < {alpha:g}, or, where the claim is a difference, equal: the relative CI inside "
-        f"+-{EQUIVALENCE_MARGIN:.0%}.",
+        f"+-{EQUIVALENCE_MARGIN:.0%} (for relative drops, which are fractions of f(1) "
+        f"already, the CI of A - B itself inside +-{EQUIVALENCE_MARGIN:g}).",
         "- **inconclusive**: otherwise; also any outcome whose curves are crossing or "
         f"converging at the end of the budget, and any comparison with fewer than "
         f"{MIN_SEEDS} seeds on a side (pending units).",

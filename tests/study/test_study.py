@@ -285,10 +285,10 @@ class ToyStudyTest(unittest.TestCase):
     def test_protocol_and_cost(self):
         cost = section(self.text, "## Protocol and cost")
         # 15 finished units of 60 + 6 core-seconds
-        self.assertIn(f"**{15 * 66 / 3600:.2f}** in total ({15 * 60 / 3600:.2f} training, "
-                      f"{15 * 6 / 3600:.2f} generalisation)", cost)
-        self.assertIn(f"| ant | {3 * 66 / 3600:.2f} (3) | {3 * 66 / 3600:.2f} (3) | "
-                      f"{2 * 66 / 3600:.2f} (2) | {8 * 66 / 3600:.2f} |", cost)
+        self.assertEqual((st.hours(15 * 66), st.hours(15 * 6), st.hours(3 * 66)),
+                         ("0.28", "0.025", "0.055"))
+        self.assertIn("**0.28** in total (0.25 training, 0.025 generalisation)", cost)
+        self.assertIn("| ant | 0.055 (3) | 0.055 (3) | 0.037 (2) | 0.15 |", cost)
         self.assertIn("multipliers: gravity = [0.5, 1.0, 1.5]", cost)
         self.assertIn("mixme study run --plan studies/toy.yaml --only ant/mixme/seed3",
                       self.text)
@@ -421,18 +421,6 @@ class VerdictEndToEndTest(unittest.TestCase):
         self.assertIn("No comparison could be made. The plan has no generalisation",
                       section(text, "### Claim 6: "))
         self.assertIn("No policy-size study given", section(text, "### Claim 9: "))
-
-    def test_x_axis_evaluations(self):
-        root = os.path.join(self.tmp, "results", "clear")
-        clear_study(root, seeds=2)
-        code, err = run_in_process("--results", root, "--out", os.path.join(self.tmp, "R.md"),
-                                   "--figures", os.path.join(self.tmp, "figures"), "--x",
-                                   "evaluations")
-        self.assertEqual(code, 0, err)
-        with open(os.path.join(self.tmp, "figures", "learning_curves.json")) as f:
-            axes = json.load(f)["axes"]
-        self.assertEqual(len(axes), 9)
-        self.assertEqual({a["xlabel"] for a in axes}, {"evaluations"})
 
     def test_x_axis_evaluations(self):
         root = os.path.join(self.tmp, "results", "clear")
