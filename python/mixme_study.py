@@ -885,8 +885,9 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
     c.rule = ("Per multi-agent method: Spearman's rho between the number of agents and the "
               "relative final QD score (mean / SA-ME mean - 1) across robots, with a two-sided "
               "exact permutation p-value and a 95% bootstrap CI of rho (10,000 resamples of the "
-              "seeds within each robot and method). Reproduced: rho > 0, CI above 0, p < alpha and every "
-              "robot's MA-vs-SA QD ordering stable at the end of the budget; not reproduced: "
+              "seeds within each robot and method). Reproduced: rho > 0, CI above 0, p < alpha "
+              "and every robot's MA-vs-SA QD ordering stable at the end of the budget; not "
+              "reproduced: "
               "rho < 0 with CI below 0 and p < alpha; inconclusive otherwise.")
     c.unscoped = [r for r in study.robots() if study.agents(r) is None]
     verdicts = []
