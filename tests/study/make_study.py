@@ -137,6 +137,11 @@ def make_toy(results):
                 if (robot, method, seed) in PENDING:
                     continue
                 write_unit(root, robot, method, seed, **toy_values(robot, method, seed))
+    # a unit being recorded right now: the driver builds seed<k>.tmp-<pid>, then renames it
+    recording = os.path.join(root, "ant", "mixme", "seed3.tmp-4242")
+    os.makedirs(recording, exist_ok=True)
+    with open(os.path.join(recording, "summary.json"), "w") as f:
+        f.write("{half written")
     # started but unfinished: config and metrics, no summary.json
     started = os.path.join(root, "walker2d", "naive", "seed3")
     os.makedirs(started, exist_ok=True)

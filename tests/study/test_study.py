@@ -280,6 +280,7 @@ class ToyStudyTest(unittest.TestCase):
         for unit in ("ant/mixme/seed3", "walker2d/single/seed3", "walker2d/naive/seed3"):
             self.assertIn(f"`{unit}`", pending)
         self.assertIn("Started, unfinished: `walker2d/naive/seed3`", pending)
+        self.assertNotIn("tmp-4242", self.text)  # a unit folder still being recorded
         self.assertIn("Finished units: 15 of 18 the plan lists; pending: 3.", self.text)
 
     def test_protocol_and_cost(self):
