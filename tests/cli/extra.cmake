@@ -15,3 +15,19 @@ if(MIXME_WITH_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(cli.mpi_train PROPERTIES LABELS "cli;mpi" TIMEOUT 180
                        ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models;MIXME_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endif()
+
+# `mixme study` end to end (tests/cli/study.sh <case>), label "study".
+foreach(_case run slurm)
+  add_test(NAME cli.study_${_case}
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/study.sh $<TARGET_FILE:mixme_cli>
+                   ${PROJECT_BINARY_DIR}/cli_study ${_case})
+  set_tests_properties(cli.study_${_case} PROPERTIES LABELS "cli;study" TIMEOUT 300
+                       ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+endforeach()
+if(MIXME_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cli.study_mpi
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/study.sh $<TARGET_FILE:mixme_cli>
+                   ${PROJECT_BINARY_DIR}/cli_study mpi)
+  set_tests_properties(cli.study_mpi PROPERTIES LABELS "cli;study;mpi" TIMEOUT 300
+                       ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models;MIXME_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+endif()

@@ -23,6 +23,7 @@ struct GeneraliseCommand {
   std::string perturbation;
   std::string multipliers;
   int episodes = 100;
+  std::size_t elites = 0;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> threads;
   std::string out;
@@ -66,11 +67,13 @@ void run_generalise(const GeneraliseCommand& c) {
               "mean_median", "elites", "diverged");
   std::fflush(stdout);
   const auto rows = generalise(
-      run, c.perturbation, multipliers, c.episodes, seed, [](const GeneralisationRow& r) {
+      run, c.perturbation, multipliers, c.episodes, seed,
+      [](const GeneralisationRow& r) {
         std::printf("%10.3f %18.4f %9lld %14.4f %8zu %8zu\n", r.multiplier, r.max_median_fitness,
                     static_cast<long long>(r.best_cell), r.mean_median, r.num_elites, r.diverged);
         std::fflush(stdout);
-      });
+      },
+      c.elites);
   write_file_atomically(out, generalisation_csv(c.perturbation, rows));
   std::printf("wrote %s\n", out.c_str());
 }
@@ -91,6 +94,9 @@ void add_generalise_command(CLI::App& app) {
                   "comma-separated multipliers (default gravity 0.25,0.75,...,4.75; leg "
                   "0.0,0.5,...,4.5)");
   cmd->add_option("--episodes", c->episodes, "episodes per elite and multiplier")
+      ->capture_default_str();
+  cmd->add_option("--elites", c->elites,
+                  "evaluate only the K elites of highest archived fitness (0 = every elite)")
       ->capture_default_str();
   cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)");
   cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)");

@@ -3,6 +3,7 @@
 
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -15,8 +16,15 @@
 #include "mixme/cli/commands.h"
 #include "mixme/cli/python_script.h"
 #include "mixme/core/error.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/study.h"
+#include "mixme/experiment/study_slurm.h"
+#ifdef MIXME_WITH_MPI
+#include "mixme/rollout/mpi_evaluator.h"
+#include "mixme/rollout/mpi_session.h"
+#endif
 
 extern char** environ;
 
@@ -32,7 +40,10 @@ struct StudyCommand {
   std::string runs;
   std::uint64_t threads = 0;
   std::size_t max_units = 0;
+  int ranks_per_unit = 1;
   bool commit = false;
+  SlurmOptions slurm;
+  std::string slurm_out;
   bool quiet = false;
   std::string out = "RESULTS.md";
   std::string figures;
@@ -64,7 +75,13 @@ void commit_unit(const StudyPlan& plan, const StudyUnit& unit, const std::string
     add.push_back(fs::absolute(plan_copy).string());
     commit.push_back(fs::absolute(plan_copy).string());
   }
-  if (spawn_wait(add) != 0 || spawn_wait(commit) != 0) {
+  // Side-by-side ranks may commit at the same moment: retry while git's index is locked.
+  bool ok = false;
+  for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
+    if (attempt > 0) usleep(250000);
+    ok = spawn_wait(add) == 0 && spawn_wait(commit) == 0;
+  }
+  if (!ok) {
     std::fprintf(stderr, "mixme: warning: could not commit %s (it stays recorded on disk)\n",
                  dir.c_str());
   }
@@ -99,6 +116,69 @@ std::vector<StudyPlan> read_plans(const StudyCommand& c) {
   return plans;
 }
 
+// Under mpirun/srun with several ranks: --ranks-per-unit 1 runs units side by side (rank r
+// takes every size-th unit), --ranks-per-unit = size spreads one unit (--only) over all ranks.
+// Returns false on a worker rank that has served its unit (nothing more to do).
+StudyResult run_maybe_distributed(const StudyPlan& plan, const StudyCommand& c, StudyOptions o) {
+#ifdef MIXME_WITH_MPI
+  if (MpiSession::launched_by_mpi()) {
+    MpiSession session;
+    if (session.size() > 1) {
+      if (c.ranks_per_unit == 1) {
+        o.shard = session.rank();
+        o.shards = session.size();
+        if (o.shard != 0) o.quiet = true;
+        auto print = o.print;
+        const std::string rank = "rank " + std::to_string(session.rank()) + ": ";
+        o.print = [print, rank](const std::string& line) { print(rank + line); };
+        return run_study(plan, o);
+      }
+      if (c.ranks_per_unit != session.size()) {
+        throw InputError("--ranks-per-unit " + std::to_string(c.ranks_per_unit) +
+                         ": give 1 (each rank runs its own units) or the job's " +
+                         std::to_string(session.size()) + " ranks (one unit over all of them)");
+      }
+      const auto units = filter_units(study_units(plan), o.only);
+      if (units.size() != 1) {
+        throw InputError("--ranks-per-unit " + std::to_string(c.ranks_per_unit) +
+                         " spreads one unit over the job: select exactly one with --only (" +
+                         std::to_string(units.size()) + " selected)");
+      }
+      ExperimentConfig cfg = units.front().config;
+      if (o.threads > 0) cfg.threads = o.threads;
+      if (session.rank() != 0) {
+        std::unique_ptr<Task> task = make_task(cfg);
+        mpi_worker_loop(task->evaluator());
+        return {};
+      }
+      std::unique_ptr<MpiEvaluator> mpi;
+      o.evaluator_for = [&mpi](Task& task) -> Evaluator* {
+        if (!mpi) mpi = std::make_unique<MpiEvaluator>(task.evaluator());
+        return mpi.get();
+      };
+      StudyResult r;
+      try {
+        r = run_study(plan, o);
+        std::unique_ptr<Task> stop_task;
+        if (!mpi) {  // nothing was trained (recorded, or only generalisation was left)
+          stop_task = make_task(cfg);
+          mpi = std::make_unique<MpiEvaluator>(stop_task->evaluator());
+        }
+        mpi->stop();
+      } catch (const std::exception& e) {
+        mpi_abort_job(e.what());  // the workers wait for batches: end the whole job
+      }
+      return r;
+    }
+  }
+#endif
+  if (c.ranks_per_unit != 1) {
+    throw InputError("--ranks-per-unit " + std::to_string(c.ranks_per_unit) +
+                     " needs an MPI launch with that many ranks (mpirun -np N or srun)");
+  }
+  return run_study(plan, o);
+}
+
 void run_command(const StudyCommand& c) {
   const auto plans = read_plans(c);
   const StudyPlan& plan = the_plan(plans, "run");
@@ -109,7 +189,8 @@ void run_command(const StudyCommand& c) {
     };
   }
   install_stop_handlers();
-  const StudyResult r = run_study(plan, o);
+  const StudyResult r = run_maybe_distributed(plan, c, o);
+  if (r.units == 0) return;  // a worker rank
   std::printf("study %s: %zu of %zu units recorded (%zu this time)\n", plan.name.c_str(),
               r.recorded_total, r.units, r.recorded_now);
   if (r.signal != 0) {
@@ -153,6 +234,53 @@ void report_command(const StudyCommand& c) {
   run_python_script(args, "mixme study: ", "study report script");
 }
 
+fs::path executable_path() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path("mixme") : exe;
+}
+
+void slurm_command(StudyCommand c) {
+  const auto plans = read_plans(c);
+  const StudyPlan& plan = the_plan(plans, "slurm");
+  c.slurm.ranks_per_unit = c.ranks_per_unit;
+  validate_slurm_options(c.slurm);
+  const StudyStatus status = study_status(plan, options_of(c));
+  std::vector<std::string> units;
+  for (std::size_t k = 0; k < status.units.size(); ++k) {
+    if (status.states[k] != UnitState::kRecorded) units.push_back(status.units[k].id());
+  }
+  if (units.empty()) {
+    std::printf("study %s: all %zu units are recorded; nothing to submit\n", plan.name.c_str(),
+                status.units.size());
+    return;
+  }
+  SlurmOptions& s = c.slurm;
+  s.mixme = s.mixme.empty() ? executable_path().string() : fs::absolute(s.mixme).string();
+  s.plan = fs::absolute(plan.path).lexically_normal().string();
+  s.workdir = fs::current_path().string();
+  s.results_dir = c.results.empty() ? "" : fs::absolute(c.results).string();
+  s.runs_dir = c.runs.empty() ? "" : fs::absolute(c.runs).string();
+  if (s.logs_dir.empty()) s.logs_dir = (fs::current_path() / "logs" / plan.name).string();
+  s.logs_dir = fs::absolute(s.logs_dir).string();
+  if (s.job_name.empty()) s.job_name = "mixme-" + plan.name;
+  s.ranks_per_unit = c.ranks_per_unit;
+  const std::string out =
+      c.slurm_out.empty() ? (fs::path("slurm") / (plan.name + ".sbatch")).string() : c.slurm_out;
+  if (fs::exists(out) && !fs::is_regular_file(out)) {
+    throw InputError("--out '" + out + "' exists and is not a file");
+  }
+  const std::string script = slurm_script(units, s, "mixme study slurm --plan " + plan.path);
+  if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
+  fs::create_directories(s.logs_dir);  // SLURM does not create the --output folder
+  write_file_atomically(out, script);
+  fs::permissions(out, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  std::printf(
+      "wrote %s: %zu array tasks (units not yet recorded of %zu), %d rank(s) x %d "
+      "thread(s) each; submit with: sbatch %s\n",
+      out.c_str(), units.size(), status.units.size(), s.ranks_per_unit, s.threads, out.c_str());
+}
+
 void add_common(CLI::App* cmd, StudyCommand* c) {
   cmd->add_option("--plan", c->plans, "study plan (studies/*.yaml)")->required();
   cmd->add_option("--results", c->results, "recorded results folder (default results/<plan>)");
@@ -175,6 +303,10 @@ void add_study_command(CLI::App& app) {
   run->add_option("--only", c->only, "units whose id matches this glob, e.g. 'ant/*/seed1'");
   run->add_option("--threads", c->threads, "evaluation threads (default: all)");
   run->add_option("--max-units", c->max_units, "stop after recording this many units");
+  run->add_option("--ranks-per-unit", c->ranks_per_unit,
+                  "under mpirun/srun: 1 = each rank runs its own units side by side; N (the "
+                  "job's size) = one unit (--only) spread over all ranks")
+      ->capture_default_str();
   run->add_flag("--commit", c->commit, "git-commit each unit's results folder as it is recorded");
   run->add_flag("--quiet", c->quiet, "no per-iteration progress lines");
   run->callback([c] { run_command(*c); });
@@ -193,6 +325,28 @@ void add_study_command(CLI::App& app) {
   report->add_option("--figures", c->figures, "figures folder (default: beside --out)");
   report->add_option("--python", c->python, "python3 with matplotlib, pandas and numpy");
   report->callback([c] { report_command(*c); });
+
+  CLI::App* slurm = study->add_subcommand(
+      "slurm",
+      "write an sbatch script: one SLURM array task per unit not yet recorded (run it again "
+      "later to resubmit only what is unfinished)");
+  add_common(slurm, c.get());
+  slurm->add_option("--runs", c->runs, "run folders (default runs/<plan>)");
+  slurm->add_option("--only", c->only, "units whose id matches this glob");
+  slurm->add_option("--out", c->slurm_out, "the script (default slurm/<plan>.sbatch)");
+  slurm->add_option("--ranks-per-unit", c->ranks_per_unit, "MPI ranks per unit (srun --ntasks)")
+      ->capture_default_str();
+  slurm->add_option("--threads", c->slurm.threads, "threads per rank (--cpus-per-task)")
+      ->capture_default_str();
+  slurm->add_option("--time", c->slurm.time, "time limit per task")->capture_default_str();
+  slurm->add_option("--partition", c->slurm.partition, "SLURM partition");
+  slurm->add_option("--account", c->slurm.account, "SLURM account");
+  slurm->add_option("--max-parallel", c->slurm.max_parallel,
+                    "at most this many tasks at once (0 = no limit)");
+  slurm->add_option("--logs", c->slurm.logs_dir, "task logs (default logs/<plan>)");
+  slurm->add_option("--job-name", c->slurm.job_name, "job name (default mixme-<plan>)");
+  slurm->add_option("--mixme", c->slurm.mixme, "mixme binary the tasks run (default this one)");
+  slurm->callback([c] { slurm_command(*c); });
 }
 
 }  // namespace mixme::cli

@@ -110,14 +110,25 @@ std::map<std::string, std::string> last_metrics_row(const std::string& csv) {
 std::string resolved_yaml(ExperimentConfig cfg) {
   const std::unique_ptr<Task> task = make_task(cfg);
   resolve_defaults(task->spec(), &cfg);
-  cfg.threads = 0;
   return config_to_yaml(cfg);
 }
 
 std::string stored_yaml(const std::string& yaml) {
   ExperimentConfig cfg = config_from_yaml(yaml, "run folder config");
-  cfg.threads = 0;
   return config_to_yaml(cfg);
+}
+
+// The lines of a config.yaml that matter for results: threads and the checkpoint policy
+// (whose keys and defaults have changed between versions) are left out of the comparison
+// of a run folder's config with the plan's.
+std::string comparable(const std::string& yaml) {
+  std::stringstream in(yaml);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.rfind("threads:", 0) == 0 || line.rfind("checkpoint_", 0) == 0) continue;
+    out += line + "\n";
+  }
+  return out;
 }
 
 // The first line where two YAML texts differ (for the mismatch message).
@@ -234,7 +245,11 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
   const fs::path runs = runs_root(plan, options);
   fs::create_directories(results);
   fs::create_directories(runs);
-  write_file_atomically((results / "plan.yaml").string(), slurp(plan.path));
+  {  // A copy of the plan; side-by-side processes each write their own temporary file.
+    const fs::path tmp = results / ("plan.yaml.tmp-" + std::to_string(getpid()));
+    write_file_atomically(tmp.string(), slurp(plan.path));
+    fs::rename(tmp, results / "plan.yaml");
+  }
 
   StudyResult out;
   out.units = units.size();
@@ -280,6 +295,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     const fs::path unit_run = runs / unit.id();
     const fs::path cost_path = unit_run.string() + ".cost.json";
     if (is_recorded(unit_results)) continue;
+    if (options.shards > 1 && static_cast<int>(k % options.shards) != options.shard) continue;
     if (options.max_units > 0 && out.recorded_now >= options.max_units) break;
     std::string tag = "[";
     tag += std::to_string(out.recorded_total + 1);
@@ -297,6 +313,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     }
     TrainOptions train_options;
     train_options.quiet = options.quiet;
+    train_options.evaluator_for = options.evaluator_for;
     const double core0 = process_cpu_seconds();
     const double wall0 = wall_seconds();
     const UnitCost cost0 = cost;
@@ -308,10 +325,10 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     TrainResult trained;
     if (has_checkpoint) {
       const Checkpoint ck = read_checkpoint((unit_run / "checkpoint.h5").string());
-      const std::string planned = resolved_yaml(cfg);
+      const std::string planned = comparable(resolved_yaml(cfg));
       ExperimentConfig stored_cfg = config_from_yaml(ck.config_yaml, "checkpoint config");
       stored_cfg.iterations = cfg.iterations;
-      const std::string stored = stored_yaml(config_to_yaml(stored_cfg));
+      const std::string stored = comparable(stored_yaml(config_to_yaml(stored_cfg)));
       if (planned != stored) {
         throw InputError("run folder " + unit_run.string() +
                          " was trained with another config than the plan now gives unit " +

@@ -10,9 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "mixme/core/evaluator.h"
 #include "mixme/experiment/study_plan.h"
 
 namespace mixme {
+
+class Task;
 
 struct StudyOptions {
   std::string results_dir;    // default results/<plan name>
@@ -21,6 +24,12 @@ struct StudyOptions {
   std::uint64_t threads = 0;  // overrides every unit's threads when > 0
   std::size_t max_units = 0;  // stop after this many newly recorded units; 0 = no limit
   bool quiet = false;         // no training progress lines
+  // Side-by-side runs (one mpirun job, each rank its own units): this process takes the
+  // units at positions k of the (filtered) plan with k % shards == shard.
+  int shard = 0, shards = 1;
+  // Scores the training batches instead of the task's own evaluator (an MPI evaluator that
+  // spreads one unit over several ranks); see TrainOptions::evaluator_for.
+  std::function<Evaluator*(Task&)> evaluator_for;
   // Called after a unit is recorded (e.g. to commit its folder).
   std::function<void(const StudyUnit&, const std::string& unit_dir)> on_recorded;
   // Status lines ("[3/75] ant/mixme/seed1: ...").
