@@ -2,7 +2,10 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 
@@ -14,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr const char* kFormat = "mixme-checkpoint";
+constexpr hsize_t kChunkBytes = 1 << 20;  // checksummed unit: at most ~1 MiB per chunk
 
 H5::StrType string_type() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
 
@@ -28,11 +32,22 @@ void write_scalar_attr(H5::H5Object& obj, const char* name, const H5::PredType& 
   attr.write(type, &value);
 }
 
+// Non-empty datasets are chunked (whole rows, ~1 MiB a chunk) with the Fletcher32 checksum
+// filter: HDF5 verifies every chunk it reads and fails the read of a corrupt one.
 template <typename T>
 void write_dataset(H5::Group& parent, const std::string& name, const H5::PredType& type,
                    const std::vector<T>& data, std::vector<hsize_t> dims) {
   H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-  H5::DataSet ds = parent.createDataSet(name, type, space);
+  H5::DSetCreatPropList props;
+  if (!data.empty()) {
+    std::vector<hsize_t> chunk = dims;
+    hsize_t row_bytes = sizeof(T);
+    for (std::size_t d = 1; d < dims.size(); ++d) row_bytes *= dims[d];
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], kChunkBytes / row_bytes));
+    props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    props.setFletcher32();
+  }
+  H5::DataSet ds = parent.createDataSet(name, type, space, props);
   if (!data.empty()) ds.write(data.data(), type);
 }
 
@@ -54,18 +69,70 @@ T read_scalar_attr(const H5::H5Object& obj, const char* name, const H5::PredType
   return value;
 }
 
+// Reads a dataset; with checked (version 2) a non-empty one must carry the Fletcher32 filter
+// and pass it, else InputError names the dataset.
 template <typename T>
 std::vector<T> read_dataset(const H5::Group& parent, const std::string& name,
-                            const H5::PredType& type, std::vector<hsize_t>* dims_out) {
+                            const H5::PredType& type, std::vector<hsize_t>* dims_out,
+                            const std::string& path, bool checked) {
   H5::DataSet ds = parent.openDataSet(name);
   H5::DataSpace space = ds.getSpace();
   const int rank = space.getSimpleExtentNdims();
   std::vector<hsize_t> dims(rank);
   space.getSimpleExtentDims(dims.data());
   std::vector<T> data(space.getSimpleExtentNpoints());
-  if (!data.empty()) ds.read(data.data(), type);
+  if (!data.empty()) {
+    if (checked) {
+      const H5::DSetCreatPropList props = ds.getCreatePlist();
+      unsigned flags = 0;
+      size_t nelmts = 0;
+      unsigned filter_config = 0;
+      if (H5Pget_filter_by_id2(props.getId(), H5Z_FILTER_FLETCHER32, &flags, &nelmts, nullptr, 0,
+                               nullptr, &filter_config) < 0) {
+        throw InputError("checkpoint '" + path + "': dataset " + name +
+                         " has no checksum (a version 2 checkpoint checksums every dataset)");
+      }
+    }
+    try {
+      ds.read(data.data(), type);
+    } catch (const H5::Exception& e) {
+      throw InputError("checkpoint '" + path + "' is corrupt: dataset " + name +
+                       " fails its checksum or cannot be read (" + e.getDetailMsg() +
+                       "); restore the run folder from a backup");
+    }
+  }
   if (dims_out) *dims_out = dims;
   return data;
+}
+
+// FNV-1a 64 of the attributes that describe the run, in a fixed order: version 2 stores it
+// as /attributes_digest so a flipped byte in any of them is detected.
+std::uint64_t attributes_digest(const Checkpoint& c) {
+  std::string text;
+  auto add = [&text](const std::string& key, const std::string& value) {
+    text += key + "=" + std::to_string(value.size()) + ":" + value + "\n";
+  };
+  add("run_id", c.run_id);
+  add("config", c.config_yaml);
+  add("iteration", std::to_string(c.iteration));
+  add("seed", std::to_string(c.seed));
+  add("evaluations", std::to_string(c.counters.evaluations));
+  add("env_steps", std::to_string(c.counters.env_steps));
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &c.wall_time, sizeof(bits));
+  add("wall_time", std::to_string(bits));
+  std::memcpy(&bits, &c.qd_offset, sizeof(bits));
+  add("qd_offset", std::to_string(bits));
+  add("archive_type", c.archive_type);
+  std::string sizes;
+  for (auto s : c.agent_sizes) sizes += std::to_string(s) + ",";
+  add("agent_sizes", sizes);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return h;
 }
 
 void check(bool ok, const std::string& path, const std::string& what) {
@@ -137,52 +204,74 @@ void restore_archive(const Checkpoint& ckpt, Archive* archive) {
   }
 }
 
-void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
-  const std::string tmp = path + ".tmp";
+std::string encode_checkpoint(const Checkpoint& ckpt) {
+  static std::atomic<unsigned> image_counter{0};
   const hsize_t cells = ckpt.num_cells;
   const hsize_t dim = ckpt.descriptor_dim;
   try {
     H5::Exception::dontPrint();
-    H5::H5File file(tmp, H5F_ACC_TRUNC);
-    H5::Group root = file.openGroup("/");
-    write_string_attr(root, "format", kFormat);
-    write_scalar_attr(root, "version", H5::PredType::NATIVE_INT, kCheckpointVersion);
-    write_string_attr(root, "config", ckpt.config_yaml);
-    write_scalar_attr(root, "iteration", H5::PredType::NATIVE_UINT64, ckpt.iteration);
-    write_scalar_attr(root, "seed", H5::PredType::NATIVE_UINT64, ckpt.seed);
-    write_scalar_attr(root, "evaluations", H5::PredType::NATIVE_UINT64, ckpt.counters.evaluations);
-    write_scalar_attr(root, "env_steps", H5::PredType::NATIVE_UINT64, ckpt.counters.env_steps);
-    write_scalar_attr(root, "wall_time", H5::PredType::NATIVE_DOUBLE, ckpt.wall_time);
-    write_scalar_attr(root, "qd_offset", H5::PredType::NATIVE_DOUBLE, ckpt.qd_offset);
-    write_string_attr(root, "archive_type", ckpt.archive_type);
+    // The core driver without a backing store keeps the whole file in memory. (The 1.8
+    // superblock v2 would checksum the metadata too, but HDF5 1.10.8's H5Fget_file_image
+    // returns it with a stale checksum: the default, oldest format is used.)
+    H5::FileAccPropList access;
+    access.setCore(std::max<size_t>(1 << 20, ckpt.fitness.size() * 64), false);
+    H5::H5File file("mixme-checkpoint-image-" + std::to_string(image_counter++), H5F_ACC_TRUNC,
+                    H5::FileCreatPropList::DEFAULT, access);
+    {
+      H5::Group root = file.openGroup("/");
+      write_string_attr(root, "format", kFormat);
+      write_scalar_attr(root, "version", H5::PredType::NATIVE_INT, kCheckpointVersion);
+      write_string_attr(root, "run_id", ckpt.run_id);
+      write_string_attr(root, "config", ckpt.config_yaml);
+      write_scalar_attr(root, "iteration", H5::PredType::NATIVE_UINT64, ckpt.iteration);
+      write_scalar_attr(root, "seed", H5::PredType::NATIVE_UINT64, ckpt.seed);
+      write_scalar_attr(root, "evaluations", H5::PredType::NATIVE_UINT64,
+                        ckpt.counters.evaluations);
+      write_scalar_attr(root, "env_steps", H5::PredType::NATIVE_UINT64, ckpt.counters.env_steps);
+      write_scalar_attr(root, "wall_time", H5::PredType::NATIVE_DOUBLE, ckpt.wall_time);
+      write_scalar_attr(root, "qd_offset", H5::PredType::NATIVE_DOUBLE, ckpt.qd_offset);
+      write_string_attr(root, "archive_type", ckpt.archive_type);
 
-    write_dataset(root, "centroids", H5::PredType::NATIVE_DOUBLE, ckpt.centroids, {cells, dim});
-    write_dataset(root, "filled", H5::PredType::NATIVE_UINT8, ckpt.filled, {cells});
-    write_dataset(root, "fitness", H5::PredType::NATIVE_DOUBLE, ckpt.fitness, {cells});
-    write_dataset(root, "descriptors", H5::PredType::NATIVE_DOUBLE, ckpt.descriptors, {cells, dim});
-    write_dataset(root, "fill_order", H5::PredType::NATIVE_INT64, ckpt.fill_order,
-                  {static_cast<hsize_t>(ckpt.fill_order.size())});
+      write_dataset(root, "centroids", H5::PredType::NATIVE_DOUBLE, ckpt.centroids, {cells, dim});
+      write_dataset(root, "filled", H5::PredType::NATIVE_UINT8, ckpt.filled, {cells});
+      write_dataset(root, "fitness", H5::PredType::NATIVE_DOUBLE, ckpt.fitness, {cells});
+      write_dataset(root, "descriptors", H5::PredType::NATIVE_DOUBLE, ckpt.descriptors,
+                    {cells, dim});
+      write_dataset(root, "fill_order", H5::PredType::NATIVE_INT64, ckpt.fill_order,
+                    {static_cast<hsize_t>(ckpt.fill_order.size())});
+      const std::vector<std::uint8_t> metrics(ckpt.metrics_rows.begin(), ckpt.metrics_rows.end());
+      write_dataset(root, "metrics_csv", H5::PredType::NATIVE_UINT8, metrics,
+                    {static_cast<hsize_t>(metrics.size())});
 
-    std::vector<std::uint64_t> sizes(ckpt.agent_sizes.begin(), ckpt.agent_sizes.end());
-    const hsize_t num_agents = sizes.size();
-    H5::Attribute sizes_attr = root.createAttribute("agent_sizes", H5::PredType::NATIVE_UINT64,
-                                                    H5::DataSpace(1, &num_agents));
-    sizes_attr.write(H5::PredType::NATIVE_UINT64, sizes.data());
-    H5::Group agents = file.createGroup("agents");
-    for (std::size_t i = 0; i < ckpt.agents.size(); ++i) {
-      write_dataset(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, ckpt.agents[i],
-                    {cells, static_cast<hsize_t>(ckpt.agent_sizes[i])});
+      std::vector<std::uint64_t> sizes(ckpt.agent_sizes.begin(), ckpt.agent_sizes.end());
+      const hsize_t num_agents = sizes.size();
+      H5::Attribute sizes_attr = root.createAttribute("agent_sizes", H5::PredType::NATIVE_UINT64,
+                                                      H5::DataSpace(1, &num_agents));
+      sizes_attr.write(H5::PredType::NATIVE_UINT64, sizes.data());
+      write_scalar_attr(root, "attributes_digest", H5::PredType::NATIVE_UINT64,
+                        attributes_digest(ckpt));
+      H5::Group agents = file.createGroup("agents");
+      for (std::size_t i = 0; i < ckpt.agents.size(); ++i) {
+        write_dataset(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, ckpt.agents[i],
+                      {cells, static_cast<hsize_t>(ckpt.agent_sizes[i])});
+      }
+    }
+    file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
+    if (size < 0) throw std::runtime_error("HDF5 could not size the checkpoint image");
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    if (H5Fget_file_image(file.getId(), bytes.data(), bytes.size()) != size) {
+      throw std::runtime_error("HDF5 could not copy the checkpoint image");
     }
     file.close();
+    return bytes;
   } catch (const H5::Exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error("writing checkpoint '" + tmp + "' failed: " + e.getDetailMsg());
+    throw std::runtime_error("building the checkpoint failed: " + e.getDetailMsg());
   }
-  fsync_path(tmp);
-  fs::rename(tmp, path);
-  const fs::path parent = fs::path(path).parent_path();
-  fsync_path(parent.empty() ? std::string(".") : parent.string());
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
+  write_file_atomically(path, encode_checkpoint(ckpt));
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
@@ -207,10 +296,13 @@ Checkpoint read_checkpoint(const std::string& path) {
                        kFormat + ")");
     }
     const int version = read_scalar_attr<int>(root, "version", H5::PredType::NATIVE_INT);
-    if (version != kCheckpointVersion) {
+    if (version != 1 && version != kCheckpointVersion) {
       throw InputError("checkpoint '" + path + "' has version " + std::to_string(version) +
-                       "; this build reads version " + std::to_string(kCheckpointVersion));
+                       "; this build reads versions 1 and " + std::to_string(kCheckpointVersion));
     }
+    const bool checked = version >= 2;
+    ckpt.version = version;
+    if (checked) ckpt.run_id = read_string_attr(root, "run_id");
     ckpt.config_yaml = read_string_attr(root, "config");
     ckpt.iteration =
         read_scalar_attr<std::uint64_t>(root, "iteration", H5::PredType::NATIVE_UINT64);
@@ -222,23 +314,39 @@ Checkpoint read_checkpoint(const std::string& path) {
     ckpt.wall_time = read_scalar_attr<double>(root, "wall_time", H5::PredType::NATIVE_DOUBLE);
     ckpt.qd_offset = read_scalar_attr<double>(root, "qd_offset", H5::PredType::NATIVE_DOUBLE);
     ckpt.archive_type = read_string_attr(root, "archive_type");
+    H5::Attribute sizes_attr = root.openAttribute("agent_sizes");
+    std::vector<std::uint64_t> sizes(sizes_attr.getSpace().getSimpleExtentNpoints());
+    if (!sizes.empty()) sizes_attr.read(H5::PredType::NATIVE_UINT64, sizes.data());
+    ckpt.agent_sizes.assign(sizes.begin(), sizes.end());
+    if (checked) {
+      const auto stored =
+          read_scalar_attr<std::uint64_t>(root, "attributes_digest", H5::PredType::NATIVE_UINT64);
+      if (stored != attributes_digest(ckpt)) {
+        throw InputError("checkpoint '" + path +
+                         "' is corrupt: its attributes (config, counters, run id) do not match "
+                         "/attributes_digest; restore the run folder from a backup");
+      }
+    }
 
+    auto read = [&](const H5::Group& group, const std::string& name, const H5::PredType& type,
+                    std::vector<hsize_t>* dims, auto tag) {
+      using T = decltype(tag);
+      return read_dataset<T>(group, name, type, dims, path, checked);
+    };
     std::vector<hsize_t> dims;
-    ckpt.centroids = read_dataset<double>(root, "centroids", H5::PredType::NATIVE_DOUBLE, &dims);
+    ckpt.centroids = read(root, "/centroids", H5::PredType::NATIVE_DOUBLE, &dims, double{});
     check(dims.size() == 2, path, "/centroids is not 2-D");
     ckpt.num_cells = dims[0];
     ckpt.descriptor_dim = dims[1];
     const std::size_t cells = ckpt.num_cells;
     const std::size_t dim = ckpt.descriptor_dim;
-    ckpt.filled = read_dataset<std::uint8_t>(root, "filled", H5::PredType::NATIVE_UINT8, &dims);
+    ckpt.filled = read(root, "/filled", H5::PredType::NATIVE_UINT8, &dims, std::uint8_t{});
     check(ckpt.filled.size() == cells, path, "/filled size");
-    ckpt.fitness = read_dataset<double>(root, "fitness", H5::PredType::NATIVE_DOUBLE, &dims);
+    ckpt.fitness = read(root, "/fitness", H5::PredType::NATIVE_DOUBLE, &dims, double{});
     check(ckpt.fitness.size() == cells, path, "/fitness size");
-    ckpt.descriptors =
-        read_dataset<double>(root, "descriptors", H5::PredType::NATIVE_DOUBLE, &dims);
+    ckpt.descriptors = read(root, "/descriptors", H5::PredType::NATIVE_DOUBLE, &dims, double{});
     check(ckpt.descriptors.size() == cells * dim, path, "/descriptors size");
-    ckpt.fill_order =
-        read_dataset<std::int64_t>(root, "fill_order", H5::PredType::NATIVE_INT64, &dims);
+    ckpt.fill_order = read(root, "/fill_order", H5::PredType::NATIVE_INT64, &dims, std::int64_t{});
     std::size_t num_filled = 0;
     for (auto f : ckpt.filled) num_filled += f != 0;
     check(ckpt.fill_order.size() == num_filled, path, "/fill_order does not match /filled");
@@ -246,15 +354,16 @@ Checkpoint read_checkpoint(const std::string& path) {
       check(c >= 0 && static_cast<std::size_t>(c) < cells && ckpt.filled[c], path,
             "/fill_order names a cell that is not filled");
     }
+    if (checked) {
+      const auto metrics =
+          read(root, "/metrics_csv", H5::PredType::NATIVE_UINT8, &dims, std::uint8_t{});
+      ckpt.metrics_rows.assign(metrics.begin(), metrics.end());
+    }
 
-    H5::Attribute sizes_attr = root.openAttribute("agent_sizes");
-    std::vector<std::uint64_t> sizes(sizes_attr.getSpace().getSimpleExtentNpoints());
-    if (!sizes.empty()) sizes_attr.read(H5::PredType::NATIVE_UINT64, sizes.data());
-    ckpt.agent_sizes.assign(sizes.begin(), sizes.end());
     H5::Group agents = file.openGroup("agents");
     for (std::size_t i = 0; i < sizes.size(); ++i) {
       ckpt.agents.push_back(
-          read_dataset<Gene>(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, &dims));
+          read(agents, "/agents/" + std::to_string(i), H5::PredType::NATIVE_FLOAT, &dims, Gene{}));
       check(ckpt.agents.back().size() == cells * sizes[i], path,
             "/agents/" + std::to_string(i) + " size");
     }

@@ -13,9 +13,14 @@
 
 namespace mixme {
 
-inline constexpr int kCheckpointVersion = 1;
+// Version 2 added /run_id, /metrics_csv, Fletcher32 checksums on every dataset and
+// /attributes_digest; version 1 files (none of these) are still read.
+inline constexpr int kCheckpointVersion = 2;
 
 struct Checkpoint {
+  int version = kCheckpointVersion;  // of the file read (writes are always the newest)
+  std::string run_id;                // the run folder's identity; "" in version 1
+  std::string metrics_rows;          // metrics.csv rows 0..iteration ("row\n" each); "" in v1
   std::string config_yaml;
   std::uint64_t iteration = 0;  // last completed iteration
   std::uint64_t seed = 0;
@@ -41,10 +46,15 @@ void capture_archive(const Archive& archive, Checkpoint* ckpt);
 // InputError if the archive's cells, descriptor size, layout or centroids differ.
 void restore_archive(const Checkpoint& ckpt, Archive* archive);
 
-// Writes path atomically: path.tmp, fsync, rename over path, fsync the folder.
+// The bytes of the checkpoint's HDF5 file, built in memory (HDF5 never touches the disk, so
+// a full disk cannot leave the library with a half-written open file).
+std::string encode_checkpoint(const Checkpoint& ckpt);
+// Writes path atomically: path.tmp, fsync, rename over path, fsync the folder. Throws
+// std::runtime_error (path untouched, no path.tmp left) if a write fails.
 void write_checkpoint(const std::string& path, const Checkpoint& ckpt);
 // Reads and checks a checkpoint. Throws InputError for a missing, truncated, corrupt or
-// foreign file (one without /format = mixme-checkpoint) or an unsupported version.
+// foreign file (one without /format = mixme-checkpoint), an unsupported version, a dataset
+// that fails its checksum or attributes that do not match their digest.
 Checkpoint read_checkpoint(const std::string& path);
 
 }  // namespace mixme

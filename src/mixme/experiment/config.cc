@@ -194,8 +194,12 @@ const std::vector<KeyDef>& key_table() {
     t.push_back(uint_key("batch_size", "offspring per iteration", &C::batch_size));
     t.push_back(uint_key("initial_batch_size", "random teams at iteration 0; 0 = batch_size",
                          &C::initial_batch_size));
-    t.push_back(uint_key("checkpoint_every", "iterations between checkpoints; 0 = only at the end",
+    t.push_back(uint_key("checkpoint_every", "iterations between checkpoints; 0 = off",
                          &C::checkpoint_every));
+    t.push_back(double_key(
+        "checkpoint_seconds",
+        "seconds between checkpoints; 0 = off (a checkpoint is always written at the end)",
+        [](C& c) -> double& { return c.checkpoint_seconds; }));
     t.push_back(double_key("iso_sigma", "isoline: isotropic Gaussian sigma",
                            [](C& c) -> double& { return c.variation.iso_sigma; }));
     t.push_back(double_key("line_sigma", "isoline: sigma along the line between parents",
@@ -376,6 +380,8 @@ void validate_config(ExperimentConfig* cfg) {
   const Method method = parse_method(c.method);
 
   require(c.batch_size > 0, "batch_size", "must be at least 1");
+  require(std::isfinite(c.checkpoint_seconds) && c.checkpoint_seconds >= 0.0, "checkpoint_seconds",
+          "must be a finite number of seconds >= 0");
   require(c.episode_length > 0, "episode_length", "must be at least 1");
   require(c.episodes > 0, "episodes", "must be at least 1");
   require(!c.policy_hidden.empty(), "policy.hidden", "needs at least one hidden layer size");

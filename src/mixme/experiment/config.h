@@ -23,7 +23,8 @@ struct ExperimentConfig {
   std::uint64_t iterations = 100;        // iterations after the initial batch (iteration 0)
   std::uint64_t batch_size = 128;        // offspring per iteration
   std::uint64_t initial_batch_size = 0;  // random teams of iteration 0; 0 = batch_size
-  std::uint64_t checkpoint_every = 50;   // iterations between checkpoints; 0 = only at the end
+  std::uint64_t checkpoint_every = 0;    // iterations between checkpoints; 0 = off
+  double checkpoint_seconds = 60.0;      // seconds between checkpoints; 0 = off (end: always)
 
   VariationParams variation;
   // Batch shares per operator. NaN until resolved: if none is set, the method's defaults;

@@ -111,6 +111,7 @@ Experiment build_experiment(ExperimentConfig cfg) {
 Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg) {
   Experiment exp;
   exp.config = cfg;
+  exp.run_id = ckpt.run_id;
   exp.task = make_task(cfg);
   const TaskSpec& spec = exp.task->spec();
   if (ckpt.descriptor_dim != spec.descriptor_dim) {
@@ -129,6 +130,7 @@ Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cf
 
 Checkpoint make_checkpoint(const Experiment& exp, double wall_time) {
   Checkpoint ckpt;
+  ckpt.run_id = exp.run_id;
   ckpt.config_yaml = config_to_yaml(exp.config);
   ckpt.iteration = exp.algorithm->iteration();
   ckpt.seed = exp.config.seed;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "mixme/algorithm/map_elites.h"
 #include "mixme/archive/archive_factory.h"
@@ -38,6 +39,7 @@ Emitter make_emitter(const ExperimentConfig& cfg);
 
 struct Experiment {
   ExperimentConfig config;  // resolved: every auto field filled
+  std::string run_id;       // the run folder's identity, carried by every checkpoint
   std::unique_ptr<Task> task;
   std::unique_ptr<MapElites> algorithm;
 };
@@ -48,7 +50,8 @@ Experiment build_experiment(ExperimentConfig cfg);
 // from the stored centroids. cfg is the checkpoint's config (possibly with a new iterations).
 Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg);
 
-// A checkpoint of exp's current state; wall_time in seconds.
+// A checkpoint of exp's current state (and run id); wall_time in seconds. The caller adds
+// the metrics rows.
 Checkpoint make_checkpoint(const Experiment& exp, double wall_time);
 
 }  // namespace mixme

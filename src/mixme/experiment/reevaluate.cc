@@ -8,6 +8,7 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/run_folder.h"
+#include "mixme/experiment/run_identity.h"
 #include "mixme/rollout/robot_task.h"
 
 namespace mixme {
@@ -26,6 +27,7 @@ StoredRun load_run(const std::string& dir) {
   StoredRun run;
   run.dir = dir;
   run.checkpoint = read_checkpoint(folder.checkpoint_path());
+  check_checkpoint_identity(folder, run.checkpoint);
   run.config = config_from_yaml(run.checkpoint.config_yaml, "checkpoint config of " + dir);
   return run;
 }

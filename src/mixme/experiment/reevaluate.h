@@ -21,7 +21,9 @@ struct StoredRun {
   Checkpoint checkpoint;
   ExperimentConfig config;
 };
-// Throws InputError if dir is not a run folder or its checkpoint is unreadable.
+// Reads only and takes no lock (checkpoints are replaced by atomic rename, so a run that is
+// still training is read consistently). Throws InputError if dir is not a run folder, its
+// checkpoint is unreadable or corrupt, or the checkpoint is not the folder's own run.
 StoredRun load_run(const std::string& dir);
 
 // The filled cells of a checkpoint, in cell order.

@@ -165,7 +165,11 @@ std::vector<RunSummary> run_seeds(const ExperimentConfig& cfg,
       ExperimentConfig stored = config_from_yaml(ckpt.config_yaml, "checkpoint config of " + dir);
       ExperimentConfig requested = resolved(run_cfg);
       requested.iterations = stored.iterations;
-      const std::string diff = first_difference(ckpt.config_yaml, config_to_yaml(requested));
+      // How often it checkpoints is not part of the experiment (and older checkpoints lack
+      // checkpoint_seconds): compare both as the stored run has them.
+      requested.checkpoint_every = stored.checkpoint_every;
+      requested.checkpoint_seconds = stored.checkpoint_seconds;
+      const std::string diff = first_difference(config_to_yaml(stored), config_to_yaml(requested));
       if (!diff.empty()) {
         throw InputError("run folder '" + dir + "' holds a different experiment (" + diff +
                          "); choose another --out");

@@ -35,13 +35,19 @@ struct TrainResult {
 };
 
 // Starts a new run of cfg (validated) in dir, which must not exist or be empty; nothing is
-// created until the task and archive are built.
+// created until the task and archive are built. The folder gets a new run id and is locked
+// for the life of the run. A failed write (full disk, I/O error) ends the run: status
+// "failed", the last good checkpoint kept, std::runtime_error thrown (CLI exit 1).
 TrainResult train_new_run(const ExperimentConfig& cfg, const std::string& dir,
                           const TrainOptions& options = {});
 
 // Continues the run in dir from its checkpoint, bit for bit as if never stopped. overrides
-// ("key=value") may only change iterations. Throws InputError, changing nothing on disk, for
-// a missing, truncated or foreign checkpoint or another key.
+// ("key=value") may only change iterations, checkpoint_every and checkpoint_seconds. Throws
+// InputError, changing nothing on disk, for a missing, truncated, corrupt or foreign
+// checkpoint (another run's id), a folder another process holds, a metrics.csv that
+// disagrees with the checkpoint, or another key. metrics.csv is repaired from the
+// checkpoint's record of it (rows after the checkpoint dropped, missing rows rebuilt). A
+// legacy folder (no run_id) is adopted: it gets an id and a version 2 checkpoint.
 TrainResult resume_run(const std::string& dir, const std::vector<std::string>& overrides = {},
                        const TrainOptions& options = {});
 
