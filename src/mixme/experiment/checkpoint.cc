@@ -214,7 +214,12 @@ std::string encode_checkpoint(const Checkpoint& ckpt) {
     // superblock v2 would checksum the metadata too, but HDF5 1.10.8's H5Fget_file_image
     // returns it with a stale checksum: the default, oldest format is used.)
     H5::FileAccPropList access;
-    access.setCore(std::max<size_t>(1 << 20, ckpt.fitness.size() * 64), false);
+    std::size_t estimate = (1 << 16) + ckpt.config_yaml.size() + ckpt.metrics_rows.size() +
+                           8 * (ckpt.centroids.size() + ckpt.fitness.size() +
+                                ckpt.descriptors.size() + ckpt.fill_order.size()) +
+                           ckpt.filled.size();
+    for (const auto& agent : ckpt.agents) estimate += sizeof(Gene) * agent.size();
+    access.setCore(estimate + estimate / 8, false);  // one allocation for the whole file
     H5::H5File file("mixme-checkpoint-image-" + std::to_string(image_counter++), H5F_ACC_TRUNC,
                     H5::FileCreatPropList::DEFAULT, access);
     {

@@ -45,6 +45,16 @@ void CheckpointWriter::write_now(const Checkpoint& ckpt) {
   ++written_;
 }
 
+void CheckpointWriter::check() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  rethrow_failure();
+}
+
+bool CheckpointWriter::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return busy_ || pending_.has_value();
+}
+
 std::size_t CheckpointWriter::written() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return written_;

@@ -29,6 +29,11 @@ class CheckpointWriter {
   void write_now(const Checkpoint& ckpt);
   // Waits until nothing is queued or being written; throws a background write's error.
   void drain();
+  // Throws the error of a background write that failed (once), else nothing.
+  void check();
+  // True while a snapshot waits or is being written: a new one would only replace it, so
+  // the loop can wait for the next iteration before paying for the copy.
+  bool busy() const;
   // Snapshots written so far (background and write_now).
   std::size_t written() const;
 

@@ -70,10 +70,12 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
   };
   const auto period = std::chrono::duration<double>(cfg.checkpoint_seconds);
   auto last_checkpoint = Clock::now();
+  bool owed = false;  // a checkpoint fell due while the writer was still busy
   auto checkpoint_due = [&](std::uint64_t iteration) {
     if (iteration >= cfg.iterations) return false;  // the final one follows
-    if (cfg.checkpoint_every > 0 && iteration % cfg.checkpoint_every == 0) return true;
-    return cfg.checkpoint_seconds > 0 && Clock::now() - last_checkpoint >= period;
+    owed = owed || (cfg.checkpoint_every > 0 && iteration % cfg.checkpoint_every == 0) ||
+           (cfg.checkpoint_seconds > 0 && Clock::now() - last_checkpoint >= period);
+    return owed;
   };
 
   CheckpointWriter writer(folder.checkpoint_path());
@@ -92,9 +94,13 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
       evaluator->evaluate(offspring, EvaluationKey{cfg.seed, me.iteration() + 1, 0}, &evals);
       const IterationMetrics m = me.tell(evals);
       finish_iteration(m, m.iteration == cfg.iterations);
-      if (checkpoint_due(m.iteration)) {
+      writer.check();  // a failed background write ends the run now
+      // A snapshot costs a copy of the archive: take it only when the writer can start on
+      // it (else at the first iteration after it is free).
+      if (checkpoint_due(m.iteration) && !writer.busy()) {
         writer.submit(snapshot());
         last_checkpoint = Clock::now();
+        owed = false;
       }
     }
     writer.write_now(snapshot());
