@@ -134,6 +134,9 @@ std::string mixme_binary() { return std::string(MIXME_BINARY_DIR) + "/bin/mixme"
 // the size of any file it writes (RLIMIT_FSIZE).
 pid_t spawn_mixme(const std::vector<std::string>& args, const fs::path& log,
                   rlim_t rlimit_fsize = 0) {
+  if (!fs::exists(mixme_binary())) {
+    throw std::runtime_error(mixme_binary() + " is missing: build the mixme_cli target first");
+  }
   std::vector<std::string> argv_s = {mixme_binary()};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
