@@ -518,6 +518,14 @@ TEST(WriteFailureTest, FullDiskEndsTheRunAsFailedWithTheLastCheckpointIntact) {
     fs::remove_all(base);
     GTEST_SKIP() << "cannot mount a tmpfs here (" << why << "); needs root";
   }
+  struct Unmount {  // also when an assertion ends the test early
+    fs::path mnt, base;
+    ~Unmount() {
+      ::umount2(mnt.c_str(), MNT_DETACH);
+      std::error_code ec;
+      fs::remove_all(base, ec);
+    }
+  } unmount{mnt, base};
   const fs::path dir = mnt / "run";
   const pid_t pid = spawn_mixme(endless_sphere(dir), base / "run.log");
   ASSERT_TRUE(eventually([&] {
@@ -546,8 +554,6 @@ TEST(WriteFailureTest, FullDiskEndsTheRunAsFailedWithTheLastCheckpointIntact) {
       resume_run(dir.string(), {"iterations=" + std::to_string(target)}, {.quiet = true}).status,
       RunStatus::kFinished);
   EXPECT_EQ(metric_iterations(dir / "metrics.csv"), zero_to(target));
-  ::umount2(mnt.c_str(), MNT_DETACH);
-  fs::remove_all(base);
 }
 
 TEST(WriteFailureTest, FileSizeLimitEndsTheRunAsFailed) {
