@@ -6,6 +6,7 @@ option(MIXME_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(MIXME_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(MIXME_WITH_MPI "Build the MPI evaluator (needs Open MPI)" ON)
 option(MIXME_WITH_RENDER "Build offscreen rendering (needs OSMesa)" ON)
+option(MIXME_BUILD_PYTHON "Build the Python package `import mixme` (needs pybind11-dev, python3-dev)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -83,6 +84,10 @@ add_executable(mixme_cli ${_cli_sources})
 set_target_properties(mixme_cli PROPERTIES OUTPUT_NAME mixme RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(mixme_cli PRIVATE mixme::mixme CLI11::CLI11)
 target_compile_definitions(mixme_cli PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(MIXME_BUILD_PYTHON)
+  include(cmake/MixmePython.cmake)
+endif()
 
 install(TARGETS mixme_cli RUNTIME DESTINATION bin)
 install(DIRECTORY models/ DESTINATION share/mixme/models)

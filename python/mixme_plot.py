@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import mixme_read as mr  # noqa: E402
+from mixme import read as mr  # noqa: E402
 
 KINDS = ("curves", "archive", "relative", "generalisation", "policy-size")
 CURVE_METRICS = (("qd_score", "QD score"), ("coverage", "Coverage"),

@@ -9,6 +9,7 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   libosmesa6-dev ffmpeg
   python3 python3-matplotlib python3-h5py python3-pandas python3-numpy python3-yaml
+  python3-dev pybind11-dev python3-pytest python3-tqdm
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

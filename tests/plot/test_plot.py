@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks python/mixme_plot.py and mixme_read.py on synthetic run folders (make_fixture.py)
+"""Checks python/mixme_plot.py and mixme.read on synthetic run folders (make_fixture.py)
 and, when MIXME_PLOT_RUNS names real run folders, on those. Run with Debian's python:
 
     /usr/bin/python3 -m unittest discover -s tests/plot -p 'test_*.py'
@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 
 import make_fixture  # noqa: E402
 import mixme_plot as mp  # noqa: E402
-import mixme_read as mr  # noqa: E402
+from mixme import read as mr  # noqa: E402
 
 SCRIPT = os.path.join(SOURCE, "python", "mixme_plot.py")
 

@@ -1,6 +1,6 @@
 """Read Mix-ME run folders (docs/FORMATS.md) from Python.
 
-    import mixme_read as mr
+    from mixme import read as mr
     run = mr.read_run("runs/ant-mixme-s1")
     run.metrics            # pandas.DataFrame, one row per iteration
     run.config             # dict: the resolved config.yaml

@@ -1,0 +1,42 @@
+"""Mix-ME from Python: quality-diversity over teams of cooperating agents.
+
+    import mixme
+    env = mixme.make_env("ant", partition="4x2")           # PettingZoo-style parallel env
+    ev = mixme.Evaluator("hopper", hidden=(64, 64))         # batched engine evaluation
+    algo = mixme.MapElites("configs/quick/hopper-mixme.yaml")   # ask / tell
+    mixme.train(config, out="runs/x", progress=print)       # the CLI's `mixme train`
+    run = mixme.load_run("runs/x")                          # config, metrics, archive
+
+The API is documented in docs/PYTHON.md. `mixme.read` (the run-folder readers behind
+`mixme plot`) needs only numpy, pandas, h5py and PyYAML; everything else needs the compiled
+extension mixme._mixme (CMake option MIXME_BUILD_PYTHON).
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+_API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
+        "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
+        "partitions")
+__all__ = list(_API) + ["read"]
+
+try:
+    from . import _core  # noqa: F401  (loads the extension, points it at the models)
+except ImportError as _error:  # the readers still work without the extension
+    _import_error = _error
+
+    def __getattr__(name):
+        if name in _API:
+            raise ImportError(
+                f"mixme.{name} needs the compiled extension mixme._mixme, which did not load "
+                f"({_import_error}); build it with scripts/build.sh (CMake option "
+                f"MIXME_BUILD_PYTHON=ON) and import mixme from <build>/python or an installed "
+                f"tree") from _import_error
+        raise AttributeError(f"module 'mixme' has no attribute '{name}'")
+else:
+    from .spaces import Box
+    from .env import Env, TeamPolicy, make_env, partitions, robot_names
+    from .evaluation import Evaluation, Evaluator
+    from .algorithm import Archive, MapElites, config_keys, resolve_config, resume, train
+    from .runs import Run, load_run

@@ -1,0 +1,241 @@
+"""MAP-Elites over teams, configured exactly like `mixme train` (the same keys, defaults and
+error messages as --config / --set): ask/tell in Python, or the whole run with train()."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Callable, Optional, Union
+
+import numpy as np
+
+from ._core import ext, not_found
+from .evaluation import Evaluation
+
+ConfigLike = Union[None, str, os.PathLike, dict]
+METRICS_COLUMNS = [
+    "iteration", "evaluations", "env_steps", "qd_score", "qd_score_raw", "coverage",
+    "max_fitness", "mean_fitness", "num_elites", "emitted_mutation", "emitted_isoline",
+    "emitted_crossover", "added_mutation", "added_isoline", "added_crossover", "added_total",
+]
+
+
+def _yaml_value(value) -> str:
+    import yaml
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, tuple):
+        value = list(value)
+    return yaml.safe_dump(value, default_flow_style=True, width=1 << 30).strip().removesuffix(
+        "\n...").strip()
+
+
+def _config_args(config: ConfigLike, overrides) -> tuple:
+    """(yaml_text, origin, path, sets) for the engine: config is a dict (nested or flat dotted
+    keys), a YAML file or None (the defaults); overrides a dict key -> value or a list of
+    "key=value" strings, applied last like --set."""
+    yaml_text, origin, path = "", "config", ""
+    if isinstance(config, dict):
+        import yaml
+        plain = {str(k): (list(v) if isinstance(v, tuple) else v) for k, v in config.items()}
+        yaml_text = yaml.safe_dump(plain, sort_keys=False) if plain else ""
+        origin = "config dict"
+    elif isinstance(config, (str, os.PathLike)):
+        path = os.fspath(config)
+    elif config is not None:
+        raise TypeError(f"config must be a dict, a YAML file path or None, got "
+                        f"{type(config).__name__}")
+    sets = []
+    if isinstance(overrides, dict):
+        sets = [f"{k}={_yaml_value(v)}" for k, v in overrides.items()]
+    elif overrides is not None:
+        if isinstance(overrides, str):
+            overrides = [overrides]
+        sets = [str(s) for s in overrides]
+    return yaml_text, origin, path, sets
+
+
+def _call(config: ConfigLike, call):
+    if isinstance(config, (str, os.PathLike)):
+        return not_found(os.fspath(config), call)
+    return call()
+
+
+def resolve_config(config: ConfigLike = None, overrides=None) -> dict:
+    """The validated config as `mixme train` would write config.yaml before resolving the task
+    (defaults < config < overrides); ValueError with the CLI's message for a bad key/value."""
+    import yaml
+    args = _config_args(config, overrides)
+    return yaml.safe_load(_call(config, lambda: ext.resolve_config(*args)))
+
+
+def config_keys() -> dict:
+    """Every config key -> its one-line description (docs/USAGE.md)."""
+    return {k: ext.config_key_help(k) for k in ext.config_keys()}
+
+
+@dataclasses.dataclass
+class Archive:
+    """An archive's cells as numpy arrays; empty cells hold NaN fitness/descriptors, 0 genes."""
+    fitness: np.ndarray      # [cells]
+    descriptors: np.ndarray  # [cells, D]
+    genes: np.ndarray        # [cells, n_genes] float32 (agents' blocks concatenated)
+    centroids: np.ndarray    # [cells, D]
+    filled: np.ndarray       # [cells] bool
+    agent_sizes: list        # genes per agent
+    archive_type: str        # "cvt" or "grid"
+
+    @classmethod
+    def _from(cls, d: dict) -> "Archive":
+        return cls(fitness=d["fitness"], descriptors=d["descriptors"], genes=d["genes"],
+                   centroids=d["centroids"], filled=d["filled"],
+                   agent_sizes=list(d["agent_sizes"]), archive_type=d["archive_type"])
+
+    @property
+    def num_cells(self) -> int:
+        return len(self.fitness)
+
+    @property
+    def num_elites(self) -> int:
+        return int(self.filled.sum())
+
+    @property
+    def coverage(self) -> float:
+        return self.num_elites / self.num_cells
+
+    def best_cell(self) -> int:
+        """The elite with the highest fitness (lowest cell on ties), as `mixme eval --best`."""
+        if not self.filled.any():
+            raise ValueError("the archive is empty")
+        return int(np.argmax(np.where(self.filled, self.fitness, -np.inf)))
+
+    def team(self, cell: int) -> np.ndarray:
+        """The genes of the elite in cell (IndexError out of range, ValueError if empty)."""
+        cell = int(cell)
+        if not 0 <= cell < self.num_cells:
+            raise IndexError(f"cell {cell} is out of range [0, {self.num_cells})")
+        if not self.filled[cell]:
+            raise ValueError(f"cell {cell} is empty")
+        return self.genes[cell].copy()
+
+    def agents(self, cell: int) -> list:
+        """The elite's genes split per agent."""
+        return np.split(self.team(cell), np.cumsum(self.agent_sizes)[:-1])
+
+
+class MapElites:
+    """Ask/tell MAP-Elites built from a config like `mixme train --config F --set k=v`.
+
+    algo = mixme.MapElites("configs/quick/hopper-mixme.yaml", overrides={"iterations": 20})
+    while not algo.done:
+        genes = algo.ask()                       # float32 [batch, n_genes]; first: iteration 0
+        result = algo.evaluate(genes)            # or your own evaluation, written in Python
+        algo.tell(result.fitness, result.descriptors, result.lengths)
+
+    With the built-in evaluate() the archive and metrics equal `mixme train`'s bit for bit.
+    """
+
+    def __init__(self, config: ConfigLike = None, overrides=None):
+        import yaml
+        args = _config_args(config, overrides)
+        self._core = _call(config, lambda: ext.MapElitesCore(*args))
+        self.config = yaml.safe_load(self._core.config_yaml)
+        self.iterations = int(self.config["iterations"])
+        self.seed = int(self.config["seed"])
+        self.task_name = self._core.task_name
+        self.agent_sizes = list(self._core.agent_sizes)
+        self.n_genes = int(self._core.n_genes)
+        self.descriptor_dim = int(self._core.descriptor_dim)
+        self.qd_offset = float(self._core.qd_offset)
+        self._rows: list = []
+
+    def __repr__(self):
+        return (f"mixme.MapElites({self.task_name!r}, iteration={self.iteration}, "
+                f"iterations={self.iterations})")
+
+    @property
+    def iteration(self) -> int:
+        """The last completed iteration (-1 before the initial batch is told)."""
+        return int(self._core.iteration) if self._core.initialised else -1
+
+    @property
+    def next_iteration(self) -> int:
+        """The iteration the pending (or next) ask() belongs to; 0 = the initial batch."""
+        return int(self._core.next_iteration)
+
+    @property
+    def done(self) -> bool:
+        """True once the configured iterations are completed."""
+        return self._core.initialised and self.iteration >= self.iterations
+
+    def ask(self) -> np.ndarray:
+        """The teams to evaluate: the random initial batch first, then each iteration's
+        offspring (float32 [batch, n_genes], a copy)."""
+        return self._core.ask()
+
+    def tell(self, fitness, descriptors=None, lengths=None, env_steps: Optional[int] = None) -> dict:
+        """Inserts the evaluations of the last ask() and returns the iteration's metrics (a row
+        of metrics.csv without wall_time). fitness [batch] (NaN: failed, never archived),
+        descriptors [batch, D]; lengths and env_steps only feed the env_steps counter.
+        fitness may also be an Evaluation."""
+        if isinstance(fitness, Evaluation):
+            result = fitness
+            fitness, descriptors, lengths = result.fitness, result.descriptors, result.lengths
+            env_steps = result.env_steps if env_steps is None else env_steps
+        if descriptors is None:
+            raise TypeError("tell() needs descriptors (or an Evaluation)")
+        row = self._core.tell(fitness, descriptors, lengths,
+                              None if env_steps is None else int(env_steps))
+        self._rows.append(row)
+        return row
+
+    def evaluate(self, genes) -> Evaluation:
+        """The task's own evaluator (threads as configured) on genes, keyed as the training
+        loop keys the pending batch (seed, next_iteration)."""
+        return Evaluation._from(self._core.evaluate(genes))
+
+    def step(self) -> dict:
+        """ask + evaluate + tell."""
+        return self.tell(self.evaluate(self.ask()))
+
+    def run(self, progress: Optional[Callable[[dict], None]] = None):
+        """Steps until done; progress(metrics row) after each iteration."""
+        while not self.done:
+            row = self.step()
+            if progress is not None:
+                progress(row)
+        return self
+
+    @property
+    def archive(self) -> Archive:
+        """The current archive (a copy)."""
+        return Archive._from(self._core.archive())
+
+    @property
+    def metrics(self):
+        """A pandas DataFrame, one row per told iteration (metrics.csv's columns but
+        wall_time)."""
+        import pandas as pd
+        return pd.DataFrame(self._rows, columns=METRICS_COLUMNS)
+
+
+def train(config: ConfigLike = None, out: Optional[str] = None, overrides=None,
+          progress: Optional[Callable[[dict], None]] = None, quiet: bool = True) -> dict:
+    """`mixme train --config ... --set ... --out out`: the same run folder, bit for bit (wall
+    times aside). progress(metrics row) is called after every iteration; Ctrl-C or an
+    exception raised by progress stops the run cleanly (checkpoint, status "interrupted",
+    resumable with resume()) and is then re-raised. quiet=False also prints the CLI's
+    progress lines on stderr. Returns {"status", "iteration", "dir", "metrics"}."""
+    if out is None:
+        raise TypeError("train() needs out=DIR, the run folder to create")
+    args = _config_args(config, overrides)
+    out = os.fspath(out)
+    return _call(config, lambda: ext.train(*args, out, progress, bool(quiet)))
+
+
+def resume(run_dir: str, iterations: Optional[int] = None,
+           progress: Optional[Callable[[dict], None]] = None, quiet: bool = True) -> dict:
+    """`mixme train --resume run_dir [--set iterations=N]`."""
+    sets = [] if iterations is None else [f"iterations={int(iterations)}"]
+    run_dir = os.fspath(run_dir)
+    return not_found(run_dir, lambda: ext.resume(run_dir, sets, progress, bool(quiet)))

@@ -1,0 +1,245 @@
+"""The robots as multi-agent environments with PettingZoo's parallel API (the API MaMuJoCo
+uses), stepped by the engine's own step rules: a team driven through Env.step with
+TeamPolicy gets the same return and descriptor as the engine's evaluation of that team
+from the same initial state."""
+
+from __future__ import annotations
+
+import secrets
+from typing import Optional
+
+import numpy as np
+
+from ._core import ext
+from .spaces import Box
+
+
+def robot_names() -> list:
+    """The robots: ant, halfcheetah, hopper, walker2d, humanoid."""
+    return list(ext.robot_names())
+
+
+def partitions(robot: str) -> tuple:
+    """(partition names, default partition) of a robot."""
+    names, default = ext.partitions(robot)
+    return list(names), default
+
+
+class Env:
+    """One robot, split into agents by a partition (MaMuJoCo's obsk factorisation).
+
+    PettingZoo parallel API: possible_agents, agents, observation_space(agent),
+    action_space(agent), reset(seed, options) -> (observations, infos), step(actions) ->
+    (observations, rewards, terminations, truncations, infos), state(), state_space.
+    Observations and actions are float64 numpy arrays; the reward is the team's shared reward.
+
+    reset(seed=s) starts from the state the engine's evaluation seeded s gives team 0 of
+    iteration 0; options={"iteration": i, "index": k} picks team k of iteration i (with
+    `episodes` K per evaluation, episode e of team b is index b*K+e), and
+    options={"cell": c, "episode": e} the re-evaluation episode `mixme eval` / Run.evaluate
+    runs for archive cell c. reset() without a seed continues the current stream.
+    """
+
+    metadata = {"name": "mixme_v0", "render_modes": [], "is_parallelizable": True}
+    render_mode = None
+
+    def __init__(self, robot: str, partition: Optional[str] = None, episode_length: int = 300,
+                 gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
+                 single_agent: bool = False):
+        if not isinstance(robot, str):
+            raise TypeError(f"robot must be a name (str), got {type(robot).__name__}")
+        if single_agent and partition:
+            raise ValueError("single_agent drives every actuator with one agent: give no "
+                             "partition")
+        self._core = ext.EnvCore(robot, partition or "", bool(single_agent), int(episode_length),
+                                 float(gravity), float(leg_strength), bool(contact_forces))
+        self.robot = self._core.robot
+        self.partition = self._core.partition
+        self.episode_length = self._core.episode_length
+        self.gravity = float(gravity)
+        self.leg_strength = float(leg_strength)
+        self.contact_forces = bool(contact_forces)
+        self.single_agent = bool(single_agent)
+        self.possible_agents = list(self._core.agents)
+        self.agents: list = []
+        self.term_names = list(self._core.term_names)
+        self.num_feet = int(self._core.num_feet)
+        self.dt = float(self._core.dt)
+        self._index = {a: i for i, a in enumerate(self.possible_agents)}
+        self.observation_spaces = {}
+        self.action_spaces = {}
+        for i, agent in enumerate(self.possible_agents):
+            clip = np.asarray(self._core.observation_clip(i), dtype=np.float64)
+            self.observation_spaces[agent] = Box(-clip, clip, shape=clip.shape, dtype=np.float64)
+            low, high = self._core.action_bounds(i)
+            self.action_spaces[agent] = Box(np.asarray(low), np.asarray(high),
+                                            shape=(len(low),), dtype=np.float64)
+        n = self._core.state_size
+        self.state_space = Box(-np.inf, np.inf, shape=(n,), dtype=np.float64)
+
+    def __repr__(self):
+        return (f"mixme.Env({self.robot!r}, partition={self.partition!r}, "
+                f"agents={len(self.possible_agents)}, episode_length={self.episode_length})")
+
+    @property
+    def num_agents(self) -> int:
+        return len(self.agents)
+
+    @property
+    def max_num_agents(self) -> int:
+        return len(self.possible_agents)
+
+    def _agent_index(self, agent) -> int:
+        if agent not in self._index:
+            raise ValueError(f"unknown agent {agent!r} (valid: {', '.join(self.possible_agents)})")
+        return self._index[agent]
+
+    def observation_space(self, agent):
+        self._agent_index(agent)
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent):
+        self._agent_index(agent)
+        return self.action_spaces[agent]
+
+    def _observations(self) -> dict:
+        return {a: self._core.observe(i) for i, a in enumerate(self.possible_agents)}
+
+    def reset(self, seed: Optional[int] = None, options: Optional[dict] = None):
+        options = dict(options or {})
+        if seed is not None or options:
+            if seed is None:
+                seed = 0
+            if not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise TypeError(f"seed must be a non-negative int, got {seed!r}")
+            if "cell" in options:
+                unknown = set(options) - {"cell", "episode"}
+                first, second, evaluation = options["cell"], options.get("episode", 0), True
+            else:
+                unknown = set(options) - {"iteration", "index"}
+                first, second, evaluation = options.get("iteration", 0), options.get("index", 0), False
+            if unknown:
+                raise ValueError(f"unknown reset option(s) {', '.join(sorted(map(str, unknown)))} "
+                                 f"(valid: iteration, index; or cell, episode)")
+            self._core.reset(int(seed), int(first), int(second), evaluation)
+        elif not self._core.started:
+            self._core.reset(secrets.randbits(63), 0, 0, False)
+        else:
+            self._core.reset_continue()
+        self.agents = list(self.possible_agents)
+        infos = {a: {} for a in self.agents}
+        return self._observations(), infos
+
+    def step(self, actions: dict):
+        if not self._core.started:
+            raise RuntimeError("step() before reset(): call env.reset(seed=...) first")
+        if self._core.done:
+            raise RuntimeError("step() after the episode ended (terminated or truncated); "
+                               "call env.reset() first")
+        if not isinstance(actions, dict):
+            raise TypeError(f"actions must be a dict agent -> action array, got "
+                            f"{type(actions).__name__}")
+        missing = [a for a in self.possible_agents if a not in actions]
+        if missing:
+            raise ValueError(f"actions lack agent(s) {', '.join(missing)} "
+                             f"(agents: {', '.join(self.possible_agents)})")
+        unknown = [str(a) for a in actions if a not in self._index]
+        if unknown:
+            raise ValueError(f"unknown agent(s) {', '.join(unknown)} in actions "
+                             f"(valid: {', '.join(self.possible_agents)})")
+        arrays = []
+        for agent in self.possible_agents:
+            a = np.asarray(actions[agent])
+            if a.dtype.kind not in "fiu":
+                raise TypeError(f"action of {agent} must hold numbers, got dtype {a.dtype}")
+            shape = self.action_spaces[agent].shape
+            if a.shape != shape:
+                raise ValueError(f"action of {agent} has shape {a.shape} but must be {shape}")
+            arrays.append(np.ascontiguousarray(a, dtype=np.float64))
+        reward, terminated, truncated, diverged, feet, terms = self._core.step(arrays)
+        observations = self._observations()
+        terms_dict = dict(zip(self.term_names, terms.tolist()))
+        info = {"feet_contact": feet, "reward_terms": terms_dict, "diverged": bool(diverged),
+                "step": self._core.steps}
+        if terminated or truncated:
+            info["episode"] = {"return": self.episode_return, "length": self._core.steps,
+                               "descriptor": self.descriptor(),
+                               "reward_terms": dict(zip(self.term_names,
+                                                        self._core.episode_terms().tolist()))}
+        agents = self.agents
+        rewards = {a: float(reward) for a in agents}
+        terminations = {a: bool(terminated) for a in agents}
+        truncations = {a: bool(truncated) for a in agents}
+        infos = {a: dict(info) for a in agents}
+        if terminated or truncated:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        """The full (single-agent, Gymnasium v5) observation of the current state."""
+        return self._core.state()
+
+    @property
+    def steps(self) -> int:
+        """Control steps taken in this episode."""
+        return self._core.steps
+
+    @property
+    def episode_return(self) -> float:
+        """The engine's fitness of this episode so far: the summed reward (NaN once the
+        simulation diverged)."""
+        return self._core.episode_return
+
+    def descriptor(self) -> np.ndarray:
+        """Fraction of the steps taken in which each foot touched the floor."""
+        return self._core.descriptor()
+
+    def agent_sizes(self, hidden=(64, 64)) -> list:
+        """Genes of each agent's MLP with these hidden layers (a team is their concatenation)."""
+        return list(self._core.layout(list(hidden)))
+
+    def policy(self, genes, hidden=(64, 64)) -> "TeamPolicy":
+        """The team policy of genes (float32 [n_genes]), as the engine runs it."""
+        return TeamPolicy(self, genes, hidden)
+
+    def render(self):
+        raise NotImplementedError("use `mixme render --run DIR` for videos of an elite")
+
+    def close(self):
+        pass
+
+
+class TeamPolicy:
+    """A team's per-agent MLPs (genes: float32 [n_genes], the layout of docs/FORMATS.md):
+    policy(observations) -> actions, dicts keyed by agent, equal bit for bit to the actions
+    the engine computes from the same observations."""
+
+    def __init__(self, env: Env, genes, hidden=(64, 64)):
+        self.env = env
+        self.hidden = tuple(int(h) for h in hidden)
+        self._core = ext.PolicyCore(env._core, genes, list(self.hidden))
+
+    def __call__(self, observations: dict) -> dict:
+        agents = self.env.possible_agents
+        missing = [a for a in agents if a not in observations]
+        if missing:
+            raise ValueError(f"observations lack agent(s) {', '.join(missing)}")
+        actions = self._core.act([observations[a] for a in agents])
+        return dict(zip(agents, actions))
+
+    def episode(self, seed: int = 0, options: Optional[dict] = None) -> dict:
+        """Runs one episode of env with this policy: {"return", "length", "descriptor"}."""
+        obs, _ = self.env.reset(seed=seed, options=options)
+        while self.env.agents:
+            obs, _, _, _, infos = self.env.step(self(obs))
+        return next(iter(infos.values()))["episode"]
+
+
+def make_env(robot: str, partition: Optional[str] = None, episode_length: int = 300,
+             gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
+             single_agent: bool = False) -> Env:
+    """A robot as a PettingZoo-style parallel environment (see Env). gravity and leg_strength
+    multiply gravity and the dysfunction leg's gears (the generalisation study)."""
+    return Env(robot, partition=partition, episode_length=episode_length, gravity=gravity,
+               leg_strength=leg_strength, contact_forces=contact_forces,
+               single_agent=single_agent)

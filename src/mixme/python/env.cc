@@ -1,0 +1,353 @@
+// mixme._mixme.EnvCore: one robot episode stepped from Python, with the engine's own step
+// rules (rollout/rollout_evaluator.cc's episode loop), so a team driven through it gets the
+// same return and descriptor as the engine's evaluation from the same initial state.
+// PolicyCore: a team's MLPs applied to observations given from Python (float32, as the
+// engine's TeamPolicy does), so its actions equal the engine's bit for bit.
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mixme/core/error.h"
+#include "mixme/core/rng.h"
+#include "mixme/policy/mlp.h"
+#include "mixme/policy/team_policy.h"
+#include "mixme/python/bindings.h"
+#include "mixme/robots/factorisation.h"
+#include "mixme/robots/registry.h"
+
+namespace mixme::python {
+namespace {
+
+struct EnvOptions {
+  std::string robot;
+  std::string partition;  // "" = the robot's default
+  bool single_agent = false;
+  int episode_length = 300;
+  double gravity = 1.0;
+  double leg_strength = 1.0;
+  bool contact_forces = false;
+};
+
+class EnvCore {
+ public:
+  explicit EnvCore(const EnvOptions& options) : options_(options), data_(nullptr, mj_deleteData) {
+    if (options_.episode_length < 1) {
+      throw InputError("episode_length must be >= 1, got " +
+                       std::to_string(options_.episode_length));
+    }
+    RobotOptions robot_options;
+    robot_options.contact_forces = options_.contact_forces;
+    robot_options.perturbation.gravity = options_.gravity;
+    robot_options.perturbation.leg_strength = options_.leg_strength;
+    robot_ = make_robot(options_.robot, robot_options);
+    views_ = agent_views(*robot_, options_.single_agent, options_.partition);
+    // TeamPolicy checks the views as the engine does (observes something, drives something).
+    TeamPolicy check(robot_->model(), views_, {1});
+    data_ = robot_->make_data();
+    if (!data_) throw std::runtime_error("MuJoCo could not allocate mjData");
+    bool reads_forces = robot_->full_view().needs_contact_forces();
+    for (const AgentView& v : views_) reads_forces = reads_forces || v.needs_contact_forces();
+    forces_after_reset_ = reads_forces;
+    forces_after_step_ = reads_forces && !robot_->computes_contact_forces();
+    action_.assign(robot_->num_actuators(), 0.0);
+    terms_.assign(robot_->term_names().size(), 0.0);
+    episode_terms_.assign(terms_.size(), 0.0);
+    feet_steps_.assign(robot_->foot_bodies().size(), 0);
+  }
+
+  const Robot& robot() const { return *robot_; }
+  const std::vector<AgentView>& views() const { return views_; }
+  const EnvOptions& options() const { return options_; }
+  std::string partition() const {
+    if (options_.single_agent) return "single";
+    return options_.partition.empty() ? robot_->joint_graph().default_partition
+                                      : options_.partition;
+  }
+
+  // The state episode `index` of iteration `iteration` starts from in the engine's evaluation
+  // seeded `seed` (Rng::stream(seed, kEnvReset, iteration, index)), or with evaluation_stream
+  // the state of a re-evaluation episode (Rng::stream(seed, kEvaluation, cell=iteration,
+  // episode=index), as `mixme eval` draws it).
+  void reset(std::uint64_t seed, std::uint64_t iteration, std::uint64_t index,
+             bool evaluation_stream) {
+    rng_ = std::make_unique<Rng>(Rng::stream(
+        seed, evaluation_stream ? Purpose::kEvaluation : Purpose::kEnvReset, iteration, index));
+    start_episode();
+  }
+  // A new episode from the next state of the current stream (reset without a seed).
+  void reset_continue() {
+    if (!rng_) throw std::logic_error("reset_continue before any seeded reset");
+    start_episode();
+  }
+
+  py::array_t<double> observe(std::size_t agent) const {
+    const AgentView& view = views_.at(agent);
+    py::array_t<double> out(view.obs_size());
+    gather_observation(data_.get(), view, out.mutable_data());
+    return out;
+  }
+  py::array_t<double> state() const {
+    const AgentView& view = robot_->full_view();
+    py::array_t<double> out(view.obs_size());
+    gather_observation(data_.get(), view, out.mutable_data());
+    return out;
+  }
+
+  // One control step; actions[i] holds agent i's action (its actuators, in view order).
+  // Returns (reward, terminated, truncated, diverged, feet contact [feet] bool, terms [T]).
+  py::tuple step(const std::vector<DoubleArray>& actions) {
+    if (!started_) throw py::value_error("step() before reset(): call env.reset(seed=...) first");
+    if (done_) {
+      throw py::value_error(
+          "step() after the episode ended (terminated or truncated); "
+          "call env.reset() first");
+    }
+    if (actions.size() != views_.size()) {
+      throw py::value_error("one action per agent expected");
+    }
+    for (std::size_t i = 0; i < views_.size(); ++i) {
+      const std::vector<int>& actuators = views_[i].actuators;
+      if (actions[i].ndim() != 1 || actions[i].shape(0) != views_[i].act_size()) {
+        throw py::value_error("action of " + views_[i].name + " must have shape (" +
+                              std::to_string(views_[i].act_size()) + ",)");
+      }
+      const double* a = actions[i].data();
+      for (std::size_t j = 0; j < actuators.size(); ++j) action_[actuators[j]] = a[j];
+    }
+    const StepResult result = robot_->step(data_.get(), action_.data(), terms_.data());
+    ++steps_;
+    const std::size_t num_feet = feet_steps_.size();
+    py::array_t<bool> feet(static_cast<py::ssize_t>(num_feet));
+    for (std::size_t f = 0; f < num_feet; ++f) {
+      feet.mutable_data()[f] = !result.diverged && ((result.feet_mask >> f) & 1u);
+    }
+    double reward = 0.0;
+    if (result.diverged) {
+      diverged_ = true;
+      std::fill(terms_.begin(), terms_.end(), 0.0);
+    } else {
+      reward = result.reward;
+      return_ += reward;
+      for (std::size_t t = 0; t < terms_.size(); ++t) episode_terms_[t] += terms_[t];
+      for (std::size_t f = 0; f < num_feet; ++f) feet_steps_[f] += (result.feet_mask >> f) & 1u;
+      if (forces_after_step_) mj_rnePostConstraint(robot_->model(), data_.get());
+    }
+    const bool terminated = result.terminated;
+    const bool truncated = !terminated && steps_ >= options_.episode_length;
+    done_ = terminated || truncated;
+    py::array_t<double> terms(static_cast<py::ssize_t>(terms_.size()));
+    std::copy(terms_.begin(), terms_.end(), terms.mutable_data());
+    return py::make_tuple(reward, terminated, truncated, result.diverged, feet, terms);
+  }
+
+  int steps() const { return steps_; }
+  bool done() const { return done_; }
+  bool started() const { return started_; }
+  // The engine's fitness of the episode so far: the summed reward, NaN once diverged.
+  double episode_return() const {
+    return diverged_ ? std::numeric_limits<double>::quiet_NaN() : return_;
+  }
+  // Fraction of the steps taken in which each foot touched the floor (the descriptor).
+  py::array_t<double> descriptor() const {
+    py::array_t<double> out(static_cast<py::ssize_t>(feet_steps_.size()));
+    for (std::size_t f = 0; f < feet_steps_.size(); ++f) {
+      out.mutable_data()[f] = steps_ > 0 ? static_cast<double>(feet_steps_[f]) / steps_ : 0.0;
+    }
+    return out;
+  }
+  py::array_t<double> episode_terms() const {
+    py::array_t<double> out(static_cast<py::ssize_t>(episode_terms_.size()));
+    std::copy(episode_terms_.begin(), episode_terms_.end(), out.mutable_data());
+    return out;
+  }
+  // Actuator ctrlrange of an agent's actions ([-1, 1] for an unlimited actuator), as the
+  // policy maps its tanh outputs.
+  std::pair<std::vector<double>, std::vector<double>> action_bounds(std::size_t agent) const {
+    const mjModel* m = robot_->model();
+    std::vector<double> low, high;
+    for (int a : views_.at(agent).actuators) {
+      const bool limited = m->actuator_ctrllimited[a] != 0;
+      low.push_back(limited ? m->actuator_ctrlrange[2 * a] : -1.0);
+      high.push_back(limited ? m->actuator_ctrlrange[2 * a + 1] : 1.0);
+    }
+    return {low, high};
+  }
+  // Per-source clip bound of an agent's observation (infinite: none).
+  std::vector<double> observation_clip(std::size_t agent) const {
+    std::vector<double> clip;
+    for (const ObsSource& s : views_.at(agent).observation) clip.push_back(s.clip);
+    return clip;
+  }
+
+ private:
+  void start_episode() {
+    robot_->reset(data_.get(), *rng_);
+    if (forces_after_reset_) mj_rnePostConstraint(robot_->model(), data_.get());
+    std::fill(action_.begin(), action_.end(), 0.0);
+    std::fill(episode_terms_.begin(), episode_terms_.end(), 0.0);
+    std::fill(feet_steps_.begin(), feet_steps_.end(), 0);
+    steps_ = 0;
+    return_ = 0.0;
+    diverged_ = false;
+    done_ = false;
+    started_ = true;
+  }
+
+  EnvOptions options_;
+  std::shared_ptr<const Robot> robot_;
+  std::vector<AgentView> views_;
+  DataPtr data_;
+  std::unique_ptr<Rng> rng_;
+  bool forces_after_reset_ = false;
+  bool forces_after_step_ = false;
+  std::vector<double> action_;
+  std::vector<double> terms_;
+  std::vector<double> episode_terms_;
+  std::vector<std::int64_t> feet_steps_;
+  int steps_ = 0;
+  double return_ = 0.0;
+  bool diverged_ = false;
+  bool done_ = false;
+  bool started_ = false;
+};
+
+// A team's per-agent MLPs; act() takes each agent's observation as float64 (what the env
+// returns), converts it to float32 and runs the engine's forward pass.
+class PolicyCore {
+ public:
+  PolicyCore(const EnvCore& env, const py::handle& genes, const std::vector<std::size_t>& hidden) {
+    if (hidden.empty()) {
+      throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
+    }
+    const TeamLayout layout = team_policy_layout(env.views(), hidden);
+    const GeneArray team =
+        require_genes(genes, "genes", layout.total(),
+                      "a team of " + env.robot().name() + "/" + env.partition() + " with hidden " +
+                          hidden_text(hidden) + " has " + std::to_string(layout.total()) + " genes",
+                      true);
+    for (std::size_t i = 0; i < env.views().size(); ++i) {
+      auto [low, high] = env.action_bounds(i);
+      mlps_.emplace_back(agent_mlp_shape(env.views()[i], hidden), low, high);
+      mlps_.back().set_parameters(team.data() + layout.agent_offset(i));
+    }
+    names_.reserve(env.views().size());
+    for (const AgentView& v : env.views()) names_.push_back(v.name);
+  }
+
+  std::vector<py::array_t<double>> act(const std::vector<py::handle>& observations) {
+    if (observations.size() != mlps_.size()) throw py::value_error("one observation per agent");
+    std::vector<py::array_t<double>> actions;
+    for (std::size_t i = 0; i < mlps_.size(); ++i) {
+      const auto n = static_cast<py::ssize_t>(mlps_[i].shape().input);
+      const DoubleArray obs = require_doubles(observations[i], "observation of " + names_[i], {n});
+      hwy::AlignedFreeUniquePtr<float[]> input = hwy::AllocateAligned<float>(n);
+      for (py::ssize_t k = 0; k < n; ++k) input[k] = static_cast<float>(obs.data()[k]);
+      py::array_t<double> action(static_cast<py::ssize_t>(mlps_[i].shape().output));
+      mlps_[i].forward(input.get(), action.mutable_data());
+      actions.push_back(action);
+    }
+    return actions;
+  }
+
+  static std::string hidden_text(const std::vector<std::size_t>& hidden) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < hidden.size(); ++i) {
+      text += (i ? ", " : "") + std::to_string(hidden[i]);
+    }
+    return text + "]";
+  }
+
+ private:
+  std::vector<Mlp> mlps_;
+  std::vector<std::string> names_;
+};
+
+}  // namespace
+
+void bind_env(py::module_& m) {
+  m.def("robot_names", &robot_names);
+  m.def(
+      "partitions",
+      [](const std::string& robot) {
+        std::unique_ptr<Robot> r = make_robot(robot);
+        std::vector<std::string> names;
+        for (const auto& [name, agents] : r->joint_graph().partitions) names.push_back(name);
+        return py::make_tuple(names, r->joint_graph().default_partition);
+      },
+      py::arg("robot"));
+
+  py::class_<EnvCore>(m, "EnvCore")
+      .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
+                       int episode_length, double gravity, double leg_strength,
+                       bool contact_forces) {
+             EnvOptions o;
+             o.robot = robot;
+             o.partition = partition;
+             o.single_agent = single_agent;
+             o.episode_length = episode_length;
+             o.gravity = gravity;
+             o.leg_strength = leg_strength;
+             o.contact_forces = contact_forces;
+             return std::make_unique<EnvCore>(o);
+           }),
+           py::arg("robot"), py::arg("partition"), py::arg("single_agent"),
+           py::arg("episode_length"), py::arg("gravity"), py::arg("leg_strength"),
+           py::arg("contact_forces"))
+      .def_property_readonly("robot", [](const EnvCore& e) { return e.robot().name(); })
+      .def_property_readonly("partition", &EnvCore::partition)
+      .def_property_readonly("episode_length",
+                             [](const EnvCore& e) { return e.options().episode_length; })
+      .def_property_readonly("agents",
+                             [](const EnvCore& e) {
+                               std::vector<std::string> names;
+                               for (const AgentView& v : e.views()) names.push_back(v.name);
+                               return names;
+                             })
+      .def("obs_size", [](const EnvCore& e, std::size_t i) { return e.views().at(i).obs_size(); })
+      .def("act_size", [](const EnvCore& e, std::size_t i) { return e.views().at(i).act_size(); })
+      .def("actuators", [](const EnvCore& e, std::size_t i) { return e.views().at(i).actuators; })
+      .def("action_bounds", &EnvCore::action_bounds)
+      .def("observation_clip", &EnvCore::observation_clip)
+      .def_property_readonly("state_size",
+                             [](const EnvCore& e) { return e.robot().full_view().obs_size(); })
+      .def_property_readonly("term_names", [](const EnvCore& e) { return e.robot().term_names(); })
+      .def_property_readonly("num_feet",
+                             [](const EnvCore& e) { return e.robot().foot_bodies().size(); })
+      .def_property_readonly("dt", [](const EnvCore& e) { return e.robot().dt(); })
+      .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("iteration"), py::arg("index"),
+           py::arg("evaluation_stream"))
+      .def("reset_continue", &EnvCore::reset_continue)
+      .def("observe", &EnvCore::observe)
+      .def("state", &EnvCore::state)
+      .def("step", &EnvCore::step)
+      .def_property_readonly("steps", &EnvCore::steps)
+      .def_property_readonly("done", &EnvCore::done)
+      .def_property_readonly("started", &EnvCore::started)
+      .def_property_readonly("episode_return", &EnvCore::episode_return)
+      .def("descriptor", &EnvCore::descriptor)
+      .def("episode_terms", &EnvCore::episode_terms)
+      .def(
+          "layout",
+          [](const EnvCore& e, const std::vector<std::size_t>& hidden) {
+            if (hidden.empty()) {
+              throw InputError(
+                  "policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
+            }
+            return team_policy_layout(e.views(), hidden).agent_sizes();
+          },
+          py::arg("hidden"));
+
+  py::class_<PolicyCore>(m, "PolicyCore")
+      .def(py::init<const EnvCore&, const py::handle&, const std::vector<std::size_t>&>(),
+           py::arg("env"), py::arg("genes"), py::arg("hidden"), py::keep_alive<1, 2>())
+      .def("act", &PolicyCore::act);
+}
+
+}  // namespace mixme::python

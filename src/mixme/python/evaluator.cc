@@ -1,0 +1,97 @@
+// mixme._mixme.EvaluatorCore: the engine's threaded rollout evaluator on a batch of teams
+// given as one float32 numpy array. The genes are copied once into a TeamBatch and the
+// results once into numpy; the GIL is released while the batch runs.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mixme/core/error.h"
+#include "mixme/python/bindings.h"
+#include "mixme/rollout/robot_task.h"
+
+namespace mixme::python {
+namespace {
+
+class EvaluatorCore {
+ public:
+  explicit EvaluatorCore(const RobotTaskOptions& options) : task_(options) {}
+
+  const RobotTask& task() const { return task_; }
+
+  py::dict evaluate(const py::handle& genes, std::uint64_t seed, std::uint64_t iteration,
+                    std::uint64_t first_index) {
+    const TaskSpec& spec = task_.spec();
+    const GeneArray array = require_genes(
+        genes, "genes", spec.layout.total(),
+        "a team of " + spec.name + " has " + std::to_string(spec.layout.total()) + " genes");
+    Evaluations evals;
+    {
+      py::gil_scoped_release release;
+      const TeamBatch batch = batch_from_genes(array, spec.layout);
+      task_.evaluator().evaluate(batch, EvaluationKey{seed, iteration, first_index}, &evals);
+    }
+    return evaluations_to_dict(evals);
+  }
+
+  // Random initial teams as the run seeded `seed` draws them (team b: stream (seed,
+  // kInitialTeams, 0, b)).
+  GeneArray initial_teams(std::size_t n, std::uint64_t seed) const {
+    TeamBatch batch(task_.spec().layout, n);
+    task_.initialise(&batch, seed);
+    GeneArray out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(batch.layout().total())});
+    std::copy(batch.data().begin(), batch.data().end(), out.mutable_data());
+    return out;
+  }
+
+ private:
+  RobotTask task_;
+};
+
+}  // namespace
+
+void bind_evaluator(py::module_& m) {
+  py::class_<EvaluatorCore>(m, "EvaluatorCore")
+      .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
+                       const std::vector<std::size_t>& hidden, int threads, int episode_length,
+                       int episodes, double gravity, double leg_strength, bool contact_forces) {
+             RobotTaskOptions o;
+             o.robot = robot;
+             o.partition = partition;
+             o.single_agent = single_agent;
+             o.hidden = hidden;
+             o.threads = threads;
+             o.episode_length = episode_length;
+             o.episodes = episodes;
+             o.robot_options.contact_forces = contact_forces;
+             o.robot_options.perturbation.gravity = gravity;
+             o.robot_options.perturbation.leg_strength = leg_strength;
+             py::gil_scoped_release release;  // the thread pool starts here
+             return std::make_unique<EvaluatorCore>(o);
+           }),
+           py::arg("robot"), py::arg("partition"), py::arg("single_agent"), py::arg("hidden"),
+           py::arg("threads"), py::arg("episode_length"), py::arg("episodes"), py::arg("gravity"),
+           py::arg("leg_strength"), py::arg("contact_forces"))
+      .def_property_readonly("task_name",
+                             [](const EvaluatorCore& e) { return e.task().spec().name; })
+      .def_property_readonly(
+          "agent_sizes",
+          [](const EvaluatorCore& e) { return e.task().spec().layout.agent_sizes(); })
+      .def_property_readonly("n_genes",
+                             [](const EvaluatorCore& e) { return e.task().spec().layout.total(); })
+      .def_property_readonly("descriptor_dim",
+                             [](const EvaluatorCore& e) { return e.task().spec().descriptor_dim; })
+      .def_property_readonly("qd_offset",
+                             [](const EvaluatorCore& e) { return e.task().spec().qd_offset; })
+      .def_property_readonly(
+          "threads",
+          [](EvaluatorCore& e) { return const_cast<RobotTask&>(e.task()).rollout().threads(); })
+      .def_property_readonly("term_names",
+                             [](const EvaluatorCore& e) { return e.task().robot().term_names(); })
+      .def("evaluate", &EvaluatorCore::evaluate, py::arg("genes"), py::arg("seed"),
+           py::arg("iteration"), py::arg("first_index"))
+      .def("initial_teams", &EvaluatorCore::initial_teams, py::arg("n"), py::arg("seed"));
+}
+
+}  // namespace mixme::python

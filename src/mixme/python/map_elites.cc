@@ -1,0 +1,299 @@
+// mixme._mixme.MapElitesCore (ask/tell MAP-Elites built from a config exactly as `mixme
+// train` builds it) and train()/resume() (the CLI's training runs, run folder and all).
+// Configs come as the CLI's inputs: YAML text or a YAML file, then "key=value" overrides,
+// so the keys, defaults and error messages are those of --config / --set.
+
+#include <csignal>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/checkpoint.h"
+#include "mixme/experiment/config.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/stop_signal.h"
+#include "mixme/experiment/train.h"
+#include "mixme/python/bindings.h"
+
+namespace mixme::python {
+namespace {
+
+// defaults < YAML (text or file) < overrides, validated: what `--config F --set k=v` gives.
+ExperimentConfig build_config(const std::string& yaml_text, const std::string& origin,
+                              const std::string& path, const std::vector<std::string>& sets) {
+  ExperimentConfig cfg;
+  if (!path.empty()) apply_config_file(path, &cfg);
+  if (!yaml_text.empty()) apply_config_yaml(yaml_text, origin, &cfg);
+  for (const std::string& s : sets) apply_config_override(s, &cfg);
+  validate_config(&cfg);
+  return cfg;
+}
+
+// Hands the evaluations given from Python to MapElites::initialise, which draws the same
+// initial teams ask() returned and "evaluates" them with this.
+class GivenEvaluations : public Evaluator {
+ public:
+  explicit GivenEvaluations(const Evaluations& evals) : evals_(evals) {}
+  void evaluate(const TeamBatch&, const EvaluationKey&, Evaluations* out) override {
+    *out = evals_;
+  }
+
+ private:
+  const Evaluations& evals_;
+};
+
+GeneArray genes_to_numpy(const TeamBatch& batch) {
+  GeneArray out(
+      {static_cast<py::ssize_t>(batch.size()), static_cast<py::ssize_t>(batch.layout().total())});
+  std::copy(batch.data().begin(), batch.data().end(), out.mutable_data());
+  return out;
+}
+
+class MapElitesCore {
+ public:
+  explicit MapElitesCore(const ExperimentConfig& cfg) : exp_(build_experiment(cfg)) {}
+
+  const Experiment& experiment() const { return exp_; }
+  std::string config_yaml() const { return config_to_yaml(exp_.config); }
+  const TaskSpec& spec() const { return exp_.task->spec(); }
+  std::uint64_t iteration() const { return exp_.algorithm->iteration(); }
+  bool initialised() const { return initialised_; }
+  bool pending() const { return pending_; }
+  // The iteration the pending (or next) ask() belongs to.
+  std::uint64_t next_iteration() const { return initialised_ ? iteration() + 1 : 0; }
+
+  // Iteration 0: the random initial teams; afterwards the offspring of the next iteration.
+  GeneArray ask() {
+    if (!initialised_) {
+      const MapElitesOptions& o = exp_.algorithm->options();
+      const std::size_t n = o.initial_batch_size > 0 ? o.initial_batch_size : o.batch_size;
+      batch_ = TeamBatch(spec().layout, n);
+      exp_.task->initialise(&batch_, o.seed);
+      pending_ = true;
+      return genes_to_numpy(batch_);
+    }
+    const TeamBatch& offspring = exp_.algorithm->ask();
+    batch_size_ = offspring.size();
+    pending_ = true;
+    return genes_to_numpy(offspring);
+  }
+
+  py::dict tell(const py::handle& fitness, const py::handle& descriptors, const py::handle& lengths,
+                std::optional<std::uint64_t> env_steps) {
+    if (!pending_) throw py::value_error("tell() without a pending ask(): call ask() first");
+    const auto n = static_cast<py::ssize_t>(initialised_ ? batch_size_ : batch_.size());
+    const auto dim = static_cast<py::ssize_t>(spec().descriptor_dim);
+    const DoubleArray f = require_doubles(fitness, "fitness", {n});
+    const DoubleArray d = require_doubles(descriptors, "descriptors", {n, dim});
+    Evaluations evals;
+    evals.resize(static_cast<std::size_t>(n), static_cast<std::size_t>(dim));
+    std::copy(f.data(), f.data() + n, evals.fitness.begin());
+    std::copy(d.data(), d.data() + n * dim, evals.descriptors.begin());
+    std::uint64_t steps = 0;
+    if (!lengths.is_none()) {
+      const DoubleArray l = require_doubles(lengths, "lengths", {n});
+      for (py::ssize_t b = 0; b < n; ++b) {
+        evals.length[b] = static_cast<std::int32_t>(l.data()[b]);
+        steps += static_cast<std::uint64_t>(evals.length[b]);
+      }
+    }
+    evals.env_steps = env_steps.value_or(steps);
+    IterationMetrics m;
+    {
+      py::gil_scoped_release release;
+      if (!initialised_) {
+        GivenEvaluations given(evals);
+        m = exp_.algorithm->initialise(*exp_.task, given);
+        initialised_ = true;
+      } else {
+        m = exp_.algorithm->tell(evals);
+      }
+    }
+    pending_ = false;
+    return metrics_to_dict(m);
+  }
+
+  // The task's own evaluator on genes, keyed as the training loop keys the pending batch.
+  py::dict evaluate(const py::handle& genes) {
+    const GeneArray array = require_genes(
+        genes, "genes", spec().layout.total(),
+        "a team of " + spec().name + " has " + std::to_string(spec().layout.total()) + " genes");
+    Evaluations evals;
+    {
+      py::gil_scoped_release release;
+      const TeamBatch batch = batch_from_genes(array, spec().layout);
+      exp_.task->evaluator().evaluate(batch, EvaluationKey{exp_.config.seed, next_iteration(), 0},
+                                      &evals);
+    }
+    return evaluations_to_dict(evals);
+  }
+
+  py::dict archive() const {
+    Checkpoint ckpt;
+    capture_archive(exp_.algorithm->archive(), &ckpt);
+    return archive_to_dict(ckpt);
+  }
+
+ private:
+  Experiment exp_;
+  TeamBatch batch_;  // the initial batch while pending
+  std::size_t batch_size_ = 0;
+  bool initialised_ = false;
+  bool pending_ = false;
+};
+
+// TrainOptions for a run driven from Python: progress(metrics dict) after each iteration
+// (GIL held), and Ctrl-C (or any exception in progress) turned into the CLI's clean stop:
+// checkpoint, status "interrupted". The exception is re-raised once the run has stopped.
+struct PythonTrainHooks {
+  py::object progress;
+  std::optional<py::error_already_set> error;
+
+  TrainOptions options(bool quiet) {
+    TrainOptions o;
+    o.quiet = quiet;
+    o.on_iteration = [this](const IterationMetrics& m) {
+      py::gil_scoped_acquire gil;
+      if (error) return;
+      try {
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!progress.is_none()) progress(metrics_to_dict(m));
+      } catch (py::error_already_set& e) {
+        error.emplace(std::move(e));
+        request_stop(SIGINT);
+      }
+    };
+    return o;
+  }
+};
+
+py::dict train_result(const TrainResult& r, PythonTrainHooks& hooks) {
+  request_stop(0);
+  if (hooks.error) throw std::move(*hooks.error);
+  py::dict out;
+  out["status"] = run_status_name(r.status);
+  out["iteration"] = r.iteration;
+  out["dir"] = r.dir;
+  out["metrics"] = metrics_to_dict(r.last);
+  return out;
+}
+
+}  // namespace
+
+py::dict archive_to_dict(const Checkpoint& ckpt) {
+  const auto cells = static_cast<py::ssize_t>(ckpt.num_cells);
+  const auto dim = static_cast<py::ssize_t>(ckpt.descriptor_dim);
+  std::size_t total = 0;
+  for (std::size_t s : ckpt.agent_sizes) total += s;
+  DoubleArray fitness(cells), descriptors({cells, dim}), centroids({cells, dim});
+  py::array_t<bool> filled(cells);
+  GeneArray genes({cells, static_cast<py::ssize_t>(total)});
+  std::copy(ckpt.fitness.begin(), ckpt.fitness.end(), fitness.mutable_data());
+  std::copy(ckpt.descriptors.begin(), ckpt.descriptors.end(), descriptors.mutable_data());
+  std::copy(ckpt.centroids.begin(), ckpt.centroids.end(), centroids.mutable_data());
+  for (py::ssize_t c = 0; c < cells; ++c) filled.mutable_data()[c] = ckpt.filled[c] != 0;
+  float* g = genes.mutable_data();
+  std::size_t offset = 0;
+  for (std::size_t a = 0; a < ckpt.agent_sizes.size(); ++a) {
+    const std::size_t size = ckpt.agent_sizes[a];
+    for (py::ssize_t c = 0; c < cells; ++c) {
+      std::copy(ckpt.agents[a].begin() + c * size, ckpt.agents[a].begin() + (c + 1) * size,
+                g + c * total + offset);
+    }
+    offset += size;
+  }
+  py::dict out;
+  out["fitness"] = fitness;
+  out["descriptors"] = descriptors;
+  out["centroids"] = centroids;
+  out["filled"] = filled;
+  out["genes"] = genes;
+  out["agent_sizes"] = ckpt.agent_sizes;
+  out["archive_type"] = ckpt.archive_type;
+  out["fill_order"] = ckpt.fill_order;
+  return out;
+}
+
+void bind_map_elites(py::module_& m) {
+  m.def("config_keys", &config_keys);
+  m.def("config_key_help", &config_key_help, py::arg("key"));
+  m.def(
+      "resolve_config",
+      [](const std::string& yaml_text, const std::string& origin, const std::string& path,
+         const std::vector<std::string>& sets) {
+        return config_to_yaml(build_config(yaml_text, origin, path, sets));
+      },
+      py::arg("yaml_text"), py::arg("origin"), py::arg("path"), py::arg("sets"));
+
+  py::class_<MapElitesCore>(m, "MapElitesCore")
+      .def(py::init([](const std::string& yaml_text, const std::string& origin,
+                       const std::string& path, const std::vector<std::string>& sets) {
+             const ExperimentConfig cfg = build_config(yaml_text, origin, path, sets);
+             py::gil_scoped_release release;  // CVT k-means, thread pool
+             return std::make_unique<MapElitesCore>(cfg);
+           }),
+           py::arg("yaml_text"), py::arg("origin"), py::arg("path"), py::arg("sets"))
+      .def_property_readonly("config_yaml", &MapElitesCore::config_yaml)
+      .def_property_readonly("iteration", &MapElitesCore::iteration)
+      .def_property_readonly("next_iteration", &MapElitesCore::next_iteration)
+      .def_property_readonly("initialised", &MapElitesCore::initialised)
+      .def_property_readonly("pending", &MapElitesCore::pending)
+      .def_property_readonly("task_name", [](const MapElitesCore& c) { return c.spec().name; })
+      .def_property_readonly("agent_sizes",
+                             [](const MapElitesCore& c) { return c.spec().layout.agent_sizes(); })
+      .def_property_readonly("n_genes",
+                             [](const MapElitesCore& c) { return c.spec().layout.total(); })
+      .def_property_readonly("descriptor_dim",
+                             [](const MapElitesCore& c) { return c.spec().descriptor_dim; })
+      .def_property_readonly("qd_offset", [](const MapElitesCore& c) { return c.spec().qd_offset; })
+      .def("ask", &MapElitesCore::ask)
+      .def("tell", &MapElitesCore::tell, py::arg("fitness"), py::arg("descriptors"),
+           py::arg("lengths"), py::arg("env_steps"))
+      .def("evaluate", &MapElitesCore::evaluate, py::arg("genes"))
+      .def("archive", &MapElitesCore::archive);
+
+  m.def(
+      "train",
+      [](const std::string& yaml_text, const std::string& origin, const std::string& path,
+         const std::vector<std::string>& sets, const std::string& out, py::object progress,
+         bool quiet) {
+        const ExperimentConfig cfg = build_config(yaml_text, origin, path, sets);
+        PythonTrainHooks hooks{std::move(progress), std::nullopt};
+        const TrainOptions options = hooks.options(quiet);
+        request_stop(0);
+        TrainResult r;
+        try {
+          py::gil_scoped_release release;
+          r = train_new_run(cfg, out, options);
+        } catch (...) {
+          request_stop(0);
+          throw;
+        }
+        return train_result(r, hooks);
+      },
+      py::arg("yaml_text"), py::arg("origin"), py::arg("path"), py::arg("sets"), py::arg("out"),
+      py::arg("progress"), py::arg("quiet"));
+
+  m.def(
+      "resume",
+      [](const std::string& dir, const std::vector<std::string>& sets, py::object progress,
+         bool quiet) {
+        PythonTrainHooks hooks{std::move(progress), std::nullopt};
+        const TrainOptions options = hooks.options(quiet);
+        request_stop(0);
+        TrainResult r;
+        try {
+          py::gil_scoped_release release;
+          r = resume_run(dir, sets, options);
+        } catch (...) {
+          request_stop(0);
+          throw;
+        }
+        return train_result(r, hooks);
+      },
+      py::arg("dir"), py::arg("sets"), py::arg("progress"), py::arg("quiet"));
+}
+
+}  // namespace mixme::python

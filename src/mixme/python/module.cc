@@ -1,0 +1,145 @@
+// The extension module mixme._mixme; the public API is the pure-Python package around it
+// (python/mixme/). InputError (bad user input; the CLI prints it as `mixme: error: ...`)
+// becomes ValueError with the same message.
+
+#include <pybind11/pybind11.h>
+
+#include <cstring>
+#include <string>
+
+#include "mixme/core/error.h"
+#include "mixme/policy/mlp.h"
+#include "mixme/python/bindings.h"
+
+namespace mixme::python {
+namespace {
+
+std::string shape_text(const py::array& a) {
+  std::string text = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) {
+    if (d > 0) text += ", ";
+    text += std::to_string(a.shape(d));
+  }
+  if (a.ndim() == 1) text += ",";
+  return text + ")";
+}
+
+std::string dtype_name(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
+
+}  // namespace
+
+GeneArray require_genes(const py::handle& obj, const std::string& what, std::size_t columns,
+                        const std::string& context, bool one_d) {
+  if (!py::isinstance<py::array>(obj)) {
+    throw py::type_error(what + " must be a numpy float32 array, got " +
+                         py::str(py::type::of(obj).attr("__name__")).cast<std::string>());
+  }
+  py::array a = py::reinterpret_borrow<py::array>(obj);
+  if (!a.dtype().is(py::dtype::of<float>())) {
+    throw py::type_error(what + " must be float32 (the engine's gene type), got " + dtype_name(a) +
+                         "; convert with " + what + ".astype(numpy.float32)");
+  }
+  const py::ssize_t ndim = one_d ? 1 : 2;
+  if (a.ndim() != ndim || a.shape(ndim - 1) != static_cast<py::ssize_t>(columns)) {
+    const std::string expected =
+        one_d ? "(" + std::to_string(columns) + ",)" : "(n_teams, " + std::to_string(columns) + ")";
+    throw py::value_error(what + " has shape " + shape_text(a) + " but must be " + expected + ": " +
+                          context);
+  }
+  return GeneArray::ensure(a);  // a C-contiguous copy only if a is not already
+}
+
+DoubleArray require_doubles(const py::handle& obj, const std::string& what,
+                            const std::vector<py::ssize_t>& shape) {
+  py::array a = py::array::ensure(obj);
+  if (!a) throw py::type_error(what + " must be an array of numbers");
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b') {
+    throw py::type_error(what + " must hold numbers, got dtype " + dtype_name(a));
+  }
+  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (std::size_t d = 0; ok && d < shape.size(); ++d) {
+    ok = shape[d] < 0 || a.shape(d) == shape[d];
+  }
+  if (!ok) {
+    std::string expected = "(";
+    for (std::size_t d = 0; d < shape.size(); ++d) {
+      if (d > 0) expected += ", ";
+      expected += shape[d] < 0 ? "n" : std::to_string(shape[d]);
+    }
+    if (shape.size() == 1) expected += ",";
+    throw py::value_error(what + " has shape " + shape_text(a) + " but must be " + expected + ")");
+  }
+  return DoubleArray::ensure(a);
+}
+
+TeamBatch batch_from_genes(const GeneArray& genes, const TeamLayout& layout) {
+  const std::size_t n = static_cast<std::size_t>(genes.shape(0));
+  TeamBatch batch(layout, n);
+  if (n > 0) std::memcpy(batch.data().data(), genes.data(), n * layout.total() * sizeof(Gene));
+  return batch;
+}
+
+py::dict evaluations_to_dict(const Evaluations& evals) {
+  const auto n = static_cast<py::ssize_t>(evals.size());
+  const auto dim = static_cast<py::ssize_t>(evals.descriptor_dim);
+  const auto num_terms = static_cast<py::ssize_t>(evals.term_names.size());
+  DoubleArray fitness(n), descriptors({n, dim}), terms({n, num_terms});
+  py::array_t<std::int32_t> lengths(n);
+  std::memcpy(fitness.mutable_data(), evals.fitness.data(), n * sizeof(double));
+  std::memcpy(descriptors.mutable_data(), evals.descriptors.data(), n * dim * sizeof(double));
+  std::memcpy(lengths.mutable_data(), evals.length.data(), n * sizeof(std::int32_t));
+  if (evals.terms.size() == static_cast<std::size_t>(n * num_terms)) {
+    std::memcpy(terms.mutable_data(), evals.terms.data(), n * num_terms * sizeof(double));
+  }
+  py::dict out;
+  out["fitness"] = fitness;
+  out["descriptors"] = descriptors;
+  out["lengths"] = lengths;
+  out["terms"] = terms;
+  out["term_names"] = evals.term_names;
+  out["env_steps"] = evals.env_steps;
+  return out;
+}
+
+py::dict metrics_to_dict(const IterationMetrics& m) {
+  py::dict row;
+  row["iteration"] = m.iteration;
+  row["evaluations"] = m.counters.evaluations;
+  row["env_steps"] = m.counters.env_steps;
+  row["qd_score"] = m.stats.qd_score;
+  row["qd_score_raw"] = m.stats.qd_score_raw;
+  row["coverage"] = m.stats.coverage;
+  row["max_fitness"] = m.stats.max_fitness;
+  row["mean_fitness"] = m.stats.mean_fitness;
+  row["num_elites"] = m.stats.num_elites;
+  const char* ops[] = {"mutation", "isoline", "crossover"};
+  for (std::size_t k = 0; k < kNumOperators; ++k) {
+    row[py::str(std::string("emitted_") + ops[k])] = m.emitted[k];
+  }
+  for (std::size_t k = 0; k < kNumOperators; ++k) {
+    row[py::str(std::string("added_") + ops[k])] = m.added[k];
+  }
+  row["added_total"] = m.added_total;
+  return row;
+}
+
+}  // namespace mixme::python
+
+PYBIND11_MODULE(_mixme, m) {
+  using namespace mixme;
+  using namespace mixme::python;
+  m.doc() = "Mix-ME engine bindings; use the `mixme` package, not this module directly.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.def("simd_target", &mlp_simd_target, "The SIMD target the MLP forward pass runs on.");
+  bind_env(m);
+  bind_evaluator(m);
+  bind_map_elites(m);
+  bind_runs(m);
+}

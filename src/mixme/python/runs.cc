@@ -1,0 +1,99 @@
+// mixme._mixme.StoredRunCore: a run folder's checkpoint read by the engine (the same checks
+// and messages as `mixme eval --run`), its archive as numpy, and re-evaluation of its elites.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/config.h"
+#include "mixme/experiment/reevaluate.h"
+#include "mixme/python/bindings.h"
+
+namespace mixme::python {
+namespace {
+
+py::dict stats_to_dict(const SampleStats& s) {
+  py::dict out;
+  out["mean"] = s.mean;
+  out["std"] = s.std;
+  out["median"] = s.median;
+  out["min"] = s.min;
+  out["max"] = s.max;
+  return out;
+}
+
+class StoredRunCore {
+ public:
+  explicit StoredRunCore(const std::string& dir) : run_(load_run(dir)) {}
+
+  const StoredRun& run() const { return run_; }
+
+  // Each cell's elite for `episodes` fresh episodes (cell c, episode e: stream (seed,
+  // kEvaluation, c, e)), as `mixme eval` reports them.
+  py::list evaluate(const std::vector<CellIndex>& cells, int episodes, std::uint64_t seed,
+                    double gravity, double leg_strength) {
+    const std::size_t num_cells = run_.checkpoint.num_cells;
+    for (CellIndex c : cells) {
+      if (c < 0 || static_cast<std::size_t>(c) >= num_cells) {
+        throw py::index_error("cell " + std::to_string(c) + " is out of range [0, " +
+                              std::to_string(num_cells) + ")");
+      }
+      if (!run_.checkpoint.filled[c]) {
+        throw InputError("cell " + std::to_string(c) + " of " + run_.dir + " is empty");
+      }
+    }
+    if (episodes < 1) throw InputError("--episodes must be >= 1");
+    Perturbation perturbation;
+    perturbation.gravity = gravity;
+    perturbation.leg_strength = leg_strength;
+    std::vector<EliteEvaluation> results;
+    {
+      py::gil_scoped_release release;
+      results = evaluate_elites(run_, cells, episodes, seed, perturbation);
+    }
+    py::list out;
+    for (const EliteEvaluation& r : results) {
+      py::dict d;
+      d["cell"] = r.cell;
+      d["archived_fitness"] = r.archived_fitness;
+      d["archived_descriptor"] = py::array_t<double>(
+          static_cast<py::ssize_t>(r.archived_descriptor.size()), r.archived_descriptor.data());
+      d["fitness"] = stats_to_dict(r.fitness);
+      d["mean_descriptor"] = py::array_t<double>(static_cast<py::ssize_t>(r.mean_descriptor.size()),
+                                                 r.mean_descriptor.data());
+      d["episodes"] = r.episodes;
+      d["diverged"] = r.diverged;
+      out.append(d);
+    }
+    return out;
+  }
+
+ private:
+  StoredRun run_;
+};
+
+}  // namespace
+
+void bind_runs(py::module_& m) {
+  py::class_<StoredRunCore>(m, "StoredRunCore")
+      .def(py::init([](const std::string& dir) {
+             py::gil_scoped_release release;
+             return std::make_unique<StoredRunCore>(dir);
+           }),
+           py::arg("dir"))
+      .def_property_readonly("config_yaml",
+                             [](const StoredRunCore& r) { return r.run().checkpoint.config_yaml; })
+      .def_property_readonly("iteration",
+                             [](const StoredRunCore& r) { return r.run().checkpoint.iteration; })
+      .def_property_readonly("seed", [](const StoredRunCore& r) { return r.run().checkpoint.seed; })
+      .def_property_readonly("qd_offset",
+                             [](const StoredRunCore& r) { return r.run().checkpoint.qd_offset; })
+      .def_property_readonly(
+          "best_cell", [](const StoredRunCore& r) { return best_stored_elite(r.run().checkpoint); })
+      .def("archive", [](const StoredRunCore& r) { return archive_to_dict(r.run().checkpoint); })
+      .def("evaluate", &StoredRunCore::evaluate, py::arg("cells"), py::arg("episodes"),
+           py::arg("seed"), py::arg("gravity"), py::arg("leg_strength"));
+}
+
+}  // namespace mixme::python
