@@ -134,7 +134,7 @@ def read_metrics(run_dir: str):
     import pandas as pd
     path = _require(os.path.join(run_dir, "metrics.csv"), "metrics.csv")
     try:
-        frame = pd.read_csv(path)
+        frame = pd.read_csv(path, float_precision="round_trip")  # values exactly as written
     except pd.errors.EmptyDataError as e:
         raise RunError(f"metrics.csv is empty: {path}") from e
     needed = ["iteration", "evaluations", "env_steps", "qd_score", "coverage", "max_fitness"]

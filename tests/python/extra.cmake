@@ -1,0 +1,20 @@
+# The `import mixme` tests (pytest, Debian python3-pytest) and the Python example, run against
+# the package assembled in <build>/python. Label "python".
+if(MIXME_BUILD_PYTHON AND TARGET mixme_python)
+  set(_mixme_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+      "MIXME_BIN=$<TARGET_FILE:mixme_cli>;MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  foreach(_file env evaluator algorithm runs)
+    add_test(NAME python.${_file}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_LIST_DIR}/test_${_file}.py)
+    set_tests_properties(python.${_file} PROPERTIES LABELS python TIMEOUT 600
+                         ENVIRONMENT "${_mixme_py_env}")
+  endforeach()
+  add_test(NAME python.example
+           COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/examples/python/train_hopper.py --iterations 5
+                   --batch-size 32)
+  set_tests_properties(python.example PROPERTIES LABELS python TIMEOUT 600
+                       ENVIRONMENT "${_mixme_py_env}"
+                       PASS_REGULAR_EXPRESSION "equal: True")
+endif()

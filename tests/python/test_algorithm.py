@@ -1,0 +1,180 @@
+"""mixme.MapElites (ask/tell) and mixme.train: the CLI's configuration, run folder and numbers."""
+
+import os
+
+import numpy as np
+import pytest
+
+import mixme
+from conftest import SOURCE, cli_error, run_cli, write_yaml
+
+
+def read_csv_rows(path):
+    with open(path) as f:
+        lines = f.read().splitlines()
+    header = lines[0].split(",")
+    wall = header.index("wall_time")
+    rows = [[v for i, v in enumerate(line.split(",")) if i != wall] for line in lines[1:]]
+    return [h for h in header if h != "wall_time"], rows
+
+
+def checkpoint_content(path):
+    """Every dataset and attribute of checkpoint.h5 but the wall time."""
+    import h5py
+    out = {}
+    with h5py.File(path, "r") as f:
+        for k, v in f.attrs.items():
+            if k not in ("wall_time", "run_id"):
+                out["@" + k] = np.asarray(v).tolist()
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[...].tobytes())
+                     if hasattr(obj, "shape") else None)
+    return out
+
+
+def assert_same_run_folder(a, b):
+    with open(os.path.join(a, "config.yaml")) as fa, open(os.path.join(b, "config.yaml")) as fb:
+        assert fa.read() == fb.read()
+    assert read_csv_rows(os.path.join(a, "metrics.csv")) == read_csv_rows(
+        os.path.join(b, "metrics.csv"))
+    assert checkpoint_content(os.path.join(a, "checkpoint.h5")) == checkpoint_content(
+        os.path.join(b, "checkpoint.h5"))
+    with open(os.path.join(a, "status")) as fa, open(os.path.join(b, "status")) as fb:
+        assert fa.read() == fb.read() == "finished\n" or fa.read() == fb.read()
+    assert sorted(os.listdir(a)) == sorted(os.listdir(b))
+
+
+def test_train_equals_cli_bit_for_bit(tmp_path, small_config):
+    cfg_path = write_yaml(tmp_path / "small.yaml", small_config)
+    run_cli("train", "--config", cfg_path, "--out", tmp_path / "cli", "--quiet")
+    rows = []
+    result = mixme.train(small_config, out=tmp_path / "py", progress=rows.append)
+    assert result["status"] == "finished" and result["iteration"] == 4
+    assert [r["iteration"] for r in rows] == [0, 1, 2, 3, 4]
+    assert_same_run_folder(str(tmp_path / "cli"), str(tmp_path / "py"))
+    # A YAML path and overrides are the CLI's --config and --set.
+    mixme.train(cfg_path, out=tmp_path / "py2", overrides={"iterations": 4})
+    assert_same_run_folder(str(tmp_path / "cli"), str(tmp_path / "py2"))
+
+
+def test_ask_tell_equals_train(tmp_path, small_config):
+    mixme.train(small_config, out=tmp_path / "run")
+    algo = mixme.MapElites(small_config)
+    assert algo.iteration == -1 and algo.next_iteration == 0
+    rows = []
+    while not algo.done:
+        genes = algo.ask()
+        assert genes.dtype == np.float32 and genes.shape == (16, algo.n_genes)
+        result = algo.evaluate(genes)
+        rows.append(algo.tell(result.fitness, result.descriptors, result.lengths))
+    assert algo.iteration == 4 and len(algo.metrics) == 5
+    run = mixme.load_run(tmp_path / "run")
+    frame = run.metrics.drop(columns=["wall_time"])
+    assert list(frame.columns) == list(algo.metrics.columns)
+    assert np.array_equal(frame.to_numpy(), algo.metrics.to_numpy())
+    archive, stored = algo.archive, run.archive
+    for name in ("fitness", "descriptors", "genes", "centroids", "filled"):
+        assert np.array_equal(getattr(archive, name), getattr(stored, name), equal_nan=True), name
+    assert archive.best_cell() == run.best_cell()
+    assert np.array_equal(archive.team(run.best_cell()), run.best_team())
+    assert algo.config == mixme.resolve_config(run.config)
+
+
+def test_own_python_evaluation_replaces_builtin(tmp_path):
+    """A numpy objective on the sphere benchmark's layout: the archive holds what was told."""
+    algo = mixme.MapElites({"task": "sphere", "iterations": 3, "batch_size": 32, "seed": 1,
+                            "dimension": 8, "agents": 2,
+                            "archive": {"type": "grid", "grid_shape": [5, 5],
+                                        "low": [-1, -1], "high": [1, 1]}})
+    told = []
+    while not algo.done:
+        genes = algo.ask().astype(np.float64)
+        fitness = -np.sum((genes - 0.25) ** 2, axis=1)
+        descriptors = np.clip(genes[:, :2], -1, 1)
+        algo.tell(fitness, descriptors)
+        told.append(fitness)
+    archive = algo.archive
+    assert archive.num_elites > 0
+    assert set(archive.fitness[archive.filled]) <= set(np.concatenate(told))
+    assert algo.metrics["max_fitness"].iloc[-1] == archive.fitness[archive.filled].max()
+    # The same loop told the built-in sphere evaluation equals `mixme train` on it.
+    same = mixme.MapElites({"task": "sphere", "iterations": 3, "seed": 1})
+    same.run()
+    ref = mixme.MapElites({"task": "sphere", "iterations": 3, "seed": 1})
+    while not ref.done:
+        ref.tell(ref.evaluate(ref.ask()))
+    assert np.array_equal(same.archive.fitness, ref.archive.fitness, equal_nan=True)
+
+
+def test_progress_exception_interrupts_cleanly_and_resume_matches(tmp_path, small_config):
+    mixme.train(small_config, out=tmp_path / "full")
+
+    def stop_at_2(row):
+        if row["iteration"] == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        mixme.train(small_config, out=tmp_path / "cut", progress=stop_at_2)
+    with open(tmp_path / "cut" / "status") as f:
+        assert f.read().strip() == "interrupted"
+    result = mixme.resume(tmp_path / "cut")
+    assert result["status"] == "finished" and result["iteration"] == 4
+    assert read_csv_rows(tmp_path / "full" / "metrics.csv") == read_csv_rows(
+        tmp_path / "cut" / "metrics.csv")
+    assert checkpoint_content(tmp_path / "full" / "checkpoint.h5") == checkpoint_content(
+        tmp_path / "cut" / "checkpoint.h5")
+
+
+def test_config_errors_match_cli(tmp_path, small_config):
+    msg = cli_error("train", "--env", "hopper", "--set", "nosuch=1", "--out", tmp_path / "a")
+    with pytest.raises(ValueError) as e:
+        mixme.MapElites({"env": "hopper"}, overrides=["nosuch=1"])
+    assert str(e.value) == msg
+    with pytest.raises(ValueError) as e:
+        mixme.train({"env": "hopper"}, out=tmp_path / "b", overrides={"nosuch": 1})
+    assert str(e.value) == msg
+    msg = cli_error("train", "--set", "env=cat", "--out", tmp_path / "c")
+    with pytest.raises(ValueError) as e:
+        mixme.MapElites({"env": "cat"})
+    assert str(e.value) == msg
+    msg = cli_error("train", "--env", "hopper", "--set", "method=best", "--out", tmp_path / "d")
+    with pytest.raises(ValueError) as e:
+        mixme.MapElites({"env": "hopper", "method": "best"})
+    assert str(e.value) == msg
+    missing = str(tmp_path / "missing.yaml")
+    msg = cli_error("train", "--config", missing, "--out", tmp_path / "e")
+    with pytest.raises(FileNotFoundError) as e:
+        mixme.MapElites(missing)
+    assert str(e.value) == msg
+    with pytest.raises(TypeError):
+        mixme.MapElites(42)
+    # An existing run folder is never overwritten, as with the CLI.
+    mixme.train(small_config, out=tmp_path / "run")
+    msg = cli_error("train", "--config", write_yaml(tmp_path / "s.yaml", small_config), "--out",
+                    tmp_path / "run")
+    with pytest.raises(ValueError) as e:
+        mixme.train(small_config, out=tmp_path / "run")
+    assert str(e.value) == msg
+
+
+def test_tell_errors(small_config):
+    algo = mixme.MapElites(small_config)
+    with pytest.raises(ValueError, match="without a pending ask"):
+        algo.tell(np.zeros(16), np.zeros((16, 1)))
+    genes = algo.ask()
+    with pytest.raises(ValueError, match=r"fitness has shape \(3,\)"):
+        algo.tell(np.zeros(3), np.zeros((16, 1)))
+    with pytest.raises(ValueError, match="descriptors has shape"):
+        algo.tell(np.zeros(16), np.zeros((16, 2)))
+    with pytest.raises(TypeError, match="numbers"):
+        algo.tell(np.array(["a"] * 16), np.zeros((16, 1)))
+    with pytest.raises(TypeError, match="float32"):
+        algo.evaluate(genes.astype(np.float64))
+    algo.tell(algo.evaluate(genes))
+    assert algo.iteration == 0
+
+
+def test_config_keys_documented():
+    keys = mixme.config_keys()
+    assert "archive.cells" in keys and keys["iterations"]
+    cfg = mixme.resolve_config(os.path.join(SOURCE, "configs", "quick", "hopper-mixme.yaml"))
+    assert cfg["env"] == "hopper" and cfg["iterations"] == 50

@@ -1,0 +1,114 @@
+"""mixme.make_env: the PettingZoo parallel API, and the engine's numbers through it."""
+
+import numpy as np
+import pytest
+
+import mixme
+from conftest import cli_error
+
+
+def test_api_shapes_spaces_and_infos():
+    env = mixme.make_env("ant", partition="4x2", episode_length=5, gravity=1.0, leg_strength=1.0)
+    assert env.possible_agents == ["agent_0", "agent_1", "agent_2", "agent_3"]
+    assert env.agents == []  # before reset
+    obs, infos = env.reset(seed=1)
+    assert env.agents == env.possible_agents and set(infos) == set(env.agents)
+    for agent in env.agents:
+        space = env.observation_space(agent)
+        assert obs[agent].shape == space.shape and obs[agent].dtype == np.float64
+        act = env.action_space(agent)
+        assert act.shape == (2,) and np.all(act.low == -1.0) and np.all(act.high == 1.0)
+    assert env.state().shape == env.state_space.shape == (27,)
+    actions = {a: env.action_space(a).sample() for a in env.agents}
+    obs, rewards, terms, truncs, infos = env.step(actions)
+    assert set(rewards) == set(env.possible_agents)
+    assert len(set(rewards.values())) == 1  # the shared team reward
+    info = infos["agent_0"]
+    assert info["feet_contact"].dtype == bool and info["feet_contact"].shape == (4,)
+    assert set(info["reward_terms"]) == {"forward", "healthy", "control", "contact"}
+    assert rewards["agent_0"] == pytest.approx(sum(info["reward_terms"].values()))
+    while env.agents:
+        obs, rewards, terms, truncs, infos = env.step({a: np.zeros(2) for a in env.agents})
+    assert env.steps == 5 and truncs["agent_0"] and not terms["agent_0"]
+    episode = infos["agent_0"]["episode"]
+    assert episode["length"] == 5 and episode["descriptor"].shape == (4,)
+    with pytest.raises(RuntimeError, match="after the episode ended"):
+        env.step({a: np.zeros(2) for a in env.possible_agents})
+
+
+def test_reset_streams():
+    env = mixme.make_env("hopper", episode_length=10)
+    a, _ = env.reset(seed=7)
+    b, _ = env.reset(seed=7)
+    c, _ = env.reset()  # continues the stream: another state
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    assert not np.array_equal(a["agent_0"], c["agent_0"])
+    d, _ = env.reset(seed=7, options={"iteration": 0, "index": 0})
+    assert np.array_equal(a["agent_0"], d["agent_0"])
+    with pytest.raises(ValueError, match="unknown reset option"):
+        env.reset(seed=1, options={"team": 2})
+
+
+@pytest.mark.parametrize("robot,partition", [("hopper", "3x1"), ("ant", "4x2"),
+                                             ("walker2d", None), ("halfcheetah", "6x1")])
+def test_step_loop_equals_engine_evaluation(robot, partition):
+    """A team driven through env.step by its TeamPolicy: the engine's return and descriptor."""
+    hidden = (16, 16)
+    ev = mixme.Evaluator(robot, partition=partition, hidden=hidden, threads=2, episode_length=120)
+    env = mixme.make_env(robot, partition=partition, episode_length=120)
+    genes = ev.initial_teams(3, seed=11)
+    result = ev.evaluate(genes, seed=5, iteration=4, first_index=10)
+    for b in range(3):
+        policy = env.policy(genes[b], hidden=hidden)
+        obs, _ = env.reset(seed=5, options={"iteration": 4, "index": 10 + b})
+        total, terms = 0.0, np.zeros(len(env.term_names))
+        while env.agents:
+            obs, rewards, _, _, infos = env.step(policy(obs))
+            total += rewards["agent_0"]
+            terms += np.array(list(infos["agent_0"]["reward_terms"].values()))
+        assert total == result.fitness[b]
+        assert env.episode_return == result.fitness[b]
+        assert np.array_equal(env.descriptor(), result.descriptors[b])
+        assert env.steps == result.lengths[b]
+        assert np.allclose(terms, result.terms[b], rtol=1e-12, atol=1e-12)
+
+
+def test_single_agent_and_perturbation():
+    env = mixme.make_env("walker2d", single_agent=True, episode_length=30, gravity=2.0)
+    assert len(env.possible_agents) == 1
+    assert env.action_space(env.possible_agents[0]).shape == (6,)
+    ev = mixme.Evaluator("walker2d", single_agent=True, hidden=(8,), threads=1,
+                         episode_length=30, gravity=2.0)
+    genes = ev.initial_teams(1, seed=2)
+    result = ev.evaluate(genes, seed=9)
+    episode = env.policy(genes[0], hidden=(8,)).episode(seed=9)
+    assert episode["return"] == result.fitness[0]
+
+
+def test_errors(tmp_path):
+    # The robot registry's message (`mixme bench --robot nosuch` adds "all" to the choices;
+    # a config's `env` key is checked by the config: tests/python/test_algorithm.py).
+    msg = cli_error("bench", "--robot", "nosuch")
+    with pytest.raises(ValueError) as e:
+        mixme.make_env("nosuch")
+    assert msg == str(e.value).replace("humanoid)", "humanoid, all)")
+    with pytest.raises(ValueError, match="unknown .*partition 'bad'"):
+        mixme.make_env("ant", partition="bad")
+    with pytest.raises(TypeError):
+        mixme.make_env(3)
+    env = mixme.make_env("hopper", episode_length=5)
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.step({})
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="lack agent"):
+        env.step({"agent_0": np.zeros(1)})
+    with pytest.raises(ValueError, match="shape"):
+        env.step({a: np.zeros(3) for a in env.agents})
+    with pytest.raises(TypeError, match="numbers"):
+        env.step({a: np.array(["x"]) for a in env.agents})
+    with pytest.raises(ValueError, match="unknown agent"):
+        env.observation_space("agent_9")
+    with pytest.raises(TypeError, match="float32"):
+        env.policy(np.zeros(sum(env.agent_sizes()), dtype=np.float64))
+    with pytest.raises(ValueError, match="shape"):
+        env.policy(np.zeros(5, dtype=np.float32))

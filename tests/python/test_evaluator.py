@@ -1,0 +1,66 @@
+"""mixme.Evaluator: batched engine evaluation from numpy."""
+
+import threading
+
+import numpy as np
+import pytest
+
+import mixme
+
+
+def test_evaluate_shapes_and_determinism():
+    ev = mixme.Evaluator("hopper", partition="3x1", hidden=(16, 16), threads=2, episode_length=50)
+    assert ev.n_genes == sum(ev.agent_sizes) and len(ev.agent_sizes) == 3
+    genes = ev.initial_teams(6, seed=1)
+    assert genes.dtype == np.float32 and genes.shape == (6, ev.n_genes)
+    r = ev.evaluate(genes, seed=2, iteration=1)
+    assert r.fitness.shape == (6,) and r.descriptors.shape == (6, 1)
+    assert r.lengths.dtype == np.int32 and r.terms.shape == (6, len(r.term_names))
+    assert r.env_steps == int(r.lengths.sum())
+    assert set(r.reward_terms) == set(ev.term_names)
+    one = mixme.Evaluator("hopper", partition="3x1", hidden=(16, 16), threads=1,
+                          episode_length=50).evaluate(genes, seed=2, iteration=1)
+    assert np.array_equal(one.fitness, r.fitness) and np.array_equal(one.descriptors, r.descriptors)
+    # A sub-batch keyed by its first index gives the same numbers.
+    tail = ev.evaluate(genes[4:], seed=2, iteration=1, first_index=4)
+    assert np.array_equal(tail.fitness, r.fitness[4:])
+    # Non-contiguous input works (copied once more).
+    strided = ev.evaluate(np.asfortranarray(genes), seed=2, iteration=1)
+    assert np.array_equal(strided.fitness, r.fitness)
+
+
+def test_gil_released_while_evaluating():
+    ev = mixme.Evaluator("hopper", hidden=(16, 16), threads=1, episode_length=300)
+    genes = ev.initial_teams(40, seed=1)
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+            done.wait(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    ev.evaluate(genes)
+    done.set()
+    t.join()
+    assert len(ticks) > 5  # the other Python thread ran during the evaluation
+
+
+def test_errors():
+    ev = mixme.Evaluator("hopper", hidden=(8,), threads=1, episode_length=10)
+    with pytest.raises(TypeError, match="float32"):
+        ev.evaluate(np.zeros((2, ev.n_genes)))
+    with pytest.raises(TypeError, match="numpy float32 array"):
+        ev.evaluate([[0.0] * ev.n_genes])
+    with pytest.raises(ValueError, match=r"shape \(2, 3\) but must be \(n_teams, "):
+        ev.evaluate(np.zeros((2, 3), dtype=np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        ev.evaluate(np.zeros(ev.n_genes, dtype=np.float32))
+    with pytest.raises(ValueError, match="unknown robot 'cat'"):
+        mixme.Evaluator("cat")
+    with pytest.raises(ValueError, match="threads must be >= 0"):
+        mixme.Evaluator("hopper", threads=-1)
+    with pytest.raises(ValueError, match="episode_length must be >= 1"):
+        mixme.Evaluator("hopper", episode_length=0)

@@ -1,0 +1,85 @@
+"""mixme.load_run: a run folder's config, metrics, archive and elites."""
+
+import os
+
+import numpy as np
+import pytest
+
+import mixme
+from conftest import cli_error, run_cli
+
+
+@pytest.fixture
+def trained(tmp_path, small_config):
+    mixme.train(small_config, out=tmp_path / "run")
+    return str(tmp_path / "run")
+
+
+def test_load_run(trained):
+    import yaml
+    run = mixme.load_run(trained)
+    with open(os.path.join(trained, "config.yaml")) as f:
+        assert run.config == yaml.safe_load(f)
+    assert list(run.metrics["iteration"]) == [0, 1, 2, 3, 4]
+    assert run.status == "finished" and run.iteration == 4
+    a = run.archive
+    assert a.fitness.shape == (32,) and a.descriptors.shape == (32, 1)
+    assert a.genes.shape == (32, sum(a.agent_sizes)) and a.genes.dtype == np.float32
+    assert a.centroids.shape == (32, 1) and a.filled.dtype == bool
+    assert np.isnan(a.fitness[~a.filled]).all()
+    best = run.best_cell()
+    assert a.fitness[best] == np.nanmax(a.fitness)
+    assert np.array_equal(run.best_team(), a.genes[best])
+    assert len(a.agents(best)) == 3
+    # The readers behind `mixme plot` read the same folder.
+    legacy = mixme.read.read_checkpoint(trained)
+    assert np.array_equal(legacy.fitness, a.fitness, equal_nan=True)
+
+
+def test_evaluate_equals_cli_and_env_replay(trained):
+    run = mixme.load_run(trained)
+    cell = run.best_cell()
+    result = run.evaluate(cell, episodes=3)
+    assert result["cell"] == cell and result["episodes"] == 3
+    out = run_cli("eval", "--run", trained, "--cell", cell, "--episodes", 3).stdout
+    assert f"{result['fitness']['mean']:.6g}".split("e")[0][:5] in out
+    # The same episodes replayed through Env with the run's policy.
+    env = run.make_env()
+    policy = run.policy(cell, env)
+    returns = [policy.episode(seed=run.seed, options={"cell": cell, "episode": e})["return"]
+               for e in range(3)]
+    assert min(returns) == result["fitness"]["min"] and max(returns) == result["fitness"]["max"]
+    assert np.median(returns) == result["fitness"]["median"]
+    # The archived fitness is the training evaluation, replayed through an Evaluator too.
+    assert result["archived_fitness"] == run.archive.fitness[cell]
+    many = run.evaluate([cell, cell], episodes=1)
+    assert len(many) == 2 and many[0]["fitness"]["mean"] == many[1]["fitness"]["mean"]
+    with pytest.raises(IndexError):
+        run.team(10**6)
+    empty = int(np.flatnonzero(~run.archive.filled)[0])
+    with pytest.raises(ValueError, match="empty"):
+        run.team(empty)
+    with pytest.raises(ValueError, match="empty"):
+        run.evaluate(empty)
+
+
+def test_foreign_and_missing_folders(tmp_path):
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("not a run")
+    msg = cli_error("eval", "--run", foreign, "--best")
+    with pytest.raises(ValueError) as e:
+        mixme.load_run(foreign)
+    assert str(e.value) == msg
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "checkpoint.h5").write_text("not hdf5")
+    msg = cli_error("eval", "--run", bad, "--best")
+    with pytest.raises(ValueError) as e:
+        mixme.load_run(bad)
+    assert str(e.value) == msg
+    missing = tmp_path / "missing"
+    msg = cli_error("eval", "--run", missing, "--best")
+    with pytest.raises(FileNotFoundError) as e:
+        mixme.load_run(missing)
+    assert str(e.value) == msg
