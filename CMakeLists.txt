@@ -27,6 +27,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(hwy REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
+include(GNUInstallDirs)
 
 if(MIXME_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
@@ -66,8 +67,7 @@ if(NOT MIXME_WITH_MPI)
   mixme_exclude_sources(rollout "mpi_")
 endif()
 mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout
-                yaml-cpp fmt::fmt ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES}
-                INCLUDES ${HDF5_INCLUDE_DIRS})
+                yaml-cpp fmt::fmt hdf5::hdf5_cpp hdf5::hdf5)
 if(MIXME_WITH_RENDER)
   mixme_component(render DEPS mixme_robots mixme_policy PkgConfig::OSMESA
                   DEFINES MIXME_WITH_RENDER=1)
@@ -75,7 +75,10 @@ endif()
 
 # The umbrella target others link: mixme::mixme.
 add_library(mixme INTERFACE)
-target_link_libraries(mixme INTERFACE mixme_experiment $<$<BOOL:${MIXME_WITH_RENDER}>:mixme_render>)
+target_link_libraries(mixme INTERFACE mixme_experiment)
+if(MIXME_WITH_RENDER)
+  target_link_libraries(mixme INTERFACE mixme_render)  # a plain name, so the export namespaces it
+endif()
 add_library(mixme::mixme ALIAS mixme)
 
 # The command-line tool.
@@ -90,6 +93,7 @@ if(MIXME_BUILD_PYTHON)
 endif()
 
 install(TARGETS mixme_cli RUNTIME DESTINATION bin)
+include(cmake/MixmePackage.cmake)
 install(DIRECTORY models/ DESTINATION share/mixme/models)
 install(DIRECTORY configs/ DESTINATION share/mixme/configs)
 install(DIRECTORY python/ DESTINATION share/mixme/python)

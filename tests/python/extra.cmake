@@ -17,4 +17,11 @@ if(MIXME_BUILD_PYTHON AND TARGET mixme_python)
   set_tests_properties(python.example PROPERTIES LABELS python TIMEOUT 600
                        ENVIRONMENT "${_mixme_py_env}"
                        PASS_REGULAR_EXPRESSION "equal: True")
+  # A short smoke run of the Python benchmark (bench/python_evaluator_bench.py), not timed.
+  add_test(NAME python.bench_smoke
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_evaluator_bench.py
+                   --mixme $<TARGET_FILE:mixme_cli> --robot hopper --rounds 1 --seconds 0.2
+                   --episode-length 20 --hidden 8)
+  set_tests_properties(python.bench_smoke PROPERTIES LABELS "python;bench" TIMEOUT 300
+                       ENVIRONMENT "${_mixme_py_env}" PASS_REGULAR_EXPRESSION "ratio")
 endif()

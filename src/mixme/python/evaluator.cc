@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ class EvaluatorCore {
     Evaluations evals;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);  // one batch at a time per thread pool
       const TeamBatch batch = batch_from_genes(array, spec.layout);
       task_.evaluator().evaluate(batch, EvaluationKey{seed, iteration, first_index}, &evals);
     }
@@ -47,6 +49,7 @@ class EvaluatorCore {
 
  private:
   RobotTask task_;
+  std::mutex mutex_;
 };
 
 }  // namespace

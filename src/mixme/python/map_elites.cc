@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +67,7 @@ class MapElitesCore {
 
   // Iteration 0: the random initial teams; afterwards the offspring of the next iteration.
   GeneArray ask() {
+    std::lock_guard<std::mutex> lock(mutex_);
     if (!initialised_) {
       const MapElitesOptions& o = exp_.algorithm->options();
       const std::size_t n = o.initial_batch_size > 0 ? o.initial_batch_size : o.batch_size;
@@ -103,6 +105,7 @@ class MapElitesCore {
     IterationMetrics m;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
       if (!initialised_) {
         GivenEvaluations given(evals);
         m = exp_.algorithm->initialise(*exp_.task, given);
@@ -123,6 +126,7 @@ class MapElitesCore {
     Evaluations evals;
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
       const TeamBatch batch = batch_from_genes(array, spec().layout);
       exp_.task->evaluator().evaluate(batch, EvaluationKey{exp_.config.seed, next_iteration(), 0},
                                       &evals);
@@ -130,7 +134,8 @@ class MapElitesCore {
     return evaluations_to_dict(evals);
   }
 
-  py::dict archive() const {
+  py::dict archive() {
+    std::lock_guard<std::mutex> lock(mutex_);
     Checkpoint ckpt;
     capture_archive(exp_.algorithm->archive(), &ckpt);
     return archive_to_dict(ckpt);
@@ -142,6 +147,9 @@ class MapElitesCore {
   std::size_t batch_size_ = 0;
   bool initialised_ = false;
   bool pending_ = false;
+  // Serialises the engine calls of Python threads sharing this object; taken only with the
+  // GIL released or without waiting for the GIL while holding it, so it cannot deadlock.
+  std::mutex mutex_;
 };
 
 // TrainOptions for a run driven from Python: progress(metrics dict) after each iteration
