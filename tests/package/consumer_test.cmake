@@ -25,8 +25,7 @@ run(${tmp}/build/mixme_consumer)
 # The installed Python package finds its extension and the installed models by itself.
 if(PYTHON AND PYTHON_DIR)
   run(${CMAKE_COMMAND} -E env --unset=MIXME_MODELS PYTHONPATH=${tmp}/prefix/${PYTHON_DIR}
-      PYTHONDONTWRITEBYTECODE=1 ${PYTHON} -c
-      "import mixme, os; env = mixme.make_env('hopper'); env.reset(seed=1); print('python', mixme.__file__, os.environ['MIXME_MODELS'])")
+      PYTHONDONTWRITEBYTECODE=1 ${PYTHON} ${SOURCE_DIR}/import_installed.py ${tmp}/prefix)
 endif()
 file(REMOVE_RECURSE ${tmp})
 message("package test ok")
