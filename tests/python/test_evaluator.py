@@ -64,3 +64,21 @@ def test_errors():
         mixme.Evaluator("hopper", threads=-1)
     with pytest.raises(ValueError, match="episode_length must be >= 1"):
         mixme.Evaluator("hopper", episode_length=0)
+
+
+def test_threads_sharing_one_evaluator():
+    """Python threads may share an Evaluator: batches are serialised, results unchanged."""
+    ev = mixme.Evaluator("hopper", hidden=(8,), threads=2, episode_length=30)
+    genes = ev.initial_teams(8, seed=4)
+    expected = ev.evaluate(genes, seed=1, iteration=2).fitness
+    results = [None] * 4
+
+    def work(i):
+        results[i] = ev.evaluate(genes, seed=1, iteration=2).fitness
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(np.array_equal(r, expected) for r in results)
