@@ -178,3 +178,33 @@ def test_config_keys_documented():
     assert "archive.cells" in keys and keys["iterations"]
     cfg = mixme.resolve_config(os.path.join(SOURCE, "configs", "quick", "hopper-mixme.yaml"))
     assert cfg["env"] == "hopper" and cfg["iterations"] == 50
+
+
+def test_ctrl_c_stops_train_cleanly(tmp_path, small_config):
+    """SIGINT during mixme.train: checkpoint, status "interrupted", KeyboardInterrupt raised."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    small_config.update(iterations=100000, threads=1)
+    script = tmp_path / "train.py"
+    script.write_text(
+        "import signal, sys, mixme\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)  # not ignored if inherited\n"
+        f"cfg = {small_config!r}\n"
+        "try:\n"
+        f"    mixme.train(cfg, out={str(tmp_path / 'run')!r})\n"
+        "except KeyboardInterrupt:\n"
+        "    print('KeyboardInterrupt', flush=True)\n")
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    metrics = tmp_path / "run" / "metrics.csv"
+    deadline = time.time() + 120
+    while time.time() < deadline and (not metrics.exists() or
+                                      len(metrics.read_text().splitlines()) < 4):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 0 and "KeyboardInterrupt" in out
+    assert (tmp_path / "run" / "status").read_text().strip() == "interrupted"
+    run = mixme.load_run(tmp_path / "run")
+    assert run.iteration >= 2
