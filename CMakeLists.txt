@@ -6,6 +6,7 @@ option(MIXME_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(MIXME_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(MIXME_WITH_MPI "Build the MPI evaluator (needs Open MPI)" ON)
 option(MIXME_WITH_RENDER "Build offscreen rendering (needs OSMesa)" ON)
+option(MIXME_BUILD_PYTHON "Build the Python package `import mixme` (needs pybind11-dev, python3-dev)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,6 +27,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(hwy REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
+include(GNUInstallDirs)
 
 if(MIXME_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
@@ -65,8 +67,7 @@ if(NOT MIXME_WITH_MPI)
   mixme_exclude_sources(rollout "mpi_")
 endif()
 mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout
-                yaml-cpp fmt::fmt ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES}
-                INCLUDES ${HDF5_INCLUDE_DIRS})
+                yaml-cpp fmt::fmt hdf5::hdf5_cpp hdf5::hdf5)
 # build_commit(): the source tree's git commit, refreshed at every build.
 set(_commit_cc ${PROJECT_BINARY_DIR}/generated/build_commit.cc)
 add_custom_target(mixme_build_commit
@@ -83,7 +84,10 @@ endif()
 
 # The umbrella target others link: mixme::mixme.
 add_library(mixme INTERFACE)
-target_link_libraries(mixme INTERFACE mixme_experiment $<$<BOOL:${MIXME_WITH_RENDER}>:mixme_render>)
+target_link_libraries(mixme INTERFACE mixme_experiment)
+if(MIXME_WITH_RENDER)
+  target_link_libraries(mixme INTERFACE mixme_render)  # a plain name, so the export namespaces it
+endif()
 add_library(mixme::mixme ALIAS mixme)
 
 # The command-line tool.
@@ -93,7 +97,12 @@ set_target_properties(mixme_cli PROPERTIES OUTPUT_NAME mixme RUNTIME_OUTPUT_DIRE
 target_link_libraries(mixme_cli PRIVATE mixme::mixme CLI11::CLI11)
 target_compile_definitions(mixme_cli PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(MIXME_BUILD_PYTHON)
+  include(cmake/MixmePython.cmake)
+endif()
+
 install(TARGETS mixme_cli RUNTIME DESTINATION bin)
+include(cmake/MixmePackage.cmake)
 install(DIRECTORY models/ DESTINATION share/mixme/models)
 install(DIRECTORY configs/ DESTINATION share/mixme/configs)
 install(DIRECTORY python/ DESTINATION share/mixme/python)
