@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "mixme/robots/factorisation.h"
 #include "backward_speed.h"
+#include "mixme/robots/factorisation.h"
 
 namespace mixme {
 namespace {
@@ -67,6 +67,8 @@ TEST(Ant, ViewsTermsFeetAndLeg) {
   EXPECT_THAT(feet,
               ElementsAre("front_left_foot", "front_right_foot", "back_foot", "right_back_foot"));
   EXPECT_THAT(robot->leg_actuators(), ElementsAre(0, 1));  // hip_4, ankle_4
+  // Offset: backward-speed bound + largest control cost (+ contact cost).
+  EXPECT_NEAR(robot->min_reward_per_step(), -(2.0 + 0.5 * 8 + 5e-4 * 78), 1e-12);
 }
 
 TEST(Ant, FactorisedViewsHaveMaMuJoCoSizes) {
@@ -105,30 +107,6 @@ TEST(Ant, ResetStartsNearTheStandingPose) {
   EXPECT_GT(sum_sq, 0.0);
   EXPECT_LT(std::sqrt(sum_sq / 14), 0.5);  // 0.1 N(0, 1): a 5-sigma RMS bound
   EXPECT_DOUBLE_EQ(d->time, 0.0);
-}
-
-std::vector<double> trajectory(const Robot& robot, std::uint64_t seed, int steps) {
-  auto d = robot.make_data();
-  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 4, 2);
-  robot.reset(d.get(), rng);
-  std::vector<double> action(robot.num_actuators()), terms(robot.term_names().size());
-  std::vector<double> qpos;
-  for (int t = 0; t < steps; ++t) {
-    for (int i = 0; i < robot.num_actuators(); ++i) action[i] = scripted_action(t, i);
-    robot.step(d.get(), action.data(), terms.data());
-    qpos.insert(qpos.end(), d->qpos, d->qpos + robot.model()->nq);
-  }
-  return qpos;
-}
-
-TEST(Ant, SameSeedSameTrajectoryBitForBit) {
-  const auto robot = make_ant({});
-  const auto a = trajectory(*robot, 11, 40);
-  const auto b = trajectory(*robot, 11, 40);
-  EXPECT_EQ(a, b);  // exact equality of every double
-  EXPECT_NE(a, trajectory(*robot, 12, 40));
-  // Another Robot instance gives the same bits too.
-  EXPECT_EQ(a, trajectory(*make_ant({}), 11, 40));
 }
 
 TEST(Ant, RewardTermsEqualARecomputationFromTheState) {
@@ -246,90 +224,12 @@ TEST(Ant, ZeroActionStandsStillOnFourFeet) {
   for (int t = 0; t < 300; ++t) {
     const StepResult r = robot->step(d.get(), zero, terms);
     ASSERT_FALSE(r.terminated) << "step " << t;
-    if (t >= 250) late_feet |= r.feet_mask;
+    if (t >= 250) late_feet |= r.descriptor_mask;
   }
   EXPECT_EQ(late_feet, 0xfu);
   EXPECT_GT(d->qpos[2], 0.25);
   EXPECT_LT(d->qpos[2], 0.6);
   for (int i = 0; i < 14; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
-}
-
-TEST(Ant, NonFiniteActionOrStateDivergesWithoutCrashing) {
-  const auto robot = make_ant({});
-  auto d = robot->make_data();
-  double action[8] = {};
-  double terms[4] = {1, 1, 1, 1};
-  Rng rng = Rng::stream(9, Purpose::kEnvReset, 0, 0);
-  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
-                        std::numeric_limits<double>::infinity()};
-  for (double value : bad) {
-    robot->reset(d.get(), rng);
-    action[3] = value;
-    StepResult r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-    EXPECT_TRUE(r.terminated);
-    EXPECT_EQ(r.reward, 0.0);
-    EXPECT_THAT(terms, ElementsAre(0, 0, 0, 0));
-    action[3] = 0.0;
-
-    robot->reset(d.get(), rng);
-    d->qvel[5] = value;
-    r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-    EXPECT_TRUE(r.terminated);
-
-    robot->reset(d.get(), rng);
-    d->qpos[9] = value;
-    r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-  }
-  // The same data is usable after a reset.
-  robot->reset(d.get(), rng);
-  EXPECT_FALSE(robot->step(d.get(), action, terms).diverged);
-}
-
-TEST(Ant, OffsetKeepsRandomEpisodeReturnsNonNegative) {
-  const auto robot = make_ant({});
-  EXPECT_NEAR(robot->min_reward_per_step(), -(2.0 + 0.5 * 8 + 5e-4 * 78), 1e-12);
-  auto d = robot->make_data();
-  double action[8], terms[4];
-  constexpr int kLength = 300;
-  for (int episode = 0; episode < 6; ++episode) {
-    Rng reset_rng = Rng::stream(10, Purpose::kEnvReset, 0, episode);
-    Rng action_rng = Rng::stream(10, Purpose::kTask, 0, episode);
-    robot->reset(d.get(), reset_rng);
-    double episode_return = 0.0;
-    for (int t = 0; t < kLength; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult r = robot->step(d.get(), action, terms);
-      episode_return += r.reward;
-      if (r.terminated) break;
-    }
-    EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
-  }
-}
-
-TEST(Ant, ZeroLegStrengthDisablesTheDysfunctionLeg) {
-  RobotOptions weak;
-  weak.perturbation.leg_strength = 0.0;
-  const auto robot = make_ant(weak);
-  // Driving only the dysfunction leg then changes nothing: same bits as zero action.
-  std::vector<double> driven_qpos, idle_qpos;
-  for (bool drive : {true, false}) {
-    auto d = robot->make_data();
-    Rng rng = Rng::stream(12, Purpose::kEnvReset, 0, 0);
-    robot->reset(d.get(), rng);
-    double action[8] = {}, terms[4];
-    for (int t = 0; t < 30; ++t) {
-      for (int i = 0; i < 8; ++i)
-        action[i] = drive && (i == 0 || i == 1) ? scripted_action(t, i) : 0.0;
-      robot->step(d.get(), action, terms);
-    }
-    (drive ? driven_qpos : idle_qpos).assign(d->qpos, d->qpos + robot->model()->nq);
-  }
-  EXPECT_EQ(driven_qpos, idle_qpos);
-  // The other actuators keep their strength.
-  EXPECT_GT(robot->model()->actuator_gear[6 * 2], 0.0);
 }
 
 // The forward position the reward differentiates.

@@ -179,25 +179,6 @@ TEST_P(RobotFactorisation, SizesAndActuatorOwnership) {
   EXPECT_EQ(static_cast<int>(owned.size()), robot->num_actuators());
 }
 
-// Every partition a robot declares (not only the paper's) is a valid factorisation.
-TEST(RobotFactorisationAll, EveryPartitionOwnsEachActuatorOnce) {
-  for (const std::string& name : robot_names()) {
-    const auto robot = make_robot(name);
-    ASSERT_TRUE(robot->joint_graph().partitions.count(robot->joint_graph().default_partition))
-        << name;
-    for (const auto& [partition, agents] : robot->joint_graph().partitions) {
-      const auto views = factorise(*robot, partition);
-      EXPECT_EQ(views.size(), agents.size()) << name << " " << partition;
-      std::vector<int> owners(robot->num_actuators(), 0);
-      for (const AgentView& v : views) {
-        EXPECT_GT(v.obs_size(), 0);
-        for (int a : v.actuators) ++owners[a];
-      }
-      EXPECT_EQ(owners, std::vector<int>(robot->num_actuators(), 1)) << name << " " << partition;
-    }
-  }
-}
-
 INSTANTIATE_TEST_SUITE_P(
     Paper, RobotFactorisation,
     ::testing::Values(Expected{"ant", "4x2", {18, 18, 18, 18}, {2, 2, 2, 2}},

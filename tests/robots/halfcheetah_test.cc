@@ -150,20 +150,6 @@ TEST_F(HalfCheetahTest, ResetAddsBoundedNoise) {
   EXPECT_EQ(d->time, 0.0);
 }
 
-TEST_F(HalfCheetahTest, SameSeedGivesTheSameTrajectoryBitForBit) {
-  auto run = [&](std::uint64_t seed) {
-    auto d = robot_->make_data();
-    Rng rng = Rng::stream(seed, Purpose::kEnvReset, 7, 11);
-    robot_->reset(d.get(), rng);
-    std::vector<double> terms(2);
-    for (int t = 0; t < 60; ++t) robot_->step(d.get(), cheetah_action(t, 6).data(), terms.data());
-    return std::vector<double>(d->qpos, d->qpos + m_->nq);
-  };
-  const auto a = run(42), b = run(42), c = run(43);
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
-  EXPECT_NE(a, c);
-}
-
 TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
   auto d = robot_->make_data();
   Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
@@ -210,37 +196,12 @@ TEST_F(HalfCheetahTest, ZeroActionSettlesOnBothFeet) {
   for (int t = 0; t < 200; ++t) {  // 10 s
     const StepResult result = robot_->step(d.get(), zero.data(), terms.data());
     ASSERT_FALSE(result.terminated) << "step " << t;
-    last_mask = result.feet_mask;
+    last_mask = result.descriptor_mask;
   }
   EXPECT_EQ(last_mask, 0b11u);  // bfoot and ffoot on the floor
   for (int i = 0; i < m_->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-2) << "dof " << i;
   EXPECT_LT(std::abs(d->qpos[2]), 0.5);  // upright
   EXPECT_LT(std::abs(terms[0]), 1e-2);
-}
-
-TEST_F(HalfCheetahTest, NonFiniteActionOrStateDiverges) {
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
-  std::vector<double> terms(2, 7.0), action(6, 0.0);
-  action[4] = std::numeric_limits<double>::quiet_NaN();
-  StepResult result = robot_->step(d.get(), action.data(), terms.data());
-  EXPECT_TRUE(result.diverged);
-  EXPECT_TRUE(result.terminated);
-  EXPECT_EQ(result.reward, 0.0);
-  EXPECT_EQ(terms, (std::vector<double>{0.0, 0.0}));
-
-  robot_->reset(d.get(), rng);
-  action[4] = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(robot_->step(d.get(), action.data(), terms.data()).diverged);
-
-  robot_->reset(d.get(), rng);
-  d->qvel[3] = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> zero(6, 0.0);
-  result = robot_->step(d.get(), zero.data(), terms.data());
-  EXPECT_TRUE(result.diverged);
-  EXPECT_TRUE(result.terminated);
-  EXPECT_TRUE(std::isfinite(result.reward));
 }
 
 TEST_F(HalfCheetahTest, FeetLegAndOffset) {
@@ -261,48 +222,6 @@ TEST_F(HalfCheetahTest, LegStrengthScalesTheFrontLegGears) {
     EXPECT_DOUBLE_EQ(weak->model()->actuator_gear[6 * i], expected);
   }
   EXPECT_DOUBLE_EQ(weak->model()->opt.gravity[2], 2.0 * m_->opt.gravity[2]);
-}
-
-TEST_F(HalfCheetahTest, OffsetKeepsRandomEpisodeReturnsNonNegative) {
-  auto d = robot_->make_data();
-  const double offset = -300 * robot_->min_reward_per_step();
-  std::vector<double> action(6), terms(robot_->term_names().size());
-  for (std::uint64_t episode = 0; episode < 4; ++episode) {
-    Rng reset_rng = Rng::stream(77, Purpose::kEnvReset, 0, episode);
-    robot_->reset(d.get(), reset_rng);
-    Rng action_rng = Rng::stream(77, Purpose::kTask, 0, episode);
-    double episode_return = 0.0;
-    for (int t = 0; t < 300; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult result = robot_->step(d.get(), action.data(), terms.data());
-      ASSERT_FALSE(result.diverged);
-      episode_return += result.reward;
-      if (result.terminated) break;
-    }
-    EXPECT_GE(episode_return + offset, 0.0) << "episode " << episode;
-  }
-}
-
-// The generalisation study's extreme perturbations step without diverging.
-TEST_F(HalfCheetahTest, ExtremePerturbationsStayFinite) {
-  for (const auto& [gravity, leg] : {std::pair{0.25, 1.0}, {4.75, 1.0}, {1.0, 0.0}, {1.0, 4.5}}) {
-    RobotOptions options;
-    options.perturbation.gravity = gravity;
-    options.perturbation.leg_strength = leg;
-    const auto robot = make_halfcheetah(options);
-    auto d = robot->make_data();
-    Rng reset_rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-    robot->reset(d.get(), reset_rng);
-    Rng action_rng = Rng::stream(3, Purpose::kTask, 0, 0);
-    std::vector<double> action(robot->num_actuators()), terms(robot->term_names().size());
-    for (int t = 0; t < 300; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult result = robot->step(d.get(), action.data(), terms.data());
-      ASSERT_FALSE(result.diverged) << "gravity " << gravity << " leg " << leg << " step " << t;
-      ASSERT_TRUE(std::isfinite(result.reward));
-      if (result.terminated) break;
-    }
-  }
 }
 
 // Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds stays well inside the

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "mixme/robots/factorisation.h"
 #include "backward_speed.h"
+#include "mixme/robots/factorisation.h"
 
 namespace mixme {
 namespace {
@@ -56,6 +56,8 @@ TEST(Hopper, ViewsTermsFeetAndLeg) {
   ASSERT_EQ(robot->foot_bodies().size(), 1u);
   EXPECT_STREQ(mj_id2name(m, mjOBJ_BODY, robot->foot_bodies()[0]), "foot");
   EXPECT_THAT(robot->leg_actuators(), ElementsAre(2));  // foot_joint
+  // Offset: backward-speed bound + largest control cost (+ contact cost).
+  EXPECT_NEAR(robot->min_reward_per_step(), -(1.5 + 1e-3 * 3), 1e-12);
 
   // Observation: qpos[1:], then qvel clipped to +-10.
   auto d = robot->make_data();
@@ -103,28 +105,6 @@ TEST(Hopper, ResetAddsSmallUniformNoise) {
     any_noise = any_noise || d->qpos[i] != qpos0[i];
   }
   EXPECT_TRUE(any_noise);
-}
-
-std::vector<double> trajectory(const Robot& robot, std::uint64_t seed, int steps) {
-  auto d = robot.make_data();
-  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 1, 3);
-  robot.reset(d.get(), rng);
-  double action[3], terms[3];
-  std::vector<double> qpos;
-  for (int t = 0; t < steps; ++t) {
-    for (int i = 0; i < 3; ++i) action[i] = scripted_action(t, i);
-    robot.step(d.get(), action, terms);
-    qpos.insert(qpos.end(), d->qpos, d->qpos + robot.model()->nq);
-  }
-  return qpos;
-}
-
-TEST(Hopper, SameSeedSameTrajectoryBitForBit) {
-  const auto robot = make_hopper({});
-  const auto a = trajectory(*robot, 21, 100);
-  EXPECT_EQ(a, trajectory(*robot, 21, 100));
-  EXPECT_EQ(a, trajectory(*make_hopper({}), 21, 100));
-  EXPECT_NE(a, trajectory(*robot, 22, 100));
 }
 
 bool healthy_rule(const mjData* d) {
@@ -222,7 +202,7 @@ TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
     const StepResult r = robot->step(d.get(), zero, terms);
     ASSERT_FALSE(r.diverged) << "step " << t;
     if (r.terminated && first_termination < 0) first_termination = t;
-    if (t >= 1400) late_feet |= r.feet_mask;
+    if (t >= 1400) late_feet |= r.descriptor_mask;
   }
   // An unactuated hopper tips over: it stands for a while, then the episode ends.
   EXPECT_GT(first_termination, 20);
@@ -230,80 +210,6 @@ TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   EXPECT_LT(d->qpos[1], 0.7);  // lying down
   EXPECT_EQ(late_feet, 1u);    // with the foot on the floor
   for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-3) << "qvel " << i;
-}
-
-TEST(Hopper, NonFiniteActionOrStateDivergesWithoutCrashing) {
-  const auto robot = make_hopper({});
-  auto d = robot->make_data();
-  double action[3] = {};
-  double terms[3] = {1, 1, 1};
-  Rng rng = Rng::stream(6, Purpose::kEnvReset, 0, 0);
-  for (double value :
-       {std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::infinity()}) {
-    robot->reset(d.get(), rng);
-    action[1] = value;
-    StepResult r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-    EXPECT_TRUE(r.terminated);
-    EXPECT_EQ(r.reward, 0.0);
-    EXPECT_THAT(terms, ElementsAre(0, 0, 0));
-    action[1] = 0.0;
-
-    robot->reset(d.get(), rng);
-    d->qpos[3] = value;
-    r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-
-    robot->reset(d.get(), rng);
-    d->qvel[0] = value;
-    r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-  }
-  robot->reset(d.get(), rng);
-  EXPECT_FALSE(robot->step(d.get(), action, terms).diverged);
-}
-
-TEST(Hopper, OffsetKeepsRandomEpisodeReturnsNonNegative) {
-  const auto robot = make_hopper({});
-  EXPECT_NEAR(robot->min_reward_per_step(), -(1.5 + 1e-3 * 3), 1e-12);
-  auto d = robot->make_data();
-  double action[3], terms[3];
-  constexpr int kLength = 300;
-  for (int episode = 0; episode < 20; ++episode) {
-    Rng reset_rng = Rng::stream(7, Purpose::kEnvReset, 0, episode);
-    Rng action_rng = Rng::stream(7, Purpose::kTask, 0, episode);
-    robot->reset(d.get(), reset_rng);
-    double episode_return = 0.0;
-    for (int t = 0; t < kLength; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult r = robot->step(d.get(), action, terms);
-      episode_return += r.reward;
-      if (r.terminated) break;
-    }
-    EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
-  }
-}
-
-TEST(Hopper, ZeroLegStrengthDisablesTheDysfunctionLeg) {
-  RobotOptions weak;
-  weak.perturbation.leg_strength = 0.0;
-  const auto robot = make_hopper(weak);
-  // Driving only the dysfunction leg then changes nothing: same bits as zero action.
-  std::vector<double> driven_qpos, idle_qpos;
-  for (bool drive : {true, false}) {
-    auto d = robot->make_data();
-    Rng rng = Rng::stream(12, Purpose::kEnvReset, 0, 0);
-    robot->reset(d.get(), rng);
-    double action[3] = {}, terms[3];
-    for (int t = 0; t < 30; ++t) {
-      for (int i = 0; i < 3; ++i) action[i] = drive && (i == 2) ? scripted_action(t, i) : 0.0;
-      robot->step(d.get(), action, terms);
-    }
-    (drive ? driven_qpos : idle_qpos).assign(d->qpos, d->qpos + robot->model()->nq);
-  }
-  EXPECT_EQ(driven_qpos, idle_qpos);
-  // The other actuators keep their strength.
-  EXPECT_GT(robot->model()->actuator_gear[6 * 0], 0.0);
 }
 
 // The forward position the reward differentiates.

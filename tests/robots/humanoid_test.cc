@@ -184,19 +184,6 @@ TEST_F(HumanoidTest, ResetAddsBoundedNoise) {
   EXPECT_NEAR(d->qpos[2], 1.4, 0.01);
 }
 
-TEST_F(HumanoidTest, SameSeedGivesTheSameTrajectoryBitForBit) {
-  auto run = [&](std::uint64_t seed) {
-    auto d = robot_->make_data();
-    reset(d.get(), seed);
-    for (int t = 0; t < 60; ++t)
-      robot_->step(d.get(), humanoid_action(t, 17).data(), terms_.data());
-    return std::vector<double>(d->qpos, d->qpos + m_->nq);
-  };
-  const auto a = run(42), b = run(42), c = run(43);
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
-  EXPECT_NE(a, c);
-}
-
 TEST_F(HumanoidTest, RewardTermsMatchARecomputationFromTheState) {
   auto d = robot_->make_data();
   reset(d.get(), 1);
@@ -257,7 +244,7 @@ TEST_F(HumanoidTest, ZeroActionFallsAndComesToRestOnTheFloor) {
     const StepResult result = robot_->step(d.get(), zero_.data(), terms_.data());
     ASSERT_FALSE(result.diverged) << "step " << t;
     if (result.terminated && first_unhealthy < 0) first_unhealthy = t;
-    feet_seen |= result.feet_mask;
+    feet_seen |= result.descriptor_mask;
   }
   EXPECT_GT(first_unhealthy, 10);  // it stands for a moment before it collapses
   EXPECT_EQ(feet_seen, 0b11u);     // both feet touched the floor
@@ -266,35 +253,6 @@ TEST_F(HumanoidTest, ZeroActionFallsAndComesToRestOnTheFloor) {
   double speed = 0.0;
   for (int i = 0; i < m_->nv; ++i) speed = std::max(speed, std::abs(d->qvel[i]));
   EXPECT_LT(speed, 0.5);
-}
-
-TEST_F(HumanoidTest, NonFiniteActionOrStateDiverges) {
-  auto d = robot_->make_data();
-  reset(d.get(), 2);
-  std::vector<double> action(17, 0.1);
-  action[9] = std::numeric_limits<double>::quiet_NaN();
-  std::fill(terms_.begin(), terms_.end(), 3.0);
-  StepResult result = robot_->step(d.get(), action.data(), terms_.data());
-  EXPECT_TRUE(result.diverged);
-  EXPECT_TRUE(result.terminated);
-  EXPECT_EQ(result.reward, 0.0);
-  EXPECT_EQ(terms_, std::vector<double>(4, 0.0));
-
-  reset(d.get(), 2);
-  action[9] = -std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(robot_->step(d.get(), action.data(), terms_.data()).diverged);
-
-  reset(d.get(), 2);
-  d->qpos[5] = std::numeric_limits<double>::quiet_NaN();
-  result = robot_->step(d.get(), zero_.data(), terms_.data());
-  EXPECT_TRUE(result.diverged);
-  EXPECT_TRUE(std::isfinite(result.reward));
-
-  reset(d.get(), 2);
-  d->qvel[10] = 1e300;
-  result = robot_->step(d.get(), zero_.data(), terms_.data());
-  EXPECT_TRUE(result.diverged);
-  EXPECT_TRUE(std::isfinite(result.reward));
 }
 
 TEST_F(HumanoidTest, FeetLegAndOffset) {
@@ -312,48 +270,6 @@ TEST_F(HumanoidTest, MassCenterHelperMatchesGymnasium) {
   auto d = robot_->make_data();
   reset(d.get(), 6);
   EXPECT_DOUBLE_EQ(humanoid_mass_center_x(m_, d.get()), mass_center_x(m_, d.get()));
-}
-
-TEST_F(HumanoidTest, OffsetKeepsRandomEpisodeReturnsNonNegative) {
-  auto d = robot_->make_data();
-  const double offset = -300 * robot_->min_reward_per_step();
-  std::vector<double> action(17), terms(robot_->term_names().size());
-  for (std::uint64_t episode = 0; episode < 4; ++episode) {
-    Rng reset_rng = Rng::stream(77, Purpose::kEnvReset, 0, episode);
-    robot_->reset(d.get(), reset_rng);
-    Rng action_rng = Rng::stream(77, Purpose::kTask, 0, episode);
-    double episode_return = 0.0;
-    for (int t = 0; t < 300; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult result = robot_->step(d.get(), action.data(), terms.data());
-      ASSERT_FALSE(result.diverged);
-      episode_return += result.reward;
-      if (result.terminated) break;
-    }
-    EXPECT_GE(episode_return + offset, 0.0) << "episode " << episode;
-  }
-}
-
-// The generalisation study's extreme perturbations step without diverging.
-TEST_F(HumanoidTest, ExtremePerturbationsStayFinite) {
-  for (const auto& [gravity, leg] : {std::pair{0.25, 1.0}, {4.75, 1.0}, {1.0, 0.0}, {1.0, 4.5}}) {
-    RobotOptions options;
-    options.perturbation.gravity = gravity;
-    options.perturbation.leg_strength = leg;
-    const auto robot = make_humanoid(options);
-    auto d = robot->make_data();
-    Rng reset_rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-    robot->reset(d.get(), reset_rng);
-    Rng action_rng = Rng::stream(3, Purpose::kTask, 0, 0);
-    std::vector<double> action(robot->num_actuators()), terms(robot->term_names().size());
-    for (int t = 0; t < 300; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult result = robot->step(d.get(), action.data(), terms.data());
-      ASSERT_FALSE(result.diverged) << "gravity " << gravity << " leg " << leg << " step " << t;
-      ASSERT_TRUE(std::isfinite(result.reward));
-      if (result.terminated) break;
-    }
-  }
 }
 
 // Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds stays well inside the

@@ -16,8 +16,12 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-TEST(Registry, NamesTheFiveRobots) {
-  EXPECT_THAT(robot_names(), ElementsAre("ant", "halfcheetah", "hopper", "walker2d", "humanoid"));
+TEST(Registry, NamesTheRobots) {
+  EXPECT_THAT(robot_names(), ElementsAre("ant", "halfcheetah", "hopper", "walker2d", "humanoid",
+                                         "manyagent_swimmer", "manyagent_ant"));
+  EXPECT_TRUE(sized_robot_examples("ant").empty());
+  EXPECT_EQ(sized_robot_examples("manyagent_swimmer").front(), "10x2");
+  EXPECT_EQ(sized_robot_examples("manyagent_ant").front(), "2x3");
 }
 
 TEST(Registry, UnknownRobotListsValidNames) {
@@ -26,7 +30,8 @@ TEST(Registry, UnknownRobotListsValidNames) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'cheetah'"));
-    EXPECT_THAT(e.what(), HasSubstr("ant, halfcheetah, hopper, walker2d, humanoid"));
+    EXPECT_THAT(e.what(), HasSubstr("ant, halfcheetah, hopper, walker2d, humanoid, "
+                                    "manyagent_swimmer, manyagent_ant"));
   }
 }
 
@@ -35,14 +40,14 @@ TEST(Registry, MakesEveryRobotByName) {
     const auto robot = make_robot(name);
     EXPECT_EQ(robot->name(), name);
     EXPECT_GT(robot->num_actuators(), 0);
-    EXPECT_FALSE(robot->foot_bodies().empty());
+    EXPECT_GE(robot->descriptor_dim(), 1u);
     EXPECT_LT(robot->min_reward_per_step(), 0.0) << name;
   }
 }
 
 TEST(Summary, DescribesEveryRobot) {
   const auto summaries = robot_summaries();
-  ASSERT_EQ(summaries.size(), 5u);
+  ASSERT_EQ(summaries.size(), 5u + 5u + 5u);  // five robots, five sizes of each many-agent one
   const RobotSummary& ant = summaries[0];
   EXPECT_EQ(ant.name, "ant");
   EXPECT_EQ(ant.default_partition, "4x2");
@@ -50,19 +55,27 @@ TEST(Summary, DescribesEveryRobot) {
   EXPECT_THAT(ant.agent_act_sizes, ElementsAre(2, 2, 2, 2));
   EXPECT_EQ(ant.full_obs_size, 27);
   EXPECT_EQ(ant.num_actuators, 8);
-  EXPECT_EQ(ant.descriptor_dim, 4);
-  const std::vector<int> dims = {4, 2, 1, 2, 2};
+  EXPECT_EQ(ant.descriptor.size(), 4u);
+  const std::vector<size_t> dims = {4, 2, 1, 2, 2, 10, 2, 4, 8, 16, 12, 4, 8, 8, 16};
+  const std::vector<size_t> feet = {4, 2, 1, 2, 2, 0, 0, 0, 0, 0, 12, 4, 8, 8, 16};
   for (size_t i = 0; i < summaries.size(); ++i) {
-    EXPECT_EQ(summaries[i].descriptor_dim, dims[i]) << summaries[i].name;
-    EXPECT_EQ(summaries[i].feet.size(), static_cast<size_t>(dims[i]));
+    EXPECT_EQ(summaries[i].descriptor.size(), dims[i]) << summaries[i].name;
+    EXPECT_EQ(summaries[i].feet.size(), feet[i]) << summaries[i].name;
     EXPECT_GT(summaries[i].qd_offset_per_step, 0.0);
   }
+  EXPECT_EQ(summaries[5].name, "manyagent_swimmer");
+  EXPECT_EQ(summaries[5].default_partition, "10x2");
+  EXPECT_TRUE(summaries[5].sized);
+  EXPECT_EQ(summaries[9].default_partition, "16x1");
+  EXPECT_THAT(summaries[9].agent_act_sizes, ::testing::Each(1));
   const std::string table = format_robot_table(summaries, 300);
   for (const auto& s : summaries) EXPECT_THAT(table, HasSubstr(s.name));
   EXPECT_THAT(table, HasSubstr("18,18,18,18"));
   EXPECT_THAT(table, HasSubstr("242,170"));
   EXPECT_THAT(table, HasSubstr("offset/300"));
   EXPECT_THAT(table, HasSubstr("front_left_foot"));
+  EXPECT_THAT(table, HasSubstr("16 x bends_left"));
+  EXPECT_THAT(table, HasSubstr("manyagent_ant partitions: any AxS"));
 }
 
 TEST(ModelPath, MissingFileListsSearchedPlaces) {

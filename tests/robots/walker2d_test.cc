@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "mixme/robots/factorisation.h"
 #include "backward_speed.h"
+#include "mixme/robots/factorisation.h"
 
 namespace mixme {
 namespace {
@@ -59,6 +59,8 @@ TEST(Walker2d, ViewsTermsFeetAndLeg) {
   for (int b : robot->foot_bodies()) feet.push_back(mj_id2name(m, mjOBJ_BODY, b));
   EXPECT_THAT(feet, ElementsAre("foot", "foot_left"));
   EXPECT_THAT(robot->leg_actuators(), ElementsAre(3, 4, 5));  // the left leg
+  // Offset: backward-speed bound + largest control cost (+ contact cost).
+  EXPECT_NEAR(robot->min_reward_per_step(), -(3.0 + 1e-3 * 6), 1e-12);
 
   auto d = robot->make_data();
   Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
@@ -98,28 +100,6 @@ TEST(Walker2d, ResetAddsSmallUniformNoise) {
     EXPECT_LE(std::abs(d->qvel[i]), 5e-3);
   }
   EXPECT_NEAR(d->qpos[1], 1.25, 5e-3);
-}
-
-std::vector<double> trajectory(const Robot& robot, std::uint64_t seed, int steps) {
-  auto d = robot.make_data();
-  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 2, 5);
-  robot.reset(d.get(), rng);
-  double action[6], terms[3];
-  std::vector<double> qpos;
-  for (int t = 0; t < steps; ++t) {
-    for (int i = 0; i < 6; ++i) action[i] = scripted_action(t, i);
-    robot.step(d.get(), action, terms);
-    qpos.insert(qpos.end(), d->qpos, d->qpos + robot.model()->nq);
-  }
-  return qpos;
-}
-
-TEST(Walker2d, SameSeedSameTrajectoryBitForBit) {
-  const auto robot = make_walker2d({});
-  const auto a = trajectory(*robot, 31, 100);
-  EXPECT_EQ(a, trajectory(*robot, 31, 100));
-  EXPECT_EQ(a, trajectory(*make_walker2d({}), 31, 100));
-  EXPECT_NE(a, trajectory(*robot, 32, 100));
 }
 
 TEST(Walker2d, RewardTermsEqualARecomputationFromTheState) {
@@ -207,86 +187,13 @@ TEST(Walker2d, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
     const StepResult r = robot->step(d.get(), zero, terms);
     ASSERT_FALSE(r.diverged) << "step " << t;
     if (r.terminated && first_termination < 0) first_termination = t;
-    if (t >= 1400) late_feet |= r.feet_mask;
+    if (t >= 1400) late_feet |= r.descriptor_mask;
   }
   EXPECT_GT(first_termination, 20);
   EXPECT_LT(first_termination, 300);
   EXPECT_LT(d->qpos[1], 0.8);  // collapsed
   EXPECT_EQ(late_feet, 3u);    // both feet on the floor
   for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
-}
-
-TEST(Walker2d, NonFiniteActionOrStateDivergesWithoutCrashing) {
-  const auto robot = make_walker2d({});
-  auto d = robot->make_data();
-  double action[6] = {};
-  double terms[3] = {1, 1, 1};
-  Rng rng = Rng::stream(6, Purpose::kEnvReset, 0, 0);
-  for (double value :
-       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    robot->reset(d.get(), rng);
-    action[4] = value;
-    StepResult r = robot->step(d.get(), action, terms);
-    EXPECT_TRUE(r.diverged);
-    EXPECT_TRUE(r.terminated);
-    EXPECT_EQ(r.reward, 0.0);
-    EXPECT_THAT(terms, ElementsAre(0, 0, 0));
-    action[4] = 0.0;
-
-    robot->reset(d.get(), rng);
-    d->qpos[7] = value;
-    EXPECT_TRUE(robot->step(d.get(), action, terms).diverged);
-
-    robot->reset(d.get(), rng);
-    d->qvel[2] = value;
-    EXPECT_TRUE(robot->step(d.get(), action, terms).diverged);
-  }
-  robot->reset(d.get(), rng);
-  EXPECT_FALSE(robot->step(d.get(), action, terms).diverged);
-}
-
-TEST(Walker2d, OffsetKeepsRandomEpisodeReturnsNonNegative) {
-  const auto robot = make_walker2d({});
-  EXPECT_NEAR(robot->min_reward_per_step(), -(3.0 + 1e-3 * 6), 1e-12);
-  auto d = robot->make_data();
-  double action[6], terms[3];
-  constexpr int kLength = 300;
-  for (int episode = 0; episode < 20; ++episode) {
-    Rng reset_rng = Rng::stream(7, Purpose::kEnvReset, 0, episode);
-    Rng action_rng = Rng::stream(7, Purpose::kTask, 0, episode);
-    robot->reset(d.get(), reset_rng);
-    double episode_return = 0.0;
-    for (int t = 0; t < kLength; ++t) {
-      for (double& a : action) a = action_rng.uniform(-1.0, 1.0);
-      const StepResult r = robot->step(d.get(), action, terms);
-      episode_return += r.reward;
-      if (r.terminated) break;
-    }
-    EXPECT_GE(episode_return - kLength * robot->min_reward_per_step(), 0.0);
-  }
-}
-
-TEST(Walker2d, ZeroLegStrengthDisablesTheDysfunctionLeg) {
-  RobotOptions weak;
-  weak.perturbation.leg_strength = 0.0;
-  const auto robot = make_walker2d(weak);
-  // Driving only the dysfunction leg then changes nothing: same bits as zero action.
-  std::vector<double> driven_qpos, idle_qpos;
-  for (bool drive : {true, false}) {
-    auto d = robot->make_data();
-    Rng rng = Rng::stream(12, Purpose::kEnvReset, 0, 0);
-    robot->reset(d.get(), rng);
-    double action[6] = {}, terms[3];
-    for (int t = 0; t < 30; ++t) {
-      for (int i = 0; i < 6; ++i)
-        action[i] = drive && (i == 3 || i == 4 || i == 5) ? scripted_action(t, i) : 0.0;
-      robot->step(d.get(), action, terms);
-    }
-    (drive ? driven_qpos : idle_qpos).assign(d->qpos, d->qpos + robot->model()->nq);
-  }
-  EXPECT_EQ(driven_qpos, idle_qpos);
-  // The other actuators keep their strength.
-  EXPECT_GT(robot->model()->actuator_gear[6 * 0], 0.0);
 }
 
 // The forward position the reward differentiates.

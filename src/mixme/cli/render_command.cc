@@ -102,6 +102,7 @@ void run_render(const RenderCommandOptions& o) {
   robot_options.contact_forces = cfg.contact_forces;
   robot_options.perturbation.gravity = o.gravity;
   robot_options.perturbation.leg_strength = o.leg_strength;
+  robot_options.partition = cfg.partition;
   const std::unique_ptr<Robot> robot = make_robot(cfg.env, robot_options);
   const std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
   TeamPolicy policy(robot->model(), agent_views(*robot, cfg.method == "single", cfg.partition),

@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <utility>
@@ -60,9 +62,9 @@ std::uint64_t mujoco_warning_count() { return g_warning_count.load(std::memory_o
 
 DataPtr Robot::make_data() const { return DataPtr(mj_makeData(model_.get()), mj_deleteData); }
 
-void Robot::load_model(const std::string& file, const RobotOptions& options) {
-  install_warning_handler();
-  const Perturbation& p = options.perturbation;
+namespace {
+
+void check_perturbation(const Perturbation& p) {
   if (!std::isfinite(p.gravity) || p.gravity < 0.0) {
     throw InputError("perturbation.gravity must be a finite multiplier >= 0, got " +
                      std::to_string(p.gravity));
@@ -71,13 +73,42 @@ void Robot::load_model(const std::string& file, const RobotOptions& options) {
     throw InputError("perturbation.leg_strength must be a finite multiplier >= 0, got " +
                      std::to_string(p.leg_strength));
   }
+}
+
+}  // namespace
+
+void Robot::load_model(const std::string& file, const RobotOptions& options) {
+  install_warning_handler();
+  check_perturbation(options.perturbation);
   const std::string path = find_model_file(file);
   char error[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (!m) throw InputError("model " + path + " does not compile: " + error);
   model_.reset(m);
   options_ = options;
-  for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= p.gravity;
+  for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= options.perturbation.gravity;
+}
+
+void Robot::load_model_xml(const std::string& xml, const std::string& label,
+                           const RobotOptions& options) {
+  install_warning_handler();
+  check_perturbation(options.perturbation);
+  // MuJoCo 2.2 parses only files: the text goes into a one-file virtual file system.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const std::string file = label + ".xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("model " + label + ": MuJoCo's virtual file system is full");
+  }
+  const int slot = mj_findFileVFS(vfs.get(), file.c_str());
+  std::memcpy(vfs->filedata[slot], xml.data(), xml.size());
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (!m) throw InputError("generated model " + label + " does not compile: " + error);
+  model_.reset(m);
+  options_ = options;
+  for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= options.perturbation.gravity;
 }
 
 void Robot::set_feet(const std::vector<std::string>& bodies) {
@@ -89,6 +120,7 @@ void Robot::set_feet(const std::vector<std::string>& bodies) {
       fail_unknown(name_ + " foot body", name, names_of(model_.get(), mjOBJ_BODY, model_->nbody));
     foot_bodies_.push_back(id);
   }
+  descriptor_names_ = bodies;
 }
 
 void Robot::set_leg(const std::vector<std::string>& actuators) {
@@ -132,7 +164,7 @@ StepResult Robot::simulate(mjData* d, const double* action) const {
       result.diverged = result.terminated = true;
       return result;
     }
-    result.feet_mask |= feet_touching_floor(m, d, foot_bodies_);
+    result.descriptor_mask |= feet_touching_floor(m, d, foot_bodies_);
   }
   if (computes_contact_forces_) mj_rnePostConstraint(m, d);
   return result;

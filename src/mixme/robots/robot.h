@@ -21,13 +21,18 @@ namespace mixme {
 struct RobotOptions {
   bool contact_forces = false;  // Ant: append clip(cfrc_ext[1:], +-1) to the observation
   Perturbation perturbation;
+  // The partition the robot will be factorised with. A many-agent robot builds the body it
+  // names ("AxS": A agents of S segments, A*S segments); "" = its default. Others ignore it.
+  std::string partition;
 };
 
 struct StepResult {
   double reward = 0.0;      // sum of the terms written by step()
   bool terminated = false;  // unhealthy or non-finite state
   bool diverged = false;    // the state became non-finite (or MuJoCo reset it); implies terminated
-  unsigned feet_mask = 0;   // bit f set if foot f touched the floor at any substep
+  // Bit i set if descriptor event i happened in this control step; with feet (the default
+  // descriptor) bit f = foot f touched the floor at any substep.
+  unsigned descriptor_mask = 0;
 };
 
 using ModelPtr = std::unique_ptr<mjModel, void (*)(mjModel*)>;
@@ -49,8 +54,13 @@ class Robot {
   // The single-agent view: Gymnasium v5 observation, all actuators in ctrl order.
   const AgentView& full_view() const { return full_view_; }
   const JointGraph& joint_graph() const { return graph_; }
-  // Body ids of the feet, in descriptor order.
+  // Body ids of the feet, in descriptor order (empty for a footless robot).
   const std::vector<int>& foot_bodies() const { return foot_bodies_; }
+  // The descriptor: entry i = fraction of the control steps taken in which event i happened
+  // (StepResult::descriptor_mask bit i), in [0, 1]. Default: feet contact, one event per foot
+  // (named after the foot body); a footless robot names its own events.
+  const std::vector<std::string>& descriptor_names() const { return descriptor_names_; }
+  std::size_t descriptor_dim() const { return descriptor_names_.size(); }
   // Actuator ids of the leg scaled by Perturbation::leg_strength.
   const std::vector<int>& leg_actuators() const { return leg_actuators_; }
   // Lower bound of the reward per control step (so qd offset = episode_length x this).
@@ -72,12 +82,16 @@ class Robot {
   // Loads models/<file> (see model_path.h), applies options.perturbation. Throws InputError
   // with MuJoCo's message if the model does not compile.
   void load_model(const std::string& file, const RobotOptions& options);
+  // The same from MJCF text (a generated model); `label` names it in errors.
+  void load_model_xml(const std::string& xml, const std::string& label,
+                      const RobotOptions& options);
   // Resolves foot body names and leg actuator names to ids; throws if one is missing. Call
-  // after load_model; set_leg scales the leg's gears, so it is called once.
+  // after load_model; set_feet also names the descriptor after the feet; set_leg scales the
+  // leg's gears, so it is called once.
   void set_feet(const std::vector<std::string>& bodies);
   void set_leg(const std::vector<std::string>& actuators);
   // Runs frame_skip substeps of mj_step with ctrl = action, ORing the feet contacts seen after
-  // each substep into feet_mask. Divergence (diverged = terminated = true, reward 0): a
+  // each substep into descriptor_mask. Divergence (diverged = terminated = true, reward 0): a
   // non-finite action entry (nothing is stepped), a non-finite qpos/qvel/qacc after a substep,
   // or MuJoCo's automatic reset on a bad qpos/qvel/qacc (its warning counters; simulate zeroes
   // them before each substep). Stops at the first diverged substep. Then, if not diverged and
@@ -93,6 +107,7 @@ class Robot {
   AgentView full_view_;
   JointGraph graph_;
   std::vector<int> foot_bodies_;
+  std::vector<std::string> descriptor_names_;
   std::vector<int> leg_actuators_;
   double min_reward_per_step_ = 0.0;
   RobotOptions options_;

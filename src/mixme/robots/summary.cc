@@ -20,16 +20,32 @@ std::string join(const std::vector<T>& items, const char* separator) {
   return out;
 }
 
+// The feet by name (a sized robot's many feet as "<count> feet <first>..<last>"); a footless
+// robot's per-agent events as "<count> x <event>" (from the names "agent_<k>_<event>").
+std::string descriptor_text(const RobotSummary& s) {
+  if (s.descriptor.empty()) return "";
+  if (s.sized && s.feet.size() > 4) {
+    return fmt::format("{} feet {}..{}", s.feet.size(), s.feet.front(), s.feet.back());
+  }
+  if (!s.feet.empty()) return join(s.feet, ",");
+  const std::string& first = s.descriptor.front();
+  const std::size_t second_underscore = first.find('_', first.find('_') + 1);
+  return fmt::format("{} x {}", s.descriptor.size(), first.substr(second_underscore + 1));
+}
+
 }  // namespace
 
-RobotSummary summarise_robot(const std::string& name) {
-  const auto robot = make_robot(name);
+RobotSummary summarise_robot(const std::string& name, const std::string& partition) {
+  RobotOptions options;
+  options.partition = partition;
+  const auto robot = make_robot(name, options);
   const mjModel* m = robot->model();
   RobotSummary s;
   s.name = robot->name();
   for (const auto& [partition, agents] : robot->joint_graph().partitions)
     s.partitions.push_back(partition);
   s.default_partition = robot->joint_graph().default_partition;
+  s.sized = !sized_robot_examples(name).empty();
   for (const AgentView& view : factorise(*robot, s.default_partition)) {
     s.agent_obs_sizes.push_back(view.obs_size());
     s.agent_act_sizes.push_back(view.act_size());
@@ -37,7 +53,7 @@ RobotSummary summarise_robot(const std::string& name) {
   s.full_obs_size = robot->full_view().obs_size();
   s.num_actuators = robot->num_actuators();
   for (int body : robot->foot_bodies()) s.feet.emplace_back(mj_id2name(m, mjOBJ_BODY, body));
-  s.descriptor_dim = static_cast<int>(robot->foot_bodies().size());
+  s.descriptor = robot->descriptor_names();
   for (int a : robot->leg_actuators())
     s.leg_actuators.emplace_back(mj_id2name(m, mjOBJ_ACTUATOR, a));
   s.qd_offset_per_step = -robot->min_reward_per_step();
@@ -46,20 +62,25 @@ RobotSummary summarise_robot(const std::string& name) {
 
 std::vector<RobotSummary> robot_summaries() {
   std::vector<RobotSummary> summaries;
-  for (const std::string& name : robot_names()) summaries.push_back(summarise_robot(name));
+  for (const std::string& name : robot_names()) {
+    const std::vector<std::string> sizes = sized_robot_examples(name);
+    if (sizes.empty()) summaries.push_back(summarise_robot(name));
+    for (const std::string& partition : sizes)
+      summaries.push_back(summarise_robot(name, partition));
+  }
   return summaries;
 }
 
 std::string format_robot_table(const std::vector<RobotSummary>& summaries, int episode_length) {
   std::vector<std::vector<std::string>> rows = {{"robot", "partition", "agents", "obs/agent",
-                                                 "act/agent", "full obs", "actuators", "feet",
+                                                 "act/agent", "full obs", "actuators", "descriptor",
                                                  "leg (dysfunction)", "offset/step"}};
   if (episode_length > 0) rows[0].push_back(fmt::format("offset/{}", episode_length));
   for (const RobotSummary& s : summaries) {
     rows.push_back({s.name, s.default_partition, std::to_string(s.agent_obs_sizes.size()),
                     join(s.agent_obs_sizes, ","), join(s.agent_act_sizes, ","),
                     std::to_string(s.full_obs_size), std::to_string(s.num_actuators),
-                    join(s.feet, ","), join(s.leg_actuators, ","),
+                    descriptor_text(s), join(s.leg_actuators, ","),
                     fmt::format("{:.4g}", s.qd_offset_per_step)});
     if (episode_length > 0)
       rows.back().push_back(fmt::format("{:.6g}", s.qd_offset_per_step * episode_length));
@@ -76,10 +97,20 @@ std::string format_robot_table(const std::vector<RobotSummary>& summaries, int e
   }
   out +=
       "obs/act per agent: default partition (MaMuJoCo obsk=1); full obs: single-agent view; "
-      "descriptor = fraction of steps each foot touches the floor; offset = QD score offset "
-      "(-min reward per step)\n";
+      "descriptor = fraction of steps each foot touches the floor (manyagent_swimmer: each "
+      "agent's section bends left); offset = QD score offset (-min reward per step)\n";
+  std::vector<std::string> listed;
   for (const RobotSummary& s : summaries) {
-    out += fmt::format("{} partitions: {}\n", s.name, join(s.partitions, ", "));
+    if (std::find(listed.begin(), listed.end(), s.name) != listed.end()) continue;
+    listed.push_back(s.name);
+    if (s.sized) {
+      out += fmt::format(
+          "{} partitions: any AxS = A agents of S segments (the body has A*S segments), "
+          "default {}\n",
+          s.name, s.default_partition);
+    } else {
+      out += fmt::format("{} partitions: {}\n", s.name, join(s.partitions, ", "));
+    }
   }
   return out;
 }

@@ -15,15 +15,18 @@ struct RobotSummary {
   std::vector<int> agent_act_sizes;  // per agent of the default partition
   int full_obs_size = 0;             // single-agent (Gymnasium v5) observation
   int num_actuators = 0;
+  bool sized = false;                      // many-agent: the partition sizes the body
   std::vector<std::string> feet;           // foot body names, in descriptor order
-  int descriptor_dim = 0;                  // = number of feet
+  std::vector<std::string> descriptor;     // descriptor entry names (the feet, if any)
   std::vector<std::string> leg_actuators;  // scaled by Perturbation::leg_strength
   double qd_offset_per_step = 0.0;         // -min_reward_per_step(); x episode length = QD offset
 };
 
-// One summary per robot_names() entry, built from the robots themselves (default options).
+// One summary per robot_names() entry, built from the robots themselves (default options),
+// and for a many-agent robot one per sized_robot_examples() partition.
 std::vector<RobotSummary> robot_summaries();
-RobotSummary summarise_robot(const std::string& name);
+// partition sizes a many-agent robot ("" = its default); the summary is of that partition.
+RobotSummary summarise_robot(const std::string& name, const std::string& partition = "");
 
 // A fixed-width text table, one row per robot, as `mixme envs` prints it; with
 // episode_length > 0 an extra column gives the episode QD offset.

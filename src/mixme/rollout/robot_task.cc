@@ -18,6 +18,12 @@ RobotTaskOptions with_perturbation(RobotTaskOptions options, const Perturbation&
   return options;
 }
 
+// A many-agent robot builds the body the task's partition names.
+RobotOptions with_partition(RobotOptions options, const std::string& partition) {
+  options.partition = partition;
+  return options;
+}
+
 }  // namespace
 
 RobotTask::RobotTask(const RobotTaskOptions& options, const Perturbation& perturbation)
@@ -27,7 +33,7 @@ RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
   if (options_.hidden.empty()) {
     throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
   }
-  robot_ = make_robot(options_.robot, options_.robot_options);
+  robot_ = make_robot(options_.robot, with_partition(options_.robot_options, options_.partition));
   std::vector<AgentView> views = agent_views(*robot_, options_.single_agent, options_.partition);
   RolloutOptions rollout;
   rollout.episode_length = options_.episode_length;
@@ -41,7 +47,7 @@ RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
                                                           : options_.partition;
   spec_.name = robot_->name() + "/" + method;
   spec_.layout = evaluator_->layout();
-  spec_.descriptor_dim = robot_->foot_bodies().size();
+  spec_.descriptor_dim = robot_->descriptor_dim();
   spec_.descriptor_low.assign(spec_.descriptor_dim, 0.0);
   spec_.descriptor_high.assign(spec_.descriptor_dim, 1.0);
   spec_.qd_offset = options_.episode_length * std::max(0.0, -robot_->min_reward_per_step());

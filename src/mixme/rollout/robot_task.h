@@ -1,7 +1,8 @@
 #pragma once
 // A MuJoCo robot as a MAP-Elites task: teams of per-agent MLPs (one per agent view of the
 // chosen partition, or one over the full view for the single-agent baseline), descriptor =
-// feet contact fractions in [0, 1]^feet, scored by the threaded rollout evaluator.
+// the robot's event fractions in [0, 1]^descriptor_dim (feet contact for robots with feet),
+// scored by the threaded rollout evaluator.
 
 #include <cstdint>
 #include <memory>
@@ -18,7 +19,7 @@ namespace mixme {
 struct RobotTaskOptions {
   std::string robot;
   bool single_agent = false;
-  std::string partition;  // empty = robot default
+  std::string partition;  // empty = robot default; also sizes a many-agent robot's body
   int episode_length = 300;
   std::vector<std::size_t> hidden = {64, 64};
   int threads = 0;  // 0 = all cores
@@ -34,7 +35,7 @@ class RobotTask : public Task {
   RobotTask(const RobotTaskOptions& options, const Perturbation& perturbation);
 
   // name "<robot>/<partition>" or "<robot>/single"; layout = per-agent parameter counts;
-  // descriptor_dim = number of feet, bounds [0, 1];
+  // descriptor_dim = robot.descriptor_dim(), bounds [0, 1];
   // qd_offset = episode_length * max(0, -robot.min_reward_per_step()).
   const TaskSpec& spec() const override { return spec_; }
   // Team b: every agent's MLP lecun-uniform from stream (seed, kInitialTeams, 0, b), agents

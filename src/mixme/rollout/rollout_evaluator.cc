@@ -29,8 +29,8 @@ struct Worker {
         action(robot.num_actuators(), 0.0),
         step_terms(robot.term_names().size(), 0.0),
         episode_terms(robot.term_names().size(), 0.0),
-        episode_descriptor(robot.foot_bodies().size(), 0.0),
-        feet_steps(robot.foot_bodies().size(), 0) {
+        episode_descriptor(robot.descriptor_dim(), 0.0),
+        feet_steps(robot.descriptor_dim(), 0) {
     if (!data) throw std::runtime_error("rollout: MuJoCo could not allocate mjData");
     policy.bind(data.get());
     const bool views_read_contact_forces = std::any_of(
@@ -78,7 +78,7 @@ EpisodeOutcome run_episode(const Robot& robot, Worker& w, Rng& reset_rng, int ep
     }
     fitness += result.reward;
     for (std::size_t t = 0; t < num_terms; ++t) w.episode_terms[t] += w.step_terms[t];
-    for (std::size_t f = 0; f < num_feet; ++f) w.feet_steps[f] += (result.feet_mask >> f) & 1u;
+    for (std::size_t f = 0; f < num_feet; ++f) w.feet_steps[f] += (result.descriptor_mask >> f) & 1u;
     if (result.terminated) break;
     if (w.contact_forces_after_step) mj_rnePostConstraint(m, d);
   }
@@ -221,8 +221,8 @@ RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vect
     throw InputError("threads must be >= 0 (0 = all cores), got " +
                      std::to_string(options_.threads));
   }
-  if (robot_->foot_bodies().size() > 32) {
-    throw InputError("rollout: robot '" + robot_->name() + "' has more than 32 feet");
+  if (robot_->descriptor_dim() > 32) {
+    throw InputError("rollout: robot '" + robot_->name() + "' has more than 32 descriptor entries (one mask bit each)");
   }
   layout_ = team_policy_layout(views_, options_.hidden);
   threads_ = options_.threads;

@@ -3,7 +3,8 @@
 // episode_length control steps with its team policy (one MLP per agent view).
 //
 // Per team: fitness = sum of the rewards up to and including the terminal step; descriptor
-// f = fraction of the control steps taken in which foot f touched the floor; length = control
+// i = fraction of the control steps taken in which the robot's descriptor event i happened
+// (Robot::descriptor_names(): foot i touched the floor, for robots with feet); length = control
 // steps taken; terms = each reward term summed. With episodes K > 1 these are means over
 // the K episodes (length: the integer mean). A diverged episode makes the fitness NaN.
 //
@@ -68,7 +69,7 @@ class RolloutEvaluator : public Evaluator {
   // Per-agent parameter counts of the teams this evaluator scores.
   const TeamLayout& layout() const { return layout_; }
   int threads() const { return threads_; }
-  std::size_t descriptor_dim() const { return robot_->foot_bodies().size(); }
+  std::size_t descriptor_dim() const { return robot_->descriptor_dim(); }
 
   void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) override;
 

@@ -1,0 +1,134 @@
+#include "mixme/robots/manyagent_ant.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "mixme/robots/many_segment_mjcf.h"
+#include "mixme/robots/segment_partition.h"
+
+namespace mixme {
+namespace {
+
+// Gymnasium Ant-v5 constants (MaMuJoCo runs Ant-v5 on the generated body).
+constexpr int kFrameSkip = 5;  // timestep 0.01 -> dt 0.05
+constexpr double kForwardWeight = 1.0;
+constexpr double kHealthyReward = 1.0;
+constexpr double kControlWeight = 0.5;
+constexpr double kContactWeight = 5e-4;
+constexpr double kContactClip = 1.0;
+constexpr double kMinHealthyZ = 0.2;
+constexpr double kMaxHealthyZ = 1.0;
+constexpr double kQposNoise = 0.1;                // qpos += U(-0.1, 0.1)
+constexpr double kQvelNoise = 0.1;                // qvel = 0.1 N(0, 1)
+constexpr int kTorso = 1;                         // torso_0, Ant-v5's main body
+constexpr const char* kDefaultPartition = "2x3";  // MaMuJoCo's (FACMAC's) ManyAgent Ant
+constexpr int kMaxSegments = 16;                  // two feet each, 32 descriptor bits
+// Largest average backward speed (m/s) of torso_0 over an episode that min_reward_per_step
+// allows for: twice the fastest backward gait measured, rounded up (docs/ROBOTS.md).
+constexpr double kBackwardSpeedBound = 2.0;
+
+class ManyAgentAnt final : public Robot {
+ public:
+  explicit ManyAgentAnt(const RobotOptions& options) {
+    name_ = "manyagent_ant";
+    const SegmentPartition partition =
+        parse_segment_partition(options.partition.empty() ? kDefaultPartition : options.partition,
+                                name_, 2, kMaxSegments, kMaxSegments);
+    const int n = partition.segments();
+    load_model_xml(many_segment_ant_mjcf(n), name_ + "_" + std::to_string(n), options);
+    frame_skip_ = kFrameSkip;
+    term_names_ = {"forward", "healthy", "control", "contact"};
+    computes_contact_forces_ = true;  // the contact cost is part of the v5 reward
+
+    const mjModel* m = model_.get();
+    full_view_.name = name_;
+    for (int i = 2; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
+    if (options.contact_forces) {
+      for (int i = 6; i < 6 * m->nbody; ++i)
+        full_view_.observation.push_back({ObsField::kCfrcExt, i, kContactClip});
+    }
+    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+
+    // MaMuJoCo's graph: per segment hip-ankle of each leg and hip1-hip2; the four hips of two
+    // neighbouring segments form one hyperedge. Agent k owns segments k*S .. k*S+S-1.
+    std::vector<std::vector<std::string>> agents(partition.agents);
+    std::vector<std::string> feet, back_pair;
+    for (int s = 0; s < n; ++s) {
+      const std::string i = "_" + std::to_string(s);
+      const std::vector<std::string> joints = {"hip1" + i, "ankle1" + i, "hip2" + i, "ankle2" + i};
+      graph_.nodes.insert(graph_.nodes.end(), joints.begin(), joints.end());
+      graph_.hyperedges.push_back({"ankle1" + i, "hip1" + i});
+      graph_.hyperedges.push_back({"ankle2" + i, "hip2" + i});
+      graph_.hyperedges.push_back({"hip1" + i, "hip2" + i});
+      if (s > 0) {
+        const std::string p = "_" + std::to_string(s - 1);
+        graph_.hyperedges.push_back({"hip1" + p, "hip2" + p, "hip1" + i, "hip2" + i});
+      }
+      auto& agent = agents[s / partition.segments_per_agent];
+      agent.insert(agent.end(), joints.begin(), joints.end());
+      feet.push_back("foot1" + i);
+      feet.push_back("foot2" + i);
+      if (s == n - 1) back_pair = joints;
+    }
+    graph_.partitions = {{partition.name(), agents}};
+    graph_.default_partition = partition.name();
+    graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
+    // torso_0 height and orientation quaternion, then its linear and angular velocity.
+    for (int i = 2; i < 7; ++i) graph_.globals.push_back({ObsField::kQpos, i});
+    for (int i = 0; i < 6; ++i) graph_.globals.push_back({ObsField::kQvel, i});
+    graph_.obsk = 1;
+
+    set_feet(feet);
+    set_leg(back_pair);  // leg dysfunction: both legs of the last segment
+
+    // As Ant: forward >= -kBackwardSpeedBound on average, healthy >= 0, control <= 0.5 nu,
+    // contact <= 5e-4 * 6 * (nbody - 1) (each clipped entry at most 1, world row 0).
+    min_reward_per_step_ = -(kBackwardSpeedBound + kControlWeight * m->nu +
+                             kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
+  }
+
+  // Ant-v5 from the model's own initial state (qpos0: torso_0 at 0.75 m, joints at 0).
+  void reset(mjData* d, Rng& rng) const override {
+    const mjModel* m = model_.get();
+    mj_resetData(m, d);
+    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = kQvelNoise * rng.normal();
+    mj_forward(m, d);
+  }
+
+  StepResult step(mjData* d, const double* action, double* terms) const override {
+    const mjModel* m = model_.get();
+    const double x_before = d->xpos[3 * kTorso];
+    StepResult result = simulate(d, action);
+    if (result.diverged) {
+      std::fill(terms, terms + 4, 0.0);
+      return result;
+    }
+    double control = 0.0;
+    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
+    double contact = 0.0;
+    for (int i = 0; i < 6 * m->nbody; ++i) {
+      const double f = std::clamp(d->cfrc_ext[i], -kContactClip, kContactClip);
+      contact += f * f;
+    }
+    const double z = d->qpos[2];
+    const bool healthy = kMinHealthyZ <= z && z <= kMaxHealthyZ;
+    terms[0] = kForwardWeight * (d->xpos[3 * kTorso] - x_before) / dt();
+    terms[1] = healthy ? kHealthyReward : 0.0;
+    terms[2] = -kControlWeight * control;
+    terms[3] = -kContactWeight * contact;
+    result.reward = terms[0] + terms[1] + terms[2] + terms[3];
+    result.terminated = !healthy;
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Robot> make_manyagent_ant(const RobotOptions& options) {
+  return std::make_unique<ManyAgentAnt>(options);
+}
+
+}  // namespace mixme
