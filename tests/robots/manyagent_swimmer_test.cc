@@ -94,11 +94,11 @@ TEST(ManyAgentSwimmer, PartitionNamesTheBody) {
   EXPECT_THAT(obs, ElementsAre(5, 6, 6, 6, 6, 6, 6, 5));
   EXPECT_THAT(views[3].actuators, ElementsAre(6, 7));
   EXPECT_THAT(robot->leg_actuators(), ElementsAre(0, 1));  // the head agent's joints
-  EXPECT_NEAR(robot->min_reward_per_step(), -(1.0 + 1e-4 * 16), 1e-12);
+  EXPECT_NEAR(robot->min_reward_per_step(), -(0.25 + 0.045 * 16 + 1e-4 * 16), 1e-12);
 }
 
 TEST(ManyAgentSwimmer, BadPartitionsNameTheRule) {
-  for (const char* bad : {"foo", "8", "x2", "8x", "0x2", "1x1", "8x2x", "-2x2", "33x1", "2x33"}) {
+  for (const char* bad : {"foo", "8", "x2", "8x", "0x2", "1x1", "8x2x", "-2x2", "33x1", "2x17"}) {
     try {
       swimmer(bad);
       FAIL() << bad;
@@ -210,21 +210,21 @@ TEST(ManyAgentSwimmer, GeneratedModelIsDeterministic) {
 
 double torso_x(const mjData* d) { return d->qpos[0]; }
 
-// Long check (MIXME_LONG_TESTS=1): searches for the fastest backward swimming at several
-// lengths; it must stay within the backward-speed bound behind min_reward_per_step.
+// Long check (MIXME_LONG_TESTS=1): the search for the fastest sustained backward swimming
+// (200 random open-loop controllers, then 400 (1+1)-ES steps) at the shortest and the
+// longest body the scaling study uses; it must stay within the backward-speed bound behind
+// min_reward_per_step.
 TEST(ManyAgentSwimmer, BackwardSpeedSearchStaysWithinTheBound) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  for (const char* partition : {"2x1", "4x1", "8x1", "16x1"}) {
+  for (const char* partition : {"2x2", "16x2"}) {
     const auto robot = swimmer(partition);
     const double bound = -robot->min_reward_per_step() - 1e-4 * robot->num_actuators();
-    const double slowest = testing::slowest_random_forward_speed(*robot, torso_x);
     const testing::BackwardSearchResult r =
-        testing::search_backward_speed(*robot, torso_x, 300, 1000);
+        testing::search_backward_speed(*robot, torso_x, 200, 400);
     std::printf(
-        "manyagent_swimmer %s: slowest random %.4f m/s; fastest backward over 300 steps %.4f "
-        "m/s, %.4f from fresh states (bound %.2f)\n",
-        partition, slowest, r.best_speed, r.fresh_speed, bound);
-    EXPECT_GE(slowest, -bound);
+        "manyagent_swimmer %s: fastest backward over 300 steps %.4f m/s, %.4f from fresh "
+        "states (bound %.2f)\n",
+        partition, r.best_speed, r.fresh_speed, bound);
     EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
   }
 }

@@ -21,6 +21,7 @@ namespace {
 
 struct BenchArgs {
   std::string robot = "all";
+  std::string partition;  // "" = each robot's default; sizes a many-agent robot
   double seconds = 2.0;
   int rounds = 5;
   int threads = 0;
@@ -45,6 +46,7 @@ ThroughputOptions throughput_options(const BenchArgs& args, const std::string& r
   ThroughputOptions options;
   options.robot = robot;
   options.single_agent = args.single_agent;
+  options.partition = args.partition;
   options.hidden = args.hidden;
   options.episode_length = args.episode_length;
   options.seconds = args.seconds;
@@ -122,6 +124,9 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--hidden", args->hidden, "hidden layer sizes of every agent's MLP")
       ->capture_default_str();
+  cmd->add_option("--partition", args->partition,
+                  "partition into agents (default: each robot's); for manyagent_swimmer and "
+                  "manyagent_ant AxS also sizes the body, e.g. 16x1");
   cmd->add_flag("--single-agent", args->single_agent,
                 "one MLP over the full observation instead of the default partition");
   cmd->add_flag("--mpi", args->mpi,

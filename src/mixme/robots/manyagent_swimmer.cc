@@ -15,11 +15,13 @@ constexpr double kForwardWeight = 1.0;             // forward_reward_weight
 constexpr double kControlWeight = 1e-4;            // ctrl_cost_weight
 constexpr double kResetNoise = 0.1;                // qpos += U(-0.1, 0.1), qvel += U(-0.1, 0.1)
 constexpr const char* kDefaultPartition = "10x2";  // MaMuJoCo's (FACMAC's) ManyAgent Swimmer
-constexpr int kMaxSegments = 64;
-constexpr int kMaxAgents = 32;  // one descriptor bit per agent
+constexpr int kMaxSegments = 32;                   // the longest body the offset was measured on
+constexpr int kMaxAgents = 32;                     // one descriptor bit per agent
 // Largest average backward torso speed (m/s) over an episode that min_reward_per_step allows
-// for: twice the fastest backward swimming measured, rounded up (docs/ROBOTS.md).
-constexpr double kBackwardSpeedBound = 1.0;
+// for, for n segments: a longer swimmer swims faster, so the bound grows with n. It is about
+// twice the fastest backward swimming measured at 4 and 32 segments (0.21 and 0.70 m/s;
+// docs/ROBOTS.md), 0.43 and 1.69 m/s there.
+double backward_speed_bound(int segments) { return 0.25 + 0.045 * segments; }
 
 class ManyAgentSwimmer final : public Robot {
  public:
@@ -66,11 +68,11 @@ class ManyAgentSwimmer final : public Robot {
     set_leg(agents.front());
 
     // One step's reward is forward - control with
-    //   forward >= -kBackwardSpeedBound on average over an episode (the forward terms of an
+    //   forward >= -backward_speed_bound(n) on average over an episode (the forward terms of an
     //            episode telescope to its x displacement / dt),
     //   control <= 1e-4 * nu * 1^2 for actions in the ctrlrange [-1, 1] (policy outputs),
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound + kControlWeight * m->nu);
+    min_reward_per_step_ = -(kForwardWeight * backward_speed_bound(n) + kControlWeight * m->nu);
   }
 
   void reset(mjData* d, Rng& rng) const override {
