@@ -4,21 +4,17 @@
 #include <cmath>
 
 #include "mixme/core/error.h"
+#include "mixme/robots/ant_rules.h"
 
 namespace mixme {
 namespace {
 
-// Gymnasium v5 Ant-v5 constants.
-constexpr double kForwardWeight = 1.0;
-constexpr double kHealthyReward = 1.0;
-constexpr double kControlWeight = 0.5;
-constexpr double kContactWeight = 5e-4;
-constexpr double kContactClip = 1.0;
-constexpr double kMinHealthyZ = 0.2;
-constexpr double kMaxHealthyZ = 1.0;
-constexpr double kQposNoise = 0.1;  // qpos += U(-0.1, 0.1)
-constexpr double kQvelNoise = 0.1;  // qvel = 0.1 N(0, 1)
-constexpr int kTorso = 1;           // body id of the torso (the main body)
+// Gymnasium Ant-v5's constants and step rules: ant_rules.h.
+using ant_v5::kContactClip;
+using ant_v5::kQposNoise;
+using ant_v5::kQvelNoise;
+using ant_v5::kTorso;
+using ant_v5::step_terms;
 // Largest average backward torso speed (m/s) over an episode that min_reward_per_step allows
 // for; see docs/ROBOTS.md ("Ant", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 2.0;
@@ -86,8 +82,7 @@ class Ant : public Robot {
     //   contact <= 5e-4 * 6 * (nbody - 1) * 1^2 = 0.039 (each clipped entry is at most 1; the
     //              world row of cfrc_ext is always 0),
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(kBackwardSpeedBound + kControlWeight * m->nu +
-                             kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
+    min_reward_per_step_ = ant_v5::min_reward_per_step(m, kBackwardSpeedBound);
   }
 
   void reset(mjData* d, Rng& rng) const override {
@@ -106,21 +101,7 @@ class Ant : public Robot {
       std::fill(terms, terms + 4, 0.0);
       return result;
     }
-    double control = 0.0;
-    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
-    double contact = 0.0;
-    for (int i = 0; i < 6 * m->nbody; ++i) {
-      const double f = std::clamp(d->cfrc_ext[i], -kContactClip, kContactClip);
-      contact += f * f;
-    }
-    const double z = d->qpos[2];
-    const bool healthy = kMinHealthyZ <= z && z <= kMaxHealthyZ;
-    terms[0] = kForwardWeight * (d->xpos[3 * kTorso] - x_before) / dt();
-    terms[1] = healthy ? kHealthyReward : 0.0;
-    terms[2] = -kControlWeight * control;
-    terms[3] = -kContactWeight * contact;
-    result.reward = terms[0] + terms[1] + terms[2] + terms[3];
-    result.terminated = !healthy;
+    step_terms(m, d, action, x_before, dt(), &result, terms);
     return result;
   }
 

@@ -4,24 +4,21 @@
 #include <string>
 #include <vector>
 
+#include "mixme/robots/ant_rules.h"
 #include "mixme/robots/many_segment_mjcf.h"
 #include "mixme/robots/segment_partition.h"
 
 namespace mixme {
 namespace {
 
-// Gymnasium Ant-v5 constants (MaMuJoCo runs Ant-v5 on the generated body).
-constexpr int kFrameSkip = 5;  // timestep 0.01 -> dt 0.05
-constexpr double kForwardWeight = 1.0;
-constexpr double kHealthyReward = 1.0;
-constexpr double kControlWeight = 0.5;
-constexpr double kContactWeight = 5e-4;
-constexpr double kContactClip = 1.0;
-constexpr double kMinHealthyZ = 0.2;
-constexpr double kMaxHealthyZ = 1.0;
-constexpr double kQposNoise = 0.1;                // qpos += U(-0.1, 0.1)
-constexpr double kQvelNoise = 0.1;                // qvel = 0.1 N(0, 1)
-constexpr int kTorso = 1;                         // torso_0, Ant-v5's main body
+// Gymnasium Ant-v5's rules (ant_rules.h; MaMuJoCo runs Ant-v5 on the generated body); v5's
+// main body, body 1, is torso_0.
+using ant_v5::kContactClip;
+using ant_v5::kQposNoise;
+using ant_v5::kQvelNoise;
+using ant_v5::kTorso;
+using ant_v5::step_terms;
+constexpr int kFrameSkip = 5;                     // timestep 0.01 -> dt 0.05
 constexpr const char* kDefaultPartition = "2x3";  // MaMuJoCo's (FACMAC's) ManyAgent Ant
 constexpr int kMaxSegments = 16;                  // two feet each, 32 descriptor bits
 // Largest average backward speed (m/s) of torso_0 over an episode that min_reward_per_step
@@ -84,9 +81,8 @@ class ManyAgentAnt final : public Robot {
     set_leg(back_pair);  // leg dysfunction: both legs of the last segment
 
     // As Ant: forward >= -kBackwardSpeedBound on average, healthy >= 0, control <= 0.5 nu,
-    // contact <= 5e-4 * 6 * (nbody - 1) (each clipped entry at most 1, world row 0).
-    min_reward_per_step_ = -(kBackwardSpeedBound + kControlWeight * m->nu +
-                             kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
+    // contact <= 5e-4 * 6 * (nbody - 1) (ant_rules.h).
+    min_reward_per_step_ = ant_v5::min_reward_per_step(m, kBackwardSpeedBound);
   }
 
   // Ant-v5 from the model's own initial state (qpos0: torso_0 at 0.75 m, joints at 0).
@@ -106,21 +102,7 @@ class ManyAgentAnt final : public Robot {
       std::fill(terms, terms + 4, 0.0);
       return result;
     }
-    double control = 0.0;
-    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
-    double contact = 0.0;
-    for (int i = 0; i < 6 * m->nbody; ++i) {
-      const double f = std::clamp(d->cfrc_ext[i], -kContactClip, kContactClip);
-      contact += f * f;
-    }
-    const double z = d->qpos[2];
-    const bool healthy = kMinHealthyZ <= z && z <= kMaxHealthyZ;
-    terms[0] = kForwardWeight * (d->xpos[3 * kTorso] - x_before) / dt();
-    terms[1] = healthy ? kHealthyReward : 0.0;
-    terms[2] = -kControlWeight * control;
-    terms[3] = -kContactWeight * contact;
-    result.reward = terms[0] + terms[1] + terms[2] + terms[3];
-    result.terminated = !healthy;
+    step_terms(m, d, action, x_before, dt(), &result, terms);
     return result;
   }
 };

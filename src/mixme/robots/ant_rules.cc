@@ -1,0 +1,31 @@
+#include "mixme/robots/ant_rules.h"
+
+#include <algorithm>
+
+namespace mixme::ant_v5 {
+
+void step_terms(const mjModel* m, const mjData* d, const double* action, double x_before, double dt,
+                StepResult* result, double* terms) {
+  double control = 0.0;
+  for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
+  double contact = 0.0;
+  for (int i = 0; i < 6 * m->nbody; ++i) {
+    const double f = std::clamp(d->cfrc_ext[i], -kContactClip, kContactClip);
+    contact += f * f;
+  }
+  const double z = d->qpos[2];
+  const bool healthy = kMinHealthyZ <= z && z <= kMaxHealthyZ;
+  terms[0] = kForwardWeight * (d->xpos[3 * kTorso] - x_before) / dt;
+  terms[1] = healthy ? kHealthyReward : 0.0;
+  terms[2] = -kControlWeight * control;
+  terms[3] = -kContactWeight * contact;
+  result->reward = terms[0] + terms[1] + terms[2] + terms[3];
+  result->terminated = !healthy;
+}
+
+double min_reward_per_step(const mjModel* m, double backward_speed_bound) {
+  return -(backward_speed_bound + kControlWeight * m->nu +
+           kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
+}
+
+}  // namespace mixme::ant_v5
