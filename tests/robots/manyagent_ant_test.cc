@@ -59,7 +59,7 @@ TEST_P(AntSize, ModelMatchesTheFacts) {
   EXPECT_EQ(robot->descriptor_names().back(), "foot2_" + std::to_string(n - 1));
   // Leg dysfunction: both legs of the last segment.
   EXPECT_EQ(robot->leg_actuators(), (std::vector<int>{4 * n - 4, 4 * n - 3, 4 * n - 2, 4 * n - 1}));
-  EXPECT_NEAR(robot->min_reward_per_step(), -(2.0 + 0.5 * 4 * n + 5e-4 * 6 * 7 * n), 1e-12);
+  EXPECT_NEAR(robot->min_reward_per_step(), -(2.5 + 0.5 * 4 * n + 5e-4 * 6 * 7 * n), 1e-12);
   EXPECT_EQ(robot->joint_graph().hyperedges.size(), static_cast<std::size_t>(4 * n - 1));
   EXPECT_EQ(robot->full_view().obs_size(), 11 + 8 * n);  // qpos[2:] + qvel
   EXPECT_EQ(ant(std::to_string(n) + "x1", true)->full_view().obs_size(), 11 + 8 * n + 42 * n);

@@ -22,8 +22,9 @@ constexpr int kFrameSkip = 5;                     // timestep 0.01 -> dt 0.05
 constexpr const char* kDefaultPartition = "2x3";  // MaMuJoCo's (FACMAC's) ManyAgent Ant
 constexpr int kMaxSegments = 16;                  // two feet each, 32 descriptor bits
 // Largest average backward speed (m/s) of torso_0 over an episode that min_reward_per_step
-// allows for: twice the fastest backward gait measured, rounded up (docs/ROBOTS.md).
-constexpr double kBackwardSpeedBound = 2.0;
+// allows for: about twice the fastest backward gait measured (1.09 m/s at 2x1, 0.97 at 2x3),
+// rounded up to 0.5 m/s (docs/ROBOTS.md).
+constexpr double kBackwardSpeedBound = 2.5;
 
 class ManyAgentAnt final : public Robot {
  public:
