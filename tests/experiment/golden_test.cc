@@ -57,12 +57,17 @@ struct Case {
   std::string target;  // robot or benchmark task name
   bool robot;
   std::string method;
+  std::string partition = "";  // robots: "" = the robot's default
 };
 
 std::vector<Case> cases() {
   std::vector<Case> out;
   for (const char* robot : {"ant", "halfcheetah", "hopper", "walker2d", "humanoid"}) {
     for (const char* method : {"single", "naive", "mixme"}) out.push_back({robot, true, method});
+  }
+  for (const char* method : {"single", "naive", "mixme"}) {
+    out.push_back({"manyagent_swimmer", true, method, "4x2"});
+    out.push_back({"manyagent_ant", true, method, "2x3"});
   }
   for (const char* task : {"sphere", "rastrigin", "arm"}) {
     for (const char* method : {"single", "naive", "mixme"}) out.push_back({task, false, method});
@@ -78,6 +83,7 @@ ExperimentConfig config_for(const Case& c) {
   cfg.checkpoint_every = 0;
   if (c.robot) {
     cfg.env = c.target;
+    cfg.partition = c.partition;
     cfg.batch_size = 12;
     cfg.episode_length = 40;
     cfg.policy_hidden = {8, 8};
