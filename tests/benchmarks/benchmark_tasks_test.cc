@@ -180,3 +180,49 @@ TEST(BenchmarkTasks, NamesAndErrors) {
 
 }  // namespace
 }  // namespace mixme
+
+namespace mixme {
+namespace {
+
+// The documented summation of the fused sphere, in plain scalar code: lane k of a half takes
+// its genes k, k + 8, ..., lanes are summed in order, folded outside genes added after.
+double lane_reference_half(const Gene* x, std::size_t n, double* cost) {
+  double c[8] = {}, fold[8] = {}, outside[8] = {};
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = x[i];
+    c[i % 8] += (v - kOptimumShift) * (v - kOptimumShift);
+    if (std::fabs(v) <= kProjectionBound) {
+      fold[i % 8] += v;
+    } else {
+      any = true;
+      outside[i % 8] += kProjectionBound / v;
+    }
+  }
+  double d = 0.0, o = 0.0;
+  *cost = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    d += fold[k];
+    o += outside[k];
+    *cost += c[k];
+  }
+  return any ? d + o : d;
+}
+
+TEST(LinearProjection, FusedSphereIsTheLaneSumBitForBit) {
+  Rng rng(8);
+  for (std::size_t n : {2u, 7u, 16u, 17u, 50u, 100u, 101u, 333u}) {
+    std::vector<Gene> x(n);
+    for (auto& g : x) g = static_cast<Gene>(rng.uniform(n == 100 ? -5.0 : -12.0, 5.0));
+    double fused[2], expected[2], cost_first, cost_second;
+    const double f = sphere_objective_and_projection(x.data(), n, fused);
+    expected[0] = lane_reference_half(x.data(), n / 2, &cost_first);
+    expected[1] = lane_reference_half(x.data() + n / 2, n - n / 2, &cost_second);
+    EXPECT_EQ(fused[0], expected[0]) << n;
+    EXPECT_EQ(fused[1], expected[1]) << n;
+    EXPECT_EQ(f, normalised_objective(cost_first + cost_second, sphere_worst_cost(n))) << n;
+  }
+}
+
+}  // namespace
+}  // namespace mixme

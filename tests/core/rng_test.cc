@@ -75,3 +75,27 @@ TEST(RngTest, NormalMoments) {
 
 }  // namespace
 }  // namespace mixme
+
+namespace mixme {
+namespace {
+
+TEST(RngTest, StreamAtAPrefixIsTheNamedStream) {
+  for (std::uint64_t b : {0ull, 1ull, 554ull, 1ull << 40}) {
+    Rng named = Rng::stream(9, Purpose::kIsoline, 77, b);
+    Rng split = Rng::stream_at(Rng::stream_prefix(9, Purpose::kIsoline, 77), b);
+    for (int i = 0; i < 10; ++i) EXPECT_EQ(named.next(), split.next()) << b;
+  }
+}
+
+TEST(RngTest, SetStateContinuesTheStream) {
+  Rng a = Rng::stream(3, Purpose::kParents, 1, 2);
+  Rng b(0);
+  a.next();
+  std::uint64_t state[4];
+  a.get_state(state);
+  b.set_state(state);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(a.next(), b.next());
+}
+
+}  // namespace
+}  // namespace mixme

@@ -77,3 +77,40 @@ TEST(FillStandardNormal, DispatchedCopyMatchesBaselineBitForBit) {
 
 }  // namespace
 }  // namespace mixme
+
+namespace mixme {
+namespace {
+
+// fill_standard_normal_many must be fill_standard_normal stream by stream: the same normals
+// and the same generator states afterwards, for any stream count (groups of 8 and a rest).
+TEST(FillStandardNormal, ManyStreamsMatchOneStreamAtATimeBitForBit) {
+  for (std::size_t streams : {1u, 3u, 8u, 11u}) {
+    for (std::size_t n : {1u, 15u, 17u, 101u, 257u, 1000u}) {
+      std::vector<Rng> one, many, baseline;
+      for (std::size_t s = 0; s < streams; ++s) {
+        one.push_back(Rng::stream(6, Purpose::kIsoline, n, s));
+        many.push_back(one.back());
+        baseline.push_back(one.back());
+      }
+      std::vector<std::vector<float>> x(streams, std::vector<float>(n)), y = x, z = x;
+      std::vector<float*> y_out, z_out;
+      for (std::size_t s = 0; s < streams; ++s) {
+        fill_standard_normal(one[s], x[s].data(), n);
+        y_out.push_back(y[s].data());
+        z_out.push_back(z[s].data());
+      }
+      fill_standard_normal_many(many.data(), y_out.data(), streams, n);
+      detail::fill_standard_normal_many_baseline(baseline.data(), z_out.data(), streams, n);
+      for (std::size_t s = 0; s < streams; ++s) {
+        EXPECT_EQ(std::memcmp(x[s].data(), y[s].data(), n * sizeof(float)), 0) << streams << n;
+        EXPECT_EQ(std::memcmp(x[s].data(), z[s].data(), n * sizeof(float)), 0) << streams << n;
+        const std::uint64_t next = one[s].next();
+        EXPECT_EQ(many[s].next(), next);
+        EXPECT_EQ(baseline[s].next(), next);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mixme

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace mixme {
@@ -58,6 +59,39 @@ TEST(Isoline, IdenticalParentsOnlyGetIsotropicNoise) {
   Rng rng(3);
   isoline(x, x, child, 0.0, 1.0, rng);
   EXPECT_EQ(child, x);
+}
+
+}  // namespace
+}  // namespace mixme
+
+namespace mixme {
+namespace {
+
+TEST(Isoline, ManyChildrenMatchOneAtATimeBitForBit) {
+  const std::size_t count = 11;  // a group of 8 and a rest
+  for (std::size_t n : {1u, 100u, 257u, 600u}) {
+    std::vector<std::vector<Gene>> x1(count, std::vector<Gene>(n)), x2 = x1, one = x1, many = x1;
+    std::vector<const Gene*> p1, p2;
+    std::vector<Gene*> out;
+    std::vector<Rng> rngs_one, rngs_many;
+    for (std::size_t k = 0; k < count; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        x1[k][i] = static_cast<Gene>(std::sin(0.1 * i + k));
+        x2[k][i] = static_cast<Gene>(std::cos(0.3 * i - k));
+      }
+      p1.push_back(x1[k].data());
+      p2.push_back(x2[k].data());
+      out.push_back(many[k].data());
+      rngs_one.push_back(Rng::stream(2, Purpose::kIsoline, n, k));
+      rngs_many.push_back(rngs_one.back());
+      isoline(x1[k], x2[k], one[k], 0.1, 0.2, rngs_one[k]);
+    }
+    isoline_many(count, p1.data(), p2.data(), out.data(), n, 0.1, 0.2, rngs_many.data());
+    for (std::size_t k = 0; k < count; ++k) {
+      EXPECT_EQ(std::memcmp(one[k].data(), many[k].data(), n * sizeof(Gene)), 0) << n << k;
+      EXPECT_EQ(rngs_one[k].next(), rngs_many[k].next());
+    }
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <numbers>
 
 namespace mixme {
@@ -72,20 +73,25 @@ constexpr std::size_t kLanes = 8;
 // One gene into lane accumulators. |x| <= 5.12 is tested on the bits of the double (sign
 // cleared, so a signed integer compare orders them; NaN and inf compare as outside): float
 // comparisons may trap on NaN, which keeps GCC from vectorising them.
-inline __attribute__((always_inline)) void sphere_gene(Gene g, double& cost, double& fold,
-                                                       std::int64_t& outside) {
+// `valid` is all ones, or zero for a padding lane of the last partial vector, which then adds
+// exactly +0.0 to cost and fold: both are never -0.0 (cost sums squares from +0.0; fold starts
+// at +0.0 and a round-to-nearest sum is -0.0 only if every term is), so x + 0.0 == x and the
+// padded vector gives the bits of the scalar tail it replaces.
+inline __attribute__((always_inline)) void sphere_gene(Gene g, std::int64_t valid, double& cost,
+                                                       double& fold, std::int64_t& outside) {
   constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
   const double v = g;
   const double y = v - kOptimumShift;
-  cost += y * y;
+  cost += std::bit_cast<double>(std::bit_cast<std::int64_t>(y * y) & valid);
   const std::int64_t bits = std::bit_cast<std::int64_t>(v);
   const std::int64_t keep = -static_cast<std::int64_t>((bits & INT64_MAX) <= kBoundBits);
-  fold += std::bit_cast<double>(bits & keep);
-  outside |= ~keep;
+  fold += std::bit_cast<double>(bits & keep & valid);
+  outside |= ~keep & valid;
 }
 
 // Lane sums over [begin, end) into cost_out / fold_out (kLanes each, overwritten); returns
 // whether a gene lies outside the domain. Local accumulators, so nothing aliases the genes.
+// The last partial vector is padded (see sphere_gene), so the whole pass stays in vectors.
 inline __attribute__((always_inline)) bool sphere_lanes(const Gene* __restrict x, std::size_t begin,
                                                         std::size_t end, double* cost_out,
                                                         double* fold_out) {
@@ -93,9 +99,21 @@ inline __attribute__((always_inline)) bool sphere_lanes(const Gene* __restrict x
   std::int64_t outside[kLanes] = {};
   std::size_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
-    for (std::size_t k = 0; k < kLanes; ++k) sphere_gene(x[i + k], cost[k], fold[k], outside[k]);
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      sphere_gene(x[i + k], -1, cost[k], fold[k], outside[k]);
+    }
   }
-  for (std::size_t k = 0; i < end; ++i, ++k) sphere_gene(x[i], cost[k], fold[k], outside[k]);
+  if (i < end) {
+    Gene tail[kLanes] = {};
+    std::int64_t valid[kLanes];
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      valid[k] = -static_cast<std::int64_t>(i + k < end);
+      if (i + k < end) tail[k] = x[i + k];
+    }
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      sphere_gene(tail[k], valid[k], cost[k], fold[k], outside[k]);
+    }
+  }
   std::int64_t any = 0;
   for (std::size_t k = 0; k < kLanes; ++k) {
     cost_out[k] = cost[k];
@@ -154,12 +172,29 @@ __attribute__((target("avx2,no-fma"))) double sphere_fused_avx2(const Gene* x, s
   return sphere_fused(x, n, descriptor);
 }
 
-bool cpu_has_avx2() {
-  static const bool avx2 = [] {
+// AVX-512 (one zmm per 8 lanes), also without FMA; the library is built with
+// -ffp-contract=off, so no a*b+c is fused here either.
+__attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma"))) double
+sphere_fused_avx512(const Gene* x, std::size_t n, double* descriptor) {
+  return sphere_fused(x, n, descriptor);
+}
+
+bool env_set(const char* name) {
+  const char* value = std::getenv(name);
+  return value && value[0] == '1';
+}
+
+// 0 baseline, 1 AVX2, 2 AVX-512; MIXME_NO_AVX2=1 / MIXME_NO_AVX512=1 as for the operators.
+int cpu_level() {
+  static const int level = [] {
     __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
+    if (env_set("MIXME_NO_AVX2") || !__builtin_cpu_supports("avx2")) return 0;
+    if (env_set("MIXME_NO_AVX512")) return 1;
+    const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+    return avx512 ? 2 : 1;
   }();
-  return avx2;
+  return level;
 }
 #endif
 
@@ -167,7 +202,9 @@ bool cpu_has_avx2() {
 
 double sphere_objective_and_projection(const Gene* x, std::size_t n, double* descriptor) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (cpu_has_avx2()) return sphere_fused_avx2(x, n, descriptor);
+  const int level = cpu_level();
+  if (level == 2) return sphere_fused_avx512(x, n, descriptor);
+  if (level == 1) return sphere_fused_avx2(x, n, descriptor);
 #endif
   return sphere_fused(x, n, descriptor);
 }

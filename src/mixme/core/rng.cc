@@ -4,27 +4,14 @@
 
 namespace mixme {
 
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-Rng::Rng(std::uint64_t seed) {
-  std::uint64_t x = seed;
-  for (auto& s : s_) {
-    x += 0x9e3779b97f4a7c15ULL;
-    s = mix64(x);
-  }
+std::uint64_t Rng::stream_prefix(std::uint64_t seed, Purpose purpose, std::uint64_t a) {
+  std::uint64_t key = mix64(seed);
+  key = mix64(key ^ static_cast<std::uint64_t>(purpose));
+  return mix64(key ^ a);
 }
 
 Rng Rng::stream(std::uint64_t seed, Purpose purpose, std::uint64_t a, std::uint64_t b) {
-  std::uint64_t key = mix64(seed);
-  key = mix64(key ^ static_cast<std::uint64_t>(purpose));
-  key = mix64(key ^ a);
-  key = mix64(key ^ b);
-  return Rng(key);
+  return stream_at(stream_prefix(seed, purpose, a), b);
 }
 
 double Rng::normal() {

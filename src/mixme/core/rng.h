@@ -28,8 +28,11 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed);
   // The stream named by (seed, purpose, a, b); distinct names give independent streams.
-  static Rng stream(std::uint64_t seed, Purpose purpose, std::uint64_t a = 0,
-                    std::uint64_t b = 0);
+  static Rng stream(std::uint64_t seed, Purpose purpose, std::uint64_t a = 0, std::uint64_t b = 0);
+  // stream(seed, purpose, a, b) in two steps, for loops over b: the prefix of (seed, purpose,
+  // a) is computed once, then stream_at(prefix, b) == stream(seed, purpose, a, b).
+  static std::uint64_t stream_prefix(std::uint64_t seed, Purpose purpose, std::uint64_t a);
+  static Rng stream_at(std::uint64_t prefix, std::uint64_t b);
 
   std::uint64_t next() {
     const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
@@ -53,6 +56,15 @@ class Rng {
   // Standard normal (Marsaglia polar method; the spare value is kept for the next call).
   double normal();
 
+  // The xoshiro256++ state, for code that steps several streams in lockstep (SIMD) and puts
+  // the advanced state back; next() after set_state(s) continues from s.
+  void get_state(std::uint64_t out[4]) const {
+    for (int k = 0; k < 4; ++k) out[k] = s_[k];
+  }
+  void set_state(const std::uint64_t in[4]) {
+    for (int k = 0; k < 4; ++k) s_[k] = in[k];
+  }
+
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
@@ -61,6 +73,21 @@ class Rng {
 };
 
 // splitmix64 finaliser: a bijective 64-bit mix, used to derive stream keys.
-std::uint64_t mix64(std::uint64_t x);
+inline std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+inline Rng::Rng(std::uint64_t seed) {
+  std::uint64_t x = seed;
+  for (auto& s : s_) {
+    x += 0x9e3779b97f4a7c15ULL;
+    s = mix64(x);
+  }
+}
+
+inline Rng Rng::stream_at(std::uint64_t prefix, std::uint64_t b) { return Rng(mix64(prefix ^ b)); }
 
 }  // namespace mixme

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mixme/core/error.h"
+#include "mixme/variation/gaussian.h"
 #include "mixme/variation/isoline.h"
 #include "mixme/variation/polynomial_mutation.h"
 #include "mixme/variation/team_crossover.h"
@@ -117,11 +118,12 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   // Pass 1: slot operators and parents (stream kParents, iteration, b).
   parent_cells_.resize(batch_size * stride);
   parent_teams_.resize(agents);
+  const std::uint64_t parents_prefix = Rng::stream_prefix(seed, Purpose::kParents, iteration);
   for (std::size_t k = 0, b = 0; k < kNumOperators; ++k) {
     const std::size_t num_parents = parents_of(k);
     for (std::size_t j = 0; j < counts[k]; ++j, ++b) {
       (*ops)[b] = static_cast<Operator>(k);
-      Rng rng = Rng::stream(seed, Purpose::kParents, iteration, b);
+      Rng rng = Rng::stream_at(parents_prefix, b);
       for (std::size_t p = 0; p < num_parents; ++p) {
         parent_cells_[b * stride + p] = archive.sample(rng);
       }
@@ -129,6 +131,8 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   }
 
   // Pass 2: the offspring; the parents of slot b + kLookahead are fetched meanwhile.
+  // Consecutive isoline slots are made kLockstepStreams at a time (isoline_many), which gives
+  // the same children as one isoline() per slot.
   constexpr std::size_t kLookahead = 4;
   constexpr std::size_t kPrefetchBytes = 1024;  // the hardware prefetcher does the rest
   auto prefetch = [&](std::size_t b) {
@@ -139,28 +143,52 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
       for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(team + off);
     }
   };
-  for (std::size_t b = 0; b < std::min(kLookahead, batch_size); ++b) prefetch(b);
-  for (std::size_t b = 0; b < batch_size; ++b) {
-    if (b + kLookahead < batch_size) prefetch(b + kLookahead);
+  const std::uint64_t mutation_prefix = Rng::stream_prefix(seed, Purpose::kMutation, iteration);
+  const std::uint64_t isoline_prefix = Rng::stream_prefix(seed, Purpose::kIsoline, iteration);
+  std::size_t prefetched = 0;  // slots [0, prefetched) have been prefetched
+  auto prefetch_until = [&](std::size_t end) {
+    for (end = std::min(end, batch_size); prefetched < end; ++prefetched) prefetch(prefetched);
+  };
+  for (std::size_t b = 0; b < batch_size;) {
     const CellIndex* parents = parent_cells_.data() + b * stride;
-    Gene* child = out->team(b);
     switch ((*ops)[b]) {
       case Operator::kMutation: {
+        prefetch_until(b + 1 + kLookahead);
+        Gene* child = out->team(b);
         const Gene* parent = archive.team(parents[0]);
         std::copy(parent, parent + genes, child);
-        Rng rng = Rng::stream(seed, Purpose::kMutation, iteration, b);
+        Rng rng = Rng::stream_at(mutation_prefix, b);
         polynomial_mutation({child, genes}, params_, rng);
+        ++b;
         break;
       }
       case Operator::kIsoline: {
-        Rng rng = Rng::stream(seed, Purpose::kIsoline, iteration, b);
-        isoline({archive.team(parents[0]), genes}, {archive.team(parents[1]), genes},
-                {child, genes}, params_.iso_sigma, params_.line_sigma, rng);
+        std::size_t count = 0;
+        while (count < kLockstepStreams && b + count < batch_size &&
+               (*ops)[b + count] == Operator::kIsoline) {
+          ++count;
+        }
+        prefetch_until(b + count + kLookahead);
+        isoline_rngs_.clear();
+        const Gene* x1[kLockstepStreams];
+        const Gene* x2[kLockstepStreams];
+        Gene* children[kLockstepStreams];
+        for (std::size_t k = 0; k < count; ++k) {
+          isoline_rngs_.push_back(Rng::stream_at(isoline_prefix, b + k));
+          x1[k] = archive.team(parent_cells_[(b + k) * stride]);
+          x2[k] = archive.team(parent_cells_[(b + k) * stride + 1]);
+          children[k] = out->team(b + k);
+        }
+        isoline_many(count, x1, x2, children, genes, params_.iso_sigma, params_.line_sigma,
+                     isoline_rngs_.data());
+        b += count;
         break;
       }
       case Operator::kCrossover: {
+        prefetch_until(b + 1 + kLookahead);
         for (std::size_t i = 0; i < agents; ++i) parent_teams_[i] = archive.team(parents[i]);
-        team_crossover(layout, parent_teams_, child);
+        team_crossover(layout, parent_teams_, out->team(b));
+        ++b;
         break;
       }
     }

@@ -58,6 +58,7 @@ class Emitter {
   // concurrently on one Emitter.
   mutable std::vector<CellIndex> parent_cells_;
   mutable std::vector<const Gene*> parent_teams_;  // crossover parents of one slot
+  mutable std::vector<Rng> isoline_rngs_;          // streams of one group of isoline slots
 };
 
 }  // namespace mixme

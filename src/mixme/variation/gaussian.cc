@@ -91,41 +91,172 @@ inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __res
 // P the angles. The round's 2P normals are its P cosines, then its P sines.
 constexpr std::size_t kMaxPairs = 128;
 
+// P for a round with `left` normals still to make.
+inline std::size_t round_pairs(std::size_t left) {
+  const std::size_t blocks = (left + kNormalBlock - 1) / kNormalBlock;
+  return std::min(kMaxPairs, blocks * kPairs);
+}
+
+// One round from its P words (as 2P halves): min(left, 2P) normals into out.
+inline __attribute__((always_inline)) void round_normals(const std::uint32_t* halves,
+                                                         std::size_t pairs, std::size_t left,
+                                                         float* out) {
+  if (left >= 2 * pairs) {
+    box_muller(halves, halves + pairs, pairs, out, out + pairs);
+  } else {
+    float tail[2 * kMaxPairs];
+    box_muller(halves, halves + pairs, pairs, tail, tail + pairs);
+    std::memcpy(out, tail, left * sizeof(float));
+  }
+}
+
 inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_t n) {
-  std::uint64_t words[kMaxPairs];
-  std::uint32_t halves[2 * kMaxPairs];
+  alignas(64) std::uint32_t halves[2 * kMaxPairs];
   std::size_t done = 0;
   while (done < n) {
     const std::size_t left = n - done;
-    const std::size_t blocks = (left + kNormalBlock - 1) / kNormalBlock;
-    const std::size_t pairs = std::min(kMaxPairs, blocks * kPairs);
-    for (std::size_t w = 0; w < pairs; ++w) words[w] = rng.next();
-    std::memcpy(halves, words, pairs * sizeof(std::uint64_t));
-    if (left >= 2 * pairs) {
-      box_muller(halves, halves + pairs, pairs, out + done, out + done + pairs);
-      done += 2 * pairs;
-    } else {
-      float tail[2 * kMaxPairs];
-      box_muller(halves, halves + pairs, pairs, tail, tail + pairs);
-      std::memcpy(out + done, tail, left * sizeof(float));
-      done = n;
+    const std::size_t pairs = round_pairs(left);
+    for (std::size_t w = 0; w < pairs; ++w) {
+      const std::uint64_t word = rng.next();
+      std::memcpy(halves + 2 * w, &word, sizeof(word));  // low half first, as in memory
     }
+    round_normals(halves, pairs, left, out + done);
+    done += std::min(left, 2 * pairs);
+  }
+}
+
+// xoshiro256++ (Rng::next) on kLockstepStreams states at once, lane s = stream s, in GCC
+// vector types (one zmm register per state word with AVX-512, two ymm with AVX2).
+using Lanes = std::uint64_t __attribute__((vector_size(8 * kLockstepStreams)));
+
+struct LockstepState {
+  Lanes s0, s1, s2, s3;
+};
+
+// Writes words[w * kLockstepStreams + s], word w of stream s, for w < count.
+inline __attribute__((always_inline)) void lockstep_words(LockstepState& st, std::size_t count,
+                                                          std::uint64_t* __restrict words) {
+  Lanes s0 = st.s0, s1 = st.s1, s2 = st.s2, s3 = st.s3;
+  for (std::size_t w = 0; w < count; ++w) {
+    const Lanes sum = s0 + s3;
+    const Lanes result = ((sum << 23) | (sum >> 41)) + s0;
+    const Lanes t = s1 << 17;
+    s2 ^= s0;
+    s3 ^= s1;
+    s1 ^= s2;
+    s0 ^= s3;
+    s2 ^= t;
+    s3 = (s3 << 45) | (s3 >> 19);
+    std::memcpy(words + w * kLockstepStreams, &result, sizeof(result));
+  }
+  st = {s0, s1, s2, s3};
+}
+
+// Up to kLockstepStreams fills of n normals each, every round's words made in lockstep.
+inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* out,
+                                                      std::size_t streams, std::size_t n) {
+  LockstepState st{};  // unused lanes step an all-zero state, which stays zero
+  for (std::size_t s = 0; s < streams; ++s) {
+    std::uint64_t state[4];
+    rngs[s].get_state(state);
+    st.s0[s] = state[0];
+    st.s1[s] = state[1];
+    st.s2[s] = state[2];
+    st.s3[s] = state[3];
+  }
+  alignas(64) std::uint64_t words[kMaxPairs * kLockstepStreams];
+  // One flat Box-Muller pass over the pairs of every stream: stream s's pairs are
+  // [s * P, (s + 1) * P) of radius/angle (its halves [0, P) and [P, 2P)) and of cosines/sines.
+  alignas(64) std::uint32_t radius[kMaxPairs * kLockstepStreams];
+  alignas(64) std::uint32_t angle[kMaxPairs * kLockstepStreams];
+  alignas(64) float cosines[kMaxPairs * kLockstepStreams];
+  alignas(64) float sines[kMaxPairs * kLockstepStreams];
+  std::size_t done = 0;
+  while (done < n) {
+    const std::size_t left = n - done;
+    const std::size_t pairs = round_pairs(left);  // even: a multiple of kNormalBlock / 2
+    lockstep_words(st, pairs, words);
+    const std::uint64_t* angle_words = words + (pairs / 2) * kLockstepStreams;
+    for (std::size_t s = 0; s < streams; ++s) {
+      std::uint32_t* r = radius + s * pairs;
+      std::uint32_t* a = angle + s * pairs;
+      for (std::size_t w = 0; w < pairs / 2; ++w) {
+        const std::uint64_t rw = words[w * kLockstepStreams + s];
+        const std::uint64_t aw = angle_words[w * kLockstepStreams + s];
+        r[2 * w] = static_cast<std::uint32_t>(rw);  // low half first, as in memory
+        r[2 * w + 1] = static_cast<std::uint32_t>(rw >> 32);
+        a[2 * w] = static_cast<std::uint32_t>(aw);
+        a[2 * w + 1] = static_cast<std::uint32_t>(aw >> 32);
+      }
+    }
+    box_muller(radius, angle, streams * pairs, cosines, sines);
+    const std::size_t made = std::min(left, 2 * pairs);
+    for (std::size_t s = 0; s < streams; ++s) {
+      float* o = out[s] + done;
+      std::memcpy(o, cosines + s * pairs, std::min(made, pairs) * sizeof(float));
+      if (made > pairs) std::memcpy(o + pairs, sines + s * pairs, (made - pairs) * sizeof(float));
+    }
+    done += made;
+  }
+  for (std::size_t s = 0; s < streams; ++s) {
+    const std::uint64_t state[4] = {st.s0[s], st.s1[s], st.s2[s], st.s3[s]};
+    rngs[s].set_state(state);
+  }
+}
+
+inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* out,
+                                                     std::size_t streams, std::size_t n) {
+  for (std::size_t first = 0; first < streams; first += kLockstepStreams) {
+    fill_group(rngs + first, out + first, std::min(kLockstepStreams, streams - first), n);
   }
 }
 
 MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+MIXME_TARGET_AVX2 void fill_many_avx2(Rng* rngs, float* const* out, std::size_t streams,
+                                      std::size_t n) {
+  fill_many(rngs, out, streams, n);
+}
+MIXME_TARGET_AVX512 void fill_many_avx512(Rng* rngs, float* const* out, std::size_t streams,
+                                          std::size_t n) {
+  fill_many(rngs, out, streams, n);
+}
 
 }  // namespace
 
 namespace detail {
 void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
+                                        std::size_t n) {
+  fill_many(rngs, out, streams, n);
+}
 }  // namespace detail
 
 void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
-  if (use_avx2()) {
-    fill_avx2(rng, out, n);
-  } else {
-    fill(rng, out, n);
+  switch (simd_level()) {
+    case SimdLevel::kAvx512:
+      fill_avx512(rng, out, n);
+      break;
+    case SimdLevel::kAvx2:
+      fill_avx2(rng, out, n);
+      break;
+    case SimdLevel::kBaseline:
+      fill(rng, out, n);
+      break;
+  }
+}
+
+void fill_standard_normal_many(Rng* rngs, float* const* out, std::size_t streams, std::size_t n) {
+  switch (simd_level()) {
+    case SimdLevel::kAvx512:
+      fill_many_avx512(rngs, out, streams, n);
+      break;
+    case SimdLevel::kAvx2:
+      fill_many_avx2(rngs, out, streams, n);
+      break;
+    case SimdLevel::kBaseline:
+      fill_many(rngs, out, streams, n);
+      break;
   }
 }
 

@@ -15,12 +15,20 @@ namespace mixme {
 // blocks of kNormalBlock (so a fill of 1 consumes kNormalBlock / 2 words). Tails are cut at
 // |z| < 5.8 (uniforms have 23 bits).
 inline constexpr std::size_t kNormalBlock = 16;
-// Runs the AVX2 copy where the CPU has it; the result is the same bits either way.
+// Runs the AVX-512 or AVX2 copy where the CPU has it; the result is the same bits either way.
 void fill_standard_normal(Rng& rng, float* out, std::size_t n);
 
+// fill_standard_normal(rngs[s], out[s], n) for s in [0, streams), any streams: the same
+// normals and the same rng states afterwards, but up to kLockstepStreams generators are
+// stepped together in vector registers.
+inline constexpr std::size_t kLockstepStreams = 8;
+void fill_standard_normal_many(Rng* rngs, float* const* out, std::size_t streams, std::size_t n);
+
 namespace detail {
-// The baseline-ISA copy, for the test that both copies agree bit for bit.
+// The baseline-ISA copies, for the tests that every copy agrees bit for bit.
 void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n);
+void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
+                                        std::size_t n);
 }  // namespace detail
 
 }  // namespace mixme

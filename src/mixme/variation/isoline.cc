@@ -41,9 +41,54 @@ inline __attribute__((always_inline)) void run(const Gene* x1, const Gene* x2, G
   }
 }
 
+// run() for up to kLockstepStreams children at once.
+inline __attribute__((always_inline)) void run_group(std::size_t count, const Gene* const* x1,
+                                                     const Gene* const* x2, Gene* const* child,
+                                                     std::size_t n, float iso, float line_sigma,
+                                                     Rng* rngs) {
+  if (n == 0) return;
+  alignas(64) float noise[kLockstepStreams][kChunk + 16];
+  float* outs[kLockstepStreams];
+  for (std::size_t k = 0; k < count; ++k) outs[k] = noise[k];
+  float line[kLockstepStreams] = {};
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t len = std::min(kChunk, n - start);
+    const std::size_t first = start == 0 ? 1 : 0;
+    fill_standard_normal_many(rngs, outs, count, len + first);
+    for (std::size_t k = 0; k < count; ++k) {
+      if (start == 0) line[k] = line_sigma * noise[k][0];
+      combine(x1[k] + start, x2[k] + start, noise[k] + first, iso, line[k], len, child[k] + start);
+    }
+  }
+}
+
+inline __attribute__((always_inline)) void run_many(std::size_t count, const Gene* const* x1,
+                                                    const Gene* const* x2, Gene* const* child,
+                                                    std::size_t n, float iso, float line_sigma,
+                                                    Rng* rngs) {
+  for (std::size_t k = 0; k < count; k += kLockstepStreams) {
+    run_group(std::min(kLockstepStreams, count - k), x1 + k, x2 + k, child + k, n, iso, line_sigma,
+              rngs + k);
+  }
+}
+
 MIXME_TARGET_AVX2 void run_avx2(const Gene* x1, const Gene* x2, Gene* child, std::size_t n,
                                 float iso, float line_sigma, Rng& rng) {
   run(x1, x2, child, n, iso, line_sigma, rng);
+}
+MIXME_TARGET_AVX512 void run_avx512(const Gene* x1, const Gene* x2, Gene* child, std::size_t n,
+                                    float iso, float line_sigma, Rng& rng) {
+  run(x1, x2, child, n, iso, line_sigma, rng);
+}
+MIXME_TARGET_AVX2 void run_many_avx2(std::size_t count, const Gene* const* x1,
+                                     const Gene* const* x2, Gene* const* child, std::size_t n,
+                                     float iso, float line_sigma, Rng* rngs) {
+  run_many(count, x1, x2, child, n, iso, line_sigma, rngs);
+}
+MIXME_TARGET_AVX512 void run_many_avx512(std::size_t count, const Gene* const* x1,
+                                         const Gene* const* x2, Gene* const* child, std::size_t n,
+                                         float iso, float line_sigma, Rng* rngs) {
+  run_many(count, x1, x2, child, n, iso, line_sigma, rngs);
 }
 
 }  // namespace
@@ -51,10 +96,33 @@ MIXME_TARGET_AVX2 void run_avx2(const Gene* x1, const Gene* x2, Gene* child, std
 void isoline(std::span<const Gene> x1, std::span<const Gene> x2, std::span<Gene> child,
              double iso_sigma, double line_sigma, Rng& rng) {
   const float iso = static_cast<float>(iso_sigma), line = static_cast<float>(line_sigma);
-  if (use_avx2()) {
-    run_avx2(x1.data(), x2.data(), child.data(), child.size(), iso, line, rng);
-  } else {
-    run(x1.data(), x2.data(), child.data(), child.size(), iso, line, rng);
+  switch (simd_level()) {
+    case SimdLevel::kAvx512:
+      run_avx512(x1.data(), x2.data(), child.data(), child.size(), iso, line, rng);
+      break;
+    case SimdLevel::kAvx2:
+      run_avx2(x1.data(), x2.data(), child.data(), child.size(), iso, line, rng);
+      break;
+    case SimdLevel::kBaseline:
+      run(x1.data(), x2.data(), child.data(), child.size(), iso, line, rng);
+      break;
+  }
+}
+
+void isoline_many(std::size_t count, const Gene* const* x1, const Gene* const* x2,
+                  Gene* const* child, std::size_t n, double iso_sigma, double line_sigma,
+                  Rng* rngs) {
+  const float iso = static_cast<float>(iso_sigma), line = static_cast<float>(line_sigma);
+  switch (simd_level()) {
+    case SimdLevel::kAvx512:
+      run_many_avx512(count, x1, x2, child, n, iso, line, rngs);
+      break;
+    case SimdLevel::kAvx2:
+      run_many_avx2(count, x1, x2, child, n, iso, line, rngs);
+      break;
+    case SimdLevel::kBaseline:
+      run_many(count, x1, x2, child, n, iso, line, rngs);
+      break;
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Iso+LineDD variation (Vassiliades & Mouret 2018).
 
+#include <cstddef>
 #include <span>
 
 #include "mixme/core/rng.h"
@@ -15,5 +16,12 @@ namespace mixme {
 // cpu_dispatch.h). Nothing is clipped.
 void isoline(std::span<const Gene> x1, std::span<const Gene> x2, std::span<Gene> child,
              double iso_sigma, double line_sigma, Rng& rng);
+
+// isoline({x1[k], n}, {x2[k], n}, {child[k], n}, iso_sigma, line_sigma, rngs[k]) for every k
+// < count: the same children bit for bit and the same rng states afterwards, with the
+// generators of up to kLockstepStreams children stepped together (gaussian.h).
+void isoline_many(std::size_t count, const Gene* const* x1, const Gene* const* x2,
+                  Gene* const* child, std::size_t n, double iso_sigma, double line_sigma,
+                  Rng* rngs);
 
 }  // namespace mixme
