@@ -1,4 +1,4 @@
-# MPI job: 2 ranks must give bitwise the results of one process; a failing rank must abort
+# MPI job: 2 and 8 ranks must give bitwise the results of one process; a failing rank must abort
 # the job with its message instead of hanging (TIMEOUT catches a hang).
 if(MIXME_WITH_MPI AND TARGET mixme_rollout AND MPIEXEC_EXECUTABLE)
   add_executable(mixme_mpi_check ${CMAKE_CURRENT_LIST_DIR}/mpi_check_main.cc)
@@ -9,6 +9,13 @@ if(MIXME_WITH_MPI AND TARGET mixme_rollout AND MPIEXEC_EXECUTABLE)
            COMMAND ${_mpirun} $<TARGET_FILE:mixme_mpi_check>)
   set_tests_properties(rollout.mpi_matches_one_process PROPERTIES
       LABELS "rollout;mpi" TIMEOUT 120 PASS_REGULAR_EXPRESSION "MPI CHECK PASSED"
+      ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  # 8 ranks on this 2-core machine (oversubscribed): chunks land on ranks in ever new orders.
+  add_test(NAME rollout.mpi_8_ranks_match_one_process
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 8 --allow-run-as-root
+                   --oversubscribe $<TARGET_FILE:mixme_mpi_check>)
+  set_tests_properties(rollout.mpi_8_ranks_match_one_process PROPERTIES
+      LABELS "rollout;mpi" TIMEOUT 300 PASS_REGULAR_EXPRESSION "MPI CHECK PASSED"
       ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
   add_test(NAME rollout.mpi_failing_rank_aborts
            COMMAND ${_mpirun} $<TARGET_FILE:mixme_mpi_check> --fail-on-rank 1)

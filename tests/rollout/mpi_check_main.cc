@@ -1,5 +1,6 @@
-// Run by mpirun (see extra.cmake). Checks that MpiEvaluator over all ranks gives bitwise the
-// results of one process, for uneven and tiny batches, on the fixture and a real robot.
+// Run by mpirun (see extra.cmake, 2 and 8 ranks). Checks that MpiEvaluator over all ranks gives
+// bitwise the results of one process, for uneven, tiny and empty batches (fewer teams than
+// ranks included), on the fixture and a real robot.
 // With --fail-on-rank R, rank R's evaluator throws: the job must abort with the message.
 #include <cstdio>
 #include <cstring>
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
   bool ok = session.size() >= 2;
   {
     MpiEvaluator mpi(fixture_local);
-    for (std::size_t n : {7u, 1u, 0u, 5u}) {
+    for (std::size_t n : {7u, 1u, 0u, 5u, 40u}) {
       const TeamBatch teams = fixture_teams(views, n, hidden);
       const EvaluationKey key{77, 4, 1000};
       Evaluations distributed, single;
@@ -108,12 +109,14 @@ int main(int argc, char** argv) {
   }
   {
     MpiEvaluator mpi(hopper.evaluator());
-    TeamBatch teams(hopper.spec().layout, 7);
-    hopper.initialise(&teams, 3);
-    Evaluations distributed, single;
-    mpi.evaluate(teams, {5, 9, 70}, &distributed);
-    hopper.evaluator().evaluate(teams, {5, 9, 70}, &single);
-    ok &= same(distributed, single, "hopper, batch of 7");
+    for (std::size_t n : {7u, 61u}) {
+      TeamBatch teams(hopper.spec().layout, n);
+      hopper.initialise(&teams, 3);
+      Evaluations distributed, single;
+      mpi.evaluate(teams, {5, 9, 70}, &distributed);
+      hopper.evaluator().evaluate(teams, {5, 9, 70}, &single);
+      ok &= same(distributed, single, "hopper, batch of " + std::to_string(n));
+    }
   }
   std::printf("%s\n", ok ? "MPI CHECK PASSED" : "MPI CHECK FAILED");
   return ok ? 0 : 1;

@@ -15,20 +15,25 @@
 namespace mixme {
 namespace {
 
-TEST(MpiSliceTest, ContiguousCoveringAndBalanced) {
+TEST(MpiChunkSizeTest, GuidedChunksCoverTheBatchAndShrinkToTheMinimum) {
   for (std::size_t count : {0u, 1u, 7u, 64u, 4097u}) {
-    for (int size : {1, 2, 3, 5, 8}) {
-      std::size_t next = 0, smallest = count, largest = 0;
-      for (int rank = 0; rank < size; ++rank) {
-        const auto [begin, end] = mpi_slice(count, rank, size);
-        EXPECT_EQ(begin, next);
-        EXPECT_LE(begin, end);
-        smallest = std::min(smallest, end - begin);
-        largest = std::max(largest, end - begin);
-        next = end;
+    for (int ranks : {1, 2, 3, 8}) {
+      for (std::size_t min_chunk : {1u, 4u}) {
+        std::size_t done = 0, previous = count, chunks = 0;
+        while (done < count) {
+          const std::size_t n = mpi_chunk_size(count - done, ranks, min_chunk);
+          ASSERT_GT(n, 0u);
+          EXPECT_LE(n, previous);  // chunks never grow
+          EXPECT_GE(n, std::min(min_chunk, count - done));
+          EXPECT_LE(n, std::max(min_chunk, (count - done + 4 * ranks - 1) / (4 * ranks)));
+          previous = n;
+          done += n;
+          ++chunks;
+        }
+        EXPECT_EQ(done, count);
+        EXPECT_EQ(mpi_chunk_size(0, ranks, min_chunk), 0u);
+        if (count == 4097 && min_chunk == 1) EXPECT_GE(chunks, 4u * ranks);
       }
-      EXPECT_EQ(next, count);
-      EXPECT_LE(largest - smallest, 1u);
     }
   }
 }

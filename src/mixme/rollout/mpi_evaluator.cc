@@ -3,8 +3,10 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cstdint>
+#include <deque>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -57,64 +59,85 @@ int checked_count(std::size_t n, const char* what) {
   return static_cast<int>(n);
 }
 
-// One rank's results as doubles: [n, dim, terms, env_steps, fitness[n], length[n],
-// descriptors[n*dim], terms[n*terms]]. All values (int32 lengths, step counts < 2^53) are
-// exact in a double.
-std::vector<double> pack(const Evaluations& e) {
+// Point-to-point tags of one batch: rank 0 sends a chunk header {begin, count} (count 0: the
+// batch is done) followed by the chunk's genes; a worker answers with its packed results.
+constexpr int kTagChunk = 1;
+constexpr int kTagGenes = 2;
+constexpr int kTagResults = 3;
+
+// One chunk's results as doubles: [begin, n, dim, terms, env_steps, fitness[n], length[n],
+// descriptors[n*dim], terms[n*terms]]. All values (int32 lengths, step counts and team indices
+// < 2^53) are exact in a double.
+void pack(std::uint64_t begin, const Evaluations& e, std::vector<double>* buffer) {
   const std::size_t n = e.size();
-  std::vector<double> buffer = {double(n), double(e.descriptor_dim), double(e.term_names.size()),
-                                double(e.env_steps)};
-  buffer.insert(buffer.end(), e.fitness.begin(), e.fitness.end());
-  for (std::int32_t l : e.length) buffer.push_back(l);
-  buffer.insert(buffer.end(), e.descriptors.begin(), e.descriptors.end());
-  buffer.insert(buffer.end(), e.terms.begin(), e.terms.end());
-  return buffer;
+  buffer->assign({double(begin), double(n), double(e.descriptor_dim), double(e.term_names.size()),
+                  double(e.env_steps)});
+  buffer->insert(buffer->end(), e.fitness.begin(), e.fitness.end());
+  for (std::int32_t l : e.length) buffer->push_back(l);
+  buffer->insert(buffer->end(), e.descriptors.begin(), e.descriptors.end());
+  buffer->insert(buffer->end(), e.terms.begin(), e.terms.end());
 }
 
-// Scores one slice of the broadcast batch: the genes of `header.batch` teams arrive by
-// Scatterv; the packed results leave by Gatherv. Runs on every rank, rank 0 included.
-void evaluate_slice(Evaluator& local, const Header& header, const std::vector<std::size_t>& sizes,
-                    const Gene* all_genes, std::vector<double>* gathered,
-                    std::vector<int>* gathered_offsets, std::vector<std::string>* term_names) {
-  const int size = world_size(), rank = world_rank();
-  TeamLayout layout(sizes);
-  const std::size_t per_team = layout.total();
-  const auto [begin, end] = mpi_slice(header.batch, rank, size);
-  TeamBatch slice(layout, end - begin);
-
-  std::vector<int> counts, offsets;
-  if (rank == 0) {
-    for (int r = 0; r < size; ++r) {
-      const auto [b, e] = mpi_slice(header.batch, r, size);
-      counts.push_back(checked_count((e - b) * per_team, "team genes"));
-      offsets.push_back(checked_count(b * per_team, "team genes"));
-    }
+// Copies packed results (pack) into their place in `merged`, which has the batch's shapes.
+void unpack(const double* p, std::size_t count, int rank, Evaluations* merged) {
+  const std::size_t dim = merged->descriptor_dim, num_terms = merged->term_names.size();
+  if (count < 5) throw std::runtime_error("rank " + std::to_string(rank) + " sent no results");
+  const std::size_t begin = static_cast<std::size_t>(p[0]), n = static_cast<std::size_t>(p[1]);
+  if (static_cast<std::size_t>(p[2]) != dim || static_cast<std::size_t>(p[3]) != num_terms ||
+      count != 5 + n * (2 + dim + num_terms) || begin + n > merged->size()) {
+    throw std::runtime_error("rank " + std::to_string(rank) +
+                             " returned results of another shape (a different task?)");
   }
-  MPI_Scatterv(all_genes, counts.data(), offsets.data(), MPI_FLOAT, slice.data().data(),
-               checked_count(slice.data().size(), "team genes"), MPI_FLOAT, 0, MPI_COMM_WORLD);
+  merged->env_steps += static_cast<std::uint64_t>(p[4]);
+  p += 5;
+  std::copy(p, p + n, merged->fitness.begin() + begin);
+  p += n;
+  for (std::size_t i = 0; i < n; ++i) merged->length[begin + i] = static_cast<std::int32_t>(p[i]);
+  p += n;
+  std::copy(p, p + n * dim, merged->descriptors.begin() + begin * dim);
+  p += n * dim;
+  std::copy(p, p + n * num_terms, merged->terms.begin() + begin * num_terms);
+}
 
+// Copies evaluations of teams [begin, begin + part.size()) into `merged`.
+void place(std::size_t begin, const Evaluations& part, Evaluations* merged) {
+  const std::size_t n = part.size(), dim = merged->descriptor_dim;
+  const std::size_t num_terms = merged->term_names.size();
+  if (part.descriptor_dim != dim || part.term_names.size() != num_terms) {
+    throw std::runtime_error("rank 0 returned results of another shape");
+  }
+  merged->env_steps += part.env_steps;
+  std::copy(part.fitness.begin(), part.fitness.end(), merged->fitness.begin() + begin);
+  std::copy(part.length.begin(), part.length.end(), merged->length.begin() + begin);
+  std::copy(part.descriptors.begin(), part.descriptors.begin() + n * dim,
+            merged->descriptors.begin() + begin * dim);
+  std::copy(part.terms.begin(), part.terms.begin() + n * num_terms,
+            merged->terms.begin() + begin * num_terms);
+}
+
+// The worker side of one batch: chunks until the empty one. Results leave by MPI_Isend, so
+// a worker never waits for rank 0 to take them before starting its queued chunk.
+void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layout) {
+  std::deque<std::vector<double>> buffers;
+  std::vector<MPI_Request> requests;
   Evaluations result;
-  local.evaluate(slice, EvaluationKey{header.seed, header.iteration, header.first_index + begin},
-                 &result);
-  const std::vector<double> buffer = pack(result);
-  int count = checked_count(buffer.size(), "results");
-  std::vector<int> recv_counts(rank == 0 ? size : 0);
-  MPI_Gather(&count, 1, MPI_INT, recv_counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::vector<int> recv_offsets;
-  std::size_t total = 0;
-  if (rank == 0) {
-    for (int c : recv_counts) {
-      recv_offsets.push_back(checked_count(total, "results"));
-      total += c;
-    }
-    gathered->assign(total, 0.0);
+  for (;;) {
+    std::uint64_t chunk[2] = {0, 0};
+    MPI_Recv(chunk, 2, MPI_UINT64_T, 0, kTagChunk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (chunk[1] == 0) break;
+    TeamBatch teams(layout, static_cast<std::size_t>(chunk[1]));
+    MPI_Recv(teams.data().data(), checked_count(teams.data().size(), "team genes"), MPI_FLOAT, 0,
+             kTagGenes, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    local.evaluate(teams,
+                   EvaluationKey{header.seed, header.iteration, header.first_index + chunk[0]},
+                   &result);
+    buffers.emplace_back();
+    pack(chunk[0], result, &buffers.back());
+    requests.emplace_back();
+    MPI_Isend(buffers.back().data(), checked_count(buffers.back().size(), "results"), MPI_DOUBLE, 0,
+              kTagResults, MPI_COMM_WORLD, &requests.back());
   }
-  MPI_Gatherv(buffer.data(), count, MPI_DOUBLE, rank == 0 ? gathered->data() : nullptr,
-              recv_counts.data(), recv_offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  if (rank == 0) {
-    *gathered_offsets = std::move(recv_offsets);
-    *term_names = std::move(result.term_names);
-  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
 }
 
 void broadcast_header(Header* header) {
@@ -123,14 +146,14 @@ void broadcast_header(Header* header) {
 
 }  // namespace
 
-std::pair<std::size_t, std::size_t> mpi_slice(std::size_t count, int rank, int size) {
-  const auto bound = [&](int r) {
-    return static_cast<std::size_t>(static_cast<unsigned __int128>(count) * r / size);
-  };
-  return {bound(rank), bound(rank + 1)};
+std::size_t mpi_chunk_size(std::size_t remaining, int ranks, std::size_t min_chunk) {
+  const std::size_t parts = 4 * static_cast<std::size_t>(std::max(1, ranks));
+  const std::size_t guided = (remaining + parts - 1) / parts;
+  return std::min(remaining, std::max(guided, std::max<std::size_t>(1, min_chunk)));
 }
 
-MpiEvaluator::MpiEvaluator(Evaluator& local) : local_(local), size_(world_size()) {
+MpiEvaluator::MpiEvaluator(Evaluator& local, std::size_t min_chunk)
+    : local_(local), min_chunk_(std::max<std::size_t>(1, min_chunk)), size_(world_size()) {
   if (world_rank() != 0) throw std::logic_error("MpiEvaluator belongs on rank 0");
 }
 
@@ -163,37 +186,74 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
                                      teams.layout().agent_sizes().end());
     MPI_Bcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, 0, MPI_COMM_WORLD);
 
-    std::vector<double> gathered;
-    std::vector<int> offsets;
-    Evaluations merged;
-    evaluate_slice(local_, header, teams.layout().agent_sizes(), teams.data().data(), &gathered,
-                   &offsets, &merged.term_names);
+    // Rank 0's shapes are everyone's: an empty evaluation gives them (and the term names).
+    const TeamLayout& layout = teams.layout();
+    const std::size_t batch = teams.size(), per_team = layout.total();
+    Evaluations merged, part;
+    local_.evaluate(TeamBatch(layout, 0), key, &part);
+    merged.term_names = part.term_names;
+    merged.resize(batch, part.descriptor_dim);
+    merged.env_steps = 0;
 
-    // Unpack rank by rank; rank 0's shapes (its slice may be empty) are everyone's.
-    const std::size_t dim = static_cast<std::size_t>(gathered[1]);
-    const std::size_t num_terms = static_cast<std::size_t>(gathered[2]);
-    merged.resize(teams.size(), dim);
-    std::size_t b = 0;
-    for (int r = 0; r < size_; ++r) {
-      const double* p = gathered.data() + offsets[r];
-      const std::size_t n = static_cast<std::size_t>(p[0]);
-      if (static_cast<std::size_t>(p[1]) != dim || static_cast<std::size_t>(p[2]) != num_terms ||
-          merged.term_names.size() != num_terms) {
-        throw std::runtime_error("rank " + std::to_string(r) +
-                                 " returned results of another shape (a different task?)");
-      }
-      merged.env_steps += static_cast<std::uint64_t>(p[3]);
-      p += 4;
-      for (std::size_t i = 0; i < n; ++i) merged.fitness[b + i] = p[i];
-      p += n;
-      for (std::size_t i = 0; i < n; ++i) merged.length[b + i] = static_cast<std::int32_t>(p[i]);
-      p += n;
-      std::copy(p, p + n * dim, merged.descriptors.begin() + b * dim);
-      p += n * dim;
-      std::copy(p, p + n * num_terms, merged.terms.begin() + b * num_terms);
-      b += n;
+    std::size_t next = 0;  // first team not handed out yet
+    std::size_t outstanding = 0;
+    std::deque<std::array<std::uint64_t, 2>> chunk_headers;  // alive until MPI_Waitall
+    std::vector<MPI_Request> requests;
+    auto send_chunk = [&](int rank) {
+      const std::size_t n = mpi_chunk_size(batch - next, size_, min_chunk_);
+      chunk_headers.push_back({next, n});
+      requests.emplace_back();
+      MPI_Isend(chunk_headers.back().data(), 2, MPI_UINT64_T, rank, kTagChunk, MPI_COMM_WORLD,
+                &requests.back());
+      if (n == 0) return;
+      requests.emplace_back();
+      MPI_Isend(teams.team(next), checked_count(n * per_team, "team genes"), MPI_FLOAT, rank,
+                kTagGenes, MPI_COMM_WORLD, &requests.back());
+      next += n;
+      ++outstanding;
+    };
+    // Every worker gets a running and a queued chunk while there are teams left.
+    for (int round = 0; round < 2; ++round) {
+      for (int r = 1; r < size_ && next < batch; ++r) send_chunk(r);
     }
-    if (b != teams.size()) throw std::runtime_error("ranks returned the wrong number of teams");
+    std::vector<double> buffer;
+    auto receive = [&](bool wait) {
+      MPI_Status status;
+      int arrived = 1;
+      if (wait) {
+        MPI_Probe(MPI_ANY_SOURCE, kTagResults, MPI_COMM_WORLD, &status);
+      } else {
+        MPI_Iprobe(MPI_ANY_SOURCE, kTagResults, MPI_COMM_WORLD, &arrived, &status);
+      }
+      if (!arrived) return false;
+      int count = 0;
+      MPI_Get_count(&status, MPI_DOUBLE, &count);
+      buffer.resize(static_cast<std::size_t>(count));
+      const int rank = status.MPI_SOURCE;
+      MPI_Recv(buffer.data(), count, MPI_DOUBLE, rank, kTagResults, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      unpack(buffer.data(), buffer.size(), rank, &merged);
+      --outstanding;
+      if (next < batch) send_chunk(rank);
+      return true;
+    };
+    while (next < batch || outstanding > 0) {
+      while (outstanding > 0 && receive(false)) {
+      }
+      if (next < batch) {  // rank 0 takes a chunk itself
+        const std::size_t begin = next, n = mpi_chunk_size(batch - next, size_, min_chunk_);
+        next += n;
+        TeamBatch chunk(layout, n);
+        std::copy(teams.team(begin), teams.team(begin) + n * per_team, chunk.team(0));
+        local_.evaluate(chunk, EvaluationKey{key.seed, key.iteration, key.first_index + begin},
+                        &part);
+        place(begin, part, &merged);
+      } else if (outstanding > 0) {
+        receive(true);
+      }
+    }
+    for (int r = 1; r < size_; ++r) send_chunk(r);  // next == batch: the empty chunk, "done"
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
     *out = std::move(merged);
   } catch (const std::exception& e) {
     mpi_abort_job(e.what());
@@ -213,11 +273,7 @@ void mpi_worker_loop(Evaluator& local) {
       std::vector<std::uint64_t> sizes(header.num_agents);
       MPI_Bcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, 0,
                 MPI_COMM_WORLD);
-      std::vector<double> unused_results;
-      std::vector<int> unused_offsets;
-      std::vector<std::string> unused_names;
-      evaluate_slice(local, header, std::vector<std::size_t>(sizes.begin(), sizes.end()), nullptr,
-                     &unused_results, &unused_offsets, &unused_names);
+      serve_batch(local, header, TeamLayout(std::vector<std::size_t>(sizes.begin(), sizes.end())));
     }
   } catch (const std::exception& e) {
     mpi_abort_job(e.what());

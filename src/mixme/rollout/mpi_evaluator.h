@@ -3,26 +3,30 @@
 // MIXME_WITH_MPI). Rank 0 runs the algorithm and an MpiEvaluator; every other rank runs
 // mpi_worker_loop() with the same task's local evaluator.
 //
-// A batch of B teams is cut into contiguous slices, rank r taking [r*B/P, (r+1)*B/P) (uneven
-// sizes are fine, rank 0 works too); rank r evaluates its slice with
-// EvaluationKey{seed, iteration, first_index + r*B/P}, so the results are bitwise those of a
-// single process. An exception on any rank prints "mixme: MPI rank <r>: <what>" and aborts
-// the whole job (MPI_Abort) instead of leaving the other ranks waiting.
+// Rank 0 hands a batch out in chunks of consecutive teams as the ranks finish (guided
+// self-scheduling: a chunk is about what is left / (4 P), never below min_chunk), so short,
+// unequal episodes balance as they do over threads. Every worker holds up to two chunks (one
+// running, one queued); rank 0 evaluates chunks too, between serving results. A chunk
+// [begin, begin + n) is evaluated with EvaluationKey{seed, iteration, first_index + begin},
+// so the results are bitwise those of a single process for any rank count and any schedule.
+// An exception on any rank prints "mixme: MPI rank <r>: <what>" and aborts the whole job
+// (MPI_Abort) instead of leaving the other ranks waiting.
 
 #include <cstddef>
-#include <utility>
 
 #include "mixme/core/evaluator.h"
 
 namespace mixme {
 
-// The slice [begin, end) of `count` items that rank `rank` of `size` takes.
-std::pair<std::size_t, std::size_t> mpi_slice(std::size_t count, int rank, int size);
+// Size of the next chunk when `remaining` teams of a batch are left on `ranks` ranks:
+// ceil(remaining / (4 ranks)), at least min(min_chunk, remaining), and 0 only when nothing is left.
+std::size_t mpi_chunk_size(std::size_t remaining, int ranks, std::size_t min_chunk);
 
 class MpiEvaluator : public Evaluator {
  public:
-  // On rank 0. Without MPI running (size 1) it simply forwards to `local`.
-  explicit MpiEvaluator(Evaluator& local);
+  // On rank 0. Without MPI running (size 1) it simply forwards to `local`. min_chunk: the
+  // smallest chunk handed out (e.g. the threads per rank, so a chunk keeps them busy).
+  explicit MpiEvaluator(Evaluator& local, std::size_t min_chunk = 1);
   // Stops the workers (stop()).
   ~MpiEvaluator() override;
   MpiEvaluator(const MpiEvaluator&) = delete;
@@ -35,11 +39,12 @@ class MpiEvaluator : public Evaluator {
 
  private:
   Evaluator& local_;
+  std::size_t min_chunk_ = 1;
   int size_ = 1;
   bool stopped_ = false;
 };
 
-// On ranks != 0: receives slices, evaluates them with `local`, sends the results back, until
+// On ranks != 0: receives chunks, evaluates them with `local`, sends the results back, until
 // rank 0 stops. Returns at once if MPI is not running.
 void mpi_worker_loop(Evaluator& local);
 

@@ -19,6 +19,7 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   }
   RobotTaskOptions task_options;
   task_options.robot = options.robot;
+  task_options.robot_options.integrator = options.integrator;
   task_options.single_agent = options.single_agent;
   task_options.partition = options.partition;
   task_options.hidden = options.hidden;
@@ -38,9 +39,8 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   // Rank 0 measures (a) while the other ranks wait for their first command.
   result.physics_steps_per_second = measure_physics_limit(options);
 
-  // Large batches: MPI slices are static, so their episode lengths only even out over many
-  // teams (as in the paper's 4096-team batches).
-  MpiEvaluator mpi(task.evaluator());
+  // Batches of 64 teams per thread, handed out in chunks of at least one team per thread.
+  MpiEvaluator mpi(task.evaluator(), result.threads_per_rank);
   TeamBatch teams(task.spec().layout,
                   64 * static_cast<std::size_t>(size) * result.threads_per_rank);
   task.initialise(&teams, options.seed);
