@@ -65,6 +65,10 @@ TEST(ConfigTest, TypeErrorsNameTheKey) {
   EXPECT_THAT(error_of([&] { apply_config_override("contact_forces=maybe", &cfg); }),
               HasSubstr("'contact_forces'"));
   EXPECT_THAT(error_of([&] { apply_config_override("batch_size", &cfg); }), HasSubstr("key=value"));
+  EXPECT_THAT(error_of([&] { apply_config_override("robot.integrator=rk45", &cfg); }),
+              AllOf(HasSubstr("robot.integrator"), HasSubstr("default, euler, rk4, implicit")));
+  apply_config_yaml("robot: {integrator: euler}", "f.yaml", &cfg);
+  EXPECT_EQ(cfg.robot_integrator, "euler");
 }
 
 TEST(ConfigTest, UnknownKeyListsValidKeys) {

@@ -99,3 +99,36 @@ TEST(ModelPath, EnvironmentFolderWinsThenSourceTree) {
 
 }  // namespace
 }  // namespace mixme
+
+namespace mixme {
+namespace {
+
+TEST(Integrator, DefaultKeepsTheModelAndTheOthersSetMujocosIntegrator) {
+  EXPECT_EQ(make_robot("ant")->model()->opt.integrator, mjINT_RK4);
+  EXPECT_EQ(make_robot("humanoid")->model()->opt.integrator, mjINT_RK4);
+  EXPECT_EQ(make_robot("hopper")->model()->opt.integrator, mjINT_RK4);
+  EXPECT_EQ(make_robot("walker2d")->model()->opt.integrator, mjINT_RK4);
+  EXPECT_EQ(make_robot("halfcheetah")->model()->opt.integrator, mjINT_EULER);
+  const std::pair<const char*, int> cases[] = {
+      {"euler", mjINT_EULER}, {"rk4", mjINT_RK4}, {"implicit", mjINT_IMPLICIT}};
+  for (const auto& [name, value] : cases) {
+    RobotOptions options;
+    options.integrator = parse_integrator(name);
+    EXPECT_EQ(integrator_name(options.integrator), std::string(name));
+    EXPECT_EQ(make_robot("ant", options)->model()->opt.integrator, value) << name;
+    EXPECT_EQ(make_robot("hopper", options)->model()->opt.integrator, value) << name;
+  }
+}
+
+TEST(Integrator, UnknownNameListsTheChoices) {
+  try {
+    parse_integrator("rk45");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("robot.integrator"));
+    EXPECT_THAT(e.what(), HasSubstr("default, euler, rk4, implicit"));
+  }
+}
+
+}  // namespace
+}  // namespace mixme

@@ -29,6 +29,7 @@ struct BenchArgs {
   bool single_agent = false;
   bool mpi = false;
   bool simd = false;
+  std::string integrator = "default";
 };
 
 std::vector<std::string> robots_to_measure(const std::string& robot) {
@@ -50,6 +51,7 @@ ThroughputOptions throughput_options(const BenchArgs& args, const std::string& r
   options.seconds = args.seconds;
   options.rounds = args.rounds;
   options.threads = args.threads;
+  options.integrator = parse_integrator(args.integrator);
   return options;
 }
 
@@ -121,6 +123,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--episode-length", args->episode_length, "control steps per episode")
       ->capture_default_str();
   cmd->add_option("--hidden", args->hidden, "hidden layer sizes of every agent's MLP")
+      ->capture_default_str();
+  cmd->add_option("--integrator", args->integrator,
+                  "physics integrator, as robot.integrator: default | euler | rk4 | implicit")
       ->capture_default_str();
   cmd->add_flag("--single-agent", args->single_agent,
                 "one MLP over the full observation instead of the default partition");

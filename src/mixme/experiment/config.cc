@@ -15,6 +15,7 @@
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
 #include "mixme/robots/registry.h"
+#include "mixme/robots/robot.h"
 
 namespace mixme {
 namespace {
@@ -243,6 +244,15 @@ const std::vector<KeyDef>& key_table() {
                        scalar_text(n, "contact_forces", o, "true or false"), "contact_forces", o);
                  },
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
+    t.push_back({"robot.integrator",
+                 "physics integrator: default (the model's) | euler | rk4 | implicit",
+                 [](C& c, const YAML::Node& n, const std::string& o) {
+                   const std::string name =
+                       scalar_text(n, "robot.integrator", o, "default, euler, rk4 or implicit");
+                   parse_integrator(name);  // InputError naming the valid choices
+                   c.robot_integrator = name;
+                 },
+                 [](const C& c) { return YAML::Node(c.robot_integrator); }});
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
     t.push_back(uint_key("agents",
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "

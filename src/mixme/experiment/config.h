@@ -47,6 +47,8 @@ struct ExperimentConfig {
   std::uint64_t threads = 0;    // evaluation threads; 0 = all hardware threads
   std::uint64_t episodes = 1;   // episodes per evaluation (fitness = mean)
   bool contact_forces = false;  // Ant: observe contact forces
+  // robot.integrator: default (the model's) | euler | rk4 | implicit
+  std::string robot_integrator = "default";
 
   // Benchmarks.
   std::uint64_t dimension = 0;  // genotype size; 0 = the task's default

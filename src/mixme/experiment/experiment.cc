@@ -17,6 +17,7 @@ RobotTaskOptions robot_task_options(const ExperimentConfig& cfg) {
   o.threads = static_cast<int>(cfg.threads);
   o.episodes = static_cast<int>(cfg.episodes);
   o.robot_options.contact_forces = cfg.contact_forces;
+  o.robot_options.integrator = parse_integrator(cfg.robot_integrator);
   return o;
 }
 

@@ -60,6 +60,30 @@ std::uint64_t mujoco_warning_count() { return g_warning_count.load(std::memory_o
 
 DataPtr Robot::make_data() const { return DataPtr(mj_makeData(model_.get()), mj_deleteData); }
 
+std::vector<std::string> integrator_names() { return {"default", "euler", "rk4", "implicit"}; }
+
+const char* integrator_name(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kModel:
+      return "default";
+    case Integrator::kEuler:
+      return "euler";
+    case Integrator::kRk4:
+      return "rk4";
+    case Integrator::kImplicit:
+      return "implicit";
+  }
+  return "unknown";
+}
+
+Integrator parse_integrator(const std::string& name) {
+  for (Integrator i :
+       {Integrator::kModel, Integrator::kEuler, Integrator::kRk4, Integrator::kImplicit}) {
+    if (name == integrator_name(i)) return i;
+  }
+  fail_unknown("robot.integrator", name, integrator_names());
+}
+
 void Robot::load_model(const std::string& file, const RobotOptions& options) {
   install_warning_handler();
   const Perturbation& p = options.perturbation;
@@ -78,6 +102,19 @@ void Robot::load_model(const std::string& file, const RobotOptions& options) {
   model_.reset(m);
   options_ = options;
   for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= p.gravity;
+  switch (options.integrator) {
+    case Integrator::kModel:
+      break;
+    case Integrator::kEuler:
+      model_->opt.integrator = mjINT_EULER;
+      break;
+    case Integrator::kRk4:
+      model_->opt.integrator = mjINT_RK4;
+      break;
+    case Integrator::kImplicit:
+      model_->opt.integrator = mjINT_IMPLICIT;
+      break;
+  }
 }
 
 void Robot::set_feet(const std::vector<std::string>& bodies) {

@@ -18,9 +18,19 @@
 
 namespace mixme {
 
+// The physics integrator (config key robot.integrator): kModel keeps the model file's choice
+// (as in Gymnasium: RK4 for Ant, Hopper, Walker2d and Humanoid, Euler for HalfCheetah); the
+// rest are MuJoCo 2.2.2's mjtIntegrator values (Euler is semi-implicit, as Brax integrates).
+enum class Integrator { kModel, kEuler, kRk4, kImplicit };
+std::vector<std::string> integrator_names();  // "default", "euler", "rk4", "implicit"
+const char* integrator_name(Integrator integrator);
+// Throws InputError naming robot.integrator and the valid choices for an unknown name.
+Integrator parse_integrator(const std::string& name);
+
 struct RobotOptions {
   bool contact_forces = false;  // Ant: append clip(cfrc_ext[1:], +-1) to the observation
   Perturbation perturbation;
+  Integrator integrator = Integrator::kModel;
 };
 
 struct StepResult {

@@ -165,6 +165,7 @@ double policy_step_time(const RobotTask& task, const TeamBatch& teams) {
 ThroughputResult measure_throughput(const ThroughputOptions& options) {
   RobotTaskOptions task_options;
   task_options.robot = options.robot;
+  task_options.robot_options.integrator = options.integrator;
   task_options.single_agent = options.single_agent;
   task_options.partition = options.partition;
   task_options.hidden = options.hidden;
@@ -219,6 +220,7 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
 double measure_physics_limit(const ThroughputOptions& options) {
   RobotTaskOptions task_options;
   task_options.robot = options.robot;
+  task_options.robot_options.integrator = options.integrator;
   task_options.single_agent = options.single_agent;
   task_options.partition = options.partition;
   task_options.hidden = options.hidden;
@@ -234,6 +236,7 @@ double measure_physics_limit(const ThroughputOptions& options) {
 std::vector<PolicyCost> measure_policy_targets(const ThroughputOptions& options) {
   RobotTaskOptions task_options;
   task_options.robot = options.robot;
+  task_options.robot_options.integrator = options.integrator;
   task_options.single_agent = options.single_agent;
   task_options.partition = options.partition;
   task_options.hidden = options.hidden;
@@ -285,22 +288,23 @@ std::string format_throughput_table(const std::vector<ThroughputResult>& results
   std::string out;
   char line[1024];
   std::snprintf(line, sizeof(line),
-                "%-12s %-9s %6s %4s %4s %7s %12s %12s %12s %6s %7s %7s %12s %8s %9s %9s %9s\n",
+                "%-12s %-9s %6s %4s %4s %7s %12s %12s %12s %6s %7s %7s %12s %8s %9s %9s %9s %11s\n",
                 "robot", "partition", "agents", "skip", "thr", "ep_len", "(a0) bare/s",
                 "(a) phys/s", "(b) 1thr/s", "b/a", "b/a cpu", "b/a0 cpu", "(c) all/s", "c/(a*T)",
-                "evals/s", "core-h", "policy_us");
+                "evals/s", "core-h", "policy_us", "a0 cpu/s");
   out += line;
   for (const ThroughputResult& r : results) {
     std::snprintf(line, sizeof(line),
                   "%-12s %-9s %6zu %4d %4d %7.1f %12.0f %12.0f %12.0f %6.3f %7.3f %7.3f %12.0f "
-                  "%8.3f %9.1f %9.0f %9.2f\n",
+                  "%8.3f %9.1f %9.0f %9.2f %11.0f\n",
                   r.robot.c_str(), r.partition.c_str(), r.agents, r.frame_skip, r.threads,
                   r.mean_episode_length, r.bare_steps_per_second, r.physics_steps_per_second,
                   r.rollout_steps_per_second_1, r.engine_efficiency(), r.engine_efficiency_cpu(),
                   r.rollout_steps_per_cpu_second_1 / r.bare_steps_per_cpu_second,
                   r.rollout_steps_per_second_n, r.thread_scaling(),
                   r.evaluations_per_second(episode_length),
-                  r.core_hours(1000, 4096, episode_length), r.policy_seconds_per_step * 1e6);
+                  r.core_hours(1000, 4096, episode_length), r.policy_seconds_per_step * 1e6,
+                  r.bare_steps_per_cpu_second);
     out += line;
   }
   std::snprintf(
@@ -310,7 +314,8 @@ std::string format_throughput_table(const std::vector<ThroughputResult>& results
       "CPU time; evals/s = full %d-step episodes per "
       "second on all threads;\ncore-h = core-hours of 1000 iterations x 4096 offspring x "
       "%d control steps at the one-thread rate (b); policy_us = one control step of the team "
-      "policy alone\n",
+      "policy alone;\na0 cpu/s = (a0) per second of thread CPU time (compare integrators with "
+      "it)\n",
       rounds, episode_length, episode_length);
   out += line;
   return out;

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "mixme/robots/robot.h"
+
 namespace mixme {
 
 struct ThroughputOptions {
@@ -28,6 +30,7 @@ struct ThroughputOptions {
   int rounds = 5;
   int threads = 0;  // for (c); 0 = all cores
   std::uint64_t seed = 1;
+  Integrator integrator = Integrator::kModel;  // robot.integrator
 };
 
 struct ThroughputResult {
