@@ -30,6 +30,7 @@ struct BenchArgs {
   bool single_agent = false;
   bool mpi = false;
   bool simd = false;
+  std::string integrator = "default";
 };
 
 std::vector<std::string> robots_to_measure(const std::string& robot) {
@@ -52,6 +53,7 @@ ThroughputOptions throughput_options(const BenchArgs& args, const std::string& r
   options.seconds = args.seconds;
   options.rounds = args.rounds;
   options.threads = args.threads;
+  options.integrator = parse_integrator(args.integrator);
   return options;
 }
 
@@ -127,6 +129,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--partition", args->partition,
                   "partition into agents (default: each robot's); for manyagent_swimmer and "
                   "manyagent_ant AxS also sizes the body, e.g. 16x1");
+  cmd->add_option("--integrator", args->integrator,
+                  "physics integrator, as robot.integrator: default | euler | rk4 | implicit")
+      ->capture_default_str();
   cmd->add_flag("--single-agent", args->single_agent,
                 "one MLP over the full observation instead of the default partition");
   cmd->add_flag("--mpi", args->mpi,

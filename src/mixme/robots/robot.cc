@@ -62,6 +62,30 @@ std::uint64_t mujoco_warning_count() { return g_warning_count.load(std::memory_o
 
 DataPtr Robot::make_data() const { return DataPtr(mj_makeData(model_.get()), mj_deleteData); }
 
+std::vector<std::string> integrator_names() { return {"default", "euler", "rk4", "implicit"}; }
+
+const char* integrator_name(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kModel:
+      return "default";
+    case Integrator::kEuler:
+      return "euler";
+    case Integrator::kRk4:
+      return "rk4";
+    case Integrator::kImplicit:
+      return "implicit";
+  }
+  return "unknown";
+}
+
+Integrator parse_integrator(const std::string& name) {
+  for (Integrator i :
+       {Integrator::kModel, Integrator::kEuler, Integrator::kRk4, Integrator::kImplicit}) {
+    if (name == integrator_name(i)) return i;
+  }
+  fail_unknown("robot.integrator", name, integrator_names());
+}
+
 namespace {
 
 void check_perturbation(const Perturbation& p) {
@@ -72,6 +96,24 @@ void check_perturbation(const Perturbation& p) {
   if (!std::isfinite(p.leg_strength) || p.leg_strength < 0.0) {
     throw InputError("perturbation.leg_strength must be a finite multiplier >= 0, got " +
                      std::to_string(p.leg_strength));
+  }
+}
+
+// Gravity multiplier and integrator choice of the options, applied to a freshly loaded model.
+void apply_model_options(mjModel* m, const RobotOptions& options) {
+  for (int k = 0; k < 3; ++k) m->opt.gravity[k] *= options.perturbation.gravity;
+  switch (options.integrator) {
+    case Integrator::kModel:
+      break;
+    case Integrator::kEuler:
+      m->opt.integrator = mjINT_EULER;
+      break;
+    case Integrator::kRk4:
+      m->opt.integrator = mjINT_RK4;
+      break;
+    case Integrator::kImplicit:
+      m->opt.integrator = mjINT_IMPLICIT;
+      break;
   }
 }
 
@@ -86,7 +128,7 @@ void Robot::load_model(const std::string& file, const RobotOptions& options) {
   if (!m) throw InputError("model " + path + " does not compile: " + error);
   model_.reset(m);
   options_ = options;
-  for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= options.perturbation.gravity;
+  apply_model_options(model_.get(), options);
 }
 
 void Robot::load_model_xml(const std::string& xml, const std::string& label,
@@ -108,7 +150,7 @@ void Robot::load_model_xml(const std::string& xml, const std::string& label,
   if (!m) throw InputError("generated model " + label + " does not compile: " + error);
   model_.reset(m);
   options_ = options;
-  for (int k = 0; k < 3; ++k) model_->opt.gravity[k] *= options.perturbation.gravity;
+  apply_model_options(model_.get(), options);
 }
 
 void Robot::set_feet(const std::vector<std::string>& bodies) {
