@@ -602,6 +602,9 @@ def main(argv: Optional[list[str]] = None) -> int:
                         help="archive: bins per dimension of the 4-D nested grid")
     parser.add_argument("--formats", default="png,svg", help="comma-separated formats")
     args = parser.parse_args(argv)
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        print(f"mixme plot: --out '{args.out}' exists and is not a folder", file=sys.stderr)
+        return 2
     try:
         written = make_figures(args.kind, args.runs, args.out, name=args.name, x=args.x,
                                group_by=args.group_by, baseline=args.baseline,
@@ -609,6 +612,16 @@ def main(argv: Optional[list[str]] = None) -> int:
                                formats=[f for f in args.formats.split(",") if f])
     except (PlotError, mr.RunError) as e:
         print(f"mixme plot: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # an input or output the user named cannot be read or written
+        print(f"mixme plot: {e.strerror or e}: {e.filename or ''}".rstrip(": "), file=sys.stderr)
+        return 2
+    except (ValueError, TypeError, KeyError, IndexError) as e:
+        # Damaged inputs the readers did not catch: name it, with the traceback on request.
+        if os.environ.get("MIXME_PLOT_DEBUG"):
+            raise
+        print(f"mixme plot: the inputs cannot be plotted ({type(e).__name__}: {e}); "
+              f"set MIXME_PLOT_DEBUG=1 for the traceback", file=sys.stderr)
         return 2
     for path in written:
         print(path)

@@ -88,8 +88,13 @@ def read_config(run_dir: str) -> dict:
     """The resolved config.yaml of a run as a dict."""
     import yaml
     path = _require(os.path.join(run_dir, "config.yaml"), "config.yaml")
-    with open(path) as f:
-        data = yaml.safe_load(f)
+    try:
+        with open(path) as f:
+            data = yaml.safe_load(f)
+    except yaml.YAMLError as e:
+        raise RunError(f"config.yaml is not valid YAML: {path}: {e}") from e
+    except (OSError, UnicodeDecodeError) as e:
+        raise RunError(f"config.yaml cannot be read: {path}: {e}") from e
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -137,6 +142,8 @@ def read_metrics(run_dir: str):
         frame = pd.read_csv(path)
     except pd.errors.EmptyDataError as e:
         raise RunError(f"metrics.csv is empty: {path}") from e
+    except (pd.errors.ParserError, UnicodeDecodeError, OSError, ValueError) as e:
+        raise RunError(f"metrics.csv is damaged: {path}: {e}") from e
     needed = ["iteration", "evaluations", "env_steps", "qd_score", "coverage", "max_fitness"]
     missing = [c for c in needed if c not in frame.columns]
     if missing:
@@ -144,6 +151,15 @@ def read_metrics(run_dir: str):
                        f"(has: {', '.join(map(str, frame.columns))}): {path}")
     if frame.empty:
         raise RunError(f"metrics.csv has no rows: {path}")
+    # Every column is a number (NaN written as "nan"): a row with text in it is damage.
+    for column in frame.columns:
+        values = pd.to_numeric(frame[column], errors="coerce")
+        bad = values.isna() & frame[column].notna() & (frame[column].astype(str).str.lower() != "nan")
+        if bad.any():
+            row = int(bad.to_numpy().nonzero()[0][0])
+            raise RunError(f"metrics.csv row {row + 2}, column {column}: "
+                           f"'{frame[column].iloc[row]}' is not a number: {path}")
+        frame[column] = values
     return frame
 
 

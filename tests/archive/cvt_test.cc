@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <vector>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/archive/centroid_cache.h"
 #include "mixme/archive/nearest_centroid.h"
 #include "mixme/core/rng.h"
@@ -200,13 +202,10 @@ TEST(CvtCentroidsTest, PaperSizeKMeansIsQuickAndTreeMatchesScan) {
 class CentroidCacheTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("mixme_archive_cache_test_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
+    scratch_ = std::make_unique<test_support::UniqueTempDir>("archive_cache_test");
+    dir_ = scratch_->path() / "cache";
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void TearDown() override { scratch_.reset(); }
   static CvtKey key() {
     CvtKey k;
     k.num_cells = 50;
@@ -217,6 +216,7 @@ class CentroidCacheTest : public ::testing::Test {
     k.seed = 4;
     return k;
   }
+  std::unique_ptr<test_support::UniqueTempDir> scratch_;
   std::filesystem::path dir_;
 };
 

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # End-to-end checks of the mixme command: e2e.sh <mixme binary> <source dir> <scratch dir> <case>.
 set -uo pipefail
-MIXME="$1"; SRC="$2"; WORK="$3/$4"; CASE="$4"
-rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
+MIXME="$1"; SRC="$2"; CASE="$4"
+# A fresh folder per run (mktemp -d), so concurrent runs never share a file; removed on success.
+mkdir -p "$3"; WORK="$(mktemp -d "$3/$4.XXXXXX")"; cd "$WORK"
+export MIXME_CACHE_DIR="$WORK/cvt_cache"  # not the user's ~/.cache
+trap 'status=$?; cd /; [ "$status" = 0 ] && rm -rf "$WORK"' EXIT
 
 fail() { echo "FAIL ($CASE): $*" >&2; exit 1; }
 # expect_exit CODE cmd...: runs cmd, stdout -> out.txt, stderr -> err.txt, checks its exit code.
@@ -139,6 +142,46 @@ case "$CASE" in
     expect_exit 0 "$MIXME" train --resume one --set iterations=4 --quiet
     cut -d, -f1-3,5- one/metrics.csv >one.csv; cut -d, -f1-3,5- two/metrics.csv >two.csv
     cmp -s one.csv two.csv || fail "metrics differ after resume"
+    ;;
+  bad_inputs)
+    # expect_error PATTERN cmd...: exit 2 with "mixme: error:" and PATTERN on stderr.
+    expect_error() {
+      local pattern="$1"; shift
+      expect_exit 2 "$@"
+      grep -q '^mixme: error: ' err.txt || fail "'$*': no 'mixme: error:' line: $(cat err.txt)"
+      grep -q -- "$pattern" err.txt || fail "'$*': no '$pattern' in: $(cat err.txt)"
+    }
+    # Absurd policy sizes: refused with the figure before anything is allocated.
+    expect_error "needs about" "$MIXME" train --env hopper --set policy.hidden=100000,100000 --out r
+    expect_error "needs about" "$MIXME" train --env hopper --set policy.hidden=5000,5000 --out r
+    expect_error "memory_limit = 1M" "$MIXME" train --env hopper --set memory_limit=1M --out r
+    MIXME_MEMORY_LIMIT=1M expect_error "MIXME_MEMORY_LIMIT" "$MIXME" train --env hopper --out r
+    [ ! -e r ] || fail "a refused run left a folder"
+    # --config DIR, duplicate keys.
+    mkdir cfgdir
+    expect_error "is a folder" "$MIXME" train --config cfgdir --out r
+    printf 'task: sphere\narchive: {type: cvt}\narchive.type: grid\n' >dup.yaml
+    expect_error "given twice" "$MIXME" train --config dup.yaml --out r
+    # Negative numbers never wrap.
+    expect_error "got '-1'" "$MIXME" train --task sphere --seed -1 --out r
+    expect_error "got '-1'" "$MIXME" envs --episode-length -1
+    expect_error "got '-2'" "$MIXME" bench --threads -2
+    expect_exit 0 "$MIXME" train --task arm --set iterations=2 --set batch_size=16 --out run --quiet
+    for opt in "--seed -1" "--episodes -1" "--episodes 0" "--threads -1"; do
+      expect_error "expects a whole number" "$MIXME" eval --run run $opt
+      expect_error "expects a whole number" "$MIXME" generalise --run run --perturbation leg $opt
+    done
+    expect_error "expects a whole number" "$MIXME" eval --run run --cell -4
+    for opt in "--length -3" "--fps -1" "--width 0" "--episode -1" "--cell -1"; do
+      expect_error "expects a" "$MIXME" render --run run --out v.mp4 $opt
+    done
+    # Output files: a folder is refused without leaving DIR.tmp; an existing file needs --force.
+    mkdir csvdir
+    expect_error "is a folder" "$MIXME" eval --run run --csv csvdir
+    [ ! -e csvdir.tmp ] || fail "eval left csvdir.tmp"
+    expect_exit 0 "$MIXME" eval --run run --csv e.csv
+    expect_error "already exists" "$MIXME" eval --run run --csv e.csv
+    expect_exit 0 "$MIXME" eval --run run --csv e.csv --force
     ;;
   *) fail "unknown case" ;;
 esac

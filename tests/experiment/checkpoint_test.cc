@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
 
@@ -19,7 +20,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("mixme_ckpt_" + name);
+  static const test_support::UniqueTempDir root("ckpt");
+  const fs::path dir = root.path() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 
 namespace mixme {
@@ -24,9 +25,8 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(ConfigTest, DefaultsFileThenSetInPrecedence) {
-  const auto dir = std::filesystem::temp_directory_path() / "mixme_config_test";
-  std::filesystem::create_directories(dir);
-  const auto file = (dir / "c.yaml").string();
+  const test_support::UniqueTempDir dir("config_test");
+  const auto file = dir.file("c.yaml");
   std::ofstream(file) << "task: sphere\nbatch_size: 64\niterations: 7\n"
                          "archive:\n  type: grid\n  grid_shape: [10, 20]\n";
   ExperimentConfig cfg;
@@ -145,6 +145,53 @@ TEST(ConfigTest, ResolvedYamlRoundTripsExactly) {
     const auto leaf = key.substr(key.find('.') + 1);
     EXPECT_THAT(yaml, HasSubstr(leaf + ":")) << key;
   }
+}
+
+TEST(ConfigTest, DuplicateKeysAreRefusedInEverySpelling) {
+  ExperimentConfig cfg;
+  EXPECT_THAT(error_of([&] { apply_config_yaml("task: sphere\ntask: arm\n", "t", &cfg); }),
+              HasSubstr("config key 'task' is given twice"));
+  EXPECT_THAT(
+      error_of([&] { apply_config_yaml("archive: {type: cvt}\narchive.type: grid\n", "t", &cfg); }),
+      HasSubstr("'archive.type' is given twice"));
+  EXPECT_THAT(
+      error_of([&] { apply_config_yaml("archive.cells: 8\narchive:\n  cells: 9\n", "t", &cfg); }),
+      HasSubstr("'archive.cells' is given twice"));
+  EXPECT_THAT(error_of([&] {
+                apply_config_yaml("archive: {type: grid}\narchive: {cells: 9}\n", "t", &cfg);
+              }),
+              HasSubstr("'archive' is given twice"));
+  // Different keys of one group, nested and flat, are fine.
+  ExperimentConfig ok;
+  apply_config_yaml("archive: {type: cvt}\narchive.cells: 16\n", "t", &ok);
+  EXPECT_EQ(ok.archive_type, "cvt");
+  EXPECT_EQ(ok.archive_cells, 16u);
+}
+
+TEST(ConfigTest, NonScalarKeysAreInputErrors) {
+  ExperimentConfig cfg;
+  EXPECT_THAT(error_of([&] { apply_config_yaml("[a, b]: 1\n", "t", &cfg); }),
+              HasSubstr("config keys must be names"));
+  EXPECT_THAT(error_of([&] { apply_config_yaml("archive: {{a: 1}: 2}\n", "t", &cfg); }),
+              HasSubstr("under 'archive.'"));
+}
+
+TEST(ConfigTest, ConfigFileMustBeAFile) {
+  const test_support::UniqueTempDir dir("config_dir_test");
+  ExperimentConfig cfg;
+  EXPECT_THAT(error_of([&] { apply_config_file(dir.str(), &cfg); }), HasSubstr("is a folder"));
+  EXPECT_THAT(error_of([&] { apply_config_file(dir.file("missing.yaml"), &cfg); }),
+              HasSubstr("does not exist"));
+}
+
+TEST(ConfigTest, MemoryLimitIsASize) {
+  ExperimentConfig cfg;
+  cfg.task = "sphere";
+  apply_config_override("memory_limit=512M", &cfg);
+  validate_config(&cfg);
+  EXPECT_EQ(cfg.memory_limit, "512M");
+  apply_config_override("memory_limit=lots", &cfg);
+  EXPECT_THAT(error_of([&] { validate_config(&cfg); }), HasSubstr("not a memory size"));
 }
 
 }  // namespace

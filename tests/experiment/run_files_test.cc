@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/metrics_csv.h"
 #include "mixme/experiment/progress.h"
@@ -19,7 +20,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("mixme_run_files_" + name);
+  static const test_support::UniqueTempDir root("run_files");
+  const fs::path dir = root.path() / name;
   fs::remove_all(dir);
   return dir;
 }

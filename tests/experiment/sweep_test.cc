@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/reevaluate.h"
 
@@ -39,8 +40,8 @@ TEST(SweepTest, AxesExpandToTheirProduct) {
 }
 
 TEST(SweepTest, RanksByMeanFinalQdScore) {
-  const fs::path dir = fs::temp_directory_path() / "mixme_sweep_test";
-  fs::remove_all(dir);
+  const test_support::UniqueTempDir scratch("sweep_test");
+  const fs::path dir = scratch.path() / "sweep";
   ExperimentConfig base;
   base.task = "sphere";
   base.dimension = 10;
@@ -96,8 +97,8 @@ TEST(ReevaluateTest, DefaultMultipliersFollowThePaper) {
 }
 
 TEST(ReevaluateTest, GeneraliseTakesTheMaxOfPerEliteMedians) {
-  const fs::path dir = fs::temp_directory_path() / "mixme_generalise_test";
-  fs::remove_all(dir);
+  const test_support::UniqueTempDir scratch("generalise_test");
+  const fs::path dir = scratch.path() / "run";
   ExperimentConfig cfg;
   cfg.env = "hopper";
   cfg.batch_size = 8;

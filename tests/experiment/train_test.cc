@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/metrics_csv.h"
@@ -21,7 +22,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("mixme_train_" + name);
+  static const test_support::UniqueTempDir root("train");
+  const fs::path dir = root.path() / name;
   fs::remove_all(dir);
   return dir;
 }

@@ -40,6 +40,7 @@ class FixtureTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
+        os.environ["MPLCONFIGDIR"] = os.path.join(cls.tmp.name, "mplconfig")
         cls.runs = os.path.join(cls.tmp.name, "runs")
         make_fixture.main(cls.runs)
         cls.out = os.path.join(cls.tmp.name, "figures")
@@ -254,6 +255,9 @@ class CliTest(unittest.TestCase):
     def setUpClass(cls):
         cls.bin = os.environ["MIXME_BIN"]
         cls.tmp = tempfile.TemporaryDirectory()
+        # Caches of this test only (CVT centroids, matplotlib), not the user's ~/.cache.
+        os.environ["MIXME_CACHE_DIR"] = os.path.join(cls.tmp.name, "cvt_cache")
+        os.environ["MPLCONFIGDIR"] = os.path.join(cls.tmp.name, "mplconfig")
         cls.runs = os.path.join(cls.tmp.name, "runs")
         small = ["--set", "iterations=4", "--set", "batch_size=16", "--quiet"]
         robot = small + ["--set", "episode_length=40", "--set", "archive.cells=16",

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,9 @@ namespace fs = std::filesystem;
 class TempDir {
  public:
   TempDir() {
-    char pattern[] = "/tmp/mixme_render_test_XXXXXX";
-    path_ = mkdtemp(pattern);
+    std::string pattern = (fs::temp_directory_path() / "mixme_render_test_XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
   }
   ~TempDir() { fs::remove_all(path_); }
   const fs::path& path() const { return path_; }
@@ -99,7 +101,8 @@ TEST(VideoEncoderTest, ArgumentsNameBothOutputs) {
 TEST(VideoEncoderTest, RejectsMissingOutputsAndBadSizes) {
   VideoOutput o;
   EXPECT_THROW(VideoEncoder{o}, InputError);
-  o.frames_dir = "/tmp/unused";
+  const TempDir scratch;
+  o.frames_dir = (scratch.path() / "unused").string();
   o.width = 4;
   EXPECT_THROW(VideoEncoder{o}, InputError);
   o.width = 64;

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "../support/unique_temp_dir.h"
 #include "gtest/gtest.h"
 #include "mixme/robots/robot.h"
 
@@ -59,11 +60,12 @@ inline constexpr const char* kFixtureXml = R"(<mujoco model="fixture">
 </mujoco>
 )";
 
-// Writes the fixture MJCF into the test temp dir and points MIXME_MODELS there while alive.
+// Writes the fixture MJCF into a fresh folder of its own (mkdtemp, removed with the object)
+// and points MIXME_MODELS there while alive: concurrent tests never share the file.
 class ScopedModelsDir {
  public:
-  ScopedModelsDir() : dir_(::testing::TempDir()) {
-    std::ofstream(dir_ + "/mixme_fixture.xml") << kFixtureXml;
+  ScopedModelsDir() : scratch_("fixture_models"), dir_(scratch_.str()) {
+    std::ofstream(scratch_.file("mixme_fixture.xml")) << kFixtureXml;
     if (const char* old = std::getenv("MIXME_MODELS")) old_ = old;
     setenv("MIXME_MODELS", dir_.c_str(), 1);
   }
@@ -77,6 +79,7 @@ class ScopedModelsDir {
   const std::string& dir() const { return dir_; }
 
  private:
+  test_support::UniqueTempDir scratch_;
   std::string dir_;
   std::optional<std::string> old_;
 };

@@ -1,6 +1,6 @@
 #pragma once
-// A small planar two-legged robot for rollout tests, written to a temporary MJCF file: torso
-// (slide x, slide z, hinge pitch) with a front and a back hip, each leg ending in a foot.
+// A small planar two-legged robot for rollout tests, written to an MJCF file in a fresh folder:
+// torso (slide x, slide z, hinge pitch) with a front and a back hip, each leg ending in a foot.
 // Reward terms "forward" (x velocity) and "control" (-0.1 |a|^2); terminates when the torso
 // drops below min_height. A huge gear makes saturated actions blow the simulation up.
 
@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme::testing {
@@ -60,12 +61,15 @@ class FixtureRobot final : public Robot {
                             gear + R"(" ctrllimited="true" ctrlrange="-0.5 0.5"/>
   </actuator>
 </mujoco>)";
-    const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                       ("mixme_fixture_" + std::to_string(::getpid()) + ".xml");
-    std::ofstream(path) << xml;
+    mjModel* m = nullptr;
     char error[1024] = "";
-    mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-    std::filesystem::remove(path);
+    {
+      // A folder of this robot's own: threads and processes never share the file.
+      const test_support::UniqueTempDir scratch("rollout_fixture");
+      const std::string path = scratch.file("fixture.xml");
+      std::ofstream(path) << xml;
+      m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+    }
     if (!m) throw std::runtime_error(std::string("fixture model: ") + error);
     model_.reset(m);
     name_ = "fixture";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/registry.h"
 #include "mixme/rollout/throughput.h"
@@ -111,16 +112,23 @@ void add_bench_command(CLI::App& app) {
       "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
       "on all threads (c), ratios and the paper workload's core-hours");
   cmd->add_option("--robot", args->robot, "robot name or 'all'")->capture_default_str();
-  cmd->add_option("--seconds", args->seconds, "seconds per measurement")->capture_default_str();
+  cmd->add_option("--seconds", args->seconds, "seconds per measurement")
+      ->check(number_in(0.001, 86400.0))
+      ->capture_default_str();
   cmd->add_option("--rounds", args->rounds,
                   "interleaved rounds per measurement; each rate is the best round")
+      ->check(whole_number(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--threads", args->threads,
                   "threads for (c), or per rank with --mpi (0 = all cores; --mpi: 1)")
+      ->check(whole_number(0, 4096))
       ->capture_default_str();
   cmd->add_option("--episode-length", args->episode_length, "control steps per episode")
+      ->check(whole_number(1, 10000000))
       ->capture_default_str();
-  cmd->add_option("--hidden", args->hidden, "hidden layer sizes of every agent's MLP")
+  cmd->add_option("--hidden", args->hidden,
+                  "hidden layer sizes of every agent's MLP (1..4096 each)")
+      ->check(whole_number(1, 4096))
       ->capture_default_str();
   cmd->add_flag("--single-agent", args->single_agent,
                 "one MLP over the full observation instead of the default partition");

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
 #include "mixme/robots/summary.h"
 
 namespace mixme::cli {
@@ -13,6 +14,7 @@ void add_envs_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("envs", "list the robots and their multi-agent partitions");
   cmd->add_option("--episode-length", *episode_length,
                   "episode length for the QD offset column (0 hides it)")
+      ->check(whole_number(0, 1000000000))
       ->capture_default_str();
   cmd->callback([episode_length] {
     std::fputs(format_robot_table(robot_summaries(), *episode_length).c_str(), stdout);

@@ -2,12 +2,14 @@
 // statistics and descriptors.
 
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/run_folder.h"
@@ -24,6 +26,7 @@ struct EvalCommand {
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> threads;
   std::string csv;
+  bool force = false;
 };
 
 std::string vector_text(const std::vector<double>& v) {
@@ -40,6 +43,7 @@ void run_eval(const EvalCommand& c) {
   if (c.best + c.all + !c.cells.empty() > 1) {
     throw InputError("choose one of --best, --cell K (repeatable) and --all");
   }
+  if (!c.csv.empty()) check_output_file(c.csv, c.force, "--csv");
   StoredRun run = load_run(c.run);
   if (c.threads) run.config.threads = *c.threads;
   std::vector<CellIndex> cells;
@@ -90,13 +94,19 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
   cmd->add_flag("--best", c->best, "the elite with the highest archived fitness (the default)");
   cmd->add_option("--cell", c->cells, "these archive cells (repeatable)")
+      ->check(whole_number(0, std::numeric_limits<std::int64_t>::max()))
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--all", c->all, "every elite");
-  cmd->add_option("--episodes", c->episodes, "episodes per elite")->capture_default_str();
-  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)");
-  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)");
+  cmd->add_option("--episodes", c->episodes, "episodes per elite")
+      ->check(whole_number(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
+  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
+      ->check(whole_number(0, 4096));
   cmd->add_option("--csv", c->csv, "also write the table as CSV to this file");
+  cmd->add_flag("--force", c->force, "overwrite the --csv file if it exists");
   cmd->callback([c] { run_eval(*c); });
 }
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/run_folder.h"
@@ -26,6 +28,7 @@ struct GeneraliseCommand {
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> threads;
   std::string out;
+  bool force = false;
 };
 
 std::vector<double> parse_multipliers(const std::string& text) {
@@ -59,6 +62,7 @@ void run_generalise(const GeneraliseCommand& c) {
   const std::string out =
       c.out.empty() ? (fs::path(c.run) / ("generalise_" + c.perturbation + ".csv")).string()
                     : c.out;
+  check_output_file(out, c.force, c.out.empty() ? "the default output" : "--out");
   std::printf("%s: %s, method %s; %s x {%s}, %d episodes per elite\n", c.run.c_str(),
               run.config.target().c_str(), run.config.method.c_str(), c.perturbation.c_str(),
               c.multipliers.empty() ? "defaults" : c.multipliers.c_str(), c.episodes);
@@ -91,10 +95,14 @@ void add_generalise_command(CLI::App& app) {
                   "comma-separated multipliers (default gravity 0.25,0.75,...,4.75; leg "
                   "0.0,0.5,...,4.5)");
   cmd->add_option("--episodes", c->episodes, "episodes per elite and multiplier")
+      ->check(whole_number(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)");
-  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)");
+  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
+  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
+      ->check(whole_number(0, 4096));
   cmd->add_option("--out", c->out, "CSV file (default: RUN/generalise_<perturbation>.csv)");
+  cmd->add_flag("--force", c->force, "overwrite the --out file if it exists");
   cmd->callback([c] { run_generalise(*c); });
 }
 

@@ -27,8 +27,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a subcommand's own exit code (e.g. 130 after SIGINT)
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "mixme: error: %s (see mixme --help)\n", e.what());
+    return 2;
   } catch (const mixme::InputError& e) {
     std::fprintf(stderr, "mixme: error: %s\n", e.what());
     return 2;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
 
 #ifdef MIXME_WITH_RENDER
@@ -163,29 +164,45 @@ void add_render_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Video / PNG frames of an elite's episode (headless OSMesa + ffmpeg)");
   cmd->add_option("--run", o->run, "run folder (with checkpoint.h5)")->required();
-  auto* cell = cmd->add_option("--cell", o->cell, "archive cell of the elite");
+  auto* cell = cmd->add_option("--cell", o->cell, "archive cell of the elite")
+                   ->check(whole_number(0, std::numeric_limits<std::int64_t>::max()));
   auto* best = cmd->add_flag("--best", o->best, "the best elite (default if --cell is not given)");
   cell->excludes(best);
   cmd->add_option("--out", o->out,
                   "video file (.mp4 = H.264; other extensions as ffmpeg "
                   "infers them)");
   cmd->add_option("--frames-dir", o->frames_dir, "also write PNG frames frame_00000.png, ...");
-  cmd->add_option("--width", o->width, "image width")->capture_default_str();
-  cmd->add_option("--height", o->height, "image height")->capture_default_str();
+  cmd->add_option("--width", o->width, "image width")
+      ->check(whole_number(1, 16384))
+      ->capture_default_str();
+  cmd->add_option("--height", o->height, "image height")
+      ->check(whole_number(1, 16384))
+      ->capture_default_str();
   cmd->add_option("--fps", o->fps, "frames per second (0 = real time, 1 / control dt)")
+      ->check(number_in(0.0, 10000.0))
       ->capture_default_str();
   cmd->add_option("--length", o->length, "control steps at most (0 = the run's episode_length)")
+      ->check(whole_number(0, std::numeric_limits<int>::max()))
       ->capture_default_str();
   cmd->add_option("--episode", o->episode,
                   "initial-state stream: Rng::stream(seed, kEvaluation, cell, episode)")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
-  cmd->add_option("--gravity", o->gravity, "gravity multiplier")->capture_default_str();
+  cmd->add_option("--gravity", o->gravity, "gravity multiplier")
+      ->check(number_in(0.0, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--leg-strength", o->leg_strength, "dysfunction-leg gear multiplier")
+      ->check(number_in(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--distance", o->distance, "camera distance (0 = 3 x the robot's radius)")
+      ->check(number_in(0.0, 1e6))
       ->capture_default_str();
-  cmd->add_option("--azimuth", o->azimuth, "camera azimuth (degrees)")->capture_default_str();
-  cmd->add_option("--elevation", o->elevation, "camera elevation (degrees)")->capture_default_str();
+  cmd->add_option("--azimuth", o->azimuth, "camera azimuth (degrees)")
+      ->check(number_in(-1e6, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--elevation", o->elevation, "camera elevation (degrees)")
+      ->check(number_in(-1e6, 1e6))
+      ->capture_default_str();
   cmd->callback([o] { run_render(*o); });
 }
 

@@ -1,6 +1,67 @@
 #include "mixme/cli/run_options.h"
 
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/memory_budget.h"
+
 namespace mixme::cli {
+
+CLI::Validator whole_number(std::uint64_t min, std::uint64_t max) {
+  const std::string range = std::to_string(min) + ".." + std::to_string(max);
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end || value < min || value > max) {
+          return "expects a whole number in " + range + ", got '" + text + "'";
+        }
+        return std::string();
+      },
+      "INT in " + range);
+}
+
+CLI::Validator number_in(double min, double max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (text.empty() || used != text.size() || !std::isfinite(value) || value < min ||
+            value > max) {
+          return "expects a number in [" + std::to_string(min) + ", " + std::to_string(max) +
+                 "], got '" + text + "'";
+        }
+        return std::string();
+      },
+      "NUMBER");
+}
+
+void check_output_file(const std::string& path, bool force, const std::string& option) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw InputError(option + " '" + path + "' is a folder; give a file name (e.g. " +
+                     (fs::path(path) / "out.csv").string() + ")");
+  }
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    throw InputError(option + " '" + path + "': folder '" + parent.string() + "' does not exist");
+  }
+  if (fs::exists(path, ec) && !force) {
+    throw InputError(option + " '" + path +
+                     "' already exists; nothing was changed. Add --force to overwrite it, or "
+                     "choose another file");
+  }
+}
 
 void add_config_options(CLI::App* cmd, ConfigOptions* o, bool with_seed) {
   cmd->add_option("--config", o->config_file, "YAML config file (keys: docs/USAGE.md)");
@@ -11,7 +72,10 @@ void add_config_options(CLI::App* cmd, ConfigOptions* o, bool with_seed) {
   cmd->add_option("--task", o->task,
                   "benchmark: sphere, rastrigin or arm; same as --set task=NAME");
   cmd->add_option("--method", o->method, "single, naive or mixme; same as --set method=NAME");
-  if (with_seed) cmd->add_option("--seed", o->seed, "run seed; same as --set seed=S");
+  if (with_seed) {
+    cmd->add_option("--seed", o->seed, "run seed; same as --set seed=S")
+        ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
+  }
 }
 
 ExperimentConfig build_config(const ConfigOptions& o) {
@@ -29,6 +93,7 @@ ExperimentConfig build_config(const ConfigOptions& o) {
   if (o.seed) cfg.seed = *o.seed;
   for (const auto& s : o.sets) apply_config_override(s, &cfg);
   validate_config(&cfg);
+  check_memory_budget(cfg);
   return cfg;
 }
 

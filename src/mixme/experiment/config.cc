@@ -5,15 +5,18 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
+#include "mixme/experiment/memory_budget.h"
 #include "mixme/robots/registry.h"
 
 namespace mixme {
@@ -248,6 +251,10 @@ const std::vector<KeyDef>& key_table() {
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
                          "4 otherwise",
                          &C::agents));
+    t.push_back(string_key("memory_limit",
+                           "memory a run may use: auto (the machine's, or $MIXME_MEMORY_LIMIT) "
+                           "or a size such as 8G, 512M",
+                           &C::memory_limit));
     return t;
   }();
   return table;
@@ -270,12 +277,28 @@ void set_key(const std::string& key, const YAML::Node& value, const std::string&
   def->set(*cfg, value, origin);
 }
 
+// seen: every key path of the document so far (groups too), to refuse a key given twice.
 void apply_node(const YAML::Node& node, const std::string& prefix, const std::string& origin,
-                ExperimentConfig* cfg) {
+                ExperimentConfig* cfg, std::set<std::string>* seen) {
   for (const auto& item : node) {
-    const std::string key = prefix + item.first.as<std::string>();
+    if (!item.first.IsScalar()) {
+      throw InputError(origin + ": config keys must be names, got a " +
+                       (item.first.IsMap()        ? std::string("mapping")
+                        : item.first.IsSequence() ? "list"
+                                                  : "null") +
+                       " as a key" + (prefix.empty() ? "" : " under '" + prefix + "'"));
+    }
+    const std::string key = prefix + item.first.Scalar();
+    if (!seen->insert(key).second) {
+      throw InputError(origin + ": config key '" + key + "' is given twice" +
+                       (key.find('.') == std::string::npos
+                            ? std::string()
+                            : " (a nested and a flat spelling, such as \"archive: {type: cvt}\" "
+                              "and \"archive.type\", name the same key)") +
+                       "; keep one");
+    }
     if (item.second.IsMap()) {
-      apply_node(item.second, key + ".", origin, cfg);
+      apply_node(item.second, key + ".", origin, cfg, seen);
     } else {
       set_key(key, item.second, origin, cfg);
     }
@@ -318,14 +341,24 @@ void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
   }
   if (root.IsNull()) return;
   if (!root.IsMap()) throw InputError(origin + ": expected a mapping of config keys");
-  apply_node(root, "", origin, cfg);
+  std::set<std::string> seen;
+  apply_node(root, "", origin, cfg, &seen);
 }
 
 void apply_config_file(const std::string& path, ExperimentConfig* cfg) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError("config file '" + path + "' is a folder; give a YAML file (e.g. " + path +
+                     "/config.yaml)");
+  }
+  if (!std::filesystem::exists(path, ec)) {
+    throw InputError("config file '" + path + "' does not exist");
+  }
   std::ifstream in(path);
   if (!in) throw InputError("config file '" + path + "' cannot be read");
   std::stringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw InputError("config file '" + path + "' cannot be read");
   apply_config_yaml(text.str(), "config file '" + path + "'", cfg);
 }
 
@@ -418,6 +451,8 @@ void validate_config(ExperimentConfig* cfg) {
               c.archive_high.size() <= 1,
           "archive.low", "and archive.high must have the same length");
   require(c.archive_cvt_samples > 0, "archive.cvt_samples", "must be at least 1");
+  if (c.memory_limit.empty()) c.memory_limit = "auto";
+  if (c.memory_limit != "auto") parse_memory_size(c.memory_limit, "config key 'memory_limit'");
 }
 
 std::string config_to_yaml(const ExperimentConfig& cfg) {

@@ -52,6 +52,10 @@ struct ExperimentConfig {
   std::uint64_t dimension = 0;  // genotype size; 0 = the task's default
   std::uint64_t agents = 0;     // agents the genotype is split into; 0 = 1 for single, else 4
 
+  // Memory a run may use (memory_budget.h): "auto" = the machine's memory (or
+  // $MIXME_MEMORY_LIMIT), else a size such as "8G" or "512M".
+  std::string memory_limit = "auto";
+
   ExperimentConfig();
   bool is_robot() const { return !env.empty(); }
   // "env ant" or "task sphere".
@@ -64,9 +68,11 @@ const std::vector<std::string>& config_keys();
 std::string config_key_help(const std::string& key);
 
 // Applies a YAML document (mapping) onto cfg. origin names the source in messages.
-// Throws InputError for unknown keys (listing the valid ones) and type errors (naming the key).
+// Throws InputError for unknown keys (listing the valid ones), type errors (naming the key)
+// and keys given twice, in any spelling ("archive: {type: cvt}" and "archive.type: grid").
 void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
                        ExperimentConfig* cfg);
+// Throws InputError if path is missing, a folder or unreadable.
 void apply_config_file(const std::string& path, ExperimentConfig* cfg);
 // Applies one "key=value" override (value in YAML syntax; lists may be "a,b,c").
 void apply_config_override(const std::string& assignment, ExperimentConfig* cfg);

@@ -50,7 +50,13 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     if (!out) throw std::runtime_error("writing '" + tmp + "' failed");
   }
   fsync_path(tmp);
-  fs::rename(tmp, path);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    const std::string reason = ec.message();
+    fs::remove(tmp, ec);  // leave nothing behind (e.g. when path is a folder)
+    throw std::runtime_error("cannot write '" + path + "': " + reason);
+  }
   const fs::path parent = fs::path(path).parent_path();
   fsync_path(parent.empty() ? std::string(".") : parent.string());
 }

@@ -1,0 +1,250 @@
+#include "mixme/experiment/memory_budget.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "mixme/benchmarks/benchmark_tasks.h"
+#include "mixme/core/error.h"
+#include "mixme/emitter/method.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/robots/factorisation.h"
+#include "mixme/robots/registry.h"
+
+namespace mixme {
+namespace {
+
+constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+// Float lanes of the widest SIMD target (AVX-512): the MLP pads every layer to this.
+constexpr std::uint64_t kMaxLanes = 16;
+
+std::uint64_t add(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r;
+  return __builtin_add_overflow(a, b, &r) ? kMax : r;
+}
+std::uint64_t mul(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r;
+  return __builtin_mul_overflow(a, b, &r) ? kMax : r;
+}
+std::uint64_t round_up(std::uint64_t n, std::uint64_t m) { return mul((add(n, m - 1)) / m, m); }
+
+// Genes of one agent's MLP and the bytes of its packed, padded copy (Mlp): per layer
+// (in + 1) x padded_out floats, plus two activation buffers of the widest padded layer.
+struct AgentCost {
+  std::uint64_t genes = 0;
+  std::uint64_t policy_bytes = 0;
+};
+
+AgentCost agent_cost(std::uint64_t input, const std::vector<std::uint64_t>& hidden,
+                     std::uint64_t output) {
+  AgentCost cost;
+  std::uint64_t in = input, packed = 0, widest = 0;
+  for (std::size_t l = 0; l <= hidden.size(); ++l) {
+    const std::uint64_t out = l < hidden.size() ? hidden[l] : output;
+    cost.genes = add(cost.genes, mul(add(in, 1), out));
+    const std::uint64_t padded = round_up(out, kMaxLanes);
+    packed = add(packed, mul(add(in, 1), padded));
+    widest = std::max(widest, padded);
+    in = out;
+  }
+  cost.policy_bytes = mul(add(packed, mul(2, widest)), sizeof(float));
+  return cost;
+}
+
+std::uint64_t hardware_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+std::optional<std::uint64_t> read_cgroup_limit() {
+  for (const char* path :
+       {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(path);
+    std::string text;
+    if (!(in >> text) || text == "max") continue;
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+    if (end && *end == '\0' && v > 0) return v;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::uint64_t MemoryEstimate::total() const {
+  return add(add(add(archive, checkpoint), add(batch, centroids)), policies);
+}
+
+std::string format_bytes(std::uint64_t bytes) {
+  if (bytes == kMax) return "more than 16 EiB";
+  static const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024.0 && u < 6) {
+    v /= 1024.0;
+    ++u;
+  }
+  char buf[48];
+  if (u == 0) {
+    std::snprintf(buf, sizeof(buf), "%llu B", static_cast<unsigned long long>(bytes));
+  } else {
+    std::snprintf(buf, sizeof(buf), "%.1f %s", v, units[u]);
+  }
+  return buf;
+}
+
+std::string MemoryEstimate::breakdown() const {
+  return "archive " + format_bytes(archive) + " (" + std::to_string(cells) + " cells x " +
+         std::to_string(genes_per_team) + " genes) + checkpoint copy " + format_bytes(checkpoint) +
+         " + batch " + format_bytes(batch) + " + CVT samples " + format_bytes(centroids) +
+         " + policies " + format_bytes(policies) + " (" + std::to_string(threads) +
+         " threads) = " + format_bytes(total());
+}
+
+MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
+  MemoryEstimate e;
+  std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
+  std::uint64_t policy_per_thread = 0;
+  std::uint64_t agents = 1;
+  TaskSpec spec;
+  if (cfg.is_robot()) {
+    RobotOptions ro;
+    ro.contact_forces = cfg.contact_forces;
+    const std::unique_ptr<Robot> robot = make_robot(cfg.env, ro);
+    const auto views =
+        agent_views(*robot, parse_method(cfg.method) == Method::kSingle, cfg.partition);
+    agents = views.size();
+    for (const AgentView& view : views) {
+      const AgentCost c = agent_cost(view.observation.size(), hidden, view.actuators.size());
+      e.genes_per_team = add(e.genes_per_team, c.genes);
+      policy_per_thread = add(policy_per_thread, c.policy_bytes);
+    }
+    spec.descriptor_dim = robot->foot_bodies().size();
+    spec.descriptor_low.assign(spec.descriptor_dim, 0.0);
+    spec.descriptor_high.assign(spec.descriptor_dim, 1.0);
+    e.threads = cfg.threads > 0 ? cfg.threads : hardware_threads();
+  } else {
+    // The default-sized task gives the descriptor; the genes are the configured dimension.
+    BenchmarkOptions bo;
+    bo.num_agents = 1;
+    spec = make_benchmark_task(cfg.task, bo)->spec();
+    e.genes_per_team = cfg.dimension > 0 ? cfg.dimension : spec.layout.total();
+    agents = cfg.agents > 0 ? cfg.agents : 4;
+    e.threads = 0;
+  }
+  ExperimentConfig resolved = cfg;
+  resolve_archive_defaults(spec, &resolved);
+  const ArchiveConfig archive =
+      resolve_archive_config(archive_config(resolved), spec.descriptor_dim);
+  std::uint64_t cells = 1;
+  if (archive.type == "grid") {
+    for (auto bins : archive.grid_shape) cells = mul(cells, bins);
+  } else {
+    cells = archive.cells;
+    e.centroids = mul(add(archive.cvt_samples, cells), mul(spec.descriptor_dim, sizeof(double)));
+  }
+  e.cells = cells;
+  const std::uint64_t team_bytes = mul(e.genes_per_team, sizeof(Gene));
+  const std::uint64_t per_cell =
+      add(team_bytes, add(mul(spec.descriptor_dim, sizeof(double)), sizeof(double) + 1));
+  e.archive = add(mul(cells, per_cell), mul(agents, 2 * sizeof(std::size_t)));
+  e.checkpoint = mul(cells, per_cell);
+  const std::uint64_t initial =
+      cfg.initial_batch_size > 0 ? cfg.initial_batch_size : cfg.batch_size;
+  const std::uint64_t teams = std::max(initial, cfg.batch_size);
+  e.batch = mul(teams, add(team_bytes, mul(add(spec.descriptor_dim, 2), sizeof(double))));
+  e.policies = mul(e.threads, policy_per_thread);
+  return e;
+}
+
+std::uint64_t parse_memory_size(const std::string& text, const std::string& origin) {
+  auto fail = [&]() -> std::uint64_t {
+    throw InputError(origin + ": '" + text +
+                     "' is not a memory size (e.g. 512M, 4G, 1.5GiB or a number of bytes)");
+  };
+  std::size_t i = 0;
+  while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.')) {
+    ++i;
+  }
+  const std::string number = text.substr(0, i);
+  std::string unit = text.substr(i);
+  unit.erase(0, unit.find_first_not_of(' '));
+  if (number.empty() || std::count(number.begin(), number.end(), '.') > 1 || number == ".") {
+    return fail();
+  }
+  std::string u;
+  for (char ch : unit) u += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  if (u.size() >= 2 && u.substr(u.size() - 2) == "IB")
+    u.erase(u.size() - 2);
+  else if (u.size() >= 1 && u.back() == 'B')
+    u.pop_back();
+  else if (u.size() >= 1 && u.back() == 'I')
+    u.pop_back();
+  double scale = 1.0;
+  if (u.empty())
+    scale = 1.0;
+  else if (u == "K")
+    scale = 1024.0;
+  else if (u == "M")
+    scale = 1024.0 * 1024.0;
+  else if (u == "G")
+    scale = 1024.0 * 1024.0 * 1024.0;
+  else if (u == "T")
+    scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  else
+    return fail();
+  const double bytes = std::strtod(number.c_str(), nullptr) * scale;
+  if (!std::isfinite(bytes) || bytes < 1.0 || bytes >= 1.8e19) return fail();
+  return static_cast<std::uint64_t>(bytes);
+}
+
+std::optional<std::uint64_t> machine_memory() {
+  std::optional<std::uint64_t> memory;
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && page_size > 0) memory = mul(pages, page_size);
+  if (auto cgroup = read_cgroup_limit(); cgroup && (!memory || *cgroup < *memory)) memory = cgroup;
+  return memory;
+}
+
+std::uint64_t memory_limit(const ExperimentConfig& cfg, std::string* limit_source) {
+  std::uint64_t limit = kMax;
+  std::string source = "no limit known";
+  if (auto machine = machine_memory()) {
+    limit = *machine;
+    source = "the machine's memory";
+  }
+  auto lower = [&](std::uint64_t value, const std::string& name) {
+    if (value < limit) {
+      limit = value;
+      source = name;
+    }
+  };
+  if (cfg.memory_limit != "auto") {
+    lower(parse_memory_size(cfg.memory_limit, "config key 'memory_limit'"),
+          "memory_limit = " + cfg.memory_limit);
+  } else if (const char* env = std::getenv("MIXME_MEMORY_LIMIT"); env && *env) {
+    lower(parse_memory_size(env, "MIXME_MEMORY_LIMIT"), std::string("MIXME_MEMORY_LIMIT=") + env);
+  }
+  if (limit_source) *limit_source = source;
+  return limit;
+}
+
+void check_memory_budget(const ExperimentConfig& cfg) {
+  std::string source;
+  const std::uint64_t limit = memory_limit(cfg, &source);
+  const MemoryEstimate e = estimate_memory(cfg);
+  if (e.total() <= limit) return;
+  throw InputError("this run needs about " + format_bytes(e.total()) +
+                   " of memory but the limit is " + format_bytes(limit) + " (" + source +
+                   "): " + e.breakdown() +
+                   ". Lower policy.hidden, archive.cells (or archive.grid_shape), batch_size or "
+                   "threads, or raise memory_limit / MIXME_MEMORY_LIMIT (docs/USAGE.md)");
+}
+
+}  // namespace mixme

@@ -1,0 +1,41 @@
+#pragma once
+// A test's own scratch folder: a fresh directory made by mkdtemp, removed with everything in
+// it when the object dies. Tests write only there, so `ctest -j` never races on a file.
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+namespace mixme::test_support {
+
+class UniqueTempDir {
+ public:
+  // <temp dir>/mixme_<prefix>_XXXXXX (the temp dir honours $TMPDIR).
+  explicit UniqueTempDir(const std::string& prefix) {
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / ("mixme_" + prefix + "_XXXXXX")).string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      throw std::runtime_error("mkdtemp failed for " + pattern);
+    }
+    path_ = pattern;
+  }
+  ~UniqueTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  UniqueTempDir(const UniqueTempDir&) = delete;
+  UniqueTempDir& operator=(const UniqueTempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::string str() const { return path_.string(); }
+  // path() / name as a string.
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace mixme::test_support
