@@ -1,0 +1,3 @@
+task: sphere
+archive: {type: cvt}
+archive.type: grid

@@ -1,0 +1,2 @@
+task: sphere
+memory_limit: 99999999999999T
