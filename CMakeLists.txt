@@ -7,6 +7,9 @@ option(MIXME_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_
 option(MIXME_WITH_MPI "Build the MPI evaluator (needs Open MPI)" ON)
 option(MIXME_WITH_RENDER "Build offscreen rendering (needs OSMesa)" ON)
 option(MIXME_BUILD_PYTHON "Build the Python package `import mixme` (needs pybind11-dev, python3-dev)" ON)
+option(MIXME_FUZZ "Build the libFuzzer programs of the file readers (clang only; fuzz/)" OFF)
+set(MIXME_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined or thread (scripts/test.sh --sanitize, --tsan)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -16,6 +19,20 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(MIXME_SANITIZE)
+  add_compile_options(-fsanitize=${MIXME_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${MIXME_SANITIZE})
+endif()
+if(MIXME_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MIXME_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer plus ASan + UBSan in every library the fuzzers link.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(mujoco REQUIRED)
@@ -116,4 +133,7 @@ if(MIXME_BUILD_TESTS)
 endif()
 if(MIXME_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MIXME_FUZZ)
+  add_subdirectory(fuzz)
 endif()
