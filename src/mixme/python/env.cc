@@ -59,7 +59,7 @@ class EnvCore {
     action_.assign(robot_->num_actuators(), 0.0);
     terms_.assign(robot_->term_names().size(), 0.0);
     episode_terms_.assign(terms_.size(), 0.0);
-    feet_steps_.assign(robot_->foot_bodies().size(), 0);
+    feet_steps_.assign(robot_->descriptor_dim(), 0);
   }
 
   const Robot& robot() const { return *robot_; }
@@ -126,7 +126,7 @@ class EnvCore {
     const std::size_t num_feet = feet_steps_.size();
     py::array_t<bool> feet(static_cast<py::ssize_t>(num_feet));
     for (std::size_t f = 0; f < num_feet; ++f) {
-      feet.mutable_data()[f] = !result.diverged && ((result.feet_mask >> f) & 1u);
+      feet.mutable_data()[f] = !result.diverged && ((result.descriptor_mask >> f) & 1u);
     }
     double reward = 0.0;
     if (result.diverged) {
@@ -136,7 +136,7 @@ class EnvCore {
       reward = result.reward;
       return_ += reward;
       for (std::size_t t = 0; t < terms_.size(); ++t) episode_terms_[t] += terms_[t];
-      for (std::size_t f = 0; f < num_feet; ++f) feet_steps_[f] += (result.feet_mask >> f) & 1u;
+      for (std::size_t f = 0; f < num_feet; ++f) feet_steps_[f] += (result.descriptor_mask >> f) & 1u;
       if (forces_after_step_) mj_rnePostConstraint(robot_->model(), data_.get());
     }
     const bool terminated = result.terminated;
@@ -319,7 +319,7 @@ void bind_env(py::module_& m) {
                              [](const EnvCore& e) { return e.robot().full_view().obs_size(); })
       .def_property_readonly("term_names", [](const EnvCore& e) { return e.robot().term_names(); })
       .def_property_readonly("num_feet",
-                             [](const EnvCore& e) { return e.robot().foot_bodies().size(); })
+                             [](const EnvCore& e) { return e.robot().descriptor_dim(); })
       .def_property_readonly("dt", [](const EnvCore& e) { return e.robot().dt(); })
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("iteration"), py::arg("index"),
            py::arg("evaluation_stream"))
