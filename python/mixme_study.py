@@ -369,7 +369,10 @@ class Study:
                        and (group is None or u.group == group)], key=lambda u: u.seed)
 
     def agents(self, robot: str) -> Optional[int]:
-        counts = [u.agents for u in self.units if u.robot == robot and u.agents is not None]
+        # The robot's number of agents is that of its multi-agent units (an SA-ME unit is a
+        # team of one); unknown until one of them is finished.
+        counts = [u.agents for u in self.units
+                  if u.robot == robot and u.agents is not None and u.method != "single"]
         return max(counts) if counts else None
 
     @property
