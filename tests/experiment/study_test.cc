@@ -122,7 +122,7 @@ TEST_F(StudyTest, BadPlansNameTheProblemAndTheChoices) {
   EXPECT_THAT(error_of("name: t\nrobots: [hopper]\nseeds: 1\nbudget: {hopper: {iteratons: 2}}\n"),
               HasSubstr("unit hopper/single/seed1: budget.hopper: unknown config key 'iteratons'"));
   EXPECT_THAT(error_of("name: t\nrobots: [hopper]\nseeds: 1\nbase: nowhere/{robot}.yaml\n"),
-              HasSubstr("cannot be read"));
+              HasSubstr("nowhere/hopper.yaml' does not exist"));
   EXPECT_THAT(
       error_of("name: t\nrobots: [hopper]\nseeds: 1\ngeneralisation: {perturbations: [wind]}\n"),
       HasSubstr("unknown perturbation 'wind' (valid: gravity, leg)"));
