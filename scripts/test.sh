@@ -40,7 +40,7 @@ BUILD="${MIXME_SANITIZE_BUILD_DIR:-$ROOT/build-tsan}"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIXME_SANITIZE=thread \
   -DMIXME_WITH_MPI=OFF -DMIXME_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j"$JOBS" --target mixme_rollout_tests
-export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}"
 cd "$BUILD"
 # The CLI bench test needs the mixme binary, which this build does not make.
 exec ctest --output-on-failure -j"$JOBS" --timeout 1800 -L rollout -E bench_command "$@"

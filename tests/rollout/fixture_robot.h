@@ -61,17 +61,16 @@ class FixtureRobot final : public Robot {
                             gear + R"(" ctrllimited="true" ctrlrange="-0.5 0.5"/>
   </actuator>
 </mujoco>)";
-    mjModel* m = nullptr;
-    char error[1024] = "";
     {
-      // A folder of this robot's own: threads and processes never share the file.
+      // A folder of this robot's own: threads and processes never share the file. Loaded
+      // through Robot::load_model (an absolute path), so MuJoCo's warnings go to the Robot
+      // warning handler, not to a MUJOCO_LOG.TXT in the working folder.
       const test_support::UniqueTempDir scratch("rollout_fixture");
       const std::string path = scratch.file("fixture.xml");
       std::ofstream(path) << xml;
-      m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+      load_model(path, {});
     }
-    if (!m) throw std::runtime_error(std::string("fixture model: ") + error);
-    model_.reset(m);
+    const mjModel* m = model_.get();
     name_ = "fixture";
     frame_skip_ = 4;
     term_names_ = {"forward", "control"};
