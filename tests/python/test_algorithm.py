@@ -18,16 +18,29 @@ def read_csv_rows(path):
     return [h for h in header if h != "wall_time"], rows
 
 
+def _without_wall_time(csv_bytes):
+    """metrics.csv text (as the checkpoint records it) without its wall_time column."""
+    rows = csv_bytes.decode().splitlines()
+    return [",".join(f for i, f in enumerate(r.split(",")) if i != 3) for r in rows]
+
+
 def checkpoint_content(path):
-    """Every dataset and attribute of checkpoint.h5 but the wall time."""
+    """Every dataset and attribute of checkpoint.h5 but the run's identity and wall times
+    (run_id, wall_time, the digest over the attributes, the wall_time column of the
+    recorded metrics)."""
     import h5py
     out = {}
     with h5py.File(path, "r") as f:
         for k, v in f.attrs.items():
-            if k not in ("wall_time", "run_id"):
+            if k not in ("wall_time", "run_id", "attributes_digest"):
                 out["@" + k] = np.asarray(v).tolist()
-        f.visititems(lambda name, obj: out.__setitem__(name, obj[...].tobytes())
-                     if hasattr(obj, "shape") else None)
+
+        def visit(name, obj):
+            if not hasattr(obj, "shape"):
+                return
+            data = obj[...].tobytes()
+            out[name] = _without_wall_time(data) if name == "metrics_csv" else data
+        f.visititems(visit)
     return out
 
 

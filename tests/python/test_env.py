@@ -91,7 +91,7 @@ def test_errors(tmp_path):
     msg = cli_error("bench", "--robot", "nosuch")
     with pytest.raises(ValueError) as e:
         mixme.make_env("nosuch")
-    assert msg == str(e.value).replace("humanoid)", "humanoid, all)")
+    assert msg == str(e.value)[:-1] + ", all)"
     with pytest.raises(ValueError, match="unknown .*partition 'bad'"):
         mixme.make_env("ant", partition="bad")
     with pytest.raises(TypeError):
