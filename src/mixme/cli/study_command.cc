@@ -286,6 +286,12 @@ void add_common(CLI::App* cmd, StudyCommand* c) {
   cmd->add_option("--results", c->results, "recorded results folder (default results/<plan>)");
 }
 
+// --runs and --only, for the subcommands that go through the plan's units.
+void add_unit_selection(CLI::App* cmd, StudyCommand* c) {
+  cmd->add_option("--runs", c->runs, "run folders with checkpoints (default runs/<plan>)");
+  cmd->add_option("--only", c->only, "units whose id matches this glob, e.g. 'ant/*/seed1'");
+}
+
 }  // namespace
 
 void add_study_command(CLI::App& app) {
@@ -299,8 +305,7 @@ void add_study_command(CLI::App& app) {
       "run every unit not yet recorded; resumes an interrupted unit; records each finished "
       "unit's config, metrics, generalisation and summary under results/<plan>/");
   add_common(run, c.get());
-  run->add_option("--runs", c->runs, "run folders with checkpoints (default runs/<plan>)");
-  run->add_option("--only", c->only, "units whose id matches this glob, e.g. 'ant/*/seed1'");
+  add_unit_selection(run, c.get());
   run->add_option("--threads", c->threads, "evaluation threads (default: all)");
   run->add_option("--max-units", c->max_units, "stop after recording this many units");
   run->add_option("--ranks-per-unit", c->ranks_per_unit,
@@ -314,8 +319,7 @@ void add_study_command(CLI::App& app) {
   CLI::App* status =
       study->add_subcommand("status", "list the plan's units: recorded, in progress, pending");
   add_common(status, c.get());
-  status->add_option("--runs", c->runs, "run folders (default runs/<plan>)");
-  status->add_option("--only", c->only, "units whose id matches this glob");
+  add_unit_selection(status, c.get());
   status->callback([c] { status_command(*c); });
 
   CLI::App* report = study->add_subcommand(
@@ -331,8 +335,7 @@ void add_study_command(CLI::App& app) {
       "write an sbatch script: one SLURM array task per unit not yet recorded (run it again "
       "later to resubmit only what is unfinished)");
   add_common(slurm, c.get());
-  slurm->add_option("--runs", c->runs, "run folders (default runs/<plan>)");
-  slurm->add_option("--only", c->only, "units whose id matches this glob");
+  add_unit_selection(slurm, c.get());
   slurm->add_option("--out", c->slurm_out, "the script (default slurm/<plan>.sbatch)");
   slurm->add_option("--ranks-per-unit", c->ranks_per_unit, "MPI ranks per unit (srun --ntasks)")
       ->capture_default_str();

@@ -113,11 +113,6 @@ std::string resolved_yaml(ExperimentConfig cfg) {
   return config_to_yaml(cfg);
 }
 
-std::string stored_yaml(const std::string& yaml) {
-  ExperimentConfig cfg = config_from_yaml(yaml, "run folder config");
-  return config_to_yaml(cfg);
-}
-
 // The lines of a config.yaml that matter for results: threads and the checkpoint policy
 // (whose keys and defaults have changed between versions) are left out of the comparison
 // of a run folder's config with the plan's.
@@ -142,8 +137,6 @@ std::string first_difference(const std::string& a, const std::string& b) {
     if (la != lb || ga != gb) return "plan: '" + la + "', run folder: '" + lb + "'";
   }
 }
-
-std::string format_eta(double seconds) { return format_duration(seconds); }
 
 }  // namespace
 
@@ -283,7 +276,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
         total += m;
       }
     }
-    return format_eta(total);
+    return format_duration(total);
   };
   print("study " + plan.name + ": " + std::to_string(units.size()) + " units, " +
         std::to_string(out.recorded_total) + " recorded; results in " + results.string() +
@@ -328,7 +321,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
       const std::string planned = comparable(resolved_yaml(cfg));
       ExperimentConfig stored_cfg = config_from_yaml(ck.config_yaml, "checkpoint config");
       stored_cfg.iterations = cfg.iterations;
-      const std::string stored = comparable(stored_yaml(config_to_yaml(stored_cfg)));
+      const std::string stored = comparable(config_to_yaml(stored_cfg));
       if (planned != stored) {
         throw InputError("run folder " + unit_run.string() +
                          " was trained with another config than the plan now gives unit " +
