@@ -67,19 +67,32 @@ void run_bench(const BenchArgs& args) {
 #ifdef MIXME_WITH_MPI
     MpiSession session;
     if (session.rank() == 0) {
-      std::printf("%-12s %6s %9s %12s %12s %8s\n", "robot", "ranks", "thr/rank", "(a) phys/s",
-                  "mpi/s", "scaling");
+      std::printf("%-12s %6s %9s %12s %12s %12s %8s %8s\n", "robot", "ranks", "thr/rank",
+                  "(a) phys/s", "threads/s", "mpi/s", "scaling", "mpi/thr");
     }
     for (const std::string& robot : robots) {
       BenchArgs per_rank = args;
       if (per_rank.threads == 0) per_rank.threads = 1;
       const auto result = measure_mpi_throughput(throughput_options(per_rank, robot));
       if (result) {
-        std::printf("%-12s %6d %9d %12.0f %12.0f %8.3f\n", result->robot.c_str(), result->ranks,
-                    result->threads_per_rank, result->physics_steps_per_second,
-                    result->mpi_steps_per_second, result->scaling());
+        std::printf("%-12s %6d %9d %12.0f %12.0f %12.0f %8.3f %8.3f\n", result->robot.c_str(),
+                    result->ranks, result->threads_per_rank, result->physics_steps_per_second,
+                    result->threads_steps_per_second, result->mpi_steps_per_second,
+                    result->scaling(), result->vs_threads());
+        if (result->rank0_cpus > 0 &&
+            result->rank0_cpus < result->ranks * result->threads_per_rank) {
+          std::printf("note: rank 0 may run on %d CPU(s) only, so threads/s and mpi/thr are not "
+                      "a fair comparison: run mpirun with --bind-to none\n",
+                      result->rank0_cpus);
+        }
         std::fflush(stdout);
       }
+    }
+    if (session.rank() == 0) {
+      std::printf(
+          "(a) = rank 0's one-thread physics limit; threads/s = rank 0 alone with ranks x "
+          "thr/rank threads;\nmpi/s = the MPI evaluator over every rank; scaling = mpi / (a x "
+          "ranks x thr/rank); mpi/thr = mpi / threads (rounds alternate, best of each)\n");
     }
     return;
 #else

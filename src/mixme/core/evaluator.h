@@ -43,6 +43,8 @@ class Evaluator {
   // Scores every team of `teams`; out is resized and fully overwritten. Deterministic in
   // (teams, key): thread or rank count never changes the result.
   virtual void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) = 0;
+  // How many teams it scores at once (its threads); a distributor sizes its chunks by it.
+  virtual int parallelism() const { return 1; }
 };
 
 }  // namespace mixme

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 #include "mixme/rollout/mpi_session.h"
 
 namespace mixme {
@@ -38,25 +40,71 @@ bool mpi_running() {
   return initialised && !finalised;
 }
 
-int world_size() {
-  if (!mpi_running()) return 1;
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return size;
-}
-
-int world_rank() {
-  if (!mpi_running()) return 0;
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
 int checked_count(std::size_t n, const char* what) {
   if (n > static_cast<std::size_t>(INT_MAX)) {
     throw std::runtime_error(std::string("MPI message too large: ") + what);
   }
   return static_cast<int>(n);
+}
+
+// Waiting without burning a core. Open MPI's blocking calls spin; an idle rank that spins
+// slows the busy ones that share its machine (oversubscribed nodes, SMT siblings, the
+// physics of rank 0 while the workers wait between batches). These poll, then sleep with a
+// backoff of 20 us doubling to 1 ms, so a message is seen at most ~1 ms late after a long
+// idle and within microseconds while work flows.
+class Backoff {
+ public:
+  void pause() {
+    if (++polls_ <= 32) return;  // the message is usually there within a few polls
+    timespec t{0, static_cast<long>(sleep_us_) * 1000};
+    nanosleep(&t, nullptr);
+    sleep_us_ = std::min(sleep_us_ * 2, 1000);
+  }
+
+ private:
+  int polls_ = 0;
+  int sleep_us_ = 20;
+};
+
+void wait_politely(MPI_Request* request) {
+  Backoff backoff;
+  for (;;) {
+    int done = 0;
+    MPI_Test(request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    backoff.pause();
+  }
+}
+
+void probe_politely(int tag, MPI_Comm comm, MPI_Status* status) {
+  Backoff backoff;
+  for (;;) {
+    int arrived = 0;
+    MPI_Iprobe(MPI_ANY_SOURCE, tag, comm, &arrived, status);
+    if (arrived) return;
+    backoff.pause();
+  }
+}
+
+// A broadcast from rank 0 of comm that waits politely (every rank of comm calls it).
+void broadcast(void* data, int count, MPI_Datatype type, MPI_Comm comm) {
+  MPI_Request request;
+  MPI_Ibcast(data, count, type, 0, comm, &request);
+  wait_politely(&request);
+}
+
+int comm_size(MPI_Comm comm) {
+  if (!mpi_running()) return 1;
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  return size;
+}
+
+int comm_rank(MPI_Comm comm) {
+  if (!mpi_running()) return 0;
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  return rank;
 }
 
 // Point-to-point tags of one batch: rank 0 sends a chunk header {begin, count} (count 0: the
@@ -117,17 +165,20 @@ void place(std::size_t begin, const Evaluations& part, Evaluations* merged) {
 
 // The worker side of one batch: chunks until the empty one. Results leave by MPI_Isend, so
 // a worker never waits for rank 0 to take them before starting its queued chunk.
-void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layout) {
+void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layout,
+                 MPI_Comm comm) {
   std::deque<std::vector<double>> buffers;
   std::vector<MPI_Request> requests;
   Evaluations result;
   for (;;) {
     std::uint64_t chunk[2] = {0, 0};
-    MPI_Recv(chunk, 2, MPI_UINT64_T, 0, kTagChunk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Request request;
+    MPI_Irecv(chunk, 2, MPI_UINT64_T, 0, kTagChunk, comm, &request);
+    wait_politely(&request);
     if (chunk[1] == 0) break;
     TeamBatch teams(layout, static_cast<std::size_t>(chunk[1]));
     MPI_Recv(teams.data().data(), checked_count(teams.data().size(), "team genes"), MPI_FLOAT, 0,
-             kTagGenes, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+             kTagGenes, comm, MPI_STATUS_IGNORE);
     local.evaluate(teams,
                    EvaluationKey{header.seed, header.iteration, header.first_index + chunk[0]},
                    &result);
@@ -135,13 +186,13 @@ void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layou
     pack(chunk[0], result, &buffers.back());
     requests.emplace_back();
     MPI_Isend(buffers.back().data(), checked_count(buffers.back().size(), "results"), MPI_DOUBLE, 0,
-              kTagResults, MPI_COMM_WORLD, &requests.back());
+              kTagResults, comm, &requests.back());
   }
-  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  for (MPI_Request& request : requests) wait_politely(&request);
 }
 
-void broadcast_header(Header* header) {
-  MPI_Bcast(header, kHeaderWords, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+void broadcast_header(Header* header, MPI_Comm comm) {
+  broadcast(header, kHeaderWords, MPI_UINT64_T, comm);
 }
 
 }  // namespace
@@ -152,9 +203,12 @@ std::size_t mpi_chunk_size(std::size_t remaining, int ranks, std::size_t min_chu
   return std::min(remaining, std::max(guided, std::max<std::size_t>(1, min_chunk)));
 }
 
-MpiEvaluator::MpiEvaluator(Evaluator& local, std::size_t min_chunk)
-    : local_(local), min_chunk_(std::max<std::size_t>(1, min_chunk)), size_(world_size()) {
-  if (world_rank() != 0) throw std::logic_error("MpiEvaluator belongs on rank 0");
+MpiEvaluator::MpiEvaluator(Evaluator& local, std::size_t min_chunk, MPI_Comm comm)
+    : local_(local),
+      min_chunk_(std::max<std::size_t>(1, min_chunk ? min_chunk : local.parallelism())),
+      comm_(comm),
+      size_(comm_size(comm)) {
+  if (comm_rank(comm) != 0) throw std::logic_error("MpiEvaluator belongs on rank 0");
 }
 
 MpiEvaluator::~MpiEvaluator() { stop(); }
@@ -162,9 +216,14 @@ MpiEvaluator::~MpiEvaluator() { stop(); }
 void MpiEvaluator::stop() {
   if (stopped_ || size_ == 1 || !mpi_running()) return;
   stopped_ = true;
+  mpi_stop_workers(comm_);
+}
+
+void mpi_stop_workers(MPI_Comm comm) {
+  if (!mpi_running() || comm_size(comm) == 1) return;
   Header header;
   header.command = kStop;
-  broadcast_header(&header);
+  broadcast_header(&header, comm);
 }
 
 void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) {
@@ -181,10 +240,10 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
     header.seed = key.seed;
     header.iteration = key.iteration;
     header.first_index = key.first_index;
-    broadcast_header(&header);
+    broadcast_header(&header, comm_);
     std::vector<std::uint64_t> sizes(teams.layout().agent_sizes().begin(),
                                      teams.layout().agent_sizes().end());
-    MPI_Bcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    broadcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, comm_);
 
     // Rank 0's shapes are everyone's: an empty evaluation gives them (and the term names).
     const TeamLayout& layout = teams.layout();
@@ -203,12 +262,12 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
       const std::size_t n = mpi_chunk_size(batch - next, size_, min_chunk_);
       chunk_headers.push_back({next, n});
       requests.emplace_back();
-      MPI_Isend(chunk_headers.back().data(), 2, MPI_UINT64_T, rank, kTagChunk, MPI_COMM_WORLD,
+      MPI_Isend(chunk_headers.back().data(), 2, MPI_UINT64_T, rank, kTagChunk, comm_,
                 &requests.back());
       if (n == 0) return;
       requests.emplace_back();
       MPI_Isend(teams.team(next), checked_count(n * per_team, "team genes"), MPI_FLOAT, rank,
-                kTagGenes, MPI_COMM_WORLD, &requests.back());
+                kTagGenes, comm_, &requests.back());
       next += n;
       ++outstanding;
     };
@@ -221,17 +280,16 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
       MPI_Status status;
       int arrived = 1;
       if (wait) {
-        MPI_Probe(MPI_ANY_SOURCE, kTagResults, MPI_COMM_WORLD, &status);
+        probe_politely(kTagResults, comm_, &status);
       } else {
-        MPI_Iprobe(MPI_ANY_SOURCE, kTagResults, MPI_COMM_WORLD, &arrived, &status);
+        MPI_Iprobe(MPI_ANY_SOURCE, kTagResults, comm_, &arrived, &status);
       }
       if (!arrived) return false;
       int count = 0;
       MPI_Get_count(&status, MPI_DOUBLE, &count);
       buffer.resize(static_cast<std::size_t>(count));
       const int rank = status.MPI_SOURCE;
-      MPI_Recv(buffer.data(), count, MPI_DOUBLE, rank, kTagResults, MPI_COMM_WORLD,
-               MPI_STATUS_IGNORE);
+      MPI_Recv(buffer.data(), count, MPI_DOUBLE, rank, kTagResults, comm_, MPI_STATUS_IGNORE);
       unpack(buffer.data(), buffer.size(), rank, &merged);
       --outstanding;
       if (next < batch) send_chunk(rank);
@@ -240,8 +298,12 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
     while (next < batch || outstanding > 0) {
       while (outstanding > 0 && receive(false)) {
       }
-      if (next < batch) {  // rank 0 takes a chunk itself
-        const std::size_t begin = next, n = mpi_chunk_size(batch - next, size_, min_chunk_);
+      if (next < batch) {
+        // Rank 0 takes a small chunk itself (one team per local thread), so that it serves
+        // the workers' results soon after they arrive and they never run out of queued work.
+        const std::size_t begin = next;
+        const std::size_t n = std::min(mpi_chunk_size(batch - next, size_, min_chunk_),
+                                       std::max<std::size_t>(1, local_.parallelism()));
         next += n;
         TeamBatch chunk(layout, n);
         std::copy(teams.team(begin), teams.team(begin) + n * per_team, chunk.team(0));
@@ -253,27 +315,27 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
       }
     }
     for (int r = 1; r < size_; ++r) send_chunk(r);  // next == batch: the empty chunk, "done"
-    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    for (MPI_Request& request : requests) wait_politely(&request);
     *out = std::move(merged);
   } catch (const std::exception& e) {
     mpi_abort_job(e.what());
   }
 }
 
-void mpi_worker_loop(Evaluator& local) {
-  if (!mpi_running() || world_size() == 1) return;
+void mpi_worker_loop(Evaluator& local, MPI_Comm comm) {
+  if (!mpi_running() || comm_size(comm) == 1) return;
   try {
     for (;;) {
       Header header;
-      broadcast_header(&header);
+      broadcast_header(&header, comm);
       if (header.command == kStop) return;
       if (header.command != kEvaluate) {
         throw std::runtime_error("unknown command " + std::to_string(header.command));
       }
       std::vector<std::uint64_t> sizes(header.num_agents);
-      MPI_Bcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, 0,
-                MPI_COMM_WORLD);
-      serve_batch(local, header, TeamLayout(std::vector<std::size_t>(sizes.begin(), sizes.end())));
+      broadcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, comm);
+      serve_batch(local, header, TeamLayout(std::vector<std::size_t>(sizes.begin(), sizes.end())),
+                  comm);
     }
   } catch (const std::exception& e) {
     mpi_abort_job(e.what());

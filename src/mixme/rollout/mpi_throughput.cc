@@ -1,6 +1,7 @@
 #include "mixme/rollout/mpi_throughput.h"
 
 #include <mpi.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -35,30 +36,42 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   result.ranks = size;
   result.threads_per_rank = task.rollout().threads();
   result.frame_skip = task.robot().frame_skip();
+  cpu_set_t cpus;
+  if (sched_getaffinity(0, sizeof(cpus), &cpus) == 0) result.rank0_cpus = CPU_COUNT(&cpus);
 
   // Rank 0 measures (a) while the other ranks wait for their first command.
   result.physics_steps_per_second = measure_physics_limit(options);
 
   // Batches of 64 teams per thread, handed out in chunks of at least one team per thread.
   MpiEvaluator mpi(task.evaluator(), result.threads_per_rank);
-  TeamBatch teams(task.spec().layout,
-                  64 * static_cast<std::size_t>(size) * result.threads_per_rank);
+  const std::size_t batch = 64 * static_cast<std::size_t>(size) * result.threads_per_rank;
+  TeamBatch teams(task.spec().layout, batch);
   task.initialise(&teams, options.seed);
+  // The same batches on rank 0 alone, with every thread of the job.
+  RobotTaskOptions threaded_options = task_options;
+  threaded_options.threads = size * result.threads_per_rank;
+  RobotTask threaded(threaded_options);
   Evaluations out;
   mpi.evaluate(teams, {options.seed, 0, 0}, &out);  // warm-up
-  std::uint64_t iteration = 0;
+  threaded.evaluator().evaluate(teams, {options.seed, 0, 0}, &out);
   const int rounds = std::max(1, options.rounds);
-  for (int round = 0; round < rounds; ++round) {
-    std::uint64_t steps = 0;
+  // Steps per second of `evaluator` over whole batches for seconds / rounds; iterations
+  // 1, 2, ... as in a run (the same sequence for both evaluators).
+  auto rate = [&](Evaluator& evaluator) {
+    std::uint64_t steps = 0, iteration = 1;
     const auto start = std::chrono::steady_clock::now();
     double elapsed = 0.0;
     do {
-      mpi.evaluate(teams, {options.seed, iteration++, 0}, &out);
+      evaluator.evaluate(teams, {options.seed, iteration++, 0}, &out);
       steps += out.env_steps;
       elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } while (elapsed < options.seconds / rounds);
-    result.mpi_steps_per_second = std::max(
-        result.mpi_steps_per_second, static_cast<double>(steps) * result.frame_skip / elapsed);
+    return static_cast<double>(steps) * result.frame_skip / elapsed;
+  };
+  for (int round = 0; round < rounds; ++round) {
+    result.threads_steps_per_second =
+        std::max(result.threads_steps_per_second, rate(threaded.evaluator()));
+    result.mpi_steps_per_second = std::max(result.mpi_steps_per_second, rate(mpi));
   }
   mpi.stop();
   return result;

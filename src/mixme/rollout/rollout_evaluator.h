@@ -72,6 +72,7 @@ class RolloutEvaluator : public Evaluator {
   std::size_t descriptor_dim() const { return robot_->descriptor_dim(); }
 
   void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) override;
+  int parallelism() const override { return threads_; }
 
   // Team t of `teams` for `episodes` episodes; episode e starts from the state drawn from
   // Rng::stream(seed, Purpose::kEvaluation, cells[t], e). Episodes run in parallel.
