@@ -3,8 +3,8 @@
 #   run     - run, status, resume after SIGINT, results equal to a second clean run
 #   slurm   - the generated sbatch script: bash -n, then every array task run locally by a
 #             stand-in srun; regenerating leaves only unfinished units
-#   mpi     - mpirun: ranks side by side (--ranks-per-unit 1) and one unit over 2 ranks,
-#             both bit-identical to one process (needs MIXME_MPIEXEC)
+#   mpi     - mpirun: ranks side by side (--ranks-per-unit 1), one unit over 2 ranks, and 4 ranks
+#             as 2 groups of 2 side by side, all bit-identical to one process (needs MIXME_MPIEXEC)
 set -uo pipefail
 MIXME="$1"; WORK="$2/$3"; CASE="$3"
 rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
@@ -104,8 +104,16 @@ SRUN
       --runs three_runs --only 'walker2d/mixme/seed1' --ranks-per-unit 2
     [ -f three/walker2d/mixme/seed1/summary.json ] || fail "the 2-rank unit is not recorded"
     same_results three one
-    expect_exit 2 "${MPI[@]}" "$MIXME" study run --plan studies/tiny.yaml --ranks-per-unit 2
-    grep -q "select exactly one with --only" err.txt out.txt || fail "several units over 2 ranks accepted"
+    # Two groups of two ranks side by side: every unit of the plan, each trained by a leader
+    # with its group's other rank evaluating, bit-identical to one process.
+    MPI4=(${MIXME_MPIEXEC:?} -n 4 --allow-run-as-root --oversubscribe)
+    expect_exit 0 "${MPI4[@]}" "$MIXME" study run --plan studies/tiny.yaml --quiet --results four \
+      --runs four_runs --ranks-per-unit 2
+    grep -q 'group 1: ' out.txt || fail "group 1 ran no unit"
+    [ "$(find four -name summary.json | wc -l)" = 4 ] || fail "4 ranks in 2 groups did not record all 4 units"
+    same_results one four
+    expect_exit 2 "${MPI[@]}" "$MIXME" study run --plan studies/tiny.yaml --ranks-per-unit 3
+    grep -q "give a divisor of the job's 2 ranks" err.txt out.txt || fail "--ranks-per-unit 3 of 2 accepted"
     expect_exit 2 "$MIXME" study run --plan studies/tiny.yaml --ranks-per-unit 2
     grep -q "needs an MPI launch" err.txt || fail "--ranks-per-unit without MPI accepted"
     ;;

@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,7 @@
 #ifdef MIXME_WITH_MPI
 #include "mixme/rollout/mpi_evaluator.h"
 #include "mixme/rollout/mpi_session.h"
+#include "mixme/rollout/mpi_wait.h"
 #endif
 
 extern char** environ;
@@ -116,58 +119,117 @@ std::vector<StudyPlan> read_plans(const StudyCommand& c) {
   return plans;
 }
 
-// Under mpirun/srun with several ranks: --ranks-per-unit 1 runs units side by side (rank r
-// takes every size-th unit), --ranks-per-unit = size spreads one unit (--only) over all ranks.
-// Returns false on a worker rank that has served its unit (nothing more to do).
+#ifdef MIXME_WITH_MPI
+// The leader (rank 0) of a group of ranks that trains units together: before a unit's first
+// batch it tells the group's workers which unit (its position in the filtered plan) so they
+// build the same task, and it stops them after the unit and at the end.
+class GroupLeader {
+ public:
+  GroupLeader(MPI_Comm group, std::vector<StudyUnit> units)
+      : group_(group), units_(std::move(units)) {}
+
+  Evaluator* evaluator_for(const StudyUnit& unit, Task& task) {
+    const std::size_t index = position(unit);
+    if (mpi_ && index == current_) return mpi_.get();
+    end_unit();
+    std::uint64_t message = index;
+    mpi_broadcast(&message, 1, MPI_UINT64_T, group_);
+    current_ = index;
+    mpi_ = std::make_unique<MpiEvaluator>(task.evaluator(), 0, group_);
+    return mpi_.get();
+  }
+
+  // Stops the workers' current unit (if any) and releases them.
+  void finish() {
+    end_unit();
+    std::uint64_t message = kDone;
+    mpi_broadcast(&message, 1, MPI_UINT64_T, group_);
+  }
+
+  static constexpr std::uint64_t kDone = ~std::uint64_t{0};
+
+ private:
+  std::size_t position(const StudyUnit& unit) const {
+    for (std::size_t k = 0; k < units_.size(); ++k) {
+      if (units_[k].id() == unit.id()) return k;
+    }
+    throw std::logic_error("unit " + unit.id() + " is not in the plan");
+  }
+  void end_unit() {
+    if (mpi_) mpi_->stop();
+    mpi_.reset();
+  }
+
+  MPI_Comm group_;
+  std::vector<StudyUnit> units_;
+  std::unique_ptr<MpiEvaluator> mpi_;
+  std::size_t current_ = 0;
+};
+
+// A worker of a group: serves the units its leader names until it is done.
+void serve_group(MPI_Comm group, const std::vector<StudyUnit>& units, std::uint64_t threads) {
+  install_stop_handlers();  // a forwarded signal is the leader's to act on
+  for (;;) {
+    std::uint64_t message = 0;
+    mpi_broadcast(&message, 1, MPI_UINT64_T, group);
+    if (message == GroupLeader::kDone) return;
+    if (message >= units.size()) throw std::runtime_error("the group leader named no unit");
+    ExperimentConfig cfg = units[message].config;
+    if (threads > 0) cfg.threads = threads;
+    std::unique_ptr<Task> task = make_task(cfg);
+    mpi_worker_loop(task->evaluator(), group);
+  }
+}
+#endif
+
+// Under mpirun/srun with N ranks, --ranks-per-unit R (a divisor of N) splits the job into
+// N / R groups of R consecutive ranks that run units side by side: group g takes the units at
+// positions g, g + N/R, ... of the (filtered) plan, its first rank trains them and the
+// others evaluate its batches. R = 1: every rank runs its own units; R = N: the whole job
+// trains one unit at a time. Returns an empty result on a worker rank.
 StudyResult run_maybe_distributed(const StudyPlan& plan, const StudyCommand& c, StudyOptions o) {
 #ifdef MIXME_WITH_MPI
   if (MpiSession::launched_by_mpi()) {
     MpiSession session;
     if (session.size() > 1) {
-      if (c.ranks_per_unit == 1) {
-        o.shard = session.rank();
-        o.shards = session.size();
-        if (o.shard != 0) o.quiet = true;
+      const int size = session.size(), rpu = c.ranks_per_unit;
+      if (rpu < 1 || rpu > size || size % rpu != 0) {
+        throw InputError("--ranks-per-unit " + std::to_string(rpu) +
+                         ": give a divisor of the job's " + std::to_string(size) +
+                         " ranks (1 = each rank runs its own units, " + std::to_string(size) +
+                         " = one unit at a time over all of them)");
+      }
+      const int group_index = session.rank() / rpu, groups = size / rpu;
+      o.shard = group_index;
+      o.shards = groups;
+      if (groups > 1) {
+        if (group_index != 0) o.quiet = true;
         auto print = o.print;
-        const std::string rank = "rank " + std::to_string(session.rank()) + ": ";
-        o.print = [print, rank](const std::string& line) { print(rank + line); };
-        return run_study(plan, o);
+        const std::string who = rpu == 1 ? "rank " + std::to_string(session.rank()) + ": "
+                                         : "group " + std::to_string(group_index) + ": ";
+        o.print = [print, who](const std::string& line) { print(who + line); };
       }
-      if (c.ranks_per_unit != session.size()) {
-        throw InputError("--ranks-per-unit " + std::to_string(c.ranks_per_unit) +
-                         ": give 1 (each rank runs its own units) or the job's " +
-                         std::to_string(session.size()) + " ranks (one unit over all of them)");
-      }
+      if (rpu == 1) return run_study(plan, o);
+
+      MPI_Comm group;
+      MPI_Comm_split(MPI_COMM_WORLD, group_index, session.rank(), &group);
       const auto units = filter_units(study_units(plan), o.only);
-      if (units.size() != 1) {
-        throw InputError("--ranks-per-unit " + std::to_string(c.ranks_per_unit) +
-                         " spreads one unit over the job: select exactly one with --only (" +
-                         std::to_string(units.size()) + " selected)");
-      }
-      ExperimentConfig cfg = units.front().config;
-      if (o.threads > 0) cfg.threads = o.threads;
-      if (session.rank() != 0) {
-        std::unique_ptr<Task> task = make_task(cfg);
-        mpi_worker_loop(task->evaluator());
-        return {};
-      }
-      std::unique_ptr<MpiEvaluator> mpi;
-      o.evaluator_for = [&mpi](Task& task) -> Evaluator* {
-        if (!mpi) mpi = std::make_unique<MpiEvaluator>(task.evaluator());
-        return mpi.get();
-      };
       StudyResult r;
       try {
-        r = run_study(plan, o);
-        std::unique_ptr<Task> stop_task;
-        if (!mpi) {  // nothing was trained (recorded, or only generalisation was left)
-          stop_task = make_task(cfg);
-          mpi = std::make_unique<MpiEvaluator>(stop_task->evaluator());
+        if (session.rank() % rpu != 0) {
+          serve_group(group, units, o.threads);
+        } else {
+          GroupLeader leader(group, units);
+          o.evaluator_for = [&leader](const StudyUnit& unit, Task& task) {
+            return leader.evaluator_for(unit, task);
+          };
+          r = run_study(plan, o);
+          leader.finish();
         }
-        mpi->stop();
       } catch (const std::exception& e) {
-        mpi_abort_job(e.what());  // the workers wait for batches: end the whole job
+        mpi_abort_job(e.what());  // the group's other ranks wait for batches: end the job
       }
+      MPI_Comm_free(&group);
       return r;
     }
   }
@@ -309,8 +371,9 @@ void add_study_command(CLI::App& app) {
   run->add_option("--threads", c->threads, "evaluation threads (default: all)");
   run->add_option("--max-units", c->max_units, "stop after recording this many units");
   run->add_option("--ranks-per-unit", c->ranks_per_unit,
-                  "under mpirun/srun: 1 = each rank runs its own units side by side; N (the "
-                  "job's size) = one unit (--only) spread over all ranks")
+                  "under mpirun/srun: groups of R ranks run units side by side, each unit "
+                  "trained by its group's first rank with the others evaluating (1 = every "
+                  "rank its own units; the job's size = one unit at a time over all ranks)")
       ->capture_default_str();
   run->add_flag("--commit", c->commit, "git-commit each unit's results folder as it is recorded");
   run->add_flag("--quiet", c->quiet, "no per-iteration progress lines");

@@ -306,7 +306,11 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     }
     TrainOptions train_options;
     train_options.quiet = options.quiet;
-    train_options.evaluator_for = options.evaluator_for;
+    if (options.evaluator_for) {
+      train_options.evaluator_for = [&options, &unit](Task& task) {
+        return options.evaluator_for(unit, task);
+      };
+    }
     const double core0 = process_cpu_seconds();
     const double wall0 = wall_seconds();
     const UnitCost cost0 = cost;

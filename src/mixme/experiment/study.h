@@ -27,9 +27,9 @@ struct StudyOptions {
   // Side-by-side runs (one mpirun job, each rank its own units): this process takes the
   // units at positions k of the (filtered) plan with k % shards == shard.
   int shard = 0, shards = 1;
-  // Scores the training batches instead of the task's own evaluator (an MPI evaluator that
-  // spreads one unit over several ranks); see TrainOptions::evaluator_for.
-  std::function<Evaluator*(Task&)> evaluator_for;
+  // Scores unit's training batches instead of the task's own evaluator (an MPI evaluator that
+  // spreads the unit over several ranks); see TrainOptions::evaluator_for.
+  std::function<Evaluator*(const StudyUnit& unit, Task&)> evaluator_for;
   // Called after a unit is recorded (e.g. to commit its folder).
   std::function<void(const StudyUnit&, const std::string& unit_dir)> on_recorded;
   // Status lines ("[3/75] ant/mixme/seed1: ...").

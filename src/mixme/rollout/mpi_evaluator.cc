@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include <time.h>
 
 #include "mixme/rollout/mpi_session.h"
+#include "mixme/rollout/mpi_wait.h"
 
 namespace mixme {
 
@@ -45,52 +45,6 @@ int checked_count(std::size_t n, const char* what) {
     throw std::runtime_error(std::string("MPI message too large: ") + what);
   }
   return static_cast<int>(n);
-}
-
-// Waiting without burning a core. Open MPI's blocking calls spin; an idle rank that spins
-// slows the busy ones that share its machine (oversubscribed nodes, SMT siblings, the
-// physics of rank 0 while the workers wait between batches). These poll, then sleep with a
-// backoff of 20 us doubling to 1 ms, so a message is seen at most ~1 ms late after a long
-// idle and within microseconds while work flows.
-class Backoff {
- public:
-  void pause() {
-    if (++polls_ <= 32) return;  // the message is usually there within a few polls
-    timespec t{0, static_cast<long>(sleep_us_) * 1000};
-    nanosleep(&t, nullptr);
-    sleep_us_ = std::min(sleep_us_ * 2, 1000);
-  }
-
- private:
-  int polls_ = 0;
-  int sleep_us_ = 20;
-};
-
-void wait_politely(MPI_Request* request) {
-  Backoff backoff;
-  for (;;) {
-    int done = 0;
-    MPI_Test(request, &done, MPI_STATUS_IGNORE);
-    if (done) return;
-    backoff.pause();
-  }
-}
-
-void probe_politely(int tag, MPI_Comm comm, MPI_Status* status) {
-  Backoff backoff;
-  for (;;) {
-    int arrived = 0;
-    MPI_Iprobe(MPI_ANY_SOURCE, tag, comm, &arrived, status);
-    if (arrived) return;
-    backoff.pause();
-  }
-}
-
-// A broadcast from rank 0 of comm that waits politely (every rank of comm calls it).
-void broadcast(void* data, int count, MPI_Datatype type, MPI_Comm comm) {
-  MPI_Request request;
-  MPI_Ibcast(data, count, type, 0, comm, &request);
-  wait_politely(&request);
 }
 
 int comm_size(MPI_Comm comm) {
@@ -174,7 +128,7 @@ void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layou
     std::uint64_t chunk[2] = {0, 0};
     MPI_Request request;
     MPI_Irecv(chunk, 2, MPI_UINT64_T, 0, kTagChunk, comm, &request);
-    wait_politely(&request);
+    mpi_wait(&request);
     if (chunk[1] == 0) break;
     TeamBatch teams(layout, static_cast<std::size_t>(chunk[1]));
     MPI_Recv(teams.data().data(), checked_count(teams.data().size(), "team genes"), MPI_FLOAT, 0,
@@ -188,11 +142,11 @@ void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layou
     MPI_Isend(buffers.back().data(), checked_count(buffers.back().size(), "results"), MPI_DOUBLE, 0,
               kTagResults, comm, &requests.back());
   }
-  for (MPI_Request& request : requests) wait_politely(&request);
+  for (MPI_Request& request : requests) mpi_wait(&request);
 }
 
 void broadcast_header(Header* header, MPI_Comm comm) {
-  broadcast(header, kHeaderWords, MPI_UINT64_T, comm);
+  mpi_broadcast(header, kHeaderWords, MPI_UINT64_T, comm);
 }
 
 }  // namespace
@@ -243,7 +197,7 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
     broadcast_header(&header, comm_);
     std::vector<std::uint64_t> sizes(teams.layout().agent_sizes().begin(),
                                      teams.layout().agent_sizes().end());
-    broadcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, comm_);
+    mpi_broadcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, comm_);
 
     // Rank 0's shapes are everyone's: an empty evaluation gives them (and the term names).
     const TeamLayout& layout = teams.layout();
@@ -280,7 +234,7 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
       MPI_Status status;
       int arrived = 1;
       if (wait) {
-        probe_politely(kTagResults, comm_, &status);
+        mpi_probe(kTagResults, comm_, &status);
       } else {
         MPI_Iprobe(MPI_ANY_SOURCE, kTagResults, comm_, &arrived, &status);
       }
@@ -315,7 +269,7 @@ void MpiEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key, Ev
       }
     }
     for (int r = 1; r < size_; ++r) send_chunk(r);  // next == batch: the empty chunk, "done"
-    for (MPI_Request& request : requests) wait_politely(&request);
+    for (MPI_Request& request : requests) mpi_wait(&request);
     *out = std::move(merged);
   } catch (const std::exception& e) {
     mpi_abort_job(e.what());
@@ -333,7 +287,7 @@ void mpi_worker_loop(Evaluator& local, MPI_Comm comm) {
         throw std::runtime_error("unknown command " + std::to_string(header.command));
       }
       std::vector<std::uint64_t> sizes(header.num_agents);
-      broadcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, comm);
+      mpi_broadcast(sizes.data(), checked_count(sizes.size(), "layout"), MPI_UINT64_T, comm);
       serve_batch(local, header, TeamLayout(std::vector<std::size_t>(sizes.begin(), sizes.end())),
                   comm);
     }
