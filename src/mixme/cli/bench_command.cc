@@ -81,9 +81,10 @@ void run_bench(const BenchArgs& args) {
                     result->scaling(), result->vs_threads());
         if (result->rank0_cpus > 0 &&
             result->rank0_cpus < result->ranks * result->threads_per_rank) {
-          std::printf("note: rank 0 may run on %d CPU(s) only, so threads/s and mpi/thr are not "
-                      "a fair comparison: run mpirun with --bind-to none\n",
-                      result->rank0_cpus);
+          std::printf(
+              "note: rank 0 may run on %d CPU(s) only, so threads/s and mpi/thr are not "
+              "a fair comparison: run mpirun with --bind-to none\n",
+              result->rank0_cpus);
         }
         std::fflush(stdout);
       }

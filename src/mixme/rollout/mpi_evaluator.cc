@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-
 #include "mixme/rollout/mpi_session.h"
 #include "mixme/rollout/mpi_wait.h"
 
@@ -119,8 +118,7 @@ void place(std::size_t begin, const Evaluations& part, Evaluations* merged) {
 
 // The worker side of one batch: chunks until the empty one. Results leave by MPI_Isend, so
 // a worker never waits for rank 0 to take them before starting its queued chunk.
-void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layout,
-                 MPI_Comm comm) {
+void serve_batch(Evaluator& local, const Header& header, const TeamLayout& layout, MPI_Comm comm) {
   std::deque<std::vector<double>> buffers;
   std::vector<MPI_Request> requests;
   Evaluations result;
