@@ -100,6 +100,15 @@ case "$CASE" in
       --set episode_length=20 --set policy.hidden=8 --set archive.cells=16 \
       --set archive.cvt_samples=400 --set threads=2 --out run --quiet
     expect_exit 0 "$MIXME" eval --run run --all --episodes 2
+    # Re-evaluation under another integrator: the same elites, other returns; a bad name is
+    # refused with the valid choices.
+    expect_exit 0 "$MIXME" eval --run run --best --episodes 2 --csv rk4.csv
+    expect_exit 0 "$MIXME" eval --run run --best --episodes 2 --integrator euler --csv euler.csv
+    grep -q 'integrator euler' out.txt || fail "eval --integrator not reported"
+    cmp -s <(cut -d, -f1-2 rk4.csv) <(cut -d, -f1-2 euler.csv) || fail "--integrator changed the elite"
+    ! cmp -s rk4.csv euler.csv || fail "--integrator euler gave the RK4 returns"
+    expect_exit 2 "$MIXME" eval --run run --integrator leapfrog
+    grep -q "euler" err.txt || fail "bad --integrator does not list the choices: $(cat err.txt)"
     expect_exit 0 "$MIXME" generalise --run run --perturbation gravity --multipliers 0.5,1 \
       --episodes 2 --out gen.csv
     [ "$(lines gen.csv)" = 3 ] || fail "generalise csv: $(cat gen.csv)"

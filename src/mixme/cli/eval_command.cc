@@ -13,6 +13,7 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/run_folder.h"
+#include "mixme/robots/robot.h"
 
 namespace mixme::cli {
 namespace {
@@ -25,6 +26,7 @@ struct EvalCommand {
   int episodes = 10;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> threads;
+  std::string integrator;  // empty: the run's robot.integrator
   std::string csv;
   bool force = false;
 };
@@ -46,6 +48,14 @@ void run_eval(const EvalCommand& c) {
   if (!c.csv.empty()) check_output_file(c.csv, c.force, "--csv");
   StoredRun run = load_run(c.run);
   if (c.threads) run.config.threads = *c.threads;
+  if (!c.integrator.empty()) {
+    if (!run.config.is_robot()) {
+      throw InputError("--integrator: run " + c.run + " is a benchmark task (" +
+                       run.config.target() + "), not a robot");
+    }
+    parse_integrator(c.integrator);  // InputError naming the valid choices
+    run.config.robot_integrator = c.integrator;
+  }
   std::vector<CellIndex> cells;
   if (c.all) {
     cells = stored_elites(run.checkpoint);
@@ -59,10 +69,11 @@ void run_eval(const EvalCommand& c) {
   const std::uint64_t seed = c.seed.value_or(run.checkpoint.seed);
   const auto results = evaluate_elites(run, cells, c.episodes, seed);
 
-  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite, seed %llu\n",
+  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite, seed %llu%s\n",
               c.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
               static_cast<unsigned long long>(run.checkpoint.iteration), c.episodes,
-              static_cast<unsigned long long>(seed));
+              static_cast<unsigned long long>(seed),
+              c.integrator.empty() ? "" : (", integrator " + c.integrator).c_str());
   std::printf("%6s %12s %12s %10s %12s %12s %12s %5s  %s -> %s\n", "cell", "archived", "mean",
               "std", "median", "min", "max", "div", "descriptor", "mean descriptor");
   std::string csv =
@@ -105,6 +116,9 @@ void add_eval_command(CLI::App& app) {
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
   cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
       ->check(whole_number(0, 4096));
+  cmd->add_option("--integrator", c->integrator,
+                  "re-evaluate under this physics integrator instead of the run's "
+                  "(robot.integrator: default | euler | rk4 | implicit)");
   cmd->add_option("--csv", c->csv, "also write the table as CSV to this file");
   cmd->add_flag("--force", c->force, "overwrite the --csv file if it exists");
   cmd->callback([c] { run_eval(*c); });
