@@ -1,6 +1,5 @@
 #include "mixme/robots/ant.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "mixme/core/error.h"
@@ -11,15 +10,11 @@ namespace {
 
 // Gymnasium Ant-v5's constants and step rules: ant_rules.h.
 using ant_v5::kContactClip;
-using ant_v5::kQposNoise;
-using ant_v5::kQvelNoise;
-using ant_v5::kTorso;
-using ant_v5::step_terms;
 // Largest average backward torso speed (m/s) over an episode that min_reward_per_step allows
 // for; see docs/ROBOTS.md ("Ant", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 2.0;
 
-class Ant : public Robot {
+class Ant : public ant_v5::AntV5Robot {
  public:
   explicit Ant(const RobotOptions& options) {
     name_ = "ant";
@@ -86,23 +81,8 @@ class Ant : public Robot {
   }
 
   void reset(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetDataKeyframe(m, d, init_key_);
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = kQvelNoise * rng.normal();
-    mj_forward(m, d);
-  }
-
-  StepResult step(mjData* d, const double* action, double* terms) const override {
-    const mjModel* m = model_.get();
-    const double x_before = d->xpos[3 * kTorso];
-    StepResult result = simulate(d, action);
-    if (result.diverged) {
-      std::fill(terms, terms + 4, 0.0);
-      return result;
-    }
-    step_terms(m, d, action, x_before, dt(), &result, terms);
-    return result;
+    mj_resetDataKeyframe(model_.get(), d, init_key_);
+    add_reset_noise(d, rng);
   }
 
  private:

@@ -28,4 +28,22 @@ double min_reward_per_step(const mjModel* m, double backward_speed_bound) {
            kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
 }
 
+StepResult AntV5Robot::step(mjData* d, const double* action, double* terms) const {
+  const double x_before = d->xpos[3 * kTorso];
+  StepResult result = simulate(d, action);
+  if (result.diverged) {
+    std::fill(terms, terms + 4, 0.0);
+    return result;
+  }
+  step_terms(model_.get(), d, action, x_before, dt(), &result, terms);
+  return result;
+}
+
+void AntV5Robot::add_reset_noise(mjData* d, Rng& rng) const {
+  const mjModel* m = model_.get();
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = kQvelNoise * rng.normal();
+  mj_forward(m, d);
+}
+
 }  // namespace mixme::ant_v5

@@ -1,7 +1,7 @@
 #pragma once
 // Gymnasium Ant-v5's step rules, shared by Ant and ManyAgent Ant (MaMuJoCo runs Ant-v5 on its
-// many-segment bodies): the constants, and the reward terms and healthy termination of one
-// control step.
+// many-segment bodies): the constants, the reward terms and healthy termination of one control
+// step, the reset noise, and AntV5Robot, the base class that steps and resets by them.
 
 #include <mujoco/mujoco.h>
 
@@ -30,5 +30,17 @@ void step_terms(const mjModel* m, const mjData* d, const double* action, double 
 // Lower bound of one step's reward for actions in [-1, 1]: -(backward speed bound + 0.5 nu +
 // 5e-4 x 6 (nbody - 1)) (each clipped cfrc_ext entry at most 1, the world row always 0).
 double min_reward_per_step(const mjModel* m, double backward_speed_bound);
+
+// A robot stepped by Ant-v5's rules: Robot::simulate, then step_terms (zero terms if the
+// state diverged). The subclass loads the model and sets the views, feet and leg.
+class AntV5Robot : public Robot {
+ public:
+  StepResult step(mjData* d, const double* action, double* terms) const final;
+
+ protected:
+  // v5's reset noise on d's current state (qpos += U(-0.1, 0.1), qvel = 0.1 N(0, 1)), then
+  // mj_forward.
+  void add_reset_noise(mjData* d, Rng& rng) const;
+};
 
 }  // namespace mixme::ant_v5

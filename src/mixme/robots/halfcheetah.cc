@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "mixme/robots/forward_control_rules.h"
+
 namespace mixme {
 namespace {
 
@@ -16,9 +18,10 @@ constexpr double kVelocityNoise = 0.1;  // qvel = 0.1 N(0, 1)
 // (1+1)-ES over open-loop sinusoid controllers; docs/ROBOTS.md), rounded up.
 constexpr double kBackwardSpeedBound = 10.0;
 
-class HalfCheetah final : public Robot {
+class HalfCheetah final : public ForwardControlRobot {
  public:
-  explicit HalfCheetah(const RobotOptions& options) {
+  explicit HalfCheetah(const RobotOptions& options)
+      : ForwardControlRobot(kForwardWeight, kControlWeight) {
     load_model("halfcheetah.xml", options);
     name_ = "halfcheetah";
     frame_skip_ = kFrameSkip;
@@ -72,22 +75,6 @@ class HalfCheetah final : public Robot {
     }
     for (int i = 0; i < m->nv; ++i) d->qvel[i] = kVelocityNoise * rng.normal();
     mj_forward(m, d);
-  }
-
-  StepResult step(mjData* d, const double* action, double* terms) const override {
-    const mjModel* m = model_.get();
-    const double x_before = d->qpos[0];
-    StepResult result = simulate(d, action);
-    if (result.diverged) {
-      terms[0] = terms[1] = 0.0;
-      return result;
-    }
-    double action_norm2 = 0.0;
-    for (int i = 0; i < m->nu; ++i) action_norm2 += action[i] * action[i];
-    terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
-    terms[1] = -kControlWeight * action_norm2;
-    result.reward = terms[0] + terms[1];
-    return result;
   }
 };
 

@@ -1,6 +1,5 @@
 #include "mixme/robots/manyagent_ant.h"
 
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -14,10 +13,6 @@ namespace {
 // Gymnasium Ant-v5's rules (ant_rules.h; MaMuJoCo runs Ant-v5 on the generated body); v5's
 // main body, body 1, is torso_0.
 using ant_v5::kContactClip;
-using ant_v5::kQposNoise;
-using ant_v5::kQvelNoise;
-using ant_v5::kTorso;
-using ant_v5::step_terms;
 constexpr int kFrameSkip = 5;                     // timestep 0.01 -> dt 0.05
 constexpr const char* kDefaultPartition = "2x3";  // MaMuJoCo's (FACMAC's) ManyAgent Ant
 constexpr int kMaxSegments = 16;                  // two feet each, 32 descriptor bits
@@ -26,7 +21,7 @@ constexpr int kMaxSegments = 16;                  // two feet each, 32 descripto
 // rounded up to 0.5 m/s (docs/ROBOTS.md).
 constexpr double kBackwardSpeedBound = 2.5;
 
-class ManyAgentAnt final : public Robot {
+class ManyAgentAnt final : public ant_v5::AntV5Robot {
  public:
   explicit ManyAgentAnt(const RobotOptions& options) {
     name_ = "manyagent_ant";
@@ -88,23 +83,8 @@ class ManyAgentAnt final : public Robot {
 
   // Ant-v5 from the model's own initial state (qpos0: torso_0 at 0.75 m, joints at 0).
   void reset(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = kQvelNoise * rng.normal();
-    mj_forward(m, d);
-  }
-
-  StepResult step(mjData* d, const double* action, double* terms) const override {
-    const mjModel* m = model_.get();
-    const double x_before = d->xpos[3 * kTorso];
-    StepResult result = simulate(d, action);
-    if (result.diverged) {
-      std::fill(terms, terms + 4, 0.0);
-      return result;
-    }
-    step_terms(m, d, action, x_before, dt(), &result, terms);
-    return result;
+    mj_resetData(model_.get(), d);
+    add_reset_noise(d, rng);
   }
 };
 

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "mixme/robots/forward_control_rules.h"
 #include "mixme/robots/many_segment_mjcf.h"
 #include "mixme/robots/segment_partition.h"
 
@@ -23,9 +24,10 @@ constexpr int kMaxAgents = 32;                     // one descriptor bit per age
 // docs/ROBOTS.md), 0.43 and 1.69 m/s there.
 double backward_speed_bound(int segments) { return 0.25 + 0.045 * segments; }
 
-class ManyAgentSwimmer final : public Robot {
+class ManyAgentSwimmer final : public ForwardControlRobot {
  public:
-  explicit ManyAgentSwimmer(const RobotOptions& options) {
+  explicit ManyAgentSwimmer(const RobotOptions& options)
+      : ForwardControlRobot(kForwardWeight, kControlWeight) {
     name_ = "manyagent_swimmer";
     const SegmentPartition partition =
         parse_segment_partition(options.partition.empty() ? kDefaultPartition : options.partition,
@@ -84,19 +86,10 @@ class ManyAgentSwimmer final : public Robot {
     mj_forward(m, d);
   }
 
+  // Swimmer-v5's step, plus the descriptor: bit k = agent k's section bends left.
   StepResult step(mjData* d, const double* action, double* terms) const override {
-    const mjModel* m = model_.get();
-    const double x_before = d->qpos[0];
-    StepResult result = simulate(d, action);
-    if (result.diverged) {
-      terms[0] = terms[1] = 0.0;
-      return result;
-    }
-    double action_norm2 = 0.0;
-    for (int i = 0; i < m->nu; ++i) action_norm2 += action[i] * action[i];
-    terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
-    terms[1] = -kControlWeight * action_norm2;
-    result.reward = terms[0] + terms[1];
+    StepResult result = ForwardControlRobot::step(d, action, terms);
+    if (result.diverged) return result;
     for (std::size_t k = 0; k < section_.size(); ++k) {
       double bend = 0.0;
       for (const SignedJoint& j : section_[k]) bend += j.sign * d->qpos[j.qpos];
