@@ -48,12 +48,12 @@ void BM_SphereLoop(benchmark::State& state) {
             std::vector<std::size_t>{kBenchmarkGridCells, kBenchmarkGridCells}, spec.descriptor_low,
             spec.descriptor_high),
         spec.layout);
-    MapElites loop(spec, std::move(archive), Emitter(params, {0.0, 1.0, 0.0}),
+    MapElites loop(*task, std::move(archive), Emitter(params, {0.0, 1.0, 0.0}),
                    {.seed = 0, .batch_size = batch});
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = thread_cpu_seconds();
-    loop.initialise(*task);
-    for (std::size_t i = 0; i < iterations; ++i) last = loop.step(*task);
+    loop.step(task->evaluator());  // the initial batch
+    for (std::size_t i = 0; i < iterations; ++i) last = loop.step(task->evaluator());
     cpu_seconds += thread_cpu_seconds() - cpu_start;
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     evaluations += last.counters.evaluations;

@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "mixme/archive/grid.h"
@@ -42,7 +44,7 @@ void expect_same_archive(const Archive& a, const Archive& b) {
 }
 
 MapElites make_loop(const Task& task, Proportions mix, std::uint64_t seed, std::size_t batch) {
-  return MapElites(task.spec(), grid_archive(task.spec()), Emitter(pyribs_isoline(), mix),
+  return MapElites(task, grid_archive(task.spec()), Emitter(pyribs_isoline(), mix),
                    MapElitesOptions{.seed = seed, .batch_size = batch});
 }
 
@@ -53,13 +55,13 @@ TEST(MapElites, SeededRunRepeatsBitForBit) {
     auto first = make_loop(*task, default_proportions(method), 42, 64);
     auto second = make_loop(*task, default_proportions(method), 42, 64);
     auto other = make_loop(*task, default_proportions(method), 43, 64);
-    first.initialise(*task);
-    second.initialise(*task);
-    other.initialise(*task);
+    first.step(task->evaluator());   // the initial batch
+    second.step(task->evaluator());  // the initial batch
+    other.step(task->evaluator());   // the initial batch
     for (int i = 0; i < 30; ++i) {
-      first.step(*task);
-      second.step(*task);
-      other.step(*task);
+      first.step(task->evaluator());
+      second.step(task->evaluator());
+      other.step(task->evaluator());
     }
     expect_same_archive(first.archive(), second.archive());
     EXPECT_NE(first.archive().stats(0).qd_score, other.archive().stats(0).qd_score);
@@ -68,17 +70,17 @@ TEST(MapElites, SeededRunRepeatsBitForBit) {
 
 TEST(MapElites, MetricsCountEvaluationsAndOperators) {
   auto task = make_benchmark_task("sphere", {.dimension = 12, .num_agents = 3});
-  MapElites loop(task->spec(), grid_archive(task->spec()),
+  MapElites loop(*task, grid_archive(task->spec()),
                  Emitter(pyribs_isoline(), default_proportions(Method::kMixMe)),
                  {.seed = 1, .batch_size = 30, .initial_batch_size = 50});
-  const auto init = loop.initialise(*task);
+  const auto init = loop.step(task->evaluator());  // the initial batch
   EXPECT_EQ(init.iteration, 0u);
   EXPECT_EQ(init.counters.evaluations, 50u);
   EXPECT_EQ(init.emitted, (std::array<std::uint64_t, kNumOperators>{}));
   EXPECT_EQ(init.added_total, init.stats.num_elites);  // all initial additions are new cells
   std::size_t elites = init.stats.num_elites;
   for (std::uint64_t it = 1; it <= 5; ++it) {
-    const auto m = loop.step(*task);
+    const auto m = loop.step(task->evaluator());
     EXPECT_EQ(m.iteration, it);
     EXPECT_EQ(loop.iteration(), it);
     EXPECT_EQ(m.counters.evaluations, 50 + 30 * it);
@@ -95,8 +97,8 @@ TEST(MapElites, ResumeEqualsAnUninterruptedRun) {
   auto task = make_benchmark_task("sphere", {.dimension = 16, .num_agents = 2});
   const auto mix = default_proportions(Method::kMixMe);
   auto full = make_loop(*task, mix, 7, 40);
-  full.initialise(*task);
-  for (int i = 0; i < 10; ++i) full.step(*task);
+  full.step(task->evaluator());  // the initial batch
+  for (int i = 0; i < 10; ++i) full.step(task->evaluator());
   // Checkpoint: copy archive cells, iteration and counters into a fresh loop.
   auto resumed = make_loop(*task, mix, 7, 40);
   const Archive& src = full.archive();
@@ -105,8 +107,8 @@ TEST(MapElites, ResumeEqualsAnUninterruptedRun) {
   }
   resumed.restore(full.iteration(), full.counters());
   for (int i = 0; i < 10; ++i) {
-    const auto a = full.step(*task);
-    const auto b = resumed.step(*task);
+    const auto a = full.step(task->evaluator());
+    const auto b = resumed.step(task->evaluator());
     EXPECT_EQ(a.iteration, b.iteration);
     EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
   }
@@ -123,30 +125,58 @@ TEST(MapElites, AskTellMatchesStep) {
   const Proportions mix = default_proportions(Method::kNaive);
   auto stepped = make_loop(*task, mix, 3, 25);
   auto manual = make_loop(*task, mix, 3, 25);
-  stepped.initialise(*task);
-  manual.initialise(*task);
   Evaluations evals;
-  for (int i = 0; i < 8; ++i) {
-    stepped.step(*task);
+  for (int i = 0; i < 9; ++i) {  // the initial batch, then 8 iterations
+    const IterationMetrics a = stepped.step(task->evaluator());
     const TeamBatch& batch = manual.ask();
-    task->evaluator().evaluate(batch, {3, manual.iteration() + 1, 0}, &evals);
-    manual.tell(evals);
+    EXPECT_TRUE(manual.pending());
+    const EvaluationKey key = manual.evaluation_key();
+    EXPECT_EQ(key.iteration, static_cast<std::uint64_t>(i));
+    task->evaluator().evaluate(batch, key, &evals);
+    const IterationMetrics b = manual.tell(evals);
+    EXPECT_FALSE(manual.pending());
+    EXPECT_EQ(a.iteration, b.iteration);
+    EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
   }
   expect_same_archive(stepped.archive(), manual.archive());
+}
+
+TEST(MapElites, FirstAskIsTheTasksInitialTeams) {
+  auto task = make_benchmark_task("sphere", {.dimension = 8, .num_agents = 2});
+  MapElites loop(*task, grid_archive(task->spec()),
+                 Emitter(pyribs_isoline(), default_proportions(Method::kMixMe)),
+                 {.seed = 11, .batch_size = 5, .initial_batch_size = 7});
+  EXPECT_FALSE(loop.initialised());
+  TeamBatch expected(task->spec().layout, 7);
+  task->initialise(&expected, 11);
+  const TeamBatch& first = loop.ask();
+  ASSERT_EQ(first.size(), 7u);
+  EXPECT_TRUE(std::equal(first.data().begin(), first.data().end(), expected.data().begin()));
+  EXPECT_EQ(loop.ask().size(), 7u);  // asking again draws the same batch
+  Evaluations evals;
+  task->evaluator().evaluate(first, loop.evaluation_key(), &evals);
+  const IterationMetrics m = loop.tell(evals);
+  EXPECT_TRUE(loop.initialised());
+  EXPECT_EQ(m.iteration, 0u);
+  EXPECT_EQ(loop.iteration(), 0u);
+  EXPECT_EQ(loop.ask().size(), 5u);  // offspring of iteration 1
+  EXPECT_EQ(loop.evaluation_key().iteration, 1u);
 }
 
 TEST(MapElites, MisuseIsReported) {
   auto task = make_benchmark_task("sphere", {.dimension = 10});
   auto loop = make_loop(*task, {1, 1, 0}, 0, 10);
-  loop.initialise(*task);
   Evaluations evals;
+  EXPECT_THROW(loop.tell(evals), std::logic_error);  // no ask, before the initial batch
+  loop.step(task->evaluator());
   EXPECT_THROW(loop.tell(evals), std::logic_error);  // no ask
   loop.ask();
   evals.resize(3, 2);
   EXPECT_THROW(loop.tell(evals), std::logic_error);  // wrong size
   // Crossover on a one-agent task is rejected when the loop is built.
   EXPECT_THROW(make_loop(*task, default_proportions(Method::kMixMe), 0, 10), InputError);
-  EXPECT_THROW(make_loop(*task, {1, 1, 0}, 0, 0), InputError);
+  // batch_size 0 breaks the contract (the config reports it to users: config_test.cc).
+  EXPECT_THROW(make_loop(*task, {1, 1, 0}, 0, 0), std::invalid_argument);
 }
 
 // Uniform samples in [-5.12, 5.12]^n inserted into the same archive.
@@ -170,9 +200,9 @@ TEST(MapElites, BeatsRandomSearchOnSphere) {
   auto task = make_benchmark_task("sphere");  // 100-D, 100 x 100 grid over [-256, 256]^2
   const std::size_t batch = 555, iterations = 1000;
   auto loop = make_loop(*task, {0, 1, 0}, 5, batch);  // isoline, pyribs' sigmas
-  loop.initialise(*task);
+  loop.step(task->evaluator());                       // the initial batch
   IterationMetrics m;
-  for (std::size_t i = 0; i < iterations; ++i) m = loop.step(*task);
+  for (std::size_t i = 0; i < iterations; ++i) m = loop.step(task->evaluator());
   const ArchiveStats random = random_search(*task, m.counters.evaluations, batch);
   EXPECT_GT(m.stats.qd_score, 1.4 * random.qd_score);   // seeds 1-5: 1.63x-1.83x
   EXPECT_GT(m.stats.coverage, 1.25 * random.coverage);  // seeds 1-5: 1.47x-1.67x
@@ -191,13 +221,13 @@ TEST(MapElites, MixMeRunsOnArmAndUsesCrossover) {
   VariationParams p = pyribs_isoline();
   p.gene_low = -3.14159;
   p.gene_high = 3.14159;
-  MapElites loop(task->spec(), grid_archive(task->spec()),
-                 Emitter(p, default_proportions(Method::kMixMe)), {.seed = 2, .batch_size = 90});
-  loop.initialise(*task);
+  MapElites loop(*task, grid_archive(task->spec()), Emitter(p, default_proportions(Method::kMixMe)),
+                 {.seed = 2, .batch_size = 90});
+  loop.step(task->evaluator());  // the initial batch
   std::array<std::uint64_t, kNumOperators> added{};
   IterationMetrics m;
   for (int i = 0; i < 50; ++i) {
-    m = loop.step(*task);
+    m = loop.step(task->evaluator());
     for (std::size_t k = 0; k < kNumOperators; ++k) added[k] += m.added[k];
   }
   for (std::size_t k = 0; k < kNumOperators; ++k) EXPECT_GT(added[k], 0u) << k;

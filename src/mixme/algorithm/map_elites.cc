@@ -4,62 +4,63 @@
 #include <string>
 #include <utility>
 
-#include "mixme/core/error.h"
-
 namespace mixme {
 
-MapElites::MapElites(const TaskSpec& spec, std::unique_ptr<Archive> archive, Emitter emitter,
+MapElites::MapElites(const Task& task, std::unique_ptr<Archive> archive, Emitter emitter,
                      MapElitesOptions options)
-    : spec_(spec), archive_(std::move(archive)), emitter_(std::move(emitter)), options_(options) {
-  if (options_.batch_size == 0) throw InputError("batch_size = 0 is invalid (must be >= 1)");
+    : task_(&task), archive_(std::move(archive)), emitter_(std::move(emitter)), options_(options) {
+  if (options_.batch_size == 0) throw std::invalid_argument("MapElites: batch_size is 0");
   if (!archive_) throw std::invalid_argument("MapElites: archive is null");
-  if (!(archive_->layout() == spec_.layout)) {
+  if (!(archive_->layout() == task_->spec().layout)) {
     throw std::invalid_argument("MapElites: archive layout differs from the task layout");
   }
-  emitter_.check_layout(spec_.layout);
-}
-
-IterationMetrics MapElites::initialise(Task& task) { return initialise(task, task.evaluator()); }
-
-IterationMetrics MapElites::initialise(Task& task, Evaluator& evaluator) {
-  const std::size_t n =
-      options_.initial_batch_size > 0 ? options_.initial_batch_size : options_.batch_size;
-  TeamBatch initial(spec_.layout, n);
-  task.initialise(&initial, options_.seed);
-  evaluator.evaluate(initial, EvaluationKey{options_.seed, 0, 0}, &evals_);
-  archive_->add(initial, evals_, &outcomes_);
-  iteration_ = 0;
-  asked_ = false;
-  return record(evals_, outcomes_, nullptr);
+  emitter_.check_layout(task_->spec().layout);  // InputError: crossover on one agent
 }
 
 const TeamBatch& MapElites::ask() {
-  emitter_.ask(*archive_, options_.seed, iteration_ + 1, options_.batch_size, &offspring_, &ops_);
+  if (!initialised_) {
+    const std::size_t n =
+        options_.initial_batch_size > 0 ? options_.initial_batch_size : options_.batch_size;
+    batch_ = TeamBatch(task_->spec().layout, n);
+    task_->initialise(&batch_, options_.seed);
+  } else {
+    emitter_.ask(*archive_, options_.seed, iteration_ + 1, options_.batch_size, &batch_, &ops_);
+  }
   asked_ = true;
-  return offspring_;
+  return batch_;
+}
+
+EvaluationKey MapElites::evaluation_key() const {
+  return EvaluationKey{options_.seed, initialised_ ? iteration_ + 1 : 0, 0};
 }
 
 IterationMetrics MapElites::tell(const Evaluations& evals) {
   if (!asked_) throw std::logic_error("MapElites::tell without a pending ask()");
-  if (evals.size() != offspring_.size()) {
+  if (evals.size() != batch_.size()) {
     throw std::logic_error("MapElites::tell: " + std::to_string(evals.size()) +
-                           " evaluations for a batch of " + std::to_string(offspring_.size()));
+                           " evaluations for a batch of " + std::to_string(batch_.size()));
   }
-  archive_->add(offspring_, evals, &outcomes_);
+  archive_->add(batch_, evals, &outcomes_);
   asked_ = false;
+  if (!initialised_) {
+    initialised_ = true;
+    iteration_ = 0;
+    return record(evals, outcomes_, nullptr);
+  }
   ++iteration_;
   return record(evals, outcomes_, &ops_);
 }
 
-IterationMetrics MapElites::step(Task& task) {
+IterationMetrics MapElites::step(Evaluator& evaluator) {
   ask();
-  task.evaluator().evaluate(offspring_, EvaluationKey{options_.seed, iteration_ + 1, 0}, &evals_);
+  evaluator.evaluate(batch_, evaluation_key(), &evals_);
   return tell(evals_);
 }
 
 void MapElites::restore(std::uint64_t iteration, const Counters& counters) {
   iteration_ = iteration;
   counters_ = counters;
+  initialised_ = true;
   asked_ = false;
 }
 
@@ -71,7 +72,7 @@ IterationMetrics MapElites::record(const Evaluations& evals,
   IterationMetrics m;
   m.iteration = iteration_;
   m.counters = counters_;
-  m.stats = archive_->stats(spec_.qd_offset);
+  m.stats = archive_->stats(task_->spec().qd_offset);
   for (std::size_t b = 0; b < outcomes.size(); ++b) {
     const bool added = outcomes[b].status != AddStatus::kDiscarded;
     m.added_total += added ? 1 : 0;

@@ -1,6 +1,8 @@
 #pragma once
-// The MAP-Elites loop over teams: initialise, then ask -> evaluate -> tell. Evaluation is
-// outside this class, so threads, MPI or a test double can score the batch. All randomness
+// The MAP-Elites loop over teams: ask -> evaluate -> tell, starting with the initial batch.
+// The only implementation of the loop: `mixme train` (experiment/train.cc) and the Python
+// ask/tell (python/map_elites.cc) drive it. Evaluation is outside this class, so threads,
+// MPI, Python or a test double can score the batch. All randomness
 // is derived from (seed, iteration, offspring), so the whole state to checkpoint is the
 // archive, the iteration and the counters.
 
@@ -24,46 +26,59 @@ struct MapElitesOptions {
 
 class MapElites {
  public:
-  // Throws InputError if batch_size is 0, the archive layout differs from spec.layout, or
-  // the emitter cannot vary this layout (crossover on one agent).
-  MapElites(const TaskSpec& spec, std::unique_ptr<Archive> archive, Emitter emitter,
+  // `task` draws the initial teams and must outlive this object. Contracts (the config
+  // checks them for users; a violation throws std::invalid_argument): batch_size >= 1, the
+  // archive is not null and has the task's layout. Throws InputError (Emitter::check_layout)
+  // if the emitter asks for crossover on a one-agent layout.
+  MapElites(const Task& task, std::unique_ptr<Archive> archive, Emitter emitter,
             MapElitesOptions options);
 
-  // Iteration 0: random initial teams from task.initialise, evaluated and inserted.
-  IterationMetrics initialise(Task& task);
-  // The same, scored by `evaluator` (e.g. the MPI evaluator spreading the batch over ranks).
-  IterationMetrics initialise(Task& task, Evaluator& evaluator);
-  // Offspring of the next iteration (iteration() + 1).
+  // The batch to evaluate next: until the first tell(), the random initial teams of
+  // iteration 0 (task.initialise, initial_batch_size of them); afterwards the offspring of
+  // iteration() + 1. Asking again before tell() draws the same batch again.
   const TeamBatch& ask();
-  // Inserts the evaluations of the last ask() and advances the iteration. Throws
-  // std::logic_error without a pending ask() or if evals.size() differs from the batch.
+  // The key the pending batch is evaluated under: (seed, its iteration, 0).
+  EvaluationKey evaluation_key() const;
+  // Inserts the evaluations of the pending batch and reports its iteration (0 for the
+  // initial batch, which advances nothing). Throws std::logic_error without a pending ask()
+  // or if evals.size() differs from the batch.
   IterationMetrics tell(const Evaluations& evals);
-  // ask + task.evaluator().evaluate + tell.
-  IterationMetrics step(Task& task);
+  // One iteration: ask, evaluator.evaluate(batch, evaluation_key()), tell. The first step of
+  // a fresh loop evaluates the initial batch.
+  IterationMetrics step(Evaluator& evaluator);
 
+  // False until the initial batch has been told (or restore()).
+  bool initialised() const { return initialised_; }
+  // True between ask() and tell().
+  bool pending() const { return asked_; }
+  // The batch of the last ask() (the one tell() expects while pending()).
+  const TeamBatch& batch() const { return batch_; }
+  // Iteration of the last tell (0 also before it).
   std::uint64_t iteration() const { return iteration_; }
   const Archive& archive() const { return *archive_; }
   Archive& mutable_archive() { return *archive_; }
   const Emitter& emitter() const { return emitter_; }
   const MapElitesOptions& options() const { return options_; }
   const Counters& counters() const { return counters_; }
-  // For resume: restores iteration and counters (archive restored separately).
+  // For resume: restores iteration and counters (archive restored separately); the loop
+  // then counts as initialised.
   void restore(std::uint64_t iteration, const Counters& counters);
 
  private:
   IterationMetrics record(const Evaluations& evals, const std::vector<AddOutcome>& outcomes,
                           const std::vector<Operator>* ops);
 
-  TaskSpec spec_;
+  const Task* task_;
   std::unique_ptr<Archive> archive_;
   Emitter emitter_;
   MapElitesOptions options_;
   std::uint64_t iteration_ = 0;
   Counters counters_;
-  TeamBatch offspring_;
+  TeamBatch batch_;    // the pending batch (initial teams or offspring)
   Evaluations evals_;  // reused by step(), so the loop does not allocate per iteration
   std::vector<Operator> ops_;
   std::vector<AddOutcome> outcomes_;
+  bool initialised_ = false;
   bool asked_ = false;
 };
 

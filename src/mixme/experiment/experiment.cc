@@ -103,8 +103,8 @@ Experiment build_experiment(ExperimentConfig cfg) {
   resolve_defaults(spec, &cfg);
   auto archive = std::make_unique<Archive>(
       make_tessellation(archive_config(cfg), spec.descriptor_dim), spec.layout);
-  exp.algorithm =
-      std::make_unique<MapElites>(spec, std::move(archive), make_emitter(cfg), loop_options(cfg));
+  exp.algorithm = std::make_unique<MapElites>(*exp.task, std::move(archive), make_emitter(cfg),
+                                              loop_options(cfg));
   exp.config = std::move(cfg);
   return exp;
 }
@@ -123,8 +123,8 @@ Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cf
       tessellation_from_centroids(archive_config(cfg), spec.descriptor_dim, ckpt.centroids),
       spec.layout);
   restore_archive(ckpt, archive.get());
-  exp.algorithm =
-      std::make_unique<MapElites>(spec, std::move(archive), make_emitter(cfg), loop_options(cfg));
+  exp.algorithm = std::make_unique<MapElites>(*exp.task, std::move(archive), make_emitter(cfg),
+                                              loop_options(cfg));
   exp.algorithm->restore(ckpt.iteration, ckpt.counters);
   return exp;
 }

@@ -35,6 +35,12 @@ bool resume_may_set(const std::string& key) {
   return key == "iterations" || key == "checkpoint_every" || key == "checkpoint_seconds";
 }
 
+// The evaluator the loop scores its batches with: options.evaluator_for's (e.g. MPI) or the
+// task's own.
+Evaluator& loop_evaluator(Experiment& exp, const TrainOptions& options) {
+  return options.evaluator_for ? *options.evaluator_for(*exp.task) : exp.task->evaluator();
+}
+
 // Runs iterations until cfg.iterations, a stop signal or an error; keeps the run folder's
 // status, metrics, log and checkpoint current. Periodic checkpoints (every checkpoint_every
 // iterations and every checkpoint_seconds) are snapshots written in the background; the
@@ -50,9 +56,7 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
   const ExperimentConfig& cfg = exp.config;
   Progress progress(options.quiet, me.iteration(), cfg.iterations, me.counters().evaluations,
                     [&folder](const std::string& line) { folder.log(line); });
-  Evaluator* evaluator =
-      options.evaluator_for ? options.evaluator_for(*exp.task) : &exp.task->evaluator();
-  Evaluations evals;
+  Evaluator& evaluator = loop_evaluator(exp, options);
 
   TrainResult result;
   result.dir = folder.dir();
@@ -90,9 +94,7 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
     }
     while (me.iteration() < cfg.iterations) {
       if (stop_signal() != 0) break;
-      const TeamBatch& offspring = me.ask();
-      evaluator->evaluate(offspring, EvaluationKey{cfg.seed, me.iteration() + 1, 0}, &evals);
-      const IterationMetrics m = me.tell(evals);
+      const IterationMetrics m = me.step(evaluator);
       finish_iteration(m, m.iteration == cfg.iterations);
       writer.check();  // a failed background write ends the run now
       // A snapshot costs a copy of the archive: take it only when the writer can start on
@@ -148,9 +150,7 @@ TrainResult train_new_run(const ExperimentConfig& cfg, const std::string& dir,
                " genes=" + std::to_string(exp.task->spec().layout.total()) +
                " cells=" + std::to_string(exp.algorithm->archive().num_cells()));
     csv.emplace(MetricsCsv::create(folder.metrics_path()));
-    Evaluator* evaluator =
-        options.evaluator_for ? options.evaluator_for(*exp.task) : &exp.task->evaluator();
-    initial = exp.algorithm->initialise(*exp.task, *evaluator);
+    initial = exp.algorithm->step(loop_evaluator(exp, options));  // the initial batch
   } catch (const std::exception& e) {
     record_failure(folder, e);
     throw;

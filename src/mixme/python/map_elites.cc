@@ -32,19 +32,6 @@ ExperimentConfig build_config(const std::string& yaml_text, const std::string& o
   return cfg;
 }
 
-// Hands the evaluations given from Python to MapElites::initialise, which draws the same
-// initial teams ask() returned and "evaluates" them with this.
-class GivenEvaluations : public Evaluator {
- public:
-  explicit GivenEvaluations(const Evaluations& evals) : evals_(evals) {}
-  void evaluate(const TeamBatch&, const EvaluationKey&, Evaluations* out) override {
-    *out = evals_;
-  }
-
- private:
-  const Evaluations& evals_;
-};
-
 GeneArray genes_to_numpy(const TeamBatch& batch) {
   GeneArray out(
       {static_cast<py::ssize_t>(batch.size()), static_cast<py::ssize_t>(batch.layout().total())});
@@ -52,6 +39,8 @@ GeneArray genes_to_numpy(const TeamBatch& batch) {
   return out;
 }
 
+// The loop is MapElites's (algorithm/map_elites.h): ask() and tell() are its own, with the
+// evaluations converted from numpy; only the argument checks are added here.
 class MapElitesCore {
  public:
   explicit MapElitesCore(const ExperimentConfig& cfg) : exp_(build_experiment(cfg)) {}
@@ -60,32 +49,59 @@ class MapElitesCore {
   std::string config_yaml() const { return config_to_yaml(exp_.config); }
   const TaskSpec& spec() const { return exp_.task->spec(); }
   std::uint64_t iteration() const { return exp_.algorithm->iteration(); }
-  bool initialised() const { return initialised_; }
-  bool pending() const { return pending_; }
+  bool initialised() const { return exp_.algorithm->initialised(); }
+  bool pending() const { return exp_.algorithm->pending(); }
   // The iteration the pending (or next) ask() belongs to.
-  std::uint64_t next_iteration() const { return initialised_ ? iteration() + 1 : 0; }
+  std::uint64_t next_iteration() const { return exp_.algorithm->evaluation_key().iteration; }
 
   // Iteration 0: the random initial teams; afterwards the offspring of the next iteration.
   GeneArray ask() {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!initialised_) {
-      const MapElitesOptions& o = exp_.algorithm->options();
-      const std::size_t n = o.initial_batch_size > 0 ? o.initial_batch_size : o.batch_size;
-      batch_ = TeamBatch(spec().layout, n);
-      exp_.task->initialise(&batch_, o.seed);
-      pending_ = true;
-      return genes_to_numpy(batch_);
-    }
-    const TeamBatch& offspring = exp_.algorithm->ask();
-    batch_size_ = offspring.size();
-    pending_ = true;
-    return genes_to_numpy(offspring);
+    return genes_to_numpy(exp_.algorithm->ask());
   }
 
   py::dict tell(const py::handle& fitness, const py::handle& descriptors, const py::handle& lengths,
                 std::optional<std::uint64_t> env_steps) {
-    if (!pending_) throw py::value_error("tell() without a pending ask(): call ask() first");
-    const auto n = static_cast<py::ssize_t>(initialised_ ? batch_size_ : batch_.size());
+    if (!pending()) throw py::value_error("tell() without a pending ask(): call ask() first");
+    const Evaluations evals = evaluations_from_numpy(fitness, descriptors, lengths, env_steps);
+    IterationMetrics m;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      m = exp_.algorithm->tell(evals);
+    }
+    return metrics_to_dict(m);
+  }
+
+  // The task's own evaluator on genes, keyed as the training loop keys the pending batch.
+  py::dict evaluate(const py::handle& genes) {
+    const GeneArray array = require_genes(
+        genes, "genes", spec().layout.total(),
+        "a team of " + spec().name + " has " + std::to_string(spec().layout.total()) + " genes");
+    Evaluations evals;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      const TeamBatch batch = batch_from_genes(array, spec().layout);
+      exp_.task->evaluator().evaluate(batch, exp_.algorithm->evaluation_key(), &evals);
+    }
+    return evaluations_to_dict(evals);
+  }
+
+  py::dict archive() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Checkpoint ckpt;
+    capture_archive(exp_.algorithm->archive(), &ckpt);
+    return archive_to_dict(ckpt);
+  }
+
+ private:
+  // Python's evaluations of the pending batch: fitness [n], descriptors [n, dim], lengths
+  // [n] or None; env_steps defaults to the sum of the lengths.
+  Evaluations evaluations_from_numpy(const py::handle& fitness, const py::handle& descriptors,
+                                     const py::handle& lengths,
+                                     std::optional<std::uint64_t> env_steps) {
+    const auto n = static_cast<py::ssize_t>(exp_.algorithm->batch().size());
     const auto dim = static_cast<py::ssize_t>(spec().descriptor_dim);
     const DoubleArray f = require_doubles(fitness, "fitness", {n});
     const DoubleArray d = require_doubles(descriptors, "descriptors", {n, dim});
@@ -102,51 +118,10 @@ class MapElitesCore {
       }
     }
     evals.env_steps = env_steps.value_or(steps);
-    IterationMetrics m;
-    {
-      py::gil_scoped_release release;
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!initialised_) {
-        GivenEvaluations given(evals);
-        m = exp_.algorithm->initialise(*exp_.task, given);
-        initialised_ = true;
-      } else {
-        m = exp_.algorithm->tell(evals);
-      }
-    }
-    pending_ = false;
-    return metrics_to_dict(m);
+    return evals;
   }
 
-  // The task's own evaluator on genes, keyed as the training loop keys the pending batch.
-  py::dict evaluate(const py::handle& genes) {
-    const GeneArray array = require_genes(
-        genes, "genes", spec().layout.total(),
-        "a team of " + spec().name + " has " + std::to_string(spec().layout.total()) + " genes");
-    Evaluations evals;
-    {
-      py::gil_scoped_release release;
-      std::lock_guard<std::mutex> lock(mutex_);
-      const TeamBatch batch = batch_from_genes(array, spec().layout);
-      exp_.task->evaluator().evaluate(batch, EvaluationKey{exp_.config.seed, next_iteration(), 0},
-                                      &evals);
-    }
-    return evaluations_to_dict(evals);
-  }
-
-  py::dict archive() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Checkpoint ckpt;
-    capture_archive(exp_.algorithm->archive(), &ckpt);
-    return archive_to_dict(ckpt);
-  }
-
- private:
   Experiment exp_;
-  TeamBatch batch_;  // the initial batch while pending
-  std::size_t batch_size_ = 0;
-  bool initialised_ = false;
-  bool pending_ = false;
   // Serialises the engine calls of Python threads sharing this object; taken only with the
   // GIL released or without waiting for the GIL while holding it, so it cannot deadlock.
   std::mutex mutex_;
@@ -177,7 +152,21 @@ struct PythonTrainHooks {
   }
 };
 
-py::dict train_result(const TrainResult& r, PythonTrainHooks& hooks) {
+// Runs train_new_run or resume_run (`run`, given the options) with the GIL released and
+// returns its result as a dict; the stop flag is clear before and after.
+template <typename Run>
+py::dict run_training(py::object progress, bool quiet, Run run) {
+  PythonTrainHooks hooks{std::move(progress), std::nullopt};
+  const TrainOptions options = hooks.options(quiet);
+  request_stop(0);
+  TrainResult r;
+  try {
+    py::gil_scoped_release release;
+    r = run(options);
+  } catch (...) {
+    request_stop(0);
+    throw;
+  }
   request_stop(0);
   if (hooks.error) throw std::move(*hooks.error);
   py::dict out;
@@ -268,18 +257,9 @@ void bind_map_elites(py::module_& m) {
          const std::vector<std::string>& sets, const std::string& out, py::object progress,
          bool quiet) {
         const ExperimentConfig cfg = build_config(yaml_text, origin, path, sets);
-        PythonTrainHooks hooks{std::move(progress), std::nullopt};
-        const TrainOptions options = hooks.options(quiet);
-        request_stop(0);
-        TrainResult r;
-        try {
-          py::gil_scoped_release release;
-          r = train_new_run(cfg, out, options);
-        } catch (...) {
-          request_stop(0);
-          throw;
-        }
-        return train_result(r, hooks);
+        return run_training(std::move(progress), quiet, [&](const TrainOptions& options) {
+          return train_new_run(cfg, out, options);
+        });
       },
       py::arg("yaml_text"), py::arg("origin"), py::arg("path"), py::arg("sets"), py::arg("out"),
       py::arg("progress"), py::arg("quiet"));
@@ -288,18 +268,9 @@ void bind_map_elites(py::module_& m) {
       "resume",
       [](const std::string& dir, const std::vector<std::string>& sets, py::object progress,
          bool quiet) {
-        PythonTrainHooks hooks{std::move(progress), std::nullopt};
-        const TrainOptions options = hooks.options(quiet);
-        request_stop(0);
-        TrainResult r;
-        try {
-          py::gil_scoped_release release;
-          r = resume_run(dir, sets, options);
-        } catch (...) {
-          request_stop(0);
-          throw;
-        }
-        return train_result(r, hooks);
+        return run_training(std::move(progress), quiet, [&](const TrainOptions& options) {
+          return resume_run(dir, sets, options);
+        });
       },
       py::arg("dir"), py::arg("sets"), py::arg("progress"), py::arg("quiet"));
 }
