@@ -42,6 +42,7 @@ find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(hwy REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
 include(GNUInstallDirs)
@@ -75,7 +76,9 @@ mixme_component(benchmarks DEPS mixme_core)
 target_compile_options(mixme_variation PRIVATE -ffp-contract=off)
 target_compile_options(mixme_benchmarks PRIVATE -ffp-contract=off)
 mixme_component(robots    DEPS mixme_core mujoco::mujoco)
-mixme_component(policy    DEPS mixme_core hwy::hwy)
+# TeamPolicy gathers observations by the robots' AgentView (robots/observation.h) from
+# mjModel/mjData fields (MuJoCo's headers, through mixme_robots).
+mixme_component(policy    DEPS mixme_core mixme_robots hwy::hwy)
 set(_rollout_deps mixme_robots mixme_policy Threads::Threads)
 set(_rollout_defs "")
 if(MIXME_WITH_MPI)
@@ -87,7 +90,7 @@ if(NOT MIXME_WITH_MPI)
   mixme_exclude_sources(rollout "mpi_")
 endif()
 mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout
-                yaml-cpp fmt::fmt hdf5::hdf5_cpp hdf5::hdf5)
+                yaml-cpp fmt::fmt hdf5::hdf5_cpp hdf5::hdf5 nlohmann_json::nlohmann_json)
 # build_commit(): the source tree's git commit, refreshed at every build.
 set(_commit_cc ${PROJECT_BINARY_DIR}/generated/build_commit.cc)
 add_custom_target(mixme_build_commit

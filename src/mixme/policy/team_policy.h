@@ -5,7 +5,8 @@
 // to its actuators' entries of the global action (ctrl) vector. Its outputs are mapped onto
 // those actuators' ctrlrange ([-1, 1] for an actuator without limits).
 //
-// Links nothing from MuJoCo or the robots library: it only reads mjModel/mjData fields.
+// Depends on the robots library for the observation types (robots/observation.h) and on
+// MuJoCo's mjModel/mjData structs; it calls no MuJoCo function.
 
 #include <mujoco/mujoco.h>
 
