@@ -8,7 +8,12 @@
 #include <fstream>
 
 #include "../support/unique_temp_dir.h"
+#include "mixme/archive/archive_factory.h"
+#include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
+#include "mixme/emitter/method.h"
+#include "mixme/robots/registry.h"
+#include "mixme/robots/robot.h"
 
 namespace mixme {
 namespace {
@@ -102,6 +107,36 @@ TEST(ConfigTest, ValidationNamesKeysAndChoices) {
   cfg.batch_size = 8;
   cfg.archive_type = "hex";
   EXPECT_THAT(error_of([&] { validate_config(&cfg); }), AllOf(HasSubstr("hex"), HasSubstr("cvt")));
+}
+
+// Each list of valid names exists once (registry, benchmarks, methods, tessellations,
+// integrators); the config's messages and key help are built from those lists.
+TEST(ConfigTest, ChoicesAndHelpComeFromTheOneListOfNames) {
+  ExperimentConfig cfg;
+  cfg.task = "sphere";
+  cfg.archive_type = "hex";
+  std::string msg = error_of([&] { validate_config(&cfg); });
+  for (const std::string& type : tessellation_types()) EXPECT_THAT(msg, HasSubstr(type));
+  EXPECT_THAT(msg, HasSubstr("auto"));
+  for (const std::string& type : tessellation_types()) {
+    EXPECT_THAT(config_key_help("archive.type"), HasSubstr(type));
+  }
+  for (const std::string& method : method_names()) {
+    EXPECT_THAT(config_key_help("method"), HasSubstr(method));
+  }
+  for (const std::string& task : benchmark_task_names()) {
+    EXPECT_THAT(config_key_help("task"), HasSubstr(task));
+  }
+  msg = error_of([&] { apply_config_override("robot.integrator=[rk4]", &cfg); });
+  for (const std::string& name : integrator_names()) {
+    EXPECT_THAT(config_key_help("robot.integrator"), HasSubstr(name));
+    EXPECT_THAT(msg, HasSubstr(name));
+  }
+  cfg.archive_type = "auto";
+  cfg.task = "";
+  cfg.env = "spider";
+  msg = error_of([&] { validate_config(&cfg); });
+  for (const std::string& robot : robot_names()) EXPECT_THAT(msg, HasSubstr(robot));
 }
 
 TEST(ConfigTest, MixDefaultsFromMethodUnlessSet) {

@@ -1,5 +1,6 @@
 #include "mixme/archive/archive_factory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -49,8 +50,9 @@ const std::vector<std::string>& tessellation_types() {
 
 void validate_archive_config(const ArchiveConfig& config, std::size_t descriptor_dim) {
   if (descriptor_dim == 0) throw std::invalid_argument("archive: descriptor dimension is 0");
-  if (config.type != "grid" && config.type != "cvt") {
-    fail_unknown("archive.type", config.type, tessellation_types());
+  const auto& types = tessellation_types();
+  if (std::find(types.begin(), types.end(), config.type) == types.end()) {
+    fail_unknown("archive.type", config.type, types);
   }
   const bool grid_shape_given = config.type == "grid" && !config.grid_shape.empty();
   if (!grid_shape_given && config.cells == 0) throw InputError("archive.cells must be > 0");

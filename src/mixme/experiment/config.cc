@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
@@ -109,6 +110,27 @@ std::string format_double(double v) {
 
 // ---- the key table ----
 
+// "a | b | c": the help text of a key whose value is one of these names.
+std::string alternatives(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : " | ") + name;
+  return out;
+}
+
+// archive.type: "auto" (chosen from the task) or a tessellation type.
+std::vector<std::string> archive_type_names() {
+  std::vector<std::string> names = {"auto"};
+  const auto& types = tessellation_types();
+  names.insert(names.end(), types.begin(), types.end());
+  return names;
+}
+
+// Throws InputError "unknown <what> '<name>' (valid: ...)" unless name is one of valid.
+void require_choice(const std::string& what, const std::string& name,
+                    const std::vector<std::string>& valid) {
+  if (std::find(valid.begin(), valid.end(), name) == valid.end()) fail_unknown(what, name, valid);
+}
+
 struct KeyDef {
   std::string name;
   std::string help;
@@ -188,9 +210,10 @@ const std::vector<KeyDef>& key_table() {
   static const std::vector<KeyDef> table = [] {
     std::vector<KeyDef> t;
     t.push_back(string_key("env", "robot to train (see `mixme envs`); excludes task", &C::env));
-    t.push_back(
-        string_key("task", "benchmark task (sphere, rastrigin, arm); excludes env", &C::task));
-    t.push_back(string_key("method", "single | naive | mixme", &C::method));
+    t.push_back(string_key(
+        "task", "benchmark task (" + join_choices(benchmark_task_names()) + "); excludes env",
+        &C::task));
+    t.push_back(string_key("method", alternatives(method_names()), &C::method));
     t.push_back(string_key("partition", "robot partition into agents; empty = robot default",
                            &C::partition));
     t.push_back(uint_key("seed", "run seed; every random stream derives from it", &C::seed));
@@ -225,10 +248,10 @@ const std::vector<KeyDef>& key_table() {
     t.push_back(double_key(
         "mix.crossover", "batch share of team crossover (default: method)",
         [](C& c) -> double& { return c.mix_crossover; }, true));
-    t.push_back(string_key("archive.type",
-                           "auto | grid | cvt (auto: grid for benchmarks, cvt "
-                           "for robots)",
-                           &C::archive_type));
+    t.push_back(string_key(
+        "archive.type",
+        alternatives(archive_type_names()) + " (auto: grid for benchmarks, cvt for robots)",
+        &C::archive_type));
     t.push_back(uint_key("archive.cells", "CVT cells", &C::archive_cells));
     t.push_back(uint_list_key("archive.grid_shape",
                               "grid cells per descriptor dimension; "
@@ -251,15 +274,16 @@ const std::vector<KeyDef>& key_table() {
                        scalar_text(n, "contact_forces", o, "true or false"), "contact_forces", o);
                  },
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
-    t.push_back({"robot.integrator",
-                 "physics integrator: default (the model's) | euler | rk4 | implicit",
-                 [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name =
-                       scalar_text(n, "robot.integrator", o, "default, euler, rk4 or implicit");
-                   parse_integrator(name);  // InputError naming the valid choices
-                   c.robot_integrator = name;
-                 },
-                 [](const C& c) { return YAML::Node(c.robot_integrator); }});
+    t.push_back(
+        {"robot.integrator",
+         "physics integrator: " + alternatives(integrator_names()) + " (default: the model's)",
+         [](C& c, const YAML::Node& n, const std::string& o) {
+           const std::string name =
+               scalar_text(n, "robot.integrator", o, "one of " + join_choices(integrator_names()));
+           parse_integrator(name);  // InputError naming the valid choices
+           c.robot_integrator = name;
+         },
+         [](const C& c) { return YAML::Node(c.robot_integrator); }});
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
     t.push_back(uint_key("agents",
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
@@ -410,15 +434,9 @@ void validate_config(ExperimentConfig* cfg) {
                       : "both env '" + c.env + "' and task '" + c.task + "' are set; choose one");
   }
   if (!c.env.empty()) {
-    const auto names = robot_names();
-    if (std::find(names.begin(), names.end(), c.env) == names.end()) {
-      fail_unknown("env (robot)", c.env, names);
-    }
+    require_choice("env (robot)", c.env, robot_names());
   } else {
-    const auto names = benchmark_task_names();
-    if (std::find(names.begin(), names.end(), c.task) == names.end()) {
-      fail_unknown("task", c.task, names);
-    }
+    require_choice("task", c.task, benchmark_task_names());
   }
   const Method method = parse_method(c.method);
 
@@ -458,9 +476,7 @@ void validate_config(ExperimentConfig* cfg) {
             "must be 0 for method single (a team of one agent has nothing to cross over)");
   }
 
-  if (c.archive_type != "auto" && c.archive_type != "grid" && c.archive_type != "cvt") {
-    fail_unknown("archive.type", c.archive_type, {"auto", "grid", "cvt"});
-  }
+  require_choice("archive.type", c.archive_type, archive_type_names());
   require(c.archive_cells > 0, "archive.cells", "must be at least 1");
   for (auto s : c.archive_grid_shape) require(s > 0, "archive.grid_shape", "sizes must be >= 1");
   require(c.archive_low.size() == c.archive_high.size() || c.archive_low.size() <= 1 ||
