@@ -17,6 +17,7 @@
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/train.h"
 #include "mixme/python/bindings.h"
+#include "mixme/python/team_arrays.h"
 
 namespace mixme::python {
 namespace {
@@ -30,13 +31,6 @@ ExperimentConfig build_config(const std::string& yaml_text, const std::string& o
   for (const std::string& s : sets) apply_config_override(s, &cfg);
   validate_config(&cfg);
   return cfg;
-}
-
-GeneArray genes_to_numpy(const TeamBatch& batch) {
-  GeneArray out(
-      {static_cast<py::ssize_t>(batch.size()), static_cast<py::ssize_t>(batch.layout().total())});
-  std::copy(batch.data().begin(), batch.data().end(), out.mutable_data());
-  return out;
 }
 
 // The loop is MapElites's (algorithm/map_elites.h): ask() and tell() are its own, with the
@@ -57,13 +51,15 @@ class MapElitesCore {
   // Iteration 0: the random initial teams; afterwards the offspring of the next iteration.
   GeneArray ask() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return genes_to_numpy(exp_.algorithm->ask());
+    return teams_to_numpy(exp_.algorithm->ask());
   }
 
   py::dict tell(const py::handle& fitness, const py::handle& descriptors, const py::handle& lengths,
                 std::optional<std::uint64_t> env_steps) {
     if (!pending()) throw py::value_error("tell() without a pending ask(): call ask() first");
-    const Evaluations evals = evaluations_from_numpy(fitness, descriptors, lengths, env_steps);
+    const Evaluations evals =
+        evaluations_from_numpy(fitness, descriptors, lengths, env_steps,
+                               exp_.algorithm->batch().size(), spec().descriptor_dim);
     IterationMetrics m;
     {
       py::gil_scoped_release release;
@@ -75,9 +71,7 @@ class MapElitesCore {
 
   // The task's own evaluator on genes, keyed as the training loop keys the pending batch.
   py::dict evaluate(const py::handle& genes) {
-    const GeneArray array = require_genes(
-        genes, "genes", spec().layout.total(),
-        "a team of " + spec().name + " has " + std::to_string(spec().layout.total()) + " genes");
+    const GeneArray array = require_teams(genes, spec());
     Evaluations evals;
     {
       py::gil_scoped_release release;
@@ -96,31 +90,6 @@ class MapElitesCore {
   }
 
  private:
-  // Python's evaluations of the pending batch: fitness [n], descriptors [n, dim], lengths
-  // [n] or None; env_steps defaults to the sum of the lengths.
-  Evaluations evaluations_from_numpy(const py::handle& fitness, const py::handle& descriptors,
-                                     const py::handle& lengths,
-                                     std::optional<std::uint64_t> env_steps) {
-    const auto n = static_cast<py::ssize_t>(exp_.algorithm->batch().size());
-    const auto dim = static_cast<py::ssize_t>(spec().descriptor_dim);
-    const DoubleArray f = require_doubles(fitness, "fitness", {n});
-    const DoubleArray d = require_doubles(descriptors, "descriptors", {n, dim});
-    Evaluations evals;
-    evals.resize(static_cast<std::size_t>(n), static_cast<std::size_t>(dim));
-    std::copy(f.data(), f.data() + n, evals.fitness.begin());
-    std::copy(d.data(), d.data() + n * dim, evals.descriptors.begin());
-    std::uint64_t steps = 0;
-    if (!lengths.is_none()) {
-      const DoubleArray l = require_doubles(lengths, "lengths", {n});
-      for (py::ssize_t b = 0; b < n; ++b) {
-        evals.length[b] = static_cast<std::int32_t>(l.data()[b]);
-        steps += static_cast<std::uint64_t>(evals.length[b]);
-      }
-    }
-    evals.env_steps = env_steps.value_or(steps);
-    return evals;
-  }
-
   Experiment exp_;
   // Serialises the engine calls of Python threads sharing this object; taken only with the
   // GIL released or without waiting for the GIL while holding it, so it cannot deadlock.
