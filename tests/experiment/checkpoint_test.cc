@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
@@ -21,10 +22,7 @@ using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
   static const test_support::UniqueTempDir root("ckpt");
-  const fs::path dir = root.path() / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test_support::fresh_subdir(root, name, true);
 }
 
 std::unique_ptr<Archive> make_archive() {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/metrics_csv.h"
@@ -17,20 +18,12 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::read_text;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
   static const test_support::UniqueTempDir root("run_files");
-  const fs::path dir = root.path() / name;
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test_support::fresh_subdir(root, name);
 }
 
 TEST(RunFolderTest, CreatesNewAndRefusesNonEmpty) {
@@ -39,11 +32,11 @@ TEST(RunFolderTest, CreatesNewAndRefusesNonEmpty) {
   folder.write_status(RunStatus::kRunning);
   EXPECT_EQ(folder.read_status(), "running");
   folder.write_status(RunStatus::kFinished);
-  EXPECT_EQ(slurp(dir / "status"), "finished\n");
+  EXPECT_EQ(read_text(dir / "status"), "finished\n");
   EXPECT_FALSE(fs::exists(dir / "status.tmp"));
   folder.log("hello");
   folder.log("world");
-  const std::string log = slurp(dir / "log.txt");
+  const std::string log = read_text(dir / "log.txt");
   EXPECT_THAT(log, ::testing::MatchesRegex("[0-9T:-]+Z hello\n[0-9T:-]+Z world\n"));
 
   try {
@@ -52,7 +45,7 @@ TEST(RunFolderTest, CreatesNewAndRefusesNonEmpty) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("--resume"));
   }
-  EXPECT_EQ(slurp(dir / "status"), "finished\n");
+  EXPECT_EQ(read_text(dir / "status"), "finished\n");
 
   const fs::path empty = fresh_dir("empty");
   fs::create_directories(empty);
@@ -91,7 +84,7 @@ TEST(MetricsCsvTest, HeaderRowsAndResumeTruncation) {
     MetricsCsv csv = MetricsCsv::create(path);
     for (std::uint64_t it = 0; it <= 6; ++it) csv.append(metrics(it), 0.5 * it);
   }
-  std::string text = slurp(path);
+  std::string text = read_text(path);
   EXPECT_EQ(text.substr(0, text.find('\n')), metrics_csv_header());
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 8);
   EXPECT_THAT(text, HasSubstr("\n3,40,0,1.500,0.30000000000000004,0,0,0,0,3,1,2,3,0,1,2,3\n"));
@@ -104,7 +97,7 @@ TEST(MetricsCsvTest, HeaderRowsAndResumeTruncation) {
     MetricsCsv csv = MetricsCsv::resume(path, 4);
     csv.append(metrics(5), 9.0);
   }
-  text = slurp(path);
+  text = read_text(path);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 7);  // header + 0..5
   EXPECT_THAT(text, HasSubstr("\n5,60,0,9.000,"));
   EXPECT_THAT(text, Not(HasSubstr("\n6,")));
@@ -117,7 +110,7 @@ TEST(MetricsCsvTest, ResumeRejectsAForeignFile) {
   const std::string path = (dir / "metrics.csv").string();
   std::ofstream(path) << "a,b,c\n1,2,3\n";
   EXPECT_THROW(MetricsCsv::resume(path, 1), InputError);
-  EXPECT_EQ(slurp(path), "a,b,c\n1,2,3\n");
+  EXPECT_EQ(read_text(path), "a,b,c\n1,2,3\n");
 }
 
 TEST(ProgressTest, LineHasEveryField) {

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/run_fixtures.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/checkpoint_writer.h"
@@ -34,6 +35,8 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::metrics_without_time;
+using test_support::read_text;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -44,54 +47,22 @@ fs::path unique_dir() {
   return pattern;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Every file of a folder and its bytes, but the lock (whose holder line each lock rewrites).
 std::map<std::string, std::string> folder_state(const fs::path& dir) {
   std::map<std::string, std::string> state;
   for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().filename() != "lock") state[e.path().filename().string()] = slurp(e.path());
+    if (e.path().filename() != "lock") state[e.path().filename().string()] = read_text(e.path());
   }
   return state;
 }
 
 ExperimentConfig sphere_config(std::uint64_t iterations, std::uint64_t seed = 11) {
-  ExperimentConfig cfg;
-  cfg.task = "sphere";
-  cfg.dimension = 20;
-  cfg.batch_size = 64;
-  cfg.iterations = iterations;
-  cfg.checkpoint_every = 3;
-  cfg.seed = seed;
-  cfg.archive_grid_shape = {20, 20};
-  validate_config(&cfg);
-  return cfg;
-}
-
-// metrics.csv without the wall_time column.
-std::string metrics_without_time(const fs::path& p) {
-  std::stringstream in(slurp(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    f.erase(f.begin() + 3);
-    for (auto& c : f) out += c + ",";
-    out += "\n";
-  }
-  return out;
+  return test_support::small_sphere_config(iterations, seed);
 }
 
 // The iteration column of metrics.csv.
 std::vector<std::uint64_t> metric_iterations(const fs::path& p) {
-  std::stringstream in(slurp(p));
+  std::stringstream in(read_text(p));
   std::string line;
   std::getline(in, line);
   std::vector<std::uint64_t> its;
@@ -107,7 +78,7 @@ std::vector<std::uint64_t> zero_to(std::uint64_t last) {
 
 // Keeps the header and the first rows of metrics.csv (and a torn piece of the next).
 void cut_metrics(const fs::path& path, std::size_t rows, bool torn) {
-  std::stringstream in(slurp(path));
+  std::stringstream in(read_text(path));
   std::string line, out;
   for (std::size_t i = 0; i <= rows && std::getline(in, line); ++i) out += line + "\n";
   if (torn && std::getline(in, line)) out += line.substr(0, line.size() / 2);
@@ -213,9 +184,9 @@ TEST(RunIdentityTest, AnotherRunsCheckpointIsRefusedAndNothingChanges) {
   other_cfg.dimension = 12;
   validate_config(&other_cfg);
   train_new_run(other_cfg, other.string(), {.quiet = true});
-  const std::string my_id = slurp(mine / "run_id");
+  const std::string my_id = read_text(mine / "run_id");
   EXPECT_EQ(read_checkpoint((mine / "checkpoint.h5").string()).run_id + "\n", my_id);
-  EXPECT_NE(my_id, slurp(other / "run_id"));
+  EXPECT_NE(my_id, read_text(other / "run_id"));
 
   // Another run's checkpoint at an earlier iteration, copied in.
   fs::copy_file(other / "checkpoint.h5", mine / "checkpoint.h5",
@@ -244,7 +215,7 @@ TEST(RunIdentityTest, ConfigCopiedOutOfARunStartsANewRunWithItsOwnId) {
   validate_config(&cfg);
   const TrainResult r = train_new_run(cfg, (base / "b").string(), {.quiet = true});
   EXPECT_EQ(r.status, RunStatus::kFinished);
-  const std::string a = slurp(base / "a" / "run_id"), b = slurp(base / "b" / "run_id");
+  const std::string a = read_text(base / "a" / "run_id"), b = read_text(base / "b" / "run_id");
   EXPECT_FALSE(b.empty());
   EXPECT_NE(a, b);
   EXPECT_EQ(read_checkpoint((base / "b" / "checkpoint.h5").string()).run_id + "\n", b);
@@ -267,8 +238,8 @@ TEST(RunIdentityTest, LegacyFolderResumesExactlyAndIsAdopted) {
   const Checkpoint ckpt = read_checkpoint((legacy / "checkpoint.h5").string());
   EXPECT_EQ(ckpt.version, kCheckpointVersion);
   EXPECT_FALSE(ckpt.run_id.empty());
-  EXPECT_EQ(slurp(legacy / "run_id"), ckpt.run_id + "\n");
-  EXPECT_THAT(slurp(legacy / "log.txt"), HasSubstr("legacy run folder"));
+  EXPECT_EQ(read_text(legacy / "run_id"), ckpt.run_id + "\n");
+  EXPECT_THAT(read_text(legacy / "log.txt"), HasSubstr("legacy run folder"));
   EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
             metrics_without_time(legacy / "metrics.csv"));
   fs::remove_all(base);
@@ -318,7 +289,7 @@ TEST(RunLockTest, SecondWriterIsRefusedNamingTheHolderAndKillNineLosesOnlyUnsave
   const fs::path dir = base / "run";
   const pid_t first = spawn_mixme(endless_sphere(dir), base / "first.log");
   ASSERT_TRUE(eventually([&] { return fs::exists(dir / "checkpoint.h5"); }))
-      << slurp(base / "first.log");
+      << read_text(base / "first.log");
   const std::string holder = run_lock_holder(dir.string());
   EXPECT_THAT(holder, HasSubstr("pid=" + std::to_string(first) + " "));
   EXPECT_THAT(holder, HasSubstr("host="));
@@ -332,8 +303,9 @@ TEST(RunLockTest, SecondWriterIsRefusedNamingTheHolderAndKillNineLosesOnlyUnsave
   }
   // Another process, at once: exit 2 with the same message; a new run into it too.
   EXPECT_EQ(run_mixme({"train", "--resume", dir.string(), "--quiet"}, base / "second.log"), 2);
-  EXPECT_THAT(slurp(base / "second.log"), HasSubstr("mixme: error: run folder '" + dir.string() +
-                                                    "' is in use by pid=" + std::to_string(first)));
+  EXPECT_THAT(read_text(base / "second.log"),
+              HasSubstr("mixme: error: run folder '" + dir.string() +
+                        "' is in use by pid=" + std::to_string(first)));
   EXPECT_EQ(run_mixme(endless_sphere(dir), base / "third.log"), 2);
   // Readers take no lock.
   EXPECT_NO_THROW(load_run(dir.string()));
@@ -378,7 +350,7 @@ TEST(MetricsRepairTest, CutMetricsAreRebuiltFromTheCheckpointWithoutAGap) {
     EXPECT_EQ(metric_iterations(dir / "metrics.csv"), zero_to(9));
     EXPECT_EQ(metrics_without_time(base / "whole" / "metrics.csv"),
               metrics_without_time(dir / "metrics.csv"));
-    EXPECT_THAT(slurp(dir / "log.txt"), HasSubstr("rebuilt rows 3..6 from the checkpoint"));
+    EXPECT_THAT(read_text(dir / "log.txt"), HasSubstr("rebuilt rows 3..6 from the checkpoint"));
   }
   const fs::path gone = base / "gone";
   train_new_run(sphere_config(6), gone.string(), {.quiet = true});
@@ -392,7 +364,7 @@ TEST(MetricsRepairTest, CutMetricsAreRebuiltFromTheCheckpointWithoutAGap) {
 TEST(MetricsRepairTest, MetricsThatDisagreeWithTheCheckpointAreRefused) {
   const fs::path dir = unique_dir() / "run";
   train_new_run(sphere_config(6), dir.string(), {.quiet = true});
-  std::string text = slurp(dir / "metrics.csv");
+  std::string text = read_text(dir / "metrics.csv");
   const std::size_t row2 = text.find("\n2,") + 1;
   text.replace(text.find(',', row2 + 2) + 1, 1, "9");  // edit row 2's evaluations
   std::ofstream(dir / "metrics.csv", std::ios::trunc | std::ios::binary) << text;
@@ -440,7 +412,7 @@ TEST(WriteFailureTest, AtomicWriteToAFullDeviceLeavesTheOldFileAndNoTmp) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("No space left on device"));
   }
-  EXPECT_EQ(slurp(path), "running\n");
+  EXPECT_EQ(read_text(path), "running\n");
   EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "status.tmp")));
   fs::remove_all(dir);
 }
@@ -501,9 +473,9 @@ TEST(WriteFailureTest, BackgroundCheckpointFailureReachesTheLoop) {
 
 // Checks a CLI run that ended on a failed write.
 void expect_clean_failure(int code, const fs::path& log, const fs::path& dir) {
-  EXPECT_EQ(code, 1) << slurp(log);
-  EXPECT_THAT(slurp(log), HasSubstr("mixme: error: "));
-  EXPECT_EQ(slurp(dir / "status"), "failed\n");
+  EXPECT_EQ(code, 1) << read_text(log);
+  EXPECT_THAT(read_text(log), HasSubstr("mixme: error: "));
+  EXPECT_EQ(read_text(dir / "status"), "failed\n");
   for (const auto& e : fs::directory_iterator(dir)) {
     EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   }
@@ -543,7 +515,7 @@ TEST(WriteFailureTest, FullDiskEndsTheRunAsFailedWithTheLastCheckpointIntact) {
   }
   const int code = wait_exit(pid);
   expect_clean_failure(code, base / "run.log", dir);
-  EXPECT_THAT(slurp(base / "run.log"), HasSubstr("No space left on device"));
+  EXPECT_THAT(read_text(base / "run.log"), HasSubstr("No space left on device"));
   const Checkpoint ckpt = read_checkpoint((dir / "checkpoint.h5").string());  // intact
   EXPECT_GT(ckpt.iteration, 0u);
 
@@ -564,7 +536,7 @@ TEST(WriteFailureTest, FileSizeLimitEndsTheRunAsFailed) {
                                           "--seed", "1", "--out", dir.string(), "--quiet"},
                                          base / "run.log", 1 << 20));
   expect_clean_failure(code, base / "run.log", dir);
-  EXPECT_THAT(slurp(base / "run.log"), HasSubstr("File too large"));
+  EXPECT_THAT(read_text(base / "run.log"), HasSubstr("File too large"));
   EXPECT_FALSE(fs::exists(dir / "checkpoint.h5"));
   fs::remove_all(base);
 }
@@ -630,9 +602,9 @@ TEST(ChecksumTest, FlippedBytesInTheAttributesAreDetected) {
   const fs::path base = unique_dir();
   train_new_run(sphere_config(5), (base / "run").string(), {.quiet = true});
   const fs::path good = base / "run" / "checkpoint.h5";
-  const std::string bytes = slurp(good);
+  const std::string bytes = read_text(good);
   for (const std::string needle :
-       {std::string("batch_size: 64"), slurp(base / "run" / "run_id").substr(0, 15)}) {
+       {std::string("batch_size: 64"), read_text(base / "run" / "run_id").substr(0, 15)}) {
     const std::size_t at = bytes.find(needle);
     ASSERT_NE(at, std::string::npos) << needle;
     const fs::path bad = base / "bad.h5";
@@ -660,13 +632,13 @@ TEST(CheckpointPolicyTest, TimedBackgroundCheckpointsResumeBitForBit) {
   whole_cfg.checkpoint_every = 0;
   whole_cfg.checkpoint_seconds = 0;  // only at the end
   train_new_run(whole_cfg, (base / "whole").string(), {.quiet = true});
-  EXPECT_THAT(slurp(base / "whole" / "log.txt"), HasSubstr("(1 checkpoints written)"));
+  EXPECT_THAT(read_text(base / "whole" / "log.txt"), HasSubstr("(1 checkpoints written)"));
 
   ExperimentConfig timed = sphere_config(7);
   timed.checkpoint_every = 0;
   timed.checkpoint_seconds = 1e-9;  // due after every iteration
   train_new_run(timed, (base / "timed").string(), {.quiet = true});
-  EXPECT_THAT(slurp(base / "timed" / "log.txt"), Not(HasSubstr("(1 checkpoints written)")));
+  EXPECT_THAT(read_text(base / "timed" / "log.txt"), Not(HasSubstr("(1 checkpoints written)")));
   resume_run((base / "timed").string(), {"iterations=12", "checkpoint_seconds=0.5"},
              {.quiet = true});
   EXPECT_EQ(metrics_without_time(base / "whole" / "metrics.csv"),

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
@@ -19,33 +20,17 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::metrics_without_time;
+using test_support::read_text;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
   static const test_support::UniqueTempDir root("train");
-  const fs::path dir = root.path() / name;
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test_support::fresh_subdir(root, name);
 }
 
 ExperimentConfig sphere_config(std::uint64_t iterations) {
-  ExperimentConfig cfg;
-  cfg.task = "sphere";
-  cfg.dimension = 20;
-  cfg.batch_size = 64;
-  cfg.iterations = iterations;
-  cfg.checkpoint_every = 3;
-  cfg.seed = 11;
-  cfg.archive_grid_shape = {20, 20};
-  validate_config(&cfg);
-  return cfg;
+  return test_support::small_sphere_config(iterations);
 }
 
 ExperimentConfig hopper_config(std::uint64_t iterations) {
@@ -80,33 +65,17 @@ void expect_same_state(const std::string& a_path, const std::string& b_path) {
                            a.descriptors.size() * sizeof(double)));
 }
 
-// metrics.csv without the wall_time column.
-std::string metrics_without_time(const fs::path& p) {
-  std::stringstream in(slurp(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    f.erase(f.begin() + 3);
-    for (auto& c : f) out += c + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 TEST(TrainTest, NewRunWritesTheRunFolder) {
   const fs::path dir = fresh_dir("new");
   const TrainResult r = train_new_run(sphere_config(4), dir.string(), {.quiet = true});
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.iteration, 4u);
-  EXPECT_EQ(slurp(dir / "status"), "finished\n");
-  const std::string metrics = slurp(dir / "metrics.csv");
+  EXPECT_EQ(read_text(dir / "status"), "finished\n");
+  const std::string metrics = read_text(dir / "metrics.csv");
   EXPECT_EQ(metrics.substr(0, metrics.find('\n')), metrics_csv_header());
   EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 5);  // header + iterations 0..4
-  EXPECT_THAT(slurp(dir / "config.yaml"), HasSubstr("type: grid"));
-  EXPECT_THAT(slurp(dir / "log.txt"), HasSubstr("iter=4/4"));
+  EXPECT_THAT(read_text(dir / "config.yaml"), HasSubstr("type: grid"));
+  EXPECT_THAT(read_text(dir / "log.txt"), HasSubstr("iter=4/4"));
   const Checkpoint ckpt = read_checkpoint((dir / "checkpoint.h5").string());
   EXPECT_EQ(ckpt.iteration, 4u);
   EXPECT_EQ(ckpt.counters.evaluations, 5u * 64u);
@@ -119,7 +88,7 @@ TEST(TrainTest, ExistingNonEmptyFolderIsNeverClobbered) {
   fs::create_directories(dir);
   std::ofstream(dir / "precious.txt") << "keep me";
   EXPECT_THROW(train_new_run(sphere_config(2), dir.string(), {.quiet = true}), InputError);
-  EXPECT_EQ(slurp(dir / "precious.txt"), "keep me");
+  EXPECT_EQ(read_text(dir / "precious.txt"), "keep me");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
 
@@ -134,7 +103,7 @@ TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
   expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
   EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
             metrics_without_time(parts / "metrics.csv"));
-  EXPECT_EQ(slurp(whole / "config.yaml"), slurp(parts / "config.yaml"));
+  EXPECT_EQ(read_text(whole / "config.yaml"), read_text(parts / "config.yaml"));
 }
 
 TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
@@ -151,7 +120,7 @@ TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
   EXPECT_EQ(stopped.status, RunStatus::kInterrupted);
   EXPECT_EQ(stopped.signal, SIGINT);
   EXPECT_EQ(stopped.iteration, 4u);
-  EXPECT_EQ(slurp(parts / "status"), "interrupted\n");
+  EXPECT_EQ(read_text(parts / "status"), "interrupted\n");
   EXPECT_EQ(read_checkpoint((parts / "checkpoint.h5").string()).iteration, 4u);
 
   install_stop_handlers();  // clears the flag
@@ -167,7 +136,7 @@ TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
 TEST(TrainTest, ResumeAcceptsOnlyIterations) {
   const fs::path dir = fresh_dir("resume_keys");
   train_new_run(sphere_config(2), dir.string(), {.quiet = true});
-  const std::string before = slurp(dir / "metrics.csv");
+  const std::string before = read_text(dir / "metrics.csv");
   try {
     resume_run(dir.string(), {"batch_size=3"}, {.quiet = true});
     FAIL();
@@ -177,7 +146,7 @@ TEST(TrainTest, ResumeAcceptsOnlyIterations) {
   }
   // Already finished: nothing to do, nothing touched.
   EXPECT_EQ(resume_run(dir.string(), {}, {.quiet = true}).status, RunStatus::kFinished);
-  EXPECT_EQ(slurp(dir / "metrics.csv"), before);
+  EXPECT_EQ(read_text(dir / "metrics.csv"), before);
 }
 
 TEST(TrainTest, BadCheckpointFailsWithoutTouchingTheFolder) {
@@ -185,8 +154,8 @@ TEST(TrainTest, BadCheckpointFailsWithoutTouchingTheFolder) {
   train_new_run(sphere_config(3), dir.string(), {.quiet = true});
   const auto ckpt = dir / "checkpoint.h5";
   fs::resize_file(ckpt, fs::file_size(ckpt) / 2);
-  const std::string metrics = slurp(dir / "metrics.csv");
-  const std::string config = slurp(dir / "config.yaml");
+  const std::string metrics = read_text(dir / "metrics.csv");
+  const std::string config = read_text(dir / "config.yaml");
   const auto size = fs::file_size(ckpt);
   try {
     resume_run(dir.string(), {"iterations=6"}, {.quiet = true});
@@ -194,9 +163,9 @@ TEST(TrainTest, BadCheckpointFailsWithoutTouchingTheFolder) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("checkpoint.h5"));
   }
-  EXPECT_EQ(slurp(dir / "metrics.csv"), metrics);
-  EXPECT_EQ(slurp(dir / "config.yaml"), config);
-  EXPECT_EQ(slurp(dir / "status"), "finished\n");
+  EXPECT_EQ(read_text(dir / "metrics.csv"), metrics);
+  EXPECT_EQ(read_text(dir / "config.yaml"), config);
+  EXPECT_EQ(read_text(dir / "status"), "finished\n");
   EXPECT_EQ(fs::file_size(ckpt), size);
 
   fs::remove(ckpt);
@@ -215,7 +184,7 @@ TEST(TrainTest, RobotResumeEqualsUninterruptedBitForBit) {
   expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
   EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
             metrics_without_time(parts / "metrics.csv"));
-  EXPECT_THAT(slurp(whole / "config.yaml"), HasSubstr("type: cvt"));
+  EXPECT_THAT(read_text(whole / "config.yaml"), HasSubstr("type: cvt"));
 }
 
 }  // namespace

@@ -1,0 +1,65 @@
+#pragma once
+// Set-ups shared by the tests of training runs and run folders (tests/experiment/): scratch
+// subfolders, file contents, the small sphere run they train, metrics.csv without its clock.
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mixme/experiment/config.h"
+#include "unique_temp_dir.h"
+
+namespace mixme::test_support {
+
+// root/name, removed first so that a test starts from nothing; created if `create`.
+inline std::filesystem::path fresh_subdir(const UniqueTempDir& root, const std::string& name,
+                                          bool create = false) {
+  const std::filesystem::path dir = root.path() / name;
+  std::filesystem::remove_all(dir);
+  if (create) std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// The bytes of a file ("" if it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A validated sphere run that takes well under a second: 20 genes, batches of 64, a 20 x 20
+// grid, a checkpoint every 3 iterations.
+inline ExperimentConfig small_sphere_config(std::uint64_t iterations, std::uint64_t seed = 11) {
+  ExperimentConfig cfg;
+  cfg.task = "sphere";
+  cfg.dimension = 20;
+  cfg.batch_size = 64;
+  cfg.iterations = iterations;
+  cfg.checkpoint_every = 3;
+  cfg.seed = seed;
+  cfg.archive_grid_shape = {20, 20};
+  validate_config(&cfg);
+  return cfg;
+}
+
+// metrics.csv without the wall_time column (the one column that differs between equal runs).
+inline std::string metrics_without_time(const std::filesystem::path& p) {
+  std::stringstream in(read_text(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    f.erase(f.begin() + 3);
+    for (auto& c : f) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace mixme::test_support
