@@ -2,9 +2,9 @@
 // The MAP-Elites loop over teams: ask -> evaluate -> tell, starting with the initial batch.
 // The only implementation of the loop: `mixme train` (experiment/train.cc) and the Python
 // ask/tell (python/map_elites.cc) drive it. Evaluation is outside this class, so threads,
-// MPI, Python or a test double can score the batch. All randomness
-// is derived from (seed, iteration, offspring), so the whole state to checkpoint is the
-// archive, the iteration and the counters.
+// MPI, Python or a test double can score the batch. All randomness is derived from (seed,
+// iteration, offspring), so the whole state to checkpoint is the archive, the iteration and
+// the counters.
 
 #include <array>
 #include <cstdint>
