@@ -91,9 +91,10 @@ void add_generalise_command(CLI::App& app) {
       "few-shot generalisation: every elite under scaled gravity or a weakened leg, median "
       "fitness per elite, max over elites, per multiplier");
   cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
-  cmd->add_option("--perturbation", c->perturbation, "gravity or leg")
+  cmd->add_option("--perturbation", c->perturbation,
+                  "what to perturb: " + join_choices(perturbation_names()))
       ->required()
-      ->check(CLI::IsMember({"gravity", "leg"}));
+      ->check(CLI::IsMember(perturbation_names()));
   cmd->add_option("--multipliers", c->multipliers,
                   "comma-separated multipliers (default gravity 0.25,0.75,...,4.75; leg "
                   "0.0,0.5,...,4.5)");
