@@ -8,8 +8,10 @@
 
 #include "mixme/core/team.h"
 #include "mixme/variation/gaussian.h"
+#include "mixme/variation/gaussian_mutation.h"
 #include "mixme/variation/isoline.h"
 #include "mixme/variation/polynomial_mutation.h"
+#include "mixme/variation/sbx.h"
 #include "mixme/variation/team_crossover.h"
 
 namespace mixme {
@@ -64,6 +66,33 @@ void BM_TeamCrossover(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_TeamCrossover);
+
+void BM_GaussianMutation(benchmark::State& state) {
+  const auto parent = random_team(1);
+  std::vector<Gene> child(kGenes);
+  std::uint64_t b = 0;
+  for (auto _ : state) {
+    Rng rng = Rng::stream(0, Purpose::kGaussian, 1, b++);
+    gaussian_mutation(parent, child, 0.005, rng);
+    benchmark::DoNotOptimize(child.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GaussianMutation);
+
+void BM_Sbx(benchmark::State& state) {
+  VariationParams params;  // eta 15, rate 0.5
+  const auto x1 = random_team(1), x2 = random_team(2);
+  std::vector<Gene> child(kGenes);
+  std::uint64_t b = 0;
+  for (auto _ : state) {
+    Rng rng = Rng::stream(0, Purpose::kSbx, 1, b++);
+    sbx(x1, x2, child, params.sbx_eta, params.sbx_rate, rng);
+    benchmark::DoNotOptimize(child.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Sbx);
 
 // Draws per second of the fast fill and of the polar method it replaces.
 void BM_FillStandardNormal(benchmark::State& state) {

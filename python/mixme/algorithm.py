@@ -13,6 +13,9 @@ from ._core import ext, not_found
 from .evaluation import Evaluation
 
 ConfigLike = Union[None, str, os.PathLike, dict]
+# The columns of a run with the paper's three operators (metrics.csv's but wall_time); a run
+# that gives another operator (e.g. mix.gaussian) a share has its emitted_/added_ columns too
+# (MapElites.metrics_columns, from the engine's operator table).
 METRICS_COLUMNS = [
     "iteration", "evaluations", "env_steps", "qd_score", "qd_score_raw", "coverage",
     "max_fitness", "mean_fitness", "num_elites", "emitted_mutation", "emitted_isoline",
@@ -216,7 +219,15 @@ class MapElites:
         """A pandas DataFrame, one row per told iteration (metrics.csv's columns but
         wall_time)."""
         import pandas as pd
-        return pd.DataFrame(self._rows, columns=METRICS_COLUMNS)
+        return pd.DataFrame(self._rows, columns=self.metrics_columns)
+
+    @property
+    def metrics_columns(self) -> list:
+        """The columns of metrics (metrics.csv's but wall_time): the fixed ones, then
+        emitted_<op> and added_<op> for the paper's three operators and every other operator
+        with a share in this run's mix."""
+        header = ext.metrics_header(self._core.config_yaml).split(",")
+        return [c for c in header if c != "wall_time"]
 
 
 def train(config: ConfigLike = None, out: Optional[str] = None, overrides=None,

@@ -18,12 +18,33 @@ from typing import Any, Iterable, Optional
 
 import numpy as np
 
-METRICS_COLUMNS = [
+# metrics.csv of a run with the paper's three operators (every run folder written before the
+# operator table). A run that gives another operator a share (mix.gaussian, mix.sbx, ...)
+# has emitted_<op> and added_<op> columns for it as well: see metrics_columns() and
+# metrics_operators().
+METRICS_FIXED_COLUMNS = [
     "iteration", "evaluations", "env_steps", "wall_time", "qd_score", "qd_score_raw",
-    "coverage", "max_fitness", "mean_fitness", "num_elites", "emitted_mutation",
-    "emitted_isoline", "emitted_crossover", "added_mutation", "added_isoline",
-    "added_crossover", "added_total",
+    "coverage", "max_fitness", "mean_fitness", "num_elites",
 ]
+LEGACY_OPERATORS = ("mutation", "isoline", "crossover")
+
+
+def metrics_columns(operators: Iterable[str] = LEGACY_OPERATORS) -> list[str]:
+    """The metrics.csv header of a run whose operator columns are `operators` (table order):
+    the fixed columns, emitted_<op> for each, added_<op> for each, then added_total."""
+    operators = list(operators)
+    return (METRICS_FIXED_COLUMNS + [f"emitted_{op}" for op in operators]
+            + [f"added_{op}" for op in operators] + ["added_total"])
+
+
+def metrics_operators(frame) -> list[str]:
+    """The operators a metrics DataFrame (or list of column names) has columns for, in
+    column (= operator table) order: the names behind its emitted_<op> columns."""
+    columns = list(getattr(frame, "columns", frame))
+    return [c[len("emitted_"):] for c in columns if str(c).startswith("emitted_")]
+
+
+METRICS_COLUMNS = metrics_columns()
 CHECKPOINT_FORMAT = "mixme-checkpoint"
 
 # Config keys looked up by last path component, in order of preference. The resolved

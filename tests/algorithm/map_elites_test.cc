@@ -82,7 +82,7 @@ TEST(MapElites, MetricsCountEvaluationsAndOperators) {
     EXPECT_EQ(m.iteration, it);
     EXPECT_EQ(loop.iteration(), it);
     EXPECT_EQ(m.counters.evaluations, 50 + 30 * it);
-    EXPECT_EQ(m.emitted, (std::array<std::uint64_t, kNumOperators>{10, 10, 10}));
+    EXPECT_EQ(m.emitted, (std::array<std::uint64_t, kNumOperators>{10, 10, 10, 0, 0}));
     EXPECT_EQ(m.added[0] + m.added[1] + m.added[2], m.added_total);
     EXPECT_GE(m.added_total, m.stats.num_elites - elites);  // new cells are additions
     for (std::size_t k = 0; k < kNumOperators; ++k) EXPECT_LE(m.added[k], m.emitted[k]);
@@ -200,7 +200,7 @@ TEST(MapElites, MixMeRunsOnArmAndUsesCrossover) {
     m = loop.step(*task);
     for (std::size_t k = 0; k < kNumOperators; ++k) added[k] += m.added[k];
   }
-  for (std::size_t k = 0; k < kNumOperators; ++k) EXPECT_GT(added[k], 0u) << k;
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_GT(added[k], 0u) << k;  // the mixme preset's three
   EXPECT_GT(m.stats.qd_score, 0.0);
   EXPECT_LE(m.stats.max_fitness, 0.0);
 }

@@ -46,19 +46,19 @@ std::string error_of(const VariationParams& params, const Proportions& proportio
 TEST(EmitterSplit, LargestRemainderInOperatorOrder) {
   const Emitter mixme({}, default_proportions(Method::kMixMe));
   using Counts = std::array<std::size_t, kNumOperators>;
-  EXPECT_EQ(mixme.split(555), (Counts{185, 185, 185}));
-  EXPECT_EQ(mixme.split(10), (Counts{4, 3, 3}));
-  EXPECT_EQ(mixme.split(11), (Counts{4, 4, 3}));
-  EXPECT_EQ(mixme.split(1), (Counts{1, 0, 0}));
+  EXPECT_EQ(mixme.split(555), (Counts{185, 185, 185, 0, 0}));
+  EXPECT_EQ(mixme.split(10), (Counts{4, 3, 3, 0, 0}));
+  EXPECT_EQ(mixme.split(11), (Counts{4, 4, 3, 0, 0}));
+  EXPECT_EQ(mixme.split(1), (Counts{1, 0, 0, 0, 0}));
   const Emitter naive({}, default_proportions(Method::kNaive));
-  EXPECT_EQ(naive.split(7), (Counts{4, 3, 0}));
+  EXPECT_EQ(naive.split(7), (Counts{4, 3, 0, 0, 0}));
   const Emitter code_split({}, {0.4, 0.3, 0.3});
-  EXPECT_EQ(code_split.split(4096), (Counts{1638, 1229, 1229}));  // 1638.4, 1228.8 x2
-  EXPECT_EQ(code_split.split(10), (Counts{4, 3, 3}));
+  EXPECT_EQ(code_split.split(4096), (Counts{1638, 1229, 1229, 0, 0}));  // 1638.4, 1228.8 x2
+  EXPECT_EQ(code_split.split(10), (Counts{4, 3, 3, 0, 0}));
   const Emitter iso_only({}, {0, 1, 0});
-  EXPECT_EQ(iso_only.split(555), (Counts{0, 555, 0}));
+  EXPECT_EQ(iso_only.split(555), (Counts{0, 555, 0, 0, 0}));
   const Emitter unnormalised({}, {2, 1, 1});
-  EXPECT_EQ(unnormalised.split(8), (Counts{4, 2, 2}));
+  EXPECT_EQ(unnormalised.split(8), (Counts{4, 2, 2, 0, 0}));
 }
 
 TEST(Emitter, ValidationNamesTheField) {
@@ -113,11 +113,16 @@ TEST(Method, NamesParseAndDefaults) {
     EXPECT_THAT(e.what(), HasSubstr("single, naive, mixme"));
   }
   const auto naive = default_proportions(Method::kNaive);
-  EXPECT_DOUBLE_EQ(naive.mutation, 0.5);
-  EXPECT_DOUBLE_EQ(naive.crossover, 0.0);
+  EXPECT_DOUBLE_EQ(naive.share[0], 0.5);  // mutation
+  EXPECT_DOUBLE_EQ(naive.share[2], 0.0);  // crossover
   const auto single = default_proportions(Method::kSingle);
-  EXPECT_DOUBLE_EQ(single.isoline, 0.5);
-  EXPECT_DOUBLE_EQ(default_proportions(Method::kMixMe).crossover, 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(single.share[1], 0.5);  // isoline
+  EXPECT_DOUBLE_EQ(default_proportions(Method::kMixMe).share[2], 1.0 / 3.0);
+  for (const auto method : {Method::kSingle, Method::kNaive, Method::kMixMe}) {
+    for (std::size_t k = 3; k < kNumOperators; ++k) {
+      EXPECT_EQ(default_proportions(method).share[k], 0.0) << operator_name(k);
+    }
+  }
 }
 
 TEST(Emitter, OffspringAreDeterministicInSeedIterationAndArchive) {
@@ -180,12 +185,12 @@ TEST(Emitter, SlotsFollowOperatorOrderAndEachOperatorDoesItsJob) {
   };
   std::size_t distinct_sources = 0;
   for (std::size_t b = 0; b < 30; ++b) {
-    const Operator expected = b < 10   ? Operator::kMutation
-                              : b < 20 ? Operator::kIsoline
-                                       : Operator::kCrossover;
+    const Operator expected = b < 10   ? parse_operator("mutation")
+                              : b < 20 ? parse_operator("isoline")
+                                       : parse_operator("crossover");
     ASSERT_EQ(ops[b], expected) << b;
     const Gene* child = out.team(b);
-    if (expected == Operator::kMutation) {
+    if (expected == parse_operator("mutation")) {
       // Close to one elite: about 10% of its genes differ, in both agents' blocks.
       std::size_t best_diff = layout.total();
       for (CellIndex c : archive->filled_cells()) {
@@ -195,7 +200,7 @@ TEST(Emitter, SlotsFollowOperatorOrderAndEachOperatorDoesItsJob) {
       }
       EXPECT_GT(best_diff, 0u);
       EXPECT_LT(best_diff, 30u);
-    } else if (expected == Operator::kIsoline) {
+    } else if (expected == parse_operator("isoline")) {
       EXPECT_EQ(elite_index(child), -1);
     } else {
       EXPECT_TRUE(agent_from_some_elite(child, 0));
@@ -215,9 +220,11 @@ TEST(Emitter, EmptyArchiveIsALogicError) {
 }
 
 TEST(OperatorName, Names) {
-  EXPECT_STREQ(operator_name(Operator::kMutation), "mutation");
-  EXPECT_STREQ(operator_name(Operator::kIsoline), "isoline");
-  EXPECT_STREQ(operator_name(Operator::kCrossover), "crossover");
+  EXPECT_STREQ(operator_name(0), "mutation");
+  EXPECT_STREQ(operator_name(1), "isoline");
+  EXPECT_STREQ(operator_name(2), "crossover");
+  EXPECT_STREQ(operator_name(3), "gaussian");
+  EXPECT_STREQ(operator_name(4), "sbx");
 }
 
 }  // namespace

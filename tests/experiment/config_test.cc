@@ -109,18 +109,18 @@ TEST(ConfigTest, MixDefaultsFromMethodUnlessSet) {
   cfg.task = "sphere";
   cfg.method = "naive";
   validate_config(&cfg);
-  EXPECT_DOUBLE_EQ(cfg.mix_mutation, 0.5);
-  EXPECT_DOUBLE_EQ(cfg.mix_isoline, 0.5);
-  EXPECT_DOUBLE_EQ(cfg.mix_crossover, 0.0);
+  EXPECT_DOUBLE_EQ(cfg.mix[0], 0.5);
+  EXPECT_DOUBLE_EQ(cfg.mix[1], 0.5);
+  EXPECT_DOUBLE_EQ(cfg.mix[2], 0.0);
 
   ExperimentConfig mixed;
   mixed.task = "sphere";
   apply_config_override("mix.isoline=1", &mixed);
   apply_config_override("mix.mutation=0", &mixed);
   validate_config(&mixed);
-  EXPECT_EQ(mixed.mix_isoline, 1.0);
-  EXPECT_EQ(mixed.mix_mutation, 0.0);
-  EXPECT_EQ(mixed.mix_crossover, 0.0);  // unset shares are 0 once any share is given
+  EXPECT_EQ(mixed.mix[1], 1.0);
+  EXPECT_EQ(mixed.mix[0], 0.0);
+  EXPECT_EQ(mixed.mix[2], 0.0);  // unset shares are 0 once any share is given
 }
 
 TEST(ConfigTest, ResolvedYamlRoundTripsExactly) {
@@ -139,7 +139,7 @@ TEST(ConfigTest, ResolvedYamlRoundTripsExactly) {
   const ExperimentConfig back = config_from_yaml(yaml, "round trip");
   EXPECT_EQ(config_to_yaml(back), yaml);
   EXPECT_EQ(back.variation.line_sigma, 1.0 / 3.0);
-  EXPECT_EQ(back.mix_crossover, cfg.mix_crossover);
+  EXPECT_EQ(back.mix[2], cfg.mix[2]);
   EXPECT_EQ(back.seed, cfg.seed);
   EXPECT_EQ(back.archive_low, cfg.archive_low);
   EXPECT_TRUE(back.contact_forces);

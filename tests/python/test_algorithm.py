@@ -221,3 +221,27 @@ def test_ctrl_c_stops_train_cleanly(tmp_path, small_config):
     assert (tmp_path / "run" / "status").read_text().strip() == "interrupted"
     run = mixme.load_run(tmp_path / "run")
     assert run.iteration >= 2
+
+
+def test_operator_columns_follow_the_mix(tmp_path):
+    """An operator added through the operator table (mix.gaussian, mix.sbx) gets its
+    metrics columns in ask/tell, in train()'s metrics.csv and in the reader."""
+    from mixme import read as mr
+    config = {"task": "sphere", "dimension": 8, "batch_size": 12, "iterations": 3, "seed": 4,
+              "archive": {"grid_shape": [8, 8]},
+              "mix": {"isoline": 1, "gaussian": 1, "sbx": 1}, "gaussian": {"sigma": 0.05}}
+    assert mixme._core.ext.operator_names()[:3] == ["mutation", "isoline", "crossover"]
+    mixme.train(config, out=tmp_path / "run")
+    algo = mixme.MapElites(config)
+    while not algo.done:
+        result = algo.evaluate(algo.ask())
+        algo.tell(result.fitness, result.descriptors, result.lengths)
+    frame = mixme.load_run(tmp_path / "run").metrics
+    assert mr.metrics_operators(frame) == ["mutation", "isoline", "crossover", "gaussian", "sbx"]
+    assert list(frame.columns) == mr.metrics_columns(mr.metrics_operators(frame))
+    assert list(frame.drop(columns=["wall_time"]).columns) == algo.metrics_columns
+    assert np.array_equal(frame.drop(columns=["wall_time"]).to_numpy(), algo.metrics.to_numpy())
+    assert frame["emitted_gaussian"].iloc[-1] == 4 and frame["emitted_sbx"].iloc[-1] == 4
+    # The paper's mixes keep the historical columns.
+    assert mixme.MapElites({"task": "sphere"}).metrics_columns == [
+        c for c in mr.METRICS_COLUMNS if c != "wall_time"]

@@ -20,6 +20,8 @@ enum class Purpose : std::uint64_t {
   kCentroids = 8,      // CVT samples and k-means (a = 0)
   kEvaluation = 9,     // re-evaluation / generalisation episodes (a = cell, b = episode)
   kTask = 10,          // task-specific randomness (a, b chosen by the task)
+  kGaussian = 11,      // Gaussian mutation (a = iteration, b = offspring)
+  kSbx = 12,           // simulated binary crossover (a = iteration, b = offspring)
 };
 
 // xoshiro256++ seeded through splitmix64 from the stream name. Cheap to construct (a few ns),

@@ -1,39 +1,52 @@
 #include "mixme/emitter/method.h"
 
+#include <stdexcept>
+
 #include "mixme/core/error.h"
 
 namespace mixme {
+namespace {
 
-std::vector<std::string> method_names() { return {"single", "naive", "mixme"}; }
+struct MethodDef {
+  Method method;
+  const char* name;
+  bool single_agent;
+  Proportions mix;  // shares in operator-table order; unlisted operators 0
+};
+
+// One line per method; the order is that of method_names() (and of studies' defaults).
+constexpr MethodDef kMethods[] = {
+    {Method::kSingle, "single", true, {{0.5, 0.5, 0.0}}},
+    {Method::kNaive, "naive", false, {{0.5, 0.5, 0.0}}},
+    {Method::kMixMe, "mixme", false, {{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}}},
+};
+
+const MethodDef& def(Method method) {
+  for (const MethodDef& m : kMethods) {
+    if (m.method == method) return m;
+  }
+  throw std::logic_error("method missing from kMethods");
+}
+
+}  // namespace
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> names;
+  for (const MethodDef& m : kMethods) names.push_back(m.name);
+  return names;
+}
 
 Method parse_method(const std::string& name) {
-  if (name == "single") return Method::kSingle;
-  if (name == "naive") return Method::kNaive;
-  if (name == "mixme") return Method::kMixMe;
+  for (const MethodDef& m : kMethods) {
+    if (name == m.name) return m.method;
+  }
   fail_unknown("method", name, method_names());
 }
 
-std::string method_name(Method method) {
-  switch (method) {
-    case Method::kSingle:
-      return "single";
-    case Method::kNaive:
-      return "naive";
-    case Method::kMixMe:
-      return "mixme";
-  }
-  return "unknown";
-}
+std::string method_name(Method method) { return def(method).name; }
 
-Proportions default_proportions(Method method) {
-  switch (method) {
-    case Method::kSingle:
-    case Method::kNaive:
-      return {0.5, 0.5, 0.0};
-    case Method::kMixMe:
-      return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
-  }
-  return {};
-}
+bool single_agent(Method method) { return def(method).single_agent; }
+
+Proportions default_proportions(Method method) { return def(method).mix; }
 
 }  // namespace mixme

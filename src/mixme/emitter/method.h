@@ -1,6 +1,7 @@
 #pragma once
-// The three methods of the paper. They share one MAP-Elites loop and differ in the team
-// layout (single: one policy over the whole robot) and the operator proportions.
+// The methods: presets of one MAP-Elites loop. A method fixes the team layout (single: one
+// policy over the whole robot; otherwise one per agent) and the default operator
+// proportions. The three of the paper are the table in method.cc; add a method there.
 
 #include <string>
 #include <vector>
@@ -16,7 +17,11 @@ Method parse_method(const std::string& name);
 std::string method_name(Method method);
 std::vector<std::string> method_names();
 
-// Default proportions: single and naive 1/2 mutation + 1/2 isoline; mixme 1/3 each.
+// True for methods whose team is one agent over the whole robot (or benchmark genotype).
+bool single_agent(Method method);
+
+// Default proportions: single and naive 1/2 mutation + 1/2 isoline; mixme 1/3 each of
+// mutation, isoline and crossover. Every other operator of the table gets 0.
 Proportions default_proportions(Method method);
 
 }  // namespace mixme

@@ -204,27 +204,17 @@ const std::vector<KeyDef>& key_table() {
         "checkpoint_seconds",
         "seconds between checkpoints; 0 = off (a checkpoint is always written at the end)",
         [](C& c) -> double& { return c.checkpoint_seconds; }));
-    t.push_back(double_key("iso_sigma", "isoline: isotropic Gaussian sigma",
-                           [](C& c) -> double& { return c.variation.iso_sigma; }));
-    t.push_back(double_key("line_sigma", "isoline: sigma along the line between parents",
-                           [](C& c) -> double& { return c.variation.line_sigma; }));
-    t.push_back(double_key("eta", "polynomial mutation distribution index",
-                           [](C& c) -> double& { return c.variation.eta; }));
-    t.push_back(double_key("mutation_rate", "polynomial mutation: probability per gene",
-                           [](C& c) -> double& { return c.variation.mutation_rate; }));
-    t.push_back(double_key("gene_low", "polynomial mutation lower bound",
-                           [](C& c) -> double& { return c.variation.gene_low; }));
-    t.push_back(double_key("gene_high", "polynomial mutation upper bound",
-                           [](C& c) -> double& { return c.variation.gene_high; }));
-    t.push_back(double_key(
-        "mix.mutation", "batch share of polynomial mutation (default: method)",
-        [](C& c) -> double& { return c.mix_mutation; }, true));
-    t.push_back(double_key(
-        "mix.isoline", "batch share of isoline (default: method)",
-        [](C& c) -> double& { return c.mix_isoline; }, true));
-    t.push_back(double_key(
-        "mix.crossover", "batch share of team crossover (default: method)",
-        [](C& c) -> double& { return c.mix_crossover; }, true));
+    // Operator parameters and shares, from the operator table.
+    for (const OperatorParam* param : operator_params()) {
+      const auto field = param->field;
+      t.push_back(double_key(param->key, std::string(param->help) + "; valid " + range_text(*param),
+                             [field](C& c) -> double& { return c.variation.*field; }));
+    }
+    for (std::size_t k = 0; k < kNumOperators; ++k) {
+      t.push_back(double_key(
+          std::string("mix.") + kOperatorTable[k]->name, kOperatorTable[k]->help,
+          [k](C& c) -> double& { return c.mix[k]; }, true));
+    }
     t.push_back(string_key("archive.type",
                            "auto | grid | cvt (auto: grid for benchmarks, cvt "
                            "for robots)",
@@ -325,8 +315,7 @@ void require(bool ok, const std::string& key, const std::string& what) {
 
 }  // namespace
 
-ExperimentConfig::ExperimentConfig()
-    : mix_mutation(kUnset), mix_isoline(kUnset), mix_crossover(kUnset) {}
+ExperimentConfig::ExperimentConfig() { mix.fill(kUnset); }
 
 std::string ExperimentConfig::target() const { return is_robot() ? "env " + env : "task " + task; }
 
@@ -431,31 +420,34 @@ void validate_config(ExperimentConfig* cfg) {
   for (auto h : c.policy_hidden) require(h > 0, "policy.hidden", "sizes must be at least 1");
   require(c.threads <= 4096, "threads", "must be at most 4096");
 
-  const VariationParams& v = c.variation;
-  require(v.eta >= 0.0, "eta", "must be >= 0");
-  require(v.mutation_rate >= 0.0 && v.mutation_rate <= 1.0, "mutation_rate", "must be in [0, 1]");
-  require(v.gene_low < v.gene_high, "gene_low", "must be below gene_high");
-  require(v.iso_sigma >= 0.0, "iso_sigma", "must be >= 0");
-  require(v.line_sigma >= 0.0, "line_sigma", "must be >= 0");
+  for (const OperatorParam* param : operator_params()) {
+    const double value = c.variation.*(param->field);
+    require(param_error(*param, value).empty(), param->key,
+            "= " + format_double(value) + " is out of range (valid: " + range_text(*param) + ")");
+  }
+  require(c.variation.gene_low < c.variation.gene_high, "gene_low", "must be below gene_high");
 
   const bool any_mix =
-      !std::isnan(c.mix_mutation) || !std::isnan(c.mix_isoline) || !std::isnan(c.mix_crossover);
+      std::any_of(c.mix.begin(), c.mix.end(), [](double s) { return !std::isnan(s); });
   const Proportions defaults = default_proportions(method);
-  auto resolve = [any_mix](double* share, double fallback) {
-    if (std::isnan(*share)) *share = any_mix ? 0.0 : fallback;
-  };
-  resolve(&c.mix_mutation, defaults.mutation);
-  resolve(&c.mix_isoline, defaults.isoline);
-  resolve(&c.mix_crossover, defaults.crossover);
-  require(c.mix_mutation >= 0.0, "mix.mutation", "must be >= 0");
-  require(c.mix_isoline >= 0.0, "mix.isoline", "must be >= 0");
-  require(c.mix_crossover >= 0.0, "mix.crossover", "must be >= 0");
-  require(c.mix_mutation + c.mix_isoline + c.mix_crossover > 0.0, "mix.mutation",
-          "+ mix.isoline + mix.crossover must be > 0");
-  if (method == Method::kSingle) {
-    require(c.agents <= 1, "agents", "must be 0 or 1 for method single");
-    require(c.mix_crossover == 0.0, "mix.crossover",
-            "must be 0 for method single (a team of one agent has nothing to cross over)");
+  double total = 0.0;
+  std::string mix_keys;
+  for (std::size_t k = 0; k < kNumOperators; ++k) {
+    const std::string key = std::string("mix.") + kOperatorTable[k]->name;
+    if (std::isnan(c.mix[k])) c.mix[k] = any_mix ? 0.0 : defaults.share[k];
+    require(c.mix[k] >= 0.0, key, "must be >= 0");
+    total += c.mix[k];
+    if (k > 0) mix_keys += (mix_keys.empty() ? "+ " : " + ") + key;
+    if (single_agent(method) && kOperatorTable[k]->min_agents > 1) {
+      require(c.mix[k] == 0.0, key,
+              "must be 0 for method " + c.method + " (one agent; " +
+                  std::string(kOperatorTable[k]->name) + " needs a team of at least " +
+                  std::to_string(kOperatorTable[k]->min_agents) + " agents)");
+    }
+  }
+  require(total > 0.0, "mix.mutation", mix_keys + " must be > 0");
+  if (single_agent(method)) {
+    require(c.agents <= 1, "agents", "must be 0 or 1 for method " + c.method);
   }
 
   if (c.archive_type != "auto" && c.archive_type != "grid" && c.archive_type != "cvt") {

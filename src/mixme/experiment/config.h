@@ -4,10 +4,12 @@
 // Keys are flat names with dots ("archive.type"); YAML files may nest them
 // ("archive: {type: cvt}") or spell them flat.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "mixme/variation/operator_table.h"
 #include "mixme/variation/variation_params.h"
 
 namespace mixme {
@@ -26,12 +28,13 @@ struct ExperimentConfig {
   std::uint64_t checkpoint_every = 0;    // iterations between checkpoints; 0 = off
   double checkpoint_seconds = 60.0;      // seconds between checkpoints; 0 = off (end: always)
 
+  // Operator parameters: one config key each, listed in the operator table
+  // (variation/operator_table.h) with their valid ranges.
   VariationParams variation;
-  // Batch shares per operator. NaN until resolved: if none is set, the method's defaults;
-  // if some are set, the unset ones are 0 (the user described the whole mix).
-  double mix_mutation;
-  double mix_isoline;
-  double mix_crossover;
+  // Batch share per operator (index = Operator, key mix.<name>). NaN until resolved: if none
+  // is set, the method's defaults; if some are set, the unset ones are 0 (the user described
+  // the whole mix).
+  std::array<double, kNumOperators> mix;
 
   // Archive. "auto" / empty fields are filled from the task by resolve_archive_defaults():
   // benchmarks use their own grid, robots a CVT over [0,1]^feet.

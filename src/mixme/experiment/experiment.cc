@@ -10,7 +10,7 @@ namespace mixme {
 RobotTaskOptions robot_task_options(const ExperimentConfig& cfg) {
   RobotTaskOptions o;
   o.robot = cfg.env;
-  o.single_agent = parse_method(cfg.method) == Method::kSingle;
+  o.single_agent = single_agent(parse_method(cfg.method));
   o.partition = cfg.partition;
   o.episode_length = static_cast<int>(cfg.episode_length);
   o.hidden.assign(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
@@ -24,7 +24,7 @@ RobotTaskOptions robot_task_options(const ExperimentConfig& cfg) {
 BenchmarkOptions benchmark_options(const ExperimentConfig& cfg) {
   BenchmarkOptions o;
   o.dimension = cfg.dimension;
-  const bool single = parse_method(cfg.method) == Method::kSingle;
+  const bool single = single_agent(parse_method(cfg.method));
   o.num_agents = cfg.agents > 0 ? cfg.agents : (single ? 1 : 4);
   return o;
 }
@@ -76,12 +76,10 @@ ArchiveConfig archive_config(const ExperimentConfig& cfg) {
   return a;
 }
 
-Emitter make_emitter(const ExperimentConfig& cfg) {
-  Proportions p;
-  p.mutation = cfg.mix_mutation;
-  p.isoline = cfg.mix_isoline;
-  p.crossover = cfg.mix_crossover;
-  return Emitter(cfg.variation, p);
+Emitter make_emitter(const ExperimentConfig& cfg) { return Emitter(cfg.variation, {cfg.mix}); }
+
+std::vector<Operator> metrics_operators(const ExperimentConfig& cfg) {
+  return reported_operators({cfg.mix});
 }
 
 namespace {

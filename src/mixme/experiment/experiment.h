@@ -36,6 +36,8 @@ void resolve_defaults(const TaskSpec& spec, ExperimentConfig* cfg);
 // The archive config of a resolved cfg.
 ArchiveConfig archive_config(const ExperimentConfig& cfg);
 Emitter make_emitter(const ExperimentConfig& cfg);
+// The operators with metrics.csv columns in a run of cfg (reported_operators of its mix).
+std::vector<Operator> metrics_operators(const ExperimentConfig& cfg);
 
 struct Experiment {
   ExperimentConfig config;  // resolved: every auto field filled

@@ -116,8 +116,7 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
     RobotOptions ro;
     ro.contact_forces = cfg.contact_forces;
     const std::unique_ptr<Robot> robot = make_robot(cfg.env, ro);
-    const auto views =
-        agent_views(*robot, parse_method(cfg.method) == Method::kSingle, cfg.partition);
+    const auto views = agent_views(*robot, single_agent(parse_method(cfg.method)), cfg.partition);
     agents = views.size();
     for (const AgentView& view : views) {
       const AgentCost c = agent_cost(view.observation.size(), hidden, view.actuators.size());

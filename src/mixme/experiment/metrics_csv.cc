@@ -47,15 +47,27 @@ long long row_iteration(const std::string& row) {
 
 }  // namespace
 
-const std::string& metrics_csv_header() {
-  static const std::string header =
+const std::vector<Operator>& legacy_metrics_operators() {
+  static const std::vector<Operator> ops = reported_operators(Proportions{});
+  return ops;
+}
+
+std::string metrics_csv_header(const std::vector<Operator>& operators) {
+  std::string header =
       "iteration,evaluations,env_steps,wall_time,qd_score,qd_score_raw,coverage,max_fitness,"
-      "mean_fitness,num_elites,emitted_mutation,emitted_isoline,emitted_crossover,"
-      "added_mutation,added_isoline,added_crossover,added_total";
+      "mean_fitness,num_elites";
+  for (Operator op : operators) header += std::string(",emitted_") + operator_name(op);
+  for (Operator op : operators) header += std::string(",added_") + operator_name(op);
+  return header + ",added_total";
+}
+
+const std::string& metrics_csv_header() {
+  static const std::string header = metrics_csv_header(legacy_metrics_operators());
   return header;
 }
 
-std::string metrics_csv_row(const IterationMetrics& m, double wall_time) {
+std::string metrics_csv_row(const IterationMetrics& m, double wall_time,
+                            const std::vector<Operator>& operators) {
   std::string row;
   auto add = [&row](const std::string& field) {
     if (!row.empty()) row += ',';
@@ -73,14 +85,15 @@ std::string metrics_csv_row(const IterationMetrics& m, double wall_time) {
   add(num(m.stats.max_fitness));
   add(num(m.stats.mean_fitness));
   add(std::to_string(m.stats.num_elites));
-  for (auto e : m.emitted) add(std::to_string(e));
-  for (auto a : m.added) add(std::to_string(a));
+  for (Operator op : operators) add(std::to_string(m.emitted[op]));
+  for (Operator op : operators) add(std::to_string(m.added[op]));
   add(std::to_string(m.added_total));
   return row;
 }
 
 MetricsRepair check_metrics_for_resume(const std::string& path, std::uint64_t last_iteration,
-                                       const std::string& history) {
+                                       const std::string& history,
+                                       const std::vector<Operator>& operators) {
   const std::string it_k = std::to_string(last_iteration);
   const std::uint64_t wanted = last_iteration + 1;
   MetricsRepair repair;
@@ -99,7 +112,7 @@ MetricsRepair check_metrics_for_resume(const std::string& path, std::uint64_t la
   std::stringstream text;
   text << in.rdbuf();
   const std::vector<std::string> lines = whole_lines(text.str());
-  if (lines.empty() || lines[0] != metrics_csv_header()) {
+  if (lines.empty() || lines[0] != metrics_csv_header(operators)) {
     throw InputError("'" + path +
                      "' does not start with the metrics.csv header; nothing was changed. If it "
                      "is not this run's, move it away and resume again" +
@@ -144,8 +157,8 @@ MetricsRepair check_metrics_for_resume(const std::string& path, std::uint64_t la
   return repair;
 }
 
-MetricsCsv::MetricsCsv(std::string path, std::string rows)
-    : path_(std::move(path)), rows_(std::move(rows)) {
+MetricsCsv::MetricsCsv(std::string path, std::string rows, std::vector<Operator> operators)
+    : path_(std::move(path)), operators_(std::move(operators)), rows_(std::move(rows)) {
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) {
     throw std::runtime_error("cannot open '" + path_ + "' for writing: " + std::strerror(errno));
@@ -156,6 +169,7 @@ MetricsCsv::MetricsCsv(std::string path, std::string rows)
 
 MetricsCsv::MetricsCsv(MetricsCsv&& other) noexcept
     : path_(std::move(other.path_)),
+      operators_(std::move(other.operators_)),
       fd_(other.fd_),
       rows_(std::move(other.rows_)),
       file_size_(other.file_size_) {
@@ -166,26 +180,29 @@ MetricsCsv::~MetricsCsv() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-MetricsCsv MetricsCsv::create(const std::string& path) {
-  write_file_atomically(path, metrics_csv_header() + '\n');
-  return MetricsCsv(path, "");
+MetricsCsv MetricsCsv::create(const std::string& path, const std::vector<Operator>& operators) {
+  write_file_atomically(path, metrics_csv_header(operators) + '\n');
+  return MetricsCsv(path, "", operators);
 }
 
-MetricsCsv MetricsCsv::resume(const std::string& path, const MetricsRepair& repair) {
-  write_file_atomically(path, metrics_csv_header() + '\n' + repair.rows);
-  return MetricsCsv(path, repair.rows);
+MetricsCsv MetricsCsv::resume(const std::string& path, const MetricsRepair& repair,
+                              const std::vector<Operator>& operators) {
+  write_file_atomically(path, metrics_csv_header(operators) + '\n' + repair.rows);
+  return MetricsCsv(path, repair.rows, operators);
 }
 
-MetricsCsv MetricsCsv::resume(const std::string& path, std::uint64_t last_iteration) {
-  return resume(path, check_metrics_for_resume(path, last_iteration, ""));
+MetricsCsv MetricsCsv::resume(const std::string& path, std::uint64_t last_iteration,
+                              const std::vector<Operator>& operators) {
+  return resume(path, check_metrics_for_resume(path, last_iteration, "", operators), operators);
 }
 
-MetricsCsv MetricsCsv::append_to(const std::string& path, std::string rows) {
-  return MetricsCsv(path, std::move(rows));
+MetricsCsv MetricsCsv::append_to(const std::string& path, std::string rows,
+                                 const std::vector<Operator>& operators) {
+  return MetricsCsv(path, std::move(rows), operators);
 }
 
 void MetricsCsv::append(const IterationMetrics& m, double wall_time) {
-  const std::string row = metrics_csv_row(m, wall_time) + '\n';
+  const std::string row = metrics_csv_row(m, wall_time, operators_) + '\n';
   try {
     write_all(fd_, row, "'" + path_ + "'");
   } catch (...) {

@@ -5,15 +5,26 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mixme/algorithm/iteration_metrics.h"
 
 namespace mixme {
 
-// The header row (no newline).
+// The operators with columns in a metrics.csv written before the operator table: the
+// paper's three (reported_operators of the default proportions).
+const std::vector<Operator>& legacy_metrics_operators();
+
+// The header row (no newline): the fixed columns, then emitted_<name> for each of
+// `operators`, then added_<name> for each, then added_total. With the legacy operators this
+// is the header of every run folder written before Gaussian mutation and SBX existed.
+std::string metrics_csv_header(const std::vector<Operator>& operators);
+// metrics_csv_header(legacy_metrics_operators()), built once.
 const std::string& metrics_csv_header();
-// One row (no newline); wall_time is seconds since the run started.
-std::string metrics_csv_row(const IterationMetrics& m, double wall_time);
+// One row (no newline) with the columns of metrics_csv_header(operators); wall_time is
+// seconds since the run started.
+std::string metrics_csv_row(const IterationMetrics& m, double wall_time,
+                            const std::vector<Operator>& operators = legacy_metrics_operators());
 
 // What a resume makes of metrics.csv: the rows 0..last_iteration to keep, and a note for
 // the log when it had to repair the file ("" when only rows after the checkpoint went).
@@ -29,19 +40,25 @@ struct MetricsRepair {
 // rebuilt. Throws InputError, changing nothing, for a file whose header or any row differs
 // from the history, and (no history) for a missing file or one without every row
 // 0..last_iteration.
-MetricsRepair check_metrics_for_resume(const std::string& path, std::uint64_t last_iteration,
-                                       const std::string& history);
+// operators: the run's metrics columns (metrics_operators(config), experiment.h).
+MetricsRepair check_metrics_for_resume(
+    const std::string& path, std::uint64_t last_iteration, const std::string& history,
+    const std::vector<Operator>& operators = legacy_metrics_operators());
 
 class MetricsCsv {
  public:
-  // Starts a new file with the header.
-  static MetricsCsv create(const std::string& path);
+  // Starts a new file with the header of `operators` (the columns of every row after).
+  static MetricsCsv create(const std::string& path,
+                           const std::vector<Operator>& operators = legacy_metrics_operators());
   // Replaces the file atomically with the header and repair.rows, then appends to it.
-  static MetricsCsv resume(const std::string& path, const MetricsRepair& repair);
+  static MetricsCsv resume(const std::string& path, const MetricsRepair& repair,
+                           const std::vector<Operator>& operators = legacy_metrics_operators());
   // check_metrics_for_resume(path, last_iteration, "") then resume().
-  static MetricsCsv resume(const std::string& path, std::uint64_t last_iteration);
+  static MetricsCsv resume(const std::string& path, std::uint64_t last_iteration,
+                           const std::vector<Operator>& operators = legacy_metrics_operators());
   // Appends to an existing file that already holds the header and rows.
-  static MetricsCsv append_to(const std::string& path, std::string rows);
+  static MetricsCsv append_to(const std::string& path, std::string rows,
+                              const std::vector<Operator>& operators = legacy_metrics_operators());
 
   MetricsCsv(MetricsCsv&& other) noexcept;
   MetricsCsv& operator=(MetricsCsv&&) = delete;
@@ -55,8 +72,9 @@ class MetricsCsv {
   const std::string& rows() const { return rows_; }
 
  private:
-  MetricsCsv(std::string path, std::string rows);
+  MetricsCsv(std::string path, std::string rows, std::vector<Operator> operators);
   std::string path_;
+  std::vector<Operator> operators_;  // the operator columns of every row
   int fd_ = -1;
   std::string rows_;
   std::uint64_t file_size_ = 0;  // bytes of whole rows (and header) in the file

@@ -147,7 +147,7 @@ TrainResult train_new_run(const ExperimentConfig& cfg, const std::string& dir,
                " agents=" + std::to_string(exp.task->spec().layout.num_agents()) +
                " genes=" + std::to_string(exp.task->spec().layout.total()) +
                " cells=" + std::to_string(exp.algorithm->archive().num_cells()));
-    csv.emplace(MetricsCsv::create(folder.metrics_path()));
+    csv.emplace(MetricsCsv::create(folder.metrics_path(), metrics_operators(exp.config)));
     Evaluator* evaluator =
         options.evaluator_for ? options.evaluator_for(*exp.task) : &exp.task->evaluator();
     initial = exp.algorithm->initialise(*exp.task, *evaluator);
@@ -187,8 +187,8 @@ TrainResult resume_run(const std::string& dir, const std::vector<std::string>& o
     result.last.stats = exp.algorithm->archive().stats(exp.task->spec().qd_offset);
     return result;  // nothing to do; nothing touched
   }
-  const MetricsRepair repair =
-      check_metrics_for_resume(folder.metrics_path(), ckpt.iteration, ckpt.metrics_rows);
+  const MetricsRepair repair = check_metrics_for_resume(folder.metrics_path(), ckpt.iteration,
+                                                        ckpt.metrics_rows, metrics_operators(cfg));
 
   fail_writes_instead_of_dying();
   std::optional<MetricsCsv> csv;
@@ -204,7 +204,7 @@ TrainResult resume_run(const std::string& dir, const std::vector<std::string>& o
       folder.write_run_id(exp.run_id);
       adopted = exp.run_id;
     }
-    csv.emplace(MetricsCsv::resume(folder.metrics_path(), repair));
+    csv.emplace(MetricsCsv::resume(folder.metrics_path(), repair, metrics_operators(exp.config)));
     folder.write_config(config_to_yaml(exp.config));
     folder.write_status(RunStatus::kRunning);
     if (!adopted.empty()) {

@@ -8,6 +8,9 @@
 #include <string>
 
 #include "mixme/core/error.h"
+#include "mixme/experiment/config.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/metrics_csv.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/python/bindings.h"
 
@@ -113,12 +116,11 @@ py::dict metrics_to_dict(const IterationMetrics& m) {
   row["max_fitness"] = m.stats.max_fitness;
   row["mean_fitness"] = m.stats.mean_fitness;
   row["num_elites"] = m.stats.num_elites;
-  const char* ops[] = {"mutation", "isoline", "crossover"};
   for (std::size_t k = 0; k < kNumOperators; ++k) {
-    row[py::str(std::string("emitted_") + ops[k])] = m.emitted[k];
+    row[py::str(std::string("emitted_") + operator_name(static_cast<Operator>(k)))] = m.emitted[k];
   }
   for (std::size_t k = 0; k < kNumOperators; ++k) {
-    row[py::str(std::string("added_") + ops[k])] = m.added[k];
+    row[py::str(std::string("added_") + operator_name(static_cast<Operator>(k)))] = m.added[k];
   }
   row["added_total"] = m.added_total;
   return row;
@@ -138,6 +140,13 @@ PYBIND11_MODULE(_mixme, m) {
     }
   });
   m.def("simd_target", &mlp_simd_target, "The SIMD target the MLP forward pass runs on.");
+  m.def("operator_names", &operator_names, "Every variation operator, in operator-table order.");
+  m.def(
+      "metrics_header",
+      [](const std::string& config_yaml) {
+        return metrics_csv_header(metrics_operators(config_from_yaml(config_yaml, "config")));
+      },
+      py::arg("config_yaml"), "The metrics.csv header row of a run of this (resolved) config.");
   bind_env(m);
   bind_evaluator(m);
   bind_map_elites(m);

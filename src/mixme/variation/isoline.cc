@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 
 #include "mixme/variation/cpu_dispatch.h"
 #include "mixme/variation/gaussian.h"
@@ -125,5 +126,39 @@ void isoline_many(std::size_t count, const Gene* const* x1, const Gene* const* x
       break;
   }
 }
+
+namespace {
+
+void make(const OperatorCall& call) {
+  const Gene* x1[kLockstepStreams];
+  const Gene* x2[kLockstepStreams];
+  for (std::size_t k = 0; k < call.count; ++k) {
+    x1[k] = call.parents[2 * k];
+    x2[k] = call.parents[2 * k + 1];
+  }
+  isoline_many(call.count, x1, x2, call.children, call.layout->total(), call.params->iso_sigma,
+               call.params->line_sigma, call.rngs);
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr OperatorParam kParams[] = {
+    {"iso_sigma", "isoline: isotropic Gaussian sigma", &VariationParams::iso_sigma, 0.0, kInf},
+    {"line_sigma", "isoline: sigma along the line between parents", &VariationParams::line_sigma,
+     0.0, kInf},
+};
+
+}  // namespace
+
+constinit const OperatorDef kIsolineOperator = {
+    .name = "isoline",
+    .help = "batch share of isoline (default: method)",
+    .parents = 2,
+    .min_agents = 1,
+    .purpose = Purpose::kIsoline,
+    .max_group = kLockstepStreams,
+    .make = make,
+    .params = kParams,
+    .always_in_metrics = true,
+};
 
 }  // namespace mixme

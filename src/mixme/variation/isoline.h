@@ -6,6 +6,7 @@
 
 #include "mixme/core/rng.h"
 #include "mixme/core/types.h"
+#include "mixme/variation/operator.h"
 
 namespace mixme {
 
@@ -23,5 +24,9 @@ void isoline(std::span<const Gene> x1, std::span<const Gene> x2, std::span<Gene>
 void isoline_many(std::size_t count, const Gene* const* x1, const Gene* const* x2,
                   Gene* const* child, std::size_t n, double iso_sigma, double line_sigma,
                   Rng* rngs);
+
+// Table entry "isoline": two parents (x1, x2), stream kIsoline, groups of up to
+// kLockstepStreams children through isoline_many; parameters iso_sigma, line_sigma.
+extern const OperatorDef kIsolineOperator;
 
 }  // namespace mixme

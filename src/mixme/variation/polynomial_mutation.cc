@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string>
+
+#include "mixme/core/error.h"
 
 namespace mixme {
 
@@ -43,5 +46,48 @@ void polynomial_mutation(std::span<Gene> genes, const VariationParams& params, R
     genes[i] = y;
   }
 }
+
+namespace {
+
+void make(const OperatorCall& call) {
+  const std::size_t genes = call.layout->total();
+  for (std::size_t k = 0; k < call.count; ++k) {
+    const Gene* parent = call.parents[k];
+    std::copy(parent, parent + genes, call.children[k]);
+    polynomial_mutation({call.children[k], genes}, *call.params, call.rngs[k]);
+  }
+}
+
+void check(const VariationParams& p) {
+  if (!(p.gene_high > p.gene_low)) {
+    throw InputError("gene_high = " + std::to_string(p.gene_high) +
+                     " is invalid (must be > gene_low = " + std::to_string(p.gene_low) + ")");
+  }
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr OperatorParam kParams[] = {
+    {"eta", "polynomial mutation distribution index", &VariationParams::eta, 0.0, kInf},
+    {"mutation_rate", "polynomial mutation: probability per gene", &VariationParams::mutation_rate,
+     0.0, 1.0},
+    {"gene_low", "polynomial mutation lower bound", &VariationParams::gene_low, -kInf, kInf},
+    {"gene_high", "polynomial mutation upper bound (> gene_low)", &VariationParams::gene_high,
+     -kInf, kInf},
+};
+
+}  // namespace
+
+constinit const OperatorDef kPolynomialMutationOperator = {
+    .name = "mutation",
+    .help = "batch share of polynomial mutation (default: method)",
+    .parents = 1,
+    .min_agents = 1,
+    .purpose = Purpose::kMutation,
+    .max_group = 1,
+    .make = make,
+    .params = kParams,
+    .check = check,
+    .always_in_metrics = true,
+};
 
 }  // namespace mixme

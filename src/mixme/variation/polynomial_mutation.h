@@ -5,6 +5,7 @@
 
 #include "mixme/core/rng.h"
 #include "mixme/core/types.h"
+#include "mixme/variation/operator.h"
 #include "mixme/variation/variation_params.h"
 
 namespace mixme {
@@ -25,5 +26,9 @@ void polynomial_mutation(std::span<Gene> genes, const VariationParams& params, R
 
 // dq for one gene at position x with uniform r (exposed for tests).
 double polynomial_delta(double x, double lo, double hi, double eta, double r);
+
+// Table entry "mutation": one parent, copied then mutated with stream kMutation; parameters
+// eta, mutation_rate, gene_low, gene_high.
+extern const OperatorDef kPolynomialMutationOperator;
 
 }  // namespace mixme

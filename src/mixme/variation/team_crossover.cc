@@ -12,4 +12,27 @@ void team_crossover(const TeamLayout& layout, std::span<const Gene* const> paren
   }
 }
 
+namespace {
+
+void make(const OperatorCall& call) {
+  for (std::size_t k = 0; k < call.count; ++k) {
+    team_crossover(*call.layout, {call.parents + k * call.num_parents, call.num_parents},
+                   call.children[k]);
+  }
+}
+
+}  // namespace
+
+constinit const OperatorDef kTeamCrossoverOperator = {
+    .name = "crossover",
+    .help = "batch share of team crossover (default: method)",
+    .parents = 0,
+    .min_agents = 2,
+    .purpose = Purpose::kCrossover,
+    .max_group = 1,
+    .make = make,
+    .params = {},
+    .always_in_metrics = true,
+};
+
 }  // namespace mixme

@@ -5,6 +5,7 @@
 
 #include "mixme/core/team.h"
 #include "mixme/core/types.h"
+#include "mixme/variation/operator.h"
 
 namespace mixme {
 
@@ -12,5 +13,9 @@ namespace mixme {
 // layout.num_agents(). Parents are drawn by the caller (uniformly, with replacement), so the
 // operator itself is deterministic. child holds layout.total() genes.
 void team_crossover(const TeamLayout& layout, std::span<const Gene* const> parents, Gene* child);
+
+// Table entry "crossover": one parent per agent, at least 2 agents, no draws (its stream
+// kCrossover is reserved); no parameters.
+extern const OperatorDef kTeamCrossoverOperator;
 
 }  // namespace mixme
