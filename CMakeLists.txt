@@ -98,7 +98,7 @@ add_custom_target(mixme_build_commit
 target_sources(mixme_experiment PRIVATE ${_commit_cc})
 add_dependencies(mixme_experiment mixme_build_commit)
 if(MIXME_WITH_RENDER)
-  mixme_component(render DEPS mixme_robots mixme_policy PkgConfig::OSMESA
+  mixme_component(render DEPS mixme_experiment PkgConfig::OSMESA
                   DEFINES MIXME_WITH_RENDER=1)
 endif()
 

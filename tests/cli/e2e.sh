@@ -107,6 +107,29 @@ case "$CASE" in
     expect_exit 0 "$MIXME" generalise --run run --perturbation leg --multipliers 0 --episodes 1
     [ -s run/generalise_leg.csv ] || fail "default generalise output missing"
     ;;
+  omni)
+    # Ant omni (QDax's ant_omni): final x-y descriptor, reward without the forward term.
+    expect_exit 0 "$MIXME" train --env ant --method mixme --set descriptor=final_xy \
+      --set reward=omni --set iterations=2 --set batch_size=8 --set episode_length=20 \
+      --set policy.hidden=8 --set archive.cells=16 --set archive.cvt_samples=400 --set threads=2 \
+      --out run --quiet
+    grep -q '^descriptor: final_xy' run/config.yaml || fail "descriptor not recorded"
+    grep -q '^reward: omni' run/config.yaml || fail "reward not recorded"
+    grep -q 'low: \[-30.0, -30.0\]' run/config.yaml || fail "archive bounds not [-30, 30]"
+    expect_exit 0 "$MIXME" eval --run run --best --episodes 2
+    grep -q 'env ant' out.txt || fail "eval output: $(cat out.txt)"
+    expect_exit 0 "$MIXME" envs
+    grep -q 'final_xy' out.txt || fail "envs does not list final_xy"
+    expect_exit 2 "$MIXME" train --env ant --set descriptor=feet --out bad
+    grep -q 'feet_contact, final_xy' err.txt || fail "descriptor choices: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --env ant --set reward=fast --out bad
+    grep -q 'forward, omni' err.txt || fail "reward choices: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --env hopper --set descriptor=final_xy --out bad
+    grep -q 'x-y plane' err.txt || fail "planar robot: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --task sphere --set reward=omni --out bad
+    grep -q 'robots (env) only' err.txt || fail "benchmark: $(cat err.txt)"
+    [ ! -e bad ] || fail "a refused run left a folder"
+    ;;
   sweep)
     expect_exit 0 "$MIXME" sweep --task sphere --set iterations=2 --set batch_size=16 \
       --grid iso_sigma=0.01,0.1 --grid eta=8,128 --seeds 2 --out sw

@@ -21,6 +21,7 @@
 #include "mixme/render/video_encoder.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
+#include "mixme/rollout/robot_task.h"
 
 namespace mixme {
 namespace {
@@ -132,6 +133,7 @@ TEST(VideoEncoderTest, WritesEveryFrameToVideoAndPngs) {
 
 TEST(EpisodePlayerTest, FramesAreInitialStatePlusSteps) {
   auto robot = make_robot("hopper");
+  const Descriptor feet = make_descriptor(*robot, DescriptorKind::kFeetContact);
   const std::vector<std::size_t> hidden = {8, 8};
   TeamPolicy policy(robot->model(), agent_views(*robot, false, ""), hidden);
   EXPECT_EQ(policy.num_agents(), 3u);
@@ -143,7 +145,7 @@ TEST(EpisodePlayerTest, FramesAreInitialStatePlusSteps) {
   int frames = 0;
   std::vector<double> heights;
   const EpisodeSummary summary =
-      play_episode(*robot, policy, team.data(), options, [&](const mjData* d, int step) {
+      play_episode(*robot, feet, policy, team.data(), options, [&](const mjData* d, int step) {
         EXPECT_EQ(step, frames);
         ++frames;
         heights.push_back(d->qpos[1]);
@@ -158,10 +160,10 @@ TEST(EpisodePlayerTest, FramesAreInitialStatePlusSteps) {
   EXPECT_NEAR(terms, summary.total_reward, 1e-9);
 
   // Same stream, same episode; another cell, another initial state.
-  const EpisodeSummary again = play_episode(*robot, policy, team.data(), options, nullptr);
+  const EpisodeSummary again = play_episode(*robot, feet, policy, team.data(), options, nullptr);
   EXPECT_EQ(again.total_reward, summary.total_reward);
   options.cell = 6;
-  const EpisodeSummary other = play_episode(*robot, policy, team.data(), options, nullptr);
+  const EpisodeSummary other = play_episode(*robot, feet, policy, team.data(), options, nullptr);
   EXPECT_NE(other.total_reward, summary.total_reward);
 }
 
@@ -191,6 +193,7 @@ TEST(SceneRendererTest, ImagesShowTheStateAndChangeWhenItMoves) {
 TEST(EpisodeVideoTest, RendersOneFramePerStateAndTheyDiffer) {
   TempDir tmp;
   auto robot = make_robot("halfcheetah");
+  const Descriptor feet = make_descriptor(*robot, DescriptorKind::kFeetContact);
   const std::vector<std::size_t> hidden = {16, 16};
   TeamPolicy policy(robot->model(), agent_views(*robot, false, ""), hidden);
   const std::vector<Gene> team = random_team(policy, hidden, 4);
@@ -202,7 +205,7 @@ TEST(EpisodeVideoTest, RendersOneFramePerStateAndTheyDiffer) {
   video.output.frames_dir = (tmp.path() / "frames").string();
   video.output.width = 80;
   video.output.height = 60;
-  const EpisodeSummary summary = render_episode(*robot, policy, team.data(), episode, video);
+  const EpisodeSummary summary = render_episode(*robot, feet, policy, team.data(), episode, video);
   EXPECT_EQ(summary.steps, 12);  // halfcheetah never terminates
   const std::vector<fs::path> frames = pngs_in(video.output.frames_dir);
   ASSERT_EQ(frames.size(), 13u);
@@ -213,6 +216,55 @@ TEST(EpisodeVideoTest, RendersOneFramePerStateAndTheyDiffer) {
     distinct += read_file(frames[i]) != read_file(frames[i - 1]);
   }
   EXPECT_GE(distinct, 10);
+}
+
+// Render plays training's episode: Ant with observed contact forces (the first observation
+// reads cfrc_ext of the reset state) gives the evaluator's return and descriptor bit for bit,
+// and the first frame's cfrc_ext is the reset state's.
+TEST(EpisodePlayerTest, EqualsTheEvaluatorWithContactForcesObserved) {
+  RobotTaskOptions o;
+  o.robot = "ant";
+  o.single_agent = true;
+  o.episode_length = 50;
+  o.hidden = {8};
+  o.threads = 1;
+  o.robot_options.contact_forces = true;
+  for (DescriptorKind kind : {DescriptorKind::kFeetContact, DescriptorKind::kFinalXy}) {
+    o.descriptor = kind;
+    RobotTask task(o);
+    TeamBatch teams(task.spec().layout, 2);
+    task.initialise(&teams, 3);
+    const EpisodeResults trained = task.evaluate_episodes(teams, {6, 8}, 9, 2);
+    TeamPolicy policy(task.robot().model(), task.views(), o.hidden);
+    const mjModel* m = task.robot().model();
+    for (std::size_t t = 0; t < 2; ++t) {
+      for (std::uint64_t e = 0; e < 2; ++e) {
+        EpisodeOptions options;
+        options.length = 50;
+        options.seed = 9;
+        options.cell = t == 0 ? 6 : 8;
+        options.episode = e;
+        bool first_frame_valid = false;
+        const EpisodeSummary played =
+            play_episode(task.robot(), task.descriptor(), policy, teams.team(t), options,
+                         [&](const mjData* d, int step) {
+                           if (step != 0) return;
+                           DataPtr copy = task.robot().make_data();
+                           mj_copyData(copy.get(), m, d);
+                           mj_rnePostConstraint(m, copy.get());
+                           first_frame_valid =
+                               std::equal(d->cfrc_ext, d->cfrc_ext + 6 * m->nbody, copy->cfrc_ext);
+                         });
+        EXPECT_TRUE(first_frame_valid);
+        EXPECT_EQ(played.total_reward, trained.episode_fitness(t, e));
+        EXPECT_EQ(played.steps, trained.length[t * 2 + e]);
+        ASSERT_EQ(played.descriptor.size(), task.descriptor().dim());
+        for (std::size_t k = 0; k < played.descriptor.size(); ++k) {
+          EXPECT_EQ(played.descriptor[k], trained.episode_descriptor(t, e)[k]);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

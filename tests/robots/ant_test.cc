@@ -55,7 +55,6 @@ TEST(Ant, ViewsTermsFeetAndLeg) {
   EXPECT_EQ(robot->full_view().obs_size(), 27);
   EXPECT_THAT(robot->full_view().actuators, ElementsAre(0, 1, 2, 3, 4, 5, 6, 7));
   EXPECT_FALSE(robot->full_view().needs_contact_forces());
-  EXPECT_TRUE(robot->computes_contact_forces());
 
   RobotOptions with_forces;
   with_forces.contact_forces = true;
@@ -224,7 +223,7 @@ TEST(Ant, ZeroActionStandsStillOnFourFeet) {
   for (int t = 0; t < 300; ++t) {
     const StepResult r = robot->step(d.get(), zero, terms);
     ASSERT_FALSE(r.terminated) << "step " << t;
-    if (t >= 250) late_feet |= r.descriptor_mask;
+    if (t >= 250) late_feet |= r.event_mask;
   }
   EXPECT_EQ(late_feet, 0xfu);
   EXPECT_GT(d->qpos[2], 0.25);

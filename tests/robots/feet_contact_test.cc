@@ -23,7 +23,7 @@ TEST(FeetContactFixture, FootReadsZeroInTheAirThenOneOnTheFloor) {
   const std::vector<double> zero(robot.num_actuators(), 0.0);
   unsigned mask = 0;
   for (int step = 0; step < 40 && mask == 0; ++step)
-    mask = robot.step(d, zero.data(), nullptr).descriptor_mask;
+    mask = robot.step(d, zero.data(), nullptr).event_mask;
   EXPECT_EQ(mask, 1u);  // only the foot; the base never reaches the floor
   EXPECT_EQ(feet_touching_floor(robot.model(), d, {foot}), 1u);
   // Bit order follows the list given.
@@ -57,7 +57,7 @@ std::vector<double> contact_fraction(const Robot& robot, mjData* d, int steps) {
   std::vector<double> terms(robot.term_names().size());
   for (int s = 0; s < steps; ++s) {
     const StepResult r = robot.step(d, zero.data(), terms.data());
-    for (size_t f = 0; f < fraction.size(); ++f) fraction[f] += (r.descriptor_mask >> f) & 1u;
+    for (size_t f = 0; f < fraction.size(); ++f) fraction[f] += (r.event_mask >> f) & 1u;
   }
   for (double& x : fraction) x /= steps;
   return fraction;
@@ -90,7 +90,7 @@ TEST(FeetContactRobots, HopperDroppedFromOneMetreReadsZeroUntilItLands) {
   std::vector<double> terms(robot->term_names().size());
   int first_contact = -1;
   for (int s = 0; s < 200 && first_contact < 0; ++s) {
-    if (robot->step(d, zero.data(), terms.data()).descriptor_mask) first_contact = s;
+    if (robot->step(d, zero.data(), terms.data()).event_mask) first_contact = s;
   }
   ASSERT_GE(first_contact, 0) << "never landed";
   // Free fall of ~1.04 m takes sqrt(2 * 1.04 / 9.81) = 0.46 s.

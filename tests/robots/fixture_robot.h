@@ -111,11 +111,12 @@ class FixtureRobot : public Robot {
   using Robot::set_feet;
   using Robot::set_leg;
 
-  void reset(mjData* d, Rng&) const override {
+ protected:
+  void reset_state(mjData* d, Rng&) const override {
     mj_resetData(model_.get(), d);
     mj_forward(model_.get(), d);
   }
-  StepResult step(mjData* d, const double* action, double*) const override {
+  StepResult step_rules(mjData* d, const double* action, double*) const override {
     return simulate(d, action);
   }
 };

@@ -196,7 +196,7 @@ TEST_F(HalfCheetahTest, ZeroActionSettlesOnBothFeet) {
   for (int t = 0; t < 200; ++t) {  // 10 s
     const StepResult result = robot_->step(d.get(), zero.data(), terms.data());
     ASSERT_FALSE(result.terminated) << "step " << t;
-    last_mask = result.descriptor_mask;
+    last_mask = result.event_mask;
   }
   EXPECT_EQ(last_mask, 0b11u);  // bfoot and ffoot on the floor
   for (int i = 0; i < m_->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-2) << "dof " << i;

@@ -202,7 +202,7 @@ TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
     const StepResult r = robot->step(d.get(), zero, terms);
     ASSERT_FALSE(r.diverged) << "step " << t;
     if (r.terminated && first_termination < 0) first_termination = t;
-    if (t >= 1400) late_feet |= r.descriptor_mask;
+    if (t >= 1400) late_feet |= r.event_mask;
   }
   // An unactuated hopper tips over: it stands for a while, then the episode ends.
   EXPECT_GT(first_termination, 20);

@@ -127,7 +127,6 @@ TEST_F(HumanoidTest, FullViewIsTheV5Observation) {
   ASSERT_EQ(view.obs_size(), 348);
   EXPECT_EQ(view.act_size(), 17);
   EXPECT_TRUE(view.needs_contact_forces());
-  EXPECT_TRUE(robot_->computes_contact_forces());
   auto d = robot_->make_data();
   reset(d.get(), 3);
   for (int t = 0; t < 60; ++t) robot_->step(d.get(), zero_.data(), terms_.data());  // on the floor
@@ -244,7 +243,7 @@ TEST_F(HumanoidTest, ZeroActionFallsAndComesToRestOnTheFloor) {
     const StepResult result = robot_->step(d.get(), zero_.data(), terms_.data());
     ASSERT_FALSE(result.diverged) << "step " << t;
     if (result.terminated && first_unhealthy < 0) first_unhealthy = t;
-    feet_seen |= result.descriptor_mask;
+    feet_seen |= result.event_mask;
   }
   EXPECT_GT(first_unhealthy, 10);  // it stands for a moment before it collapses
   EXPECT_EQ(feet_seen, 0b11u);     // both feet touched the floor

@@ -56,7 +56,7 @@ TEST_P(AntSize, ModelMatchesTheFacts) {
     EXPECT_NEAR(m->jnt_range[2 * j] * 180.0 / M_PI, lo, 1e-9) << joint;
   }
   EXPECT_EQ(robot->foot_bodies().size(), static_cast<std::size_t>(2 * n));
-  EXPECT_EQ(robot->descriptor_names().back(), "foot2_" + std::to_string(n - 1));
+  EXPECT_EQ(robot->event_names().back(), "foot2_" + std::to_string(n - 1));
   // Leg dysfunction: both legs of the last segment.
   EXPECT_EQ(robot->leg_actuators(), (std::vector<int>{4 * n - 4, 4 * n - 3, 4 * n - 2, 4 * n - 1}));
   EXPECT_NEAR(robot->min_reward_per_step(), -(2.5 + 0.5 * 4 * n + 5e-4 * 6 * 7 * n), 1e-12);
@@ -153,7 +153,7 @@ TEST(ManyAgentAnt, ZeroActionLandsOnItsFeet) {
     const StepResult r = robot->step(d.get(), zero.data(), terms.data());
     ASSERT_FALSE(r.diverged) << t;
     ASSERT_FALSE(r.terminated) << t;
-    if (t >= 250) late_feet |= r.descriptor_mask;
+    if (t >= 250) late_feet |= r.event_mask;
   }
   std::printf("manyagent_ant 2x3 at rest: torso_0 z %.3f, feet mask %#x\n", d->qpos[2], late_feet);
   EXPECT_NE(late_feet, 0u);

@@ -71,7 +71,7 @@ TEST_P(SwimmerSize, FullViewIsTheV5Observation) {
   EXPECT_EQ(robot->full_view().obs_size(), 2 * n + 4);  // qpos[2:] + qvel
   EXPECT_EQ(robot->full_view().observation.front().index, 2);
   EXPECT_TRUE(robot->foot_bodies().empty());
-  EXPECT_EQ(robot->descriptor_dim(), static_cast<std::size_t>(n));
+  EXPECT_EQ(robot->event_names().size(), static_cast<std::size_t>(n));
 }
 
 INSTANTIATE_TEST_SUITE_P(Counts, SwimmerSize, ::testing::Values(2, 3, 8, 20));
@@ -81,7 +81,7 @@ TEST(ManyAgentSwimmer, PartitionNamesTheBody) {
   EXPECT_EQ(swimmer("")->joint_graph().default_partition, "10x2");
   const auto robot = swimmer("8x2");
   EXPECT_EQ(robot->num_actuators(), 16);
-  EXPECT_THAT(robot->descriptor_names(), ::testing::Contains("agent_7_bends_left"));
+  EXPECT_THAT(robot->event_names(), ::testing::Contains("agent_7_bends_left"));
   EXPECT_EQ(robot->joint_graph().partitions.size(), 1u);
   const auto views = factorise(*robot, "8x2");
   ASSERT_EQ(views.size(), 8u);
@@ -151,8 +151,8 @@ TEST(ManyAgentSwimmer, RewardTermsAndBendEventsEqualARecomputation) {
       }
       if (bend > 0.0) expected |= 1u << k;
     }
-    EXPECT_EQ(r.descriptor_mask, expected) << "step " << t;
-    seen |= r.descriptor_mask;
+    EXPECT_EQ(r.event_mask, expected) << "step " << t;
+    seen |= r.event_mask;
   }
   EXPECT_EQ(seen, 0xfu);  // every section bent left at some point
 }
@@ -171,7 +171,7 @@ TEST(ManyAgentSwimmer, BendEventNamesTheCurledSection) {
       d->qpos[m->jnt_qposadr[j]] = 0.5 * m->jnt_axis[3 * j + 2];  // left in the world frame
     }
     mj_forward(m, d.get());
-    EXPECT_EQ(robot->step(d.get(), zero.data(), terms.data()).descriptor_mask, 1u << k);
+    EXPECT_EQ(robot->step(d.get(), zero.data(), terms.data()).event_mask, 1u << k);
   }
 }
 

@@ -40,7 +40,7 @@ TEST(Registry, MakesEveryRobotByName) {
     const auto robot = make_robot(name);
     EXPECT_EQ(robot->name(), name);
     EXPECT_GT(robot->num_actuators(), 0);
-    EXPECT_GE(robot->descriptor_dim(), 1u);
+    EXPECT_GE(robot->event_names().size(), 1u);
     EXPECT_LT(robot->min_reward_per_step(), 0.0) << name;
   }
 }

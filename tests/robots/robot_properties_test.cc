@@ -101,9 +101,9 @@ TEST_P(RobotProperties, SizesAndEveryActuatorOwnedByExactlyOneAgent) {
   }
 
   // Descriptor: 1..32 named entries (one mask bit each); feet, if any, name them.
-  ASSERT_GE(robot->descriptor_dim(), 1u);
-  EXPECT_LE(robot->descriptor_dim(), 32u);
-  const auto& names = robot->descriptor_names();
+  ASSERT_GE(robot->event_names().size(), 1u);
+  EXPECT_LE(robot->event_names().size(), 32u);
+  const auto& names = robot->event_names();
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
   if (!robot->foot_bodies().empty()) {
     ASSERT_EQ(robot->foot_bodies().size(), names.size());
@@ -180,7 +180,7 @@ TEST_P(RobotProperties, OffsetKeepsRandomEpisodeReturnsNonNegative) {
   auto d = robot->make_data();
   std::vector<double> action(robot->num_actuators()), terms(robot->term_names().size());
   const unsigned valid_bits =
-      robot->descriptor_dim() >= 32 ? ~0u : (1u << robot->descriptor_dim()) - 1u;
+      robot->event_names().size() >= 32 ? ~0u : (1u << robot->event_names().size()) - 1u;
   constexpr int kLength = 300;
   for (int episode = 0; episode < 4; ++episode) {
     Rng reset_rng = Rng::stream(10, Purpose::kEnvReset, 0, episode);
@@ -194,7 +194,7 @@ TEST_P(RobotProperties, OffsetKeepsRandomEpisodeReturnsNonNegative) {
       double sum = 0.0;
       for (double term : terms) sum += term;
       EXPECT_NEAR(r.reward, sum, 1e-9 * (1.0 + std::abs(sum)));
-      EXPECT_EQ(r.descriptor_mask & ~valid_bits, 0u);
+      EXPECT_EQ(r.event_mask & ~valid_bits, 0u);
       episode_return += r.reward;
       if (r.terminated) break;
     }

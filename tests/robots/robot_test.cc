@@ -22,8 +22,10 @@ using testing_fixture::FixtureRobot;
 class BrokenRobot : public Robot {
  public:
   explicit BrokenRobot(const std::string& file) { load_model(file, {}); }
-  void reset(mjData*, Rng&) const override {}
-  StepResult step(mjData* d, const double* a, double*) const override { return simulate(d, a); }
+  void reset_state(mjData*, Rng&) const override {}
+  StepResult step_rules(mjData* d, const double* a, double*) const override {
+    return simulate(d, a);
+  }
 };
 
 TEST(RobotBase, ModelThatDoesNotCompileReportsMuJoCosMessage) {

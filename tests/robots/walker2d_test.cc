@@ -187,7 +187,7 @@ TEST(Walker2d, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
     const StepResult r = robot->step(d.get(), zero, terms);
     ASSERT_FALSE(r.diverged) << "step " << t;
     if (r.terminated && first_termination < 0) first_termination = t;
-    if (t >= 1400) late_feet |= r.descriptor_mask;
+    if (t >= 1400) late_feet |= r.event_mask;
   }
   EXPECT_GT(first_termination, 20);
   EXPECT_LT(first_termination, 300);

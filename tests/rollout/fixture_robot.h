@@ -89,7 +89,8 @@ class FixtureRobot final : public Robot {
     min_reward_per_step_ = -5.0;
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + rng.uniform(-0.1, 0.1);
@@ -97,7 +98,7 @@ class FixtureRobot final : public Robot {
     mj_forward(m, d);
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const double x_before = d->qpos[0];
     StepResult result = simulate(d, action);
     if (result.diverged) {

@@ -80,7 +80,7 @@ PlainEpisode plain_episode(const Robot& robot, const std::vector<AgentView>& vie
     out.fitness += r.reward;
     for (std::size_t k = 0; k < terms.size(); ++k) out.terms[k] += terms[k];
     for (std::size_t f = 0; f < out.descriptor.size(); ++f) {
-      out.descriptor[f] += (r.descriptor_mask >> f) & 1u;
+      out.descriptor[f] += (r.event_mask >> f) & 1u;
     }
     if (r.terminated) break;
   }

@@ -2,15 +2,12 @@
 // rendered headless (OSMesa + MuJoCo's renderer) and encoded with ffmpeg. Without
 // MIXME_WITH_RENDER (OSMesa missing at configure time) the command exists and says so.
 
-#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "mixme/cli/commands.h"
 #include "mixme/cli/run_options.h"
@@ -19,14 +16,8 @@
 #ifdef MIXME_WITH_RENDER
 #include <fmt/format.h>
 
-#include <cmath>
-
-#include "mixme/experiment/checkpoint.h"
-#include "mixme/experiment/config.h"
-#include "mixme/policy/team_policy.h"
-#include "mixme/render/episode_video.h"
-#include "mixme/robots/factorisation.h"
-#include "mixme/robots/registry.h"
+#include "mixme/experiment/reevaluate.h"
+#include "mixme/render/elite_video.h"
 #endif
 
 namespace mixme::cli {
@@ -52,96 +43,33 @@ struct RenderCommandOptions {
 
 #ifdef MIXME_WITH_RENDER
 
-namespace fs = std::filesystem;
-
-std::string join_sizes(const std::vector<std::size_t>& sizes) {
-  std::string s;
-  for (std::size_t i = 0; i < sizes.size(); ++i) s += (i ? ", " : "") + std::to_string(sizes[i]);
-  return "[" + s + "]";
-}
-
 void run_render(const RenderCommandOptions& o) {
   if (o.out.empty() && o.frames_dir.empty()) {
     throw InputError("give --out VIDEO (e.g. elite.mp4) and/or --frames-dir DIR");
   }
-  if (!fs::is_directory(o.run)) throw InputError("--run: run folder '" + o.run + "' not found");
-  const fs::path ckpt_path = fs::path(o.run) / "checkpoint.h5";
-  if (!fs::exists(ckpt_path)) {
-    throw InputError("--run: '" + o.run +
-                     "' has no checkpoint.h5 (is it a run folder of "
-                     "`mixme train --out`?)");
-  }
-  const Checkpoint ckpt = read_checkpoint(ckpt_path.string());
-  const ExperimentConfig cfg = config_from_yaml(ckpt.config_yaml, ckpt_path.string() + " /config");
-  if (!cfg.is_robot()) {
-    throw InputError("run '" + o.run + "' optimised the benchmark task '" + cfg.task +
-                     "'; only robot runs can be rendered (env: " + join_choices(robot_names()) +
-                     ")");
-  }
+  const StoredRun run = load_run(o.run);
+  EliteVideoRequest request;
+  request.cell = o.cell;
+  request.episode = o.episode;
+  request.length = o.length;
+  request.perturbation.gravity = o.gravity;
+  request.perturbation.leg_strength = o.leg_strength;
+  request.video.output.video_path = o.out;
+  request.video.output.frames_dir = o.frames_dir;
+  request.video.output.width = o.width;
+  request.video.output.height = o.height;
+  request.video.output.fps = o.fps;
+  if (const char* ffmpeg = std::getenv("MIXME_FFMPEG")) request.video.output.ffmpeg = ffmpeg;
+  request.video.camera.distance = o.distance;
+  request.video.camera.azimuth = o.azimuth;
+  request.video.camera.elevation = o.elevation;
+  const EliteVideo video = render_stored_elite(run, request);
 
-  // Which elite.
-  std::int64_t cell = o.cell;
-  if (o.cell >= 0 && o.best) throw InputError("give either --cell K or --best, not both");
-  if (o.cell < 0) {
-    double best = -std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < ckpt.num_cells; ++c) {
-      if (ckpt.filled[c] && ckpt.fitness[c] > best) {
-        best = ckpt.fitness[c];
-        cell = static_cast<std::int64_t>(c);
-      }
-    }
-    if (cell < 0) throw InputError("the archive of '" + o.run + "' is empty");
-  }
-  if (static_cast<std::size_t>(cell) >= ckpt.num_cells) {
-    throw InputError(fmt::format("--cell {} out of range: the archive has cells 0..{}", cell,
-                                 ckpt.num_cells - 1));
-  }
-  if (!ckpt.filled[cell]) throw InputError(fmt::format("--cell {} is empty", cell));
-
-  // The robot, views and policy of the run's config.
-  RobotOptions robot_options;
-  robot_options.contact_forces = cfg.contact_forces;
-  robot_options.perturbation.gravity = o.gravity;
-  robot_options.perturbation.leg_strength = o.leg_strength;
-  robot_options.partition = cfg.partition;
-  const std::unique_ptr<Robot> robot = make_robot(cfg.env, robot_options);
-  const std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
-  TeamPolicy policy(robot->model(), agent_views(*robot, cfg.method == "single", cfg.partition),
-                    hidden);
-  if (policy.layout().agent_sizes() != ckpt.agent_sizes) {
-    throw InputError("checkpoint agent sizes " + join_sizes(ckpt.agent_sizes) +
-                     " differ from the policy its config describes " +
-                     join_sizes(policy.layout().agent_sizes()) + " (env " + cfg.env + ", method " +
-                     cfg.method + ")");
-  }
-  std::vector<Gene> team(policy.layout().total());
-  for (std::size_t i = 0; i < ckpt.agent_sizes.size(); ++i) {
-    const std::size_t size = ckpt.agent_sizes[i];
-    std::copy_n(ckpt.agents[i].begin() + cell * size, size,
-                team.begin() + policy.layout().agent_offset(i));
-  }
-
-  EpisodeOptions episode;
-  episode.length = o.length > 0 ? o.length : static_cast<int>(cfg.episode_length);
-  episode.seed = ckpt.seed;
-  episode.cell = static_cast<std::uint64_t>(cell);
-  episode.episode = o.episode;
-  EpisodeVideoOptions video;
-  video.output.video_path = o.out;
-  video.output.frames_dir = o.frames_dir;
-  video.output.width = o.width;
-  video.output.height = o.height;
-  video.output.fps = o.fps;
-  if (const char* ffmpeg = std::getenv("MIXME_FFMPEG")) video.output.ffmpeg = ffmpeg;
-  video.camera.distance = o.distance;
-  video.camera.azimuth = o.azimuth;
-  video.camera.elevation = o.elevation;
-  const EpisodeSummary summary = render_episode(*robot, policy, team.data(), episode, video);
-
+  const EpisodeSummary& summary = video.summary;
   std::cout << fmt::format(
-      "{} {} cell {} (archived fitness {:.4f}): {} steps, return {:.4f}{}, {} frames", cfg.env,
-      cfg.method, cell, ckpt.fitness[cell], summary.steps, summary.total_reward,
-      summary.terminated ? " (terminated)" : "", summary.steps + 1);
+      "{} {} cell {} (archived fitness {:.4f}): {} steps, return {:.4f}{}, {} frames",
+      run.config.env, run.config.method, video.cell, video.archived_fitness, summary.steps,
+      summary.total_reward, summary.terminated ? " (terminated)" : "", summary.steps + 1);
   if (!o.out.empty()) std::cout << " -> " << o.out;
   if (!o.frames_dir.empty()) std::cout << " -> " << o.frames_dir << "/frame_*.png";
   std::cout << '\n';

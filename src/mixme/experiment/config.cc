@@ -17,7 +17,9 @@
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
+#include "mixme/robots/descriptor.h"
 #include "mixme/robots/registry.h"
+#include "mixme/robots/reward_kind.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme {
@@ -260,6 +262,25 @@ const std::vector<KeyDef>& key_table() {
                    c.robot_integrator = name;
                  },
                  [](const C& c) { return YAML::Node(c.robot_integrator); }});
+    t.push_back({"descriptor",
+                 "robots: feet_contact (fraction of steps each foot touches the floor) | "
+                 "final_xy (the torso's final x-y position, QDax's omni tasks)",
+                 [](C& c, const YAML::Node& n, const std::string& o) {
+                   const std::string name =
+                       scalar_text(n, "descriptor", o, "feet_contact or final_xy");
+                   parse_descriptor_kind(name);  // InputError naming the valid choices
+                   c.descriptor = name;
+                 },
+                 [](const C& c) { return YAML::Node(c.descriptor); }});
+    t.push_back({"reward",
+                 "robots: forward (the Gymnasium v5 reward) | omni (without its forward term: "
+                 "survival and control costs, QDax's omni tasks)",
+                 [](C& c, const YAML::Node& n, const std::string& o) {
+                   const std::string name = scalar_text(n, "reward", o, "forward or omni");
+                   parse_reward_kind(name);  // InputError naming the valid choices
+                   c.reward = name;
+                 },
+                 [](const C& c) { return YAML::Node(c.reward); }});
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
     t.push_back(uint_key("agents",
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
@@ -419,7 +440,14 @@ void validate_config(ExperimentConfig* cfg) {
     if (std::find(names.begin(), names.end(), c.task) == names.end()) {
       fail_unknown("task", c.task, names);
     }
+    if (c.descriptor != descriptor_kind_name(DescriptorKind::kFeetContact) ||
+        c.reward != reward_kind_name(RewardKind::kForward)) {
+      throw InputError("descriptor and reward apply to robots (env) only; benchmark task '" +
+                       c.task + "' has its own descriptor and fitness");
+    }
   }
+  parse_descriptor_kind(c.descriptor);  // a config built in code is checked too
+  parse_reward_kind(c.reward);
   const Method method = parse_method(c.method);
 
   require(c.batch_size > 0, "batch_size", "must be at least 1");

@@ -34,7 +34,8 @@ struct ExperimentConfig {
   double mix_crossover;
 
   // Archive. "auto" / empty fields are filled from the task by resolve_archive_defaults():
-  // benchmarks use their own grid, robots a CVT over [0,1]^feet.
+  // benchmarks use their own grid, robots a CVT over the descriptor bounds ([0,1]^feet, or
+  // [-30,30]^2 for descriptor final_xy).
   std::string archive_type = "auto";              // auto | grid | cvt
   std::uint64_t archive_cells = 1024;             // CVT cells
   std::vector<std::uint64_t> archive_grid_shape;  // cells per descriptor dimension (grid)
@@ -50,6 +51,12 @@ struct ExperimentConfig {
   bool contact_forces = false;  // Ant: observe contact forces
   // robot.integrator: default (the model's) | euler | rk4 | implicit
   std::string robot_integrator = "default";
+  // descriptor: feet_contact (fraction of steps each foot touches the floor) | final_xy (the
+  // torso's final x-y position in [-30, 30]^2, QDax's omni tasks); see docs/ROBOTS.md.
+  std::string descriptor = "feet_contact";
+  // reward: forward (the robot's Gymnasium v5 reward) | omni (the same without its forward
+  // speed term, QDax's NoForwardRewardWrapper).
+  std::string reward = "forward";
 
   // Benchmarks.
   std::uint64_t dimension = 0;  // genotype size; 0 = the task's default

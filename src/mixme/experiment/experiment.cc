@@ -18,6 +18,8 @@ RobotTaskOptions robot_task_options(const ExperimentConfig& cfg) {
   o.episodes = static_cast<int>(cfg.episodes);
   o.robot_options.contact_forces = cfg.contact_forces;
   o.robot_options.integrator = parse_integrator(cfg.robot_integrator);
+  o.robot_options.reward = parse_reward_kind(cfg.reward);
+  o.descriptor = parse_descriptor_kind(cfg.descriptor);
   return o;
 }
 

@@ -27,7 +27,8 @@ BenchmarkOptions benchmark_options(const ExperimentConfig& cfg);
 std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation& perturbation = {});
 
 // Resolves the archive.* fields left "auto" / empty from the task: benchmarks a 100 per
-// dimension grid over their descriptor box, robots a CVT of archive.cells over [0,1]^feet;
+// dimension grid over their descriptor box, robots a CVT of archive.cells over the
+// descriptor bounds ([0,1]^feet, or [-30,30]^2 for final_xy);
 // then broadcasts low/high and fills grid_shape as the archive factory does. Throws
 // InputError naming the archive.* key for inconsistent values.
 void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg);

@@ -1,6 +1,6 @@
-// mixme._mixme.EnvCore: one robot episode stepped from Python, with the engine's own step
-// rules (rollout/rollout_evaluator.cc's episode loop), so a team driven through it gets the
-// same return and descriptor as the engine's evaluation from the same initial state.
+// mixme._mixme.EnvCore: one robot episode stepped from Python through the engine's own
+// episode runner (rollout/episode_runner.h), so a team driven through it gets the same return
+// and descriptor as the engine's evaluation from the same initial state.
 // PolicyCore: a team's MLPs applied to observations given from Python (float32, as the
 // engine's TeamPolicy does), so its actions equal the engine's bit for bit.
 
@@ -19,8 +19,10 @@
 #include "mixme/policy/mlp.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/python/bindings.h"
+#include "mixme/robots/descriptor.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
+#include "mixme/rollout/episode_runner.h"
 
 namespace mixme::python {
 namespace {
@@ -33,11 +35,13 @@ struct EnvOptions {
   double gravity = 1.0;
   double leg_strength = 1.0;
   bool contact_forces = false;
+  std::string descriptor = "feet_contact";  // feet_contact | final_xy
+  std::string reward = "forward";           // forward | omni
 };
 
 class EnvCore {
  public:
-  explicit EnvCore(const EnvOptions& options) : options_(options), data_(nullptr, mj_deleteData) {
+  explicit EnvCore(const EnvOptions& options) : options_(options) {
     if (options_.episode_length < 1) {
       throw InputError("episode_length must be >= 1, got " +
                        std::to_string(options_.episode_length));
@@ -46,20 +50,15 @@ class EnvCore {
     robot_options.contact_forces = options_.contact_forces;
     robot_options.perturbation.gravity = options_.gravity;
     robot_options.perturbation.leg_strength = options_.leg_strength;
+    robot_options.partition = options_.partition;
+    robot_options.reward = parse_reward_kind(options_.reward);
     robot_ = make_robot(options_.robot, robot_options);
     views_ = agent_views(*robot_, options_.single_agent, options_.partition);
     // TeamPolicy checks the views as the engine does (observes something, drives something).
     TeamPolicy check(robot_->model(), views_, {1});
-    data_ = robot_->make_data();
-    if (!data_) throw std::runtime_error("MuJoCo could not allocate mjData");
-    bool reads_forces = robot_->full_view().needs_contact_forces();
-    for (const AgentView& v : views_) reads_forces = reads_forces || v.needs_contact_forces();
-    forces_after_reset_ = reads_forces;
-    forces_after_step_ = reads_forces && !robot_->computes_contact_forces();
+    runner_ = std::make_unique<EpisodeRunner>(
+        *robot_, make_descriptor(*robot_, parse_descriptor_kind(options_.descriptor)));
     action_.assign(robot_->num_actuators(), 0.0);
-    terms_.assign(robot_->term_names().size(), 0.0);
-    episode_terms_.assign(terms_.size(), 0.0);
-    feet_steps_.assign(robot_->descriptor_dim(), 0);
   }
 
   const Robot& robot() const { return *robot_; }
@@ -90,18 +89,19 @@ class EnvCore {
   py::array_t<double> observe(std::size_t agent) const {
     const AgentView& view = views_.at(agent);
     py::array_t<double> out(view.obs_size());
-    gather_observation(data_.get(), view, out.mutable_data());
+    gather_observation(runner_->data(), view, out.mutable_data());
     return out;
   }
   py::array_t<double> state() const {
     const AgentView& view = robot_->full_view();
     py::array_t<double> out(view.obs_size());
-    gather_observation(data_.get(), view, out.mutable_data());
+    gather_observation(runner_->data(), view, out.mutable_data());
     return out;
   }
 
   // One control step; actions[i] holds agent i's action (its actuators, in view order).
-  // Returns (reward, terminated, truncated, diverged, feet contact [feet] bool, terms [T]).
+  // Returns (reward, terminated, truncated, diverged, events [E] bool, terms [T]); events are
+  // the robot's per-step events (feet touching the floor, for robots with feet).
   py::tuple step(const std::vector<DoubleArray>& actions) {
     if (!started_) throw py::value_error("step() before reset(): call env.reset(seed=...) first");
     if (done_) {
@@ -121,50 +121,41 @@ class EnvCore {
       const double* a = actions[i].data();
       for (std::size_t j = 0; j < actuators.size(); ++j) action_[actuators[j]] = a[j];
     }
-    const StepResult result = robot_->step(data_.get(), action_.data(), terms_.data());
-    ++steps_;
-    const std::size_t num_feet = feet_steps_.size();
-    py::array_t<bool> feet(static_cast<py::ssize_t>(num_feet));
-    for (std::size_t f = 0; f < num_feet; ++f) {
-      feet.mutable_data()[f] = !result.diverged && ((result.descriptor_mask >> f) & 1u);
+    const StepResult result = runner_->step(action_.data());
+    const std::size_t num_events = robot_->event_names().size();
+    py::array_t<bool> events(static_cast<py::ssize_t>(num_events));
+    for (std::size_t f = 0; f < num_events; ++f) {
+      events.mutable_data()[f] = !result.diverged && ((result.event_mask >> f) & 1u);
     }
-    double reward = 0.0;
-    if (result.diverged) {
-      diverged_ = true;
-      std::fill(terms_.begin(), terms_.end(), 0.0);
-    } else {
-      reward = result.reward;
-      return_ += reward;
-      for (std::size_t t = 0; t < terms_.size(); ++t) episode_terms_[t] += terms_[t];
-      for (std::size_t f = 0; f < num_feet; ++f) feet_steps_[f] += (result.descriptor_mask >> f) & 1u;
-      if (forces_after_step_) mj_rnePostConstraint(robot_->model(), data_.get());
+    const std::vector<double>& step_terms = runner_->step_terms();
+    py::array_t<double> terms(static_cast<py::ssize_t>(step_terms.size()));
+    for (std::size_t t = 0; t < step_terms.size(); ++t) {
+      terms.mutable_data()[t] = result.diverged ? 0.0 : step_terms[t];
     }
+    const double reward = result.diverged ? 0.0 : result.reward;
     const bool terminated = result.terminated;
-    const bool truncated = !terminated && steps_ >= options_.episode_length;
+    const bool truncated = !terminated && runner_->steps() >= options_.episode_length;
     done_ = terminated || truncated;
-    py::array_t<double> terms(static_cast<py::ssize_t>(terms_.size()));
-    std::copy(terms_.begin(), terms_.end(), terms.mutable_data());
-    return py::make_tuple(reward, terminated, truncated, result.diverged, feet, terms);
+    return py::make_tuple(reward, terminated, truncated, result.diverged, events, terms);
   }
 
-  int steps() const { return steps_; }
+  int steps() const { return runner_->steps(); }
   bool done() const { return done_; }
   bool started() const { return started_; }
   // The engine's fitness of the episode so far: the summed reward, NaN once diverged.
-  double episode_return() const {
-    return diverged_ ? std::numeric_limits<double>::quiet_NaN() : return_;
-  }
-  // Fraction of the steps taken in which each foot touched the floor (the descriptor).
+  double episode_return() const { return runner_->fitness(); }
+  // The episode's descriptor so far (feet_contact: fraction of the steps taken in which each
+  // foot touched the floor; final_xy: the torso's x-y position).
   py::array_t<double> descriptor() const {
-    py::array_t<double> out(static_cast<py::ssize_t>(feet_steps_.size()));
-    for (std::size_t f = 0; f < feet_steps_.size(); ++f) {
-      out.mutable_data()[f] = steps_ > 0 ? static_cast<double>(feet_steps_[f]) / steps_ : 0.0;
-    }
+    py::array_t<double> out(static_cast<py::ssize_t>(runner_->descriptor().dim()));
+    runner_->write_descriptor(out.mutable_data());
     return out;
   }
+  const Descriptor& descriptor_spec() const { return runner_->descriptor(); }
   py::array_t<double> episode_terms() const {
-    py::array_t<double> out(static_cast<py::ssize_t>(episode_terms_.size()));
-    std::copy(episode_terms_.begin(), episode_terms_.end(), out.mutable_data());
+    const std::vector<double>& sums = runner_->episode_terms();
+    py::array_t<double> out(static_cast<py::ssize_t>(sums.size()));
+    std::copy(sums.begin(), sums.end(), out.mutable_data());
     return out;
   }
   // Actuator ctrlrange of an agent's actions ([-1, 1] for an unlimited actuator), as the
@@ -188,14 +179,8 @@ class EnvCore {
 
  private:
   void start_episode() {
-    robot_->reset(data_.get(), *rng_);
-    if (forces_after_reset_) mj_rnePostConstraint(robot_->model(), data_.get());
+    runner_->reset(*rng_);
     std::fill(action_.begin(), action_.end(), 0.0);
-    std::fill(episode_terms_.begin(), episode_terms_.end(), 0.0);
-    std::fill(feet_steps_.begin(), feet_steps_.end(), 0);
-    steps_ = 0;
-    return_ = 0.0;
-    diverged_ = false;
     done_ = false;
     started_ = true;
   }
@@ -203,17 +188,9 @@ class EnvCore {
   EnvOptions options_;
   std::shared_ptr<const Robot> robot_;
   std::vector<AgentView> views_;
-  DataPtr data_;
+  std::unique_ptr<EpisodeRunner> runner_;
   std::unique_ptr<Rng> rng_;
-  bool forces_after_reset_ = false;
-  bool forces_after_step_ = false;
   std::vector<double> action_;
-  std::vector<double> terms_;
-  std::vector<double> episode_terms_;
-  std::vector<std::int64_t> feet_steps_;
-  int steps_ = 0;
-  double return_ = 0.0;
-  bool diverged_ = false;
   bool done_ = false;
   bool started_ = false;
 };
@@ -285,9 +262,11 @@ void bind_env(py::module_& m) {
 
   py::class_<EnvCore>(m, "EnvCore")
       .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
-                       int episode_length, double gravity, double leg_strength,
-                       bool contact_forces) {
+                       int episode_length, double gravity, double leg_strength, bool contact_forces,
+                       const std::string& descriptor, const std::string& reward) {
              EnvOptions o;
+             o.descriptor = descriptor;
+             o.reward = reward;
              o.robot = robot;
              o.partition = partition;
              o.single_agent = single_agent;
@@ -299,7 +278,8 @@ void bind_env(py::module_& m) {
            }),
            py::arg("robot"), py::arg("partition"), py::arg("single_agent"),
            py::arg("episode_length"), py::arg("gravity"), py::arg("leg_strength"),
-           py::arg("contact_forces"))
+           py::arg("contact_forces"), py::arg("descriptor") = "feet_contact",
+           py::arg("reward") = "forward")
       .def_property_readonly("robot", [](const EnvCore& e) { return e.robot().name(); })
       .def_property_readonly("partition", &EnvCore::partition)
       .def_property_readonly("episode_length",
@@ -319,7 +299,14 @@ void bind_env(py::module_& m) {
                              [](const EnvCore& e) { return e.robot().full_view().obs_size(); })
       .def_property_readonly("term_names", [](const EnvCore& e) { return e.robot().term_names(); })
       .def_property_readonly("num_feet",
-                             [](const EnvCore& e) { return e.robot().descriptor_dim(); })
+                             [](const EnvCore& e) { return e.robot().event_names().size(); })
+      .def_property_readonly("descriptor_names",
+                             [](const EnvCore& e) { return e.descriptor_spec().names; })
+      .def_property_readonly("descriptor_bounds",
+                             [](const EnvCore& e) {
+                               return py::make_tuple(e.descriptor_spec().low,
+                                                     e.descriptor_spec().high);
+                             })
       .def_property_readonly("dt", [](const EnvCore& e) { return e.robot().dt(); })
       .def("reset", &EnvCore::reset, py::arg("seed"), py::arg("iteration"), py::arg("index"),
            py::arg("evaluation_stream"))

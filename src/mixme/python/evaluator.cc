@@ -58,8 +58,11 @@ void bind_evaluator(py::module_& m) {
   py::class_<EvaluatorCore>(m, "EvaluatorCore")
       .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
                        const std::vector<std::size_t>& hidden, int threads, int episode_length,
-                       int episodes, double gravity, double leg_strength, bool contact_forces) {
+                       int episodes, double gravity, double leg_strength, bool contact_forces,
+                       const std::string& descriptor, const std::string& reward) {
              RobotTaskOptions o;
+             o.descriptor = parse_descriptor_kind(descriptor);
+             o.robot_options.reward = parse_reward_kind(reward);
              o.robot = robot;
              o.partition = partition;
              o.single_agent = single_agent;
@@ -75,7 +78,8 @@ void bind_evaluator(py::module_& m) {
            }),
            py::arg("robot"), py::arg("partition"), py::arg("single_agent"), py::arg("hidden"),
            py::arg("threads"), py::arg("episode_length"), py::arg("episodes"), py::arg("gravity"),
-           py::arg("leg_strength"), py::arg("contact_forces"))
+           py::arg("leg_strength"), py::arg("contact_forces"),
+           py::arg("descriptor") = "feet_contact", py::arg("reward") = "forward")
       .def_property_readonly("task_name",
                              [](const EvaluatorCore& e) { return e.task().spec().name; })
       .def_property_readonly(
@@ -85,6 +89,13 @@ void bind_evaluator(py::module_& m) {
                              [](const EvaluatorCore& e) { return e.task().spec().layout.total(); })
       .def_property_readonly("descriptor_dim",
                              [](const EvaluatorCore& e) { return e.task().spec().descriptor_dim; })
+      .def_property_readonly("descriptor_names",
+                             [](const EvaluatorCore& e) { return e.task().descriptor().names; })
+      .def_property_readonly("descriptor_bounds",
+                             [](const EvaluatorCore& e) {
+                               return py::make_tuple(e.task().spec().descriptor_low,
+                                                     e.task().spec().descriptor_high);
+                             })
       .def_property_readonly("qd_offset",
                              [](const EvaluatorCore& e) { return e.task().spec().qd_offset; })
       .def_property_readonly(

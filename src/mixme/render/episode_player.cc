@@ -4,39 +4,37 @@
 
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
+#include "mixme/rollout/episode_runner.h"
 
 namespace mixme {
 
-EpisodeSummary play_episode(const Robot& robot, TeamPolicy& policy, const Gene* team,
-                            const EpisodeOptions& options, const FrameCallback& on_frame) {
+EpisodeSummary play_episode(const Robot& robot, const Descriptor& descriptor, TeamPolicy& policy,
+                            const Gene* team, const EpisodeOptions& options,
+                            const FrameCallback& on_frame) {
   if (options.length < 1) {
     throw InputError("episode length must be at least 1, got " + std::to_string(options.length));
   }
-  DataPtr data = robot.make_data();
-  mjData* d = data.get();
-  Rng rng = Rng::stream(options.seed, Purpose::kEvaluation, options.cell, options.episode);
-  robot.reset(d, rng);
-  policy.bind(d);
+  EpisodeRunner runner(robot, descriptor);
+  policy.bind(runner.data());
   policy.set_team(team);
+  Rng rng = Rng::stream(options.seed, Purpose::kEvaluation, options.cell, options.episode);
+  runner.reset(rng);
+  if (on_frame) on_frame(runner.data(), 0);
+  std::vector<double> action(robot.num_actuators(), 0.0);
+  int step = 0;
+  const EpisodeOutcome outcome =
+      run_episode(runner, policy, action.data(), options.length, [&](const StepResult&) {
+        if (on_frame) on_frame(runner.data(), ++step);
+      });
 
   EpisodeSummary summary;
-  summary.terms.assign(robot.term_names().size(), 0.0);
-  std::vector<double> action(robot.num_actuators(), 0.0);
-  std::vector<double> terms(robot.term_names().size(), 0.0);
-  if (on_frame) on_frame(d, 0);
-  for (int t = 0; t < options.length; ++t) {
-    policy.act(action.data());
-    const StepResult result = robot.step(d, action.data(), terms.data());
-    ++summary.steps;
-    summary.total_reward += result.reward;
-    for (std::size_t k = 0; k < terms.size(); ++k) summary.terms[k] += terms[k];
-    if (on_frame) on_frame(d, summary.steps);
-    if (result.terminated) {
-      summary.terminated = true;
-      summary.diverged = result.diverged;
-      break;
-    }
-  }
+  summary.steps = outcome.length;
+  summary.total_reward = outcome.fitness;
+  summary.terminated = outcome.terminated;
+  summary.diverged = outcome.diverged;
+  summary.terms = runner.episode_terms();
+  summary.descriptor.assign(descriptor.dim(), 0.0);
+  runner.write_descriptor(summary.descriptor.data());
   return summary;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Plays one episode of a team with the rollout's rules (Robot::reset, then per control step
-// the team policy's action and Robot::step, stopping after the first terminal step) and shows
-// every state to a callback: the initial state, then the state after each control step.
+// Plays one episode of a team through the engine's episode runner (rollout/episode_runner.h:
+// the rollout's reset, step and stopping rules) and shows every state to a callback: the
+// initial state, then the state after each control step.
 
 #include <mujoco/mujoco.h>
 
@@ -12,6 +12,7 @@
 
 #include "mixme/core/types.h"
 #include "mixme/policy/team_policy.h"
+#include "mixme/robots/descriptor.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme {
@@ -30,14 +31,17 @@ struct EpisodeSummary {
   double total_reward = 0.0;  // fitness: rewards summed up to and including the terminal step
   bool terminated = false;
   bool diverged = false;
-  std::vector<double> terms;  // each reward term summed (robot.term_names() order)
+  std::vector<double> terms;       // each reward term summed (robot.term_names() order)
+  std::vector<double> descriptor;  // the episode's descriptor (descriptor.dim() entries)
 };
 
 using FrameCallback = std::function<void(const mjData* d, int step)>;
 
-// policy must be built on robot.model(); team holds policy.layout().total() genes.
-// Throws InputError for a length < 1.
-EpisodeSummary play_episode(const Robot& robot, TeamPolicy& policy, const Gene* team,
-                            const EpisodeOptions& options, const FrameCallback& on_frame);
+// policy must be built on robot.model(); team holds policy.layout().total() genes. The
+// summary equals RolloutEvaluator::evaluate_episodes' result for the same team, cell and
+// episode (total_reward is NaN if the episode diverged). Throws InputError for a length < 1.
+EpisodeSummary play_episode(const Robot& robot, const Descriptor& descriptor, TeamPolicy& policy,
+                            const Gene* team, const EpisodeOptions& options,
+                            const FrameCallback& on_frame);
 
 }  // namespace mixme

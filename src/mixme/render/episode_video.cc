@@ -6,8 +6,9 @@
 
 namespace mixme {
 
-EpisodeSummary render_episode(const Robot& robot, TeamPolicy& policy, const Gene* team,
-                              const EpisodeOptions& episode, EpisodeVideoOptions video) {
+EpisodeSummary render_episode(const Robot& robot, const Descriptor& descriptor, TeamPolicy& policy,
+                              const Gene* team, const EpisodeOptions& episode,
+                              EpisodeVideoOptions video) {
   if (video.output.fps <= 0.0) video.output.fps = 1.0 / robot.dt();
   const int width = video.output.width;
   const int height = video.output.height;
@@ -16,7 +17,7 @@ EpisodeSummary render_episode(const Robot& robot, TeamPolicy& policy, const Gene
   SceneRenderer renderer(robot.model(), width, height, video.camera);
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(width) * height * 3);
   const EpisodeSummary summary =
-      play_episode(robot, policy, team, episode, [&](const mjData* d, int) {
+      play_episode(robot, descriptor, policy, team, episode, [&](const mjData* d, int) {
         renderer.render(d, rgb.data());
         encoder.add_frame(rgb.data());
       });

@@ -15,7 +15,8 @@ struct EpisodeVideoOptions {
 };
 
 // Throws InputError for bad output options, std::runtime_error if rendering or ffmpeg fails.
-EpisodeSummary render_episode(const Robot& robot, TeamPolicy& policy, const Gene* team,
-                              const EpisodeOptions& episode, EpisodeVideoOptions video);
+EpisodeSummary render_episode(const Robot& robot, const Descriptor& descriptor, TeamPolicy& policy,
+                              const Gene* team, const EpisodeOptions& episode,
+                              EpisodeVideoOptions video);
 
 }  // namespace mixme

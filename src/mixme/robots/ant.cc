@@ -27,7 +27,7 @@ class Ant : public Robot {
     frame_skip_ = 5;
     term_names_ = {"forward", "healthy", "control", "contact"};
     // The contact cost is part of the v5 reward whether or not the observation has cfrc_ext.
-    computes_contact_forces_ = true;
+    reward_reads_contact_forces_ = true;
     const mjModel* m = model_.get();
     init_key_ = mj_name2id(m, mjOBJ_KEY, "init");
     if (init_key_ < 0) throw InputError("ant.xml: missing keyframe 'init' (the initial pose)");
@@ -82,10 +82,11 @@ class Ant : public Robot {
     //   contact <= 5e-4 * 6 * (nbody - 1) * 1^2 = 0.039 (each clipped entry is at most 1; the
     //              world row of cfrc_ext is always 0),
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = ant_v5::min_reward_per_step(m, kBackwardSpeedBound);
+    min_reward_per_step_ = ant_v5::min_reward_per_step(m, backward_bound(kBackwardSpeedBound));
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetDataKeyframe(m, d, init_key_);
     for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
@@ -93,7 +94,7 @@ class Ant : public Robot {
     mj_forward(m, d);
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const mjModel* m = model_.get();
     const double x_before = d->xpos[3 * kTorso];
     StepResult result = simulate(d, action);

@@ -61,10 +61,12 @@ class HalfCheetah final : public Robot {
     //   control <= 0.1 * nu * 1^2 = 0.6 for actions in the ctrlrange [-1, 1] (policy outputs),
     // so min_reward_per_step = -10.6 and episode_length * 10.6 (3180 for 300 steps) keeps an
     // episode's return non-negative.
-    min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound + kControlWeight * m->nu);
+    min_reward_per_step_ =
+        -(kForwardWeight * backward_bound(kBackwardSpeedBound) + kControlWeight * m->nu);
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i) {
@@ -74,7 +76,7 @@ class HalfCheetah final : public Robot {
     mj_forward(m, d);
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const mjModel* m = model_.get();
     const double x_before = d->qpos[0];
     StepResult result = simulate(d, action);

@@ -57,10 +57,11 @@ class Hopper : public Robot {
     //   healthy >= 0,
     //   control <= 1e-3 * nu * 1^2 = 0.003 for actions in the ctrlrange [-1, 1],
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(kBackwardSpeedBound + kControlWeight * m->nu);
+    min_reward_per_step_ = -(backward_bound(kBackwardSpeedBound) + kControlWeight * m->nu);
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kResetNoise, kResetNoise);
@@ -68,7 +69,7 @@ class Hopper : public Robot {
     mj_forward(m, d);
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const mjModel* m = model_.get();
     const double x_before = d->qpos[0];
     StepResult result = simulate(d, action);

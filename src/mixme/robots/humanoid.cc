@@ -34,7 +34,7 @@ class Humanoid final : public Robot {
     name_ = "humanoid";
     frame_skip_ = kFrameSkip;
     term_names_ = {"forward", "healthy", "control", "contact"};
-    computes_contact_forces_ = true;
+    reward_reads_contact_forces_ = true;
 
     const mjModel* m = model_.get();
     // v5 observation (348): qpos[2:], qvel, cinert[1:], cvel[1:], qfrc_actuator[6:],
@@ -125,23 +125,22 @@ class Humanoid final : public Robot {
     //   contact <= 10 (Gymnasium's clip),
     // so min_reward_per_step = -(3.75 + 1.7 + 10) = -15.45 and episode_length * 15.45 (4635
     // for 300 steps) keeps an episode's return non-negative.
-    min_reward_per_step_ = -(kForwardWeight * kBackwardSpeedBound +
+    min_reward_per_step_ = -(kForwardWeight * backward_bound(kBackwardSpeedBound) +
                              kControlWeight * m->nu * kMaxAction * kMaxAction + kContactCostMax);
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i) {
       d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
     }
     for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
-    mj_forward(m, d);
-    // cfrc_ext is part of the observation; keep it consistent with the reset state.
-    mj_rnePostConstraint(m, d);
+    mj_forward(m, d);  // Robot::reset adds cfrc_ext (the observation reads it)
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const mjModel* m = model_.get();
     // xipos is the kinematics of the last mj_forward / mj_step, as Gymnasium reads it.
     const double x_before = humanoid_mass_center_x(m, d);

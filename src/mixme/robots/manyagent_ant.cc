@@ -37,7 +37,7 @@ class ManyAgentAnt final : public Robot {
     load_model_xml(many_segment_ant_mjcf(n), name_ + "_" + std::to_string(n), options);
     frame_skip_ = kFrameSkip;
     term_names_ = {"forward", "healthy", "control", "contact"};
-    computes_contact_forces_ = true;  // the contact cost is part of the v5 reward
+    reward_reads_contact_forces_ = true;  // the contact cost is part of the v5 reward
 
     const mjModel* m = model_.get();
     full_view_.name = name_;
@@ -83,11 +83,12 @@ class ManyAgentAnt final : public Robot {
 
     // As Ant: forward >= -kBackwardSpeedBound on average, healthy >= 0, control <= 0.5 nu,
     // contact <= 5e-4 * 6 * (nbody - 1) (ant_rules.h).
-    min_reward_per_step_ = ant_v5::min_reward_per_step(m, kBackwardSpeedBound);
+    min_reward_per_step_ = ant_v5::min_reward_per_step(m, backward_bound(kBackwardSpeedBound));
   }
 
   // Ant-v5 from the model's own initial state (qpos0: torso_0 at 0.75 m, joints at 0).
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
@@ -95,7 +96,7 @@ class ManyAgentAnt final : public Robot {
     mj_forward(m, d);
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const mjModel* m = model_.get();
     const double x_before = d->xpos[3 * kTorso];
     StepResult result = simulate(d, action);

@@ -62,7 +62,7 @@ class ManyAgentSwimmer final : public Robot {
           {m->jnt_qposadr[joint], m->jnt_axis[3 * joint + 2]});
     }
     for (int k = 0; k < partition.agents; ++k)
-      descriptor_names_.push_back("agent_" + std::to_string(k) + "_bends_left");
+      event_names_.push_back("agent_" + std::to_string(k) + "_bends_left");
 
     // Segment weakness: the head agent's joints (the first S).
     set_leg(agents.front());
@@ -72,10 +72,12 @@ class ManyAgentSwimmer final : public Robot {
     //            episode telescope to its x displacement / dt),
     //   control <= 1e-4 * nu * 1^2 for actions in the ctrlrange [-1, 1] (policy outputs),
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(kForwardWeight * backward_speed_bound(n) + kControlWeight * m->nu);
+    min_reward_per_step_ =
+        -(kForwardWeight * backward_bound(backward_speed_bound(n)) + kControlWeight * m->nu);
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i)
@@ -84,7 +86,7 @@ class ManyAgentSwimmer final : public Robot {
     mj_forward(m, d);
   }
 
-  StepResult step(mjData* d, const double* action, double* terms) const override {
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
     const mjModel* m = model_.get();
     const double x_before = d->qpos[0];
     StepResult result = simulate(d, action);
@@ -100,7 +102,7 @@ class ManyAgentSwimmer final : public Robot {
     for (std::size_t k = 0; k < section_.size(); ++k) {
       double bend = 0.0;
       for (const SignedJoint& j : section_[k]) bend += j.sign * d->qpos[j.qpos];
-      if (bend > 0.0) result.descriptor_mask |= 1u << k;
+      if (bend > 0.0) result.event_mask |= 1u << k;
     }
     return result;
   }

@@ -162,7 +162,7 @@ void Robot::set_feet(const std::vector<std::string>& bodies) {
       fail_unknown(name_ + " foot body", name, names_of(model_.get(), mjOBJ_BODY, model_->nbody));
     foot_bodies_.push_back(id);
   }
-  descriptor_names_ = bodies;
+  event_names_ = bodies;
 }
 
 void Robot::set_leg(const std::vector<std::string>& actuators) {
@@ -206,10 +206,33 @@ StepResult Robot::simulate(mjData* d, const double* action) const {
       result.diverged = result.terminated = true;
       return result;
     }
-    result.descriptor_mask |= feet_touching_floor(m, d, foot_bodies_);
+    result.event_mask |= feet_touching_floor(m, d, foot_bodies_);
   }
-  if (computes_contact_forces_) mj_rnePostConstraint(m, d);
+  if (reward_reads_contact_forces_ || observes_contact_forces()) {
+    mj_rnePostConstraint(m, d);
+  }
   return result;
+}
+
+void Robot::reset(mjData* d, Rng& rng) const {
+  reset_state(d, rng);
+  // mj_forward leaves cfrc_ext stale; the first observation must read the reset state's.
+  if (observes_contact_forces()) mj_rnePostConstraint(model_.get(), d);
+}
+
+bool Robot::observes_contact_forces() const {
+  if (full_view_.needs_contact_forces()) return true;
+  for (const std::vector<ObsField>& depth : graph_.categories) {
+    if (std::find(depth.begin(), depth.end(), ObsField::kCfrcExt) != depth.end()) return true;
+  }
+  return false;
+}
+
+void Robot::drop_forward_term(StepResult* result, double* terms) const {
+  terms[0] = 0.0;
+  double reward = terms[1];
+  for (std::size_t t = 2; t < term_names_.size(); ++t) reward += terms[t];
+  result->reward = reward;
 }
 
 }  // namespace mixme

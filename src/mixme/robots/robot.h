@@ -15,6 +15,7 @@
 #include "mixme/robots/joint_graph.h"
 #include "mixme/robots/observation.h"
 #include "mixme/robots/perturbation.h"
+#include "mixme/robots/reward_kind.h"
 
 namespace mixme {
 
@@ -34,15 +35,19 @@ struct RobotOptions {
   // names ("AxS": A agents of S segments, A*S segments); "" = its default. Others ignore it.
   std::string partition;
   Integrator integrator = Integrator::kModel;
+  // The reward (config key `reward`): forward = the robot's Gymnasium v5 reward; omni = the
+  // same without its forward term (term 0 reads 0), as QDax's NoForwardRewardWrapper.
+  RewardKind reward = RewardKind::kForward;
 };
 
 struct StepResult {
   double reward = 0.0;      // sum of the terms written by step()
   bool terminated = false;  // unhealthy or non-finite state
   bool diverged = false;    // the state became non-finite (or MuJoCo reset it); implies terminated
-  // Bit i set if descriptor event i happened in this control step; with feet (the default
-  // descriptor) bit f = foot f touched the floor at any substep.
-  unsigned descriptor_mask = 0;
+  // Bit i set if the robot's event i (Robot::event_names()) happened in this control step:
+  // for robots with feet, bit f = foot f touched the floor at any substep. The feet_contact
+  // descriptor (descriptor.h) averages these over an episode.
+  unsigned event_mask = 0;
 };
 
 using ModelPtr = std::unique_ptr<mjModel, void (*)(mjModel*)>;
@@ -59,35 +64,46 @@ class Robot {
   double dt() const { return model_->opt.timestep * frame_skip_; }
   int num_actuators() const { return model_->nu; }
 
-  // Reward term names, e.g. {"forward", "healthy", "control", "contact"}.
+  // Reward term names, e.g. {"forward", "healthy", "control", "contact"}; term 0 is always
+  // "forward" (the speed term reward omni drops).
   const std::vector<std::string>& term_names() const { return term_names_; }
   // The single-agent view: Gymnasium v5 observation, all actuators in ctrl order.
   const AgentView& full_view() const { return full_view_; }
   const JointGraph& joint_graph() const { return graph_; }
-  // Body ids of the feet, in descriptor order (empty for a footless robot).
+  // Body ids of the feet, in event order (empty for a footless robot).
   const std::vector<int>& foot_bodies() const { return foot_bodies_; }
-  // The descriptor: entry i = fraction of the control steps taken in which event i happened
-  // (StepResult::descriptor_mask bit i), in [0, 1]. Default: feet contact, one event per foot
-  // (named after the foot body); a footless robot names its own events.
-  const std::vector<std::string>& descriptor_names() const { return descriptor_names_; }
-  std::size_t descriptor_dim() const { return descriptor_names_.size(); }
+  // The per-step events of StepResult::event_mask: one per foot (named after the foot body);
+  // a footless robot names its own events. The feet_contact descriptor has one entry each.
+  const std::vector<std::string>& event_names() const { return event_names_; }
+  // The main body (the torso, body 1 on every robot): final_xy reads its x-y position.
+  int main_body() const { return main_body_; }
   // Actuator ids of the leg scaled by Perturbation::leg_strength.
   const std::vector<int>& leg_actuators() const { return leg_actuators_; }
-  // Lower bound of the reward per control step (so qd offset = episode_length x this).
+  // Lower bound of the reward per control step (so qd offset = episode_length x this), for
+  // the reward options().reward selects.
   double min_reward_per_step() const { return min_reward_per_step_; }
   // The options the robot was built with (perturbation already applied to model()).
   const RobotOptions& options() const { return options_; }
-  // True if step() leaves cfrc_ext valid (simulate() ran mj_rnePostConstraint). A caller whose
-  // views read cfrc_ext while this is false must call mj_rnePostConstraint itself.
-  bool computes_contact_forces() const { return computes_contact_forces_; }
-
-  // Resets d to a random initial state (Gymnasium-style noise) and calls mj_forward.
-  virtual void reset(mjData* d, Rng& rng) const = 0;
+  // Resets d to a random initial state (Gymnasium-style noise, reset_state()). Afterwards
+  // every mjData field the robot's views read is valid: cfrc_ext too (mj_rnePostConstraint)
+  // when the observation reads it, so callers never apply that rule themselves.
+  void reset(mjData* d, Rng& rng) const;
   // ctrl = action (num_actuators values), frame_skip substeps, then the reward terms
-  // (term_names() order) into terms. A non-finite state terminates.
-  virtual StepResult step(mjData* d, const double* action, double* terms) const = 0;
+  // (term_names() order) into terms (step_rules()); reward omni then zeroes term 0 and sums
+  // the rest. A non-finite state terminates. Like reset(), leaves cfrc_ext valid when the
+  // reward or the observation reads it.
+  StepResult step(mjData* d, const double* action, double* terms) const {
+    StepResult result = step_rules(d, action, terms);
+    if (options_.reward == RewardKind::kOmni && !result.diverged) drop_forward_term(&result, terms);
+    return result;
+  }
 
  protected:
+  // The subclass's reset: noise on the initial state, then mj_forward.
+  virtual void reset_state(mjData* d, Rng& rng) const = 0;
+  // The subclass's step: simulate(), then its Gymnasium v5 reward terms and termination.
+  virtual StepResult step_rules(mjData* d, const double* action, double* terms) const = 0;
+
   Robot() : model_(nullptr, mj_deleteModel) {}
   // Loads models/<file> (see model_path.h), applies options.perturbation. Throws InputError
   // with MuJoCo's message if the model does not compile.
@@ -96,12 +112,12 @@ class Robot {
   void load_model_xml(const std::string& xml, const std::string& label,
                       const RobotOptions& options);
   // Resolves foot body names and leg actuator names to ids; throws if one is missing. Call
-  // after load_model; set_feet also names the descriptor after the feet; set_leg scales the
+  // after load_model; set_feet also names the events after the feet; set_leg scales the
   // leg's gears, so it is called once.
   void set_feet(const std::vector<std::string>& bodies);
   void set_leg(const std::vector<std::string>& actuators);
   // Runs frame_skip substeps of mj_step with ctrl = action, ORing the feet contacts seen after
-  // each substep into descriptor_mask. Divergence (diverged = terminated = true, reward 0): a
+  // each substep into event_mask. Divergence (diverged = terminated = true, reward 0): a
   // non-finite action entry (nothing is stepped), a non-finite qpos/qvel/qacc after a substep,
   // or MuJoCo's automatic reset on a bad qpos/qvel/qacc (its warning counters; simulate zeroes
   // them before each substep). Stops at the first diverged substep. Then, if not diverged and
@@ -109,6 +125,11 @@ class Robot {
   // step() starts from this result: if diverged it writes zero terms and returns it as is,
   // else it adds its reward terms and its healthy termination.
   StepResult simulate(mjData* d, const double* action) const;
+  // The backward speed bound (m/s) a subclass's min_reward_per_step allows for: `bound` under
+  // reward forward, 0 under reward omni (no forward term). Call after load_model.
+  double backward_bound(double bound) const {
+    return options_.reward == RewardKind::kOmni ? 0.0 : bound;
+  }
 
   std::string name_;
   ModelPtr model_;
@@ -117,12 +138,19 @@ class Robot {
   AgentView full_view_;
   JointGraph graph_;
   std::vector<int> foot_bodies_;
-  std::vector<std::string> descriptor_names_;
+  std::vector<std::string> event_names_;
+  int main_body_ = 1;
   std::vector<int> leg_actuators_;
   double min_reward_per_step_ = 0.0;
   RobotOptions options_;
-  // Set by a subclass whose reward or observation reads cfrc_ext.
-  bool computes_contact_forces_ = false;
+  // Set by a subclass whose reward reads cfrc_ext (the observation is checked by Robot).
+  bool reward_reads_contact_forces_ = false;
+
+ private:
+  // True if the observation (the full view or a node category) reads cfrc_ext.
+  bool observes_contact_forces() const;
+  // Reward omni: term 0 (forward) = 0, reward = the sum of the other terms in order.
+  void drop_forward_term(StepResult* result, double* terms) const;
 };
 
 // Number of MuJoCo warnings raised in this process (all threads). Robot routes MuJoCo's

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "mixme/core/error.h"
+#include "mixme/robots/descriptor.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
 
@@ -53,10 +55,20 @@ RobotSummary summarise_robot(const std::string& name, const std::string& partiti
   s.full_obs_size = robot->full_view().obs_size();
   s.num_actuators = robot->num_actuators();
   for (int body : robot->foot_bodies()) s.feet.emplace_back(mj_id2name(m, mjOBJ_BODY, body));
-  s.descriptor = robot->descriptor_names();
+  s.descriptor = robot->event_names();
+  for (const std::string& kind : descriptor_kind_names()) {
+    try {
+      make_descriptor(*robot, parse_descriptor_kind(kind));
+      s.descriptors.push_back(kind);
+    } catch (const InputError&) {
+      // this robot does not provide it
+    }
+  }
   for (int a : robot->leg_actuators())
     s.leg_actuators.emplace_back(mj_id2name(m, mjOBJ_ACTUATOR, a));
   s.qd_offset_per_step = -robot->min_reward_per_step();
+  options.reward = RewardKind::kOmni;
+  s.omni_offset_per_step = -make_robot(name, options)->min_reward_per_step();
   return s;
 }
 
@@ -72,16 +84,17 @@ std::vector<RobotSummary> robot_summaries() {
 }
 
 std::string format_robot_table(const std::vector<RobotSummary>& summaries, int episode_length) {
-  std::vector<std::vector<std::string>> rows = {{"robot", "partition", "agents", "obs/agent",
-                                                 "act/agent", "full obs", "actuators", "descriptor",
-                                                 "leg (dysfunction)", "offset/step"}};
+  std::vector<std::vector<std::string>> rows = {
+      {"robot", "partition", "agents", "obs/agent", "act/agent", "full obs", "actuators",
+       "feet_contact", "descriptors", "leg (dysfunction)", "offset/step", "omni offset/step"}};
   if (episode_length > 0) rows[0].push_back(fmt::format("offset/{}", episode_length));
   for (const RobotSummary& s : summaries) {
     rows.push_back({s.name, s.default_partition, std::to_string(s.agent_obs_sizes.size()),
                     join(s.agent_obs_sizes, ","), join(s.agent_act_sizes, ","),
                     std::to_string(s.full_obs_size), std::to_string(s.num_actuators),
-                    descriptor_text(s), join(s.leg_actuators, ","),
-                    fmt::format("{:.4g}", s.qd_offset_per_step)});
+                    descriptor_text(s), join(s.descriptors, ","), join(s.leg_actuators, ","),
+                    fmt::format("{:.4g}", s.qd_offset_per_step),
+                    fmt::format("{:.4g}", s.omni_offset_per_step)});
     if (episode_length > 0)
       rows.back().push_back(fmt::format("{:.6g}", s.qd_offset_per_step * episode_length));
   }
@@ -97,8 +110,10 @@ std::string format_robot_table(const std::vector<RobotSummary>& summaries, int e
   }
   out +=
       "obs/act per agent: default partition (MaMuJoCo obsk=1); full obs: single-agent view; "
-      "descriptor = fraction of steps each foot touches the floor (manyagent_swimmer: each "
-      "agent's section bends left); offset = QD score offset (-min reward per step)\n";
+      "descriptors (config key descriptor): feet_contact = fraction of steps each foot touches "
+      "the floor (manyagent_swimmer: each agent's section bends left), final_xy = the torso's "
+      "final x-y position in [-30, 30]^2; offset = QD score offset (-min reward per step; omni: "
+      "under reward omni)\n";
   std::vector<std::string> listed;
   for (const RobotSummary& s : summaries) {
     if (std::find(listed.begin(), listed.end(), s.name) != listed.end()) continue;

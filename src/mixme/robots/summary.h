@@ -1,6 +1,6 @@
 #pragma once
 // What `mixme envs` shows about each robot: its agents, observation and action sizes per
-// partition, feet, dysfunction leg and QD offset.
+// partition, feet, descriptors, dysfunction leg and QD offsets.
 
 #include <string>
 #include <vector>
@@ -17,9 +17,11 @@ struct RobotSummary {
   int num_actuators = 0;
   bool sized = false;                      // many-agent: the partition sizes the body
   std::vector<std::string> feet;           // foot body names, in descriptor order
-  std::vector<std::string> descriptor;     // descriptor entry names (the feet, if any)
+  std::vector<std::string> descriptor;     // feet_contact entry names (the robot's events)
+  std::vector<std::string> descriptors;    // the descriptor kinds it provides (descriptor.h)
   std::vector<std::string> leg_actuators;  // scaled by Perturbation::leg_strength
   double qd_offset_per_step = 0.0;         // -min_reward_per_step(); x episode length = QD offset
+  double omni_offset_per_step = 0.0;       // the same under reward omni
 };
 
 // One summary per robot_names() entry, built from the robots themselves (default options),

@@ -40,6 +40,7 @@ RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
   rollout.hidden = options_.hidden;
   rollout.threads = options_.threads;
   rollout.episodes = options_.episodes;
+  rollout.descriptor = options_.descriptor;
   evaluator_ = std::make_unique<RolloutEvaluator>(robot_, std::move(views), rollout);
 
   const std::string method = options_.single_agent        ? "single"
@@ -47,9 +48,9 @@ RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
                                                           : options_.partition;
   spec_.name = robot_->name() + "/" + method;
   spec_.layout = evaluator_->layout();
-  spec_.descriptor_dim = robot_->descriptor_dim();
-  spec_.descriptor_low.assign(spec_.descriptor_dim, 0.0);
-  spec_.descriptor_high.assign(spec_.descriptor_dim, 1.0);
+  spec_.descriptor_dim = evaluator_->descriptor().dim();
+  spec_.descriptor_low = evaluator_->descriptor().low;
+  spec_.descriptor_high = evaluator_->descriptor().high;
   spec_.qd_offset = options_.episode_length * std::max(0.0, -robot_->min_reward_per_step());
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // A MuJoCo robot as a MAP-Elites task: teams of per-agent MLPs (one per agent view of the
 // chosen partition, or one over the full view for the single-agent baseline), descriptor =
-// the robot's event fractions in [0, 1]^descriptor_dim (feet contact for robots with feet),
-// scored by the threaded rollout evaluator.
+// the one options.descriptor names (descriptor.h: feet contact fractions by default, or the
+// final x-y position), scored by the threaded rollout evaluator.
 
 #include <cstdint>
 #include <memory>
@@ -24,7 +24,8 @@ struct RobotTaskOptions {
   std::vector<std::size_t> hidden = {64, 64};
   int threads = 0;  // 0 = all cores
   int episodes = 1;
-  RobotOptions robot_options;
+  DescriptorKind descriptor = DescriptorKind::kFeetContact;
+  RobotOptions robot_options;  // robot_options.reward: forward | omni
 };
 
 class RobotTask : public Task {
@@ -35,8 +36,9 @@ class RobotTask : public Task {
   RobotTask(const RobotTaskOptions& options, const Perturbation& perturbation);
 
   // name "<robot>/<partition>" or "<robot>/single"; layout = per-agent parameter counts;
-  // descriptor_dim = robot.descriptor_dim(), bounds [0, 1];
-  // qd_offset = episode_length * max(0, -robot.min_reward_per_step()).
+  // descriptor_dim and bounds = descriptor()'s ([0, 1] per foot for feet_contact, [-30, 30]^2
+  // for final_xy); qd_offset = episode_length * max(0, -robot.min_reward_per_step()), for the
+  // robot's reward (forward or omni).
   const TaskSpec& spec() const override { return spec_; }
   // Team b: every agent's MLP lecun-uniform from stream (seed, kInitialTeams, 0, b), agents
   // in order.
@@ -45,6 +47,7 @@ class RobotTask : public Task {
 
   const RobotTaskOptions& options() const { return options_; }
   const Robot& robot() const { return *robot_; }
+  const Descriptor& descriptor() const { return evaluator_->descriptor(); }
   const std::vector<AgentView>& views() const { return evaluator_->views(); }
   RolloutEvaluator& rollout() { return *evaluator_; }
 

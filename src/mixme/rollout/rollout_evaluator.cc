@@ -14,80 +14,34 @@
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/policy/team_policy.h"
+#include "mixme/rollout/episode_runner.h"
 
 namespace mixme {
 
 namespace {
 
-// What one thread owns: its simulation state, its policy (bound to that state) and the
-// scratch arrays of one episode, all sized once.
+// What one thread owns: its episode runner (simulation state and sums), its policy (bound to
+// that state) and its action buffer, all sized once.
 struct Worker {
-  Worker(const Robot& robot, const std::vector<AgentView>& views,
+  Worker(const Robot& robot, const Descriptor& descriptor, const std::vector<AgentView>& views,
          const std::vector<std::size_t>& hidden)
-      : data(robot.make_data()),
+      : runner(robot, descriptor),
         policy(robot.model(), views, hidden),
         action(robot.num_actuators(), 0.0),
-        step_terms(robot.term_names().size(), 0.0),
-        episode_terms(robot.term_names().size(), 0.0),
-        episode_descriptor(robot.descriptor_dim(), 0.0),
-        feet_steps(robot.descriptor_dim(), 0) {
-    if (!data) throw std::runtime_error("rollout: MuJoCo could not allocate mjData");
-    policy.bind(data.get());
-    const bool views_read_contact_forces = std::any_of(
-        views.begin(), views.end(), [](const AgentView& v) { return v.needs_contact_forces(); });
-    contact_forces_after_reset = views_read_contact_forces;
-    contact_forces_after_step = views_read_contact_forces && !robot.computes_contact_forces();
+        episode_descriptor(descriptor.dim(), 0.0) {
+    policy.bind(runner.data());
   }
-  DataPtr data;
+  EpisodeRunner runner;
   TeamPolicy policy;
   std::vector<double> action;
-  std::vector<double> step_terms;
-  std::vector<double> episode_terms;
   std::vector<double> episode_descriptor;
-  std::vector<std::int64_t> feet_steps;
-  bool contact_forces_after_reset = false;
-  bool contact_forces_after_step = false;
 };
 
-struct EpisodeOutcome {
-  double fitness = 0.0;  // NaN if diverged
-  std::int32_t length = 0;
-};
-
-// One episode of the team loaded in w.policy, from the initial state drawn from reset_rng.
-// Fills w.episode_descriptor and w.episode_terms.
-EpisodeOutcome run_episode(const Robot& robot, Worker& w, Rng& reset_rng, int episode_length) {
-  const mjModel* m = robot.model();
-  mjData* d = w.data.get();
-  robot.reset(d, reset_rng);
-  if (w.contact_forces_after_reset) mj_rnePostConstraint(m, d);
-  std::fill(w.feet_steps.begin(), w.feet_steps.end(), 0);
-  std::fill(w.episode_terms.begin(), w.episode_terms.end(), 0.0);
-  const std::size_t num_terms = w.step_terms.size();
-  const std::size_t num_feet = w.feet_steps.size();
-  double fitness = 0.0;
-  bool diverged = false;
-  int steps = 0;
-  while (steps < episode_length) {
-    w.policy.act(w.action.data());
-    const StepResult result = robot.step(d, w.action.data(), w.step_terms.data());
-    ++steps;
-    if (result.diverged) {
-      diverged = true;
-      break;
-    }
-    fitness += result.reward;
-    for (std::size_t t = 0; t < num_terms; ++t) w.episode_terms[t] += w.step_terms[t];
-    for (std::size_t f = 0; f < num_feet; ++f) w.feet_steps[f] += (result.descriptor_mask >> f) & 1u;
-    if (result.terminated) break;
-    if (w.contact_forces_after_step) mj_rnePostConstraint(m, d);
-  }
-  for (std::size_t f = 0; f < num_feet; ++f) {
-    w.episode_descriptor[f] = static_cast<double>(w.feet_steps[f]) / steps;
-  }
-  EpisodeOutcome outcome;
-  outcome.fitness = diverged ? std::numeric_limits<double>::quiet_NaN() : fitness;
-  outcome.length = steps;
+// One episode of the team loaded in w.policy; fills w.episode_descriptor.
+EpisodeOutcome play(Worker& w, Rng& reset_rng, int episode_length) {
+  w.runner.reset(reset_rng);
+  const EpisodeOutcome outcome = run_episode(w.runner, w.policy, w.action.data(), episode_length);
+  w.runner.write_descriptor(w.episode_descriptor.data());
   return outcome;
 }
 
@@ -101,14 +55,14 @@ class RolloutEvaluator::Pool {
 
   // Each helper thread builds its own Worker, so that worker's memory comes from that
   // thread's malloc arena: no cache line is shared between two threads' step-loop data.
-  Pool(int threads, const Robot& robot, const std::vector<AgentView>& views,
-       const std::vector<std::size_t>& hidden)
+  Pool(int threads, const Robot& robot, const Descriptor& descriptor,
+       const std::vector<AgentView>& views, const std::vector<std::size_t>& hidden)
       : workers_(threads) {
-    workers_[0] = std::make_unique<Worker>(robot, views, hidden);
+    workers_[0] = std::make_unique<Worker>(robot, descriptor, views, hidden);
     for (int t = 1; t < threads; ++t) {
-      helpers_.emplace_back([this, t, &robot, &views, &hidden] {
+      helpers_.emplace_back([this, t, &robot, &descriptor, &views, &hidden] {
         try {
-          auto worker = std::make_unique<Worker>(robot, views, hidden);
+          auto worker = std::make_unique<Worker>(robot, descriptor, views, hidden);
           std::lock_guard<std::mutex> lock(mutex_);
           workers_[t] = std::move(worker);
         } catch (...) {
@@ -221,13 +175,11 @@ RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vect
     throw InputError("threads must be >= 0 (0 = all cores), got " +
                      std::to_string(options_.threads));
   }
-  if (robot_->descriptor_dim() > 32) {
-    throw InputError("rollout: robot '" + robot_->name() + "' has more than 32 descriptor entries (one mask bit each)");
-  }
+  descriptor_ = make_descriptor(*robot_, options_.descriptor);
   layout_ = team_policy_layout(views_, options_.hidden);
   threads_ = options_.threads;
   if (threads_ == 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  pool_ = std::make_unique<Pool>(threads_, *robot_, views_, options_.hidden);
+  pool_ = std::make_unique<Pool>(threads_, *robot_, descriptor_, views_, options_.hidden);
 }
 
 RolloutEvaluator::~RolloutEvaluator() = default;
@@ -246,7 +198,6 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
   out->term_names = robot_->term_names();
   out->resize(batch, dim);
   std::vector<std::int64_t> steps(batch, 0);
-  const Robot& robot = *robot_;
   const int episode_length = options_.episode_length;
   pool_->run(batch, [&](Worker& w, std::size_t b) {
     w.policy.set_team(teams.team(b));
@@ -256,11 +207,12 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
     for (int e = 0; e < episodes; ++e) {
       Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, key.iteration,
                             (key.first_index + b) * episodes + e);
-      const EpisodeOutcome outcome = run_episode(robot, w, rng, episode_length);
+      const EpisodeOutcome outcome = play(w, rng, episode_length);
       fitness += outcome.fitness;
       steps[b] += outcome.length;
       for (std::size_t f = 0; f < dim; ++f) descriptor[f] += w.episode_descriptor[f];
-      for (std::size_t t = 0; t < num_terms; ++t) terms[t] += w.episode_terms[t];
+      const std::vector<double>& episode_terms = w.runner.episode_terms();
+      for (std::size_t t = 0; t < num_terms; ++t) terms[t] += episode_terms[t];
     }
     if (episodes > 1) {
       fitness /= episodes;
@@ -294,13 +246,12 @@ void RolloutEvaluator::evaluate_episodes(const TeamBatch& teams,
   out->fitness.assign(num_teams * per_team, 0.0);
   out->descriptors.assign(num_teams * per_team * dim, 0.0);
   out->length.assign(num_teams * per_team, 0);
-  const Robot& robot = *robot_;
   const int episode_length = options_.episode_length;
   pool_->run(num_teams * per_team, [&](Worker& w, std::size_t item) {
     const std::size_t t = item / per_team, e = item % per_team;
     w.policy.set_team(teams.team(t));
     Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], e);
-    const EpisodeOutcome outcome = run_episode(robot, w, rng, episode_length);
+    const EpisodeOutcome outcome = play(w, rng, episode_length);
     out->fitness[item] = outcome.fitness;
     out->length[item] = outcome.length;
     std::copy(w.episode_descriptor.begin(), w.episode_descriptor.end(),

@@ -2,11 +2,11 @@
 // The threaded MuJoCo rollout evaluator: each team of a batch drives a robot for up to
 // episode_length control steps with its team policy (one MLP per agent view).
 //
-// Per team: fitness = sum of the rewards up to and including the terminal step; descriptor
-// i = fraction of the control steps taken in which the robot's descriptor event i happened
-// (Robot::descriptor_names(): foot i touched the floor, for robots with feet); length = control
-// steps taken; terms = each reward term summed. With episodes K > 1 these are means over
-// the K episodes (length: the integer mean). A diverged episode makes the fitness NaN.
+// Per team, each episode runs through EpisodeRunner (episode_runner.h): fitness = sum of the
+// rewards up to and including the terminal step; descriptor = the chosen descriptor
+// (RolloutOptions::descriptor; feet contact fractions by default, descriptor.h); length =
+// control steps taken; terms = each reward term summed. With episodes K > 1 these are means
+// over the K episodes (length: the integer mean). A diverged episode makes the fitness NaN.
 //
 // Episode e of team b of a batch starts from the state Robot::reset draws from
 // Rng::stream(key.seed, Purpose::kEnvReset, key.iteration, (key.first_index + b) * K + e),
@@ -24,6 +24,7 @@
 
 #include "mixme/core/evaluator.h"
 #include "mixme/core/team.h"
+#include "mixme/robots/descriptor.h"
 #include "mixme/robots/observation.h"
 #include "mixme/robots/robot.h"
 
@@ -34,6 +35,7 @@ struct RolloutOptions {
   std::vector<std::size_t> hidden = {64, 64};  // hidden layers of every agent's MLP
   int threads = 0;                             // 0 = std::thread::hardware_concurrency()
   int episodes = 1;                            // episodes per team in evaluate(), >= 1
+  DescriptorKind descriptor = DescriptorKind::kFeetContact;
 };
 
 // Every episode of a set of teams (the generalisation study), row-major [team x episode].
@@ -56,7 +58,8 @@ struct EpisodeResults {
 
 class RolloutEvaluator : public Evaluator {
  public:
-  // views: agent_views(*robot, ...); throws InputError for invalid options or views.
+  // views: agent_views(*robot, ...); throws InputError for invalid options or views, or a
+  // descriptor the robot cannot provide.
   RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vector<AgentView> views,
                    RolloutOptions options);
   ~RolloutEvaluator() override;
@@ -69,7 +72,8 @@ class RolloutEvaluator : public Evaluator {
   // Per-agent parameter counts of the teams this evaluator scores.
   const TeamLayout& layout() const { return layout_; }
   int threads() const { return threads_; }
-  std::size_t descriptor_dim() const { return robot_->descriptor_dim(); }
+  const Descriptor& descriptor() const { return descriptor_; }
+  std::size_t descriptor_dim() const { return descriptor_.dim(); }
 
   void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) override;
 
@@ -83,6 +87,7 @@ class RolloutEvaluator : public Evaluator {
   std::shared_ptr<const Robot> robot_;
   std::vector<AgentView> views_;
   RolloutOptions options_;
+  Descriptor descriptor_;
   TeamLayout layout_;
   int threads_ = 1;
   std::unique_ptr<Pool> pool_;

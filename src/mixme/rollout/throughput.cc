@@ -11,6 +11,7 @@
 #include "mixme/core/rng.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/policy/team_policy.h"
+#include "mixme/rollout/episode_runner.h"
 #include "mixme/rollout/robot_task.h"
 
 namespace mixme {
@@ -68,30 +69,20 @@ struct Recording {
 
 Recording record_actions(RobotTask& task, const TeamBatch& teams, std::uint64_t seed) {
   const Robot& robot = task.robot();
-  const mjModel* m = robot.model();
-  TeamPolicy policy(m, task.views(), task.options().hidden);
-  DataPtr data = robot.make_data();
-  mjData* d = data.get();
-  policy.bind(d);
-  const bool contact_forces =
-      std::any_of(task.views().begin(), task.views().end(),
-                  [](const AgentView& v) { return v.needs_contact_forces(); });
-  std::vector<double> action(m->nu, 0.0), terms(robot.term_names().size());
+  EpisodeRunner runner(robot, task.descriptor());
+  TeamPolicy policy(robot.model(), task.views(), task.options().hidden);
+  policy.bind(runner.data());
+  std::vector<double> action(robot.num_actuators(), 0.0);
   Recording recording;
   for (std::size_t b = 0; b < teams.size(); ++b) {
     policy.set_team(teams.team(b));
     Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, b);
-    robot.reset(d, rng);
-    if (contact_forces) mj_rnePostConstraint(m, d);
     std::vector<double>& episode = recording.actions.emplace_back();
-    for (int t = 0; t < task.options().episode_length; ++t) {
-      policy.act(action.data());
-      episode.insert(episode.end(), action.begin(), action.end());
-      const StepResult r = robot.step(d, action.data(), terms.data());
-      ++recording.steps;
-      if (r.terminated) break;
-      if (contact_forces && !robot.computes_contact_forces()) mj_rnePostConstraint(m, d);
-    }
+    runner.reset(rng);
+    const EpisodeOutcome outcome = run_episode(
+        runner, policy, action.data(), task.options().episode_length,
+        [&](const StepResult&) { episode.insert(episode.end(), action.begin(), action.end()); });
+    recording.steps += static_cast<std::uint64_t>(outcome.length);
   }
   return recording;
 }
