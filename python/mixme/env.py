@@ -45,14 +45,16 @@ class Env:
 
     def __init__(self, robot: str, partition: Optional[str] = None, episode_length: int = 300,
                  gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
-                 single_agent: bool = False):
+                 single_agent: bool = False, descriptor: str = "feet_contact",
+                 reward: str = "forward"):
         if not isinstance(robot, str):
             raise TypeError(f"robot must be a name (str), got {type(robot).__name__}")
         if single_agent and partition:
             raise ValueError("single_agent drives every actuator with one agent: give no "
                              "partition")
         self._core = ext.EnvCore(robot, partition or "", bool(single_agent), int(episode_length),
-                                 float(gravity), float(leg_strength), bool(contact_forces))
+                                 float(gravity), float(leg_strength), bool(contact_forces),
+                                 str(descriptor), str(reward))
         self.robot = self._core.robot
         self.partition = self._core.partition
         self.episode_length = self._core.episode_length
@@ -64,6 +66,10 @@ class Env:
         self.agents: list = []
         self.term_names = list(self._core.term_names)
         self.num_feet = int(self._core.num_feet)
+        self.descriptor_kind = str(descriptor)
+        self.reward_kind = str(reward)
+        self.descriptor_names = list(self._core.descriptor_names)
+        self.descriptor_bounds = tuple(list(b) for b in self._core.descriptor_bounds)
         self.dt = float(self._core.dt)
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self.observation_spaces = {}
@@ -237,9 +243,12 @@ class TeamPolicy:
 
 def make_env(robot: str, partition: Optional[str] = None, episode_length: int = 300,
              gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
-             single_agent: bool = False) -> Env:
+             single_agent: bool = False, descriptor: str = "feet_contact",
+             reward: str = "forward") -> Env:
     """A robot as a PettingZoo-style parallel environment (see Env). gravity and leg_strength
-    multiply gravity and the dysfunction leg's gears (the generalisation study)."""
+    multiply gravity and the dysfunction leg's gears (the generalisation study); descriptor
+    (feet_contact | final_xy) and reward (forward | omni) are the config keys of the same
+    names."""
     return Env(robot, partition=partition, episode_length=episode_length, gravity=gravity,
                leg_strength=leg_strength, contact_forces=contact_forces,
-               single_agent=single_agent)
+               single_agent=single_agent, descriptor=descriptor, reward=reward)

@@ -14,7 +14,7 @@ from ._core import ext
 class Evaluation:
     """Results for a batch of n teams (the engine's Evaluations)."""
     fitness: np.ndarray      # [n] float64; NaN = the simulation diverged (never archived)
-    descriptors: np.ndarray  # [n, feet] float64: fraction of steps each foot touched the floor
+    descriptors: np.ndarray  # [n, dim] float64: feet contact fractions, or the final x-y
     lengths: np.ndarray      # [n] int32: control steps taken (mean over episodes)
     terms: np.ndarray        # [n, T] float64: each reward term summed over the episode
     term_names: list         # the T reward term names
@@ -48,7 +48,8 @@ class Evaluator:
     def __init__(self, env: str, partition: Optional[str] = None, hidden=(64, 64),
                  threads: int = 0, episode_length: int = 300, episodes: int = 1,
                  single_agent: bool = False, gravity: float = 1.0, leg_strength: float = 1.0,
-                 contact_forces: bool = False):
+                 contact_forces: bool = False, descriptor: str = "feet_contact",
+                 reward: str = "forward"):
         if not isinstance(env, str):
             raise TypeError(f"env must be a robot name (str), got {type(env).__name__}")
         if single_agent and partition:
@@ -59,7 +60,8 @@ class Evaluator:
             raise ValueError(f"threads must be >= 0 (0 = all cores), got {threads}")
         self._core = ext.EvaluatorCore(env, partition or "", bool(single_agent), hidden,
                                        int(threads), int(episode_length), int(episodes),
-                                       float(gravity), float(leg_strength), bool(contact_forces))
+                                       float(gravity), float(leg_strength), bool(contact_forces),
+                                       str(descriptor), str(reward))
         self.env = env
         self.hidden = tuple(hidden)
         self.episode_length = int(episode_length)

@@ -87,7 +87,9 @@ class Run:
         return make_env(c["env"], partition=None if single else (c.get("partition") or None),
                         episode_length=int(c.get("episode_length", 300)), gravity=gravity,
                         leg_strength=leg_strength,
-                        contact_forces=bool(c.get("contact_forces", False)), single_agent=single)
+                        contact_forces=bool(c.get("contact_forces", False)), single_agent=single,
+                        descriptor=c.get("descriptor", "feet_contact"),
+                        reward=c.get("reward", "forward"))
 
     def policy(self, cell: Optional[int] = None, env: Optional[Env] = None) -> TeamPolicy:
         """The team policy of an elite (default: the best) for env (default: make_env())."""
@@ -104,7 +106,9 @@ class Run:
                          hidden=self.hidden, threads=threads,
                          episode_length=int(c.get("episode_length", 300)),
                          episodes=int(c.get("episodes", 1)), single_agent=single,
-                         contact_forces=bool(c.get("contact_forces", False)))
+                         contact_forces=bool(c.get("contact_forces", False)),
+                         descriptor=c.get("descriptor", "feet_contact"),
+                         reward=c.get("reward", "forward"))
 
 
 def load_run(path) -> Run:

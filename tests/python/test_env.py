@@ -73,6 +73,32 @@ def test_step_loop_equals_engine_evaluation(robot, partition):
         assert np.allclose(terms, result.terms[b], rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("contact_forces", [False, True])
+def test_omni_final_xy_and_contact_forces_equal_engine(contact_forces):
+    """Ant omni with the final x-y descriptor (and with observed contact forces, whose first
+    observation reads the reset state's cfrc_ext): the engine's return and descriptor."""
+    kw = dict(episode_length=60, single_agent=True, contact_forces=contact_forces,
+              descriptor="final_xy", reward="omni")
+    ev = mixme.Evaluator("ant", hidden=(8,), threads=1, **kw)
+    env = mixme.make_env("ant", **kw)
+    assert env.descriptor_names == ["x", "y"]
+    assert env.descriptor_bounds == ([-30.0, -30.0], [30.0, 30.0])
+    genes = ev.initial_teams(2, seed=3)
+    result = ev.evaluate(genes, seed=4, iteration=1)
+    for b in range(2):
+        policy = env.policy(genes[b], hidden=(8,))
+        obs, _ = env.reset(seed=4, options={"iteration": 1, "index": b})
+        while env.agents:
+            obs, _, _, _, infos = env.step(policy(obs))
+            assert next(iter(infos.values()))["reward_terms"]["forward"] == 0.0
+        assert env.episode_return == result.fitness[b]
+        assert np.array_equal(env.descriptor(), result.descriptors[b])
+    with pytest.raises(ValueError, match="feet_contact, final_xy"):
+        mixme.make_env("ant", descriptor="xy")
+    with pytest.raises(ValueError, match="x-y plane"):
+        mixme.make_env("hopper", descriptor="final_xy")
+
+
 def test_single_agent_and_perturbation():
     env = mixme.make_env("walker2d", single_agent=True, episode_length=30, gravity=2.0)
     assert len(env.possible_agents) == 1
