@@ -121,7 +121,7 @@ class Robot {
   // non-finite action entry (nothing is stepped), a non-finite qpos/qvel/qacc after a substep,
   // or MuJoCo's automatic reset on a bad qpos/qvel/qacc (its warning counters; simulate zeroes
   // them before each substep). Stops at the first diverged substep. Then, if not diverged and
-  // computes_contact_forces_, one mj_rnePostConstraint. Allocates nothing.
+  // the reward or the observation reads cfrc_ext, one mj_rnePostConstraint. Allocates nothing.
   // step() starts from this result: if diverged it writes zero terms and returns it as is,
   // else it adds its reward terms and its healthy termination.
   StepResult simulate(mjData* d, const double* action) const;
