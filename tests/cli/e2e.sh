@@ -120,6 +120,15 @@ case "$CASE" in
     grep -q 'env ant' out.txt || fail "eval output: $(cat out.txt)"
     expect_exit 0 "$MIXME" envs
     grep -q 'final_xy' out.txt || fail "envs does not list final_xy"
+    # render: the best elite's episode through the library (skipped in a build without OSMesa).
+    "$MIXME" render --run run --frames-dir frames --length 4 --width 32 --height 24 >out.txt 2>err.txt
+    if ! grep -q 'built without offscreen rendering' err.txt; then
+      grep -q '^ant mixme cell [0-9]* (archived fitness' out.txt || fail "render: $(cat out.txt err.txt)"
+      [ "$(ls frames | wc -l)" -ge 2 ] || fail "render frames: $(ls frames)"
+      expect_exit 2 "$MIXME" render --run run --frames-dir f2 --cell 100000
+      grep -q 'holds no elite' err.txt || fail "render bad cell: $(cat err.txt)"
+      expect_exit 2 "$MIXME" render --run nowhere --frames-dir f2
+    fi
     expect_exit 2 "$MIXME" train --env ant --set descriptor=feet --out bad
     grep -q 'feet_contact, final_xy' err.txt || fail "descriptor choices: $(cat err.txt)"
     expect_exit 2 "$MIXME" train --env ant --set reward=fast --out bad
