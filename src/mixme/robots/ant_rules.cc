@@ -28,7 +28,7 @@ double min_reward_per_step(const mjModel* m, double backward_speed_bound) {
            kContactWeight * 6 * (m->nbody - 1) * kContactClip * kContactClip);
 }
 
-StepResult AntV5Robot::step(mjData* d, const double* action, double* terms) const {
+StepResult AntV5Robot::step_rules(mjData* d, const double* action, double* terms) const {
   const double x_before = d->xpos[3 * kTorso];
   StepResult result = simulate(d, action);
   if (result.diverged) {

@@ -34,10 +34,9 @@ double min_reward_per_step(const mjModel* m, double backward_speed_bound);
 // A robot stepped by Ant-v5's rules: Robot::simulate, then step_terms (zero terms if the
 // state diverged). The subclass loads the model and sets the views, feet and leg.
 class AntV5Robot : public Robot {
- public:
-  StepResult step(mjData* d, const double* action, double* terms) const final;
-
  protected:
+  StepResult step_rules(mjData* d, const double* action, double* terms) const final;
+
   // v5's reset noise on d's current state (qpos += U(-0.1, 0.1), qvel = 0.1 N(0, 1)), then
   // mj_forward.
   void add_reset_noise(mjData* d, Rng& rng) const;

@@ -2,7 +2,7 @@
 
 namespace mixme {
 
-StepResult ForwardControlRobot::step(mjData* d, const double* action, double* terms) const {
+StepResult ForwardControlRobot::step_rules(mjData* d, const double* action, double* terms) const {
   const mjModel* m = model_.get();
   const double x_before = d->qpos[0];
   StepResult result = simulate(d, action);

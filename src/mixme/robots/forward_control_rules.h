@@ -10,13 +10,13 @@
 namespace mixme {
 
 // A robot stepped by these rules; term_names() must be {"forward", "control"}. The subclass
-// loads the model and sets the views, feet and leg; it may extend step() (descriptor events).
+// loads the model and sets the views, feet and leg; it may extend step_rules() (descriptor
+// events).
 class ForwardControlRobot : public Robot {
- public:
-  // Robot::simulate, then terms[0] = forward, terms[1] = -control (both 0 if diverged).
-  StepResult step(mjData* d, const double* action, double* terms) const override;
-
  protected:
+  // Robot::simulate, then terms[0] = forward, terms[1] = -control (both 0 if diverged).
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override;
+
   ForwardControlRobot(double forward_weight, double control_weight)
       : forward_weight_(forward_weight), control_weight_(control_weight) {}
 

@@ -64,7 +64,7 @@ class ManyAgentSwimmer final : public ForwardControlRobot {
           {m->jnt_qposadr[joint], m->jnt_axis[3 * joint + 2]});
     }
     for (int k = 0; k < partition.agents; ++k)
-      descriptor_names_.push_back("agent_" + std::to_string(k) + "_bends_left");
+      event_names_.push_back("agent_" + std::to_string(k) + "_bends_left");
 
     // Segment weakness: the head agent's joints (the first S).
     set_leg(agents.front());
@@ -74,10 +74,13 @@ class ManyAgentSwimmer final : public ForwardControlRobot {
     //            episode telescope to its x displacement / dt),
     //   control <= 1e-4 * nu * 1^2 for actions in the ctrlrange [-1, 1] (policy outputs),
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(kForwardWeight * backward_speed_bound(n) + kControlWeight * m->nu);
+    min_reward_per_step_ =
+        -(kForwardWeight * backward_bound(backward_speed_bound(n)) + kControlWeight * m->nu);
   }
 
-  void reset(mjData* d, Rng& rng) const override {
+
+ protected:
+  void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
     for (int i = 0; i < m->nq; ++i)
@@ -87,13 +90,13 @@ class ManyAgentSwimmer final : public ForwardControlRobot {
   }
 
   // Swimmer-v5's step, plus the descriptor: bit k = agent k's section bends left.
-  StepResult step(mjData* d, const double* action, double* terms) const override {
-    StepResult result = ForwardControlRobot::step(d, action, terms);
+  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
+    StepResult result = ForwardControlRobot::step_rules(d, action, terms);
     if (result.diverged) return result;
     for (std::size_t k = 0; k < section_.size(); ++k) {
       double bend = 0.0;
       for (const SignedJoint& j : section_[k]) bend += j.sign * d->qpos[j.qpos];
-      if (bend > 0.0) result.descriptor_mask |= 1u << k;
+      if (bend > 0.0) result.event_mask |= 1u << k;
     }
     return result;
   }
