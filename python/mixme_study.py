@@ -2008,7 +2008,8 @@ def trend_rows(trends: dict) -> list:
         lines.append(f"| {group_label(a)} vs {group_label(b)} | "
                      f"{', '.join(map(str, t.counts))} | {t.rho:+.2f} | {t.p:.3g} | "
                      f"{t.mean_rho:+.2f} [{t.mean_ci[0]:+.2f}, {t.mean_ci[1]:+.2f}] | "
-                     f"{t.mean_p:.3g} | {t.verdict} |")
+                     f"{t.mean_p:.3g} | "
+                     f"{'no significant trend' if t.verdict == INCONCLUSIVE else t.verdict} |")
     return lines
 
 
