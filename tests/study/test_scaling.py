@@ -201,6 +201,9 @@ class ScalingTrendTest(unittest.TestCase):
         self.assertAlmostEqual(trend.mean_p, 2 / 24)   # 4 counts, exact
         self.assertIn("**Verdict: supported** at this budget.", text)
         self.assertIn(f"is {trend.rho:+.2f} (two-sided permutation p = {trend.p:.3g})", text)
+        self.assertIn(f"| Mix-ME vs Naive MA-ME | 2, 4, 8, 16 | {trend.rho:+.2f} | {trend.p:.3g} "
+                      f"| +1.00 [", text)
+        self.assertRegex(text, r"\| Mix-ME vs Naive MA-ME \| 2, 4, 8, 16 \|[^\n]*\| grows \|")
 
     def test_shrinking_gap_contradicts(self):
         text, _ = self.report([0.6, 0.3, 0.1, 0.0])
@@ -212,6 +215,7 @@ class ScalingTrendTest(unittest.TestCase):
         trend = st.gap_trend(st.scaling_points(study), "mixme", "naive")
         self.assertGreater(trend.p, 0.05)
         self.assertIn("**Verdict: not shown** at this budget.", text)
+        self.assertRegex(text, r"\| Mix-ME vs Naive MA-ME \|[^\n]*\| no significant trend \|")
 
     def test_partial_study(self):
         pending = {(16, "mixme", 1), (16, "mixme", 2), (16, "mixme", 3), (8, "naive", 3)}
