@@ -2014,7 +2014,7 @@ def trend_rows(trends: dict) -> list:
 
 
 def render_scaling_report(study: Study, figures: dict, out_path: str, command: str,
-                          alpha: float = ALPHA) -> str:
+                          alpha: float = ALPHA, notes: Optional[str] = None) -> str:
     out_dir = os.path.dirname(os.path.abspath(out_path))
 
     def link(name: str) -> str:
@@ -2040,8 +2040,10 @@ def render_scaling_report(study: Study, figures: dict, out_path: str, command: s
          + (f"; pending: {len(study.pending)}" if study.pending else "") + "."
          + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), "",
          "## Verdict: does mixing elites pay more as agents grow?", "",
-         *scaling_verdict_lines(study, points, trends, alpha), "",
-         "## Figures", ""]
+         *scaling_verdict_lines(study, points, trends, alpha), ""]
+    if notes:
+        L += [f"Notes (studies/{study.name}-notes.md):", "", notes.strip(), ""]
+    L += ["## Figures", ""]
     if figures.get("scaling"):
         L += ["**scaling** — final QD score, QD score relative to naive MA-ME at the same "
               "agent count (the descriptor has one dimension per agent, so raw QD scores of "
@@ -2095,7 +2097,7 @@ def render_scaling_report(study: Study, figures: dict, out_path: str, command: s
 
 
 def report_scaling(study: Study, out: str, figures_dir: str, x: str = "env_steps",
-                   alpha: float = ALPHA) -> dict:
+                   alpha: float = ALPHA, notes: Optional[str] = None) -> dict:
     figures = {}
     for name, make in (("scaling", lambda: figure_scaling(study, figures_dir)),
                        ("scaling_curves", lambda: figure_scaling_curves(study, figures_dir, x))):
@@ -2105,7 +2107,7 @@ def report_scaling(study: Study, out: str, figures_dir: str, x: str = "env_steps
             figures[name] = shown
     command = REPORT.format(plans=f"--plan {PLAN_FILE.format(plan=study.name)}", out=out,
                             figures=figures_dir)
-    text = render_scaling_report(study, figures, out, command, alpha)
+    text = render_scaling_report(study, figures, out, command, alpha, notes)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as f:
         f.write(text)
@@ -2144,7 +2146,13 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
             raise StudyError(f"{scaling[0].folder} is a scaling study: its report does not "
                              f"replace RESULTS.md; give --out docs/SCALING.md (and --figures "
                              f"docs/figures/scaling)")
-        return report_scaling(scaling[0], out, figures_dir, x, alpha)
+        sdir = _studies_dir(scaling[0].folder, studies_dir)
+        notes_path = os.path.join(sdir, f"{scaling[0].name}-notes.md") if sdir else None
+        notes = None
+        if notes_path and os.path.isfile(notes_path):
+            with open(notes_path) as f:
+                notes = f.read()
+        return report_scaling(scaling[0], out, figures_dir, x, alpha, notes)
     main_study = next((s for s in studies if not s.is_policy_size), studies[0])
     policy = next((s for s in studies if s.is_policy_size), None)
     figures = {}

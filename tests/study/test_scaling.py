@@ -301,6 +301,21 @@ class ScalingStatisticsTest(unittest.TestCase):
                           "--out docs/SCALING.md", err)
             self.assertFalse(os.path.exists(out))
 
+    def test_notes(self):
+        with tempfile.TemporaryDirectory(prefix="mixme-scaling-") as tmp:
+            scaling = write_scaling_study(os.path.join(tmp, "results", "toy-scaling"), TWO,
+                                          [2, 4])
+            os.makedirs(os.path.join(tmp, "studies"))
+            with open(os.path.join(tmp, "studies", "toy-scaling-notes.md"), "w") as f:
+                f.write("The a16 units ran on a loaded machine.\n")
+            out = os.path.join(tmp, "SCALING.md")
+            code, err = run_in_process("--results", scaling, "--out", out)
+            self.assertEqual(code, 0, err)
+            with open(out) as f:
+                verdict = section(f.read(), "## Verdict")
+            self.assertIn("Notes (studies/toy-scaling-notes.md):\n\nThe a16 units ran on a "
+                          "loaded machine.", verdict)
+
     def test_study_without_finished_units(self):
         with tempfile.TemporaryDirectory(prefix="mixme-scaling-") as tmp:
             root = os.path.join(tmp, "results", "toy-scaling")
