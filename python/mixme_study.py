@@ -1894,9 +1894,10 @@ def scaling_cost_lines(study: Study, points: list) -> list:
     wall = sum((u.summary.get("wall_seconds") or {}).get(k) or 0.0 for u in units
                for k in ("train", "generalise"))
     recorded = total_train + total_gen
-    lines = [f"Core-hours of the {len(units)} finished units (summary.json core_seconds): "
-             f"**{hours(recorded)}** ({hours(total_train)} training, {hours(total_gen)} "
-             f"generalisation); wall-clock hours: {hours(wall)}." if units else
+    lines = [f"Cost of the {len(units)} finished units (summary.json core_seconds): "
+             f"**{hours(recorded)} core-hours** = {recorded:,.0f} core-seconds "
+             f"({total_train:,.0f} training, {total_gen:,.0f} generalisation); wall-clock "
+             f"hours: {hours(wall)}." if units else
              "No unit has finished yet.", "",
              "| agents | " + " | ".join(group_label(m) for m in methods) + " | total |",
              "|---|" + "---|" * (len(methods) + 1)]
@@ -1905,7 +1906,7 @@ def scaling_cost_lines(study: Study, points: list) -> list:
         cells = []
         for m in methods:
             us = pt.units[m]
-            cells.append(f"{hours(unit_core_seconds(us))} ({len(us)})" if us else "-")
+            cells.append(f"{unit_core_seconds(us):,.1f} ({len(us)})" if us else "-")
             if pt.pending[m]:
                 # physics dominates the cost: another method at the same count stands in
                 same = us or [u for mm in methods for u in pt.units[mm]]
@@ -1915,8 +1916,8 @@ def scaling_cost_lines(study: Study, points: list) -> list:
                     unknown += len(pt.pending[m])
         everyone = [u for m in methods for u in pt.units[m]]
         lines.append(f"| {pt.agents} ({pt.variant}) | " + " | ".join(cells) +
-                     f" | {hours(unit_core_seconds(everyone))} |")
-    lines += ["", "Cells: core-hours of the finished units (their number)."]
+                     f" | {unit_core_seconds(everyone):,.1f} |")
+    lines += ["", "Cells: core-seconds of the finished units (their number)."]
     budget = f"the budget of {SCALING_CORE_HOURS:g} core-hours in total (issue 13)"
     if study.pending:
         known = len(study.pending) - unknown

@@ -148,8 +148,9 @@ class ScalingTwoCountsTest(unittest.TestCase):
     def test_cost_and_commands(self):
         cost = section(self.text, "## Protocol and cost")
         # 18 units of 100 core-seconds
-        self.assertIn("**0.50** (0.50 training, 0 generalisation)", cost)
-        self.assertIn("| 2 (a2) | 0.083 (3) | 0.083 (3) | 0.083 (3) | 0.25 |", cost)
+        self.assertIn("**0.50 core-hours** = 1,800 core-seconds (1,800 training, 0 "
+                      "generalisation)", cost)
+        self.assertIn("| 2 (a2) | 300.0 (3) | 300.0 (3) | 300.0 (3) | 900.0 |", cost)
         self.assertIn("The whole study took 0.50 core-hours, within the budget of 2 core-hours",
                       cost)
         self.assertIn("- Budget per robot: manyagent_swimmer: iterations = 40", cost)
