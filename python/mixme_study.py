@@ -1951,10 +1951,19 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
                         f"{fmt_pct(d.rel_ci[1])}]")
     L = []
     if len(set(t.counts)) < 3:
+        # the gaps of means so far, without CIs or tests (too few seeds for them)
+        early = [f"{pt.agents} agents {fmt_pct(va.mean() / abs(vb.mean()) - np.sign(vb.mean()))} "
+                 f"({len(va)} vs {len(vb)} seeds)"
+                 for pt in points
+                 for va, vb in [(pt.finals[("mixme", "qd_score")],
+                                 pt.finals[("naive", "qd_score")])]
+                 if len(va) and len(vb) and vb.mean() != 0]
         L.append(f"**Verdict: pending.** The trend test needs at least 3 agent counts with "
                  f">= {MIN_SEEDS} seeds of both Mix-ME and naive MA-ME; "
                  f"{len(set(t.counts))} have them so far"
-                 + (f" ({'; '.join(rows)})" if rows else "") + ".")
+                 + (f" ({'; '.join(rows)})" if rows else "") + "."
+                 + (f" Mix-ME's relative gap over naive MA-ME in mean final QD score so far, "
+                    f"without CIs or tests: {'; '.join(early)}." if early and not rows else ""))
     else:
         word = {"grows": "supported", "shrinks": "contradicted"}.get(t.verdict, "not shown")
         direction = {"grows": "grows", "shrinks": "shrinks"}.get(

@@ -317,6 +317,21 @@ class ScalingStatisticsTest(unittest.TestCase):
             self.assertIn("Notes (studies/toy-scaling-notes.md):\n\nThe a16 units ran on a "
                           "loaded machine.", verdict)
 
+    def test_one_seed_each_shows_the_gaps_without_tests(self):
+        with tempfile.TemporaryDirectory(prefix="mixme-scaling-") as tmp:
+            pending = {(a, m, k) for a in (2, 4) for m in METHODS for k in (2, 3)}
+            scaling = write_scaling_study(os.path.join(tmp, "results", "toy-scaling"), TWO,
+                                          [2, 4], pending)
+            out = os.path.join(tmp, "SCALING.md")
+            code, err = run_in_process("--results", scaling, "--out", out)
+            self.assertEqual(code, 0, err)
+            with open(out) as f:
+                text = f.read()
+            # seed 1: mixme 100 vs naive 90 at 2 agents, 280 vs 180 at 4
+            self.assertIn("0 have them so far. Mix-ME's relative gap over naive MA-ME in mean "
+                          "final QD score so far, without CIs or tests: 2 agents +11.1% (1 vs 1 "
+                          "seeds); 4 agents +55.6% (1 vs 1 seeds).", text)
+
     def test_study_without_finished_units(self):
         with tempfile.TemporaryDirectory(prefix="mixme-scaling-") as tmp:
             root = os.path.join(tmp, "results", "toy-scaling")
