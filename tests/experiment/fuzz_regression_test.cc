@@ -75,8 +75,10 @@ bool finishes_within(void (*target)(const std::uint8_t*, std::size_t), const std
 
 // Damaged checkpoint.h5 files on which HDF5 1.10.8, reading a variable-length string
 // attribute (H5Aread -> H5HG_read, the global heap), loops forever or dereferences a wild
-// pointer: `mixme eval` hangs or dies with SIGSEGV. Enable once the reader rejects damaged
-// files before HDF5 parses them (the checkpoint checksum).
+// pointer: `mixme eval` hangs or dies with SIGSEGV. These are damaged version 2 files, which
+// carry no file digest; version 3 checkpoints (written since round 2, session 2) are checked
+// against their digest before HDF5 sees a byte (ChecksumTest.AChangedByteOfAVersion3File...),
+// so this stays disabled only for damaged files of the older format.
 TEST(FuzzRegression, DISABLED_KnownCheckpointHang) {
   for (const fs::path& file : inputs_of("checkpoint", {"known"})) {
     std::ifstream in(file, std::ios::binary);

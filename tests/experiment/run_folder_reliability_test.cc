@@ -85,10 +85,24 @@ void cut_metrics(const fs::path& path, std::size_t rows, bool torn) {
   std::ofstream(path, std::ios::trunc | std::ios::binary) << out;
 }
 
+// Turns a version 3 checkpoint into the version 2 file it wraps: drops the 512-byte user
+// block with the file digest (HDF5 addresses are relative to the superblock, so the rest is a
+// valid HDF5 file on its own) and sets /version to 2.
+void unseal(const fs::path& path) {
+  const std::string bytes = read_text(path);
+  ASSERT_EQ(bytes.rfind("mixme-checkpoint-digest v1\n", 0), 0u) << path;
+  std::ofstream(path, std::ios::trunc | std::ios::binary) << bytes.substr(512);
+  H5::H5File file(path.string(), H5F_ACC_RDWR);
+  H5::Attribute version = file.openGroup("/").openAttribute("version");
+  const int two = 2;
+  version.write(H5::PredType::NATIVE_INT, &two);
+}
+
 // Turns a run folder into one made before run ids: no run_id file, a version 1 checkpoint
-// (no /run_id, /metrics_csv, /attributes_digest).
+// (no /run_id, /metrics_csv, /attributes_digest, no file digest).
 void make_legacy(const fs::path& dir) {
   fs::remove(dir / "run_id");
+  unseal(dir / "checkpoint.h5");
   H5::H5File file((dir / "checkpoint.h5").string(), H5F_ACC_RDWR);
   H5::Group root = file.openGroup("/");
   root.removeAttr("run_id");
@@ -576,10 +590,57 @@ std::map<std::string, std::pair<haddr_t, hsize_t>> dataset_chunks(const fs::path
   return chunks;
 }
 
-TEST(ChecksumTest, FlippedBytesInEveryDatasetAreDetected) {
+// Version 3: any changed byte after the digest header is caught before HDF5 parses the file
+// (HDF5 can loop or crash on some damage: fuzz/known); a damaged header too. Bytes of the
+// header's zero padding are not covered: a flip there must leave the checkpoint as it was.
+TEST(ChecksumTest, AChangedByteOfAVersion3FileNeverReachesHdf5) {
   const fs::path base = unique_dir();
   train_new_run(sphere_config(5), (base / "run").string(), {.quiet = true});
   const fs::path good = base / "run" / "checkpoint.h5";
+  const Checkpoint expected = read_checkpoint(good.string());
+  ASSERT_EQ(expected.version, 3);
+  const std::uint64_t size = fs::file_size(good);
+  std::vector<std::uint64_t> offsets = {0, 5, 26, 27, 30, 40, 511, 512, 513, 520, size - 1};
+  for (std::uint64_t k = 1; k < 300; ++k) offsets.push_back(512 + k * (size - 512) / 300);
+  for (std::uint64_t offset : offsets) {
+    const fs::path bad = base / "bad.h5";
+    fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
+    flip_byte(bad, offset);
+    try {
+      const Checkpoint read = read_checkpoint(bad.string());
+      EXPECT_LT(offset, 512u) << "a flipped byte at " << offset << " went unnoticed";
+      EXPECT_EQ(read.config_yaml, expected.config_yaml);
+      EXPECT_EQ(read.fitness.size(), expected.fitness.size());
+    } catch (const InputError& e) {
+      if (offset >= 512) EXPECT_THAT(e.what(), HasSubstr("do not match the digest")) << offset;
+    }
+  }
+  // Truncated or extended after the header: the size in the header says so.
+  fs::copy_file(good, base / "long.h5", fs::copy_options::overwrite_existing);
+  std::ofstream(base / "long.h5", std::ios::app | std::ios::binary) << "x";
+  EXPECT_THROW(read_checkpoint((base / "long.h5").string()), InputError);
+  // A version 3 file stripped of its digest header is refused, not read unchecked.
+  fs::copy_file(good, base / "stripped.h5", fs::copy_options::overwrite_existing);
+  {
+    const std::string bytes = read_text(base / "stripped.h5");
+    std::ofstream(base / "stripped.h5", std::ios::trunc | std::ios::binary) << bytes.substr(512);
+  }
+  try {
+    read_checkpoint((base / "stripped.h5").string());
+    FAIL() << "a version 3 file without its digest header was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("without its digest header"));
+  }
+  fs::remove_all(base);
+}
+
+// Version 2 files (no file digest) still checksum every dataset.
+TEST(ChecksumTest, FlippedBytesInEveryDatasetOfAVersion2FileAreDetected) {
+  const fs::path base = unique_dir();
+  train_new_run(sphere_config(5), (base / "run").string(), {.quiet = true});
+  const fs::path good = base / "run" / "checkpoint.h5";
+  unseal(good);
+  ASSERT_EQ(read_checkpoint(good.string()).version, 2);
   const auto chunks = dataset_chunks(good);
   ASSERT_EQ(chunks.size(), 6u + read_checkpoint(good.string()).agents.size());
   for (const auto& [name, chunk] : chunks) {

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "mixme/core/error.h"
@@ -18,6 +21,66 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kFormat = "mixme-checkpoint";
 constexpr hsize_t kChunkBytes = 1 << 20;  // checksummed unit: at most ~1 MiB per chunk
+
+// Version 3: the first 512 bytes are an HDF5 user block (HDF5 skips it) holding
+// "mixme-checkpoint-digest v1\n" and "<size> <FNV-1a 64 in hex>\n" of every byte after it.
+// A reader checks them on the bytes it has read and then opens those same bytes with HDF5,
+// so a damaged file never reaches the HDF5 parser (which can loop or crash on some damage).
+constexpr std::size_t kUserBlock = 512;
+constexpr const char* kDigestMagic = "mixme-checkpoint-digest v1\n";
+constexpr const char kHdf5Signature[] = "\x89HDF\r\n\x1a\n";
+
+std::uint64_t fnv1a64(const char* data, std::size_t size) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// Puts the digest header in front of an HDF5 image (version 3). HDF5 looks for its superblock
+// at offsets 0, 512, 1024, ... and takes addresses relative to where it finds it, so the
+// result is an HDF5 file with a 512-byte user block.
+void seal_image(std::string* bytes) {
+  char header[kUserBlock] = {};
+  std::snprintf(header, sizeof(header), "%s%zu %016llx\n", kDigestMagic, bytes->size(),
+                static_cast<unsigned long long>(fnv1a64(bytes->data(), bytes->size())));
+  bytes->insert(0, header, kUserBlock);
+}
+
+// Which reader a file's first bytes call for.
+enum class Envelope { kSealed, kPlainHdf5, kOther };
+Envelope envelope_of(const std::string& bytes) {
+  const std::size_t magic = std::strlen(kDigestMagic);
+  if (bytes.compare(0, magic, kDigestMagic) == 0) return Envelope::kSealed;
+  if (bytes.compare(0, sizeof(kHdf5Signature) - 1, kHdf5Signature) == 0) {
+    return Envelope::kPlainHdf5;
+  }
+  return Envelope::kOther;
+}
+
+// Throws InputError unless the user block's size and digest match the bytes after it.
+void check_seal(const std::string& bytes, const std::string& path) {
+  const std::string restore = "; restore the run folder from a backup";
+  unsigned long long size = 0, digest = 0;
+  const std::string header = bytes.substr(0, std::min(bytes.size(), kUserBlock));
+  if (bytes.size() < kUserBlock ||
+      std::sscanf(header.c_str() + std::strlen(kDigestMagic), "%llu %llx", &size, &digest) != 2) {
+    throw InputError("checkpoint '" + path + "' is corrupt: its digest header is damaged" +
+                     restore);
+  }
+  const std::size_t body = bytes.size() - kUserBlock;
+  if (size != body) {
+    throw InputError("checkpoint '" + path + "' is corrupt: " + std::to_string(body) +
+                     " bytes after its header, the header says " + std::to_string(size) +
+                     " (truncated or extended)" + restore);
+  }
+  if (digest != fnv1a64(bytes.data() + kUserBlock, body)) {
+    throw InputError("checkpoint '" + path +
+                     "' is corrupt: its bytes do not match the digest written with them" + restore);
+  }
+}
 
 H5::StrType string_type() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
 
@@ -269,6 +332,7 @@ std::string encode_checkpoint(const Checkpoint& ckpt) {
       throw std::runtime_error("HDF5 could not copy the checkpoint image");
     }
     file.close();
+    seal_image(&bytes);
     return bytes;
   } catch (const H5::Exception& e) {
     throw std::runtime_error("building the checkpoint failed: " + e.getDetailMsg());
@@ -282,18 +346,21 @@ void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
 Checkpoint read_checkpoint(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError("checkpoint '" + path + "' does not exist");
-  H5::Exception::dontPrint();
-  bool is_hdf5 = false;
-  try {
-    is_hdf5 = H5::H5File::isHdf5(path);
-  } catch (const H5::Exception&) {
-    is_hdf5 = false;
-  }
-  if (!is_hdf5) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("checkpoint '" + path + "' cannot be opened");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw InputError("checkpoint '" + path + "' cannot be read");
+  const Envelope envelope = envelope_of(bytes);
+  if (envelope == Envelope::kOther) {
     throw InputError("checkpoint '" + path + "' is not an HDF5 file (truncated or foreign)");
   }
+  if (envelope == Envelope::kSealed) check_seal(bytes, path);
+  H5::Exception::dontPrint();
   Checkpoint ckpt;
   try {
+    // HDF5 opens the file that was just checked. (Checkpoints are only ever replaced whole, by
+    // an atomic rename of a complete file, so what it opens is what was checked or a newer,
+    // complete checkpoint.)
     H5::H5File file(path, H5F_ACC_RDONLY);
     H5::Group root = file.openGroup("/");
     if (!root.attrExists("format") || read_string_attr(root, "format") != kFormat) {
@@ -301,9 +368,15 @@ Checkpoint read_checkpoint(const std::string& path) {
                        kFormat + ")");
     }
     const int version = read_scalar_attr<int>(root, "version", H5::PredType::NATIVE_INT);
-    if (version != 1 && version != kCheckpointVersion) {
+    if (version < 1 || version > kCheckpointVersion) {
       throw InputError("checkpoint '" + path + "' has version " + std::to_string(version) +
-                       "; this build reads versions 1 and " + std::to_string(kCheckpointVersion));
+                       "; this build reads versions 1 to " + std::to_string(kCheckpointVersion));
+    }
+    if (version >= 3 && envelope != Envelope::kSealed) {
+      throw InputError("checkpoint '" + path + "' is corrupt: a version " +
+                       std::to_string(version) +
+                       " checkpoint without its digest header; restore the run folder from a "
+                       "backup");
     }
     const bool checked = version >= 2;
     ckpt.version = version;

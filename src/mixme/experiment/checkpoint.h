@@ -14,8 +14,9 @@
 namespace mixme {
 
 // Version 2 added /run_id, /metrics_csv, Fletcher32 checksums on every dataset and
-// /attributes_digest; version 1 files (none of these) are still read.
-inline constexpr int kCheckpointVersion = 2;
+// /attributes_digest; version 3 a 512-byte user block with the size and FNV-1a digest of the
+// rest of the file, checked before HDF5 parses anything. Versions 1 and 2 are still read.
+inline constexpr int kCheckpointVersion = 3;
 
 struct Checkpoint {
   int version = kCheckpointVersion;  // of the file read (writes are always the newest)
@@ -53,8 +54,9 @@ std::string encode_checkpoint(const Checkpoint& ckpt);
 // std::runtime_error (path untouched, no path.tmp left) if a write fails.
 void write_checkpoint(const std::string& path, const Checkpoint& ckpt);
 // Reads and checks a checkpoint. Throws InputError for a missing, truncated, corrupt or
-// foreign file (one without /format = mixme-checkpoint), an unsupported version, a dataset
-// that fails its checksum or attributes that do not match their digest.
+// foreign file (one without /format = mixme-checkpoint), an unsupported version, a version 3
+// file whose bytes do not match its digest (checked before HDF5 sees them), a dataset that
+// fails its checksum or attributes that do not match their digest.
 Checkpoint read_checkpoint(const std::string& path);
 
 }  // namespace mixme
