@@ -198,6 +198,11 @@ case "$CASE" in
     expect_error "memory_limit = 1M" "$MIXME" train --env hopper --set memory_limit=1M --out r
     MIXME_MEMORY_LIMIT=1M expect_error "MIXME_MEMORY_LIMIT" "$MIXME" train --env hopper --out r
     [ ! -e r ] || fail "a refused run left a folder"
+    # A report script's own message keeps one "mixme: error: " prefix.
+    mkdir -p noplan/results/cpu-scale
+    expect_error "lacks plan.yaml" "$MIXME" study report --plan "$SRC/studies/cpu-scale.yaml" \
+      --results noplan/results/cpu-scale --out noplan/R.md
+    ! grep -q 'mixme: error: mixme: error' err.txt || fail "doubled prefix: $(cat err.txt)"
     # --config DIR, duplicate keys.
     mkdir cfgdir
     expect_error "is a folder" "$MIXME" train --config cfgdir --out r

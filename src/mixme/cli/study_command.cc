@@ -293,7 +293,7 @@ void report_command(const StudyCommand& c) {
     }
     args.insert(args.end(), {"--results", dir});
   }
-  run_python_script(args, "mixme study: ", "study report script");
+  run_python_script(args, "mixme: error: ", "study report script");
 }
 
 fs::path executable_path() {
