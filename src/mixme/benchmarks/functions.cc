@@ -7,6 +7,10 @@
 #include <cstdlib>
 #include <numbers>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace mixme {
 namespace {
 
@@ -172,12 +176,55 @@ __attribute__((target("avx2,no-fma"))) double sphere_fused_avx2(const Gene* x, s
   return sphere_fused(x, n, descriptor);
 }
 
-// AVX-512 (one zmm per 8 lanes), also without FMA; the library is built with
-// -ffp-contract=off, so no a*b+c is fused here either.
-__attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma"))) double
-sphere_fused_avx512(const Gene* x, std::size_t n, double* descriptor) {
-  return sphere_fused(x, n, descriptor);
+#define MIXME_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma")))
+
+// sphere_lanes in one zmm register per accumulator: the same IEEE operations per lane in the
+// same order (convert, subtract, multiply, add; masked-out terms are +0.0 as in sphere_gene),
+// so the bits equal the baseline copy's. GCC's auto-vectorised copy kept 256-bit halves and
+// spilled the lanes to the stack; this one is about twice as fast (docs/PERFORMANCE.md).
+MIXME_AVX512 inline bool sphere_lanes_avx512(const Gene* __restrict x, std::size_t begin,
+                                             std::size_t end, double* cost_out, double* fold_out) {
+  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
+  const __m512d shift = _mm512_set1_pd(kOptimumShift);
+  const __m512i magnitude = _mm512_set1_epi64(INT64_MAX);
+  const __m512i bound = _mm512_set1_epi64(kBoundBits);
+  __m512d cost = _mm512_setzero_pd(), fold = _mm512_setzero_pd();
+  __mmask8 outside = 0;
+  auto add = [&](__m512d v, __mmask8 valid) MIXME_AVX512 {
+    const __m512d y = _mm512_sub_pd(v, shift);
+    cost = _mm512_add_pd(cost, _mm512_maskz_mov_pd(valid, _mm512_mul_pd(y, y)));
+    const __mmask8 keep =
+        _mm512_cmple_epi64_mask(_mm512_and_si512(_mm512_castpd_si512(v), magnitude), bound);
+    fold = _mm512_add_pd(fold, _mm512_maskz_mov_pd(keep & valid, v));
+    outside |= static_cast<__mmask8>(~keep & valid);
+  };
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes)
+    add(_mm512_maskz_cvtps_pd(0xff, _mm256_loadu_ps(x + i)), 0xff);
+  if (i < end) {
+    const auto valid = static_cast<__mmask8>((1u << (end - i)) - 1u);
+    add(_mm512_maskz_cvtps_pd(valid, _mm256_maskz_loadu_ps(valid, x + i)), valid);
+  }
+  _mm512_storeu_pd(cost_out, cost);
+  _mm512_storeu_pd(fold_out, fold);
+  return outside != 0;
 }
+
+// AVX-512, also without FMA; the library is built with -ffp-contract=off, so no a*b+c is
+// fused here either.
+MIXME_AVX512 double sphere_fused_avx512(const Gene* x, std::size_t n, double* descriptor) {
+  double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
+  const std::size_t half = n / 2;
+  const bool outside_first = sphere_lanes_avx512(x, 0, half, cost_first, first);
+  const bool outside_second = sphere_lanes_avx512(x, half, n, cost_second, second);
+  descriptor[0] = lane_sum(first);
+  descriptor[1] = lane_sum(second);
+  if (outside_first) descriptor[0] += folded_outside(x, 0, half);
+  if (outside_second) descriptor[1] += folded_outside(x, half, n);
+  const double cost = lane_sum(cost_first) + lane_sum(cost_second);
+  return normalised_objective(cost, sphere_worst_cost(n));
+}
+#undef MIXME_AVX512
 
 bool env_set(const char* name) {
   const char* value = std::getenv(name);
