@@ -13,6 +13,7 @@
 
 #include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -215,17 +216,10 @@ TEST(Ant, TerminatesOutsideTheHealthyHeights) {
 TEST(Ant, ZeroActionStandsStillOnFourFeet) {
   const auto robot = make_ant({});
   auto d = robot->make_data();
-  Rng rng = Rng::stream(8, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
-  const double zero[8] = {};
-  double terms[4];
-  unsigned late_feet = 0;
-  for (int t = 0; t < 300; ++t) {
-    const StepResult r = robot->step(d.get(), zero, terms);
-    ASSERT_FALSE(r.terminated) << "step " << t;
-    if (t >= 250) late_feet |= r.event_mask;
-  }
-  EXPECT_EQ(late_feet, 0xfu);
+  const testing::ZeroActionRun run = testing::run_zero_action(*robot, d.get(), 8, 300, 250);
+  ASSERT_EQ(run.diverged_at, -1);
+  ASSERT_EQ(run.first_termination, -1);
+  EXPECT_EQ(run.late_events, 0xfu);
   EXPECT_GT(d->qpos[2], 0.25);
   EXPECT_LT(d->qpos[2], 0.6);
   for (int i = 0; i < 14; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
@@ -240,9 +234,7 @@ TEST(Ant, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_ant({});
   const double bound = -robot->min_reward_per_step() - (0.5 * 8 + 5e-4 * 78);
-  const double slowest = testing::slowest_random_forward_speed(*robot, forward_position);
-  std::printf("ant: slowest average forward speed %.4f m/s (bound -%.2f)\n", slowest, bound);
-  EXPECT_GE(slowest, -bound);
+  testing::expect_random_episodes_within_bound(*robot, forward_position, bound, "ant");
 }
 
 // Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
@@ -251,13 +243,7 @@ TEST(Ant, BackwardSpeedSearchStaysWithinTheBound) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_ant({});
   const double bound = -robot->min_reward_per_step() - (0.5 * 8 + 5e-4 * 78);
-  const testing::BackwardSearchResult r =
-      testing::search_backward_speed(*robot, forward_position, 200, 400);
-  std::printf(
-      "ant: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
-      "%.2f)\n",
-      r.best_speed, r.fresh_speed, bound);
-  EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
+  testing::expect_backward_search_within_bound(*robot, forward_position, 200, 400, bound, "ant");
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #pragma once
 // Long checks shared by the robot tests: how fast can a robot move backwards? The QD offset
 // behind Robot::min_reward_per_step() assumes a bound on that speed; these searches try to
-// break it. `x` reads the forward position the robot's reward uses.
+// break it (random episodes, an open-loop search, a periodic-gait search), and the expect_*
+// checks compare what they find with a robot's bound. `x` reads the forward position the
+// robot's reward uses.
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -9,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -126,6 +129,94 @@ inline BackwardSearchResult search_backward_speed(const Robot& robot, const Forw
   for (int k = 0; k < 20; ++k)
     fresh = std::max(fresh, backward_speed(robot, x, d.get(), best, 100000 + k));
   return {best_speed, fresh};
+}
+
+// Long check: slowest_random_forward_speed stays above -bound (m/s); prints it under `label`.
+inline void expect_random_episodes_within_bound(const Robot& robot, const ForwardPosition& x,
+                                                double bound, const std::string& label) {
+  const double slowest = slowest_random_forward_speed(robot, x);
+  std::printf("%s: slowest average forward speed %.4f m/s (bound -%.2f)\n", label.c_str(), slowest,
+              bound);
+  EXPECT_GE(slowest, -bound);
+}
+
+// Long check: search_backward_speed (from its best and from fresh states) stays below bound
+// (m/s); prints both under `label`.
+inline void expect_backward_search_within_bound(const Robot& robot, const ForwardPosition& x,
+                                                int random_controllers, int es_steps, double bound,
+                                                const std::string& label) {
+  const BackwardSearchResult r = search_backward_speed(robot, x, random_controllers, es_steps);
+  std::printf(
+      "%s: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
+      "%.2f)\n",
+      label.c_str(), r.best_speed, r.fresh_speed, bound);
+  EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
+}
+
+// Mean backward speed (m/s, positive = backwards) of an open-loop controller over the steps
+// taken before the episode ends (at most 300): actuator i follows
+// clamp(amp_i sin(2 pi f t + phase_i) + bias_i, -1, 1); params = (amp, phase, bias) x nu, then f.
+inline double periodic_backward_speed(const Robot& robot, const ForwardPosition& x, mjData* d,
+                                      const std::vector<double>& params, std::uint64_t seed) {
+  Rng rng = Rng::stream(seed, Purpose::kTask, 0, 0);
+  robot.reset(d, rng);
+  const int nu = robot.num_actuators();
+  const double x0 = x(d);
+  std::vector<double> action(nu), terms(robot.term_names().size());
+  int t = 0;
+  while (t < 300) {
+    for (int i = 0; i < nu; ++i) {
+      const double phase = 2 * M_PI * params[3 * nu] * t * robot.dt() + params[3 * i + 1];
+      action[i] = std::clamp(params[3 * i] * std::sin(phase) + params[3 * i + 2], -1.0, 1.0);
+    }
+    const StepResult result = robot.step(d, action.data(), terms.data());
+    ++t;
+    if (result.terminated) break;
+  }
+  return -(x(d) - x0) / (t * robot.dt());
+}
+
+// The fastest periodic_backward_speed of `trials` controllers: random ones for the first
+// tenth, then a (1+1)-ES from the best.
+inline double fastest_periodic_backward_speed(const Robot& robot, const ForwardPosition& x,
+                                              int trials) {
+  auto d = robot.make_data();
+  const int nu = robot.num_actuators();
+  Rng rng = Rng::stream(12345, Purpose::kTask, 1, 0);
+  std::vector<double> best;
+  double best_speed = -1e9;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> params = best;
+    if (k < trials / 10) {
+      params.assign(3 * nu + 1, 0.0);
+      for (int i = 0; i < nu; ++i) {
+        params[3 * i] = rng.uniform(0.0, 1.5);
+        params[3 * i + 1] = rng.uniform(0.0, 2 * M_PI);
+        params[3 * i + 2] = rng.uniform(-1.0, 1.0);
+      }
+      params[3 * nu] = rng.uniform(0.3, 5.0);
+    } else {
+      for (double& v : params) v += 0.1 * rng.normal();
+      params[3 * nu] = std::clamp(params[3 * nu], 0.1, 8.0);
+    }
+    const double speed = periodic_backward_speed(robot, x, d.get(), params, k);
+    if (speed > best_speed) {
+      best_speed = speed;
+      best = params;
+    }
+  }
+  return best_speed;
+}
+
+// Long check: the fastest backward gait of fastest_periodic_backward_speed (600 trials) is a
+// real backward gait (> 0) that stays well inside the bound (< 0.75 x bound, m/s).
+inline void expect_periodic_search_inside_bound(const Robot& robot, const ForwardPosition& x,
+                                                double bound, const std::string& label) {
+  const double speed = fastest_periodic_backward_speed(robot, x, 600);
+  std::printf("%s: fastest backward speed found %.3f m/s (bound %.1f)\n", label.c_str(), speed,
+              bound);
+  EXPECT_GT(speed, 0.0);
+  EXPECT_LT(speed, 0.75 * bound);
 }
 
 }  // namespace mixme::testing

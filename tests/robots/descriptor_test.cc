@@ -6,23 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/registry.h"
 
 namespace mixme {
 namespace {
 
+using test_support::error_of;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(DescriptorTest, NamesParseAndUnknownOnesListTheChoices) {
   EXPECT_THAT(descriptor_kind_names(), ElementsAre("feet_contact", "final_xy"));

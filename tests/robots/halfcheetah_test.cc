@@ -11,7 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -21,60 +23,6 @@ std::vector<double> cheetah_action(int t, int nu) {
   std::vector<double> action(nu);
   for (int i = 0; i < nu; ++i) action[i] = std::sin(0.3 * t + 1.1 * i);
   return action;
-}
-
-// Mean backward speed (m/s, positive = backwards) of an open-loop controller: actuator i
-// follows clamp(amp_i sin(2 pi f t + phase_i) + bias_i, -1, 1); params = (amp, phase, bias) x nu,
-// then f. For humanoid the mean is over the steps taken before the episode ends.
-double backward_speed(const Robot& robot, mjData* d, const std::vector<double>& params,
-                      std::uint64_t seed) {
-  const mjModel* m = robot.model();
-  Rng rng = Rng::stream(seed, Purpose::kTask, 0, 0);
-  robot.reset(d, rng);
-  const int nu = m->nu;
-  const double x0 = d->qpos[0];
-  std::vector<double> action(nu), terms(robot.term_names().size());
-  int t = 0;
-  while (t < 300) {
-    for (int i = 0; i < nu; ++i) {
-      const double phase = 2 * M_PI * params[3 * nu] * t * robot.dt() + params[3 * i + 1];
-      action[i] = std::clamp(params[3 * i] * std::sin(phase) + params[3 * i + 2], -1.0, 1.0);
-    }
-    const StepResult result = robot.step(d, action.data(), terms.data());
-    ++t;
-    if (result.terminated) break;
-  }
-  return -(d->qpos[0] - x0) / (t * robot.dt());
-}
-
-// The search behind kBackwardSpeedBound: random controllers, then a (1+1)-ES from the best.
-double fastest_backward_speed(const Robot& robot, int trials) {
-  auto d = robot.make_data();
-  const int nu = robot.num_actuators();
-  Rng rng = Rng::stream(12345, Purpose::kTask, 1, 0);
-  std::vector<double> best;
-  double best_speed = -1e9;
-  for (int k = 0; k < trials; ++k) {
-    std::vector<double> params = best;
-    if (k < trials / 10) {
-      params.assign(3 * nu + 1, 0.0);
-      for (int i = 0; i < nu; ++i) {
-        params[3 * i] = rng.uniform(0.0, 1.5);
-        params[3 * i + 1] = rng.uniform(0.0, 2 * M_PI);
-        params[3 * i + 2] = rng.uniform(-1.0, 1.0);
-      }
-      params[3 * nu] = rng.uniform(0.3, 5.0);
-    } else {
-      for (double& v : params) v += 0.1 * rng.normal();
-      params[3 * nu] = std::clamp(params[3 * nu], 0.1, 8.0);
-    }
-    const double speed = backward_speed(robot, d.get(), params, k);
-    if (speed > best_speed) {
-      best_speed = speed;
-      best = params;
-    }
-  }
-  return best_speed;
 }
 
 class HalfCheetahTest : public ::testing::Test {
@@ -189,19 +137,14 @@ TEST_F(HalfCheetahTest, NeverTerminatesOnAFiniteState) {
 
 TEST_F(HalfCheetahTest, ZeroActionSettlesOnBothFeet) {
   auto d = robot_->make_data();
-  Rng rng = Rng::stream(9, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
-  std::vector<double> terms(2), zero(6, 0.0);
-  unsigned last_mask = 0;
-  for (int t = 0; t < 200; ++t) {  // 10 s
-    const StepResult result = robot_->step(d.get(), zero.data(), terms.data());
-    ASSERT_FALSE(result.terminated) << "step " << t;
-    last_mask = result.event_mask;
-  }
-  EXPECT_EQ(last_mask, 0b11u);  // bfoot and ffoot on the floor
+  // 10 s; the events of the last step.
+  const testing::ZeroActionRun run = testing::run_zero_action(*robot_, d.get(), 9, 200, 199);
+  ASSERT_EQ(run.diverged_at, -1);
+  ASSERT_EQ(run.first_termination, -1);
+  EXPECT_EQ(run.late_events, 0b11u);  // bfoot and ffoot on the floor
   for (int i = 0; i < m_->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-2) << "dof " << i;
   EXPECT_LT(std::abs(d->qpos[2]), 0.5);  // upright
-  EXPECT_LT(std::abs(terms[0]), 1e-2);
+  EXPECT_LT(std::abs(run.last_terms[0]), 1e-2);
 }
 
 TEST_F(HalfCheetahTest, FeetLegAndOffset) {
@@ -227,12 +170,9 @@ TEST_F(HalfCheetahTest, LegStrengthScalesTheFrontLegGears) {
 // Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds stays well inside the
 // bound min_reward_per_step allows for.
 TEST_F(HalfCheetahTest, BackwardSpeedSearchStaysInsideTheOffsetBound) {
-  const char* long_tests = std::getenv("MIXME_LONG_TESTS");
-  if (!long_tests || std::string(long_tests) != "1") GTEST_SKIP() << "set MIXME_LONG_TESTS=1";
-  const double speed = fastest_backward_speed(*robot_, 600);
-  std::printf("halfcheetah: fastest backward speed found %.3f m/s (bound %.1f)\n", speed, 10.0);
-  EXPECT_GT(speed, 0.0);
-  EXPECT_LT(speed, 0.75 * 10.0);
+  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
+  testing::expect_periodic_search_inside_bound(
+      *robot_, [](const mjData* d) { return d->qpos[0]; }, 10.0, "halfcheetah");
 }
 
 }  // namespace

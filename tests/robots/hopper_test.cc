@@ -13,6 +13,7 @@
 
 #include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -116,26 +117,8 @@ bool healthy_rule(const mjData* d) {
 
 TEST(Hopper, RewardTermsEqualARecomputationFromTheState) {
   const auto robot = make_hopper({});
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
-  double action[3], terms[3];
-  int steps = 0;
-  for (; steps < 200; ++steps) {
-    for (int i = 0; i < 3; ++i) action[i] = 1.5 * scripted_action(steps, i);  // raw, may exceed 1
-    const double x_before = d->qpos[0];
-    const StepResult r = robot->step(d.get(), action, terms);
-    ASSERT_FALSE(r.diverged);
-    const bool healthy = healthy_rule(d.get());
-    double control = 0.0;
-    for (double a : action) control += a * a;
-    EXPECT_NEAR(terms[0], (d->qpos[0] - x_before) / 0.008, 1e-12);
-    EXPECT_EQ(terms[1], healthy ? 1.0 : 0.0);
-    EXPECT_NEAR(terms[2], -1e-3 * control, 1e-15);
-    EXPECT_NEAR(r.reward, terms[0] + terms[1] + terms[2], 1e-12);
-    EXPECT_EQ(r.terminated, !healthy);
-    if (r.terminated) break;
-  }
+  const int steps = testing::expect_forward_healthy_control_terms(
+      *robot, [](int t, int i) { return 1.5 * scripted_action(t, i); }, healthy_rule);
   EXPECT_GT(steps, 10);
 }
 
@@ -192,23 +175,14 @@ TEST(Hopper, TerminatesAtTheHealthyBounds) {
 TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   const auto robot = make_hopper({});
   auto d = robot->make_data();
-  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
-  const double zero[3] = {};
-  double terms[3];
-  int first_termination = -1;
-  unsigned late_feet = 0;
-  for (int t = 0; t < 1500; ++t) {  // keeps stepping after the termination on purpose
-    const StepResult r = robot->step(d.get(), zero, terms);
-    ASSERT_FALSE(r.diverged) << "step " << t;
-    if (r.terminated && first_termination < 0) first_termination = t;
-    if (t >= 1400) late_feet |= r.event_mask;
-  }
+  // Keeps stepping after the termination on purpose.
+  const testing::ZeroActionRun run = testing::run_zero_action(*robot, d.get(), 5, 1500, 1400);
+  ASSERT_EQ(run.diverged_at, -1);
   // An unactuated hopper tips over: it stands for a while, then the episode ends.
-  EXPECT_GT(first_termination, 20);
-  EXPECT_LT(first_termination, 300);
-  EXPECT_LT(d->qpos[1], 0.7);  // lying down
-  EXPECT_EQ(late_feet, 1u);    // with the foot on the floor
+  EXPECT_GT(run.first_termination, 20);
+  EXPECT_LT(run.first_termination, 300);
+  EXPECT_LT(d->qpos[1], 0.7);      // lying down
+  EXPECT_EQ(run.late_events, 1u);  // with the foot on the floor
   for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-3) << "qvel " << i;
 }
 
@@ -221,9 +195,7 @@ TEST(Hopper, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_hopper({});
   const double bound = -robot->min_reward_per_step() - (1e-3 * 3);
-  const double slowest = testing::slowest_random_forward_speed(*robot, forward_position);
-  std::printf("hopper: slowest average forward speed %.4f m/s (bound -%.2f)\n", slowest, bound);
-  EXPECT_GE(slowest, -bound);
+  testing::expect_random_episodes_within_bound(*robot, forward_position, bound, "hopper");
 }
 
 // Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
@@ -232,13 +204,8 @@ TEST(Hopper, BackwardSpeedSearchStaysWithinTheBound) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_hopper({});
   const double bound = -robot->min_reward_per_step() - (1e-3 * 3);
-  const testing::BackwardSearchResult r =
-      testing::search_backward_speed(*robot, forward_position, 1000, 3000);
-  std::printf(
-      "hopper: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
-      "%.2f)\n",
-      r.best_speed, r.fresh_speed, bound);
-  EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
+  testing::expect_backward_search_within_bound(*robot, forward_position, 1000, 3000, bound,
+                                               "hopper");
 }
 
 }  // namespace

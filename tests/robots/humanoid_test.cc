@@ -11,7 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -31,60 +33,6 @@ double mass_center_x(const mjModel* m, const mjData* d) {
     moment += m->body_mass[b] * d->xipos[3 * b];
   }
   return moment / mass;
-}
-
-// Mean backward speed (m/s, positive = backwards) of an open-loop controller: actuator i
-// follows clamp(amp_i sin(2 pi f t + phase_i) + bias_i, -1, 1); params = (amp, phase, bias) x nu,
-// then f. For humanoid the mean is over the steps taken before the episode ends.
-double backward_speed(const Robot& robot, mjData* d, const std::vector<double>& params,
-                      std::uint64_t seed) {
-  const mjModel* m = robot.model();
-  Rng rng = Rng::stream(seed, Purpose::kTask, 0, 0);
-  robot.reset(d, rng);
-  const int nu = m->nu;
-  const double x0 = humanoid_mass_center_x(m, d);
-  std::vector<double> action(nu), terms(robot.term_names().size());
-  int t = 0;
-  while (t < 300) {
-    for (int i = 0; i < nu; ++i) {
-      const double phase = 2 * M_PI * params[3 * nu] * t * robot.dt() + params[3 * i + 1];
-      action[i] = std::clamp(params[3 * i] * std::sin(phase) + params[3 * i + 2], -1.0, 1.0);
-    }
-    const StepResult result = robot.step(d, action.data(), terms.data());
-    ++t;
-    if (result.terminated) break;
-  }
-  return -(humanoid_mass_center_x(m, d) - x0) / (t * robot.dt());
-}
-
-// The search behind kBackwardSpeedBound: random controllers, then a (1+1)-ES from the best.
-double fastest_backward_speed(const Robot& robot, int trials) {
-  auto d = robot.make_data();
-  const int nu = robot.num_actuators();
-  Rng rng = Rng::stream(12345, Purpose::kTask, 1, 0);
-  std::vector<double> best;
-  double best_speed = -1e9;
-  for (int k = 0; k < trials; ++k) {
-    std::vector<double> params = best;
-    if (k < trials / 10) {
-      params.assign(3 * nu + 1, 0.0);
-      for (int i = 0; i < nu; ++i) {
-        params[3 * i] = rng.uniform(0.0, 1.5);
-        params[3 * i + 1] = rng.uniform(0.0, 2 * M_PI);
-        params[3 * i + 2] = rng.uniform(-1.0, 1.0);
-      }
-      params[3 * nu] = rng.uniform(0.3, 5.0);
-    } else {
-      for (double& v : params) v += 0.1 * rng.normal();
-      params[3 * nu] = std::clamp(params[3 * nu], 0.1, 8.0);
-    }
-    const double speed = backward_speed(robot, d.get(), params, k);
-    if (speed > best_speed) {
-      best_speed = speed;
-      best = params;
-    }
-  }
-  return best_speed;
 }
 
 class HumanoidTest : public ::testing::Test {
@@ -236,18 +184,12 @@ TEST_F(HumanoidTest, TerminatesOutsideTheHealthyHeight) {
 
 TEST_F(HumanoidTest, ZeroActionFallsAndComesToRestOnTheFloor) {
   auto d = robot_->make_data();
-  reset(d.get(), 9);
-  int first_unhealthy = -1;
-  unsigned feet_seen = 0;
-  for (int t = 0; t < 400; ++t) {  // 6 s; keep stepping after termination to see it settle
-    const StepResult result = robot_->step(d.get(), zero_.data(), terms_.data());
-    ASSERT_FALSE(result.diverged) << "step " << t;
-    if (result.terminated && first_unhealthy < 0) first_unhealthy = t;
-    feet_seen |= result.event_mask;
-  }
-  EXPECT_GT(first_unhealthy, 10);  // it stands for a moment before it collapses
-  EXPECT_EQ(feet_seen, 0b11u);     // both feet touched the floor
-  EXPECT_GT(d->qpos[2], 0.0);      // lying on, not through, the floor
+  // 6 s; keep stepping after termination to see it settle.
+  const testing::ZeroActionRun run = testing::run_zero_action(*robot_, d.get(), 9, 400, 0);
+  ASSERT_EQ(run.diverged_at, -1);
+  EXPECT_GT(run.first_termination, 10);  // it stands for a moment before it collapses
+  EXPECT_EQ(run.late_events, 0b11u);     // both feet touched the floor
+  EXPECT_GT(d->qpos[2], 0.0);            // lying on, not through, the floor
   EXPECT_LT(d->qpos[2], 0.5);
   double speed = 0.0;
   for (int i = 0; i < m_->nv; ++i) speed = std::max(speed, std::abs(d->qvel[i]));
@@ -271,15 +213,13 @@ TEST_F(HumanoidTest, MassCenterHelperMatchesGymnasium) {
   EXPECT_DOUBLE_EQ(humanoid_mass_center_x(m_, d.get()), mass_center_x(m_, d.get()));
 }
 
-// Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds stays well inside the
-// bound min_reward_per_step allows for.
+// Long: MIXME_LONG_TESTS=1. The fastest backward gait the search finds (by the centre of mass
+// the reward differentiates) stays well inside the bound min_reward_per_step allows for.
 TEST_F(HumanoidTest, BackwardSpeedSearchStaysInsideTheOffsetBound) {
-  const char* long_tests = std::getenv("MIXME_LONG_TESTS");
-  if (!long_tests || std::string(long_tests) != "1") GTEST_SKIP() << "set MIXME_LONG_TESTS=1";
-  const double speed = fastest_backward_speed(*robot_, 600);
-  std::printf("humanoid: fastest backward speed found %.3f m/s (bound %.1f)\n", speed, 3.0);
-  EXPECT_GT(speed, 0.0);
-  EXPECT_LT(speed, 0.75 * 3.0);
+  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
+  const mjModel* m = m_;
+  testing::expect_periodic_search_inside_bound(
+      *robot_, [m](const mjData* d) { return humanoid_mass_center_x(m, d); }, 3.0, "humanoid");
 }
 
 }  // namespace

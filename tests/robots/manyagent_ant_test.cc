@@ -13,6 +13,7 @@
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/many_segment_mjcf.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -144,19 +145,12 @@ TEST(ManyAgentAnt, TerminatesOutsideTheHealthyHeights) {
 TEST(ManyAgentAnt, ZeroActionLandsOnItsFeet) {
   const auto robot = ant("2x3");
   auto d = robot->make_data();
-  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
-  const std::vector<double> zero(24, 0.0);
-  std::vector<double> terms(4);
-  unsigned late_feet = 0;
-  for (int t = 0; t < 300; ++t) {
-    const StepResult r = robot->step(d.get(), zero.data(), terms.data());
-    ASSERT_FALSE(r.diverged) << t;
-    ASSERT_FALSE(r.terminated) << t;
-    if (t >= 250) late_feet |= r.event_mask;
-  }
-  std::printf("manyagent_ant 2x3 at rest: torso_0 z %.3f, feet mask %#x\n", d->qpos[2], late_feet);
-  EXPECT_NE(late_feet, 0u);
+  const testing::ZeroActionRun run = testing::run_zero_action(*robot, d.get(), 5, 300, 250);
+  ASSERT_EQ(run.diverged_at, -1);
+  ASSERT_EQ(run.first_termination, -1);
+  std::printf("manyagent_ant 2x3 at rest: torso_0 z %.3f, feet mask %#x\n", d->qpos[2],
+              run.late_events);
+  EXPECT_NE(run.late_events, 0u);
   for (int i = 0; i < robot->model()->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << i;
 }
 
@@ -177,13 +171,8 @@ TEST(ManyAgentAnt, BackwardSpeedSearchStaysWithinTheBound) {
     const auto robot = ant(partition);
     const mjModel* m = robot->model();
     const double bound = -robot->min_reward_per_step() - (0.5 * m->nu + 5e-4 * 6 * (m->nbody - 1));
-    const testing::BackwardSearchResult r =
-        testing::search_backward_speed(*robot, torso_x, 200, 400);
-    std::printf(
-        "manyagent_ant %s: fastest backward over 300 steps %.4f m/s, %.4f from fresh states "
-        "(bound %.2f)\n",
-        partition, r.best_speed, r.fresh_speed, bound);
-    EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
+    testing::expect_backward_search_within_bound(*robot, torso_x, 200, 400, bound,
+                                                 std::string("manyagent_ant ") + partition);
   }
 }
 

@@ -219,13 +219,8 @@ TEST(ManyAgentSwimmer, BackwardSpeedSearchStaysWithinTheBound) {
   for (const char* partition : {"2x2", "16x2"}) {
     const auto robot = swimmer(partition);
     const double bound = -robot->min_reward_per_step() - 1e-4 * robot->num_actuators();
-    const testing::BackwardSearchResult r =
-        testing::search_backward_speed(*robot, torso_x, 200, 400);
-    std::printf(
-        "manyagent_swimmer %s: fastest backward over 300 steps %.4f m/s, %.4f from fresh "
-        "states (bound %.2f)\n",
-        partition, r.best_speed, r.fresh_speed, bound);
-    EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
+    testing::expect_backward_search_within_bound(*robot, torso_x, 200, 400, bound,
+                                                 std::string("manyagent_swimmer ") + partition);
   }
 }
 

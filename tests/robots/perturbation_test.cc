@@ -9,10 +9,12 @@
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/registry.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
 
+using testing::com_height_drop;
 using testing_fixture::FixtureRobot;
 
 RobotOptions perturbed(double gravity, double leg_strength) {
@@ -20,20 +22,6 @@ RobotOptions perturbed(double gravity, double leg_strength) {
   options.perturbation.gravity = gravity;
   options.perturbation.leg_strength = leg_strength;
   return options;
-}
-
-// Whole-model centre of mass height after `steps` zero-action control steps from qpos0.
-double com_height_drop(const Robot& robot, int steps) {
-  auto data = robot.make_data();
-  mjData* d = data.get();
-  mj_resetData(robot.model(), d);
-  mj_forward(robot.model(), d);
-  const double z0 = d->subtree_com[2];
-  const std::vector<double> zero(robot.num_actuators(), 0.0);
-  std::vector<double> terms(robot.term_names().size() + 1);
-  for (int s = 0; s < steps; ++s) robot.step(d, zero.data(), terms.data());
-  mj_forward(robot.model(), d);
-  return z0 - d->subtree_com[2];
 }
 
 TEST(PerturbationFixture, ZeroGravityDoesNotFall) {

@@ -17,9 +17,12 @@
 #include "mixme/core/rng.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
+
+using testing::com_height_drop;
 
 struct RobotCase {
   std::string robot;
@@ -219,20 +222,6 @@ TEST_P(RobotProperties, ZeroLegStrengthDisablesTheDysfunctionLegOnly) {
   const std::vector<bool> none(nu, false);
   EXPECT_EQ(trajectory(*broken, 12, 30, &leg), trajectory(*broken, 12, 30, &none));
   EXPECT_NE(trajectory(*normal, 12, 30, &leg), trajectory(*normal, 12, 30, &none));
-}
-
-// Centre of mass height after `steps` zero-action control steps from qpos0.
-double com_height_drop(const Robot& robot, int steps) {
-  auto data = robot.make_data();
-  mjData* d = data.get();
-  mj_resetData(robot.model(), d);
-  mj_forward(robot.model(), d);
-  const double z0 = d->subtree_com[2];
-  const std::vector<double> zero(robot.num_actuators(), 0.0);
-  std::vector<double> terms(robot.term_names().size());
-  for (int s = 0; s < steps; ++s) robot.step(d, zero.data(), terms.data());
-  mj_forward(robot.model(), d);
-  return z0 - d->subtree_com[2];
 }
 
 // True if some degree of freedom moves the centre of mass vertically (at qpos0), i.e. gravity

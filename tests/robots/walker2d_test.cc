@@ -13,6 +13,7 @@
 
 #include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -104,27 +105,12 @@ TEST(Walker2d, ResetAddsSmallUniformNoise) {
 
 TEST(Walker2d, RewardTermsEqualARecomputationFromTheState) {
   const auto robot = make_walker2d({});
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
-  double action[6], terms[3];
-  int steps = 0;
-  for (; steps < 200; ++steps) {
-    for (int i = 0; i < 6; ++i) action[i] = 1.3 * scripted_action(steps, i);  // raw, may exceed 1
-    const double x_before = d->qpos[0];
-    const StepResult r = robot->step(d.get(), action, terms);
-    ASSERT_FALSE(r.diverged);
-    const double z = d->qpos[1];
-    const bool healthy = z > 0.8 && z < 2.0 && d->qpos[2] > -1.0 && d->qpos[2] < 1.0;
-    double control = 0.0;
-    for (double a : action) control += a * a;
-    EXPECT_NEAR(terms[0], (d->qpos[0] - x_before) / 0.008, 1e-12);
-    EXPECT_EQ(terms[1], healthy ? 1.0 : 0.0);
-    EXPECT_NEAR(terms[2], -1e-3 * control, 1e-15);
-    EXPECT_NEAR(r.reward, terms[0] + terms[1] + terms[2], 1e-12);
-    EXPECT_EQ(r.terminated, !healthy);
-    if (r.terminated) break;
-  }
+  const int steps = testing::expect_forward_healthy_control_terms(
+      *robot, [](int t, int i) { return 1.3 * scripted_action(t, i); },
+      [](const mjData* d) {
+        const double z = d->qpos[1];
+        return z > 0.8 && z < 2.0 && d->qpos[2] > -1.0 && d->qpos[2] < 1.0;
+      });
   EXPECT_GT(steps, 10);
 }
 
@@ -177,22 +163,13 @@ TEST(Walker2d, TerminatesAtTheHealthyBounds) {
 TEST(Walker2d, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   const auto robot = make_walker2d({});
   auto d = robot->make_data();
-  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
-  const double zero[6] = {};
-  double terms[3];
-  int first_termination = -1;
-  unsigned late_feet = 0;
-  for (int t = 0; t < 1500; ++t) {  // keeps stepping after the termination on purpose
-    const StepResult r = robot->step(d.get(), zero, terms);
-    ASSERT_FALSE(r.diverged) << "step " << t;
-    if (r.terminated && first_termination < 0) first_termination = t;
-    if (t >= 1400) late_feet |= r.event_mask;
-  }
-  EXPECT_GT(first_termination, 20);
-  EXPECT_LT(first_termination, 300);
-  EXPECT_LT(d->qpos[1], 0.8);  // collapsed
-  EXPECT_EQ(late_feet, 3u);    // both feet on the floor
+  // Keeps stepping after the termination on purpose.
+  const testing::ZeroActionRun run = testing::run_zero_action(*robot, d.get(), 5, 1500, 1400);
+  ASSERT_EQ(run.diverged_at, -1);
+  EXPECT_GT(run.first_termination, 20);
+  EXPECT_LT(run.first_termination, 300);
+  EXPECT_LT(d->qpos[1], 0.8);      // collapsed
+  EXPECT_EQ(run.late_events, 3u);  // both feet on the floor
   for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
 }
 
@@ -205,9 +182,7 @@ TEST(Walker2d, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_walker2d({});
   const double bound = -robot->min_reward_per_step() - (1e-3 * 6);
-  const double slowest = testing::slowest_random_forward_speed(*robot, forward_position);
-  std::printf("walker2d: slowest average forward speed %.4f m/s (bound -%.2f)\n", slowest, bound);
-  EXPECT_GE(slowest, -bound);
+  testing::expect_random_episodes_within_bound(*robot, forward_position, bound, "walker2d");
 }
 
 // Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
@@ -216,13 +191,8 @@ TEST(Walker2d, BackwardSpeedSearchStaysWithinTheBound) {
   if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
   const auto robot = make_walker2d({});
   const double bound = -robot->min_reward_per_step() - (1e-3 * 6);
-  const testing::BackwardSearchResult r =
-      testing::search_backward_speed(*robot, forward_position, 1000, 3000);
-  std::printf(
-      "walker2d: fastest backward speed over 300 steps %.4f m/s, %.4f from fresh states (bound "
-      "%.2f)\n",
-      r.best_speed, r.fresh_speed, bound);
-  EXPECT_LT(std::max(r.best_speed, r.fresh_speed), bound);
+  testing::expect_backward_search_within_bound(*robot, forward_position, 1000, 3000, bound,
+                                               "walker2d");
 }
 
 }  // namespace
