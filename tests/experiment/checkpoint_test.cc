@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/archive/grid.h"
@@ -104,13 +105,9 @@ TEST(CheckpointTest, EmptyArchiveRoundTrips) {
   EXPECT_EQ(restored->num_filled(), 0u);
 }
 
+// The InputError message of reading the checkpoint at path.
 std::string read_error(const std::string& path) {
-  try {
-    read_checkpoint(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
+  return test_support::error_of([&] { read_checkpoint(path); });
 }
 
 TEST(CheckpointTest, MissingTruncatedAndForeignFilesAreClearErrors) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/input_error.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
@@ -18,16 +19,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
 using ::testing::HasSubstr;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 TEST(ConfigTest, DefaultsFileThenSetInPrecedence) {
   const test_support::UniqueTempDir dir("config_test");

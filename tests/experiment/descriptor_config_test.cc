@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
@@ -14,17 +15,9 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 TEST(DescriptorConfigTest, DefaultsAreFeetContactAndForward) {
   const ExperimentConfig cfg = config_from_yaml("env: ant\n", "test");

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/input_error.h"
+#include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
@@ -20,24 +22,10 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::error_of;
+using test_support::read_text;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 ExperimentConfig sphere(std::initializer_list<const char*> sets) {
   ExperimentConfig cfg;
@@ -153,11 +141,11 @@ TEST(OperatorRuns, SphereTrainsWithGaussianAndSbxAndResumesBitForBit) {
   EXPECT_EQ(r.last.emitted[g] + r.last.emitted[s] + r.last.emitted[1], 32u);
   EXPECT_GT(r.last.emitted[g], 0u);
   EXPECT_GT(r.last.emitted[s], 0u);
-  const std::string metrics = slurp(whole / "metrics.csv");
+  const std::string metrics = read_text(whole / "metrics.csv");
   const std::string header = metrics.substr(0, metrics.find('\n'));
   EXPECT_EQ(header, metrics_csv_header(metrics_operators(cfg)));
   EXPECT_THAT(header, HasSubstr("emitted_gaussian,emitted_sbx"));
-  EXPECT_THAT(slurp(whole / "config.yaml"), HasSubstr("sigma: 0.05"));
+  EXPECT_THAT(read_text(whole / "config.yaml"), HasSubstr("sigma: 0.05"));
 
   // Stopping at 3 and resuming gives the same metrics rows (wall time aside) and archive.
   ExperimentConfig short_cfg = cfg;
@@ -178,7 +166,7 @@ TEST(OperatorRuns, SphereTrainsWithGaussianAndSbxAndResumesBitForBit) {
     }
     return out;
   };
-  EXPECT_EQ(strip_time(slurp(parts / "metrics.csv")), strip_time(metrics));
+  EXPECT_EQ(strip_time(read_text(parts / "metrics.csv")), strip_time(metrics));
 }
 
 }  // namespace

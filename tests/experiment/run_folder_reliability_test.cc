@@ -35,17 +35,15 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::expect_same_archive;
 using test_support::metrics_without_time;
 using test_support::read_text;
+using test_support::small_sphere_config;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// A new, unique, empty folder for one test (ctest -j safe).
-fs::path unique_dir() {
-  std::string pattern = (fs::temp_directory_path() / "mixme_rf_XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
+// A new, unique, empty folder for one test (ctest -j safe); the test removes it.
+fs::path unique_dir() { return test_support::make_unique_dir("rf"); }
 
 // Every file of a folder and its bytes, but the lock (whose holder line each lock rewrites).
 std::map<std::string, std::string> folder_state(const fs::path& dir) {
@@ -54,10 +52,6 @@ std::map<std::string, std::string> folder_state(const fs::path& dir) {
     if (e.path().filename() != "lock") state[e.path().filename().string()] = read_text(e.path());
   }
   return state;
-}
-
-ExperimentConfig sphere_config(std::uint64_t iterations, std::uint64_t seed = 11) {
-  return test_support::small_sphere_config(iterations, seed);
 }
 
 // The iteration column of metrics.csv.
@@ -193,8 +187,8 @@ std::vector<std::string> endless_sphere(const fs::path& out) {
 TEST(RunIdentityTest, AnotherRunsCheckpointIsRefusedAndNothingChanges) {
   const fs::path base = unique_dir();
   const fs::path mine = base / "mine", other = base / "other";
-  train_new_run(sphere_config(6, 1), mine.string(), {.quiet = true});
-  ExperimentConfig other_cfg = sphere_config(3, 2);
+  train_new_run(small_sphere_config(6, 1), mine.string(), {.quiet = true});
+  ExperimentConfig other_cfg = small_sphere_config(3, 2);
   other_cfg.dimension = 12;
   validate_config(&other_cfg);
   train_new_run(other_cfg, other.string(), {.quiet = true});
@@ -222,7 +216,7 @@ TEST(RunIdentityTest, AnotherRunsCheckpointIsRefusedAndNothingChanges) {
 
 TEST(RunIdentityTest, ConfigCopiedOutOfARunStartsANewRunWithItsOwnId) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(2), (base / "a").string(), {.quiet = true});
+  train_new_run(small_sphere_config(2), (base / "a").string(), {.quiet = true});
   fs::copy_file(base / "a" / "config.yaml", base / "copied.yaml");
   ExperimentConfig cfg;
   apply_config_file((base / "copied.yaml").string(), &cfg);
@@ -241,8 +235,8 @@ TEST(RunIdentityTest, ConfigCopiedOutOfARunStartsANewRunWithItsOwnId) {
 TEST(RunIdentityTest, LegacyFolderResumesExactlyAndIsAdopted) {
   const fs::path base = unique_dir();
   const fs::path whole = base / "whole", legacy = base / "legacy";
-  train_new_run(sphere_config(9), whole.string(), {.quiet = true});
-  train_new_run(sphere_config(5), legacy.string(), {.quiet = true});
+  train_new_run(small_sphere_config(9), whole.string(), {.quiet = true});
+  train_new_run(small_sphere_config(5), legacy.string(), {.quiet = true});
   make_legacy(legacy);
   ASSERT_EQ(read_checkpoint((legacy / "checkpoint.h5").string()).version, 1);
   EXPECT_NO_THROW(load_run(legacy.string()));  // eval reads legacy folders
@@ -261,8 +255,8 @@ TEST(RunIdentityTest, LegacyFolderResumesExactlyAndIsAdopted) {
 
 TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(4, 1), (base / "a").string(), {.quiet = true});
-  train_new_run(sphere_config(4, 2), (base / "b").string(), {.quiet = true});
+  train_new_run(small_sphere_config(4, 1), (base / "a").string(), {.quiet = true});
+  train_new_run(small_sphere_config(4, 2), (base / "b").string(), {.quiet = true});
   make_legacy(base / "a");
   make_legacy(base / "b");
   fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
@@ -282,8 +276,8 @@ TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
 
 TEST(RunIdentityTest, IdFolderRefusesAnOldCheckpointWithoutId) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(4, 1), (base / "a").string(), {.quiet = true});
-  train_new_run(sphere_config(4, 1), (base / "b").string(), {.quiet = true});
+  train_new_run(small_sphere_config(4, 1), (base / "a").string(), {.quiet = true});
+  train_new_run(small_sphere_config(4, 1), (base / "b").string(), {.quiet = true});
   make_legacy(base / "b");
   fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
@@ -355,10 +349,10 @@ TEST(RunLockTest, LockIsExclusiveWithinAndAcrossOpens) {
 
 TEST(MetricsRepairTest, CutMetricsAreRebuiltFromTheCheckpointWithoutAGap) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(9), (base / "whole").string(), {.quiet = true});
+  train_new_run(small_sphere_config(9), (base / "whole").string(), {.quiet = true});
   for (bool torn : {false, true}) {
     const fs::path dir = base / (torn ? "torn" : "cut");
-    train_new_run(sphere_config(6), dir.string(), {.quiet = true});
+    train_new_run(small_sphere_config(6), dir.string(), {.quiet = true});
     cut_metrics(dir / "metrics.csv", 3, torn);
     resume_run(dir.string(), {"iterations=9"}, {.quiet = true});
     EXPECT_EQ(metric_iterations(dir / "metrics.csv"), zero_to(9));
@@ -367,7 +361,7 @@ TEST(MetricsRepairTest, CutMetricsAreRebuiltFromTheCheckpointWithoutAGap) {
     EXPECT_THAT(read_text(dir / "log.txt"), HasSubstr("rebuilt rows 3..6 from the checkpoint"));
   }
   const fs::path gone = base / "gone";
-  train_new_run(sphere_config(6), gone.string(), {.quiet = true});
+  train_new_run(small_sphere_config(6), gone.string(), {.quiet = true});
   fs::remove(gone / "metrics.csv");
   resume_run(gone.string(), {"iterations=9"}, {.quiet = true});
   EXPECT_EQ(metrics_without_time(base / "whole" / "metrics.csv"),
@@ -377,7 +371,7 @@ TEST(MetricsRepairTest, CutMetricsAreRebuiltFromTheCheckpointWithoutAGap) {
 
 TEST(MetricsRepairTest, MetricsThatDisagreeWithTheCheckpointAreRefused) {
   const fs::path dir = unique_dir() / "run";
-  train_new_run(sphere_config(6), dir.string(), {.quiet = true});
+  train_new_run(small_sphere_config(6), dir.string(), {.quiet = true});
   std::string text = read_text(dir / "metrics.csv");
   const std::size_t row2 = text.find("\n2,") + 1;
   text.replace(text.find(',', row2 + 2) + 1, 1, "9");  // edit row 2's evaluations
@@ -396,7 +390,7 @@ TEST(MetricsRepairTest, MetricsThatDisagreeWithTheCheckpointAreRefused) {
 
 TEST(MetricsRepairTest, LegacyCheckpointRefusesAGapItCannotFill) {
   const fs::path dir = unique_dir() / "run";
-  train_new_run(sphere_config(6), dir.string(), {.quiet = true});
+  train_new_run(small_sphere_config(6), dir.string(), {.quiet = true});
   make_legacy(dir);
   cut_metrics(dir / "metrics.csv", 3, false);
   const auto before = folder_state(dir);
@@ -595,7 +589,7 @@ std::map<std::string, std::pair<haddr_t, hsize_t>> dataset_chunks(const fs::path
 // header's zero padding are not covered: a flip there must leave the checkpoint as it was.
 TEST(ChecksumTest, AChangedByteOfAVersion3FileNeverReachesHdf5) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(5), (base / "run").string(), {.quiet = true});
+  train_new_run(small_sphere_config(5), (base / "run").string(), {.quiet = true});
   const fs::path good = base / "run" / "checkpoint.h5";
   const Checkpoint expected = read_checkpoint(good.string());
   ASSERT_EQ(expected.version, 3);
@@ -637,7 +631,7 @@ TEST(ChecksumTest, AChangedByteOfAVersion3FileNeverReachesHdf5) {
 // Version 2 files (no file digest) still checksum every dataset.
 TEST(ChecksumTest, FlippedBytesInEveryDatasetOfAVersion2FileAreDetected) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(5), (base / "run").string(), {.quiet = true});
+  train_new_run(small_sphere_config(5), (base / "run").string(), {.quiet = true});
   const fs::path good = base / "run" / "checkpoint.h5";
   unseal(good);
   ASSERT_EQ(read_checkpoint(good.string()).version, 2);
@@ -661,7 +655,7 @@ TEST(ChecksumTest, FlippedBytesInEveryDatasetOfAVersion2FileAreDetected) {
 
 TEST(ChecksumTest, FlippedBytesInTheAttributesAreDetected) {
   const fs::path base = unique_dir();
-  train_new_run(sphere_config(5), (base / "run").string(), {.quiet = true});
+  train_new_run(small_sphere_config(5), (base / "run").string(), {.quiet = true});
   const fs::path good = base / "run" / "checkpoint.h5";
   const std::string bytes = read_text(good);
   for (const std::string needle :
@@ -689,13 +683,13 @@ TEST(ChecksumTest, FlippedBytesInTheAttributesAreDetected) {
 
 TEST(CheckpointPolicyTest, TimedBackgroundCheckpointsResumeBitForBit) {
   const fs::path base = unique_dir();
-  ExperimentConfig whole_cfg = sphere_config(12);
+  ExperimentConfig whole_cfg = small_sphere_config(12);
   whole_cfg.checkpoint_every = 0;
   whole_cfg.checkpoint_seconds = 0;  // only at the end
   train_new_run(whole_cfg, (base / "whole").string(), {.quiet = true});
   EXPECT_THAT(read_text(base / "whole" / "log.txt"), HasSubstr("(1 checkpoints written)"));
 
-  ExperimentConfig timed = sphere_config(7);
+  ExperimentConfig timed = small_sphere_config(7);
   timed.checkpoint_every = 0;
   timed.checkpoint_seconds = 1e-9;  // due after every iteration
   train_new_run(timed, (base / "timed").string(), {.quiet = true});
@@ -704,11 +698,8 @@ TEST(CheckpointPolicyTest, TimedBackgroundCheckpointsResumeBitForBit) {
              {.quiet = true});
   EXPECT_EQ(metrics_without_time(base / "whole" / "metrics.csv"),
             metrics_without_time(base / "timed" / "metrics.csv"));
-  const Checkpoint a = read_checkpoint((base / "whole" / "checkpoint.h5").string());
-  const Checkpoint b = read_checkpoint((base / "timed" / "checkpoint.h5").string());
-  EXPECT_EQ(a.agents, b.agents);
-  EXPECT_EQ(a.fill_order, b.fill_order);
-  EXPECT_EQ(0, std::memcmp(a.fitness.data(), b.fitness.data(), a.fitness.size() * 8));
+  expect_same_archive(read_checkpoint((base / "whole" / "checkpoint.h5").string()),
+                      read_checkpoint((base / "timed" / "checkpoint.h5").string()));
   fs::remove_all(base);
 }
 

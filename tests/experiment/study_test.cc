@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/study_plan.h"
@@ -21,11 +22,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 // A unique folder per test (ctest -j runs tests in parallel processes).
-fs::path unique_dir() {
-  std::string templ = (fs::temp_directory_path() / "mixme_study_XXXXXX").string();
-  if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return templ;
-}
+fs::path unique_dir() { return test_support::make_unique_dir("study"); }
 
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());

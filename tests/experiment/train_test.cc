@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,17 +19,15 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::expect_same_run_state;
 using test_support::metrics_without_time;
 using test_support::read_text;
+using test_support::small_sphere_config;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
   static const test_support::UniqueTempDir root("train");
   return test_support::fresh_subdir(root, name);
-}
-
-ExperimentConfig sphere_config(std::uint64_t iterations) {
-  return test_support::small_sphere_config(iterations);
 }
 
 ExperimentConfig hopper_config(std::uint64_t iterations) {
@@ -48,26 +45,9 @@ ExperimentConfig hopper_config(std::uint64_t iterations) {
   return cfg;
 }
 
-// Two checkpoints hold the same run state (everything but the wall time).
-void expect_same_state(const std::string& a_path, const std::string& b_path) {
-  const Checkpoint a = read_checkpoint(a_path);
-  const Checkpoint b = read_checkpoint(b_path);
-  EXPECT_EQ(a.iteration, b.iteration);
-  EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
-  EXPECT_EQ(a.counters.env_steps, b.counters.env_steps);
-  EXPECT_EQ(a.config_yaml, b.config_yaml);
-  EXPECT_EQ(a.filled, b.filled);
-  EXPECT_EQ(a.fill_order, b.fill_order);
-  EXPECT_EQ(a.agents, b.agents);  // genes bit for bit
-  ASSERT_EQ(a.fitness.size(), b.fitness.size());
-  EXPECT_EQ(0, std::memcmp(a.fitness.data(), b.fitness.data(), a.fitness.size() * sizeof(double)));
-  EXPECT_EQ(0, std::memcmp(a.descriptors.data(), b.descriptors.data(),
-                           a.descriptors.size() * sizeof(double)));
-}
-
 TEST(TrainTest, NewRunWritesTheRunFolder) {
   const fs::path dir = fresh_dir("new");
-  const TrainResult r = train_new_run(sphere_config(4), dir.string(), {.quiet = true});
+  const TrainResult r = train_new_run(small_sphere_config(4), dir.string(), {.quiet = true});
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.iteration, 4u);
   EXPECT_EQ(read_text(dir / "status"), "finished\n");
@@ -87,7 +67,7 @@ TEST(TrainTest, ExistingNonEmptyFolderIsNeverClobbered) {
   const fs::path dir = fresh_dir("clobber");
   fs::create_directories(dir);
   std::ofstream(dir / "precious.txt") << "keep me";
-  EXPECT_THROW(train_new_run(sphere_config(2), dir.string(), {.quiet = true}), InputError);
+  EXPECT_THROW(train_new_run(small_sphere_config(2), dir.string(), {.quiet = true}), InputError);
   EXPECT_EQ(read_text(dir / "precious.txt"), "keep me");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
@@ -95,12 +75,12 @@ TEST(TrainTest, ExistingNonEmptyFolderIsNeverClobbered) {
 TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
   const fs::path whole = fresh_dir("sphere_whole");
   const fs::path parts = fresh_dir("sphere_parts");
-  train_new_run(sphere_config(10), whole.string(), {.quiet = true});
-  train_new_run(sphere_config(5), parts.string(), {.quiet = true});
+  train_new_run(small_sphere_config(10), whole.string(), {.quiet = true});
+  train_new_run(small_sphere_config(5), parts.string(), {.quiet = true});
   const TrainResult r = resume_run(parts.string(), {"iterations=10"}, {.quiet = true});
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.iteration, 10u);
-  expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
   EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
             metrics_without_time(parts / "metrics.csv"));
   EXPECT_EQ(read_text(whole / "config.yaml"), read_text(parts / "config.yaml"));
@@ -109,14 +89,14 @@ TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
 TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
   const fs::path whole = fresh_dir("signal_whole");
   const fs::path parts = fresh_dir("signal_parts");
-  train_new_run(sphere_config(9), whole.string(), {.quiet = true});
+  train_new_run(small_sphere_config(9), whole.string(), {.quiet = true});
 
   install_stop_handlers();
   TrainOptions stop_at_4{.quiet = true};
   stop_at_4.on_iteration = [](const IterationMetrics& m) {
     if (m.iteration == 4) std::raise(SIGINT);
   };
-  const TrainResult stopped = train_new_run(sphere_config(9), parts.string(), stop_at_4);
+  const TrainResult stopped = train_new_run(small_sphere_config(9), parts.string(), stop_at_4);
   EXPECT_EQ(stopped.status, RunStatus::kInterrupted);
   EXPECT_EQ(stopped.signal, SIGINT);
   EXPECT_EQ(stopped.iteration, 4u);
@@ -128,14 +108,14 @@ TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   EXPECT_EQ(resumed.status, RunStatus::kFinished);
-  expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
   EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
             metrics_without_time(parts / "metrics.csv"));
 }
 
 TEST(TrainTest, ResumeAcceptsOnlyIterations) {
   const fs::path dir = fresh_dir("resume_keys");
-  train_new_run(sphere_config(2), dir.string(), {.quiet = true});
+  train_new_run(small_sphere_config(2), dir.string(), {.quiet = true});
   const std::string before = read_text(dir / "metrics.csv");
   try {
     resume_run(dir.string(), {"batch_size=3"}, {.quiet = true});
@@ -151,7 +131,7 @@ TEST(TrainTest, ResumeAcceptsOnlyIterations) {
 
 TEST(TrainTest, BadCheckpointFailsWithoutTouchingTheFolder) {
   const fs::path dir = fresh_dir("bad_ckpt");
-  train_new_run(sphere_config(3), dir.string(), {.quiet = true});
+  train_new_run(small_sphere_config(3), dir.string(), {.quiet = true});
   const auto ckpt = dir / "checkpoint.h5";
   fs::resize_file(ckpt, fs::file_size(ckpt) / 2);
   const std::string metrics = read_text(dir / "metrics.csv");
@@ -181,7 +161,7 @@ TEST(TrainTest, RobotResumeEqualsUninterruptedBitForBit) {
   EXPECT_GT(w.last.counters.env_steps, 0u);
   train_new_run(hopper_config(1), parts.string(), {.quiet = true});
   resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
-  expect_same_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
   EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
             metrics_without_time(parts / "metrics.csv"));
   EXPECT_THAT(read_text(whole / "config.yaml"), HasSubstr("type: cvt"));

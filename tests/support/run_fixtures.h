@@ -1,14 +1,19 @@
 #pragma once
 // Set-ups shared by the tests of training runs and run folders (tests/experiment/): scratch
-// subfolders, file contents, the small sphere run they train, metrics.csv without its clock.
+// subfolders, file contents, the small sphere run they train, metrics.csv without its clock,
+// and the checks that two runs reached the same state.
+
+#include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/config.h"
 #include "unique_temp_dir.h"
 
@@ -60,6 +65,31 @@ inline std::string metrics_without_time(const std::filesystem::path& p) {
     out += "\n";
   }
   return out;
+}
+
+// Two checkpoints hold the same archive: cells, fill order, genes, fitness and descriptors bit
+// for bit.
+inline void expect_same_archive(const Checkpoint& a, const Checkpoint& b) {
+  EXPECT_EQ(a.filled, b.filled);
+  EXPECT_EQ(a.fill_order, b.fill_order);
+  EXPECT_EQ(a.agents, b.agents);  // genes bit for bit
+  ASSERT_EQ(a.fitness.size(), b.fitness.size());
+  EXPECT_EQ(0, std::memcmp(a.fitness.data(), b.fitness.data(), a.fitness.size() * sizeof(double)));
+  ASSERT_EQ(a.descriptors.size(), b.descriptors.size());
+  EXPECT_EQ(0, std::memcmp(a.descriptors.data(), b.descriptors.data(),
+                           a.descriptors.size() * sizeof(double)));
+}
+
+// Two checkpoint files hold the same run state (everything but the wall time): iteration,
+// counters, config and the archive.
+inline void expect_same_run_state(const std::string& a_path, const std::string& b_path) {
+  const Checkpoint a = read_checkpoint(a_path);
+  const Checkpoint b = read_checkpoint(b_path);
+  EXPECT_EQ(a.iteration, b.iteration);
+  EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
+  EXPECT_EQ(a.counters.env_steps, b.counters.env_steps);
+  EXPECT_EQ(a.config_yaml, b.config_yaml);
+  expect_same_archive(a, b);
 }
 
 }  // namespace mixme::test_support

@@ -1,6 +1,7 @@
 #pragma once
-// A test's own scratch folder: a fresh directory made by mkdtemp, removed with everything in
-// it when the object dies. Tests write only there, so `ctest -j` never races on a file.
+// A test's own scratch folder: a fresh directory made by mkdtemp (UniqueTempDir removes it,
+// with everything in it, when the object dies). Tests write only there, so `ctest -j` never races
+// on a file.
 
 #include <stdlib.h>
 
@@ -11,17 +12,21 @@
 
 namespace mixme::test_support {
 
+// A new empty folder <temp dir>/mixme_<prefix>_XXXXXX (the temp dir honours $TMPDIR), made by
+// mkdtemp; the caller removes it.
+inline std::filesystem::path make_unique_dir(const std::string& prefix) {
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / ("mixme_" + prefix + "_XXXXXX")).string();
+  if (::mkdtemp(pattern.data()) == nullptr) {
+    throw std::runtime_error("mkdtemp failed for " + pattern);
+  }
+  return pattern;
+}
+
 class UniqueTempDir {
  public:
-  // <temp dir>/mixme_<prefix>_XXXXXX (the temp dir honours $TMPDIR).
-  explicit UniqueTempDir(const std::string& prefix) {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / ("mixme_" + prefix + "_XXXXXX")).string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("mkdtemp failed for " + pattern);
-    }
-    path_ = pattern;
-  }
+  // make_unique_dir(prefix), removed with the object.
+  explicit UniqueTempDir(const std::string& prefix) : path_(make_unique_dir(prefix)) {}
   ~UniqueTempDir() {
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
