@@ -27,6 +27,16 @@
 namespace mixme::python {
 namespace {
 
+// The team layout of MLPs with these hidden layers over the views; InputError for no hidden
+// layer.
+TeamLayout checked_policy_layout(const std::vector<AgentView>& views,
+                                 const std::vector<std::size_t>& hidden) {
+  if (hidden.empty()) {
+    throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
+  }
+  return team_policy_layout(views, hidden);
+}
+
 struct EnvOptions {
   std::string robot;
   std::string partition;  // "" = the robot's default
@@ -200,10 +210,7 @@ class EnvCore {
 class PolicyCore {
  public:
   PolicyCore(const EnvCore& env, const py::handle& genes, const std::vector<std::size_t>& hidden) {
-    if (hidden.empty()) {
-      throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
-    }
-    const TeamLayout layout = team_policy_layout(env.views(), hidden);
+    const TeamLayout layout = checked_policy_layout(env.views(), hidden);
     const GeneArray team =
         require_genes(genes, "genes", layout.total(),
                       "a team of " + env.robot().name() + "/" + env.partition() + " with hidden " +
@@ -323,11 +330,7 @@ void bind_env(py::module_& m) {
       .def(
           "layout",
           [](const EnvCore& e, const std::vector<std::size_t>& hidden) {
-            if (hidden.empty()) {
-              throw InputError(
-                  "policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
-            }
-            return team_policy_layout(e.views(), hidden).agent_sizes();
+            return checked_policy_layout(e.views(), hidden).agent_sizes();
           },
           py::arg("hidden"));
 

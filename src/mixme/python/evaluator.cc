@@ -10,6 +10,7 @@
 
 #include "mixme/core/error.h"
 #include "mixme/python/bindings.h"
+#include "mixme/python/team_arrays.h"
 #include "mixme/rollout/robot_task.h"
 
 namespace mixme::python {
@@ -24,9 +25,7 @@ class EvaluatorCore {
   py::dict evaluate(const py::handle& genes, std::uint64_t seed, std::uint64_t iteration,
                     std::uint64_t first_index) {
     const TaskSpec& spec = task_.spec();
-    const GeneArray array = require_genes(
-        genes, "genes", spec.layout.total(),
-        "a team of " + spec.name + " has " + std::to_string(spec.layout.total()) + " genes");
+    const GeneArray array = require_teams(genes, spec);
     Evaluations evals;
     {
       py::gil_scoped_release release;
@@ -42,9 +41,7 @@ class EvaluatorCore {
   GeneArray initial_teams(std::size_t n, std::uint64_t seed) const {
     TeamBatch batch(task_.spec().layout, n);
     task_.initialise(&batch, seed);
-    GeneArray out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(batch.layout().total())});
-    std::copy(batch.data().begin(), batch.data().end(), out.mutable_data());
-    return out;
+    return teams_to_numpy(batch);
   }
 
  private:

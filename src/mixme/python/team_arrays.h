@@ -1,6 +1,6 @@
 #pragma once
 // A task's teams and their evaluations as numpy arrays, for the bindings that take or return
-// them (MapElitesCore; EvaluatorCore can use the same): one argument check, one message.
+// them (MapElitesCore, EvaluatorCore): one argument check, one message.
 
 #include <cstddef>
 #include <cstdint>

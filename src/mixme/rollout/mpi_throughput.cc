@@ -4,7 +4,6 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <chrono>
 
 #include "mixme/rollout/mpi_evaluator.h"
 #include "mixme/rollout/robot_task.h"
@@ -18,15 +17,7 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
   }
-  RobotTaskOptions task_options;
-  task_options.robot = options.robot;
-  task_options.robot_options.integrator = options.integrator;
-  task_options.single_agent = options.single_agent;
-  task_options.partition = options.partition;
-  task_options.hidden = options.hidden;
-  task_options.episode_length = options.episode_length;
-  task_options.threads = options.threads;
-  RobotTask task(task_options);
+  RobotTask task(throughput_task_options(options, options.threads));
   if (rank != 0) {
     mpi_worker_loop(task.evaluator());
     return std::nullopt;
@@ -48,9 +39,7 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   TeamBatch teams(task.spec().layout, batch);
   task.initialise(&teams, options.seed);
   // The same batches on rank 0 alone, with every thread of the job.
-  RobotTaskOptions threaded_options = task_options;
-  threaded_options.threads = size * result.threads_per_rank;
-  RobotTask threaded(threaded_options);
+  RobotTask threaded(throughput_task_options(options, size * result.threads_per_rank));
   Evaluations out;
   mpi.evaluate(teams, {options.seed, 0, 0}, &out);  // warm-up
   threaded.evaluator().evaluate(teams, {options.seed, 0, 0}, &out);
@@ -58,15 +47,9 @@ std::optional<MpiThroughputResult> measure_mpi_throughput(const ThroughputOption
   // Steps per second of `evaluator` over whole batches for seconds / rounds; iterations
   // 1, 2, ... as in a run (the same sequence for both evaluators).
   auto rate = [&](Evaluator& evaluator) {
-    std::uint64_t steps = 0, iteration = 1;
-    const auto start = std::chrono::steady_clock::now();
-    double elapsed = 0.0;
-    do {
-      evaluator.evaluate(teams, {options.seed, iteration++, 0}, &out);
-      steps += out.env_steps;
-      elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    } while (elapsed < options.seconds / rounds);
-    return static_cast<double>(steps) * result.frame_skip / elapsed;
+    return evaluation_rate(evaluator, teams, {options.seed, 1, 0}, result.frame_skip,
+                           options.seconds / rounds, &out)
+        .wall;
   };
   for (int round = 0; round < rounds; ++round) {
     result.threads_steps_per_second =

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <stdexcept>
 
 #include "hwy/targets.h"
@@ -31,11 +32,19 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Physics steps per second by wall clock and by the calling thread's CPU time.
-struct Rate {
-  double wall = 0.0;
-  double cpu = 0.0;
-};
+// The rate of calling `run` (which returns the control steps it took) until `seconds` pass.
+StepRate timed_rate(double seconds, int frame_skip, const std::function<std::uint64_t()>& run) {
+  std::uint64_t steps = 0;
+  const Clock::time_point start = Clock::now();
+  const double cpu_start = thread_cpu_seconds();
+  double elapsed = 0.0;
+  do {
+    steps += run();
+    elapsed = seconds_since(start);
+  } while (elapsed < seconds);
+  const double physics_steps = static_cast<double>(steps) * frame_skip;
+  return {physics_steps / elapsed, physics_steps / (thread_cpu_seconds() - cpu_start)};
+}
 
 // Teams per evaluate() call for (a) and (b).
 constexpr std::size_t kTeamsPerThread = 16;
@@ -44,21 +53,11 @@ constexpr std::size_t kTeamsPerThread = 16;
 constexpr std::size_t kTeamsPerThreadAllThreads = 64;
 
 // Physics steps per second of task.evaluator() on `teams`, new iteration each call.
-Rate rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed, double seconds) {
+StepRate rollout_rate(RobotTask& task, const TeamBatch& teams, std::uint64_t seed, double seconds) {
   Evaluations out;
   task.evaluator().evaluate(teams, {seed, 0, 0}, &out);  // warm-up, same as iteration 0
-  std::uint64_t steps = 0;
-  const Clock::time_point start = Clock::now();
-  const double cpu_start = thread_cpu_seconds();
-  std::uint64_t iteration = 0;
-  double elapsed = 0.0;
-  do {
-    task.evaluator().evaluate(teams, {seed, iteration++, 0}, &out);
-    steps += out.env_steps;
-    elapsed = seconds_since(start);
-  } while (elapsed < seconds);
-  const double physics_steps = static_cast<double>(steps) * task.robot().frame_skip();
-  return {physics_steps / elapsed, physics_steps / (thread_cpu_seconds() - cpu_start)};
+  return evaluation_rate(task.evaluator(), teams, {seed, 0, 0}, task.robot().frame_skip(), seconds,
+                         &out);
 }
 
 // The actions a team policy took in each episode of iteration 0 (the first rollout call).
@@ -90,18 +89,15 @@ Recording record_actions(RobotTask& task, const TeamBatch& teams, std::uint64_t 
 // (a): the recorded episodes replayed through Robot::step, cycling until `seconds` pass.
 // bare: through ctrl + frame_skip x mj_step only (same states: the robot's rules do not
 // change the trajectory), without the robot's reward, contact and termination code.
-Rate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_t seed,
-                 double seconds, bool bare = false) {
+StepRate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_t seed,
+                     double seconds, bool bare = false) {
   const Robot& robot = task.robot();
   const int nu = robot.num_actuators();
   DataPtr data = robot.make_data();
   mjData* d = data.get();
   std::vector<double> terms(robot.term_names().size());
-  std::uint64_t steps = 0;
-  const Clock::time_point start = Clock::now();
-  const double cpu_start = thread_cpu_seconds();
-  double elapsed = 0.0;
-  do {
+  return timed_rate(seconds, robot.frame_skip(), [&] {
+    std::uint64_t steps = 0;
     for (std::size_t b = 0; b < recording.actions.size(); ++b) {
       Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, b);
       robot.reset(d, rng);
@@ -121,10 +117,8 @@ Rate replay_rate(const RobotTask& task, const Recording& recording, std::uint64_
       }
       steps += length;
     }
-    elapsed = seconds_since(start);
-  } while (elapsed < seconds);
-  const double physics_steps = static_cast<double>(steps) * robot.frame_skip();
-  return {physics_steps / elapsed, physics_steps / (thread_cpu_seconds() - cpu_start)};
+    return steps;
+  });
 }
 
 // Thread CPU seconds per TeamPolicy::act on a fixed state, best of a few repeats.
@@ -153,7 +147,7 @@ double policy_step_time(const RobotTask& task, const TeamBatch& teams) {
 
 }  // namespace
 
-ThroughputResult measure_throughput(const ThroughputOptions& options) {
+RobotTaskOptions throughput_task_options(const ThroughputOptions& options, int threads) {
   RobotTaskOptions task_options;
   task_options.robot = options.robot;
   task_options.robot_options.integrator = options.integrator;
@@ -161,10 +155,23 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
   task_options.partition = options.partition;
   task_options.hidden = options.hidden;
   task_options.episode_length = options.episode_length;
-  task_options.threads = 1;
-  RobotTask one_thread(task_options);
-  task_options.threads = options.threads;
-  RobotTask all_threads(task_options);
+  task_options.threads = threads;
+  return task_options;
+}
+
+StepRate evaluation_rate(Evaluator& evaluator, const TeamBatch& teams, EvaluationKey first,
+                         int frame_skip, double seconds, Evaluations* scratch) {
+  EvaluationKey key = first;
+  return timed_rate(seconds, frame_skip, [&] {
+    evaluator.evaluate(teams, key, scratch);
+    ++key.iteration;
+    return scratch->env_steps;
+  });
+}
+
+ThroughputResult measure_throughput(const ThroughputOptions& options) {
+  RobotTask one_thread(throughput_task_options(options, 1));
+  RobotTask all_threads(throughput_task_options(options, options.threads));
 
   ThroughputResult result;
   result.robot = one_thread.robot().name();
@@ -192,12 +199,12 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
   const int rounds = std::max(1, options.rounds);
   const double slice = options.seconds / rounds;
   for (int round = 0; round < rounds; ++round) {
-    const Rate a = replay_rate(one_thread, recording, options.seed, slice);
-    const Rate a0 = replay_rate(one_thread, recording, options.seed, slice, true);
+    const StepRate a = replay_rate(one_thread, recording, options.seed, slice);
+    const StepRate a0 = replay_rate(one_thread, recording, options.seed, slice, true);
     result.bare_steps_per_second = std::max(result.bare_steps_per_second, a0.wall);
     result.bare_steps_per_cpu_second = std::max(result.bare_steps_per_cpu_second, a0.cpu);
-    const Rate b = rollout_rate(one_thread, first, options.seed, slice);
-    const Rate c = rollout_rate(all_threads, teams, options.seed, slice);
+    const StepRate b = rollout_rate(one_thread, first, options.seed, slice);
+    const StepRate c = rollout_rate(all_threads, teams, options.seed, slice);
     result.physics_steps_per_second = std::max(result.physics_steps_per_second, a.wall);
     result.rollout_steps_per_second_1 = std::max(result.rollout_steps_per_second_1, b.wall);
     result.rollout_steps_per_second_n = std::max(result.rollout_steps_per_second_n, c.wall);
@@ -209,15 +216,7 @@ ThroughputResult measure_throughput(const ThroughputOptions& options) {
 }
 
 double measure_physics_limit(const ThroughputOptions& options) {
-  RobotTaskOptions task_options;
-  task_options.robot = options.robot;
-  task_options.robot_options.integrator = options.integrator;
-  task_options.single_agent = options.single_agent;
-  task_options.partition = options.partition;
-  task_options.hidden = options.hidden;
-  task_options.episode_length = options.episode_length;
-  task_options.threads = 1;
-  RobotTask task(task_options);
+  RobotTask task(throughput_task_options(options, 1));
   TeamBatch teams(task.spec().layout, kTeamsPerThread);
   task.initialise(&teams, options.seed);
   return replay_rate(task, record_actions(task, teams, options.seed), options.seed, options.seconds)
@@ -225,14 +224,7 @@ double measure_physics_limit(const ThroughputOptions& options) {
 }
 
 std::vector<PolicyCost> measure_policy_targets(const ThroughputOptions& options) {
-  RobotTaskOptions task_options;
-  task_options.robot = options.robot;
-  task_options.robot_options.integrator = options.integrator;
-  task_options.single_agent = options.single_agent;
-  task_options.partition = options.partition;
-  task_options.hidden = options.hidden;
-  task_options.threads = 1;
-  RobotTask task(task_options);
+  RobotTask task(throughput_task_options(options, 1));
   TeamBatch teams(task.spec().layout, 1);
   task.initialise(&teams, options.seed);
   std::vector<PolicyCost> costs;

@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "mixme/core/evaluator.h"
 #include "mixme/robots/robot.h"
+#include "mixme/rollout/robot_task.h"
 
 namespace mixme {
 
@@ -66,6 +68,21 @@ struct ThroughputResult {
     return iterations * batch * episode_length * frame_skip / rollout_steps_per_second_1 / 3600.0;
   }
 };
+
+// The robot task the measurements run: options' robot, integrator, view, partition, hidden
+// layers and episode length, on `threads` threads (0 = all cores).
+RobotTaskOptions throughput_task_options(const ThroughputOptions& options, int threads);
+
+// Physics steps per second by wall clock and by the calling thread's CPU time.
+struct StepRate {
+  double wall = 0.0;
+  double cpu = 0.0;
+};
+// The rate of evaluator over whole batches of `teams` with keys first, then first with
+// iteration + 1, + 2, ..., until `seconds` pass (at least one batch); physics steps = control
+// steps x frame_skip. scratch holds the evaluations (pass one already sized by a warm-up call).
+StepRate evaluation_rate(Evaluator& evaluator, const TeamBatch& teams, EvaluationKey first,
+                         int frame_skip, double seconds, Evaluations* scratch);
 
 // Measures (a), (b) and (c) for one robot; about 3 x seconds of wall time.
 ThroughputResult measure_throughput(const ThroughputOptions& options);
