@@ -507,6 +507,19 @@ void validate_config(ExperimentConfig* cfg) {
   if (c.memory_limit != "auto") parse_memory_size(c.memory_limit, "config key 'memory_limit'");
 }
 
+std::optional<LineDifference> first_line_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(sa, la));
+    const bool gb = static_cast<bool>(std::getline(sb, lb));
+    if (!ga && !gb) return std::nullopt;
+    if (!ga) la.clear();
+    if (!gb) lb.clear();
+    if (ga != gb || la != lb) return LineDifference{la, lb};
+  }
+}
+
 std::string config_to_yaml(const ExperimentConfig& cfg) {
   // Group "a.b" keys under "a", keeping the table order of first appearance.
   YAML::Emitter out;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,5 +101,14 @@ void validate_config(ExperimentConfig* cfg);
 std::string config_to_yaml(const ExperimentConfig& cfg);
 // Defaults + yaml_text, validated.
 ExperimentConfig config_from_yaml(const std::string& yaml_text, const std::string& origin);
+
+// Where two config YAML texts first differ: that line of each (of a text that ended first, "").
+struct LineDifference {
+  std::string a;
+  std::string b;
+};
+// The first differing line, or nullopt if a and b are equal line for line (for the messages
+// that name a config mismatch).
+std::optional<LineDifference> first_line_difference(const std::string& a, const std::string& b);
 
 }  // namespace mixme

@@ -96,6 +96,12 @@ MapElitesOptions loop_options(const ExperimentConfig& cfg) {
 
 }  // namespace
 
+ExperimentConfig resolved_config(ExperimentConfig cfg) {
+  const std::unique_ptr<Task> task = make_task(cfg);
+  resolve_defaults(task->spec(), &cfg);
+  return cfg;
+}
+
 Experiment build_experiment(ExperimentConfig cfg) {
   Experiment exp;
   exp.task = make_task(cfg);

@@ -34,6 +34,9 @@ std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation&
 void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg);
 // Every auto field: the archive (above) and, for benchmarks, dimension and agents as built.
 void resolve_defaults(const TaskSpec& spec, ExperimentConfig* cfg);
+// cfg with every auto field resolved from its task (resolve_defaults), as a new run's
+// config.yaml holds it (cfg validated).
+ExperimentConfig resolved_config(ExperimentConfig cfg);
 // The archive config of a resolved cfg.
 ArchiveConfig archive_config(const ExperimentConfig& cfg);
 Emitter make_emitter(const ExperimentConfig& cfg);

@@ -18,16 +18,10 @@ std::string comparable_config(ExperimentConfig cfg) {
   return config_to_yaml(cfg);
 }
 
-// The first differing line of two YAML texts, for the message.
-std::string first_difference(const std::string& a, const std::string& b) {
-  std::istringstream sa(a), sb(b);
-  std::string la, lb;
-  while (true) {
-    const bool ga = static_cast<bool>(std::getline(sa, la));
-    const bool gb = static_cast<bool>(std::getline(sb, lb));
-    if (!ga && !gb) return "";
-    if (!ga || !gb || la != lb) return "checkpoint '" + la + "' vs config.yaml '" + lb + "'";
-  }
+// The first differing line of the checkpoint's and config.yaml's YAML, for the message.
+std::string first_difference(const std::string& checkpoint, const std::string& config_yaml) {
+  const std::optional<LineDifference> d = first_line_difference(checkpoint, config_yaml);
+  return d ? "checkpoint '" + d->a + "' vs config.yaml '" + d->b + "'" : "";
 }
 
 }  // namespace

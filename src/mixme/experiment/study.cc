@@ -106,13 +106,6 @@ std::map<std::string, std::string> last_metrics_row(const std::string& csv) {
   return row;
 }
 
-// The planned config with every auto field resolved, as config.yaml would hold it.
-std::string resolved_yaml(ExperimentConfig cfg) {
-  const std::unique_ptr<Task> task = make_task(cfg);
-  resolve_defaults(task->spec(), &cfg);
-  return config_to_yaml(cfg);
-}
-
 // The lines of a config.yaml that matter for results: threads and the checkpoint policy
 // (whose keys and defaults have changed between versions) are left out of the comparison
 // of a run folder's config with the plan's.
@@ -126,16 +119,10 @@ std::string comparable(const std::string& yaml) {
   return out;
 }
 
-// The first line where two YAML texts differ (for the mismatch message).
-std::string first_difference(const std::string& a, const std::string& b) {
-  std::stringstream sa(a), sb(b);
-  std::string la, lb;
-  while (true) {
-    const bool ga = static_cast<bool>(std::getline(sa, la));
-    const bool gb = static_cast<bool>(std::getline(sb, lb));
-    if (!ga && !gb) return "";
-    if (la != lb || ga != gb) return "plan: '" + la + "', run folder: '" + lb + "'";
-  }
+// The first line where the plan's and the run folder's YAML differ (for the mismatch message).
+std::string first_difference(const std::string& planned, const std::string& stored) {
+  const std::optional<LineDifference> d = first_line_difference(planned, stored);
+  return d ? "plan: '" + d->a + "', run folder: '" + d->b + "'" : "";
 }
 
 }  // namespace
@@ -322,7 +309,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     TrainResult trained;
     if (has_checkpoint) {
       const Checkpoint ck = read_checkpoint((unit_run / "checkpoint.h5").string());
-      const std::string planned = comparable(resolved_yaml(cfg));
+      const std::string planned = comparable(config_to_yaml(resolved_config(cfg)));
       ExperimentConfig stored_cfg = config_from_yaml(ck.config_yaml, "checkpoint config");
       stored_cfg.iterations = cfg.iterations;
       const std::string stored = comparable(config_to_yaml(stored_cfg));

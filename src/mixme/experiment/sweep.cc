@@ -26,26 +26,10 @@ bool is_list_key(const std::string& key) {
          key == "archive.high";
 }
 
-// The config as a new run would write it (archive auto fields resolved from the task).
-ExperimentConfig resolved(const ExperimentConfig& cfg) {
-  ExperimentConfig out = cfg;
-  auto task = make_task(out);
-  resolve_defaults(task->spec(), &out);
-  return out;
-}
-
-// First line where two YAML texts differ, for the error message.
-std::string first_difference(const std::string& a, const std::string& b) {
-  std::stringstream sa(a), sb(b);
-  std::string la, lb;
-  while (true) {
-    const bool ga = static_cast<bool>(std::getline(sa, la));
-    const bool gb = static_cast<bool>(std::getline(sb, lb));
-    if (!ga && !gb) return "";
-    if (!ga) la.clear();
-    if (!gb) lb.clear();
-    if (la != lb) return "stored '" + la + "', requested '" + lb + "'";
-  }
+// First line where the stored and the requested YAML differ, for the error message.
+std::string first_difference(const std::string& stored, const std::string& requested) {
+  const std::optional<LineDifference> d = first_line_difference(stored, requested);
+  return d ? "stored '" + d->a + "', requested '" + d->b + "'" : "";
 }
 
 }  // namespace
@@ -163,7 +147,7 @@ std::vector<RunSummary> run_seeds(const ExperimentConfig& cfg,
     if (fs::exists(fs::path(dir) / "checkpoint.h5")) {
       const Checkpoint ckpt = read_checkpoint((fs::path(dir) / "checkpoint.h5").string());
       ExperimentConfig stored = config_from_yaml(ckpt.config_yaml, "checkpoint config of " + dir);
-      ExperimentConfig requested = resolved(run_cfg);
+      ExperimentConfig requested = resolved_config(run_cfg);
       requested.iterations = stored.iterations;
       // How often it checkpoints is not part of the experiment (and older checkpoints lack
       // checkpoint_seconds): compare both as the stored run has them.
