@@ -1,7 +1,8 @@
 #include "mixme/robots/hopper.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "mixme/robots/healthy_forward_rules.h"
 
 namespace mixme {
 namespace {
@@ -19,9 +20,10 @@ constexpr double kResetNoise = 5e-3;      // qpos += U(+-5e-3), qvel = U(+-5e-3)
 // see docs/ROBOTS.md ("Hopper", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 1.5;
 
-class Hopper : public Robot {
+class Hopper : public HealthyForwardRobot {
  public:
-  explicit Hopper(const RobotOptions& options) {
+  explicit Hopper(const RobotOptions& options)
+      : HealthyForwardRobot(kForwardWeight, kHealthyReward, kControlWeight, kResetNoise) {
     name_ = "hopper";
     load_model("hopper.xml", options);
     frame_skip_ = 4;
@@ -61,33 +63,12 @@ class Hopper : public Robot {
   }
 
  protected:
-  void reset_state(mjData* d, Rng& rng) const override {
+  bool is_healthy(const mjData* d) const override {
     const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kResetNoise, kResetNoise);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
-    mj_forward(m, d);
-  }
-
-  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
-    const mjModel* m = model_.get();
-    const double x_before = d->qpos[0];
-    StepResult result = simulate(d, action);
-    if (result.diverged) {
-      std::fill(terms, terms + 3, 0.0);
-      return result;
-    }
-    double control = 0.0;
-    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
     bool healthy = d->qpos[1] > kMinHealthyZ && std::abs(d->qpos[2]) < kMaxHealthyAngle;
     for (int i = 2; i < m->nq; ++i) healthy = healthy && std::abs(d->qpos[i]) < kStateBound;
     for (int i = 0; i < m->nv; ++i) healthy = healthy && std::abs(d->qvel[i]) < kStateBound;
-    terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
-    terms[1] = healthy ? kHealthyReward : 0.0;
-    terms[2] = -kControlWeight * control;
-    result.reward = terms[0] + terms[1] + terms[2];
-    result.terminated = !healthy;
-    return result;
+    return healthy;
   }
 };
 

@@ -1,7 +1,8 @@
 #include "mixme/robots/walker2d.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "mixme/robots/healthy_forward_rules.h"
 
 namespace mixme {
 namespace {
@@ -19,9 +20,10 @@ constexpr double kResetNoise = 5e-3;      // qpos += U(+-5e-3), qvel = U(+-5e-3)
 // see docs/ROBOTS.md ("Walker2d", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 3.0;
 
-class Walker2d : public Robot {
+class Walker2d : public HealthyForwardRobot {
  public:
-  explicit Walker2d(const RobotOptions& options) {
+  explicit Walker2d(const RobotOptions& options)
+      : HealthyForwardRobot(kForwardWeight, kHealthyReward, kControlWeight, kResetNoise) {
     name_ = "walker2d";
     load_model("walker2d.xml", options);
     frame_skip_ = 4;
@@ -67,33 +69,10 @@ class Walker2d : public Robot {
   }
 
  protected:
-  void reset_state(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kResetNoise, kResetNoise);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
-    mj_forward(m, d);
-  }
-
-  StepResult step_rules(mjData* d, const double* action, double* terms) const override {
-    const mjModel* m = model_.get();
-    const double x_before = d->qpos[0];
-    StepResult result = simulate(d, action);
-    if (result.diverged) {
-      std::fill(terms, terms + 3, 0.0);
-      return result;
-    }
-    double control = 0.0;
-    for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
+  bool is_healthy(const mjData* d) const override {
     const double z = d->qpos[1];
     const double angle = d->qpos[2];
-    const bool healthy = kMinHealthyZ < z && z < kMaxHealthyZ && std::abs(angle) < kMaxHealthyAngle;
-    terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
-    terms[1] = healthy ? kHealthyReward : 0.0;
-    terms[2] = -kControlWeight * control;
-    result.reward = terms[0] + terms[1] + terms[2];
-    result.terminated = !healthy;
-    return result;
+    return kMinHealthyZ < z && z < kMaxHealthyZ && std::abs(angle) < kMaxHealthyAngle;
   }
 };
 
