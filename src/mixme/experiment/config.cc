@@ -16,6 +16,7 @@
 #include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
+#include "mixme/core/number_text.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
 #include "mixme/robots/descriptor.h"
@@ -102,9 +103,7 @@ std::vector<std::string> list_items(const YAML::Node& node, const std::string& k
 
 // Shortest text that reads back as the same double.
 std::string format_double(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  std::string s(buf, ptr);
+  std::string s = shortest_text(v);
   // Keep it a float in YAML's eyes (1 -> 1.0) unless it uses an exponent.
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;

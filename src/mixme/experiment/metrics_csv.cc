@@ -13,16 +13,13 @@
 #include <vector>
 
 #include "mixme/core/error.h"
+#include "mixme/core/number_text.h"
 #include "mixme/experiment/run_folder.h"
 
 namespace mixme {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, ptr);
-}
+std::string num(double v) { return shortest_text(v); }
 
 // The complete lines of text (a last line without '\n' is torn and left out).
 std::vector<std::string> whole_lines(const std::string& text) {

@@ -1,11 +1,11 @@
 #include "mixme/experiment/reevaluate.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 
 #include "mixme/core/error.h"
+#include "mixme/core/number_text.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_identity.h"
@@ -14,11 +14,7 @@
 namespace mixme {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, ptr);
-}
+std::string num(double v) { return shortest_text(v); }
 
 }  // namespace
 

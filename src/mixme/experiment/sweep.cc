@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "mixme/core/error.h"
+#include "mixme/core/number_text.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/run_folder.h"
@@ -15,11 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string num(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, ptr);
-}
+std::string num(double v) { return shortest_text(v); }
 
 bool is_list_key(const std::string& key) {
   return key == "policy.hidden" || key == "archive.grid_shape" || key == "archive.low" ||

@@ -1,18 +1,16 @@
 #include "mixme/variation/operator_table.h"
 
-#include <charconv>
 #include <cmath>
 
 #include "mixme/core/error.h"
+#include "mixme/core/number_text.h"
 
 namespace mixme {
 namespace {
 
 std::string bound_text(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, ptr);
+  return shortest_text(v);
 }
 
 }  // namespace
