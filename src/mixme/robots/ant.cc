@@ -9,7 +9,6 @@ namespace mixme {
 namespace {
 
 // Gymnasium Ant-v5's constants and step rules: ant_rules.h.
-using ant_v5::kContactClip;
 // Largest average backward torso speed (m/s) over an episode that min_reward_per_step allows
 // for; see docs/ROBOTS.md ("Ant", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 2.0;
@@ -27,14 +26,7 @@ class Ant : public ant_v5::AntV5Robot {
     init_key_ = mj_name2id(m, mjOBJ_KEY, "init");
     if (init_key_ < 0) throw InputError("ant.xml: missing keyframe 'init' (the initial pose)");
 
-    full_view_.name = "ant";
-    for (int i = 2; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
-    for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
-    if (options.contact_forces) {
-      for (int i = 6; i < 6 * m->nbody; ++i)
-        full_view_.observation.push_back({ObsField::kCfrcExt, i, kContactClip});
-    }
-    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+    set_v5_full_view(options.contact_forces);
 
     graph_.nodes = {"hip_1", "ankle_1", "hip_2", "ankle_2", "hip_3", "ankle_3", "hip_4", "ankle_4"};
     graph_.hyperedges = {{"hip_1", "ankle_1"},
@@ -79,7 +71,6 @@ class Ant : public ant_v5::AntV5Robot {
     // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
     min_reward_per_step_ = ant_v5::min_reward_per_step(m, backward_bound(kBackwardSpeedBound));
   }
-
 
  protected:
   void reset_state(mjData* d, Rng& rng) const override {

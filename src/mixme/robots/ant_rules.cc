@@ -46,4 +46,16 @@ void AntV5Robot::add_reset_noise(mjData* d, Rng& rng) const {
   mj_forward(m, d);
 }
 
+void AntV5Robot::set_v5_full_view(bool contact_forces) {
+  const mjModel* m = model_.get();
+  full_view_.name = name_;
+  for (int i = 2; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
+  for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
+  if (contact_forces) {
+    for (int i = 6; i < 6 * m->nbody; ++i)
+      full_view_.observation.push_back({ObsField::kCfrcExt, i, kContactClip});
+  }
+  for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+}
+
 }  // namespace mixme::ant_v5

@@ -40,6 +40,11 @@ class AntV5Robot : public Robot {
   // v5's reset noise on d's current state (qpos += U(-0.1, 0.1), qvel = 0.1 N(0, 1)), then
   // mj_forward.
   void add_reset_noise(mjData* d, Rng& rng) const;
+
+  // v5's full view of the loaded model, named name_: qpos[2:] (all but the root x, y), qvel
+  // and, with contact_forces, every body's cfrc_ext but the world's, clipped to +-1; it
+  // drives every actuator.
+  void set_v5_full_view(bool contact_forces);
 };
 
 }  // namespace mixme::ant_v5

@@ -12,7 +12,6 @@ namespace {
 
 // Gymnasium Ant-v5's rules (ant_rules.h; MaMuJoCo runs Ant-v5 on the generated body); v5's
 // main body, body 1, is torso_0.
-using ant_v5::kContactClip;
 constexpr int kFrameSkip = 5;                     // timestep 0.01 -> dt 0.05
 constexpr const char* kDefaultPartition = "2x3";  // MaMuJoCo's (FACMAC's) ManyAgent Ant
 constexpr int kMaxSegments = 16;                  // two feet each, 32 descriptor bits
@@ -34,15 +33,8 @@ class ManyAgentAnt final : public ant_v5::AntV5Robot {
     term_names_ = {"forward", "healthy", "control", "contact"};
     reward_reads_contact_forces_ = true;  // the contact cost is part of the v5 reward
 
+    set_v5_full_view(options.contact_forces);
     const mjModel* m = model_.get();
-    full_view_.name = name_;
-    for (int i = 2; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
-    for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
-    if (options.contact_forces) {
-      for (int i = 6; i < 6 * m->nbody; ++i)
-        full_view_.observation.push_back({ObsField::kCfrcExt, i, kContactClip});
-    }
-    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
 
     // MaMuJoCo's graph: per segment hip-ankle of each leg and hip1-hip2; the four hips of two
     // neighbouring segments form one hyperedge. Agent k owns segments k*S .. k*S+S-1.
