@@ -10,18 +10,9 @@
 #include <new>
 #include <vector>
 
+#include "../support/allocation_counter.h"  // counts this program's operator new calls
 #include "mixme/archive/cvt.h"
 #include "mixme/archive/grid.h"
-
-// Counts heap allocations of this test program (for the no-allocation-per-add check).
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mixme {
 namespace {
@@ -248,10 +239,10 @@ TEST(ArchiveTest, AddAndStatsDoNotAllocateAfterTheFirstCall) {
     Rng rng = Rng::stream(3, Purpose::kTask, static_cast<std::uint64_t>(round));
     for (double& d : evals.descriptors) d = rng.uniform();
     for (double& f : evals.fitness) f = rng.uniform();
-    const long before = g_allocations.load();
+    const long before = test_support::allocations();
     archive.add(teams, evals, &out);
     const ArchiveStats s = archive.stats(0.0);
-    if (round > 0) EXPECT_EQ(g_allocations.load(), before) << "round " << round;
+    if (round > 0) EXPECT_EQ(test_support::allocations(), before) << "round " << round;
     EXPECT_GT(s.num_elites, 0u);
   }
 }

@@ -6,22 +6,11 @@
 #include <cstdlib>
 #include <new>
 
+#include "../support/allocation_counter.h"  // counts this program's operator new calls
 #include "fixture_robot.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/rollout/rollout_evaluator.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mixme {
 namespace {
@@ -40,10 +29,10 @@ long allocations_of_one_batch(int episode_length, int threads) {
   }
   Evaluations out;
   evaluator.evaluate(teams, {1, 0, 0}, &out);  // warm-up: sizes every array
-  const long before = g_allocations.load();
+  const long before = test_support::allocations();
   evaluator.evaluate(teams, {1, 1, 0}, &out);
   EXPECT_EQ(out.env_steps, 6u * episode_length);
-  return g_allocations.load() - before;
+  return test_support::allocations() - before;
 }
 
 TEST(AllocationTest, StepLoopAllocatesNothing) {
