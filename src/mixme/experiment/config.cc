@@ -16,6 +16,7 @@
 #include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
+#include "mixme/core/number_text.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
 #include "mixme/robots/descriptor.h"
@@ -102,9 +103,7 @@ std::vector<std::string> list_items(const YAML::Node& node, const std::string& k
 
 // Shortest text that reads back as the same double.
 std::string format_double(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  std::string s(buf, ptr);
+  std::string s = shortest_text(v);
   // Keep it a float in YAML's eyes (1 -> 1.0) unless it uses an exponent.
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
@@ -505,6 +504,19 @@ void validate_config(ExperimentConfig* cfg) {
   require(c.archive_cvt_samples > 0, "archive.cvt_samples", "must be at least 1");
   if (c.memory_limit.empty()) c.memory_limit = "auto";
   if (c.memory_limit != "auto") parse_memory_size(c.memory_limit, "config key 'memory_limit'");
+}
+
+std::optional<LineDifference> first_line_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(sa, la));
+    const bool gb = static_cast<bool>(std::getline(sb, lb));
+    if (!ga && !gb) return std::nullopt;
+    if (!ga) la.clear();
+    if (!gb) lb.clear();
+    if (ga != gb || la != lb) return LineDifference{la, lb};
+  }
 }
 
 std::string config_to_yaml(const ExperimentConfig& cfg) {
