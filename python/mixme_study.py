@@ -689,6 +689,15 @@ def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
         return c
     c.diff = bootstrap_difference(c.values_a, c.values_b)
     c.test = mann_whitney_u(c.values_a, c.values_b)
+    floor = min_exact_p(na, nb)
+    if not floor < alpha:
+        # No outcome is decided from fewer seeds than the rank test needs to reach alpha:
+        # with so few seeds the percentile bootstrap CI is far too narrow (n = 3 resamples
+        # at most 10 distinct means per side), so "equal" or "matches" would be overconfident.
+        c.verdict, c.reason = INCONCLUSIVE, (
+            f"too few seeds to decide: {na} vs {nb} (the rank test cannot go below "
+            f"p = {floor:.3g}; need {decision_seeds(alpha)} vs {decision_seeds(alpha)})")
+        return c
     d, p = c.diff, c.test.p
     significant = p < alpha
     above, below = d.diff_ci[0] > 0, d.diff_ci[1] < 0
@@ -730,6 +739,14 @@ def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
         outcome, why = INCONCLUSIVE, f"{why}, but the curves are {c.trend.status} at the end"
     c.verdict, c.reason = outcome, why
     return c
+
+
+def decision_seeds(alpha: float = ALPHA) -> int:
+    """The fewest seeds per side (n vs n) with which the exact rank test can reach alpha."""
+    n = 1
+    while not min_exact_p(n, n) < alpha:
+        n += 1
+    return n
 
 
 def _weak_reason(d: Difference, p: float, alpha: float) -> str:
@@ -1446,8 +1463,12 @@ def verdict_rule_lines(alpha: float) -> list:
         f"+-{EQUIVALENCE_MARGIN:.0%} (for relative drops, which are fractions of f(1) "
         f"already, the CI of A - B itself inside +-{EQUIVALENCE_MARGIN:g}).",
         "- **inconclusive**: otherwise; also any outcome whose curves are crossing or "
-        f"converging at the end of the budget, and any comparison with fewer than "
-        f"{MIN_SEEDS} seeds on a side (pending units).",
+        f"converging at the end of the budget, any comparison with fewer than "
+        f"{MIN_SEEDS} seeds on a side (pending units), and any comparison with fewer seeds "
+        f"than the rank test needs to reach p < {alpha:g} (n vs m seeds: 2 / C(n + m, n) "
+        f">= {alpha:g}; {decision_seeds(alpha)} vs {decision_seeds(alpha)} is the least): "
+        "with 2 or 3 seeds a percentile bootstrap CI is far too narrow to call two methods "
+        "equal either.",
         "- A claim is reproduced when all its comparisons are, not reproduced when any is, "
         "inconclusive otherwise (claims 4, 8 and 9 state their own rule below).",
     ]

@@ -207,13 +207,27 @@ class VerdictTest(unittest.TestCase):
         self.assertEqual(c.verdict, st.NOT_REPRODUCED)
         self.assertIn("equal", c.reason)
 
+    def test_no_verdict_from_fewer_seeds_than_the_rank_test_needs(self):
+        # 3 vs 3 (p >= 0.1) and 3 vs 4 (p >= 0.057) cannot decide anything at alpha 0.05, not
+        # even "equal" or "matches" from a tight bootstrap CI; 4 vs 4 (p >= 0.029) can.
+        self.assertEqual(st.decision_seeds(0.05), 4)
+        tight_a, tight_b = [100.0, 100.5, 101.0, 100.3], [100.1, 100.4, 99.8, 100.2]
+        for relation in ("greater", "at least", "direction"):
+            for a, b in ((tight_a[:3], tight_b[:3]), (tight_a[:3], tight_b)):
+                c = comparison(a, b, relation)
+                self.assertEqual(c.verdict, st.INCONCLUSIVE, (relation, a, b))
+                self.assertIn("too few seeds to decide", c.reason)
+                self.assertIsNotNone(c.diff)  # the effect is still reported
+        self.assertEqual(comparison(tight_a, tight_b).verdict, st.NOT_REPRODUCED)  # equal
+        self.assertEqual(comparison(tight_a, tight_b, "direction").verdict, st.EQUAL)
+
     def test_noisy_overlap_is_inconclusive(self):
         c = comparison([80, 130, 95, 120, 105], [90, 125, 100, 85, 110])
         self.assertEqual(c.verdict, st.INCONCLUSIVE)
 
     def test_at_least(self):
         # matches within 5%: reproduced even without significance
-        self.assertEqual(comparison([100.0, 100.5, 101.0], [100.1, 100.4, 99.8],
+        self.assertEqual(comparison([100.0, 100.5, 101.0, 100.3], [100.1, 100.4, 99.8, 100.2],
                                     "at least").verdict, st.REPRODUCED)
         self.assertEqual(comparison(self.base, self.win, "at least").verdict,
                          st.NOT_REPRODUCED)
@@ -311,9 +325,11 @@ class ToyStudyTest(unittest.TestCase):
         self.assertIn("Provisional: 1 units this claim needs are pending (`ant/mixme/seed3`)",
                       claim1)
         self.assertEqual(claim1.count("| ant | "), 3)
+        # the toy policy-size plan has 2 seeds: too few to decide even a "matches" claim
         claim9 = section(self.text, "### Claim 9: ")
-        self.assertTrue(claim9.startswith("### Claim 9: reproduced"), claim9)
+        self.assertTrue(claim9.startswith("### Claim 9: inconclusive"), claim9)
         self.assertIn("Mix-ME h16 >= SA-ME h64", claim9)
+        self.assertIn("too few seeds to decide: 2 vs 2", claim9)
 
     def test_notes_and_deviations(self):
         claim3 = section(self.text, "### Claim 3: ")
