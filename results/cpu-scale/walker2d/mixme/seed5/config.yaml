@@ -1,0 +1,34 @@
+env: walker2d
+task: ""
+method: mixme
+partition: ""
+seed: 5
+iterations: 80
+batch_size: 128
+initial_batch_size: 0
+checkpoint_every: 10
+iso_sigma: 0.01
+line_sigma: 0.1
+eta: 8.0
+mutation_rate: 0.1
+gene_low: -0.5
+gene_high: 0.5
+mix:
+  mutation: 0.3333333333333333
+  isoline: 0.3333333333333333
+  crossover: 0.3333333333333333
+archive:
+  type: cvt
+  cells: 2048
+  grid_shape: []
+  low: [0.0, 0.0]
+  high: [1.0, 1.0]
+  cvt_samples: 50000
+episode_length: 300
+policy:
+  hidden: [64, 64]
+threads: 0
+episodes: 1
+contact_forces: false
+dimension: 0
+agents: 0
