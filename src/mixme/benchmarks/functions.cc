@@ -155,18 +155,28 @@ inline double lane_sum(const double* acc) {
   return s;
 }
 
-inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::size_t n,
-                                                          double* descriptor) {
+using LanePass = bool (*)(const Gene*, std::size_t, std::size_t, double*, double*);
+
+// The sphere and its projection from a lane pass (sphere_lanes or a SIMD copy of it), lane
+// sums in a fixed order.
+template <LanePass lanes>
+inline __attribute__((always_inline)) double sphere_fused_with(const Gene* x, std::size_t n,
+                                                               double* descriptor) {
   double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
   const std::size_t half = n / 2;
-  const bool outside_first = sphere_lanes(x, 0, half, cost_first, first);
-  const bool outside_second = sphere_lanes(x, half, n, cost_second, second);
+  const bool outside_first = lanes(x, 0, half, cost_first, first);
+  const bool outside_second = lanes(x, half, n, cost_second, second);
   descriptor[0] = lane_sum(first);
   descriptor[1] = lane_sum(second);
   if (outside_first) descriptor[0] += folded_outside(x, 0, half);
   if (outside_second) descriptor[1] += folded_outside(x, half, n);
   const double cost = lane_sum(cost_first) + lane_sum(cost_second);
   return normalised_objective(cost, sphere_worst_cost(n));
+}
+
+inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::size_t n,
+                                                          double* descriptor) {
+  return sphere_fused_with<sphere_lanes>(x, n, descriptor);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -213,16 +223,7 @@ MIXME_AVX512 inline bool sphere_lanes_avx512(const Gene* __restrict x, std::size
 // AVX-512, also without FMA; the library is built with -ffp-contract=off, so no a*b+c is
 // fused here either.
 MIXME_AVX512 double sphere_fused_avx512(const Gene* x, std::size_t n, double* descriptor) {
-  double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
-  const std::size_t half = n / 2;
-  const bool outside_first = sphere_lanes_avx512(x, 0, half, cost_first, first);
-  const bool outside_second = sphere_lanes_avx512(x, half, n, cost_second, second);
-  descriptor[0] = lane_sum(first);
-  descriptor[1] = lane_sum(second);
-  if (outside_first) descriptor[0] += folded_outside(x, 0, half);
-  if (outside_second) descriptor[1] += folded_outside(x, half, n);
-  const double cost = lane_sum(cost_first) + lane_sum(cost_second);
-  return normalised_objective(cost, sphere_worst_cost(n));
+  return sphere_fused_with<sphere_lanes_avx512>(x, n, descriptor);
 }
 #undef MIXME_AVX512
 
