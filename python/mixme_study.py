@@ -1337,15 +1337,24 @@ def cost_lines(study: Study) -> list:
     lines += ["", "Cells: core-hours of the finished units (their number). "]
     pending = study.pending
     if pending:
-        est = 0.0
+        # physics dominates the cost: a unit of the same robot stands in for a method or
+        # variant with no finished unit yet, and the same method on another robot comes last
+        est, unknown = 0.0, 0
         for pid in pending:
             robot, group, _ = pid.split("/")
-            same = study.select(robot, group) or study.select(group=group)
+            same = study.select(robot, group) or study.select(robot) or study.select(group=group)
             if same:
                 est += unit_core_seconds(same) / len(same)
-        lines[-1] += (f"Estimated cost of the {len(pending)} pending units (mean of finished "
-                      f"units of the same robot and method, else the same method): "
-                      f"{hours(est)} core-hours.")
+            else:
+                unknown += 1
+        recorded = total_train + total_gen
+        lines[-1] += (f"Estimated cost of {len(pending) - unknown} of the {len(pending)} "
+                      f"pending units (the mean of the finished units of the same robot and "
+                      f"method, else of the same robot, else of the same method): "
+                      f"{hours(est)} core-hours, so the study comes to about "
+                      f"{hours(recorded + est)} core-hours"
+                      + (f" plus {unknown} units without a finished unit to estimate from"
+                         if unknown else "") + ".")
     return lines
 
 

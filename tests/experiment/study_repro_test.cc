@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 
@@ -44,16 +45,11 @@ std::map<std::uint64_t, std::string> rows_by_iteration(const std::string& csv) {
   return out;
 }
 
-// The cheapest recorded units first; the first one committed is checked.
-const char* const kCandidates[] = {
-    "results/cpu-scale/hopper/mixme/seed1",      "results/cpu-scale/halfcheetah/mixme/seed1",
-    "results/cpu-scale/halfcheetah/single/seed1", "results/cpu-scale/hopper/single/seed1",
-    "results/cpu-scale/walker2d/mixme/seed1",
-};
-
-TEST(StudyRepro, FirstIterationsOfACommittedUnitRepeatBitForBit) {
+// Reruns the first iterations of the first committed unit of `candidates` (paths under the
+// source tree) and checks its recorded metrics rows bit for bit; skips if none is committed.
+void expect_first_rows_repeat(std::initializer_list<const char*> candidates) {
   fs::path unit;
-  for (const char* c : kCandidates) {
+  for (const char* c : candidates) {
     const fs::path p = fs::path(MIXME_SOURCE_DIR) / c;
     if (fs::exists(p / "summary.json")) {
       unit = p;
@@ -87,6 +83,27 @@ TEST(StudyRepro, FirstIterationsOfACommittedUnitRepeatBitForBit) {
     ASSERT_TRUE(rerun.count(it)) << "iteration " << it;
     EXPECT_EQ(rerun.at(it), row) << unit << ", iteration " << it;
   }
+}
+
+// The cheapest recorded units first; the first one committed is checked.
+TEST(StudyRepro, FirstIterationsOfACommittedUnitRepeatBitForBit) {
+  expect_first_rows_repeat({
+      "results/cpu-scale/hopper/mixme/seed1",
+      "results/cpu-scale/halfcheetah/mixme/seed1",
+      "results/cpu-scale/halfcheetah/single/seed1",
+      "results/cpu-scale/hopper/single/seed1",
+      "results/cpu-scale/walker2d/mixme/seed1",
+  });
+}
+
+// The policy-size plan's units take their policy size from a configs/paper/policy-size base.
+TEST(StudyRepro, FirstIterationsOfACommittedPolicySizeUnitRepeatBitForBit) {
+  expect_first_rows_repeat({
+      "results/cpu-scale-policy-size/hopper/mixme-h16/seed1",
+      "results/cpu-scale-policy-size/hopper/single-h128/seed1",
+      "results/cpu-scale-policy-size/halfcheetah/single-h16/seed1",
+      "results/cpu-scale-policy-size/halfcheetah/single-h64/seed1",
+  });
 }
 
 }  // namespace

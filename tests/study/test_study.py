@@ -11,6 +11,7 @@ too where it is installed):
 import contextlib
 import io
 import json
+import shutil
 import math
 import os
 import re
@@ -308,12 +309,31 @@ class ToyStudyTest(unittest.TestCase):
         self.assertIn("mixme study run --plan studies/toy.yaml --only ant/mixme/seed3",
                       self.text)
         self.assertIn("Policy-size study `toy-policy`", cost)
+        # the 3 pending units stand in for their group's finished units (66 core-s each)
+        self.assertIn("Estimated cost of 3 of the 3 pending units (the mean of the finished "
+                      "units of the same robot and method, else of the same robot, else of the "
+                      f"same method): 0.055 core-hours, so the study comes to about "
+                      f"{st.hours(18 * 66)} core-hours.", cost)
         self.assertIn("- Budget per robot: ant: iterations = 40, batch_size = 32, "
                       "episode_length = 100; walker2d: ", cost)
         self.assertIn("iterations 40, cells 128, hidden 16x16; iterations 40, cells 128, "
                       "hidden 64x64", cost)
         self.assertIn("mixme study report --plan studies/toy.yaml --plan "
                       "studies/toy-policy.yaml --out", self.text)
+
+    def test_cost_estimate_of_groups_without_a_finished_unit(self):
+        # a policy-size plan whose Mix-ME sizes have not started: their units are estimated
+        # from the same robot's finished units, not left out of the estimate
+        folder = os.path.join(tempfile.mkdtemp(prefix="mixme-study-cost-"), "toy-policy")
+        shutil.copytree(self.policy, folder)
+        for h in (16, 64):
+            shutil.rmtree(os.path.join(folder, "ant", f"mixme-h{h}"))
+        lines = "\n".join(st.cost_lines(st.read_study(folder)))
+        shutil.rmtree(os.path.dirname(folder))
+        self.assertIn("Core-hours of the 4 finished units", lines)
+        self.assertIn(f"Estimated cost of 4 of the 4 pending units", lines)
+        self.assertIn(f"{st.hours(4 * 66)} core-hours, so the study comes to about "
+                      f"{st.hours(8 * 66)} core-hours.", lines)
 
     def test_claims(self):
         for n in range(1, 10):
