@@ -1557,6 +1557,14 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         agents = study.agents(robot)
         L += [f"### {robot}" + (f" ({agents} agents)" if agents else ""), "",
               *results_table(study, robot), ""]
+    if policy is not None and policy is not study and policy.units:
+        L += [f"### Policy-size study `{policy.name}`", "",
+              "Rows are method and hidden units per layer (two layers); same statistics.", ""]
+        for robot in policy.robots():
+            if policy.select(robot):
+                agents = policy.agents(robot)
+                L += [f"#### {robot}" + (f" ({agents} agents)" if agents else ""), "",
+                      *results_table(policy, robot), ""]
     L += ["## Figures", ""]
     for name, caption in (
             ("learning_curves", "Learning curves: rows robots, columns QD score, coverage, max "

@@ -289,6 +289,13 @@ class ToyStudyTest(unittest.TestCase):
         walker = section(self.text, "### walker2d (2 agents)")
         row = next(l for l in walker.splitlines() if l.startswith("| Naive MA-ME |"))
         self.assertIn("| 2 |", row)
+        # the policy-size plan gets its own table per robot, one row per method and size
+        policy = section(self.text, "### Policy-size study `toy-policy`")
+        rows = [l for l in section(policy, "#### ant (4 agents)").splitlines()
+                if l.startswith("| SA-ME h") or l.startswith("| Mix-ME h")]
+        self.assertEqual([r.split(" | ")[0] for r in rows],
+                         ["| SA-ME h16", "| SA-ME h64", "| Mix-ME h16", "| Mix-ME h64"])
+        self.assertTrue(all(r.split(" | ")[1] == "2" for r in rows), rows)
 
     def test_pending_units(self):
         pending = section(self.text, "## Pending units")
