@@ -1526,6 +1526,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
                 f"(finished units are kept)",
          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
          f"<robot>/<method>[-<variant>]/seed<k>",
+         *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=policy.name))}   # the "
+            f"policy-size study"] if policy is not None and policy is not study else []),
          f"{command}   # this report", "```", "",
          "## Protocol and cost", ""]
     L += plan_summary_lines(study)

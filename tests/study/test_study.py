@@ -315,6 +315,8 @@ class ToyStudyTest(unittest.TestCase):
         self.assertIn("multipliers: gravity = [0.5, 1.0, 1.5]", cost)
         self.assertIn("mixme study run --plan studies/toy.yaml --only ant/mixme/seed3",
                       self.text)
+        self.assertIn("mixme study run --plan studies/toy-policy.yaml   # the policy-size study",
+                      section(self.text, "## How to rerun"))
         self.assertIn("Policy-size study `toy-policy`", cost)
         # the 3 pending units stand in for their group's finished units (66 core-s each)
         self.assertIn("Estimated cost of 3 of the 3 pending units (the mean of the finished "
