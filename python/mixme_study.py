@@ -1495,6 +1495,16 @@ def min_p_note(study: Study, alpha: float) -> str:
                if min_exact_p(n, n) >= alpha else "") + ".")
 
 
+def robot_tables(study: Study, robots: list, heading: str) -> list:
+    """A `heading` "<robot> (<n> agents)" and its final-results table per robot."""
+    L = []
+    for robot in robots:
+        agents = study.agents(robot)
+        L += [f"{heading} {robot}" + (f" ({agents} agents)" if agents else ""), "",
+              *results_table(study, robot), ""]
+    return L
+
+
 def render_report(study: Study, policy: Optional[Study], figures: dict, out_path: str,
                   command: str, notes: dict, deviations: Optional[str],
                   alpha: float = ALPHA) -> str:
@@ -1510,6 +1520,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         return f"![{name}]({rel})"
 
     plan_file = PLAN_FILE.format(plan=study.name)
+    # the policy-size study when it is a second plan (a policy-size plan alone is `study`)
+    second = policy if policy is not None and policy is not study else None
     example_unit = next(iter(study.pending + study.expected + [u.unit_id for u in study.units]),
                         "ant/mixme/seed3")
     latest = max((str(u.summary.get("finished_utc") or "") for u in study.units), default="")
@@ -1526,19 +1538,18 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
                 f"(finished units are kept)",
          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
          f"<robot>/<method>[-<variant>]/seed<k>",
-         *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=policy.name))}   # the "
-            f"policy-size study"] if policy is not None and policy is not study else []),
+         *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=second.name))}   # the "
+            f"policy-size study"] if second else []),
          f"{command}   # this report", "```", "",
          "## Protocol and cost", ""]
     L += plan_summary_lines(study)
     L += ["", *cost_lines(study), ""]
-    if policy is not None and policy is not study:
-        L += [f"Policy-size study `{policy.name}`:", "", *plan_summary_lines(policy), "",
-              *cost_lines(policy), ""]
+    if second:
+        L += [f"Policy-size study `{second.name}`:", "", *plan_summary_lines(second), "",
+              *cost_lines(second), ""]
     L += ["<details><summary>plan.yaml</summary>", "", "```yaml", study.plan_text.rstrip(),
           "```", "", "</details>", ""]
-    pending = study.pending + (policy.pending if policy is not None and policy is not study
-                               else [])
+    pending = study.pending + (second.pending if second else [])
     if pending or study.unfinished or study.generalisation_missing:
         L += ["## Pending units", ""]
         if pending:
@@ -1555,18 +1566,11 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
           "Final values from summary.json; mean over seeds with its 95% bootstrap CI "
           f"({BOOTSTRAP_RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED}); n = seeds finished.",
           ""]
-    for robot in study.robots():
-        agents = study.agents(robot)
-        L += [f"### {robot}" + (f" ({agents} agents)" if agents else ""), "",
-              *results_table(study, robot), ""]
-    if policy is not None and policy is not study and policy.units:
-        L += [f"### Policy-size study `{policy.name}`", "",
+    L += robot_tables(study, study.robots(), "###")
+    if second and second.units:
+        L += [f"### Policy-size study `{second.name}`", "",
               "Rows are method and hidden units per layer (two layers); same statistics.", ""]
-        for robot in policy.robots():
-            if policy.select(robot):
-                agents = policy.agents(robot)
-                L += [f"#### {robot}" + (f" ({agents} agents)" if agents else ""), "",
-                      *results_table(policy, robot), ""]
+        L += robot_tables(second, [r for r in second.robots() if second.select(r)], "####")
     L += ["## Figures", ""]
     for name, caption in (
             ("learning_curves", "Learning curves: rows robots, columns QD score, coverage, max "

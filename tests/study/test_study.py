@@ -11,10 +11,10 @@ too where it is installed):
 import contextlib
 import io
 import json
-import shutil
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -333,14 +333,14 @@ class ToyStudyTest(unittest.TestCase):
     def test_cost_estimate_of_groups_without_a_finished_unit(self):
         # a policy-size plan whose Mix-ME sizes have not started: their units are estimated
         # from the same robot's finished units, not left out of the estimate
-        folder = os.path.join(tempfile.mkdtemp(prefix="mixme-study-cost-"), "toy-policy")
-        shutil.copytree(self.policy, folder)
-        for h in (16, 64):
-            shutil.rmtree(os.path.join(folder, "ant", f"mixme-h{h}"))
-        lines = "\n".join(st.cost_lines(st.read_study(folder)))
-        shutil.rmtree(os.path.dirname(folder))
+        with tempfile.TemporaryDirectory(prefix="mixme-study-cost-") as tmp:
+            folder = os.path.join(tmp, "toy-policy")
+            shutil.copytree(self.policy, folder)
+            for h in (16, 64):
+                shutil.rmtree(os.path.join(folder, "ant", f"mixme-h{h}"))
+            lines = "\n".join(st.cost_lines(st.read_study(folder)))
         self.assertIn("Core-hours of the 4 finished units", lines)
-        self.assertIn(f"Estimated cost of 4 of the 4 pending units", lines)
+        self.assertIn("Estimated cost of 4 of the 4 pending units", lines)
         self.assertIn(f"{st.hours(4 * 66)} core-hours, so the study comes to about "
                       f"{st.hours(8 * 66)} core-hours.", lines)
 
