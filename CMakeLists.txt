@@ -7,6 +7,7 @@ option(MIXME_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_
 option(MIXME_WITH_MPI "Build the MPI evaluator (needs Open MPI)" ON)
 option(MIXME_WITH_RENDER "Build offscreen rendering (needs OSMesa)" ON)
 option(MIXME_BUILD_PYTHON "Build the Python package `import mixme` (needs pybind11-dev, python3-dev)" ON)
+option(MIXME_WERROR "Treat compiler warnings of the library, CLI and module as errors (CI)" OFF)
 option(MIXME_FUZZ "Build the libFuzzer programs of the file readers (clang only; fuzz/)" OFF)
 set(MIXME_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (scripts/test.sh --sanitize, --tsan)")
@@ -118,6 +119,7 @@ file(GLOB _cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mixme/cli/*.c
 add_executable(mixme_cli ${_cli_sources})
 set_target_properties(mixme_cli PROPERTIES OUTPUT_NAME mixme RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(mixme_cli PRIVATE mixme::mixme CLI11::CLI11)
+target_compile_options(mixme_cli PRIVATE -Wall -Wextra $<$<BOOL:${MIXME_WERROR}>:-Werror>)
 target_compile_definitions(mixme_cli PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(MIXME_BUILD_PYTHON)

@@ -11,7 +11,7 @@ function(mixme_component name)
     target_include_directories(mixme_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(mixme_${name} PUBLIC ${ARG_DEPS})
-    target_compile_options(mixme_${name} PRIVATE -Wall -Wextra)
+    target_compile_options(mixme_${name} PRIVATE -Wall -Wextra $<$<BOOL:${MIXME_WERROR}>:-Werror>)
     target_compile_definitions(mixme_${name} PRIVATE MIXME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_compile_definitions(mixme_${name} PUBLIC ${ARG_DEFINES})
     set_property(GLOBAL APPEND PROPERTY MIXME_COMPONENTS mixme_${name})

@@ -19,7 +19,7 @@ pybind11_add_module(mixme_python MODULE ${_mixme_py_sources})
 set_target_properties(mixme_python PROPERTIES OUTPUT_NAME _mixme
                       LIBRARY_OUTPUT_DIRECTORY ${MIXME_PYTHON_BUILD_DIR})
 target_link_libraries(mixme_python PRIVATE mixme::mixme)
-target_compile_options(mixme_python PRIVATE -Wall -Wextra)
+target_compile_options(mixme_python PRIVATE -Wall -Wextra $<$<BOOL:${MIXME_WERROR}>:-Werror>)
 
 # The pure-Python modules, copied into the build tree (re-copied when they change).
 file(GLOB _mixme_py_modules CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/mixme/*.py)

@@ -15,5 +15,6 @@ void add_bench_command(CLI::App& app);       // bench_command.cc
 void add_plot_command(CLI::App& app);        // plot_command.cc
 void add_render_command(CLI::App& app);      // render_command.cc
 void add_study_command(CLI::App& app);       // study_command.cc
+void add_correct_command(CLI::App& app);     // correct_command.cc
 
 }  // namespace mixme::cli

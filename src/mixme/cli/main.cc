@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   mixme::cli::add_train_command(app);
   mixme::cli::add_eval_command(app);
   mixme::cli::add_generalise_command(app);
+  mixme::cli::add_correct_command(app);
   mixme::cli::add_sweep_command(app);
   mixme::cli::add_envs_command(app);
   mixme::cli::add_bench_command(app);

@@ -21,6 +21,7 @@
 #include "mixme/experiment/memory_budget.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/registry.h"
+#include "mixme/rollout/reset_states.h"
 #include "mixme/robots/reward_kind.h"
 #include "mixme/robots/robot.h"
 
@@ -294,6 +295,17 @@ const std::vector<KeyDef>& key_table() {
                    c.reward = name;
                  },
                  [](const C& c) { return YAML::Node(c.reward); }});
+    t.push_back({"reset_states",
+                 "robots: per_episode (a fresh initial state for every training episode) | "
+                 "per_slot (the paper's protocol: one initial state per batch slot, drawn once "
+                 "and reused by every iteration)",
+                 [](C& c, const YAML::Node& n, const std::string& o) {
+                   const std::string name =
+                       scalar_text(n, "reset_states", o, "per_episode or per_slot");
+                   parse_reset_states(name);  // InputError naming the valid choices
+                   c.reset_states = name;
+                 },
+                 [](const C& c) { return YAML::Node(c.reset_states); }});
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
     t.push_back(uint_key("agents",
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
@@ -451,9 +463,14 @@ void validate_config(ExperimentConfig* cfg) {
       throw InputError("descriptor and reward apply to robots (env) only; benchmark task '" +
                        c.task + "' has its own descriptor and fitness");
     }
+    if (c.reset_states != reset_states_name(ResetStates::kPerEpisode)) {
+      throw InputError("reset_states applies to robots (env) only; benchmark task '" + c.task +
+                       "' is deterministic (it has no initial state)");
+    }
   }
   parse_descriptor_kind(c.descriptor);  // a config built in code is checked too
   parse_reward_kind(c.reward);
+  parse_reset_states(c.reset_states);
   const Method method = parse_method(c.method);
 
   require(c.batch_size > 0, "batch_size", "must be at least 1");

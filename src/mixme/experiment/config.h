@@ -61,6 +61,9 @@ struct ExperimentConfig {
   // reward: forward (the robot's Gymnasium v5 reward) | omni (the same without its forward
   // speed term, QDax's NoForwardRewardWrapper).
   std::string reward = "forward";
+  // reset_states: per_episode (a fresh initial state for every training episode) | per_slot
+  // (the paper's code: one state per batch slot, reused by every iteration); reset_states.h.
+  std::string reset_states = "per_episode";
 
   // Benchmarks.
   std::uint64_t dimension = 0;  // genotype size; 0 = the task's default

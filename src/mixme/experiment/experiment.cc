@@ -4,6 +4,8 @@
 
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
+#include "mixme/experiment/memory_budget.h"
+#include "mixme/rollout/reset_states.h"
 
 namespace mixme {
 
@@ -20,6 +22,7 @@ RobotTaskOptions robot_task_options(const ExperimentConfig& cfg) {
   o.robot_options.integrator = parse_integrator(cfg.robot_integrator);
   o.robot_options.reward = parse_reward_kind(cfg.reward);
   o.descriptor = parse_descriptor_kind(cfg.descriptor);
+  o.reset_states = parse_reset_states(cfg.reset_states);
   return o;
 }
 
@@ -39,6 +42,18 @@ std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation&
     throw InputError("perturbations apply to robots only; task '" + cfg.task + "' is a benchmark");
   }
   return make_benchmark_task(cfg.task, benchmark_options(cfg));
+}
+
+TaskShape task_shape(const ExperimentConfig& cfg) {
+  TaskShape shape;
+  if (cfg.is_robot()) {
+    RobotTaskShape robot = robot_task_shape(robot_task_options(cfg));
+    shape.spec = std::move(robot.spec);
+    shape.views = std::move(robot.views);
+  } else {
+    shape.spec = make_benchmark_task(cfg.task, benchmark_options(cfg))->spec();
+  }
+  return shape;
 }
 
 void resolve_archive_defaults(const TaskSpec& spec, ExperimentConfig* cfg) {
@@ -103,6 +118,7 @@ ExperimentConfig resolved_config(ExperimentConfig cfg) {
 }
 
 Experiment build_experiment(ExperimentConfig cfg) {
+  check_memory_budget(cfg);  // every entry point refuses a run that cannot fit, up front
   Experiment exp;
   exp.task = make_task(cfg);
   const TaskSpec& spec = exp.task->spec();
@@ -116,6 +132,7 @@ Experiment build_experiment(ExperimentConfig cfg) {
 }
 
 Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg) {
+  check_memory_budget(cfg);
   Experiment exp;
   exp.config = cfg;
   exp.run_id = ckpt.run_id;

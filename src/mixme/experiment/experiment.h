@@ -23,8 +23,16 @@ inline constexpr std::uint64_t kCentroidSeed = 0;
 
 RobotTaskOptions robot_task_options(const ExperimentConfig& cfg);
 BenchmarkOptions benchmark_options(const ExperimentConfig& cfg);
-// The task cfg names (cfg validated). perturbation applies to robots only.
+// The task cfg names (cfg validated). perturbation applies to robots only. The one route from
+// a config to a task: training, the memory check, studies, Python, bench and render use it.
 std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation& perturbation = {});
+// The spec (and, for robots, the agent views) make_task(cfg) would give, without building it:
+// no evaluator, threads or policies (the memory check's view of the task).
+struct TaskShape {
+  TaskSpec spec;
+  std::vector<AgentView> views;  // robots only; empty for benchmarks
+};
+TaskShape task_shape(const ExperimentConfig& cfg);
 
 // Resolves the archive.* fields left "auto" / empty from the task: benchmarks a 100 per
 // dimension grid over their descriptor box, robots a CVT of archive.cells over the
@@ -50,7 +58,8 @@ struct Experiment {
   std::unique_ptr<MapElites> algorithm;
 };
 
-// A fresh run (nothing evaluated yet); cfg must be validated.
+// A fresh run (nothing evaluated yet); cfg must be validated. Both this and restore_experiment
+// first check that the run fits in memory (check_memory_budget: InputError if not).
 Experiment build_experiment(ExperimentConfig cfg);
 // The run a checkpoint holds, its archive and counters restored; the tessellation is rebuilt
 // from the stored centroids. cfg is the checkpoint's config (possibly with a new iterations).

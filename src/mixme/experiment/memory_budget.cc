@@ -110,32 +110,17 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
   MemoryEstimate e;
   std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
   std::uint64_t policy_per_thread = 0;
-  std::uint64_t agents = 1;
-  TaskSpec spec;
-  if (cfg.is_robot()) {
-    RobotOptions ro;
-    ro.contact_forces = cfg.contact_forces;
-    const std::unique_ptr<Robot> robot = make_robot(cfg.env, ro);
-    const auto views = agent_views(*robot, single_agent(parse_method(cfg.method)), cfg.partition);
-    agents = views.size();
-    for (const AgentView& view : views) {
-      const AgentCost c = agent_cost(view.observation.size(), hidden, view.actuators.size());
-      e.genes_per_team = add(e.genes_per_team, c.genes);
-      policy_per_thread = add(policy_per_thread, c.policy_bytes);
-    }
-    spec.descriptor_dim = robot->foot_bodies().size();
-    spec.descriptor_low.assign(spec.descriptor_dim, 0.0);
-    spec.descriptor_high.assign(spec.descriptor_dim, 1.0);
-    e.threads = cfg.threads > 0 ? cfg.threads : hardware_threads();
-  } else {
-    // The default-sized task gives the descriptor; the genes are the configured dimension.
-    BenchmarkOptions bo;
-    bo.num_agents = 1;
-    spec = make_benchmark_task(cfg.task, bo)->spec();
-    e.genes_per_team = cfg.dimension > 0 ? cfg.dimension : spec.layout.total();
-    agents = cfg.agents > 0 ? cfg.agents : 4;
-    e.threads = 0;
+  // The task as make_task builds it (partition, descriptor and sizes included), minus the
+  // evaluator: one route from a config to a task.
+  const TaskShape shape = task_shape(cfg);
+  const TaskSpec& spec = shape.spec;
+  const std::uint64_t agents = spec.layout.num_agents();
+  e.genes_per_team = spec.layout.total();
+  for (const AgentView& view : shape.views) {
+    const AgentCost c = agent_cost(view.observation.size(), hidden, view.actuators.size());
+    policy_per_thread = add(policy_per_thread, c.policy_bytes);
   }
+  e.threads = cfg.is_robot() ? (cfg.threads > 0 ? cfg.threads : hardware_threads()) : 0;
   ExperimentConfig resolved = cfg;
   resolve_archive_defaults(spec, &resolved);
   const ArchiveConfig archive =

@@ -124,6 +124,7 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
       for (int e = 0; e < episodes; ++e) {
         f[e] = r.episode_fitness(t, e);
         if (!std::isfinite(f[e])) ++out[t].diverged;
+        out[t].env_steps += static_cast<std::uint64_t>(r.length[t * episodes + e]);
         const double* d = r.episode_descriptor(t, e);
         for (std::size_t k = 0; k < dim; ++k) out[t].mean_descriptor[k] += d[k] / episodes;
       }
@@ -138,6 +139,38 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
       out[t].mean_descriptor.assign(evals.descriptor(t), evals.descriptor(t) + dim);
     }
   }
+  return out;
+}
+
+std::vector<CellIndex> spread_stored_elites(const Checkpoint& ckpt, std::size_t max_elites) {
+  const std::vector<CellIndex> filled = stored_elites(ckpt);
+  if (max_elites == 0 || max_elites >= filled.size()) return filled;
+  const std::size_t dim = ckpt.descriptor_dim;
+  auto distance2 = [&](CellIndex a, CellIndex b) {
+    double d2 = 0.0;
+    for (std::size_t k = 0; k < dim; ++k) {
+      const double d = ckpt.descriptors[a * dim + k] - ckpt.descriptors[b * dim + k];
+      d2 += d * d;
+    }
+    return d2;
+  };
+  std::vector<double> nearest(filled.size(), std::numeric_limits<double>::infinity());
+  std::vector<char> chosen(filled.size(), 0);
+  std::vector<CellIndex> out;
+  CellIndex next = best_stored_elite(ckpt);
+  while (out.size() < max_elites) {
+    out.push_back(next);
+    std::size_t pick = filled.size();
+    for (std::size_t i = 0; i < filled.size(); ++i) {
+      if (filled[i] == next) chosen[i] = 1;
+      if (chosen[i]) continue;
+      nearest[i] = std::min(nearest[i], distance2(filled[i], next));
+      if (pick == filled.size() || nearest[i] > nearest[pick]) pick = i;  // ties: lower cell
+    }
+    if (pick == filled.size()) break;
+    next = filled[pick];
+  }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -173,14 +206,15 @@ Perturbation make_perturbation(const std::string& perturbation, double multiplie
 std::vector<GeneralisationRow> generalise(
     const StoredRun& run, const std::string& perturbation, const std::vector<double>& multipliers,
     int episodes, std::uint64_t seed, const std::function<void(const GeneralisationRow&)>& on_row,
-    std::size_t max_elites) {
+    std::size_t max_elites, bool spread) {
   if (!run.config.is_robot()) {
     throw InputError("generalise needs a robot run; " + run.dir + " trained " +
                      run.config.target());
   }
   if (multipliers.empty()) throw InputError("--multipliers is empty");
   for (double m : multipliers) make_perturbation(perturbation, m);  // validate all first
-  const std::vector<CellIndex> cells = top_stored_elites(run.checkpoint, max_elites);
+  const std::vector<CellIndex> cells = spread ? spread_stored_elites(run.checkpoint, max_elites)
+                                              : top_stored_elites(run.checkpoint, max_elites);
   if (cells.empty()) throw InputError("run " + run.dir + " has no elites to generalise");
   std::vector<GeneralisationRow> rows;
   for (double m : multipliers) {

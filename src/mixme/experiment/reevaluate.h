@@ -47,6 +47,7 @@ struct EliteEvaluation {
   std::vector<double> mean_descriptor;  // over the episodes
   std::size_t episodes = 0;
   std::size_t diverged = 0;  // episodes whose state became non-finite
+  std::uint64_t env_steps = 0;  // control steps of its episodes
 };
 
 // Evaluates each cell's elite `episodes` times, episode e of cell c from the initial state of
@@ -78,14 +79,22 @@ struct GeneralisationRow {
 // order; every filled cell when max_elites is 0 or at least the number of elites.
 std::vector<CellIndex> top_stored_elites(const Checkpoint& ckpt, std::size_t max_elites);
 
-// Every filled cell (or the max_elites best, see top_stored_elites) evaluated `episodes`
+// max_elites filled cells spread over the descriptor space, in cell order: the best elite
+// (best_stored_elite) first, then repeatedly the elite farthest (Euclidean, descriptors) from
+// those chosen (ties: lower cell). Every filled cell when max_elites is 0 or at least the
+// number of elites.
+std::vector<CellIndex> spread_stored_elites(const Checkpoint& ckpt, std::size_t max_elites);
+
+// Every filled cell (or the max_elites best, see top_stored_elites; or spread over the
+// descriptor space when spread, see spread_stored_elites) evaluated `episodes`
 // times under each multiplier of the perturbation; median per elite, max over elites. An
 // elite's episodes do not depend on which other elites are evaluated. on_row sees each row as
 // it is done.
 std::vector<GeneralisationRow> generalise(
     const StoredRun& run, const std::string& perturbation, const std::vector<double>& multipliers,
     int episodes, std::uint64_t seed,
-    const std::function<void(const GeneralisationRow&)>& on_row = {}, std::size_t max_elites = 0);
+    const std::function<void(const GeneralisationRow&)>& on_row = {}, std::size_t max_elites = 0,
+    bool spread = false);
 
 // CSV with a header (columns in docs/FORMATS.md).
 std::string generalisation_csv(const std::string& perturbation,

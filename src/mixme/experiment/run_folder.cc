@@ -195,7 +195,10 @@ void RunFolder::log(const std::string& line) const {
   const int fd = ::open(log_path().c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(system_error("cannot open '" + log_path() + "'"));
   try {
-    write_all(fd, utc_stamp("%Y-%m-%dT%H:%M:%SZ") + " " + line + "\n", "'" + log_path() + "'");
+    // Appended piece by piece: GCC 12's -Wrestrict misfires on "'" + std::string + "'".
+    std::string where(1, '\'');
+    where.append(log_path()).push_back('\'');
+    write_all(fd, utc_stamp("%Y-%m-%dT%H:%M:%SZ") + " " + line + "\n", where);
   } catch (...) {
     ::close(fd);
     throw;

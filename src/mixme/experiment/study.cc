@@ -15,6 +15,7 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/build_info.h"
 #include "mixme/experiment/checkpoint.h"
+#include "mixme/experiment/corrected_metrics.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/progress.h"
 #include "mixme/experiment/reevaluate.h"
@@ -52,6 +53,7 @@ std::string utc_now() {
 // What a unit has cost so far, over every sitting (runs/<plan>/<unit>.cost.json).
 struct UnitCost {
   double train_core = 0, train_wall = 0, generalise_core = 0, generalise_wall = 0;
+  double correct_core = 0, correct_wall = 0;
 };
 
 UnitCost read_cost(const fs::path& path) {
@@ -64,6 +66,8 @@ UnitCost read_cost(const fs::path& path) {
     c.train_wall = j.value("train_wall_seconds", 0.0);
     c.generalise_core = j.value("generalise_core_seconds", 0.0);
     c.generalise_wall = j.value("generalise_wall_seconds", 0.0);
+    c.correct_core = j.value("correct_core_seconds", 0.0);
+    c.correct_wall = j.value("correct_wall_seconds", 0.0);
   } catch (const std::exception&) {
     // A damaged cost file only loses the cost of earlier sittings.
   }
@@ -76,6 +80,8 @@ void write_cost(const fs::path& path, const UnitCost& c) {
   j["train_wall_seconds"] = c.train_wall;
   j["generalise_core_seconds"] = c.generalise_core;
   j["generalise_wall_seconds"] = c.generalise_wall;
+  j["correct_core_seconds"] = c.correct_core;
+  j["correct_wall_seconds"] = c.correct_wall;
   write_file_atomically(path.string(), j.dump(2) + "\n");
 }
 
@@ -242,7 +248,8 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     try {
       const Json j = Json::parse(slurp(results / u.id() / "summary.json"));
       const double w =
-          j["wall_seconds"].value("train", 0.0) + j["wall_seconds"].value("generalise", 0.0);
+          j["wall_seconds"].value("train", 0.0) + j["wall_seconds"].value("generalise", 0.0) +
+          j["wall_seconds"].value("correct", 0.0);
       unit_wall[u.robot].push_back(w);
       all_wall.push_back(w);
     } catch (const std::exception&) {
@@ -277,9 +284,10 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     if (is_recorded(unit_results)) continue;
     if (options.shards > 1 && static_cast<int>(k % options.shards) != options.shard) continue;
     if (options.max_units > 0 && out.recorded_now >= options.max_units) break;
-    std::string tag = "[";
-    tag += std::to_string(out.recorded_total + 1);
-    tag += "/" + std::to_string(units.size()) + "] " + unit.id();
+    // Appended piece by piece: GCC 12's -Wrestrict misfires on "/" + std::string + ...
+    std::string tag(1, '[');
+    tag.append(std::to_string(out.recorded_total + 1)).push_back('/');
+    tag.append(std::to_string(units.size())).append("] ").append(unit.id());
     ExperimentConfig cfg = unit.config;
     if (options.threads > 0) cfg.threads = options.threads;
     fs::create_directories(unit_run.parent_path());
@@ -356,12 +364,33 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
         const double gcore0 = process_cpu_seconds();
         const double gwall0 = wall_seconds();
         const auto rows =
-            generalise(run, p, g.multipliers.at(p), g.episodes, run.checkpoint.seed, {}, g.elites);
+            generalise(run, p, g.multipliers.at(p), g.episodes, run.checkpoint.seed, {}, g.elites,
+                       g.spread);
         write_file_atomically(csv.string(), generalisation_csv(p, rows));
         cost.generalise_core += process_cpu_seconds() - gcore0;
         cost.generalise_wall += wall_seconds() - gwall0;
         write_cost(cost_path, cost);
       }
+    }
+
+    // Corrected metrics of the final archive (corrected.json in the run folder).
+    if (plan.has_correction && !fs::exists(unit_run / "corrected.json", ec)) {
+      if (stop_signal() != 0) {
+        out.signal = stop_signal();
+        print(tag + ": stopped before the corrected metrics");
+        return out;
+      }
+      StoredRun run = load_run(unit_run.string());
+      if (options.threads > 0) run.config.threads = options.threads;
+      const int episodes = plan.correction.episodes_for(unit.robot);
+      print(tag + ": corrected metrics (every elite x " + std::to_string(episodes) + " episodes)");
+      const double ccore0 = process_cpu_seconds();
+      const double cwall0 = wall_seconds();
+      const CorrectedMetrics m = corrected_metrics(run, episodes);
+      write_file_atomically((unit_run / "corrected.json").string(), corrected_metrics_json(m));
+      cost.correct_core += process_cpu_seconds() - ccore0;
+      cost.correct_wall += wall_seconds() - cwall0;
+      write_cost(cost_path, cost);
     }
 
     // Record: build the unit folder beside its place, then rename it into place.
@@ -400,8 +429,17 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     s["max_fitness"] = num("max_fitness");
     s["mean_fitness"] = num("mean_fitness");
     s["num_elites"] = static_cast<std::uint64_t>(num("num_elites"));
+    s["reset_states"] = cfg.reset_states;
+    s["qd_offset"] = ck.qd_offset;
     s["core_seconds"] = {{"train", cost.train_core}, {"generalise", cost.generalise_core}};
     s["wall_seconds"] = {{"train", cost.train_wall}, {"generalise", cost.generalise_wall}};
+    if (plan.has_correction) {
+      Json corrected = Json::parse(slurp(unit_run / "corrected.json"));
+      corrected["core_seconds"] = cost.correct_core;
+      s["corrected"] = corrected;
+      s["core_seconds"]["correct"] = cost.correct_core;
+      s["wall_seconds"]["correct"] = cost.correct_wall;
+    }
     s["commit"] = build_commit();
     s["finished_utc"] = utc_now();
     write_file_atomically((tmp / "summary.json").string(), s.dump(2) + "\n");
@@ -411,16 +449,17 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     fsync_path(unit_results.parent_path().string());
     ++out.recorded_now;
     ++out.recorded_total;
-    const double wall = cost.train_wall + cost.generalise_wall;
+    const double wall = cost.train_wall + cost.generalise_wall + cost.correct_wall;
     unit_wall[unit.robot].push_back(wall);
     all_wall.push_back(wall);
     char line[512];
     std::snprintf(line, sizeof(line),
                   "%s: recorded: qd_score %.6g, coverage %.4f, max_fitness %.6g; %.0f core-s "
-                  "(train %.0f, generalise %.0f), %.0f s wall; %zu of %zu recorded, time left ~%s",
+                  "(train %.0f, generalise %.0f, correct %.0f), %.0f s wall; %zu of %zu recorded, "
+                  "time left ~%s",
                   tag.c_str(), num("qd_score"), num("coverage"), num("max_fitness"),
-                  cost.train_core + cost.generalise_core, cost.train_core, cost.generalise_core,
-                  wall, out.recorded_total, units.size(), estimate_left(k + 1).c_str());
+                  cost.train_core + cost.generalise_core + cost.correct_core, cost.train_core,
+                  cost.generalise_core, cost.correct_core, wall, out.recorded_total, units.size(), estimate_left(k + 1).c_str());
     print(line);
     if (options.on_recorded) options.on_recorded(unit, unit_results.string());
     if (stop_signal() != 0) {

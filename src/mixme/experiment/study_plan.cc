@@ -21,13 +21,13 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& plan_keys() {
   static const std::vector<std::string> keys = {"name",   "description",   "robots", "methods",
                                                 "seeds",  "variants",      "base",   "set",
-                                                "budget", "generalisation"};
+                                                "budget", "generalisation", "correction"};
   return keys;
 }
 
 const std::vector<std::string>& generalisation_keys() {
   static const std::vector<std::string> keys = {"perturbations", "multipliers", "episodes",
-                                                "elites"};
+                                                "elites", "selection"};
   return keys;
 }
 
@@ -290,6 +290,45 @@ StudyPlan read_study_plan(const std::string& path) {
       gen.episodes = static_cast<int>(e);
     }
     if (g["elites"]) gen.elites = to_uint(g["elites"], gwhere + ".elites");
+    if (g["selection"]) {
+      const std::string sel = g["selection"].IsScalar() ? g["selection"].as<std::string>() : "";
+      if (sel != "top" && sel != "spread") {
+        fail_unknown_in(gwhere + ".selection", "elite selection", sel, {"top", "spread"});
+      }
+      gen.spread = sel == "spread";
+      if (gen.spread && gen.elites == 0) {
+        throw InputError(gwhere + ": selection spread needs elites >= 1 (0 = every elite)");
+      }
+    }
+  }
+
+  if (root["correction"] && !root["correction"].IsNull()) {
+    const YAML::Node c = root["correction"];
+    const std::string cwhere = where + ": correction";
+    if (!c.IsMap()) throw InputError(cwhere + ": expected a mapping such as {episodes: 8}");
+    check_keys(c, {"episodes"}, cwhere);
+    plan.has_correction = true;
+    auto episodes = [&](const YAML::Node& n, const std::string& w) {
+      const std::uint64_t e = to_uint(n, w);
+      if (e < 1 || e > 10000) throw InputError(w + " must be in 1..10000");
+      return static_cast<int>(e);
+    };
+    const YAML::Node e = c["episodes"];
+    if (e && e.IsMap()) {
+      for (const auto& kv : e) {
+        const std::string robot = kv.first.as<std::string>();
+        if (robot == "default") {
+          plan.correction.episodes = episodes(kv.second, cwhere + ".episodes.default");
+          continue;
+        }
+        if (std::find(plan.robots.begin(), plan.robots.end(), robot) == plan.robots.end()) {
+          fail_unknown_in(cwhere + ".episodes", "robot (not in robots)", robot, plan.robots);
+        }
+        plan.correction.robot_episodes[robot] = episodes(kv.second, cwhere + ".episodes." + robot);
+      }
+    } else if (e) {
+      plan.correction.episodes = episodes(e, cwhere + ".episodes");
+    }
   }
   return plan;
 }

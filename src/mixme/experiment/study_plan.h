@@ -26,6 +26,20 @@ struct StudyGeneralisation {
   std::map<std::string, std::vector<double>> multipliers;  // per perturbation (default: paper's)
   int episodes = 9;                                        // per elite and multiplier
   std::size_t elites = 16;  // the elites of highest archived fitness; 0 = every elite
+  // selection: top (the `elites` of highest archived fitness) | spread (`elites` spread over
+  // the descriptor space, the best first: spread_stored_elites).
+  bool spread = false;
+};
+
+// Corrected metrics of every unit's final archive (corrected_metrics.h): K re-evaluations per
+// elite, per robot or one for all.
+struct StudyCorrection {
+  int episodes = 8;
+  std::map<std::string, int> robot_episodes;  // overrides per robot
+  int episodes_for(const std::string& robot) const {
+    const auto it = robot_episodes.find(robot);
+    return it == robot_episodes.end() ? episodes : it->second;
+  }
 };
 
 struct StudyPlan {
@@ -41,6 +55,8 @@ struct StudyPlan {
   std::map<std::string, std::string> budget_yaml;  // per robot overrides
   bool has_generalisation = false;
   StudyGeneralisation generalisation;
+  bool has_correction = false;
+  StudyCorrection correction;
 };
 
 struct StudyUnit {

@@ -24,34 +24,53 @@ RobotOptions with_partition(RobotOptions options, const std::string& partition) 
   return options;
 }
 
+std::unique_ptr<Robot> build_robot(const RobotTaskOptions& options) {
+  if (options.hidden.empty()) {
+    throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
+  }
+  return make_robot(options.robot, with_partition(options.robot_options, options.partition));
+}
+
+// The spec and views of the task on this robot (built by build_robot from the same options).
+RobotTaskShape describe(const RobotTaskOptions& options, const Robot& robot) {
+  RobotTaskShape shape;
+  shape.views = agent_views(robot, options.single_agent, options.partition);
+  const Descriptor descriptor = make_descriptor(robot, options.descriptor);
+  const std::string method = options.single_agent        ? "single"
+                             : options.partition.empty() ? robot.joint_graph().default_partition
+                                                         : options.partition;
+  TaskSpec& spec = shape.spec;
+  spec.name = robot.name() + "/" + method;
+  spec.layout = team_policy_layout(shape.views, options.hidden);
+  spec.descriptor_dim = descriptor.dim();
+  spec.descriptor_low = descriptor.low;
+  spec.descriptor_high = descriptor.high;
+  spec.qd_offset = options.episode_length * std::max(0.0, -robot.min_reward_per_step());
+  return shape;
+}
+
 }  // namespace
 
 RobotTask::RobotTask(const RobotTaskOptions& options, const Perturbation& perturbation)
     : RobotTask(with_perturbation(options, perturbation)) {}
 
+RobotTaskShape robot_task_shape(const RobotTaskOptions& options) {
+  const std::unique_ptr<Robot> robot = build_robot(options);
+  return describe(options, *robot);
+}
+
 RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
-  if (options_.hidden.empty()) {
-    throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
-  }
-  robot_ = make_robot(options_.robot, with_partition(options_.robot_options, options_.partition));
-  std::vector<AgentView> views = agent_views(*robot_, options_.single_agent, options_.partition);
+  robot_ = build_robot(options_);
+  RobotTaskShape shape = describe(options_, *robot_);
   RolloutOptions rollout;
   rollout.episode_length = options_.episode_length;
   rollout.hidden = options_.hidden;
   rollout.threads = options_.threads;
   rollout.episodes = options_.episodes;
   rollout.descriptor = options_.descriptor;
-  evaluator_ = std::make_unique<RolloutEvaluator>(robot_, std::move(views), rollout);
-
-  const std::string method = options_.single_agent        ? "single"
-                             : options_.partition.empty() ? robot_->joint_graph().default_partition
-                                                          : options_.partition;
-  spec_.name = robot_->name() + "/" + method;
-  spec_.layout = evaluator_->layout();
-  spec_.descriptor_dim = evaluator_->descriptor().dim();
-  spec_.descriptor_low = evaluator_->descriptor().low;
-  spec_.descriptor_high = evaluator_->descriptor().high;
-  spec_.qd_offset = options_.episode_length * std::max(0.0, -robot_->min_reward_per_step());
+  rollout.reset_states = options_.reset_states;
+  evaluator_ = std::make_unique<RolloutEvaluator>(robot_, std::move(shape.views), rollout);
+  spec_ = std::move(shape.spec);
 }
 
 void RobotTask::initialise(TeamBatch* teams, std::uint64_t seed) const {

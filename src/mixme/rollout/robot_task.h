@@ -25,8 +25,19 @@ struct RobotTaskOptions {
   int threads = 0;  // 0 = all cores
   int episodes = 1;
   DescriptorKind descriptor = DescriptorKind::kFeetContact;
+  ResetStates reset_states = ResetStates::kPerEpisode;  // training evaluation's initial states
   RobotOptions robot_options;  // robot_options.reward: forward | omni
 };
+
+// What a RobotTask of these options is, without building its evaluator (no threads, no
+// policies, no simulation data): the spec and the agent views. RobotTask itself is built from
+// it, so the memory check, `mixme envs` and the task agree by construction. Throws InputError
+// as RobotTask does.
+struct RobotTaskShape {
+  TaskSpec spec;
+  std::vector<AgentView> views;
+};
+RobotTaskShape robot_task_shape(const RobotTaskOptions& options);
 
 class RobotTask : public Task {
  public:

@@ -199,13 +199,15 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
   out->resize(batch, dim);
   std::vector<std::int64_t> steps(batch, 0);
   const int episode_length = options_.episode_length;
+  const std::uint64_t reset_iteration =
+      options_.reset_states == ResetStates::kPerSlot ? 0 : key.iteration;
   pool_->run(batch, [&](Worker& w, std::size_t b) {
     w.policy.set_team(teams.team(b));
     double fitness = 0.0;
     double* descriptor = out->descriptor(b);
     double* terms = out->terms.data() + b * num_terms;
     for (int e = 0; e < episodes; ++e) {
-      Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, key.iteration,
+      Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, reset_iteration,
                             (key.first_index + b) * episodes + e);
       const EpisodeOutcome outcome = play(w, rng, episode_length);
       fitness += outcome.fitness;

@@ -10,8 +10,11 @@
 //
 // Episode e of team b of a batch starts from the state Robot::reset draws from
 // Rng::stream(key.seed, Purpose::kEnvReset, key.iteration, (key.first_index + b) * K + e),
-// so every offspring of every iteration gets fresh initial states and the results do not
-// depend on the thread count or on how a batch is split.
+// so every offspring of every iteration gets fresh initial states (ResetStates::kPerEpisode,
+// the default), or from Rng::stream(key.seed, Purpose::kEnvReset, 0, (key.first_index + b) *
+// K + e) (ResetStates::kPerSlot, the paper's code: the reset states are drawn once per batch
+// slot and reused by every iteration of the run). Either way the results do not depend on the
+// thread count or on how a batch is split.
 //
 // A persistent pool of threads (the caller's thread is one of them) takes teams from an
 // atomic counter; each thread owns its mjData and policy, reused across episodes. The step
@@ -27,6 +30,7 @@
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/observation.h"
 #include "mixme/robots/robot.h"
+#include "mixme/rollout/reset_states.h"
 
 namespace mixme {
 
@@ -36,6 +40,7 @@ struct RolloutOptions {
   int threads = 0;                             // 0 = std::thread::hardware_concurrency()
   int episodes = 1;                            // episodes per team in evaluate(), >= 1
   DescriptorKind descriptor = DescriptorKind::kFeetContact;
+  ResetStates reset_states = ResetStates::kPerEpisode;
 };
 
 // Every episode of a set of teams (the generalisation study), row-major [team x episode].

@@ -1,0 +1,77 @@
+// `mixme correct`: the corrected metrics of a run's archive (corrected_metrics.h): every elite
+// re-evaluated K times and re-inserted with its median fitness and mean descriptor into an
+// empty archive of the same cells. Prints archived and corrected metrics side by side and
+// writes <run>/corrected.json (or --out).
+
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "mixme/cli/commands.h"
+#include "mixme/cli/run_options.h"
+#include "mixme/experiment/corrected_metrics.h"
+#include "mixme/experiment/run_folder.h"
+
+namespace mixme::cli {
+namespace {
+
+struct CorrectCommand {
+  std::string run;
+  int episodes = 8;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> threads;
+  std::string out;  // default <run>/corrected.json
+  bool force = false;
+};
+
+void run_correct(const CorrectCommand& c) {
+  const std::string out = c.out.empty() ? c.run + "/corrected.json" : c.out;
+  if (!c.out.empty()) check_output_file(out, c.force, "--out");
+  StoredRun run = load_run(c.run);
+  if (c.threads) run.config.threads = *c.threads;
+  const CorrectedMetrics m =
+      corrected_metrics(run, c.episodes, c.seed.value_or(kCorrectionSeed));
+  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite, seed %llu\n",
+              c.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
+              static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes,
+              static_cast<unsigned long long>(m.seed));
+  std::printf("%-14s %16s %16s\n", "", "archived", "corrected");
+  auto row = [](const char* name, double a, double b) {
+    std::printf("%-14s %16.6g %16.6g\n", name, a, b);
+  };
+  row("qd_score", m.archived.qd_score, m.corrected.qd_score);
+  row("qd_score_raw", m.archived.qd_score_raw, m.corrected.qd_score_raw);
+  row("coverage", m.archived.coverage, m.corrected.coverage);
+  row("max_fitness", m.archived.max_fitness, m.corrected.max_fitness);
+  row("mean_fitness", m.archived.mean_fitness, m.corrected.mean_fitness);
+  row("num_elites", static_cast<double>(m.archived.num_elites),
+      static_cast<double>(m.corrected.num_elites));
+  if (m.diverged_elites) std::printf("%zu elites diverged (not re-inserted)\n", m.diverged_elites);
+  write_file_atomically(out, corrected_metrics_json(m));
+  std::printf("wrote %s\n", out.c_str());
+}
+
+}  // namespace
+
+void add_correct_command(CLI::App& app) {
+  auto c = std::make_shared<CorrectCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "correct",
+      "corrected metrics of a run's archive: every elite re-evaluated K times, re-inserted with "
+      "its median fitness and mean descriptor (uncertain QD)");
+  cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
+  cmd->add_option("--episodes", c->episodes, "re-evaluations per elite (K)")
+      ->check(whole_number(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default 1668248178)")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
+  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
+      ->check(whole_number(0, 4096));
+  cmd->add_option("--out", c->out, "write the JSON here instead of <run>/corrected.json");
+  cmd->add_flag("--force", c->force, "overwrite the --out file if it exists");
+  cmd->callback([c] { run_correct(*c); });
+}
+
+}  // namespace mixme::cli

@@ -1,0 +1,72 @@
+#include "mixme/experiment/corrected_metrics.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "mixme/archive/archive.h"
+#include "mixme/archive/archive_factory.h"
+#include "mixme/core/error.h"
+#include "mixme/experiment/experiment.h"
+
+namespace mixme {
+
+CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint64_t seed) {
+  if (episodes < 1) {
+    throw InputError("corrected metrics: episodes must be >= 1, got " + std::to_string(episodes));
+  }
+  const Checkpoint& ckpt = run.checkpoint;
+  const std::vector<CellIndex> cells = stored_elites(ckpt);
+  if (cells.empty()) throw InputError("run " + run.dir + " has no elites to re-evaluate");
+  const std::size_t dim = ckpt.descriptor_dim;
+  const TeamBatch teams = stored_teams(ckpt, cells);
+
+  CorrectedMetrics m;
+  m.episodes = episodes;
+  m.seed = seed;
+  m.archived_elites = cells.size();
+  m.qd_offset = ckpt.qd_offset;
+
+  const ArchiveConfig config = archive_config(run.config);
+  Archive stored(tessellation_from_centroids(config, dim, ckpt.centroids), teams.layout());
+  Archive corrected(tessellation_from_centroids(config, dim, ckpt.centroids), teams.layout());
+  for (std::size_t t = 0; t < cells.size(); ++t) {
+    stored.set_cell(cells[t], ckpt.fitness[cells[t]], ckpt.descriptors.data() + cells[t] * dim,
+                    teams.team(t));
+  }
+  m.archived = stored.stats(m.qd_offset);
+
+  const std::vector<EliteEvaluation> evals = evaluate_elites(run, cells, episodes, seed);
+  Evaluations scored;
+  scored.resize(cells.size(), dim);
+  for (std::size_t t = 0; t < cells.size(); ++t) {
+    // sample_stats counts a diverged episode as -inf: a median that diverged is not finite
+    // and the archive discards it.
+    scored.fitness[t] = evals[t].fitness.median;
+    if (!std::isfinite(scored.fitness[t])) ++m.diverged_elites;
+    for (std::size_t k = 0; k < dim; ++k) scored.descriptor(t)[k] = evals[t].mean_descriptor[k];
+  }
+  std::vector<AddOutcome> outcomes;
+  corrected.add(teams, scored, &outcomes);
+  m.corrected = corrected.stats(m.qd_offset);
+  for (const EliteEvaluation& e : evals) m.env_steps += e.env_steps;
+  return m;
+}
+
+std::string corrected_metrics_json(const CorrectedMetrics& m) {
+  nlohmann::ordered_json j;
+  j["episodes"] = m.episodes;
+  j["seed"] = m.seed;
+  j["qd_score"] = m.corrected.qd_score;
+  j["qd_score_raw"] = m.corrected.qd_score_raw;
+  j["coverage"] = m.corrected.coverage;
+  j["max_fitness"] = m.corrected.max_fitness;
+  j["mean_fitness"] = m.corrected.mean_fitness;
+  j["num_elites"] = m.corrected.num_elites;
+  j["archived_elites"] = m.archived_elites;
+  j["diverged_elites"] = m.diverged_elites;
+  j["qd_offset"] = m.qd_offset;
+  j["env_steps"] = m.env_steps;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace mixme
