@@ -22,6 +22,7 @@ struct CorrectCommand {
   int episodes = 8;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> threads;
+  double max_step_share = 0.0;  // 0 = no budget
   std::string out;  // default <run>/corrected.json
   bool force = false;
 };
@@ -32,11 +33,13 @@ void run_correct(const CorrectCommand& c) {
   StoredRun run = load_run(c.run);
   if (c.threads) run.config.threads = *c.threads;
   const CorrectedMetrics m =
-      corrected_metrics(run, c.episodes, c.seed.value_or(kCorrectionSeed));
-  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite, seed %llu\n",
+      corrected_metrics(run, c.episodes, c.seed.value_or(kCorrectionSeed), c.max_step_share);
+  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite (of %d asked), seed %llu, "
+              "%llu control steps\n",
               c.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
               static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes,
-              static_cast<unsigned long long>(m.seed));
+              m.max_episodes, static_cast<unsigned long long>(m.seed),
+              static_cast<unsigned long long>(m.env_steps));
   std::printf("%-14s %16s %16s\n", "", "archived", "corrected");
   auto row = [](const char* name, double a, double b) {
     std::printf("%-14s %16.6g %16.6g\n", name, a, b);
@@ -69,6 +72,11 @@ void add_correct_command(CLI::App& app) {
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
   cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
       ->check(whole_number(0, 4096));
+  cmd->add_option("--max-step-share", c->max_step_share,
+                  "hold the re-evaluation to this share of the run's training steps (K lowered, "
+                  "at least 1); 0 = no limit")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--out", c->out, "write the JSON here instead of <run>/corrected.json");
   cmd->add_flag("--force", c->force, "overwrite the --out file if it exists");
   cmd->callback([c] { run_correct(*c); });

@@ -1,5 +1,6 @@
 #include "mixme/experiment/corrected_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -10,7 +11,8 @@
 
 namespace mixme {
 
-CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint64_t seed) {
+CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint64_t seed,
+                                   double max_step_share) {
   if (episodes < 1) {
     throw InputError("corrected metrics: episodes must be >= 1, got " + std::to_string(episodes));
   }
@@ -35,7 +37,31 @@ CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint
   }
   m.archived = stored.stats(m.qd_offset);
 
-  const std::vector<EliteEvaluation> evals = evaluate_elites(run, cells, episodes, seed);
+  m.max_episodes = episodes;
+  std::vector<EliteEvaluation> evals = evaluate_elites(run, cells, 1, seed);
+  for (const EliteEvaluation& e : evals) m.env_steps += e.env_steps;
+  int k = episodes;
+  if (max_step_share > 0.0 && m.env_steps > 0) {
+    const double affordable =
+        std::floor(max_step_share * static_cast<double>(ckpt.counters.env_steps) /
+                   static_cast<double>(m.env_steps));
+    k = static_cast<int>(std::clamp(affordable, 1.0, static_cast<double>(episodes)));
+  }
+  m.episodes = k;
+  if (k > 1) {
+    // Episodes 1 .. k-1 added to episode 0: the same streams as one pass of k episodes.
+    const std::vector<EliteEvaluation> more = evaluate_elites(run, cells, k - 1, seed, {}, 1);
+    for (std::size_t t = 0; t < cells.size(); ++t) {
+      EliteEvaluation& e = evals[t];
+      e.episode_fitness.insert(e.episode_fitness.end(), more[t].episode_fitness.begin(),
+                               more[t].episode_fitness.end());
+      e.fitness = sample_stats(e.episode_fitness);
+      for (std::size_t d = 0; d < dim; ++d) {
+        e.mean_descriptor[d] = (e.mean_descriptor[d] + more[t].mean_descriptor[d] * (k - 1)) / k;
+      }
+      m.env_steps += more[t].env_steps;
+    }
+  }
   Evaluations scored;
   scored.resize(cells.size(), dim);
   for (std::size_t t = 0; t < cells.size(); ++t) {
@@ -48,13 +74,13 @@ CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint
   std::vector<AddOutcome> outcomes;
   corrected.add(teams, scored, &outcomes);
   m.corrected = corrected.stats(m.qd_offset);
-  for (const EliteEvaluation& e : evals) m.env_steps += e.env_steps;
   return m;
 }
 
 std::string corrected_metrics_json(const CorrectedMetrics& m) {
   nlohmann::ordered_json j;
   j["episodes"] = m.episodes;
+  j["max_episodes"] = m.max_episodes;
   j["seed"] = m.seed;
   j["qd_score"] = m.corrected.qd_score;
   j["qd_score_raw"] = m.corrected.qd_score_raw;

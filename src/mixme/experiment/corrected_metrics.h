@@ -15,7 +15,8 @@
 namespace mixme {
 
 struct CorrectedMetrics {
-  int episodes = 0;            // K, per elite
+  int episodes = 0;            // K, per elite (after the step budget, see below)
+  int max_episodes = 0;        // K asked for
   std::uint64_t seed = 0;      // episode e of cell c starts from stream (seed, kEvaluation, c, e)
   std::size_t archived_elites = 0;
   std::size_t diverged_elites = 0;  // elites whose median episode diverged (not re-inserted)
@@ -28,13 +29,17 @@ struct CorrectedMetrics {
 // Default seed of the correction streams, apart from the generalisation's (the run seed).
 inline constexpr std::uint64_t kCorrectionSeed = 0x636f7272;  // "corr"
 
-// Re-evaluates every elite of run `episodes` (>= 1) times. Throws InputError for an empty
-// archive or episodes < 1.
+// Re-evaluates every elite of run `episodes` (>= 1) times. With max_step_share > 0 the
+// re-evaluation is held to that share of the run's training steps (checkpoint counters): one
+// episode per elite is played first, and K = min(episodes, floor(max_step_share x training
+// steps / steps of that pass)), at least 1. K depends only on the run and the seed, so the
+// result is reproducible. Throws InputError for an empty archive or episodes < 1.
 CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes,
-                                   std::uint64_t seed = kCorrectionSeed);
+                                   std::uint64_t seed = kCorrectionSeed,
+                                   double max_step_share = 0.0);
 
 // The JSON object recorded in corrected.json and a study unit's summary.json ("corrected"):
-// episodes, seed, qd_score, qd_score_raw, coverage, max_fitness, mean_fitness, num_elites,
+// episodes, max_episodes, seed, qd_score, qd_score_raw, coverage, max_fitness, mean_fitness, num_elites,
 // archived_elites, diverged_elites, env_steps (docs/FORMATS.md).
 std::string corrected_metrics_json(const CorrectedMetrics& m);
 

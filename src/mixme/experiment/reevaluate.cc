@@ -95,7 +95,8 @@ SampleStats sample_stats(std::vector<double> values) {
 
 std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
                                              const std::vector<CellIndex>& cells, int episodes,
-                                             std::uint64_t seed, const Perturbation& perturbation) {
+                                             std::uint64_t seed, const Perturbation& perturbation,
+                                             std::uint64_t first_episode) {
   if (episodes < 1) throw InputError("--episodes must be at least 1");
   const Checkpoint& ckpt = run.checkpoint;
   const TeamBatch teams = stored_teams(ckpt, cells);
@@ -117,7 +118,7 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
   }
   if (auto* robot = dynamic_cast<RobotTask*>(task.get())) {
     const std::vector<std::uint64_t> ids(cells.begin(), cells.end());
-    const EpisodeResults r = robot->evaluate_episodes(teams, ids, seed, episodes);
+    const EpisodeResults r = robot->evaluate_episodes(teams, ids, seed, episodes, first_episode);
     for (std::size_t t = 0; t < cells.size(); ++t) {
       std::vector<double> f(episodes);
       out[t].mean_descriptor.assign(dim, 0.0);
@@ -129,12 +130,14 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
         for (std::size_t k = 0; k < dim; ++k) out[t].mean_descriptor[k] += d[k] / episodes;
       }
       out[t].fitness = sample_stats(f);
+      out[t].episode_fitness = std::move(f);
     }
   } else {
     Evaluations evals;
     task->evaluator().evaluate(teams, EvaluationKey{seed, 0, 0}, &evals);
     for (std::size_t t = 0; t < cells.size(); ++t) {
-      out[t].fitness = sample_stats(std::vector<double>(episodes, evals.fitness[t]));
+      out[t].episode_fitness.assign(episodes, evals.fitness[t]);
+      out[t].fitness = sample_stats(out[t].episode_fitness);
       out[t].diverged = std::isfinite(evals.fitness[t]) ? 0 : episodes;
       out[t].mean_descriptor.assign(evals.descriptor(t), evals.descriptor(t) + dim);
     }

@@ -48,14 +48,17 @@ struct EliteEvaluation {
   std::size_t episodes = 0;
   std::size_t diverged = 0;  // episodes whose state became non-finite
   std::uint64_t env_steps = 0;  // control steps of its episodes
+  std::vector<double> episode_fitness;  // per episode, in order (NaN: diverged)
 };
 
 // Evaluates each cell's elite `episodes` times, episode e of cell c from the initial state of
-// stream (seed, kEvaluation, c, e). Benchmarks are deterministic: every episode is the same.
+// stream (seed, kEvaluation, c, first_episode + e). Benchmarks are deterministic: every
+// episode is the same.
 std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
                                              const std::vector<CellIndex>& cells, int episodes,
                                              std::uint64_t seed,
-                                             const Perturbation& perturbation = {});
+                                             const Perturbation& perturbation = {},
+                                             std::uint64_t first_episode = 0);
 
 // The perturbations of the generalisation study and their default multipliers:
 // gravity 0.25, 0.75, ..., 4.75; leg 0.0, 0.5, ..., 4.5.

@@ -383,10 +383,12 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
       StoredRun run = load_run(unit_run.string());
       if (options.threads > 0) run.config.threads = options.threads;
       const int episodes = plan.correction.episodes_for(unit.robot);
-      print(tag + ": corrected metrics (every elite x " + std::to_string(episodes) + " episodes)");
+      print(tag + ": corrected metrics (every elite x up to " + std::to_string(episodes) +
+            " episodes)");
       const double ccore0 = process_cpu_seconds();
       const double cwall0 = wall_seconds();
-      const CorrectedMetrics m = corrected_metrics(run, episodes);
+      const CorrectedMetrics m =
+          corrected_metrics(run, episodes, kCorrectionSeed, plan.correction.max_step_share);
       write_file_atomically((unit_run / "corrected.json").string(), corrected_metrics_json(m));
       cost.correct_core += process_cpu_seconds() - ccore0;
       cost.correct_wall += wall_seconds() - cwall0;

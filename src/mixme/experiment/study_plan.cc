@@ -306,7 +306,14 @@ StudyPlan read_study_plan(const std::string& path) {
     const YAML::Node c = root["correction"];
     const std::string cwhere = where + ": correction";
     if (!c.IsMap()) throw InputError(cwhere + ": expected a mapping such as {episodes: 8}");
-    check_keys(c, {"episodes"}, cwhere);
+    check_keys(c, {"episodes", "max_step_share"}, cwhere);
+    if (c["max_step_share"]) {
+      const double share = to_double(c["max_step_share"], cwhere + ".max_step_share");
+      if (!(share >= 0.0 && share <= 1000.0)) {
+        throw InputError(cwhere + ".max_step_share must be in [0, 1000] (0 = no cap)");
+      }
+      plan.correction.max_step_share = share;
+    }
     plan.has_correction = true;
     auto episodes = [&](const YAML::Node& n, const std::string& w) {
       const std::uint64_t e = to_uint(n, w);

@@ -35,6 +35,8 @@ struct StudyGeneralisation {
 // elite, per robot or one for all.
 struct StudyCorrection {
   int episodes = 8;
+  // The re-evaluation's cap: this share of the unit's training steps (corrected_metrics).
+  double max_step_share = 0.45;
   std::map<std::string, int> robot_episodes;  // overrides per robot
   int episodes_for(const std::string& robot) const {
     const auto it = robot_episodes.find(robot);

@@ -91,9 +91,10 @@ void RobotTask::initialise(TeamBatch* teams, std::uint64_t seed) const {
 
 EpisodeResults RobotTask::evaluate_episodes(const TeamBatch& teams,
                                             const std::vector<std::uint64_t>& cells,
-                                            std::uint64_t seed, int episodes) {
+                                            std::uint64_t seed, int episodes,
+                                            std::uint64_t first_episode) {
   EpisodeResults results;
-  evaluator_->evaluate_episodes(teams, cells, seed, episodes, &results);
+  evaluator_->evaluate_episodes(teams, cells, seed, episodes, &results, first_episode);
   return results;
 }
 

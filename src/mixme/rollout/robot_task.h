@@ -64,8 +64,10 @@ class RobotTask : public Task {
 
   // Every episode of each team for `episodes` fresh initial states, episode e of team t
   // drawn from Rng::stream(seed, Purpose::kEvaluation, cells[t], e) (generalisation study).
+  // first_episode: the episodes are first_episode .. first_episode + episodes - 1.
   EpisodeResults evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
-                                   std::uint64_t seed, int episodes);
+                                   std::uint64_t seed, int episodes,
+                                   std::uint64_t first_episode = 0);
   // One team (team_genes: spec().layout.total() genes) as archive cell `cell`.
   EpisodeResults evaluate_episodes(const Gene* team_genes, std::uint64_t cell, std::uint64_t seed,
                                    int episodes);

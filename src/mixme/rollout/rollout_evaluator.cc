@@ -231,7 +231,8 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
 
 void RolloutEvaluator::evaluate_episodes(const TeamBatch& teams,
                                          const std::vector<std::uint64_t>& cells,
-                                         std::uint64_t seed, int episodes, EpisodeResults* out) {
+                                         std::uint64_t seed, int episodes, EpisodeResults* out,
+                                         std::uint64_t first_episode) {
   if (!(teams.layout() == layout_)) {
     throw InputError("rollout: the teams' layout does not match the task's");
   }
@@ -252,7 +253,7 @@ void RolloutEvaluator::evaluate_episodes(const TeamBatch& teams,
   pool_->run(num_teams * per_team, [&](Worker& w, std::size_t item) {
     const std::size_t t = item / per_team, e = item % per_team;
     w.policy.set_team(teams.team(t));
-    Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], e);
+    Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], first_episode + e);
     const EpisodeOutcome outcome = play(w, rng, episode_length);
     out->fitness[item] = outcome.fitness;
     out->length[item] = outcome.length;

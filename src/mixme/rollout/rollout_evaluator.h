@@ -84,9 +84,11 @@ class RolloutEvaluator : public Evaluator {
   int parallelism() const override { return threads_; }
 
   // Team t of `teams` for `episodes` episodes; episode e starts from the state drawn from
-  // Rng::stream(seed, Purpose::kEvaluation, cells[t], e). Episodes run in parallel.
+  // Rng::stream(seed, Purpose::kEvaluation, cells[t], first_episode + e). Episodes run in
+  // parallel. (first_episode lets a caller add episodes to ones it already has.)
   void evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
-                         std::uint64_t seed, int episodes, EpisodeResults* out);
+                         std::uint64_t seed, int episodes, EpisodeResults* out,
+                         std::uint64_t first_episode = 0);
 
  private:
   class Pool;
