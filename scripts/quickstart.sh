@@ -8,8 +8,9 @@ BUILD="${MIXME_BUILD_DIR:-$ROOT/build}"
 CONFIG="${1:-$ROOT/configs/quick/hopper-mixme.yaml}"
 OUT="$ROOT/runs/quickstart-$(date +%Y%m%d-%H%M%S)"
 
-echo "== building (scripts/build.sh)"
-"$ROOT/scripts/build.sh" --target mixme_cli
+echo "== building (scripts/build.sh): the CLI and the Python module"
+# mixme_python is the `import mixme` extension: the README's Python block works right after.
+"$ROOT/scripts/build.sh" --target mixme_cli mixme_python
 MIXME="$BUILD/bin/mixme"
 
 echo "== training: $CONFIG -> $OUT"
@@ -37,6 +38,8 @@ Next:
   $MIXME plot --kind archive --runs $OUT --out $OUT/figures
   $MIXME generalise --run $OUT --perturbation gravity --episodes 10
   $MIXME render --run $OUT --best --out $OUT/best.mp4
+  $MIXME correct --run $OUT --episodes 8              # corrected (re-evaluated) metrics
   $MIXME train --resume $OUT --set iterations=100     # continue the same run
-Guide: docs/USAGE.md
+  PYTHONPATH=$BUILD/python /usr/bin/python3 -c "import mixme; print(mixme.load_run('$OUT').metrics.tail())"
+Guide: docs/USAGE.md, Python: docs/PYTHON.md
 MSG

@@ -17,6 +17,101 @@ expect_exit() {
 lines() { wc -l <"$1" | tr -d ' '; }
 
 case "$CASE" in
+  every_robot)
+    # Every robot and partition `mixme envs` lists, every method: two iterations from the CLI
+    # and the same from a config file (the memory check once built its own task and refused
+    # many-agent partitions; issue 24).
+    expect_exit 0 "$MIXME" envs
+    # Table rows (robot, partition) and the footer's partition lists of the fixed robots.
+    awk 'NR > 1 && NF > 5 && $1 ~ /^[a-z0-9_]+$/ && $2 != "partitions:" {print $1, $2}' out.txt >pairs.txt
+    grep -E '^[a-z0-9_]+ partitions: ' out.txt | grep -v ' any ' |
+      while IFS= read -r line; do
+        robot="${line%% partitions:*}"; list="${line#*partitions: }"
+        for p in ${list//,/ }; do echo "$robot $p"; done
+      done >>pairs.txt
+    sort -u pairs.txt -o pairs.txt
+    [ "$(lines pairs.txt)" -ge 15 ] || fail "too few robot/partition pairs: $(cat pairs.txt)"
+    n=0
+    while read -r robot partition; do
+      for method in single naive mixme; do
+        tag="${robot}_${partition//|/-}_${method}"
+        set_args=(--set "partition=$partition" --set iterations=2 --set batch_size=4
+                  --set episode_length=5 --set policy.hidden=4 --set archive.cells=8
+                  --set archive.cvt_samples=100 --set threads=1)
+        "$MIXME" train --env "$robot" --method "$method" "${set_args[@]}" --seed 1 \
+          --out "cli_$tag" --quiet >out.txt 2>err.txt ||
+          { cat err.txt >&2; fail "CLI: $robot $partition $method: $(cat err.txt)"; }
+        cat >"$tag.yaml" <<YAML
+env: $robot
+method: $method
+partition: "$partition"
+iterations: 2
+batch_size: 4
+episode_length: 5
+policy: {hidden: [4]}
+archive: {cells: 8, cvt_samples: 100}
+threads: 1
+YAML
+        "$MIXME" train --config "$tag.yaml" --seed 1 --out "cfg_$tag" --quiet >out.txt 2>err.txt ||
+          { cat err.txt >&2; fail "config: $robot $partition $method: $(cat err.txt)"; }
+        # Both routes give the same run (wall time aside).
+        cmp -s <(cut -d, -f1-3,5- "cli_$tag/metrics.csv") <(cut -d, -f1-3,5- "cfg_$tag/metrics.csv") ||
+          fail "$robot $partition $method: CLI and config runs differ"
+        rm -rf "cli_$tag" "cfg_$tag"
+        n=$((n + 1))
+      done
+    done <pairs.txt
+    echo "trained $n robot/partition/method combinations twice"
+    ;;
+  reset_states)
+    # The paper's protocol: recorded in config.yaml, resumable bit for bit; a bad value is
+    # refused with the choices, and a benchmark refuses it.
+    common=(--env hopper --method mixme --set reset_states=per_slot --set batch_size=8
+            --set episode_length=30 --set policy.hidden=8 --set archive.cells=16
+            --set archive.cvt_samples=400 --set threads=2 --seed 3)
+    expect_exit 0 "$MIXME" train "${common[@]}" --set iterations=4 --out whole --quiet
+    grep -q '^reset_states: per_slot' whole/config.yaml || fail "config.yaml lacks reset_states"
+    expect_exit 0 "$MIXME" train "${common[@]}" --set iterations=2 --out part --quiet
+    expect_exit 0 "$MIXME" train --resume part --set iterations=4 --quiet
+    cmp -s <(cut -d, -f1-3,5- whole/metrics.csv) <(cut -d, -f1-3,5- part/metrics.csv) ||
+      fail "per_slot: resumed run differs from the uninterrupted one"
+    expect_exit 0 "$MIXME" train "${common[@]}" --set iterations=4 --set reset_states=per_episode \
+      --out fresh --quiet
+    ! cmp -s <(cut -d, -f1-3,5- whole/metrics.csv) <(cut -d, -f1-3,5- fresh/metrics.csv) ||
+      fail "per_slot and per_episode gave the same run"
+    expect_exit 2 "$MIXME" train --env hopper --set reset_states=sometimes --out bad
+    grep -q "per_episode, per_slot" err.txt || fail "bad reset_states: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --task sphere --set reset_states=per_slot --out bad
+    grep -q "robots (env) only" err.txt || fail "benchmark reset_states: $(cat err.txt)"
+    ;;
+  correct)
+    # Corrected metrics: a deterministic benchmark corrects to itself; a robot run writes
+    # corrected.json with archived >= corrected max fitness reported side by side.
+    expect_exit 0 "$MIXME" train --task sphere --set iterations=3 --set batch_size=16 --out s --quiet
+    expect_exit 0 "$MIXME" correct --run s --episodes 3
+    python3 - s <<'PY' || fail "sphere did not correct to itself"
+import json, sys
+c = json.load(open(sys.argv[1] + "/corrected.json"))
+rows = {l.split(",")[0]: l.rstrip().split(",") for l in open(sys.argv[1] + "/metrics.csv")}
+head = rows["iteration"]; last = list(rows.values())[-1]
+m = dict(zip(head, last))
+for k in ("qd_score", "coverage", "max_fitness"):
+    assert abs(c[k] - float(m[k])) <= 1e-9 * max(1.0, abs(c[k])), (k, c[k], m[k])
+assert c["num_elites"] == c["archived_elites"] == int(m["num_elites"])
+PY
+    expect_exit 0 "$MIXME" train --env hopper --set iterations=3 --set batch_size=16 \
+      --set episode_length=40 --set policy.hidden=8 --set archive.cells=32 \
+      --set archive.cvt_samples=400 --set threads=2 --out h --quiet
+    expect_exit 0 "$MIXME" correct --run h --episodes 4 --max-step-share 100
+    grep -q 'corrected' out.txt || fail "no table printed"
+    python3 -c "import json; c = json.load(open('h/corrected.json')); assert c['episodes'] == 4 and 0 < c['num_elites'] <= c['archived_elites'], c" ||
+      fail "corrected.json: $(cat h/corrected.json)"
+    # A small step share lowers K to what it affords (at least 1).
+    expect_exit 0 "$MIXME" correct --run h --episodes 8 --max-step-share 0.001 --out low.json
+    python3 -c "import json; c = json.load(open('low.json')); assert c['episodes'] == 1 and c['max_episodes'] == 8, c" ||
+      fail "max-step-share: $(cat low.json)"
+    expect_exit 2 "$MIXME" correct --run h --episodes 0
+    ;;
   train_sphere)
     expect_exit 0 "$MIXME" train --task sphere --set iterations=6 --set batch_size=32 \
       --set checkpoint_every=2 --seed 1 --out run --quiet

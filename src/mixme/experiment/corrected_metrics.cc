@@ -11,6 +11,23 @@
 
 namespace mixme {
 
+ArchiveStats reinserted_stats(std::unique_ptr<Tessellation> cells, const TeamBatch& teams,
+                              const std::vector<EliteEvaluation>& evals, double qd_offset) {
+  const std::size_t dim = cells->dim();
+  Archive corrected(std::move(cells), teams.layout());
+  Evaluations scored;
+  scored.resize(evals.size(), dim);
+  for (std::size_t t = 0; t < evals.size(); ++t) {
+    // sample_stats counts a diverged episode as -inf: such a median is not finite and the
+    // archive discards it.
+    scored.fitness[t] = evals[t].fitness.median;
+    for (std::size_t k = 0; k < dim; ++k) scored.descriptor(t)[k] = evals[t].mean_descriptor[k];
+  }
+  std::vector<AddOutcome> outcomes;
+  corrected.add(teams, scored, &outcomes);
+  return corrected.stats(qd_offset);
+}
+
 CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint64_t seed,
                                    double max_step_share) {
   if (episodes < 1) {
@@ -30,7 +47,6 @@ CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint
 
   const ArchiveConfig config = archive_config(run.config);
   Archive stored(tessellation_from_centroids(config, dim, ckpt.centroids), teams.layout());
-  Archive corrected(tessellation_from_centroids(config, dim, ckpt.centroids), teams.layout());
   for (std::size_t t = 0; t < cells.size(); ++t) {
     stored.set_cell(cells[t], ckpt.fitness[cells[t]], ckpt.descriptors.data() + cells[t] * dim,
                     teams.team(t));
@@ -62,18 +78,12 @@ CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint
       m.env_steps += more[t].env_steps;
     }
   }
-  Evaluations scored;
-  scored.resize(cells.size(), dim);
-  for (std::size_t t = 0; t < cells.size(); ++t) {
-    // sample_stats counts a diverged episode as -inf: a median that diverged is not finite
-    // and the archive discards it.
-    scored.fitness[t] = evals[t].fitness.median;
-    if (!std::isfinite(scored.fitness[t])) ++m.diverged_elites;
-    for (std::size_t k = 0; k < dim; ++k) scored.descriptor(t)[k] = evals[t].mean_descriptor[k];
+  m.corrected =
+      reinserted_stats(tessellation_from_centroids(config, dim, ckpt.centroids), teams, evals,
+                       m.qd_offset);
+  for (const EliteEvaluation& e : evals) {
+    if (!std::isfinite(e.fitness.median)) ++m.diverged_elites;
   }
-  std::vector<AddOutcome> outcomes;
-  corrected.add(teams, scored, &outcomes);
-  m.corrected = corrected.stats(m.qd_offset);
   return m;
 }
 

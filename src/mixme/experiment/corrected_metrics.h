@@ -7,9 +7,13 @@
 // noiseless one corrects to itself.
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "mixme/archive/archive_stats.h"
+#include "mixme/archive/tessellation.h"
+#include "mixme/core/team.h"
 #include "mixme/experiment/reevaluate.h"
 
 namespace mixme {
@@ -25,6 +29,12 @@ struct CorrectedMetrics {
   ArchiveStats corrected;      // the re-inserted archive's
   std::uint64_t env_steps = 0;  // control steps the re-evaluation simulated
 };
+
+// The re-insertion: an empty archive of these cells receives team t (teams row t) at
+// evals[t]'s median fitness and mean descriptor (a non-finite median is discarded; two elites
+// landing in one cell keep the better); its stats with the offset.
+ArchiveStats reinserted_stats(std::unique_ptr<Tessellation> cells, const TeamBatch& teams,
+                              const std::vector<EliteEvaluation>& evals, double qd_offset);
 
 // Default seed of the correction streams, apart from the generalisation's (the run seed).
 inline constexpr std::uint64_t kCorrectionSeed = 0x636f7272;  // "corr"
