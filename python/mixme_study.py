@@ -55,7 +55,8 @@ BOOTSTRAP_RESAMPLES = 10_000
 CONFIDENCE = 0.95
 ALPHA = 0.05
 END_WINDOW = 0.2         # the last 20% of the budget decides whether an ordering is stable
-EQUIVALENCE_MARGIN = 0.05  # |relative difference| CI inside +-5%: "equal"
+EQUIVALENCE_SD = 1.0     # TOST margin: one pooled seed standard deviation (docs/STUDY.md)
+POWER_EFFECT = 1.5       # the standardised effect d at which the report states the power
 CURVE_POINTS = 200
 BAND_RESAMPLES = 2_000   # bands drawn in figures (per curve point); tables use 10,000
 MIN_SEEDS = 2            # fewer seeds on either side: no test, the comparison is pending
@@ -234,6 +235,287 @@ def spearman_permutation_p(x, y) -> float:
         return math.nan
     perms = [spearman_rho(x, p) for p in itertools.permutations(y)]
     return float(np.mean([abs(r) >= abs(rho) - 1e-12 for r in perms]))
+
+
+# ---------------------------------------------------------------------------------------------
+# Student t distribution (no scipy: the report depends on numpy alone), Welch's t, TOST, Holm,
+# power. docs/STUDY.md "Statistics" describes them and the coverage check (`coverage-check`).
+
+
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the regularized incomplete beta function (modified Lentz)."""
+    tiny, eps = 1e-300, 1e-15
+    qab, qap, qam = a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 1000):
+        m2 = 2 * m
+        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + aa / c
+        c = c if abs(c) > tiny else tiny
+        h *= d * c
+        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + aa / c
+        c = c if abs(c) > tiny else tiny
+        delta = d * c
+        h *= delta
+        if abs(delta - 1.0) < eps:
+            break
+    return h
+
+
+def betainc(a: float, b: float, x: float) -> float:
+    """Regularized incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) +
+                     a * math.log(x) + b * math.log1p(-x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return front * _betacf(a, b, x) / a
+    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
+
+
+def t_cdf(t: float, df: float) -> float:
+    """P(T <= t) for Student's t with df degrees of freedom (df may be fractional)."""
+    if math.isnan(t) or not df > 0:
+        return math.nan
+    if math.isinf(t):
+        return 1.0 if t > 0 else 0.0
+    tail = 0.5 * betainc(df / 2.0, 0.5, df / (df + t * t))
+    return 1.0 - tail if t > 0 else tail
+
+
+def t_ppf(q: float, df: float) -> float:
+    """The q-quantile of Student's t (bisection on t_cdf to 1e-12)."""
+    if not 0.0 < q < 1.0 or not df > 0:
+        return math.nan
+    if q == 0.5:
+        return 0.0
+    lo, hi = -1.0, 1.0
+    while t_cdf(lo, df) > q:
+        lo *= 2.0
+    while t_cdf(hi, df) < q:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if t_cdf(mid, df) < q:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-12 * max(1.0, abs(mid)):
+            break
+    return 0.5 * (lo + hi)
+
+
+def t_interval(values, level: float = CONFIDENCE) -> tuple[float, float]:
+    """Student-t confidence interval of the mean: mean +- t_{n-1} s / sqrt(n) (NaN for no
+    values; the mean itself for one value or no spread)."""
+    v = np.asarray(values, dtype=float)
+    if len(v) == 0:
+        return math.nan, math.nan
+    m = float(v.mean())
+    if len(v) < 2:
+        return m, m
+    half = t_ppf(0.5 + level / 2, len(v) - 1) * float(v.std(ddof=1)) / math.sqrt(len(v))
+    return m - half, m + half
+
+
+@dataclasses.dataclass
+class Welch:
+    """Welch's two-sample t statistics of a - b, and the relative difference (a - b) / |b| with
+    a delta-method t interval."""
+    mean_a: float
+    mean_b: float
+    diff: float
+    se: float
+    df: float
+    t: float
+    p: float                 # two-sided
+    diff_ci: tuple
+    rel: float
+    rel_ci: tuple
+    sd_pooled: float         # pooled seed standard deviation (the TOST margin's unit)
+
+
+def _welch_df(ca: float, cb: float, na: int, nb: int) -> float:
+    denom = (ca * ca / (na - 1) if na > 1 else 0.0) + (cb * cb / (nb - 1) if nb > 1 else 0.0)
+    return (ca + cb) ** 2 / denom if denom > 0 else float(na + nb - 2)
+
+
+def welch(a, b, level: float = CONFIDENCE) -> Welch:
+    """Welch's t test and interval of mean(a) - mean(b); needs >= 2 values on each side.
+    The relative difference r = (mean a - mean b) / |mean b| gets the delta-method standard
+    error sqrt(s_a^2 / (n_a mb^2) + ma^2 s_b^2 / (n_b mb^4)) with Welch-Satterthwaite degrees
+    of freedom from its two terms."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    na, nb = len(a), len(b)
+    ma, mb = float(a.mean()), float(b.mean())
+    va, vb = float(a.var(ddof=1)), float(b.var(ddof=1))
+    scale = max(abs(ma), abs(mb))
+    va, vb = _clean(va, scale * scale), _clean(vb, scale * scale)
+    diff = _clean(ma - mb, scale)
+    ca, cb = va / na, vb / nb
+    se = math.sqrt(ca + cb)
+    df = _welch_df(ca, cb, na, nb)
+    q = 0.5 + level / 2
+    if se > 0:
+        t = diff / se
+        p = 2.0 * t_cdf(-abs(t), df)
+        half = t_ppf(q, df) * se
+        diff_ci = (_clean(diff - half, scale), _clean(diff + half, scale))
+    else:
+        t = math.inf if diff > 0 else -math.inf if diff < 0 else 0.0
+        p = 0.0 if diff != 0 else 1.0
+        diff_ci = (diff, diff)
+    if mb != 0:
+        rel = diff / abs(mb)
+        ra, rb = va / (na * mb * mb), ma * ma * vb / (nb * mb ** 4)
+        rse = math.sqrt(ra + rb)
+        rhalf = t_ppf(q, _welch_df(ra, rb, na, nb)) * rse if rse > 0 else 0.0
+        rel_ci = (_clean(rel - rhalf, 1.0), _clean(rel + rhalf, 1.0))
+        rel = _clean(rel, 1.0)
+    else:
+        rel, rel_ci = math.nan, (math.nan, math.nan)
+    sd = math.sqrt(((na - 1) * va + (nb - 1) * vb) / (na + nb - 2)) if na + nb > 2 else 0.0
+    return Welch(ma, mb, diff, se, df, t, float(min(1.0, p)), diff_ci, rel, rel_ci, sd)
+
+
+def one_sided_p(w: Welch, shift: float, upper: bool) -> float:
+    """p of a one-sided Welch test of H0: diff <= shift (upper=False: H1 diff > shift) or
+    H0: diff >= shift (upper=True: H1 diff < shift)."""
+    if w.se > 0:
+        t = (w.diff - shift) / w.se
+        return t_cdf(t, w.df) if upper else 1.0 - t_cdf(t, w.df)
+    if upper:
+        return 0.0 if w.diff < shift else 1.0
+    return 0.0 if w.diff > shift else 1.0
+
+
+def tost_p(w: Welch, margin: float) -> float:
+    """Two one-sided Welch t-tests of equivalence within +-margin: p = max of the two one-sided
+    p-values (H0: |diff| >= margin)."""
+    if not margin > 0:
+        return 1.0
+    return max(one_sided_p(w, -margin, upper=False), one_sided_p(w, margin, upper=True))
+
+
+def holm(pvalues: list) -> list:
+    """Holm's step-down adjusted p-values (NaN entries stay NaN and do not count in m)."""
+    idx = [i for i, p in enumerate(pvalues) if p is not None and math.isfinite(p)]
+    out = [math.nan] * len(pvalues)
+    m = len(idx)
+    running = 0.0
+    for rank, i in enumerate(sorted(idx, key=lambda k: (pvalues[k], k))):
+        running = max(running, min(1.0, (m - rank) * pvalues[i]))
+        out[i] = running
+    return out
+
+
+def _normal_sf(x: np.ndarray) -> np.ndarray:
+    return np.array([0.5 * math.erfc(v / math.sqrt(2.0)) for v in np.ravel(x)]).reshape(
+        np.shape(x))
+
+
+def t_power(d: float, n: int, alpha: float = ALPHA) -> float:
+    """Power of the two-sided two-sample t test with n seeds per side at standardised effect
+    d (normal data, equal variances; Welch's test is within a few points at equal n):
+    E over V ~ chi2(2n - 2) of P(|Z + delta| > c sqrt(V / df)), delta = d sqrt(n / 2),
+    by quadrature on 4,000 points."""
+    df = 2 * n - 2
+    delta = d * math.sqrt(n / 2.0)
+    c = t_ppf(1.0 - alpha / 2.0, df)
+    top = df + 60.0 * math.sqrt(2.0 * df)
+    v = np.linspace(top / 8000, top, 4000)
+    logpdf = ((df / 2 - 1) * np.log(v) - v / 2 - math.lgamma(df / 2) - (df / 2) * math.log(2))
+    w = np.exp(logpdf)
+    s = c * np.sqrt(v / df)
+    reject = _normal_sf(s - delta) + _normal_sf(s + delta)
+    return float(np.sum(w * reject) / np.sum(w))
+
+
+# ---------------------------------------------------------------------------------------------
+# Coverage check by simulation (`mixme_study.py coverage-check`; docs/STUDY.md quotes its
+# output): how often the report's 95% intervals contain the true value at the seed counts the
+# studies use, against the percentile bootstrap the report used before.
+
+COVERAGE_SEED = 20260101
+
+
+def _coverage_draw(rng, dist: str, mean: float, sd: float, n: int, reps: int) -> np.ndarray:
+    if dist == "normal":
+        return rng.normal(mean, sd, size=(reps, n))
+    # skewed: a lognormal(0, 1) variable (skewness 6.2) shifted and scaled to mean and sd
+    ln_mean, ln_sd = math.exp(0.5), math.sqrt((math.e - 1) * math.e)
+    return mean + sd * (rng.lognormal(0.0, 1.0, size=(reps, n)) - ln_mean) / ln_sd
+
+
+def coverage_check(reps: int = 2000, boot: int = 1000) -> list:
+    """Rows (distribution, n, interval, coverage) for A ~ (mean 105, sd 10) against
+    B ~ (mean 100, sd 5) (unequal spreads), n seeds each; also how often TOST at a margin of
+    one pooled seed SD declares equivalence when the true difference is one SD (its size)."""
+    rows = []
+    for dist in ("normal", "skewed"):
+        for n in (5, 10):
+            rng = np.random.default_rng(COVERAGE_SEED)
+            a = _coverage_draw(rng, dist, 105.0, 10.0, n, reps)
+            b = _coverage_draw(rng, dist, 100.0, 5.0, n, reps)
+            true_diff, true_rel = 5.0, 0.05
+            hit_d = hit_r = 0
+            for x, y in zip(a, b):
+                w = welch(x, y)
+                hit_d += abs(w.diff - true_diff) <= t_ppf(0.975, w.df) * w.se
+                hit_r += w.rel_ci[0] <= true_rel <= w.rel_ci[1]
+            ia = rng.integers(0, n, size=(boot, n))
+            hit_b = hit_br = 0
+            for x, y in zip(a, b):
+                ma, mb = x[ia].mean(axis=1), y[ia].mean(axis=1)
+                lo, hi = np.percentile(ma - mb, [2.5, 97.5])
+                rlo, rhi = np.percentile((ma - mb) / np.abs(mb), [2.5, 97.5])
+                hit_b += lo <= true_diff <= hi
+                hit_br += rlo <= true_rel <= rhi
+            rows += [(dist, n, "Welch t, A - B", hit_d / reps),
+                     (dist, n, "delta-method t, (A - B) / |B|", hit_r / reps),
+                     (dist, n, f"percentile bootstrap ({boot:,}), A - B", hit_b / reps),
+                     (dist, n, f"percentile bootstrap ({boot:,}), (A - B) / |B|",
+                      hit_br / reps)]
+            # TOST size: true difference exactly one sd (sd 7.5 on both sides)
+            rng = np.random.default_rng(COVERAGE_SEED + 1)
+            a = _coverage_draw(rng, dist, 107.5, 7.5, n, reps)
+            b = _coverage_draw(rng, dist, 100.0, 7.5, n, reps)
+            eq = 0
+            for x, y in zip(a, b):
+                w = welch(x, y)
+                eq += tost_p(w, w.sd_pooled * EQUIVALENCE_SD) < ALPHA
+            rows.append((dist, n, "TOST declares equal at true |A - B| = 1 SD (size; "
+                                  "nominal <= 5%)", eq / reps))
+            # power: true difference 0 (b is a fresh draw of the same distribution as a)
+            a = _coverage_draw(rng, dist, 100.0, 7.5, n, reps)
+            eq = sum(tost_p(w, w.sd_pooled * EQUIVALENCE_SD) < ALPHA
+                     for w in (welch(x, y) for x, y in zip(a, b)))
+            rows.append((dist, n, "TOST declares equal at true A - B = 0 (its power)",
+                         eq / reps))
+    return rows
+
+
+def coverage_lines(reps: int = 2000, boot: int = 1000) -> list:
+    rows = coverage_check(reps, boot)
+    lines = [f"Coverage of nominal 95% intervals ({reps:,} simulated studies per row, seed "
+             f"{COVERAGE_SEED}; A: mean 105, sd 10; B: mean 100, sd 5; skewed = a lognormal(0, "
+             f"1) variable, skewness 6.2, shifted and scaled to the same mean and sd; TOST rows: "
+             f"sd 7.5 on both sides):", "",
+             "| data | n per method | interval | coverage |", "|---|---|---|---|"]
+    lines += [f"| {d} | {n} | {what} | {c:.1%} |" for d, n, what, c in rows]
+    lines += ["", "Power of the two-sided t test at alpha = 0.05 (d = standardised effect): "
+              + "; ".join(f"d = {d:g}, n = {n}: {t_power(d, n):.2f}"
+                          for d in (1.0, 1.5, 2.0) for n in (5, 10)) + "."]
+    return lines
 
 
 # ---------------------------------------------------------------------------------------------
@@ -2257,7 +2539,13 @@ def main(argv: Optional[list] = None) -> int:
     rep.add_argument("--studies", help="folder with <plan>-notes.md and <plan>-deviations.md "
                                        "(default: studies/ beside results/)")
     rep.add_argument("--alpha", type=float, default=ALPHA, help="significance level")
+    cov = sub.add_parser("coverage-check", help="simulate the coverage of the report's "
+                                                "intervals at 5 and 10 seeds (docs/STUDY.md)")
+    cov.add_argument("--reps", type=int, default=2000, help="simulated studies per row")
     args = parser.parse_args(argv)
+    if args.command == "coverage-check":
+        print("\n".join(coverage_lines(args.reps)))
+        return 0
     if not 0 < args.alpha < 1:
         parser.error(f"--alpha must be in (0, 1), not {args.alpha}")
     figures = args.figures or os.path.join(os.path.dirname(args.out), "figures")
