@@ -916,17 +916,19 @@ def seed_curves(units: list, x: str, metric: str) -> tuple[np.ndarray, np.ndarra
 
 
 def mean_band(table: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mean over seeds and its 95% bootstrap band, point by point."""
+    """Mean over seeds and its 95% Student-t band (mean +- t_{n-1} s / sqrt(n)), point by
+    point."""
     mean = table.mean(axis=0)
     if len(table) < 2:
         return mean, mean, mean
-    samples = bootstrap_means(table, BAND_RESAMPLES)
-    lo, hi = np.percentile(samples, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)], axis=0)
-    return mean, lo, hi
+    half = t_ppf(0.5 + CONFIDENCE / 2, len(table) - 1) * table.std(axis=0, ddof=1) / \
+        math.sqrt(len(table))
+    return mean, mean - half, mean + half
 
 
 def pair_trend(a_units: list, b_units: list, metric: str) -> Trend:
-    if not a_units or not b_units:
+    if not a_units or not b_units or any(metric not in u.metrics.columns
+                                         for u in a_units + b_units):
         return Trend("n/a", math.nan, math.nan, math.nan, "no curves")
     ga, ta = seed_curves(a_units, "budget", metric)
     gb, tb = seed_curves(b_units, "budget", metric)
@@ -940,7 +942,42 @@ def pair_trend(a_units: list, b_units: list, metric: str) -> Trend:
 # Comparisons and verdicts
 
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+DEPENDS = "depends on the offset"
 A_HIGHER, B_HIGHER, EQUAL = "A higher", "B higher", "equal"  # outcomes of "direction"
+VERSION_LABELS = {"offset": "QD score with offset", "raw": "raw sum of fitnesses",
+                  "all": "all comparisons"}
+
+# What a unit records, by the name the report uses (summary.json keys; "corrected.<key>" are
+# the corrected metrics; offset_share is derived)
+QUANTITY_LABELS = {"qd_score": "QD score (offset)", "qd_score_raw": "raw QD (sum of f)",
+                   "mean_fitness": "mean elite fitness", "offset_share": "offset share",
+                   "coverage": "coverage", "max_fitness": "max fitness (archived)",
+                   "corrected.max_fitness": "max fitness (corrected)",
+                   "corrected.qd_score": "corrected QD score",
+                   "corrected.coverage": "corrected coverage"}
+
+
+def unit_value(u, key: str) -> float:
+    """A final value of a unit (NaN when the unit does not record it)."""
+    s = u.summary
+    if key.startswith("corrected."):
+        v = (s.get("corrected") or {}).get(key.split(".", 1)[1])
+    elif key == "offset_share":
+        qd, raw = s.get("qd_score"), s.get("qd_score_raw")
+        v = (qd - raw) / qd if isinstance(qd, (int, float)) and isinstance(raw, (int, float)) \
+            and qd else None
+    elif key == "mean_fitness" and s.get("mean_fitness") is None:
+        raw, n = s.get("qd_score_raw"), s.get("num_elites")
+        v = raw / n if isinstance(raw, (int, float)) and n else None
+    else:
+        v = s.get(key)
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
+
+
+def finals(units: list, key: str) -> np.ndarray:
+    """The final values of the units that record `key` (seed order)."""
+    v = np.array([unit_value(u, key) for u in units], dtype=float)
+    return v[np.isfinite(v)]
 
 
 @dataclasses.dataclass
@@ -950,94 +987,105 @@ class Comparison:
     quantity: str
     a: str
     b: str
-    relation: str                 # "greater" (a > b), "at least" (a >= b within margin) or
-                                  # "direction" (which is higher)
+    relation: str                 # "greater" (a > b), "at least" (a >= b: beats or
+                                  # non-inferior), "at most" (a <= b) or "direction"
     values_a: np.ndarray
     values_b: np.ndarray
     trend: Trend
-    relative: bool = True         # False: values are fractions already (drops); "equal"
-                                  # then means |A - B| CI within the margin itself
-    diff: Optional[Difference] = None
-    test: Optional[UTest] = None
-    verdict: str = INCONCLUSIVE
-    reason: str = ""
+    relative: bool = True         # False: values are fractions already (drops)
+    version: Optional[str] = None  # "offset" / "raw" for the two QD scores, None: both
+    label: str = ""               # how the quantity is shown (default: QUANTITY_LABELS)
+    welch: Optional[Welch] = None
+    test: Optional[UTest] = None  # Mann-Whitney U, shown beside the decision test
+    margin: float = math.nan      # the equivalence margin (EQUIVALENCE_SD pooled seed SDs)
+    p_diff: float = math.nan      # two-sided Welch p
+    p_eq: float = math.nan        # TOST p ("greater", "direction") or one-sided
+                                  # non-inferiority p ("at least", "at most")
+    outcomes: dict = dataclasses.field(default_factory=dict)  # family -> (verdict, reason,
+                                                              # Holm p_diff, Holm p_eq)
+    pending: str = ""
+
+    @property
+    def verdict(self) -> str:
+        vs = {o[0] for o in self.outcomes.values()}
+        return vs.pop() if len(vs) == 1 else (INCONCLUSIVE if not vs else DEPENDS)
+
+    @property
+    def reason(self) -> str:
+        return "; ".join(dict.fromkeys(o[1] for o in self.outcomes.values()))
 
 
-def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
-    """Applies the verdict rule (docs/STUDY.md) to one comparison."""
+def measure(c: Comparison) -> Comparison:
+    """The statistics of one comparison (the verdict needs its claim's family: decide_family)."""
     na, nb = len(c.values_a), len(c.values_b)
     if na < MIN_SEEDS or nb < MIN_SEEDS:
-        c.verdict, c.reason = INCONCLUSIVE, f"pending: {na} vs {nb} seeds (need {MIN_SEEDS})"
+        c.pending = f"pending: {na} vs {nb} seeds (need {MIN_SEEDS})"
         return c
-    c.diff = bootstrap_difference(c.values_a, c.values_b)
+    w = c.welch = welch(c.values_a, c.values_b)
     c.test = mann_whitney_u(c.values_a, c.values_b)
-    floor = min_exact_p(na, nb)
-    if not floor < alpha:
-        # No outcome is decided from fewer seeds than the rank test needs to reach alpha:
-        # with so few seeds the percentile bootstrap CI is far too narrow (n = 3 resamples
-        # at most 10 distinct means per side), so "equal" or "matches" would be overconfident.
-        c.verdict, c.reason = INCONCLUSIVE, (
-            f"too few seeds to decide: {na} vs {nb} (the rank test cannot go below "
-            f"p = {floor:.3g}; need {decision_seeds(alpha)} vs {decision_seeds(alpha)})")
-        return c
-    d, p = c.diff, c.test.p
-    significant = p < alpha
-    above, below = d.diff_ci[0] > 0, d.diff_ci[1] < 0
-    bounds = d.rel_ci if c.relative else d.diff_ci
-    equal = (math.isfinite(bounds[0]) and -EQUIVALENCE_MARGIN <= bounds[0]
-             and bounds[1] <= EQUIVALENCE_MARGIN)
-    changing = c.trend.status in ("crossing", "converging")
-    if c.relation == "greater":
-        if d.diff > 0 and above and significant:
-            outcome, why = REPRODUCED, "claimed direction, CI excludes 0, p < alpha"
-        elif d.diff < 0 and below and significant:
-            outcome, why = NOT_REPRODUCED, "opposite direction, CI excludes 0, p < alpha"
-        elif equal:
-            outcome, why = NOT_REPRODUCED, (f"equal: {'relative ' if c.relative else ''}CI "
-                                            f"within +-{EQUIVALENCE_MARGIN:.0%}")
-        else:
-            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
-    elif c.relation == "direction":  # which of a, b is higher, if either (claim 8)
-        if above and significant:
-            outcome, why = A_HIGHER, "CI excludes 0, p < alpha"
-        elif below and significant:
-            outcome, why = B_HIGHER, "CI excludes 0, p < alpha"
-        elif equal:
-            outcome, why = EQUAL, (f"{'relative ' if c.relative else ''}CI within "
-                                   f"+-{EQUIVALENCE_MARGIN:.0%}")
-        else:
-            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
-    else:  # at least: a matches (relative CI within the margin) or beats b
-        if d.diff > 0 and above and significant:
-            outcome, why = REPRODUCED, "beats: CI excludes 0, p < alpha"
-        elif math.isfinite(bounds[0]) and bounds[0] >= -EQUIVALENCE_MARGIN:
-            outcome, why = REPRODUCED, (f"matches: {'relative ' if c.relative else ''}CI lower "
-                                        f"bound {bounds[0]:+.1%} >= -{EQUIVALENCE_MARGIN:.0%}")
-        elif d.diff < 0 and below and significant:
-            outcome, why = NOT_REPRODUCED, "worse: CI excludes 0, p < alpha"
-        else:
-            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
-    if outcome != INCONCLUSIVE and changing:
-        outcome, why = INCONCLUSIVE, f"{why}, but the curves are {c.trend.status} at the end"
-    c.verdict, c.reason = outcome, why
+    c.margin = EQUIVALENCE_SD * w.sd_pooled
+    c.p_diff = w.p
+    if c.relation == "at least":      # H1: a - b > -margin
+        c.p_eq = one_sided_p(w, -c.margin, upper=False) if c.margin > 0 else 1.0
+    elif c.relation == "at most":     # H1: a - b < margin
+        c.p_eq = one_sided_p(w, c.margin, upper=True) if c.margin > 0 else 1.0
+    else:
+        c.p_eq = tost_p(w, c.margin)
     return c
 
 
-def decision_seeds(alpha: float = ALPHA) -> int:
-    """The fewest seeds per side (n vs n) with which the exact rank test can reach alpha."""
-    n = 1
-    while not min_exact_p(n, n) < alpha:
-        n += 1
-    return n
+def _outcome(c: Comparison, pd: float, pe: float, alpha: float) -> tuple:
+    if c.pending:
+        return INCONCLUSIVE, c.pending
+    up, down = c.welch.diff > 0 and pd < alpha, c.welch.diff < 0 and pd < alpha
+    eq = pe < alpha
+    if c.relation == "greater":
+        if up:
+            return REPRODUCED, "claimed direction, Holm p < alpha"
+        if down:
+            return NOT_REPRODUCED, "opposite direction, Holm p < alpha"
+        if eq:
+            return NOT_REPRODUCED, "equal: TOST within the margin, Holm p < alpha"
+    elif c.relation == "at least":
+        if up:
+            return REPRODUCED, "beats: Holm p < alpha"
+        if eq:
+            return REPRODUCED, "matches: non-inferior within the margin, Holm p < alpha"
+        if down:
+            return NOT_REPRODUCED, "worse: Holm p < alpha"
+    elif c.relation == "at most":
+        if down:
+            return REPRODUCED, "lower: Holm p < alpha"
+        if eq:
+            return REPRODUCED, "not higher by the margin (non-superior), Holm p < alpha"
+        if up:
+            return NOT_REPRODUCED, "higher: Holm p < alpha"
+    else:
+        if up:
+            return A_HIGHER, "Holm p < alpha"
+        if down:
+            return B_HIGHER, "Holm p < alpha"
+        if eq:
+            return EQUAL, "TOST within the margin, Holm p < alpha"
+    return INCONCLUSIVE, (f"Holm p = {pd:.3g}" + (f", equivalence Holm p = {pe:.3g}"
+                                                   if math.isfinite(pe) else ""))
 
 
-def _weak_reason(d: Difference, p: float, alpha: float) -> str:
-    parts = []
-    if d.diff_ci[0] <= 0 <= d.diff_ci[1]:
-        parts.append("CI includes 0")
-    if not p < alpha:
-        parts.append(f"p = {p:.3g} >= {alpha:g}")
-    return ", ".join(parts) or "direction and significance disagree"
+def decide_family(comps: list, alpha: float = ALPHA, family: str = "all") -> None:
+    """Holm's correction over a family of comparisons (separately for the difference tests and
+    the equivalence / non-inferiority tests), then each comparison's outcome in the family."""
+    pd = holm([c.p_diff for c in comps])
+    pe = holm([c.p_eq for c in comps])
+    for c, d, e in zip(comps, pd, pe):
+        v, why = _outcome(c, d, e, alpha)
+        c.outcomes[family] = (v, why, d, e)
+
+
+def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
+    """One comparison as a family of one (no correction)."""
+    measure(c)
+    decide_family([c], alpha)
+    return c
 
 
 def combine(verdicts: list) -> str:
@@ -1052,36 +1100,93 @@ def combine(verdicts: list) -> str:
     return INCONCLUSIVE
 
 
+def join_versions(by_version: dict) -> str:
+    """One verdict from the verdicts under the QD score with offset and the raw sum."""
+    vs = set(by_version.values())
+    return vs.pop() if len(vs) == 1 else (DEPENDS if vs else INCONCLUSIVE)
+
+
 @dataclasses.dataclass
 class Claim:
     number: int
-    text: str
+    text: str                     # short statement
+    quote: str                    # the paper's sentence(s)
+    lines: str                    # "L350-352"
+    scope: list                   # the robots the paper states (counted in the verdict)
+    scope_note: str
     figure: str                   # figure file stem and panel description
     comparisons: list = dataclasses.field(default_factory=list)
+    extensions: list = dataclasses.field(default_factory=list)   # other robots: not counted
     verdict: str = INCONCLUSIVE
+    by_version: dict = dataclasses.field(default_factory=dict)   # family -> verdict
+    extension_verdict: str = ""
     rule: str = ""                # how the comparisons combine, when not "all must hold"
     extra: list = dataclasses.field(default_factory=list)   # further Markdown lines
     note: str = ""                # why no comparison could be made
-    unscoped: list = dataclasses.field(default_factory=list)  # robots of unknown agent count
+
+    def families(self, comps: list) -> list:
+        versions = {c.version for c in comps}
+        return ["offset", "raw"] if versions & {"offset", "raw"} else ["all"]
 
 
-def finals(units: list, key: str) -> np.ndarray:
-    return np.array([float(u.summary[key]) for u in units], dtype=float)
+def family_members(comps: list, family: str) -> list:
+    return [c for c in comps if family == "all" or c.version in (None, family)]
+
+
+def finish_claim(c: Claim, alpha: float) -> None:
+    """Holm within the claim's comparisons (per QD definition), the verdict of each family, and
+    the claim's verdict; the extensions are decided the same way but do not count."""
+    for comps, target in ((c.comparisons, "main"), (c.extensions, "ext")):
+        verdicts = {}
+        for fam in c.families(comps):
+            members = family_members(comps, fam)
+            decide_family(members, alpha, fam)
+            verdicts[fam] = combine([x.outcomes[fam][0] for x in members])
+        if target == "main":
+            c.by_version = verdicts
+            c.verdict = join_versions(verdicts)
+        else:
+            c.extension_verdict = join_versions(verdicts) if comps else ""
+
+
+PAPER = "paper.tex"
+SCOPE_MANY = ["ant", "halfcheetah", "hopper"]        # "more than 2 agents" (paper L350-351)
+SCOPE_GENERALISATION = ["walker2d", "ant", "halfcheetah"]  # the paper's generalisation robots
+
+
+def max_fitness_key(ua: list, ub: list) -> str:
+    """Corrected max fitness when every unit of both groups records it, else archived."""
+    both = ua + ub
+    if both and all(math.isfinite(unit_value(u, "corrected.max_fitness")) for u in both):
+        return "corrected.max_fitness"
+    return "max_fitness"
 
 
 def metric_comparison(study: Study, robot: str, metric: str, a: str, b: str,
-                      relation: str = "greater", alpha: float = ALPHA) -> Comparison:
+                      relation: str = "greater") -> Comparison:
     ua, ub = study.select(robot, a), study.select(robot, b)
-    c = Comparison(robot, metric, a, b, relation, finals(ua, metric), finals(ub, metric),
-                   pair_trend(ua, ub, metric))
-    return decide(c, alpha)
+    key = max_fitness_key(ua, ub) if metric == "max_fitness" else metric
+    version = {"qd_score": "offset", "qd_score_raw": "raw"}.get(metric)
+    c = Comparison(robot, key, a, b, relation, finals(ua, key), finals(ub, key),
+                   pair_trend(ua, ub, "max_fitness" if key.startswith("corrected.") else
+                              metric if metric in METRICS_NEEDED else "qd_score"),
+                   version=version)
+    return measure(c)
 
 
-def generalisation_values(units: list, perturbation: str, how: str) -> np.ndarray:
-    """Per unit: 'mean' = mean over multipliers of the max-of-median fitness; 'drop' =
-    (f(1) - mean of f at the other multipliers) / |f(1)|, f(1) taken at the multiplier nearest
-    1. Units without the perturbation are left out."""
-    out = []
+def f1_index(mult: np.ndarray) -> tuple[int, bool]:
+    """The unperturbed multiplier 1.0 if recorded (True), else the nearest one (False)."""
+    exact = np.flatnonzero(np.isclose(mult, 1.0, rtol=0, atol=1e-9))
+    if len(exact):
+        return int(exact[0]), True
+    return int(np.argmin(np.abs(mult - 1.0))), False
+
+
+def generalisation_values(units: list, perturbation: str, how: str) -> tuple:
+    """(values, nearest multipliers used for f(1) when 1.0 is not recorded). Per unit:
+    'mean' = mean over multipliers of the max-of-median fitness; 'drop' = (f(1) - mean of f
+    at the other multipliers) / |f(1)|. Units without the perturbation are left out."""
+    out, nearest = [], set()
     for u in units:
         g = u.generalisation.get(perturbation)
         if g is None:
@@ -1090,179 +1195,276 @@ def generalisation_values(units: list, perturbation: str, how: str) -> np.ndarra
         if how == "mean":
             v = np.nanmean(value) if np.isfinite(value).any() else math.nan
         else:
-            at_one = int(np.argmin(np.abs(mult - 1.0)))
+            at_one, exact = f1_index(mult)
+            if not exact:
+                nearest.add(float(mult[at_one]))
             f1, rest = value[at_one], np.delete(value, at_one)
             v = (f1 - np.nanmean(rest)) / abs(f1) if f1 and np.isfinite(f1) and \
                 np.isfinite(rest).any() else math.nan
         if math.isfinite(v):
             out.append(v)
-    return np.array(out, dtype=float)
+    return np.array(out, dtype=float), sorted(nearest)
 
 
 def generalisation_comparison(study: Study, robot: str, perturbation: str, how: str, a: str,
-                              b: str, alpha: float = ALPHA,
-                              relation: str = "greater") -> Comparison:
+                              b: str, relation: str = "greater") -> Comparison:
     ua, ub = study.select(robot, a), study.select(robot, b)
-    quantity = (f"{perturbation}: mean max-of-median fitness" if how == "mean" else
-                f"{perturbation}: relative drop from multiplier 1")
+    va, na = generalisation_values(ua, perturbation, how)
+    vb, nb = generalisation_values(ub, perturbation, how)
+    nearest = sorted(set(na) | set(nb))
+    if how == "mean":
+        label = f"{perturbation}: mean max-of-median fitness"
+    elif nearest:
+        label = (f"{perturbation}: relative drop from f({', '.join(f'{m:g}' for m in nearest)})"
+                 f" (no f(1) recorded)")
+    else:
+        label = f"{perturbation}: relative drop from f(1)"
     # the trend of the archives' best fitness stands in for the generalisation ordering
-    c = Comparison(robot, quantity, a, b, relation,
-                   generalisation_values(ua, perturbation, how),
-                   generalisation_values(ub, perturbation, how),
-                   pair_trend(ua, ub, "max_fitness"), relative=how != "drop")
-    return decide(c, alpha)
+    c = Comparison(robot, f"{perturbation}:{how}", a, b, relation, va, vb,
+                   pair_trend(ua, ub, "max_fitness"), relative=how != "drop", label=label)
+    return measure(c)
 
 
-def robots_where(study: Study, test) -> list:
-    return [r for r in study.robots() if study.agents(r) is not None and test(study.agents(r))]
+def split_scope(study: Study, scope: list, extra_test=None) -> tuple[list, list]:
+    """(the scoped robots the study lists or has units of, the study's other robots that the
+    extension test admits)."""
+    robots = study.robots()
+    inside = [r for r in scope if r in robots]
+    outside = [r for r in robots if r not in scope and
+               (extra_test is None or (study.agents(r) is not None and
+                                       extra_test(study.agents(r))))]
+    return inside, outside
 
 
 def build_claims(study: Study, policy: Optional[Study], alpha: float = ALPHA) -> list:
     claims = []
-    many = robots_where(study, lambda n: n > 2)
-    two = robots_where(study, lambda n: n == 2)
-    unknown = [r for r in study.robots() if study.agents(r) is None]
-    unknown_note = (f" Robots without finished units (agent count unknown, left out): "
-                    f"{', '.join(unknown)}." if unknown else "")
+    qd_metrics = ("qd_score", "qd_score_raw", "coverage", "max_fitness")
 
-    c = Claim(1, "Mix-ME beats naive MA-ME on QD score, coverage and max fitness on robots "
-                 "with more than 2 agents (Ant, HalfCheetah, Hopper).",
+    def scope_text(scope, inside):
+        missing = [r for r in scope if r not in inside]
+        return (f"Scope (counted in the verdict): {', '.join(inside) or 'none'}"
+                + (f"; not in this study: {', '.join(missing)}" if missing else "") + ".")
+
+    many_in, many_ext = split_scope(study, SCOPE_MANY, lambda n: n > 2)
+    c = Claim(1, "Mix-ME beats naive MA-ME on every metric on robots with more than 2 agents.",
+              "First, we see that across environments with more than 2 agents (Ant, "
+              "HalfCheetah, Hopper), Mix-ME consistently outperforms the naive multi-agent "
+              "baseline on every metric.", "L350-352", many_in, scope_text(SCOPE_MANY, many_in),
               "learning_curves (rows of those robots, all three columns)")
-    c.comparisons = [metric_comparison(study, r, m, "mixme", "naive", alpha=alpha)
-                     for r in many for m, _ in METRICS]
-    c.note, c.unscoped = unknown_note, unknown
+    c.comparisons = [metric_comparison(study, r, m, "mixme", "naive")
+                     for r in many_in for m in qd_metrics]
+    c.extensions = [metric_comparison(study, r, m, "mixme", "naive")
+                    for r in many_ext for m in qd_metrics]
     claims.append(c)
 
-    c = Claim(2, "On Walker2d (2 agents) naive MA-ME matches or beats Mix-ME: slightly on QD "
-                 "score, clearly on coverage and max fitness.",
-              "learning_curves (Walker2d row)")
-    c.comparisons = [metric_comparison(study, r, "qd_score", "naive", "mixme", "at least",
-                                       alpha)
-                     for r in two] + \
-                    [metric_comparison(study, r, m, "naive", "mixme", alpha=alpha)
-                     for r in two for m in ("coverage", "max_fitness")]
-    c.note, c.unscoped = unknown_note, unknown
+    two_in, two_ext = split_scope(study, ["walker2d"], lambda n: n == 2)
+    c = Claim(2, "On Walker2d naive MA-ME beats Mix-ME: slightly on QD score, clearly on "
+                 "coverage and max fitness.",
+              "On the other hand, in the Walker2d environment, we see the opposite trend, where "
+              "the naive baseline outperforms Mix-ME, only slightly in terms of QD score, but "
+              "significantly in terms of coverage and maximum fitness.", "L352-354", two_in,
+              scope_text(["walker2d"], two_in), "learning_curves (Walker2d row)")
+
+    def claim2(robots):
+        return [metric_comparison(study, r, m, "naive", "mixme", "at least")
+                for r in robots for m in ("qd_score", "qd_score_raw")] + \
+               [metric_comparison(study, r, m, "naive", "mixme")
+                for r in robots for m in ("coverage", "max_fitness")]
+    c.comparisons, c.extensions = claim2(two_in), claim2(two_ext)
+    c.rule = ("'Only slightly' on QD score is tested as 'matches or beats' (at least): "
+              "reproduced if naive MA-ME is significantly higher or non-inferior within the "
+              "margin (one-sided Welch test); coverage and max fitness as 'beats'. All "
+              "comparisons must hold.")
     claims.append(c)
 
-    c = Claim(3, "Both multi-agent methods beat single-agent ME on QD score on robots with "
-                 "more than 2 agents.", "learning_curves (QD score column); relative_qd")
-    c.comparisons = [metric_comparison(study, r, "qd_score", m, "single", alpha=alpha)
-                     for r in many for m in ("naive", "mixme")]
-    c.note, c.unscoped = unknown_note, unknown
+    c = Claim(3, "Both multi-agent methods beat SA-ME on QD score on robots with more than 2 "
+                 "agents.",
+              "Another interesting observation is that in terms of QD score, both multi-agent "
+              "methods outperform the single-agent baseline in environments with more than 2 "
+              "agents.", "L365-366", many_in, scope_text(SCOPE_MANY, many_in),
+              "learning_curves (QD score column); relative_qd")
+    c.comparisons = [metric_comparison(study, r, q, m, "single")
+                     for r in many_in for m in ("naive", "mixme")
+                     for q in ("qd_score", "qd_score_raw")]
+    c.extensions = [metric_comparison(study, r, q, m, "single")
+                    for r in many_ext for m in ("naive", "mixme")
+                    for q in ("qd_score", "qd_score_raw")]
     claims.append(c)
 
     claims.append(claim_agents_trend(study, alpha))
 
-    c = Claim(5, "Single-agent ME reaches a higher max fitness than the multi-agent methods.",
-              "learning_curves (max fitness column)")
-    c.comparisons = [metric_comparison(study, r, "max_fitness", "single", m, alpha=alpha)
-                     for r in study.robots() for m in ("naive", "mixme")]
+    ant_in, ant_ext = split_scope(study, ["ant"])
+    c = Claim(5, "On Ant, SA-ME reaches a higher max fitness than the multi-agent methods.",
+              "We do not see any obvious differences between the grids of different methods, "
+              "except for the Ant environment, where the solution grid for the multi-agent "
+              "methods seems to be more uniform than the single-agent baseline. This is "
+              "consistent with Figure~\\ref{fig:mamapelites}, which shows higher QD-scores but "
+              "lower maximum fitness for the multi-agent methods than the single-agent "
+              "baseline.", "L377-381", ant_in,
+              scope_text(["ant"], ant_in) + " The sentence is a remark about Ant's grid; the "
+              "other robots are extensions.", "learning_curves (max fitness column)")
+    c.comparisons = [metric_comparison(study, r, "max_fitness", "single", m)
+                     for r in ant_in for m in ("naive", "mixme")]
+    c.extensions = [metric_comparison(study, r, "max_fitness", "single", m)
+                    for r in ant_ext for m in ("naive", "mixme")]
+    c.rule = ("Max fitness is the corrected max fitness (every elite re-evaluated, median "
+              "fitness) where every unit of the pair records it, else the archived one (the "
+              "best single noisy episode). All comparisons must hold.")
     claims.append(c)
 
     perts = [p for p in PERTURBATIONS if p in plan_generalisation(study.plan)] or \
         sorted({p for u in study.units for p in u.generalisation})
-    c = Claim(6, "Mix-ME generalises better than naive MA-ME on robots with more than 2 "
-                 "agents, worse on Walker2d.",
+    gen_many = [r for r in SCOPE_GENERALISATION if r in SCOPE_MANY]
+    g_in, _ = split_scope(study, SCOPE_GENERALISATION)
+    c = Claim(6, "Mix-ME generalises better than naive MA-ME on robots with more than 2 agents, "
+                 "worse on Walker2d.",
+              "We see that Mix-ME generalises better than the naive multi-agent baseline in "
+              "environments with more than 2 agents, but worse in the Walker2d environment.",
+              "L389-391", g_in, scope_text(SCOPE_GENERALISATION, g_in) + " The paper's "
+              "generalisation study covers the robots its public code defines (Walker2d, Ant, "
+              "HalfCheetah); Hopper and Humanoid are extensions.",
               "generalisation (every panel)")
-    c.comparisons = [generalisation_comparison(study, r, p, "mean", "mixme", "naive", alpha)
-                     for r in many for p in perts] + \
-                    [generalisation_comparison(study, r, p, "mean", "naive", "mixme", alpha)
-                     for r in two for p in perts]
-    c.note = unknown_note + ("" if perts else " The plan has no generalisation protocol.")
-    c.unscoped = unknown
+
+    def claim6(robots):
+        return [generalisation_comparison(study, r, p, "mean", *(
+            ("naive", "mixme") if r == "walker2d" or (study.agents(r) == 2 and
+                                                      r not in SCOPE_MANY)
+            else ("mixme", "naive"))) for r in robots for p in perts]
+    c.comparisons = claim6([r for r in g_in if r in gen_many or r == "walker2d"])
+    c.extensions = claim6([r for r in study.robots() if r not in SCOPE_GENERALISATION])
+    if not perts:
+        c.note = " The plan has no generalisation protocol."
     claims.append(c)
 
-    c = Claim(7, "Under leg dysfunction, single-agent ME's performance drops faster than the "
-                 "multi-agent methods' as the multiplier departs from 1.",
+    c = Claim(7, "Under leg dysfunction, SA-ME's performance drops faster than the multi-agent "
+                 "methods'.",
+              "We also see that in the leg dysfunction scenario, the performance of the "
+              "single-agent baseline drops significantly faster than the multi-agent methods as "
+              "the test environment diverges from the training environment.", "L393-394", g_in,
+              scope_text(SCOPE_GENERALISATION, g_in) + " Hopper and Humanoid are extensions.",
               "generalisation (leg column)")
     if "leg" in perts:
-        c.comparisons = [generalisation_comparison(study, r, "leg", "drop", "single", m, alpha)
-                         for r in study.robots() for m in ("naive", "mixme")]
+        c.comparisons = [generalisation_comparison(study, r, "leg", "drop", "single", m)
+                         for r in g_in for m in ("naive", "mixme")]
+        c.extensions = [generalisation_comparison(study, r, "leg", "drop", "single", m)
+                        for r in study.robots() if r not in SCOPE_GENERALISATION
+                        for m in ("naive", "mixme")]
     else:
         c.note = " No leg-dysfunction generalisation in this study."
     claims.append(c)
 
-    claims.append(claim_gravity_mixed(study, alpha))
+    claims.append(claim_gravity_mixed(study, g_in, alpha))
     claims.append(claim_policy_size(policy, alpha))
+    for c in claims:
+        if c.number not in (4, 8, 9):
+            finish_claim(c, alpha)
     return claims
 
 
 def claim_agents_trend(study: Study, alpha: float) -> Claim:
     """Claim 4: the relative QD advantage over SA-ME grows with the number of agents."""
-    c = Claim(4, "The multi-agent advantage in QD score (relative to single-agent ME) grows "
-                 "with the number of agents.", "relative_qd (bars ordered by agents)")
-    c.rule = ("Per multi-agent method: Spearman's rho between the number of agents and the "
-              "relative final QD score (mean / SA-ME mean - 1) across robots, with a two-sided "
-              "exact permutation p-value and a 95% bootstrap CI of rho (10,000 resamples of the "
-              "seeds within each robot and method). Reproduced: rho > 0, CI above 0, p < alpha "
-              "and every robot's MA-vs-SA QD ordering stable at the end of the budget; not "
-              "reproduced: "
-              "rho < 0 with CI below 0 and p < alpha; inconclusive otherwise.")
-    c.unscoped = [r for r in study.robots() if study.agents(r) is None]
-    verdicts = []
-    rows = ["| method | robots (agents: relative QD) | rho | 95% CI | p | end of budget | "
-            "verdict |", "|---|---|---|---|---|---|---|"]
-    for method in ("naive", "mixme"):
-        points = []
-        trends = []
-        for r in study.robots():
-            sa, ma = study.select(r, "single"), study.select(r, method)
-            if len(sa) >= MIN_SEEDS and len(ma) >= MIN_SEEDS and study.agents(r):
-                points.append((study.agents(r), r, finals(ma, "qd_score"),
-                               finals(sa, "qd_score")))
-                trends.append((r, pair_trend(ma, sa, "qd_score")))
-        desc = ", ".join(f"{r} ({n}: {np.mean(m) / np.mean(s) - 1:+.1%})"
-                         for n, r, m, s in sorted(points))
-        agents = [p[0] for p in points]
-        if len(set(agents)) < 3:
-            verdicts.append(INCONCLUSIVE)
-            rows.append(f"| {group_label(method)} | {desc or '-'} | - | - | - | - | "
-                        f"inconclusive (pending: {len(set(agents))} distinct agent counts "
-                        f"with >= {MIN_SEEDS} seeds, need 3) |")
-            continue
-        rel = [np.mean(m) / np.mean(s) - 1 for _, _, m, s in points]
-        rho = spearman_rho(agents, rel)
-        p = spearman_permutation_p(agents, rel)
-        samples = bootstrap_spearman(agents, [(m, s) for _, _, m, s in points])
-        lo, hi = _percentiles(samples) if len(samples) else (math.nan, math.nan)
-        changing = [r for r, t in trends if t.status in ("crossing", "converging")]
-        if rho > 0 and lo > 0 and p < alpha:
-            v = REPRODUCED if not changing else INCONCLUSIVE
-        elif rho < 0 and hi < 0 and p < alpha:
-            v = NOT_REPRODUCED if not changing else INCONCLUSIVE
+    robots = [r for r in study.robots()]
+    c = Claim(4, "The multi-agent advantage in QD score over SA-ME grows with the number of "
+                 "agents.",
+              "In fact, if we look at the score as a function of the number of agents, we see "
+              "that the performance gap roughly increases with the number of agents, as shown "
+              "in Figure~\\ref{fig:performance_difference}.", "L366-368", robots,
+              "Scope: every robot of the study (the paper's figure orders all its robots by "
+              "number of agents).", "relative_qd (bars ordered by agents)")
+    c.rule = ("Per multi-agent method and QD definition: Spearman's rho between the number of "
+              "agents and the relative final QD score (mean / |SA-ME mean| - 1) across robots, "
+              "with the two-sided exact permutation p-value (every permutation of the robots' "
+              "relative scores). Holm over the two methods within each QD definition. "
+              "Reproduced: rho > 0 and Holm p < alpha for both methods; not reproduced: rho < 0 "
+              "and Holm p < alpha for one; inconclusive otherwise. With 5 robots the smallest "
+              "p is 2 / 5! = 0.0167, so 5 robots are the least that can decide it after Holm. "
+              "No bootstrap interval of rho: with 5 points it takes a handful of values.")
+    rows = ["| QD definition | method | robots (agents: relative QD) | rho | exact p | Holm p "
+            "| end of budget (MA vs SA-ME QD) | verdict |",
+            "|---|---|---|---|---|---|---|---|"]
+    for version, key in (("offset", "qd_score"), ("raw", "qd_score_raw")):
+        results = []
+        for method in ("naive", "mixme"):
+            points, trends = [], []
+            for r in robots:
+                sa, ma = study.select(r, "single"), study.select(r, method)
+                vs, vm = finals(sa, key), finals(ma, key)
+                if len(vs) >= MIN_SEEDS and len(vm) >= MIN_SEEDS and study.agents(r) and \
+                        vs.mean() != 0:
+                    points.append((study.agents(r), r, vm.mean() / abs(vs.mean()) -
+                                   np.sign(vs.mean())))
+                    trends.append((r, pair_trend(ma, sa, key)))
+            points.sort()
+            agents = [p[0] for p in points]
+            if len(set(agents)) < 3:
+                results.append((method, points, trends, math.nan, math.nan))
+            else:
+                rel = [p[2] for p in points]
+                results.append((method, points, trends, spearman_rho(agents, rel),
+                                spearman_permutation_p(agents, rel)))
+        adj = holm([r[4] for r in results])
+        verdicts = []
+        for (method, points, trends, rho, p), padj in zip(results, adj):
+            desc = ", ".join(f"{r} ({n}: {v:+.1%})" for n, r, v in points) or "-"
+            if math.isnan(p):
+                v = INCONCLUSIVE
+                why = (f"pending: {len({q[0] for q in points})} distinct agent counts with >= "
+                       f"{MIN_SEEDS} seeds, need 3")
+            elif rho > 0 and padj < alpha:
+                v, why = REPRODUCED, "rho > 0, Holm p < alpha"
+            elif rho < 0 and padj < alpha:
+                v, why = NOT_REPRODUCED, "rho < 0, Holm p < alpha"
+            else:
+                v, why = INCONCLUSIVE, f"Holm p = {padj:.3g}" if math.isfinite(padj) else "-"
+            verdicts.append(v)
+            changing = [r for r, t in trends if t.status in ("crossing", "converging")]
+            trend_text = ("stable on every robot" if not changing else
+                          "still changing on " + ", ".join(changing))
+            rows.append(f"| {VERSION_LABELS[version]} | {group_label(method)} | {desc} | "
+                        + (f"{rho:+.2f} | {p:.3g} | {padj:.3g}" if math.isfinite(p) else
+                           "- | - | -") + f" | {trend_text} | **{v}**: {why} |")
+        if all(v == REPRODUCED for v in verdicts):
+            c.by_version[version] = REPRODUCED
+        elif NOT_REPRODUCED in verdicts:
+            c.by_version[version] = NOT_REPRODUCED
         else:
-            v = INCONCLUSIVE
-        verdicts.append(v)
-        trend_text = ("stable on every robot" if not changing else
-                      "still changing on " + ", ".join(changing))
-        rows.append(f"| {group_label(method)} | {desc} | {rho:+.2f} | [{lo:+.2f}, {hi:+.2f}] "
-                    f"| {p:.3g} | {trend_text} | {v} |")
-    c.verdict = combine(verdicts)
+            c.by_version[version] = INCONCLUSIVE
+    c.verdict = join_versions(c.by_version)
     floors = ", ".join(f"k = {k}: {2 / math.factorial(k):.3g}" for k in (3, 4, 5))
     c.extra = rows + ["", f"With k robots the smallest two-sided permutation p-value is "
-                          f"2 / k!: {floors}."]
+                          f"2 / k!: {floors}. Robots with the same number of agents are tied "
+                          f"in rank."]
     return c
 
 
-def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
+def claim_gravity_mixed(study: Study, scope: list, alpha: float) -> Claim:
     """Claim 8: under changed gravity the ordering of SA-ME and the multi-agent methods
     depends on the robot."""
     c = Claim(8, "Under changed gravity the picture is mixed and depends on the robot.",
+              "In the gravity update scenario, the results are mixed and highly dependent on "
+              "the environment.", "L394-395", scope,
+              f"Scope (counted in the verdict): {', '.join(scope) or 'none'} (the paper's "
+              f"generalisation robots); Hopper and Humanoid are extensions.",
               "generalisation (gravity column)")
-    c.rule = ("Per robot and multi-agent method, SA-ME's relative drop from multiplier 1 is "
-              "compared with the multi-agent method's (two-sided; A higher / B higher: CI "
-              "excluding 0, p < alpha and a stable ordering; equal: relative CI within +-5%). "
-              "Reproduced: on one robot SA-ME drops significantly more and on another robot "
-              "significantly less; not reproduced: every comparison decided and none of the "
-              "robots disagree in direction (one direction everywhere, or equal); "
-              "inconclusive otherwise.")
+    c.rule = ("Per robot and multi-agent method, SA-ME's relative drop from f(1) is compared "
+              "with the multi-agent method's (two-sided Welch test, Holm over the claim's "
+              "comparisons; equal: TOST within the margin). Reproduced: on one robot SA-ME "
+              "drops significantly more and on another significantly less; not reproduced: "
+              "every robot decided and none disagree in direction (one direction everywhere, or "
+              "equal); inconclusive otherwise.")
     if "gravity" not in plan_generalisation(study.plan) and \
             not any("gravity" in u.generalisation for u in study.units):
         c.note = " No gravity generalisation in this study."
         return c
-    c.comparisons = [generalisation_comparison(study, r, "gravity", "drop", "single", m, alpha,
+    c.comparisons = [generalisation_comparison(study, r, "gravity", "drop", "single", m,
                                                relation="direction")
-                     for r in study.robots() for m in ("naive", "mixme")]
+                     for r in scope for m in ("naive", "mixme")]
+    c.extensions = [generalisation_comparison(study, r, "gravity", "drop", "single", m,
+                                              relation="direction")
+                    for r in study.robots() if r not in SCOPE_GENERALISATION
+                    for m in ("naive", "mixme")]
+    decide_family(c.comparisons, alpha)
+    decide_family(c.extensions, alpha)
     directions = {}
     for comp in c.comparisons:
         if comp.verdict in (A_HIGHER, B_HIGHER):
@@ -1276,12 +1478,12 @@ def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
         c.verdict = REPRODUCED
     elif decided and c.comparisons and len(seen) <= 1 and \
             set(directions) | {x.robot for x in c.comparisons if x.verdict == EQUAL} == \
-            set(study.robots()) and not any(len(d) > 1 for d in directions.values()):
-        # every robot decided and all point the same way (or are equal): no mixed picture
+            set(scope) and not any(len(d) > 1 for d in directions.values()):
         c.verdict = NOT_REPRODUCED
     else:
         c.verdict = INCONCLUSIVE
-    c.extra = ["Significant directions per robot: " + (
+    c.by_version = {"all": c.verdict}
+    c.extra = ["Significant directions per robot (scope): " + (
         "; ".join(f"{r}: {', '.join(sorted(d))}" for r, d in sorted(directions.items()))
         or "none") + ". Here A = SA-ME, B = the multi-agent method; 'A higher' means SA-ME's "
         "relative drop is larger."]
@@ -1289,50 +1491,66 @@ def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
 
 
 def claim_policy_size(policy: Optional[Study], alpha: float) -> Claim:
-    """Claim 9: SA-ME with a larger policy does not overtake the multi-agent methods with a
-    smaller one."""
-    c = Claim(9, "A larger single-agent policy does not overtake the multi-agent methods "
-                 "with smaller ones.", "policy_size (every panel)")
-    c.rule = ("Per robot and multi-agent method: the multi-agent method at its smallest "
-              "hidden size against SA-ME at the larger hidden size where SA-ME's mean final QD "
-              "score is highest; the multi-agent method must match (relative CI lower bound "
-              ">= -5%) or beat it. All comparisons must hold.")
+    """Claim 9: performance drops or stays the same with increasing policy size."""
+    c = Claim(9, "In most robots, performance drops or stays the same with increasing policy "
+                 "size.",
+              "In fact, in most environments, the performance either drops or stays the same "
+              "with increasing policy network size.", "L438", [],
+              "Scope: SA-ME on every robot of the policy-size study (the sentence follows \"we "
+              "do not gain much by increasing the policy network size of the single-agent "
+              "baseline\", L437); the multi-agent methods are extensions.",
+              "policy_size (every panel)")
+    c.rule = ("Per robot, method and pair of hidden sizes (larger vs smaller), QD score at the "
+              "larger size 'at most' that at the smaller: supported if significantly lower or "
+              "non-superior within the margin (one-sided Welch test), contradicted if "
+              "significantly higher (two-sided Welch test); Holm over the claim's comparisons "
+              "per QD definition. A robot supports the sentence when all its SA-ME comparisons "
+              "are supported and contradicts it when one is contradicted. Reproduced: more than "
+              "half of the robots support it; not reproduced: at least half contradict it; "
+              "inconclusive otherwise.")
     if policy is None:
-        c.note = (" No policy-size study given (a --results folder whose units differ in "
-                  "'hidden').")
+        c.note = (" No policy-size study under this protocol (a --results folder whose units "
+                  "differ in 'hidden').")
         return c
-    for robot in policy.robots():
+    c.scope = [r for r in policy.robots() if policy.select(r)]
+    for robot in c.scope:
         by_group = {}
         for u in policy.select(robot):
             if u.hidden is not None:
                 by_group.setdefault((u.method, u.hidden), []).append(u)
-        sa_sizes = sorted({h for m, h in by_group if m == "single"})
-        for method in ("naive", "mixme"):
+        for method in sorted({m for m, _ in by_group}, key=group_sort_key):
             sizes = sorted({h for m, h in by_group if m == method})
-            if not sizes or not sa_sizes:
-                continue
-            small = sizes[0]
-            larger = [h for h in sa_sizes if h > small]
-            if not larger:
-                continue
-            best = max(larger, key=lambda h: finals(by_group[("single", h)], "qd_score").mean())
-            ua, ub = by_group[(method, small)], by_group[("single", best)]
-            comp = Comparison(robot, "qd_score", f"{method}-h{small}", f"single-h{best}",
-                              "at least", finals(ua, "qd_score"), finals(ub, "qd_score"),
-                              pair_trend(ua, ub, "qd_score"))
-            c.comparisons.append(decide(comp, alpha))
+            for small, large in itertools.combinations(sizes, 2):
+                ua, ub = by_group[(method, large)], by_group[(method, small)]
+                for key, version in (("qd_score", "offset"), ("qd_score_raw", "raw")):
+                    comp = measure(Comparison(robot, key, f"{method}-h{large}",
+                                              f"{method}-h{small}", "at most", finals(ua, key),
+                                              finals(ub, key), pair_trend(ua, ub, key),
+                                              version=version))
+                    (c.comparisons if method == "single" else c.extensions).append(comp)
+    for comps in (c.comparisons, c.extensions):
+        for fam in ("offset", "raw"):
+            decide_family(family_members(comps, fam), alpha, fam)
+    counts = []
+    for fam in ("offset", "raw"):
+        support = contradict = 0
+        for robot in c.scope:
+            vs = [x.outcomes[fam][0] for x in c.comparisons if x.robot == robot and
+                  fam in x.outcomes]
+            if NOT_REPRODUCED in vs:
+                contradict += 1
+            elif vs and all(v == REPRODUCED for v in vs):
+                support += 1
+        n = len(c.scope)
+        c.by_version[fam] = (REPRODUCED if n and support > n / 2 else
+                             NOT_REPRODUCED if n and contradict >= n / 2 else INCONCLUSIVE)
+        counts.append(f"{VERSION_LABELS[fam]}: {support} of {n} robots support, {contradict} "
+                      f"contradict")
+    c.verdict = join_versions(c.by_version)
+    c.extra = ["Robots (SA-ME): " + "; ".join(counts) + "."]
     if not c.comparisons:
-        c.note = " The policy-size study has no single-agent size larger than a multi-agent one."
+        c.note = " The policy-size study has no SA-ME unit at two hidden sizes."
     return c
-
-
-def finish_claims(claims: list) -> None:
-    for c in claims:
-        if c.number not in (4, 8):
-            c.verdict = combine([x.verdict for x in c.comparisons])
-        if c.verdict == REPRODUCED and c.unscoped:
-            # a robot that may belong to the claim's scope has no finished unit yet
-            c.verdict = INCONCLUSIVE
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1382,9 +1600,9 @@ def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> 
     return _save(fig, out_dir, "learning_curves", "study-curves")
 
 
-def relative_rows(study: Study, baseline: str = "single") -> list:
+def relative_rows(study: Study, baseline: str = "single", key: str = "qd_score") -> list:
     """(agents, robot, method, relative mean %, CI low %, CI high %, n) per robot and
-    multi-agent method with a baseline."""
+    multi-agent method with a baseline (Welch / delta-method t interval)."""
     rows = []
     for robot in study.robots():
         base = study.select(robot, baseline)
@@ -1397,21 +1615,38 @@ def relative_rows(study: Study, baseline: str = "single") -> list:
             units = study.select(robot, g)
             if not units:
                 continue
-            d = bootstrap_difference(finals(units, "qd_score"), finals(base, "qd_score"))
-            lo, hi = d.rel_ci if len(units) > 1 or len(base) > 1 else (d.rel, d.rel)
-            rows.append((agents, robot, g, 100 * d.rel, 100 * lo, 100 * hi, len(units)))
+            va, vb = finals(units, key), finals(base, key)
+            if len(va) < 2 or len(vb) < 2 or vb.mean() == 0:
+                if len(va) and len(vb) and vb.mean() != 0:
+                    rel = (va.mean() - vb.mean()) / abs(vb.mean())
+                    rows.append((agents, robot, g, 100 * rel, 100 * rel, 100 * rel, len(va)))
+                continue
+            d = welch(va, vb)
+            rows.append((agents, robot, g, 100 * d.rel, 100 * d.rel_ci[0], 100 * d.rel_ci[1],
+                         len(va)))
     rows.sort(key=lambda r: (r[0], r[1], group_sort_key(r[2])))
     return rows
 
 
 def figure_relative(study: Study, out_dir: str) -> list:
-    rows = relative_rows(study)
-    if not rows:
+    panels = [(key, title, relative_rows(study, key=key)) for key, title in (
+        ("qd_score", "QD score (with offset)"), ("qd_score_raw", "raw sum of fitnesses"))]
+    panels = [p for p in panels if p[2]]
+    if not panels:
         return []
+    width_keys = max(len({(r[0], r[1]) for r in p[2]}) for p in panels)
+    fig, axes = plt.subplots(1, len(panels), squeeze=False,
+                             figsize=(max(4.5, 1.6 * width_keys + 2) * len(panels), 3.6))
+    for ax, (key, title, rows) in zip(axes[0], panels):
+        _relative_panel(ax, rows, title)
+    fig.tight_layout()
+    return _save(fig, out_dir, "relative_qd", "study-relative")
+
+
+def _relative_panel(ax, rows: list, title: str) -> None:
     keys = list(OrderedDict.fromkeys((r[0], r[1]) for r in rows))
     groups = sorted({r[2] for r in rows}, key=group_sort_key)
     width = 0.8 / len(groups)
-    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(keys) + 2), 3.6))
     for j, g in enumerate(groups):
         xs, hs, errs = [], [], [[], []]
         for i, key in enumerate(keys):
@@ -1425,12 +1660,10 @@ def figure_relative(study: Study, out_dir: str) -> list:
                label=group_label(g))
     ax.axhline(0.0, color="black", lw=0.8)
     ax.set_xticks(range(len(keys)), [f"{robot}\n({agents} agents)" for agents, robot in keys])
-    ax.set_ylabel("final QD score vs SA-ME (%)")
-    ax.set_title("Final QD score relative to SA-ME (95% bootstrap CI)")
+    ax.set_ylabel("final value vs SA-ME (%)")
+    ax.set_title(f"Final {title} relative to SA-ME (95% t CI)")
     ax.legend(fontsize="small")
     ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    return _save(fig, out_dir, "relative_qd", "study-relative")
 
 
 def generalisation_table(units: list, perturbation: str) -> tuple[np.ndarray, np.ndarray]:
@@ -1497,7 +1730,7 @@ def figure_policy_size(policy: Study, out_dir: str) -> list:
             means, errs = [], [[], []]
             for h in sizes:
                 v = finals([u for u in units if u.hidden == h], "qd_score")
-                lo, hi = bootstrap_ci(v) if len(v) > 1 else (v.mean(), v.mean())
+                lo, hi = t_interval(v)
                 means.append(v.mean())
                 errs[0].append(v.mean() - lo)
                 errs[1].append(hi - v.mean())
@@ -1640,55 +1873,105 @@ def cost_lines(study: Study) -> list:
     return lines
 
 
+TABLE_COLUMNS = (("qd_score", "QD score (offset)"), ("qd_score_raw", "raw QD (sum of f)"),
+                 ("mean_fitness", "mean elite fitness"), ("offset_share", "offset share"),
+                 ("coverage", "coverage"), ("max_fitness", "max fitness archived"),
+                 ("corrected.max_fitness", "max fitness corrected"))
+
+
+def value_cell(units: list, key: str) -> str:
+    v = finals(units, key)
+    if not units:
+        return "missing"
+    if len(v) == 0:
+        return "—"
+    pct = key == "offset_share"
+    show = (lambda x: f"{x:.1%}") if pct else fmt
+    part = f" ({len(v)} of {len(units)})" if len(v) < len(units) else ""
+    if len(v) == 1:
+        return f"{show(v[0])} (one seed){part}"
+    lo, hi = t_interval(v)
+    return f"{show(v.mean())} [{show(lo)}, {show(hi)}]{part}"
+
+
 def results_table(study: Study, robot: str) -> list:
-    lines = ["| method | n | QD score mean [95% CI] | coverage mean [95% CI] | "
-             "max fitness mean [95% CI] | pending seeds |", "|---|---|---|---|---|---|"]
+    lines = ["| method | n | " + " | ".join(label for _, label in TABLE_COLUMNS) +
+             " | pending seeds |", "|---|---|" + "---|" * (len(TABLE_COLUMNS) + 1)]
     pending = study.pending
     for g in study.groups():
         units = study.select(robot, g)
         waiting = [p.split("/")[2][4:] for p in pending if p.startswith(f"{robot}/{g}/")]
-        cells = []
-        for metric, _ in METRICS:
-            v = finals(units, metric)
-            if len(v) == 0:
-                cells.append("missing")
-            elif len(v) == 1:
-                cells.append(f"{fmt(v[0])} (one seed)")
-            else:
-                cells.append(f"{fmt(v.mean())} {fmt_ci(bootstrap_ci(v))}")
+        cells = [value_cell(units, key) for key, _ in TABLE_COLUMNS]
         lines.append(f"| {group_label(g)} | {len(units)} | " + " | ".join(cells) +
                      f" | {', '.join(waiting) or '-'} |")
     return lines
 
 
+def commit_lines(study: Study, robot: str) -> list:
+    """The commit of each unit, for the cells (robot x method) whose units differ in commit."""
+    out = []
+    for g in study.groups():
+        units = study.select(robot, g)
+        commits = {str(u.summary.get("commit") or "?")[:12] for u in units}
+        if len(commits) > 1:
+            by = OrderedDict()
+            for u in units:
+                by.setdefault(str(u.summary.get("commit") or "?")[:12], []).append(u.seed)
+            out.append(f"- {group_label(g)}: units differ in commit: " + "; ".join(
+                f"seed{'s' if len(s) > 1 else ''} {', '.join(map(str, s))} at `{c}`"
+                for c, s in by.items()) + ".")
+    return out
+
+
+def _p(p: float) -> str:
+    return f"{p:.3g}" if p is not None and math.isfinite(p) else "-"
+
+
 def comparison_rows(comps: list) -> list:
     lines = ["| robot | quantity | claim | mean A (n) | mean B (n) | A - B [95% CI] | "
-             "relative [95% CI] | U | p | end of budget | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "relative [95% CI] | margin | Welch p | Holm p | equiv. Holm p | U (p) | "
+             "end of budget (not used) | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in comps:
-        rel = {"greater": ">", "at least": ">="}.get(c.relation, "vs")
+        rel = {"greater": ">", "at least": ">=", "at most": "<="}.get(c.relation, "vs")
         claim = f"{group_label(c.a)} {rel} {group_label(c.b)}"
         na, nb = len(c.values_a), len(c.values_b)
         ma = fmt(c.values_a.mean()) if na else "-"
         mb = fmt(c.values_b.mean()) if nb else "-"
-        if c.diff is not None:
-            d = c.diff
+        if c.welch is not None:
+            d = c.welch
             diff = f"{fmt(d.diff)} {fmt_ci(d.diff_ci)}"
             relative = f"{fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, {fmt_pct(d.rel_ci[1])}]" \
                 if c.relative else "n/a (a fraction already)"
-            u = f"{c.test.u:g}"
-            p = f"{c.test.p:.3g}" + (" (normal)" if c.test.method == "normal" else "")
+            margin = f"+-{fmt(c.margin, 3)}"
+            u = f"{c.test.u:g} ({_p(c.test.p)}{', normal' if c.test.method == 'normal' else ''})"
+            p = _p(c.p_diff)
         else:
-            diff = relative = u = p = "-"
+            diff = relative = margin = u = p = "-"
+        holms = OrderedDict()
+        for fam, (v, why, pd, pe) in c.outcomes.items():
+            holms.setdefault((_p(pd), _p(pe)), []).append(fam)
+        if len(holms) <= 1:
+            hp, he = next(iter(holms), ("-", "-"))
+        else:
+            hp = " / ".join(f"{k[0]} ({'/'.join(f)})" for k, f in holms.items())
+            he = " / ".join(f"{k[1]} ({'/'.join(f)})" for k, f in holms.items())
+        verdicts = OrderedDict()
+        for fam, (v, why, _, _) in c.outcomes.items():
+            verdicts.setdefault((v, why), []).append(fam)
+        if len(verdicts) <= 1:
+            v, why = next(iter(verdicts), (c.verdict, c.pending))
+            verdict = f"**{v}**: {why}"
+        else:
+            verdict = "; ".join(f"{'/'.join(f)} family: **{v}**: {why}"
+                                for (v, why), f in verdicts.items())
         t = c.trend
-        if t.status == "n/a":
-            trend = "n/a"
-        else:
-            trend = (f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B "
-                     f"{fmt(t.slope_b, 3)})")
-        lines.append(f"| {c.robot} | {c.quantity} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
-                     f"{diff} | {relative} | {u} | {p} | {trend} | **{c.verdict}**: "
-                     f"{c.reason} |")
+        trend = "n/a" if t.status == "n/a" else (
+            f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B {fmt(t.slope_b, 3)})")
+        label = c.label or QUANTITY_LABELS.get(c.quantity, c.quantity)
+        lines.append(f"| {c.robot} | {label} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
+                     f"{diff} | {relative} | {margin} | {p} | {hp} | {he} | {u} | {trend} | "
+                     f"{verdict} |")
     return lines
 
 
@@ -1714,14 +1997,15 @@ def read_notes(path: Optional[str]) -> dict:
 
 
 def claim_pending(claim: Claim, study: Study, policy: Optional[Study]) -> list:
-    """Pending units of the robots and method groups a claim compares."""
+    """Pending units of the robots and method groups a claim compares (in its scope)."""
     if claim.number == 9:
         return policy.pending if policy is not None else []
     if claim.number == 4:
         return [p for p in study.pending if p.split("/")[1] in ("single", "naive", "mixme")]
     pairs = {(c.robot, g) for c in claim.comparisons for g in (c.a, c.b)}
-    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs
-            or p.split("/")[0] in claim.unscoped]
+    pairs |= {(r, g) for r in claim.scope for g in ("single", "naive", "mixme")
+              if not any(c.robot == r for c in claim.comparisons)}
+    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs]
 
 
 def unit_list(ids: list, limit: int = 12) -> str:
@@ -1729,52 +2013,79 @@ def unit_list(ids: list, limit: int = 12) -> str:
     return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
 
 
-def verdict_rule_lines(alpha: float) -> list:
+def seed_count(study: Study) -> int:
+    ns = [len(study.select(r, g)) for r in study.robots() for g in study.groups()
+          if study.select(r, g)]
+    return max(ns) if ns else len(plan_seeds(study.plan))
+
+
+def verdict_rule_lines(alpha: float, n: int) -> list:
+    t = t_ppf(0.95, 2 * n - 2) if n >= 2 else math.nan
+    reach = t * math.sqrt(2 / n) if n >= 2 else math.nan
     return [
-        "Each claim is split into comparisons (robot x quantity x pair of methods). A "
-        "comparison compares the final values of the seeds of method A and method B:",
+        "Each claim is quoted from the paper (paper.tex, line numbers) and split into "
+        "comparisons (robot x quantity x pair of methods) over the final values of the seeds "
+        "of method A and method B. Only the robots the paper's sentence is about count in the "
+        "verdict; the study's other robots are shown as *extensions*, decided the same way "
+        "but not counted.",
         "",
-        f"- **Effect**: difference of means A - B and relative difference (A - B) / |B| with "
-        f"{CONFIDENCE:.0%} percentile bootstrap confidence intervals ({BOOTSTRAP_RESAMPLES:,} "
-        f"resamples of each method's seeds, independently, generator seed {BOOTSTRAP_SEED}).",
-        "- **Test**: two-sided Mann-Whitney U over seeds (U counts pairs with A above B, ties "
-        "1/2); exact null distribution without ties, else the normal approximation with tie "
-        "and continuity correction.",
-        f"- **End of budget**: mean curves over seeds (metrics.csv against iteration / final "
-        f"iteration) over the last {END_WINDOW:.0%} of the budget: *crossing* if the sign of "
-        f"A - B changes there, *converging* if the gap shrinks at a rate (linear fit) that "
-        f"would close it within another {END_WINDOW:.0%}, else *stable*. Slopes are the "
-        f"change of each mean curve per 10% of the budget. Generalisation comparisons use "
-        f"the max-fitness curves (the archives whose elites are re-evaluated).",
-        f"- **reproduced**: A > B claimed: A - B > 0, its CI excludes 0 and p < {alpha:g}; "
-        f"A >= B claimed ('matches or beats'): that, or the lower CI bound of the relative "
-        f"difference >= -{EQUIVALENCE_MARGIN:.0%}.",
-        f"- **not reproduced**: the opposite direction with CI excluding 0 and "
-        f"p < {alpha:g}, or, where the claim is a difference, equal: the relative CI inside "
-        f"+-{EQUIVALENCE_MARGIN:.0%} (for relative drops, which are fractions of f(1) "
-        f"already, the CI of A - B itself inside +-{EQUIVALENCE_MARGIN:g}).",
-        "- **inconclusive**: otherwise; also any outcome whose curves are crossing or "
-        f"converging at the end of the budget, any comparison with fewer than "
-        f"{MIN_SEEDS} seeds on a side (pending units), and any comparison with fewer seeds "
-        f"than the rank test needs to reach p < {alpha:g} (n vs m seeds: 2 / C(n + m, n) "
-        f">= {alpha:g}; {decision_seeds(alpha)} vs {decision_seeds(alpha)} is the least): "
-        "with 2 or 3 seeds a percentile bootstrap CI is far too narrow to call two methods "
-        "equal either.",
+        f"- **Effect**: A - B with a {CONFIDENCE:.0%} Welch t interval (Welch-Satterthwaite "
+        "degrees of freedom) and (A - B) / |B| with a delta-method t interval; intervals of "
+        "single means are Student t (n - 1 df). Their coverage at 5 and 10 seeds is checked by "
+        "simulation (docs/STUDY.md, `python3 python/mixme_study.py coverage-check`): 95% for "
+        "normal data, 92% for strongly skewed data; the percentile bootstrap used before "
+        "covered 84% at 5 seeds.",
+        "- **Test**: two-sided Welch t test of A - B. The Mann-Whitney U and its p are shown "
+        "beside it for reference (at 5 vs 5 seeds its p cannot go below 0.0079, too coarse "
+        "for a Holm correction).",
+        f"- **Multiplicity**: Holm's step-down correction within each claim, over the claim's "
+        f"comparisons (the difference tests and the equivalence tests as two families). A "
+        f"claim about QD score is decided twice, once on the QD score with its offset "
+        f"(the archive's score, every filled cell adding episode length x -min reward per "
+        f"step) and once on the raw sum of fitnesses (the paper's definition, QD = sum f), "
+        f"each with its own Holm family; where the two verdicts differ the claim's verdict is "
+        f"**{DEPENDS}**.",
+        f"- **Equal** only by an equivalence test: two one-sided Welch t tests (TOST) within "
+        f"+-margin, margin = {EQUIVALENCE_SD:g} pooled seed standard deviation of the two "
+        f"methods (per robot and quantity). Why: a difference smaller than one seed's "
+        f"spread is below what the paper's figures resolve (they shade +-1 standard deviation "
+        f"across runs, so such means lie inside each other's bands), and the margin is in the "
+        f"quantity's own unit, so it holds for the offset score, the raw sum, coverage and "
+        f"the drops alike. 'Matches or beats' (at least) uses the one-sided non-inferiority "
+        f"test at the same margin. Equivalence needs |A - B| + t(0.95) x se < margin; with "
+        f"n = {n} seeds per method t x se alone is about {reach:.2f} standard deviations"
+        + (", so equivalence cannot be established at this seed count." if reach >= 1 else
+           ".") + " The margin is estimated from the same seeds, so the test is approximate; "
+        "its simulated size at a true difference of one standard deviation is below 5%.",
+        f"- **reproduced**: the claimed direction with Holm p < {alpha:g}; **not reproduced**: "
+        f"the opposite direction with Holm p < {alpha:g}, or, where the paper claims a "
+        f"difference, established equivalence (TOST Holm p < {alpha:g}); **inconclusive** "
+        f"otherwise, and for any comparison with fewer than {MIN_SEEDS} seeds on a side "
+        f"(pending units).",
+        f"- **End of budget**: the mean curves over the last {END_WINDOW:.0%} of the budget are "
+        f"*crossing* (the sign of A - B changes), *converging* (the gap would close within "
+        f"another {END_WINDOW:.0%} at its linear rate) or *stable*; it is reported per "
+        f"comparison and never changes a verdict.",
         "- A claim is reproduced when all its comparisons are, not reproduced when any is, "
-        "inconclusive otherwise (claims 4, 8 and 9 state their own rule below).",
+        "inconclusive otherwise (claims 4, 8 and 9 state their own rule).",
     ]
 
 
-def min_p_note(study: Study, alpha: float) -> str:
-    ns = sorted({len(study.select(r, g)) for r in study.robots() for g in study.groups()
-                 if study.select(r, g)})
-    if not ns:
+def power_line(study: Study, claims: list, alpha: float) -> str:
+    n = seed_count(study)
+    if n < 2:
         return ""
-    n = max(ns)
-    return (f"With n seeds per method the exact U test cannot go below 2 / C(2n, n): "
-            f"n = {n} gives p >= {min_exact_p(n, n):.3g}"
-            + (f" (so no comparison can reach p < {alpha:g} with this many seeds)"
-               if min_exact_p(n, n) >= alpha else "") + ".")
+    sizes = sorted({sum(1 for x in family_members(c.comparisons, f) if not x.pending)
+                    for c in claims if c.comparisons for f in c.families(c.comparisons)} - {0})
+    first = "; ".join(f"m = {m}: {t_power(POWER_EFFECT, n, alpha / m):.2f}" for m in sizes)
+    return (f"Power per comparison with n = {n} seeds per method (two-sided t test, normal "
+            f"data, true standardised effect d = {POWER_EFFECT:g}): "
+            f"{t_power(POWER_EFFECT, n, alpha):.2f} at alpha = {alpha:g} (Holm's last step); "
+            f"at Holm's first step alpha / m for the claims' family sizes m: {first}. With 10 "
+            f"seeds: {t_power(POWER_EFFECT, 10, alpha):.2f} at alpha = {alpha:g}. A claim that "
+            f"needs every one of m comparisons to be significant has at most the product of "
+            f"their powers: an 'inconclusive' claim is what this seed count usually gives even "
+            f"when the paper is right.")
 
 
 def robot_tables(study: Study, robots: list, heading: str) -> list:
@@ -1784,14 +2095,132 @@ def robot_tables(study: Study, robots: list, heading: str) -> list:
         agents = study.agents(robot)
         L += [f"{heading} {robot}" + (f" ({agents} agents)" if agents else ""), "",
               *results_table(study, robot), ""]
+        commits = commit_lines(study, robot)
+        if commits:
+            L += commits + [""]
     return L
+
+
+def prefix_duplicates(policy: Study, main: Optional[Study]) -> list:
+    """Policy-size units whose metrics.csv repeats the first rows of a main-study unit of the
+    same robot, method and seed bit for bit (the same run cut short: not independent data)."""
+    if main is None or main is policy:
+        return []
+    out = []
+    for u in policy.units:
+        for m in main.select(u.robot, u.method):
+            if m.seed != u.seed or len(m.metrics) < len(u.metrics):
+                continue
+            cols = [c for c in ("qd_score", "coverage", "max_fitness")]
+            if np.array_equal(m.metrics[cols].to_numpy()[:len(u.metrics)],
+                              u.metrics[cols].to_numpy()):
+                out.append((u.unit_id, m.unit_id, len(u.metrics)))
+    return out
+
+
+def protocol_of(study: Study) -> str:
+    """'per_slot' (the paper's: reset states drawn once per batch slot, reused) or
+    'per_episode' (a fresh state per episode): the units' summary.json reset_states (absent:
+    per_episode), else the plan's set.reset_states; 'mixed' when the units differ."""
+    found = {str(u.summary.get("reset_states") or "per_episode") for u in study.units}
+    if len(found) > 1:
+        return "mixed"
+    if found:
+        return found.pop()
+    s = study.plan.get("set") if isinstance(study.plan.get("set"), dict) else {}
+    return str(s.get("reset_states") or "per_episode")
+
+
+PROTOCOL_LABELS = {"per_slot": "the paper's evaluation protocol (reset states drawn once per "
+                               "batch slot and reused every iteration)",
+                   "per_episode": "fresh reset per episode (a new initial state for every "
+                                  "evaluation)",
+                   "mixed": "mixed (units differ in reset_states)"}
+
+
+def corrected_line(study: Study) -> str:
+    ks = sorted({str((u.summary.get("corrected") or {}).get("episodes")) for u in study.units
+                 if u.summary.get("corrected")})
+    have = sum(1 for u in study.units if u.summary.get("corrected"))
+    if not have:
+        return ("- Corrected metrics: none recorded (max fitness is the archived value, the "
+                "best single noisy episode; claims about max fitness use it).")
+    return (f"- Corrected metrics (every elite re-evaluated K times, re-inserted with its "
+            f"median fitness and mean descriptor into an empty archive of the same cells): "
+            f"{have} of {len(study.units)} units, K = {', '.join(ks)}.")
+
+
+def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: dict,
+                   heading: str = "###") -> list:
+    L = []
+    waiting = {c.number: claim_pending(c, study, policy) for c in claims}
+    for c in claims:
+        L += [f"{heading} Claim {c.number}: {c.verdict}", "",
+              f"> {c.quote} ({PAPER} {c.lines})", "",
+              f"{c.text} Figure: {c.figure}. {c.scope_note}", ""]
+        if len(c.by_version) > 1:
+            L += ["Verdict per QD definition: " + "; ".join(
+                f"{VERSION_LABELS[k]}: {v}" for k, v in c.by_version.items()) + ".", ""]
+        if waiting[c.number]:
+            L += [f"Provisional: {len(waiting[c.number])} units this claim needs are pending "
+                  f"({unit_list(waiting[c.number])}).", ""]
+        if c.rule:
+            L += [f"Rule: {c.rule}", ""]
+        if c.comparisons:
+            fams = [f"{len([x for x in family_members(c.comparisons, f) if not x.pending])} "
+                    f"({VERSION_LABELS[f]})" for f in c.families(c.comparisons)]
+            L += [f"Comparisons in the verdict (Holm family size: {', '.join(fams)}):", "",
+                  *comparison_rows(c.comparisons), ""]
+        elif c.number != 4:
+            L += [f"No comparison could be made.{c.note}", ""]
+        if c.comparisons and c.note:
+            L += [c.note.strip(), ""]
+        if c.extra:
+            L += c.extra + [""]
+        if c.extensions:
+            L += [f"Extensions (robots outside the sentence's scope; not counted, Holm within "
+                  f"the extensions): " + (f"they would give **{c.extension_verdict}**."
+                                          if c.extension_verdict else ""), "",
+                  *comparison_rows(c.extensions), ""]
+        nearest = sorted({x.label for x in c.comparisons + c.extensions
+                          if "no f(1) recorded" in x.label})
+        if nearest:
+            L += ["No f(1) recorded: the generalisation grid of these units has no multiplier "
+                  "1.0, so the drop is measured from the nearest multiplier (0.75 for "
+                  "gravity), not from the unperturbed f(1) of the paper's protocol.", ""]
+        changing = [x for x in c.comparisons if x.trend.status in ("crossing", "converging")]
+        if c.comparisons:
+            L += [("End of budget (reported, not used in the verdict): " + (
+                f"every ordering is stable over the last {END_WINDOW:.0%} of the budget."
+                if not changing else "still changing on " + "; ".join(
+                    f"{x.robot} {x.label or QUANTITY_LABELS.get(x.quantity, x.quantity)} "
+                    f"({x.trend.status}: {x.trend.detail})" for x in changing) + ".")), ""]
+        if c.number in notes:
+            L += [f"Notes (studies/{study.name}-notes.md):", "", notes[c.number], ""]
+    return L
+
+
+def claim_table(claims: list, study: Study, policy: Optional[Study]) -> list:
+    L = ["| claim | paper | verdict | pending units it needs | figure |", "|---|---|---|---|---|"]
+    for c in claims:
+        L.append(f"| {c.number}. {c.text} | {PAPER} {c.lines} | **{c.verdict}** | "
+                 f"{len(claim_pending(c, study, policy))} | {c.figure} |")
+    return L
+
+
+def study_header_lines(study: Study) -> list:
+    return [*plan_summary_lines(study),
+            f"- Evaluation protocol: {PROTOCOL_LABELS.get(protocol_of(study), protocol_of(study))}"
+            f" (summary.json `reset_states`; absent means per episode).",
+            corrected_line(study)]
 
 
 def render_report(study: Study, policy: Optional[Study], figures: dict, out_path: str,
                   command: str, notes: dict, deviations: Optional[str],
-                  alpha: float = ALPHA) -> str:
+                  alpha: float = ALPHA, variant: Optional[Study] = None,
+                  variant_policy: Optional[Study] = None, variant_notes: Optional[dict] = None,
+                  variant_deviations: Optional[str] = None) -> str:
     claims = build_claims(study, policy, alpha)
-    finish_claims(claims)
     out_dir = os.path.dirname(os.path.abspath(out_path))
 
     def link(name: str) -> str:
@@ -1802,11 +2231,15 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         return f"![{name}]({rel})"
 
     plan_file = PLAN_FILE.format(plan=study.name)
-    # the policy-size study when it is a second plan (a policy-size plan alone is `study`)
-    second = policy if policy is not None and policy is not study else None
+    policies = []
+    for p in (policy, variant_policy):
+        if p is not None and p is not study and not any(p is q for q in policies):
+            policies.append(p)
     example_unit = next(iter(study.pending + study.expected + [u.unit_id for u in study.units]),
                         "ant/mixme/seed3")
-    latest = max((str(u.summary.get("finished_utc") or "") for u in study.units), default="")
+    everything = [study] + ([variant] if variant else []) + policies
+    latest = max((str(u.summary.get("finished_utc") or "") for s in everything
+                  for u in s.units), default="")
     commits = sorted({str(u.summary["commit"]) for u in study.units if u.summary.get("commit")})
     done, expected = len(study.units), len(study.expected)
     L = [f"# Mix-ME study results: {study.name}", "",
@@ -1814,24 +2247,41 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
          + (f" Data as of the last finished unit, {latest}." if latest else ""),
          f"Finished units: {done}" + (f" of {expected} the plan lists" if expected else "")
          + (f"; pending: {len(study.pending)}" if study.pending else "") + "."
-         + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), "",
-         "## How to rerun", "",
-         "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
-                f"(finished units are kept)",
-         f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
-         f"<robot>/<method>[-<variant>]/seed<k>",
-         *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=second.name))}   # the "
-            f"policy-size study"] if second else []),
-         f"{command}   # this report", "```", "",
-         "## Protocol and cost", ""]
-    L += plan_summary_lines(study)
+         + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), ""]
+    if variant:
+        L += [f"Main study: `{study.name}`, {PROTOCOL_LABELS[protocol_of(study)] if protocol_of(study) in PROTOCOL_LABELS else protocol_of(study)}. "
+              f"Variant: `{variant.name}`, {PROTOCOL_LABELS.get(protocol_of(variant), protocol_of(variant))}"
+              f" ({len(variant.units)} of {len(variant.expected)} units); its verdicts are "
+              f"shown beside the main ones (\"Verdicts under both protocols\") and in full at "
+              f"the end.", ""]
+    L += ["## How to rerun", "",
+          "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
+                 f"(finished units are kept)",
+          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
+          f"<robot>/<method>[-<variant>]/seed<k>",
+          *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=variant.name))}   # the "
+             f"variant study"] if variant else []),
+          *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
+            f"policy-size study" for p in policies],
+          f"{command}   # this report", "```", "",
+          "## Protocol and cost", ""]
+    L += study_header_lines(study)
     L += ["", *cost_lines(study), ""]
-    if second:
-        L += [f"Policy-size study `{second.name}`:", "", *plan_summary_lines(second), "",
-              *cost_lines(second), ""]
+    for p in policies:
+        L += [f"Policy-size study `{p.name}`:", "", *study_header_lines(p), "",
+              *cost_lines(p), ""]
+    if variant:
+        L += [f"Variant study `{variant.name}`:", "", *study_header_lines(variant), "",
+              *cost_lines(variant), ""]
+    total = sum(unit_core_seconds(s.units) + sum(u.core_seconds("correct") for u in s.units)
+                for s in everything)
+    if len(everything) > 1:
+        L += [f"All {len(everything)} studies together: {hours(total)} core-hours "
+              f"(training, generalisation and corrected metrics, summary.json core_seconds).",
+              ""]
     L += ["<details><summary>plan.yaml</summary>", "", "```yaml", study.plan_text.rstrip(),
           "```", "", "</details>", ""]
-    pending = study.pending + (second.pending if second else [])
+    pending = study.pending + [x for p in policies for x in p.pending]
     if pending or study.unfinished or study.generalisation_missing:
         L += ["## Pending units", ""]
         if pending:
@@ -1844,69 +2294,77 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
             L.append("Finished but without the plan's generalisation CSV: " + ", ".join(
                 f"`{u}` ({p})" for u, p in study.generalisation_missing) + ".")
         L.append("")
-    L += ["## Final results per robot", "",
-          "Final values from summary.json; mean over seeds with its 95% bootstrap CI "
-          f"({BOOTSTRAP_RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED}); n = seeds finished.",
-          ""]
+    table_intro = ("Final values from summary.json; mean over seeds with its 95% Student t "
+                   "interval (n - 1 degrees of freedom); n = seeds finished. QD score (offset): "
+                   "the archive's score, each filled cell counting its fitness plus the offset "
+                   "(episode length x -min reward per step); raw QD: the sum of the elites' "
+                   "fitnesses (the paper's QD = sum f); mean elite fitness = raw QD / elites; "
+                   "offset share = (QD score - raw QD) / QD score; max fitness archived: the "
+                   "best elite's recorded (single-episode) fitness; corrected: after "
+                   "re-evaluating every elite (— where the unit has no corrected metrics).")
+    L += ["## Final results per robot", "", table_intro, ""]
     L += robot_tables(study, study.robots(), "###")
-    if second and second.units:
-        L += [f"### Policy-size study `{second.name}`", "",
+    for p in policies:
+        if not p.units:
+            continue
+        L += [f"### Policy-size study `{p.name}`", "",
               "Rows are method and hidden units per layer (two layers); same statistics.", ""]
-        L += robot_tables(second, [r for r in second.robots() if second.select(r)], "####")
+        L += robot_tables(p, [r for r in p.robots() if p.select(r)], "####")
+        dups = prefix_duplicates(p, variant if p is variant_policy and variant else study)
+        dups += [d for d in prefix_duplicates(p, study) if d not in dups]
+        if dups:
+            L += [f"Not independent data: {len(dups)} units of this study repeat the first "
+                  f"iterations of a main-study unit bit for bit (same robot, method, seed and "
+                  f"configuration, a shorter budget): " + ", ".join(
+                      f"`{a}` = the first {n} rows of `{b}`'s metrics.csv" for a, b, n in dups[:12])
+                  + (f" and {len(dups) - 12} more" if len(dups) > 12 else "") + ".", ""]
     L += ["## Figures", ""]
     for name, caption in (
             ("learning_curves", "Learning curves: rows robots, columns QD score, coverage, max "
-                                "fitness; mean over seeds with a 95% bootstrap band "
-                                f"({BAND_RESAMPLES:,} resamples per point)."),
-            ("relative_qd", "Final QD score relative to SA-ME, robots ordered by number of "
-                            "agents (95% bootstrap CI)."),
+                                "fitness; mean over seeds with a 95% Student t band."),
+            ("relative_qd", "Final QD score (with offset, and the raw sum of fitnesses) "
+                            "relative to SA-ME, robots ordered by number of agents (95% "
+                            "delta-method t CI)."),
             ("generalisation", "Generalisation: max of the per-elite median fitness against the "
-                               "multiplier, per robot and perturbation; mean with a 95% band."),
+                               "multiplier, per robot and perturbation; mean with a 95% t band."),
             ("policy_size", "Policy size: final QD score against hidden units per layer, per "
-                            "method (95% bootstrap CI).")):
+                            "method (95% t CI).")):
         if figures.get(name):
             L += [f"**{name}** — {caption}", "", link(name), ""]
         else:
             L += [f"**{name}** — not drawn (no data yet).", ""]
-    L += ["## The paper's claims", "", "### Verdict rule", "", *verdict_rule_lines(alpha)]
-    note = min_p_note(study, alpha)
+    n = seed_count(study)
+    L += ["## The paper's claims", "", "### Verdict rule", "", *verdict_rule_lines(alpha, n)]
+    note = power_line(study, claims, alpha)
     if note:
         L += ["", note]
-    L += ["", "| claim | verdict | pending units it needs | figure |", "|---|---|---|---|"]
-    waiting = {c.number: claim_pending(c, study, policy) for c in claims}
-    for c in claims:
-        L.append(f"| {c.number}. {c.text} | **{c.verdict}** | {len(waiting[c.number])} | "
-                 f"{c.figure} |")
-    L.append("")
-    for c in claims:
-        L += [f"### Claim {c.number}: {c.verdict}", "", f"{c.text} Figure: {c.figure}.", ""]
-        if waiting[c.number]:
-            L += [f"Provisional: {len(waiting[c.number])} units this claim needs are pending "
-                  f"({unit_list(waiting[c.number])}).", ""]
-        if c.rule:
-            L += [f"Rule: {c.rule}", ""]
-        if c.comparisons:
-            L += comparison_rows(c.comparisons) + [""]
-        elif c.number not in (4,):
-            L += [f"No comparison could be made.{c.note}", ""]
-        elif c.note:
-            L += [c.note.strip(), ""]
-        if c.comparisons and c.note:
-            L += [c.note.strip(), ""]
-        if c.extra:
-            L += c.extra + [""]
-        changing = [x for x in c.comparisons if x.trend.status in ("crossing", "converging")]
-        if c.comparisons:
-            L += [("End of budget: " + (
-                "every ordering is stable over the last 20% of the budget." if not changing
-                else "still changing on " + "; ".join(
-                    f"{x.robot} {x.quantity} ({x.trend.status}: {x.trend.detail})"
-                    for x in changing) + ".")), ""]
-        if c.number in notes:
-            L += [f"Notes (studies/{study.name}-notes.md):", "", notes[c.number], ""]
+    L += ["", *claim_table(claims, study, policy), ""]
+    vclaims = build_claims(variant, variant_policy, alpha) if variant else None
+    if variant:
+        L += ["### Verdicts under both protocols", "",
+              f"| claim | `{study.name}` ({protocol_of(study).replace('_', ' ')}, "
+              f"{seed_count(study)} seeds) | `{variant.name}` "
+              f"({protocol_of(variant).replace('_', ' ')}, {seed_count(variant)} seeds) |",
+              "|---|---|---|"]
+        for c, v in zip(claims, vclaims):
+            L.append(f"| {c.number}. {c.text} | {c.verdict} | {v.verdict} |")
+        L.append("")
+    L += claim_sections(claims, study, policy, notes)
     L += ["## Deviations the results depend on", ""]
     L += [deviations.strip() if deviations else
           f"No deviations file (studies/{study.name}-deviations.md) was found.", ""]
+    if variant:
+        L += [f"## Variant: `{variant.name}` ({protocol_of(variant).replace('_', ' ')})", "",
+              f"The same report for the variant study: "
+              f"{PROTOCOL_LABELS.get(protocol_of(variant), protocol_of(variant))}.", "",
+              "### Final results per robot", "", table_intro, ""]
+        L += robot_tables(variant, variant.robots(), "####")
+        L += ["### Claims", "", *claim_table(vclaims, variant, variant_policy), "",
+              "<details><summary>Every comparison of the variant</summary>", ""]
+        L += claim_sections(vclaims, variant, variant_policy, variant_notes or {}, "####")
+        L += ["</details>", ""]
+        if variant_deviations:
+            L += [f"### Deviations of `{variant.name}`", "", variant_deviations.strip(), ""]
     return "\n".join(L)
 
 
@@ -2489,29 +2947,49 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
             with open(notes_path) as f:
                 notes = f.read()
         return report_scaling(scaling[0], out, figures_dir, x, alpha, notes)
-    main_study = next((s for s in studies if not s.is_policy_size), studies[0])
-    policy = next((s for s in studies if s.is_policy_size), None)
+    mains = [s for s in studies if not s.is_policy_size]
+    policies = [s for s in studies if s.is_policy_size]
+    # the main study: the one recorded under the paper's evaluation protocol (per-slot reset
+    # states), else the first; a second non-policy-size study is the variant
+    main_study = next((s for s in mains if protocol_of(s) == "per_slot"),
+                      mains[0] if mains else studies[0])
+    variant = next((s for s in mains if s is not main_study), None)
+
+    def policy_for(s):
+        same = [p for p in policies if protocol_of(p) == protocol_of(s)]
+        return same[0] if same else None
+    policy = policy_for(main_study) if variant else (policies[0] if policies else None)
+    if main_study.is_policy_size and policy is None:
+        policy = main_study
+    variant_policy = policy_for(variant) if variant else None
     figures = {}
     for name, make in (("learning_curves", lambda: figure_learning_curves(main_study,
                                                                           figures_dir, x)),
                        ("relative_qd", lambda: figure_relative(main_study, figures_dir)),
                        ("generalisation", lambda: figure_generalisation(main_study,
                                                                         figures_dir)),
-                       ("policy_size", lambda: figure_policy_size(policy, figures_dir)
-                        if policy else [])):
+                       ("policy_size", lambda: figure_policy_size(policy or variant_policy,
+                                                                  figures_dir)
+                        if (policy or variant_policy) else [])):
         written = make()
         png = next((p for p in written if p.endswith(".png")), None)
         if png:
             figures[name] = png
-    sdir = _studies_dir(main_study.folder, studies_dir)
-    notes = read_notes(os.path.join(sdir, f"{main_study.name}-notes.md")) if sdir else {}
-    deviations = None
-    if sdir and os.path.isfile(os.path.join(sdir, f"{main_study.name}-deviations.md")):
-        with open(os.path.join(sdir, f"{main_study.name}-deviations.md")) as f:
-            deviations = f.read()
+
+    def notes_of(s):
+        sdir = _studies_dir(s.folder, studies_dir)
+        notes = read_notes(os.path.join(sdir, f"{s.name}-notes.md")) if sdir else {}
+        deviations = None
+        if sdir and os.path.isfile(os.path.join(sdir, f"{s.name}-deviations.md")):
+            with open(os.path.join(sdir, f"{s.name}-deviations.md")) as f:
+                deviations = f.read()
+        return notes, deviations
+    notes, deviations = notes_of(main_study)
+    vnotes, vdeviations = notes_of(variant) if variant else ({}, None)
     plans = " ".join(f"--plan {PLAN_FILE.format(plan=x.name)}" for x in studies)
     command = REPORT.format(plans=plans, out=out, figures=figures_dir)
-    text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha)
+    text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha,
+                         variant, variant_policy, vnotes, vdeviations)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as f:
         f.write(text)
