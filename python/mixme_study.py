@@ -50,15 +50,13 @@ REPORT = "mixme study report {plans} --out {out} --figures {figures}"  # {plans}
 # ---------------------------------------------------------------------------------------------
 # Statistics settings
 
-BOOTSTRAP_SEED = 20231101
-BOOTSTRAP_RESAMPLES = 10_000
+BOOTSTRAP_SEED = 20231101   # the generator seed of every resampling (Monte Carlo permutations)
 CONFIDENCE = 0.95
 ALPHA = 0.05
 END_WINDOW = 0.2         # the last 20% of the budget decides whether an ordering is stable
 EQUIVALENCE_SD = 1.0     # TOST margin: one pooled seed standard deviation (docs/STUDY.md)
 POWER_EFFECT = 1.5       # the standardised effect d at which the report states the power
 CURVE_POINTS = 200
-BAND_RESAMPLES = 2_000   # bands drawn in figures (per curve point); tables use 10,000
 MIN_SEEDS = 2            # fewer seeds on either side: no test, the comparison is pending
 
 METHOD_ORDER = ("single", "naive", "mixme")
@@ -85,58 +83,6 @@ class StudyError(Exception):
 def _rng() -> np.random.Generator:
     # every statistic draws from a fresh generator: results do not depend on call order
     return np.random.default_rng(BOOTSTRAP_SEED)
-
-
-def _percentiles(samples: np.ndarray, level: float = CONFIDENCE) -> tuple[float, float]:
-    lo, hi = np.percentile(samples, [50 * (1 - level), 50 * (1 + level)], axis=0)
-    return float(lo), float(hi)
-
-
-def bootstrap_means(values: np.ndarray, resamples: int = BOOTSTRAP_RESAMPLES,
-                    rng: Optional[np.random.Generator] = None) -> np.ndarray:
-    """Means of `resamples` resamples (with replacement) of values; values may be [n] or
-    [n, points] (then one mean per point)."""
-    values = np.asarray(values, dtype=float)
-    rng = rng or _rng()
-    idx = rng.integers(0, len(values), size=(resamples, len(values)))
-    return values[idx].mean(axis=1)
-
-
-def bootstrap_ci(values, resamples: int = BOOTSTRAP_RESAMPLES) -> tuple[float, float]:
-    """95% percentile bootstrap confidence interval of the mean (NaN for no values)."""
-    values = np.asarray(values, dtype=float)
-    if len(values) == 0:
-        return math.nan, math.nan
-    return _percentiles(bootstrap_means(values, resamples))
-
-
-@dataclasses.dataclass
-class Difference:
-    """a - b: difference of means and relative difference (a - b) / |b|, each with a 95%
-    bootstrap CI (the two groups resampled independently)."""
-    mean_a: float
-    mean_b: float
-    diff: float
-    diff_ci: tuple
-    rel: float
-    rel_ci: tuple
-
-
-def bootstrap_difference(a, b, resamples: int = BOOTSTRAP_RESAMPLES) -> Difference:
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    rng = _rng()
-    ma, mb = bootstrap_means(a, resamples, rng), bootstrap_means(b, resamples, rng)
-    diff = a.mean() - b.mean()
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rel_samples = (ma - mb) / np.abs(mb)
-        rel = diff / abs(b.mean()) if b.mean() != 0 else math.nan
-    rel_ci = _percentiles(rel_samples) if np.all(np.isfinite(rel_samples)) else \
-        (math.nan, math.nan)
-    scale = max(abs(a.mean()), abs(b.mean()))
-    diff_ci = tuple(_clean(v, scale) for v in _percentiles(ma - mb))
-    rel_ci = tuple(_clean(v, 1.0) for v in rel_ci)
-    return Difference(float(a.mean()), float(b.mean()), _clean(diff, scale), diff_ci,
-                      _clean(rel, 1.0) if math.isfinite(rel) else rel, rel_ci)
 
 
 def _exact_u_counts(n1: int, n2: int) -> np.ndarray:
@@ -210,22 +156,6 @@ def spearman_rho(x, y) -> float:
     if rx.std() == 0 or ry.std() == 0:
         return math.nan
     return float(np.corrcoef(rx, ry)[0, 1])
-
-
-def bootstrap_spearman(x, groups: list) -> np.ndarray:
-    """Bootstrap distribution of Spearman's rho between x and y_k = mean(a_k) / mean(b_k) - 1,
-    each group (a_k, b_k) resampled independently (resamples with tied y are ranked in order;
-    x ranks are averaged over ties)."""
-    rng = _rng()
-    y = np.column_stack([bootstrap_means(a, rng=rng) / bootstrap_means(b, rng=rng) - 1
-                         for a, b in groups])
-    x = np.asarray(x, dtype=float)
-    rx = np.array([np.mean(np.flatnonzero(np.sort(x) == v)) for v in x]) + 1
-    ry = np.argsort(np.argsort(y, axis=1), axis=1) + 1.0
-    rx, ry = rx - rx.mean(), ry - ry.mean(axis=1, keepdims=True)
-    denom = np.sqrt((rx ** 2).sum() * (ry ** 2).sum(axis=1))
-    rho = (ry * rx).sum(axis=1) / np.where(denom > 0, denom, np.nan)
-    return rho[np.isfinite(rho)]
 
 
 def spearman_permutation_p(x, y) -> float:
@@ -2493,14 +2423,12 @@ class GapTrend:
     p: float = math.nan
     mean_rho: float = math.nan      # over the counts' relative gaps of means
     mean_p: float = math.nan
-    mean_ci: tuple = (math.nan, math.nan)
     verdict: str = INCONCLUSIVE
 
 
 def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
     """Spearman's rho of the per-seed relative gap of a over b against log2(agents), with its
-    permutation p-value; also rho of the relative gap of means per count (exact p, bootstrap
-    CI). grows: rho > 0, p < alpha; shrinks: rho < 0, p < alpha; inconclusive otherwise or
+    permutation p-value; also rho of the relative gap of means per count (exact p). grows: rho > 0, p < alpha; shrinks: rho < 0, p < alpha; inconclusive otherwise or
     with fewer than 3 agent counts."""
     xs, ys, counts, groups = [], [], [], []
     for pt in points:
@@ -2519,9 +2447,6 @@ def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
     means = [va.mean() / abs(vb.mean()) - np.sign(vb.mean()) for va, vb in groups]
     logs = [math.log2(n) for n in counts]
     t.mean_rho, t.mean_p = spearman_rho(logs, means), spearman_p(logs, means)
-    samples = bootstrap_spearman(logs, groups) if all(vb.mean() > 0 for _, vb in groups) \
-        else np.array([])
-    t.mean_ci = _percentiles(samples) if len(samples) else (math.nan, math.nan)
     if t.rho > 0 and t.p < alpha:
         t.verdict = "grows"
     elif t.rho < 0 and t.p < alpha:
@@ -2531,7 +2456,7 @@ def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
 
 def figure_scaling(study: Study, out_dir: str) -> list:
     """Final QD score, QD score relative to naive MA-ME, coverage and max fitness against the
-    number of agents (log2 axis): mean over seeds with 95% bootstrap CIs."""
+    number of agents (log2 axis): mean over seeds with 95% t CIs."""
     points = [p for p in scaling_points(study) if any(len(p.units[m]) for m in METHOD_ORDER)]
     if not points:
         return []
@@ -2551,16 +2476,19 @@ def figure_scaling(study: Study, out_dir: str) -> list:
                     va, vb = pt.finals[(m, "qd_score")], pt.finals[("naive", "qd_score")]
                     if m == "naive" or not len(va) or not len(vb) or vb.mean() == 0:
                         continue
-                    d = bootstrap_difference(va, vb)
-                    value = 100 * d.rel
-                    lo, hi = (100 * d.rel_ci[0], 100 * d.rel_ci[1]) \
-                        if len(va) > 1 or len(vb) > 1 else (value, value)
+                    if len(va) > 1 and len(vb) > 1:
+                        d = welch(va, vb)
+                        value = 100 * d.rel
+                        lo, hi = 100 * d.rel_ci[0], 100 * d.rel_ci[1]
+                    else:
+                        value = 100 * (va.mean() - vb.mean()) / abs(vb.mean())
+                        lo, hi = value, value
                 else:
                     v = pt.finals[(m, key)]
                     if not len(v):
                         continue
                     value = float(v.mean())
-                    lo, hi = bootstrap_ci(v) if len(v) > 1 else (value, value)
+                    lo, hi = t_interval(v)
                 # methods side by side around each count (log2 offsets of +-0.06)
                 xs.append(pt.agents * 2 ** (0.06 * (j - (len(methods) - 1) / 2)))
                 ys.append(value)
@@ -2583,14 +2511,14 @@ def figure_scaling(study: Study, out_dir: str) -> list:
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
         ax.legend(fontsize="small")
     fig.suptitle(f"{robot}: final values against the number of agents (mean over seeds, 95% "
-                 f"bootstrap CI)", fontsize="medium")
+                 f"t CI)", fontsize="medium")
     fig.tight_layout()
     return _save(fig, out_dir, "scaling", "study-scaling")
 
 
 def figure_scaling_curves(study: Study, out_dir: str, x: str = "env_steps") -> list:
     """Learning curves: rows agent counts, columns QD score / coverage / max fitness; one
-    colour per method, mean over seeds with a 95% bootstrap band."""
+    colour per method, mean over seeds with a 95% t band."""
     points = [p for p in scaling_points(study) if any(len(p.units[m]) for m in METHOD_ORDER)]
     if not points:
         return []
@@ -2636,7 +2564,7 @@ def scaling_results_table(study: Study, points: list) -> list:
                 elif len(v) == 1:
                     cells.append(f"{fmt(v[0])} (one seed)")
                 else:
-                    cells.append(f"{fmt(v.mean())} {fmt_ci(bootstrap_ci(v))}")
+                    cells.append(f"{fmt(v.mean())} {fmt_ci(t_interval(v))}")
             lines.append(f"| {pt.agents} ({pt.variant}) | {group_label(m)} | "
                          f"{len(pt.units[m])} | " + " | ".join(cells) +
                          f" | {', '.join(map(str, pt.pending[m])) or '-'} |")
@@ -2647,10 +2575,11 @@ SCALING_PAIRS = (("mixme", "naive"), ("mixme", "single"), ("naive", "single"))
 
 
 def scaling_difference_rows(points: list, metric: str = "qd_score") -> list:
-    """Per agent count and pair (A, B): A - B and (A - B) / |B| with bootstrap CIs, the
-    Mann-Whitney U test, and the end-of-budget trend of the mean curves."""
+    """Per agent count and pair (A, B): A - B and (A - B) / |B| with Welch / delta-method t
+    CIs, the Welch p, the Mann-Whitney U test, and the end-of-budget trend of the mean
+    curves."""
     lines = ["| agents | A - B | mean A (n) | mean B (n) | A - B [95% CI] | relative [95% CI] | "
-             "U | p | end of budget |", "|---|---|---|---|---|---|---|---|---|"]
+             "Welch p | U | U p | end of budget |", "|---|---|---|---|---|---|---|---|---|---|"]
     for pt in points:
         for a, b in SCALING_PAIRS:
             va, vb = pt.finals[(a, metric)], pt.finals[(b, metric)]
@@ -2659,14 +2588,15 @@ def scaling_difference_rows(points: list, metric: str = "qd_score") -> list:
             mb = f"{fmt(vb.mean())} ({len(vb)})" if len(vb) else "- (0)"
             if len(va) < MIN_SEEDS or len(vb) < MIN_SEEDS:
                 lines.append(f"| {pt.agents} | {pair} | {ma} | {mb} | pending: {len(va)} vs "
-                             f"{len(vb)} seeds (need {MIN_SEEDS}) | - | - | - | - |")
+                             f"{len(vb)} seeds (need {MIN_SEEDS}) | - | - | - | - | - |")
                 continue
-            d, t = bootstrap_difference(va, vb), mann_whitney_u(va, vb)
+            d, t = welch(va, vb), mann_whitney_u(va, vb)
             trend = pair_trend(pt.units[a], pt.units[b], metric)
             p = f"{t.p:.3g}" + (" (normal)" if t.method == "normal" else "")
             lines.append(f"| {pt.agents} | {pair} | {ma} | {mb} | {fmt(d.diff)} "
                          f"{fmt_ci(d.diff_ci)} | {fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, "
-                         f"{fmt_pct(d.rel_ci[1])}] | {t.u:g} | {p} | {trend.status} |")
+                         f"{fmt_pct(d.rel_ci[1])}] | {d.p:.3g} | {t.u:g} | {p} | "
+                         f"{trend.status} |")
     return lines
 
 
@@ -2730,7 +2660,7 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
     for pt in points:
         va, vb = pt.finals[("mixme", "qd_score")], pt.finals[("naive", "qd_score")]
         if len(va) >= MIN_SEEDS and len(vb) >= MIN_SEEDS:
-            d = bootstrap_difference(va, vb)
+            d = welch(va, vb)
             rows.append(f"{pt.agents} agents {fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, "
                         f"{fmt_pct(d.rel_ci[1])}]")
     L = []
@@ -2757,10 +2687,7 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
             f"MA-ME ({'; '.join(rows)}) {direction} with the number of agents: Spearman's rho "
             f"of the {len(t.y)} per-seed relative gaps against log2(agents) is {t.rho:+.2f} "
             f"(two-sided permutation p = {t.p:.3g}); over the {len(t.counts)} agent counts' "
-            f"gaps of means rho = {t.mean_rho:+.2f}, 95% bootstrap CI "
-            f"[{t.mean_rho if math.isnan(t.mean_ci[0]) else t.mean_ci[0]:+.2f}, "
-            f"{t.mean_rho if math.isnan(t.mean_ci[1]) else t.mean_ci[1]:+.2f}], exact "
-            f"p = {t.mean_p:.3g}.")
+            f"gaps of means rho = {t.mean_rho:+.2f}, exact p = {t.mean_p:.3g}.")
     L += ["", f"Rule: the hypothesis is *supported* if rho of the per-seed relative gaps "
               f"(Mix-ME seed / mean of naive MA-ME at the same agent count - 1) against "
               f"log2(agents) is > 0 with permutation p < {alpha:g}, *contradicted* if "
@@ -2792,7 +2719,7 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
 
 def trend_rows(trends: dict) -> list:
     lines = ["| gap | agent counts | per-seed rho vs log2(agents) | permutation p | rho of means "
-             "[95% CI] | exact p | trend |", "|---|---|---|---|---|---|---|"]
+             "| exact p | trend |", "|---|---|---|---|---|---|---|"]
     for (a, b), t in trends.items():
         if len(set(t.counts)) < 3:
             lines.append(f"| {group_label(a)} vs {group_label(b)} | "
@@ -2801,7 +2728,7 @@ def trend_rows(trends: dict) -> list:
             continue
         lines.append(f"| {group_label(a)} vs {group_label(b)} | "
                      f"{', '.join(map(str, t.counts))} | {t.rho:+.2f} | {t.p:.3g} | "
-                     f"{t.mean_rho:+.2f} [{t.mean_ci[0]:+.2f}, {t.mean_ci[1]:+.2f}] | "
+                     f"{t.mean_rho:+.2f} | "
                      f"{t.mean_p:.3g} | "
                      f"{'no significant trend' if t.verdict == INCONCLUSIVE else t.verdict} |")
     return lines
@@ -2842,32 +2769,34 @@ def render_scaling_report(study: Study, figures: dict, out_path: str, command: s
         L += ["**scaling** — final QD score, QD score relative to naive MA-ME at the same "
               "agent count (the descriptor has one dimension per agent, so raw QD scores of "
               "different counts are not comparable), coverage and max fitness against the "
-              "number of agents (log2 axis); mean over seeds with a 95% bootstrap CI "
-              f"({BOOTSTRAP_RESAMPLES:,} resamples; for the relative panel the CI of the "
-              "ratio of means).", "", link("scaling"), ""]
+              "number of agents (log2 axis); mean over seeds with a 95% Student t CI (for "
+              "the relative panel the delta-method t CI of the relative difference of "
+              "means).", "", link("scaling"), ""]
     else:
         L += ["**scaling** — not drawn (no data yet).", ""]
     if figures.get("scaling_curves"):
         L += ["**scaling_curves** — learning curves per agent count (rows) of QD score, "
-              "coverage and max fitness; mean over seeds with a 95% bootstrap band "
-              f"({BAND_RESAMPLES:,} resamples per point).", "", link("scaling_curves"), ""]
+              "coverage and max fitness; mean over seeds with a 95% Student t band.", "",
+              link("scaling_curves"), ""]
     L += ["## Final results per agent count", "",
-          "Final values from summary.json; mean over seeds with its 95% bootstrap CI "
-          f"({BOOTSTRAP_RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED}); n = seeds finished.",
+          "Final values from summary.json; mean over seeds with its 95% Student t interval "
+          "(n - 1 degrees of freedom); n = seeds finished.",
           "", *scaling_results_table(study, points), "",
           "### Differences in final QD score", "",
-          "A - B: difference of means and relative difference (A - B) / |B| with 95% "
-          "bootstrap CIs (each method's seeds resampled independently); U and the two-sided "
-          "Mann-Whitney p over seeds (exact without ties); end of budget: whether the mean "
+          "A - B: difference of means with a 95% Welch t interval and relative difference "
+          "(A - B) / |B| with a delta-method t interval; the two-sided Welch p; U and the "
+          "two-sided Mann-Whitney p over seeds (exact without ties); no multiplicity "
+          "correction (these rows are descriptive: the verdict rests on the trend test "
+          "alone); end of budget: whether the mean "
           "curves' ordering is stable, converging or crossing over the last "
           f"{END_WINDOW:.0%} of the budget (docs/STUDY.md).", "",
           *scaling_difference_rows(points), "",
           "### Trend of the relative gaps with the number of agents", "",
           "Per pair: Spearman's rho of the per-seed relative gap (A seed / mean of B at the "
           "same count - 1) against log2(agents) with its permutation p; and rho of the "
-          "relative gaps of means across agent counts, with a 95% bootstrap CI (seeds "
-          "resampled within each count and method) and its exact permutation p (with k counts "
-          "p >= 2 / k!: 0.083 for 4).", "", *trend_rows(trends), ""]
+          "relative gaps of means across agent counts with its exact permutation p (with k "
+          "counts p >= 2 / k!: 0.083 for 4; no bootstrap interval of rho, which with 4 points "
+          "takes a handful of values).", "", *trend_rows(trends), ""]
     if study.pending or study.unfinished:
         L += ["## Pending units", ""]
         if study.pending:
