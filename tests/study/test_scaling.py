@@ -108,30 +108,38 @@ class ScalingTwoCountsTest(unittest.TestCase):
 
     def test_results_table(self):
         table = section(self.text, "## Final results per agent count")
-        ci = st.bootstrap_ci([280, 300, 320])
+        # Student t: 300 +- t(0.975, 2) x 20 / sqrt(3), t(0.975, 2) = 4.302652729911275
+        half = 4.302652729911275 * 20 / math.sqrt(3)
+        ci = st.t_interval([280, 300, 320])
+        self.assertAlmostEqual(ci[0], 300 - half, places=6)
+        self.assertAlmostEqual(ci[1], 300 + half, places=6)
         self.assertIn(f"| 4 (a4) | Mix-ME | 3 | 300 {st.fmt_ci(ci)} |", table)
         self.assertIn("| 2 (a2) | Naive MA-ME | 3 | 100 ", table)
         self.assertIn("| 2 (a2) | SA-ME | 3 | 80 ", table)
         # coverage = qd / 1000, max fitness = qd / 10
-        cov = st.bootstrap_ci([0.28, 0.3, 0.32])
+        cov = st.t_interval([0.28, 0.3, 0.32])
         self.assertIn(f"0.3 {st.fmt_ci(cov)}", table)
 
     def test_differences(self):
         rows = section(self.text, "### Differences in final QD score")
-        d = st.bootstrap_difference([280, 300, 320], [180, 200, 220])
+        d = st.welch([280, 300, 320], [180, 200, 220])
         self.assertEqual((d.diff, d.rel), (100.0, 0.5))
+        # Welch: se = sqrt(400 / 3 + 400 / 3), df = 4, t(0.975, 4) = 2.7764451051977987
+        se = math.sqrt(800 / 3)
+        self.assertAlmostEqual(d.df, 4.0)
+        self.assertAlmostEqual(d.diff_ci[1], 100 + 2.7764451051977987 * se, places=6)
         # fully separated 3 vs 3: U = 9, exact p = 2 / 20
         self.assertIn(f"| 4 | Mix-ME - Naive MA-ME | 300 (3) | 200 (3) | 100 "
                       f"{st.fmt_ci(d.diff_ci)} | +50.0% [{st.fmt_pct(d.rel_ci[0])}, "
-                      f"{st.fmt_pct(d.rel_ci[1])}] | 9 | 0.1 | stable |", rows)
+                      f"{st.fmt_pct(d.rel_ci[1])}] | {d.p:.3g} | 9 | 0.1 | stable |", rows)
         # 2 agents: mixme [100, 110, 120] vs naive [90, 100, 110]: U = 3 + 2.5 + 1.5... ties
-        d2 = st.bootstrap_difference([100, 110, 120], [90, 100, 110])
+        d2 = st.welch([100, 110, 120], [90, 100, 110])
         t2 = st.mann_whitney_u([100, 110, 120], [90, 100, 110])
         self.assertEqual(t2.u, 7.0)  # 3 + 2.5 + 1.5 pairs above (two ties of 1/2)
         self.assertIn(f"| 2 | Mix-ME - Naive MA-ME | 110 (3) | 100 (3) | 10 "
                       f"{st.fmt_ci(d2.diff_ci)} | +10.0% [", rows)
-        self.assertIn(f"| 7 | {t2.p:.3g} (normal) |", rows)
-        d3 = st.bootstrap_difference([280, 300, 320], [50, 60, 70])
+        self.assertIn(f"| {d2.p:.3g} | 7 | {t2.p:.3g} (normal) |", rows)
+        d3 = st.welch([280, 300, 320], [50, 60, 70])
         self.assertIn(f"| 4 | Mix-ME - SA-ME | 300 (3) | 60 (3) | 240 {st.fmt_ci(d3.diff_ci)} "
                       f"| +400.0% [", rows)
 
@@ -203,7 +211,7 @@ class ScalingTrendTest(unittest.TestCase):
         self.assertIn("**Verdict: supported** at this budget.", text)
         self.assertIn(f"is {trend.rho:+.2f} (two-sided permutation p = {trend.p:.3g})", text)
         self.assertIn(f"| Mix-ME vs Naive MA-ME | 2, 4, 8, 16 | {trend.rho:+.2f} | {trend.p:.3g} "
-                      f"| +1.00 [", text)
+                      f"| +1.00 | 0.0833 |", text)
         self.assertRegex(text, r"\| Mix-ME vs Naive MA-ME \| 2, 4, 8, 16 \|[^\n]*\| grows \|")
 
     def test_shrinking_gap_contradicts(self):

@@ -103,39 +103,87 @@ class StatisticsTest(unittest.TestCase):
         t = st.mann_whitney_u([5, 5], [5, 5])
         self.assertEqual((t.u, t.p), (2.0, 1.0))
 
-    def test_bootstrap_ci(self):
-        # two values: resample means 0, 1/2, 1 with probabilities 1/4, 1/2, 1/4
-        self.assertEqual(st.bootstrap_ci([0.0, 1.0]), (0.0, 1.0))
-        self.assertEqual(st.bootstrap_ci([3.0, 3.0, 3.0]), (3.0, 3.0))
-        self.assertTrue(all(math.isnan(v) for v in st.bootstrap_ci([])))
-        values = np.random.default_rng(5).normal(10.0, 2.0, 400)
-        lo, hi = st.bootstrap_ci(values)
-        half = 1.96 * values.std(ddof=1) / math.sqrt(len(values))
-        self.assertAlmostEqual((hi - lo) / 2, half, delta=0.1 * half)
-        self.assertAlmostEqual((hi + lo) / 2, values.mean(), delta=0.1 * half)
-        self.assertEqual(st.bootstrap_ci(values), (lo, hi))  # fixed seed: reproducible
+    def test_t_distribution(self):
+        # hand-checkable: df = 1 is Cauchy, df = 2 has a closed form
+        self.assertAlmostEqual(st.t_cdf(0.0, 5), 0.5, places=12)
+        self.assertAlmostEqual(st.t_cdf(1.0, 1), 0.75, places=12)
+        self.assertAlmostEqual(st.t_cdf(2.0, 2), 0.5 + 2 / (2 * math.sqrt(6)), places=12)
+        self.assertAlmostEqual(st.t_cdf(-2.0, 2), 0.5 - 2 / (2 * math.sqrt(6)), places=12)
+        # table quantiles
+        self.assertAlmostEqual(st.t_ppf(0.975, 2), 4.302652729911275, places=9)
+        self.assertAlmostEqual(st.t_ppf(0.975, 8), 2.3060041350333704, places=9)
+        self.assertAlmostEqual(st.t_ppf(0.025, 8), -2.3060041350333704, places=9)
+        self.assertAlmostEqual(st.t_cdf(st.t_ppf(0.9, 3.7), 3.7), 0.9, places=10)
 
-    def test_bootstrap_difference(self):
-        d = st.bootstrap_difference([12.0, 12.0], [10.0, 10.0])
-        self.assertEqual((d.diff, d.diff_ci), (2.0, (2.0, 2.0)))
-        self.assertAlmostEqual(d.rel, 0.2)
-        self.assertAlmostEqual(d.rel_ci[0], 0.2)
-        d = st.bootstrap_difference([1.0, 3.0], [0.0, 0.0])
-        self.assertEqual(d.diff_ci, (1.0, 3.0))
-        self.assertTrue(math.isnan(d.rel))
+    def test_t_interval(self):
+        lo, hi = st.t_interval([1.0, 2.0, 3.0])   # mean 2, s = 1, n = 3
+        half = 4.302652729911275 / math.sqrt(3)
+        self.assertAlmostEqual(lo, 2 - half, places=9)
+        self.assertAlmostEqual(hi, 2 + half, places=9)
+        self.assertEqual(st.t_interval([3.0, 3.0, 3.0]), (3.0, 3.0))
+        self.assertEqual(st.t_interval([5.0]), (5.0, 5.0))
+        self.assertTrue(all(math.isnan(v) for v in st.t_interval([])))
+
+    def test_welch(self):
+        # a = 1, 2, 3 (s^2 = 1); b = 4, 6, 8 (s^2 = 4): se^2 = 1/3 + 4/3, df = 50 / 17
+        w = st.welch([1, 2, 3], [4, 6, 8])
+        self.assertEqual(w.diff, -4.0)
+        self.assertAlmostEqual(w.se, math.sqrt(5 / 3), places=12)
+        self.assertAlmostEqual(w.df, 50 / 17, places=12)
+        self.assertAlmostEqual(w.t, -3.0983866769659336, places=10)
+        self.assertAlmostEqual(w.p, 0.05478676604107639, places=9)
+        half = st.t_ppf(0.975, 50 / 17) * math.sqrt(5 / 3)
+        self.assertAlmostEqual(w.diff_ci[0], -4 - half, places=9)
+        # relative: -4 / 6 with delta-method se sqrt(1 / (3 * 36) + 4 * 4 / (3 * 6 ** 4))
+        self.assertAlmostEqual(w.rel, -2 / 3, places=12)
+        rse = math.sqrt(1 / 108 + 16 / 3888)
+        rdf = (1 / 108 + 16 / 3888) ** 2 / ((1 / 108) ** 2 / 2 + (16 / 3888) ** 2 / 2)
+        self.assertAlmostEqual(w.rel_ci[1], -2 / 3 + st.t_ppf(0.975, rdf) * rse, places=9)
+        self.assertAlmostEqual(w.sd_pooled, math.sqrt(2.5), places=12)
+        # no spread: the difference is exact
+        w = st.welch([12.0, 12.0], [10.0, 10.0])
+        self.assertEqual((w.diff, w.diff_ci, w.p), (2.0, (2.0, 2.0), 0.0))
+        self.assertTrue(math.isnan(st.welch([1.0, 3.0], [0.0, 0.0]).rel))
+
+    def test_tost_and_one_sided(self):
+        # 9, 10, 11 against itself: diff 0, se = sqrt(2 / 3), df = 4; margin 2:
+        # TOST p = P(T4 > 2 / se) = 0.0352...
+        w = st.welch([9, 10, 11], [9, 10, 11])
+        self.assertAlmostEqual(w.df, 4.0)
+        self.assertAlmostEqual(st.tost_p(w, 2.0), 0.03524199845510997, places=9)
+        self.assertEqual(st.tost_p(w, 0.0), 1.0)
+        # one-sided: H1 diff > -2 has the same p here; H1 diff < 2 too
+        self.assertAlmostEqual(st.one_sided_p(w, -2.0, upper=False), 0.03524199845510997,
+                               places=9)
+        self.assertAlmostEqual(st.one_sided_p(w, 2.0, upper=True), 0.03524199845510997,
+                               places=9)
+
+    def test_holm(self):
+        # sorted 0.01, 0.03, 0.04: 3 x 0.01, max(0.03, 2 x 0.03), max(0.06, 1 x 0.04)
+        self.assertEqual(st.holm([0.01, 0.04, 0.03]), [0.03, 0.06, 0.06])
+        adj = st.holm([0.02, math.nan, 0.5])
+        self.assertEqual(adj[0], 0.04)
+        self.assertTrue(math.isnan(adj[1]))
+        self.assertEqual(adj[2], 0.5)
+        self.assertEqual(st.holm([0.6, 0.9]), [1.0, 1.0])
+
+    def test_power(self):
+        # against the noncentral t (scipy.stats.nct): 0.549385597..., 0.886970202...
+        self.assertAlmostEqual(st.t_power(1.5, 5), 0.5493855978, places=6)
+        self.assertAlmostEqual(st.t_power(1.5, 10), 0.8869702023, places=6)
+        self.assertAlmostEqual(st.t_power(0.0, 5), 0.05, places=6)
 
     def test_spearman(self):
         self.assertAlmostEqual(st.spearman_rho([2, 3, 4, 6], [0.1, 0.2, 0.5, 0.9]), 1.0)
         self.assertAlmostEqual(st.spearman_rho([1, 2, 3], [3, 2, 1]), -1.0)
         self.assertAlmostEqual(st.spearman_permutation_p([2, 3, 4, 6], [1, 2, 3, 4]), 2 / 24)
         self.assertAlmostEqual(st.spearman_permutation_p(range(5), range(5)), 2 / 120)
-        # constant groups: every resample gives y = 0.1, 0.2, 0.3 in the order of x
-        rho = st.bootstrap_spearman([2, 3, 4], [([1.1, 1.1], [1.0]), ([1.2], [1.0, 1.0]),
-                                                ([1.3, 1.3], [1.0, 1.0])])
-        self.assertEqual(len(rho), st.BOOTSTRAP_RESAMPLES)
-        self.assertTrue(np.allclose(rho, 1.0))
-        rho = st.bootstrap_spearman([4, 3, 2], [([1.1], [1.0]), ([1.2], [1.0]), ([1.3], [1.0])])
-        self.assertTrue(np.allclose(rho, -1.0))
+        # tied agent counts (2, 2, 3, 4, 6): rho of a perfect order is below 1, and the
+        # exact p counts every permutation of y
+        rho = st.spearman_rho([2, 2, 3, 4, 6], [1, 2, 3, 4, 5])
+        self.assertAlmostEqual(rho, 0.9746794344808963, places=9)
+        self.assertAlmostEqual(st.spearman_permutation_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5]),
+                               4 / 120)
 
 
 class TrendTest(unittest.TestCase):
@@ -171,24 +219,30 @@ def comparison(a, b, relation="greater", trend="stable"):
 class VerdictTest(unittest.TestCase):
     win = [110, 111, 112, 113, 114]
     base = [100, 101, 102, 103, 104]
+    # ten seeds whose means are equal: TOST at one pooled SD can establish equivalence
+    ten = [100.0, 101.0, 99.0, 100.5, 99.5, 100.2, 99.8, 100.9, 99.1, 100.0]
+    ten_b = ten[::-1]
 
     def test_clear_win(self):
         c = comparison(self.win, self.base)
         self.assertEqual(c.verdict, st.REPRODUCED)
-        self.assertAlmostEqual(c.test.p, 2 / 252)
-        self.assertAlmostEqual(c.diff.diff, 10.0)
-        self.assertGreater(c.diff.diff_ci[0], 0)
+        self.assertAlmostEqual(c.test.p, 2 / 252)   # U is shown beside the Welch test
+        self.assertAlmostEqual(c.welch.diff, 10.0)
+        self.assertLess(c.p_diff, 1e-5)
+        self.assertGreater(c.welch.diff_ci[0], 0)
+        self.assertAlmostEqual(c.margin, math.sqrt(2.5))   # one pooled seed SD
 
     def test_clear_loss(self):
-        self.assertEqual(comparison(self.base, self.win).verdict, st.NOT_REPRODUCED)
+        c = comparison(self.base, self.win)
+        self.assertEqual(c.verdict, st.NOT_REPRODUCED)
+        self.assertIn("opposite direction", c.reason)
 
-    def test_crossing_or_converging_is_inconclusive(self):
+    def test_end_of_budget_never_changes_a_verdict(self):
         for trend in ("crossing", "converging"):
-            c = comparison(self.win, self.base, trend=trend)
-            self.assertEqual(c.verdict, st.INCONCLUSIVE)
-            self.assertIn(trend, c.reason)
+            self.assertEqual(comparison(self.win, self.base, trend=trend).verdict,
+                             st.REPRODUCED)
             self.assertEqual(comparison(self.base, self.win, trend=trend).verdict,
-                             st.INCONCLUSIVE)
+                             st.NOT_REPRODUCED)
 
     def test_missing_units(self):
         c = comparison([110], self.base)
@@ -197,46 +251,65 @@ class VerdictTest(unittest.TestCase):
         self.assertIsNone(c.test)
         self.assertEqual(comparison([], []).verdict, st.INCONCLUSIVE)
 
-    def test_too_few_seeds_for_significance(self):
-        # fully separated but 3 vs 3: p = 0.1 cannot pass
+    def test_three_seeds_decide_with_the_t_test(self):
+        # fully separated 3 vs 3: U's p cannot go below 0.1, Welch's t = 12.2 on 4 df can
         c = comparison([110, 111, 112], [100, 101, 102])
+        self.assertAlmostEqual(c.test.p, 0.1)
+        self.assertEqual(c.verdict, st.REPRODUCED)
+
+    def test_equal_needs_tost(self):
+        # five seeds: t x se alone exceeds one SD, so equivalence cannot be shown
+        a, b = [100.0, 100.5, 101.0, 99.5, 100.2], [100.1, 100.4, 99.8, 100.9, 99.9]
+        c = comparison(a, b)
         self.assertEqual(c.verdict, st.INCONCLUSIVE)
-        self.assertIn("p = 0.1", c.reason)
-
-    def test_equal_with_tight_ci(self):
-        c = comparison([100.0, 100.5, 101.0, 99.5, 100.2], [100.1, 100.4, 99.8, 100.9, 99.9])
+        self.assertGreater(c.p_eq, 0.05)
+        self.assertEqual(comparison(a, b, "direction").verdict, st.INCONCLUSIVE)
+        # ten seeds, equal means: TOST p = P(T18 > 1 / sqrt(2 / 10)) < 0.05 -> equal
+        c = comparison(self.ten, self.ten_b)
+        self.assertEqual(c.welch.diff, 0.0)
+        self.assertAlmostEqual(c.p_eq, 1 - st.t_cdf(1 / math.sqrt(0.2), 18), places=9)
         self.assertEqual(c.verdict, st.NOT_REPRODUCED)
-        self.assertIn("equal", c.reason)
-
-    def test_no_verdict_from_fewer_seeds_than_the_rank_test_needs(self):
-        # 3 vs 3 (p >= 0.1) and 3 vs 4 (p >= 0.057) cannot decide anything at alpha 0.05, not
-        # even "equal" or "matches" from a tight bootstrap CI; 4 vs 4 (p >= 0.029) can.
-        self.assertEqual(st.decision_seeds(0.05), 4)
-        tight_a, tight_b = [100.0, 100.5, 101.0, 100.3], [100.1, 100.4, 99.8, 100.2]
-        for relation in ("greater", "at least", "direction"):
-            for a, b in ((tight_a[:3], tight_b[:3]), (tight_a[:3], tight_b)):
-                c = comparison(a, b, relation)
-                self.assertEqual(c.verdict, st.INCONCLUSIVE, (relation, a, b))
-                self.assertIn("too few seeds to decide", c.reason)
-                self.assertIsNotNone(c.diff)  # the effect is still reported
-        self.assertEqual(comparison(tight_a, tight_b).verdict, st.NOT_REPRODUCED)  # equal
-        self.assertEqual(comparison(tight_a, tight_b, "direction").verdict, st.EQUAL)
+        self.assertIn("equal: TOST", c.reason)
+        self.assertEqual(comparison(self.ten, self.ten_b, "direction").verdict, st.EQUAL)
 
     def test_noisy_overlap_is_inconclusive(self):
         c = comparison([80, 130, 95, 120, 105], [90, 125, 100, 85, 110])
         self.assertEqual(c.verdict, st.INCONCLUSIVE)
 
-    def test_at_least(self):
-        # matches within 5%: reproduced even without significance
-        self.assertEqual(comparison([100.0, 100.5, 101.0, 100.3], [100.1, 100.4, 99.8, 100.2],
-                                    "at least").verdict, st.REPRODUCED)
+    def test_at_least_and_at_most(self):
+        self.assertEqual(comparison(self.ten, self.ten_b, "at least").verdict, st.REPRODUCED)
+        self.assertIn("non-inferior", comparison(self.ten, self.ten_b, "at least").reason)
         self.assertEqual(comparison(self.base, self.win, "at least").verdict,
                          st.NOT_REPRODUCED)
         self.assertEqual(comparison(self.win, self.base, "at least").verdict, st.REPRODUCED)
+        self.assertEqual(comparison(self.ten, self.ten_b, "at most").verdict, st.REPRODUCED)
+        self.assertEqual(comparison(self.win, self.base, "at most").verdict,
+                         st.NOT_REPRODUCED)
+        self.assertEqual(comparison(self.base, self.win, "at most").verdict, st.REPRODUCED)
+        # four seeds, equal means: non-inferiority p = P(T6 > 1 / sqrt(1 / 2)) = 0.103
+        four = [100.0, 100.5, 101.0, 100.3]
+        c = comparison(four, four[::-1], "at least")
+        self.assertAlmostEqual(c.p_eq, 1 - st.t_cdf(math.sqrt(2), 6), places=9)
+        self.assertEqual(c.verdict, st.INCONCLUSIVE)
 
     def test_direction(self):
         self.assertEqual(comparison(self.win, self.base, "direction").verdict, st.A_HIGHER)
         self.assertEqual(comparison(self.base, self.win, "direction").verdict, st.B_HIGHER)
+
+    def test_holm_within_a_family(self):
+        # Welch p = 0.0369 alone (t = 2.5 on 8 df): reproduced; two such in one family:
+        # Holm p = 2 x 0.0369 = 0.0739 for both, inconclusive
+        a, b = [2.5, 3.5, 4.5, 5.5, 6.5], [0.0, 1.0, 2.0, 3.0, 4.0]
+        self.assertAlmostEqual(comparison(a, b).p_diff, 0.03694203771362407, places=9)
+        self.assertEqual(comparison(a, b).verdict, st.REPRODUCED)
+        tr = st.Trend("stable", 0.0, 0.0, 0.0, "")
+        comps = [st.measure(st.Comparison("ant", "qd_score", "mixme", "naive", "greater",
+                                          np.asarray(a, float), np.asarray(b, float), tr))
+                 for _ in range(2)]
+        st.decide_family(comps)
+        for c in comps:
+            self.assertEqual(c.verdict, st.INCONCLUSIVE)
+            self.assertAlmostEqual(c.outcomes["all"][2], 2 * 0.03694203771362407, places=9)
 
     def test_combine(self):
         R, N, I = st.REPRODUCED, st.NOT_REPRODUCED, st.INCONCLUSIVE
@@ -244,6 +317,8 @@ class VerdictTest(unittest.TestCase):
         self.assertEqual(st.combine([R, I]), I)
         self.assertEqual(st.combine([R, I, N]), N)
         self.assertEqual(st.combine([]), I)
+        self.assertEqual(st.join_versions({"offset": R, "raw": R}), R)
+        self.assertEqual(st.join_versions({"offset": R, "raw": I}), st.DEPENDS)
 
 
 class ToyStudyTest(unittest.TestCase):
