@@ -1381,7 +1381,7 @@ def claim_gravity_mixed(study: Study, scope: list, alpha: float) -> Claim:
               "comparisons; equal: TOST within the margin). Reproduced: on one robot SA-ME "
               "drops significantly more and on another significantly less; not reproduced: "
               "every robot decided and none disagree in direction (one direction everywhere, or "
-              "equal); inconclusive otherwise.")
+              "equal; needs two robots); inconclusive otherwise.")
     if "gravity" not in plan_generalisation(study.plan) and \
             not any("gravity" in u.generalisation for u in study.units):
         c.note = " No gravity generalisation in this study."
@@ -1406,7 +1406,7 @@ def claim_gravity_mixed(study: Study, scope: list, alpha: float) -> Claim:
     less = {r for r, d in directions.items() if "SA-ME drops less" in d}
     if any(r1 != r2 for r1 in more for r2 in less):
         c.verdict = REPRODUCED
-    elif decided and c.comparisons and len(seen) <= 1 and \
+    elif decided and len({x.robot for x in c.comparisons}) >= 2 and len(seen) <= 1 and \
             set(directions) | {x.robot for x in c.comparisons if x.verdict == EQUAL} == \
             set(scope) and not any(len(d) > 1 for d in directions.values()):
         c.verdict = NOT_REPRODUCED

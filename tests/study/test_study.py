@@ -355,12 +355,20 @@ class ToyStudyTest(unittest.TestCase):
 
     def test_results_table(self):
         ant = section(self.text, "### ant (4 agents)")
-        # seeds 1-3 scale by 0.99, 1.00, 1.01: mean 100, bootstrap CI inside [99, 101]
+        # seeds 1-3 scale by 0.99, 1.00, 1.01: mean 100, s = 1, 100 +- 4.3027 / sqrt(3)
         row = next(l for l in ant.splitlines() if l.startswith("| SA-ME |"))
-        self.assertRegex(row, r"^\| SA-ME \| 3 \| 100 \[99(\.\d+)?, 101\] \|")
+        self.assertTrue(row.startswith("| SA-ME | 3 | 100 [97.52, 102.5] | 99 [96.52, 101.5] |"),
+                        row)
+        # offset share (qd - raw) / qd = 1 / qd; no corrected metrics: a dash
+        self.assertIn("| 1.0% [1.0%, 1.0%] |", row)
+        self.assertTrue(row.endswith("| — | - |"), row)
+        # two seeds 158.4, 160: 159.2 +- 12.706 x 1.1314 / sqrt(2)
         row = next(l for l in ant.splitlines() if l.startswith("| Mix-ME |"))
-        self.assertRegex(row, r"^\| Mix-ME \| 2 \| 159.2 \[158.4, 160\] \|")
+        self.assertTrue(row.startswith("| Mix-ME | 2 | 159.2 [149, 169.4] |"), row)
         self.assertTrue(row.endswith("| 3 |"), row)  # pending seed
+        self.assertIn("| method | n | QD score (offset) | raw QD (sum of f) | mean elite fitness | "
+                      "offset share | coverage | max fitness archived | max fitness corrected | "
+                      "pending seeds |", ant)
         walker = section(self.text, "### walker2d (2 agents)")
         row = next(l for l in walker.splitlines() if l.startswith("| Naive MA-ME |"))
         self.assertIn("| 2 |", row)
@@ -422,18 +430,31 @@ class ToyStudyTest(unittest.TestCase):
     def test_claims(self):
         for n in range(1, 10):
             self.assertIn(f"### Claim {n}: ", self.text)
-        self.assertIn("no comparison can reach p < 0.05", self.text)
-        # 3 seeds at most: nothing can be reproduced by a U test, except a "matches" claim
+        self.assertIn("Power per comparison with n = 3 seeds per method", self.text)
+        # the Welch t test decides from 2-3 seeds when the spread is small (1%)
         claim1 = section(self.text, "### Claim 1: ")
-        self.assertTrue(claim1.startswith("### Claim 1: inconclusive"))
+        self.assertTrue(claim1.startswith("### Claim 1: reproduced"), claim1)
+        self.assertIn("> First, we see that across environments with more than 2 agents (Ant, "
+                      "HalfCheetah, Hopper), Mix-ME consistently outperforms the naive "
+                      "multi-agent baseline on every metric. (paper.tex L350-352)", claim1)
+        self.assertIn("Scope (counted in the verdict): ant; not in this study: halfcheetah, "
+                      "hopper.", claim1)
         self.assertIn("Provisional: 1 units this claim needs are pending (`ant/mixme/seed3`)",
                       claim1)
-        self.assertEqual(claim1.count("| ant | "), 3)
-        # the toy policy-size plan has 2 seeds: too few to decide even a "matches" claim
+        self.assertEqual(claim1.count("| ant | "), 4)   # QD offset, raw QD, coverage, max
+        # each QD definition's family: its QD score, coverage and max fitness
+        self.assertIn("Holm family size: 3 (QD score with offset), 3 (raw sum of fitnesses)",
+                      claim1)
+        # claim 2 is Walker2d's; claim 5 Ant's: walker2d's max fitness is an extension
+        claim5 = section(self.text, "### Claim 5: ")
+        self.assertIn("Extensions (robots outside the sentence's scope", claim5)
+        self.assertIn("| walker2d | max fitness (archived) |",
+                      claim5.split("Extensions")[1])
+        self.assertNotIn("| walker2d |", claim5.split("Extensions")[0])
+        # claim 9: SA-ME's QD at the larger size against the smaller one (L438)
         claim9 = section(self.text, "### Claim 9: ")
-        self.assertTrue(claim9.startswith("### Claim 9: inconclusive"), claim9)
-        self.assertIn("Mix-ME h16 >= SA-ME h64", claim9)
-        self.assertIn("too few seeds to decide: 2 vs 2", claim9)
+        self.assertIn("SA-ME h64 <= SA-ME h16", claim9)
+        self.assertIn("(paper.tex L438)", claim9)
 
     def test_notes_and_deviations(self):
         claim3 = section(self.text, "### Claim 3: ")
@@ -461,7 +482,9 @@ class ToyStudyTest(unittest.TestCase):
                          ["SA-ME (n=3)", "Naive MA-ME (n=3)", "Mix-ME (n=2)"])
 
     def test_relative_figure(self):
-        (ax,) = self.figure("relative_qd")
+        ax, raw = self.figure("relative_qd")
+        self.assertIn("QD score (with offset)", ax["title"])
+        self.assertIn("raw sum of fitnesses", raw["title"])
         # ordered by agents: walker2d (2) before ant (4)
         self.assertEqual(ax["xticklabels"], ["walker2d\n(2 agents)", "ant\n(4 agents)"])
         heights = {b["label"]: b["heights"] for b in ax["bars"]}
@@ -541,7 +564,7 @@ class VerdictEndToEndTest(unittest.TestCase):
         self.assertEqual(claim_verdict(text, 4), "inconclusive")
         self.assertIn("No comparison could be made. The plan has no generalisation",
                       section(text, "### Claim 6: "))
-        self.assertIn("No policy-size study given", section(text, "### Claim 9: "))
+        self.assertIn("No policy-size study under this protocol", section(text, "### Claim 9: "))
 
     def test_x_axis_evaluations(self):
         root = os.path.join(self.tmp, "results", "clear")
@@ -559,18 +582,20 @@ class VerdictEndToEndTest(unittest.TestCase):
         text = self.report(mixme_ant=110.0)
         self.assertEqual(claim_verdict(text, 1), "not reproduced")
         claim1 = section(text, "### Claim 1: ")
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | qd_score"))
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | QD score (offset)"))
         self.assertIn("**not reproduced**: opposite direction", row)
 
     def test_crossing_curves(self):
-        # Mix-ME ends above naive MA-ME on ant, but only overtakes it in the last 10%
+        # Mix-ME ends above naive MA-ME on ant, but only overtakes it in the last 10%: the
+        # trend is reported and does not change the verdict
         text = self.report(mixme_kind="late")
-        self.assertEqual(claim_verdict(text, 1), "inconclusive")
+        self.assertEqual(claim_verdict(text, 1), "reproduced")
         claim1 = section(text, "### Claim 1: ")
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | qd_score"))
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | QD score (offset)"))
         self.assertIn("crossing", row)
-        self.assertIn("but the curves are crossing at the end", row)
-        self.assertIn("End of budget: still changing on ant qd_score (crossing", claim1)
+        self.assertIn("**reproduced**", row)
+        self.assertIn("End of budget (reported, not used in the verdict): still changing on ant "
+                      "QD score (offset) (crossing", claim1)
 
     def test_missing_units(self):
         skip = {("hopper", "mixme", s) for s in range(1, 6)} | {("ant", "naive", 5)}
@@ -581,13 +606,15 @@ class VerdictEndToEndTest(unittest.TestCase):
         self.assertIn("pending: 0 vs 5 seeds", claim1)
         self.assertIn("`hopper/mixme/seed1`", claim1)
         hopper = section(text, "### hopper (3 agents)")
-        self.assertIn("| Mix-ME | 0 | missing | missing | missing | 1, 2, 3, 4, 5 |", hopper)
+        self.assertIn("| Mix-ME | 0 | " + "missing | " * 7 + "1, 2, 3, 4, 5 |", hopper)
 
     def test_robot_without_units_blocks_reproduced(self):
         skip = {("hopper", m, s) for m in ("single", "naive", "mixme") for s in range(1, 6)}
         text = self.report(skip=skip)
         self.assertEqual(claim_verdict(text, 1), "inconclusive")
-        self.assertIn("agent count unknown, left out): hopper", text)
+        self.assertIn("| hopper | QD score (offset) | Mix-ME > Naive MA-ME | - (0) | - (0) |",
+                      section(text, "### Claim 1: "))
+        self.assertIn("pending: 0 vs 0 seeds", section(text, "### Claim 1: "))
 
 
 class ClaimRulesEndToEndTest(unittest.TestCase):
@@ -618,23 +645,25 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
         text = self.report(root)
         self.assertEqual(claim_verdict(text, 4), "reproduced", section(text, "### Claim 4: "))
         claim4 = section(text, "### Claim 4: ")
-        self.assertIn("| +1.00 | [+1.00, +1.00] | 0.0167 | stable on every robot | reproduced |",
+        self.assertIn("| +1.00 | 0.0167 | 0.0333 | stable on every robot | **reproduced**",
                       claim4)
         self.assertIn("r2 (2: +10.0%)", claim4)
 
     def test_generalisation_claims(self):
         root = os.path.join(self.tmp, "results", "gen")
-        ms.write_plan(root, "gen", ["ant", "hopper"], ["single", "naive", "mixme"],
+        ms.write_plan(root, "gen", ["ant", "walker2d"], ["single", "naive", "mixme"],
                       [1, 2, 3, 4, 5])
-        agents = {"ant": 4, "hopper": 3}
+        agents = {"ant": 4, "walker2d": 2}
         # multipliers: gravity 0.5, 1, 1.5; leg 0, 0.5, 1
         for robot in agents:
             for method in ("single", "naive", "mixme"):
                 for seed in range(1, 6):
                     j = 1 + 0.01 * seed
-                    f1 = {"single": 20, "naive": 12, "mixme": 14}[method] * j
+                    # Mix-ME ahead of naive on ant, behind on walker2d (claim 6)
+                    f1 = {"single": 20, "naive": 12 if robot == "ant" else 14,
+                          "mixme": 14 if robot == "ant" else 12}[method] * j
                     leg_keep = 0.2 if method == "single" else 0.7
-                    # gravity: SA-ME drops more on ant, less on hopper
+                    # gravity: SA-ME drops more on ant, less on walker2d
                     sa_drops_more = (robot == "ant") == (method == "single")
                     g_keep = 0.5 if sa_drops_more else 0.9
                     gen = {"gravity": [g_keep * f1, f1, g_keep * f1],
@@ -647,11 +676,13 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
             self.assertEqual(claim_verdict(text, n), "reproduced",
                              section(text, f"### Claim {n}: "))
         claim8 = section(text, "### Claim 8: ")
-        self.assertIn("ant: SA-ME drops more; hopper: SA-ME drops less", claim8)
+        self.assertIn("ant: SA-ME drops more; walker2d: SA-ME drops less", claim8)
         # drops: SA-ME (1 - (0.2 + 0.2) / 2) = 0.8, MA 0.3
         row = next(l for l in section(text, "### Claim 7: ").splitlines()
                    if l.startswith("| ant | leg") and "Naive" in l)
+        self.assertIn("| ant | leg: relative drop from f(1) |", row)
         self.assertIn("| 0.8 (5) | 0.3 (5) | 0.5 [0.5, 0.5] |", row)
+        self.assertNotIn("No f(1) recorded", text)
 
 
 class ErrorTest(unittest.TestCase):
