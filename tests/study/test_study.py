@@ -167,6 +167,14 @@ class StatisticsTest(unittest.TestCase):
         self.assertEqual(adj[2], 0.5)
         self.assertEqual(st.holm([0.6, 0.9]), [1.0, 1.0])
 
+    def test_coverage_check_runs(self):
+        # a tiny run of the simulation docs/STUDY.md quotes (2,000 studies per row there)
+        rows = st.coverage_check(reps=30, boot=40)
+        self.assertEqual(len(rows), 24)
+        self.assertTrue(all(0.0 <= r[3] <= 1.0 for r in rows))
+        self.assertEqual({(r[0], r[1]) for r in rows},
+                         {(d, n) for d in ("normal", "skewed") for n in (5, 10)})
+
     def test_power(self):
         # against the noncentral t (scipy.stats.nct): 0.549385597..., 0.886970202...
         self.assertAlmostEqual(st.t_power(1.5, 5), 0.5493855978, places=6)
@@ -515,10 +523,11 @@ class ToyStudyTest(unittest.TestCase):
         self.assertEqual(strip(again), strip(self.text))
 
 
-def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()):
+def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=(), extra=None,
+                plan="clear"):
     """ant (4), hopper (3), walker2d (2) with 5 seeds where the paper's claims 1-3 and 5 hold;
     Mix-ME's final QD on ant and its curve shape are parameters."""
-    ms.write_plan(root, "clear", ["ant", "hopper", "walker2d"], ["single", "naive", "mixme"],
+    ms.write_plan(root, plan, ["ant", "hopper", "walker2d"], ["single", "naive", "mixme"],
                   list(range(1, seeds + 1)), generalisation=False)
     qd = {"ant": (100, 130, mixme_ant), "hopper": (100, 120, 140), "walker2d": (100, 130, 128)}
     cov = {"ant": (0.2, 0.3, 0.4), "hopper": (0.2, 0.3, 0.35), "walker2d": (0.2, 0.4, 0.3)}
@@ -531,10 +540,12 @@ def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()
                     continue
                 j = 1 + 0.004 * (seed - 3)
                 kind = mixme_kind if (robot, method) == ("ant", "mixme") else "saturating"
-                ms.write_unit(root, robot, method, seed, plan="clear",
+                ms.write_unit(root, robot, method, seed, plan=plan,
                               agents=1 if method == "single" else agents[robot],
                               qd=qd[robot][k] * j, coverage=cov[robot][k] * j,
-                              max_fitness=fit[robot][k] * j, kind=kind)
+                              max_fitness=fit[robot][k] * j, kind=kind,
+                              summary_extra=extra(robot, method, seed, fit[robot][k] * j)
+                              if extra else None)
 
 
 def claim_verdict(text, n):
@@ -683,6 +694,106 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
         self.assertIn("| ant | leg: relative drop from f(1) |", row)
         self.assertIn("| 0.8 (5) | 0.3 (5) | 0.5 [0.5, 0.5] |", row)
         self.assertNotIn("No f(1) recorded", text)
+
+
+class OffsetAndProtocolTest(unittest.TestCase):
+    """QD claims on both QD definitions, f(1) provenance, and a paper-protocol main study with
+    the fresh-reset study as its variant."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def run_report(self, *roots):
+        out = os.path.join(self.tmp, "RESULTS.md")
+        args = [x for r in roots for x in ("--results", r)]
+        code, err = run_in_process(*args, "--out", out, "--figures",
+                                   os.path.join(self.tmp, "figures"))
+        self.assertEqual(code, 0, err)
+        with open(out) as f:
+            return f.read()
+
+    def test_depends_on_the_offset(self):
+        # Mix-ME fills more cells (higher QD with offset) but its elites are worse (lower raw
+        # sum): claim 1 holds on one definition and fails on the other
+        root = os.path.join(self.tmp, "results", "offset")
+        ms.write_plan(root, "offset", ["ant"], ["naive", "mixme"], [1, 2, 3, 4, 5],
+                      generalisation=False)
+        for seed in range(1, 6):
+            j = 1 + 0.004 * (seed - 3)
+            for method, qd, raw, cov, fit in (("naive", 130, 40, 0.3, 12),
+                                              ("mixme", 160, 20, 0.4, 14)):
+                ms.write_unit(root, "ant", method, seed, plan="offset", agents=4, qd=qd * j,
+                              coverage=cov * j, max_fitness=fit * j,
+                              summary_extra={"qd_score_raw": raw * j})
+        text = self.run_report(root)
+        self.assertEqual(claim_verdict(text, 1), st.DEPENDS)
+        claim1 = section(text, "### Claim 1: ")
+        self.assertIn("Verdict per QD definition: QD score with offset: reproduced; raw sum of "
+                      "fitnesses: not reproduced.", claim1)
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | raw QD (sum of f)"))
+        self.assertIn("**not reproduced**: opposite direction", row)
+        # offset share (160 - 20) / 160 = 87.5%
+        self.assertIn("| 87.5% [", section(text, "### ant (4 agents)"))
+
+    def test_drop_from_the_nearest_multiplier_is_said(self):
+        def unit(mult, values):
+            return st.Unit("u", {}, None, {"gravity": {"multiplier": np.array(mult, float),
+                                                       "value": np.array(values, float)}})
+        # no 1.0 in the grid: f(1) taken at 0.75 and reported as such
+        v, nearest = st.generalisation_values([unit([0.25, 0.75, 1.25], [5, 10, 6])],
+                                              "gravity", "drop")
+        self.assertEqual(nearest, [0.75])
+        self.assertAlmostEqual(v[0], (10 - 5.5) / 10)
+        # the unperturbed row present: used, nothing to report
+        v, nearest = st.generalisation_values([unit([0.25, 0.75, 1.0, 1.25], [5, 9, 10, 6])],
+                                              "gravity", "drop")
+        self.assertEqual(nearest, [])
+        self.assertAlmostEqual(v[0], (10 - 20 / 3) / 10)
+
+    def test_paper_protocol_main_and_fresh_reset_variant(self):
+        old = os.path.join(self.tmp, "results", "clear")
+        clear_study(old)
+        new = os.path.join(self.tmp, "results", "paper")
+
+        def extra(robot, method, seed, fit):
+            e = {"reset_states": "per_slot",
+                 "corrected": {"episodes": 8, "max_fitness": 0.5 * fit, "qd_score": 1.0,
+                               "coverage": 0.1},
+                 "core_seconds": {"train": 60.0, "generalise": 6.0, "correct": 3.0}}
+            if (robot, method, seed) == ("ant", "mixme", 4):
+                e["commit"] = "fedcba9876543210fedc"
+            return e
+        # partially recorded: hopper's Mix-ME seed 5 pending
+        clear_study(new, extra=extra, plan="paper", skip={("hopper", "mixme", 5)})
+        text = self.run_report(old, new)   # order does not matter: per_slot is the main study
+        self.assertTrue(text.startswith("# Mix-ME study results: paper"), text[:80])
+        self.assertIn("Variant: `clear`, fresh reset per episode", text)
+        self.assertIn("- Evaluation protocol: the paper's evaluation protocol (reset states "
+                      "drawn once per batch slot and reused every iteration)", text)
+        both = section(text, "### Verdicts under both protocols")
+        self.assertIn("| claim | `paper` (per slot, 5 seeds) | `clear` (per episode, 5 seeds) |",
+                      both)
+        self.assertEqual(len([l for l in both.splitlines() if re.match(r"^\| \d\. ", l)]), 9)
+        self.assertIn("## Variant: `clear` (per episode)", text)
+        self.assertIn("`hopper/mixme/seed5`", section(text, "## Pending units"))
+        # corrected max fitness: shown in the table and used by claim 5
+        ant = section(text, "### ant (4 agents)")
+        self.assertIn("| 10 [", next(l for l in ant.splitlines() if l.startswith("| SA-ME |")))
+        claim5 = section(text, "### Claim 5: ")
+        self.assertIn("| ant | max fitness (corrected) |", claim5)
+        variant5 = section(text.split("## Variant: ")[1], "#### Claim 5: ")
+        self.assertIn("| ant | max fitness (archived) |", variant5)
+        # one unit at another commit: the cell's commits are listed
+        self.assertIn("- Mix-ME: units differ in commit: seeds 1, 2, 3, 5 at `0123456789ab`; "
+                      "seed 4 at `fedcba987654`.", ant)
+        self.assertIn("K = 8", text)
+        # the old folders alone still make the old main report
+        text = self.run_report(old)
+        self.assertTrue(text.startswith("# Mix-ME study results: clear"))
+        self.assertNotIn("Verdicts under both protocols", text)
 
 
 class ErrorTest(unittest.TestCase):
