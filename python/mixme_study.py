@@ -32,6 +32,10 @@ from typing import Any, Iterable, Optional
 import matplotlib
 
 matplotlib.use("Agg")
+# byte-identical figures from the same data: SVG ids from a fixed salt, the SVG date from
+# SOURCE_DATE_EPOCH (matplotlib writes the current time otherwise)
+matplotlib.rcParams["svg.hashsalt"] = "mixme-study"
+os.environ.setdefault("SOURCE_DATE_EPOCH", "0")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
