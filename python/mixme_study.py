@@ -1756,7 +1756,10 @@ def plan_summary_lines(study: Study) -> list:
 
 
 def unit_core_seconds(units: list) -> float:
-    return sum(u.core_seconds("train") + u.core_seconds("generalise") for u in units)
+    """Training, generalisation and corrected metrics (core_seconds train, generalise,
+    correct)."""
+    return sum(u.core_seconds("train") + u.core_seconds("generalise") + u.core_seconds("correct")
+               for u in units)
 
 
 def cost_lines(study: Study) -> list:
@@ -1765,12 +1768,15 @@ def cost_lines(study: Study) -> list:
         return ["No unit has finished yet."]
     total_train = sum(u.core_seconds("train") for u in units)
     total_gen = sum(u.core_seconds("generalise") for u in units)
+    total_cor = sum(u.core_seconds("correct") for u in units)
     wall = sum((u.summary.get("wall_seconds") or {}).get(k) or 0.0 for u in units
-               for k in ("train", "generalise"))
+               for k in ("train", "generalise", "correct"))
     groups = [g for g in study.groups() if study.select(group=g)]
     lines = [f"Core-hours of the {len(units)} finished units (summary.json core_seconds): "
-             f"**{hours(total_train + total_gen)}** in total ({hours(total_train)} training, "
-             f"{hours(total_gen)} generalisation). Wall-clock hours: {hours(wall)}.",
+             f"**{hours(total_train + total_gen + total_cor)}** in total ({hours(total_train)} "
+             f"training, {hours(total_gen)} generalisation"
+             + (f", {hours(total_cor)} corrected metrics" if total_cor else "")
+             + f"). Wall-clock hours: {hours(wall)}.",
              "", "| robot | " + " | ".join(group_label(g) for g in groups) + " | total |",
              "|---|" + "---|" * (len(groups) + 1)]
     for robot in study.robots():
@@ -2072,6 +2078,25 @@ PROTOCOL_LABELS = {"per_slot": "the paper's evaluation protocol (reset states dr
                    "mixed": "mixed (units differ in reset_states)"}
 
 
+def offset_line(study: Study) -> str:
+    """The QD offset per filled cell per robot: summary.json qd_offset, else derived as
+    (qd_score - qd_score_raw) / num_elites."""
+    per = {}
+    for u in study.units:
+        s = u.summary
+        v = s.get("qd_offset")
+        if not isinstance(v, (int, float)) and s.get("num_elites") and \
+                isinstance(s.get("qd_score_raw"), (int, float)):
+            v = (s["qd_score"] - s["qd_score_raw"]) / s["num_elites"]
+        if isinstance(v, (int, float)):
+            per.setdefault(u.robot, set()).add(round(float(v), 6))
+    if not per:
+        return ""
+    return ("- QD offset per filled cell (summary.json qd_offset, else (qd_score - "
+            "qd_score_raw) / num_elites): " + "; ".join(
+                f"{r} {', '.join(fmt(v) for v in sorted(vs))}" for r, vs in per.items()) + ".")
+
+
 def corrected_line(study: Study) -> str:
     ks = sorted({str((u.summary.get("corrected") or {}).get("episodes")) for u in study.units
                  if u.summary.get("corrected")})
@@ -2112,8 +2137,8 @@ def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: d
         if c.extra:
             L += c.extra + [""]
         if c.extensions:
-            L += [f"Extensions (robots outside the sentence's scope; not counted, Holm within "
-                  f"the extensions): " + (f"they would give **{c.extension_verdict}**."
+            L += ["Extensions (robots outside the sentence's scope; not counted, Holm within "
+                  "the extensions): " + (f"they would give **{c.extension_verdict}**."
                                           if c.extension_verdict else ""), "",
                   *comparison_rows(c.extensions), ""]
         nearest = sorted({x.label for x in c.comparisons + c.extensions
@@ -2146,6 +2171,7 @@ def study_header_lines(study: Study) -> list:
     return [*plan_summary_lines(study),
             f"- Evaluation protocol: {PROTOCOL_LABELS.get(protocol_of(study), protocol_of(study))}"
             f" (summary.json `reset_states`; absent means per episode).",
+            *([offset_line(study)] if offset_line(study) else []),
             corrected_line(study)]
 
 
@@ -2183,8 +2209,9 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
          + (f"; pending: {len(study.pending)}" if study.pending else "") + "."
          + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), ""]
     if variant:
-        L += [f"Main study: `{study.name}`, {PROTOCOL_LABELS[protocol_of(study)] if protocol_of(study) in PROTOCOL_LABELS else protocol_of(study)}. "
-              f"Variant: `{variant.name}`, {PROTOCOL_LABELS.get(protocol_of(variant), protocol_of(variant))}"
+        main_p, var_p = protocol_of(study), protocol_of(variant)
+        L += [f"Main study: `{study.name}`, {PROTOCOL_LABELS.get(main_p, main_p)}. "
+              f"Variant: `{variant.name}`, {PROTOCOL_LABELS.get(var_p, var_p)}"
               f" ({len(variant.units)} of {len(variant.expected)} units); its verdicts are "
               f"shown beside the main ones (\"Verdicts under both protocols\") and in full at "
               f"the end.", ""]
@@ -2207,8 +2234,7 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
     if variant:
         L += [f"Variant study `{variant.name}`:", "", *study_header_lines(variant), "",
               *cost_lines(variant), ""]
-    total = sum(unit_core_seconds(s.units) + sum(u.core_seconds("correct") for u in s.units)
-                for s in everything)
+    total = sum(unit_core_seconds(s.units) for s in everything)
     if len(everything) > 1:
         L += [f"All {len(everything)} studies together: {hours(total)} core-hours "
               f"(training, generalisation and corrected metrics, summary.json core_seconds).",
@@ -2432,8 +2458,9 @@ class GapTrend:
 
 def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
     """Spearman's rho of the per-seed relative gap of a over b against log2(agents), with its
-    permutation p-value; also rho of the relative gap of means per count (exact p). grows: rho > 0, p < alpha; shrinks: rho < 0, p < alpha; inconclusive otherwise or
-    with fewer than 3 agent counts."""
+    permutation p-value; also rho of the relative gap of means per count (exact p). grows:
+    rho > 0, p < alpha; shrinks: rho < 0, p < alpha; inconclusive otherwise or with fewer
+    than 3 agent counts."""
     xs, ys, counts, groups = [], [], [], []
     for pt in points:
         va, vb = pt.finals[(a, "qd_score")], pt.finals[(b, "qd_score")]

@@ -16,7 +16,6 @@ import sys
 import tempfile
 import unittest
 
-import numpy as np
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
