@@ -415,9 +415,9 @@ def coverage_check(reps: int = 2000, boot: int = 1000) -> list:
                 hit_b += lo <= true_diff <= hi
                 hit_br += rlo <= true_rel <= rhi
             rows += [(dist, n, "Welch t, A - B", hit_d / reps),
-                     (dist, n, "delta-method t, (A - B) / |B|", hit_r / reps),
+                     (dist, n, "delta-method t, (A - B) / abs(B)", hit_r / reps),
                      (dist, n, f"percentile bootstrap ({boot:,}), A - B", hit_b / reps),
-                     (dist, n, f"percentile bootstrap ({boot:,}), (A - B) / |B|",
+                     (dist, n, f"percentile bootstrap ({boot:,}), (A - B) / abs(B)",
                       hit_br / reps)]
             # TOST size: true difference exactly one sd (sd 7.5 on both sides)
             rng = np.random.default_rng(COVERAGE_SEED + 1)
@@ -427,7 +427,7 @@ def coverage_check(reps: int = 2000, boot: int = 1000) -> list:
             for x, y in zip(a, b):
                 w = welch(x, y)
                 eq += tost_p(w, w.sd_pooled * EQUIVALENCE_SD) < ALPHA
-            rows.append((dist, n, "TOST declares equal at true |A - B| = 1 SD (size; "
+            rows.append((dist, n, "TOST declares equal at true abs(A - B) = 1 SD (size; "
                                   "nominal <= 5%)", eq / reps))
             # power: true difference 0 (b is a fresh draw of the same distribution as a)
             a = _coverage_draw(rng, dist, 100.0, 7.5, n, reps)
