@@ -753,6 +753,18 @@ class OffsetAndProtocolTest(unittest.TestCase):
         self.assertEqual(nearest, [])
         self.assertAlmostEqual(v[0], (10 - 20 / 3) / 10)
 
+    def test_prefix_units_are_not_independent(self):
+        toy, policy = ms.main(self.tmp)
+        with open(os.path.join(toy, "ant", "single", "seed1", "metrics.csv")) as f:
+            head = f.read().splitlines()[:11]   # header and 10 rows
+        with open(os.path.join(policy, "ant", "single-h64", "seed1", "metrics.csv"), "w") as f:
+            f.write("\n".join(head) + "\n")
+        text = self.run_report(toy, policy)
+        self.assertIn("Not independent data: 1 units of this study repeat the first iterations "
+                      "of a main-study unit bit for bit", text)
+        self.assertIn("`ant/single-h64/seed1` = the first 10 rows of `ant/single/seed1`'s "
+                      "metrics.csv", text)
+
     def test_paper_protocol_main_and_fresh_reset_variant(self):
         old = os.path.join(self.tmp, "results", "clear")
         clear_study(old)
