@@ -32,6 +32,10 @@ from typing import Any, Iterable, Optional
 import matplotlib
 
 matplotlib.use("Agg")
+# byte-identical figures from the same data: SVG ids from a fixed salt, the SVG date from
+# SOURCE_DATE_EPOCH (matplotlib writes the current time otherwise)
+matplotlib.rcParams["svg.hashsalt"] = "mixme-study"
+os.environ.setdefault("SOURCE_DATE_EPOCH", "0")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -50,14 +54,13 @@ REPORT = "mixme study report {plans} --out {out} --figures {figures}"  # {plans}
 # ---------------------------------------------------------------------------------------------
 # Statistics settings
 
-BOOTSTRAP_SEED = 20231101
-BOOTSTRAP_RESAMPLES = 10_000
+BOOTSTRAP_SEED = 20231101   # the generator seed of every resampling (Monte Carlo permutations)
 CONFIDENCE = 0.95
 ALPHA = 0.05
 END_WINDOW = 0.2         # the last 20% of the budget decides whether an ordering is stable
-EQUIVALENCE_MARGIN = 0.05  # |relative difference| CI inside +-5%: "equal"
+EQUIVALENCE_SD = 1.0     # TOST margin: one pooled seed standard deviation (docs/STUDY.md)
+POWER_EFFECT = 1.5       # the standardised effect d at which the report states the power
 CURVE_POINTS = 200
-BAND_RESAMPLES = 2_000   # bands drawn in figures (per curve point); tables use 10,000
 MIN_SEEDS = 2            # fewer seeds on either side: no test, the comparison is pending
 
 METHOD_ORDER = ("single", "naive", "mixme")
@@ -84,58 +87,6 @@ class StudyError(Exception):
 def _rng() -> np.random.Generator:
     # every statistic draws from a fresh generator: results do not depend on call order
     return np.random.default_rng(BOOTSTRAP_SEED)
-
-
-def _percentiles(samples: np.ndarray, level: float = CONFIDENCE) -> tuple[float, float]:
-    lo, hi = np.percentile(samples, [50 * (1 - level), 50 * (1 + level)], axis=0)
-    return float(lo), float(hi)
-
-
-def bootstrap_means(values: np.ndarray, resamples: int = BOOTSTRAP_RESAMPLES,
-                    rng: Optional[np.random.Generator] = None) -> np.ndarray:
-    """Means of `resamples` resamples (with replacement) of values; values may be [n] or
-    [n, points] (then one mean per point)."""
-    values = np.asarray(values, dtype=float)
-    rng = rng or _rng()
-    idx = rng.integers(0, len(values), size=(resamples, len(values)))
-    return values[idx].mean(axis=1)
-
-
-def bootstrap_ci(values, resamples: int = BOOTSTRAP_RESAMPLES) -> tuple[float, float]:
-    """95% percentile bootstrap confidence interval of the mean (NaN for no values)."""
-    values = np.asarray(values, dtype=float)
-    if len(values) == 0:
-        return math.nan, math.nan
-    return _percentiles(bootstrap_means(values, resamples))
-
-
-@dataclasses.dataclass
-class Difference:
-    """a - b: difference of means and relative difference (a - b) / |b|, each with a 95%
-    bootstrap CI (the two groups resampled independently)."""
-    mean_a: float
-    mean_b: float
-    diff: float
-    diff_ci: tuple
-    rel: float
-    rel_ci: tuple
-
-
-def bootstrap_difference(a, b, resamples: int = BOOTSTRAP_RESAMPLES) -> Difference:
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    rng = _rng()
-    ma, mb = bootstrap_means(a, resamples, rng), bootstrap_means(b, resamples, rng)
-    diff = a.mean() - b.mean()
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rel_samples = (ma - mb) / np.abs(mb)
-        rel = diff / abs(b.mean()) if b.mean() != 0 else math.nan
-    rel_ci = _percentiles(rel_samples) if np.all(np.isfinite(rel_samples)) else \
-        (math.nan, math.nan)
-    scale = max(abs(a.mean()), abs(b.mean()))
-    diff_ci = tuple(_clean(v, scale) for v in _percentiles(ma - mb))
-    rel_ci = tuple(_clean(v, 1.0) for v in rel_ci)
-    return Difference(float(a.mean()), float(b.mean()), _clean(diff, scale), diff_ci,
-                      _clean(rel, 1.0) if math.isfinite(rel) else rel, rel_ci)
 
 
 def _exact_u_counts(n1: int, n2: int) -> np.ndarray:
@@ -211,22 +162,6 @@ def spearman_rho(x, y) -> float:
     return float(np.corrcoef(rx, ry)[0, 1])
 
 
-def bootstrap_spearman(x, groups: list) -> np.ndarray:
-    """Bootstrap distribution of Spearman's rho between x and y_k = mean(a_k) / mean(b_k) - 1,
-    each group (a_k, b_k) resampled independently (resamples with tied y are ranked in order;
-    x ranks are averaged over ties)."""
-    rng = _rng()
-    y = np.column_stack([bootstrap_means(a, rng=rng) / bootstrap_means(b, rng=rng) - 1
-                         for a, b in groups])
-    x = np.asarray(x, dtype=float)
-    rx = np.array([np.mean(np.flatnonzero(np.sort(x) == v)) for v in x]) + 1
-    ry = np.argsort(np.argsort(y, axis=1), axis=1) + 1.0
-    rx, ry = rx - rx.mean(), ry - ry.mean(axis=1, keepdims=True)
-    denom = np.sqrt((rx ** 2).sum() * (ry ** 2).sum(axis=1))
-    rho = (ry * rx).sum(axis=1) / np.where(denom > 0, denom, np.nan)
-    return rho[np.isfinite(rho)]
-
-
 def spearman_permutation_p(x, y) -> float:
     """Two-sided exact permutation p-value of Spearman's rho (every permutation of y)."""
     rho = spearman_rho(x, y)
@@ -234,6 +169,287 @@ def spearman_permutation_p(x, y) -> float:
         return math.nan
     perms = [spearman_rho(x, p) for p in itertools.permutations(y)]
     return float(np.mean([abs(r) >= abs(rho) - 1e-12 for r in perms]))
+
+
+# ---------------------------------------------------------------------------------------------
+# Student t distribution (no scipy: the report depends on numpy alone), Welch's t, TOST, Holm,
+# power. docs/STUDY.md "Statistics" describes them and the coverage check (`coverage-check`).
+
+
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the regularized incomplete beta function (modified Lentz)."""
+    tiny, eps = 1e-300, 1e-15
+    qab, qap, qam = a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 1000):
+        m2 = 2 * m
+        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + aa / c
+        c = c if abs(c) > tiny else tiny
+        h *= d * c
+        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
+        d = 1.0 + aa * d
+        d = 1.0 / (d if abs(d) > tiny else tiny)
+        c = 1.0 + aa / c
+        c = c if abs(c) > tiny else tiny
+        delta = d * c
+        h *= delta
+        if abs(delta - 1.0) < eps:
+            break
+    return h
+
+
+def betainc(a: float, b: float, x: float) -> float:
+    """Regularized incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) +
+                     a * math.log(x) + b * math.log1p(-x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return front * _betacf(a, b, x) / a
+    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
+
+
+def t_cdf(t: float, df: float) -> float:
+    """P(T <= t) for Student's t with df degrees of freedom (df may be fractional)."""
+    if math.isnan(t) or not df > 0:
+        return math.nan
+    if math.isinf(t):
+        return 1.0 if t > 0 else 0.0
+    tail = 0.5 * betainc(df / 2.0, 0.5, df / (df + t * t))
+    return 1.0 - tail if t > 0 else tail
+
+
+def t_ppf(q: float, df: float) -> float:
+    """The q-quantile of Student's t (bisection on t_cdf to 1e-12)."""
+    if not 0.0 < q < 1.0 or not df > 0:
+        return math.nan
+    if q == 0.5:
+        return 0.0
+    lo, hi = -1.0, 1.0
+    while t_cdf(lo, df) > q:
+        lo *= 2.0
+    while t_cdf(hi, df) < q:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if t_cdf(mid, df) < q:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-12 * max(1.0, abs(mid)):
+            break
+    return 0.5 * (lo + hi)
+
+
+def t_interval(values, level: float = CONFIDENCE) -> tuple[float, float]:
+    """Student-t confidence interval of the mean: mean +- t_{n-1} s / sqrt(n) (NaN for no
+    values; the mean itself for one value or no spread)."""
+    v = np.asarray(values, dtype=float)
+    if len(v) == 0:
+        return math.nan, math.nan
+    m = float(v.mean())
+    if len(v) < 2:
+        return m, m
+    half = t_ppf(0.5 + level / 2, len(v) - 1) * float(v.std(ddof=1)) / math.sqrt(len(v))
+    return m - half, m + half
+
+
+@dataclasses.dataclass
+class Welch:
+    """Welch's two-sample t statistics of a - b, and the relative difference (a - b) / |b| with
+    a delta-method t interval."""
+    mean_a: float
+    mean_b: float
+    diff: float
+    se: float
+    df: float
+    t: float
+    p: float                 # two-sided
+    diff_ci: tuple
+    rel: float
+    rel_ci: tuple
+    sd_pooled: float         # pooled seed standard deviation (the TOST margin's unit)
+
+
+def _welch_df(ca: float, cb: float, na: int, nb: int) -> float:
+    denom = (ca * ca / (na - 1) if na > 1 else 0.0) + (cb * cb / (nb - 1) if nb > 1 else 0.0)
+    return (ca + cb) ** 2 / denom if denom > 0 else float(na + nb - 2)
+
+
+def welch(a, b, level: float = CONFIDENCE) -> Welch:
+    """Welch's t test and interval of mean(a) - mean(b); needs >= 2 values on each side.
+    The relative difference r = (mean a - mean b) / |mean b| gets the delta-method standard
+    error sqrt(s_a^2 / (n_a mb^2) + ma^2 s_b^2 / (n_b mb^4)) with Welch-Satterthwaite degrees
+    of freedom from its two terms."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    na, nb = len(a), len(b)
+    ma, mb = float(a.mean()), float(b.mean())
+    va, vb = float(a.var(ddof=1)), float(b.var(ddof=1))
+    scale = max(abs(ma), abs(mb))
+    va, vb = _clean(va, scale * scale), _clean(vb, scale * scale)
+    diff = _clean(ma - mb, scale)
+    ca, cb = va / na, vb / nb
+    se = math.sqrt(ca + cb)
+    df = _welch_df(ca, cb, na, nb)
+    q = 0.5 + level / 2
+    if se > 0:
+        t = diff / se
+        p = 2.0 * t_cdf(-abs(t), df)
+        half = t_ppf(q, df) * se
+        diff_ci = (_clean(diff - half, scale), _clean(diff + half, scale))
+    else:
+        t = math.inf if diff > 0 else -math.inf if diff < 0 else 0.0
+        p = 0.0 if diff != 0 else 1.0
+        diff_ci = (diff, diff)
+    if mb != 0:
+        rel = diff / abs(mb)
+        ra, rb = va / (na * mb * mb), ma * ma * vb / (nb * mb ** 4)
+        rse = math.sqrt(ra + rb)
+        rhalf = t_ppf(q, _welch_df(ra, rb, na, nb)) * rse if rse > 0 else 0.0
+        rel_ci = (_clean(rel - rhalf, 1.0), _clean(rel + rhalf, 1.0))
+        rel = _clean(rel, 1.0)
+    else:
+        rel, rel_ci = math.nan, (math.nan, math.nan)
+    sd = math.sqrt(((na - 1) * va + (nb - 1) * vb) / (na + nb - 2)) if na + nb > 2 else 0.0
+    return Welch(ma, mb, diff, se, df, t, float(min(1.0, p)), diff_ci, rel, rel_ci, sd)
+
+
+def one_sided_p(w: Welch, shift: float, upper: bool) -> float:
+    """p of a one-sided Welch test of H0: diff <= shift (upper=False: H1 diff > shift) or
+    H0: diff >= shift (upper=True: H1 diff < shift)."""
+    if w.se > 0:
+        t = (w.diff - shift) / w.se
+        return t_cdf(t, w.df) if upper else 1.0 - t_cdf(t, w.df)
+    if upper:
+        return 0.0 if w.diff < shift else 1.0
+    return 0.0 if w.diff > shift else 1.0
+
+
+def tost_p(w: Welch, margin: float) -> float:
+    """Two one-sided Welch t-tests of equivalence within +-margin: p = max of the two one-sided
+    p-values (H0: |diff| >= margin)."""
+    if not margin > 0:
+        return 1.0
+    return max(one_sided_p(w, -margin, upper=False), one_sided_p(w, margin, upper=True))
+
+
+def holm(pvalues: list) -> list:
+    """Holm's step-down adjusted p-values (NaN entries stay NaN and do not count in m)."""
+    idx = [i for i, p in enumerate(pvalues) if p is not None and math.isfinite(p)]
+    out = [math.nan] * len(pvalues)
+    m = len(idx)
+    running = 0.0
+    for rank, i in enumerate(sorted(idx, key=lambda k: (pvalues[k], k))):
+        running = max(running, min(1.0, (m - rank) * pvalues[i]))
+        out[i] = running
+    return out
+
+
+def _normal_sf(x: np.ndarray) -> np.ndarray:
+    return np.array([0.5 * math.erfc(v / math.sqrt(2.0)) for v in np.ravel(x)]).reshape(
+        np.shape(x))
+
+
+def t_power(d: float, n: int, alpha: float = ALPHA) -> float:
+    """Power of the two-sided two-sample t test with n seeds per side at standardised effect
+    d (normal data, equal variances; Welch's test is within a few points at equal n):
+    E over V ~ chi2(2n - 2) of P(|Z + delta| > c sqrt(V / df)), delta = d sqrt(n / 2),
+    by quadrature on 4,000 points."""
+    df = 2 * n - 2
+    delta = d * math.sqrt(n / 2.0)
+    c = t_ppf(1.0 - alpha / 2.0, df)
+    top = df + 60.0 * math.sqrt(2.0 * df)
+    v = np.linspace(top / 8000, top, 4000)
+    logpdf = ((df / 2 - 1) * np.log(v) - v / 2 - math.lgamma(df / 2) - (df / 2) * math.log(2))
+    w = np.exp(logpdf)
+    s = c * np.sqrt(v / df)
+    reject = _normal_sf(s - delta) + _normal_sf(s + delta)
+    return float(np.sum(w * reject) / np.sum(w))
+
+
+# ---------------------------------------------------------------------------------------------
+# Coverage check by simulation (`mixme_study.py coverage-check`; docs/STUDY.md quotes its
+# output): how often the report's 95% intervals contain the true value at the seed counts the
+# studies use, against the percentile bootstrap the report used before.
+
+COVERAGE_SEED = 20260101
+
+
+def _coverage_draw(rng, dist: str, mean: float, sd: float, n: int, reps: int) -> np.ndarray:
+    if dist == "normal":
+        return rng.normal(mean, sd, size=(reps, n))
+    # skewed: a lognormal(0, 1) variable (skewness 6.2) shifted and scaled to mean and sd
+    ln_mean, ln_sd = math.exp(0.5), math.sqrt((math.e - 1) * math.e)
+    return mean + sd * (rng.lognormal(0.0, 1.0, size=(reps, n)) - ln_mean) / ln_sd
+
+
+def coverage_check(reps: int = 2000, boot: int = 1000) -> list:
+    """Rows (distribution, n, interval, coverage) for A ~ (mean 105, sd 10) against
+    B ~ (mean 100, sd 5) (unequal spreads), n seeds each; also how often TOST at a margin of
+    one pooled seed SD declares equivalence when the true difference is one SD (its size)."""
+    rows = []
+    for dist in ("normal", "skewed"):
+        for n in (5, 10):
+            rng = np.random.default_rng(COVERAGE_SEED)
+            a = _coverage_draw(rng, dist, 105.0, 10.0, n, reps)
+            b = _coverage_draw(rng, dist, 100.0, 5.0, n, reps)
+            true_diff, true_rel = 5.0, 0.05
+            hit_d = hit_r = 0
+            for x, y in zip(a, b):
+                w = welch(x, y)
+                hit_d += abs(w.diff - true_diff) <= t_ppf(0.975, w.df) * w.se
+                hit_r += w.rel_ci[0] <= true_rel <= w.rel_ci[1]
+            ia = rng.integers(0, n, size=(boot, n))
+            hit_b = hit_br = 0
+            for x, y in zip(a, b):
+                ma, mb = x[ia].mean(axis=1), y[ia].mean(axis=1)
+                lo, hi = np.percentile(ma - mb, [2.5, 97.5])
+                rlo, rhi = np.percentile((ma - mb) / np.abs(mb), [2.5, 97.5])
+                hit_b += lo <= true_diff <= hi
+                hit_br += rlo <= true_rel <= rhi
+            rows += [(dist, n, "Welch t, A - B", hit_d / reps),
+                     (dist, n, "delta-method t, (A - B) / abs(B)", hit_r / reps),
+                     (dist, n, f"percentile bootstrap ({boot:,}), A - B", hit_b / reps),
+                     (dist, n, f"percentile bootstrap ({boot:,}), (A - B) / abs(B)",
+                      hit_br / reps)]
+            # TOST size: true difference exactly one sd (sd 7.5 on both sides)
+            rng = np.random.default_rng(COVERAGE_SEED + 1)
+            a = _coverage_draw(rng, dist, 107.5, 7.5, n, reps)
+            b = _coverage_draw(rng, dist, 100.0, 7.5, n, reps)
+            eq = 0
+            for x, y in zip(a, b):
+                w = welch(x, y)
+                eq += tost_p(w, w.sd_pooled * EQUIVALENCE_SD) < ALPHA
+            rows.append((dist, n, "TOST declares equal at true abs(A - B) = 1 SD (size; "
+                                  "nominal <= 5%)", eq / reps))
+            # power: true difference 0 (b is a fresh draw of the same distribution as a)
+            a = _coverage_draw(rng, dist, 100.0, 7.5, n, reps)
+            eq = sum(tost_p(w, w.sd_pooled * EQUIVALENCE_SD) < ALPHA
+                     for w in (welch(x, y) for x, y in zip(a, b)))
+            rows.append((dist, n, "TOST declares equal at true A - B = 0 (its power)",
+                         eq / reps))
+    return rows
+
+
+def coverage_lines(reps: int = 2000, boot: int = 1000) -> list:
+    rows = coverage_check(reps, boot)
+    lines = [f"Coverage of nominal 95% intervals ({reps:,} simulated studies per row, seed "
+             f"{COVERAGE_SEED}; A: mean 105, sd 10; B: mean 100, sd 5; skewed = a lognormal(0, "
+             f"1) variable, skewness 6.2, shifted and scaled to the same mean and sd; TOST rows: "
+             f"sd 7.5 on both sides):", "",
+             "| data | n per method | interval | coverage |", "|---|---|---|---|"]
+    lines += [f"| {d} | {n} | {what} | {c:.1%} |" for d, n, what, c in rows]
+    lines += ["", "Power of the two-sided t test at alpha = 0.05 (d = standardised effect): "
+              + "; ".join(f"d = {d:g}, n = {n}: {t_power(d, n):.2f}"
+                          for d in (1.0, 1.5, 2.0) for n in (5, 10)) + "."]
+    return lines
 
 
 # ---------------------------------------------------------------------------------------------
@@ -634,17 +850,19 @@ def seed_curves(units: list, x: str, metric: str) -> tuple[np.ndarray, np.ndarra
 
 
 def mean_band(table: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mean over seeds and its 95% bootstrap band, point by point."""
+    """Mean over seeds and its 95% Student-t band (mean +- t_{n-1} s / sqrt(n)), point by
+    point."""
     mean = table.mean(axis=0)
     if len(table) < 2:
         return mean, mean, mean
-    samples = bootstrap_means(table, BAND_RESAMPLES)
-    lo, hi = np.percentile(samples, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)], axis=0)
-    return mean, lo, hi
+    half = t_ppf(0.5 + CONFIDENCE / 2, len(table) - 1) * table.std(axis=0, ddof=1) / \
+        math.sqrt(len(table))
+    return mean, mean - half, mean + half
 
 
 def pair_trend(a_units: list, b_units: list, metric: str) -> Trend:
-    if not a_units or not b_units:
+    if not a_units or not b_units or any(metric not in u.metrics.columns
+                                         for u in a_units + b_units):
         return Trend("n/a", math.nan, math.nan, math.nan, "no curves")
     ga, ta = seed_curves(a_units, "budget", metric)
     gb, tb = seed_curves(b_units, "budget", metric)
@@ -658,7 +876,42 @@ def pair_trend(a_units: list, b_units: list, metric: str) -> Trend:
 # Comparisons and verdicts
 
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+DEPENDS = "depends on the offset"
 A_HIGHER, B_HIGHER, EQUAL = "A higher", "B higher", "equal"  # outcomes of "direction"
+VERSION_LABELS = {"offset": "QD score with offset", "raw": "raw sum of fitnesses",
+                  "all": "all comparisons"}
+
+# What a unit records, by the name the report uses (summary.json keys; "corrected.<key>" are
+# the corrected metrics; offset_share is derived)
+QUANTITY_LABELS = {"qd_score": "QD score (offset)", "qd_score_raw": "raw QD (sum of f)",
+                   "mean_fitness": "mean elite fitness", "offset_share": "offset share",
+                   "coverage": "coverage", "max_fitness": "max fitness (archived)",
+                   "corrected.max_fitness": "max fitness (corrected)",
+                   "corrected.qd_score": "corrected QD score",
+                   "corrected.coverage": "corrected coverage"}
+
+
+def unit_value(u, key: str) -> float:
+    """A final value of a unit (NaN when the unit does not record it)."""
+    s = u.summary
+    if key.startswith("corrected."):
+        v = (s.get("corrected") or {}).get(key.split(".", 1)[1])
+    elif key == "offset_share":
+        qd, raw = s.get("qd_score"), s.get("qd_score_raw")
+        v = (qd - raw) / qd if isinstance(qd, (int, float)) and isinstance(raw, (int, float)) \
+            and qd else None
+    elif key == "mean_fitness" and s.get("mean_fitness") is None:
+        raw, n = s.get("qd_score_raw"), s.get("num_elites")
+        v = raw / n if isinstance(raw, (int, float)) and n else None
+    else:
+        v = s.get(key)
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else math.nan
+
+
+def finals(units: list, key: str) -> np.ndarray:
+    """The final values of the units that record `key` (seed order)."""
+    v = np.array([unit_value(u, key) for u in units], dtype=float)
+    return v[np.isfinite(v)]
 
 
 @dataclasses.dataclass
@@ -668,94 +921,105 @@ class Comparison:
     quantity: str
     a: str
     b: str
-    relation: str                 # "greater" (a > b), "at least" (a >= b within margin) or
-                                  # "direction" (which is higher)
+    relation: str                 # "greater" (a > b), "at least" (a >= b: beats or
+                                  # non-inferior), "at most" (a <= b) or "direction"
     values_a: np.ndarray
     values_b: np.ndarray
     trend: Trend
-    relative: bool = True         # False: values are fractions already (drops); "equal"
-                                  # then means |A - B| CI within the margin itself
-    diff: Optional[Difference] = None
-    test: Optional[UTest] = None
-    verdict: str = INCONCLUSIVE
-    reason: str = ""
+    relative: bool = True         # False: values are fractions already (drops)
+    version: Optional[str] = None  # "offset" / "raw" for the two QD scores, None: both
+    label: str = ""               # how the quantity is shown (default: QUANTITY_LABELS)
+    welch: Optional[Welch] = None
+    test: Optional[UTest] = None  # Mann-Whitney U, shown beside the decision test
+    margin: float = math.nan      # the equivalence margin (EQUIVALENCE_SD pooled seed SDs)
+    p_diff: float = math.nan      # two-sided Welch p
+    p_eq: float = math.nan        # TOST p ("greater", "direction") or one-sided
+                                  # non-inferiority p ("at least", "at most")
+    outcomes: dict = dataclasses.field(default_factory=dict)  # family -> (verdict, reason,
+                                                              # Holm p_diff, Holm p_eq)
+    pending: str = ""
+
+    @property
+    def verdict(self) -> str:
+        vs = {o[0] for o in self.outcomes.values()}
+        return vs.pop() if len(vs) == 1 else (INCONCLUSIVE if not vs else DEPENDS)
+
+    @property
+    def reason(self) -> str:
+        return "; ".join(dict.fromkeys(o[1] for o in self.outcomes.values()))
 
 
-def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
-    """Applies the verdict rule (docs/STUDY.md) to one comparison."""
+def measure(c: Comparison) -> Comparison:
+    """The statistics of one comparison (the verdict needs its claim's family: decide_family)."""
     na, nb = len(c.values_a), len(c.values_b)
     if na < MIN_SEEDS or nb < MIN_SEEDS:
-        c.verdict, c.reason = INCONCLUSIVE, f"pending: {na} vs {nb} seeds (need {MIN_SEEDS})"
+        c.pending = f"pending: {na} vs {nb} seeds (need {MIN_SEEDS})"
         return c
-    c.diff = bootstrap_difference(c.values_a, c.values_b)
+    w = c.welch = welch(c.values_a, c.values_b)
     c.test = mann_whitney_u(c.values_a, c.values_b)
-    floor = min_exact_p(na, nb)
-    if not floor < alpha:
-        # No outcome is decided from fewer seeds than the rank test needs to reach alpha:
-        # with so few seeds the percentile bootstrap CI is far too narrow (n = 3 resamples
-        # at most 10 distinct means per side), so "equal" or "matches" would be overconfident.
-        c.verdict, c.reason = INCONCLUSIVE, (
-            f"too few seeds to decide: {na} vs {nb} (the rank test cannot go below "
-            f"p = {floor:.3g}; need {decision_seeds(alpha)} vs {decision_seeds(alpha)})")
-        return c
-    d, p = c.diff, c.test.p
-    significant = p < alpha
-    above, below = d.diff_ci[0] > 0, d.diff_ci[1] < 0
-    bounds = d.rel_ci if c.relative else d.diff_ci
-    equal = (math.isfinite(bounds[0]) and -EQUIVALENCE_MARGIN <= bounds[0]
-             and bounds[1] <= EQUIVALENCE_MARGIN)
-    changing = c.trend.status in ("crossing", "converging")
-    if c.relation == "greater":
-        if d.diff > 0 and above and significant:
-            outcome, why = REPRODUCED, "claimed direction, CI excludes 0, p < alpha"
-        elif d.diff < 0 and below and significant:
-            outcome, why = NOT_REPRODUCED, "opposite direction, CI excludes 0, p < alpha"
-        elif equal:
-            outcome, why = NOT_REPRODUCED, (f"equal: {'relative ' if c.relative else ''}CI "
-                                            f"within +-{EQUIVALENCE_MARGIN:.0%}")
-        else:
-            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
-    elif c.relation == "direction":  # which of a, b is higher, if either (claim 8)
-        if above and significant:
-            outcome, why = A_HIGHER, "CI excludes 0, p < alpha"
-        elif below and significant:
-            outcome, why = B_HIGHER, "CI excludes 0, p < alpha"
-        elif equal:
-            outcome, why = EQUAL, (f"{'relative ' if c.relative else ''}CI within "
-                                   f"+-{EQUIVALENCE_MARGIN:.0%}")
-        else:
-            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
-    else:  # at least: a matches (relative CI within the margin) or beats b
-        if d.diff > 0 and above and significant:
-            outcome, why = REPRODUCED, "beats: CI excludes 0, p < alpha"
-        elif math.isfinite(bounds[0]) and bounds[0] >= -EQUIVALENCE_MARGIN:
-            outcome, why = REPRODUCED, (f"matches: {'relative ' if c.relative else ''}CI lower "
-                                        f"bound {bounds[0]:+.1%} >= -{EQUIVALENCE_MARGIN:.0%}")
-        elif d.diff < 0 and below and significant:
-            outcome, why = NOT_REPRODUCED, "worse: CI excludes 0, p < alpha"
-        else:
-            outcome, why = INCONCLUSIVE, _weak_reason(d, p, alpha)
-    if outcome != INCONCLUSIVE and changing:
-        outcome, why = INCONCLUSIVE, f"{why}, but the curves are {c.trend.status} at the end"
-    c.verdict, c.reason = outcome, why
+    c.margin = EQUIVALENCE_SD * w.sd_pooled
+    c.p_diff = w.p
+    if c.relation == "at least":      # H1: a - b > -margin
+        c.p_eq = one_sided_p(w, -c.margin, upper=False) if c.margin > 0 else 1.0
+    elif c.relation == "at most":     # H1: a - b < margin
+        c.p_eq = one_sided_p(w, c.margin, upper=True) if c.margin > 0 else 1.0
+    else:
+        c.p_eq = tost_p(w, c.margin)
     return c
 
 
-def decision_seeds(alpha: float = ALPHA) -> int:
-    """The fewest seeds per side (n vs n) with which the exact rank test can reach alpha."""
-    n = 1
-    while not min_exact_p(n, n) < alpha:
-        n += 1
-    return n
+def _outcome(c: Comparison, pd: float, pe: float, alpha: float) -> tuple:
+    if c.pending:
+        return INCONCLUSIVE, c.pending
+    up, down = c.welch.diff > 0 and pd < alpha, c.welch.diff < 0 and pd < alpha
+    eq = pe < alpha
+    if c.relation == "greater":
+        if up:
+            return REPRODUCED, "claimed direction, Holm p < alpha"
+        if down:
+            return NOT_REPRODUCED, "opposite direction, Holm p < alpha"
+        if eq:
+            return NOT_REPRODUCED, "equal: TOST within the margin, Holm p < alpha"
+    elif c.relation == "at least":
+        if up:
+            return REPRODUCED, "beats: Holm p < alpha"
+        if eq:
+            return REPRODUCED, "matches: non-inferior within the margin, Holm p < alpha"
+        if down:
+            return NOT_REPRODUCED, "worse: Holm p < alpha"
+    elif c.relation == "at most":
+        if down:
+            return REPRODUCED, "lower: Holm p < alpha"
+        if eq:
+            return REPRODUCED, "not higher by the margin (non-superior), Holm p < alpha"
+        if up:
+            return NOT_REPRODUCED, "higher: Holm p < alpha"
+    else:
+        if up:
+            return A_HIGHER, "Holm p < alpha"
+        if down:
+            return B_HIGHER, "Holm p < alpha"
+        if eq:
+            return EQUAL, "TOST within the margin, Holm p < alpha"
+    return INCONCLUSIVE, (f"Holm p = {pd:.3g}" + (f", equivalence Holm p = {pe:.3g}"
+                                                   if math.isfinite(pe) else ""))
 
 
-def _weak_reason(d: Difference, p: float, alpha: float) -> str:
-    parts = []
-    if d.diff_ci[0] <= 0 <= d.diff_ci[1]:
-        parts.append("CI includes 0")
-    if not p < alpha:
-        parts.append(f"p = {p:.3g} >= {alpha:g}")
-    return ", ".join(parts) or "direction and significance disagree"
+def decide_family(comps: list, alpha: float = ALPHA, family: str = "all") -> None:
+    """Holm's correction over a family of comparisons (separately for the difference tests and
+    the equivalence / non-inferiority tests), then each comparison's outcome in the family."""
+    pd = holm([c.p_diff for c in comps])
+    pe = holm([c.p_eq for c in comps])
+    for c, d, e in zip(comps, pd, pe):
+        v, why = _outcome(c, d, e, alpha)
+        c.outcomes[family] = (v, why, d, e)
+
+
+def decide(c: Comparison, alpha: float = ALPHA) -> Comparison:
+    """One comparison as a family of one (no correction)."""
+    measure(c)
+    decide_family([c], alpha)
+    return c
 
 
 def combine(verdicts: list) -> str:
@@ -770,36 +1034,93 @@ def combine(verdicts: list) -> str:
     return INCONCLUSIVE
 
 
+def join_versions(by_version: dict) -> str:
+    """One verdict from the verdicts under the QD score with offset and the raw sum."""
+    vs = set(by_version.values())
+    return vs.pop() if len(vs) == 1 else (DEPENDS if vs else INCONCLUSIVE)
+
+
 @dataclasses.dataclass
 class Claim:
     number: int
-    text: str
+    text: str                     # short statement
+    quote: str                    # the paper's sentence(s)
+    lines: str                    # "L350-352"
+    scope: list                   # the robots the paper states (counted in the verdict)
+    scope_note: str
     figure: str                   # figure file stem and panel description
     comparisons: list = dataclasses.field(default_factory=list)
+    extensions: list = dataclasses.field(default_factory=list)   # other robots: not counted
     verdict: str = INCONCLUSIVE
+    by_version: dict = dataclasses.field(default_factory=dict)   # family -> verdict
+    extension_verdict: str = ""
     rule: str = ""                # how the comparisons combine, when not "all must hold"
     extra: list = dataclasses.field(default_factory=list)   # further Markdown lines
     note: str = ""                # why no comparison could be made
-    unscoped: list = dataclasses.field(default_factory=list)  # robots of unknown agent count
+
+    def families(self, comps: list) -> list:
+        versions = {c.version for c in comps}
+        return ["offset", "raw"] if versions & {"offset", "raw"} else ["all"]
 
 
-def finals(units: list, key: str) -> np.ndarray:
-    return np.array([float(u.summary[key]) for u in units], dtype=float)
+def family_members(comps: list, family: str) -> list:
+    return [c for c in comps if family == "all" or c.version in (None, family)]
+
+
+def finish_claim(c: Claim, alpha: float) -> None:
+    """Holm within the claim's comparisons (per QD definition), the verdict of each family, and
+    the claim's verdict; the extensions are decided the same way but do not count."""
+    for comps, target in ((c.comparisons, "main"), (c.extensions, "ext")):
+        verdicts = {}
+        for fam in c.families(comps):
+            members = family_members(comps, fam)
+            decide_family(members, alpha, fam)
+            verdicts[fam] = combine([x.outcomes[fam][0] for x in members])
+        if target == "main":
+            c.by_version = verdicts
+            c.verdict = join_versions(verdicts)
+        else:
+            c.extension_verdict = join_versions(verdicts) if comps else ""
+
+
+PAPER = "paper.tex"
+SCOPE_MANY = ["ant", "halfcheetah", "hopper"]        # "more than 2 agents" (paper L350-351)
+SCOPE_GENERALISATION = ["walker2d", "ant", "halfcheetah"]  # the paper's generalisation robots
+
+
+def max_fitness_key(ua: list, ub: list) -> str:
+    """Corrected max fitness when every unit of both groups records it, else archived."""
+    both = ua + ub
+    if both and all(math.isfinite(unit_value(u, "corrected.max_fitness")) for u in both):
+        return "corrected.max_fitness"
+    return "max_fitness"
 
 
 def metric_comparison(study: Study, robot: str, metric: str, a: str, b: str,
-                      relation: str = "greater", alpha: float = ALPHA) -> Comparison:
+                      relation: str = "greater") -> Comparison:
     ua, ub = study.select(robot, a), study.select(robot, b)
-    c = Comparison(robot, metric, a, b, relation, finals(ua, metric), finals(ub, metric),
-                   pair_trend(ua, ub, metric))
-    return decide(c, alpha)
+    key = max_fitness_key(ua, ub) if metric == "max_fitness" else metric
+    version = {"qd_score": "offset", "qd_score_raw": "raw"}.get(metric)
+    c = Comparison(robot, key, a, b, relation, finals(ua, key), finals(ub, key),
+                   pair_trend(ua, ub, "max_fitness" if key.startswith("corrected.") else
+                              metric if metric in METRICS_NEEDED else "qd_score"),
+                   version=version)
+    return measure(c)
 
 
-def generalisation_values(units: list, perturbation: str, how: str) -> np.ndarray:
-    """Per unit: 'mean' = mean over multipliers of the max-of-median fitness; 'drop' =
-    (f(1) - mean of f at the other multipliers) / |f(1)|, f(1) taken at the multiplier nearest
-    1. Units without the perturbation are left out."""
-    out = []
+def f1_index(mult: np.ndarray) -> tuple[int, bool]:
+    """The unperturbed multiplier 1.0 if recorded (True), else the nearest one (False)."""
+    exact = np.flatnonzero(np.isclose(mult, 1.0, rtol=0, atol=1e-9))
+    if len(exact):
+        return int(exact[0]), True
+    return int(np.argmin(np.abs(mult - 1.0))), False
+
+
+def generalisation_values(units: list, perturbation: str, how: str) -> tuple:
+    """(values, nearest multipliers used for f(1) when 1.0 is not recorded). Per unit:
+    'mean' = mean over multipliers of the max-of-median fitness; 'drop' = (f(1) - mean of f
+    at the other multipliers) / |f(1)|. Units without the perturbation are left out."""
+    out, nearest = [], set()
     for u in units:
         g = u.generalisation.get(perturbation)
         if g is None:
@@ -808,179 +1129,276 @@ def generalisation_values(units: list, perturbation: str, how: str) -> np.ndarra
         if how == "mean":
             v = np.nanmean(value) if np.isfinite(value).any() else math.nan
         else:
-            at_one = int(np.argmin(np.abs(mult - 1.0)))
+            at_one, exact = f1_index(mult)
+            if not exact:
+                nearest.add(float(mult[at_one]))
             f1, rest = value[at_one], np.delete(value, at_one)
             v = (f1 - np.nanmean(rest)) / abs(f1) if f1 and np.isfinite(f1) and \
                 np.isfinite(rest).any() else math.nan
         if math.isfinite(v):
             out.append(v)
-    return np.array(out, dtype=float)
+    return np.array(out, dtype=float), sorted(nearest)
 
 
 def generalisation_comparison(study: Study, robot: str, perturbation: str, how: str, a: str,
-                              b: str, alpha: float = ALPHA,
-                              relation: str = "greater") -> Comparison:
+                              b: str, relation: str = "greater") -> Comparison:
     ua, ub = study.select(robot, a), study.select(robot, b)
-    quantity = (f"{perturbation}: mean max-of-median fitness" if how == "mean" else
-                f"{perturbation}: relative drop from multiplier 1")
+    va, na = generalisation_values(ua, perturbation, how)
+    vb, nb = generalisation_values(ub, perturbation, how)
+    nearest = sorted(set(na) | set(nb))
+    if how == "mean":
+        label = f"{perturbation}: mean max-of-median fitness"
+    elif nearest:
+        label = (f"{perturbation}: relative drop from f({', '.join(f'{m:g}' for m in nearest)})"
+                 f" (no f(1) recorded)")
+    else:
+        label = f"{perturbation}: relative drop from f(1)"
     # the trend of the archives' best fitness stands in for the generalisation ordering
-    c = Comparison(robot, quantity, a, b, relation,
-                   generalisation_values(ua, perturbation, how),
-                   generalisation_values(ub, perturbation, how),
-                   pair_trend(ua, ub, "max_fitness"), relative=how != "drop")
-    return decide(c, alpha)
+    c = Comparison(robot, f"{perturbation}:{how}", a, b, relation, va, vb,
+                   pair_trend(ua, ub, "max_fitness"), relative=how != "drop", label=label)
+    return measure(c)
 
 
-def robots_where(study: Study, test) -> list:
-    return [r for r in study.robots() if study.agents(r) is not None and test(study.agents(r))]
+def split_scope(study: Study, scope: list, extra_test=None) -> tuple[list, list]:
+    """(the scoped robots the study lists or has units of, the study's other robots that the
+    extension test admits)."""
+    robots = study.robots()
+    inside = [r for r in scope if r in robots]
+    outside = [r for r in robots if r not in scope and
+               (extra_test is None or (study.agents(r) is not None and
+                                       extra_test(study.agents(r))))]
+    return inside, outside
 
 
 def build_claims(study: Study, policy: Optional[Study], alpha: float = ALPHA) -> list:
     claims = []
-    many = robots_where(study, lambda n: n > 2)
-    two = robots_where(study, lambda n: n == 2)
-    unknown = [r for r in study.robots() if study.agents(r) is None]
-    unknown_note = (f" Robots without finished units (agent count unknown, left out): "
-                    f"{', '.join(unknown)}." if unknown else "")
+    qd_metrics = ("qd_score", "qd_score_raw", "coverage", "max_fitness")
 
-    c = Claim(1, "Mix-ME beats naive MA-ME on QD score, coverage and max fitness on robots "
-                 "with more than 2 agents (Ant, HalfCheetah, Hopper).",
+    def scope_text(scope, inside):
+        missing = [r for r in scope if r not in inside]
+        return (f"Scope (counted in the verdict): {', '.join(inside) or 'none'}"
+                + (f"; not in this study: {', '.join(missing)}" if missing else "") + ".")
+
+    many_in, many_ext = split_scope(study, SCOPE_MANY, lambda n: n > 2)
+    c = Claim(1, "Mix-ME beats naive MA-ME on every metric on robots with more than 2 agents.",
+              "First, we see that across environments with more than 2 agents (Ant, "
+              "HalfCheetah, Hopper), Mix-ME consistently outperforms the naive multi-agent "
+              "baseline on every metric.", "L350-352", many_in, scope_text(SCOPE_MANY, many_in),
               "learning_curves (rows of those robots, all three columns)")
-    c.comparisons = [metric_comparison(study, r, m, "mixme", "naive", alpha=alpha)
-                     for r in many for m, _ in METRICS]
-    c.note, c.unscoped = unknown_note, unknown
+    c.comparisons = [metric_comparison(study, r, m, "mixme", "naive")
+                     for r in many_in for m in qd_metrics]
+    c.extensions = [metric_comparison(study, r, m, "mixme", "naive")
+                    for r in many_ext for m in qd_metrics]
     claims.append(c)
 
-    c = Claim(2, "On Walker2d (2 agents) naive MA-ME matches or beats Mix-ME: slightly on QD "
-                 "score, clearly on coverage and max fitness.",
-              "learning_curves (Walker2d row)")
-    c.comparisons = [metric_comparison(study, r, "qd_score", "naive", "mixme", "at least",
-                                       alpha)
-                     for r in two] + \
-                    [metric_comparison(study, r, m, "naive", "mixme", alpha=alpha)
-                     for r in two for m in ("coverage", "max_fitness")]
-    c.note, c.unscoped = unknown_note, unknown
+    two_in, two_ext = split_scope(study, ["walker2d"], lambda n: n == 2)
+    c = Claim(2, "On Walker2d naive MA-ME beats Mix-ME: slightly on QD score, clearly on "
+                 "coverage and max fitness.",
+              "On the other hand, in the Walker2d environment, we see the opposite trend, where "
+              "the naive baseline outperforms Mix-ME, only slightly in terms of QD score, but "
+              "significantly in terms of coverage and maximum fitness.", "L352-354", two_in,
+              scope_text(["walker2d"], two_in), "learning_curves (Walker2d row)")
+
+    def claim2(robots):
+        return [metric_comparison(study, r, m, "naive", "mixme", "at least")
+                for r in robots for m in ("qd_score", "qd_score_raw")] + \
+               [metric_comparison(study, r, m, "naive", "mixme")
+                for r in robots for m in ("coverage", "max_fitness")]
+    c.comparisons, c.extensions = claim2(two_in), claim2(two_ext)
+    c.rule = ("'Only slightly' on QD score is tested as 'matches or beats' (at least): "
+              "reproduced if naive MA-ME is significantly higher or non-inferior within the "
+              "margin (one-sided Welch test); coverage and max fitness as 'beats'. All "
+              "comparisons must hold.")
     claims.append(c)
 
-    c = Claim(3, "Both multi-agent methods beat single-agent ME on QD score on robots with "
-                 "more than 2 agents.", "learning_curves (QD score column); relative_qd")
-    c.comparisons = [metric_comparison(study, r, "qd_score", m, "single", alpha=alpha)
-                     for r in many for m in ("naive", "mixme")]
-    c.note, c.unscoped = unknown_note, unknown
+    c = Claim(3, "Both multi-agent methods beat SA-ME on QD score on robots with more than 2 "
+                 "agents.",
+              "Another interesting observation is that in terms of QD score, both multi-agent "
+              "methods outperform the single-agent baseline in environments with more than 2 "
+              "agents.", "L365-366", many_in, scope_text(SCOPE_MANY, many_in),
+              "learning_curves (QD score column); relative_qd")
+    c.comparisons = [metric_comparison(study, r, q, m, "single")
+                     for r in many_in for m in ("naive", "mixme")
+                     for q in ("qd_score", "qd_score_raw")]
+    c.extensions = [metric_comparison(study, r, q, m, "single")
+                    for r in many_ext for m in ("naive", "mixme")
+                    for q in ("qd_score", "qd_score_raw")]
     claims.append(c)
 
     claims.append(claim_agents_trend(study, alpha))
 
-    c = Claim(5, "Single-agent ME reaches a higher max fitness than the multi-agent methods.",
-              "learning_curves (max fitness column)")
-    c.comparisons = [metric_comparison(study, r, "max_fitness", "single", m, alpha=alpha)
-                     for r in study.robots() for m in ("naive", "mixme")]
+    ant_in, ant_ext = split_scope(study, ["ant"])
+    c = Claim(5, "On Ant, SA-ME reaches a higher max fitness than the multi-agent methods.",
+              "We do not see any obvious differences between the grids of different methods, "
+              "except for the Ant environment, where the solution grid for the multi-agent "
+              "methods seems to be more uniform than the single-agent baseline. This is "
+              "consistent with Figure~\\ref{fig:mamapelites}, which shows higher QD-scores but "
+              "lower maximum fitness for the multi-agent methods than the single-agent "
+              "baseline.", "L377-381", ant_in,
+              scope_text(["ant"], ant_in) + " The sentence is a remark about Ant's grid; the "
+              "other robots are extensions.", "learning_curves (max fitness column)")
+    c.comparisons = [metric_comparison(study, r, "max_fitness", "single", m)
+                     for r in ant_in for m in ("naive", "mixme")]
+    c.extensions = [metric_comparison(study, r, "max_fitness", "single", m)
+                    for r in ant_ext for m in ("naive", "mixme")]
+    c.rule = ("Max fitness is the corrected max fitness (every elite re-evaluated, median "
+              "fitness) where every unit of the pair records it, else the archived one (the "
+              "best single noisy episode). All comparisons must hold.")
     claims.append(c)
 
     perts = [p for p in PERTURBATIONS if p in plan_generalisation(study.plan)] or \
         sorted({p for u in study.units for p in u.generalisation})
-    c = Claim(6, "Mix-ME generalises better than naive MA-ME on robots with more than 2 "
-                 "agents, worse on Walker2d.",
+    gen_many = [r for r in SCOPE_GENERALISATION if r in SCOPE_MANY]
+    g_in, _ = split_scope(study, SCOPE_GENERALISATION)
+    c = Claim(6, "Mix-ME generalises better than naive MA-ME on robots with more than 2 agents, "
+                 "worse on Walker2d.",
+              "We see that Mix-ME generalises better than the naive multi-agent baseline in "
+              "environments with more than 2 agents, but worse in the Walker2d environment.",
+              "L389-391", g_in, scope_text(SCOPE_GENERALISATION, g_in) + " The paper's "
+              "generalisation study covers the robots its public code defines (Walker2d, Ant, "
+              "HalfCheetah); Hopper and Humanoid are extensions.",
               "generalisation (every panel)")
-    c.comparisons = [generalisation_comparison(study, r, p, "mean", "mixme", "naive", alpha)
-                     for r in many for p in perts] + \
-                    [generalisation_comparison(study, r, p, "mean", "naive", "mixme", alpha)
-                     for r in two for p in perts]
-    c.note = unknown_note + ("" if perts else " The plan has no generalisation protocol.")
-    c.unscoped = unknown
+
+    def claim6(robots):
+        return [generalisation_comparison(study, r, p, "mean", *(
+            ("naive", "mixme") if r == "walker2d" or (study.agents(r) == 2 and
+                                                      r not in SCOPE_MANY)
+            else ("mixme", "naive"))) for r in robots for p in perts]
+    c.comparisons = claim6([r for r in g_in if r in gen_many or r == "walker2d"])
+    c.extensions = claim6([r for r in study.robots() if r not in SCOPE_GENERALISATION])
+    if not perts:
+        c.note = " The plan has no generalisation protocol."
     claims.append(c)
 
-    c = Claim(7, "Under leg dysfunction, single-agent ME's performance drops faster than the "
-                 "multi-agent methods' as the multiplier departs from 1.",
+    c = Claim(7, "Under leg dysfunction, SA-ME's performance drops faster than the multi-agent "
+                 "methods'.",
+              "We also see that in the leg dysfunction scenario, the performance of the "
+              "single-agent baseline drops significantly faster than the multi-agent methods as "
+              "the test environment diverges from the training environment.", "L393-394", g_in,
+              scope_text(SCOPE_GENERALISATION, g_in) + " Hopper and Humanoid are extensions.",
               "generalisation (leg column)")
     if "leg" in perts:
-        c.comparisons = [generalisation_comparison(study, r, "leg", "drop", "single", m, alpha)
-                         for r in study.robots() for m in ("naive", "mixme")]
+        c.comparisons = [generalisation_comparison(study, r, "leg", "drop", "single", m)
+                         for r in g_in for m in ("naive", "mixme")]
+        c.extensions = [generalisation_comparison(study, r, "leg", "drop", "single", m)
+                        for r in study.robots() if r not in SCOPE_GENERALISATION
+                        for m in ("naive", "mixme")]
     else:
         c.note = " No leg-dysfunction generalisation in this study."
     claims.append(c)
 
-    claims.append(claim_gravity_mixed(study, alpha))
+    claims.append(claim_gravity_mixed(study, g_in, alpha))
     claims.append(claim_policy_size(policy, alpha))
+    for c in claims:
+        if c.number not in (4, 8, 9):
+            finish_claim(c, alpha)
     return claims
 
 
 def claim_agents_trend(study: Study, alpha: float) -> Claim:
     """Claim 4: the relative QD advantage over SA-ME grows with the number of agents."""
-    c = Claim(4, "The multi-agent advantage in QD score (relative to single-agent ME) grows "
-                 "with the number of agents.", "relative_qd (bars ordered by agents)")
-    c.rule = ("Per multi-agent method: Spearman's rho between the number of agents and the "
-              "relative final QD score (mean / SA-ME mean - 1) across robots, with a two-sided "
-              "exact permutation p-value and a 95% bootstrap CI of rho (10,000 resamples of the "
-              "seeds within each robot and method). Reproduced: rho > 0, CI above 0, p < alpha "
-              "and every robot's MA-vs-SA QD ordering stable at the end of the budget; not "
-              "reproduced: "
-              "rho < 0 with CI below 0 and p < alpha; inconclusive otherwise.")
-    c.unscoped = [r for r in study.robots() if study.agents(r) is None]
-    verdicts = []
-    rows = ["| method | robots (agents: relative QD) | rho | 95% CI | p | end of budget | "
-            "verdict |", "|---|---|---|---|---|---|---|"]
-    for method in ("naive", "mixme"):
-        points = []
-        trends = []
-        for r in study.robots():
-            sa, ma = study.select(r, "single"), study.select(r, method)
-            if len(sa) >= MIN_SEEDS and len(ma) >= MIN_SEEDS and study.agents(r):
-                points.append((study.agents(r), r, finals(ma, "qd_score"),
-                               finals(sa, "qd_score")))
-                trends.append((r, pair_trend(ma, sa, "qd_score")))
-        desc = ", ".join(f"{r} ({n}: {np.mean(m) / np.mean(s) - 1:+.1%})"
-                         for n, r, m, s in sorted(points))
-        agents = [p[0] for p in points]
-        if len(set(agents)) < 3:
-            verdicts.append(INCONCLUSIVE)
-            rows.append(f"| {group_label(method)} | {desc or '-'} | - | - | - | - | "
-                        f"inconclusive (pending: {len(set(agents))} distinct agent counts "
-                        f"with >= {MIN_SEEDS} seeds, need 3) |")
-            continue
-        rel = [np.mean(m) / np.mean(s) - 1 for _, _, m, s in points]
-        rho = spearman_rho(agents, rel)
-        p = spearman_permutation_p(agents, rel)
-        samples = bootstrap_spearman(agents, [(m, s) for _, _, m, s in points])
-        lo, hi = _percentiles(samples) if len(samples) else (math.nan, math.nan)
-        changing = [r for r, t in trends if t.status in ("crossing", "converging")]
-        if rho > 0 and lo > 0 and p < alpha:
-            v = REPRODUCED if not changing else INCONCLUSIVE
-        elif rho < 0 and hi < 0 and p < alpha:
-            v = NOT_REPRODUCED if not changing else INCONCLUSIVE
+    robots = [r for r in study.robots()]
+    c = Claim(4, "The multi-agent advantage in QD score over SA-ME grows with the number of "
+                 "agents.",
+              "In fact, if we look at the score as a function of the number of agents, we see "
+              "that the performance gap roughly increases with the number of agents, as shown "
+              "in Figure~\\ref{fig:performance_difference}.", "L366-368", robots,
+              "Scope: every robot of the study (the paper's figure orders all its robots by "
+              "number of agents).", "relative_qd (bars ordered by agents)")
+    c.rule = ("Per multi-agent method and QD definition: Spearman's rho between the number of "
+              "agents and the relative final QD score (mean / |SA-ME mean| - 1) across robots, "
+              "with the two-sided exact permutation p-value (every permutation of the robots' "
+              "relative scores). Holm over the two methods within each QD definition. "
+              "Reproduced: rho > 0 and Holm p < alpha for both methods; not reproduced: rho < 0 "
+              "and Holm p < alpha for one; inconclusive otherwise. With 5 robots the smallest "
+              "p is 2 / 5! = 0.0167, so 5 robots are the least that can decide it after Holm. "
+              "No bootstrap interval of rho: with 5 points it takes a handful of values.")
+    rows = ["| QD definition | method | robots (agents: relative QD) | rho | exact p | Holm p "
+            "| end of budget (MA vs SA-ME QD) | verdict |",
+            "|---|---|---|---|---|---|---|---|"]
+    for version, key in (("offset", "qd_score"), ("raw", "qd_score_raw")):
+        results = []
+        for method in ("naive", "mixme"):
+            points, trends = [], []
+            for r in robots:
+                sa, ma = study.select(r, "single"), study.select(r, method)
+                vs, vm = finals(sa, key), finals(ma, key)
+                if len(vs) >= MIN_SEEDS and len(vm) >= MIN_SEEDS and study.agents(r) and \
+                        vs.mean() != 0:
+                    points.append((study.agents(r), r, vm.mean() / abs(vs.mean()) -
+                                   np.sign(vs.mean())))
+                    trends.append((r, pair_trend(ma, sa, key)))
+            points.sort()
+            agents = [p[0] for p in points]
+            if len(set(agents)) < 3:
+                results.append((method, points, trends, math.nan, math.nan))
+            else:
+                rel = [p[2] for p in points]
+                results.append((method, points, trends, spearman_rho(agents, rel),
+                                spearman_permutation_p(agents, rel)))
+        adj = holm([r[4] for r in results])
+        verdicts = []
+        for (method, points, trends, rho, p), padj in zip(results, adj):
+            desc = ", ".join(f"{r} ({n}: {v:+.1%})" for n, r, v in points) or "-"
+            if math.isnan(p):
+                v = INCONCLUSIVE
+                why = (f"pending: {len({q[0] for q in points})} distinct agent counts with >= "
+                       f"{MIN_SEEDS} seeds, need 3")
+            elif rho > 0 and padj < alpha:
+                v, why = REPRODUCED, "rho > 0, Holm p < alpha"
+            elif rho < 0 and padj < alpha:
+                v, why = NOT_REPRODUCED, "rho < 0, Holm p < alpha"
+            else:
+                v, why = INCONCLUSIVE, f"Holm p = {padj:.3g}" if math.isfinite(padj) else "-"
+            verdicts.append(v)
+            changing = [r for r, t in trends if t.status in ("crossing", "converging")]
+            trend_text = ("stable on every robot" if not changing else
+                          "still changing on " + ", ".join(changing))
+            rows.append(f"| {VERSION_LABELS[version]} | {group_label(method)} | {desc} | "
+                        + (f"{rho:+.2f} | {p:.3g} | {padj:.3g}" if math.isfinite(p) else
+                           "- | - | -") + f" | {trend_text} | **{v}**: {why} |")
+        if all(v == REPRODUCED for v in verdicts):
+            c.by_version[version] = REPRODUCED
+        elif NOT_REPRODUCED in verdicts:
+            c.by_version[version] = NOT_REPRODUCED
         else:
-            v = INCONCLUSIVE
-        verdicts.append(v)
-        trend_text = ("stable on every robot" if not changing else
-                      "still changing on " + ", ".join(changing))
-        rows.append(f"| {group_label(method)} | {desc} | {rho:+.2f} | [{lo:+.2f}, {hi:+.2f}] "
-                    f"| {p:.3g} | {trend_text} | {v} |")
-    c.verdict = combine(verdicts)
+            c.by_version[version] = INCONCLUSIVE
+    c.verdict = join_versions(c.by_version)
     floors = ", ".join(f"k = {k}: {2 / math.factorial(k):.3g}" for k in (3, 4, 5))
     c.extra = rows + ["", f"With k robots the smallest two-sided permutation p-value is "
-                          f"2 / k!: {floors}."]
+                          f"2 / k!: {floors}. Robots with the same number of agents are tied "
+                          f"in rank."]
     return c
 
 
-def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
+def claim_gravity_mixed(study: Study, scope: list, alpha: float) -> Claim:
     """Claim 8: under changed gravity the ordering of SA-ME and the multi-agent methods
     depends on the robot."""
     c = Claim(8, "Under changed gravity the picture is mixed and depends on the robot.",
+              "In the gravity update scenario, the results are mixed and highly dependent on "
+              "the environment.", "L394-395", scope,
+              f"Scope (counted in the verdict): {', '.join(scope) or 'none'} (the paper's "
+              f"generalisation robots); Hopper and Humanoid are extensions.",
               "generalisation (gravity column)")
-    c.rule = ("Per robot and multi-agent method, SA-ME's relative drop from multiplier 1 is "
-              "compared with the multi-agent method's (two-sided; A higher / B higher: CI "
-              "excluding 0, p < alpha and a stable ordering; equal: relative CI within +-5%). "
-              "Reproduced: on one robot SA-ME drops significantly more and on another robot "
-              "significantly less; not reproduced: every comparison decided and none of the "
-              "robots disagree in direction (one direction everywhere, or equal); "
-              "inconclusive otherwise.")
+    c.rule = ("Per robot and multi-agent method, SA-ME's relative drop from f(1) is compared "
+              "with the multi-agent method's (two-sided Welch test, Holm over the claim's "
+              "comparisons; equal: TOST within the margin). Reproduced: on one robot SA-ME "
+              "drops significantly more and on another significantly less; not reproduced: "
+              "every robot decided and none disagree in direction (one direction everywhere, or "
+              "equal; needs two robots); inconclusive otherwise.")
     if "gravity" not in plan_generalisation(study.plan) and \
             not any("gravity" in u.generalisation for u in study.units):
         c.note = " No gravity generalisation in this study."
         return c
-    c.comparisons = [generalisation_comparison(study, r, "gravity", "drop", "single", m, alpha,
+    c.comparisons = [generalisation_comparison(study, r, "gravity", "drop", "single", m,
                                                relation="direction")
-                     for r in study.robots() for m in ("naive", "mixme")]
+                     for r in scope for m in ("naive", "mixme")]
+    c.extensions = [generalisation_comparison(study, r, "gravity", "drop", "single", m,
+                                              relation="direction")
+                    for r in study.robots() if r not in SCOPE_GENERALISATION
+                    for m in ("naive", "mixme")]
+    decide_family(c.comparisons, alpha)
+    decide_family(c.extensions, alpha)
     directions = {}
     for comp in c.comparisons:
         if comp.verdict in (A_HIGHER, B_HIGHER):
@@ -992,14 +1410,14 @@ def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
     less = {r for r, d in directions.items() if "SA-ME drops less" in d}
     if any(r1 != r2 for r1 in more for r2 in less):
         c.verdict = REPRODUCED
-    elif decided and c.comparisons and len(seen) <= 1 and \
+    elif decided and len({x.robot for x in c.comparisons}) >= 2 and len(seen) <= 1 and \
             set(directions) | {x.robot for x in c.comparisons if x.verdict == EQUAL} == \
-            set(study.robots()) and not any(len(d) > 1 for d in directions.values()):
-        # every robot decided and all point the same way (or are equal): no mixed picture
+            set(scope) and not any(len(d) > 1 for d in directions.values()):
         c.verdict = NOT_REPRODUCED
     else:
         c.verdict = INCONCLUSIVE
-    c.extra = ["Significant directions per robot: " + (
+    c.by_version = {"all": c.verdict}
+    c.extra = ["Significant directions per robot (scope): " + (
         "; ".join(f"{r}: {', '.join(sorted(d))}" for r, d in sorted(directions.items()))
         or "none") + ". Here A = SA-ME, B = the multi-agent method; 'A higher' means SA-ME's "
         "relative drop is larger."]
@@ -1007,50 +1425,66 @@ def claim_gravity_mixed(study: Study, alpha: float) -> Claim:
 
 
 def claim_policy_size(policy: Optional[Study], alpha: float) -> Claim:
-    """Claim 9: SA-ME with a larger policy does not overtake the multi-agent methods with a
-    smaller one."""
-    c = Claim(9, "A larger single-agent policy does not overtake the multi-agent methods "
-                 "with smaller ones.", "policy_size (every panel)")
-    c.rule = ("Per robot and multi-agent method: the multi-agent method at its smallest "
-              "hidden size against SA-ME at the larger hidden size where SA-ME's mean final QD "
-              "score is highest; the multi-agent method must match (relative CI lower bound "
-              ">= -5%) or beat it. All comparisons must hold.")
+    """Claim 9: performance drops or stays the same with increasing policy size."""
+    c = Claim(9, "In most robots, performance drops or stays the same with increasing policy "
+                 "size.",
+              "In fact, in most environments, the performance either drops or stays the same "
+              "with increasing policy network size.", "L438", [],
+              "Scope: SA-ME on every robot of the policy-size study (the sentence follows \"we "
+              "do not gain much by increasing the policy network size of the single-agent "
+              "baseline\", L437); the multi-agent methods are extensions.",
+              "policy_size (every panel)")
+    c.rule = ("Per robot, method and pair of hidden sizes (larger vs smaller), QD score at the "
+              "larger size 'at most' that at the smaller: supported if significantly lower or "
+              "non-superior within the margin (one-sided Welch test), contradicted if "
+              "significantly higher (two-sided Welch test); Holm over the claim's comparisons "
+              "per QD definition. A robot supports the sentence when all its SA-ME comparisons "
+              "are supported and contradicts it when one is contradicted. Reproduced: more than "
+              "half of the robots support it; not reproduced: at least half contradict it; "
+              "inconclusive otherwise.")
     if policy is None:
-        c.note = (" No policy-size study given (a --results folder whose units differ in "
-                  "'hidden').")
+        c.note = (" No policy-size study under this protocol (a --results folder whose units "
+                  "differ in 'hidden').")
         return c
-    for robot in policy.robots():
+    c.scope = [r for r in policy.robots() if policy.select(r)]
+    for robot in c.scope:
         by_group = {}
         for u in policy.select(robot):
             if u.hidden is not None:
                 by_group.setdefault((u.method, u.hidden), []).append(u)
-        sa_sizes = sorted({h for m, h in by_group if m == "single"})
-        for method in ("naive", "mixme"):
+        for method in sorted({m for m, _ in by_group}, key=group_sort_key):
             sizes = sorted({h for m, h in by_group if m == method})
-            if not sizes or not sa_sizes:
-                continue
-            small = sizes[0]
-            larger = [h for h in sa_sizes if h > small]
-            if not larger:
-                continue
-            best = max(larger, key=lambda h: finals(by_group[("single", h)], "qd_score").mean())
-            ua, ub = by_group[(method, small)], by_group[("single", best)]
-            comp = Comparison(robot, "qd_score", f"{method}-h{small}", f"single-h{best}",
-                              "at least", finals(ua, "qd_score"), finals(ub, "qd_score"),
-                              pair_trend(ua, ub, "qd_score"))
-            c.comparisons.append(decide(comp, alpha))
+            for small, large in itertools.combinations(sizes, 2):
+                ua, ub = by_group[(method, large)], by_group[(method, small)]
+                for key, version in (("qd_score", "offset"), ("qd_score_raw", "raw")):
+                    comp = measure(Comparison(robot, key, f"{method}-h{large}",
+                                              f"{method}-h{small}", "at most", finals(ua, key),
+                                              finals(ub, key), pair_trend(ua, ub, key),
+                                              version=version))
+                    (c.comparisons if method == "single" else c.extensions).append(comp)
+    for comps in (c.comparisons, c.extensions):
+        for fam in ("offset", "raw"):
+            decide_family(family_members(comps, fam), alpha, fam)
+    counts = []
+    for fam in ("offset", "raw"):
+        support = contradict = 0
+        for robot in c.scope:
+            vs = [x.outcomes[fam][0] for x in c.comparisons if x.robot == robot and
+                  fam in x.outcomes]
+            if NOT_REPRODUCED in vs:
+                contradict += 1
+            elif vs and all(v == REPRODUCED for v in vs):
+                support += 1
+        n = len(c.scope)
+        c.by_version[fam] = (REPRODUCED if n and support > n / 2 else
+                             NOT_REPRODUCED if n and contradict >= n / 2 else INCONCLUSIVE)
+        counts.append(f"{VERSION_LABELS[fam]}: {support} of {n} robots support, {contradict} "
+                      f"contradict")
+    c.verdict = join_versions(c.by_version)
+    c.extra = ["Robots (SA-ME): " + "; ".join(counts) + "."]
     if not c.comparisons:
-        c.note = " The policy-size study has no single-agent size larger than a multi-agent one."
+        c.note = " The policy-size study has no SA-ME unit at two hidden sizes."
     return c
-
-
-def finish_claims(claims: list) -> None:
-    for c in claims:
-        if c.number not in (4, 8):
-            c.verdict = combine([x.verdict for x in c.comparisons])
-        if c.verdict == REPRODUCED and c.unscoped:
-            # a robot that may belong to the claim's scope has no finished unit yet
-            c.verdict = INCONCLUSIVE
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1100,9 +1534,9 @@ def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> 
     return _save(fig, out_dir, "learning_curves", "study-curves")
 
 
-def relative_rows(study: Study, baseline: str = "single") -> list:
+def relative_rows(study: Study, baseline: str = "single", key: str = "qd_score") -> list:
     """(agents, robot, method, relative mean %, CI low %, CI high %, n) per robot and
-    multi-agent method with a baseline."""
+    multi-agent method with a baseline (Welch / delta-method t interval)."""
     rows = []
     for robot in study.robots():
         base = study.select(robot, baseline)
@@ -1115,21 +1549,38 @@ def relative_rows(study: Study, baseline: str = "single") -> list:
             units = study.select(robot, g)
             if not units:
                 continue
-            d = bootstrap_difference(finals(units, "qd_score"), finals(base, "qd_score"))
-            lo, hi = d.rel_ci if len(units) > 1 or len(base) > 1 else (d.rel, d.rel)
-            rows.append((agents, robot, g, 100 * d.rel, 100 * lo, 100 * hi, len(units)))
+            va, vb = finals(units, key), finals(base, key)
+            if len(va) < 2 or len(vb) < 2 or vb.mean() == 0:
+                if len(va) and len(vb) and vb.mean() != 0:
+                    rel = (va.mean() - vb.mean()) / abs(vb.mean())
+                    rows.append((agents, robot, g, 100 * rel, 100 * rel, 100 * rel, len(va)))
+                continue
+            d = welch(va, vb)
+            rows.append((agents, robot, g, 100 * d.rel, 100 * d.rel_ci[0], 100 * d.rel_ci[1],
+                         len(va)))
     rows.sort(key=lambda r: (r[0], r[1], group_sort_key(r[2])))
     return rows
 
 
 def figure_relative(study: Study, out_dir: str) -> list:
-    rows = relative_rows(study)
-    if not rows:
+    panels = [(key, title, relative_rows(study, key=key)) for key, title in (
+        ("qd_score", "QD score (with offset)"), ("qd_score_raw", "raw sum of fitnesses"))]
+    panels = [p for p in panels if p[2]]
+    if not panels:
         return []
+    width_keys = max(len({(r[0], r[1]) for r in p[2]}) for p in panels)
+    fig, axes = plt.subplots(1, len(panels), squeeze=False,
+                             figsize=(max(4.5, 1.6 * width_keys + 2) * len(panels), 3.6))
+    for ax, (key, title, rows) in zip(axes[0], panels):
+        _relative_panel(ax, rows, title)
+    fig.tight_layout()
+    return _save(fig, out_dir, "relative_qd", "study-relative")
+
+
+def _relative_panel(ax, rows: list, title: str) -> None:
     keys = list(OrderedDict.fromkeys((r[0], r[1]) for r in rows))
     groups = sorted({r[2] for r in rows}, key=group_sort_key)
     width = 0.8 / len(groups)
-    fig, ax = plt.subplots(figsize=(max(4.5, 1.6 * len(keys) + 2), 3.6))
     for j, g in enumerate(groups):
         xs, hs, errs = [], [], [[], []]
         for i, key in enumerate(keys):
@@ -1143,12 +1594,10 @@ def figure_relative(study: Study, out_dir: str) -> list:
                label=group_label(g))
     ax.axhline(0.0, color="black", lw=0.8)
     ax.set_xticks(range(len(keys)), [f"{robot}\n({agents} agents)" for agents, robot in keys])
-    ax.set_ylabel("final QD score vs SA-ME (%)")
-    ax.set_title("Final QD score relative to SA-ME (95% bootstrap CI)")
+    ax.set_ylabel("final value vs SA-ME (%)")
+    ax.set_title(f"Final {title} relative to SA-ME (95% t CI)")
     ax.legend(fontsize="small")
     ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    return _save(fig, out_dir, "relative_qd", "study-relative")
 
 
 def generalisation_table(units: list, perturbation: str) -> tuple[np.ndarray, np.ndarray]:
@@ -1215,7 +1664,7 @@ def figure_policy_size(policy: Study, out_dir: str) -> list:
             means, errs = [], [[], []]
             for h in sizes:
                 v = finals([u for u in units if u.hidden == h], "qd_score")
-                lo, hi = bootstrap_ci(v) if len(v) > 1 else (v.mean(), v.mean())
+                lo, hi = t_interval(v)
                 means.append(v.mean())
                 errs[0].append(v.mean() - lo)
                 errs[1].append(hi - v.mean())
@@ -1307,7 +1756,10 @@ def plan_summary_lines(study: Study) -> list:
 
 
 def unit_core_seconds(units: list) -> float:
-    return sum(u.core_seconds("train") + u.core_seconds("generalise") for u in units)
+    """Training, generalisation and corrected metrics (core_seconds train, generalise,
+    correct)."""
+    return sum(u.core_seconds("train") + u.core_seconds("generalise") + u.core_seconds("correct")
+               for u in units)
 
 
 def cost_lines(study: Study) -> list:
@@ -1316,12 +1768,15 @@ def cost_lines(study: Study) -> list:
         return ["No unit has finished yet."]
     total_train = sum(u.core_seconds("train") for u in units)
     total_gen = sum(u.core_seconds("generalise") for u in units)
+    total_cor = sum(u.core_seconds("correct") for u in units)
     wall = sum((u.summary.get("wall_seconds") or {}).get(k) or 0.0 for u in units
-               for k in ("train", "generalise"))
+               for k in ("train", "generalise", "correct"))
     groups = [g for g in study.groups() if study.select(group=g)]
     lines = [f"Core-hours of the {len(units)} finished units (summary.json core_seconds): "
-             f"**{hours(total_train + total_gen)}** in total ({hours(total_train)} training, "
-             f"{hours(total_gen)} generalisation). Wall-clock hours: {hours(wall)}.",
+             f"**{hours(total_train + total_gen + total_cor)}** in total ({hours(total_train)} "
+             f"training, {hours(total_gen)} generalisation"
+             + (f", {hours(total_cor)} corrected metrics" if total_cor else "")
+             + f"). Wall-clock hours: {hours(wall)}.",
              "", "| robot | " + " | ".join(group_label(g) for g in groups) + " | total |",
              "|---|" + "---|" * (len(groups) + 1)]
     for robot in study.robots():
@@ -1358,55 +1813,105 @@ def cost_lines(study: Study) -> list:
     return lines
 
 
+TABLE_COLUMNS = (("qd_score", "QD score (offset)"), ("qd_score_raw", "raw QD (sum of f)"),
+                 ("mean_fitness", "mean elite fitness"), ("offset_share", "offset share"),
+                 ("coverage", "coverage"), ("max_fitness", "max fitness archived"),
+                 ("corrected.max_fitness", "max fitness corrected"))
+
+
+def value_cell(units: list, key: str) -> str:
+    v = finals(units, key)
+    if not units:
+        return "missing"
+    if len(v) == 0:
+        return "—"
+    pct = key == "offset_share"
+    show = (lambda x: f"{x:.1%}") if pct else fmt
+    part = f" ({len(v)} of {len(units)})" if len(v) < len(units) else ""
+    if len(v) == 1:
+        return f"{show(v[0])} (one seed){part}"
+    lo, hi = t_interval(v)
+    return f"{show(v.mean())} [{show(lo)}, {show(hi)}]{part}"
+
+
 def results_table(study: Study, robot: str) -> list:
-    lines = ["| method | n | QD score mean [95% CI] | coverage mean [95% CI] | "
-             "max fitness mean [95% CI] | pending seeds |", "|---|---|---|---|---|---|"]
+    lines = ["| method | n | " + " | ".join(label for _, label in TABLE_COLUMNS) +
+             " | pending seeds |", "|---|---|" + "---|" * (len(TABLE_COLUMNS) + 1)]
     pending = study.pending
     for g in study.groups():
         units = study.select(robot, g)
         waiting = [p.split("/")[2][4:] for p in pending if p.startswith(f"{robot}/{g}/")]
-        cells = []
-        for metric, _ in METRICS:
-            v = finals(units, metric)
-            if len(v) == 0:
-                cells.append("missing")
-            elif len(v) == 1:
-                cells.append(f"{fmt(v[0])} (one seed)")
-            else:
-                cells.append(f"{fmt(v.mean())} {fmt_ci(bootstrap_ci(v))}")
+        cells = [value_cell(units, key) for key, _ in TABLE_COLUMNS]
         lines.append(f"| {group_label(g)} | {len(units)} | " + " | ".join(cells) +
                      f" | {', '.join(waiting) or '-'} |")
     return lines
 
 
+def commit_lines(study: Study, robot: str) -> list:
+    """The commit of each unit, for the cells (robot x method) whose units differ in commit."""
+    out = []
+    for g in study.groups():
+        units = study.select(robot, g)
+        commits = {str(u.summary.get("commit") or "?")[:12] for u in units}
+        if len(commits) > 1:
+            by = OrderedDict()
+            for u in units:
+                by.setdefault(str(u.summary.get("commit") or "?")[:12], []).append(u.seed)
+            out.append(f"- {group_label(g)}: units differ in commit: " + "; ".join(
+                f"seed{'s' if len(s) > 1 else ''} {', '.join(map(str, s))} at `{c}`"
+                for c, s in by.items()) + ".")
+    return out
+
+
+def _p(p: float) -> str:
+    return f"{p:.3g}" if p is not None and math.isfinite(p) else "-"
+
+
 def comparison_rows(comps: list) -> list:
     lines = ["| robot | quantity | claim | mean A (n) | mean B (n) | A - B [95% CI] | "
-             "relative [95% CI] | U | p | end of budget | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "relative [95% CI] | margin | Welch p | Holm p | equiv. Holm p | U (p) | "
+             "end of budget (not used) | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in comps:
-        rel = {"greater": ">", "at least": ">="}.get(c.relation, "vs")
+        rel = {"greater": ">", "at least": ">=", "at most": "<="}.get(c.relation, "vs")
         claim = f"{group_label(c.a)} {rel} {group_label(c.b)}"
         na, nb = len(c.values_a), len(c.values_b)
         ma = fmt(c.values_a.mean()) if na else "-"
         mb = fmt(c.values_b.mean()) if nb else "-"
-        if c.diff is not None:
-            d = c.diff
+        if c.welch is not None:
+            d = c.welch
             diff = f"{fmt(d.diff)} {fmt_ci(d.diff_ci)}"
             relative = f"{fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, {fmt_pct(d.rel_ci[1])}]" \
                 if c.relative else "n/a (a fraction already)"
-            u = f"{c.test.u:g}"
-            p = f"{c.test.p:.3g}" + (" (normal)" if c.test.method == "normal" else "")
+            margin = f"+-{fmt(c.margin, 3)}"
+            u = f"{c.test.u:g} ({_p(c.test.p)}{', normal' if c.test.method == 'normal' else ''})"
+            p = _p(c.p_diff)
         else:
-            diff = relative = u = p = "-"
+            diff = relative = margin = u = p = "-"
+        holms = OrderedDict()
+        for fam, (v, why, pd, pe) in c.outcomes.items():
+            holms.setdefault((_p(pd), _p(pe)), []).append(fam)
+        if len(holms) <= 1:
+            hp, he = next(iter(holms), ("-", "-"))
+        else:
+            hp = " / ".join(f"{k[0]} ({'/'.join(f)})" for k, f in holms.items())
+            he = " / ".join(f"{k[1]} ({'/'.join(f)})" for k, f in holms.items())
+        verdicts = OrderedDict()
+        for fam, (v, why, _, _) in c.outcomes.items():
+            verdicts.setdefault((v, why), []).append(fam)
+        if len(verdicts) <= 1:
+            v, why = next(iter(verdicts), (c.verdict, c.pending))
+            verdict = f"**{v}**: {why}"
+        else:
+            verdict = "; ".join(f"{'/'.join(f)} family: **{v}**: {why}"
+                                for (v, why), f in verdicts.items())
         t = c.trend
-        if t.status == "n/a":
-            trend = "n/a"
-        else:
-            trend = (f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B "
-                     f"{fmt(t.slope_b, 3)})")
-        lines.append(f"| {c.robot} | {c.quantity} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
-                     f"{diff} | {relative} | {u} | {p} | {trend} | **{c.verdict}**: "
-                     f"{c.reason} |")
+        trend = "n/a" if t.status == "n/a" else (
+            f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B {fmt(t.slope_b, 3)})")
+        label = c.label or QUANTITY_LABELS.get(c.quantity, c.quantity)
+        lines.append(f"| {c.robot} | {label} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
+                     f"{diff} | {relative} | {margin} | {p} | {hp} | {he} | {u} | {trend} | "
+                     f"{verdict} |")
     return lines
 
 
@@ -1432,14 +1937,15 @@ def read_notes(path: Optional[str]) -> dict:
 
 
 def claim_pending(claim: Claim, study: Study, policy: Optional[Study]) -> list:
-    """Pending units of the robots and method groups a claim compares."""
+    """Pending units of the robots and method groups a claim compares (in its scope)."""
     if claim.number == 9:
         return policy.pending if policy is not None else []
     if claim.number == 4:
         return [p for p in study.pending if p.split("/")[1] in ("single", "naive", "mixme")]
     pairs = {(c.robot, g) for c in claim.comparisons for g in (c.a, c.b)}
-    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs
-            or p.split("/")[0] in claim.unscoped]
+    pairs |= {(r, g) for r in claim.scope for g in ("single", "naive", "mixme")
+              if not any(c.robot == r for c in claim.comparisons)}
+    return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs]
 
 
 def unit_list(ids: list, limit: int = 12) -> str:
@@ -1447,52 +1953,79 @@ def unit_list(ids: list, limit: int = 12) -> str:
     return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
 
 
-def verdict_rule_lines(alpha: float) -> list:
+def seed_count(study: Study) -> int:
+    ns = [len(study.select(r, g)) for r in study.robots() for g in study.groups()
+          if study.select(r, g)]
+    return max(ns) if ns else len(plan_seeds(study.plan))
+
+
+def verdict_rule_lines(alpha: float, n: int) -> list:
+    t = t_ppf(0.95, 2 * n - 2) if n >= 2 else math.nan
+    reach = t * math.sqrt(2 / n) if n >= 2 else math.nan
     return [
-        "Each claim is split into comparisons (robot x quantity x pair of methods). A "
-        "comparison compares the final values of the seeds of method A and method B:",
+        "Each claim is quoted from the paper (paper.tex, line numbers) and split into "
+        "comparisons (robot x quantity x pair of methods) over the final values of the seeds "
+        "of method A and method B. Only the robots the paper's sentence is about count in the "
+        "verdict; the study's other robots are shown as *extensions*, decided the same way "
+        "but not counted.",
         "",
-        f"- **Effect**: difference of means A - B and relative difference (A - B) / |B| with "
-        f"{CONFIDENCE:.0%} percentile bootstrap confidence intervals ({BOOTSTRAP_RESAMPLES:,} "
-        f"resamples of each method's seeds, independently, generator seed {BOOTSTRAP_SEED}).",
-        "- **Test**: two-sided Mann-Whitney U over seeds (U counts pairs with A above B, ties "
-        "1/2); exact null distribution without ties, else the normal approximation with tie "
-        "and continuity correction.",
-        f"- **End of budget**: mean curves over seeds (metrics.csv against iteration / final "
-        f"iteration) over the last {END_WINDOW:.0%} of the budget: *crossing* if the sign of "
-        f"A - B changes there, *converging* if the gap shrinks at a rate (linear fit) that "
-        f"would close it within another {END_WINDOW:.0%}, else *stable*. Slopes are the "
-        f"change of each mean curve per 10% of the budget. Generalisation comparisons use "
-        f"the max-fitness curves (the archives whose elites are re-evaluated).",
-        f"- **reproduced**: A > B claimed: A - B > 0, its CI excludes 0 and p < {alpha:g}; "
-        f"A >= B claimed ('matches or beats'): that, or the lower CI bound of the relative "
-        f"difference >= -{EQUIVALENCE_MARGIN:.0%}.",
-        f"- **not reproduced**: the opposite direction with CI excluding 0 and "
-        f"p < {alpha:g}, or, where the claim is a difference, equal: the relative CI inside "
-        f"+-{EQUIVALENCE_MARGIN:.0%} (for relative drops, which are fractions of f(1) "
-        f"already, the CI of A - B itself inside +-{EQUIVALENCE_MARGIN:g}).",
-        "- **inconclusive**: otherwise; also any outcome whose curves are crossing or "
-        f"converging at the end of the budget, any comparison with fewer than "
-        f"{MIN_SEEDS} seeds on a side (pending units), and any comparison with fewer seeds "
-        f"than the rank test needs to reach p < {alpha:g} (n vs m seeds: 2 / C(n + m, n) "
-        f">= {alpha:g}; {decision_seeds(alpha)} vs {decision_seeds(alpha)} is the least): "
-        "with 2 or 3 seeds a percentile bootstrap CI is far too narrow to call two methods "
-        "equal either.",
+        f"- **Effect**: A - B with a {CONFIDENCE:.0%} Welch t interval (Welch-Satterthwaite "
+        "degrees of freedom) and (A - B) / |B| with a delta-method t interval; intervals of "
+        "single means are Student t (n - 1 df). Their coverage at 5 and 10 seeds is checked by "
+        "simulation (docs/STUDY.md, `python3 python/mixme_study.py coverage-check`): 95% for "
+        "normal data, 92% for strongly skewed data; the percentile bootstrap used before "
+        "covered 84% at 5 seeds.",
+        "- **Test**: two-sided Welch t test of A - B. The Mann-Whitney U and its p are shown "
+        "beside it for reference (at 5 vs 5 seeds its p cannot go below 0.0079, too coarse "
+        "for a Holm correction).",
+        f"- **Multiplicity**: Holm's step-down correction within each claim, over the claim's "
+        f"comparisons (the difference tests and the equivalence tests as two families). A "
+        f"claim about QD score is decided twice, once on the QD score with its offset "
+        f"(the archive's score, every filled cell adding episode length x -min reward per "
+        f"step) and once on the raw sum of fitnesses (the paper's definition, QD = sum f), "
+        f"each with its own Holm family; where the two verdicts differ the claim's verdict is "
+        f"**{DEPENDS}**.",
+        f"- **Equal** only by an equivalence test: two one-sided Welch t tests (TOST) within "
+        f"+-margin, margin = {EQUIVALENCE_SD:g} pooled seed standard deviation of the two "
+        f"methods (per robot and quantity). Why: a difference smaller than one seed's "
+        f"spread is below what the paper's figures resolve (they shade +-1 standard deviation "
+        f"across runs, so such means lie inside each other's bands), and the margin is in the "
+        f"quantity's own unit, so it holds for the offset score, the raw sum, coverage and "
+        f"the drops alike. 'Matches or beats' (at least) uses the one-sided non-inferiority "
+        f"test at the same margin. Equivalence needs |A - B| + t(0.95) x se < margin; with "
+        f"n = {n} seeds per method t x se alone is about {reach:.2f} standard deviations"
+        + (", so equivalence cannot be established at this seed count." if reach >= 1 else
+           ".") + " The margin is estimated from the same seeds, so the test is approximate; "
+        "its simulated size at a true difference of one standard deviation is below 5%.",
+        f"- **reproduced**: the claimed direction with Holm p < {alpha:g}; **not reproduced**: "
+        f"the opposite direction with Holm p < {alpha:g}, or, where the paper claims a "
+        f"difference, established equivalence (TOST Holm p < {alpha:g}); **inconclusive** "
+        f"otherwise, and for any comparison with fewer than {MIN_SEEDS} seeds on a side "
+        f"(pending units).",
+        f"- **End of budget**: the mean curves over the last {END_WINDOW:.0%} of the budget are "
+        f"*crossing* (the sign of A - B changes), *converging* (the gap would close within "
+        f"another {END_WINDOW:.0%} at its linear rate) or *stable*; it is reported per "
+        f"comparison and never changes a verdict.",
         "- A claim is reproduced when all its comparisons are, not reproduced when any is, "
-        "inconclusive otherwise (claims 4, 8 and 9 state their own rule below).",
+        "inconclusive otherwise (claims 4, 8 and 9 state their own rule).",
     ]
 
 
-def min_p_note(study: Study, alpha: float) -> str:
-    ns = sorted({len(study.select(r, g)) for r in study.robots() for g in study.groups()
-                 if study.select(r, g)})
-    if not ns:
+def power_line(study: Study, claims: list, alpha: float) -> str:
+    n = seed_count(study)
+    if n < 2:
         return ""
-    n = max(ns)
-    return (f"With n seeds per method the exact U test cannot go below 2 / C(2n, n): "
-            f"n = {n} gives p >= {min_exact_p(n, n):.3g}"
-            + (f" (so no comparison can reach p < {alpha:g} with this many seeds)"
-               if min_exact_p(n, n) >= alpha else "") + ".")
+    sizes = sorted({sum(1 for x in family_members(c.comparisons, f) if not x.pending)
+                    for c in claims if c.comparisons for f in c.families(c.comparisons)} - {0})
+    first = "; ".join(f"m = {m}: {t_power(POWER_EFFECT, n, alpha / m):.2f}" for m in sizes)
+    return (f"Power per comparison with n = {n} seeds per method (two-sided t test, normal "
+            f"data, true standardised effect d = {POWER_EFFECT:g}): "
+            f"{t_power(POWER_EFFECT, n, alpha):.2f} at alpha = {alpha:g} (Holm's last step); "
+            f"at Holm's first step alpha / m for the claims' family sizes m: {first}. With 10 "
+            f"seeds: {t_power(POWER_EFFECT, 10, alpha):.2f} at alpha = {alpha:g}. A claim that "
+            f"needs every one of m comparisons to be significant has at most the product of "
+            f"their powers: an 'inconclusive' claim is what this seed count usually gives even "
+            f"when the paper is right.")
 
 
 def robot_tables(study: Study, robots: list, heading: str) -> list:
@@ -1502,14 +2035,152 @@ def robot_tables(study: Study, robots: list, heading: str) -> list:
         agents = study.agents(robot)
         L += [f"{heading} {robot}" + (f" ({agents} agents)" if agents else ""), "",
               *results_table(study, robot), ""]
+        commits = commit_lines(study, robot)
+        if commits:
+            L += commits + [""]
     return L
+
+
+def prefix_duplicates(policy: Study, main: Optional[Study]) -> list:
+    """Policy-size units whose metrics.csv repeats the first rows of a main-study unit of the
+    same robot, method and seed bit for bit (the same run cut short: not independent data)."""
+    if main is None or main is policy:
+        return []
+    out = []
+    for u in policy.units:
+        for m in main.select(u.robot, u.method):
+            if m.seed != u.seed or len(m.metrics) < len(u.metrics):
+                continue
+            cols = [c for c in ("qd_score", "coverage", "max_fitness")]
+            if np.array_equal(m.metrics[cols].to_numpy()[:len(u.metrics)],
+                              u.metrics[cols].to_numpy()):
+                out.append((u.unit_id, m.unit_id, len(u.metrics)))
+    return out
+
+
+def protocol_of(study: Study) -> str:
+    """'per_slot' (the paper's: reset states drawn once per batch slot, reused) or
+    'per_episode' (a fresh state per episode): the units' summary.json reset_states (absent:
+    per_episode), else the plan's set.reset_states; 'mixed' when the units differ."""
+    found = {str(u.summary.get("reset_states") or "per_episode") for u in study.units}
+    if len(found) > 1:
+        return "mixed"
+    if found:
+        return found.pop()
+    s = study.plan.get("set") if isinstance(study.plan.get("set"), dict) else {}
+    return str(s.get("reset_states") or "per_episode")
+
+
+PROTOCOL_LABELS = {"per_slot": "the paper's evaluation protocol (reset states drawn once per "
+                               "batch slot and reused every iteration)",
+                   "per_episode": "fresh reset per episode (a new initial state for every "
+                                  "evaluation)",
+                   "mixed": "mixed (units differ in reset_states)"}
+
+
+def offset_line(study: Study) -> str:
+    """The QD offset per filled cell per robot: summary.json qd_offset, else derived as
+    (qd_score - qd_score_raw) / num_elites."""
+    per = {}
+    for u in study.units:
+        s = u.summary
+        v = s.get("qd_offset")
+        if not isinstance(v, (int, float)) and s.get("num_elites") and \
+                isinstance(s.get("qd_score_raw"), (int, float)):
+            v = (s["qd_score"] - s["qd_score_raw"]) / s["num_elites"]
+        if isinstance(v, (int, float)):
+            per.setdefault(u.robot, set()).add(round(float(v), 6))
+    if not per:
+        return ""
+    return ("- QD offset per filled cell (summary.json qd_offset, else (qd_score - "
+            "qd_score_raw) / num_elites): " + "; ".join(
+                f"{r} {', '.join(fmt(v) for v in sorted(vs))}" for r, vs in per.items()) + ".")
+
+
+def corrected_line(study: Study) -> str:
+    ks = sorted({str((u.summary.get("corrected") or {}).get("episodes")) for u in study.units
+                 if u.summary.get("corrected")})
+    have = sum(1 for u in study.units if u.summary.get("corrected"))
+    if not have:
+        return ("- Corrected metrics: none recorded (max fitness is the archived value, the "
+                "best single noisy episode; claims about max fitness use it).")
+    return (f"- Corrected metrics (every elite re-evaluated K times, re-inserted with its "
+            f"median fitness and mean descriptor into an empty archive of the same cells): "
+            f"{have} of {len(study.units)} units, K = {', '.join(ks)}.")
+
+
+def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: dict,
+                   heading: str = "###") -> list:
+    L = []
+    waiting = {c.number: claim_pending(c, study, policy) for c in claims}
+    for c in claims:
+        L += [f"{heading} Claim {c.number}: {c.verdict}", "",
+              f"> {c.quote} ({PAPER} {c.lines})", "",
+              f"{c.text} Figure: {c.figure}. {c.scope_note}", ""]
+        if len(c.by_version) > 1:
+            L += ["Verdict per QD definition: " + "; ".join(
+                f"{VERSION_LABELS[k]}: {v}" for k, v in c.by_version.items()) + ".", ""]
+        if waiting[c.number]:
+            L += [f"Provisional: {len(waiting[c.number])} units this claim needs are pending "
+                  f"({unit_list(waiting[c.number])}).", ""]
+        if c.rule:
+            L += [f"Rule: {c.rule}", ""]
+        if c.comparisons:
+            fams = [f"{len([x for x in family_members(c.comparisons, f) if not x.pending])} "
+                    f"({VERSION_LABELS[f]})" for f in c.families(c.comparisons)]
+            L += [f"Comparisons in the verdict (Holm family size: {', '.join(fams)}):", "",
+                  *comparison_rows(c.comparisons), ""]
+        elif c.number != 4:
+            L += [f"No comparison could be made.{c.note}", ""]
+        if c.comparisons and c.note:
+            L += [c.note.strip(), ""]
+        if c.extra:
+            L += c.extra + [""]
+        if c.extensions:
+            L += ["Extensions (robots outside the sentence's scope; not counted, Holm within "
+                  "the extensions): " + (f"they would give **{c.extension_verdict}**."
+                                          if c.extension_verdict else ""), "",
+                  *comparison_rows(c.extensions), ""]
+        nearest = sorted({x.label for x in c.comparisons + c.extensions
+                          if "no f(1) recorded" in x.label})
+        if nearest:
+            L += ["No f(1) recorded: the generalisation grid of these units has no multiplier "
+                  "1.0, so the drop is measured from the nearest multiplier (0.75 for "
+                  "gravity), not from the unperturbed f(1) of the paper's protocol.", ""]
+        changing = [x for x in c.comparisons if x.trend.status in ("crossing", "converging")]
+        if c.comparisons:
+            L += [("End of budget (reported, not used in the verdict): " + (
+                f"every ordering is stable over the last {END_WINDOW:.0%} of the budget."
+                if not changing else "still changing on " + "; ".join(
+                    f"{x.robot} {x.label or QUANTITY_LABELS.get(x.quantity, x.quantity)} "
+                    f"({x.trend.status}: {x.trend.detail})" for x in changing) + ".")), ""]
+        if c.number in notes:
+            L += [f"Notes (studies/{study.name}-notes.md):", "", notes[c.number], ""]
+    return L
+
+
+def claim_table(claims: list, study: Study, policy: Optional[Study]) -> list:
+    L = ["| claim | paper | verdict | pending units it needs | figure |", "|---|---|---|---|---|"]
+    for c in claims:
+        L.append(f"| {c.number}. {c.text} | {PAPER} {c.lines} | **{c.verdict}** | "
+                 f"{len(claim_pending(c, study, policy))} | {c.figure} |")
+    return L
+
+
+def study_header_lines(study: Study) -> list:
+    return [*plan_summary_lines(study),
+            f"- Evaluation protocol: {PROTOCOL_LABELS.get(protocol_of(study), protocol_of(study))}"
+            f" (summary.json `reset_states`; absent means per episode).",
+            *([offset_line(study)] if offset_line(study) else []),
+            corrected_line(study)]
 
 
 def render_report(study: Study, policy: Optional[Study], figures: dict, out_path: str,
                   command: str, notes: dict, deviations: Optional[str],
-                  alpha: float = ALPHA) -> str:
+                  alpha: float = ALPHA, variant: Optional[Study] = None,
+                  variant_policy: Optional[Study] = None, variant_notes: Optional[dict] = None,
+                  variant_deviations: Optional[str] = None) -> str:
     claims = build_claims(study, policy, alpha)
-    finish_claims(claims)
     out_dir = os.path.dirname(os.path.abspath(out_path))
 
     def link(name: str) -> str:
@@ -1520,11 +2191,15 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         return f"![{name}]({rel})"
 
     plan_file = PLAN_FILE.format(plan=study.name)
-    # the policy-size study when it is a second plan (a policy-size plan alone is `study`)
-    second = policy if policy is not None and policy is not study else None
+    policies = []
+    for p in (policy, variant_policy):
+        if p is not None and p is not study and not any(p is q for q in policies):
+            policies.append(p)
     example_unit = next(iter(study.pending + study.expected + [u.unit_id for u in study.units]),
                         "ant/mixme/seed3")
-    latest = max((str(u.summary.get("finished_utc") or "") for u in study.units), default="")
+    everything = [study] + ([variant] if variant else []) + policies
+    latest = max((str(u.summary.get("finished_utc") or "") for s in everything
+                  for u in s.units), default="")
     commits = sorted({str(u.summary["commit"]) for u in study.units if u.summary.get("commit")})
     done, expected = len(study.units), len(study.expected)
     L = [f"# Mix-ME study results: {study.name}", "",
@@ -1532,24 +2207,41 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
          + (f" Data as of the last finished unit, {latest}." if latest else ""),
          f"Finished units: {done}" + (f" of {expected} the plan lists" if expected else "")
          + (f"; pending: {len(study.pending)}" if study.pending else "") + "."
-         + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), "",
-         "## How to rerun", "",
-         "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
-                f"(finished units are kept)",
-         f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
-         f"<robot>/<method>[-<variant>]/seed<k>",
-         *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=second.name))}   # the "
-            f"policy-size study"] if second else []),
-         f"{command}   # this report", "```", "",
-         "## Protocol and cost", ""]
-    L += plan_summary_lines(study)
+         + (f" Commits: {', '.join(c[:12] for c in commits)}." if commits else ""), ""]
+    if variant:
+        main_p, var_p = protocol_of(study), protocol_of(variant)
+        L += [f"Main study: `{study.name}`, {PROTOCOL_LABELS.get(main_p, main_p)}. "
+              f"Variant: `{variant.name}`, {PROTOCOL_LABELS.get(var_p, var_p)}"
+              f" ({len(variant.units)} of {len(variant.expected)} units); its verdicts are "
+              f"shown beside the main ones (\"Verdicts under both protocols\") and in full at "
+              f"the end.", ""]
+    L += ["## How to rerun", "",
+          "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
+                 f"(finished units are kept)",
+          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
+          f"<robot>/<method>[-<variant>]/seed<k>",
+          *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=variant.name))}   # the "
+             f"variant study"] if variant else []),
+          *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
+            f"policy-size study" for p in policies],
+          f"{command}   # this report", "```", "",
+          "## Protocol and cost", ""]
+    L += study_header_lines(study)
     L += ["", *cost_lines(study), ""]
-    if second:
-        L += [f"Policy-size study `{second.name}`:", "", *plan_summary_lines(second), "",
-              *cost_lines(second), ""]
+    for p in policies:
+        L += [f"Policy-size study `{p.name}`:", "", *study_header_lines(p), "",
+              *cost_lines(p), ""]
+    if variant:
+        L += [f"Variant study `{variant.name}`:", "", *study_header_lines(variant), "",
+              *cost_lines(variant), ""]
+    total = sum(unit_core_seconds(s.units) for s in everything)
+    if len(everything) > 1:
+        L += [f"All {len(everything)} studies together: {hours(total)} core-hours "
+              f"(training, generalisation and corrected metrics, summary.json core_seconds).",
+              ""]
     L += ["<details><summary>plan.yaml</summary>", "", "```yaml", study.plan_text.rstrip(),
           "```", "", "</details>", ""]
-    pending = study.pending + (second.pending if second else [])
+    pending = study.pending + [x for p in policies for x in p.pending]
     if pending or study.unfinished or study.generalisation_missing:
         L += ["## Pending units", ""]
         if pending:
@@ -1562,69 +2254,77 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
             L.append("Finished but without the plan's generalisation CSV: " + ", ".join(
                 f"`{u}` ({p})" for u, p in study.generalisation_missing) + ".")
         L.append("")
-    L += ["## Final results per robot", "",
-          "Final values from summary.json; mean over seeds with its 95% bootstrap CI "
-          f"({BOOTSTRAP_RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED}); n = seeds finished.",
-          ""]
+    table_intro = ("Final values from summary.json; mean over seeds with its 95% Student t "
+                   "interval (n - 1 degrees of freedom); n = seeds finished. QD score (offset): "
+                   "the archive's score, each filled cell counting its fitness plus the offset "
+                   "(episode length x -min reward per step); raw QD: the sum of the elites' "
+                   "fitnesses (the paper's QD = sum f); mean elite fitness = raw QD / elites; "
+                   "offset share = (QD score - raw QD) / QD score; max fitness archived: the "
+                   "best elite's recorded (single-episode) fitness; corrected: after "
+                   "re-evaluating every elite (— where the unit has no corrected metrics).")
+    L += ["## Final results per robot", "", table_intro, ""]
     L += robot_tables(study, study.robots(), "###")
-    if second and second.units:
-        L += [f"### Policy-size study `{second.name}`", "",
+    for p in policies:
+        if not p.units:
+            continue
+        L += [f"### Policy-size study `{p.name}`", "",
               "Rows are method and hidden units per layer (two layers); same statistics.", ""]
-        L += robot_tables(second, [r for r in second.robots() if second.select(r)], "####")
+        L += robot_tables(p, [r for r in p.robots() if p.select(r)], "####")
+        dups = prefix_duplicates(p, variant if p is variant_policy and variant else study)
+        dups += [d for d in prefix_duplicates(p, study) if d not in dups]
+        if dups:
+            L += [f"Not independent data: {len(dups)} units of this study repeat the first "
+                  f"iterations of a main-study unit bit for bit (same robot, method, seed and "
+                  f"configuration, a shorter budget): " + ", ".join(
+                      f"`{a}` = the first {n} rows of `{b}`'s metrics.csv" for a, b, n in dups[:12])
+                  + (f" and {len(dups) - 12} more" if len(dups) > 12 else "") + ".", ""]
     L += ["## Figures", ""]
     for name, caption in (
             ("learning_curves", "Learning curves: rows robots, columns QD score, coverage, max "
-                                "fitness; mean over seeds with a 95% bootstrap band "
-                                f"({BAND_RESAMPLES:,} resamples per point)."),
-            ("relative_qd", "Final QD score relative to SA-ME, robots ordered by number of "
-                            "agents (95% bootstrap CI)."),
+                                "fitness; mean over seeds with a 95% Student t band."),
+            ("relative_qd", "Final QD score (with offset, and the raw sum of fitnesses) "
+                            "relative to SA-ME, robots ordered by number of agents (95% "
+                            "delta-method t CI)."),
             ("generalisation", "Generalisation: max of the per-elite median fitness against the "
-                               "multiplier, per robot and perturbation; mean with a 95% band."),
+                               "multiplier, per robot and perturbation; mean with a 95% t band."),
             ("policy_size", "Policy size: final QD score against hidden units per layer, per "
-                            "method (95% bootstrap CI).")):
+                            "method (95% t CI).")):
         if figures.get(name):
             L += [f"**{name}** — {caption}", "", link(name), ""]
         else:
             L += [f"**{name}** — not drawn (no data yet).", ""]
-    L += ["## The paper's claims", "", "### Verdict rule", "", *verdict_rule_lines(alpha)]
-    note = min_p_note(study, alpha)
+    n = seed_count(study)
+    L += ["## The paper's claims", "", "### Verdict rule", "", *verdict_rule_lines(alpha, n)]
+    note = power_line(study, claims, alpha)
     if note:
         L += ["", note]
-    L += ["", "| claim | verdict | pending units it needs | figure |", "|---|---|---|---|"]
-    waiting = {c.number: claim_pending(c, study, policy) for c in claims}
-    for c in claims:
-        L.append(f"| {c.number}. {c.text} | **{c.verdict}** | {len(waiting[c.number])} | "
-                 f"{c.figure} |")
-    L.append("")
-    for c in claims:
-        L += [f"### Claim {c.number}: {c.verdict}", "", f"{c.text} Figure: {c.figure}.", ""]
-        if waiting[c.number]:
-            L += [f"Provisional: {len(waiting[c.number])} units this claim needs are pending "
-                  f"({unit_list(waiting[c.number])}).", ""]
-        if c.rule:
-            L += [f"Rule: {c.rule}", ""]
-        if c.comparisons:
-            L += comparison_rows(c.comparisons) + [""]
-        elif c.number not in (4,):
-            L += [f"No comparison could be made.{c.note}", ""]
-        elif c.note:
-            L += [c.note.strip(), ""]
-        if c.comparisons and c.note:
-            L += [c.note.strip(), ""]
-        if c.extra:
-            L += c.extra + [""]
-        changing = [x for x in c.comparisons if x.trend.status in ("crossing", "converging")]
-        if c.comparisons:
-            L += [("End of budget: " + (
-                "every ordering is stable over the last 20% of the budget." if not changing
-                else "still changing on " + "; ".join(
-                    f"{x.robot} {x.quantity} ({x.trend.status}: {x.trend.detail})"
-                    for x in changing) + ".")), ""]
-        if c.number in notes:
-            L += [f"Notes (studies/{study.name}-notes.md):", "", notes[c.number], ""]
+    L += ["", *claim_table(claims, study, policy), ""]
+    vclaims = build_claims(variant, variant_policy, alpha) if variant else None
+    if variant:
+        L += ["### Verdicts under both protocols", "",
+              f"| claim | `{study.name}` ({protocol_of(study).replace('_', ' ')}, "
+              f"{seed_count(study)} seeds) | `{variant.name}` "
+              f"({protocol_of(variant).replace('_', ' ')}, {seed_count(variant)} seeds) |",
+              "|---|---|---|"]
+        for c, v in zip(claims, vclaims):
+            L.append(f"| {c.number}. {c.text} | {c.verdict} | {v.verdict} |")
+        L.append("")
+    L += claim_sections(claims, study, policy, notes)
     L += ["## Deviations the results depend on", ""]
     L += [deviations.strip() if deviations else
           f"No deviations file (studies/{study.name}-deviations.md) was found.", ""]
+    if variant:
+        L += [f"## Variant: `{variant.name}` ({protocol_of(variant).replace('_', ' ')})", "",
+              f"The same report for the variant study: "
+              f"{PROTOCOL_LABELS.get(protocol_of(variant), protocol_of(variant))}.", "",
+              "### Final results per robot", "", table_intro, ""]
+        L += robot_tables(variant, variant.robots(), "####")
+        L += ["### Claims", "", *claim_table(vclaims, variant, variant_policy), "",
+              "<details><summary>Every comparison of the variant</summary>", ""]
+        L += claim_sections(vclaims, variant, variant_policy, variant_notes or {}, "####")
+        L += ["</details>", ""]
+        if variant_deviations:
+            L += [f"### Deviations of `{variant.name}`", "", variant_deviations.strip(), ""]
     return "\n".join(L)
 
 
@@ -1753,15 +2453,14 @@ class GapTrend:
     p: float = math.nan
     mean_rho: float = math.nan      # over the counts' relative gaps of means
     mean_p: float = math.nan
-    mean_ci: tuple = (math.nan, math.nan)
     verdict: str = INCONCLUSIVE
 
 
 def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
     """Spearman's rho of the per-seed relative gap of a over b against log2(agents), with its
-    permutation p-value; also rho of the relative gap of means per count (exact p, bootstrap
-    CI). grows: rho > 0, p < alpha; shrinks: rho < 0, p < alpha; inconclusive otherwise or
-    with fewer than 3 agent counts."""
+    permutation p-value; also rho of the relative gap of means per count (exact p). grows:
+    rho > 0, p < alpha; shrinks: rho < 0, p < alpha; inconclusive otherwise or with fewer
+    than 3 agent counts."""
     xs, ys, counts, groups = [], [], [], []
     for pt in points:
         va, vb = pt.finals[(a, "qd_score")], pt.finals[(b, "qd_score")]
@@ -1779,9 +2478,6 @@ def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
     means = [va.mean() / abs(vb.mean()) - np.sign(vb.mean()) for va, vb in groups]
     logs = [math.log2(n) for n in counts]
     t.mean_rho, t.mean_p = spearman_rho(logs, means), spearman_p(logs, means)
-    samples = bootstrap_spearman(logs, groups) if all(vb.mean() > 0 for _, vb in groups) \
-        else np.array([])
-    t.mean_ci = _percentiles(samples) if len(samples) else (math.nan, math.nan)
     if t.rho > 0 and t.p < alpha:
         t.verdict = "grows"
     elif t.rho < 0 and t.p < alpha:
@@ -1791,7 +2487,7 @@ def gap_trend(points: list, a: str, b: str, alpha: float = ALPHA) -> GapTrend:
 
 def figure_scaling(study: Study, out_dir: str) -> list:
     """Final QD score, QD score relative to naive MA-ME, coverage and max fitness against the
-    number of agents (log2 axis): mean over seeds with 95% bootstrap CIs."""
+    number of agents (log2 axis): mean over seeds with 95% t CIs."""
     points = [p for p in scaling_points(study) if any(len(p.units[m]) for m in METHOD_ORDER)]
     if not points:
         return []
@@ -1811,16 +2507,19 @@ def figure_scaling(study: Study, out_dir: str) -> list:
                     va, vb = pt.finals[(m, "qd_score")], pt.finals[("naive", "qd_score")]
                     if m == "naive" or not len(va) or not len(vb) or vb.mean() == 0:
                         continue
-                    d = bootstrap_difference(va, vb)
-                    value = 100 * d.rel
-                    lo, hi = (100 * d.rel_ci[0], 100 * d.rel_ci[1]) \
-                        if len(va) > 1 or len(vb) > 1 else (value, value)
+                    if len(va) > 1 and len(vb) > 1:
+                        d = welch(va, vb)
+                        value = 100 * d.rel
+                        lo, hi = 100 * d.rel_ci[0], 100 * d.rel_ci[1]
+                    else:
+                        value = 100 * (va.mean() - vb.mean()) / abs(vb.mean())
+                        lo, hi = value, value
                 else:
                     v = pt.finals[(m, key)]
                     if not len(v):
                         continue
                     value = float(v.mean())
-                    lo, hi = bootstrap_ci(v) if len(v) > 1 else (value, value)
+                    lo, hi = t_interval(v)
                 # methods side by side around each count (log2 offsets of +-0.06)
                 xs.append(pt.agents * 2 ** (0.06 * (j - (len(methods) - 1) / 2)))
                 ys.append(value)
@@ -1843,14 +2542,14 @@ def figure_scaling(study: Study, out_dir: str) -> list:
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
         ax.legend(fontsize="small")
     fig.suptitle(f"{robot}: final values against the number of agents (mean over seeds, 95% "
-                 f"bootstrap CI)", fontsize="medium")
+                 f"t CI)", fontsize="medium")
     fig.tight_layout()
     return _save(fig, out_dir, "scaling", "study-scaling")
 
 
 def figure_scaling_curves(study: Study, out_dir: str, x: str = "env_steps") -> list:
     """Learning curves: rows agent counts, columns QD score / coverage / max fitness; one
-    colour per method, mean over seeds with a 95% bootstrap band."""
+    colour per method, mean over seeds with a 95% t band."""
     points = [p for p in scaling_points(study) if any(len(p.units[m]) for m in METHOD_ORDER)]
     if not points:
         return []
@@ -1896,7 +2595,7 @@ def scaling_results_table(study: Study, points: list) -> list:
                 elif len(v) == 1:
                     cells.append(f"{fmt(v[0])} (one seed)")
                 else:
-                    cells.append(f"{fmt(v.mean())} {fmt_ci(bootstrap_ci(v))}")
+                    cells.append(f"{fmt(v.mean())} {fmt_ci(t_interval(v))}")
             lines.append(f"| {pt.agents} ({pt.variant}) | {group_label(m)} | "
                          f"{len(pt.units[m])} | " + " | ".join(cells) +
                          f" | {', '.join(map(str, pt.pending[m])) or '-'} |")
@@ -1907,10 +2606,11 @@ SCALING_PAIRS = (("mixme", "naive"), ("mixme", "single"), ("naive", "single"))
 
 
 def scaling_difference_rows(points: list, metric: str = "qd_score") -> list:
-    """Per agent count and pair (A, B): A - B and (A - B) / |B| with bootstrap CIs, the
-    Mann-Whitney U test, and the end-of-budget trend of the mean curves."""
+    """Per agent count and pair (A, B): A - B and (A - B) / |B| with Welch / delta-method t
+    CIs, the Welch p, the Mann-Whitney U test, and the end-of-budget trend of the mean
+    curves."""
     lines = ["| agents | A - B | mean A (n) | mean B (n) | A - B [95% CI] | relative [95% CI] | "
-             "U | p | end of budget |", "|---|---|---|---|---|---|---|---|---|"]
+             "Welch p | U | U p | end of budget |", "|---|---|---|---|---|---|---|---|---|---|"]
     for pt in points:
         for a, b in SCALING_PAIRS:
             va, vb = pt.finals[(a, metric)], pt.finals[(b, metric)]
@@ -1919,14 +2619,15 @@ def scaling_difference_rows(points: list, metric: str = "qd_score") -> list:
             mb = f"{fmt(vb.mean())} ({len(vb)})" if len(vb) else "- (0)"
             if len(va) < MIN_SEEDS or len(vb) < MIN_SEEDS:
                 lines.append(f"| {pt.agents} | {pair} | {ma} | {mb} | pending: {len(va)} vs "
-                             f"{len(vb)} seeds (need {MIN_SEEDS}) | - | - | - | - |")
+                             f"{len(vb)} seeds (need {MIN_SEEDS}) | - | - | - | - | - |")
                 continue
-            d, t = bootstrap_difference(va, vb), mann_whitney_u(va, vb)
+            d, t = welch(va, vb), mann_whitney_u(va, vb)
             trend = pair_trend(pt.units[a], pt.units[b], metric)
             p = f"{t.p:.3g}" + (" (normal)" if t.method == "normal" else "")
             lines.append(f"| {pt.agents} | {pair} | {ma} | {mb} | {fmt(d.diff)} "
                          f"{fmt_ci(d.diff_ci)} | {fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, "
-                         f"{fmt_pct(d.rel_ci[1])}] | {t.u:g} | {p} | {trend.status} |")
+                         f"{fmt_pct(d.rel_ci[1])}] | {d.p:.3g} | {t.u:g} | {p} | "
+                         f"{trend.status} |")
     return lines
 
 
@@ -1990,7 +2691,7 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
     for pt in points:
         va, vb = pt.finals[("mixme", "qd_score")], pt.finals[("naive", "qd_score")]
         if len(va) >= MIN_SEEDS and len(vb) >= MIN_SEEDS:
-            d = bootstrap_difference(va, vb)
+            d = welch(va, vb)
             rows.append(f"{pt.agents} agents {fmt_pct(d.rel)} [{fmt_pct(d.rel_ci[0])}, "
                         f"{fmt_pct(d.rel_ci[1])}]")
     L = []
@@ -2017,10 +2718,7 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
             f"MA-ME ({'; '.join(rows)}) {direction} with the number of agents: Spearman's rho "
             f"of the {len(t.y)} per-seed relative gaps against log2(agents) is {t.rho:+.2f} "
             f"(two-sided permutation p = {t.p:.3g}); over the {len(t.counts)} agent counts' "
-            f"gaps of means rho = {t.mean_rho:+.2f}, 95% bootstrap CI "
-            f"[{t.mean_rho if math.isnan(t.mean_ci[0]) else t.mean_ci[0]:+.2f}, "
-            f"{t.mean_rho if math.isnan(t.mean_ci[1]) else t.mean_ci[1]:+.2f}], exact "
-            f"p = {t.mean_p:.3g}.")
+            f"gaps of means rho = {t.mean_rho:+.2f}, exact p = {t.mean_p:.3g}.")
     L += ["", f"Rule: the hypothesis is *supported* if rho of the per-seed relative gaps "
               f"(Mix-ME seed / mean of naive MA-ME at the same agent count - 1) against "
               f"log2(agents) is > 0 with permutation p < {alpha:g}, *contradicted* if "
@@ -2052,7 +2750,7 @@ def scaling_verdict_lines(study: Study, points: list, trends: dict, alpha: float
 
 def trend_rows(trends: dict) -> list:
     lines = ["| gap | agent counts | per-seed rho vs log2(agents) | permutation p | rho of means "
-             "[95% CI] | exact p | trend |", "|---|---|---|---|---|---|---|"]
+             "| exact p | trend |", "|---|---|---|---|---|---|---|"]
     for (a, b), t in trends.items():
         if len(set(t.counts)) < 3:
             lines.append(f"| {group_label(a)} vs {group_label(b)} | "
@@ -2061,7 +2759,7 @@ def trend_rows(trends: dict) -> list:
             continue
         lines.append(f"| {group_label(a)} vs {group_label(b)} | "
                      f"{', '.join(map(str, t.counts))} | {t.rho:+.2f} | {t.p:.3g} | "
-                     f"{t.mean_rho:+.2f} [{t.mean_ci[0]:+.2f}, {t.mean_ci[1]:+.2f}] | "
+                     f"{t.mean_rho:+.2f} | "
                      f"{t.mean_p:.3g} | "
                      f"{'no significant trend' if t.verdict == INCONCLUSIVE else t.verdict} |")
     return lines
@@ -2102,32 +2800,34 @@ def render_scaling_report(study: Study, figures: dict, out_path: str, command: s
         L += ["**scaling** — final QD score, QD score relative to naive MA-ME at the same "
               "agent count (the descriptor has one dimension per agent, so raw QD scores of "
               "different counts are not comparable), coverage and max fitness against the "
-              "number of agents (log2 axis); mean over seeds with a 95% bootstrap CI "
-              f"({BOOTSTRAP_RESAMPLES:,} resamples; for the relative panel the CI of the "
-              "ratio of means).", "", link("scaling"), ""]
+              "number of agents (log2 axis); mean over seeds with a 95% Student t CI (for "
+              "the relative panel the delta-method t CI of the relative difference of "
+              "means).", "", link("scaling"), ""]
     else:
         L += ["**scaling** — not drawn (no data yet).", ""]
     if figures.get("scaling_curves"):
         L += ["**scaling_curves** — learning curves per agent count (rows) of QD score, "
-              "coverage and max fitness; mean over seeds with a 95% bootstrap band "
-              f"({BAND_RESAMPLES:,} resamples per point).", "", link("scaling_curves"), ""]
+              "coverage and max fitness; mean over seeds with a 95% Student t band.", "",
+              link("scaling_curves"), ""]
     L += ["## Final results per agent count", "",
-          "Final values from summary.json; mean over seeds with its 95% bootstrap CI "
-          f"({BOOTSTRAP_RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED}); n = seeds finished.",
+          "Final values from summary.json; mean over seeds with its 95% Student t interval "
+          "(n - 1 degrees of freedom); n = seeds finished.",
           "", *scaling_results_table(study, points), "",
           "### Differences in final QD score", "",
-          "A - B: difference of means and relative difference (A - B) / |B| with 95% "
-          "bootstrap CIs (each method's seeds resampled independently); U and the two-sided "
-          "Mann-Whitney p over seeds (exact without ties); end of budget: whether the mean "
+          "A - B: difference of means with a 95% Welch t interval and relative difference "
+          "(A - B) / |B| with a delta-method t interval; the two-sided Welch p; U and the "
+          "two-sided Mann-Whitney p over seeds (exact without ties); no multiplicity "
+          "correction (these rows are descriptive: the verdict rests on the trend test "
+          "alone); end of budget: whether the mean "
           "curves' ordering is stable, converging or crossing over the last "
           f"{END_WINDOW:.0%} of the budget (docs/STUDY.md).", "",
           *scaling_difference_rows(points), "",
           "### Trend of the relative gaps with the number of agents", "",
           "Per pair: Spearman's rho of the per-seed relative gap (A seed / mean of B at the "
           "same count - 1) against log2(agents) with its permutation p; and rho of the "
-          "relative gaps of means across agent counts, with a 95% bootstrap CI (seeds "
-          "resampled within each count and method) and its exact permutation p (with k counts "
-          "p >= 2 / k!: 0.083 for 4).", "", *trend_rows(trends), ""]
+          "relative gaps of means across agent counts with its exact permutation p (with k "
+          "counts p >= 2 / k!: 0.083 for 4; no bootstrap interval of rho, which with 4 points "
+          "takes a handful of values).", "", *trend_rows(trends), ""]
     if study.pending or study.unfinished:
         L += ["## Pending units", ""]
         if study.pending:
@@ -2207,29 +2907,49 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
             with open(notes_path) as f:
                 notes = f.read()
         return report_scaling(scaling[0], out, figures_dir, x, alpha, notes)
-    main_study = next((s for s in studies if not s.is_policy_size), studies[0])
-    policy = next((s for s in studies if s.is_policy_size), None)
+    mains = [s for s in studies if not s.is_policy_size]
+    policies = [s for s in studies if s.is_policy_size]
+    # the main study: the one recorded under the paper's evaluation protocol (per-slot reset
+    # states), else the first; a second non-policy-size study is the variant
+    main_study = next((s for s in mains if protocol_of(s) == "per_slot"),
+                      mains[0] if mains else studies[0])
+    variant = next((s for s in mains if s is not main_study), None)
+
+    def policy_for(s):
+        same = [p for p in policies if protocol_of(p) == protocol_of(s)]
+        return same[0] if same else None
+    policy = policy_for(main_study) if variant else (policies[0] if policies else None)
+    if main_study.is_policy_size and policy is None:
+        policy = main_study
+    variant_policy = policy_for(variant) if variant else None
     figures = {}
     for name, make in (("learning_curves", lambda: figure_learning_curves(main_study,
                                                                           figures_dir, x)),
                        ("relative_qd", lambda: figure_relative(main_study, figures_dir)),
                        ("generalisation", lambda: figure_generalisation(main_study,
                                                                         figures_dir)),
-                       ("policy_size", lambda: figure_policy_size(policy, figures_dir)
-                        if policy else [])):
+                       ("policy_size", lambda: figure_policy_size(policy or variant_policy,
+                                                                  figures_dir)
+                        if (policy or variant_policy) else [])):
         written = make()
         png = next((p for p in written if p.endswith(".png")), None)
         if png:
             figures[name] = png
-    sdir = _studies_dir(main_study.folder, studies_dir)
-    notes = read_notes(os.path.join(sdir, f"{main_study.name}-notes.md")) if sdir else {}
-    deviations = None
-    if sdir and os.path.isfile(os.path.join(sdir, f"{main_study.name}-deviations.md")):
-        with open(os.path.join(sdir, f"{main_study.name}-deviations.md")) as f:
-            deviations = f.read()
+
+    def notes_of(s):
+        sdir = _studies_dir(s.folder, studies_dir)
+        notes = read_notes(os.path.join(sdir, f"{s.name}-notes.md")) if sdir else {}
+        deviations = None
+        if sdir and os.path.isfile(os.path.join(sdir, f"{s.name}-deviations.md")):
+            with open(os.path.join(sdir, f"{s.name}-deviations.md")) as f:
+                deviations = f.read()
+        return notes, deviations
+    notes, deviations = notes_of(main_study)
+    vnotes, vdeviations = notes_of(variant) if variant else ({}, None)
     plans = " ".join(f"--plan {PLAN_FILE.format(plan=x.name)}" for x in studies)
     command = REPORT.format(plans=plans, out=out, figures=figures_dir)
-    text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha)
+    text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha,
+                         variant, variant_policy, vnotes, vdeviations)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as f:
         f.write(text)
@@ -2257,7 +2977,13 @@ def main(argv: Optional[list] = None) -> int:
     rep.add_argument("--studies", help="folder with <plan>-notes.md and <plan>-deviations.md "
                                        "(default: studies/ beside results/)")
     rep.add_argument("--alpha", type=float, default=ALPHA, help="significance level")
+    cov = sub.add_parser("coverage-check", help="simulate the coverage of the report's "
+                                                "intervals at 5 and 10 seeds (docs/STUDY.md)")
+    cov.add_argument("--reps", type=int, default=2000, help="simulated studies per row")
     args = parser.parse_args(argv)
+    if args.command == "coverage-check":
+        print("\n".join(coverage_lines(args.reps)))
+        return 0
     if not 0 < args.alpha < 1:
         parser.error(f"--alpha must be in (0, 1), not {args.alpha}")
     figures = args.figures or os.path.join(os.path.dirname(args.out), "figures")

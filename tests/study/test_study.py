@@ -103,39 +103,95 @@ class StatisticsTest(unittest.TestCase):
         t = st.mann_whitney_u([5, 5], [5, 5])
         self.assertEqual((t.u, t.p), (2.0, 1.0))
 
-    def test_bootstrap_ci(self):
-        # two values: resample means 0, 1/2, 1 with probabilities 1/4, 1/2, 1/4
-        self.assertEqual(st.bootstrap_ci([0.0, 1.0]), (0.0, 1.0))
-        self.assertEqual(st.bootstrap_ci([3.0, 3.0, 3.0]), (3.0, 3.0))
-        self.assertTrue(all(math.isnan(v) for v in st.bootstrap_ci([])))
-        values = np.random.default_rng(5).normal(10.0, 2.0, 400)
-        lo, hi = st.bootstrap_ci(values)
-        half = 1.96 * values.std(ddof=1) / math.sqrt(len(values))
-        self.assertAlmostEqual((hi - lo) / 2, half, delta=0.1 * half)
-        self.assertAlmostEqual((hi + lo) / 2, values.mean(), delta=0.1 * half)
-        self.assertEqual(st.bootstrap_ci(values), (lo, hi))  # fixed seed: reproducible
+    def test_t_distribution(self):
+        # hand-checkable: df = 1 is Cauchy, df = 2 has a closed form
+        self.assertAlmostEqual(st.t_cdf(0.0, 5), 0.5, places=12)
+        self.assertAlmostEqual(st.t_cdf(1.0, 1), 0.75, places=12)
+        self.assertAlmostEqual(st.t_cdf(2.0, 2), 0.5 + 2 / (2 * math.sqrt(6)), places=12)
+        self.assertAlmostEqual(st.t_cdf(-2.0, 2), 0.5 - 2 / (2 * math.sqrt(6)), places=12)
+        # table quantiles
+        self.assertAlmostEqual(st.t_ppf(0.975, 2), 4.302652729911275, places=9)
+        self.assertAlmostEqual(st.t_ppf(0.975, 8), 2.3060041350333704, places=9)
+        self.assertAlmostEqual(st.t_ppf(0.025, 8), -2.3060041350333704, places=9)
+        self.assertAlmostEqual(st.t_cdf(st.t_ppf(0.9, 3.7), 3.7), 0.9, places=10)
 
-    def test_bootstrap_difference(self):
-        d = st.bootstrap_difference([12.0, 12.0], [10.0, 10.0])
-        self.assertEqual((d.diff, d.diff_ci), (2.0, (2.0, 2.0)))
-        self.assertAlmostEqual(d.rel, 0.2)
-        self.assertAlmostEqual(d.rel_ci[0], 0.2)
-        d = st.bootstrap_difference([1.0, 3.0], [0.0, 0.0])
-        self.assertEqual(d.diff_ci, (1.0, 3.0))
-        self.assertTrue(math.isnan(d.rel))
+    def test_t_interval(self):
+        lo, hi = st.t_interval([1.0, 2.0, 3.0])   # mean 2, s = 1, n = 3
+        half = 4.302652729911275 / math.sqrt(3)
+        self.assertAlmostEqual(lo, 2 - half, places=9)
+        self.assertAlmostEqual(hi, 2 + half, places=9)
+        self.assertEqual(st.t_interval([3.0, 3.0, 3.0]), (3.0, 3.0))
+        self.assertEqual(st.t_interval([5.0]), (5.0, 5.0))
+        self.assertTrue(all(math.isnan(v) for v in st.t_interval([])))
+
+    def test_welch(self):
+        # a = 1, 2, 3 (s^2 = 1); b = 4, 6, 8 (s^2 = 4): se^2 = 1/3 + 4/3, df = 50 / 17
+        w = st.welch([1, 2, 3], [4, 6, 8])
+        self.assertEqual(w.diff, -4.0)
+        self.assertAlmostEqual(w.se, math.sqrt(5 / 3), places=12)
+        self.assertAlmostEqual(w.df, 50 / 17, places=12)
+        self.assertAlmostEqual(w.t, -3.0983866769659336, places=10)
+        self.assertAlmostEqual(w.p, 0.05478676604107639, places=9)
+        half = st.t_ppf(0.975, 50 / 17) * math.sqrt(5 / 3)
+        self.assertAlmostEqual(w.diff_ci[0], -4 - half, places=9)
+        # relative: -4 / 6 with delta-method se sqrt(1 / (3 * 36) + 4 * 4 / (3 * 6 ** 4))
+        self.assertAlmostEqual(w.rel, -2 / 3, places=12)
+        rse = math.sqrt(1 / 108 + 16 / 3888)
+        rdf = (1 / 108 + 16 / 3888) ** 2 / ((1 / 108) ** 2 / 2 + (16 / 3888) ** 2 / 2)
+        self.assertAlmostEqual(w.rel_ci[1], -2 / 3 + st.t_ppf(0.975, rdf) * rse, places=9)
+        self.assertAlmostEqual(w.sd_pooled, math.sqrt(2.5), places=12)
+        # no spread: the difference is exact
+        w = st.welch([12.0, 12.0], [10.0, 10.0])
+        self.assertEqual((w.diff, w.diff_ci, w.p), (2.0, (2.0, 2.0), 0.0))
+        self.assertTrue(math.isnan(st.welch([1.0, 3.0], [0.0, 0.0]).rel))
+
+    def test_tost_and_one_sided(self):
+        # 9, 10, 11 against itself: diff 0, se = sqrt(2 / 3), df = 4; margin 2:
+        # TOST p = P(T4 > 2 / se) = 0.0352...
+        w = st.welch([9, 10, 11], [9, 10, 11])
+        self.assertAlmostEqual(w.df, 4.0)
+        self.assertAlmostEqual(st.tost_p(w, 2.0), 0.03524199845510997, places=9)
+        self.assertEqual(st.tost_p(w, 0.0), 1.0)
+        # one-sided: H1 diff > -2 has the same p here; H1 diff < 2 too
+        self.assertAlmostEqual(st.one_sided_p(w, -2.0, upper=False), 0.03524199845510997,
+                               places=9)
+        self.assertAlmostEqual(st.one_sided_p(w, 2.0, upper=True), 0.03524199845510997,
+                               places=9)
+
+    def test_holm(self):
+        # sorted 0.01, 0.03, 0.04: 3 x 0.01, max(0.03, 2 x 0.03), max(0.06, 1 x 0.04)
+        self.assertEqual(st.holm([0.01, 0.04, 0.03]), [0.03, 0.06, 0.06])
+        adj = st.holm([0.02, math.nan, 0.5])
+        self.assertEqual(adj[0], 0.04)
+        self.assertTrue(math.isnan(adj[1]))
+        self.assertEqual(adj[2], 0.5)
+        self.assertEqual(st.holm([0.6, 0.9]), [1.0, 1.0])
+
+    def test_coverage_check_runs(self):
+        # a tiny run of the simulation docs/STUDY.md quotes (2,000 studies per row there)
+        rows = st.coverage_check(reps=30, boot=40)
+        self.assertEqual(len(rows), 24)
+        self.assertTrue(all(0.0 <= r[3] <= 1.0 for r in rows))
+        self.assertEqual({(r[0], r[1]) for r in rows},
+                         {(d, n) for d in ("normal", "skewed") for n in (5, 10)})
+
+    def test_power(self):
+        # against the noncentral t (scipy.stats.nct): 0.549385597..., 0.886970202...
+        self.assertAlmostEqual(st.t_power(1.5, 5), 0.5493855978, places=6)
+        self.assertAlmostEqual(st.t_power(1.5, 10), 0.8869702023, places=6)
+        self.assertAlmostEqual(st.t_power(0.0, 5), 0.05, places=6)
 
     def test_spearman(self):
         self.assertAlmostEqual(st.spearman_rho([2, 3, 4, 6], [0.1, 0.2, 0.5, 0.9]), 1.0)
         self.assertAlmostEqual(st.spearman_rho([1, 2, 3], [3, 2, 1]), -1.0)
         self.assertAlmostEqual(st.spearman_permutation_p([2, 3, 4, 6], [1, 2, 3, 4]), 2 / 24)
         self.assertAlmostEqual(st.spearman_permutation_p(range(5), range(5)), 2 / 120)
-        # constant groups: every resample gives y = 0.1, 0.2, 0.3 in the order of x
-        rho = st.bootstrap_spearman([2, 3, 4], [([1.1, 1.1], [1.0]), ([1.2], [1.0, 1.0]),
-                                                ([1.3, 1.3], [1.0, 1.0])])
-        self.assertEqual(len(rho), st.BOOTSTRAP_RESAMPLES)
-        self.assertTrue(np.allclose(rho, 1.0))
-        rho = st.bootstrap_spearman([4, 3, 2], [([1.1], [1.0]), ([1.2], [1.0]), ([1.3], [1.0])])
-        self.assertTrue(np.allclose(rho, -1.0))
+        # tied agent counts (2, 2, 3, 4, 6): rho of a perfect order is below 1, and the
+        # exact p counts every permutation of y
+        rho = st.spearman_rho([2, 2, 3, 4, 6], [1, 2, 3, 4, 5])
+        self.assertAlmostEqual(rho, 0.9746794344808963, places=9)
+        self.assertAlmostEqual(st.spearman_permutation_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5]),
+                               4 / 120)
 
 
 class TrendTest(unittest.TestCase):
@@ -171,24 +227,30 @@ def comparison(a, b, relation="greater", trend="stable"):
 class VerdictTest(unittest.TestCase):
     win = [110, 111, 112, 113, 114]
     base = [100, 101, 102, 103, 104]
+    # ten seeds whose means are equal: TOST at one pooled SD can establish equivalence
+    ten = [100.0, 101.0, 99.0, 100.5, 99.5, 100.2, 99.8, 100.9, 99.1, 100.0]
+    ten_b = ten[::-1]
 
     def test_clear_win(self):
         c = comparison(self.win, self.base)
         self.assertEqual(c.verdict, st.REPRODUCED)
-        self.assertAlmostEqual(c.test.p, 2 / 252)
-        self.assertAlmostEqual(c.diff.diff, 10.0)
-        self.assertGreater(c.diff.diff_ci[0], 0)
+        self.assertAlmostEqual(c.test.p, 2 / 252)   # U is shown beside the Welch test
+        self.assertAlmostEqual(c.welch.diff, 10.0)
+        self.assertLess(c.p_diff, 1e-5)
+        self.assertGreater(c.welch.diff_ci[0], 0)
+        self.assertAlmostEqual(c.margin, math.sqrt(2.5))   # one pooled seed SD
 
     def test_clear_loss(self):
-        self.assertEqual(comparison(self.base, self.win).verdict, st.NOT_REPRODUCED)
+        c = comparison(self.base, self.win)
+        self.assertEqual(c.verdict, st.NOT_REPRODUCED)
+        self.assertIn("opposite direction", c.reason)
 
-    def test_crossing_or_converging_is_inconclusive(self):
+    def test_end_of_budget_never_changes_a_verdict(self):
         for trend in ("crossing", "converging"):
-            c = comparison(self.win, self.base, trend=trend)
-            self.assertEqual(c.verdict, st.INCONCLUSIVE)
-            self.assertIn(trend, c.reason)
+            self.assertEqual(comparison(self.win, self.base, trend=trend).verdict,
+                             st.REPRODUCED)
             self.assertEqual(comparison(self.base, self.win, trend=trend).verdict,
-                             st.INCONCLUSIVE)
+                             st.NOT_REPRODUCED)
 
     def test_missing_units(self):
         c = comparison([110], self.base)
@@ -197,46 +259,65 @@ class VerdictTest(unittest.TestCase):
         self.assertIsNone(c.test)
         self.assertEqual(comparison([], []).verdict, st.INCONCLUSIVE)
 
-    def test_too_few_seeds_for_significance(self):
-        # fully separated but 3 vs 3: p = 0.1 cannot pass
+    def test_three_seeds_decide_with_the_t_test(self):
+        # fully separated 3 vs 3: U's p cannot go below 0.1, Welch's t = 12.2 on 4 df can
         c = comparison([110, 111, 112], [100, 101, 102])
+        self.assertAlmostEqual(c.test.p, 0.1)
+        self.assertEqual(c.verdict, st.REPRODUCED)
+
+    def test_equal_needs_tost(self):
+        # five seeds: t x se alone exceeds one SD, so equivalence cannot be shown
+        a, b = [100.0, 100.5, 101.0, 99.5, 100.2], [100.1, 100.4, 99.8, 100.9, 99.9]
+        c = comparison(a, b)
         self.assertEqual(c.verdict, st.INCONCLUSIVE)
-        self.assertIn("p = 0.1", c.reason)
-
-    def test_equal_with_tight_ci(self):
-        c = comparison([100.0, 100.5, 101.0, 99.5, 100.2], [100.1, 100.4, 99.8, 100.9, 99.9])
+        self.assertGreater(c.p_eq, 0.05)
+        self.assertEqual(comparison(a, b, "direction").verdict, st.INCONCLUSIVE)
+        # ten seeds, equal means: TOST p = P(T18 > 1 / sqrt(2 / 10)) < 0.05 -> equal
+        c = comparison(self.ten, self.ten_b)
+        self.assertEqual(c.welch.diff, 0.0)
+        self.assertAlmostEqual(c.p_eq, 1 - st.t_cdf(1 / math.sqrt(0.2), 18), places=9)
         self.assertEqual(c.verdict, st.NOT_REPRODUCED)
-        self.assertIn("equal", c.reason)
-
-    def test_no_verdict_from_fewer_seeds_than_the_rank_test_needs(self):
-        # 3 vs 3 (p >= 0.1) and 3 vs 4 (p >= 0.057) cannot decide anything at alpha 0.05, not
-        # even "equal" or "matches" from a tight bootstrap CI; 4 vs 4 (p >= 0.029) can.
-        self.assertEqual(st.decision_seeds(0.05), 4)
-        tight_a, tight_b = [100.0, 100.5, 101.0, 100.3], [100.1, 100.4, 99.8, 100.2]
-        for relation in ("greater", "at least", "direction"):
-            for a, b in ((tight_a[:3], tight_b[:3]), (tight_a[:3], tight_b)):
-                c = comparison(a, b, relation)
-                self.assertEqual(c.verdict, st.INCONCLUSIVE, (relation, a, b))
-                self.assertIn("too few seeds to decide", c.reason)
-                self.assertIsNotNone(c.diff)  # the effect is still reported
-        self.assertEqual(comparison(tight_a, tight_b).verdict, st.NOT_REPRODUCED)  # equal
-        self.assertEqual(comparison(tight_a, tight_b, "direction").verdict, st.EQUAL)
+        self.assertIn("equal: TOST", c.reason)
+        self.assertEqual(comparison(self.ten, self.ten_b, "direction").verdict, st.EQUAL)
 
     def test_noisy_overlap_is_inconclusive(self):
         c = comparison([80, 130, 95, 120, 105], [90, 125, 100, 85, 110])
         self.assertEqual(c.verdict, st.INCONCLUSIVE)
 
-    def test_at_least(self):
-        # matches within 5%: reproduced even without significance
-        self.assertEqual(comparison([100.0, 100.5, 101.0, 100.3], [100.1, 100.4, 99.8, 100.2],
-                                    "at least").verdict, st.REPRODUCED)
+    def test_at_least_and_at_most(self):
+        self.assertEqual(comparison(self.ten, self.ten_b, "at least").verdict, st.REPRODUCED)
+        self.assertIn("non-inferior", comparison(self.ten, self.ten_b, "at least").reason)
         self.assertEqual(comparison(self.base, self.win, "at least").verdict,
                          st.NOT_REPRODUCED)
         self.assertEqual(comparison(self.win, self.base, "at least").verdict, st.REPRODUCED)
+        self.assertEqual(comparison(self.ten, self.ten_b, "at most").verdict, st.REPRODUCED)
+        self.assertEqual(comparison(self.win, self.base, "at most").verdict,
+                         st.NOT_REPRODUCED)
+        self.assertEqual(comparison(self.base, self.win, "at most").verdict, st.REPRODUCED)
+        # four seeds, equal means: non-inferiority p = P(T6 > 1 / sqrt(1 / 2)) = 0.103
+        four = [100.0, 100.5, 101.0, 100.3]
+        c = comparison(four, four[::-1], "at least")
+        self.assertAlmostEqual(c.p_eq, 1 - st.t_cdf(math.sqrt(2), 6), places=9)
+        self.assertEqual(c.verdict, st.INCONCLUSIVE)
 
     def test_direction(self):
         self.assertEqual(comparison(self.win, self.base, "direction").verdict, st.A_HIGHER)
         self.assertEqual(comparison(self.base, self.win, "direction").verdict, st.B_HIGHER)
+
+    def test_holm_within_a_family(self):
+        # Welch p = 0.0369 alone (t = 2.5 on 8 df): reproduced; two such in one family:
+        # Holm p = 2 x 0.0369 = 0.0739 for both, inconclusive
+        a, b = [2.5, 3.5, 4.5, 5.5, 6.5], [0.0, 1.0, 2.0, 3.0, 4.0]
+        self.assertAlmostEqual(comparison(a, b).p_diff, 0.03694203771362407, places=9)
+        self.assertEqual(comparison(a, b).verdict, st.REPRODUCED)
+        tr = st.Trend("stable", 0.0, 0.0, 0.0, "")
+        comps = [st.measure(st.Comparison("ant", "qd_score", "mixme", "naive", "greater",
+                                          np.asarray(a, float), np.asarray(b, float), tr))
+                 for _ in range(2)]
+        st.decide_family(comps)
+        for c in comps:
+            self.assertEqual(c.verdict, st.INCONCLUSIVE)
+            self.assertAlmostEqual(c.outcomes["all"][2], 2 * 0.03694203771362407, places=9)
 
     def test_combine(self):
         R, N, I = st.REPRODUCED, st.NOT_REPRODUCED, st.INCONCLUSIVE
@@ -244,6 +325,8 @@ class VerdictTest(unittest.TestCase):
         self.assertEqual(st.combine([R, I]), I)
         self.assertEqual(st.combine([R, I, N]), N)
         self.assertEqual(st.combine([]), I)
+        self.assertEqual(st.join_versions({"offset": R, "raw": R}), R)
+        self.assertEqual(st.join_versions({"offset": R, "raw": I}), st.DEPENDS)
 
 
 class ToyStudyTest(unittest.TestCase):
@@ -280,12 +363,20 @@ class ToyStudyTest(unittest.TestCase):
 
     def test_results_table(self):
         ant = section(self.text, "### ant (4 agents)")
-        # seeds 1-3 scale by 0.99, 1.00, 1.01: mean 100, bootstrap CI inside [99, 101]
+        # seeds 1-3 scale by 0.99, 1.00, 1.01: mean 100, s = 1, 100 +- 4.3027 / sqrt(3)
         row = next(l for l in ant.splitlines() if l.startswith("| SA-ME |"))
-        self.assertRegex(row, r"^\| SA-ME \| 3 \| 100 \[99(\.\d+)?, 101\] \|")
+        self.assertTrue(row.startswith("| SA-ME | 3 | 100 [97.52, 102.5] | 99 [96.52, 101.5] |"),
+                        row)
+        # offset share (qd - raw) / qd = 1 / qd; no corrected metrics: a dash
+        self.assertIn("| 1.0% [1.0%, 1.0%] |", row)
+        self.assertTrue(row.endswith("| — | - |"), row)
+        # two seeds 158.4, 160: 159.2 +- 12.706 x 1.1314 / sqrt(2)
         row = next(l for l in ant.splitlines() if l.startswith("| Mix-ME |"))
-        self.assertRegex(row, r"^\| Mix-ME \| 2 \| 159.2 \[158.4, 160\] \|")
+        self.assertTrue(row.startswith("| Mix-ME | 2 | 159.2 [149, 169.4] |"), row)
         self.assertTrue(row.endswith("| 3 |"), row)  # pending seed
+        self.assertIn("| method | n | QD score (offset) | raw QD (sum of f) | mean elite fitness | "
+                      "offset share | coverage | max fitness archived | max fitness corrected | "
+                      "pending seeds |", ant)
         walker = section(self.text, "### walker2d (2 agents)")
         row = next(l for l in walker.splitlines() if l.startswith("| Naive MA-ME |"))
         self.assertIn("| 2 |", row)
@@ -347,18 +438,31 @@ class ToyStudyTest(unittest.TestCase):
     def test_claims(self):
         for n in range(1, 10):
             self.assertIn(f"### Claim {n}: ", self.text)
-        self.assertIn("no comparison can reach p < 0.05", self.text)
-        # 3 seeds at most: nothing can be reproduced by a U test, except a "matches" claim
+        self.assertIn("Power per comparison with n = 3 seeds per method", self.text)
+        # the Welch t test decides from 2-3 seeds when the spread is small (1%)
         claim1 = section(self.text, "### Claim 1: ")
-        self.assertTrue(claim1.startswith("### Claim 1: inconclusive"))
+        self.assertTrue(claim1.startswith("### Claim 1: reproduced"), claim1)
+        self.assertIn("> First, we see that across environments with more than 2 agents (Ant, "
+                      "HalfCheetah, Hopper), Mix-ME consistently outperforms the naive "
+                      "multi-agent baseline on every metric. (paper.tex L350-352)", claim1)
+        self.assertIn("Scope (counted in the verdict): ant; not in this study: halfcheetah, "
+                      "hopper.", claim1)
         self.assertIn("Provisional: 1 units this claim needs are pending (`ant/mixme/seed3`)",
                       claim1)
-        self.assertEqual(claim1.count("| ant | "), 3)
-        # the toy policy-size plan has 2 seeds: too few to decide even a "matches" claim
+        self.assertEqual(claim1.count("| ant | "), 4)   # QD offset, raw QD, coverage, max
+        # each QD definition's family: its QD score, coverage and max fitness
+        self.assertIn("Holm family size: 3 (QD score with offset), 3 (raw sum of fitnesses)",
+                      claim1)
+        # claim 2 is Walker2d's; claim 5 Ant's: walker2d's max fitness is an extension
+        claim5 = section(self.text, "### Claim 5: ")
+        self.assertIn("Extensions (robots outside the sentence's scope", claim5)
+        self.assertIn("| walker2d | max fitness (archived) |",
+                      claim5.split("Extensions")[1])
+        self.assertNotIn("| walker2d |", claim5.split("Extensions")[0])
+        # claim 9: SA-ME's QD at the larger size against the smaller one (L438)
         claim9 = section(self.text, "### Claim 9: ")
-        self.assertTrue(claim9.startswith("### Claim 9: inconclusive"), claim9)
-        self.assertIn("Mix-ME h16 >= SA-ME h64", claim9)
-        self.assertIn("too few seeds to decide: 2 vs 2", claim9)
+        self.assertIn("SA-ME h64 <= SA-ME h16", claim9)
+        self.assertIn("(paper.tex L438)", claim9)
 
     def test_notes_and_deviations(self):
         claim3 = section(self.text, "### Claim 3: ")
@@ -386,7 +490,9 @@ class ToyStudyTest(unittest.TestCase):
                          ["SA-ME (n=3)", "Naive MA-ME (n=3)", "Mix-ME (n=2)"])
 
     def test_relative_figure(self):
-        (ax,) = self.figure("relative_qd")
+        ax, raw = self.figure("relative_qd")
+        self.assertIn("QD score (with offset)", ax["title"])
+        self.assertIn("raw sum of fitnesses", raw["title"])
         # ordered by agents: walker2d (2) before ant (4)
         self.assertEqual(ax["xticklabels"], ["walker2d\n(2 agents)", "ant\n(4 agents)"])
         heights = {b["label"]: b["heights"] for b in ax["bars"]}
@@ -417,10 +523,11 @@ class ToyStudyTest(unittest.TestCase):
         self.assertEqual(strip(again), strip(self.text))
 
 
-def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()):
+def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=(), extra=None,
+                plan="clear"):
     """ant (4), hopper (3), walker2d (2) with 5 seeds where the paper's claims 1-3 and 5 hold;
     Mix-ME's final QD on ant and its curve shape are parameters."""
-    ms.write_plan(root, "clear", ["ant", "hopper", "walker2d"], ["single", "naive", "mixme"],
+    ms.write_plan(root, plan, ["ant", "hopper", "walker2d"], ["single", "naive", "mixme"],
                   list(range(1, seeds + 1)), generalisation=False)
     qd = {"ant": (100, 130, mixme_ant), "hopper": (100, 120, 140), "walker2d": (100, 130, 128)}
     cov = {"ant": (0.2, 0.3, 0.4), "hopper": (0.2, 0.3, 0.35), "walker2d": (0.2, 0.4, 0.3)}
@@ -433,10 +540,12 @@ def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()
                     continue
                 j = 1 + 0.004 * (seed - 3)
                 kind = mixme_kind if (robot, method) == ("ant", "mixme") else "saturating"
-                ms.write_unit(root, robot, method, seed, plan="clear",
+                ms.write_unit(root, robot, method, seed, plan=plan,
                               agents=1 if method == "single" else agents[robot],
                               qd=qd[robot][k] * j, coverage=cov[robot][k] * j,
-                              max_fitness=fit[robot][k] * j, kind=kind)
+                              max_fitness=fit[robot][k] * j, kind=kind,
+                              summary_extra=extra(robot, method, seed, fit[robot][k] * j)
+                              if extra else None)
 
 
 def claim_verdict(text, n):
@@ -466,7 +575,7 @@ class VerdictEndToEndTest(unittest.TestCase):
         self.assertEqual(claim_verdict(text, 4), "inconclusive")
         self.assertIn("No comparison could be made. The plan has no generalisation",
                       section(text, "### Claim 6: "))
-        self.assertIn("No policy-size study given", section(text, "### Claim 9: "))
+        self.assertIn("No policy-size study under this protocol", section(text, "### Claim 9: "))
 
     def test_x_axis_evaluations(self):
         root = os.path.join(self.tmp, "results", "clear")
@@ -484,18 +593,20 @@ class VerdictEndToEndTest(unittest.TestCase):
         text = self.report(mixme_ant=110.0)
         self.assertEqual(claim_verdict(text, 1), "not reproduced")
         claim1 = section(text, "### Claim 1: ")
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | qd_score"))
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | QD score (offset)"))
         self.assertIn("**not reproduced**: opposite direction", row)
 
     def test_crossing_curves(self):
-        # Mix-ME ends above naive MA-ME on ant, but only overtakes it in the last 10%
+        # Mix-ME ends above naive MA-ME on ant, but only overtakes it in the last 10%: the
+        # trend is reported and does not change the verdict
         text = self.report(mixme_kind="late")
-        self.assertEqual(claim_verdict(text, 1), "inconclusive")
+        self.assertEqual(claim_verdict(text, 1), "reproduced")
         claim1 = section(text, "### Claim 1: ")
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | qd_score"))
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | QD score (offset)"))
         self.assertIn("crossing", row)
-        self.assertIn("but the curves are crossing at the end", row)
-        self.assertIn("End of budget: still changing on ant qd_score (crossing", claim1)
+        self.assertIn("**reproduced**", row)
+        self.assertIn("End of budget (reported, not used in the verdict): still changing on ant "
+                      "QD score (offset) (crossing", claim1)
 
     def test_missing_units(self):
         skip = {("hopper", "mixme", s) for s in range(1, 6)} | {("ant", "naive", 5)}
@@ -506,13 +617,15 @@ class VerdictEndToEndTest(unittest.TestCase):
         self.assertIn("pending: 0 vs 5 seeds", claim1)
         self.assertIn("`hopper/mixme/seed1`", claim1)
         hopper = section(text, "### hopper (3 agents)")
-        self.assertIn("| Mix-ME | 0 | missing | missing | missing | 1, 2, 3, 4, 5 |", hopper)
+        self.assertIn("| Mix-ME | 0 | " + "missing | " * 7 + "1, 2, 3, 4, 5 |", hopper)
 
     def test_robot_without_units_blocks_reproduced(self):
         skip = {("hopper", m, s) for m in ("single", "naive", "mixme") for s in range(1, 6)}
         text = self.report(skip=skip)
         self.assertEqual(claim_verdict(text, 1), "inconclusive")
-        self.assertIn("agent count unknown, left out): hopper", text)
+        self.assertIn("| hopper | QD score (offset) | Mix-ME > Naive MA-ME | - (0) | - (0) |",
+                      section(text, "### Claim 1: "))
+        self.assertIn("pending: 0 vs 0 seeds", section(text, "### Claim 1: "))
 
 
 class ClaimRulesEndToEndTest(unittest.TestCase):
@@ -543,23 +656,25 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
         text = self.report(root)
         self.assertEqual(claim_verdict(text, 4), "reproduced", section(text, "### Claim 4: "))
         claim4 = section(text, "### Claim 4: ")
-        self.assertIn("| +1.00 | [+1.00, +1.00] | 0.0167 | stable on every robot | reproduced |",
+        self.assertIn("| +1.00 | 0.0167 | 0.0333 | stable on every robot | **reproduced**",
                       claim4)
         self.assertIn("r2 (2: +10.0%)", claim4)
 
     def test_generalisation_claims(self):
         root = os.path.join(self.tmp, "results", "gen")
-        ms.write_plan(root, "gen", ["ant", "hopper"], ["single", "naive", "mixme"],
+        ms.write_plan(root, "gen", ["ant", "walker2d"], ["single", "naive", "mixme"],
                       [1, 2, 3, 4, 5])
-        agents = {"ant": 4, "hopper": 3}
+        agents = {"ant": 4, "walker2d": 2}
         # multipliers: gravity 0.5, 1, 1.5; leg 0, 0.5, 1
         for robot in agents:
             for method in ("single", "naive", "mixme"):
                 for seed in range(1, 6):
                     j = 1 + 0.01 * seed
-                    f1 = {"single": 20, "naive": 12, "mixme": 14}[method] * j
+                    # Mix-ME ahead of naive on ant, behind on walker2d (claim 6)
+                    f1 = {"single": 20, "naive": 12 if robot == "ant" else 14,
+                          "mixme": 14 if robot == "ant" else 12}[method] * j
                     leg_keep = 0.2 if method == "single" else 0.7
-                    # gravity: SA-ME drops more on ant, less on hopper
+                    # gravity: SA-ME drops more on ant, less on walker2d
                     sa_drops_more = (robot == "ant") == (method == "single")
                     g_keep = 0.5 if sa_drops_more else 0.9
                     gen = {"gravity": [g_keep * f1, f1, g_keep * f1],
@@ -572,11 +687,125 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
             self.assertEqual(claim_verdict(text, n), "reproduced",
                              section(text, f"### Claim {n}: "))
         claim8 = section(text, "### Claim 8: ")
-        self.assertIn("ant: SA-ME drops more; hopper: SA-ME drops less", claim8)
+        self.assertIn("ant: SA-ME drops more; walker2d: SA-ME drops less", claim8)
         # drops: SA-ME (1 - (0.2 + 0.2) / 2) = 0.8, MA 0.3
         row = next(l for l in section(text, "### Claim 7: ").splitlines()
                    if l.startswith("| ant | leg") and "Naive" in l)
+        self.assertIn("| ant | leg: relative drop from f(1) |", row)
         self.assertIn("| 0.8 (5) | 0.3 (5) | 0.5 [0.5, 0.5] |", row)
+        self.assertNotIn("No f(1) recorded", text)
+
+
+class OffsetAndProtocolTest(unittest.TestCase):
+    """QD claims on both QD definitions, f(1) provenance, and a paper-protocol main study with
+    the fresh-reset study as its variant."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def run_report(self, *roots):
+        out = os.path.join(self.tmp, "RESULTS.md")
+        args = [x for r in roots for x in ("--results", r)]
+        code, err = run_in_process(*args, "--out", out, "--figures",
+                                   os.path.join(self.tmp, "figures"))
+        self.assertEqual(code, 0, err)
+        with open(out) as f:
+            return f.read()
+
+    def test_depends_on_the_offset(self):
+        # Mix-ME fills more cells (higher QD with offset) but its elites are worse (lower raw
+        # sum): claim 1 holds on one definition and fails on the other
+        root = os.path.join(self.tmp, "results", "offset")
+        ms.write_plan(root, "offset", ["ant"], ["naive", "mixme"], [1, 2, 3, 4, 5],
+                      generalisation=False)
+        for seed in range(1, 6):
+            j = 1 + 0.004 * (seed - 3)
+            for method, qd, raw, cov, fit in (("naive", 130, 40, 0.3, 12),
+                                              ("mixme", 160, 20, 0.4, 14)):
+                ms.write_unit(root, "ant", method, seed, plan="offset", agents=4, qd=qd * j,
+                              coverage=cov * j, max_fitness=fit * j,
+                              summary_extra={"qd_score_raw": raw * j})
+        text = self.run_report(root)
+        self.assertEqual(claim_verdict(text, 1), st.DEPENDS)
+        claim1 = section(text, "### Claim 1: ")
+        self.assertIn("Verdict per QD definition: QD score with offset: reproduced; raw sum of "
+                      "fitnesses: not reproduced.", claim1)
+        row = next(l for l in claim1.splitlines() if l.startswith("| ant | raw QD (sum of f)"))
+        self.assertIn("**not reproduced**: opposite direction", row)
+        # offset share (160 - 20) / 160 = 87.5%
+        self.assertIn("| 87.5% [", section(text, "### ant (4 agents)"))
+
+    def test_drop_from_the_nearest_multiplier_is_said(self):
+        def unit(mult, values):
+            return st.Unit("u", {}, None, {"gravity": {"multiplier": np.array(mult, float),
+                                                       "value": np.array(values, float)}})
+        # no 1.0 in the grid: f(1) taken at 0.75 and reported as such
+        v, nearest = st.generalisation_values([unit([0.25, 0.75, 1.25], [5, 10, 6])],
+                                              "gravity", "drop")
+        self.assertEqual(nearest, [0.75])
+        self.assertAlmostEqual(v[0], (10 - 5.5) / 10)
+        # the unperturbed row present: used, nothing to report
+        v, nearest = st.generalisation_values([unit([0.25, 0.75, 1.0, 1.25], [5, 9, 10, 6])],
+                                              "gravity", "drop")
+        self.assertEqual(nearest, [])
+        self.assertAlmostEqual(v[0], (10 - 20 / 3) / 10)
+
+    def test_prefix_units_are_not_independent(self):
+        toy, policy = ms.main(self.tmp)
+        with open(os.path.join(toy, "ant", "single", "seed1", "metrics.csv")) as f:
+            head = f.read().splitlines()[:11]   # header and 10 rows
+        with open(os.path.join(policy, "ant", "single-h64", "seed1", "metrics.csv"), "w") as f:
+            f.write("\n".join(head) + "\n")
+        text = self.run_report(toy, policy)
+        self.assertIn("Not independent data: 1 units of this study repeat the first iterations "
+                      "of a main-study unit bit for bit", text)
+        self.assertIn("`ant/single-h64/seed1` = the first 10 rows of `ant/single/seed1`'s "
+                      "metrics.csv", text)
+
+    def test_paper_protocol_main_and_fresh_reset_variant(self):
+        old = os.path.join(self.tmp, "results", "clear")
+        clear_study(old)
+        new = os.path.join(self.tmp, "results", "paper")
+
+        def extra(robot, method, seed, fit):
+            e = {"reset_states": "per_slot",
+                 "corrected": {"episodes": 8, "max_fitness": 0.5 * fit, "qd_score": 1.0,
+                               "coverage": 0.1},
+                 "core_seconds": {"train": 60.0, "generalise": 6.0, "correct": 3.0}}
+            if (robot, method, seed) == ("ant", "mixme", 4):
+                e["commit"] = "fedcba9876543210fedc"
+            return e
+        # partially recorded: hopper's Mix-ME seed 5 pending
+        clear_study(new, extra=extra, plan="paper", skip={("hopper", "mixme", 5)})
+        text = self.run_report(old, new)   # order does not matter: per_slot is the main study
+        self.assertTrue(text.startswith("# Mix-ME study results: paper"), text[:80])
+        self.assertIn("Variant: `clear`, fresh reset per episode", text)
+        self.assertIn("- Evaluation protocol: the paper's evaluation protocol (reset states "
+                      "drawn once per batch slot and reused every iteration)", text)
+        both = section(text, "### Verdicts under both protocols")
+        self.assertIn("| claim | `paper` (per slot, 5 seeds) | `clear` (per episode, 5 seeds) |",
+                      both)
+        self.assertEqual(len([l for l in both.splitlines() if re.match(r"^\| \d\. ", l)]), 9)
+        self.assertIn("## Variant: `clear` (per episode)", text)
+        self.assertIn("`hopper/mixme/seed5`", section(text, "## Pending units"))
+        # corrected max fitness: shown in the table and used by claim 5
+        ant = section(text, "### ant (4 agents)")
+        self.assertIn("| 10 [", next(l for l in ant.splitlines() if l.startswith("| SA-ME |")))
+        claim5 = section(text, "### Claim 5: ")
+        self.assertIn("| ant | max fitness (corrected) |", claim5)
+        variant5 = section(text.split("## Variant: ")[1], "#### Claim 5: ")
+        self.assertIn("| ant | max fitness (archived) |", variant5)
+        # one unit at another commit: the cell's commits are listed
+        self.assertIn("- Mix-ME: units differ in commit: seeds 1, 2, 3, 5 at `0123456789ab`; "
+                      "seed 4 at `fedcba987654`.", ant)
+        self.assertIn("K = 8", text)
+        # the old folders alone still make the old main report
+        text = self.run_report(old)
+        self.assertTrue(text.startswith("# Mix-ME study results: clear"))
+        self.assertNotIn("Verdicts under both protocols", text)
 
 
 class ErrorTest(unittest.TestCase):
