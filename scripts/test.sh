@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Builds, then runs the test suite with ctest. MIXME_LONG_TESTS=1 adds the long checks.
+# Builds, then runs the test suite with ctest. MIXME_LONG_TESTS=1 adds the long checks (label
+# "long": whole golden runs under the narrower SIMD copies, the installed-package consumer, every
+# robot x partition x method end to end); CI sets it.
 #   scripts/test.sh [ctest args]             Release build in build/ (or $MIXME_BUILD_DIR), all tests
 #   scripts/test.sh --sanitize [ctest args]  ASan + UBSan build in build-asan/, all tests
 #   scripts/test.sh --tsan [ctest args]      TSan build in build-tsan/ without MPI: the rollout
@@ -17,7 +19,9 @@ if [ "$MODE" = release ]; then
   BUILD="${MIXME_BUILD_DIR:-$ROOT/build}"
   "$ROOT/scripts/build.sh"
   cd "$BUILD"
-  exec ctest --output-on-failure -j"$JOBS" --timeout 600 "$@"
+  LONG=(-LE long)
+  [ "${MIXME_LONG_TESTS:-0}" = 1 ] && LONG=()
+  exec ctest --output-on-failure -j"$JOBS" --timeout 600 "${LONG[@]}" "$@"
 fi
 
 "$ROOT/scripts/install-deps.sh"

@@ -8,6 +8,10 @@ foreach(_level no_avx512 no_avx2)
   add_test(NAME benchmarks.${_level} COMMAND mixme_benchmarks_tests)
   add_test(NAME variation.${_level} COMMAND mixme_variation_tests)
   add_test(NAME golden.${_level} COMMAND mixme_experiment_tests --gtest_filter=Golden.*)
-  set_tests_properties(benchmarks.${_level} variation.${_level} golden.${_level} PROPERTIES
+  set_tests_properties(benchmarks.${_level} variation.${_level} PROPERTIES
                        LABELS simd ENVIRONMENT "${_env};MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  # Whole runs under each narrower copy: about a minute each, label "long" (CI runs them;
+  # the default suite keeps the bit-level kernel checks above and Golden.* at full width).
+  set_tests_properties(golden.${_level} PROPERTIES
+                       LABELS "simd;long" ENVIRONMENT "${_env};MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 endforeach()

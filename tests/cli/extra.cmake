@@ -8,6 +8,8 @@ foreach(_case ${_mixme_e2e_cases})
   set_tests_properties(cli.${_case} PROPERTIES LABELS cli TIMEOUT 120
                        ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 endforeach()
+# Every robot x partition x method through the CLI and a config file: about a minute, "long".
+set_tests_properties(cli.every_robot PROPERTIES LABELS "cli;long" TIMEOUT 600)
 if(MIXME_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME cli.mpi_train
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/e2e.sh $<TARGET_FILE:mixme_cli>

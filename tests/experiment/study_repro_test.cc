@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <algorithm>
 #include <map>
+#include <vector>
 #include <sstream>
 
 #include "mixme/experiment/config.h"
@@ -45,25 +47,16 @@ std::map<std::uint64_t, std::string> rows_by_iteration(const std::string& csv) {
   return out;
 }
 
-// Reruns the first iterations of the first committed unit of `candidates` (paths under the
-// source tree) and checks its recorded metrics rows bit for bit; skips if none is committed.
-void expect_first_rows_repeat(std::initializer_list<const char*> candidates) {
-  fs::path unit;
-  for (const char* c : candidates) {
-    const fs::path p = fs::path(MIXME_SOURCE_DIR) / c;
-    if (fs::exists(p / "summary.json")) {
-      unit = p;
-      break;
-    }
-  }
-  if (unit.empty()) GTEST_SKIP() << "no study unit is committed yet";
+// Reruns the first iterations of a recorded unit (its folder) from its own config.yaml and
+// checks its recorded metrics rows bit for bit: up to max_rows rows, at most iteration 4.
+void expect_unit_first_rows_repeat(const fs::path& unit, int max_rows = 3) {
   const auto recorded = rows_by_iteration(slurp(unit / "metrics.csv"));
-  // The recorded rows of the first iterations (thinned files keep every k-th): up to 3 rows,
-  // at most iteration 4, so the check stays short.
+  // The recorded rows of the first iterations (thinned files keep every k-th), so the check
+  // stays short.
   std::uint64_t last = 0;
   int rows = 0;
   for (const auto& [it, row] : recorded) {
-    if (it > 4 || rows == 3) break;
+    if (it > 4 || rows == max_rows) break;
     last = it;
     ++rows;
   }
@@ -82,6 +75,66 @@ void expect_first_rows_repeat(std::initializer_list<const char*> candidates) {
     if (it > last) break;
     ASSERT_TRUE(rerun.count(it)) << "iteration " << it;
     EXPECT_EQ(rerun.at(it), row) << unit << ", iteration " << it;
+  }
+}
+
+// The first committed unit of `candidates` (paths under the source tree); skips if none is.
+void expect_first_rows_repeat(std::initializer_list<const char*> candidates) {
+  for (const char* c : candidates) {
+    const fs::path p = fs::path(MIXME_SOURCE_DIR) / c;
+    if (fs::exists(p / "summary.json")) return expect_unit_first_rows_repeat(p);
+  }
+  GTEST_SKIP() << "no study unit is committed yet";
+}
+
+// Per robot of a recorded plan folder (results/<plan>), its first recorded unit in path
+// order; empty if none is recorded.
+std::vector<fs::path> first_unit_per_robot(const fs::path& plan_dir) {
+  std::vector<fs::path> units;
+  if (!fs::is_directory(plan_dir)) return units;
+  std::vector<fs::path> robots;
+  for (const auto& e : fs::directory_iterator(plan_dir)) {
+    if (e.is_directory()) robots.push_back(e.path());
+  }
+  std::sort(robots.begin(), robots.end());
+  for (const fs::path& robot : robots) {
+    std::vector<fs::path> found;
+    for (const auto& e : fs::recursive_directory_iterator(robot)) {
+      if (e.path().filename() == "summary.json") found.push_back(e.path().parent_path());
+    }
+    std::sort(found.begin(), found.end());
+    if (!found.empty()) units.push_back(found.front());
+  }
+  return units;
+}
+
+// The paper-protocol plan (reset_states: per_slot): a recorded unit of each robot reruns bit
+// for bit from its own config.yaml (its first 2 rows).
+TEST(StudyRepro, PaperProtocolUnitOfEachRobotRepeatsBitForBit) {
+  const auto units = first_unit_per_robot(fs::path(MIXME_SOURCE_DIR) / "results/paper-protocol");
+  if (units.empty()) GTEST_SKIP() << "no paper-protocol unit is committed yet";
+  for (const fs::path& unit : units) {
+    SCOPED_TRACE(unit.string());
+    EXPECT_NE(slurp(unit / "config.yaml").find("reset_states: per_slot"), std::string::npos);
+    expect_unit_first_rows_repeat(unit, 2);
+  }
+}
+
+// Every plan recorded under results/: one unit reruns from its config.yaml (a unit that
+// cannot be rerun from its own files, as the scaling study's once could not, fails here).
+TEST(StudyRepro, OneUnitOfEveryRecordedPlanRepeatsBitForBit) {
+  const fs::path results = fs::path(MIXME_SOURCE_DIR) / "results";
+  std::vector<fs::path> plans;
+  for (const auto& e : fs::directory_iterator(results)) {
+    if (e.is_directory() && fs::exists(e.path() / "plan.yaml")) plans.push_back(e.path());
+  }
+  std::sort(plans.begin(), plans.end());
+  ASSERT_FALSE(plans.empty());
+  for (const fs::path& plan : plans) {
+    const auto units = first_unit_per_robot(plan);
+    if (units.empty()) continue;
+    SCOPED_TRACE(units.front().string());
+    expect_unit_first_rows_repeat(units.front(), 2);
   }
 }
 

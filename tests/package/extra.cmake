@@ -7,5 +7,5 @@ endif()
 add_test(NAME package.consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} ${_mixme_package_python}
                  -DSOURCE_DIR=${CMAKE_CURRENT_LIST_DIR} -P ${CMAKE_CURRENT_LIST_DIR}/consumer_test.cmake)
-set_tests_properties(package.consumer PROPERTIES LABELS package TIMEOUT 600
+set_tests_properties(package.consumer PROPERTIES LABELS "package;long" TIMEOUT 600
                      PASS_REGULAR_EXPRESSION "package test ok")

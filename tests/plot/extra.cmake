@@ -6,8 +6,8 @@ execute_process(COMMAND ${_mixme_python} -c "import matplotlib, pandas, h5py, nu
 if(_mixme_python_missing)
   message(WARNING "${_mixme_python} lacks matplotlib/pandas/h5py/numpy/yaml: plot tests skipped")
 else()
-  add_test(NAME plot_python
-           COMMAND ${_mixme_python} -m unittest discover -s ${CMAKE_CURRENT_LIST_DIR} -p "test_*.py")
-  set_tests_properties(plot_python PROPERTIES LABELS plot TIMEOUT 300
-                       ENVIRONMENT "MIXME_BIN=$<TARGET_FILE:mixme_cli>;MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
+  # One ctest per test class (plot_python.<Class>), run side by side.
+  include(${PROJECT_SOURCE_DIR}/cmake/MixmePythonTests.cmake)
+  mixme_python_unittests(plot_python ${CMAKE_CURRENT_LIST_DIR}/test_plot.py LABELS plot TIMEOUT 300
+      ENVIRONMENT "MIXME_BIN=$<TARGET_FILE:mixme_cli>;MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 endif()

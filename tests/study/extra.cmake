@@ -8,11 +8,9 @@ execute_process(COMMAND ${_mixme_python} -c "import matplotlib, pandas, numpy, y
 if(_mixme_study_python_missing)
   message(WARNING "${_mixme_python} lacks matplotlib/pandas/numpy/yaml: study tests skipped")
 else()
-  add_test(NAME study_python
-           COMMAND ${_mixme_python} -m unittest discover -s ${CMAKE_CURRENT_LIST_DIR}
-                   -p "test_study.py")
-  add_test(NAME study_scaling_python
-           COMMAND ${_mixme_python} -m unittest discover -s ${CMAKE_CURRENT_LIST_DIR}
-                   -p "test_scaling.py")
-  set_tests_properties(study_python study_scaling_python PROPERTIES LABELS study TIMEOUT 600)
+  # One ctest per test class (study_python.<Class>, study_scaling_python.<Class>).
+  include(${PROJECT_SOURCE_DIR}/cmake/MixmePythonTests.cmake)
+  mixme_python_unittests(study_python ${CMAKE_CURRENT_LIST_DIR}/test_study.py LABELS study)
+  mixme_python_unittests(study_scaling_python ${CMAKE_CURRENT_LIST_DIR}/test_scaling.py
+                         LABELS study)
 endif()
