@@ -60,6 +60,8 @@ class MapElites {
   const Emitter& emitter() const { return emitter_; }
   const MapElitesOptions& options() const { return options_; }
   const Counters& counters() const { return counters_; }
+  // The archive's outcome for each team of the last tell(), in batch order.
+  const std::vector<AddOutcome>& last_outcomes() const { return outcomes_; }
   // For resume: restores iteration and counters (archive restored separately); the loop
   // then counts as initialised.
   void restore(std::uint64_t iteration, const Counters& counters);

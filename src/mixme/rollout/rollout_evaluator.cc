@@ -115,7 +115,10 @@ class RolloutEvaluator::Pool {
     done_.wait(lock, [this] { return running_ == 0; });
     task_ = nullptr;
     if (error_) std::rethrow_exception(error_);
+    if (cancelled()) throw EvaluationCancelled();
   }
+
+  void set_cancel(const std::atomic<bool>* flag) { cancel_ = flag; }
 
  private:
   void helper_loop(int index) {
@@ -133,8 +136,11 @@ class RolloutEvaluator::Pool {
     }
   }
 
+  bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
+
   void drain(Worker& worker) {
     for (;;) {
+      if (cancelled()) return;
       const std::size_t item = next_.fetch_add(1);
       if (item >= items_) return;
       try {
@@ -159,6 +165,7 @@ class RolloutEvaluator::Pool {
   std::size_t items_ = 0;
   std::atomic<std::size_t> next_{0};
   std::exception_ptr error_;
+  const std::atomic<bool>* cancel_ = nullptr;  // set_cancel_flag
 };
 
 RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vector<AgentView> views,
@@ -183,6 +190,8 @@ RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vect
 }
 
 RolloutEvaluator::~RolloutEvaluator() = default;
+
+void RolloutEvaluator::set_cancel_flag(const std::atomic<bool>* flag) { pool_->set_cancel(flag); }
 
 void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key,
                                 Evaluations* out) {

@@ -17,9 +17,11 @@
 // atomic counter; each thread owns its mjData and policy, reused across episodes. The step
 // loop allocates nothing, and a terminated episode costs nothing further.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "mixme/core/evaluator.h"
@@ -56,6 +58,12 @@ struct EpisodeResults {
   }
 };
 
+// Thrown by a RolloutEvaluator whose cancel flag was raised during a call (set_cancel_flag).
+class EvaluationCancelled : public std::runtime_error {
+ public:
+  EvaluationCancelled() : std::runtime_error("rollout: evaluation cancelled") {}
+};
+
 class RolloutEvaluator : public Evaluator {
  public:
   // views: agent_views(*robot, ...); throws InputError for invalid options or views, or a
@@ -82,6 +90,12 @@ class RolloutEvaluator : public Evaluator {
   // Rng::stream(seed, Purpose::kEvaluation, cells[t], e). Episodes run in parallel.
   void evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
                          std::uint64_t seed, int episodes, EpisodeResults* out);
+
+  // Cancellation (Ctrl-C in Python): once *flag reads true, no further item of the running
+  // call starts (a team in evaluate(), an episode in evaluate_episodes()); the items already
+  // running finish their episode and the call throws EvaluationCancelled, its output
+  // undefined. nullptr (the default) = never cancelled. Results are unchanged otherwise.
+  void set_cancel_flag(const std::atomic<bool>* flag);
 
  private:
   class Pool;
