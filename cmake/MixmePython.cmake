@@ -22,7 +22,9 @@ target_link_libraries(mixme_python PRIVATE mixme::mixme)
 target_compile_options(mixme_python PRIVATE -Wall -Wextra)
 
 # The pure-Python modules, copied into the build tree (re-copied when they change).
-file(GLOB _mixme_py_modules CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/mixme/*.py)
+# With them the type stubs: the extension's (_mixme.pyi) and the PEP 561 marker py.typed.
+file(GLOB _mixme_py_modules CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/mixme/*.py
+     ${PROJECT_SOURCE_DIR}/python/mixme/*.pyi ${PROJECT_SOURCE_DIR}/python/mixme/py.typed)
 foreach(_module ${_mixme_py_modules})
   get_filename_component(_name ${_module} NAME)
   configure_file(${_module} ${MIXME_PYTHON_BUILD_DIR}/${_name} COPYONLY)

@@ -12,14 +12,18 @@ The API is documented in docs/PYTHON.md. `mixme.read` (the run-folder readers be
 extension mixme._mixme (CMake option MIXME_BUILD_PYTHON).
 """
 
-from __future__ import annotations
-
 __version__ = "0.1.0"
 
 _API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
         "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
-        "partitions")
+        "partitions", "integrator_names")
 __all__ = list(_API) + ["read"]
+
+
+def __dir__():
+    """Only the public API (not the helper modules the package is made of)."""
+    return sorted(__all__ + ["__version__"])
+
 
 try:
     from . import _core  # noqa: F401  (loads the extension, points it at the models)
@@ -28,15 +32,15 @@ except ImportError as _error:  # the readers still work without the extension
 
     def __getattr__(name):
         if name in _API:
-            raise ImportError(
-                f"mixme.{name} needs the compiled extension mixme._mixme, which did not load "
-                f"({_import_error}); build it with scripts/build.sh (CMake option "
-                f"MIXME_BUILD_PYTHON=ON) and import mixme from <build>/python or an installed "
-                f"tree") from _import_error
+            raise ImportError(f"mixme.{name} needs the compiled extension mixme._mixme: "
+                              f"{_import_error}") from _import_error
+        if name == "read":
+            import importlib
+            return importlib.import_module(".read", __name__)
         raise AttributeError(f"module 'mixme' has no attribute '{name}'")
 else:
     from .spaces import Box
-    from .env import Env, TeamPolicy, make_env, partitions, robot_names
+    from .env import Env, TeamPolicy, make_env, partitions, robot_names, integrator_names
     from .evaluation import Evaluation, Evaluator
     from .algorithm import Archive, MapElites, config_keys, resolve_config, resume, train
     from .runs import Run, load_run

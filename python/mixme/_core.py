@@ -1,11 +1,22 @@
 """Loads the extension mixme._mixme and tells the engine where the robot models are, and
 converts the engine's errors into the Python exceptions a caller expects."""
 
-from __future__ import annotations
-
+import importlib.util as _util
 import os
 
-from . import _mixme  # noqa: F401
+# The extension module's CMake target (cmake/MixmePython.cmake), named in the message below.
+MODULE_TARGET = "mixme_python"
+
+if _util.find_spec(__package__ + "._mixme") is None:
+    # Without this check Python reports "cannot import name '_mixme' from partially
+    # initialized module 'mixme' (most likely due to a circular import)".
+    raise ImportError(
+        "the compiled extension is not built: run ./scripts/build.sh (or cmake --build build "
+        f"--target {MODULE_TARGET}), then import mixme from <build>/python (PYTHONPATH) or "
+        f"an installed tree (no mixme/_mixme*.so next to {os.path.dirname(__file__)})",
+        name=__package__ + "._mixme")
+
+from . import _mixme  # noqa: E402,F401
 
 try:
     from . import _paths

@@ -3,16 +3,26 @@ error messages as --config / --set): ask/tell in Python, or the whole run with t
 
 from __future__ import annotations
 
-import dataclasses
-import os
-from typing import Callable, Optional, Union
+import dataclasses as _dataclasses
+import os as _os
+from typing import Callable as _Callable, Optional as _Optional, Union as _Union
 
-import numpy as np
+import numpy as _np
 
-from ._core import ext, not_found
+from . import _check
+from ._core import ext as _ext, not_found as _not_found
 from .evaluation import Evaluation
 
-ConfigLike = Union[None, str, os.PathLike, dict]
+__all__ = ["Archive", "MapElites", "train", "resume", "resolve_config", "config_keys",
+           "ADD_REJECTED", "ADD_DISCARDED", "ADD_IMPROVED", "ADD_NEW"]
+
+# tell()'s per-solution add status (row["add_status"], int8), pyribs' codes plus "rejected".
+ADD_REJECTED = -1   # non-finite fitness (NaN: a failed evaluation, or +-inf) or descriptor
+ADD_DISCARDED = 0   # not added: its cell's elite (or a better team of the batch) is as good
+ADD_IMPROVED = 1    # replaced its cell's elite
+ADD_NEW = 2         # filled an empty cell
+
+ConfigLike = _Union[None, str, _os.PathLike, dict]
 # The columns of a run with the paper's three operators (metrics.csv's but wall_time); a run
 # that gives another operator (e.g. mix.gaussian) a share has its emitted_/added_ columns too
 # (MapElites.metrics_columns, from the engine's operator table).
@@ -25,7 +35,7 @@ METRICS_COLUMNS = [
 
 def _yaml_value(value) -> str:
     import yaml
-    if isinstance(value, np.generic):
+    if isinstance(value, _np.generic):
         value = value.item()
     if isinstance(value, tuple):
         value = list(value)
@@ -43,8 +53,8 @@ def _config_args(config: ConfigLike, overrides) -> tuple:
         plain = {str(k): (list(v) if isinstance(v, tuple) else v) for k, v in config.items()}
         yaml_text = yaml.safe_dump(plain, sort_keys=False) if plain else ""
         origin = "config dict"
-    elif isinstance(config, (str, os.PathLike)):
-        path = os.fspath(config)
+    elif isinstance(config, (str, _os.PathLike)):
+        path = _os.fspath(config)
     elif config is not None:
         raise TypeError(f"config must be a dict, a YAML file path or None, got "
                         f"{type(config).__name__}")
@@ -59,8 +69,8 @@ def _config_args(config: ConfigLike, overrides) -> tuple:
 
 
 def _call(config: ConfigLike, call):
-    if isinstance(config, (str, os.PathLike)):
-        return not_found(os.fspath(config), call)
+    if isinstance(config, (str, _os.PathLike)):
+        return _not_found(_os.fspath(config), call)
     return call()
 
 
@@ -69,22 +79,22 @@ def resolve_config(config: ConfigLike = None, overrides=None) -> dict:
     (defaults < config < overrides); ValueError with the CLI's message for a bad key/value."""
     import yaml
     args = _config_args(config, overrides)
-    return yaml.safe_load(_call(config, lambda: ext.resolve_config(*args)))
+    return yaml.safe_load(_call(config, lambda: _ext.resolve_config(*args)))
 
 
 def config_keys() -> dict:
     """Every config key -> its one-line description (docs/USAGE.md)."""
-    return {k: ext.config_key_help(k) for k in ext.config_keys()}
+    return {k: _ext.config_key_help(k) for k in _ext.config_keys()}
 
 
-@dataclasses.dataclass
+@_dataclasses.dataclass
 class Archive:
     """An archive's cells as numpy arrays; empty cells hold NaN fitness/descriptors, 0 genes."""
-    fitness: np.ndarray      # [cells]
-    descriptors: np.ndarray  # [cells, D]
-    genes: np.ndarray        # [cells, n_genes] float32 (agents' blocks concatenated)
-    centroids: np.ndarray    # [cells, D]
-    filled: np.ndarray       # [cells] bool
+    fitness: _np.ndarray      # [cells]
+    descriptors: _np.ndarray  # [cells, D]
+    genes: _np.ndarray        # [cells, n_genes] float32 (agents' blocks concatenated)
+    centroids: _np.ndarray    # [cells, D]
+    filled: _np.ndarray       # [cells] bool
     agent_sizes: list        # genes per agent
     archive_type: str        # "cvt" or "grid"
 
@@ -110,11 +120,11 @@ class Archive:
         """The elite with the highest fitness (lowest cell on ties), as `mixme eval --best`."""
         if not self.filled.any():
             raise ValueError("the archive is empty")
-        return int(np.argmax(np.where(self.filled, self.fitness, -np.inf)))
+        return int(_np.argmax(_np.where(self.filled, self.fitness, -_np.inf)))
 
-    def team(self, cell: int) -> np.ndarray:
+    def team(self, cell: int) -> _np.ndarray:
         """The genes of the elite in cell (IndexError out of range, ValueError if empty)."""
-        cell = int(cell)
+        cell = _check.integer("cell", cell, -2**63, 2**63 - 1)
         if not 0 <= cell < self.num_cells:
             raise IndexError(f"cell {cell} is out of range [0, {self.num_cells})")
         if not self.filled[cell]:
@@ -123,7 +133,7 @@ class Archive:
 
     def agents(self, cell: int) -> list:
         """The elite's genes split per agent."""
-        return np.split(self.team(cell), np.cumsum(self.agent_sizes)[:-1])
+        return _np.split(self.team(cell), _np.cumsum(self.agent_sizes)[:-1])
 
 
 class MapElites:
@@ -141,7 +151,7 @@ class MapElites:
     def __init__(self, config: ConfigLike = None, overrides=None):
         import yaml
         args = _config_args(config, overrides)
-        self._core = _call(config, lambda: ext.MapElitesCore(*args))
+        self._core = _call(config, lambda: _ext.MapElitesCore(*args))
         self.config = yaml.safe_load(self._core.config_yaml)
         self.iterations = int(self.config["iterations"])
         self.seed = int(self.config["seed"])
@@ -171,24 +181,39 @@ class MapElites:
         """True once the configured iterations are completed."""
         return self._core.initialised and self.iteration >= self.iterations
 
-    def ask(self) -> np.ndarray:
+    def _require_not_done(self, call: str):
+        if self.done:
+            raise RuntimeError(f"{call} after the run is done: its {self.iterations} iterations "
+                               f"are completed (a longer run: overrides={{'iterations': N}})")
+
+    def ask(self) -> _np.ndarray:
         """The teams to evaluate: the random initial batch first, then each iteration's
-        offspring (float32 [batch, n_genes], a copy)."""
+        offspring (float32 [batch, n_genes], a copy). RuntimeError once done."""
+        self._require_not_done("ask()")
         return self._core.ask()
 
-    def tell(self, fitness, descriptors=None, lengths=None, env_steps: Optional[int] = None) -> dict:
+    def tell(self, fitness, descriptors=None, lengths=None, env_steps: _Optional[int] = None) -> dict:
         """Inserts the evaluations of the last ask() and returns the iteration's metrics (a row
-        of metrics.csv without wall_time). fitness [batch] (NaN: failed, never archived),
-        descriptors [batch, D]; lengths and env_steps only feed the env_steps counter.
-        fitness may also be an Evaluation."""
+        of metrics.csv without wall_time) plus, per solution of the batch, "add_status"
+        (int8: ADD_NEW 2, ADD_IMPROVED 1, ADD_DISCARDED 0, ADD_REJECTED -1) and "add_cell"
+        (int32: the cell it competed for, -1 if rejected).
+
+        fitness [batch]: a non-finite value (NaN = a failed evaluation, +-inf) is never
+        archived and reported ADD_REJECTED, as is a descriptor with a non-finite entry;
+        descriptors [batch, D]; lengths [batch] (whole numbers of control steps >= 0) and
+        env_steps (an integer >= 0) only feed the env_steps counter (default: the sum of the
+        lengths). fitness may also be an Evaluation. ValueError without a pending ask() or
+        for a wrong shape or value, TypeError for a non-numeric array, RuntimeError once done."""
+        self._require_not_done("tell()")
         if isinstance(fitness, Evaluation):
             result = fitness
             fitness, descriptors, lengths = result.fitness, result.descriptors, result.lengths
             env_steps = result.env_steps if env_steps is None else env_steps
         if descriptors is None:
             raise TypeError("tell() needs descriptors (or an Evaluation)")
-        row = self._core.tell(fitness, descriptors, lengths,
-                              None if env_steps is None else int(env_steps))
+        if env_steps is not None:
+            env_steps = _check.integer("env_steps", env_steps)
+        row = self._core.tell(fitness, descriptors, lengths, env_steps)
         self._rows.append(row)
         return row
 
@@ -201,8 +226,8 @@ class MapElites:
         """ask + evaluate + tell."""
         return self.tell(self.evaluate(self.ask()))
 
-    def run(self, progress: Optional[Callable[[dict], None]] = None):
-        """Steps until done; progress(metrics row) after each iteration."""
+    def run(self, progress: _Optional[_Callable[[dict], None]] = None) -> "MapElites":
+        """Steps until done; progress(metrics row) after each iteration; returns self."""
         while not self.done:
             row = self.step()
             if progress is not None:
@@ -226,12 +251,12 @@ class MapElites:
         """The columns of metrics (metrics.csv's but wall_time): the fixed ones, then
         emitted_<op> and added_<op> for the paper's three operators and every other operator
         with a share in this run's mix."""
-        header = ext.metrics_header(self._core.config_yaml).split(",")
+        header = _ext.metrics_header(self._core.config_yaml).split(",")
         return [c for c in header if c != "wall_time"]
 
 
-def train(config: ConfigLike = None, out: Optional[str] = None, overrides=None,
-          progress: Optional[Callable[[dict], None]] = None, quiet: bool = True) -> dict:
+def train(config: ConfigLike = None, out: _Optional[str] = None, overrides=None,
+          progress: _Optional[_Callable[[dict], None]] = None, quiet: bool = True) -> dict:
     """`mixme train --config ... --set ... --out out`: the same run folder, bit for bit (wall
     times aside). progress(metrics row) is called after every iteration; Ctrl-C or an
     exception raised by progress stops the run cleanly (checkpoint, status "interrupted",
@@ -240,13 +265,13 @@ def train(config: ConfigLike = None, out: Optional[str] = None, overrides=None,
     if out is None:
         raise TypeError("train() needs out=DIR, the run folder to create")
     args = _config_args(config, overrides)
-    out = os.fspath(out)
-    return _call(config, lambda: ext.train(*args, out, progress, bool(quiet)))
+    out = _os.fspath(out)
+    return _call(config, lambda: _ext.train(*args, out, progress, bool(quiet)))
 
 
-def resume(run_dir: str, iterations: Optional[int] = None,
-           progress: Optional[Callable[[dict], None]] = None, quiet: bool = True) -> dict:
+def resume(run_dir: str, iterations: _Optional[int] = None,
+           progress: _Optional[_Callable[[dict], None]] = None, quiet: bool = True) -> dict:
     """`mixme train --resume run_dir [--set iterations=N]`."""
-    sets = [] if iterations is None else [f"iterations={int(iterations)}"]
-    run_dir = os.fspath(run_dir)
-    return not_found(run_dir, lambda: ext.resume(run_dir, sets, progress, bool(quiet)))
+    sets = [] if iterations is None else [f"iterations={_check.integer('iterations', iterations)}"]
+    run_dir = _os.fspath(run_dir)
+    return _not_found(run_dir, lambda: _ext.resume(run_dir, sets, progress, bool(quiet)))

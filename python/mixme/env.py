@@ -5,24 +5,35 @@ from the same initial state."""
 
 from __future__ import annotations
 
-import secrets
-from typing import Optional
+import secrets as _secrets
+from typing import Optional as _Optional
 
-import numpy as np
+import numpy as _np
 
-from ._core import ext
+from . import _check
+from ._core import ext as _ext
 from .spaces import Box
+
+__all__ = ["Env", "TeamPolicy", "make_env", "robot_names", "partitions", "integrator_names"]
 
 
 def robot_names() -> list:
-    """The robots: ant, halfcheetah, hopper, walker2d, humanoid."""
-    return list(ext.robot_names())
+    """The robots make_env, Evaluator and the `env` config key accept: the five MaMuJoCo
+    robots (ant, halfcheetah, hopper, walker2d, humanoid) and the many-agent robots sized by
+    their partition (manyagent_swimmer, manyagent_ant); `mixme envs` lists the same."""
+    return list(_ext.robot_names())
 
 
 def partitions(robot: str) -> tuple:
     """(partition names, default partition) of a robot."""
-    names, default = ext.partitions(robot)
+    names, default = _ext.partitions(_check.string("robot", robot))
     return list(names), default
+
+
+def integrator_names() -> list:
+    """The physics integrators the `integrator=` options and the config key robot.integrator
+    accept: default (the model file's), euler (semi-implicit, as Brax), rk4, implicit."""
+    return list(_ext.integrator_names())
 
 
 class Env:
@@ -43,23 +54,26 @@ class Env:
     metadata = {"name": "mixme_v0", "render_modes": [], "is_parallelizable": True}
     render_mode = None
 
-    def __init__(self, robot: str, partition: Optional[str] = None, episode_length: int = 300,
+    def __init__(self, robot: str, partition: _Optional[str] = None, episode_length: int = 300,
                  gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
                  single_agent: bool = False, descriptor: str = "feet_contact",
-                 reward: str = "forward"):
-        if not isinstance(robot, str):
-            raise TypeError(f"robot must be a name (str), got {type(robot).__name__}")
-        if single_agent and partition:
-            raise ValueError("single_agent drives every actuator with one agent: give no "
-                             "partition")
-        self._core = ext.EnvCore(robot, partition or "", bool(single_agent), int(episode_length),
-                                 float(gravity), float(leg_strength), bool(contact_forces),
-                                 str(descriptor), str(reward))
+                 reward: str = "forward", integrator: str = "default"):
+        _check.string("robot", robot)
+        if partition is not None:
+            _check.string("partition", partition)
+        episode_length = _check.integer("episode_length", episode_length, 1, _check.INT32_MAX)
+        gravity = _check.real("gravity", gravity, low=0.0)
+        leg_strength = _check.real("leg_strength", leg_strength, low=0.0)
+        self._core = _ext.EnvCore(robot, partition or "", bool(single_agent), episode_length,
+                                  gravity, leg_strength, bool(contact_forces),
+                                  _check.string("descriptor", descriptor),
+                                  _check.string("reward", reward),
+                                  _check.string("integrator", integrator))
         self.robot = self._core.robot
         self.partition = self._core.partition
         self.episode_length = self._core.episode_length
-        self.gravity = float(gravity)
-        self.leg_strength = float(leg_strength)
+        self.gravity = gravity
+        self.leg_strength = leg_strength
         self.contact_forces = bool(contact_forces)
         self.single_agent = bool(single_agent)
         self.possible_agents = list(self._core.agents)
@@ -68,6 +82,7 @@ class Env:
         self.num_feet = int(self._core.num_feet)
         self.descriptor_kind = str(descriptor)
         self.reward_kind = str(reward)
+        self.integrator = str(integrator)
         self.descriptor_names = list(self._core.descriptor_names)
         self.descriptor_bounds = tuple(list(b) for b in self._core.descriptor_bounds)
         self.dt = float(self._core.dt)
@@ -75,13 +90,13 @@ class Env:
         self.observation_spaces = {}
         self.action_spaces = {}
         for i, agent in enumerate(self.possible_agents):
-            clip = np.asarray(self._core.observation_clip(i), dtype=np.float64)
-            self.observation_spaces[agent] = Box(-clip, clip, shape=clip.shape, dtype=np.float64)
+            clip = _np.asarray(self._core.observation_clip(i), dtype=_np.float64)
+            self.observation_spaces[agent] = Box(-clip, clip, shape=clip.shape, dtype=_np.float64)
             low, high = self._core.action_bounds(i)
-            self.action_spaces[agent] = Box(np.asarray(low), np.asarray(high),
-                                            shape=(len(low),), dtype=np.float64)
+            self.action_spaces[agent] = Box(_np.asarray(low), _np.asarray(high),
+                                            shape=(len(low),), dtype=_np.float64)
         n = self._core.state_size
-        self.state_space = Box(-np.inf, np.inf, shape=(n,), dtype=np.float64)
+        self.state_space = Box(-_np.inf, _np.inf, shape=(n,), dtype=_np.float64)
 
     def __repr__(self):
         return (f"mixme.Env({self.robot!r}, partition={self.partition!r}, "
@@ -100,36 +115,52 @@ class Env:
             raise ValueError(f"unknown agent {agent!r} (valid: {', '.join(self.possible_agents)})")
         return self._index[agent]
 
-    def observation_space(self, agent):
+    def observation_space(self, agent) -> Box:
+        """The Box of an agent's observations: float64, its length the agent's observation
+        size, bounded by the engine's clip of each source (infinite where none); ValueError
+        for an unknown agent."""
         self._agent_index(agent)
         return self.observation_spaces[agent]
 
-    def action_space(self, agent):
+    def action_space(self, agent) -> Box:
+        """The Box of an agent's actions: float64, one entry per actuator it drives, bounded
+        by the actuators' ctrlrange ([-1, 1] for an unlimited one); ValueError for an unknown
+        agent."""
         self._agent_index(agent)
         return self.action_spaces[agent]
 
     def _observations(self) -> dict:
         return {a: self._core.observe(i) for i, a in enumerate(self.possible_agents)}
 
-    def reset(self, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(self, seed: _Optional[int] = None, options: _Optional[dict] = None):
+        """Starts an episode; returns (observations, infos), dicts keyed by agent (infos are
+        empty dicts).
+
+        seed (an integer in [0, 2**64 - 1]) picks the engine's initial state: the state the
+        evaluation of a run seeded `seed` gives team 0 of iteration 0. options={"iteration":
+        i, "index": k} picks team k of iteration i instead (with K episodes per evaluation,
+        episode e of team b is index b*K + e), options={"cell": c, "episode": e} the
+        re-evaluation episode `mixme eval` and Run.evaluate run for archive cell c (options
+        without a seed use seed 0). reset() with neither continues the current stream (a
+        fresh random stream before the first seeded reset)."""
         options = dict(options or {})
         if seed is not None or options:
-            if seed is None:
-                seed = 0
-            if not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise TypeError(f"seed must be a non-negative int, got {seed!r}")
+            seed = 0 if seed is None else _check.integer("seed", seed)
             if "cell" in options:
                 unknown = set(options) - {"cell", "episode"}
-                first, second, evaluation = options["cell"], options.get("episode", 0), True
+                keys = ("cell", "episode")
+                evaluation = True
             else:
                 unknown = set(options) - {"iteration", "index"}
-                first, second, evaluation = options.get("iteration", 0), options.get("index", 0), False
+                keys = ("iteration", "index")
+                evaluation = False
             if unknown:
                 raise ValueError(f"unknown reset option(s) {', '.join(sorted(map(str, unknown)))} "
                                  f"(valid: iteration, index; or cell, episode)")
-            self._core.reset(int(seed), int(first), int(second), evaluation)
+            first, second = (_check.integer(f"options[{k!r}]", options.get(k, 0)) for k in keys)
+            self._core.reset(seed, first, second, evaluation)
         elif not self._core.started:
-            self._core.reset(secrets.randbits(63), 0, 0, False)
+            self._core.reset(_secrets.randbits(63), 0, 0, False)
         else:
             self._core.reset_continue()
         self.agents = list(self.possible_agents)
@@ -137,6 +168,17 @@ class Env:
         return self._observations(), infos
 
     def step(self, actions: dict):
+        """Applies one action per agent (a dict agent -> array of the agent's action_space
+        shape; values are clipped to the ctrlrange by the engine) for one control step.
+
+        Returns (observations, rewards, terminations, truncations, infos), dicts keyed by
+        agent. Every agent gets the shared team reward. terminations: the robot became
+        unhealthy (or the simulation diverged, infos[a]["diverged"]); truncations: the
+        episode reached episode_length steps. infos[a] holds "feet_contact" (bool per foot,
+        this step), "reward_terms" (this step's reward terms by name), "diverged" and "step";
+        on the episode's last step also "episode": {"return", "length", "descriptor",
+        "reward_terms"}, and env.agents becomes []. RuntimeError before reset() or after the
+        episode ended; ValueError / TypeError for missing, unknown or malformed actions."""
         if not self._core.started:
             raise RuntimeError("step() before reset(): call env.reset(seed=...) first")
         if self._core.done:
@@ -155,13 +197,13 @@ class Env:
                              f"(valid: {', '.join(self.possible_agents)})")
         arrays = []
         for agent in self.possible_agents:
-            a = np.asarray(actions[agent])
+            a = _np.asarray(actions[agent])
             if a.dtype.kind not in "fiu":
                 raise TypeError(f"action of {agent} must hold numbers, got dtype {a.dtype}")
             shape = self.action_spaces[agent].shape
             if a.shape != shape:
                 raise ValueError(f"action of {agent} has shape {a.shape} but must be {shape}")
-            arrays.append(np.ascontiguousarray(a, dtype=np.float64))
+            arrays.append(_np.ascontiguousarray(a, dtype=_np.float64))
         reward, terminated, truncated, diverged, feet, terms = self._core.step(arrays)
         observations = self._observations()
         terms_dict = dict(zip(self.term_names, terms.tolist()))
@@ -181,7 +223,7 @@ class Env:
             self.agents = []
         return observations, rewards, terminations, truncations, infos
 
-    def state(self) -> np.ndarray:
+    def state(self) -> _np.ndarray:
         """The full (single-agent, Gymnasium v5) observation of the current state."""
         return self._core.state()
 
@@ -196,13 +238,17 @@ class Env:
         simulation diverged)."""
         return self._core.episode_return
 
-    def descriptor(self) -> np.ndarray:
-        """Fraction of the steps taken in which each foot touched the floor."""
+    def descriptor(self) -> _np.ndarray:
+        """The episode's descriptor so far, as the engine computes it for the configured
+        descriptor (descriptor_kind; entries named by descriptor_names, within
+        descriptor_bounds): feet_contact = the fraction of the steps taken in which each foot
+        touched the floor; final_xy = the torso's current x-y position (clipped to
+        [-30, 30]), which at the episode's end is its final position."""
         return self._core.descriptor()
 
     def agent_sizes(self, hidden=(64, 64)) -> list:
         """Genes of each agent's MLP with these hidden layers (a team is their concatenation)."""
-        return list(self._core.layout(list(hidden)))
+        return list(self._core.layout(_check.hidden_layers(hidden)))
 
     def policy(self, genes, hidden=(64, 64)) -> "TeamPolicy":
         """The team policy of genes (float32 [n_genes]), as the engine runs it."""
@@ -221,11 +267,15 @@ class TeamPolicy:
     the engine computes from the same observations."""
 
     def __init__(self, env: Env, genes, hidden=(64, 64)):
+        if not isinstance(env, Env):
+            raise TypeError(f"env must be a mixme.Env, got {type(env).__name__}")
         self.env = env
-        self.hidden = tuple(int(h) for h in hidden)
-        self._core = ext.PolicyCore(env._core, genes, list(self.hidden))
+        self.hidden = tuple(_check.hidden_layers(hidden))
+        self._core = _ext.PolicyCore(env._core, genes, list(self.hidden))
 
     def __call__(self, observations: dict) -> dict:
+        """actions = policy(observations): each agent's MLP on its observation (converted to
+        float32 as the engine does); a dict agent -> float64 action array."""
         agents = self.env.possible_agents
         missing = [a for a in agents if a not in observations]
         if missing:
@@ -233,7 +283,7 @@ class TeamPolicy:
         actions = self._core.act([observations[a] for a in agents])
         return dict(zip(agents, actions))
 
-    def episode(self, seed: int = 0, options: Optional[dict] = None) -> dict:
+    def episode(self, seed: int = 0, options: _Optional[dict] = None) -> dict:
         """Runs one episode of env with this policy: {"return", "length", "descriptor"}."""
         obs, _ = self.env.reset(seed=seed, options=options)
         while self.env.agents:
@@ -241,14 +291,16 @@ class TeamPolicy:
         return next(iter(infos.values()))["episode"]
 
 
-def make_env(robot: str, partition: Optional[str] = None, episode_length: int = 300,
+def make_env(robot: str, partition: _Optional[str] = None, episode_length: int = 300,
              gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
              single_agent: bool = False, descriptor: str = "feet_contact",
-             reward: str = "forward") -> Env:
+             reward: str = "forward", integrator: str = "default") -> Env:
     """A robot as a PettingZoo-style parallel environment (see Env). gravity and leg_strength
     multiply gravity and the dysfunction leg's gears (the generalisation study); descriptor
-    (feet_contact | final_xy) and reward (forward | omni) are the config keys of the same
-    names."""
+    (feet_contact | final_xy), reward (forward | omni) and integrator (integrator_names():
+    default | euler | rk4 | implicit) are the config keys descriptor, reward and
+    robot.integrator. With single_agent, partition only sizes a many-agent robot's body."""
     return Env(robot, partition=partition, episode_length=episode_length, gravity=gravity,
                leg_strength=leg_strength, contact_forces=contact_forces,
-               single_agent=single_agent, descriptor=descriptor, reward=reward)
+               single_agent=single_agent, descriptor=descriptor, reward=reward,
+               integrator=integrator)

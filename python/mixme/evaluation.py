@@ -2,21 +2,24 @@
 
 from __future__ import annotations
 
-import dataclasses
-from typing import Optional
+import dataclasses as _dataclasses
+from typing import Optional as _Optional
 
-import numpy as np
+import numpy as _np
 
-from ._core import ext
+from . import _check
+from ._core import ext as _ext
+
+__all__ = ["Evaluation", "Evaluator"]
 
 
-@dataclasses.dataclass
+@_dataclasses.dataclass
 class Evaluation:
     """Results for a batch of n teams (the engine's Evaluations)."""
-    fitness: np.ndarray      # [n] float64; NaN = the simulation diverged (never archived)
-    descriptors: np.ndarray  # [n, dim] float64: feet contact fractions, or the final x-y
-    lengths: np.ndarray      # [n] int32: control steps taken (mean over episodes)
-    terms: np.ndarray        # [n, T] float64: each reward term summed over the episode
+    fitness: _np.ndarray      # [n] float64; NaN = the simulation diverged (never archived)
+    descriptors: _np.ndarray  # [n, dim] float64: feet contact fractions, or the final x-y
+    lengths: _np.ndarray      # [n] int32: control steps taken (mean over episodes)
+    terms: _np.ndarray        # [n, T] float64: each reward term summed over the episode
     term_names: list         # the T reward term names
     env_steps: int           # control steps simulated for the whole batch
 
@@ -43,29 +46,36 @@ class Evaluator:
 
     Team b of the batch is offspring first_index + b of iteration `iteration` of a run seeded
     `seed`: its initial state is the one `mixme train` gives that offspring, so the numbers
-    equal the engine's (and Env's, reset with the same seed and options)."""
+    equal the engine's (and Env's, reset with the same seed and options). The options are
+    make_env's (partition, single_agent, gravity, leg_strength, contact_forces, descriptor,
+    reward, integrator) plus the policy's hidden layers, threads (0 = all cores) and episodes
+    per team (the fitness is their mean)."""
 
-    def __init__(self, env: str, partition: Optional[str] = None, hidden=(64, 64),
+    def __init__(self, env: str, partition: _Optional[str] = None, hidden=(64, 64),
                  threads: int = 0, episode_length: int = 300, episodes: int = 1,
                  single_agent: bool = False, gravity: float = 1.0, leg_strength: float = 1.0,
                  contact_forces: bool = False, descriptor: str = "feet_contact",
-                 reward: str = "forward"):
-        if not isinstance(env, str):
-            raise TypeError(f"env must be a robot name (str), got {type(env).__name__}")
-        if single_agent and partition:
-            raise ValueError("single_agent drives every actuator with one agent: give no "
-                             "partition")
-        hidden = [int(h) for h in hidden]
-        if int(threads) < 0:
-            raise ValueError(f"threads must be >= 0 (0 = all cores), got {threads}")
-        self._core = ext.EvaluatorCore(env, partition or "", bool(single_agent), hidden,
-                                       int(threads), int(episode_length), int(episodes),
-                                       float(gravity), float(leg_strength), bool(contact_forces),
-                                       str(descriptor), str(reward))
+                 reward: str = "forward", integrator: str = "default"):
+        _check.string("env", env)
+        if partition is not None:
+            _check.string("partition", partition)
+        hidden = _check.hidden_layers(hidden)
+        threads = _check.integer("threads", threads, 0, _check.INT32_MAX)
+        episode_length = _check.integer("episode_length", episode_length, 1, _check.INT32_MAX)
+        episodes = _check.integer("episodes", episodes, 1, _check.INT32_MAX)
+        gravity = _check.real("gravity", gravity, low=0.0)
+        leg_strength = _check.real("leg_strength", leg_strength, low=0.0)
+        self._core = _ext.EvaluatorCore(env, partition or "", bool(single_agent), hidden,
+                                        threads, episode_length, episodes, gravity, leg_strength,
+                                        bool(contact_forces),
+                                        _check.string("descriptor", descriptor),
+                                        _check.string("reward", reward),
+                                        _check.string("integrator", integrator))
         self.env = env
         self.hidden = tuple(hidden)
         self.episode_length = int(episode_length)
         self.episodes = int(episodes)
+        self.integrator = str(self._core.integrator)
         self.task_name = self._core.task_name
         self.partition = self.task_name.split("/", 1)[1]
         self.agent_sizes = list(self._core.agent_sizes)
@@ -82,10 +92,15 @@ class Evaluator:
     def evaluate(self, genes, seed: int = 0, iteration: int = 0,
                  first_index: int = 0) -> Evaluation:
         """Scores genes (float32 [n_teams, n_genes]); TypeError for another dtype,
-        ValueError for another shape."""
-        return Evaluation._from(self._core.evaluate(genes, int(seed), int(iteration),
-                                                    int(first_index)))
+        ValueError for another shape. seed, iteration and first_index are integers in
+        [0, 2**64 - 1]. Ctrl-C (SIGINT) stops the batch at the next team boundary (each
+        thread finishes the episode it is running) and raises KeyboardInterrupt."""
+        return Evaluation._from(self._core.evaluate(
+            genes, _check.integer("seed", seed), _check.integer("iteration", iteration),
+            _check.integer("first_index", first_index)))
 
-    def initial_teams(self, n: int, seed: int = 0) -> np.ndarray:
-        """n random teams (lecun-uniform MLPs) as a run seeded `seed` draws its initial batch."""
-        return self._core.initial_teams(int(n), int(seed))
+    def initial_teams(self, n: int, seed: int = 0) -> _np.ndarray:
+        """n random teams (lecun-uniform MLPs) as a run seeded `seed` draws its initial batch
+        (float32 [n, n_genes])."""
+        return self._core.initial_teams(_check.integer("n", n, 0, _check.INT32_MAX),
+                                        _check.integer("seed", seed))

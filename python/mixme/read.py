@@ -12,11 +12,24 @@ python3-yaml; run with /usr/bin/python3).
 
 from __future__ import annotations
 
-import dataclasses
-import os
+import dataclasses as _dataclasses
+import os as _os
 from typing import Any, Iterable, Optional
 
-import numpy as np
+import numpy as _np
+
+__all__ = [
+    "METRICS_FIXED_COLUMNS", "LEGACY_OPERATORS", "METRICS_COLUMNS", "CHECKPOINT_FORMAT",
+    "TASK_KEYS", "METHOD_KEYS", "SEED_KEYS", "HIDDEN_KEYS", "PARTITION_KEYS",
+    "metrics_columns", "metrics_operators", "RunError", "is_run_folder", "find_runs",
+    "read_config", "find_config_value", "read_metrics", "Checkpoint", "read_checkpoint_attrs",
+    "checkpoint_agent_sizes", "read_checkpoint", "read_status", "hidden_size", "RunRecord",
+    "read_run", "read_runs",
+]
+
+
+def __dir__():
+    return list(__all__)
 
 # metrics.csv of a run with the paper's three operators (every run folder written before the
 # operator table). A run that gives another operator a share (mix.gaussian, mix.sbx, ...)
@@ -62,16 +75,16 @@ class RunError(Exception):
 
 
 def _require(path: str, what: str) -> str:
-    if not os.path.exists(path):
+    if not _os.path.exists(path):
         raise RunError(f"{what} not found: {path}")
     return path
 
 
 def is_run_folder(path: str) -> bool:
     """True if path is a directory holding config.yaml or metrics.csv."""
-    return os.path.isdir(path) and (
-        os.path.isfile(os.path.join(path, "config.yaml"))
-        or os.path.isfile(os.path.join(path, "metrics.csv")))
+    return _os.path.isdir(path) and (
+        _os.path.isfile(_os.path.join(path, "config.yaml"))
+        or _os.path.isfile(_os.path.join(path, "metrics.csv")))
 
 
 def find_runs(paths: Iterable[str], max_depth: int = 3) -> list[str]:
@@ -80,24 +93,24 @@ def find_runs(paths: Iterable[str], max_depth: int = 3) -> list[str]:
     directory without runs."""
     found: list[str] = []
     for path in paths:
-        if not os.path.exists(path):
+        if not _os.path.exists(path):
             raise RunError(f"run folder not found: {path}")
         if is_run_folder(path):
-            found.append(os.path.normpath(path))
+            found.append(_os.path.normpath(path))
             continue
-        if not os.path.isdir(path):
+        if not _os.path.isdir(path):
             raise RunError(f"not a run folder (expected a directory with config.yaml and "
                            f"metrics.csv): {path}")
         below = []
-        base_depth = os.path.normpath(path).count(os.sep)
-        for root, dirs, _ in os.walk(path):
+        base_depth = _os.path.normpath(path).count(_os.sep)
+        for root, dirs, _ in _os.walk(path):
             dirs.sort()
-            if root.count(os.sep) - base_depth >= max_depth:
+            if root.count(_os.sep) - base_depth >= max_depth:
                 dirs[:] = []
             for d in dirs:
-                full = os.path.join(root, d)
+                full = _os.path.join(root, d)
                 if is_run_folder(full):
-                    below.append(os.path.normpath(full))
+                    below.append(_os.path.normpath(full))
         if not below:
             raise RunError(f"no run folders (directories with config.yaml and metrics.csv) "
                            f"in: {path}")
@@ -108,7 +121,7 @@ def find_runs(paths: Iterable[str], max_depth: int = 3) -> list[str]:
 def read_config(run_dir: str) -> dict:
     """The resolved config.yaml of a run as a dict."""
     import yaml
-    path = _require(os.path.join(run_dir, "config.yaml"), "config.yaml")
+    path = _require(_os.path.join(run_dir, "config.yaml"), "config.yaml")
     try:
         with open(path) as f:
             data = yaml.safe_load(f)
@@ -158,7 +171,7 @@ def read_metrics(run_dir: str):
     """metrics.csv as a pandas.DataFrame (one row per iteration). Raises RunError if the file
     is missing, empty or lacks the documented columns."""
     import pandas as pd
-    path = _require(os.path.join(run_dir, "metrics.csv"), "metrics.csv")
+    path = _require(_os.path.join(run_dir, "metrics.csv"), "metrics.csv")
     try:
         frame = pd.read_csv(path, float_precision="round_trip")  # values exactly as written
     except pd.errors.EmptyDataError as e:
@@ -184,15 +197,15 @@ def read_metrics(run_dir: str):
     return frame
 
 
-@dataclasses.dataclass
+@_dataclasses.dataclass
 class Checkpoint:
     """The archive stored in checkpoint.h5 (empty cells: filled 0, fitness/descriptors NaN)."""
     path: str
     attrs: dict
-    centroids: np.ndarray    # [cells, D]
-    filled: np.ndarray       # [cells] bool
-    fitness: np.ndarray      # [cells]
-    descriptors: np.ndarray  # [cells, D]
+    centroids: _np.ndarray    # [cells, D]
+    filled: _np.ndarray       # [cells] bool
+    fitness: _np.ndarray      # [cells]
+    descriptors: _np.ndarray  # [cells, D]
     agents: list             # agent i -> float32 [cells, P_i]
 
     @property
@@ -217,7 +230,7 @@ class Checkpoint:
         """Index of the filled cell with the highest fitness."""
         if not self.filled.any():
             raise RunError(f"archive is empty: {self.path}")
-        return int(np.nanargmax(np.where(self.filled, self.fitness, -np.inf)))
+        return int(_np.nanargmax(_np.where(self.filled, self.fitness, -_np.inf)))
 
     def team(self, cell: int) -> list:
         """Per-agent parameter vectors of the elite in `cell`."""
@@ -231,17 +244,17 @@ class Checkpoint:
 def _attr_value(value: Any) -> Any:
     if isinstance(value, bytes):
         return value.decode()
-    if isinstance(value, np.ndarray):
+    if isinstance(value, _np.ndarray):
         return value.tolist() if value.size > 1 else value.reshape(-1)[0].item()
-    if isinstance(value, np.generic):
+    if isinstance(value, _np.generic):
         return value.item()
     return value
 
 
 def _open_checkpoint(path: str):
     import h5py
-    if os.path.isdir(path):
-        path = os.path.join(path, "checkpoint.h5")
+    if _os.path.isdir(path):
+        path = _os.path.join(path, "checkpoint.h5")
     _require(path, "checkpoint.h5")
     try:
         f = h5py.File(path, "r")
@@ -278,24 +291,24 @@ def read_checkpoint(path: str, with_agents: bool = True) -> Checkpoint:
         for name in ("centroids", "filled", "fitness", "descriptors"):
             if name not in f:
                 raise RunError(f"checkpoint lacks dataset /{name}: {path}")
-        centroids = np.asarray(f["centroids"][...], dtype=float)
+        centroids = _np.asarray(f["centroids"][...], dtype=float)
         if centroids.ndim == 1:
             centroids = centroids[:, None]
-        descriptors = np.asarray(f["descriptors"][...], dtype=float).reshape(centroids.shape)
+        descriptors = _np.asarray(f["descriptors"][...], dtype=float).reshape(centroids.shape)
         agents = []
         if with_agents and "agents" in f:
             names = sorted(f["agents"].keys(), key=int)
-            agents = [np.asarray(f["agents"][n][...]) for n in names]
+            agents = [_np.asarray(f["agents"][n][...]) for n in names]
         return Checkpoint(path=path, attrs=attrs, centroids=centroids,
-                          filled=np.asarray(f["filled"][...]).astype(bool),
-                          fitness=np.asarray(f["fitness"][...], dtype=float),
+                          filled=_np.asarray(f["filled"][...]).astype(bool),
+                          fitness=_np.asarray(f["fitness"][...], dtype=float),
                           descriptors=descriptors, agents=agents)
 
 
 def read_status(run_dir: str) -> Optional[str]:
     """The status word (running, interrupted, finished, failed), or None without a file."""
-    path = os.path.join(run_dir, "status")
-    if not os.path.isfile(path):
+    path = _os.path.join(run_dir, "status")
+    if not _os.path.isfile(path):
         return None
     with open(path) as f:
         return f.read().strip()
@@ -309,9 +322,10 @@ def hidden_size(config: dict) -> Optional[int]:
     return int(value) if value is not None else None
 
 
-@dataclasses.dataclass
-class Run:
-    """One run folder: its config and metrics; the checkpoint is read on demand."""
+@_dataclasses.dataclass
+class RunRecord:
+    """One run folder as the plot readers see it: its config and metrics; the checkpoint is
+    read on demand (mixme.load_run gives the engine's view, mixme.Run)."""
     path: str
     config: dict
     metrics: Any  # pandas.DataFrame
@@ -343,13 +357,13 @@ class Run:
         return float(self.metrics[column].iloc[-1])
 
 
-def read_run(run_dir: str) -> Run:
+def read_run(run_dir: str) -> RunRecord:
     """Config and metrics of one run folder (RunError if either is missing or malformed)."""
-    if not os.path.isdir(run_dir):
+    if not _os.path.isdir(run_dir):
         raise RunError(f"run folder not found: {run_dir}")
-    return Run(path=run_dir, config=read_config(run_dir), metrics=read_metrics(run_dir))
+    return RunRecord(path=run_dir, config=read_config(run_dir), metrics=read_metrics(run_dir))
 
 
-def read_runs(paths: Iterable[str]) -> list[Run]:
+def read_runs(paths: Iterable[str]) -> list[RunRecord]:
     """Every run folder found under paths (see find_runs)."""
     return [read_run(p) for p in find_runs(paths)]

@@ -3,16 +3,19 @@ re-evaluated or replayed through Env."""
 
 from __future__ import annotations
 
-import os
-from typing import Optional
+import os as _os
+from typing import Optional as _Optional
 
-import numpy as np
+import numpy as _np
 
-from . import read
-from ._core import ext, not_found
+from . import _check
+from . import read as _read
+from ._core import ext as _ext, not_found as _not_found
 from .algorithm import Archive
-from .env import Env, TeamPolicy, make_env
+from .env import Env, TeamPolicy, make_env as _make_env
 from .evaluation import Evaluator
+
+__all__ = ["Run", "load_run"]
 
 
 class Run:
@@ -20,16 +23,16 @@ class Run:
     run.archive (Archive), run.best_team(), run.team(cell), run.evaluate(cell, episodes)."""
 
     def __init__(self, path: str):
-        path = os.fspath(path)
+        path = _os.fspath(path)
         self.path = path
-        self._core = not_found(path, lambda: ext.StoredRunCore(path))
-        self.config = read.read_config(path)
-        self.metrics = read.read_metrics(path)
-        self.status = read.read_status(path)
+        self._core = _not_found(path, lambda: _ext.StoredRunCore(path))
+        self.config = _read.read_config(path)
+        self.metrics = _read.read_metrics(path)
+        self.status = _read.read_status(path)
         self.iteration = int(self._core.iteration)
         self.seed = int(self._core.seed)
         self.qd_offset = float(self._core.qd_offset)
-        self._archive: Optional[Archive] = None
+        self._archive: _Optional[Archive] = None
 
     def __repr__(self):
         return f"mixme.Run({self.path!r}, iteration={self.iteration}, status={self.status!r})"
@@ -55,60 +58,68 @@ class Run:
             raise ValueError(f"the archive of {self.path} is empty")
         return cell
 
-    def best_team(self) -> np.ndarray:
+    def best_team(self) -> _np.ndarray:
         """The genes (float32 [n_genes]) of the best elite."""
         return self.archive.team(self.best_cell())
 
-    def team(self, cell: int) -> np.ndarray:
+    def team(self, cell: int) -> _np.ndarray:
         return self.archive.team(cell)
 
-    def evaluate(self, cell, episodes: int = 10, seed: Optional[int] = None,
+    def evaluate(self, cell, episodes: int = 10, seed: _Optional[int] = None,
                  gravity: float = 1.0, leg_strength: float = 1.0):
         """Re-evaluates the elite of cell (or of each cell of a list) over fresh episodes, as
         `mixme eval --cell C --episodes N` (seed defaults to the run's): a dict with cell,
         archived_fitness, archived_descriptor, fitness (mean, std, median, min, max),
         mean_descriptor, episodes, diverged; a list of them for a list of cells."""
-        cells = [int(c) for c in cell] if isinstance(cell, (list, tuple, np.ndarray)) else [int(cell)]
-        seed = self.seed if seed is None else int(seed)
-        results = self._core.evaluate(cells, int(episodes), seed, float(gravity),
-                                      float(leg_strength))
-        return results if isinstance(cell, (list, tuple, np.ndarray)) else results[0]
+        many = isinstance(cell, (list, tuple, _np.ndarray))
+        cells = [_check.integer("cell", c, -_check.INT32_MAX - 1, _check.INT32_MAX)
+                 for c in (cell if many else [cell])]
+        seed = self.seed if seed is None else _check.integer("seed", seed)
+        results = self._core.evaluate(cells, _check.integer("episodes", episodes, 1,
+                                                            _check.INT32_MAX),
+                                      seed, _check.real("gravity", gravity, low=0.0),
+                                      _check.real("leg_strength", leg_strength, low=0.0))
+        return results if many else results[0]
 
     def _require_robot(self):
         if not self.is_robot:
             raise ValueError(f"{self.path} is a run of task '{self.config.get('task')}', "
                              f"not of a robot")
 
-    def make_env(self, gravity: float = 1.0, leg_strength: float = 1.0) -> Env:
-        """The run's robot, partition and episode length as an Env."""
+    @property
+    def task_options(self) -> dict:
+        """The robot options the run trained with, derived from its config as training
+        derives them: robot, single_agent, partition, episode_length, hidden, episodes,
+        contact_forces, integrator, descriptor, reward (ValueError for a benchmark run)."""
         self._require_robot()
-        c = self.config
-        single = c.get("method") == "single"
-        return make_env(c["env"], partition=None if single else (c.get("partition") or None),
-                        episode_length=int(c.get("episode_length", 300)), gravity=gravity,
-                        leg_strength=leg_strength,
-                        contact_forces=bool(c.get("contact_forces", False)), single_agent=single,
-                        descriptor=c.get("descriptor", "feet_contact"),
-                        reward=c.get("reward", "forward"))
+        return dict(self._core.task_options)
 
-    def policy(self, cell: Optional[int] = None, env: Optional[Env] = None) -> TeamPolicy:
+    def make_env(self, gravity: float = 1.0, leg_strength: float = 1.0) -> Env:
+        """The run's robot as an Env: its partition, episode length, contact forces,
+        integrator, descriptor and reward (Run.task_options), so a replay of an elite through
+        it equals Run.evaluate's episodes and the training evaluation."""
+        o = self.task_options
+        return _make_env(o["robot"], partition=o["partition"] or None,
+                         episode_length=o["episode_length"], gravity=gravity,
+                         leg_strength=leg_strength, contact_forces=o["contact_forces"],
+                         single_agent=o["single_agent"], descriptor=o["descriptor"],
+                         reward=o["reward"], integrator=o["integrator"])
+
+    def policy(self, cell: _Optional[int] = None, env: _Optional[Env] = None) -> TeamPolicy:
         """The team policy of an elite (default: the best) for env (default: make_env())."""
         env = env or self.make_env()
         genes = self.best_team() if cell is None else self.team(cell)
         return TeamPolicy(env, genes, self.hidden)
 
     def evaluator(self, threads: int = 0) -> Evaluator:
-        """An Evaluator of the run's task."""
-        self._require_robot()
-        c = self.config
-        single = c.get("method") == "single"
-        return Evaluator(c["env"], partition=None if single else (c.get("partition") or None),
-                         hidden=self.hidden, threads=threads,
-                         episode_length=int(c.get("episode_length", 300)),
-                         episodes=int(c.get("episodes", 1)), single_agent=single,
-                         contact_forces=bool(c.get("contact_forces", False)),
-                         descriptor=c.get("descriptor", "feet_contact"),
-                         reward=c.get("reward", "forward"))
+        """An Evaluator of the run's task (Run.task_options: partition, hidden, episode length
+        and episodes, contact forces, integrator, descriptor, reward)."""
+        o = self.task_options
+        return Evaluator(o["robot"], partition=o["partition"] or None, hidden=o["hidden"],
+                         threads=threads, episode_length=o["episode_length"],
+                         episodes=o["episodes"], single_agent=o["single_agent"],
+                         contact_forces=o["contact_forces"], descriptor=o["descriptor"],
+                         reward=o["reward"], integrator=o["integrator"])
 
 
 def load_run(path) -> Run:

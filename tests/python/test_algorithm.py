@@ -245,3 +245,76 @@ def test_operator_columns_follow_the_mix(tmp_path):
     # The paper's mixes keep the historical columns.
     assert mixme.MapElites({"task": "sphere"}).metrics_columns == [
         c for c in mr.METRICS_COLUMNS if c != "wall_time"]
+
+
+def _sphere(genes):
+    g = genes.astype(np.float64)
+    return -np.sum(g**2, axis=1), np.clip(g[:, :2], -5, 5)
+
+
+def test_tell_validates_and_reports_add_status():
+    algo = mixme.MapElites({"task": "sphere", "iterations": 2, "batch_size": 8, "seed": 1})
+    genes = algo.ask()
+    fitness, descriptors = _sphere(genes)
+    n = len(fitness)
+    # Lengths: whole, finite, non-negative numbers of control steps.
+    for bad, shown in ((np.nan, "nan"), (-1.0, "-1.0"), (np.inf, "inf"), (2.5, "2.5"),
+                       (2.0**40, "1099511627776.0")):
+        lengths = np.full(n, 3.0)
+        lengths[2] = bad
+        with pytest.raises(ValueError, match=rf"lengths\[2\] must be a whole number of control "
+                                             rf"steps in \[0, 2\*\*31 - 1\], got {shown}"):
+            algo.tell(fitness, descriptors, lengths)
+    with pytest.raises(ValueError, match=r"env_steps must be an integer in \[0, .*got -5"):
+        algo.tell(fitness, descriptors, env_steps=-5)
+    with pytest.raises(TypeError, match=r"env_steps .* got nan"):
+        algo.tell(fitness, descriptors, env_steps=float("nan"))
+    # Non-finite fitness and descriptors: rejected, reported per solution, never archived.
+    fitness[0], fitness[1], fitness[2] = np.inf, -np.inf, np.nan
+    descriptors[3, 1] = np.nan
+    descriptors[4, 0] = np.inf
+    row = algo.tell(fitness, descriptors, np.full(n, 3, dtype=np.int64))
+    assert row["env_steps"] == 3 * n and row["evaluations"] == n
+    status, cells = row["add_status"], row["add_cell"]
+    assert status.dtype == np.int8 and status.shape == (n,) and cells.dtype == np.int32
+    assert list(status[:5]) == [mixme.algorithm.ADD_REJECTED] * 5
+    assert list(cells[:5]) == [-1] * 5
+    assert set(status[5:]) <= {mixme.algorithm.ADD_NEW, mixme.algorithm.ADD_DISCARDED}
+    archive = algo.archive
+    assert archive.num_elites == int((status == mixme.algorithm.ADD_NEW).sum())
+    for b in np.flatnonzero(status == mixme.algorithm.ADD_NEW):
+        assert archive.filled[cells[b]] and archive.fitness[cells[b]] == fitness[b]
+    # An elite told again with a better fitness improves its cell; a worse one is discarded.
+    genes = algo.ask()
+    fitness, descriptors = _sphere(genes)
+    best = int(np.flatnonzero(status == mixme.algorithm.ADD_NEW)[0])
+    descriptors[0] = archive.descriptors[cells[best]]
+    fitness[0] = archive.fitness[cells[best]] + 1.0
+    descriptors[1] = archive.descriptors[cells[best]]
+    fitness[1] = archive.fitness[cells[best]] - 1.0
+    row = algo.tell(fitness, descriptors)
+    assert row["add_status"][0] == mixme.algorithm.ADD_IMPROVED
+    assert row["add_status"][1] == mixme.algorithm.ADD_DISCARDED
+    assert row["add_cell"][0] == row["add_cell"][1] == cells[best]
+    # The metrics frame holds only metrics.csv's columns.
+    assert list(algo.metrics.columns) == algo.metrics_columns
+    # Tell (and ask) after done: a clear error, nothing changes.
+    algo.tell(*_sphere(algo.ask()))
+    assert algo.done
+    with pytest.raises(RuntimeError, match="after the run is done: its 2 iterations"):
+        algo.tell(fitness, descriptors)
+    with pytest.raises(RuntimeError, match="after the run is done"):
+        algo.ask()
+    assert algo.iteration == 2 and len(algo.metrics) == 3
+
+
+def test_evaluate_status_matches_archive(small_config):
+    """The built-in evaluation's tell: each ADD_NEW / ADD_IMPROVED team is in its cell."""
+    algo = mixme.MapElites(small_config)
+    genes = algo.ask()
+    row = algo.tell(algo.evaluate(genes))
+    archive = algo.archive
+    for b, (s, c) in enumerate(zip(row["add_status"], row["add_cell"])):
+        if s > 0:
+            assert np.array_equal(archive.genes[c], genes[b])
+    assert int((row["add_status"] == mixme.algorithm.ADD_NEW).sum()) == archive.num_elites

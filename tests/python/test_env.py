@@ -138,3 +138,104 @@ def test_errors(tmp_path):
         env.policy(np.zeros(sum(env.agent_sizes()), dtype=np.float64))
     with pytest.raises(ValueError, match="shape"):
         env.policy(np.zeros(5, dtype=np.float32))
+
+
+def test_integrator_option():
+    assert mixme.integrator_names() == ["default", "euler", "rk4", "implicit"]
+    env = mixme.make_env("hopper", episode_length=30, integrator="euler")
+    ev = mixme.Evaluator("hopper", hidden=(8,), threads=1, episode_length=30, integrator="euler")
+    assert env.integrator == ev.integrator == "euler"
+    genes = ev.initial_teams(2, seed=3)
+    result = ev.evaluate(genes, seed=4)
+    for b in range(2):
+        episode = env.policy(genes[b], hidden=(8,)).episode(
+            seed=4, options={"iteration": 0, "index": b})
+        assert episode["return"] == result.fitness[b]
+    rk4 = mixme.Evaluator("hopper", hidden=(8,), threads=1, episode_length=30)
+    assert rk4.integrator == "default"
+    assert not np.array_equal(rk4.evaluate(genes, seed=4).fitness, result.fitness)
+    for make in (lambda: mixme.make_env("hopper", integrator="verlet"),
+                 lambda: mixme.Evaluator("hopper", integrator="verlet")):
+        with pytest.raises(ValueError, match=r"unknown integrator 'verlet' \(valid: default, "
+                                             r"euler, rk4, implicit\)"):
+            make()
+
+
+def test_integer_arguments_name_the_parameter():
+    """Negative, too large and non-integer values: a TypeError or ValueError that names the
+    parameter, the value and the valid range (not pybind11's "incompatible function
+    arguments" with the whole genes array), and a float is never truncated."""
+    env = mixme.make_env("hopper", episode_length=5)
+    ev = mixme.Evaluator("hopper", hidden=(8,), threads=1, episode_length=5)
+    genes = ev.initial_teams(2, seed=1)
+    cases = [
+        (ValueError, r"seed must be an integer in \[0, 2\*\*64 - 1\], got -1",
+         lambda: ev.evaluate(genes, seed=-1)),
+        (ValueError, r"seed must be an integer in \[0, 2\*\*64 - 1\], got 18446744073709551616",
+         lambda: ev.evaluate(genes, seed=2**64)),
+        (TypeError, r"seed must be an integer .* got 1.5 \(float\)",
+         lambda: ev.evaluate(genes, seed=1.5)),
+        (TypeError, r"seed must be an integer .* got 2.0 \(float\)",
+         lambda: ev.evaluate(genes, seed=2.0)),
+        (ValueError, r"iteration must be an integer in \[0, .*got -2",
+         lambda: ev.evaluate(genes, iteration=-2)),
+        (ValueError, r"first_index .* got -1", lambda: ev.evaluate(genes, first_index=-1)),
+        (ValueError, r"n must be an integer in \[0, 2\*\*31 - 1\], got -1",
+         lambda: ev.initial_teams(-1)),
+        (TypeError, r"n must be an integer .* got 2.5", lambda: ev.initial_teams(2.5)),
+        (ValueError, r"seed .* got -1", lambda: ev.initial_teams(2, seed=-1)),
+        (ValueError, r"hidden\[0\] must be an integer in \[1, 2\*\*31 - 1\], got -3",
+         lambda: mixme.Evaluator("hopper", hidden=(-3,))),
+        (TypeError, r"hidden must be a sequence", lambda: mixme.Evaluator("hopper", hidden=64)),
+        (ValueError, r"hidden must list at least one", lambda: env.policy(genes[0], hidden=())),
+        (ValueError, r"hidden\[1\] .* got 0", lambda: env.agent_sizes(hidden=(8, 0))),
+        (ValueError, r"threads must be an integer in \[0, .*got -1",
+         lambda: mixme.Evaluator("hopper", threads=-1)),
+        (ValueError, r"episodes .* got 0", lambda: mixme.Evaluator("hopper", episodes=0)),
+        (ValueError, r"episode_length must be an integer in \[1, .*got 0",
+         lambda: mixme.make_env("hopper", episode_length=0)),
+        (TypeError, r"episode_length .* got 10.0", lambda: mixme.make_env("hopper",
+                                                                          episode_length=10.0)),
+        (ValueError, r"seed must be an integer .* got -1", lambda: env.reset(seed=-1)),
+        (TypeError, r"seed must be an integer .* got 1.0", lambda: env.reset(seed=1.0)),
+        (ValueError, r"options\['index'\] .* got -4",
+         lambda: env.reset(seed=1, options={"index": -4})),
+        (ValueError, r"options\['cell'\] .* got -1", lambda: env.reset(seed=1, options={"cell": -1})),
+        (ValueError, r"gravity must be a finite number >= 0, got -1.0",
+         lambda: mixme.make_env("hopper", gravity=-1)),
+        (TypeError, r"gravity must be a number", lambda: mixme.make_env("hopper", gravity="x")),
+        (TypeError, r"robot must be a name \(str\)", lambda: mixme.partitions(3)),
+    ]
+    for kind, pattern, call in cases:
+        with pytest.raises(kind, match=pattern) as e:
+            call()
+        assert "incompatible function arguments" not in str(e.value)
+    # numpy integers are integers.
+    assert ev.initial_teams(np.int64(2), seed=np.uint8(1)).shape == (2, ev.n_genes)
+    env.reset(seed=np.int32(1))
+
+
+def test_docstrings():
+    for method in (mixme.Env.reset, mixme.Env.step, mixme.Env.observation_space,
+                   mixme.Env.action_space, mixme.Env.descriptor, mixme.Env.state,
+                   mixme.TeamPolicy.__call__, mixme.Evaluator.evaluate, mixme.MapElites.tell):
+        assert method.__doc__ and len(method.__doc__) > 40, method
+    for robot in mixme.robot_names():
+        assert robot in mixme.robot_names.__doc__, robot
+    assert "final_xy" in mixme.Env.descriptor.__doc__ and "feet_contact" in mixme.Env.descriptor.__doc__
+    env = mixme.make_env("ant", descriptor="final_xy", reward="omni", single_agent=True,
+                         episode_length=3)
+    env.reset(seed=1)
+    assert env.descriptor_names == ["x", "y"] and env.descriptor().shape == (2,)
+
+
+def test_single_agent_partition_sizes_a_many_agent_body():
+    """As in training, single_agent with a partition sizes a many-agent robot's body (and the
+    partition is still checked)."""
+    small = mixme.make_env("manyagent_swimmer", partition="2x2", single_agent=True)
+    default = mixme.make_env("manyagent_swimmer", single_agent=True)
+    assert len(small.possible_agents) == 1
+    agent = small.possible_agents[0]
+    assert small.action_space(agent).shape != default.action_space(agent).shape
+    with pytest.raises(ValueError, match="partition"):
+        mixme.make_env("hopper", partition="9x9", single_agent=True)

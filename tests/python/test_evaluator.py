@@ -60,9 +60,9 @@ def test_errors():
         ev.evaluate(np.zeros(ev.n_genes, dtype=np.float32))
     with pytest.raises(ValueError, match="unknown robot 'cat'"):
         mixme.Evaluator("cat")
-    with pytest.raises(ValueError, match="threads must be >= 0"):
+    with pytest.raises(ValueError, match=r"threads must be an integer in \[0, "):
         mixme.Evaluator("hopper", threads=-1)
-    with pytest.raises(ValueError, match="episode_length must be >= 1"):
+    with pytest.raises(ValueError, match=r"episode_length must be an integer in \[1, "):
         mixme.Evaluator("hopper", episode_length=0)
 
 
@@ -82,3 +82,56 @@ def test_threads_sharing_one_evaluator():
     for t in threads:
         t.join()
     assert all(np.array_equal(r, expected) for r in results)
+
+
+def _sigint_after(seconds):
+    import os
+    import signal
+    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    return timer
+
+
+def test_ctrl_c_stops_a_long_evaluate_at_the_next_episode():
+    """SIGINT during a long evaluate: KeyboardInterrupt as soon as the running episodes end,
+    not after the batch; the evaluator then gives the uninterrupted numbers bit for bit."""
+    import signal
+    import time
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # HalfCheetah never terminates early: every episode runs its 1000 steps.
+    kw = dict(hidden=(16, 16), threads=2, episode_length=1000)
+    ev = mixme.Evaluator("halfcheetah", **kw)
+    genes = ev.initial_teams(2000, seed=1)
+    start = time.monotonic()
+    ev.evaluate(genes[:4], seed=1)
+    episode = (time.monotonic() - start) / 2  # 4 episodes on 2 threads
+    batch = episode * len(genes) / 2
+    timer = _sigint_after(0.5)
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        ev.evaluate(genes, seed=1)
+    elapsed = time.monotonic() - start
+    timer.join()
+    # At most the episodes running when the signal came (plus polling and load noise).
+    assert elapsed < 0.5 + 4 * episode + 2.0, (elapsed, episode, batch)
+    assert elapsed < batch / 4, (elapsed, batch)
+    # Not corrupted: the same evaluator equals a fresh one on a small batch.
+    fresh = mixme.Evaluator("halfcheetah", **kw).evaluate(genes[:6], seed=3, iteration=2)
+    again = ev.evaluate(genes[:6], seed=3, iteration=2)
+    assert np.array_equal(again.fitness, fresh.fitness)
+    assert np.array_equal(again.descriptors, fresh.descriptors)
+
+
+def test_ctrl_c_stops_map_elites_evaluate():
+    import time
+    algo = mixme.MapElites({"env": "halfcheetah", "batch_size": 2000, "episode_length": 1000,
+                            "policy": {"hidden": [16, 16]}, "threads": 2,
+                            "archive": {"cells": 16, "cvt_samples": 1000}})
+    genes = algo.ask()
+    timer = _sigint_after(0.5)
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        algo.evaluate(genes)
+    timer.join()
+    assert time.monotonic() - start < 15
+    assert algo._core.pending  # still waiting for its tell

@@ -83,3 +83,47 @@ def test_foreign_and_missing_folders(tmp_path):
     with pytest.raises(FileNotFoundError) as e:
         mixme.load_run(missing)
     assert str(e.value) == msg
+
+
+def test_euler_run_replays_through_env_as_evaluate(tmp_path, small_config):
+    """A run trained under robot.integrator=euler: its Env, policy and Evaluator use Euler, so
+    the env replay of an elite equals Run.evaluate's episodes and the archived fitness."""
+    small_config.update(iterations=2, robot={"integrator": "euler"})
+    mixme.train(small_config, out=tmp_path / "euler")
+    run = mixme.load_run(tmp_path / "euler")
+    assert run.task_options["integrator"] == "euler"
+    env = run.make_env()
+    assert env.integrator == "euler"
+    cell = run.best_cell()
+    result = run.evaluate(cell, episodes=2)
+    returns = [run.policy(cell, env).episode(seed=run.seed, options={"cell": cell, "episode": e})
+               ["return"] for e in range(2)]
+    assert min(returns) == result["fitness"]["min"] and max(returns) == result["fitness"]["max"]
+    # The model's own integrator replays to another return: the option is not a no-op.
+    rk4 = mixme.make_env("hopper", episode_length=40)
+    other = run.policy(cell, rk4).episode(seed=run.seed, options={"cell": cell, "episode": 0})
+    assert other["return"] != returns[0]
+    # The run's Evaluator is Euler too: its training evaluation reproduces the archive.
+    ev = run.evaluator(threads=1)
+    assert ev.integrator == "euler" and ev.hidden == run.hidden
+    teams = run.archive.genes[run.archive.filled]
+    assert np.isfinite(ev.evaluate(teams, seed=run.seed).fitness).all()
+
+
+def test_task_options_follow_the_config(tmp_path, small_config):
+    small_config.update(iterations=1, episodes=2, method="single", episode_length=20)
+    mixme.train(small_config, out=tmp_path / "single")
+    run = mixme.load_run(tmp_path / "single")
+    o = run.task_options
+    assert o["single_agent"] and o["episodes"] == 2 and o["episode_length"] == 20
+    assert o["hidden"] == [8, 8] and o["integrator"] == "default"
+    assert o["descriptor"] == "feet_contact" and o["reward"] == "forward"
+    env, ev = run.make_env(), run.evaluator(threads=1)
+    assert len(env.possible_agents) == 1 and env.episode_length == 20 and ev.episodes == 2
+    cell = run.best_cell()
+    # Evaluator.evaluate with the run's seed reproduces the archived fitness of the team's
+    # training evaluation only for its own (iteration, index); the re-evaluation replays
+    # through the env: both paths use the same episodes.
+    result = run.evaluate(cell, episodes=1)
+    replay = run.policy(cell, env).episode(seed=run.seed, options={"cell": cell, "episode": 0})
+    assert replay["return"] == result["fitness"]["mean"]

@@ -7,7 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,8 @@
 #include "mixme/core/evaluator.h"
 #include "mixme/core/team.h"
 #include "mixme/experiment/checkpoint.h"
+#include "mixme/robots/robot.h"
+#include "mixme/rollout/rollout_evaluator.h"
 
 namespace mixme::python {
 
@@ -32,6 +36,31 @@ GeneArray require_genes(const py::handle& obj, const std::string& what, std::siz
 // non-numeric dtype, ValueError for another shape.
 DoubleArray require_doubles(const py::handle& obj, const std::string& what,
                             const std::vector<py::ssize_t>& shape);
+
+// The integrator named by a Python `integrator=` argument (integrator_names()); InputError
+// (ValueError) naming the argument and the valid choices otherwise.
+Integrator parse_python_integrator(const std::string& name);
+
+// Runs work (which must not touch Python objects) on a new thread while the calling thread,
+// GIL released, checks for signals every 20 ms (PyErr_CheckSignals; only the main thread
+// sees them). When a signal handler raises (Ctrl-C: KeyboardInterrupt), *cancel is set (work
+// is expected to stop soon, e.g. a RolloutEvaluator given cancel as its cancel flag), work is
+// awaited and the Python exception is raised; otherwise work's own exception, if any.
+void run_interruptible(std::atomic<bool>* cancel, const std::function<void()>& work);
+
+// Gives a rollout evaluator a cancel flag for the scope's lifetime.
+class CancelScope {
+ public:
+  CancelScope(RolloutEvaluator& rollout, const std::atomic<bool>* flag) : rollout_(rollout) {
+    rollout_.set_cancel_flag(flag);
+  }
+  ~CancelScope() { rollout_.set_cancel_flag(nullptr); }
+  CancelScope(const CancelScope&) = delete;
+  CancelScope& operator=(const CancelScope&) = delete;
+
+ private:
+  RolloutEvaluator& rollout_;
+};
 
 // Copies genes [n, layout.total()] into a new batch (no GIL needed).
 TeamBatch batch_from_genes(const GeneArray& genes, const TeamLayout& layout);

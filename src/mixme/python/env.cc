@@ -47,6 +47,7 @@ struct EnvOptions {
   bool contact_forces = false;
   std::string descriptor = "feet_contact";  // feet_contact | final_xy
   std::string reward = "forward";           // forward | omni
+  std::string integrator = "default";       // robot.integrator: integrator_names()
 };
 
 class EnvCore {
@@ -62,7 +63,13 @@ class EnvCore {
     robot_options.perturbation.leg_strength = options_.leg_strength;
     robot_options.partition = options_.partition;
     robot_options.reward = parse_reward_kind(options_.reward);
+    robot_options.integrator = parse_python_integrator(options_.integrator);
     robot_ = make_robot(options_.robot, robot_options);
+    // With single_agent the partition only sizes a many-agent robot's body, as in training;
+    // it must still be one of the robot's partitions.
+    if (options_.single_agent && !options_.partition.empty()) {
+      agent_views(*robot_, false, options_.partition);
+    }
     views_ = agent_views(*robot_, options_.single_agent, options_.partition);
     // TeamPolicy checks the views as the engine does (observes something, drives something).
     TeamPolicy check(robot_->model(), views_, {1});
@@ -257,6 +264,7 @@ class PolicyCore {
 
 void bind_env(py::module_& m) {
   m.def("robot_names", &robot_names);
+  m.def("integrator_names", &integrator_names);
   m.def(
       "partitions",
       [](const std::string& robot) {
@@ -270,8 +278,10 @@ void bind_env(py::module_& m) {
   py::class_<EnvCore>(m, "EnvCore")
       .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
                        int episode_length, double gravity, double leg_strength, bool contact_forces,
-                       const std::string& descriptor, const std::string& reward) {
+                       const std::string& descriptor, const std::string& reward,
+                       const std::string& integrator) {
              EnvOptions o;
+             o.integrator = integrator;
              o.descriptor = descriptor;
              o.reward = reward;
              o.robot = robot;
@@ -286,8 +296,10 @@ void bind_env(py::module_& m) {
            py::arg("robot"), py::arg("partition"), py::arg("single_agent"),
            py::arg("episode_length"), py::arg("gravity"), py::arg("leg_strength"),
            py::arg("contact_forces"), py::arg("descriptor") = "feet_contact",
-           py::arg("reward") = "forward")
+           py::arg("reward") = "forward", py::arg("integrator") = "default")
       .def_property_readonly("robot", [](const EnvCore& e) { return e.robot().name(); })
+      .def_property_readonly("integrator",
+                             [](const EnvCore& e) { return e.options().integrator; })
       .def_property_readonly("partition", &EnvCore::partition)
       .def_property_readonly("episode_length",
                              [](const EnvCore& e) { return e.options().episode_length; })

@@ -11,14 +11,22 @@
 #include "mixme/core/error.h"
 #include "mixme/python/bindings.h"
 #include "mixme/python/team_arrays.h"
+#include "mixme/robots/factorisation.h"
 #include "mixme/rollout/robot_task.h"
 
 namespace mixme::python {
 namespace {
 
+
 class EvaluatorCore {
  public:
-  explicit EvaluatorCore(const RobotTaskOptions& options) : task_(options) {}
+  explicit EvaluatorCore(const RobotTaskOptions& options) : task_(options) {
+    // With single_agent the partition only sizes a many-agent robot's body; it must still be
+    // one of the robot's partitions.
+    if (options.single_agent && !options.partition.empty()) {
+      agent_views(task_.robot(), false, options.partition);
+    }
+  }
 
   const RobotTask& task() const { return task_; }
 
@@ -27,12 +35,13 @@ class EvaluatorCore {
     const TaskSpec& spec = task_.spec();
     const GeneArray array = require_teams(genes, spec);
     Evaluations evals;
-    {
-      py::gil_scoped_release release;
+    std::atomic<bool> cancel{false};
+    run_interruptible(&cancel, [&] {
       std::lock_guard<std::mutex> lock(mutex_);  // one batch at a time per thread pool
       const TeamBatch batch = batch_from_genes(array, spec.layout);
+      CancelScope scope(task_.rollout(), &cancel);
       task_.evaluator().evaluate(batch, EvaluationKey{seed, iteration, first_index}, &evals);
-    }
+    });
     return evaluations_to_dict(evals);
   }
 
@@ -56,8 +65,10 @@ void bind_evaluator(py::module_& m) {
       .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
                        const std::vector<std::size_t>& hidden, int threads, int episode_length,
                        int episodes, double gravity, double leg_strength, bool contact_forces,
-                       const std::string& descriptor, const std::string& reward) {
+                       const std::string& descriptor, const std::string& reward,
+                       const std::string& integrator) {
              RobotTaskOptions o;
+             o.robot_options.integrator = parse_python_integrator(integrator);
              o.descriptor = parse_descriptor_kind(descriptor);
              o.robot_options.reward = parse_reward_kind(reward);
              o.robot = robot;
@@ -76,7 +87,8 @@ void bind_evaluator(py::module_& m) {
            py::arg("robot"), py::arg("partition"), py::arg("single_agent"), py::arg("hidden"),
            py::arg("threads"), py::arg("episode_length"), py::arg("episodes"), py::arg("gravity"),
            py::arg("leg_strength"), py::arg("contact_forces"),
-           py::arg("descriptor") = "feet_contact", py::arg("reward") = "forward")
+           py::arg("descriptor") = "feet_contact", py::arg("reward") = "forward",
+           py::arg("integrator") = "default")
       .def_property_readonly("task_name",
                              [](const EvaluatorCore& e) { return e.task().spec().name; })
       .def_property_readonly(
@@ -92,6 +104,11 @@ void bind_evaluator(py::module_& m) {
                              [](const EvaluatorCore& e) {
                                return py::make_tuple(e.task().spec().descriptor_low,
                                                      e.task().spec().descriptor_high);
+                             })
+      .def_property_readonly("integrator",
+                             [](const EvaluatorCore& e) {
+                               return std::string(
+                                   integrator_name(e.task().options().robot_options.integrator));
                              })
       .def_property_readonly("qd_offset",
                              [](const EvaluatorCore& e) { return e.task().spec().qd_offset; })

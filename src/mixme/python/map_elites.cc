@@ -3,6 +3,7 @@
 // Configs come as the CLI's inputs: YAML text or a YAML file, then "key=value" overrides,
 // so the keys, defaults and error messages are those of --config / --set.
 
+#include <atomic>
 #include <csignal>
 #include <cstdint>
 #include <mutex>
@@ -18,6 +19,7 @@
 #include "mixme/experiment/train.h"
 #include "mixme/python/bindings.h"
 #include "mixme/python/team_arrays.h"
+#include "mixme/rollout/robot_task.h"
 
 namespace mixme::python {
 namespace {
@@ -54,6 +56,9 @@ class MapElitesCore {
     return teams_to_numpy(exp_.algorithm->ask());
   }
 
+  // The metrics row, plus "add_status" (int8 per team: 2 new cell, 1 improved its cell's
+  // elite, 0 not added, -1 rejected for a non-finite fitness or descriptor) and "add_cell"
+  // (int32 per team: the cell it competed for, -1 if rejected).
   py::dict tell(const py::handle& fitness, const py::handle& descriptors, const py::handle& lengths,
                 std::optional<std::uint64_t> env_steps) {
     if (!pending()) throw py::value_error("tell() without a pending ask(): call ask() first");
@@ -61,24 +66,41 @@ class MapElitesCore {
         evaluations_from_numpy(fitness, descriptors, lengths, env_steps,
                                exp_.algorithm->batch().size(), spec().descriptor_dim);
     IterationMetrics m;
+    std::vector<AddOutcome> outcomes;
     {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
       m = exp_.algorithm->tell(evals);
+      outcomes = exp_.algorithm->last_outcomes();
     }
-    return metrics_to_dict(m);
+    py::dict row = metrics_to_dict(m);
+    const auto n = static_cast<py::ssize_t>(outcomes.size());
+    py::array_t<std::int8_t> status(n);
+    py::array_t<std::int32_t> cells(n);
+    for (py::ssize_t b = 0; b < n; ++b) {
+      const AddOutcome& o = outcomes[b];
+      status.mutable_data()[b] = o.cell < 0 ? std::int8_t{-1} : static_cast<std::int8_t>(o.status);
+      cells.mutable_data()[b] = static_cast<std::int32_t>(o.cell);
+    }
+    row["add_status"] = status;
+    row["add_cell"] = cells;
+    return row;
   }
 
   // The task's own evaluator on genes, keyed as the training loop keys the pending batch.
   py::dict evaluate(const py::handle& genes) {
     const GeneArray array = require_teams(genes, spec());
     Evaluations evals;
-    {
-      py::gil_scoped_release release;
+    std::atomic<bool> cancel{false};
+    // A robot task's rollout stops at the next team on Ctrl-C; a benchmark's batch is quick.
+    auto* robot_task = dynamic_cast<RobotTask*>(exp_.task.get());
+    run_interruptible(&cancel, [&] {
       std::lock_guard<std::mutex> lock(mutex_);
       const TeamBatch batch = batch_from_genes(array, spec().layout);
+      std::optional<CancelScope> scope;
+      if (robot_task != nullptr) scope.emplace(robot_task->rollout(), &cancel);
       exp_.task->evaluator().evaluate(batch, exp_.algorithm->evaluation_key(), &evals);
-    }
+    });
     return evaluations_to_dict(evals);
   }
 

@@ -4,8 +4,15 @@
 
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
 #include <cstring>
+#include <exception>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
@@ -74,6 +81,54 @@ DoubleArray require_doubles(const py::handle& obj, const std::string& what,
     throw py::value_error(what + " has shape " + shape_text(a) + " but must be " + expected + ")");
   }
   return DoubleArray::ensure(a);
+}
+
+Integrator parse_python_integrator(const std::string& name) {
+  const std::vector<std::string> names = integrator_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    fail_unknown("integrator", name, names);
+  }
+  return parse_integrator(name);
+}
+
+void run_interruptible(std::atomic<bool>* cancel, const std::function<void()>& work) {
+  std::mutex mutex;
+  std::condition_variable finished_cv;
+  bool finished = false;
+  std::exception_ptr error;
+  std::optional<py::error_already_set> interrupt;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        work();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        finished = true;
+      }
+      finished_cv.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished_cv.wait_for(lock, std::chrono::milliseconds(20), [&] { return finished; })) {
+      if (interrupt) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) {
+          interrupt.emplace();  // takes the pending Python exception
+          cancel->store(true);
+        }
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupt) throw std::move(*interrupt);
+  if (error) std::rethrow_exception(error);
 }
 
 TeamBatch batch_from_genes(const GeneArray& genes, const TeamLayout& layout) {

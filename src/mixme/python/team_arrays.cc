@@ -1,6 +1,9 @@
 #include "mixme/python/team_arrays.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 namespace mixme::python {
@@ -33,8 +36,15 @@ Evaluations evaluations_from_numpy(const py::handle& fitness, const py::handle& 
   std::uint64_t steps = 0;
   if (!lengths.is_none()) {
     const DoubleArray l = require_doubles(lengths, "lengths", {rows});
+    constexpr double kMaxLength = std::numeric_limits<std::int32_t>::max();
     for (py::ssize_t b = 0; b < rows; ++b) {
-      evals.length[b] = static_cast<std::int32_t>(l.data()[b]);
+      const double v = l.data()[b];
+      if (!std::isfinite(v) || v < 0 || v > kMaxLength || v != std::floor(v)) {
+        throw py::value_error("lengths[" + std::to_string(b) +
+                              "] must be a whole number of control steps in [0, 2**31 - 1], got " +
+                              py::repr(py::float_(v)).cast<std::string>());
+      }
+      evals.length[b] = static_cast<std::int32_t>(v);
       steps += static_cast<std::uint64_t>(evals.length[b]);
     }
   }
