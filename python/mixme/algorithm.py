@@ -3,7 +3,7 @@ error messages as --config / --set): ask/tell in Python, or the whole run with t
 
 from __future__ import annotations
 
-import dataclasses as _dataclasses
+import weakref as _weakref
 import os as _os
 from typing import Callable as _Callable, Optional as _Optional, Union as _Union
 
@@ -87,26 +87,63 @@ def config_keys() -> dict:
     return {k: _ext.config_key_help(k) for k in _ext.config_keys()}
 
 
-@_dataclasses.dataclass
 class Archive:
-    """An archive's cells as numpy arrays; empty cells hold NaN fitness/descriptors, 0 genes."""
-    fitness: _np.ndarray      # [cells]
-    descriptors: _np.ndarray  # [cells, D]
-    genes: _np.ndarray        # [cells, n_genes] float32 (agents' blocks concatenated)
-    centroids: _np.ndarray    # [cells, D]
-    filled: _np.ndarray       # [cells] bool
-    agent_sizes: list        # genes per agent
-    archive_type: str        # "cvt" or "grid"
+    """An archive's cells as read-only numpy arrays; empty cells hold NaN fitness and
+    descriptors and 0 genes.
+
+    fitness [cells], descriptors [cells, D], genes [cells, n_genes] float32 (the agents'
+    blocks concatenated), centroids [cells, D], filled [cells] bool; agent_sizes (genes per
+    agent), archive_type ("cvt" or "grid"). Each array is fetched from the engine the first
+    time it is read and kept: reading `archive.fitness` does not copy the genes. Of a stored
+    run (Run.archive) every array but a multi-agent team's genes is a view of the checkpoint
+    in memory; of an ask/tell run (MapElites.archive) the centroids are a view and the other
+    arrays a copy, and the Archive stays the snapshot it was when taken (a later tell()
+    first fetches what it has not yet read)."""
+
+    _FIELDS = ("fitness", "descriptors", "genes", "centroids", "filled")
+
+    def __init__(self, load, agent_sizes, archive_type: str):
+        self._load = load
+        self._arrays: dict = {}
+        self.agent_sizes = list(agent_sizes)
+        self.archive_type = str(archive_type)
 
     @classmethod
     def _from(cls, d: dict) -> "Archive":
-        return cls(fitness=d["fitness"], descriptors=d["descriptors"], genes=d["genes"],
-                   centroids=d["centroids"], filled=d["filled"],
-                   agent_sizes=list(d["agent_sizes"]), archive_type=d["archive_type"])
+        return cls(lambda name: d[name], d["agent_sizes"], d["archive_type"])
+
+    def _array(self, name: str) -> _np.ndarray:
+        array = self._arrays.get(name)
+        if array is None:
+            array = _np.asarray(self._load(name))
+            array.flags.writeable = False
+            self._arrays[name] = array
+        return array
+
+    def _fetch_all(self):
+        """Fetches every array not read yet (before the engine's archive changes)."""
+        for name in self._FIELDS:
+            self._array(name)
+        self._load = None
+
+    fitness = property(lambda self: self._array("fitness"),
+                       doc="[cells] float64: each elite's fitness, NaN in an empty cell")
+    descriptors = property(lambda self: self._array("descriptors"),
+                           doc="[cells, D] float64: each elite's descriptor, NaN if empty")
+    genes = property(lambda self: self._array("genes"),
+                     doc="[cells, n_genes] float32: each elite's team, 0 in an empty cell")
+    centroids = property(lambda self: self._array("centroids"),
+                         doc="[cells, D] float64: the cells' centres")
+    filled = property(lambda self: self._array("filled"),
+                      doc="[cells] bool: which cells hold an elite")
+
+    def __repr__(self):
+        return (f"mixme.Archive({self.archive_type!r}, cells={self.num_cells}, "
+                f"elites={self.num_elites}, agent_sizes={self.agent_sizes})")
 
     @property
     def num_cells(self) -> int:
-        return len(self.fitness)
+        return len(self.filled)
 
     @property
     def num_elites(self) -> int:
@@ -161,6 +198,7 @@ class MapElites:
         self.descriptor_dim = int(self._core.descriptor_dim)
         self.qd_offset = float(self._core.qd_offset)
         self._rows: list = []
+        self._archive_ref = None  # weakref to the Archive of the current content
 
     def __repr__(self):
         return (f"mixme.MapElites({self.task_name!r}, iteration={self.iteration}, "
@@ -213,6 +251,10 @@ class MapElites:
             raise TypeError("tell() needs descriptors (or an Evaluation)")
         if env_steps is not None:
             env_steps = _check.integer("env_steps", env_steps)
+        held = self._archive_ref() if self._archive_ref is not None else None
+        if held is not None:  # an Archive taken before this tell stays what it was
+            held._fetch_all()
+        self._archive_ref = None
         row = self._core.tell(fitness, descriptors, lengths, env_steps)
         self._rows.append(row)
         return row
@@ -236,8 +278,15 @@ class MapElites:
 
     @property
     def archive(self) -> Archive:
-        """The current archive (a copy)."""
-        return Archive._from(self._core.archive())
+        """The current archive: read-only arrays, each fetched once on first read (the same
+        Archive until the next tell(); see Archive)."""
+        held = self._archive_ref() if self._archive_ref is not None else None
+        if held is not None:
+            return held
+        core = self._core
+        archive = Archive(core.archive_field, core.agent_sizes, core.archive_type)
+        self._archive_ref = _weakref.ref(archive)
+        return archive
 
     @property
     def metrics(self):

@@ -39,8 +39,11 @@ class Run:
 
     @property
     def archive(self) -> Archive:
+        """The run's archive (read-only arrays; views of the checkpoint in memory but a
+        multi-agent team's genes, which are concatenated once on first read)."""
         if self._archive is None:
-            self._archive = Archive._from(self._core.archive())
+            info = self._core.archive_info
+            self._archive = Archive(self._core.archive_field, info[0], info[1])
         return self._archive
 
     @property

@@ -318,3 +318,37 @@ def test_evaluate_status_matches_archive(small_config):
         if s > 0:
             assert np.array_equal(archive.genes[c], genes[b])
     assert int((row["add_status"] == mixme.algorithm.ADD_NEW).sum()) == archive.num_elites
+
+
+FIELDS = ("fitness", "descriptors", "genes", "centroids", "filled")
+
+
+def test_archive_is_read_only_fetched_once_and_a_snapshot(small_config):
+    """MapElites.archive: the same read-only Archive until the next tell(), each array fetched
+    on first read (reading fitness does not copy the genes), and an Archive taken before a
+    tell() keeps its content."""
+    algo = mixme.MapElites(small_config)
+    algo.tell(algo.evaluate(algo.ask()))
+    a = algo.archive
+    assert algo.archive is a and a.fitness is a.fitness
+    assert a.num_elites > 0 and "genes" not in a._arrays
+    before = algo._core.archive()  # the engine's full copy of this content
+    for name in FIELDS:
+        array = getattr(a, name)
+        assert not array.flags.writeable, name
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 0
+    assert a.centroids.base is not None  # a view of the tessellation's centroids
+    algo.tell(algo.evaluate(algo.ask()))
+    b = algo.archive
+    assert b is not a
+    after = algo._core.archive()
+    for name in FIELDS:
+        assert np.array_equal(getattr(a, name), before[name], equal_nan=True), name
+        assert np.array_equal(getattr(b, name), after[name], equal_nan=True), name
+    assert a.agent_sizes == b.agent_sizes == algo.agent_sizes and a.archive_type == "cvt"
+    # An Archive read only partly before the next tell() still gives its own genes.
+    c = algo.archive
+    c.fitness
+    algo.tell(algo.evaluate(algo.ask()))
+    assert np.array_equal(c.genes, after["genes"])

@@ -127,3 +127,18 @@ def test_task_options_follow_the_config(tmp_path, small_config):
     result = run.evaluate(cell, episodes=1)
     replay = run.policy(cell, env).episode(seed=run.seed, options={"cell": cell, "episode": 0})
     assert replay["return"] == result["fitness"]["mean"]
+
+
+def test_archive_is_read_only_views_of_the_checkpoint(trained):
+    run = mixme.load_run(trained)
+    a = run.archive
+    assert run.archive is a
+    full = run._core.archive()
+    for name in ("fitness", "descriptors", "genes", "centroids", "filled"):
+        array = getattr(a, name)
+        assert not array.flags.writeable and array is getattr(a, name), name
+        assert np.array_equal(array, full[name], equal_nan=True), name
+    # No copy but the per-agent genes' concatenation: views of the checkpoint in memory.
+    for name in ("fitness", "descriptors", "centroids", "filled"):
+        assert getattr(a, name).base is not None, name
+    assert a.filled.dtype == bool and a.genes.dtype == np.float32

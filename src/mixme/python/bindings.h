@@ -70,6 +70,8 @@ py::dict evaluations_to_dict(const Evaluations& evals);
 py::dict metrics_to_dict(const IterationMetrics& m);
 // An archive's cells (fitness, descriptors, centroids, filled, genes [cells x team genes]).
 py::dict archive_to_dict(const Checkpoint& ckpt);
+// The checkpoint's genes [cells x team genes] (its per-agent blocks concatenated), one copy.
+GeneArray checkpoint_genes(const Checkpoint& ckpt);
 
 void bind_env(py::module_& m);
 void bind_evaluator(py::module_& m);

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <limits>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -71,6 +72,7 @@ class MapElitesCore {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
       m = exp_.algorithm->tell(evals);
+      ++version_;
       outcomes = exp_.algorithm->last_outcomes();
     }
     py::dict row = metrics_to_dict(m);
@@ -111,8 +113,55 @@ class MapElitesCore {
     return archive_to_dict(ckpt);
   }
 
+  // Tells so far: the archive's content changes only with this number.
+  std::uint64_t version() const { return version_; }
+
+  // One array of the archive, copied once (capture_archive's values: NaN fitness and
+  // descriptors, zero genes in empty cells), except the centroids, which never change: a
+  // read-only view owned by `self` (this object's Python handle).
+  py::array archive_field(const std::string& name, py::handle self) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Archive& a = exp_.algorithm->archive();
+    const auto cells = static_cast<py::ssize_t>(a.num_cells());
+    const auto dim = static_cast<py::ssize_t>(a.descriptor_dim());
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    if (name == "centroids") {
+      const std::vector<double>& c = a.tessellation().centroids();
+      return py::array_t<double>({cells, dim}, c.data(), self);  // made read-only in Python
+    }
+    if (name == "fitness") {
+      DoubleArray out(cells);
+      for (py::ssize_t c = 0; c < cells; ++c) {
+        out.mutable_data()[c] = a.filled(static_cast<CellIndex>(c)) ? a.fitness(c) : kNaN;
+      }
+      return out;
+    }
+    if (name == "filled") {
+      py::array_t<bool> out(cells);
+      for (py::ssize_t c = 0; c < cells; ++c) out.mutable_data()[c] = a.filled(c);
+      return out;
+    }
+    if (name == "descriptors") {
+      DoubleArray out({cells, dim});
+      double* d = out.mutable_data();
+      std::fill(d, d + cells * dim, kNaN);
+      for (CellIndex c : a.filled_cells()) std::copy(a.descriptor(c), a.descriptor(c) + dim, d + c * dim);
+      return out;
+    }
+    if (name == "genes") {
+      const auto total = static_cast<py::ssize_t>(a.layout().total());
+      GeneArray out({cells, total});
+      Gene* g = out.mutable_data();
+      std::fill(g, g + cells * total, Gene{0});
+      for (CellIndex c : a.filled_cells()) std::copy(a.team(c), a.team(c) + total, g + c * total);
+      return out;
+    }
+    throw py::value_error("unknown archive field '" + name + "'");
+  }
+
  private:
   Experiment exp_;
+  std::uint64_t version_ = 0;
   // Serialises the engine calls of Python threads sharing this object; taken only with the
   // GIL released or without waiting for the GIL while holding it, so it cannot deadlock.
   std::mutex mutex_;
@@ -173,15 +222,29 @@ py::dict run_training(py::object progress, bool quiet, Run run) {
 py::dict archive_to_dict(const Checkpoint& ckpt) {
   const auto cells = static_cast<py::ssize_t>(ckpt.num_cells);
   const auto dim = static_cast<py::ssize_t>(ckpt.descriptor_dim);
-  std::size_t total = 0;
-  for (std::size_t s : ckpt.agent_sizes) total += s;
   DoubleArray fitness(cells), descriptors({cells, dim}), centroids({cells, dim});
   py::array_t<bool> filled(cells);
-  GeneArray genes({cells, static_cast<py::ssize_t>(total)});
   std::copy(ckpt.fitness.begin(), ckpt.fitness.end(), fitness.mutable_data());
   std::copy(ckpt.descriptors.begin(), ckpt.descriptors.end(), descriptors.mutable_data());
   std::copy(ckpt.centroids.begin(), ckpt.centroids.end(), centroids.mutable_data());
   for (py::ssize_t c = 0; c < cells; ++c) filled.mutable_data()[c] = ckpt.filled[c] != 0;
+  py::dict out;
+  out["fitness"] = fitness;
+  out["descriptors"] = descriptors;
+  out["centroids"] = centroids;
+  out["filled"] = filled;
+  out["genes"] = checkpoint_genes(ckpt);
+  out["agent_sizes"] = ckpt.agent_sizes;
+  out["archive_type"] = ckpt.archive_type;
+  out["fill_order"] = ckpt.fill_order;
+  return out;
+}
+
+GeneArray checkpoint_genes(const Checkpoint& ckpt) {
+  const auto cells = static_cast<py::ssize_t>(ckpt.num_cells);
+  std::size_t total = 0;
+  for (std::size_t s : ckpt.agent_sizes) total += s;
+  GeneArray genes({cells, static_cast<py::ssize_t>(total)});
   float* g = genes.mutable_data();
   std::size_t offset = 0;
   for (std::size_t a = 0; a < ckpt.agent_sizes.size(); ++a) {
@@ -192,16 +255,7 @@ py::dict archive_to_dict(const Checkpoint& ckpt) {
     }
     offset += size;
   }
-  py::dict out;
-  out["fitness"] = fitness;
-  out["descriptors"] = descriptors;
-  out["centroids"] = centroids;
-  out["filled"] = filled;
-  out["genes"] = genes;
-  out["agent_sizes"] = ckpt.agent_sizes;
-  out["archive_type"] = ckpt.archive_type;
-  out["fill_order"] = ckpt.fill_order;
-  return out;
+  return genes;
 }
 
 void bind_map_elites(py::module_& m) {
@@ -240,7 +294,18 @@ void bind_map_elites(py::module_& m) {
       .def("tell", &MapElitesCore::tell, py::arg("fitness"), py::arg("descriptors"),
            py::arg("lengths"), py::arg("env_steps"))
       .def("evaluate", &MapElitesCore::evaluate, py::arg("genes"))
-      .def("archive", &MapElitesCore::archive);
+      .def("archive", &MapElitesCore::archive)
+      .def_property_readonly("version", &MapElitesCore::version)
+      .def(
+          "archive_field",
+          [](py::object self, const std::string& name) {
+            return self.cast<MapElitesCore&>().archive_field(name, self);
+          },
+          py::arg("name"))
+      .def_property_readonly("archive_type",
+                             [](MapElitesCore& c) {
+                               return c.experiment().algorithm->archive().tessellation().type();
+                             });
 
   m.def(
       "train",

@@ -114,6 +114,40 @@ void bind_runs(py::module_& m) {
       .def_property_readonly(
           "best_cell", [](const StoredRunCore& r) { return best_stored_elite(r.run().checkpoint); })
       .def("archive", [](const StoredRunCore& r) { return archive_to_dict(r.run().checkpoint); })
+      .def_property_readonly("archive_info",
+                             [](const StoredRunCore& r) {
+                               return py::make_tuple(r.run().checkpoint.agent_sizes,
+                                                     r.run().checkpoint.archive_type);
+                             })
+      .def(
+          "archive_field",
+          [](py::object self, const std::string& name) -> py::array {
+            // Views of the checkpoint this object holds (no copy; made read-only in Python),
+            // but the genes of a multi-agent team, stored per agent: concatenated once.
+            const Checkpoint& ck = self.cast<const StoredRunCore&>().run().checkpoint;
+            const auto cells = static_cast<py::ssize_t>(ck.num_cells);
+            const auto dim = static_cast<py::ssize_t>(ck.descriptor_dim);
+            if (name == "fitness") return py::array_t<double>({cells}, ck.fitness.data(), self);
+            if (name == "descriptors") {
+              return py::array_t<double>({cells, dim}, ck.descriptors.data(), self);
+            }
+            if (name == "centroids") {
+              return py::array_t<double>({cells, dim}, ck.centroids.data(), self);
+            }
+            if (name == "filled") {
+              static_assert(sizeof(bool) == sizeof(ck.filled[0]), "filled: one byte per cell");
+              return py::array(py::dtype::of<bool>(), {cells}, {}, ck.filled.data(), self);
+            }
+            if (name == "genes") {
+              if (ck.agent_sizes.size() == 1) {
+                return py::array_t<Gene>({cells, static_cast<py::ssize_t>(ck.agent_sizes[0])},
+                                         ck.agents[0].data(), self);
+              }
+              return checkpoint_genes(ck);
+            }
+            throw py::value_error("unknown archive field '" + name + "'");
+          },
+          py::arg("name"))
       .def("evaluate", &StoredRunCore::evaluate, py::arg("cells"), py::arg("episodes"),
            py::arg("seed"), py::arg("gravity"), py::arg("leg_strength"));
 }
