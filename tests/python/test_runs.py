@@ -91,14 +91,13 @@ def test_euler_run_replays_through_env_as_evaluate(tmp_path, small_config):
     small_config.update(iterations=2, robot={"integrator": "euler"})
     mixme.train(small_config, out=tmp_path / "euler")
     run = mixme.load_run(tmp_path / "euler")
-    assert run.task_options["integrator"] == "euler"
     env = run.make_env()
-    assert env.integrator == "euler"
     cell = run.best_cell()
     result = run.evaluate(cell, episodes=2)
     returns = [run.policy(cell, env).episode(seed=run.seed, options={"cell": cell, "episode": e})
                ["return"] for e in range(2)]
     assert min(returns) == result["fitness"]["min"] and max(returns) == result["fitness"]["max"]
+    assert run.task_options["integrator"] == "euler" and env.integrator == "euler"
     # The model's own integrator replays to another return: the option is not a no-op.
     rk4 = mixme.make_env("hopper", episode_length=40)
     other = run.policy(cell, rk4).episode(seed=run.seed, options={"cell": cell, "episode": 0})
@@ -142,3 +141,28 @@ def test_archive_is_read_only_views_of_the_checkpoint(trained):
     for name in ("fitness", "descriptors", "centroids", "filled"):
         assert getattr(a, name).base is not None, name
     assert a.filled.dtype == bool and a.genes.dtype == np.float32
+
+
+def test_ctrl_c_stops_run_evaluate(tmp_path, small_config):
+    """SIGINT during a long Run.evaluate (many episodes of one elite): KeyboardInterrupt at
+    the next episode, not after all of them."""
+    import signal
+    import threading
+    import time
+    small_config.update(iterations=1, episode_length=1000, env="halfcheetah")
+    mixme.train(small_config, out=tmp_path / "hc")
+    run = mixme.load_run(tmp_path / "hc")
+    cell = run.best_cell()
+    start = time.monotonic()
+    run.evaluate(cell, episodes=4)
+    episode = (time.monotonic() - start) / 2  # 4 episodes on 2 threads
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        run.evaluate(cell, episodes=4000)
+    elapsed = time.monotonic() - start
+    timer.join()
+    assert elapsed < 0.5 + 4 * episode + 2.0, (elapsed, episode)
+    again = run.evaluate(cell, episodes=2)
+    assert again["fitness"]["mean"] == run.evaluate(cell, episodes=2)["fitness"]["mean"]

@@ -95,7 +95,8 @@ SampleStats sample_stats(std::vector<double> values) {
 
 std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
                                              const std::vector<CellIndex>& cells, int episodes,
-                                             std::uint64_t seed, const Perturbation& perturbation) {
+                                             std::uint64_t seed, const Perturbation& perturbation,
+                                             const std::atomic<bool>* cancel) {
   if (episodes < 1) throw InputError("--episodes must be at least 1");
   const Checkpoint& ckpt = run.checkpoint;
   const TeamBatch teams = stored_teams(ckpt, cells);
@@ -117,6 +118,7 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
   }
   if (auto* robot = dynamic_cast<RobotTask*>(task.get())) {
     const std::vector<std::uint64_t> ids(cells.begin(), cells.end());
+    robot->rollout().set_cancel_flag(cancel);
     const EpisodeResults r = robot->evaluate_episodes(teams, ids, seed, episodes);
     for (std::size_t t = 0; t < cells.size(); ++t) {
       std::vector<double> f(episodes);

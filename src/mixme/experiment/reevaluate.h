@@ -3,6 +3,7 @@
 // statistics over fresh episodes) and `mixme generalise` (the paper's few-shot protocol
 // under gravity or leg perturbations).
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -51,10 +52,13 @@ struct EliteEvaluation {
 
 // Evaluates each cell's elite `episodes` times, episode e of cell c from the initial state of
 // stream (seed, kEvaluation, c, e). Benchmarks are deterministic: every episode is the same.
+// A robot's episodes stop early once *cancel reads true (EvaluationCancelled, rollout/
+// rollout_evaluator.h; Ctrl-C in Python).
 std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
                                              const std::vector<CellIndex>& cells, int episodes,
                                              std::uint64_t seed,
-                                             const Perturbation& perturbation = {});
+                                             const Perturbation& perturbation = {},
+                                             const std::atomic<bool>* cancel = nullptr);
 
 // The perturbations of the generalisation study and their default multipliers:
 // gravity 0.25, 0.75, ..., 4.75; leg 0.0, 0.5, ..., 4.5.

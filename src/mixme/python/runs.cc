@@ -1,6 +1,7 @@
 // mixme._mixme.StoredRunCore: a run folder's checkpoint read by the engine (the same checks
 // and messages as `mixme eval --run`), its archive as numpy, and re-evaluation of its elites.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,10 +50,10 @@ class StoredRunCore {
     perturbation.gravity = gravity;
     perturbation.leg_strength = leg_strength;
     std::vector<EliteEvaluation> results;
-    {
-      py::gil_scoped_release release;
-      results = evaluate_elites(run_, cells, episodes, seed, perturbation);
-    }
+    std::atomic<bool> cancel{false};
+    run_interruptible(&cancel, [&] {
+      results = evaluate_elites(run_, cells, episodes, seed, perturbation, &cancel);
+    });
     py::list out;
     for (const EliteEvaluation& r : results) {
       py::dict d;
