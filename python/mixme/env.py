@@ -43,6 +43,8 @@ class Env:
     action_space(agent), reset(seed, options) -> (observations, infos), step(actions) ->
     (observations, rewards, terminations, truncations, infos), state(), state_space.
     Observations and actions are float64 numpy arrays; the reward is the team's shared reward.
+    Options (make_env's): partition, episode_length, gravity, leg_strength, contact_forces,
+    single_agent, descriptor, reward, integrator; Run.make_env() passes a run's own.
 
     reset(seed=s) starts from the state the engine's evaluation seeded s gives team 0 of
     iteration 0; options={"iteration": i, "index": k} picks team k of iteration i (with
