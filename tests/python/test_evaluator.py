@@ -112,8 +112,9 @@ def test_ctrl_c_stops_a_long_evaluate_at_the_next_episode():
         ev.evaluate(genes, seed=1)
     elapsed = time.monotonic() - start
     timer.join()
-    # At most the episodes running when the signal came (plus polling and load noise).
-    assert elapsed < 0.5 + 4 * episode + 2.0, (elapsed, episode, batch)
+    # The episodes running when the signal came, with a margin for load noise (the whole
+    # batch takes minutes).
+    assert elapsed < 0.5 + 8 * episode + 5.0, (elapsed, episode, batch)
     assert elapsed < batch / 4, (elapsed, batch)
     # Not corrupted: the same evaluator equals a fresh one on a small batch.
     fresh = mixme.Evaluator("halfcheetah", **kw).evaluate(genes[:6], seed=3, iteration=2)

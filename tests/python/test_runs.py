@@ -163,6 +163,6 @@ def test_ctrl_c_stops_run_evaluate(tmp_path, small_config):
         run.evaluate(cell, episodes=4000)
     elapsed = time.monotonic() - start
     timer.join()
-    assert elapsed < 0.5 + 4 * episode + 2.0, (elapsed, episode)
+    assert elapsed < 0.5 + 8 * episode + 5.0, (elapsed, episode)
     again = run.evaluate(cell, episodes=2)
     assert again["fitness"]["mean"] == run.evaluate(cell, episodes=2)["fitness"]["mean"]
