@@ -1,12 +1,14 @@
 // mixme._mixme.StoredRunCore: a run folder's checkpoint read by the engine (the same checks
 // and messages as `mixme eval --run`), its archive as numpy, and re-evaluation of its elites.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
+#include "mixme/experiment/experiment.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/python/bindings.h"
 
@@ -48,10 +50,10 @@ class StoredRunCore {
     perturbation.gravity = gravity;
     perturbation.leg_strength = leg_strength;
     std::vector<EliteEvaluation> results;
-    {
-      py::gil_scoped_release release;
-      results = evaluate_elites(run_, cells, episodes, seed, perturbation);
-    }
+    std::atomic<bool> cancel{false};
+    run_interruptible(&cancel, [&] {
+      results = evaluate_elites(run_, cells, episodes, seed, perturbation, 0, &cancel);
+    });
     py::list out;
     for (const EliteEvaluation& r : results) {
       py::dict d;
@@ -90,8 +92,63 @@ void bind_runs(py::module_& m) {
       .def_property_readonly("qd_offset",
                              [](const StoredRunCore& r) { return r.run().checkpoint.qd_offset; })
       .def_property_readonly(
+          "task_options",
+          [](const StoredRunCore& r) -> py::object {
+            // The robot task the run trained on, from its config by the route training takes
+            // (robot_task_options), so an Env or Evaluator built from it is the run's.
+            const ExperimentConfig& cfg = r.run().config;
+            if (!cfg.is_robot()) return py::none();
+            const RobotTaskOptions o = robot_task_options(cfg);
+            py::dict d;
+            d["robot"] = o.robot;
+            d["single_agent"] = o.single_agent;
+            d["partition"] = o.partition;
+            d["episode_length"] = o.episode_length;
+            d["hidden"] = o.hidden;
+            d["episodes"] = o.episodes;
+            d["contact_forces"] = o.robot_options.contact_forces;
+            d["integrator"] = std::string(integrator_name(o.robot_options.integrator));
+            d["descriptor"] = std::string(descriptor_kind_name(o.descriptor));
+            d["reward"] = std::string(reward_kind_name(o.robot_options.reward));
+            return d;
+          })
+      .def_property_readonly(
           "best_cell", [](const StoredRunCore& r) { return best_stored_elite(r.run().checkpoint); })
       .def("archive", [](const StoredRunCore& r) { return archive_to_dict(r.run().checkpoint); })
+      .def_property_readonly("archive_info",
+                             [](const StoredRunCore& r) {
+                               return py::make_tuple(r.run().checkpoint.agent_sizes,
+                                                     r.run().checkpoint.archive_type);
+                             })
+      .def(
+          "archive_field",
+          [](py::object self, const std::string& name) -> py::array {
+            // Views of the checkpoint this object holds (no copy; made read-only in Python),
+            // but the genes of a multi-agent team, stored per agent: concatenated once.
+            const Checkpoint& ck = self.cast<const StoredRunCore&>().run().checkpoint;
+            const auto cells = static_cast<py::ssize_t>(ck.num_cells);
+            const auto dim = static_cast<py::ssize_t>(ck.descriptor_dim);
+            if (name == "fitness") return py::array_t<double>({cells}, ck.fitness.data(), self);
+            if (name == "descriptors") {
+              return py::array_t<double>({cells, dim}, ck.descriptors.data(), self);
+            }
+            if (name == "centroids") {
+              return py::array_t<double>({cells, dim}, ck.centroids.data(), self);
+            }
+            if (name == "filled") {
+              static_assert(sizeof(bool) == sizeof(ck.filled[0]), "filled: one byte per cell");
+              return py::array(py::dtype::of<bool>(), {cells}, {}, ck.filled.data(), self);
+            }
+            if (name == "genes") {
+              if (ck.agent_sizes.size() == 1) {
+                return py::array_t<Gene>({cells, static_cast<py::ssize_t>(ck.agent_sizes[0])},
+                                         ck.agents[0].data(), self);
+              }
+              return checkpoint_genes(ck);
+            }
+            throw py::value_error("unknown archive field '" + name + "'");
+          },
+          py::arg("name"))
       .def("evaluate", &StoredRunCore::evaluate, py::arg("cells"), py::arg("episodes"),
            py::arg("seed"), py::arg("gravity"), py::arg("leg_strength"));
 }
