@@ -287,6 +287,25 @@ PY
       grep -q '^mixme: error: ' err.txt || fail "'$*': no 'mixme: error:' line: $(cat err.txt)"
       grep -q -- "$pattern" err.txt || fail "'$*': no '$pattern' in: $(cat err.txt)"
     }
+    # Numbers are range-checked, never cut to 32 bits or wrapped (issue 26).
+    expect_error "episode_length' = 4294967297 is out of range (valid: 1 .. 1000000)" \
+      "$MIXME" train --env hopper --set episode_length=4294967297 --out r
+    expect_error "episodes' = 4294967297 is out of range" \
+      "$MIXME" train --env hopper --set episodes=4294967297 --out r
+    expect_error "episode_length' = 2147483648 is out of range" \
+      "$MIXME" train --env hopper --set episode_length=2147483648 --out r
+    expect_error "iterations' = 18446744073709551615 is out of range" \
+      "$MIXME" train --task sphere --set iterations=18446744073709551615 --out r
+    expect_error "mix.mutation' = 1e+308 is out of range" \
+      "$MIXME" train --task sphere --set mix.mutation=1e308 --set mix.isoline=1e308 --out r
+    # Keys that do not apply are refused instead of recorded silently.
+    expect_error "contact_forces' applies to env ant only" \
+      "$MIXME" train --env hopper --set contact_forces=true --out r
+    expect_error "dimension' applies to benchmark tasks only" \
+      "$MIXME" train --env hopper --set dimension=5 --out r
+    printf 'task: sphere\n---\niterations: 3\n' >two.yaml
+    expect_error "more than one YAML document" "$MIXME" train --config two.yaml --out r
+    [ ! -e r ] || fail "a refused config created the run folder"
     # Absurd policy sizes: refused with the figure before anything is allocated.
     expect_error "needs about" "$MIXME" train --env hopper --set policy.hidden=100000,100000 --out r
     expect_error "needs about" "$MIXME" train --env hopper --set policy.hidden=5000,5000 --out r

@@ -395,6 +395,10 @@ void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+    if (YAML::LoadAll(yaml_text).size() > 1) {
+      throw InputError(origin + ": holds more than one YAML document ('---'); a config is one "
+                       "mapping of config keys");
+    }
   } catch (const YAML::Exception& e) {
     throw InputError(origin + ": not valid YAML: " + e.what());
   }
@@ -473,11 +477,38 @@ void validate_config(ExperimentConfig* cfg) {
   parse_reset_states(c.reset_states);
   const Method method = parse_method(c.method);
 
-  require(c.batch_size > 0, "batch_size", "must be at least 1");
+  // Every integer key has a stated range, checked here before anything uses it, so no value
+  // wraps or is cut to 32 bits in any entry point (CLI, config file, plan, Python).
+  auto in_range = [](std::uint64_t value, const char* key, std::uint64_t lo, std::uint64_t hi) {
+    require(value >= lo && value <= hi, key,
+            "= " + std::to_string(value) + " is out of range (valid: " + std::to_string(lo) +
+                " .. " + std::to_string(hi) + ")");
+  };
+  in_range(c.iterations, "iterations", 0, kMaxIterations);
+  in_range(c.batch_size, "batch_size", 1, kMaxBatch);
+  in_range(c.initial_batch_size, "initial_batch_size", 0, kMaxBatch);
+  in_range(c.checkpoint_every, "checkpoint_every", 0, kMaxIterations);
+  in_range(c.episode_length, "episode_length", 1, kMaxEpisodeLength);
+  in_range(c.episodes, "episodes", 1, kMaxEpisodes);
+  in_range(c.archive_cells, "archive.cells", 1, kMaxCells);
+  in_range(c.archive_cvt_samples, "archive.cvt_samples", 1, kMaxCvtSamples);
+  for (auto s : c.archive_grid_shape) in_range(s, "archive.grid_shape", 1, kMaxCells);
+  for (auto h : c.policy_hidden) in_range(h, "policy.hidden", 1, kMaxHidden);
+  in_range(c.dimension, "dimension", 0, kMaxDimension);
+  in_range(c.agents, "agents", 0, kMaxAgents);
+  if (c.is_robot()) {
+    require(c.dimension == 0, "dimension",
+            "applies to benchmark tasks only (a robot's genes are its agents' MLP weights)");
+    require(c.agents == 0, "agents",
+            "applies to benchmark tasks only (a robot's agents come from its partition)");
+    require(!c.contact_forces || c.env == "ant", "contact_forces",
+            "applies to env ant only (Gymnasium's Ant contact-force observations), not " + c.env);
+  } else {
+    require(c.partition.empty(), "partition", "applies to robots (env) only");
+    require(!c.contact_forces, "contact_forces", "applies to robots (env) only");
+  }
   require(std::isfinite(c.checkpoint_seconds) && c.checkpoint_seconds >= 0.0, "checkpoint_seconds",
           "must be a finite number of seconds >= 0");
-  require(c.episode_length > 0, "episode_length", "must be at least 1");
-  require(c.episodes > 0, "episodes", "must be at least 1");
   require(!c.policy_hidden.empty(), "policy.hidden", "needs at least one hidden layer size");
   for (auto h : c.policy_hidden) require(h > 0, "policy.hidden", "sizes must be at least 1");
   require(c.threads <= 4096, "threads", "must be at most 4096");
@@ -497,7 +528,9 @@ void validate_config(ExperimentConfig* cfg) {
   for (std::size_t k = 0; k < kNumOperators; ++k) {
     const std::string key = std::string("mix.") + kOperatorTable[k]->name;
     if (std::isnan(c.mix[k])) c.mix[k] = any_mix ? 0.0 : defaults.share[k];
-    require(c.mix[k] >= 0.0, key, "must be >= 0");
+    require(std::isfinite(c.mix[k]) && c.mix[k] >= 0.0 && c.mix[k] <= kMaxShare, key,
+            "= " + format_double(c.mix[k]) + " is out of range (valid: 0 .. " +
+                format_double(kMaxShare) + "; shares are normalised)");
     total += c.mix[k];
     if (k > 0) mix_keys += (mix_keys.empty() ? "+ " : " + ") + key;
     if (single_agent(method) && kOperatorTable[k]->min_agents > 1) {

@@ -79,6 +79,18 @@ struct ExperimentConfig {
   std::string target() const;
 };
 
+// The ranges validate_config enforces (docs/USAGE.md, "Configuration").
+inline constexpr std::uint64_t kMaxIterations = 1'000'000'000;
+inline constexpr std::uint64_t kMaxBatch = 1u << 24;
+inline constexpr std::uint64_t kMaxEpisodeLength = 1'000'000;
+inline constexpr std::uint64_t kMaxEpisodes = 100'000;
+inline constexpr std::uint64_t kMaxCells = 100'000'000;
+inline constexpr std::uint64_t kMaxCvtSamples = 1'000'000'000;
+inline constexpr std::uint64_t kMaxHidden = 1'000'000;
+inline constexpr std::uint64_t kMaxDimension = 1'000'000'000;
+inline constexpr std::uint64_t kMaxAgents = 1'000'000;
+inline constexpr double kMaxShare = 1e6;
+
 // Every config key, in the order config.yaml lists them.
 const std::vector<std::string>& config_keys();
 // One-line description of a key (for docs and --help).
