@@ -31,9 +31,19 @@ void route_warning(const char* message) {
   }
 }
 
+// MuJoCo's default error handler writes MUJOCO_LOG.TXT into the working folder and, on a
+// terminal, waits for Enter before exiting: a failed allocation under `ulimit -v` hung a run.
+// Ours writes nothing and throws, so the error reaches the caller like any other.
+[[noreturn]] void route_error(const char* message) {
+  throw MujocoError(std::string("MuJoCo error: ") + message);
+}
+
 void install_warning_handler() {
   static std::once_flag once;
-  std::call_once(once, [] { mju_user_warning = route_warning; });
+  std::call_once(once, [] {
+    mju_user_warning = route_warning;
+    mju_user_error = route_error;
+  });
 }
 
 bool all_finite(const mjtNum* values, int n) {
@@ -57,6 +67,8 @@ std::vector<std::string> names_of(const mjModel* m, mjtObj type, int count) {
 constexpr int kDivergenceWarnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
 
 }  // namespace
+
+void install_mujoco_handlers() { install_warning_handler(); }
 
 std::uint64_t mujoco_warning_count() { return g_warning_count.load(std::memory_order_relaxed); }
 

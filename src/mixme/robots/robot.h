@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -156,5 +157,14 @@ class Robot {
 // Number of MuJoCo warnings raised in this process (all threads). Robot routes MuJoCo's
 // warning callback so only the first few are printed to stderr; the rest are only counted.
 std::uint64_t mujoco_warning_count();
+
+// A MuJoCo error (mju_error: a failed allocation, a bad model): MuJoCo's own handler would
+// write MUJOCO_LOG.TXT into the working folder and wait for Enter on a terminal; the handler
+// installed with the first robot (or by install_mujoco_handlers) throws this instead.
+struct MujocoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// Installs the warning and error handlers (idempotent; done by every model load).
+void install_mujoco_handlers();
 
 }  // namespace mixme
