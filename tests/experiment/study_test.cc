@@ -12,6 +12,7 @@
 
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
+#include "mixme/experiment/run_lock.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/study_plan.h"
 
@@ -292,6 +293,41 @@ TEST_F(StudyTest, RefusesARunFolderTrainedWithAnotherConfig) {
     EXPECT_THAT(e.what(), HasSubstr("was trained with another config"));
     EXPECT_THAT(e.what(), HasSubstr("batch_size"));
   }
+}
+
+TEST_F(StudyTest, LeavesAUnitWhoseRunFolderAnotherProcessHoldsAndCleansStaleTmp) {
+  // Issue 26: a second `study run` once moved a live unit's folder aside. A held folder is
+  // skipped, never moved or written; a dead recorder's <unit>.tmp-<pid> is removed.
+  const std::string text =
+      "name: tiny\nrobots: [hopper]\nmethods: [naive]\nseeds: 1\n"
+      "set: {iterations: 1, batch_size: 4, episode_length: 10, archive: {cells: 8, "
+      "cvt_samples: 200}, policy.hidden: [4], threads: 1}\n";
+  const StudyPlan p = read_study_plan(plan(text).string());
+  StudyOptions o;
+  o.results_dir = (dir_ / "results").string();
+  o.runs_dir = (dir_ / "runs").string();
+  o.quiet = true;
+  std::vector<std::string> lines;
+  o.print = [&](const std::string& l) { lines.push_back(l); };
+  const fs::path unit_run = dir_ / "runs" / "hopper" / "naive" / "seed1";
+  fs::create_directories(unit_run);
+  write(unit_run / "log.txt", "another process's run, no checkpoint yet\n");
+  {
+    const RunLock other = RunLock::acquire(unit_run.string());
+    const StudyResult r = run_study(p, o);
+    EXPECT_EQ(r.recorded_now, 0u);
+    EXPECT_TRUE(fs::exists(unit_run / "log.txt")) << "the held folder was moved";
+    bool said = false;
+    for (const auto& l : lines) said = said || l.find("another process") != std::string::npos;
+    EXPECT_TRUE(said);
+  }
+  // Released: the folder (no checkpoint) is moved aside and the unit runs; a stale tmp of a
+  // process that no longer exists is cleaned up when the unit is recorded.
+  const fs::path stale = dir_ / "results" / "hopper" / "naive" / "seed1.tmp-999999999";
+  fs::create_directories(stale);
+  const StudyResult r = run_study(p, o);
+  EXPECT_EQ(r.recorded_now, 1u);
+  EXPECT_FALSE(fs::exists(stale));
 }
 
 }  // namespace

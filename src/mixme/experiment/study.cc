@@ -3,7 +3,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -20,6 +23,7 @@
 #include "mixme/experiment/progress.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/run_folder.h"
+#include "mixme/experiment/run_lock.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/train.h"
 
@@ -197,6 +201,25 @@ void move_aside(const fs::path& dir, const std::function<void(const std::string&
   print("  " + dir.string() + " had no checkpoint; moved aside to " + aside.string());
 }
 
+// Removes <unit>.tmp-<pid> folders left by a recording process that died (kill -9 while it
+// assembled the unit); a live process's folder is kept.
+void remove_stale_tmp(const fs::path& unit_results) {
+  std::error_code ec;
+  const fs::path parent = unit_results.parent_path();
+  if (!fs::is_directory(parent, ec)) return;
+  const std::string prefix = unit_results.filename().string() + ".tmp-";
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      fs::remove_all(e.path(), ec);
+    }
+  }
+}
+
 void copy_into(const fs::path& from, const fs::path& to) {
   write_file_atomically(to.string(), slurp(from));
 }
@@ -293,11 +316,26 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     fs::create_directories(unit_run.parent_path());
     UnitCost cost = read_cost(cost_path);
 
-    // Train (new run, or resume of an interrupted one).
+    // Train (new run, or resume of an interrupted one). A unit whose run folder another
+    // process holds (a second `mixme study run` of the plan) is left to it: its folder is never
+    // moved or written while its lock is held.
     std::error_code ec;
+    if (fs::exists(unit_run, ec)) {
+      const std::string holder = run_lock_holder(unit_run.string());
+      if (!holder.empty()) {
+        print(tag + ": skipped: another process is running it (" + holder + ")");
+        continue;
+      }
+    }
     const bool has_checkpoint = fs::exists(unit_run / "checkpoint.h5", ec);
     if (!has_checkpoint && fs::exists(unit_run, ec) && !fs::is_empty(unit_run, ec)) {
-      move_aside(unit_run, print);
+      try {
+        const RunLock held = RunLock::acquire(unit_run.string());  // moved with the folder
+        move_aside(unit_run, print);
+      } catch (const InputError&) {
+        print(tag + ": skipped: another process took its run folder");
+        continue;
+      }
     }
     TrainOptions train_options;
     train_options.quiet = options.quiet;
@@ -397,6 +435,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
 
     // Record: build the unit folder beside its place, then rename it into place.
     const fs::path tmp = unit_results.string() + ".tmp-" + std::to_string(getpid());
+    remove_stale_tmp(unit_results);
     fs::remove_all(tmp);
     fs::create_directories(tmp);
     copy_into(unit_run / "config.yaml", tmp / "config.yaml");
