@@ -685,15 +685,15 @@ TEST(CheckpointPolicyTest, TimedBackgroundCheckpointsResumeBitForBit) {
   const fs::path base = unique_dir();
   ExperimentConfig whole_cfg = small_sphere_config(12);
   whole_cfg.checkpoint_every = 0;
-  whole_cfg.checkpoint_seconds = 0;  // only at the end
+  whole_cfg.checkpoint_seconds = 0;  // only after the initial batch and at the end
   train_new_run(whole_cfg, (base / "whole").string(), {.quiet = true});
-  EXPECT_THAT(read_text(base / "whole" / "log.txt"), HasSubstr("(1 checkpoints written)"));
+  EXPECT_THAT(read_text(base / "whole" / "log.txt"), HasSubstr("(2 checkpoints written)"));
 
   ExperimentConfig timed = small_sphere_config(7);
   timed.checkpoint_every = 0;
   timed.checkpoint_seconds = 1e-9;  // due after every iteration
   train_new_run(timed, (base / "timed").string(), {.quiet = true});
-  EXPECT_THAT(read_text(base / "timed" / "log.txt"), Not(HasSubstr("(1 checkpoints written)")));
+  EXPECT_THAT(read_text(base / "timed" / "log.txt"), Not(HasSubstr("(2 checkpoints written)")));
   resume_run((base / "timed").string(), {"iterations=12", "checkpoint_seconds=0.5"},
              {.quiet = true});
   EXPECT_EQ(metrics_without_time(base / "whole" / "metrics.csv"),

@@ -86,8 +86,9 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
   try {
     if (initial) {
       finish_iteration(*initial, cfg.iterations == 0);
-      // The folder is resumable from the initial batch on (a robot's costs minutes).
-      if (cfg.iterations > 0 && (cfg.checkpoint_every > 0 || cfg.checkpoint_seconds > 0)) {
+      // The folder is resumable from the initial batch on (a robot's costs minutes), whatever
+      // the checkpoint policy (both off included: docs/RELIABILITY.md).
+      if (cfg.iterations > 0) {
         writer.submit(snapshot());
         last_checkpoint = Clock::now();
       }
