@@ -75,20 +75,29 @@ bool finishes_within(void (*target)(const std::uint8_t*, std::size_t), const std
 
 // Damaged checkpoint.h5 files on which HDF5 1.10.8, reading a variable-length string
 // attribute (H5Aread -> H5HG_read, the global heap), loops forever or dereferences a wild
-// pointer: `mixme eval` hangs or dies with SIGSEGV. These are damaged version 2 files, which
-// carry no file digest; version 3 checkpoints (written since round 2, session 2) are checked
-// against their digest before HDF5 sees a byte (ChecksumTest.AChangedByteOfAVersion3File...),
-// so this stays disabled only for damaged files of the older format.
-TEST(FuzzRegression, DISABLED_KnownCheckpointHang) {
-  for (const fs::path& file : inputs_of("checkpoint", {"known"})) {
+// pointer (fuzz/regressions/checkpoint/hdf5_global_heap_*.h5, once fuzz/known): damaged
+// version 2 files, which carry no digest. An unsealed file is now read first in a child with
+// a time limit, so each is refused with InputError in a bounded time, in this process too.
+TEST(FuzzRegression, DamagedUnsealedCheckpointsAreContained) {
+  ::setenv("MIXME_CHECKPOINT_PROBE_SECONDS", "2", 1);
+  int seen = 0;
+  for (const fs::path& file : inputs_of("checkpoint", {"regressions"})) {
+    if (file.filename().string().rfind("hdf5_global_heap", 0) != 0) continue;
+    ++seen;
     std::ifstream in(file, std::ios::binary);
     const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_TRUE(finishes_within(fuzz::checkpoint_target, data, 30)) << file;
+    EXPECT_TRUE(finishes_within(fuzz::checkpoint_target, data, 20)) << file;
+    // Here, in this process: refused, no crash or hang.
+    fuzz::checkpoint_target(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
   }
+  EXPECT_EQ(seen, 2);
 }
 
 TEST(FuzzRegression, ConfigReader) { replay("config", fuzz::config_target); }
-TEST(FuzzRegression, CheckpointReader) { replay("checkpoint", fuzz::checkpoint_target); }
+TEST(FuzzRegression, CheckpointReader) {
+  ::setenv("MIXME_CHECKPOINT_PROBE_SECONDS", "2", 1);
+  replay("checkpoint", fuzz::checkpoint_target);
+}
 TEST(FuzzRegression, MetricsReader) { replay("metrics", fuzz::metrics_target); }
 
 }  // namespace

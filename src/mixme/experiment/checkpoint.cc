@@ -1,9 +1,14 @@
 #include "mixme/experiment/checkpoint.h"
 
 #include <H5Cpp.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -343,18 +348,18 @@ void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
   write_file_atomically(path, encode_checkpoint(ckpt));
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError("checkpoint '" + path + "' does not exist");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("checkpoint '" + path + "' cannot be opened");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw InputError("checkpoint '" + path + "' cannot be read");
-  const Envelope envelope = envelope_of(bytes);
-  if (envelope == Envelope::kOther) {
-    throw InputError("checkpoint '" + path + "' is not an HDF5 file (truncated or foreign)");
-  }
-  if (envelope == Envelope::kSealed) check_seal(bytes, path);
+namespace {
+
+// Seconds a child may take to read an unsealed checkpoint (a legacy archive of a million
+// cells reads in well under one); $MIXME_CHECKPOINT_PROBE_SECONDS overrides (tests).
+unsigned probe_seconds() {
+  const char* env = std::getenv("MIXME_CHECKPOINT_PROBE_SECONDS");
+  const long v = env ? std::strtol(env, nullptr, 10) : 0;
+  return v > 0 && v < 3600 ? static_cast<unsigned>(v) : 30u;
+}
+
+// The HDF5 part of read_checkpoint: the file at path, whose envelope was checked.
+Checkpoint parse_hdf5_checkpoint(const std::string& path, Envelope envelope) {
   H5::Exception::dontPrint();
   Checkpoint ckpt;
   try {
@@ -450,6 +455,60 @@ Checkpoint read_checkpoint(const std::string& path) {
                      "' cannot be read (truncated or corrupt): " + e.getDetailMsg());
   }
   return ckpt;
+}
+
+// A file without the digest header (a legacy version 1-2 checkpoint, or a damaged one) goes to
+// HDF5 unchecked, and some damaged files crash or hang the HDF5 library (fuzz/known/checkpoint).
+// So it is first read in a forked child with a time limit: only a file the child read cleanly
+// is read here. (A child that cannot fork falls back to reading directly.)
+void probe_unsealed_checkpoint(const std::string& path) {
+  const unsigned seconds = probe_seconds();
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) return;
+  if (child == 0) {
+    ::alarm(seconds);
+    int code = 0;
+    try {
+      parse_hdf5_checkpoint(path, Envelope::kPlainHdf5);
+    } catch (...) {
+      code = 3;  // an ordinary read error: the parent meets it again and reports it
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    throw InputError("checkpoint '" + path + "' is damaged: reading it " +
+                     (sig == SIGALRM ? "hung the HDF5 library (no answer in " +
+                                           std::to_string(seconds) + " s)"
+                                     : "crashed the HDF5 library (signal " +
+                                           std::to_string(sig) + ")") +
+                     "; restore the run folder from a backup");
+  }
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError("checkpoint '" + path + "' does not exist");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("checkpoint '" + path + "' cannot be opened");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw InputError("checkpoint '" + path + "' cannot be read");
+  const Envelope envelope = envelope_of(bytes);
+  if (envelope == Envelope::kOther) {
+    throw InputError("checkpoint '" + path + "' is not an HDF5 file (truncated or foreign)");
+  }
+  if (envelope == Envelope::kSealed) {
+    check_seal(bytes, path);
+  } else {
+    probe_unsealed_checkpoint(path);
+  }
+  return parse_hdf5_checkpoint(path, envelope);
 }
 
 }  // namespace mixme
