@@ -50,6 +50,7 @@ TaskShape task_shape(const ExperimentConfig& cfg) {
     RobotTaskShape robot = robot_task_shape(robot_task_options(cfg));
     shape.spec = std::move(robot.spec);
     shape.views = std::move(robot.views);
+    shape.thread_bytes = robot.thread_bytes;
   } else {
     shape.spec = make_benchmark_task(cfg.task, benchmark_options(cfg))->spec();
   }

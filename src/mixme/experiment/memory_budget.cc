@@ -14,6 +14,7 @@
 
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
+#include "mixme/core/system_memory.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/robots/factorisation.h"
@@ -23,56 +24,11 @@ namespace mixme {
 namespace {
 
 constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
-// Float lanes of the widest SIMD target (AVX-512): the MLP pads every layer to this.
-constexpr std::uint64_t kMaxLanes = 16;
 
-std::uint64_t add(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t r;
-  return __builtin_add_overflow(a, b, &r) ? kMax : r;
-}
-std::uint64_t mul(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t r;
-  return __builtin_mul_overflow(a, b, &r) ? kMax : r;
-}
-std::uint64_t round_up(std::uint64_t n, std::uint64_t m) { return mul((add(n, m - 1)) / m, m); }
-
-// Genes of one agent's MLP and the bytes of its packed, padded copy (Mlp): per layer
-// (in + 1) x padded_out floats, plus two activation buffers of the widest padded layer.
-struct AgentCost {
-  std::uint64_t genes = 0;
-  std::uint64_t policy_bytes = 0;
-};
-
-AgentCost agent_cost(std::uint64_t input, const std::vector<std::uint64_t>& hidden,
-                     std::uint64_t output) {
-  AgentCost cost;
-  std::uint64_t in = input, packed = 0, widest = 0;
-  for (std::size_t l = 0; l <= hidden.size(); ++l) {
-    const std::uint64_t out = l < hidden.size() ? hidden[l] : output;
-    cost.genes = add(cost.genes, mul(add(in, 1), out));
-    const std::uint64_t padded = round_up(out, kMaxLanes);
-    packed = add(packed, mul(add(in, 1), padded));
-    widest = std::max(widest, padded);
-    in = out;
-  }
-  cost.policy_bytes = mul(add(packed, mul(2, widest)), sizeof(float));
-  return cost;
-}
+std::uint64_t add(std::uint64_t a, std::uint64_t b) { return saturating_add(a, b); }
+std::uint64_t mul(std::uint64_t a, std::uint64_t b) { return saturating_mul(a, b); }
 
 std::uint64_t hardware_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
-
-std::optional<std::uint64_t> read_cgroup_limit() {
-  for (const char* path :
-       {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-    std::ifstream in(path);
-    std::string text;
-    if (!(in >> text) || text == "max") continue;
-    char* end = nullptr;
-    const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-    if (end && *end == '\0' && v > 0) return v;
-  }
-  return std::nullopt;
-}
 
 }  // namespace
 
@@ -108,7 +64,6 @@ std::string MemoryEstimate::breakdown() const {
 
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
   MemoryEstimate e;
-  std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
   std::uint64_t policy_per_thread = 0;
   // The task as make_task builds it (partition, descriptor and sizes included), minus the
   // evaluator: one route from a config to a task.
@@ -116,10 +71,8 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
   const TaskSpec& spec = shape.spec;
   const std::uint64_t agents = spec.layout.num_agents();
   e.genes_per_team = spec.layout.total();
-  for (const AgentView& view : shape.views) {
-    const AgentCost c = agent_cost(view.observation.size(), hidden, view.actuators.size());
-    policy_per_thread = add(policy_per_thread, c.policy_bytes);
-  }
+  // Per evaluation thread: its team's packed MLPs and its MuJoCo data.
+  policy_per_thread = shape.thread_bytes;
   e.threads = cfg.is_robot() ? (cfg.threads > 0 ? cfg.threads : hardware_threads()) : 0;
   ExperimentConfig resolved = cfg;
   resolve_archive_defaults(spec, &resolved);
@@ -185,15 +138,6 @@ std::uint64_t parse_memory_size(const std::string& text, const std::string& orig
   const double bytes = std::strtod(number.c_str(), nullptr) * scale;
   if (!std::isfinite(bytes) || bytes < 1.0 || bytes >= 1.8e19) return fail();
   return static_cast<std::uint64_t>(bytes);
-}
-
-std::optional<std::uint64_t> machine_memory() {
-  std::optional<std::uint64_t> memory;
-  const long pages = ::sysconf(_SC_PHYS_PAGES);
-  const long page_size = ::sysconf(_SC_PAGE_SIZE);
-  if (pages > 0 && page_size > 0) memory = mul(pages, page_size);
-  if (auto cgroup = read_cgroup_limit(); cgroup && (!memory || *cgroup < *memory)) memory = cgroup;
-  return memory;
 }
 
 std::uint64_t memory_limit(const ExperimentConfig& cfg, std::string* limit_source) {

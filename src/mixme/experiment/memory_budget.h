@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "mixme/core/system_memory.h"
 #include "mixme/experiment/config.h"
 
 namespace mixme {
@@ -20,7 +21,7 @@ struct MemoryEstimate {
   std::uint64_t checkpoint = 0;  // the archive's copy made when a checkpoint is written
   std::uint64_t batch = 0;       // the largest offspring batch (initial or per iteration)
   std::uint64_t centroids = 0;   // CVT k-means samples and centroids
-  std::uint64_t policies = 0;    // per evaluation thread: packed MLP weights and activations
+  std::uint64_t policies = 0;    // per evaluation thread: packed MLP weights, activations, mjData
   std::uint64_t threads = 0;     // evaluation threads the policies are counted for
   std::uint64_t total() const;
   // "archive 1.2 GiB + checkpoint copy ... = total"
@@ -37,8 +38,7 @@ std::uint64_t parse_memory_size(const std::string& text, const std::string& orig
 // "3.2 GiB"
 std::string format_bytes(std::uint64_t bytes);
 
-// Physical memory of the machine (or the cgroup limit, if lower); nullopt if unknown.
-std::optional<std::uint64_t> machine_memory();
+// machine_memory(): core/system_memory.h.
 
 // The limit a run must fit in: the machine's memory, lowered by cfg.memory_limit (unless
 // "auto") or else by $MIXME_MEMORY_LIMIT. limit_source names where it came from.

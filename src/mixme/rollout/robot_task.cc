@@ -56,7 +56,9 @@ RobotTask::RobotTask(const RobotTaskOptions& options, const Perturbation& pertur
 
 RobotTaskShape robot_task_shape(const RobotTaskOptions& options) {
   const std::unique_ptr<Robot> robot = build_robot(options);
-  return describe(options, *robot);
+  RobotTaskShape shape = describe(options, *robot);
+  shape.thread_bytes = rollout_thread_bytes(*robot, shape.views, options.hidden);
+  return shape;
 }
 
 RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {

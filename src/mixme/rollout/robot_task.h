@@ -36,6 +36,7 @@ struct RobotTaskOptions {
 struct RobotTaskShape {
   TaskSpec spec;
   std::vector<AgentView> views;
+  std::uint64_t thread_bytes = 0;  // one evaluation thread's allocation (rollout_thread_bytes)
 };
 RobotTaskShape robot_task_shape(const RobotTaskOptions& options);
 

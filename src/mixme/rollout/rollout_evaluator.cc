@@ -13,6 +13,8 @@
 
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
+#include "mixme/core/system_memory.h"
+#include "mixme/policy/mlp_memory.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/rollout/episode_runner.h"
 
@@ -168,6 +170,36 @@ class RolloutEvaluator::Pool {
   const std::atomic<bool>* cancel_ = nullptr;  // set_cancel_flag
 };
 
+std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentView>& views,
+                                   const std::vector<std::size_t>& hidden) {
+  const std::vector<std::uint64_t> sizes(hidden.begin(), hidden.end());
+  std::uint64_t bytes = 0;
+  for (const AgentView& view : views) {
+    bytes = saturating_add(bytes,
+                           mlp_cost(view.observation.size(), sizes, view.actuators.size()).packed_bytes);
+  }
+  // MuJoCo's mjData: its stack dominates (nstack mjtNums), plus the state arrays.
+  const mjModel* m = robot.model();
+  const std::uint64_t data =
+      saturating_mul(static_cast<std::uint64_t>(m->nstack) + 64u * (m->nq + m->nv + m->nbody),
+                     sizeof(mjtNum));
+  return saturating_add(bytes, data);
+}
+
+void check_thread_memory(const Robot& robot, const std::vector<AgentView>& views,
+                         const std::vector<std::size_t>& hidden, int threads) {
+  const auto memory = machine_memory();
+  if (!memory) return;
+  const std::uint64_t need =
+      saturating_mul(rollout_thread_bytes(robot, views, hidden), static_cast<std::uint64_t>(threads));
+  if (need > *memory) {
+    throw InputError("the evaluator's " + std::to_string(threads) +
+                     " threads need about " + std::to_string(need >> 20) +
+                     " MiB (each its own policies and simulation data) but the machine has " +
+                     std::to_string(*memory >> 20) + " MiB: lower threads or the hidden sizes");
+  }
+}
+
 RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vector<AgentView> views,
                                    RolloutOptions options)
     : robot_(std::move(robot)), views_(std::move(views)), options_(std::move(options)) {
@@ -182,10 +214,15 @@ RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vect
     throw InputError("threads must be >= 0 (0 = all cores), got " +
                      std::to_string(options_.threads));
   }
+  if (options_.threads > kMaxRolloutThreads) {
+    throw InputError("threads must be at most " + std::to_string(kMaxRolloutThreads) + ", got " +
+                     std::to_string(options_.threads));
+  }
   descriptor_ = make_descriptor(*robot_, options_.descriptor);
   layout_ = team_policy_layout(views_, options_.hidden);
   threads_ = options_.threads;
   if (threads_ == 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  check_thread_memory(*robot_, views_, options_.hidden, threads_);
   pool_ = std::make_unique<Pool>(threads_, *robot_, descriptor_, views_, options_.hidden);
 }
 

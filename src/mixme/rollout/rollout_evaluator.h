@@ -69,6 +69,17 @@ class EvaluationCancelled : public std::runtime_error {
   EvaluationCancelled() : std::runtime_error("rollout: evaluation cancelled") {}
 };
 
+// Evaluation threads a RolloutEvaluator accepts.
+inline constexpr int kMaxRolloutThreads = 4096;
+// Bytes one evaluation thread allocates: its team's packed MLPs and its mjData (estimate).
+std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentView>& views,
+                                   const std::vector<std::size_t>& hidden);
+// Throws InputError when threads x rollout_thread_bytes exceeds the machine's memory: every
+// entry point (the CLI's memory check, Python's Evaluator and MapElites) is refused before
+// the threads allocate, instead of crashing (issue 26).
+void check_thread_memory(const Robot& robot, const std::vector<AgentView>& views,
+                         const std::vector<std::size_t>& hidden, int threads);
+
 class RolloutEvaluator : public Evaluator {
  public:
   // views: agent_views(*robot, ...); throws InputError for invalid options or views, or a
