@@ -303,6 +303,9 @@ PY
       "$MIXME" train --env hopper --set contact_forces=true --out r
     expect_error "dimension' applies to benchmark tasks only" \
       "$MIXME" train --env hopper --set dimension=5 --out r
+    # Unbounded inputs are refused with their limit (issue 26).
+    expect_error "at most 10000 seeds" "$MIXME" train --task sphere --seeds 1000000000 --out r
+    expect_error "more than 16 MiB" "$MIXME" train --config /dev/zero --out r
     printf 'task: sphere\n---\niterations: 3\n' >two.yaml
     expect_error "more than one YAML document" "$MIXME" train --config two.yaml --out r
     [ ! -e r ] || fail "a refused config created the run folder"

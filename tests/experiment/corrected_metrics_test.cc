@@ -215,6 +215,22 @@ TEST(StudyPlanCorrection, ParsesEpisodesPerRobotAndSelection) {
   EXPECT_THAT(error_of("generalisation: {elites: 0, selection: spread}\n"), HasSubstr("elites"));
 }
 
+TEST(StudyPlanLimits, SeedCountsAndFileSizesAreBounded) {
+  // Issue 26: `seeds: 1000000000` once made `study status` run without end, and a config of
+  // /dev/zero filled the memory.
+  const test_support::UniqueTempDir scratch("study_plan_limits");
+  const fs::path p = scratch.path() / "plan.yaml";
+  std::ofstream(p) << "name: t\nrobots: [hopper]\nseeds: 1000000000\n";
+  try {
+    read_study_plan(p.string());
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("valid: 1 .. 10000"));
+  }
+  ExperimentConfig cfg;
+  EXPECT_THROW(apply_config_file("/dev/zero", &cfg), InputError);
+}
+
 TEST(TaskShape, MatchesTheBuiltTaskForEveryManyAgentPartition) {
   // The memory check's view of a task is the task's (issue 24: it once ignored partitions).
   for (const auto& [robot, partition] :

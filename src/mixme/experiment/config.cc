@@ -16,6 +16,7 @@
 #include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/core/number_text.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
@@ -417,12 +418,8 @@ void apply_config_file(const std::string& path, ExperimentConfig* cfg) {
   if (!std::filesystem::exists(path, ec)) {
     throw InputError("config file '" + path + "' does not exist");
   }
-  std::ifstream in(path);
-  if (!in) throw InputError("config file '" + path + "' cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError("config file '" + path + "' cannot be read");
-  apply_config_yaml(text.str(), "config file '" + path + "'", cfg);
+  const std::string where = "config file '" + path + "'";
+  apply_config_yaml(read_text_file(path, where), where, cfg);
 }
 
 std::string override_key(const std::string& assignment) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/robots/registry.h"
@@ -150,13 +151,11 @@ StudyPlan read_study_plan(const std::string& path) {
   if (!fs::is_regular_file(path, ec)) {
     throw InputError("study plan '" + path + "' is not a readable file");
   }
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
   const std::string where = "plan '" + path + "'";
+  const std::string text = read_text_file(path, where);
   YAML::Node root;
   try {
-    root = YAML::Load(text.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(where + ": not valid YAML: " + e.what());
   }
@@ -199,8 +198,16 @@ StudyPlan read_study_plan(const std::string& path) {
   if (seeds.IsScalar()) {
     const std::uint64_t n = to_uint(seeds, where + ": seeds");
     if (n == 0) throw InputError(where + ": seeds must be at least 1");
+    if (n > kMaxPlanSeeds) {
+      throw InputError(where + ": seeds = " + std::to_string(n) + " is out of range (valid: 1 .. " +
+                       std::to_string(kMaxPlanSeeds) + ")");
+    }
     for (std::uint64_t s = 1; s <= n; ++s) plan.seeds.push_back(s);
   } else if (seeds.IsSequence()) {
+    if (seeds.size() > kMaxPlanSeeds) {
+      throw InputError(where + ": seeds lists " + std::to_string(seeds.size()) +
+                       " seeds (valid: at most " + std::to_string(kMaxPlanSeeds) + ")");
+    }
     for (const auto& s : seeds) plan.seeds.push_back(to_uint(s, where + ": seeds"));
     std::set<std::uint64_t> unique(plan.seeds.begin(), plan.seeds.end());
     if (plan.seeds.empty() || unique.size() != plan.seeds.size()) {

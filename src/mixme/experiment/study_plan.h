@@ -15,6 +15,9 @@
 
 namespace mixme {
 
+// A plan's seeds: a count or a list of at most this many.
+inline constexpr std::uint64_t kMaxPlanSeeds = 10000;
+
 struct StudyVariant {
   std::string name;         // part of the unit id: <robot>/<method>-<name>/seed<k>
   std::string base;         // optional base config pattern of this variant ("" = the plan's)

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "mixme/core/error.h"
@@ -71,17 +72,24 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     seeds.push_back(s);
   }
   if (seeds.empty()) throw InputError("--seeds is empty");
+  if (seeds.size() > kMaxSeeds) {
+    throw InputError("--seeds lists " + std::to_string(seeds.size()) + " seeds: at most " +
+                     std::to_string(kMaxSeeds));
+  }
   if (seeds.size() == 1 && text.find(',') == std::string::npos) {
     const std::uint64_t n = seeds[0];
     if (n == 0) throw InputError("--seeds 0: give a count >= 1 or a list of seeds");
+    if (n > kMaxSeeds) {
+      throw InputError("--seeds " + std::to_string(n) + ": at most " + std::to_string(kMaxSeeds) +
+                       " seeds (one run folder each)");
+    }
     seeds.clear();
     for (std::uint64_t s = 1; s <= n; ++s) seeds.push_back(s);
   }
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (seeds[i] == seeds[j]) {
-        throw InputError("--seeds lists seed " + std::to_string(seeds[i]) + " twice");
-      }
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t s : seeds) {
+    if (!seen.insert(s).second) {
+      throw InputError("--seeds lists seed " + std::to_string(s) + " twice");
     }
   }
   return seeds;

@@ -23,6 +23,8 @@ struct SweepAxis {
 SweepAxis parse_sweep_axis(const std::string& text);
 
 // "3" -> 1, 2, 3; "4,7,9" -> those seeds. Throws InputError for anything else.
+// At most kMaxSeeds seeds (a count beyond it once allocated gigabytes or ran without end).
+inline constexpr std::uint64_t kMaxSeeds = 10000;
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
 
 struct SweepPoint {

@@ -1,0 +1,28 @@
+#include "mixme/core/text_file.h"
+
+#include <fstream>
+
+#include "mixme/core/error.h"
+
+namespace mixme {
+
+std::string read_text_file(const std::string& path, const std::string& what,
+                           std::size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(what + " cannot be read");
+  std::string text;
+  char buffer[1 << 16];
+  while (in) {
+    in.read(buffer, sizeof(buffer));
+    const std::size_t got = static_cast<std::size_t>(in.gcount());
+    if (text.size() + got > max_bytes) {
+      throw InputError(what + " holds more than " + std::to_string(max_bytes >> 20) +
+                       " MiB; a config or plan is a small YAML file");
+    }
+    text.append(buffer, got);
+  }
+  if (in.bad()) throw InputError(what + " cannot be read");
+  return text;
+}
+
+}  // namespace mixme

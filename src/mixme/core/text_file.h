@@ -1,0 +1,19 @@
+#pragma once
+// Reading a user's text file (a config, a study plan) whole, with a size cap: a path such as
+// /dev/zero or a huge file is refused with an InputError instead of filling the memory.
+
+#include <cstddef>
+#include <string>
+
+namespace mixme {
+
+// 16 MiB: far above any config or plan.
+inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
+
+// The bytes of the file at path (a regular file, a pipe or a device), at most max_bytes.
+// Throws InputError naming `what` (e.g. "config file 'x.yaml'") if it cannot be opened or read
+// or holds more than max_bytes.
+std::string read_text_file(const std::string& path, const std::string& what,
+                           std::size_t max_bytes = kMaxTextFileBytes);
+
+}  // namespace mixme
