@@ -713,6 +713,8 @@ def _read_yaml(path: str) -> tuple[Any, str]:
         return yaml.safe_load(text), text
     except OSError as e:
         raise StudyError(f"cannot read {path}: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise StudyError(f"{path} is not a text file (a plan is YAML)") from None
     except yaml.YAMLError as e:
         raise StudyError(f"{path} is not valid YAML: {str(e).splitlines()[0]}") from None
 

@@ -306,6 +306,9 @@ PY
     # Unbounded inputs are refused with their limit (issue 26).
     expect_error "at most 10000 seeds" "$MIXME" train --task sphere --seeds 1000000000 --out r
     expect_error "more than 16 MiB" "$MIXME" train --config /dev/zero --out r
+    expect_exit 0 "$MIXME" train --task sphere --set iterations=1 --set batch_size=8 --out dirck --quiet
+    rm dirck/checkpoint.h5 && mkdir dirck/checkpoint.h5
+    expect_error "is a folder, not a checkpoint file" "$MIXME" eval --run dirck
     printf 'task: sphere\n---\niterations: 3\n' >two.yaml
     expect_error "more than one YAML document" "$MIXME" train --config two.yaml --out r
     [ ! -e r ] || fail "a refused config created the run folder"

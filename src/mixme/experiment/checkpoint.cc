@@ -495,6 +495,9 @@ void probe_unsealed_checkpoint(const std::string& path) {
 Checkpoint read_checkpoint(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError("checkpoint '" + path + "' does not exist");
+  if (fs::is_directory(path, ec)) {
+    throw InputError("checkpoint '" + path + "' is a folder, not a checkpoint file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("checkpoint '" + path + "' cannot be opened");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
