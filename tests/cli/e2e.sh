@@ -307,6 +307,8 @@ PY
     expect_error "at most 10000 seeds" "$MIXME" train --task sphere --seeds 1000000000 --out r
     expect_error "more than 16 MiB" "$MIXME" train --config /dev/zero --out r
     expect_exit 0 "$MIXME" train --task sphere --set iterations=1 --set batch_size=8 --out dirck --quiet
+    cp -r dirck edited && sed -i 's/^seed: .*/seed: 77/' edited/config.yaml
+    expect_error "config.yaml no longer matches" "$MIXME" eval --run edited
     rm dirck/checkpoint.h5 && mkdir dirck/checkpoint.h5
     expect_error "is a folder, not a checkpoint file" "$MIXME" eval --run dirck
     printf 'task: sphere\n---\niterations: 3\n' >two.yaml

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/core/number_text.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/run_folder.h"
@@ -25,6 +27,33 @@ StoredRun load_run(const std::string& dir) {
   run.checkpoint = read_checkpoint(folder.checkpoint_path());
   check_checkpoint_identity(folder, run.checkpoint);
   run.config = config_from_yaml(run.checkpoint.config_yaml, "checkpoint config of " + dir);
+  // The checkpoint's config is the truth; a config.yaml edited since is refused, so no reader
+  // (eval, render, Python's load_run) mixes one config with another's archive. The keys a
+  // resume may change are left out (config.yaml is rewritten before the next checkpoint).
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(folder.config_path(), ec)) {
+    ExperimentConfig on_disk;
+    try {
+      on_disk = config_from_yaml(read_text_file(folder.config_path(), folder.config_path()),
+                                 folder.config_path());
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + " (run folder " + dir +
+                       ": restore config.yaml from the checkpoint's config)");
+    }
+    ExperimentConfig stored = run.config;
+    for (ExperimentConfig* c : {&on_disk, &stored}) {
+      c->iterations = 0;
+      c->checkpoint_every = 0;
+      c->checkpoint_seconds = 0;
+    }
+    if (const auto diff = first_line_difference(config_to_yaml(stored), config_to_yaml(on_disk))) {
+      throw InputError("run folder " + dir +
+                       ": config.yaml no longer matches the config its checkpoint was trained "
+                       "with (checkpoint '" + diff->a + "', config.yaml '" + diff->b +
+                       "'); the checkpoint is the truth: restore config.yaml, or start a new "
+                       "run from the edited file with --config");
+    }
+  }
   return run;
 }
 
