@@ -153,7 +153,7 @@ TEST(ConfigTest, MixDefaultsFromMethodUnlessSet) {
 
 TEST(ConfigTest, ResolvedYamlRoundTripsExactly) {
   ExperimentConfig cfg;
-  cfg.env = "hopper";
+  cfg.env = "ant";  // contact_forces applies to ant only
   cfg.variation.iso_sigma = 0.1;
   cfg.variation.line_sigma = 1.0 / 3.0;
   cfg.archive_low = {0.0, -0.25};
@@ -171,7 +171,7 @@ TEST(ConfigTest, ResolvedYamlRoundTripsExactly) {
   EXPECT_EQ(back.seed, cfg.seed);
   EXPECT_EQ(back.archive_low, cfg.archive_low);
   EXPECT_TRUE(back.contact_forces);
-  EXPECT_EQ(back.env, "hopper");
+  EXPECT_EQ(back.env, "ant");
   // Every key appears in the resolved file.
   for (const auto& key : config_keys()) {
     const auto leaf = key.substr(key.find('.') + 1);

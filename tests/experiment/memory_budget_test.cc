@@ -67,11 +67,21 @@ TEST(MemoryBudget, AbsurdPoliciesAreRefusedWithTheFigure) {
     EXPECT_THAT(error, HasSubstr("this run needs about")) << h;
     EXPECT_THAT(error, HasSubstr("policy.hidden")) << h;
   }
-  // Sizes whose products overflow 64 bits saturate instead of wrapping to a small figure.
+  // Sizes whose products overflow 64 bits saturate instead of wrapping to a small figure
+  // (validate_config refuses them first, by range; the estimate holds even without it).
   const std::uint64_t huge = std::numeric_limits<std::uint64_t>::max() / 2;
-  const MemoryEstimate e = estimate_memory(hopper({huge, huge}));
+  ExperimentConfig unchecked = hopper({64, 64});
+  unchecked.policy_hidden = {huge, huge};
+  const MemoryEstimate e = estimate_memory(unchecked);
   EXPECT_EQ(e.total(), std::numeric_limits<std::uint64_t>::max());
-  EXPECT_THAT(budget_error(hopper({huge, huge})), HasSubstr("more than 16 EiB"));
+  EXPECT_THAT(budget_error(unchecked), HasSubstr("more than 16 EiB"));
+  try {
+    hopper({huge, huge});
+    ADD_FAILURE() << "validate_config accepted hidden sizes of 2^63";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("policy.hidden' = "));
+    EXPECT_THAT(err.what(), HasSubstr("out of range"));
+  }
 }
 
 TEST(MemoryBudget, DefaultRunFitsAndConfiguredLimitsApply) {

@@ -43,7 +43,9 @@ TEST(RunFolderTest, CreatesNewAndRefusesNonEmpty) {
     RunFolder::create(dir.string());
     FAIL() << "a non-empty folder was accepted";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--resume"));
+    // A run folder with no checkpoint cannot be resumed: the message says how to recover.
+    EXPECT_THAT(e.what(), HasSubstr("holds no checkpoint"));
+    EXPECT_THAT(e.what(), HasSubstr("Move or remove it"));
   }
   EXPECT_EQ(read_text(dir / "status"), "finished\n");
 

@@ -17,6 +17,7 @@
 #include "mixme/core/system_memory.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/policy/mlp_memory.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
 
@@ -71,6 +72,15 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
   const TaskSpec& spec = shape.spec;
   const std::uint64_t agents = spec.layout.num_agents();
   e.genes_per_team = spec.layout.total();
+  if (!shape.views.empty()) {
+    // Saturating, from the sizes (an absurd hidden size must not wrap to a small figure).
+    const std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
+    e.genes_per_team = 0;
+    for (const AgentView& view : shape.views) {
+      e.genes_per_team =
+          add(e.genes_per_team, mlp_cost(view.observation.size(), hidden, view.actuators.size()).genes);
+    }
+  }
   // Per evaluation thread: its team's packed MLPs and its MuJoCo data.
   policy_per_thread = shape.thread_bytes;
   e.threads = cfg.is_robot() ? (cfg.threads > 0 ? cfg.threads : hardware_threads()) : 0;

@@ -116,7 +116,7 @@ RunFolder RunFolder::create(const std::string& dir) {
   std::error_code ec;
   auto refuse_used = [&dir] {
     std::error_code e;
-    if (!fs::exists(fs::path(dir) / "checkpoint.h5", e)) {
+    if (fs::exists(fs::path(dir) / "run_id", e) && !fs::exists(fs::path(dir) / "checkpoint.h5", e)) {
       // A run stopped before its first checkpoint: nothing in it can be resumed.
       throw InputError("run folder '" + dir +
                        "' already exists and holds no checkpoint (a run stopped before its "
