@@ -4,6 +4,8 @@
     env = mixme.make_env("ant", partition="4x2")           # PettingZoo-style parallel env
     ev = mixme.Evaluator("hopper", hidden=(64, 64))         # batched engine evaluation
     algo = mixme.MapElites("configs/quick/hopper-mixme.yaml")   # ask / tell
+    algo = mixme.MapElites.for_problem(agent_sizes=[10, 10], ranges=[(0, 1), (0, 1)])  # yours
+    ev = mixme.TeamEvaluator(make_my_env, descriptor=f)     # teams in a PettingZoo-style env
     mixme.train(config, out="runs/x", progress=print)       # the CLI's `mixme train`
     run = mixme.load_run("runs/x")                          # config, metrics, archive
 
@@ -16,7 +18,7 @@ __version__ = "0.1.0"
 
 _API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
         "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
-        "partitions", "integrator_names")
+        "partitions", "integrator_names", "TeamEvaluator", "Trajectory")
 __all__ = list(_API) + ["read"]
 
 
@@ -44,3 +46,4 @@ else:
     from .evaluation import Evaluation, Evaluator
     from .algorithm import Archive, MapElites, config_keys, resolve_config, resume, train
     from .runs import Run, load_run
+    from .team import TeamEvaluator, Trajectory

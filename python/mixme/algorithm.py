@@ -172,6 +172,24 @@ class Archive:
         """The elite's genes split per agent."""
         return _np.split(self.team(cell), _np.cumsum(self.agent_sizes)[:-1])
 
+    def to_dataframe(self, genes: bool = False):
+        """The elites as a pandas DataFrame, one row per filled cell in cell order (like
+        pyribs' ArchiveDataFrame): columns cell (int), fitness, descriptor_0 ..
+        descriptor_{D-1}, and with genes=True gene_0 .. gene_{n_genes-1} (float32; the
+        agents' blocks concatenated, agent_sizes long each)."""
+        import pandas as pd
+        cells = _np.flatnonzero(self.filled)
+        columns = {"cell": cells.astype(_np.int64), "fitness": self.fitness[cells]}
+        descriptors = self.descriptors[cells]
+        for d in range(descriptors.shape[1]):
+            columns[f"descriptor_{d}"] = descriptors[:, d]
+        frame = pd.DataFrame(columns)
+        if genes:
+            values = self.genes[cells]
+            gene_frame = pd.DataFrame(values, columns=[f"gene_{g}" for g in range(values.shape[1])])
+            frame = pd.concat([frame, gene_frame], axis=1)
+        return frame
+
 
 class MapElites:
     """Ask/tell MAP-Elites built from a config like `mixme train --config F --set k=v`.
@@ -186,9 +204,18 @@ class MapElites:
     """
 
     def __init__(self, config: ConfigLike = None, overrides=None):
-        import yaml
         args = _config_args(config, overrides)
-        self._core = _call(config, lambda: _ext.MapElitesCore(*args))
+        self._setup(_call(config, lambda: _ext.MapElitesCore(*args)))
+
+    @classmethod
+    def _wrap(cls, core) -> "MapElites":
+        algo = cls.__new__(cls)
+        algo._setup(core)
+        return algo
+
+    def _setup(self, core):
+        import yaml
+        self._core = core
         self.config = yaml.safe_load(self._core.config_yaml)
         self.iterations = int(self.config["iterations"])
         self.seed = int(self.config["seed"])
@@ -197,8 +224,139 @@ class MapElites:
         self.n_genes = int(self._core.n_genes)
         self.descriptor_dim = int(self._core.descriptor_dim)
         self.qd_offset = float(self._core.qd_offset)
-        self._rows: list = []
+        self.problem = self.config.get("problem")  # a problem of your own: its description
         self._archive_ref = None  # weakref to the Archive of the current content
+
+    @classmethod
+    def for_problem(cls, agent_sizes=None, *, observation_sizes=None, action_sizes=None,
+                    hidden=(64, 64), ranges=None, descriptor_low=None, descriptor_high=None,
+                    archive: _Optional[str] = None, cells: _Optional[int] = None,
+                    grid_shape=None, qd_offset: float = 0.0, method: _Optional[str] = None,
+                    seed: _Optional[int] = None, iterations: _Optional[int] = None,
+                    batch_size: _Optional[int] = None, init: str = "auto",
+                    init_low: float = -1.0, init_high: float = 1.0, init_sigma: float = 1.0,
+                    name: str = "external", config: ConfigLike = None,
+                    overrides=None) -> "MapElites":
+        """Ask/tell MAP-Elites over a problem of your own, which you evaluate (the engine never
+        does: evaluate() is a ValueError; see mixme.TeamEvaluator).
+
+        The genome: agent_sizes=[10, 10, 10] (genes per agent; a team is their
+        concatenation), or observation_sizes=[8, 9], action_sizes=[1, 2], hidden=(64, 64):
+        one MLP per agent as the engine's policies (docs/FORMATS.md's parameter layout). With
+        method "single" the team is one agent: the sum of agent_sizes, or one MLP from all
+        observations (concatenated in agent order) to all actions.
+        The descriptor space: ranges=[(low, high), ...] (pyribs' name; one pair per
+        dimension) or descriptor_low / descriptor_high. qd_offset is added to every fitness
+        in the QD score (pyribs' qd_score_offset).
+        The archive: archive="cvt" (default) with cells (archive.cells, default 1024), or
+        archive="grid" with grid_shape (cells per dimension; an int for every dimension).
+        Initial teams: init "auto" (lecun_uniform for MLPs, as the engine's robots; uniform
+        for agent sizes), "lecun_uniform", "uniform" (genes in [init_low, init_high)) or
+        "normal" (init_sigma * N(0, 1)).
+        method, seed, iterations, batch_size set those config keys; config (a dict or YAML
+        file) and overrides (applied last) take any other key of the CLI: mix.<operator>,
+        iso_sigma, line_sigma, eta, mutation_rate, gene_low, gene_high, gaussian.sigma,
+        sbx.eta, initial_batch_size, archive.cvt_samples, ... (mixme.config_keys()). Robot
+        keys (env, partition, episode_length, descriptor, ...) do not apply."""
+        import yaml
+        problem = {"name": _check.string("name", name)}
+        if agent_sizes is not None:
+            if observation_sizes is not None or action_sizes is not None:
+                raise ValueError("give agent_sizes or observation_sizes with action_sizes, "
+                                 "not both")
+            problem["agent_sizes"] = _sizes("agent_sizes", agent_sizes)
+        elif observation_sizes is not None or action_sizes is not None:
+            if observation_sizes is None or action_sizes is None:
+                raise ValueError("an MLP genome needs both observation_sizes and action_sizes "
+                                 "(one entry per agent)")
+            problem["observation_sizes"] = _sizes("observation_sizes", observation_sizes)
+            problem["action_sizes"] = _sizes("action_sizes", action_sizes)
+            problem["hidden"] = _check.hidden_layers(hidden)
+        else:
+            raise ValueError("for_problem() needs a genome: agent_sizes=[...] (genes per agent) "
+                             "or observation_sizes=[...] with action_sizes=[...] (MLPs)")
+        if ranges is not None:
+            if descriptor_low is not None or descriptor_high is not None:
+                raise ValueError("give ranges or descriptor_low / descriptor_high, not both")
+            pairs = list(ranges)
+            for d, pair in enumerate(pairs):
+                if len(pair) != 2:
+                    raise ValueError(f"ranges[{d}] must be a (low, high) pair, got {pair!r}")
+            descriptor_low = [p[0] for p in pairs]
+            descriptor_high = [p[1] for p in pairs]
+        if descriptor_low is None or descriptor_high is None:
+            raise ValueError("for_problem() needs the descriptor space: ranges=[(low, high), "
+                             "...] (one pair per dimension) or descriptor_low and "
+                             "descriptor_high")
+        problem["descriptor_low"] = _reals("descriptor_low", descriptor_low)
+        problem["descriptor_high"] = _reals("descriptor_high", descriptor_high)
+        problem["qd_offset"] = _check.real("qd_offset", qd_offset)
+        problem["init"] = _check.string("init", init)
+        problem["init_low"] = _check.real("init_low", init_low)
+        problem["init_high"] = _check.real("init_high", init_high)
+        problem["init_sigma"] = _check.real("init_sigma", init_sigma)
+
+        named = {}
+        if grid_shape is not None and archive is None:
+            archive = "grid"
+        if archive is None:
+            archive = "cvt"
+        named["archive.type"] = _check.string("archive", archive)
+        if grid_shape is not None:
+            dims = len(problem["descriptor_low"])
+            if isinstance(grid_shape, (int, _np.integer)) and not isinstance(grid_shape, bool):
+                grid_shape = [grid_shape] * dims
+            named["archive.grid_shape"] = _sizes("grid_shape", grid_shape)
+        if cells is not None:
+            named["archive.cells"] = _check.integer("cells", cells, 1)
+        for key, value in (("method", method), ("seed", seed), ("iterations", iterations),
+                           ("batch_size", batch_size)):
+            if value is not None:
+                named[key] = value if key == "method" else _check.integer(key, value)
+        yaml_text, origin, path, sets = _config_args(config, overrides)
+        named_sets = _config_args(None, named)[3]
+        problem_yaml = yaml.safe_dump({"problem": problem}, sort_keys=False)
+        return cls._wrap(_call(config, lambda: _ext.MapElitesCore(
+            yaml_text, origin, path, named_sets + sets, problem_yaml)))
+
+    @classmethod
+    def load(cls, run_dir, iterations: _Optional[int] = None) -> "MapElites":
+        """The ask/tell run a run folder holds (written by save(), or by `mixme train` /
+        mixme.train for a built-in task), continuing exactly where it stopped: the same
+        archive, metrics, counters and random streams, so its next ask() equals that of the
+        uninterrupted run. iterations raises (or lowers) the number of iterations; the rest
+        of the config is the run's. FileNotFoundError for a missing folder, ValueError for a
+        foreign, damaged or inconsistent one (the checks of `mixme train --resume`)."""
+        run_dir = _os.fspath(run_dir)
+        sets = [] if iterations is None else [
+            f"iterations={_check.integer('iterations', iterations)}"]
+        return cls._wrap(_not_found(run_dir, lambda: _ext.MapElitesCore.load(run_dir, sets)))
+
+    def save(self, run_dir) -> str:
+        """Writes the run folder of `mixme train` (docs/FORMATS.md): config.yaml (with the
+        problem description for a problem of your own), metrics.csv, checkpoint.h5, run_id,
+        status ("finished" once done, else "interrupted"), log.txt. A new folder gets a new
+        run id; the folder the run was loaded from or last saved to is updated in place
+        (atomically, file by file); any other used folder is a ValueError. MapElites.load
+        continues the run bit for bit (a pending ask() is drawn again identically). Returns
+        the folder."""
+        run_dir = _os.fspath(run_dir)
+        self._core.save(run_dir)
+        return run_dir
+
+    def add(self, genes, fitness, descriptors) -> dict:
+        """Inserts solutions you give (genes float32 [n, n_genes], fitness [n], descriptors
+        [n, D]) into the archive, as pyribs' archive.add: per cell the best of them competes
+        and replaces the elite only if strictly better. Returns {"add_status" int8 [n],
+        "add_cell" int32 [n]} (codes as tell()). Outside the loop: the iteration, the
+        counters and metrics do not change (the next tell()'s row counts the archive as it
+        is then); a pending ask() stays valid."""
+        held = self._archive_ref() if self._archive_ref is not None else None
+        if held is not None:
+            held._fetch_all()
+        self._archive_ref = None
+        status, cells = self._core.add(genes, fitness, descriptors)
+        return {"add_status": status, "add_cell": cells}
 
     def __repr__(self):
         return (f"mixme.MapElites({self.task_name!r}, iteration={self.iteration}, "
@@ -255,23 +413,29 @@ class MapElites:
         if held is not None:  # an Archive taken before this tell stays what it was
             held._fetch_all()
         self._archive_ref = None
-        row = self._core.tell(fitness, descriptors, lengths, env_steps)
-        self._rows.append(row)
-        return row
+        return self._core.tell(fitness, descriptors, lengths, env_steps)
 
     def evaluate(self, genes) -> Evaluation:
         """The task's own evaluator (threads as configured) on genes, keyed as the training
-        loop keys the pending batch (seed, next_iteration)."""
+        loop keys the pending batch (seed, next_iteration). A problem of your own has none
+        (ValueError): evaluate the teams yourself, e.g. with mixme.TeamEvaluator."""
         return Evaluation._from(self._core.evaluate(genes))
 
-    def step(self) -> dict:
-        """ask + evaluate + tell."""
-        return self.tell(self.evaluate(self.ask()))
+    def step(self, evaluator=None) -> dict:
+        """ask + evaluate + tell; evaluator: anything with evaluate(genes, seed=,
+        iteration=) returning an Evaluation (e.g. a mixme.TeamEvaluator), called with the
+        run's seed and the pending iteration; default: the task's own evaluate()."""
+        genes = self.ask()
+        if evaluator is None:
+            return self.tell(self.evaluate(genes))
+        return self.tell(evaluator.evaluate(genes, seed=self.seed, iteration=self.next_iteration))
 
-    def run(self, progress: _Optional[_Callable[[dict], None]] = None) -> "MapElites":
-        """Steps until done; progress(metrics row) after each iteration; returns self."""
+    def run(self, progress: _Optional[_Callable[[dict], None]] = None,
+            evaluator=None) -> "MapElites":
+        """Steps until done (step(evaluator)); progress(metrics row) after each iteration;
+        returns self."""
         while not self.done:
-            row = self.step()
+            row = self.step(evaluator)
             if progress is not None:
                 progress(row)
         return self
@@ -291,17 +455,39 @@ class MapElites:
     @property
     def metrics(self):
         """A pandas DataFrame, one row per told iteration (metrics.csv's columns but
-        wall_time)."""
+        wall_time, values exactly as save() writes them); a loaded run's rows include those
+        before the load."""
+        import io
         import pandas as pd
-        return pd.DataFrame(self._rows, columns=self.metrics_columns)
+        text = self._core.metrics_header + "\n" + self._core.metrics_rows
+        frame = pd.read_csv(io.StringIO(text), float_precision="round_trip")
+        return frame[self.metrics_columns]
 
     @property
     def metrics_columns(self) -> list:
         """The columns of metrics (metrics.csv's but wall_time): the fixed ones, then
         emitted_<op> and added_<op> for the paper's three operators and every other operator
         with a share in this run's mix."""
-        header = _ext.metrics_header(self._core.config_yaml).split(",")
+        header = self._core.metrics_header.split(",")
         return [c for c in header if c != "wall_time"]
+
+
+def _sizes(name: str, values) -> list:
+    """A non-empty list of integers >= 1 (genes, observation or action sizes, grid cells)."""
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise TypeError(f"{name} must be a sequence of integers, got {values!r} "
+                        f"({type(values).__name__})")
+    values = list(values)
+    if not values:
+        raise ValueError(f"{name} must list at least one size")
+    return [_check.integer(f"{name}[{i}]", v, 1, _check.INT32_MAX) for i, v in enumerate(values)]
+
+
+def _reals(name: str, values) -> list:
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise TypeError(f"{name} must be a sequence of numbers, got {values!r} "
+                        f"({type(values).__name__})")
+    return [_check.real(f"{name}[{i}]", v) for i, v in enumerate(values)]
 
 
 def train(config: ConfigLike = None, out: _Optional[str] = None, overrides=None,

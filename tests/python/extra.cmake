@@ -3,7 +3,7 @@
 if(MIXME_BUILD_PYTHON AND TARGET mixme_python)
   set(_mixme_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
       "MIXME_BIN=$<TARGET_FILE:mixme_cli>;MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
-  foreach(_file env evaluator algorithm runs api)
+  foreach(_file env evaluator algorithm runs api problem)
     add_test(NAME python.${_file}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_LIST_DIR}/test_${_file}.py)
@@ -17,6 +17,13 @@ if(MIXME_BUILD_PYTHON AND TARGET mixme_python)
   set_tests_properties(python.example PROPERTIES LABELS python TIMEOUT 600
                        ENVIRONMENT "${_mixme_py_env}"
                        PASS_REGULAR_EXPRESSION "equal: True")
+  # A problem of your own: a pure-Python environment, TeamEvaluator, save, load, resume.
+  add_test(NAME python.example_own_problem
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/own_problem.py
+                   --iterations 4 --batch-size 16 --envs 4)
+  set_tests_properties(python.example_own_problem PROPERTIES LABELS python TIMEOUT 600
+                       ENVIRONMENT "${_mixme_py_env}"
+                       PASS_REGULAR_EXPRESSION "equals the uninterrupted one: True")
   # A short smoke run of the Python benchmark (bench/python_evaluator_bench.py), not timed.
   add_test(NAME python.bench_smoke
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_evaluator_bench.py

@@ -11,7 +11,8 @@ import mixme
 
 PUBLIC = {"make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites",
           "Archive", "train", "resume", "resolve_config", "config_keys", "load_run", "Run",
-          "robot_names", "partitions", "integrator_names", "read"}
+          "robot_names", "partitions", "integrator_names", "read", "TeamEvaluator",
+          "Trajectory"}
 
 
 def test_dir_shows_only_the_public_api():

@@ -1,6 +1,7 @@
 #include "mixme/experiment/experiment.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
@@ -119,8 +120,13 @@ ExperimentConfig resolved_config(ExperimentConfig cfg) {
 
 Experiment build_experiment(ExperimentConfig cfg) {
   check_memory_budget(cfg);  // every entry point refuses a run that cannot fit, up front
+  std::unique_ptr<Task> task = make_task(cfg);
+  return build_experiment(std::move(cfg), std::move(task));
+}
+
+Experiment build_experiment(ExperimentConfig cfg, std::unique_ptr<Task> task) {
   Experiment exp;
-  exp.task = make_task(cfg);
+  exp.task = std::move(task);
   const TaskSpec& spec = exp.task->spec();
   resolve_defaults(spec, &cfg);
   auto archive = std::make_unique<Archive>(
@@ -133,10 +139,15 @@ Experiment build_experiment(ExperimentConfig cfg) {
 
 Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg) {
   check_memory_budget(cfg);
+  return restore_experiment(ckpt, cfg, make_task(cfg));
+}
+
+Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg,
+                              std::unique_ptr<Task> task) {
   Experiment exp;
   exp.config = cfg;
   exp.run_id = ckpt.run_id;
-  exp.task = make_task(cfg);
+  exp.task = std::move(task);
   const TaskSpec& spec = exp.task->spec();
   if (ckpt.descriptor_dim != spec.descriptor_dim) {
     throw InputError("checkpoint descriptors are " + std::to_string(ckpt.descriptor_dim) +

@@ -61,9 +61,14 @@ struct Experiment {
 // A fresh run (nothing evaluated yet); cfg must be validated. Both this and restore_experiment
 // first check that the run fits in memory (check_memory_budget: InputError if not).
 Experiment build_experiment(ExperimentConfig cfg);
+// The same with a task built by the caller (an external problem, external_task.h); no memory
+// check (the caller's).
+Experiment build_experiment(ExperimentConfig cfg, std::unique_ptr<Task> task);
 // The run a checkpoint holds, its archive and counters restored; the tessellation is rebuilt
 // from the stored centroids. cfg is the checkpoint's config (possibly with a new iterations).
 Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg);
+Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg,
+                              std::unique_ptr<Task> task);
 
 // A checkpoint of exp's current state (and run id); wall_time in seconds. The caller adds
 // the metrics rows.

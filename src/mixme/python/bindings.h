@@ -77,5 +77,6 @@ void bind_env(py::module_& m);
 void bind_evaluator(py::module_& m);
 void bind_map_elites(py::module_& m);
 void bind_runs(py::module_& m);
+void bind_team_mlp(py::module_& m);
 
 }  // namespace mixme::python

@@ -3,19 +3,26 @@
 // Configs come as the CLI's inputs: YAML text or a YAML file, then "key=value" overrides,
 // so the keys, defaults and error messages are those of --config / --set.
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <limits>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/experiment/external_task.h"
+#include "mixme/experiment/metrics_csv.h"
+#include "mixme/experiment/run_folder.h"
+#include "mixme/experiment/run_identity.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/train.h"
 #include "mixme/python/bindings.h"
@@ -36,14 +43,99 @@ ExperimentConfig build_config(const std::string& yaml_text, const std::string& o
   return cfg;
 }
 
+// defaults < YAML < overrides for a problem of the user's own (external_task.h): the same
+// keys, checked as for a benchmark, with task "external".
+ExperimentConfig build_external_config(const std::string& yaml_text, const std::string& origin,
+                                       const std::string& path,
+                                       const std::vector<std::string>& sets) {
+  ExperimentConfig cfg;
+  if (!path.empty()) apply_config_file(path, &cfg);
+  if (!yaml_text.empty()) apply_config_yaml(yaml_text, origin, &cfg);
+  for (const std::string& s : sets) apply_config_override(s, &cfg);
+  validate_external_config(&cfg);
+  return cfg;
+}
+
+// The keys a resumed run may change (those of `mixme train --resume --set`).
+bool resume_may_set(const std::string& key) {
+  return key == "iterations" || key == "checkpoint_every" || key == "checkpoint_seconds";
+}
+
+using Clock = std::chrono::steady_clock;
+
+// (add_status int8, add_cell int32) of each outcome: 2 new cell, 1 improved its cell's elite,
+// 0 not added, -1 rejected for a non-finite fitness or descriptor (cell -1).
+std::pair<py::array_t<std::int8_t>, py::array_t<std::int32_t>> outcome_arrays(
+    const std::vector<AddOutcome>& outcomes) {
+  const auto n = static_cast<py::ssize_t>(outcomes.size());
+  py::array_t<std::int8_t> status(n);
+  py::array_t<std::int32_t> cells(n);
+  for (py::ssize_t b = 0; b < n; ++b) {
+    const AddOutcome& o = outcomes[b];
+    status.mutable_data()[b] = o.cell < 0 ? std::int8_t{-1} : static_cast<std::int8_t>(o.status);
+    cells.mutable_data()[b] = static_cast<std::int32_t>(o.cell);
+  }
+  return {status, cells};
+}
+
 // The loop is MapElites's (algorithm/map_elites.h): ask() and tell() are its own, with the
-// evaluations converted from numpy; only the argument checks are added here.
+// evaluations converted from numpy; only the argument checks are added here. It also keeps
+// the run's metrics.csv rows, so that save() writes the run folder `mixme train` writes.
 class MapElitesCore {
  public:
   explicit MapElitesCore(const ExperimentConfig& cfg) : exp_(build_experiment(cfg)) {}
+  MapElitesCore(const ExperimentConfig& cfg, const ExternalProblem& problem)
+      : exp_(build_external_experiment(cfg, problem)), problem_(problem) {}
+  // The run a run folder's checkpoint holds (MapElites.load).
+  MapElitesCore(Experiment exp, std::optional<ExternalProblem> problem, std::string rows,
+                double wall_time)
+      : exp_(std::move(exp)), problem_(std::move(problem)), rows_(std::move(rows)),
+        wall_offset_(wall_time) {}
+
+  static std::unique_ptr<MapElitesCore> load(const std::string& dir,
+                                             const std::vector<std::string>& sets) {
+    RunFolder folder = RunFolder::open_existing(dir);
+    const Checkpoint ckpt = read_checkpoint(folder.checkpoint_path());
+    check_checkpoint_identity(folder, ckpt);
+    const RunConfigText text = split_problem(ckpt.config_yaml, "checkpoint config");
+    ExperimentConfig cfg;
+    apply_config_yaml(text.config_yaml, "checkpoint config", &cfg);
+    for (const std::string& assignment : sets) {
+      const std::string key = override_key(assignment);
+      if (!resume_may_set(key)) {
+        throw InputError(key + ": a loaded run keeps its config; only iterations, "
+                               "checkpoint_every and checkpoint_seconds may change");
+      }
+      apply_config_override(assignment, &cfg);
+    }
+    if (text.problem) {
+      validate_external_config(&cfg);
+    } else {
+      validate_config(&cfg);
+    }
+    const MetricsRepair repair = check_metrics_for_resume(
+        folder.metrics_path(), ckpt.iteration, ckpt.metrics_rows, metrics_operators(cfg));
+    Experiment exp = text.problem ? restore_external_experiment(ckpt, cfg, *text.problem)
+                                  : restore_experiment(ckpt, cfg);
+    auto core = std::make_unique<MapElitesCore>(std::move(exp), text.problem, repair.rows,
+                                                ckpt.wall_time);
+    core->saved_dirs_.push_back(dir);  // its own folder, even a legacy one without a run id
+    return core;
+  }
 
   const Experiment& experiment() const { return exp_; }
-  std::string config_yaml() const { return config_to_yaml(exp_.config); }
+  // config.yaml's text: the config keys, then (a problem of the user's own) its problem block.
+  std::string config_yaml() const {
+    return problem_ ? external_config_yaml(exp_.config, *problem_) : config_to_yaml(exp_.config);
+  }
+  bool external() const { return problem_.has_value(); }
+  std::string metrics_header() const {
+    return metrics_csv_header(metrics_operators(exp_.config));
+  }
+  const std::string& metrics_rows() const { return rows_; }
+  double wall_time() const {
+    return wall_offset_ + std::chrono::duration<double>(Clock::now() - start_).count();
+  }
   const TaskSpec& spec() const { return exp_.task->spec(); }
   std::uint64_t iteration() const { return exp_.algorithm->iteration(); }
   bool initialised() const { return exp_.algorithm->initialised(); }
@@ -74,19 +166,77 @@ class MapElitesCore {
       m = exp_.algorithm->tell(evals);
       ++version_;
       outcomes = exp_.algorithm->last_outcomes();
+      rows_ += metrics_csv_row(m, wall_time(), metrics_operators(exp_.config)) + '\n';
     }
     py::dict row = metrics_to_dict(m);
-    const auto n = static_cast<py::ssize_t>(outcomes.size());
-    py::array_t<std::int8_t> status(n);
-    py::array_t<std::int32_t> cells(n);
-    for (py::ssize_t b = 0; b < n; ++b) {
-      const AddOutcome& o = outcomes[b];
-      status.mutable_data()[b] = o.cell < 0 ? std::int8_t{-1} : static_cast<std::int8_t>(o.status);
-      cells.mutable_data()[b] = static_cast<std::int32_t>(o.cell);
-    }
+    auto [status, cells] = outcome_arrays(outcomes);
     row["add_status"] = status;
     row["add_cell"] = cells;
     return row;
+  }
+
+  // Inserts given solutions into the archive as tell() inserts a batch (the best of the
+  // batch per cell competes; it replaces the elite only if strictly better), outside the
+  // loop: no iteration, counter or metrics row changes. Returns (add_status, add_cell).
+  py::tuple add(const py::handle& genes, const py::handle& fitness, const py::handle& descriptors) {
+    const GeneArray array = require_teams(genes, spec());
+    const auto n = static_cast<std::size_t>(array.shape(0));
+    const Evaluations evals = evaluations_from_numpy(fitness, descriptors, py::none(), 0, n,
+                                                     spec().descriptor_dim);
+    std::vector<AddOutcome> outcomes;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      const TeamBatch batch = batch_from_genes(array, spec().layout);
+      exp_.algorithm->mutable_archive().add(batch, evals, &outcomes);
+      ++version_;
+    }
+    auto [status, cells] = outcome_arrays(outcomes);
+    return py::make_tuple(status, cells);
+  }
+
+  // Writes the run folder of `mixme train` (docs/FORMATS.md) into dir: a new folder (it gets
+  // a new run id), or the folder this run was loaded from or last saved to (same run id),
+  // which is updated. Status "finished" once done, else "interrupted" (resumable).
+  void save(const std::string& dir) {
+    const bool done = exp_.algorithm->iteration() >= exp_.config.iterations;
+    if (!exp_.algorithm->initialised()) {
+      throw InputError("save() before the initial batch is told: a run folder starts after "
+                       "iteration 0 (ask(), evaluate, tell())");
+    }
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool fresh = RunFolder::is_fresh(dir);
+    std::optional<RunFolder> folder;
+    if (fresh) {
+      folder.emplace(RunFolder::create(dir));
+      exp_.run_id = folder->run_id();
+    } else {
+      folder.emplace(RunFolder::open_existing(dir));
+      folder->lock();
+      const std::string id = folder->run_id();
+      if (id != exp_.run_id || (id.empty() && !saved_here(dir))) {
+        throw InputError("'" + dir + "' holds another run" +
+                         (id.empty() ? std::string() : " (run id " + id + ")") +
+                         "; save to a new folder, or load that run with MapElites.load");
+      }
+    }
+    Checkpoint ckpt = make_checkpoint(exp_, wall_time());
+    ckpt.config_yaml = config_yaml();
+    ckpt.metrics_rows = rows_;
+    folder->write_config(ckpt.config_yaml);
+    write_file_atomically(folder->metrics_path(), metrics_header() + "\n" + rows_);
+    write_checkpoint(folder->checkpoint_path(), ckpt);
+    folder->write_status(done ? RunStatus::kFinished : RunStatus::kInterrupted);
+    folder->log((fresh ? "mixme.MapElites: run " + exp_.run_id + " " + exp_.config.target() +
+                             " method=" + exp_.config.method +
+                             " seed=" + std::to_string(exp_.config.seed) +
+                             " task=" + spec().name + "; saved"
+                       : std::string("mixme.MapElites: saved")) +
+                " at iteration " + std::to_string(exp_.algorithm->iteration()) + " of " +
+                std::to_string(exp_.config.iterations) +
+                (done ? "" : "; continue with mixme.MapElites.load('" + dir + "')"));
+    saved_dirs_.push_back(dir);
   }
 
   // The task's own evaluator on genes, keyed as the training loop keys the pending batch.
@@ -160,7 +310,17 @@ class MapElitesCore {
   }
 
  private:
+  // A legacy folder (no run id) may only be updated by the run that was saved to it.
+  bool saved_here(const std::string& dir) const {
+    return std::find(saved_dirs_.begin(), saved_dirs_.end(), dir) != saved_dirs_.end();
+  }
+
   Experiment exp_;
+  std::optional<ExternalProblem> problem_;
+  std::string rows_;  // metrics.csv rows 0..iteration ("row\n" each)
+  double wall_offset_ = 0.0;
+  Clock::time_point start_ = Clock::now();
+  std::vector<std::string> saved_dirs_;
   std::uint64_t version_ = 0;
   // Serialises the engine calls of Python threads sharing this object; taken only with the
   // GIL released or without waiting for the GIL while holding it, so it cannot deadlock.
@@ -271,12 +431,34 @@ void bind_map_elites(py::module_& m) {
 
   py::class_<MapElitesCore>(m, "MapElitesCore")
       .def(py::init([](const std::string& yaml_text, const std::string& origin,
-                       const std::string& path, const std::vector<std::string>& sets) {
+                       const std::string& path, const std::vector<std::string>& sets,
+                       const std::string& problem_yaml) {
+             if (!problem_yaml.empty()) {
+               const ExternalProblem problem = problem_from_yaml(problem_yaml, "problem");
+               const ExperimentConfig cfg = build_external_config(yaml_text, origin, path, sets);
+               py::gil_scoped_release release;  // CVT k-means
+               return std::make_unique<MapElitesCore>(cfg, problem);
+             }
              const ExperimentConfig cfg = build_config(yaml_text, origin, path, sets);
              py::gil_scoped_release release;  // CVT k-means, thread pool
              return std::make_unique<MapElitesCore>(cfg);
            }),
-           py::arg("yaml_text"), py::arg("origin"), py::arg("path"), py::arg("sets"))
+           py::arg("yaml_text"), py::arg("origin"), py::arg("path"), py::arg("sets"),
+           py::arg("problem_yaml") = "")
+      .def_static(
+          "load",
+          [](const std::string& dir, const std::vector<std::string>& sets) {
+            py::gil_scoped_release release;
+            return MapElitesCore::load(dir, sets);
+          },
+          py::arg("dir"), py::arg("sets"))
+      .def("save", &MapElitesCore::save, py::arg("dir"))
+      .def("add", &MapElitesCore::add, py::arg("genes"), py::arg("fitness"),
+           py::arg("descriptors"))
+      .def_property_readonly("external", &MapElitesCore::external)
+      .def_property_readonly("metrics_header", &MapElitesCore::metrics_header)
+      .def_property_readonly("metrics_rows", &MapElitesCore::metrics_rows)
+      .def_property_readonly("run_id", [](const MapElitesCore& c) { return c.experiment().run_id; })
       .def_property_readonly("config_yaml", &MapElitesCore::config_yaml)
       .def_property_readonly("iteration", &MapElitesCore::iteration)
       .def_property_readonly("next_iteration", &MapElitesCore::next_iteration)

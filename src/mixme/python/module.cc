@@ -206,4 +206,5 @@ PYBIND11_MODULE(_mixme, m) {
   bind_evaluator(m);
   bind_map_elites(m);
   bind_runs(m);
+  bind_team_mlp(m);
 }

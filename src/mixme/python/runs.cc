@@ -9,7 +9,10 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/experiment/external_task.h"
 #include "mixme/experiment/reevaluate.h"
+#include "mixme/experiment/run_folder.h"
+#include "mixme/experiment/run_identity.h"
 #include "mixme/python/bindings.h"
 
 namespace mixme::python {
@@ -25,11 +28,32 @@ py::dict stats_to_dict(const SampleStats& s) {
   return out;
 }
 
+// load_run (reevaluate.h) that also reads a run of a problem of the user's own (task external
+// plus its problem block, external_task.h): the same checks, its config without the problem.
+StoredRun load_stored_run(const std::string& dir, bool* external) {
+  RunFolder folder = RunFolder::open_existing(dir);
+  StoredRun run;
+  run.dir = dir;
+  run.checkpoint = read_checkpoint(folder.checkpoint_path());
+  check_checkpoint_identity(folder, run.checkpoint);
+  const std::string origin = "checkpoint config of " + dir;
+  const RunConfigText text = split_problem(run.checkpoint.config_yaml, origin);
+  *external = text.problem.has_value();
+  if (*external) {
+    apply_config_yaml(text.config_yaml, origin, &run.config);
+    validate_external_config(&run.config);
+  } else {
+    run.config = config_from_yaml(run.checkpoint.config_yaml, origin);
+  }
+  return run;
+}
+
 class StoredRunCore {
  public:
-  explicit StoredRunCore(const std::string& dir) : run_(load_run(dir)) {}
+  explicit StoredRunCore(const std::string& dir) : run_(load_stored_run(dir, &external_)) {}
 
   const StoredRun& run() const { return run_; }
+  bool external() const { return external_; }
 
   // Each cell's elite for `episodes` fresh episodes (cell c, episode e: stream (seed,
   // kEvaluation, c, e)), as `mixme eval` reports them.
@@ -46,6 +70,12 @@ class StoredRunCore {
       }
     }
     if (episodes < 1) throw InputError("--episodes must be >= 1");
+    if (external_) {
+      throw InputError(run_.dir +
+                       " is a run of a problem of your own (task external): the engine cannot "
+                       "re-evaluate its elites; run them with your evaluator (e.g. "
+                       "mixme.TeamEvaluator on run.archive.genes)");
+    }
     Perturbation perturbation;
     perturbation.gravity = gravity;
     perturbation.leg_strength = leg_strength;
@@ -72,6 +102,7 @@ class StoredRunCore {
   }
 
  private:
+  bool external_ = false;
   StoredRun run_;
 };
 
@@ -88,6 +119,7 @@ void bind_runs(py::module_& m) {
                              [](const StoredRunCore& r) { return r.run().checkpoint.config_yaml; })
       .def_property_readonly("iteration",
                              [](const StoredRunCore& r) { return r.run().checkpoint.iteration; })
+      .def_property_readonly("external", &StoredRunCore::external)
       .def_property_readonly("seed", [](const StoredRunCore& r) { return r.run().checkpoint.seed; })
       .def_property_readonly("qd_offset",
                              [](const StoredRunCore& r) { return r.run().checkpoint.qd_offset; })
