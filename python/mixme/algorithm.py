@@ -201,6 +201,8 @@ class MapElites:
         algo.tell(result.fitness, result.descriptors, result.lengths)
 
     With the built-in evaluate() the archive and metrics equal `mixme train`'s bit for bit.
+    MapElites.for_problem(...) runs a problem of your own (you evaluate), save(dir) writes the
+    run folder and MapElites.load(dir) continues it exactly; add() inserts given solutions.
     """
 
     def __init__(self, config: ConfigLike = None, overrides=None):

@@ -96,14 +96,17 @@ class TeamEvaluator:
     function of the dict; or fitness=f(trajectory) instead. descriptor=f(trajectory) -> D
     numbers (required). An episode ends when every agent is terminated or truncated (or
     env.agents is empty) or after episode_length steps (None: the environment decides).
-    reset(env, seed, iteration, index) starts team `index`'s episode (default:
-    env.reset(seed=s), s drawn from the three by numpy's SeedSequence), so results do not
-    depend on which environment ran a team or on num_envs."""
+    reset(env, seed, iteration, index) starts an episode (default: env.reset(seed=s), s drawn
+    from the three by numpy's SeedSequence), so results do not depend on which environment ran
+    a team or on num_envs. With episodes K > 1 each team plays K episodes (episode e of team b
+    has index b*K + e, as in the engine) and, as the engine does, its fitness and descriptor
+    are the means (sums in episode order divided by K) and its length the total steps // K."""
 
     def __init__(self, envs, descriptor: _Callable[[Trajectory], _Any], hidden=(64, 64),
                  num_envs: int = 8, episode_length: _Optional[int] = None,
                  team_reward="mean", fitness: _Optional[_Callable[[Trajectory], float]] = None,
-                 single_agent: bool = False, reset: _Optional[_Callable] = None):
+                 single_agent: bool = False, reset: _Optional[_Callable] = None,
+                 episodes: int = 1):
         if callable(envs) and not isinstance(envs, (list, tuple)):
             num_envs = _check.integer("num_envs", num_envs, 1, _check.INT32_MAX)
             envs = [envs() for _ in range(num_envs)]
@@ -128,6 +131,10 @@ class TeamEvaluator:
                                _check.integer("episode_length", episode_length, 1,
                                               _check.INT32_MAX))
         self.single_agent = bool(single_agent)
+        self.episodes = _check.integer("episodes", episodes, 1, _check.INT32_MAX)
+        if reset is not None and not callable(reset):
+            raise TypeError("reset must be a function (env, seed, iteration, index) -> "
+                            "(observations, infos), or None")
         self.reset_fn = reset or _default_reset
         first = envs[0]
         self.agents = list(first.possible_agents)
@@ -176,8 +183,9 @@ class TeamEvaluator:
 
     def evaluate(self, genes, seed: int = 0, iteration: int = 0,
                  first_index: int = 0) -> Evaluation:
-        """Plays one episode per team (genes float32 [n_teams, n_genes]; team b's episode is
-        reset(env, seed, iteration, first_index + b)) and returns an Evaluation (fitness,
+        """Plays `episodes` episodes per team (genes float32 [n_teams, n_genes]; episode e of
+        team b starts with reset(env, seed, iteration, (first_index + b) * episodes + e), as
+        the engine keys them) and returns an Evaluation (fitness,
         descriptors [n, D], lengths, env_steps; no reward terms), which tell() accepts.
         A team whose fitness or descriptor is not finite is kept as it is (tell() rejects
         it)."""
@@ -191,25 +199,30 @@ class TeamEvaluator:
             raise ValueError(f"genes has shape {genes.shape} but must be (n_teams, "
                              f"{self.n_genes}): a team of these MLPs has {self.n_genes} genes")
         n = genes.shape[0]
-        fitness = _np.full(n, _np.nan)
-        descriptors: list = [None] * n
-        lengths = _np.zeros(n, dtype=_np.int32)
+        k_episodes = self.episodes
+        jobs = n * k_episodes  # job j: episode j % K of team j // K
+        job_fitness = _np.full(jobs, _np.nan)
+        job_descriptors: list = [None] * jobs
+        job_lengths = _np.zeros(jobs, dtype=_np.int64)
         slots: list = [None] * len(self.envs)  # per env: the running episode's state
-        next_team = 0
+        next_job = 0
 
         def start(slot: int):
-            nonlocal next_team
-            b = next_team
-            next_team += 1
+            nonlocal next_job
+            j = next_job
+            next_job += 1
+            b = j // k_episodes
             env = self.envs[slot]
             self._core.set_team(slot, genes[b])
-            obs, _infos = self.reset_fn(env, seed, iteration, first_index + b)
-            slots[slot] = {"team": b, "obs": obs, "traj": Trajectory(
+            out = self.reset_fn(env, seed, iteration, (first_index + b) * k_episodes
+                                + j % k_episodes)
+            obs = out[0] if isinstance(out, tuple) else out
+            slots[slot] = {"job": j, "obs": obs, "traj": Trajectory(
                 observations=[obs], actions=[], rewards=[], infos=[], team_rewards=None,
                 env=env, team=b, terminated=False), "team_rewards": []}
 
         for slot in range(len(self.envs)):
-            if next_team < n:
+            if next_job < jobs:
                 start(slot)
         while any(s is not None for s in slots):
             active = [i for i, s in enumerate(slots) if s is not None]
@@ -259,20 +272,33 @@ class TeamEvaluator:
                     traj.terminated = bool(ended and any(terminations.get(a, False)
                                                          for a in terminations))
                     traj.team_rewards = _np.asarray(state["team_rewards"], dtype=_np.float64)
-                    b = state["team"]
-                    fitness[b] = (traj.total_reward if self.fitness_fn is None
-                                  else float(self.fitness_fn(traj)))
-                    descriptors[b] = _np.asarray(self.descriptor_fn(traj),
-                                                 dtype=_np.float64).ravel()
-                    lengths[b] = traj.length
+                    j = state["job"]
+                    job_fitness[j] = (traj.total_reward if self.fitness_fn is None
+                                      else float(self.fitness_fn(traj)))
+                    job_descriptors[j] = _np.asarray(self.descriptor_fn(traj),
+                                                     dtype=_np.float64).ravel()
+                    job_lengths[j] = traj.length
                     slots[slot] = None
-                    if next_team < n:
+                    if next_job < jobs:
                         start(slot)
-        dims = {d.shape[0] for d in descriptors}
+        dims = {d.shape[0] for d in job_descriptors}
         if len(dims) > 1:
             raise ValueError(f"descriptor returned arrays of different lengths {sorted(dims)}")
         dim = dims.pop() if dims else 0
-        descriptor_array = (_np.stack(descriptors) if n else _np.zeros((0, dim)))
+        fitness = _np.zeros(n)
+        descriptor_array = _np.zeros((n, dim))
+        lengths = _np.zeros(n, dtype=_np.int32)
+        for b in range(n):  # the engine's aggregation: sums in episode order, then / K
+            f, d = 0.0, _np.zeros(dim)
+            for e in range(k_episodes):
+                f += job_fitness[b * k_episodes + e]
+                d += job_descriptors[b * k_episodes + e]
+            if k_episodes > 1:
+                f /= k_episodes
+                d /= k_episodes
+            fitness[b] = f
+            descriptor_array[b] = d
+            lengths[b] = job_lengths[b * k_episodes:(b + 1) * k_episodes].sum() // k_episodes
         return Evaluation(fitness=fitness, descriptors=descriptor_array, lengths=lengths,
                           terms=_np.zeros((n, 0)), term_names=[],
-                          env_steps=int(lengths.sum(dtype=_np.int64)))
+                          env_steps=int(job_lengths.sum()))

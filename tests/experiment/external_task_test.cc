@@ -157,6 +157,19 @@ TEST(ExternalTask, ConfigChecksNameTheExternalTask) {
   }
 }
 
+TEST(ExternalTask, BuildChecksTheMemoryBudget) {
+  ExperimentConfig cfg;
+  cfg.archive_type = "grid";
+  cfg.archive_grid_shape = {1000, 1000};
+  cfg.memory_limit = "16M";
+  try {
+    build_external_experiment(cfg, genes_problem());
+    FAIL() << "a 10^6-cell archive must not fit in 16 MiB";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the limit is 16.0 MiB"));
+  }
+}
+
 TEST(ExternalTask, BuildAndRestoreAnExperiment) {
   ExperimentConfig cfg;
   cfg.archive_type = "grid";

@@ -166,6 +166,9 @@ def test_problem_errors_name_the_argument():
     with pytest.raises(ValueError, match="unknown config key"):
         mixme.MapElites.for_problem(agent_sizes=[2, 2], ranges=[(0, 1)],
                                     overrides={"no_such_key": 1})
+    with pytest.raises(ValueError, match="needs about .* of memory but the limit is 1.0 GiB"):
+        mixme.MapElites.for_problem(agent_sizes=[50, 50], ranges=[(0, 1)] * 4, archive="grid",
+                                    grid_shape=100, overrides={"memory_limit": "1G"})
     with pytest.raises(ValueError, match="task 'external'"):  # not the stand-in's name
         mixme.MapElites.for_problem(agent_sizes=[2, 2], ranges=[(0, 1)],
                                     overrides={"reward": "omni"})
@@ -451,3 +454,15 @@ def test_team_evaluator_on_the_projects_env_equals_the_engine():
     assert np.array_equal(r.lengths, expected.lengths)
     assert np.array_equal(r.descriptors, expected.descriptors)
     assert np.array_equal(r.fitness, expected.fitness)
+    assert r.env_steps == expected.env_steps
+    # K episodes per team: the engine's keys and means
+    engine2 = mixme.Evaluator("hopper", hidden=hidden, episode_length=40, threads=1, episodes=2)
+    expected2 = engine2.evaluate(genes[:3], seed=2, iteration=5, first_index=1)
+    ev2 = mixme.TeamEvaluator([mixme.make_env("hopper", episode_length=40) for _ in range(2)],
+                              hidden=hidden, descriptor=lambda t: t.env.descriptor(),
+                              episodes=2, reset=ev.reset_fn)
+    r2 = ev2.evaluate(genes[:3], seed=2, iteration=5, first_index=1)
+    assert np.array_equal(r2.fitness, expected2.fitness)
+    assert np.array_equal(r2.descriptors, expected2.descriptors)
+    assert np.array_equal(r2.lengths, expected2.lengths)
+    assert r2.env_steps == expected2.env_steps

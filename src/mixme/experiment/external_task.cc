@@ -12,6 +12,7 @@
 #include "mixme/core/number_text.h"
 #include "mixme/core/rng.h"
 #include "mixme/emitter/method.h"
+#include "mixme/experiment/memory_budget.h"
 
 namespace mixme {
 namespace {
@@ -359,16 +360,29 @@ std::string external_config_yaml(const ExperimentConfig& cfg, const ExternalProb
   return config_to_yaml(cfg) + problem_to_yaml(problem);
 }
 
+namespace {
+
+// The task of cfg's method on the problem, after the memory check every entry point makes.
+std::unique_ptr<ExternalTask> checked_task(const ExperimentConfig& cfg,
+                                           const ExternalProblem& problem) {
+  auto task = std::make_unique<ExternalTask>(problem, single_agent(parse_method(cfg.method)));
+  TaskShape shape;
+  shape.spec = task->spec();
+  check_memory_budget(cfg, shape);
+  return task;
+}
+
+}  // namespace
+
 Experiment build_external_experiment(ExperimentConfig cfg, const ExternalProblem& problem) {
   validate_external_config(&cfg);
-  auto task = std::make_unique<ExternalTask>(problem, single_agent(parse_method(cfg.method)));
+  std::unique_ptr<ExternalTask> task = checked_task(cfg, problem);
   return build_experiment(std::move(cfg), std::move(task));
 }
 
 Experiment restore_external_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg,
                                        const ExternalProblem& problem) {
-  auto task = std::make_unique<ExternalTask>(problem, single_agent(parse_method(cfg.method)));
-  return restore_experiment(ckpt, cfg, std::move(task));
+  return restore_experiment(ckpt, cfg, checked_task(cfg, problem));
 }
 
 }  // namespace mixme

@@ -105,7 +105,8 @@ void validate_external_config(ExperimentConfig* cfg);
 std::string external_config_yaml(const ExperimentConfig& cfg, const ExternalProblem& problem);
 
 // A fresh run of the problem (cfg validated with validate_external_config; archive defaults
-// resolved from the problem's descriptor bounds), and the run a checkpoint holds.
+// resolved from the problem's descriptor bounds), and the run a checkpoint holds. Both first
+// check that the run fits in memory (check_memory_budget: InputError if not).
 Experiment build_external_experiment(ExperimentConfig cfg, const ExternalProblem& problem);
 Experiment restore_external_experiment(const Checkpoint& ckpt, const ExperimentConfig& cfg,
                                        const ExternalProblem& problem);

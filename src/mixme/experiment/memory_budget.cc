@@ -107,12 +107,15 @@ std::string MemoryEstimate::breakdown() const {
 }
 
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
+  // The task as make_task builds it (partition, descriptor and sizes included), minus the
+  // evaluator: one route from a config to a task.
+  return estimate_memory(cfg, task_shape(cfg));
+}
+
+MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& shape) {
   MemoryEstimate e;
   std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
   std::uint64_t policy_per_thread = 0;
-  // The task as make_task builds it (partition, descriptor and sizes included), minus the
-  // evaluator: one route from a config to a task.
-  const TaskShape shape = task_shape(cfg);
   const TaskSpec& spec = shape.spec;
   const std::uint64_t agents = spec.layout.num_agents();
   e.genes_per_team = spec.layout.total();
@@ -219,10 +222,12 @@ std::uint64_t memory_limit(const ExperimentConfig& cfg, std::string* limit_sourc
   return limit;
 }
 
-void check_memory_budget(const ExperimentConfig& cfg) {
+void check_memory_budget(const ExperimentConfig& cfg) { check_memory_budget(cfg, task_shape(cfg)); }
+
+void check_memory_budget(const ExperimentConfig& cfg, const TaskShape& shape) {
   std::string source;
   const std::uint64_t limit = memory_limit(cfg, &source);
-  const MemoryEstimate e = estimate_memory(cfg);
+  const MemoryEstimate e = estimate_memory(cfg, shape);
   if (e.total() <= limit) return;
   throw InputError("this run needs about " + format_bytes(e.total()) +
                    " of memory but the limit is " + format_bytes(limit) + " (" + source +

@@ -10,6 +10,10 @@
 #include "mixme/experiment/config.h"
 
 namespace mixme {
+struct TaskShape;  // experiment.h
+}  // namespace mixme
+
+namespace mixme {
 
 // Bytes of the largest allocations of a run. Figures saturate at UINT64_MAX instead of
 // wrapping, so an absurd config still yields a (huge) figure.
@@ -30,6 +34,8 @@ struct MemoryEstimate {
 // cfg must be validated (validate_config). Builds the robot model (cheap) to learn the agents'
 // observation and action sizes, but no policy, batch or archive.
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg);
+// The same for a task of this shape (a task not built from cfg: an external problem's).
+MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& shape);
 
 // "512M", "4G", "1.5GiB", "1048576" (bytes): binary units K/M/G/T with optional "i"/"iB"/"B".
 // Throws InputError naming origin if text is not such a size.
@@ -46,5 +52,6 @@ std::uint64_t memory_limit(const ExperimentConfig& cfg, std::string* limit_sourc
 
 // Throws InputError with the estimate, the limit and what to change when the run does not fit.
 void check_memory_budget(const ExperimentConfig& cfg);
+void check_memory_budget(const ExperimentConfig& cfg, const TaskShape& shape);
 
 }  // namespace mixme
