@@ -253,8 +253,11 @@ def test_save_load_resume_equals_an_uninterrupted_run(tmp_path):
     assert_same_archive(stored.archive, part.archive)
     with pytest.raises(ValueError, match="problem of your own"):
         stored.evaluate(stored.best_cell())
-    cli = run_cli("train", "--resume", out, check=False)
-    assert cli.returncode == 2 and "problem" in cli.stderr
+    for args in (["train", "--resume", out], ["eval", "--run", out, "--best"]):
+        cli = run_cli(*args, check=False)
+        assert cli.returncode == 2, cli.stderr
+        assert "is a run of a problem of your own (task external, problem 'external')" \
+            in cli.stderr and f"mixme.MapElites.load('{out}')" in cli.stderr, cli.stderr
 
     loaded = mixme.MapElites.load(out)
     assert loaded.iteration == 3 and loaded.problem == part.problem

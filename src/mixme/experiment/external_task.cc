@@ -331,6 +331,15 @@ RunConfigText split_problem(const std::string& yaml_text, const std::string& ori
   return out;
 }
 
+void refuse_external_run(const Checkpoint& ckpt, const std::string& dir, const std::string& what) {
+  const RunConfigText text = split_problem(ckpt.config_yaml, "checkpoint config of " + dir);
+  if (!text.problem) return;
+  throw InputError(dir + " is a run of a problem of your own (task external, problem '" +
+                   text.problem->name + "'): " + what +
+                   " cannot evaluate it; continue it from Python with mixme.MapElites.load('" +
+                   dir + "') and your own evaluation");
+}
+
 void validate_external_config(ExperimentConfig* cfg) {
   if (!cfg->env.empty()) {
     throw InputError("env '" + cfg->env +

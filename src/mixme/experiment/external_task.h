@@ -98,6 +98,11 @@ struct RunConfigText {
 };
 RunConfigText split_problem(const std::string& yaml_text, const std::string& origin);
 
+// Throws InputError if the checkpoint is of a run of a problem of the user's own, which the
+// engine cannot evaluate: `what` (e.g. "mixme train --resume") names the refused use, the
+// message says how to continue it (mixme.MapElites.load(dir) in Python).
+void refuse_external_run(const Checkpoint& ckpt, const std::string& dir, const std::string& what);
+
 // validate_config for a config of an external problem: task must be "external" or empty
 // (it becomes "external") and env empty; every other key is checked as for a benchmark.
 void validate_external_config(ExperimentConfig* cfg);

@@ -7,6 +7,7 @@
 #include "mixme/core/error.h"
 #include "mixme/core/number_text.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/experiment/external_task.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_identity.h"
 #include "mixme/rollout/robot_task.h"
@@ -24,6 +25,7 @@ StoredRun load_run(const std::string& dir) {
   run.dir = dir;
   run.checkpoint = read_checkpoint(folder.checkpoint_path());
   check_checkpoint_identity(folder, run.checkpoint);
+  refuse_external_run(run.checkpoint, dir, "the engine (eval, generalise, correct, render)");
   run.config = config_from_yaml(run.checkpoint.config_yaml, "checkpoint config of " + dir);
   return run;
 }

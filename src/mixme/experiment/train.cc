@@ -9,6 +9,7 @@
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/checkpoint_writer.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/experiment/external_task.h"
 #include "mixme/experiment/metrics_csv.h"
 #include "mixme/experiment/progress.h"
 #include "mixme/experiment/run_identity.h"
@@ -165,6 +166,7 @@ TrainResult resume_run(const std::string& dir, const std::vector<std::string>& o
   // Everything is checked before anything is written: a refused resume changes nothing.
   const Checkpoint ckpt = read_checkpoint(folder.checkpoint_path());
   const RunIdentity identity = check_checkpoint_identity(folder, ckpt);
+  refuse_external_run(ckpt, dir, "mixme train --resume");
   ExperimentConfig cfg = config_from_yaml(ckpt.config_yaml, "checkpoint config");
   for (const std::string& assignment : overrides) {
     const std::string key = override_key(assignment);
