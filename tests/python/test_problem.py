@@ -253,6 +253,11 @@ def test_save_load_resume_equals_an_uninterrupted_run(tmp_path):
     assert_same_archive(stored.archive, part.archive)
     with pytest.raises(ValueError, match="problem of your own"):
         stored.evaluate(stored.best_cell())
+    text = (out / "config.yaml").read_text()  # an edited config.yaml is refused, as for any run
+    (out / "config.yaml").write_text(text.replace("qd_offset: 20", "qd_offset: 21"))
+    with pytest.raises(ValueError, match="config.yaml no longer matches"):
+        mixme.load_run(str(out))
+    (out / "config.yaml").write_text(text)
     for args in (["train", "--resume", out], ["eval", "--run", out, "--best"]):
         cli = run_cli(*args, check=False)
         assert cli.returncode == 2, cli.stderr

@@ -3,10 +3,12 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/external_task.h"
@@ -28,23 +30,50 @@ py::dict stats_to_dict(const SampleStats& s) {
   return out;
 }
 
-// load_run (reevaluate.h) that also reads a run of a problem of the user's own (task external
-// plus its problem block, external_task.h): the same checks, its config without the problem.
+// The run config of an external run's config text with the keys a resume may change zeroed,
+// as YAML (config keys, then the problem block), for comparing config.yaml and checkpoint.
+std::string comparable_external_config(const std::string& text, const std::string& origin) {
+  const RunConfigText split = split_problem(text, origin);
+  if (!split.problem) return text;
+  ExperimentConfig cfg;
+  apply_config_yaml(split.config_yaml, origin, &cfg);
+  validate_external_config(&cfg);
+  cfg.iterations = 0;
+  cfg.checkpoint_every = 0;
+  cfg.checkpoint_seconds = 0;
+  return external_config_yaml(cfg, *split.problem);
+}
+
+// load_run (reevaluate.h), which also reads a run of a problem of the user's own: known by the
+// problem block of its config.yaml (MapElites.save writes it with the checkpoint's config),
+// it gets load_run's checks (folder, checkpoint, run id; config.yaml must match the
+// checkpoint's config) and its config without the problem block. Any other folder (and an
+// external run whose config.yaml lost its problem block, which load_run then refuses)
+// goes through load_run itself.
 StoredRun load_stored_run(const std::string& dir, bool* external) {
+  *external = false;
   RunFolder folder = RunFolder::open_existing(dir);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(folder.config_path(), ec)) return load_run(dir);
+  const std::string on_disk = read_text_file(folder.config_path(), folder.config_path());
+  if (!split_problem(on_disk, folder.config_path()).problem) return load_run(dir);
+  *external = true;
   StoredRun run;
   run.dir = dir;
   run.checkpoint = read_checkpoint(folder.checkpoint_path());
   check_checkpoint_identity(folder, run.checkpoint);
   const std::string origin = "checkpoint config of " + dir;
   const RunConfigText text = split_problem(run.checkpoint.config_yaml, origin);
-  *external = text.problem.has_value();
-  if (*external) {
-    apply_config_yaml(text.config_yaml, origin, &run.config);
-    validate_external_config(&run.config);
-  } else {
-    run.config = config_from_yaml(run.checkpoint.config_yaml, origin);
+  const std::string stored = comparable_external_config(run.checkpoint.config_yaml, origin);
+  const std::string edited = comparable_external_config(on_disk, folder.config_path());
+  if (const auto diff = first_line_difference(stored, edited)) {
+    throw InputError("run folder " + dir +
+                     ": config.yaml no longer matches the config its checkpoint was trained "
+                     "with (checkpoint '" + diff->a + "', config.yaml '" + diff->b +
+                     "'); the checkpoint is the truth: restore config.yaml");
   }
+  apply_config_yaml(text.config_yaml, origin, &run.config);
+  validate_external_config(&run.config);
   return run;
 }
 
