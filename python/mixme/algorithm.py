@@ -301,9 +301,10 @@ class MapElites:
         named = {}
         if grid_shape is not None and archive is None:
             archive = "grid"
-        if archive is None:
-            archive = "cvt"
-        named["archive.type"] = _check.string("archive", archive)
+        if archive is None and not _sets_archive_type(config, overrides):
+            archive = "cvt"  # not the engine's "auto" (a grid of 100 per dimension)
+        if archive is not None:
+            named["archive.type"] = _check.string("archive", archive)
         if grid_shape is not None:
             dims = len(problem["descriptor_low"])
             if isinstance(grid_shape, (int, _np.integer)) and not isinstance(grid_shape, bool):
@@ -472,6 +473,25 @@ class MapElites:
         with a share in this run's mix."""
         header = self._core.metrics_header.split(",")
         return [c for c in header if c != "wall_time"]
+
+
+def _sets_archive_type(config: ConfigLike, overrides) -> bool:
+    """Whether config (a dict or YAML file) or overrides give archive.type."""
+    import yaml
+    if isinstance(config, (str, _os.PathLike)) and _os.path.isfile(config):
+        with open(config) as f:
+            config = yaml.safe_load(f)
+    sources = [config if isinstance(config, dict) else {}]
+    if isinstance(overrides, dict):
+        sources.append(overrides)
+    elif overrides is not None:
+        items = [overrides] if isinstance(overrides, str) else list(overrides)
+        sources.append({str(o).split("=", 1)[0]: None for o in items})
+    for d in sources:
+        archive = d.get("archive")
+        if "archive.type" in d or (isinstance(archive, dict) and "type" in archive):
+            return True
+    return False
 
 
 def _sizes(name: str, values) -> list:

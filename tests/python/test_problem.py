@@ -97,6 +97,24 @@ def test_every_operator_with_its_parameters():
     assert algo.archive.centroids.shape == (50, 2)
 
 
+def test_archive_from_the_config_or_the_arguments(tmp_path):
+    grid = mixme.MapElites.for_problem(agent_sizes=[2, 2], ranges=[(0, 1), (0, 1)],
+                                       config={"archive": {"type": "grid",
+                                                           "grid_shape": [3, 4]}})
+    assert grid.archive.archive_type == "grid" and grid.archive.num_cells == 12
+    path = tmp_path / "c.yaml"
+    path.write_text("archive.type: grid\narchive.grid_shape: [2, 5]\nseed: 4\n")
+    from_file = mixme.MapElites.for_problem(agent_sizes=[2, 2], ranges=[(0, 1), (0, 1)],
+                                            config=str(path))
+    assert from_file.archive.num_cells == 10 and from_file.seed == 4
+    cvt = mixme.MapElites.for_problem(agent_sizes=[2, 2], ranges=[(0, 1), (0, 1)], cells=20,
+                                      overrides=["archive.cvt_samples=500"])
+    assert cvt.archive.archive_type == "cvt" and cvt.archive.num_cells == 20
+    auto = mixme.MapElites.for_problem(agent_sizes=[2, 2], ranges=[(0, 1), (0, 1)],
+                                       overrides={"archive.type": "auto"})
+    assert auto.archive.archive_type == "grid" and auto.archive.num_cells == 100 * 100
+
+
 def test_single_refuses_crossover_and_one_agent_teams_refuse_it_too():
     with pytest.raises(ValueError, match="mix.crossover"):
         mixme.MapElites.for_problem(agent_sizes=[3, 3], ranges=[(0, 1)], method="single",
