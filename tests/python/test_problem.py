@@ -16,6 +16,12 @@ from mixme.algorithm import ADD_DISCARDED, ADD_IMPROVED, ADD_NEW, ADD_REJECTED
 from conftest import SMALL_HOPPER, run_cli
 
 
+@pytest.fixture(autouse=True)
+def own_centroid_cache(tmp_path, monkeypatch):
+    """CVT centroids are cached on disk: here in the test's own folder, not ~/.cache."""
+    monkeypatch.setenv("MIXME_CACHE_DIR", str(tmp_path / "centroid-cache"))
+
+
 def objective(genes, agent_sizes=None):
     """A user's own objective: fitness -sum(x^2) (<= 0), descriptor = the means of the first
     and second half of the genes, squashed into [0, 1]."""
