@@ -23,9 +23,9 @@ constexpr const char* kStandInTask = "sphere";
 
 const std::vector<std::string>& problem_keys() {
   static const std::vector<std::string> keys = {
-      "name",           "agent_sizes",     "observation_sizes", "action_sizes", "hidden",
-      "descriptor_low", "descriptor_high", "qd_offset",         "init",         "init_low",
-      "init_high",      "init_sigma"};
+      "name",   "agent_sizes",    "observation_sizes", "action_sizes",
+      "hidden", "descriptor_low", "descriptor_high",   "qd_offset",
+      "init",   "init_low",       "init_high",         "init_sigma"};
   return keys;
 }
 
@@ -80,9 +80,11 @@ double parse_number(const YAML::Node& n, const std::string& origin, const std::s
 
 std::size_t parse_size(const YAML::Node& n, const std::string& origin, const std::string& key) {
   const std::string text = scalar(n, origin, key, "a whole number >= 0");
-  const bool digits = !text.empty() && text.size() <= 18 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (!digits) throw InputError(where(origin, key) + " must be a whole number >= 0, got '" + text + "'");
+  const bool digits =
+      !text.empty() && text.size() <= 18 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits)
+    throw InputError(where(origin, key) + " must be a whole number >= 0, got '" + text + "'");
   return static_cast<std::size_t>(std::stoull(text));
 }
 
@@ -118,8 +120,8 @@ ExternalProblem parse_problem_node(const YAML::Node& node, const std::string& or
     const YAML::Node& v = item.second;
     const auto& keys = problem_keys();
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-      throw InputError(origin + ": unknown problem key '" + key + "' (valid: " +
-                       join_choices(keys) + ")");
+      throw InputError(origin + ": unknown problem key '" + key +
+                       "' (valid: " + join_choices(keys) + ")");
     }
     if (!seen.insert(key).second) throw InputError(where(origin, key) + " is given twice");
     if (key == "name") {
@@ -158,7 +160,9 @@ ExternalProblem parse_problem_node(const YAML::Node& node, const std::string& or
 
 }  // namespace
 
-std::vector<std::string> problem_init_names() { return {"auto", "lecun_uniform", "uniform", "normal"}; }
+std::vector<std::string> problem_init_names() {
+  return {"auto", "lecun_uniform", "uniform", "normal"};
+}
 
 std::string ExternalProblem::init_kind() const {
   if (init != "auto") return init;
@@ -214,8 +218,9 @@ void validate_problem(const ExternalProblem& p) {
     require(p.is_mlp(), "init", "lecun_uniform needs an MLP genome (observation_sizes)");
   } else if (kind == "uniform") {
     require(std::isfinite(p.init_low) && std::isfinite(p.init_high) && p.init_low < p.init_high,
-            "init_low", "must be finite and below init_high, got [" + shortest_text(p.init_low) +
-                            ", " + shortest_text(p.init_high) + "]");
+            "init_low",
+            "must be finite and below init_high, got [" + shortest_text(p.init_low) + ", " +
+                shortest_text(p.init_high) + "]");
   } else {
     require(std::isfinite(p.init_sigma) && p.init_sigma >= 0.0, "init_sigma",
             "must be a finite number >= 0, got " + shortest_text(p.init_sigma));
@@ -240,7 +245,8 @@ TeamLayout problem_layout(const ExternalProblem& p, bool single_agent) {
     return single_agent ? TeamLayout({sum(p.agent_sizes)}) : TeamLayout(p.agent_sizes);
   }
   std::vector<std::size_t> sizes;
-  for (const MlpShape& s : problem_mlp_shapes(p, single_agent)) sizes.push_back(s.parameter_count());
+  for (const MlpShape& s : problem_mlp_shapes(p, single_agent))
+    sizes.push_back(s.parameter_count());
   return TeamLayout(std::move(sizes));
 }
 
@@ -273,8 +279,9 @@ void ExternalTask::initialise(TeamBatch* teams, std::uint64_t seed) const {
     }
     Gene* x = teams->team(b);
     for (std::size_t g = 0; g < n; ++g) {
-      x[g] = kind == "uniform" ? static_cast<Gene>(rng.uniform(problem_.init_low, problem_.init_high))
-                               : static_cast<Gene>(problem_.init_sigma * rng.normal());
+      x[g] = kind == "uniform"
+                 ? static_cast<Gene>(rng.uniform(problem_.init_low, problem_.init_high))
+                 : static_cast<Gene>(problem_.init_sigma * rng.normal());
     }
   }
 }

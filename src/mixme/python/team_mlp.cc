@@ -54,7 +54,8 @@ class TeamMlpCore {
     layout_ = TeamLayout(sizes);
     mlps_.resize(slots);
     for (std::size_t s = 0; s < slots; ++s) {
-      for (std::size_t i = 0; i < agents; ++i) mlps_[s].emplace_back(shapes_[i], lows_[i], highs_[i]);
+      for (std::size_t i = 0; i < agents; ++i)
+        mlps_[s].emplace_back(shapes_[i], lows_[i], highs_[i]);
     }
     input_ = hwy::AllocateAligned<float>(widest_input());
   }
@@ -65,10 +66,9 @@ class TeamMlpCore {
   // Loads team (float32 [n_genes]) into slot.
   void set_team(std::size_t slot, const py::handle& genes) {
     check_slot(slot);
-    const GeneArray team = require_genes(genes, "genes", layout_.total(),
-                                         "a team of these MLPs has " +
-                                             std::to_string(layout_.total()) + " genes",
-                                         true);
+    const GeneArray team = require_genes(
+        genes, "genes", layout_.total(),
+        "a team of these MLPs has " + std::to_string(layout_.total()) + " genes", true);
     for (std::size_t i = 0; i < shapes_.size(); ++i) {
       mlps_[slot][i].set_parameters(team.data() + layout_.agent_offset(i));
     }
