@@ -64,11 +64,13 @@ std::string MemoryEstimate::breakdown() const {
 }
 
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
-  MemoryEstimate e;
-  std::uint64_t policy_per_thread = 0;
   // The task as make_task builds it (partition, descriptor and sizes included), minus the
   // evaluator: one route from a config to a task.
-  const TaskShape shape = task_shape(cfg);
+  return estimate_memory(cfg, task_shape(cfg));
+}
+
+MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& shape) {
+  MemoryEstimate e;
   const TaskSpec& spec = shape.spec;
   const std::uint64_t agents = spec.layout.num_agents();
   e.genes_per_team = spec.layout.total();
@@ -82,7 +84,7 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
     }
   }
   // Per evaluation thread: its team's packed MLPs and its MuJoCo data.
-  policy_per_thread = shape.thread_bytes;
+  const std::uint64_t policy_per_thread = shape.thread_bytes;
   e.threads = cfg.is_robot() ? (cfg.threads > 0 ? cfg.threads : hardware_threads()) : 0;
   ExperimentConfig resolved = cfg;
   resolve_archive_defaults(spec, &resolved);
@@ -173,10 +175,12 @@ std::uint64_t memory_limit(const ExperimentConfig& cfg, std::string* limit_sourc
   return limit;
 }
 
-void check_memory_budget(const ExperimentConfig& cfg) {
+void check_memory_budget(const ExperimentConfig& cfg) { check_memory_budget(cfg, task_shape(cfg)); }
+
+void check_memory_budget(const ExperimentConfig& cfg, const TaskShape& shape) {
   std::string source;
   const std::uint64_t limit = memory_limit(cfg, &source);
-  const MemoryEstimate e = estimate_memory(cfg);
+  const MemoryEstimate e = estimate_memory(cfg, shape);
   if (e.total() <= limit) return;
   throw InputError("this run needs about " + format_bytes(e.total()) +
                    " of memory but the limit is " + format_bytes(limit) + " (" + source +
