@@ -16,6 +16,9 @@ endif()
 set(MIXME_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python/mixme)
 file(GLOB _mixme_py_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mixme/python/*.cc)
 pybind11_add_module(mixme_python MODULE ${_mixme_py_sources})
+# pybind11 links the module with -flto, which GCC 12 runs serially with a warning
+# ("using serial compilation of 8 LTRANS jobs"); -flto=auto uses the make jobserver: no warning.
+target_link_options(mixme_python PRIVATE -flto=auto)
 set_target_properties(mixme_python PROPERTIES OUTPUT_NAME _mixme
                       LIBRARY_OUTPUT_DIRECTORY ${MIXME_PYTHON_BUILD_DIR})
 target_link_libraries(mixme_python PRIVATE mixme::mixme)

@@ -11,6 +11,7 @@
 #include <initializer_list>
 #include <algorithm>
 #include <map>
+#include <utility>
 #include <vector>
 #include <sstream>
 
@@ -108,9 +109,17 @@ std::vector<fs::path> first_unit_per_robot(const fs::path& plan_dir) {
   return units;
 }
 
+// The descriptor dimension and cells of a recorded unit's archive (config.yaml): a rerun's
+// cost is dominated by its CVT k-means (each test process has its own centroid cache).
+std::pair<std::size_t, std::uint64_t> archive_size(const fs::path& unit) {
+  const ExperimentConfig cfg = config_from_yaml(slurp(unit / "config.yaml"), unit.string());
+  return {cfg.archive_low.size(), cfg.archive_cells};
+}
+
 // The paper-protocol plan (reset_states: per_slot): a recorded unit of each robot reruns bit
-// for bit from its own config.yaml (its first 2 rows).
-TEST(StudyRepro, PaperProtocolUnitOfEachRobotRepeatsBitForBit) {
+// for bit from its own config.yaml (its first 2 rows). About a minute once every robot is
+// recorded (five CVTs): label "long", run by CI (tests/experiment/extra.cmake).
+TEST(StudyRepro, DISABLED_PaperProtocolUnitOfEachRobotRepeatsBitForBit) {
   const auto units = first_unit_per_robot(fs::path(MIXME_SOURCE_DIR) / "results/paper-protocol");
   if (units.empty()) GTEST_SKIP() << "no paper-protocol unit is committed yet";
   for (const fs::path& unit : units) {
@@ -131,8 +140,16 @@ TEST(StudyRepro, OneUnitOfEveryRecordedPlanRepeatsBitForBit) {
   std::sort(plans.begin(), plans.end());
   ASSERT_FALSE(plans.empty());
   for (const fs::path& plan : plans) {
-    const auto units = first_unit_per_robot(plan);
+    std::vector<fs::path> units;
+    for (const auto& e : fs::recursive_directory_iterator(plan)) {
+      if (e.path().filename() == "summary.json") units.push_back(e.path().parent_path());
+    }
     if (units.empty()) continue;
+    std::sort(units.begin(), units.end());
+    // The unit with the cheapest archive (fewest descriptor dimensions, then cells).
+    std::stable_sort(units.begin(), units.end(), [](const fs::path& a, const fs::path& b) {
+      return archive_size(a) < archive_size(b);
+    });
     SCOPED_TRACE(units.front().string());
     expect_unit_first_rows_repeat(units.front(), 2);
   }
