@@ -46,6 +46,7 @@ find_package(hwy REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
 include(GNUInstallDirs)
 
 if(MIXME_WITH_MPI)
@@ -106,9 +107,13 @@ if(MIXME_WITH_RENDER)
                   DEFINES MIXME_WITH_RENDER=1)
 endif()
 
+# The archive explorer (mixme view): replays and the self-contained HTML page (cmake/MixmeView.cmake).
+mixme_component(view DEPS mixme_experiment ZLIB::ZLIB)
+include(cmake/MixmeView.cmake)
+
 # The umbrella target others link: mixme::mixme.
 add_library(mixme INTERFACE)
-target_link_libraries(mixme INTERFACE mixme_experiment)
+target_link_libraries(mixme INTERFACE mixme_experiment mixme_view)
 if(MIXME_WITH_RENDER)
   target_link_libraries(mixme INTERFACE mixme_render)  # a plain name, so the export namespaces it
 endif()

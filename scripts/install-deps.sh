@@ -10,6 +10,7 @@ PACKAGES=(
   libosmesa6-dev ffmpeg
   python3 python3-matplotlib python3-h5py python3-pandas python3-numpy python3-yaml
   python3-dev pybind11-dev python3-pytest python3-tqdm
+  zlib1g-dev libjs-three chromium
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

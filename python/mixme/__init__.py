@@ -6,6 +6,7 @@
     algo = mixme.MapElites("configs/quick/hopper-mixme.yaml")   # ask / tell
     mixme.train(config, out="runs/x", progress=print)       # the CLI's `mixme train`
     run = mixme.load_run("runs/x")                          # config, metrics, archive
+    mixme.view(run, "runs/x/view.html")                     # the archive explorer (HTML)
 
 The API is documented in docs/PYTHON.md. `mixme.read` (the run-folder readers behind
 `mixme plot`) needs only numpy, pandas, h5py and PyYAML; everything else needs the compiled
@@ -18,7 +19,7 @@ __version__ = "0.1.0"
 
 _API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
         "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
-        "partitions")
+        "partitions", "view")
 __all__ = list(_API) + ["read"]
 
 try:
@@ -40,3 +41,4 @@ else:
     from .evaluation import Evaluation, Evaluator
     from .algorithm import Archive, MapElites, config_keys, resolve_config, resume, train
     from .runs import Run, load_run
+    from .explorer import view

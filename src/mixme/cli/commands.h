@@ -16,5 +16,6 @@ void add_plot_command(CLI::App& app);        // plot_command.cc
 void add_render_command(CLI::App& app);      // render_command.cc
 void add_study_command(CLI::App& app);       // study_command.cc
 void add_correct_command(CLI::App& app);     // correct_command.cc
+void add_view_command(CLI::App& app);        // view_command.cc
 
 }  // namespace mixme::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   mixme::cli::add_plot_command(app);
   mixme::cli::add_render_command(app);
   mixme::cli::add_study_command(app);
+  mixme::cli::add_view_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -15,6 +15,7 @@
 #include "mixme/python/bindings.h"
 
 namespace mixme::python {
+void bind_view(py::module_& m);  // view.cc
 namespace {
 
 std::string shape_text(const py::array& a) {
@@ -151,4 +152,5 @@ PYBIND11_MODULE(_mixme, m) {
   bind_evaluator(m);
   bind_map_elites(m);
   bind_runs(m);
+  bind_view(m);
 }

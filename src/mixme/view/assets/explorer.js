@@ -1,0 +1,757 @@
+// The archive explorer of `mixme view` (src/mixme/view/page.h): draws the archive map, plays
+// the replays recorded by the engine in three.js, plots the learning and generalisation
+// curves. Everything it shows comes from the JSON in #mixme-data; nothing is fetched.
+// ?autotest=1 runs the browser test's hook (tests/view/browser_test.sh) and reports in
+// document.title.
+"use strict";
+(function () {
+  const T_START = performance.now();
+  const DATA = JSON.parse(document.getElementById("mixme-data").textContent);
+  const params = new URLSearchParams(window.location.search);
+  const AUTOTEST = params.get("autotest") === "1";
+
+  const archive = DATA.archive;
+  const DIM = archive.dim;
+  const NCELLS = archive.cells;
+  const fitness = archive.fitness;
+  const replayByCell = new Map();
+  DATA.replays.forEach((r, i) => replayByCell.set(r.cell, i));
+
+  // ---------------------------------------------------------------- formatting, colours
+  function fmt(v, digits) {
+    if (v === null || v === undefined) return "n/a";
+    if (typeof v !== "number") return String(v);
+    const a = Math.abs(v);
+    if (a !== 0 && (a >= 1e5 || a < 1e-3)) return v.toExponential(digits === undefined ? 3 : digits);
+    return v.toFixed(digits === undefined ? 3 : digits);
+  }
+  function fmtVec(v) { return "[" + v.map((x) => fmt(x, 3)).join(" ") + "]"; }
+  // matplotlib's viridis at 0, 0.1, ..., 1 (the colour map of `mixme plot`)
+  const VIRIDIS = [[68, 1, 84], [72, 36, 117], [65, 68, 135], [53, 95, 141], [42, 120, 142],
+    [33, 145, 140], [34, 168, 132], [68, 191, 112], [122, 209, 81], [189, 223, 38], [253, 231, 37]];
+  function viridis(t) {
+    t = Math.min(1, Math.max(0, t)) * 10;
+    const i = Math.min(9, Math.floor(t));
+    const f = t - i, a = VIRIDIS[i], b = VIRIDIS[i + 1];
+    return [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f];
+  }
+  let fmin = Infinity, fmax = -Infinity, filledCount = 0;
+  for (let c = 0; c < NCELLS; ++c) {
+    const f = fitness[c];
+    if (f === null) continue;
+    filledCount++;
+    fmin = Math.min(fmin, f);
+    fmax = Math.max(fmax, f);
+  }
+  if (!(fmin <= fmax)) { fmin = 0; fmax = 1; }
+  if (fmin === fmax) { fmin -= 0.5; fmax += 0.5; }
+  function fitnessColour(f) { return viridis((f - fmin) / (fmax - fmin)); }
+  const EMPTY = [255, 255, 255];
+
+  function descriptorOf(c) {
+    const d = [];
+    for (let k = 0; k < DIM; ++k) d.push(archive.descriptors[c * DIM + k]);
+    return d;
+  }
+  function centroidOf(c) {
+    const d = [];
+    for (let k = 0; k < DIM; ++k) d.push(archive.centroids[c * DIM + k]);
+    return d;
+  }
+
+  // ---------------------------------------------------------------- header
+  const run = DATA.run;
+  document.getElementById("title").textContent =
+    `${run.env} \u00b7 ${run.method} \u00b7 seed ${run.seed} \u00b7 iteration ${run.iteration}`;
+  document.title = `mixme view: ${run.env} ${run.method} seed ${run.seed}`;
+  document.getElementById("subtitle").textContent =
+    `${run.dir} \u00b7 ${archive.type} archive, ${NCELLS} cells, ${DIM}-D descriptor (${run.descriptor}) ` +
+    `\u00b7 ${run.evaluations} evaluations \u00b7 agents: ${DATA.model.agents.join(", ")}`;
+  document.getElementById("map-summary").textContent =
+    `(${filledCount}/${NCELLS} cells filled, max fitness ${fmt(fmax === -Infinity ? null : fmax, 2)})`;
+
+  // ---------------------------------------------------------------- the archive map
+  const mapCanvas = document.getElementById("map");
+  const mapCtx = mapCanvas.getContext("2d");
+  const tooltip = document.getElementById("tooltip");
+  let axisX = 0, axisY = Math.min(1, DIM - 1);
+  let mapLayout = null;  // {kind, cellAt(px, py) -> cell or -1, cellPixel(cell) -> [px, py]}
+
+  function unit(v, k) {
+    const lo = archive.low[k], hi = archive.high[k];
+    return hi > lo ? (v - lo) / (hi - lo) : 0.5;
+  }
+
+  function layoutStrip() {
+    // 1-D: grid cells as equal intervals, CVT cells as the intervals between midpoints.
+    const W = mapCanvas.width;
+    mapCanvas.height = 80;
+    const order = [...Array(NCELLS).keys()].sort((a, b) => archive.centroids[a] - archive.centroids[b]);
+    const edges = new Float64Array(NCELLS + 1);  // in unit coordinates
+    edges[0] = 0;
+    edges[NCELLS] = 1;
+    for (let i = 1; i < NCELLS; ++i) {
+      edges[i] = unit(0.5 * (archive.centroids[order[i - 1]] + archive.centroids[order[i]]), 0);
+    }
+    const pixelCell = new Int32Array(W);
+    let i = 0;
+    for (let px = 0; px < W; ++px) {
+      const u = (px + 0.5) / W;
+      while (i < NCELLS - 1 && edges[i + 1] < u) ++i;
+      pixelCell[px] = order[i];
+    }
+    return {
+      kind: "strip",
+      draw() {
+        const img = mapCtx.createImageData(W, mapCanvas.height);
+        for (let px = 0; px < W; ++px) {
+          const f = fitness[pixelCell[px]];
+          const col = f === null ? EMPTY : fitnessColour(f);
+          for (let py = 0; py < mapCanvas.height; ++py) {
+            const o = 4 * (py * W + px);
+            img.data[o] = col[0]; img.data[o + 1] = col[1]; img.data[o + 2] = col[2]; img.data[o + 3] = 255;
+          }
+        }
+        mapCtx.putImageData(img, 0, 0);
+      },
+      cellAt(px) { return pixelCell[Math.min(W - 1, Math.max(0, Math.floor(px)))]; },
+      cellPixel(c) {
+        const u = unit(archive.centroids[c], 0);
+        let px = Math.min(W - 1, Math.max(0, Math.floor(u * W)));
+        // the pixel nearest the centroid that belongs to the cell
+        for (let d = 0; d < W; ++d) {
+          if (px + d < W && pixelCell[px + d] === c) return [px + d + 0.5, mapCanvas.height / 2];
+          if (px - d >= 0 && pixelCell[px - d] === c) return [px - d + 0.5, mapCanvas.height / 2];
+        }
+        return [px + 0.5, mapCanvas.height / 2];
+      },
+    };
+  }
+
+  function layoutVoronoi2D() {
+    // 2-D (grid or CVT): every pixel shows the cell of its nearest centroid; for a grid that
+    // is the grid's rectangles. A bucket grid over the centroids keeps it linear in pixels.
+    const W = mapCanvas.width, H = (mapCanvas.height = mapCanvas.width);
+    const R = NCELLS > 1024 ? 240 : W;  // label resolution (drawn scaled up)
+    const G = Math.max(1, Math.ceil(Math.sqrt(NCELLS)));
+    const cx = new Float64Array(NCELLS), cy = new Float64Array(NCELLS);
+    const buckets = Array.from({ length: G * G }, () => []);
+    for (let c = 0; c < NCELLS; ++c) {
+      cx[c] = unit(archive.centroids[c * 2], 0);
+      cy[c] = unit(archive.centroids[c * 2 + 1], 1);
+      const bx = Math.min(G - 1, Math.max(0, Math.floor(cx[c] * G)));
+      const by = Math.min(G - 1, Math.max(0, Math.floor(cy[c] * G)));
+      buckets[by * G + bx].push(c);
+    }
+    const labels = new Int32Array(R * R);
+    for (let py = 0; py < R; ++py) {
+      const y = 1 - (py + 0.5) / R;  // descriptor 1 grows upwards
+      const by = Math.min(G - 1, Math.floor(y * G));
+      for (let px = 0; px < R; ++px) {
+        const x = (px + 0.5) / R;
+        const bx = Math.min(G - 1, Math.floor(x * G));
+        let best = -1, bestD = Infinity;
+        for (let r = 0; r <= G; ++r) {
+          for (let j = by - r; j <= by + r; ++j) {
+            if (j < 0 || j >= G) continue;
+            const ring = j === by - r || j === by + r;
+            for (let i = bx - r; i <= bx + r; i += ring ? 1 : 2 * r) {
+              if (i < 0 || i >= G) { if (r === 0) break; continue; }
+              const list = buckets[j * G + i];
+              for (let n = 0; n < list.length; ++n) {
+                const c = list[n], dx = cx[c] - x, dy = cy[c] - y, d = dx * dx + dy * dy;
+                if (d < bestD || (d === bestD && c < best)) { bestD = d; best = c; }
+              }
+              if (r === 0) break;
+            }
+          }
+          if (best >= 0 && Math.sqrt(bestD) <= r / G) break;
+        }
+        labels[py * R + px] = best;
+      }
+    }
+    const off = document.createElement("canvas");
+    off.width = R; off.height = R;
+    const offCtx = off.getContext("2d");
+    return {
+      kind: archive.type === "grid" ? "grid" : "voronoi",
+      draw() {
+        const img = offCtx.createImageData(R, R);
+        for (let p = 0; p < R * R; ++p) {
+          const c = labels[p];
+          const f = fitness[c];
+          let col = f === null ? EMPTY : fitnessColour(f);
+          const px = p % R, py = (p - px) / R;
+          // cell borders: a label change to the right or below
+          if ((px + 1 < R && labels[p + 1] !== c) || (py + 1 < R && labels[p + R] !== c)) {
+            col = f === null ? [215, 215, 215] : [col[0] * 0.8, col[1] * 0.8, col[2] * 0.8];
+          }
+          img.data[4 * p] = col[0]; img.data[4 * p + 1] = col[1]; img.data[4 * p + 2] = col[2];
+          img.data[4 * p + 3] = 255;
+        }
+        offCtx.putImageData(img, 0, 0);
+        mapCtx.imageSmoothingEnabled = false;
+        mapCtx.drawImage(off, 0, 0, W, H);
+      },
+      cellAt(px, py) {
+        const i = Math.min(R - 1, Math.max(0, Math.floor(px * R / W)));
+        const j = Math.min(R - 1, Math.max(0, Math.floor(py * R / H)));
+        return labels[j * R + i];
+      },
+      cellPixel(c) {
+        let px = cx[c] * W, py = (1 - cy[c]) * H;
+        if (this.cellAt(px, py) === c) return [px, py];
+        for (let p = 0; p < R * R; ++p) {  // a centroid outside its own drawn cell (edge)
+          if (labels[p] === c) return [((p % R) + 0.5) * W / R, (Math.floor(p / R) + 0.5) * H / R];
+        }
+        return [px, py];
+      },
+    };
+  }
+
+  function layoutBins() {
+    // > 2-D: the two chosen descriptor entries binned; a bin shows its best elite.
+    const W = mapCanvas.width, H = (mapCanvas.height = mapCanvas.width);
+    const B = Math.max(4, Math.min(64, Math.round(Math.sqrt(NCELLS))));
+    const binBest = new Int32Array(B * B).fill(-1);
+    const binOf = new Int32Array(NCELLS).fill(-1);
+    for (let c = 0; c < NCELLS; ++c) {
+      if (fitness[c] === null) continue;
+      const d = archive.type === "grid" ? centroidOf(c) : descriptorOf(c);
+      const bx = Math.min(B - 1, Math.max(0, Math.floor(unit(d[axisX], axisX) * B)));
+      const by = Math.min(B - 1, Math.max(0, Math.floor(unit(d[axisY], axisY) * B)));
+      const b = by * B + bx;
+      binOf[c] = b;
+      if (binBest[b] < 0 || fitness[c] > fitness[binBest[b]]) binBest[b] = c;
+    }
+    return {
+      kind: "bins",
+      draw() {
+        mapCtx.fillStyle = "#fff";
+        mapCtx.fillRect(0, 0, W, H);
+        for (let b = 0; b < B * B; ++b) {
+          const c = binBest[b];
+          const bx = b % B, by = (b - bx) / B;
+          const col = c < 0 ? EMPTY : fitnessColour(fitness[c]);
+          mapCtx.fillStyle = `rgb(${col[0] | 0},${col[1] | 0},${col[2] | 0})`;
+          mapCtx.fillRect(bx * W / B, (B - 1 - by) * H / B, W / B + 0.5, H / B + 0.5);
+        }
+      },
+      cellAt(px, py) {
+        const bx = Math.min(B - 1, Math.max(0, Math.floor(px * B / W)));
+        const by = B - 1 - Math.min(B - 1, Math.max(0, Math.floor(py * B / H)));
+        return binBest[by * B + bx];
+      },
+      cellPixel(c) {
+        const b = binOf[c];
+        if (b < 0) return [0, 0];
+        const bx = b % B, by = (b - bx) / B;
+        return [(bx + 0.5) * W / B, (B - 1 - by + 0.5) * H / B];
+      },
+    };
+  }
+
+  function buildMap() {
+    if (DIM === 1) mapLayout = layoutStrip();
+    else if (DIM === 2) mapLayout = layoutVoronoi2D();
+    else mapLayout = layoutBins();
+    drawMap();
+  }
+  let selectedCell = -1;
+  function drawMap() {
+    mapLayout.draw();
+    // rings: cells with a replay; the selected cell in red
+    for (const r of DATA.replays) {
+      const [px, py] = mapLayout.cellPixel(r.cell);
+      if (mapLayout.kind === "bins" && mapLayout.cellAt(px, py) !== r.cell) continue;  // hidden by a better elite
+      mapCtx.beginPath();
+      mapCtx.arc(px, py, 4, 0, 2 * Math.PI);
+      mapCtx.lineWidth = 1.5;
+      mapCtx.strokeStyle = r.cell === selectedCell ? "#d62728" : "#fff";
+      mapCtx.stroke();
+    }
+    if (selectedCell >= 0) {
+      const [px, py] = mapLayout.cellPixel(selectedCell);
+      mapCtx.beginPath();
+      mapCtx.arc(px, py, 6, 0, 2 * Math.PI);
+      mapCtx.lineWidth = 2;
+      mapCtx.strokeStyle = "#d62728";
+      mapCtx.stroke();
+    }
+  }
+  function drawColourbar() {
+    const cb = document.getElementById("colourbar");
+    const ctx = cb.getContext("2d");
+    for (let x = 0; x < cb.width; ++x) {
+      const c = viridis(x / (cb.width - 1));
+      ctx.fillStyle = `rgb(${c[0] | 0},${c[1] | 0},${c[2] | 0})`;
+      ctx.fillRect(x, 0, 1, cb.height);
+    }
+    document.getElementById("cb-min").textContent = fmt(fmin, 2);
+    document.getElementById("cb-max").textContent = fmt(fmax, 2);
+  }
+  if (DIM > 2) {
+    const ax = document.getElementById("axis-x"), ay = document.getElementById("axis-y");
+    DATA.axes.forEach((name, k) => {
+      ax.add(new Option(name, k, false, k === axisX));
+      ay.add(new Option(name, k, false, k === axisY));
+    });
+    document.getElementById("axis-choice").hidden = false;
+    const change = () => { axisX = +ax.value; axisY = +ay.value; buildMap(); };
+    ax.addEventListener("change", change);
+    ay.addEventListener("change", change);
+  }
+
+  function eventPixel(ev) {
+    const rect = mapCanvas.getBoundingClientRect();
+    return [(ev.clientX - rect.left) * mapCanvas.width / rect.width,
+      (ev.clientY - rect.top) * mapCanvas.height / rect.height];
+  }
+  function cellText(c) {
+    const lines = [`cell ${c}`];
+    if (fitness[c] === null) {
+      lines.push("empty", "centroid " + fmtVec(centroidOf(c)));
+    } else {
+      lines.push(`fitness ${fmt(fitness[c], 3)}`, "descriptor " + fmtVec(descriptorOf(c)));
+    }
+    if (replayByCell.has(c)) lines.push("replay: click to play");
+    return lines.join("\n");
+  }
+  mapCanvas.addEventListener("mousemove", (ev) => {
+    const [px, py] = eventPixel(ev);
+    const c = mapLayout.cellAt(px, py);
+    if (c < 0) { tooltip.hidden = true; return; }
+    tooltip.textContent = cellText(c);
+    tooltip.hidden = false;
+    const rect = mapCanvas.getBoundingClientRect();
+    tooltip.style.left = Math.min(ev.clientX - rect.left + 12, rect.width - 150) + "px";
+    tooltip.style.top = (ev.clientY - rect.top + 12) + "px";
+  });
+  mapCanvas.addEventListener("mouseleave", () => { tooltip.hidden = true; });
+  mapCanvas.addEventListener("click", (ev) => {
+    const [px, py] = eventPixel(ev);
+    const c = mapLayout.cellAt(px, py);
+    if (c >= 0) selectCell(c);
+  });
+
+  // ---------------------------------------------------------------- replay decoding
+  function base64Bytes(text) {
+    const bin = atob(text);
+    const out = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; ++i) out[i] = bin.charCodeAt(i);
+    return out;
+  }
+  const decoded = new Map();  // replay index -> Promise<Float32Array [frames x bodies x 7]>
+  const frameCache = new Map();  // replay index -> its decoded frames
+  function decodeReplay(index) {
+    if (decoded.has(index)) return decoded.get(index);
+    const r = DATA.replays[index];
+    const nb = DATA.model.bodies.length - 1, nf = r.frames;
+    const stream = new Blob([base64Bytes(r.data)]).stream().pipeThrough(new DecompressionStream("deflate"));
+    const p = new Response(stream).arrayBuffer().then((buf) => {
+      const codes = new DataView(buf);
+      if (buf.byteLength !== nb * 7 * nf * 2) throw new Error(`replay of cell ${r.cell}: ${buf.byteLength} bytes, expected ${nb * 7 * nf * 2}`);
+      const out = new Float32Array(nf * nb * 7);
+      for (let c = 0; c < nb * 7; ++c) {
+        const b = Math.floor(c / 7), k = c % 7;
+        let code = 0;
+        for (let f = 0; f < nf; ++f) {
+          code = (code + codes.getUint16(2 * (c * nf + f), true)) << 16 >> 16;  // int16 wrap
+          const x = k < 3 ? r.lo[k] + (code + 32767) / 65534 * (r.hi[k] - r.lo[k]) : code / 32767;
+          out[(f * nb + b) * 7 + k] = x;
+        }
+      }
+      frameCache.set(index, out);
+      return out;
+    });
+    decoded.set(index, p);
+    return p;
+  }
+
+  // ---------------------------------------------------------------- the 3D scene
+  const sceneCanvas = document.getElementById("scene");
+  const renderer = new THREE.WebGLRenderer({ canvas: sceneCanvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(sceneCanvas.width, sceneCanvas.height, false);
+  const BACKGROUND = 0xdfe8f0;
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(BACKGROUND);
+  const camera = new THREE.PerspectiveCamera(45, sceneCanvas.width / sceneCanvas.height, 0.05, 500);
+  camera.up.set(0, 0, 1);  // MuJoCo is z-up
+  camera.position.set(0, -4, 1.6);
+  const controls = new THREE.OrbitControls(camera, sceneCanvas);
+  controls.target.set(0, 0, 0.8);
+  controls.update();
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 0.75));
+  const sun = new THREE.DirectionalLight(0xffffff, 0.6);
+  sun.position.set(3, -5, 8);
+  scene.add(sun);
+
+  function checkerTexture() {
+    const c = document.createElement("canvas");
+    c.width = c.height = 64;
+    const ctx = c.getContext("2d");
+    ctx.fillStyle = "#c8ccd2"; ctx.fillRect(0, 0, 64, 64);
+    ctx.fillStyle = "#a9afb8"; ctx.fillRect(0, 0, 32, 32); ctx.fillRect(32, 32, 32, 32);
+    const tex = new THREE.CanvasTexture(c);
+    tex.wrapS = tex.wrapT = THREE.RepeatWrapping;
+    tex.magFilter = THREE.NearestFilter;
+    return tex;
+  }
+  function geomObject(g) {
+    const colour = new THREE.Color(g.rgba[0], g.rgba[1], g.rgba[2]);
+    const material = new THREE.MeshLambertMaterial({ color: colour });
+    const s = g.size;
+    const zAxis = (geometry) => geometry.rotateX(Math.PI / 2);  // three's cylinders run along y
+    let object = null;
+    switch (g.type) {
+      case 0: {  // plane: size 0 = infinite
+        const w = s[0] > 0 ? 2 * s[0] : 400, h = s[1] > 0 ? 2 * s[1] : 400;
+        const tex = checkerTexture();
+        tex.repeat.set(w, h);  // 1 m squares of 4 tiles
+        object = new THREE.Mesh(new THREE.PlaneGeometry(w, h), new THREE.MeshLambertMaterial({ map: tex }));
+        break;
+      }
+      case 2: object = new THREE.Mesh(new THREE.SphereGeometry(s[0], 20, 14), material); break;
+      case 3: {  // capsule: radius, half-length along z
+        object = new THREE.Group();
+        object.add(new THREE.Mesh(zAxis(new THREE.CylinderGeometry(s[0], s[0], 2 * s[1], 20, 1, true)), material));
+        for (const z of [-s[1], s[1]]) {
+          const cap = new THREE.Mesh(new THREE.SphereGeometry(s[0], 20, 14), material);
+          cap.position.set(0, 0, z);
+          object.add(cap);
+        }
+        break;
+      }
+      case 4: {
+        object = new THREE.Mesh(new THREE.SphereGeometry(1, 20, 14), material);
+        object.scale.set(s[0], s[1], s[2]);
+        break;
+      }
+      case 5: object = new THREE.Mesh(zAxis(new THREE.CylinderGeometry(s[0], s[0], 2 * s[1], 20)), material); break;
+      case 6: object = new THREE.Mesh(new THREE.BoxGeometry(2 * s[0], 2 * s[1], 2 * s[2]), material); break;
+      default: return null;  // heightfields and meshes are not drawn
+    }
+    object.position.set(g.pos[0], g.pos[1], g.pos[2]);
+    object.quaternion.set(g.quat[1], g.quat[2], g.quat[3], g.quat[0]);
+    return object;
+  }
+  const model = DATA.model;
+  const bodyObjects = model.bodies.map((_, b) => {
+    const o = new THREE.Group();
+    if (b > 0) scene.add(o);
+    return o;
+  });
+  let skippedGeoms = 0;
+  for (const g of model.geoms) {
+    if (g.rgba[3] === 0) continue;  // invisible in MuJoCo too
+    const o = geomObject(g);
+    if (!o) { skippedGeoms++; continue; }
+    if (g.body === 0) scene.add(o); else bodyObjects[g.body].add(o);
+  }
+  {
+    const legend = document.getElementById("legend");
+    legend.innerHTML = model.agents.map((name, a) => {
+      const c = model.agent_colours[a].map((x) => Math.round(255 * x));
+      return `<span class="swatch" style="background: rgb(${c.join(",")})"></span>${name}`;
+    }).join("") + (model.body_agent.some((a, b) => b > 0 && a < 0) ? ' <span class="swatch" style="background: #ccc"></span>no agent (model colour)' : "");
+  }
+
+  let current = null;  // {index, replay, frames: Float32Array, frame, time}
+  let playing = false, lastTick = null;
+  const scrub = document.getElementById("scrub");
+  const playButton = document.getElementById("play");
+  const frameLabel = document.getElementById("frame-label");
+  const cameraMode = document.getElementById("camera");
+  const speedChoice = document.getElementById("speed");
+
+  function torsoPosition(frames, f) {
+    const nb = model.bodies.length - 1, o = (f * nb + 0) * 7;  // body 1 = the main body
+    return new THREE.Vector3(frames[o], frames[o + 1], frames[o + 2]);
+  }
+  function showFrame(f) {
+    if (!current) return;
+    const nf = current.replay.frames, nb = model.bodies.length - 1;
+    f = Math.max(0, Math.min(nf - 1, f | 0));
+    current.frame = f;
+    const fr = current.frames;
+    for (let b = 1; b <= nb; ++b) {
+      const o = (f * nb + b - 1) * 7;
+      bodyObjects[b].position.set(fr[o], fr[o + 1], fr[o + 2]);
+      bodyObjects[b].quaternion.set(fr[o + 4], fr[o + 5], fr[o + 6], fr[o + 3]);
+    }
+    if (cameraMode.value === "follow") {
+      const p = torsoPosition(fr, f);
+      const offset = camera.position.clone().sub(controls.target);
+      controls.target.set(p.x, p.y, controls.target.z);
+      camera.position.copy(controls.target).add(offset);
+      controls.update();
+    }
+    scrub.value = f;
+    frameLabel.textContent = `frame ${f}/${nf - 1} \u00b7 t = ${(f * model.dt).toFixed(2)} s`;
+    renderer.render(scene, camera);
+  }
+  function resetCamera() {
+    // looking from the side (-y, as mixme render's default azimuth), far enough for the robot
+    const p = torsoPosition(current.frames, 0);
+    const nb = model.bodies.length - 1;
+    let extent = 0.3;
+    for (let b = 0; b < nb; ++b) {
+      const o = b * 7, fr = current.frames;
+      extent = Math.max(extent, Math.hypot(fr[o] - p.x, fr[o + 1] - p.y, fr[o + 2] - p.z) + 0.3);
+    }
+    const d = 2 * extent + 0.5;
+    controls.target.set(p.x, p.y, Math.max(0.25, p.z * 0.8));
+    camera.position.set(p.x + 0.25 * d, p.y - d, p.z + 0.3 * d);
+    controls.update();
+  }
+  function episodeTable(r) {
+    const table = document.getElementById("episode-table");
+    const row = (name, a, b) => `<tr><th>${name}</th><td>${a}</td><td>${b}</td></tr>`;
+    table.innerHTML = "<tr><th></th><th>this replay</th><th>archived</th></tr>" +
+      row("return / fitness", fmt(r.return, 4), fmt(r.archived_fitness, 4)) +
+      row("length (steps)", `${r.length}${r.terminated ? " (terminated)" : ""}${r.diverged ? " (diverged)" : ""}`,
+        `\u2264 ${run.episode_length}`) +
+      row("descriptor", fmtVec(r.descriptor), fmtVec(r.archived_descriptor));
+    document.getElementById("episode-note").textContent =
+      `The replay is episode ${r.episode} of mixme eval --run ${run.dir} --cell ${r.cell} ` +
+      `(initial state from seed ${r.seed}), recorded by the engine's episode runner; the archived ` +
+      `values are the training evaluation's.` + (skippedGeoms ? ` ${skippedGeoms} mesh geoms not drawn.` : "");
+  }
+  function openReplay(index, frames) {
+    const r = DATA.replays[index];
+    current = { index, replay: r, frames, frame: 0 };
+    document.getElementById("replay-title").textContent = `cell ${r.cell}` + (index === 0 ? " (best elite)" : "");
+    scrub.max = r.frames - 1;
+    resetCamera();
+    episodeTable(r);
+    for (const b of document.querySelectorAll("#replay-list button")) {
+      b.classList.toggle("current", +b.dataset.cell === r.cell);
+    }
+    showFrame(0);
+    return true;
+  }
+  // Opens cell c's replay: at once (synchronously) when its frames are decoded, else when
+  // they are. Returns whether the cell has a replay.
+  function selectCell(c) {
+    selectedCell = c;
+    drawMap();
+    const msg = document.getElementById("map-message");
+    if (!replayByCell.has(c)) {
+      msg.textContent = fitness[c] === null
+        ? `Cell ${c} is empty.`
+        : `Cell ${c} has no replay in this page: mixme view --run ${run.dir} --cells ${c} --out FILE.html adds one.`;
+      return false;
+    }
+    msg.textContent = "";
+    const index = replayByCell.get(c);
+    if (frameCache.has(index)) return openReplay(index, frameCache.get(index));
+    decodeReplay(index).then((frames) => {
+      if (selectedCell === c) openReplay(index, frames);  // unless another click came first
+    }).catch((e) => { console.error(e); msg.textContent = String(e); });
+    return true;
+  }
+  playButton.addEventListener("click", () => {
+    playing = !playing;
+    playButton.textContent = playing ? "Pause" : "Play";
+    if (current && playing && current.frame >= current.replay.frames - 1) showFrame(0);
+    lastTick = null;
+  });
+  scrub.addEventListener("input", () => { showFrame(+scrub.value); });
+  cameraMode.addEventListener("change", () => { if (current) { resetCamera(); showFrame(current.frame); } });
+  controls.addEventListener("change", () => { if (!playing) renderer.render(scene, camera); });
+  let playTime = 0;
+  function tick(now) {
+    if (playing && current) {
+      if (lastTick === null) { lastTick = now; playTime = current.frame * model.dt; }
+      playTime += (now - lastTick) / 1000 * (+speedChoice.value);
+      lastTick = now;
+      const f = Math.floor(playTime / model.dt);
+      if (f >= current.replay.frames - 1) {
+        showFrame(current.replay.frames - 1);
+        playing = false;
+        playButton.textContent = "Play";
+      } else if (f !== current.frame) {
+        showFrame(f);
+      }
+    }
+    requestAnimationFrame(tick);
+  }
+
+  {
+    const list = document.getElementById("replay-list");
+    DATA.replays.forEach((r, i) => {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.dataset.cell = r.cell;
+      b.textContent = `cell ${r.cell}: ${fmt(r.archived_fitness, 1)}` + (i === 0 ? " (best)" : "");
+      b.title = "descriptor " + fmtVec(r.archived_descriptor);
+      b.addEventListener("click", () => selectCell(r.cell));
+      list.appendChild(b);
+    });
+  }
+
+  // ---------------------------------------------------------------- curves
+  function parseCsv(text) {
+    const lines = text.trim().split("\n");
+    const header = lines[0].split(",");
+    const rows = lines.slice(1).filter((l) => l.length).map((l) => l.split(","));
+    const col = (name) => {
+      const i = header.indexOf(name);
+      return i < 0 ? null : rows.map((r) => (r[i] === "" ? NaN : +r[i]));
+    };
+    return { header, rows, col, raw: (name) => { const i = header.indexOf(name); return rows.map((r) => r[i]); } };
+  }
+  function linePlot(parent, title, xLabel, series) {
+    // series: [{name, x: [], y: [], colour}]
+    const W = 330, H = 220, L = 58, R = 10, TOP = 22, BOT = 36;
+    const c = document.createElement("canvas");
+    c.width = W; c.height = H;
+    parent.appendChild(c);
+    const ctx = c.getContext("2d");
+    let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+    for (const s of series) {
+      s.x.forEach((x, i) => {
+        const y = s.y[i];
+        if (!isFinite(x) || !isFinite(y)) return;
+        x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+      });
+    }
+    ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
+    ctx.fillStyle = "#222"; ctx.font = "12px sans-serif";
+    ctx.fillText(title, L, 14);
+    if (!(x0 <= x1)) { ctx.fillText("no data", L, H / 2); return; }
+    if (x0 === x1) { x0 -= 1; x1 += 1; }
+    if (y0 === y1) { y0 -= 1; y1 += 1; }
+    const pad = (y1 - y0) * 0.05; y0 -= pad; y1 += pad;
+    const X = (x) => L + (x - x0) / (x1 - x0) * (W - L - R);
+    const Y = (y) => H - BOT - (y - y0) / (y1 - y0) * (H - BOT - TOP);
+    ctx.strokeStyle = "#888"; ctx.lineWidth = 1;
+    ctx.strokeRect(L, TOP, W - L - R, H - BOT - TOP);
+    ctx.font = "10px sans-serif";
+    for (let i = 0; i <= 4; ++i) {
+      const xv = x0 + (x1 - x0) * i / 4, yv = y0 + (y1 - y0) * i / 4;
+      ctx.fillText(fmt(xv, 2).replace(/\.00$/, ""), X(xv) - 14, H - BOT + 12);
+      ctx.fillText(fmt(yv, 2), 2, Y(yv) + 3);
+    }
+    ctx.font = "11px sans-serif";
+    ctx.fillText(xLabel, L + (W - L - R) / 2 - 30, H - 6);
+    series.forEach((s, k) => {
+      ctx.strokeStyle = s.colour; ctx.lineWidth = 1.6;
+      ctx.beginPath();
+      let started = false;
+      s.x.forEach((x, i) => {
+        const y = s.y[i];
+        if (!isFinite(x) || !isFinite(y)) return;
+        if (!started) { ctx.moveTo(X(x), Y(y)); started = true; } else ctx.lineTo(X(x), Y(y));
+      });
+      ctx.stroke();
+      if (series.length > 1) {
+        ctx.fillStyle = s.colour;
+        ctx.fillText(s.name, W - R - 110, TOP + 12 + 12 * k);
+      }
+    });
+  }
+  function drawCurves() {
+    const div = document.getElementById("curves");
+    if (!DATA.metrics_csv) { div.textContent = "no metrics.csv"; return; }
+    const m = parseCsv(DATA.metrics_csv);
+    const steps = m.col("env_steps");
+    const useSteps = steps && steps.some((v) => v > 0);
+    const x = useSteps ? steps : m.col("evaluations");
+    const xl = useSteps ? "Environment steps" : "Evaluations";
+    for (const [key, label] of [["qd_score", "QD score"], ["coverage", "Coverage"], ["max_fitness", "Max fitness"], ["mean_fitness", "Mean fitness"]]) {
+      const y = m.col(key);
+      if (y) linePlot(div, label, xl, [{ name: label, x, y, colour: "#1f77b4" }]);
+    }
+    if (DATA.corrected) {
+      const c = DATA.corrected;
+      document.getElementById("corrected").textContent =
+        `Corrected metrics (corrected.json, every elite re-evaluated over ${c.episodes} episodes): ` +
+        `QD score ${fmt(c.qd_score, 1)}, coverage ${fmt(c.coverage, 4)}, max fitness ${fmt(c.max_fitness, 2)}, ` +
+        `mean fitness ${fmt(c.mean_fitness, 2)}, ${c.num_elites} of ${c.archived_elites} elites kept.`;
+    }
+    const gen = DATA.generalise_csv || {};
+    const names = Object.keys(gen);
+    if (names.length) {
+      document.getElementById("generalise-title").hidden = false;
+      const gdiv = document.getElementById("generalise");
+      for (const name of names) {
+        const g = parseCsv(gen[name]);
+        const mult = g.col("multiplier");
+        linePlot(gdiv, `${name}: fitness under perturbation`, `${name} multiplier`, [
+          { name: "max of median", x: mult, y: g.col("max_median_fitness"), colour: "#1f77b4" },
+          { name: "mean of median", x: mult, y: g.col("mean_median"), colour: "#ff7f0e" },
+        ]);
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- start, test hook
+  window.addEventListener("error", (e) => { document.title = "MIXME-AUTOTEST FAIL error " + e.message; });
+  // The first render compiles the materials' shaders (slow in software WebGL): done at load,
+  // so that a click only decodes and draws.
+  renderer.render(scene, camera);
+  const tMap0 = performance.now();
+  buildMap();
+  drawColourbar();
+  const mapMs = performance.now() - tMap0;
+  drawCurves();
+  requestAnimationFrame(tick);
+  const firstCell = DATA.replays.length ? DATA.replays[0].cell : -1;
+  // every replay decoded in the background at load (DecompressionStream), so a click draws at once
+  const allDecoded = Promise.all(DATA.replays.map((_, i) => decodeReplay(i)));
+
+  function readPixels() {
+    const gl = renderer.getContext();
+    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    return px;
+  }
+  async function autotest() {
+    const out = [`map_ms=${mapMs.toFixed(1)}`, `load_ms=${(performance.now() - T_START).toFixed(1)}`];
+    const fail = (why) => { document.title = "MIXME-AUTOTEST FAIL " + why + " " + out.join(" "); };
+    if (firstCell < 0) return fail("no replays");
+    const cell = params.has("cell") ? +params.get("cell") : firstCell;
+    // hover: the tooltip names the cell
+    const [px, py] = mapLayout.cellPixel(cell);
+    const rect = mapCanvas.getBoundingClientRect();
+    const at = { clientX: rect.left + px * rect.width / mapCanvas.width, clientY: rect.top + py * rect.height / mapCanvas.height, bubbles: true };
+    mapCanvas.dispatchEvent(new MouseEvent("mousemove", at));
+    if (!tooltip.textContent.startsWith(`cell ${cell}\n`)) return fail(`tooltip "${tooltip.textContent.split("\n")[0]}" is not cell ${cell}`);
+    const td = performance.now();
+    await allDecoded;
+    out.push(`decode_ms=${(performance.now() - td).toFixed(1)}`);
+    // the click: the map's own handler finds the cell and draws its replay's first frame
+    const t0 = performance.now();
+    mapCanvas.dispatchEvent(new MouseEvent("click", at));
+    const clickMs = performance.now() - t0;
+    out.push(`click_ms=${clickMs.toFixed(1)}`, `cell=${cell}`);
+    if (!current || current.replay.cell !== cell) return fail("the click did not open the replay");
+    cameraMode.value = "orbit";  // fixed camera: what changes is the robot
+    resetCamera();
+    const second = Math.min(current.replay.frames - 1, 25);
+    showFrame(0);
+    const a = readPixels();
+    showFrame(second);
+    const b = readPixels();
+    const bg = new THREE.Color(BACKGROUND);
+    const bgc = [bg.r * 255, bg.g * 255, bg.b * 255];
+    let nonBackground = 0, changed = 0;
+    for (let i = 0; i < a.length; i += 4) {
+      if (Math.abs(a[i] - bgc[0]) + Math.abs(a[i + 1] - bgc[1]) + Math.abs(a[i + 2] - bgc[2]) > 12) nonBackground++;
+      if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 24) changed++;
+    }
+    out.push(`frames=0,${second}`, `nonbackground=${nonBackground}`, `changed=${changed}`, `pixels=${a.length / 4}`);
+    if (second === 0) return fail("a one-frame replay");
+    if (changed < 50) return fail("the robot did not move on the canvas");
+    document.title = "MIXME-AUTOTEST PASS " + out.join(" ");
+    console.log("MIXME-AUTOTEST " + out.join(" "));
+  }
+  if (AUTOTEST) {
+    autotest().catch((e) => { document.title = "MIXME-AUTOTEST FAIL exception " + e; });
+  } else if (firstCell >= 0) {
+    selectCell(firstCell);
+  }
+})();

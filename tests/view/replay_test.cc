@@ -1,0 +1,178 @@
+// The archive explorer's replays (mixme/view/replay.h) and page (mixme/view/page.h): a replay
+// is the episode `mixme eval --cell C` plays, bit for bit; frames survive the page's encoding
+// within its quantisation; the page carries the run's data and nothing that ends a script.
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "mixme/core/error.h"
+#include "mixme/experiment/config.h"
+#include "mixme/experiment/reevaluate.h"
+#include "mixme/experiment/train.h"
+#include "mixme/view/page.h"
+#include "mixme/view/replay.h"
+#include "../support/unique_temp_dir.h"
+
+namespace mixme {
+namespace {
+
+using test_support::UniqueTempDir;
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+// A Hopper run of a few seconds: 3 iterations of 32 teams, 80-step episodes, a 64-cell CVT.
+const std::string& tiny_hopper_run() {
+  static UniqueTempDir root("view");
+  static const std::string dir = [] {
+    ExperimentConfig cfg;
+    cfg.env = "hopper";
+    cfg.method = "mixme";
+    cfg.iterations = 3;
+    cfg.batch_size = 32;
+    cfg.episode_length = 80;
+    cfg.archive_type = "cvt";
+    cfg.archive_cells = 64;
+    cfg.archive_cvt_samples = 4000;
+    cfg.policy_hidden = {8};
+    cfg.threads = 2;
+    cfg.seed = 5;
+    validate_config(&cfg);
+    const std::string d = root.file("hopper");
+    train_new_run(cfg, d, {.quiet = true});
+    return d;
+  }();
+  return dir;
+}
+
+TEST(ReplayTest, EqualsTheEngineEvaluationOfTheCellBitForBit) {
+  const StoredRun run = load_run(tiny_hopper_run());
+  std::vector<CellIndex> cells = spread_stored_elites(run.checkpoint, 4);
+  ASSERT_GE(cells.size(), 2u);
+  for (const std::uint64_t episode : {0ull, 3ull}) {
+    const Replays recorded = record_replays(run, cells, episode);
+    // mixme eval --cell C: evaluate_elites with the run's seed; its episode `episode`.
+    const auto evals = evaluate_elites(run, cells, 1, run.checkpoint.seed, {}, episode);
+    ASSERT_EQ(recorded.replays.size(), cells.size());
+    for (std::size_t t = 0; t < cells.size(); ++t) {
+      const Replay& r = recorded.replays[t];
+      SCOPED_TRACE("cell " + std::to_string(cells[t]) + " episode " + std::to_string(episode));
+      EXPECT_EQ(r.cell, cells[t]);
+      EXPECT_TRUE(same_bits(r.total_reward, evals[t].episode_fitness[0]))
+          << r.total_reward << " vs " << evals[t].episode_fitness[0];
+      ASSERT_EQ(r.descriptor.size(), evals[t].mean_descriptor.size());
+      for (std::size_t k = 0; k < r.descriptor.size(); ++k) {
+        EXPECT_TRUE(same_bits(r.descriptor[k], evals[t].mean_descriptor[k]))
+            << r.descriptor[k] << " vs " << evals[t].mean_descriptor[k];
+      }
+      EXPECT_EQ(static_cast<std::uint64_t>(r.steps), evals[t].env_steps);
+      EXPECT_EQ(r.num_frames(), r.steps + 1);
+      EXPECT_TRUE(same_bits(r.archived_fitness, run.checkpoint.fitness[cells[t]]));
+    }
+  }
+}
+
+TEST(ReplayTest, FramesMoveAndBodiesAreColouredByTheirAgent) {
+  const StoredRun run = load_run(tiny_hopper_run());
+  const CellIndex best = best_stored_elite(run.checkpoint);
+  const Replays recorded = record_replays(run, {best}, 0, 30);
+  const Replay& r = recorded.replays[0];
+  EXPECT_LE(r.steps, 30);
+  const ReplayModel& m = recorded.model;
+  EXPECT_EQ(m.robot, "hopper");
+  ASSERT_EQ(static_cast<int>(m.body_agent.size()), r.num_bodies);
+  // Hopper's three agents (thigh, leg, foot) each drive one body; the world and torso none.
+  EXPECT_EQ(m.agent_names.size(), 3u);
+  EXPECT_EQ(m.body_agent[0], -1);
+  EXPECT_EQ(m.body_agent[1], -1);
+  std::vector<int> bodies_of_agent(3, 0);
+  for (const int a : m.body_agent) {
+    if (a >= 0) ++bodies_of_agent[a];
+  }
+  EXPECT_EQ(bodies_of_agent, std::vector<int>({1, 1, 1}));
+  for (const ReplayGeom& g : m.geoms) {
+    const int a = m.body_agent[g.body];
+    if (a < 0) continue;
+    float rgb[3];
+    agent_colour(a, rgb);
+    EXPECT_EQ(std::vector<float>(g.rgba, g.rgba + 3), std::vector<float>(rgb, rgb + 3));
+  }
+  // the torso (body 1) moves between the first and the last frame
+  const int last = r.num_frames() - 1;
+  const double* p0 = &r.frames[(0 * r.num_bodies + 1) * 7];
+  const double* p1 = &r.frames[(static_cast<std::size_t>(last) * r.num_bodies + 1) * 7];
+  EXPECT_GT(std::abs(p0[0] - p1[0]) + std::abs(p0[2] - p1[2]), 1e-4);
+  // quaternions are unit
+  for (int f = 0; f <= last; ++f) {
+    const double* q = &r.frames[(static_cast<std::size_t>(f) * r.num_bodies + 2) * 7 + 3];
+    EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-9);
+  }
+}
+
+TEST(ReplayTest, EncodingRoundTripsWithinTheQuantisation) {
+  const StoredRun run = load_run(tiny_hopper_run());
+  const Replays recorded = record_replays(run, {best_stored_elite(run.checkpoint)});
+  const Replay& r = recorded.replays[0];
+  const EncodedFrames e = encode_frames(r);
+  const int nb = r.num_bodies - 1;
+  EXPECT_EQ(e.raw_bytes, static_cast<std::size_t>(nb) * 7 * r.num_frames() * 2);
+  const std::vector<double> back = decode_frames(e, r.num_bodies, r.num_frames());
+  ASSERT_EQ(back.size(), static_cast<std::size_t>(nb) * 7 * r.num_frames());
+  for (int f = 0; f < r.num_frames(); ++f) {
+    for (int b = 1; b <= nb; ++b) {
+      for (int k = 0; k < 7; ++k) {
+        const double x = r.frames[(static_cast<std::size_t>(f) * r.num_bodies + b) * 7 + k];
+        const double y = back[(static_cast<std::size_t>(f) * nb + b - 1) * 7 + k];
+        const double step = k < 3 ? (e.hi[k] - e.lo[k]) / 65534.0 : 1.0 / 32767.0;
+        ASSERT_LE(std::abs(x - y), 0.5 * step + 1e-12) << "frame " << f << " body " << b << " k " << k;
+      }
+    }
+  }
+}
+
+TEST(ViewPageTest, HoldsTheRunAndItsReplaysAndOneScriptPerAsset) {
+  const StoredRun run = load_run(tiny_hopper_run());
+  ViewOptions options;
+  const CellIndex best = best_stored_elite(run.checkpoint);
+  std::vector<CellIndex> filled = stored_elites(run.checkpoint);
+  const CellIndex other = filled[0] == best ? filled[1] : filled[0];
+  options.cells = {other, best};
+  options.replays = 5;
+  const ViewPage page = view_page(run, options);
+  ASSERT_GE(page.replay_cells.size(), 2u);
+  EXPECT_EQ(page.replay_cells[0], best);  // the best first, then --cells
+  EXPECT_EQ(page.replay_cells[1], other);
+  EXPECT_EQ(page.replay_cells.size(), std::min<std::size_t>(5, filled.size()));
+  EXPECT_NE(page.html.find("\"cell\":" + std::to_string(other)), std::string::npos);
+  EXPECT_NE(page.html.find("REVISION=\"111\""), std::string::npos);  // three.js inlined
+  EXPECT_NE(page.html.find("Upstream-Name: three.js"), std::string::npos);  // and its licence
+  // one <script> per asset: nothing inside a script ends it early
+  std::size_t opens = 0, closes = 0;
+  for (std::size_t at = 0; (at = page.html.find("<script", at)) != std::string::npos; ++at) ++opens;
+  for (std::size_t at = 0; (at = page.html.find("</script", at)) != std::string::npos; ++at) ++closes;
+  EXPECT_EQ(opens, 4u);
+  EXPECT_EQ(closes, 4u);
+  EXPECT_EQ(page.html.find("src=\"http"), std::string::npos);  // nothing fetched
+  EXPECT_GT(page.replay_bytes, 0u);
+}
+
+TEST(ViewPageTest, RefusesCellsWithoutElites) {
+  const StoredRun run = load_run(tiny_hopper_run());
+  ViewOptions options;
+  options.cells = {static_cast<CellIndex>(run.checkpoint.num_cells)};
+  EXPECT_THROW(view_page(run, options), InputError);
+  for (std::size_t c = 0; c < run.checkpoint.num_cells; ++c) {
+    if (!run.checkpoint.filled[c]) {
+      options.cells = {static_cast<CellIndex>(c)};
+      EXPECT_THROW(view_page(run, options), InputError);
+      break;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mixme
