@@ -251,15 +251,20 @@
     };
   }
 
+  const mapBase = document.createElement("canvas");  // the map without rings, drawn once per layout
   function buildMap() {
     if (DIM === 1) mapLayout = layoutStrip();
     else if (DIM === 2) mapLayout = layoutVoronoi2D();
     else mapLayout = layoutBins();
+    mapLayout.draw();
+    mapBase.width = mapCanvas.width;
+    mapBase.height = mapCanvas.height;
+    mapBase.getContext("2d").drawImage(mapCanvas, 0, 0);
     drawMap();
   }
   let selectedCell = -1;
   function drawMap() {
-    mapLayout.draw();
+    mapCtx.drawImage(mapBase, 0, 0);
     // rings: cells with a replay; the selected cell in red
     for (const r of DATA.replays) {
       const [px, py] = mapLayout.cellPixel(r.cell);
@@ -328,10 +333,13 @@
     tooltip.style.top = (ev.clientY - rect.top + 12) + "px";
   });
   mapCanvas.addEventListener("mouseleave", () => { tooltip.hidden = true; });
+  let clickHandled = null;  // {cell, ms}: the last click's cell and the time its handler took
   mapCanvas.addEventListener("click", (ev) => {
+    const t0 = performance.now();
     const [px, py] = eventPixel(ev);
     const c = mapLayout.cellAt(px, py);
     if (c >= 0) selectCell(c);
+    clickHandled = { cell: c, ms: performance.now() - t0 };
   });
 
   // ---------------------------------------------------------------- replay decoding
@@ -341,31 +349,130 @@
     for (let i = 0; i < bin.length; ++i) out[i] = bin.charCodeAt(i);
     return out;
   }
-  const decoded = new Map();  // replay index -> Promise<Float32Array [frames x bodies x 7]>
-  const frameCache = new Map();  // replay index -> its decoded frames
-  function decodeReplay(index) {
-    if (decoded.has(index)) return decoded.get(index);
-    const r = DATA.replays[index];
-    const nb = DATA.model.bodies.length - 1, nf = r.frames;
-    const stream = new Blob([base64Bytes(r.data)]).stream().pipeThrough(new DecompressionStream("deflate"));
-    const p = new Response(stream).arrayBuffer().then((buf) => {
-      const codes = new DataView(buf);
-      if (buf.byteLength !== nb * 7 * nf * 2) throw new Error(`replay of cell ${r.cell}: ${buf.byteLength} bytes, expected ${nb * 7 * nf * 2}`);
-      const out = new Float32Array(nf * nb * 7);
-      for (let c = 0; c < nb * 7; ++c) {
-        const b = Math.floor(c / 7), k = c % 7;
-        let code = 0;
-        for (let f = 0; f < nf; ++f) {
-          code = (code + codes.getUint16(2 * (c * nf + f), true)) << 16 >> 16;  // int16 wrap
-          const x = k < 3 ? r.lo[k] + (code + 32767) / 65534 * (r.hi[k] - r.lo[k]) : code / 32767;
-          out[(f * nb + b) * 7 + k] = x;
+  // zlib (RFC 1950/1951) inflate, synchronous, after zlib's puff.c: the replays are small
+  // enough to decode on a click, and a synchronous decode keeps a click one task.
+  const LBASE = [3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258];
+  const LEXT = [0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0];
+  const DBASE = [1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577];
+  const DEXT = [0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13];
+  const CLORDER = [16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15];
+  function huffman(lengths) {
+    const count = new Uint16Array(16), offs = new Uint16Array(16), symbol = new Uint16Array(lengths.length);
+    for (let i = 0; i < lengths.length; ++i) count[lengths[i]]++;
+    count[0] = 0;
+    for (let i = 1; i < 16; ++i) offs[i] = offs[i - 1] + count[i - 1];
+    for (let i = 0; i < lengths.length; ++i) if (lengths[i]) symbol[offs[lengths[i]]++] = i;
+    return { count, symbol };
+  }
+  const FIXED_LIT = huffman(Uint8Array.from({ length: 288 }, (_, i) => (i < 144 ? 8 : i < 256 ? 9 : i < 280 ? 7 : 8)));
+  const FIXED_DIST = huffman(new Uint8Array(30).fill(5));
+  function inflate(src, size) {
+    const out = new Uint8Array(size);
+    if ((src[0] & 15) !== 8 || ((src[0] << 8) | src[1]) % 31 !== 0 || (src[1] & 32)) throw new Error("inflate: not a zlib stream");
+    let pos = 2, buf = 0, cnt = 0, op = 0;
+    const bits = (n) => {
+      while (cnt < n) {
+        if (pos >= src.length) throw new Error("inflate: truncated");
+        buf |= src[pos++] << cnt;
+        cnt += 8;
+      }
+      const v = buf & ((1 << n) - 1);
+      buf >>>= n;
+      cnt -= n;
+      return v;
+    };
+    const decode = (h) => {
+      let code = 0, first = 0, index = 0;
+      for (let len = 1; len < 16; ++len) {
+        code |= bits(1);
+        const c = h.count[len];
+        if (code - c < first) return h.symbol[index + (code - first)];
+        index += c;
+        first = (first + c) << 1;
+        code <<= 1;
+      }
+      throw new Error("inflate: bad code");
+    };
+    const codes = (lit, dist) => {
+      for (;;) {
+        let sym = decode(lit);
+        if (sym < 256) {
+          if (op >= size) throw new Error("inflate: output overflow");
+          out[op++] = sym;
+        } else if (sym === 256) {
+          return;
+        } else {
+          sym -= 257;
+          if (sym >= 29) throw new Error("inflate: bad length");
+          const len = LBASE[sym] + bits(LEXT[sym]);
+          const ds = decode(dist);
+          if (ds >= 30) throw new Error("inflate: bad distance");
+          const d = DBASE[ds] + bits(DEXT[ds]);
+          if (d > op || op + len > size) throw new Error("inflate: bad copy");
+          for (let k = 0; k < len; ++k, ++op) out[op] = out[op - d];
         }
       }
-      frameCache.set(index, out);
-      return out;
-    });
-    decoded.set(index, p);
-    return p;
+    };
+    let last;
+    do {
+      last = bits(1);
+      const type = bits(2);
+      if (type === 0) {
+        buf = 0; cnt = 0;  // to a byte boundary
+        const len = src[pos] | (src[pos + 1] << 8);
+        pos += 4;
+        if (pos + len > src.length || op + len > size) throw new Error("inflate: bad stored block");
+        out.set(src.subarray(pos, pos + len), op);
+        pos += len; op += len;
+      } else if (type === 1) {
+        codes(FIXED_LIT, FIXED_DIST);
+      } else if (type === 2) {
+        const nlen = bits(5) + 257, ndist = bits(5) + 1, ncode = bits(4) + 4;
+        const cl = new Uint8Array(19);
+        for (let i = 0; i < ncode; ++i) cl[CLORDER[i]] = bits(3);
+        const clcode = huffman(cl);
+        const lens = new Uint8Array(nlen + ndist);
+        for (let i = 0; i < nlen + ndist;) {
+          const sym = decode(clcode);
+          if (sym < 16) { lens[i++] = sym; continue; }
+          let len = 0, rep;
+          if (sym === 16) {
+            if (i === 0) throw new Error("inflate: repeat without a length");
+            len = lens[i - 1];
+            rep = 3 + bits(2);
+          } else {
+            rep = sym === 17 ? 3 + bits(3) : 11 + bits(7);
+          }
+          if (i + rep > nlen + ndist) throw new Error("inflate: too many lengths");
+          while (rep--) lens[i++] = len;
+        }
+        codes(huffman(lens.subarray(0, nlen)), huffman(lens.subarray(nlen)));
+      } else {
+        throw new Error("inflate: bad block type");
+      }
+    } while (!last);
+    if (op !== size) throw new Error(`inflate: ${op} bytes, expected ${size}`);
+    return out;
+  }
+  const frameCache = new Map();  // replay index -> Float32Array [frames x bodies x 7]
+  // The frames of replay `index`: inflate, undo the per-channel deltas (int16), scale.
+  function decodeReplay(index) {
+    if (frameCache.has(index)) return frameCache.get(index);
+    const r = DATA.replays[index];
+    const nb = DATA.model.bodies.length - 1, nf = r.frames;
+    const bytes = inflate(base64Bytes(r.data), nb * 7 * nf * 2);
+    const out = new Float32Array(nf * nb * 7);
+    for (let c = 0; c < nb * 7; ++c) {
+      const b = Math.floor(c / 7), k = c % 7;
+      let code = 0;
+      for (let f = 0; f < nf; ++f) {
+        const i = 2 * (c * nf + f);
+        code = (code + (bytes[i] | (bytes[i + 1] << 8))) << 16 >> 16;  // int16 wrap
+        out[(f * nb + b) * 7 + k] = k < 3 ? r.lo[k] + (code + 32767) / 65534 * (r.hi[k] - r.lo[k]) : code / 32767;
+      }
+    }
+    frameCache.set(index, out);
+    return out;
   }
 
   // ---------------------------------------------------------------- the 3D scene
@@ -531,8 +638,7 @@
     showFrame(0);
     return true;
   }
-  // Opens cell c's replay: at once (synchronously) when its frames are decoded, else when
-  // they are. Returns whether the cell has a replay.
+  // Selects cell c and opens its replay (decoded on first use). Returns whether it has one.
   function selectCell(c) {
     selectedCell = c;
     drawMap();
@@ -545,11 +651,15 @@
     }
     msg.textContent = "";
     const index = replayByCell.get(c);
-    if (frameCache.has(index)) return openReplay(index, frameCache.get(index));
-    decodeReplay(index).then((frames) => {
-      if (selectedCell === c) openReplay(index, frames);  // unless another click came first
-    }).catch((e) => { console.error(e); msg.textContent = String(e); });
-    return true;
+    let frames;
+    try {
+      frames = decodeReplay(index);
+    } catch (e) {
+      console.error(e);
+      msg.textContent = String(e);
+      return false;
+    }
+    return openReplay(index, frames);
   }
   playButton.addEventListener("click", () => {
     playing = !playing;
@@ -631,7 +741,8 @@
     ctx.font = "10px sans-serif";
     for (let i = 0; i <= 4; ++i) {
       const xv = x0 + (x1 - x0) * i / 4, yv = y0 + (y1 - y0) * i / 4;
-      ctx.fillText(fmt(xv, 2).replace(/\.00$/, ""), X(xv) - 14, H - BOT + 12);
+      const xt = fmt(xv, 2).replace(/\.00$/, "");
+      ctx.fillText(xt, Math.min(W - 4 - ctx.measureText(xt).width, X(xv) - ctx.measureText(xt).width / 2), H - BOT + 12);
       ctx.fillText(fmt(yv, 2), 2, Y(yv) + 3);
     }
     ctx.font = "11px sans-serif";
@@ -699,8 +810,6 @@
   drawCurves();
   requestAnimationFrame(tick);
   const firstCell = DATA.replays.length ? DATA.replays[0].cell : -1;
-  // every replay decoded in the background at load (DecompressionStream), so a click draws at once
-  const allDecoded = Promise.all(DATA.replays.map((_, i) => decodeReplay(i)));
 
   function readPixels() {
     const gl = renderer.getContext();
@@ -709,7 +818,7 @@
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
     return px;
   }
-  async function autotest() {
+  function autotest() {
     const out = [`map_ms=${mapMs.toFixed(1)}`, `load_ms=${(performance.now() - T_START).toFixed(1)}`];
     const fail = (why) => { document.title = "MIXME-AUTOTEST FAIL " + why + " " + out.join(" "); };
     if (firstCell < 0) return fail("no replays");
@@ -720,15 +829,31 @@
     const at = { clientX: rect.left + px * rect.width / mapCanvas.width, clientY: rect.top + py * rect.height / mapCanvas.height, bubbles: true };
     mapCanvas.dispatchEvent(new MouseEvent("mousemove", at));
     if (!tooltip.textContent.startsWith(`cell ${cell}\n`)) return fail(`tooltip "${tooltip.textContent.split("\n")[0]}" is not cell ${cell}`);
-    const td = performance.now();
-    await allDecoded;
-    out.push(`decode_ms=${(performance.now() - td).toFixed(1)}`);
-    // the click: the map's own handler finds the cell and draws its replay's first frame
+    // the click: the map's own handler finds the cell, decodes its replay and draws frame 0
+    // the page has loaded when the GPU has drawn the initial scene (shaders compiled)
+    const gl = renderer.getContext();
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+    out.push(`ready_ms=${(performance.now() - T_START).toFixed(1)}`);
     const t0 = performance.now();
     mapCanvas.dispatchEvent(new MouseEvent("click", at));
+    // until the frame is on the canvas
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
     const clickMs = performance.now() - t0;
-    out.push(`click_ms=${clickMs.toFixed(1)}`, `cell=${cell}`);
+    out.push(`click_ms=${clickMs.toFixed(1)}`, `handler_ms=${clickHandled ? clickHandled.ms.toFixed(2) : "none"}`, `cell=${cell}`);
     if (!current || current.replay.cell !== cell) return fail("the click did not open the replay");
+    // a second click, on another replayed cell (its replay not decoded yet either)
+    const other = DATA.replays.find((r) => r.cell !== cell);
+    if (other) {
+      const [qx, qy] = mapLayout.cellPixel(other.cell);
+      if (mapLayout.cellAt(qx, qy) === other.cell) {
+        const t1 = performance.now();
+        mapCanvas.dispatchEvent(new MouseEvent("click", { clientX: rect.left + qx * rect.width / mapCanvas.width, clientY: rect.top + qy * rect.height / mapCanvas.height, bubbles: true }));
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+        out.push(`click2_ms=${(performance.now() - t1).toFixed(1)}`, `cell2=${other.cell}`);
+        if (!current || current.replay.cell !== other.cell) return fail(`the click on cell ${other.cell} did not open its replay`);
+        mapCanvas.dispatchEvent(new MouseEvent("click", at));  // back to the first cell
+      }
+    }
     cameraMode.value = "orbit";  // fixed camera: what changes is the robot
     resetCamera();
     const second = Math.min(current.replay.frames - 1, 25);
@@ -750,8 +875,11 @@
     console.log("MIXME-AUTOTEST " + out.join(" "));
   }
   if (AUTOTEST) {
-    autotest().catch((e) => { document.title = "MIXME-AUTOTEST FAIL exception " + e; });
+    try { autotest(); } catch (e) { document.title = "MIXME-AUTOTEST FAIL exception " + e; }
   } else if (firstCell >= 0) {
-    selectCell(firstCell);
+    // ?cell=C&frame=F&camera=orbit opens a replay at a frame (links, screenshots)
+    const cell = params.has("cell") ? +params.get("cell") : firstCell;
+    if (params.get("camera") === "orbit") cameraMode.value = "orbit";
+    if (selectCell(cell) && params.has("frame") && current) showFrame(+params.get("frame"));
   }
 })();
