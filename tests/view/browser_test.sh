@@ -43,8 +43,9 @@ FLAGS=(--headless=new --no-sandbox --use-angle=swiftshader --enable-unsafe-swift
        --no-first-run --no-default-browser-check --disable-gpu-shader-disk-cache
        --user-data-dir="$WORK/profile" --window-size=1400,1150 --virtual-time-budget=20000)
 URL="file://$WORK/page.html?autotest=1"
-"$CHROMIUM" "${FLAGS[@]}" --enable-logging=stderr --v=0 --dump-dom "$URL" \
-  >"$WORK/dom.html" 2>"$WORK/chromium.log" || true
+# one run: the DOM (the hook's result in its title) and a screenshot, both after the hook ran
+"$CHROMIUM" "${FLAGS[@]}" --enable-logging=stderr --v=0 --screenshot="$WORK/shot.png" \
+  --dump-dom "$URL" >"$WORK/dom.html" 2>"$WORK/chromium.log" || true
 TITLE="$(grep -o '<title>[^<]*</title>' "$WORK/dom.html" | head -1 | sed 's/<[^>]*>//g')"
 echo "page: $(stat -c %s "$WORK/page.html") bytes; $TITLE"
 # every console message of the page (console.log of the hook's own result excepted)
@@ -66,7 +67,6 @@ if [ -n "$LIMIT_MS" ]; then
     exit 1
   fi
 fi
-"$CHROMIUM" "${FLAGS[@]}" --screenshot="$WORK/shot.png" "$URL" >/dev/null 2>&1 || true
 if [ ! -s "$WORK/shot.png" ]; then echo "FAIL: no screenshot"; exit 1; fi
 cp "$WORK/shot.png" "$OUT/$CASE.png"
 cp "$WORK/page.html" "$OUT/$CASE.html"
