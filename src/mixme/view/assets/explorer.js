@@ -329,7 +329,7 @@
     tooltip.textContent = cellText(c);
     tooltip.hidden = false;
     const rect = mapCanvas.getBoundingClientRect();
-    tooltip.style.left = Math.min(ev.clientX - rect.left + 12, rect.width - 150) + "px";
+    tooltip.style.left = Math.max(0, Math.min(ev.clientX - rect.left + 12, rect.width - tooltip.offsetWidth - 2)) + "px";
     tooltip.style.top = (ev.clientY - rect.top + 12) + "px";
   });
   mapCanvas.addEventListener("mouseleave", () => { tooltip.hidden = true; });
@@ -576,17 +576,21 @@
     const nb = model.bodies.length - 1, o = (f * nb + 0) * 7;  // body 1 = the main body
     return new THREE.Vector3(frames[o], frames[o + 1], frames[o + 2]);
   }
-  function showFrame(f) {
-    if (!current) return;
-    const nf = current.replay.frames, nb = model.bodies.length - 1;
-    f = Math.max(0, Math.min(nf - 1, f | 0));
-    current.frame = f;
-    const fr = current.frames;
+  function placeBodies(fr, f) {
+    const nb = model.bodies.length - 1;
     for (let b = 1; b <= nb; ++b) {
       const o = (f * nb + b - 1) * 7;
       bodyObjects[b].position.set(fr[o], fr[o + 1], fr[o + 2]);
       bodyObjects[b].quaternion.set(fr[o + 4], fr[o + 5], fr[o + 6], fr[o + 3]);
     }
+  }
+  function showFrame(f) {
+    if (!current) return;
+    const nf = current.replay.frames;
+    f = Math.max(0, Math.min(nf - 1, f | 0));
+    current.frame = f;
+    const fr = current.frames;
+    placeBodies(fr, f);
     if (cameraMode.value === "follow") {
       const p = torsoPosition(fr, f);
       const offset = camera.position.clone().sub(controls.target);
@@ -599,17 +603,16 @@
     renderer.render(scene, camera);
   }
   function resetCamera() {
-    // looking from the side (-y, as mixme render's default azimuth), far enough for the robot
-    const p = torsoPosition(current.frames, 0);
-    const nb = model.bodies.length - 1;
-    let extent = 0.3;
-    for (let b = 0; b < nb; ++b) {
-      const o = b * 7, fr = current.frames;
-      extent = Math.max(extent, Math.hypot(fr[o] - p.x, fr[o + 1] - p.y, fr[o + 2] - p.z) + 0.3);
-    }
-    const d = 2 * extent + 0.5;
-    controls.target.set(p.x, p.y, Math.max(0.25, p.z * 0.8));
-    camera.position.set(p.x + 0.25 * d, p.y - d, p.z + 0.3 * d);
+    // looking from the side (-y, as mixme render's default azimuth), far enough to see the
+    // whole robot of frame 0 (the bounding box of its geoms)
+    placeBodies(current.frames, 0);
+    const box = new THREE.Box3();
+    for (let b = 1; b < bodyObjects.length; ++b) box.expandByObject(bodyObjects[b]);
+    const centre = box.getCenter(new THREE.Vector3());
+    const radius = Math.max(0.3, box.getSize(new THREE.Vector3()).length() / 2);
+    const d = 2.6 * radius + 0.4;
+    controls.target.set(centre.x, centre.y, Math.max(0.2, centre.z));
+    camera.position.set(centre.x + 0.3 * d, centre.y - d, centre.z + 0.35 * d);
     controls.update();
   }
   function episodeTable(r) {
