@@ -22,7 +22,7 @@
     if (v === null || v === undefined) return "n/a";
     if (typeof v !== "number") return String(v);
     const a = Math.abs(v);
-    if (a !== 0 && (a >= 1e5 || a < 1e-3)) return v.toExponential(digits === undefined ? 3 : digits);
+    if (a !== 0 && (a >= 1e7 || a < 1e-3)) return v.toExponential(digits === undefined ? 3 : digits);
     return v.toFixed(digits === undefined ? 3 : digits);
   }
   function fmtVec(v) { return "[" + v.map((x) => fmt(x, 3)).join(" ") + "]"; }
@@ -270,8 +270,8 @@
       const [px, py] = mapLayout.cellPixel(r.cell);
       if (mapLayout.kind === "bins" && mapLayout.cellAt(px, py) !== r.cell) continue;  // hidden by a better elite
       mapCtx.beginPath();
-      mapCtx.arc(px, py, 4, 0, 2 * Math.PI);
-      mapCtx.lineWidth = 1.5;
+      mapCtx.arc(px, py, mapLayout.kind === "strip" ? 2.5 : 4, 0, 2 * Math.PI);
+      mapCtx.lineWidth = mapLayout.kind === "strip" ? 1 : 1.5;
       mapCtx.strokeStyle = r.cell === selectedCell ? "#d62728" : "#fff";
       mapCtx.stroke();
     }
@@ -715,9 +715,16 @@
     };
     return { header, rows, col, raw: (name) => { const i = header.indexOf(name); return rows.map((r) => r[i]); } };
   }
+  function tick(v) {  // short axis labels: 1.25M, 336k, 0.72
+    const a = Math.abs(v);
+    if (a >= 1e6) return (v / 1e6).toFixed(2) + "M";
+    if (a >= 1e4) return (v / 1e3).toFixed(0) + "k";
+    if (a >= 100) return v.toFixed(0);
+    return v.toFixed(2);
+  }
   function linePlot(parent, title, xLabel, series) {
     // series: [{name, x: [], y: [], colour}]
-    const W = 330, H = 220, L = 58, R = 10, TOP = 22, BOT = 36;
+    const W = 300, H = 200, L = 58, R = 10, TOP = series.length > 1 ? 34 : 22, BOT = 36;
     const c = document.createElement("canvas");
     c.width = W; c.height = H;
     parent.appendChild(c);
@@ -744,9 +751,9 @@
     ctx.font = "10px sans-serif";
     for (let i = 0; i <= 4; ++i) {
       const xv = x0 + (x1 - x0) * i / 4, yv = y0 + (y1 - y0) * i / 4;
-      const xt = fmt(xv, 2).replace(/\.00$/, "");
+      const xt = tick(xv);
       ctx.fillText(xt, Math.min(W - 4 - ctx.measureText(xt).width, X(xv) - ctx.measureText(xt).width / 2), H - BOT + 12);
-      ctx.fillText(fmt(yv, 2), 2, Y(yv) + 3);
+      ctx.fillText(tick(yv), 2, Y(yv) + 3);
     }
     ctx.font = "11px sans-serif";
     ctx.fillText(xLabel, L + (W - L - R) / 2 - 30, H - 6);
@@ -760,9 +767,9 @@
         if (!started) { ctx.moveTo(X(x), Y(y)); started = true; } else ctx.lineTo(X(x), Y(y));
       });
       ctx.stroke();
-      if (series.length > 1) {
+      if (series.length > 1) {  // legend above the plot
         ctx.fillStyle = s.colour;
-        ctx.fillText(s.name, W - R - 110, TOP + 12 + 12 * k);
+        ctx.fillText(s.name, L + 115 * k, TOP - 4);
       }
     });
   }
