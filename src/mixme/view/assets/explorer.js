@@ -715,12 +715,12 @@
     };
     return { header, rows, col, raw: (name) => { const i = header.indexOf(name); return rows.map((r) => r[i]); } };
   }
-  function tick(v) {  // short axis labels: 1.25M, 336k, 0.72
+  function tick(v, span) {  // short axis labels: 1.25M, 336k, 0.72; enough digits for span
     const a = Math.abs(v);
     if (a >= 1e6) return (v / 1e6).toFixed(2) + "M";
     if (a >= 1e4) return (v / 1e3).toFixed(0) + "k";
-    if (a >= 100) return v.toFixed(0);
-    return v.toFixed(2);
+    const digits = Math.max(0, Math.min(6, Math.ceil(-Math.log10(span / 4 || 1)) + 1));
+    return v.toFixed(a >= 100 ? 0 : digits);
   }
   function linePlot(parent, title, xLabel, series) {
     // series: [{name, x: [], y: [], colour}]
@@ -751,9 +751,9 @@
     ctx.font = "10px sans-serif";
     for (let i = 0; i <= 4; ++i) {
       const xv = x0 + (x1 - x0) * i / 4, yv = y0 + (y1 - y0) * i / 4;
-      const xt = tick(xv);
+      const xt = tick(xv, x1 - x0);
       ctx.fillText(xt, Math.min(W - 4 - ctx.measureText(xt).width, X(xv) - ctx.measureText(xt).width / 2), H - BOT + 12);
-      ctx.fillText(tick(yv), 2, Y(yv) + 3);
+      ctx.fillText(tick(yv, y1 - y0), 2, Y(yv) + 3);
     }
     ctx.font = "11px sans-serif";
     ctx.fillText(xLabel, L + (W - L - R) / 2 - 30, H - 6);
