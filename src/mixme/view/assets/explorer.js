@@ -715,7 +715,7 @@
     };
     return { header, rows, col, raw: (name) => { const i = header.indexOf(name); return rows.map((r) => r[i]); } };
   }
-  function tick(v, span) {  // short axis labels: 1.25M, 336k, 0.72; enough digits for span
+  function axisTick(v, span) {  // short axis labels: 1.25M, 336k, 0.72; enough digits for span
     const a = Math.abs(v);
     if (a >= 1e6) return (v / 1e6).toFixed(2) + "M";
     if (a >= 1e4) return (v / 1e3).toFixed(0) + "k";
@@ -751,9 +751,9 @@
     ctx.font = "10px sans-serif";
     for (let i = 0; i <= 4; ++i) {
       const xv = x0 + (x1 - x0) * i / 4, yv = y0 + (y1 - y0) * i / 4;
-      const xt = tick(xv, x1 - x0);
+      const xt = axisTick(xv, x1 - x0);
       ctx.fillText(xt, Math.min(W - 4 - ctx.measureText(xt).width, X(xv) - ctx.measureText(xt).width / 2), H - BOT + 12);
-      ctx.fillText(tick(yv, y1 - y0), 2, Y(yv) + 3);
+      ctx.fillText(axisTick(yv, y1 - y0), 2, Y(yv) + 3);
     }
     ctx.font = "11px sans-serif";
     ctx.fillText(xLabel, L + (W - L - R) / 2 - 30, H - 6);
@@ -881,8 +881,18 @@
     out.push(`frames=0,${second}`, `nonbackground=${nonBackground}`, `changed=${changed}`, `pixels=${a.length / 4}`);
     if (second === 0) return fail("a one-frame replay");
     if (changed < 50) return fail("the robot did not move on the canvas");
-    document.title = "MIXME-AUTOTEST PASS " + out.join(" ");
-    console.log("MIXME-AUTOTEST " + out.join(" "));
+    // Play: the animation loop advances the replay from frame 0 (the page's clock)
+    showFrame(0);
+    playButton.click();
+    setTimeout(() => {
+      const reached = current.frame;
+      playButton.click();  // pause
+      out.push(`played_to=${reached}`);
+      if (!(reached > 0)) return fail("Play did not advance the replay");
+      showFrame(second);
+      document.title = "MIXME-AUTOTEST PASS " + out.join(" ");
+      console.log("MIXME-AUTOTEST " + out.join(" "));
+    }, 500);
   }
   if (AUTOTEST) {
     try { autotest(); } catch (e) { document.title = "MIXME-AUTOTEST FAIL exception " + e; }
