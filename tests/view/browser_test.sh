@@ -4,7 +4,7 @@
 # with the page's test hook (?autotest=1: hover and click a cell through the map's own event
 # handlers, play two frames of its replay, compare the canvas's pixels), fails on any console
 # message or page error, and saves a screenshot into the build tree.
-# Usage: browser_test.sh MIXME BUILD_OUT CASE   (CASE: hopper | halfcheetah4096)
+# Usage: browser_test.sh MIXME BUILD_OUT CASE   (CASE: hopper | halfcheetah4096 | study)
 set -euo pipefail
 MIXME="$1"
 OUT="$2"
@@ -35,6 +35,27 @@ case "$CASE" in
       --set archive.cvt_samples=20000 --set 'policy.hidden=[8]' --set threads=2 >/dev/null 2>&1
     "$MIXME" view --run "$WORK/run" --out "$WORK/page.html" --replays 16
     LIMIT_MS=1000
+    ;;
+  study)
+    # `mixme study view`: a 2-robot x 2-method plan, one unit's run folder removed (its tab
+    # entry comes from its recorded results only); the hook clicks two methods' maps
+    mkdir -p "$WORK/studies"
+    cat > "$WORK/studies/tiny.yaml" <<'PLAN'
+name: tiny
+robots: [hopper, walker2d]
+methods: [naive, mixme]
+seeds: 1
+set: {iterations: 2, batch_size: 16, episode_length: 40, checkpoint_every: 1, threads: 2,
+      policy.hidden: [8], archive: {cells: 32, cvt_samples: 1000}}
+generalisation: {episodes: 1, elites: 2, multipliers: {gravity: [0.5, 1.5]}}
+PLAN
+    (cd "$WORK" && "$MIXME" study run --plan studies/tiny.yaml --quiet >/dev/null)
+    rm -rf "$WORK/runs/tiny/walker2d/mixme"
+    (cd "$WORK" && "$MIXME" study view --plan studies/tiny.yaml --out "$WORK/page.html" \
+      --replays 3) | tee "$WORK/view.txt"
+    grep -q "3 runs with archives and replays, 1 from recorded results only, 0 missing" \
+      "$WORK/view.txt" || { echo "FAIL: study view counts"; exit 1; }
+    LIMIT_MS=""
     ;;
   *) echo "unknown case $CASE"; exit 2 ;;
 esac

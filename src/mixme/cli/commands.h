@@ -17,5 +17,6 @@ void add_render_command(CLI::App& app);      // render_command.cc
 void add_study_command(CLI::App& app);       // study_command.cc
 void add_correct_command(CLI::App& app);     // correct_command.cc
 void add_view_command(CLI::App& app);        // view_command.cc
+void add_study_view_command(CLI::App& study);  // view_command.cc: `mixme study view`
 
 }  // namespace mixme::cli

@@ -413,6 +413,7 @@ void add_study_command(CLI::App& app) {
   slurm->add_option("--job-name", c->slurm.job_name, "job name (default mixme-<plan>)");
   slurm->add_option("--mixme", c->slurm.mixme, "mixme binary the tasks run (default this one)");
   slurm->callback([c] { slurm_command(*c); });
+  add_study_view_command(*study);
 }
 
 }  // namespace mixme::cli

@@ -44,7 +44,57 @@ void run_view(const ViewCommand& c) {
   std::printf("\n");
 }
 
+struct StudyViewCommand {
+  std::string plan;
+  std::string out;
+  std::string results_dir, runs_dir;
+  std::uint64_t seed = 0;
+  std::size_t replays = 4;
+  int length = 0;
+  bool force = false;
+};
+
+void run_study_view(const StudyViewCommand& c) {
+  check_output_file(c.out, c.force, "--out");
+  StudyViewOptions options;
+  options.results_dir = c.results_dir;
+  options.runs_dir = c.runs_dir;
+  options.seed = c.seed;
+  options.replays.replays = c.replays;
+  options.replays.length = c.length;
+  const StudyViewPage page = study_view_page(c.plan, options);
+  write_file_atomically(c.out, page.html);
+  std::printf(
+      "wrote %s: %.2f MB (replays %.2f MB); %zu runs with archives and replays, %zu from recorded "
+      "results only, %zu missing\n",
+      c.out.c_str(), page.html.size() / 1e6, page.replay_bytes / 1e6, page.runs,
+      page.results_only, page.missing);
+}
+
 }  // namespace
+
+void add_study_view_command(CLI::App& study) {
+  auto c = std::make_shared<StudyViewCommand>();
+  CLI::App* cmd = study.add_subcommand(
+      "view",
+      "write a study's explorer: one offline HTML file, a tab per robot with its methods' "
+      "archives (one colour scale), replays and curves side by side");
+  cmd->add_option("--plan", c->plan, "the study plan (YAML)")->required();
+  cmd->add_option("--out", c->out, "the HTML file to write")->required();
+  cmd->add_option("--results", c->results_dir, "recorded results (default results/<plan name>)");
+  cmd->add_option("--runs", c->runs_dir, "run folders (default runs/<plan name>)");
+  cmd->add_option("--seed", c->seed,
+                  "the seed shown per robot and method (default: the first with a run folder)")
+      ->check(whole_number(1, std::numeric_limits<std::uint64_t>::max()));
+  cmd->add_option("--replays", c->replays, "replays per shown run (the best elite first)")
+      ->check(whole_number(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--length", c->length, "control steps per replay at most (0: the run's episode_length)")
+      ->check(whole_number(0, 1000000))
+      ->capture_default_str();
+  cmd->add_flag("--force", c->force, "overwrite --out if it exists");
+  cmd->callback([c] { run_study_view(*c); });
+}
 
 void add_view_command(CLI::App& app) {
   auto c = std::make_shared<ViewCommand>();

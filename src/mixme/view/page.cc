@@ -260,12 +260,11 @@ std::vector<double> decode_frames(const EncodedFrames& encoded, int num_bodies, 
   return out;
 }
 
-ViewPage view_page(const StoredRun& run, const ViewOptions& options) {
+nlohmann::json view_run_data(const StoredRun& run, const ViewOptions& options, ViewPage* page) {
   const Checkpoint& ckpt = run.checkpoint;
   const ExperimentConfig& cfg = run.config;
-  ViewPage page;
-  page.replay_cells = replay_cells(run, options);
-  const Replays recorded = record_replays(run, page.replay_cells, options.episode, options.length);
+  page->replay_cells = replay_cells(run, options);
+  const Replays recorded = record_replays(run, page->replay_cells, options.episode, options.length);
 
   json data;
   const std::size_t dim = ckpt.descriptor_dim;
@@ -364,7 +363,7 @@ ViewPage view_page(const StoredRun& run, const ViewOptions& options) {
   json replays = json::array();
   for (const Replay& r : recorded.replays) {
     const EncodedFrames e = encode_frames(r);
-    page.replay_bytes += e.base64.size();
+    page->replay_bytes += e.base64.size();
     replays.push_back({{"cell", r.cell},
                        {"episode", r.episode},
                        {"seed", r.seed},
@@ -381,11 +380,21 @@ ViewPage view_page(const StoredRun& run, const ViewOptions& options) {
                        {"data", e.base64}});
   }
   data["replays"] = std::move(replays);
+  return data;
+}
 
+ViewPage view_page(const StoredRun& run, const ViewOptions& options) {
+  ViewPage page;
+  const nlohmann::json data = view_run_data(run, options, &page);
+  page.html = view_html(data, &page.library_bytes);
+  return page;
+}
+
+std::string view_html(const nlohmann::json& data, std::size_t* library_bytes) {
   const std::string_view three = view_asset("three.min.js");
   const std::string_view orbit = view_asset("OrbitControls.js");
   const std::string licence = html_escape(view_asset("three-copyright"));
-  page.library_bytes = three.size() + orbit.size() + licence.size();
+  if (library_bytes) *library_bytes = three.size() + orbit.size() + licence.size();
   std::string html(view_asset("page.html"));
   html = replace_once(html, "/*MIXME_CSS*/", view_asset("explorer.css"));
   html = replace_once(html, "<!--MIXME_THREE_LICENSE-->", licence);
@@ -393,8 +402,7 @@ ViewPage view_page(const StoredRun& run, const ViewOptions& options) {
   html = replace_once(html, "/*MIXME_ORBIT*/", script_safe(orbit));
   html = replace_once(html, "/*MIXME_DATA*/", script_safe(data.dump()));
   html = replace_once(html, "/*MIXME_EXPLORER*/", script_safe(view_asset("explorer.js")));
-  page.html = std::move(html);
-  return page;
+  return html;
 }
 
 }  // namespace mixme

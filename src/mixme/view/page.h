@@ -7,6 +7,7 @@
 // channel along time, deflated (zlib) and base64-encoded.
 
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -37,6 +38,33 @@ struct ViewPage {
 // The page of a run (load_run(dir)). Throws InputError as load_run and record_replays do, and
 // for a cell outside the archive or without an elite.
 ViewPage view_page(const StoredRun& run, const ViewOptions& options);
+
+// The two halves of view_page: a run's data object (replays recorded; page->replay_cells and
+// replay_bytes set), and the page around a data object (a run's, or a study's: see
+// study_view_page), adding three.js' size to *library_bytes if given.
+nlohmann::json view_run_data(const StoredRun& run, const ViewOptions& options, ViewPage* page);
+std::string view_html(const nlohmann::json& data, std::size_t* library_bytes);
+
+// `mixme study view`: one page for a study plan, one tab per robot with its methods side by
+// side: their archive maps at one colour scale (per robot), their replays (the best elite
+// first) and their learning and generalisation curves overlaid. Each (robot, method[-variant])
+// shows one seed: `seed` if given, else the plan's first seed whose run folder
+// (runs_dir/<unit id>) holds a checkpoint; without a run folder, its recorded results
+// (results_dir/<unit id>: metrics.csv, generalise_*.csv, summary.json) give the curves only.
+struct StudyViewOptions {
+  std::string results_dir;  // default results/<plan name>
+  std::string runs_dir;     // default runs/<plan name>
+  std::uint64_t seed = 0;   // 0: the first seed with a run folder
+  ViewOptions replays;      // per shown run (replays.replays replays each)
+};
+struct StudyViewPage {
+  std::string html;
+  std::size_t runs = 0;        // shown with archive and replays
+  std::size_t results_only = 0;  // shown from results/ alone
+  std::size_t missing = 0;     // neither a run folder nor recorded results
+  std::size_t replay_bytes = 0;
+};
+StudyViewPage study_view_page(const std::string& plan_path, const StudyViewOptions& options);
 
 // The frames of a replay as the page stores them (see the file comment): base64 text, and the
 // per-axis position bounds (lo, hi) the int16 codes map to. Bodies 1 .. nbody-1 (not the world).

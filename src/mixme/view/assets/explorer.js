@@ -1,21 +1,21 @@
-// The archive explorer of `mixme view` (src/mixme/view/page.h): draws the archive map, plays
-// the replays recorded by the engine in three.js, plots the learning and generalisation
-// curves. Everything it shows comes from the JSON in #mixme-data; nothing is fetched.
-// ?autotest=1 runs the browser test's hook (tests/view/browser_test.sh) and reports in
-// document.title.
+// The archive explorer of `mixme view` and `mixme study view` (src/mixme/view/page.h): draws
+// archive maps, plays the replays recorded by the engine in three.js, plots the learning and
+// generalisation curves. Everything it shows comes from the JSON in #mixme-data; nothing is
+// fetched. A run's page shows one run; a study's page has a tab per robot with its methods'
+// runs side by side (one colour scale per robot). ?autotest=1 runs the browser test's hook
+// (tests/view/browser_test.sh) and reports in document.title.
 "use strict";
 (function () {
   const T_START = performance.now();
-  const DATA = JSON.parse(document.getElementById("mixme-data").textContent);
+  const PAGE = JSON.parse(document.getElementById("mixme-data").textContent);
   const params = new URLSearchParams(window.location.search);
   const AUTOTEST = params.get("autotest") === "1";
-
-  const archive = DATA.archive;
-  const DIM = archive.dim;
-  const NCELLS = archive.cells;
-  const fitness = archive.fitness;
-  const replayByCell = new Map();
-  DATA.replays.forEach((r, i) => replayByCell.set(r.cell, i));
+  const STUDY = !!PAGE.study;
+  // The groups of runs shown together: a study's robots (each entry one method's run, or its
+  // recorded results only), or the one run of a run's page.
+  const GROUPS = STUDY
+    ? PAGE.robots.map((r) => ({ title: r.robot, entries: r.entries }))
+    : [{ title: PAGE.run.env, entries: [{ label: PAGE.run.method, unit: "", run: PAGE }] }];
 
   // ---------------------------------------------------------------- formatting, colours
   function fmt(v, digits) {
@@ -35,255 +35,342 @@
     const f = t - i, a = VIRIDIS[i], b = VIRIDIS[i + 1];
     return [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f];
   }
-  let fmin = Infinity, fmax = -Infinity, filledCount = 0;
-  for (let c = 0; c < NCELLS; ++c) {
-    const f = fitness[c];
-    if (f === null) continue;
-    filledCount++;
-    fmin = Math.min(fmin, f);
-    fmax = Math.max(fmax, f);
-  }
-  if (!(fmin <= fmax)) { fmin = 0; fmax = 1; }
-  if (fmin === fmax) { fmin -= 0.5; fmax += 0.5; }
-  function fitnessColour(f) { return viridis((f - fmin) / (fmax - fmin)); }
-  const EMPTY = [255, 255, 255];
-
-  function descriptorOf(c) {
-    const d = [];
-    for (let k = 0; k < DIM; ++k) d.push(archive.descriptors[c * DIM + k]);
-    return d;
-  }
-  function centroidOf(c) {
-    const d = [];
-    for (let k = 0; k < DIM; ++k) d.push(archive.centroids[c * DIM + k]);
-    return d;
-  }
-
-  // ---------------------------------------------------------------- header
-  const run = DATA.run;
-  document.getElementById("title").textContent =
-    `${run.env} \u00b7 ${run.method} \u00b7 seed ${run.seed} \u00b7 iteration ${run.iteration}`;
-  document.title = `mixme view: ${run.env} ${run.method} seed ${run.seed}`;
-  document.getElementById("subtitle").textContent =
-    `${run.dir} \u00b7 ${archive.type} archive, ${NCELLS} cells, ${DIM}-D descriptor (${run.descriptor}) ` +
-    `\u00b7 ${run.evaluations} evaluations \u00b7 agents: ${DATA.model.agents.join(", ")}`;
-  document.getElementById("map-summary").textContent =
-    `(${filledCount}/${NCELLS} cells filled, max fitness ${fmt(fmax === -Infinity ? null : fmax, 2)})`;
-
-  // ---------------------------------------------------------------- the archive map
-  const mapCanvas = document.getElementById("map");
-  const mapCtx = mapCanvas.getContext("2d");
-  const tooltip = document.getElementById("tooltip");
-  let axisX = 0, axisY = Math.min(1, DIM - 1);
-  let mapLayout = null;  // {kind, cellAt(px, py) -> cell or -1, cellPixel(cell) -> [px, py]}
-
-  function unit(v, k) {
-    const lo = archive.low[k], hi = archive.high[k];
-    return hi > lo ? (v - lo) / (hi - lo) : 0.5;
-  }
-
-  function layoutStrip() {
-    // 1-D: grid cells as equal intervals, CVT cells as the intervals between midpoints.
-    const W = mapCanvas.width;
-    mapCanvas.height = 80;
-    const order = [...Array(NCELLS).keys()].sort((a, b) => archive.centroids[a] - archive.centroids[b]);
-    const edges = new Float64Array(NCELLS + 1);  // in unit coordinates
-    edges[0] = 0;
-    edges[NCELLS] = 1;
-    for (let i = 1; i < NCELLS; ++i) {
-      edges[i] = unit(0.5 * (archive.centroids[order[i - 1]] + archive.centroids[order[i]]), 0);
-    }
-    const pixelCell = new Int32Array(W);
-    let i = 0;
-    for (let px = 0; px < W; ++px) {
-      const u = (px + 0.5) / W;
-      while (i < NCELLS - 1 && edges[i + 1] < u) ++i;
-      pixelCell[px] = order[i];
-    }
-    return {
-      kind: "strip",
-      draw() {
-        const img = mapCtx.createImageData(W, mapCanvas.height);
-        for (let px = 0; px < W; ++px) {
-          const f = fitness[pixelCell[px]];
-          const col = f === null ? EMPTY : fitnessColour(f);
-          for (let py = 0; py < mapCanvas.height; ++py) {
-            const o = 4 * (py * W + px);
-            img.data[o] = col[0]; img.data[o + 1] = col[1]; img.data[o + 2] = col[2]; img.data[o + 3] = 255;
-          }
-        }
-        mapCtx.putImageData(img, 0, 0);
-      },
-      cellAt(px) { return pixelCell[Math.min(W - 1, Math.max(0, Math.floor(px)))]; },
-      cellPixel(c) {
-        const u = unit(archive.centroids[c], 0);
-        let px = Math.min(W - 1, Math.max(0, Math.floor(u * W)));
-        // the pixel nearest the centroid that belongs to the cell
-        for (let d = 0; d < W; ++d) {
-          if (px + d < W && pixelCell[px + d] === c) return [px + d + 0.5, mapCanvas.height / 2];
-          if (px - d >= 0 && pixelCell[px - d] === c) return [px - d + 0.5, mapCanvas.height / 2];
-        }
-        return [px + 0.5, mapCanvas.height / 2];
-      },
-    };
-  }
-
-  function layoutVoronoi2D() {
-    // 2-D (grid or CVT): every pixel shows the cell of its nearest centroid; for a grid that
-    // is the grid's rectangles. A bucket grid over the centroids keeps it linear in pixels.
-    const W = mapCanvas.width, H = (mapCanvas.height = mapCanvas.width);
-    const R = NCELLS > 1024 ? 240 : W;  // label resolution (drawn scaled up)
-    const G = Math.max(1, Math.ceil(Math.sqrt(NCELLS)));
-    const cx = new Float64Array(NCELLS), cy = new Float64Array(NCELLS);
-    const buckets = Array.from({ length: G * G }, () => []);
-    for (let c = 0; c < NCELLS; ++c) {
-      cx[c] = unit(archive.centroids[c * 2], 0);
-      cy[c] = unit(archive.centroids[c * 2 + 1], 1);
-      const bx = Math.min(G - 1, Math.max(0, Math.floor(cx[c] * G)));
-      const by = Math.min(G - 1, Math.max(0, Math.floor(cy[c] * G)));
-      buckets[by * G + bx].push(c);
-    }
-    const labels = new Int32Array(R * R);
-    for (let py = 0; py < R; ++py) {
-      const y = 1 - (py + 0.5) / R;  // descriptor 1 grows upwards
-      const by = Math.min(G - 1, Math.floor(y * G));
-      for (let px = 0; px < R; ++px) {
-        const x = (px + 0.5) / R;
-        const bx = Math.min(G - 1, Math.floor(x * G));
-        let best = -1, bestD = Infinity;
-        for (let r = 0; r <= G; ++r) {
-          for (let j = by - r; j <= by + r; ++j) {
-            if (j < 0 || j >= G) continue;
-            const ring = j === by - r || j === by + r;
-            for (let i = bx - r; i <= bx + r; i += ring ? 1 : 2 * r) {
-              if (i < 0 || i >= G) { if (r === 0) break; continue; }
-              const list = buckets[j * G + i];
-              for (let n = 0; n < list.length; ++n) {
-                const c = list[n], dx = cx[c] - x, dy = cy[c] - y, d = dx * dx + dy * dy;
-                if (d < bestD || (d === bestD && c < best)) { bestD = d; best = c; }
-              }
-              if (r === 0) break;
-            }
-          }
-          if (best >= 0 && Math.sqrt(bestD) <= r / G) break;
-        }
-        labels[py * R + px] = best;
+  let fmin = 0, fmax = 1;  // the colour scale of the group shown
+  function setScale(group) {
+    fmin = Infinity; fmax = -Infinity;
+    for (const e of group.entries) {
+      if (!e.run) continue;
+      for (const f of e.run.archive.fitness) {
+        if (f === null) continue;
+        fmin = Math.min(fmin, f);
+        fmax = Math.max(fmax, f);
       }
     }
-    const off = document.createElement("canvas");
-    off.width = R; off.height = R;
-    const offCtx = off.getContext("2d");
-    return {
-      kind: archive.type === "grid" ? "grid" : "voronoi",
-      draw() {
-        const img = offCtx.createImageData(R, R);
-        for (let p = 0; p < R * R; ++p) {
-          const c = labels[p];
-          const f = fitness[c];
-          let col = f === null ? EMPTY : fitnessColour(f);
-          const px = p % R, py = (p - px) / R;
-          // cell borders: a label change to the right or below
-          if ((px + 1 < R && labels[p + 1] !== c) || (py + 1 < R && labels[p + R] !== c)) {
-            col = f === null ? [215, 215, 215] : [col[0] * 0.8, col[1] * 0.8, col[2] * 0.8];
+    if (!(fmin <= fmax)) { fmin = 0; fmax = 1; }
+    if (fmin === fmax) { fmin -= 0.5; fmax += 0.5; }
+  }
+  function fitnessColour(f) { return viridis((f - fmin) / (fmax - fmin)); }
+  const EMPTY = [255, 255, 255];
+  const METHOD_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"];
+
+  // ---------------------------------------------------------------- archive maps
+  // One interactive map of a run's archive in parent: hover shows a cell, a click selects it.
+  function makeMapView(entry, entryIndex, parent, width) {
+    const data = entry.run;
+    const archive = data.archive;
+    const DIM = archive.dim;
+    const NCELLS = archive.cells;
+    const fitness = archive.fitness;
+    const mv = { entry, entryIndex, data, selectedCell: -1, frameCache: new Map(), replayByCell: new Map() };
+    data.replays.forEach((r, i) => mv.replayByCell.set(r.cell, i));
+    let filledCount = 0, best = -Infinity;
+    for (const f of fitness) if (f !== null) { filledCount++; best = Math.max(best, f); }
+
+    const block = document.createElement("div");
+    block.className = "map-block";
+    const heading = document.createElement("h3");
+    heading.textContent = STUDY ? `${entry.label} (${entry.unit})` : "";
+    const summary = document.createElement("div");
+    summary.className = "summary";
+    summary.textContent = `${filledCount}/${NCELLS} cells filled, max fitness ${fmt(filledCount ? best : null, 2)}`;
+    if (STUDY) block.appendChild(heading);
+    block.appendChild(summary);
+    let axisX = 0, axisY = Math.min(1, DIM - 1);
+    if (DIM > 2) {
+      const choice = document.createElement("div");
+      const ax = document.createElement("select"), ay = document.createElement("select");
+      data.axes.forEach((name, k) => {
+        ax.add(new Option(name, k, false, k === axisX));
+        ay.add(new Option(name, k, false, k === axisY));
+      });
+      choice.append("x ", ax, " y ", ay);
+      const note = document.createElement("div");
+      note.className = "note";
+      note.textContent = "other descriptor entries: each bin shows its best elite";
+      block.append(choice, note);
+      const change = () => { axisX = +ax.value; axisY = +ay.value; buildMap(); };
+      ax.addEventListener("change", change);
+      ay.addEventListener("change", change);
+    }
+    const wrap = document.createElement("div");
+    wrap.className = "map-wrap";
+    const mapCanvas = document.createElement("canvas");
+    mapCanvas.className = "map";
+    mapCanvas.width = width;
+    mapCanvas.height = width;
+    const tooltip = document.createElement("div");
+    tooltip.className = "tooltip";
+    tooltip.hidden = true;
+    wrap.append(mapCanvas, tooltip);
+    block.appendChild(wrap);
+    parent.appendChild(block);
+    const mapCtx = mapCanvas.getContext("2d");
+    let mapLayout = null;  // {kind, draw(), cellAt(px, py) -> cell or -1, cellPixel(cell) -> [px, py]}
+
+    function descriptorOf(c) {
+      const d = [];
+      for (let k = 0; k < DIM; ++k) d.push(archive.descriptors[c * DIM + k]);
+      return d;
+    }
+    function centroidOf(c) {
+      const d = [];
+      for (let k = 0; k < DIM; ++k) d.push(archive.centroids[c * DIM + k]);
+      return d;
+    }
+    function unit(v, k) {
+      const lo = archive.low[k], hi = archive.high[k];
+      return hi > lo ? (v - lo) / (hi - lo) : 0.5;
+    }
+
+    function layoutStrip() {
+      // 1-D: grid cells as equal intervals, CVT cells as the intervals between midpoints.
+      const W = mapCanvas.width;
+      mapCanvas.height = 80;
+      const order = [...Array(NCELLS).keys()].sort((a, b) => archive.centroids[a] - archive.centroids[b]);
+      const edges = new Float64Array(NCELLS + 1);  // in unit coordinates
+      edges[0] = 0;
+      edges[NCELLS] = 1;
+      for (let i = 1; i < NCELLS; ++i) {
+        edges[i] = unit(0.5 * (archive.centroids[order[i - 1]] + archive.centroids[order[i]]), 0);
+      }
+      const pixelCell = new Int32Array(W);
+      let i = 0;
+      for (let px = 0; px < W; ++px) {
+        const u = (px + 0.5) / W;
+        while (i < NCELLS - 1 && edges[i + 1] < u) ++i;
+        pixelCell[px] = order[i];
+      }
+      return {
+        kind: "strip",
+        draw() {
+          const img = mapCtx.createImageData(W, mapCanvas.height);
+          for (let px = 0; px < W; ++px) {
+            const f = fitness[pixelCell[px]];
+            const col = f === null ? EMPTY : fitnessColour(f);
+            for (let py = 0; py < mapCanvas.height; ++py) {
+              const o = 4 * (py * W + px);
+              img.data[o] = col[0]; img.data[o + 1] = col[1]; img.data[o + 2] = col[2]; img.data[o + 3] = 255;
+            }
           }
-          img.data[4 * p] = col[0]; img.data[4 * p + 1] = col[1]; img.data[4 * p + 2] = col[2];
-          img.data[4 * p + 3] = 255;
-        }
-        offCtx.putImageData(img, 0, 0);
-        mapCtx.imageSmoothingEnabled = false;
-        mapCtx.drawImage(off, 0, 0, W, H);
-      },
-      cellAt(px, py) {
-        const i = Math.min(R - 1, Math.max(0, Math.floor(px * R / W)));
-        const j = Math.min(R - 1, Math.max(0, Math.floor(py * R / H)));
-        return labels[j * R + i];
-      },
-      cellPixel(c) {
-        let px = cx[c] * W, py = (1 - cy[c]) * H;
-        if (this.cellAt(px, py) === c) return [px, py];
-        for (let p = 0; p < R * R; ++p) {  // a centroid outside its own drawn cell (edge)
-          if (labels[p] === c) return [((p % R) + 0.5) * W / R, (Math.floor(p / R) + 0.5) * H / R];
-        }
-        return [px, py];
-      },
-    };
-  }
-
-  function layoutBins() {
-    // > 2-D: the two chosen descriptor entries binned; a bin shows its best elite.
-    const W = mapCanvas.width, H = (mapCanvas.height = mapCanvas.width);
-    const B = Math.max(4, Math.min(64, Math.round(Math.sqrt(NCELLS))));
-    const binBest = new Int32Array(B * B).fill(-1);
-    const binOf = new Int32Array(NCELLS).fill(-1);
-    for (let c = 0; c < NCELLS; ++c) {
-      if (fitness[c] === null) continue;
-      const d = archive.type === "grid" ? centroidOf(c) : descriptorOf(c);
-      const bx = Math.min(B - 1, Math.max(0, Math.floor(unit(d[axisX], axisX) * B)));
-      const by = Math.min(B - 1, Math.max(0, Math.floor(unit(d[axisY], axisY) * B)));
-      const b = by * B + bx;
-      binOf[c] = b;
-      if (binBest[b] < 0 || fitness[c] > fitness[binBest[b]]) binBest[b] = c;
+          mapCtx.putImageData(img, 0, 0);
+        },
+        cellAt(px) { return pixelCell[Math.min(W - 1, Math.max(0, Math.floor(px)))]; },
+        cellPixel(c) {
+          const u = unit(archive.centroids[c], 0);
+          let px = Math.min(W - 1, Math.max(0, Math.floor(u * W)));
+          // the pixel nearest the centroid that belongs to the cell
+          for (let d = 0; d < W; ++d) {
+            if (px + d < W && pixelCell[px + d] === c) return [px + d + 0.5, mapCanvas.height / 2];
+            if (px - d >= 0 && pixelCell[px - d] === c) return [px - d + 0.5, mapCanvas.height / 2];
+          }
+          return [px + 0.5, mapCanvas.height / 2];
+        },
+      };
     }
-    return {
-      kind: "bins",
-      draw() {
-        mapCtx.fillStyle = "#fff";
-        mapCtx.fillRect(0, 0, W, H);
-        for (let b = 0; b < B * B; ++b) {
-          const c = binBest[b];
+
+    function layoutVoronoi2D() {
+      // 2-D (grid or CVT): every pixel shows the cell of its nearest centroid; for a grid that
+      // is the grid's rectangles. A bucket grid over the centroids keeps it linear in pixels.
+      const W = mapCanvas.width, H = (mapCanvas.height = mapCanvas.width);
+      const R = NCELLS > 1024 ? 240 : W;  // label resolution (drawn scaled up)
+      const G = Math.max(1, Math.ceil(Math.sqrt(NCELLS)));
+      const cx = new Float64Array(NCELLS), cy = new Float64Array(NCELLS);
+      const buckets = Array.from({ length: G * G }, () => []);
+      for (let c = 0; c < NCELLS; ++c) {
+        cx[c] = unit(archive.centroids[c * 2], 0);
+        cy[c] = unit(archive.centroids[c * 2 + 1], 1);
+        const bx = Math.min(G - 1, Math.max(0, Math.floor(cx[c] * G)));
+        const by = Math.min(G - 1, Math.max(0, Math.floor(cy[c] * G)));
+        buckets[by * G + bx].push(c);
+      }
+      const labels = new Int32Array(R * R);
+      for (let py = 0; py < R; ++py) {
+        const y = 1 - (py + 0.5) / R;  // descriptor 1 grows upwards
+        const by = Math.min(G - 1, Math.floor(y * G));
+        for (let px = 0; px < R; ++px) {
+          const x = (px + 0.5) / R;
+          const bx = Math.min(G - 1, Math.floor(x * G));
+          let best = -1, bestD = Infinity;
+          for (let r = 0; r <= G; ++r) {
+            for (let j = by - r; j <= by + r; ++j) {
+              if (j < 0 || j >= G) continue;
+              const ring = j === by - r || j === by + r;
+              for (let i = bx - r; i <= bx + r; i += ring ? 1 : 2 * r) {
+                if (i < 0 || i >= G) { if (r === 0) break; continue; }
+                const list = buckets[j * G + i];
+                for (let n = 0; n < list.length; ++n) {
+                  const c = list[n], dx = cx[c] - x, dy = cy[c] - y, d = dx * dx + dy * dy;
+                  if (d < bestD || (d === bestD && c < best)) { bestD = d; best = c; }
+                }
+                if (r === 0) break;
+              }
+            }
+            if (best >= 0 && Math.sqrt(bestD) <= r / G) break;
+          }
+          labels[py * R + px] = best;
+        }
+      }
+      const off = document.createElement("canvas");
+      off.width = R; off.height = R;
+      const offCtx = off.getContext("2d");
+      return {
+        kind: archive.type === "grid" ? "grid" : "voronoi",
+        draw() {
+          const img = offCtx.createImageData(R, R);
+          for (let p = 0; p < R * R; ++p) {
+            const c = labels[p];
+            const f = fitness[c];
+            let col = f === null ? EMPTY : fitnessColour(f);
+            const px = p % R, py = (p - px) / R;
+            // cell borders: a label change to the right or below
+            if ((px + 1 < R && labels[p + 1] !== c) || (py + 1 < R && labels[p + R] !== c)) {
+              col = f === null ? [215, 215, 215] : [col[0] * 0.8, col[1] * 0.8, col[2] * 0.8];
+            }
+            img.data[4 * p] = col[0]; img.data[4 * p + 1] = col[1]; img.data[4 * p + 2] = col[2];
+            img.data[4 * p + 3] = 255;
+          }
+          offCtx.putImageData(img, 0, 0);
+          mapCtx.imageSmoothingEnabled = false;
+          mapCtx.drawImage(off, 0, 0, W, H);
+        },
+        cellAt(px, py) {
+          const i = Math.min(R - 1, Math.max(0, Math.floor(px * R / W)));
+          const j = Math.min(R - 1, Math.max(0, Math.floor(py * R / H)));
+          return labels[j * R + i];
+        },
+        cellPixel(c) {
+          let px = cx[c] * W, py = (1 - cy[c]) * H;
+          if (this.cellAt(px, py) === c) return [px, py];
+          for (let p = 0; p < R * R; ++p) {  // a centroid outside its own drawn cell (edge)
+            if (labels[p] === c) return [((p % R) + 0.5) * W / R, (Math.floor(p / R) + 0.5) * H / R];
+          }
+          return [px, py];
+        },
+      };
+    }
+
+    function layoutBins() {
+      // > 2-D: the two chosen descriptor entries binned; a bin shows its best elite.
+      const W = mapCanvas.width, H = (mapCanvas.height = mapCanvas.width);
+      const B = Math.max(4, Math.min(64, Math.round(Math.sqrt(NCELLS))));
+      const binBest = new Int32Array(B * B).fill(-1);
+      const binOf = new Int32Array(NCELLS).fill(-1);
+      for (let c = 0; c < NCELLS; ++c) {
+        if (fitness[c] === null) continue;
+        const d = archive.type === "grid" ? centroidOf(c) : descriptorOf(c);
+        const bx = Math.min(B - 1, Math.max(0, Math.floor(unit(d[axisX], axisX) * B)));
+        const by = Math.min(B - 1, Math.max(0, Math.floor(unit(d[axisY], axisY) * B)));
+        const b = by * B + bx;
+        binOf[c] = b;
+        if (binBest[b] < 0 || fitness[c] > fitness[binBest[b]]) binBest[b] = c;
+      }
+      return {
+        kind: "bins",
+        draw() {
+          mapCtx.fillStyle = "#fff";
+          mapCtx.fillRect(0, 0, W, H);
+          for (let b = 0; b < B * B; ++b) {
+            const c = binBest[b];
+            const bx = b % B, by = (b - bx) / B;
+            const col = c < 0 ? EMPTY : fitnessColour(fitness[c]);
+            mapCtx.fillStyle = `rgb(${col[0] | 0},${col[1] | 0},${col[2] | 0})`;
+            mapCtx.fillRect(bx * W / B, (B - 1 - by) * H / B, W / B + 0.5, H / B + 0.5);
+          }
+        },
+        cellAt(px, py) {
+          const bx = Math.min(B - 1, Math.max(0, Math.floor(px * B / W)));
+          const by = B - 1 - Math.min(B - 1, Math.max(0, Math.floor(py * B / H)));
+          return binBest[by * B + bx];
+        },
+        cellPixel(c) {
+          const b = binOf[c];
+          if (b < 0) return [0, 0];
           const bx = b % B, by = (b - bx) / B;
-          const col = c < 0 ? EMPTY : fitnessColour(fitness[c]);
-          mapCtx.fillStyle = `rgb(${col[0] | 0},${col[1] | 0},${col[2] | 0})`;
-          mapCtx.fillRect(bx * W / B, (B - 1 - by) * H / B, W / B + 0.5, H / B + 0.5);
-        }
-      },
-      cellAt(px, py) {
-        const bx = Math.min(B - 1, Math.max(0, Math.floor(px * B / W)));
-        const by = B - 1 - Math.min(B - 1, Math.max(0, Math.floor(py * B / H)));
-        return binBest[by * B + bx];
-      },
-      cellPixel(c) {
-        const b = binOf[c];
-        if (b < 0) return [0, 0];
-        const bx = b % B, by = (b - bx) / B;
-        return [(bx + 0.5) * W / B, (B - 1 - by + 0.5) * H / B];
-      },
-    };
-  }
+          return [(bx + 0.5) * W / B, (B - 1 - by + 0.5) * H / B];
+        },
+      };
+    }
 
-  const mapBase = document.createElement("canvas");  // the map without rings, drawn once per layout
-  function buildMap() {
-    if (DIM === 1) mapLayout = layoutStrip();
-    else if (DIM === 2) mapLayout = layoutVoronoi2D();
-    else mapLayout = layoutBins();
-    mapLayout.draw();
-    mapBase.width = mapCanvas.width;
-    mapBase.height = mapCanvas.height;
-    mapBase.getContext("2d").drawImage(mapCanvas, 0, 0);
-    drawMap();
-  }
-  let selectedCell = -1;
-  function drawMap() {
-    mapCtx.drawImage(mapBase, 0, 0);
-    // rings: cells with a replay; the selected cell in red
-    for (const r of DATA.replays) {
-      const [px, py] = mapLayout.cellPixel(r.cell);
-      if (mapLayout.kind === "bins" && mapLayout.cellAt(px, py) !== r.cell) continue;  // hidden by a better elite
-      mapCtx.beginPath();
-      mapCtx.arc(px, py, mapLayout.kind === "strip" ? 2.5 : 4, 0, 2 * Math.PI);
-      mapCtx.lineWidth = mapLayout.kind === "strip" ? 1 : 1.5;
-      mapCtx.strokeStyle = r.cell === selectedCell ? "#d62728" : "#fff";
-      mapCtx.stroke();
+    const mapBase = document.createElement("canvas");  // the map without rings, drawn once per layout
+    function buildMap() {
+      if (DIM === 1) mapLayout = layoutStrip();
+      else if (DIM === 2) mapLayout = layoutVoronoi2D();
+      else mapLayout = layoutBins();
+      mapLayout.draw();
+      mapBase.width = mapCanvas.width;
+      mapBase.height = mapCanvas.height;
+      mapBase.getContext("2d").drawImage(mapCanvas, 0, 0);
+      drawMap();
     }
-    if (selectedCell >= 0) {
-      const [px, py] = mapLayout.cellPixel(selectedCell);
-      mapCtx.beginPath();
-      mapCtx.arc(px, py, 6, 0, 2 * Math.PI);
-      mapCtx.lineWidth = 2;
-      mapCtx.strokeStyle = "#d62728";
-      mapCtx.stroke();
+    function drawMap() {
+      mapCtx.drawImage(mapBase, 0, 0);
+      // rings: cells with a replay; the selected cell in red
+      for (const r of data.replays) {
+        const [px, py] = mapLayout.cellPixel(r.cell);
+        if (mapLayout.kind === "bins" && mapLayout.cellAt(px, py) !== r.cell) continue;  // hidden by a better elite
+        mapCtx.beginPath();
+        mapCtx.arc(px, py, mapLayout.kind === "strip" ? 2.5 : 4, 0, 2 * Math.PI);
+        mapCtx.lineWidth = mapLayout.kind === "strip" ? 1 : 1.5;
+        mapCtx.strokeStyle = "#fff";
+        mapCtx.stroke();
+      }
+      if (mv.selectedCell >= 0) {
+        const [px, py] = mapLayout.cellPixel(mv.selectedCell);
+        mapCtx.beginPath();
+        mapCtx.arc(px, py, 6, 0, 2 * Math.PI);
+        mapCtx.lineWidth = 2;
+        mapCtx.strokeStyle = "#d62728";
+        mapCtx.stroke();
+      }
     }
+    function eventPixel(ev) {
+      const rect = mapCanvas.getBoundingClientRect();
+      return [(ev.clientX - rect.left) * mapCanvas.width / rect.width,
+        (ev.clientY - rect.top) * mapCanvas.height / rect.height];
+    }
+    function cellText(c) {
+      const lines = [`cell ${c}`];
+      if (fitness[c] === null) {
+        lines.push("empty", "centroid " + fmtVec(centroidOf(c)));
+      } else {
+        lines.push(`fitness ${fmt(fitness[c], 3)}`, "descriptor " + fmtVec(descriptorOf(c)));
+      }
+      if (mv.replayByCell.has(c)) lines.push("replay: click to play");
+      return lines.join("\n");
+    }
+    mapCanvas.addEventListener("mousemove", (ev) => {
+      const [px, py] = eventPixel(ev);
+      const c = mapLayout.cellAt(px, py);
+      if (c < 0) { tooltip.hidden = true; return; }
+      tooltip.textContent = cellText(c);
+      tooltip.hidden = false;
+      const rect = mapCanvas.getBoundingClientRect();
+      tooltip.style.left = Math.max(0, Math.min(ev.clientX - rect.left + 12, rect.width - tooltip.offsetWidth - 2)) + "px";
+      tooltip.style.top = (ev.clientY - rect.top + 12) + "px";
+    });
+    mapCanvas.addEventListener("mouseleave", () => { tooltip.hidden = true; });
+    mapCanvas.addEventListener("click", (ev) => {
+      const t0 = performance.now();
+      const [px, py] = eventPixel(ev);
+      const c = mapLayout.cellAt(px, py);
+      if (c >= 0) selectCell(mv, c);
+      clickHandled = { cell: c, ms: performance.now() - t0 };
+    });
+    Object.assign(mv, {
+      canvas: mapCanvas, tooltip, fitness, buildMap, drawMap,
+      layout: () => mapLayout,
+      // the point of the map canvas, in client coordinates, that shows cell c
+      clientPoint(c) {
+        const [px, py] = mapLayout.cellPixel(c);
+        const rect = mapCanvas.getBoundingClientRect();
+        return { clientX: rect.left + px * rect.width / mapCanvas.width, clientY: rect.top + py * rect.height / mapCanvas.height, bubbles: true };
+      },
+      shows(c) { const [px, py] = mapLayout.cellPixel(c); return mapLayout.cellAt(px, py) === c; },
+    });
+    buildMap();
+    return mv;
   }
+  let clickHandled = null;  // {cell, ms}: the last click's cell and the time its handler took
   function drawColourbar() {
     const cb = document.getElementById("colourbar");
     const ctx = cb.getContext("2d");
@@ -295,52 +382,6 @@
     document.getElementById("cb-min").textContent = fmt(fmin, 2);
     document.getElementById("cb-max").textContent = fmt(fmax, 2);
   }
-  if (DIM > 2) {
-    const ax = document.getElementById("axis-x"), ay = document.getElementById("axis-y");
-    DATA.axes.forEach((name, k) => {
-      ax.add(new Option(name, k, false, k === axisX));
-      ay.add(new Option(name, k, false, k === axisY));
-    });
-    document.getElementById("axis-choice").hidden = false;
-    const change = () => { axisX = +ax.value; axisY = +ay.value; buildMap(); };
-    ax.addEventListener("change", change);
-    ay.addEventListener("change", change);
-  }
-
-  function eventPixel(ev) {
-    const rect = mapCanvas.getBoundingClientRect();
-    return [(ev.clientX - rect.left) * mapCanvas.width / rect.width,
-      (ev.clientY - rect.top) * mapCanvas.height / rect.height];
-  }
-  function cellText(c) {
-    const lines = [`cell ${c}`];
-    if (fitness[c] === null) {
-      lines.push("empty", "centroid " + fmtVec(centroidOf(c)));
-    } else {
-      lines.push(`fitness ${fmt(fitness[c], 3)}`, "descriptor " + fmtVec(descriptorOf(c)));
-    }
-    if (replayByCell.has(c)) lines.push("replay: click to play");
-    return lines.join("\n");
-  }
-  mapCanvas.addEventListener("mousemove", (ev) => {
-    const [px, py] = eventPixel(ev);
-    const c = mapLayout.cellAt(px, py);
-    if (c < 0) { tooltip.hidden = true; return; }
-    tooltip.textContent = cellText(c);
-    tooltip.hidden = false;
-    const rect = mapCanvas.getBoundingClientRect();
-    tooltip.style.left = Math.max(0, Math.min(ev.clientX - rect.left + 12, rect.width - tooltip.offsetWidth - 2)) + "px";
-    tooltip.style.top = (ev.clientY - rect.top + 12) + "px";
-  });
-  mapCanvas.addEventListener("mouseleave", () => { tooltip.hidden = true; });
-  let clickHandled = null;  // {cell, ms}: the last click's cell and the time its handler took
-  mapCanvas.addEventListener("click", (ev) => {
-    const t0 = performance.now();
-    const [px, py] = eventPixel(ev);
-    const c = mapLayout.cellAt(px, py);
-    if (c >= 0) selectCell(c);
-    clickHandled = { cell: c, ms: performance.now() - t0 };
-  });
 
   // ---------------------------------------------------------------- replay decoding
   function base64Bytes(text) {
@@ -454,12 +495,12 @@
     if (op !== size) throw new Error(`inflate: ${op} bytes, expected ${size}`);
     return out;
   }
-  const frameCache = new Map();  // replay index -> Float32Array [frames x bodies x 7]
-  // The frames of replay `index`: inflate, undo the per-channel deltas (int16), scale.
-  function decodeReplay(index) {
-    if (frameCache.has(index)) return frameCache.get(index);
-    const r = DATA.replays[index];
-    const nb = DATA.model.bodies.length - 1, nf = r.frames;
+  // The frames of replay `index` of a map view's run: inflate, undo the per-channel deltas
+  // (int16), scale. Decoded once, on first use.
+  function decodeReplay(mv, index) {
+    if (mv.frameCache.has(index)) return mv.frameCache.get(index);
+    const r = mv.data.replays[index];
+    const nb = mv.data.model.bodies.length - 1, nf = r.frames;
     const bytes = inflate(base64Bytes(r.data), nb * 7 * nf * 2);
     const out = new Float32Array(nf * nb * 7);
     for (let c = 0; c < nb * 7; ++c) {
@@ -471,7 +512,7 @@
         out[(f * nb + b) * 7 + k] = k < 3 ? r.lo[k] + (code + 32767) / 65534 * (r.hi[k] - r.lo[k]) : code / 32767;
       }
     }
-    frameCache.set(index, out);
+    mv.frameCache.set(index, out);
     return out;
   }
 
@@ -543,20 +584,26 @@
     object.quaternion.set(g.quat[1], g.quat[2], g.quat[3], g.quat[0]);
     return object;
   }
-  const model = DATA.model;
-  const bodyObjects = model.bodies.map((_, b) => {
-    const o = new THREE.Group();
-    if (b > 0) scene.add(o);
-    return o;
-  });
-  let skippedGeoms = 0;
-  for (const g of model.geoms) {
-    if (g.rgba[3] === 0) continue;  // invisible in MuJoCo too
-    const o = geomObject(g);
-    if (!o) { skippedGeoms++; continue; }
-    if (g.body === 0) scene.add(o); else bodyObjects[g.body].add(o);
-  }
-  {
+  // The robot of a run: its geoms, grouped by body (world geoms at the root).
+  let model = null, robotRoot = null, bodyObjects = [], skippedGeoms = 0;
+  function setModel(m) {
+    if (m === model) return;
+    if (robotRoot) scene.remove(robotRoot);
+    model = m;
+    robotRoot = new THREE.Group();
+    scene.add(robotRoot);
+    bodyObjects = model.bodies.map((_, b) => {
+      const o = new THREE.Group();
+      if (b > 0) robotRoot.add(o);
+      return o;
+    });
+    skippedGeoms = 0;
+    for (const g of model.geoms) {
+      if (g.rgba[3] === 0) continue;  // invisible in MuJoCo too
+      const o = geomObject(g);
+      if (!o) { skippedGeoms++; continue; }
+      if (g.body === 0) robotRoot.add(o); else bodyObjects[g.body].add(o);
+    }
     const legend = document.getElementById("legend");
     legend.innerHTML = model.agents.map((name, a) => {
       const c = model.agent_colours[a].map((x) => Math.round(255 * x));
@@ -564,7 +611,7 @@
     }).join("") + (model.body_agent.some((a, b) => b > 0 && a < 0) ? ' <span class="swatch" style="background: #ccc"></span>no agent (model colour)' : "");
   }
 
-  let current = null;  // {index, replay, frames: Float32Array, frame, time}
+  let current = null;  // {mv, index, replay, frames: Float32Array, frame}
   let playing = false, lastTick = null;
   const scrub = document.getElementById("scrub");
   const playButton = document.getElementById("play");
@@ -615,7 +662,8 @@
     camera.position.set(centre.x + 0.3 * d, centre.y - d, centre.z + 0.35 * d);
     controls.update();
   }
-  function episodeTable(r) {
+  function episodeTable(mv, r) {
+    const run = mv.data.run;
     const table = document.getElementById("episode-table");
     const row = (name, a, b) => `<tr><th>${name}</th><td>${a}</td><td>${b}</td></tr>`;
     table.innerHTML = "<tr><th></th><th>this replay</th><th>archived</th></tr>" +
@@ -628,41 +676,50 @@
       `(initial state from seed ${r.seed}), recorded by the engine's episode runner; the archived ` +
       `values are the training evaluation's.` + (skippedGeoms ? ` ${skippedGeoms} mesh geoms not drawn.` : "");
   }
-  function openReplay(index, frames) {
-    const r = DATA.replays[index];
-    current = { index, replay: r, frames, frame: 0 };
-    document.getElementById("replay-title").textContent = `cell ${r.cell}` + (index === 0 ? " (best elite)" : "");
+  function openReplay(mv, index, frames) {
+    const r = mv.data.replays[index];
+    setModel(mv.data.model);
+    current = { mv, index, replay: r, frames, frame: 0 };
+    document.getElementById("replay-title").textContent = (STUDY ? `${mv.entry.label} ` : "") +
+      `cell ${r.cell}` + (index === 0 ? " (best elite)" : "");
     scrub.max = r.frames - 1;
     resetCamera();
-    episodeTable(r);
+    episodeTable(mv, r);
     for (const b of document.querySelectorAll("#replay-list button")) {
-      b.classList.toggle("current", +b.dataset.cell === r.cell);
+      b.classList.toggle("current", +b.dataset.entry === mv.entryIndex && +b.dataset.cell === r.cell);
     }
     showFrame(0);
     return true;
   }
-  // Selects cell c and opens its replay (decoded on first use). Returns whether it has one.
-  function selectCell(c) {
-    selectedCell = c;
-    drawMap();
+  let selectedView = null;
+  // Selects cell c of a map view and opens its replay (decoded on first use). Returns whether
+  // it has one.
+  function selectCell(mv, c) {
+    if (selectedView && selectedView !== mv) {
+      selectedView.selectedCell = -1;
+      selectedView.drawMap();
+    }
+    selectedView = mv;
+    mv.selectedCell = c;
+    mv.drawMap();
     const msg = document.getElementById("map-message");
-    if (!replayByCell.has(c)) {
-      msg.textContent = fitness[c] === null
+    if (!mv.replayByCell.has(c)) {
+      msg.textContent = mv.fitness[c] === null
         ? `Cell ${c} is empty.`
-        : `Cell ${c} has no replay in this page: mixme view --run ${run.dir} --cells ${c} --out FILE.html adds one.`;
+        : `Cell ${c} has no replay in this page: mixme view --run ${mv.data.run.dir} --cells ${c} --out FILE.html adds one.`;
       return false;
     }
     msg.textContent = "";
-    const index = replayByCell.get(c);
+    const index = mv.replayByCell.get(c);
     let frames;
     try {
-      frames = decodeReplay(index);
+      frames = decodeReplay(mv, index);
     } catch (e) {
       console.error(e);
       msg.textContent = String(e);
       return false;
     }
-    return openReplay(index, frames);
+    return openReplay(mv, index, frames);
   }
   playButton.addEventListener("click", () => {
     playing = !playing;
@@ -689,19 +746,6 @@
       }
     }
     requestAnimationFrame(tick);
-  }
-
-  {
-    const list = document.getElementById("replay-list");
-    DATA.replays.forEach((r, i) => {
-      const b = document.createElement("button");
-      b.type = "button";
-      b.dataset.cell = r.cell;
-      b.textContent = `cell ${r.cell}: ${fmt(r.archived_fitness, 1)}` + (i === 0 ? " (best)" : "");
-      b.title = "descriptor " + fmtVec(r.archived_descriptor);
-      b.addEventListener("click", () => selectCell(r.cell));
-      list.appendChild(b);
-    });
   }
 
   // ---------------------------------------------------------------- curves
@@ -773,53 +817,145 @@
       }
     });
   }
-  function drawCurves() {
-    const div = document.getElementById("curves");
-    if (!DATA.metrics_csv) { div.textContent = "no metrics.csv"; return; }
-    const m = parseCsv(DATA.metrics_csv);
-    const steps = m.col("env_steps");
-    const useSteps = steps && steps.some((v) => v > 0);
-    const x = useSteps ? steps : m.col("evaluations");
+  // Curves of a group: one line per entry (a study's methods), from its run or its results.
+  function drawCurves(group) {
+    const div = document.getElementById("curves"), gdiv = document.getElementById("generalise");
+    div.textContent = "";
+    gdiv.textContent = "";
+    document.getElementById("corrected").textContent = "";
+    const entries = group.entries.map((e, k) => ({
+      label: e.label, colour: METHOD_COLOURS[k % METHOD_COLOURS.length],
+      metrics: (e.run ? e.run.metrics_csv : e.metrics_csv) || "",
+      generalise: (e.run ? e.run.generalise_csv : e.generalise_csv) || {},
+      corrected: e.run ? e.run.corrected : e.summary && e.summary.corrected,
+    }));
+    const parsed = entries.map((e) => (e.metrics ? parseCsv(e.metrics) : null));
+    if (!parsed.some((m) => m)) { div.textContent = "no metrics.csv"; return; }
+    const useSteps = parsed.some((m) => m && (m.col("env_steps") || []).some((v) => v > 0));
     const xl = useSteps ? "Environment steps" : "Evaluations";
     for (const [key, label] of [["qd_score", "QD score"], ["coverage", "Coverage"], ["max_fitness", "Max fitness"], ["mean_fitness", "Mean fitness"]]) {
-      const y = m.col(key);
-      if (y) linePlot(div, label, xl, [{ name: label, x, y, colour: "#1f77b4" }]);
+      const series = [];
+      entries.forEach((e, k) => {
+        const m = parsed[k];
+        if (!m || !m.col(key)) return;
+        series.push({ name: e.label, x: m.col(useSteps ? "env_steps" : "evaluations"), y: m.col(key), colour: e.colour });
+      });
+      if (series.length) linePlot(div, label, xl, series);
     }
-    if (DATA.corrected) {
-      const c = DATA.corrected;
-      document.getElementById("corrected").textContent =
-        `Corrected metrics (corrected.json, every elite re-evaluated over ${c.episodes} episodes): ` +
+    const lines = [];
+    for (const e of entries) {
+      const c = e.corrected;
+      if (!c) continue;
+      lines.push((STUDY ? `${e.label}: ` : "") +
+        `corrected metrics (every elite re-evaluated over ${c.episodes} episodes): ` +
         `QD score ${fmt(c.qd_score, 1)}, coverage ${fmt(c.coverage, 4)}, max fitness ${fmt(c.max_fitness, 2)}, ` +
-        `mean fitness ${fmt(c.mean_fitness, 2)}, ${c.num_elites} of ${c.archived_elites} elites kept.`;
+        `mean fitness ${fmt(c.mean_fitness, 2)}, ${c.num_elites} of ${c.archived_elites} elites kept.`);
     }
-    const gen = DATA.generalise_csv || {};
-    const names = Object.keys(gen);
-    if (names.length) {
-      document.getElementById("generalise-title").hidden = false;
-      const gdiv = document.getElementById("generalise");
-      for (const name of names) {
-        const g = parseCsv(gen[name]);
+    document.getElementById("corrected").textContent = lines.join("\n");
+    const perturbations = [...new Set(entries.flatMap((e) => Object.keys(e.generalise)))].sort();
+    document.getElementById("generalise-title").hidden = perturbations.length === 0;
+    for (const name of perturbations) {
+      const series = [];
+      entries.forEach((e) => {
+        if (!e.generalise[name]) return;
+        const g = parseCsv(e.generalise[name]);
         const mult = g.col("multiplier");
-        linePlot(gdiv, `${name}: fitness under perturbation`, `${name} multiplier`, [
-          { name: "max of median", x: mult, y: g.col("max_median_fitness"), colour: "#1f77b4" },
-          { name: "mean of median", x: mult, y: g.col("mean_median"), colour: "#ff7f0e" },
-        ]);
-      }
+        if (STUDY) {
+          series.push({ name: e.label, x: mult, y: g.col("max_median_fitness"), colour: e.colour });
+        } else {
+          series.push({ name: "max of median", x: mult, y: g.col("max_median_fitness"), colour: "#1f77b4" },
+            { name: "mean of median", x: mult, y: g.col("mean_median"), colour: "#ff7f0e" });
+        }
+      });
+      linePlot(gdiv, `${name}: ${STUDY ? "max of median fitness" : "fitness under perturbation"}`, `${name} multiplier`, series);
     }
   }
 
+  // ---------------------------------------------------------------- groups (a study's robots)
+  let views = [];  // the map views of the group shown
+  function showGroup(g) {
+    const group = GROUPS[g];
+    setScale(group);
+    drawColourbar();
+    const maps = document.getElementById("maps");
+    maps.textContent = "";
+    const width = !STUDY ? 480 : group.entries.length > 2 ? 300 : 400;
+    views = [];
+    selectedView = null;
+    group.entries.forEach((e, k) => {
+      if (e.run) {
+        views.push(makeMapView(e, k, maps, width));
+      } else {
+        const block = document.createElement("div");
+        block.className = "map-block";
+        block.innerHTML = "<h3></h3><div class='note'></div>";
+        block.firstChild.textContent = `${e.label} (${e.unit})`;
+        block.lastChild.textContent = e.note || "no run folder";
+        maps.appendChild(block);
+      }
+    });
+    const list = document.getElementById("replay-list");
+    list.textContent = "";
+    for (const mv of views) {
+      mv.data.replays.forEach((r, i) => {
+        const b = document.createElement("button");
+        b.type = "button";
+        b.dataset.cell = r.cell;
+        b.dataset.entry = mv.entryIndex;
+        b.textContent = (STUDY ? `${mv.entry.label} ` : "") + `cell ${r.cell}: ${fmt(r.archived_fitness, 1)}` + (i === 0 ? " (best)" : "");
+        b.title = "descriptor " + fmtVec(r.archived_descriptor);
+        b.addEventListener("click", () => selectCell(mv, r.cell));
+        list.appendChild(b);
+      });
+    }
+    drawCurves(group);
+    if (STUDY) {
+      document.getElementById("title").textContent = `study ${PAGE.study.name} \u00b7 ${group.title}`;
+      document.getElementById("subtitle").textContent = (PAGE.study.description ? `${PAGE.study.description} \u00b7 ` : "") +
+        `plan ${PAGE.study.plan}, results ${PAGE.study.results}, runs ${PAGE.study.runs}`;
+      document.getElementById("map-heading").textContent = "Archives (one colour scale)";
+      for (const b of document.querySelectorAll("#tabs button")) b.classList.toggle("current", +b.dataset.group === g);
+    } else {
+      const run = PAGE.run, archive = PAGE.archive;
+      document.getElementById("title").textContent =
+        `${run.env} \u00b7 ${run.method} \u00b7 seed ${run.seed} \u00b7 iteration ${run.iteration}`;
+      document.getElementById("subtitle").textContent =
+        `${run.dir} \u00b7 ${archive.type} archive, ${archive.cells} cells, ${archive.dim}-D descriptor (${run.descriptor}) ` +
+        `\u00b7 ${run.evaluations} evaluations \u00b7 agents: ${PAGE.model.agents.join(", ")}`;
+    }
+  }
+  if (STUDY) {
+    const tabs = document.getElementById("tabs");
+    tabs.hidden = false;
+    GROUPS.forEach((group, g) => {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.dataset.group = g;
+      b.textContent = group.title;
+      b.addEventListener("click", () => { showGroup(g); openFirst(); });
+      tabs.appendChild(b);
+    });
+  }
+  function openFirst() {
+    const mv = views.find((v) => v.data.replays.length);
+    if (mv) selectCell(mv, mv.data.replays[0].cell);
+  }
+
   // ---------------------------------------------------------------- start, test hook
+  document.title = STUDY ? `mixme study view: ${PAGE.study.name}` : `mixme view: ${PAGE.run.env} ${PAGE.run.method} seed ${PAGE.run.seed}`;
   window.addEventListener("error", (e) => { document.title = "MIXME-AUTOTEST FAIL error " + e.message; });
-  // The first render compiles the materials' shaders (slow in software WebGL): done at load,
-  // so that a click only decodes and draws.
+  // The first render compiles the materials' shaders (slow in software WebGL): done at load
+  // with the first run's robot, so that a click only decodes and draws.
+  {
+    const first = GROUPS.flatMap((g) => g.entries).find((e) => e.run);
+    if (first) setModel(first.run.model);
+  }
   renderer.render(scene, camera);
+  const startGroup = STUDY && params.has("robot") ? Math.max(0, GROUPS.findIndex((g) => g.title === params.get("robot"))) : 0;
   const tMap0 = performance.now();
-  buildMap();
-  drawColourbar();
+  showGroup(startGroup);
   const mapMs = performance.now() - tMap0;
-  drawCurves();
   requestAnimationFrame(tick);
-  const firstCell = DATA.replays.length ? DATA.replays[0].cell : -1;
 
   function readPixels() {
     const gl = renderer.getContext();
@@ -831,38 +967,35 @@
   function autotest() {
     const out = [`map_ms=${mapMs.toFixed(1)}`, `load_ms=${(performance.now() - T_START).toFixed(1)}`];
     const fail = (why) => { document.title = "MIXME-AUTOTEST FAIL " + why + " " + out.join(" "); };
-    if (firstCell < 0) return fail("no replays");
-    const cell = params.has("cell") ? +params.get("cell") : firstCell;
+    const mv = views.find((v) => v.data.replays.length);
+    if (!mv) return fail("no replays");
+    const cell = params.has("cell") ? +params.get("cell") : mv.data.replays[0].cell;
     // hover: the tooltip names the cell
-    const [px, py] = mapLayout.cellPixel(cell);
-    const rect = mapCanvas.getBoundingClientRect();
-    const at = { clientX: rect.left + px * rect.width / mapCanvas.width, clientY: rect.top + py * rect.height / mapCanvas.height, bubbles: true };
-    mapCanvas.dispatchEvent(new MouseEvent("mousemove", at));
-    if (!tooltip.textContent.startsWith(`cell ${cell}\n`)) return fail(`tooltip "${tooltip.textContent.split("\n")[0]}" is not cell ${cell}`);
-    // the click: the map's own handler finds the cell, decodes its replay and draws frame 0
+    const at = mv.clientPoint(cell);
+    mv.canvas.dispatchEvent(new MouseEvent("mousemove", at));
+    if (!mv.tooltip.textContent.startsWith(`cell ${cell}\n`)) return fail(`tooltip "${mv.tooltip.textContent.split("\n")[0]}" is not cell ${cell}`);
     // the page has loaded when the GPU has drawn the initial scene (shaders compiled)
     const gl = renderer.getContext();
     gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
     out.push(`ready_ms=${(performance.now() - T_START).toFixed(1)}`);
-    const t0 = performance.now();
-    mapCanvas.dispatchEvent(new MouseEvent("click", at));
+    // the click: the map's own handler finds the cell, decodes its replay and draws frame 0,
     // until the frame is on the canvas
+    const t0 = performance.now();
+    mv.canvas.dispatchEvent(new MouseEvent("click", at));
     gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
     const clickMs = performance.now() - t0;
     out.push(`click_ms=${clickMs.toFixed(1)}`, `handler_ms=${clickHandled ? clickHandled.ms.toFixed(2) : "none"}`, `cell=${cell}`);
-    if (!current || current.replay.cell !== cell) return fail("the click did not open the replay");
-    // a second click, on another replayed cell (its replay not decoded yet either)
-    const other = DATA.replays.find((r) => r.cell !== cell);
+    if (!current || current.mv !== mv || current.replay.cell !== cell) return fail("the click did not open the replay");
+    // a second click, on another replayed cell (of the next run on a study's page)
+    const mv2 = views.find((v) => v !== mv && v.data.replays.length) || mv;
+    const other = mv2.data.replays.find((r) => (mv2 !== mv || r.cell !== cell) && mv2.shows(r.cell));
     if (other) {
-      const [qx, qy] = mapLayout.cellPixel(other.cell);
-      if (mapLayout.cellAt(qx, qy) === other.cell) {
-        const t1 = performance.now();
-        mapCanvas.dispatchEvent(new MouseEvent("click", { clientX: rect.left + qx * rect.width / mapCanvas.width, clientY: rect.top + qy * rect.height / mapCanvas.height, bubbles: true }));
-        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
-        out.push(`click2_ms=${(performance.now() - t1).toFixed(1)}`, `cell2=${other.cell}`);
-        if (!current || current.replay.cell !== other.cell) return fail(`the click on cell ${other.cell} did not open its replay`);
-        mapCanvas.dispatchEvent(new MouseEvent("click", at));  // back to the first cell
-      }
+      const t1 = performance.now();
+      mv2.canvas.dispatchEvent(new MouseEvent("click", mv2.clientPoint(other.cell)));
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+      out.push(`click2_ms=${(performance.now() - t1).toFixed(1)}`, `cell2=${other.cell}`);
+      if (!current || current.mv !== mv2 || current.replay.cell !== other.cell) return fail(`the click on cell ${other.cell} did not open its replay`);
+      mv.canvas.dispatchEvent(new MouseEvent("click", at));  // back to the first cell
     }
     cameraMode.value = "orbit";  // fixed camera: what changes is the robot
     resetCamera();
@@ -886,20 +1019,33 @@
     playButton.click();
     setTimeout(() => {
       const reached = current.frame;
-      playButton.click();  // pause
+      if (playing) playButton.click();  // pause (unless it reached the end and stopped)
       out.push(`played_to=${reached}`);
       if (!(reached > 0)) return fail("Play did not advance the replay");
       showFrame(second);
+      if (STUDY && GROUPS.length > 1) {  // the next robot's tab: its maps and first replay
+        document.querySelector('#tabs button[data-group="1"]').click();
+        const blocks = document.querySelectorAll("#maps .map-block").length;
+        out.push(`tab2_blocks=${blocks}`);
+        if (blocks !== GROUPS[1].entries.length) return fail(`tab 2 shows ${blocks} maps`);
+        if (views.some((v) => v.data.replays.length) && !(current && current.mv === views.find((v) => v.data.replays.length))) {
+          return fail("tab 2 did not open its first replay");
+        }
+      }
       document.title = "MIXME-AUTOTEST PASS " + out.join(" ");
       console.log("MIXME-AUTOTEST " + out.join(" "));
     }, 500);
   }
   if (AUTOTEST) {
     try { autotest(); } catch (e) { document.title = "MIXME-AUTOTEST FAIL exception " + e; }
-  } else if (firstCell >= 0) {
-    // ?cell=C&frame=F&camera=orbit opens a replay at a frame (links, screenshots)
-    const cell = params.has("cell") ? +params.get("cell") : firstCell;
+  } else {
+    // ?cell=C&frame=F&camera=orbit opens a replay at a frame (links, screenshots); on a study's
+    // page ?robot=R picks the tab and the cell is of its first run
     if (params.get("camera") === "orbit") cameraMode.value = "orbit";
-    if (selectCell(cell) && params.has("frame") && current) showFrame(+params.get("frame"));
+    const mv = views.find((v) => v.data.replays.length);
+    if (mv) {
+      const cell = params.has("cell") ? +params.get("cell") : mv.data.replays[0].cell;
+      if (selectCell(mv, cell) && params.has("frame") && current) showFrame(+params.get("frame"));
+    }
   }
 })();
