@@ -925,6 +925,7 @@
     }
   }
   if (STUDY) {
+    document.body.classList.add("study");
     const tabs = document.getElementById("tabs");
     tabs.hidden = false;
     GROUPS.forEach((group, g) => {
