@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds Mix-ME, then trains one quick experiment (Hopper, Mix-ME, 3 agents; a few minutes
-# on 2 cores) into runs/quickstart-<date>, re-evaluates its best team and plots its curves.
+# on 2 cores) into runs/quickstart-<date>, re-evaluates its best team, plots its curves and
+# writes its archive explorer (view.html).
 #   scripts/quickstart.sh [CONFIG]   (default configs/quick/hopper-mixme.yaml)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,6 +27,9 @@ else
   PLOTTED="(plotting failed; needs Debian's python3 with matplotlib, pandas, h5py)"
 fi
 
+echo "== writing the archive explorer (mixme view): open it in a browser, click a cell"
+"$MIXME" view --run "$OUT" --out "$OUT/view.html"
+
 cat <<MSG
 
 Done. The run folder $OUT holds
@@ -34,6 +38,7 @@ Done. The run folder $OUT holds
   checkpoint.h5   the archive (h5py: h5py.File("$OUT/checkpoint.h5")["fitness"][...])
   log.txt, status
   $PLOTTED
+  view.html       the archive explorer: file://$OUT/view.html (archive map, 3D replays, curves)
 Next:
   $MIXME plot --kind archive --runs $OUT --out $OUT/figures
   $MIXME generalise --run $OUT --perturbation gravity --episodes 10
