@@ -88,7 +88,7 @@
       note.className = "note";
       note.textContent = "other descriptor entries: each bin shows its best elite";
       block.append(choice, note);
-      const change = () => { axisX = +ax.value; axisY = +ay.value; buildMap(); };
+      const change = () => { axisX = +ax.value; axisY = +ay.value; describeAxes(); buildMap(); };
       ax.addEventListener("change", change);
       ay.addEventListener("change", change);
     }
@@ -103,6 +103,14 @@
     tooltip.hidden = true;
     wrap.append(mapCanvas, tooltip);
     block.appendChild(wrap);
+    const axesNote = document.createElement("div");  // axis names, as `mixme plot` labels them
+    axesNote.className = "note";
+    const range = (k) => `${data.axes[k]} in [${fmt(archive.low[k], 2)}, ${fmt(archive.high[k], 2)}]`;
+    const describeAxes = () => {
+      axesNote.textContent = DIM === 1 ? `x: ${range(0)}` : `x: ${range(axisX)}; y (up): ${range(axisY)}`;
+    };
+    describeAxes();
+    block.appendChild(axesNote);
     parent.appendChild(block);
     const mapCtx = mapCanvas.getContext("2d");
     let mapLayout = null;  // {kind, draw(), cellAt(px, py) -> cell or -1, cellPixel(cell) -> [px, py]}
