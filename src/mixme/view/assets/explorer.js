@@ -1026,7 +1026,9 @@
     // Play: the animation loop advances the replay from frame 0 (the page's clock)
     showFrame(0);
     playButton.click();
-    setTimeout(() => {
+    let polls = 0;
+    const waitForPlay = () => {  // animation frames come when the browser draws: poll, up to 10 s
+      if (current.frame === 0 && ++polls < 100) { setTimeout(waitForPlay, 100); return; }
       const reached = current.frame;
       if (playing) playButton.click();  // pause (unless it reached the end and stopped)
       out.push(`played_to=${reached}`);
@@ -1043,7 +1045,8 @@
       }
       document.title = "MIXME-AUTOTEST PASS " + out.join(" ");
       console.log("MIXME-AUTOTEST " + out.join(" "));
-    }, 500);
+    };
+    setTimeout(waitForPlay, 100);
   }
   if (AUTOTEST) {
     try { autotest(); } catch (e) { document.title = "MIXME-AUTOTEST FAIL exception " + e; }
