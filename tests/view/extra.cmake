@@ -16,3 +16,8 @@ if(MIXME_BUILD_PYTHON AND TARGET mixme_python)
   set_tests_properties(view.python PROPERTIES LABELS "python;view" TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MIXME_BIN=$<TARGET_FILE:mixme_cli>;MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 endif()
+
+# `mixme view` / `mixme study view` on bad input (label "cli;view").
+add_test(NAME view.cli COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/cli_test.sh $<TARGET_FILE:mixme_cli>)
+set_tests_properties(view.cli PROPERTIES LABELS "cli;view" TIMEOUT 120
+                     ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
