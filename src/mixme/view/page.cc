@@ -400,7 +400,9 @@ std::string view_html(const nlohmann::json& data, std::size_t* library_bytes) {
   html = replace_once(html, "<!--MIXME_THREE_LICENSE-->", licence);
   html = replace_once(html, "/*MIXME_THREE*/", script_safe(three));
   html = replace_once(html, "/*MIXME_ORBIT*/", script_safe(orbit));
-  html = replace_once(html, "/*MIXME_DATA*/", script_safe(data.dump()));
+  // invalid UTF-8 (a path or CSV with other bytes) becomes U+FFFD rather than an exception
+  html = replace_once(html, "/*MIXME_DATA*/",
+                      script_safe(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
   html = replace_once(html, "/*MIXME_EXPLORER*/", script_safe(view_asset("explorer.js")));
   return html;
 }

@@ -346,9 +346,23 @@
       if (mv.replayByCell.has(c)) lines.push("replay: click to play");
       return lines.join("\n");
     }
+    // The cell under a point, or a replayed cell whose ring is within 5 pixels (its cell may be
+    // narrower than a pixel: 1024 cells on a 480-pixel strip).
+    function cellNear(px, py) {
+      const c = mapLayout.cellAt(px, py);
+      if (c < 0 || mv.replayByCell.has(c)) return c;
+      let best = c, bestD = 25;
+      for (const r of data.replays) {
+        const [qx, qy] = mapLayout.cellPixel(r.cell);
+        if (mapLayout.kind === "bins" && mapLayout.cellAt(qx, qy) !== r.cell) continue;
+        const d = (qx - px) * (qx - px) + (qy - py) * (qy - py);
+        if (d <= bestD) { bestD = d; best = r.cell; }
+      }
+      return best;
+    }
     mapCanvas.addEventListener("mousemove", (ev) => {
       const [px, py] = eventPixel(ev);
-      const c = mapLayout.cellAt(px, py);
+      const c = cellNear(px, py);
       if (c < 0) { tooltip.hidden = true; return; }
       tooltip.textContent = cellText(c);
       tooltip.hidden = false;
@@ -360,7 +374,7 @@
     mapCanvas.addEventListener("click", (ev) => {
       const t0 = performance.now();
       const [px, py] = eventPixel(ev);
-      const c = mapLayout.cellAt(px, py);
+      const c = cellNear(px, py);
       if (c >= 0) selectCell(mv, c);
       clickHandled = { cell: c, ms: performance.now() - t0 };
     });
@@ -373,7 +387,7 @@
         const rect = mapCanvas.getBoundingClientRect();
         return { clientX: rect.left + px * rect.width / mapCanvas.width, clientY: rect.top + py * rect.height / mapCanvas.height, bubbles: true };
       },
-      shows(c) { const [px, py] = mapLayout.cellPixel(c); return mapLayout.cellAt(px, py) === c; },
+      shows(c) { const [px, py] = mapLayout.cellPixel(c); return cellNear(px, py) === c; },
     });
     buildMap();
     return mv;
