@@ -84,6 +84,21 @@ TEST(MemoryBudget, AbsurdPoliciesAreRefusedWithTheFigure) {
   }
 }
 
+TEST(MemoryBudget, EveryThreadCountsItsPoliciesAndSimulationData) {
+  // Issue 26: threads=4096 on a tiny hopper run peaked at 13.4 GB against an estimate of
+  // 281.5 MiB. Each thread now counts its packed MLPs and its mjData.
+  ExperimentConfig cfg = hopper({8});
+  cfg.threads = 4096;
+  const MemoryEstimate many = estimate_memory(cfg);
+  cfg.threads = 1;
+  const MemoryEstimate one = estimate_memory(cfg);
+  EXPECT_EQ(many.policies, 4096 * one.policies);
+  EXPECT_GT(one.policies, 100u * 1024u);  // mjData's stack dominates a tiny policy
+  cfg.threads = 4096;
+  cfg.memory_limit = "1G";
+  EXPECT_THAT(budget_error(cfg), HasSubstr("4096 threads"));
+}
+
 TEST(MemoryBudget, DefaultRunFitsAndConfiguredLimitsApply) {
   ExperimentConfig cfg = hopper({64, 64});
   EXPECT_NO_THROW(check_memory_budget(cfg));

@@ -66,6 +66,14 @@ def test_errors():
         mixme.Evaluator("hopper", episode_length=0)
 
 
+def test_memory_is_checked_before_the_threads_allocate():
+    """Issue 26: these sizes once killed the interpreter (SIGSEGV, or the OOM killer)."""
+    with pytest.raises(ValueError, match="threads need about .* lower threads or the hidden"):
+        mixme.Evaluator("hopper", hidden=(100000, 100000), threads=1)
+    with pytest.raises(ValueError, match="threads must be at most 4096"):
+        mixme.Evaluator("hopper", threads=10**6)
+
+
 def test_threads_sharing_one_evaluator():
     """Python threads may share an Evaluator: batches are serialised, results unchanged."""
     ev = mixme.Evaluator("hopper", hidden=(8,), threads=2, episode_length=30)
