@@ -178,11 +178,12 @@ std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentVi
     bytes = saturating_add(bytes,
                            mlp_cost(view.observation.size(), sizes, view.actuators.size()).packed_bytes);
   }
-  // MuJoCo's mjData: its stack dominates (nstack mjtNums), plus the state arrays.
+  // MuJoCo's mjData: its arrays (nbuffer bytes) and its stack (nstack mjtNums; 1.28 M for
+  // hopper, about 10 MiB: it dominates).
   const mjModel* m = robot.model();
   const std::uint64_t data =
-      saturating_mul(static_cast<std::uint64_t>(m->nstack) + 64u * (m->nq + m->nv + m->nbody),
-                     sizeof(mjtNum));
+      saturating_add(static_cast<std::uint64_t>(m->nbuffer),
+                     saturating_mul(static_cast<std::uint64_t>(m->nstack), sizeof(mjtNum)));
   return saturating_add(bytes, data);
 }
 
