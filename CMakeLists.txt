@@ -90,7 +90,10 @@ mixme_component(rollout   DEPS ${_rollout_deps} DEFINES ${_rollout_defs})
 if(NOT MIXME_WITH_MPI)
   mixme_exclude_sources(rollout "mpi_")
 endif()
-mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout
+# The particle world (simple_spread): its own world and evaluator; the MLPs of policy/ and
+# the reset-state and episode-result types of rollout/.
+mixme_component(particles DEPS mixme_core mixme_policy mixme_rollout Threads::Threads)
+mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout mixme_particles
                 yaml-cpp fmt::fmt hdf5::hdf5_cpp hdf5::hdf5 nlohmann_json::nlohmann_json)
 # build_commit(): the source tree's git commit, refreshed at every build.
 set(_commit_cc ${PROJECT_BINARY_DIR}/generated/build_commit.cc)

@@ -5,19 +5,23 @@
 
 #include "mixme/cli/commands.h"
 #include "mixme/cli/run_options.h"
+#include "mixme/particles/particle_summary.h"
 #include "mixme/robots/summary.h"
 
 namespace mixme::cli {
 
 void add_envs_command(CLI::App& app) {
   auto episode_length = std::make_shared<int>(300);
-  CLI::App* cmd = app.add_subcommand("envs", "list the robots and their multi-agent partitions");
+  CLI::App* cmd = app.add_subcommand(
+      "envs", "list the robots and their multi-agent partitions, and the particle tasks");
   cmd->add_option("--episode-length", *episode_length,
                   "episode length for the QD offset column (0 hides it)")
       ->check(whole_number(0, 1000000000))
       ->capture_default_str();
   cmd->callback([episode_length] {
     std::fputs(format_robot_table(robot_summaries(), *episode_length).c_str(), stdout);
+    std::fputs("\n", stdout);
+    std::fputs(format_particle_table().c_str(), stdout);
   });
 }
 

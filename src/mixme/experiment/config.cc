@@ -19,6 +19,7 @@
 #include "mixme/core/number_text.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
+#include "mixme/experiment/particle_options.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/registry.h"
 #include "mixme/rollout/reset_states.h"
@@ -255,7 +256,12 @@ const std::vector<KeyDef>& key_table() {
                                 &C::archive_high));
     t.push_back(uint_key("archive.cvt_samples", "uniform samples for the CVT k-means",
                          &C::archive_cvt_samples));
-    t.push_back(uint_key("episode_length", "control steps per episode", &C::episode_length));
+    t.push_back(uint_key("episode_length", "control steps per episode (simple_spread: 25 unless set)",
+                         &C::episode_length));
+    t.back().set = [set = t.back().set](C& c, const YAML::Node& n, const std::string& o) {
+      set(c, n, o);
+      c.episode_length_set = true;
+    };
     t.push_back(uint_list_key("policy.hidden", "hidden layer sizes of each agent's MLP",
                               &C::policy_hidden));
     t.push_back(uint_key("threads", "evaluation threads; 0 = all hardware threads", &C::threads));
@@ -309,12 +315,20 @@ const std::vector<KeyDef>& key_table() {
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
     t.push_back(uint_key("agents",
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
-                         "4 otherwise",
+                         "4 otherwise; simple_spread: particles, 2 to 48 (0 = 3)",
                          &C::agents));
     t.push_back(string_key("memory_limit",
                            "memory a run may use: auto (the machine's, or $MIXME_MEMORY_LIMIT) "
                            "or a size such as 8G, 512M",
                            &C::memory_limit));
+    t.push_back(string_key("particles.actions", "simple_spread: continuous | discrete",
+                           &C::particles_actions));
+    t.push_back(double_key("particles.local_ratio",
+                           "simple_spread: weight of the collision reward, in [0, 1]",
+                           [](C& c) -> double& { return c.particles_local_ratio; }));
+    t.push_back(string_key("particles.descriptor",
+                           "simple_spread: landmark_distance | spread_collisions",
+                           &C::particles_descriptor));
     return t;
   }();
   return table;
@@ -455,7 +469,9 @@ void validate_config(ExperimentConfig* cfg) {
                       : "both env '" + c.env + "' and task '" + c.task + "' are set; choose one");
   }
   if (!c.env.empty()) {
-    require_choice("env (robot)", c.env, robot_names());
+    std::vector<std::string> envs = robot_names();
+    for (const std::string& name : particle_task_names()) envs.push_back(name);
+    require_choice("env (robot or particle task)", c.env, envs);
   } else {
     require_choice("task", c.task, benchmark_task_names());
     if (c.descriptor != descriptor_kind_name(DescriptorKind::kFeetContact) ||
@@ -471,6 +487,7 @@ void validate_config(ExperimentConfig* cfg) {
   parse_descriptor_kind(c.descriptor);  // a config built in code is checked too
   parse_reward_kind(c.reward);
   parse_reset_states(c.reset_states);
+  validate_particle_config(cfg);  // particles.*, agents and episode_length of simple_spread
   const Method method = parse_method(c.method);
 
   require(c.batch_size > 0, "batch_size", "must be at least 1");
@@ -508,7 +525,7 @@ void validate_config(ExperimentConfig* cfg) {
     }
   }
   require(total > 0.0, "mix.mutation", mix_keys + " must be > 0");
-  if (single_agent(method)) {
+  if (single_agent(method) && !is_particle_config(c)) {
     require(c.agents <= 1, "agents", "must be 0 or 1 for method " + c.method);
   }
 

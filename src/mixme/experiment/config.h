@@ -73,6 +73,14 @@ struct ExperimentConfig {
   // $MIXME_MEMORY_LIMIT), else a size such as "8G" or "512M".
   std::string memory_limit = "auto";
 
+  // Particle tasks (env simple_spread; experiment/particle_options.h, docs/TASKS.md): the
+  // number of particles is `agents` (0 = 3).
+  std::string particles_actions = "continuous";            // continuous | discrete
+  double particles_local_ratio = 0.5;                      // weight of the collision reward
+  std::string particles_descriptor = "landmark_distance";  // | spread_collisions
+  // Whether episode_length was given (file or --set): simple_spread's default is 25, not 300.
+  bool episode_length_set = false;
+
   ExperimentConfig();
   bool is_robot() const { return !env.empty(); }
   // "env ant" or "task sphere".

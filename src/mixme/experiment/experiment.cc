@@ -5,6 +5,7 @@
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
+#include "mixme/experiment/particle_options.h"
 #include "mixme/rollout/reset_states.h"
 
 namespace mixme {
@@ -35,6 +36,10 @@ BenchmarkOptions benchmark_options(const ExperimentConfig& cfg) {
 }
 
 std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation& perturbation) {
+  if (is_particle_config(cfg)) {
+    if (!perturbation.is_identity()) throw InputError("perturbations apply to robots only");
+    return std::make_unique<ParticleTask>(particle_task_options(cfg));
+  }
   if (cfg.is_robot()) {
     return std::make_unique<RobotTask>(robot_task_options(cfg), perturbation);
   }
@@ -46,7 +51,9 @@ std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation&
 
 TaskShape task_shape(const ExperimentConfig& cfg) {
   TaskShape shape;
-  if (cfg.is_robot()) {
+  if (is_particle_config(cfg)) {
+    shape.spec = particle_task_spec(particle_task_options(cfg));
+  } else if (cfg.is_robot()) {
     RobotTaskShape robot = robot_task_shape(robot_task_options(cfg));
     shape.spec = std::move(robot.spec);
     shape.views = std::move(robot.views);
@@ -79,6 +86,7 @@ void resolve_defaults(const TaskSpec& spec, ExperimentConfig* cfg) {
     cfg->dimension = spec.layout.total();
     cfg->agents = spec.layout.num_agents();
   }
+  if (is_particle_config(*cfg)) cfg->agents = particle_task_options(*cfg).agents;
 }
 
 ArchiveConfig archive_config(const ExperimentConfig& cfg) {

@@ -9,6 +9,7 @@
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_identity.h"
+#include "mixme/particles/particle_task.h"
 #include "mixme/rollout/robot_task.h"
 
 namespace mixme {
@@ -116,9 +117,13 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
     throw InputError("run " + run.dir + ": the stored teams do not fit " + run.config.target() +
                      " as this build defines it (agent parameter counts differ)");
   }
-  if (auto* robot = dynamic_cast<RobotTask*>(task.get())) {
+  auto* robot = dynamic_cast<RobotTask*>(task.get());
+  auto* particles = dynamic_cast<ParticleTask*>(task.get());  // episodic too
+  if (robot || particles) {
     const std::vector<std::uint64_t> ids(cells.begin(), cells.end());
-    const EpisodeResults r = robot->evaluate_episodes(teams, ids, seed, episodes, first_episode);
+    const EpisodeResults r =
+        robot ? robot->evaluate_episodes(teams, ids, seed, episodes, first_episode)
+              : particles->evaluate_episodes(teams, ids, seed, episodes, first_episode);
     for (std::size_t t = 0; t < cells.size(); ++t) {
       std::vector<double> f(episodes);
       out[t].mean_descriptor.assign(dim, 0.0);

@@ -1,0 +1,406 @@
+#include "mixme/particles/particle_task.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+#include "hwy/aligned_allocator.h"
+#include "mixme/core/error.h"
+#include "mixme/policy/mlp.h"
+#include "mixme/policy/mlp_shape.h"
+
+namespace mixme {
+
+namespace {
+
+using C = SpreadConstants;
+
+constexpr double kSqrt2 = 1.4142135623730951;
+
+std::vector<MlpShape> agent_shapes(const ParticleTaskOptions& o) {
+  const std::size_t obs = spread_observation_size(o.agents);
+  if (o.single_agent) {
+    return {MlpShape{o.agents * obs, o.hidden, o.agents * C::kActionSize}};
+  }
+  return std::vector<MlpShape>(o.agents, MlpShape{obs, o.hidden, C::kActionSize});
+}
+
+void check_options(const ParticleTaskOptions& o) {
+  if (!is_particle_task(o.task)) fail_unknown("particle task", o.task, particle_task_names());
+  SpreadWorld(o.agents, o.local_ratio);  // InputError for agents or local_ratio
+  if (o.hidden.empty()) {
+    throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
+  }
+  if (o.episode_length < 1) {
+    throw InputError("episode_length must be >= 1, got " + std::to_string(o.episode_length));
+  }
+  if (o.episodes < 1) throw InputError("episodes must be >= 1, got " + std::to_string(o.episodes));
+  if (o.threads < 0) {
+    throw InputError("threads must be >= 0 (0 = all cores), got " + std::to_string(o.threads));
+  }
+  for (const MlpShape& s : agent_shapes(o)) s.validate();
+}
+
+std::size_t descriptor_dim(const ParticleTaskOptions& o) {
+  return o.descriptor == SpreadDescriptor::kLandmarkDistance ? o.agents : 2;
+}
+
+}  // namespace
+
+std::vector<std::string> particle_task_names() { return {"simple_spread"}; }
+
+bool is_particle_task(const std::string& name) {
+  for (const std::string& n : particle_task_names()) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> spread_descriptor_names() {
+  return {"landmark_distance", "spread_collisions"};
+}
+
+const char* spread_descriptor_name(SpreadDescriptor value) {
+  return value == SpreadDescriptor::kSpreadCollisions ? "spread_collisions" : "landmark_distance";
+}
+
+SpreadDescriptor parse_spread_descriptor(const std::string& name) {
+  if (name == "landmark_distance") return SpreadDescriptor::kLandmarkDistance;
+  if (name == "spread_collisions") return SpreadDescriptor::kSpreadCollisions;
+  fail_unknown("particles.descriptor", name, spread_descriptor_names());
+}
+
+double spread_min_team_reward(std::size_t agents, double local_ratio) {
+  const double n = static_cast<double>(agents);
+  return -(n * (1.0 - local_ratio) * n * 2.0 * kSqrt2 + local_ratio * n * (n - 1.0));
+}
+
+TaskSpec particle_task_spec(const ParticleTaskOptions& options) {
+  check_options(options);
+  TaskSpec spec;
+  spec.name = options.task + "/" +
+              (options.single_agent ? std::string("single")
+                                    : std::to_string(options.agents) + "x1");
+  std::vector<std::size_t> sizes;
+  for (const MlpShape& s : agent_shapes(options)) sizes.push_back(s.parameter_count());
+  spec.layout = TeamLayout(std::move(sizes));
+  spec.descriptor_dim = descriptor_dim(options);
+  spec.descriptor_low.assign(spec.descriptor_dim, 0.0);
+  spec.descriptor_high.assign(spec.descriptor_dim, 1.0);
+  spec.qd_offset =
+      options.episode_length * -spread_min_team_reward(options.agents, options.local_ratio);
+  return spec;
+}
+
+// ---- SpreadEpisodeRunner ----
+
+struct SpreadEpisodeRunner::Impl {
+  std::vector<Mlp> mlps;
+  std::vector<std::size_t> sizes;
+  hwy::AlignedFreeUniquePtr<float[]> obs_f;  // every agent's observation, agent-major
+  std::vector<double> obs_d;                 // one agent's observation
+  std::vector<double> actions;               // [N x 5]
+  std::vector<double> sums;                  // descriptor accumulators
+};
+
+SpreadEpisodeRunner::SpreadEpisodeRunner(const ParticleTaskOptions& options)
+    : impl_(std::make_unique<Impl>()),
+      options_(options),
+      world_(options.agents, options.local_ratio) {
+  check_options(options_);
+  const bool continuous = options_.actions == SpreadActions::kContinuous;
+  for (const MlpShape& s : agent_shapes(options_)) {
+    impl_->mlps.emplace_back(s, std::vector<double>(s.output, continuous ? 0.0 : -1.0),
+                             std::vector<double>(s.output, 1.0));
+    impl_->sizes.push_back(s.parameter_count());
+  }
+  const std::size_t obs = spread_observation_size(options_.agents);
+  impl_->obs_f = hwy::AllocateAligned<float>(options_.agents * obs);
+  impl_->obs_d.assign(obs, 0.0);
+  impl_->actions.assign(options_.agents * C::kActionSize, 0.0);
+  impl_->sums.assign(options_.agents, 0.0);
+}
+
+SpreadEpisodeRunner::~SpreadEpisodeRunner() = default;
+
+void SpreadEpisodeRunner::set_team(const Gene* team) {
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < impl_->mlps.size(); ++i) {
+    impl_->mlps[i].set_parameters(team + offset);
+    offset += impl_->sizes[i];
+  }
+}
+
+void SpreadEpisodeRunner::act(double* actions) {
+  const std::size_t n = options_.agents;
+  const std::size_t obs = spread_observation_size(n);
+  float* obs_f = impl_->obs_f.get();
+  for (std::size_t i = 0; i < n; ++i) {
+    world_.observe(i, impl_->obs_d.data());
+    for (std::size_t k = 0; k < obs; ++k) obs_f[i * obs + k] = static_cast<float>(impl_->obs_d[k]);
+  }
+  if (options_.single_agent) {
+    impl_->mlps[0].forward(obs_f, actions);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      impl_->mlps[i].forward(obs_f + i * obs, actions + i * C::kActionSize);
+    }
+  }
+}
+
+double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2]) {
+  const std::size_t n = options_.agents;
+  const int steps = options_.episode_length;
+  const double nd = static_cast<double>(n);
+  const double lr = options_.local_ratio;
+  world_.reset(rng);
+  std::vector<double>& sums = impl_->sums;
+  std::fill(sums.begin(), sums.end(), 0.0);
+  double spread = 0.0, colliding = 0.0;
+  double fitness = 0.0, distance_term = 0.0, collision_term = 0.0;
+  const std::vector<double>& p = world_.agent_pos();
+  for (int t = 0; t < steps; ++t) {
+    act(impl_->actions.data());
+    world_.step_actions(options_.actions, impl_->actions.data());
+    const SpreadRewards& r = world_.rewards();
+    fitness += r.team;
+    distance_term += nd * (r.global * (1.0 - lr));
+    double local = 0.0;
+    std::size_t in_collision = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      local += r.local[i] * lr;
+      if (r.local[i] < 0.0) ++in_collision;
+    }
+    collision_term += local;
+    if (options_.descriptor == SpreadDescriptor::kLandmarkDistance) {
+      for (std::size_t i = 0; i < n; ++i) sums[i] += world_.nearest_landmark_distance(i);
+    } else {
+      double total = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = i + 1; j < n; ++j) {
+          const double dx = p[2 * i] - p[2 * j], dy = p[2 * i + 1] - p[2 * j + 1];
+          total += std::sqrt(dx * dx + dy * dy);
+        }
+      }
+      spread += total / (nd * (nd - 1.0) / 2.0);
+      colliding += static_cast<double>(in_collision) / nd;
+    }
+  }
+  const double ts = static_cast<double>(steps);
+  if (options_.descriptor == SpreadDescriptor::kLandmarkDistance) {
+    for (std::size_t i = 0; i < n; ++i) descriptor[i] = std::fmin(sums[i] / ts / kSqrt2, 1.0);
+  } else {
+    descriptor[0] = std::fmin(spread / ts / (2.0 * kSqrt2), 1.0);
+    descriptor[1] = colliding / ts;
+  }
+  terms[0] = distance_term;
+  terms[1] = collision_term;
+  return std::fmax(fitness, ts * spread_min_team_reward(n, lr));
+}
+
+// ---- the evaluator: persistent threads, one runner each ----
+
+class ParticleTask::Evaluation : public Evaluator {
+ public:
+  using Job = std::function<void(SpreadEpisodeRunner&, std::size_t)>;
+
+  Evaluation(const ParticleTaskOptions& options, TeamLayout layout)
+      : options_(options), layout_(std::move(layout)) {
+    threads_ = options.threads > 0
+                   ? options.threads
+                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    for (int t = 0; t < threads_; ++t) {
+      runners_.push_back(std::make_unique<SpreadEpisodeRunner>(options_));
+    }
+    for (int t = 1; t < threads_; ++t) helpers_.emplace_back([this, t] { helper_loop(t); });
+  }
+
+  ~Evaluation() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (std::thread& thread : helpers_) thread.join();
+  }
+
+  int parallelism() const override { return threads_; }
+  int threads() const { return threads_; }
+
+  void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) override {
+    if (!(teams.layout() == layout_)) {
+      throw InputError("simple_spread: the batch's team layout does not match the task's (" +
+                       std::to_string(teams.layout().total()) + " vs " +
+                       std::to_string(layout_.total()) + " genes per team)");
+    }
+    const std::size_t batch = teams.size();
+    const std::size_t dim = descriptor_dim(options_);
+    const int episodes = options_.episodes;
+    out->term_names = {"distance", "collision"};
+    out->resize(batch, dim);
+    const std::uint64_t reset_iteration =
+        options_.reset_states == ResetStates::kPerSlot ? 0 : key.iteration;
+    run(batch, [&](SpreadEpisodeRunner& runner, std::size_t b) {
+      runner.set_team(teams.team(b));
+      std::vector<double> d(dim, 0.0);
+      double* descriptor = out->descriptor(b);
+      double* terms = out->terms.data() + b * 2;
+      double fitness = 0.0;
+      for (int e = 0; e < episodes; ++e) {
+        Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, reset_iteration,
+                              (key.first_index + b) * episodes + e);
+        double t[2];
+        fitness += runner.play(rng, d.data(), t);
+        for (std::size_t f = 0; f < dim; ++f) descriptor[f] += d[f];
+        terms[0] += t[0];
+        terms[1] += t[1];
+      }
+      if (episodes > 1) {
+        fitness /= episodes;
+        for (std::size_t f = 0; f < dim; ++f) descriptor[f] /= episodes;
+        terms[0] /= episodes;
+        terms[1] /= episodes;
+      }
+      out->fitness[b] = fitness;
+      out->length[b] = options_.episode_length;
+    });
+    out->env_steps = static_cast<std::uint64_t>(batch) * episodes * options_.episode_length;
+  }
+
+  void evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
+                         std::uint64_t seed, int episodes, std::uint64_t first_episode,
+                         EpisodeResults* out) {
+    if (!(teams.layout() == layout_)) {
+      throw InputError("simple_spread: the teams' layout does not match the task's");
+    }
+    if (cells.size() != teams.size()) {
+      throw std::invalid_argument("simple_spread: one cell id per team expected");
+    }
+    if (episodes < 1) throw InputError("episodes must be >= 1, got " + std::to_string(episodes));
+    const std::size_t num_teams = teams.size();
+    const std::size_t per_team = static_cast<std::size_t>(episodes);
+    const std::size_t dim = descriptor_dim(options_);
+    out->num_teams = num_teams;
+    out->episodes = per_team;
+    out->descriptor_dim = dim;
+    out->fitness.assign(num_teams * per_team, 0.0);
+    out->descriptors.assign(num_teams * per_team * dim, 0.0);
+    out->length.assign(num_teams * per_team, options_.episode_length);
+    run(num_teams * per_team, [&](SpreadEpisodeRunner& runner, std::size_t item) {
+      const std::size_t t = item / per_team, e = item % per_team;
+      runner.set_team(teams.team(t));
+      Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], first_episode + e);
+      double terms[2];
+      out->fitness[item] = runner.play(rng, out->descriptors.data() + item * dim, terms);
+    });
+    out->env_steps = static_cast<std::uint64_t>(num_teams * per_team) * options_.episode_length;
+  }
+
+ private:
+  // Runs job(runner, item) for every item in [0, items) on every thread; rethrows the first
+  // exception.
+  void run(std::size_t items, const Job& job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = &job;
+      items_ = items;
+      next_.store(0);
+      error_ = nullptr;
+      running_ = static_cast<int>(helpers_.size());
+      ++generation_;
+    }
+    start_.notify_all();
+    drain(*runners_[0]);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return running_ == 0; });
+    job_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  void helper_loop(int index) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      drain(*runners_[index]);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (--running_ == 0) done_.notify_one();
+    }
+  }
+
+  void drain(SpreadEpisodeRunner& runner) {
+    for (;;) {
+      const std::size_t item = next_.fetch_add(1);
+      if (item >= items_) return;
+      try {
+        (*job_)(runner, item);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+        next_.store(items_);
+      }
+    }
+  }
+
+  ParticleTaskOptions options_;
+  TeamLayout layout_;
+  int threads_ = 1;
+  std::vector<std::unique_ptr<SpreadEpisodeRunner>> runners_;
+  std::vector<std::thread> helpers_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+  int running_ = 0;
+  const Job* job_ = nullptr;
+  std::size_t items_ = 0;
+  std::atomic<std::size_t> next_{0};
+  std::exception_ptr error_;
+};
+
+// ---- ParticleTask ----
+
+ParticleTask::ParticleTask(const ParticleTaskOptions& options)
+    : options_(options), spec_(particle_task_spec(options)) {
+  evaluation_ = std::make_unique<Evaluation>(options_, spec_.layout);
+}
+
+ParticleTask::~ParticleTask() = default;
+
+Evaluator& ParticleTask::evaluator() { return *evaluation_; }
+
+int ParticleTask::threads() const { return evaluation_->threads(); }
+
+void ParticleTask::initialise(TeamBatch* teams, std::uint64_t seed) const {
+  if (!(teams->layout() == spec_.layout)) {
+    throw InputError("task " + spec_.name + ": the batch's team layout does not match");
+  }
+  const std::vector<MlpShape> shapes = agent_shapes(options_);
+  for (std::size_t b = 0; b < teams->size(); ++b) {
+    Rng rng = Rng::stream(seed, Purpose::kInitialTeams, 0, b);
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      lecun_uniform_init(shapes[i], rng, teams->agent(b, i));
+    }
+  }
+}
+
+EpisodeResults ParticleTask::evaluate_episodes(const TeamBatch& teams,
+                                               const std::vector<std::uint64_t>& cells,
+                                               std::uint64_t seed, int episodes,
+                                               std::uint64_t first_episode) {
+  EpisodeResults out;
+  evaluation_->evaluate_episodes(teams, cells, seed, episodes, first_episode, &out);
+  return out;
+}
+
+}  // namespace mixme

@@ -1,0 +1,224 @@
+#include "mixme/particles/spread_world.h"
+
+#include <cmath>
+
+#include "mixme/core/error.h"
+
+namespace mixme {
+
+namespace {
+
+using C = SpreadConstants;
+
+// Beyond this centre distance two agents' contact force is exactly zero in double precision:
+// pen = k * log1p(exp(-(d - 2r) / k)) and exp underflows to 0 once (d - 2r) / k > 745.2, i.e.
+// d > 2r + 0.7452. Skipping those pairs changes no bit.
+constexpr double kContactCutoff = 2.0 * C::kAgentSize + 0.75;
+
+}  // namespace
+
+std::vector<std::string> spread_actions_names() { return {"continuous", "discrete"}; }
+
+const char* spread_actions_name(SpreadActions value) {
+  return value == SpreadActions::kDiscrete ? "discrete" : "continuous";
+}
+
+SpreadActions parse_spread_actions(const std::string& name) {
+  if (name == "continuous") return SpreadActions::kContinuous;
+  if (name == "discrete") return SpreadActions::kDiscrete;
+  fail_unknown("particles.actions", name, spread_actions_names());
+}
+
+double logaddexp0(double x) {
+  // numpy's npy_logaddexp(0, x).
+  if (x == 0.0) return M_LN2;
+  const double tmp = 0.0 - x;
+  if (tmp > 0.0) return 0.0 + std::log1p(std::exp(-tmp));
+  if (tmp <= 0.0) return x + std::log1p(std::exp(tmp));
+  return tmp;  // NaN
+}
+
+int spread_argmax(const double* a) {
+  int best = 0;
+  for (int k = 1; k < static_cast<int>(C::kActionSize); ++k) {
+    if (a[k] > a[best]) best = k;
+  }
+  return best;
+}
+
+void spread_discrete_force(int action, double u[2]) {
+  u[0] = 0.0;
+  u[1] = 0.0;
+  if (action == 1) u[0] = -1.0;
+  if (action == 2) u[0] = +1.0;
+  if (action == 3) u[1] = -1.0;
+  if (action == 4) u[1] = +1.0;
+  u[0] *= C::kSensitivity;
+  u[1] *= C::kSensitivity;
+}
+
+void spread_action_force(SpreadActions actions, const double* a, double u[2]) {
+  if (actions == SpreadActions::kDiscrete) {
+    spread_discrete_force(spread_argmax(a), u);
+    return;
+  }
+  double c[C::kActionSize];
+  for (std::size_t k = 0; k < C::kActionSize; ++k) c[k] = std::fmin(std::fmax(a[k], 0.0), 1.0);
+  u[0] = 0.0;
+  u[1] = 0.0;
+  u[0] += c[1] - c[2];
+  u[1] += c[3] - c[4];
+  u[0] *= C::kSensitivity;
+  u[1] *= C::kSensitivity;
+}
+
+SpreadWorld::SpreadWorld(std::size_t n, double local_ratio) : n_(n), local_ratio_(local_ratio) {
+  if (n < kMinSpreadAgents || n > kMaxSpreadAgents) {
+    throw InputError("config key 'agents' = " + std::to_string(n) + ": simple_spread takes " +
+                     std::to_string(kMinSpreadAgents) + " to " +
+                     std::to_string(kMaxSpreadAgents) + " agents");
+  }
+  if (!(local_ratio >= 0.0 && local_ratio <= 1.0)) {
+    throw InputError("config key 'particles.local_ratio' must be in [0, 1], got " +
+                     std::to_string(local_ratio));
+  }
+  pos_.assign(2 * n_, 0.0);
+  vel_.assign(2 * n_, 0.0);
+  landmarks_.assign(2 * n_, 0.0);
+  force_.assign(2 * n_, 0.0);
+  u_.assign(2 * n_, 0.0);
+  rewards_.local.assign(n_, 0.0);
+  rewards_.agent.assign(n_, 0.0);
+}
+
+void SpreadWorld::reset(Rng& rng) {
+  for (std::size_t i = 0; i < n_; ++i) {
+    pos_[2 * i] = rng.uniform(-1.0, 1.0);
+    pos_[2 * i + 1] = rng.uniform(-1.0, 1.0);
+    vel_[2 * i] = 0.0;
+    vel_[2 * i + 1] = 0.0;
+  }
+  for (std::size_t l = 0; l < n_; ++l) {
+    landmarks_[2 * l] = rng.uniform(-1.0, 1.0);
+    landmarks_[2 * l + 1] = rng.uniform(-1.0, 1.0);
+  }
+}
+
+void SpreadWorld::set_state(const double* agent_pos, const double* agent_vel,
+                            const double* landmark_pos) {
+  for (std::size_t k = 0; k < 2 * n_; ++k) {
+    pos_[k] = agent_pos[k];
+    vel_[k] = agent_vel[k];
+    landmarks_[k] = landmark_pos[k];
+  }
+}
+
+void SpreadWorld::step(const double* u) {
+  // apply_action_force
+  for (std::size_t k = 0; k < 2 * n_; ++k) force_[k] = u[k];
+  // apply_environment_force: pairs a < b in order; landmarks do not collide.
+  const double dist_min = C::kAgentSize + C::kAgentSize;
+  const double k = C::kContactMargin;
+  for (std::size_t a = 0; a < n_; ++a) {
+    for (std::size_t b = a + 1; b < n_; ++b) {
+      const double dx = pos_[2 * a] - pos_[2 * b];
+      const double dy = pos_[2 * a + 1] - pos_[2 * b + 1];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 > kContactCutoff * kContactCutoff) continue;  // the force is exactly 0
+      const double dist = std::sqrt(d2);
+      const double penetration = logaddexp0(-(dist - dist_min) / k) * k;
+      const double fx = C::kContactForce * dx / dist * penetration;
+      const double fy = C::kContactForce * dy / dist * penetration;
+      force_[2 * a] = fx + force_[2 * a];
+      force_[2 * a + 1] = fy + force_[2 * a + 1];
+      force_[2 * b] = -fx + force_[2 * b];
+      force_[2 * b + 1] = -fy + force_[2 * b + 1];
+    }
+  }
+  // integrate_state (PettingZoo order: damping, force, position; no max speed)
+  for (std::size_t i = 0; i < 2 * n_; ++i) {
+    vel_[i] = vel_[i] * (1.0 - C::kDamping);
+    vel_[i] += (force_[i] / C::kMass) * C::kDt;
+    pos_[i] += vel_[i] * C::kDt;
+  }
+  compute_rewards();
+}
+
+void SpreadWorld::step_actions(SpreadActions actions, const double* a) {
+  for (std::size_t i = 0; i < n_; ++i) {
+    spread_action_force(actions, a + i * C::kActionSize, u_.data() + 2 * i);
+  }
+  step(u_.data());
+}
+
+double SpreadWorld::nearest_landmark_distance(std::size_t i) const {
+  double best = INFINITY;
+  for (std::size_t l = 0; l < n_; ++l) {
+    const double dx = pos_[2 * i] - landmarks_[2 * l];
+    const double dy = pos_[2 * i + 1] - landmarks_[2 * l + 1];
+    best = std::fmin(best, std::sqrt(dx * dx + dy * dy));
+  }
+  return best;
+}
+
+void SpreadWorld::compute_rewards() {
+  // global_reward: for each landmark, the distance of the nearest agent
+  double global = 0.0;
+  for (std::size_t l = 0; l < n_; ++l) {
+    double best = INFINITY;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double dx = pos_[2 * i] - landmarks_[2 * l];
+      const double dy = pos_[2 * i + 1] - landmarks_[2 * l + 1];
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d < best) best = d;
+    }
+    global -= best;
+  }
+  rewards_.global = global;
+  // reward(agent): -1 per other agent in collision (dist < r_i + r_j)
+  const double dist_min = C::kAgentSize + C::kAgentSize;
+  for (std::size_t i = 0; i < n_; ++i) rewards_.local[i] = 0.0;
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t j = i + 1; j < n_; ++j) {
+      const double dx = pos_[2 * i] - pos_[2 * j];
+      const double dy = pos_[2 * i + 1] - pos_[2 * j + 1];
+      if (std::sqrt(dx * dx + dy * dy) < dist_min) {
+        rewards_.local[i] -= 1.0;
+        rewards_.local[j] -= 1.0;
+        ++pairs;
+      }
+    }
+  }
+  rewards_.colliding_pairs = pairs;
+  double team = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    rewards_.agent[i] = global * (1.0 - local_ratio_) + rewards_.local[i] * local_ratio_;
+    team += rewards_.agent[i];
+  }
+  rewards_.team = team;
+}
+
+void SpreadWorld::observe(std::size_t i, double* out) const {
+  const double px = pos_[2 * i], py = pos_[2 * i + 1];
+  std::size_t o = 0;
+  out[o++] = vel_[2 * i];
+  out[o++] = vel_[2 * i + 1];
+  out[o++] = px;
+  out[o++] = py;
+  for (std::size_t l = 0; l < n_; ++l) {
+    out[o++] = landmarks_[2 * l] - px;
+    out[o++] = landmarks_[2 * l + 1] - py;
+  }
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (j == i) continue;
+    out[o++] = pos_[2 * j] - px;
+    out[o++] = pos_[2 * j + 1] - py;
+  }
+  for (std::size_t j = 0; j + 1 < n_; ++j) {  // silent agents: communication zeros
+    out[o++] = 0.0;
+    out[o++] = 0.0;
+  }
+}
+
+}  // namespace mixme
