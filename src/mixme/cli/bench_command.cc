@@ -9,6 +9,7 @@
 #include "mixme/cli/commands.h"
 #include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
+#include "mixme/particles/particle_throughput.h"
 #include "mixme/robots/registry.h"
 #include "mixme/rollout/throughput.h"
 #ifdef MIXME_WITH_MPI
@@ -29,10 +30,33 @@ struct BenchArgs {
   int episode_length = 300;
   std::vector<std::size_t> hidden = {64, 64};
   bool single_agent = false;
+  bool episode_length_given = false;
   bool mpi = false;
   bool simd = false;
   std::string integrator = "default";
+  // --robot simple_spread (the particle world, particle_throughput.h)
+  std::vector<std::size_t> agents = {3, 24};
+  std::string actions = "continuous";
 };
+
+void run_particle_bench(const BenchArgs& args) {
+  std::vector<SpreadThroughputResult> results;
+  for (std::size_t n : args.agents) {
+    SpreadThroughputOptions o;
+    o.task.agents = n;
+    o.task.actions = parse_spread_actions(args.actions);
+    o.task.single_agent = args.single_agent;
+    o.task.hidden = args.hidden;
+    o.task.episode_length =
+        args.episode_length_given ? args.episode_length : SpreadConstants::kDefaultEpisodeLength;
+    o.seconds = args.seconds;
+    o.rounds = args.rounds;
+    o.threads = args.threads;
+    results.push_back(measure_spread_throughput(o));
+    std::fprintf(stderr, "measured simple_spread N=%zu\n", n);
+  }
+  std::fputs(format_spread_throughput_table(results).c_str(), stdout);
+}
 
 std::vector<std::string> robots_to_measure(const std::string& robot) {
   if (robot == "all") return robot_names();
@@ -62,6 +86,11 @@ void run_bench(const BenchArgs& args) {
   if (!(args.seconds > 0.0)) throw InputError("--seconds must be > 0");
   if (args.threads < 0) throw InputError("--threads must be >= 0 (0 = all cores)");
   if (args.rounds < 1) throw InputError("--rounds must be >= 1");
+  if (is_particle_task(args.robot)) {
+    if (args.mpi || args.simd) throw InputError("--mpi and --simd measure robots only");
+    run_particle_bench(args);
+    return;
+  }
   const std::vector<std::string> robots = robots_to_measure(args.robot);
   if (args.mpi) {
 #ifdef MIXME_WITH_MPI
@@ -129,7 +158,15 @@ void add_bench_command(CLI::App& app) {
       "bench",
       "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
       "on all threads (c), ratios and the paper workload's core-hours");
-  cmd->add_option("--robot", args->robot, "robot name or 'all'")->capture_default_str();
+  cmd->add_option("--robot", args->robot,
+                  "robot name or 'all' (the robots), or simple_spread (the particle world: "
+                  "engine vs policy-only bound, --agents)")
+      ->capture_default_str();
+  cmd->add_option("--agents", args->agents, "simple_spread: team sizes to measure (2..48 each)")
+      ->check(whole_number(2, 48))
+      ->capture_default_str();
+  cmd->add_option("--actions", args->actions, "simple_spread: continuous | discrete")
+      ->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "seconds per measurement")
       ->check(number_in(0.001, 86400.0))
       ->capture_default_str();
@@ -141,8 +178,10 @@ void add_bench_command(CLI::App& app) {
                   "threads for (c), or per rank with --mpi (0 = all cores; --mpi: 1)")
       ->check(whole_number(0, 4096))
       ->capture_default_str();
-  cmd->add_option("--episode-length", args->episode_length, "control steps per episode")
+  cmd->add_option("--episode-length", args->episode_length,
+                  "control steps per episode (simple_spread: 25 unless given)")
       ->check(whole_number(1, 10000000))
+      ->each([args](const std::string&) { args->episode_length_given = true; })
       ->capture_default_str();
   cmd->add_option("--hidden", args->hidden,
                   "hidden layer sizes of every agent's MLP (1..4096 each)")

@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# End-to-end checks of the mixme command on the particle world (simple_spread):
+# particles.sh <mixme binary> <source dir> <scratch dir> <case>.
+set -uo pipefail
+MIXME="$1"; SRC="$2"; CASE="$4"
+# A fresh folder per run (mktemp -d), so concurrent runs never share a file; removed on success.
+mkdir -p "$3"; WORK="$(mktemp -d "$3/$4.XXXXXX")"; cd "$WORK"
+export MIXME_CACHE_DIR="$WORK/cvt_cache"  # not the user's ~/.cache
+trap 'status=$?; cd /; [ "$status" = 0 ] && rm -rf "$WORK"' EXIT
+
+fail() { echo "FAIL (particles $CASE): $*" >&2; exit 1; }
+expect_exit() {
+  local want="$1"; shift
+  "$@" >out.txt 2>err.txt; local got=$?
+  [ "$got" = "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
+}
+lines() { wc -l <"$1" | tr -d ' '; }
+SMALL=(--set iterations=3 --set batch_size=16 --set policy.hidden=8 --set archive.cells=32
+       --set archive.cvt_samples=2000 --set threads=1)
+
+case "$CASE" in
+  envs)
+    expect_exit 0 "$MIXME" envs
+    grep -q 'simple_spread' out.txt || fail "envs does not list simple_spread"
+    grep -qE '^ +N=3 +18 +5 ' out.txt || fail "envs: simple_spread N=3 is not 18 obs, 5 actions"
+    grep -qE '^ +N=48 ' out.txt || fail "envs: no N=48 row"
+    ;;
+  train_every_method)
+    # The issue's command, then every method x action type.
+    expect_exit 0 "$MIXME" train --env simple_spread --set agents=12 --method mixme "${SMALL[@]}" \
+      --seed 1 --out run12 --quiet
+    [ "$(lines run12/metrics.csv)" = 5 ] || fail "run12: expected a header and 4 rows"
+    grep -q '^episode_length: 25$' run12/config.yaml || fail "simple_spread's default is 25 steps"
+    grep -q '^agents: 12$' run12/config.yaml || fail "config.yaml does not record agents: 12"
+    for actions in continuous discrete; do
+      for method in single naive mixme; do
+        expect_exit 0 "$MIXME" train --env simple_spread --method "$method" --set agents=6 \
+          --set "particles.actions=$actions" "${SMALL[@]}" --seed 2 --out "r_${actions}_$method" --quiet
+        awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "coverage") c = i}
+                 NR > 1 && $c <= 0 {bad = 1} END {exit bad}' "r_${actions}_$method/metrics.csv" ||
+          fail "$actions $method: an empty archive"
+      done
+    done
+    # The team-level descriptor: a 2-D archive at 24 agents.
+    expect_exit 0 "$MIXME" train --env simple_spread --set agents=24 \
+      --set particles.descriptor=spread_collisions "${SMALL[@]}" --seed 1 --out r24 --quiet
+    ;;
+  config_file)
+    cfg="$SRC/configs/quick/simple_spread-mixme.yaml"
+    expect_exit 0 "$MIXME" train --config "$cfg" "${SMALL[@]}" --seed 1 --out quick --quiet
+    grep -q '^env: simple_spread$' quick/config.yaml || fail "config file run is not simple_spread"
+    grep -q '^agents: 6$' quick/config.yaml || fail "config file's agents: 6 lost"
+    # A sweep over it.
+    expect_exit 0 "$MIXME" sweep --config "$cfg" --grid particles.local_ratio=0.25,0.75 \
+      "${SMALL[@]}" --seeds 1 --out sweep
+    [ "$(find sweep -name metrics.csv | wc -l)" = 2 ] || fail "sweep: expected 2 runs"
+    ;;
+  eval_resume)
+    expect_exit 0 "$MIXME" train --env simple_spread --set agents=3 "${SMALL[@]}" --seed 4 \
+      --out run --quiet
+    expect_exit 0 "$MIXME" eval --run run --best --episodes 5
+    grep -q 'archived' out.txt || fail "eval printed no archived/mean fitness table"
+    expect_exit 0 "$MIXME" train --resume run --set iterations=6 --quiet
+    [ "$(lines run/metrics.csv)" = 8 ] || fail "resume: expected 7 rows"
+    # A resumed run equals an uninterrupted one.
+    expect_exit 0 "$MIXME" train --env simple_spread --set agents=3 "${SMALL[@]}" \
+      --set iterations=6 --seed 4 --out straight --quiet
+    cmp -s <(cut -d, -f1-3,5- run/metrics.csv) <(cut -d, -f1-3,5- straight/metrics.csv) ||
+      fail "resumed and uninterrupted runs differ"
+    expect_exit 2 "$MIXME" generalise --run run --perturbation gravity
+    ;;
+  reset_states)
+    expect_exit 0 "$MIXME" train --env simple_spread --set reset_states=per_slot "${SMALL[@]}" \
+      --seed 1 --out slot --quiet
+    grep -q '^reset_states: per_slot$' slot/config.yaml || fail "per_slot not recorded"
+    expect_exit 0 "$MIXME" train --env simple_spread "${SMALL[@]}" --seed 1 --out fresh --quiet
+    if cmp -s <(cut -d, -f1-3,5- slot/metrics.csv) <(cut -d, -f1-3,5- fresh/metrics.csv); then
+      fail "per_slot and per_episode runs should differ after iteration 0"
+    fi
+    # Iteration 0 draws the same states either way.
+    [ "$(sed -n 2p slot/metrics.csv | cut -d, -f5)" = "$(sed -n 2p fresh/metrics.csv | cut -d, -f5)" ] ||
+      fail "iteration 0 should be the same under per_slot and per_episode"
+    ;;
+  bad_inputs)
+    expect_exit 2 "$MIXME" train --env simple_spread --set agents=1 --out x --quiet
+    grep -q "agents" err.txt || fail "agents=1: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --env simple_spread --set particles.actions=grid --out x --quiet
+    grep -q "continuous, discrete" err.txt || fail "actions: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --env hopper --set particles.actions=discrete --out x --quiet
+    expect_exit 2 "$MIXME" train --env simple_spread --set partition=2x1 --out x --quiet
+    ;;
+  determinism)
+    # The same seeded run at 1 and 2 threads: identical metrics (wall time aside) and archives.
+    for t in 1 2; do
+      expect_exit 0 "$MIXME" train --env simple_spread --set agents=6 --method mixme \
+        "${SMALL[@]}" --set "threads=$t" --set particles.actions=discrete --seed 9 --out "t$t" --quiet
+    done
+    cmp -s <(cut -d, -f1-3,5- t1/metrics.csv) <(cut -d, -f1-3,5- t2/metrics.csv) ||
+      fail "1 and 2 threads give different runs"
+    ;;
+  bench)
+    expect_exit 0 "$MIXME" bench --robot simple_spread --agents 3 --seconds 0.05 --rounds 1 \
+      --threads 2
+    grep -q 'simple_spread' out.txt || fail "bench printed no simple_spread row"
+    ;;
+  *) fail "unknown case" ;;
+esac
