@@ -104,7 +104,6 @@ struct SpreadEpisodeRunner::Impl {
   std::vector<Mlp> mlps;
   std::vector<std::size_t> sizes;
   hwy::AlignedFreeUniquePtr<float[]> obs_f;  // every agent's observation, agent-major
-  std::vector<double> obs_d;                 // one agent's observation
   std::vector<double> actions;               // [N x 5]
   std::vector<double> sums;                  // descriptor accumulators
 };
@@ -122,7 +121,6 @@ SpreadEpisodeRunner::SpreadEpisodeRunner(const ParticleTaskOptions& options)
   }
   const std::size_t obs = spread_observation_size(options_.agents);
   impl_->obs_f = hwy::AllocateAligned<float>(options_.agents * obs);
-  impl_->obs_d.assign(obs, 0.0);
   impl_->actions.assign(options_.agents * C::kActionSize, 0.0);
   impl_->sums.assign(options_.agents, 0.0);
 }
@@ -141,10 +139,7 @@ void SpreadEpisodeRunner::act(double* actions) {
   const std::size_t n = options_.agents;
   const std::size_t obs = spread_observation_size(n);
   float* obs_f = impl_->obs_f.get();
-  for (std::size_t i = 0; i < n; ++i) {
-    world_.observe(i, impl_->obs_d.data());
-    for (std::size_t k = 0; k < obs; ++k) obs_f[i * obs + k] = static_cast<float>(impl_->obs_d[k]);
-  }
+  for (std::size_t i = 0; i < n; ++i) world_.observe(i, obs_f + i * obs);
   if (options_.single_agent) {
     impl_->mlps[0].forward(obs_f, actions);
   } else {

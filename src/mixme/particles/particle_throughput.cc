@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <thread>
 
+#include <time.h>
+
 #include "hwy/aligned_allocator.h"
 #include "mixme/core/error.h"
 #include "mixme/policy/mlp.h"
@@ -69,16 +71,35 @@ class PolicyOnly {
   double sink_ = 0.0;
 };
 
+double cpu_seconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Rate {
+  double wall = 0.0;  // steps per wall-clock second
+  double cpu = 0.0;   // steps per CPU second of `clock`
+};
+
+// Runs once() until `seconds` of wall clock have passed.
 template <typename F>
-double rate(double seconds, F&& once) {
+Rate rate(double seconds, clockid_t clock, F&& once) {
   const Clock::time_point start = Clock::now();
+  const double cpu_start = cpu_seconds(clock);
   std::size_t steps = 0;
   double elapsed = 0.0;
   do {
     steps += once();
     elapsed = seconds_since(start);
   } while (elapsed < seconds);
-  return static_cast<double>(steps) / elapsed;
+  const double cpu = cpu_seconds(clock) - cpu_start;
+  return {static_cast<double>(steps) / elapsed, static_cast<double>(steps) / cpu};
+}
+
+void keep_best(const Rate& r, double* wall, double* cpu) {
+  *wall = std::max(*wall, r.wall);
+  *cpu = std::max(*cpu, r.cpu);
 }
 
 }  // namespace
@@ -110,12 +131,12 @@ SpreadThroughputResult measure_spread_throughput(const SpreadThroughputOptions& 
     return static_cast<std::size_t>(ev.env_steps);
   };
   for (int round = 0; round < options.rounds; ++round) {
-    r.policy_steps_per_second =
-        std::max(r.policy_steps_per_second, rate(options.seconds, [&] { return policy.run(); }));
-    r.engine_steps_per_second = std::max(r.engine_steps_per_second,
-                                         rate(options.seconds, [&] { return evaluate(engine1); }));
-    r.threads_steps_per_second = std::max(
-        r.threads_steps_per_second, rate(options.seconds, [&] { return evaluate(engine_n); }));
+    keep_best(rate(options.seconds, CLOCK_THREAD_CPUTIME_ID, [&] { return policy.run(); }),
+              &r.policy_wall, &r.policy_steps_per_second);
+    keep_best(rate(options.seconds, CLOCK_THREAD_CPUTIME_ID, [&] { return evaluate(engine1); }),
+              &r.engine_wall, &r.engine_steps_per_second);
+    keep_best(rate(options.seconds, CLOCK_PROCESS_CPUTIME_ID, [&] { return evaluate(engine_n); }),
+              &r.threads_steps_per_second, &r.threads_cpu);
   }
   volatile double keep = policy.sink();  // the forward passes' results are used
   (void)keep;
@@ -124,23 +145,26 @@ SpreadThroughputResult measure_spread_throughput(const SpreadThroughputOptions& 
 
 std::string format_spread_throughput_table(const std::vector<SpreadThroughputResult>& results) {
   std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %6s %-10s %-6s %14s %14s %8s %7s %14s %8s\n", "task",
-                "agents", "actions", "method", "(a) policy/s", "(b) engine/s", "b/a", "threads",
-                "(c) threads/s", "scaling");
+  char line[320];
+  std::snprintf(line, sizeof line, "%-14s %6s %-10s %-6s %13s %13s %7s %7s %13s %8s %8s\n",
+                "task", "agents", "actions", "method", "(a) policy/s", "(b) engine/s", "b/a",
+                "threads", "(c) thr/s", "scaling", "cpu-eff");
   out += line;
   for (const SpreadThroughputResult& r : results) {
-    std::snprintf(line, sizeof line, "%-14s %6zu %-10s %-6s %14.0f %14.0f %8.3f %7d %14.0f %8.3f\n",
+    std::snprintf(line, sizeof line,
+                  "%-14s %6zu %-10s %-6s %13.0f %13.0f %7.3f %7d %13.0f %8.3f %8.3f\n",
                   "simple_spread", r.agents, r.actions.c_str(), r.single_agent ? "single" : "multi",
                   r.policy_steps_per_second, r.engine_steps_per_second, r.vs_policy(), r.threads,
-                  r.threads_steps_per_second, r.scaling());
+                  r.threads_steps_per_second, r.scaling(), r.cpu_efficiency());
     out += line;
   }
   out +=
-      "team-steps per second (one step of every agent); (a) = the same MLPs alone on one thread "
-      "(no physics), (b) = the engine on one thread, (c) = the engine on all threads;\n"
-      "b/a = share of the policy-only bound per core; scaling = c / (b x threads); best of the "
-      "rounds, wall clock\n";
+      "team-steps (one step of every agent) per CPU-second of the measuring thread: (a) the "
+      "same MLPs alone (no physics), (b) the engine on one thread; b/a = share of the "
+      "policy-only bound per core.\n"
+      "(c) = the engine on all threads, per wall-clock second; scaling = c / (b x threads), both "
+      "wall clock (a loaded machine lowers it); cpu-eff = c per process CPU-second / b per "
+      "thread CPU-second (the threads' own overhead). Best of the rounds.\n";
   return out;
 }
 

@@ -7,9 +7,11 @@
 //   (b) the engine on one thread: ParticleTask's evaluator scoring batches of random teams
 //       (25-step episodes: reset, observations, MLPs, actions, contacts, rewards, descriptor);
 //   (c) the engine on `threads` threads.
-// b/a is the share of the bound the engine reaches; scaling = c / (b x threads). Rates are the
-// best of `rounds` interleaved rounds of `seconds` each (wall clock), so a shared machine's
-// noise lowers a rate rather than raising it.
+// (a) and (b) are counted per CPU-second of the measuring thread (a shared machine's other
+// processes do not lower them), b/a is the share of the bound the engine reaches per core;
+// (c) per wall-clock second, scaling = c / (b x threads) on wall clock, and the CPU efficiency
+// = (c per process CPU-second) / (b per thread CPU-second). Rates are the best of `rounds`
+// interleaved rounds of `seconds` (wall clock) each.
 
 #include <cstddef>
 #include <string>
@@ -32,11 +34,14 @@ struct SpreadThroughputResult {
   bool single_agent = false;
   std::string actions;
   int threads = 1;
-  double policy_steps_per_second = 0.0;   // (a) team-steps/s
-  double engine_steps_per_second = 0.0;   // (b)
-  double threads_steps_per_second = 0.0;  // (c), all threads together
+  double policy_steps_per_second = 0.0;   // (a) team-steps per thread CPU-second
+  double engine_steps_per_second = 0.0;   // (b) team-steps per thread CPU-second
+  double threads_steps_per_second = 0.0;  // (c) team-steps per wall-clock second, all threads
+  double policy_wall = 0.0, engine_wall = 0.0;  // (a), (b) per wall-clock second
+  double threads_cpu = 0.0;  // (c) team-steps per process CPU-second
   double vs_policy() const { return engine_steps_per_second / policy_steps_per_second; }
-  double scaling() const { return threads_steps_per_second / (engine_steps_per_second * threads); }
+  double scaling() const { return threads_steps_per_second / (engine_wall * threads); }
+  double cpu_efficiency() const { return threads_cpu / engine_steps_per_second; }
 };
 
 SpreadThroughputResult measure_spread_throughput(const SpreadThroughputOptions& options);

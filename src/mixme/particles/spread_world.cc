@@ -30,10 +30,14 @@ SpreadActions parse_spread_actions(const std::string& name) {
 }
 
 double logaddexp0(double x) {
-  // numpy's npy_logaddexp(0, x).
+  // numpy's npy_logaddexp(0, x). log1p(y) for y < 2^-54 is y (glibc returns its argument
+  // there; the exact value y - y^2/2 + ... rounds to y), so the separated contacts skip it.
   if (x == 0.0) return M_LN2;
   const double tmp = 0.0 - x;
-  if (tmp > 0.0) return 0.0 + std::log1p(std::exp(-tmp));
+  if (tmp > 0.0) {
+    const double y = std::exp(-tmp);
+    return 0.0 + (y < 0x1p-54 ? y : std::log1p(y));
+  }
   if (tmp <= 0.0) return x + std::log1p(std::exp(tmp));
   return tmp;  // NaN
 }
@@ -87,6 +91,7 @@ SpreadWorld::SpreadWorld(std::size_t n, double local_ratio) : n_(n), local_ratio
   landmarks_.assign(2 * n_, 0.0);
   force_.assign(2 * n_, 0.0);
   u_.assign(2 * n_, 0.0);
+  nearest_.assign(n_, 0.0);
   rewards_.local.assign(n_, 0.0);
   rewards_.agent.assign(n_, 0.0);
 }
@@ -102,6 +107,7 @@ void SpreadWorld::reset(Rng& rng) {
     landmarks_[2 * l] = rng.uniform(-1.0, 1.0);
     landmarks_[2 * l + 1] = rng.uniform(-1.0, 1.0);
   }
+  compute_rewards();
 }
 
 void SpreadWorld::set_state(const double* agent_pos, const double* agent_vel,
@@ -111,6 +117,7 @@ void SpreadWorld::set_state(const double* agent_pos, const double* agent_vel,
     vel_[k] = agent_vel[k];
     landmarks_[k] = landmark_pos[k];
   }
+  compute_rewards();
 }
 
 void SpreadWorld::step(const double* u) {
@@ -151,31 +158,30 @@ void SpreadWorld::step_actions(SpreadActions actions, const double* a) {
   step(u_.data());
 }
 
-double SpreadWorld::nearest_landmark_distance(std::size_t i) const {
-  double best = INFINITY;
-  for (std::size_t l = 0; l < n_; ++l) {
-    const double dx = pos_[2 * i] - landmarks_[2 * l];
-    const double dy = pos_[2 * i + 1] - landmarks_[2 * l + 1];
-    best = std::fmin(best, std::sqrt(dx * dx + dy * dy));
-  }
-  return best;
-}
+double SpreadWorld::nearest_landmark_distance(std::size_t i) const { return nearest_[i]; }
 
 void SpreadWorld::compute_rewards() {
-  // global_reward: for each landmark, the distance of the nearest agent
+  // global_reward: for each landmark, the distance of the nearest agent. sqrt is correctly
+  // rounded and monotone, so min_i sqrt(d2_i) = sqrt(min_i d2_i): one sqrt per landmark (and
+  // per agent for its nearest landmark), the same bits as the reference's min of distances.
+  for (std::size_t i = 0; i < n_; ++i) nearest_[i] = INFINITY;
   double global = 0.0;
   for (std::size_t l = 0; l < n_; ++l) {
+    const double lx = landmarks_[2 * l], ly = landmarks_[2 * l + 1];
     double best = INFINITY;
     for (std::size_t i = 0; i < n_; ++i) {
-      const double dx = pos_[2 * i] - landmarks_[2 * l];
-      const double dy = pos_[2 * i + 1] - landmarks_[2 * l + 1];
-      const double d = std::sqrt(dx * dx + dy * dy);
-      if (d < best) best = d;
+      const double dx = pos_[2 * i] - lx;
+      const double dy = pos_[2 * i + 1] - ly;
+      const double d2 = dx * dx + dy * dy;
+      best = d2 < best ? d2 : best;
+      nearest_[i] = d2 < nearest_[i] ? d2 : nearest_[i];
     }
-    global -= best;
+    global -= std::sqrt(best);
   }
+  for (std::size_t i = 0; i < n_; ++i) nearest_[i] = std::sqrt(nearest_[i]);
   rewards_.global = global;
-  // reward(agent): -1 per other agent in collision (dist < r_i + r_j)
+  // reward(agent): -1 per other agent in collision (dist < r_i + r_j). A pair with d2 >= 0.1
+  // has dist >= 0.316 > 0.3: no sqrt needed to tell.
   const double dist_min = C::kAgentSize + C::kAgentSize;
   for (std::size_t i = 0; i < n_; ++i) rewards_.local[i] = 0.0;
   std::size_t pairs = 0;
@@ -183,7 +189,8 @@ void SpreadWorld::compute_rewards() {
     for (std::size_t j = i + 1; j < n_; ++j) {
       const double dx = pos_[2 * i] - pos_[2 * j];
       const double dy = pos_[2 * i + 1] - pos_[2 * j + 1];
-      if (std::sqrt(dx * dx + dy * dy) < dist_min) {
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < 0.1 && std::sqrt(d2) < dist_min) {
         rewards_.local[i] -= 1.0;
         rewards_.local[j] -= 1.0;
         ++pairs;
@@ -199,26 +206,30 @@ void SpreadWorld::compute_rewards() {
   rewards_.team = team;
 }
 
-void SpreadWorld::observe(std::size_t i, double* out) const {
+template <typename T>
+void SpreadWorld::observe_as(std::size_t i, T* out) const {
   const double px = pos_[2 * i], py = pos_[2 * i + 1];
   std::size_t o = 0;
-  out[o++] = vel_[2 * i];
-  out[o++] = vel_[2 * i + 1];
-  out[o++] = px;
-  out[o++] = py;
+  out[o++] = static_cast<T>(vel_[2 * i]);
+  out[o++] = static_cast<T>(vel_[2 * i + 1]);
+  out[o++] = static_cast<T>(px);
+  out[o++] = static_cast<T>(py);
   for (std::size_t l = 0; l < n_; ++l) {
-    out[o++] = landmarks_[2 * l] - px;
-    out[o++] = landmarks_[2 * l + 1] - py;
+    out[o++] = static_cast<T>(landmarks_[2 * l] - px);
+    out[o++] = static_cast<T>(landmarks_[2 * l + 1] - py);
   }
   for (std::size_t j = 0; j < n_; ++j) {
     if (j == i) continue;
-    out[o++] = pos_[2 * j] - px;
-    out[o++] = pos_[2 * j + 1] - py;
+    out[o++] = static_cast<T>(pos_[2 * j] - px);
+    out[o++] = static_cast<T>(pos_[2 * j + 1] - py);
   }
   for (std::size_t j = 0; j + 1 < n_; ++j) {  // silent agents: communication zeros
-    out[o++] = 0.0;
-    out[o++] = 0.0;
+    out[o++] = T(0);
+    out[o++] = T(0);
   }
 }
+
+void SpreadWorld::observe(std::size_t i, double* out) const { observe_as(i, out); }
+void SpreadWorld::observe(std::size_t i, float* out) const { observe_as(i, out); }
 
 }  // namespace mixme

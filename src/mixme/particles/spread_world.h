@@ -90,8 +90,10 @@ class SpreadWorld {
 
   // The reference's reset_world: for each agent in order p = (U(-1, 1), U(-1, 1)), v = 0;
   // then for each landmark in order l = (U(-1, 1), U(-1, 1)). Draws from rng.uniform(-1, 1).
+  // rewards() then describes the initial state.
   void reset(Rng& rng);
-  // Sets the state directly ([N x 2] each, row-major); velocities of the landmarks are zero.
+  // Sets the state directly ([N x 2] each, row-major; landmarks never move); rewards() then
+  // describes it.
   void set_state(const double* agent_pos, const double* agent_vel, const double* landmark_pos);
 
   // One world step with the agents' forces u ([N x 2], from spread_action_force); the rewards
@@ -100,8 +102,10 @@ class SpreadWorld {
   // step() from the agents' raw actions ([N x 5]).
   void step_actions(SpreadActions actions, const double* a);
 
-  // Agent i's observation of the current state (observation_size() values).
+  // Agent i's observation of the current state (observation_size() values); the float
+  // version is the double one rounded (what the policy reads).
   void observe(std::size_t i, double* out) const;
+  void observe(std::size_t i, float* out) const;
   const SpreadRewards& rewards() const { return rewards_; }
   // The rewards of the current state (what step() leaves in rewards()).
   void compute_rewards();
@@ -109,7 +113,8 @@ class SpreadWorld {
   const std::vector<double>& agent_pos() const { return pos_; }
   const std::vector<double>& agent_vel() const { return vel_; }
   const std::vector<double>& landmark_pos() const { return landmarks_; }
-  // Distance of agent i to its nearest landmark.
+  // Distance of agent i to its nearest landmark, in the state rewards() describes (after
+  // step() or compute_rewards()).
   double nearest_landmark_distance(std::size_t i) const;
 
  private:
@@ -118,7 +123,11 @@ class SpreadWorld {
   std::vector<double> pos_, vel_, landmarks_;  // [N x 2] each
   std::vector<double> force_;                  // [N x 2], scratch
   std::vector<double> u_;                      // [N x 2], scratch for step_actions
+  std::vector<double> nearest_;                // [N] nearest landmark distance per agent
   SpreadRewards rewards_;
+
+  template <typename T>
+  void observe_as(std::size_t i, T* out) const;
 };
 
 }  // namespace mixme
