@@ -13,6 +13,7 @@
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/particles/particle_task.h"
+#include "mixme/policy/mlp.h"
 #include "mixme/policy/mlp_shape.h"
 
 namespace mixme {
@@ -117,8 +118,26 @@ TEST(ParticleTask, FitnessIsTheSumOfTeamRewardsOfTheWorldSteppedByHand) {
       std::vector<double> a(4 * 5);
       double fitness = 0.0, distance = 0.0;
       std::vector<double> near(4, 0.0);
+      // Each agent's MLP on its full observation (SpreadWorld::observe), built here.
+      std::vector<Mlp> mlps;
+      const bool continuous = actions == SpreadActions::kContinuous;
+      const std::size_t obs = spread_observation_size(4);
+      if (!single) {
+        for (std::size_t i = 0; i < 4; ++i) {
+          mlps.emplace_back(MlpShape{obs, {16}, 5}, std::vector<double>(5, continuous ? 0.0 : -1.0),
+                            std::vector<double>(5, 1.0));
+          mlps.back().set_parameters(teams.agent(0, i));
+        }
+      }
+      std::vector<float> ob(obs);
+      double want[5];
       for (int t = 0; t < 25; ++t) {
         runner.act(a.data());
+        for (std::size_t i = 0; i < mlps.size(); ++i) {
+          runner.world().observe(i, ob.data());
+          mlps[i].forward(ob.data(), want);
+          for (int k = 0; k < 5; ++k) EXPECT_EQ(a[5 * i + k], want[k]) << t << " " << i;
+        }
         for (double x : a) {
           if (actions == SpreadActions::kContinuous) EXPECT_TRUE(x >= 0.0 && x <= 1.0);
         }

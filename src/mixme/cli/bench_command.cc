@@ -162,7 +162,9 @@ void add_bench_command(CLI::App& app) {
                   "robot name or 'all' (the robots), or simple_spread (the particle world: "
                   "engine vs policy-only bound, --agents)")
       ->capture_default_str();
-  cmd->add_option("--agents", args->agents, "simple_spread: team sizes to measure (2..48 each)")
+  cmd->add_option("--agents", args->agents,
+                  "simple_spread: team sizes to measure (2..48 each, e.g. 3,24)")
+      ->delimiter(',')
       ->check(whole_number(2, 48))
       ->capture_default_str();
   cmd->add_option("--actions", args->actions, "simple_spread: continuous | discrete")

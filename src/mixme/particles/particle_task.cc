@@ -121,6 +121,8 @@ SpreadEpisodeRunner::SpreadEpisodeRunner(const ParticleTaskOptions& options)
   }
   const std::size_t obs = spread_observation_size(options_.agents);
   impl_->obs_f = hwy::AllocateAligned<float>(options_.agents * obs);
+  // The communication entries are always zero: written once here, never by act().
+  std::fill(impl_->obs_f.get(), impl_->obs_f.get() + options_.agents * obs, 0.0f);
   impl_->actions.assign(options_.agents * C::kActionSize, 0.0);
   impl_->sums.assign(options_.agents, 0.0);
 }
@@ -139,7 +141,7 @@ void SpreadEpisodeRunner::act(double* actions) {
   const std::size_t n = options_.agents;
   const std::size_t obs = spread_observation_size(n);
   float* obs_f = impl_->obs_f.get();
-  for (std::size_t i = 0; i < n; ++i) world_.observe(i, obs_f + i * obs);
+  for (std::size_t i = 0; i < n; ++i) world_.observe_moving_part(i, obs_f + i * obs);
   if (options_.single_agent) {
     impl_->mlps[0].forward(obs_f, actions);
   } else {

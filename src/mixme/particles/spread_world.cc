@@ -207,7 +207,7 @@ void SpreadWorld::compute_rewards() {
 }
 
 template <typename T>
-void SpreadWorld::observe_as(std::size_t i, T* out) const {
+void SpreadWorld::observe_as(std::size_t i, T* out, bool communication) const {
   const double px = pos_[2 * i], py = pos_[2 * i + 1];
   std::size_t o = 0;
   out[o++] = static_cast<T>(vel_[2 * i]);
@@ -223,13 +223,17 @@ void SpreadWorld::observe_as(std::size_t i, T* out) const {
     out[o++] = static_cast<T>(pos_[2 * j] - px);
     out[o++] = static_cast<T>(pos_[2 * j + 1] - py);
   }
+  if (!communication) return;
   for (std::size_t j = 0; j + 1 < n_; ++j) {  // silent agents: communication zeros
     out[o++] = T(0);
     out[o++] = T(0);
   }
 }
 
-void SpreadWorld::observe(std::size_t i, double* out) const { observe_as(i, out); }
-void SpreadWorld::observe(std::size_t i, float* out) const { observe_as(i, out); }
+void SpreadWorld::observe(std::size_t i, double* out) const { observe_as(i, out, true); }
+void SpreadWorld::observe(std::size_t i, float* out) const { observe_as(i, out, true); }
+void SpreadWorld::observe_moving_part(std::size_t i, float* out) const {
+  observe_as(i, out, false);
+}
 
 }  // namespace mixme

@@ -106,6 +106,9 @@ class SpreadWorld {
   // version is the double one rounded (what the policy reads).
   void observe(std::size_t i, double* out) const;
   void observe(std::size_t i, float* out) const;
+  // observe() without the trailing 2(N - 1) communication zeros (left as they are in out): for
+  // a buffer that holds them already.
+  void observe_moving_part(std::size_t i, float* out) const;
   const SpreadRewards& rewards() const { return rewards_; }
   // The rewards of the current state (what step() leaves in rewards()).
   void compute_rewards();
@@ -127,7 +130,7 @@ class SpreadWorld {
   SpreadRewards rewards_;
 
   template <typename T>
-  void observe_as(std::size_t i, T* out) const;
+  void observe_as(std::size_t i, T* out, bool communication) const;
 };
 
 }  // namespace mixme
