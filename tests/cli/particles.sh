@@ -98,6 +98,25 @@ case "$CASE" in
     cmp -s <(cut -d, -f1-3,5- t1/metrics.csv) <(cut -d, -f1-3,5- t2/metrics.csv) ||
       fail "1 and 2 threads give different runs"
     ;;
+  study)
+    # A study plan over simple_spread (agents as the variant), its status and report.
+    cat >plan.yaml <<'YAML'
+name: spread-tiny
+robots: [simple_spread]
+methods: [single, naive, mixme]
+seeds: [1]
+variants:
+  n3: {agents: 3}
+  n6d: {agents: 6, particles.actions: discrete}
+set: {policy.hidden: [8], archive.cells: 32, archive.cvt_samples: 2000, threads: 1}
+budget:
+  simple_spread: {iterations: 2, batch_size: 16, episode_length: 25}
+generalisation: null
+YAML
+    expect_exit 0 "$MIXME" study run --plan plan.yaml --results res
+    expect_exit 0 "$MIXME" study status --plan plan.yaml --results res
+    grep -q '6 of 6 units recorded' out.txt || fail "study status: $(cat out.txt)"
+    ;;
   bench)
     expect_exit 0 "$MIXME" bench --robot simple_spread --agents 3 --seconds 0.05 --rounds 1 \
       --threads 2

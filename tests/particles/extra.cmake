@@ -14,7 +14,7 @@ gtest_discover_tests(mixme_particles_experiment_tests DISCOVERY_MODE PRE_TEST
                      ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
 
 set(_particle_cli_cases envs train_every_method config_file eval_resume reset_states bad_inputs
-    determinism bench)
+    determinism bench study)
 foreach(_case ${_particle_cli_cases})
   add_test(NAME cli.particles_${_case}
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/particles.sh $<TARGET_FILE:mixme_cli>

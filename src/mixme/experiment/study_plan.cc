@@ -11,6 +11,7 @@
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/reevaluate.h"
+#include "mixme/particles/particle_task.h"
 #include "mixme/robots/registry.h"
 
 namespace mixme {
@@ -179,7 +180,8 @@ StudyPlan read_study_plan(const std::string& path) {
 
   if (!root["robots"]) throw InputError(where + ": 'robots' is missing");
   plan.robots = string_list(root["robots"], where + ": robots");
-  const auto robots = robot_names();
+  auto robots = robot_names();
+  for (const std::string& name : particle_task_names()) robots.push_back(name);  // simple_spread
   for (const auto& r : plan.robots) {
     if (std::find(robots.begin(), robots.end(), r) == robots.end()) {
       fail_unknown_in(where, "robot", r, robots);
