@@ -99,8 +99,8 @@ class ParticleTask : public Task {
   explicit ParticleTask(const ParticleTaskOptions& options);
   ~ParticleTask() override;
 
-  // name "simple_spread/<N>x1" or "simple_spread/single"; layout: N agents of (obs 6N - 2,
-  // hidden, 5) MLPs, or one of (N (6N - 2), hidden, 5N); descriptor bounds [0, 1];
+  // name "simple_spread/<N>x1" or "simple_spread/single"; layout: N agents of (obs 6N,
+  // hidden, 5) MLPs, or one of (6N^2, hidden, 5N); descriptor bounds [0, 1];
   // qd_offset = episode_length * -spread_min_team_reward(N, local_ratio).
   const TaskSpec& spec() const override { return spec_; }
   // Team b: every agent's MLP lecun-uniform from stream (seed, kInitialTeams, 0, b), in order.
