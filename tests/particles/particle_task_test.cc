@@ -158,6 +158,50 @@ TEST(ParticleTask, FitnessIsTheSumOfTeamRewardsOfTheWorldSteppedByHand) {
   }
 }
 
+TEST(ParticleTask, SpreadCollisionsDescriptorByHand) {
+  ParticleTaskOptions o = options(5, SpreadActions::kDiscrete);
+  o.descriptor = SpreadDescriptor::kSpreadCollisions;
+  ParticleTask task(o);
+  const TeamBatch teams = random_teams(task, 3, 4);
+  Evaluations ev;
+  task.evaluator().evaluate(teams, {2, 1, 0}, &ev);
+  ASSERT_EQ(ev.descriptor_dim, 2u);
+  for (std::size_t b = 0; b < 3; ++b) {
+    SpreadEpisodeRunner runner(o);
+    runner.set_team(teams.team(b));
+    Rng rng = Rng::stream(2, Purpose::kEnvReset, 1, b);
+    runner.world().reset(rng);
+    std::vector<double> a(25);
+    double spread = 0.0, colliding = 0.0;
+    for (int t = 0; t < 25; ++t) {
+      runner.act(a.data());
+      runner.world().step_actions(o.actions, a.data());
+      const std::vector<double>& p = runner.world().agent_pos();
+      double total = 0.0;
+      for (std::size_t i = 0; i < 5; ++i) {
+        for (std::size_t j = i + 1; j < 5; ++j) {
+          total += std::hypot(p[2 * i] - p[2 * j], p[2 * i + 1] - p[2 * j + 1]);
+        }
+      }
+      spread += total / 10.0;
+      int hit = 0;
+      for (std::size_t i = 0; i < 5; ++i) {
+        bool any = false;
+        for (std::size_t j = 0; j < 5; ++j) {
+          if (j != i && std::hypot(p[2 * i] - p[2 * j], p[2 * i + 1] - p[2 * j + 1]) < 0.3) {
+            any = true;
+          }
+        }
+        hit += any ? 1 : 0;
+      }
+      colliding += hit / 5.0;
+    }
+    EXPECT_NEAR(ev.descriptor(b)[0], std::fmin(spread / 25.0 / (2.0 * std::sqrt(2.0)), 1.0),
+                1e-12);
+    EXPECT_NEAR(ev.descriptor(b)[1], colliding / 25.0, 1e-12);
+  }
+}
+
 TEST(ParticleTask, StepRewardIsAboveTheFloorWhileEverythingIsInTheBox) {
   for (std::size_t n : {2u, 3u, 12u, 48u}) {
     for (double lr : {0.0, 0.5, 1.0}) {
