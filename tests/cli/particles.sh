@@ -68,6 +68,8 @@ case "$CASE" in
     cmp -s <(cut -d, -f1-3,5- run/metrics.csv) <(cut -d, -f1-3,5- straight/metrics.csv) ||
       fail "resumed and uninterrupted runs differ"
     expect_exit 2 "$MIXME" generalise --run run --perturbation gravity
+    expect_exit 2 "$MIXME" render --run run --best --out run/x.mp4
+    grep -qE 'robots only|built without offscreen' err.txt || fail "render: $(cat err.txt)"
     ;;
   reset_states)
     expect_exit 0 "$MIXME" train --env simple_spread --set reset_states=per_slot "${SMALL[@]}" \

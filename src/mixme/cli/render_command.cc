@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "mixme/experiment/reevaluate.h"
+#include "mixme/particles/particle_task.h"
 #include "mixme/render/elite_video.h"
 #endif
 
@@ -48,6 +49,10 @@ void run_render(const RenderCommandOptions& o) {
     throw InputError("give --out VIDEO (e.g. elite.mp4) and/or --frames-dir DIR");
   }
   const StoredRun run = load_run(o.run);
+  if (is_particle_task(run.config.env)) {
+    throw InputError("run '" + o.run + "' trained " + run.config.env +
+                     ", the particle world: render draws the MuJoCo robots only");
+  }
   EliteVideoRequest request;
   request.cell = o.cell;
   request.episode = o.episode;
