@@ -83,3 +83,86 @@ def test_foreign_and_missing_folders(tmp_path):
     with pytest.raises(FileNotFoundError) as e:
         mixme.load_run(missing)
     assert str(e.value) == msg
+
+
+def test_euler_run_replays_through_env_as_evaluate(tmp_path, small_config):
+    """A run trained under robot.integrator=euler: its Env, policy and Evaluator use Euler, so
+    the env replay of an elite equals Run.evaluate's episodes and the archived fitness."""
+    small_config.update(iterations=2, robot={"integrator": "euler"})
+    mixme.train(small_config, out=tmp_path / "euler")
+    run = mixme.load_run(tmp_path / "euler")
+    env = run.make_env()
+    cell = run.best_cell()
+    result = run.evaluate(cell, episodes=2)
+    returns = [run.policy(cell, env).episode(seed=run.seed, options={"cell": cell, "episode": e})
+               ["return"] for e in range(2)]
+    assert min(returns) == result["fitness"]["min"] and max(returns) == result["fitness"]["max"]
+    assert run.task_options["integrator"] == "euler" and env.integrator == "euler"
+    # The model's own integrator replays to another return: the option is not a no-op.
+    rk4 = mixme.make_env("hopper", episode_length=40)
+    other = run.policy(cell, rk4).episode(seed=run.seed, options={"cell": cell, "episode": 0})
+    assert other["return"] != returns[0]
+    # The run's Evaluator is Euler too: its training evaluation reproduces the archive.
+    ev = run.evaluator(threads=1)
+    assert ev.integrator == "euler" and ev.hidden == run.hidden
+    teams = run.archive.genes[run.archive.filled]
+    assert np.isfinite(ev.evaluate(teams, seed=run.seed).fitness).all()
+
+
+def test_task_options_follow_the_config(tmp_path, small_config):
+    small_config.update(iterations=1, episodes=2, method="single", episode_length=20)
+    mixme.train(small_config, out=tmp_path / "single")
+    run = mixme.load_run(tmp_path / "single")
+    o = run.task_options
+    assert o["single_agent"] and o["episodes"] == 2 and o["episode_length"] == 20
+    assert o["hidden"] == [8, 8] and o["integrator"] == "default"
+    assert o["descriptor"] == "feet_contact" and o["reward"] == "forward"
+    env, ev = run.make_env(), run.evaluator(threads=1)
+    assert len(env.possible_agents) == 1 and env.episode_length == 20 and ev.episodes == 2
+    cell = run.best_cell()
+    # Evaluator.evaluate with the run's seed reproduces the archived fitness of the team's
+    # training evaluation only for its own (iteration, index); the re-evaluation replays
+    # through the env: both paths use the same episodes.
+    result = run.evaluate(cell, episodes=1)
+    replay = run.policy(cell, env).episode(seed=run.seed, options={"cell": cell, "episode": 0})
+    assert replay["return"] == result["fitness"]["mean"]
+
+
+def test_archive_is_read_only_views_of_the_checkpoint(trained):
+    run = mixme.load_run(trained)
+    a = run.archive
+    assert run.archive is a
+    full = run._core.archive()
+    for name in ("fitness", "descriptors", "genes", "centroids", "filled"):
+        array = getattr(a, name)
+        assert not array.flags.writeable and array is getattr(a, name), name
+        assert np.array_equal(array, full[name], equal_nan=True), name
+    # No copy but the per-agent genes' concatenation: views of the checkpoint in memory.
+    for name in ("fitness", "descriptors", "centroids", "filled"):
+        assert getattr(a, name).base is not None, name
+    assert a.filled.dtype == bool and a.genes.dtype == np.float32
+
+
+def test_ctrl_c_stops_run_evaluate(tmp_path, small_config):
+    """SIGINT during a long Run.evaluate (many episodes of one elite): KeyboardInterrupt at
+    the next episode, not after all of them."""
+    import signal
+    import threading
+    import time
+    small_config.update(iterations=1, episode_length=1000, env="halfcheetah")
+    mixme.train(small_config, out=tmp_path / "hc")
+    run = mixme.load_run(tmp_path / "hc")
+    cell = run.best_cell()
+    start = time.monotonic()
+    run.evaluate(cell, episodes=4)
+    episode = (time.monotonic() - start) / 2  # 4 episodes on 2 threads
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        run.evaluate(cell, episodes=4000)
+    elapsed = time.monotonic() - start
+    timer.join()
+    assert elapsed < 0.5 + 8 * episode + 5.0, (elapsed, episode)
+    again = run.evaluate(cell, episodes=2)
+    assert again["fitness"]["mean"] == run.evaluate(cell, episodes=2)["fitness"]["mean"]

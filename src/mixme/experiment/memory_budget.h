@@ -7,7 +7,12 @@
 #include <optional>
 #include <string>
 
+#include "mixme/core/system_memory.h"
 #include "mixme/experiment/config.h"
+
+namespace mixme {
+struct TaskShape;  // experiment.h
+}  // namespace mixme
 
 namespace mixme {
 
@@ -20,7 +25,7 @@ struct MemoryEstimate {
   std::uint64_t checkpoint = 0;  // the archive's copy made when a checkpoint is written
   std::uint64_t batch = 0;       // the largest offspring batch (initial or per iteration)
   std::uint64_t centroids = 0;   // CVT k-means samples and centroids
-  std::uint64_t policies = 0;    // per evaluation thread: packed MLP weights and activations
+  std::uint64_t policies = 0;    // per evaluation thread: packed MLP weights, activations, mjData
   std::uint64_t threads = 0;     // evaluation threads the policies are counted for
   std::uint64_t total() const;
   // "archive 1.2 GiB + checkpoint copy ... = total"
@@ -30,6 +35,8 @@ struct MemoryEstimate {
 // cfg must be validated (validate_config). Builds the robot model (cheap) to learn the agents'
 // observation and action sizes, but no policy, batch or archive.
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg);
+// The same for a task of this shape (a task not built from cfg: an external problem's).
+MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& shape);
 
 // "512M", "4G", "1.5GiB", "1048576" (bytes): binary units K/M/G/T with optional "i"/"iB"/"B".
 // Throws InputError naming origin if text is not such a size.
@@ -37,8 +44,7 @@ std::uint64_t parse_memory_size(const std::string& text, const std::string& orig
 // "3.2 GiB"
 std::string format_bytes(std::uint64_t bytes);
 
-// Physical memory of the machine (or the cgroup limit, if lower); nullopt if unknown.
-std::optional<std::uint64_t> machine_memory();
+// machine_memory(): core/system_memory.h.
 
 // The limit a run must fit in: the machine's memory, lowered by cfg.memory_limit (unless
 // "auto") or else by $MIXME_MEMORY_LIMIT. limit_source names where it came from.
@@ -46,5 +52,6 @@ std::uint64_t memory_limit(const ExperimentConfig& cfg, std::string* limit_sourc
 
 // Throws InputError with the estimate, the limit and what to change when the run does not fit.
 void check_memory_budget(const ExperimentConfig& cfg);
+void check_memory_budget(const ExperimentConfig& cfg, const TaskShape& shape);
 
 }  // namespace mixme

@@ -13,6 +13,7 @@
 #include "hwy/aligned_allocator.h"
 #include "mixme/core/error.h"
 #include "mixme/policy/mlp.h"
+#include "mixme/policy/mlp_memory.h"
 #include "mixme/policy/mlp_shape.h"
 
 namespace mixme {
@@ -96,6 +97,18 @@ TaskSpec particle_task_spec(const ParticleTaskOptions& options) {
   spec.qd_offset =
       options.episode_length * -spread_min_team_reward(options.agents, options.local_ratio);
   return spec;
+}
+
+std::uint64_t particle_thread_bytes(const ParticleTaskOptions& options) {
+  const std::vector<std::uint64_t> hidden(options.hidden.begin(), options.hidden.end());
+  std::uint64_t bytes = 0;
+  for (const MlpShape& s : agent_shapes(options)) {
+    bytes += mlp_cost(s.input, hidden, s.output).packed_bytes;
+  }
+  const std::uint64_t n = options.agents;
+  // observations (float), actions, positions, velocities, landmarks, forces, rewards (double)
+  bytes += n * spread_observation_size(n) * sizeof(float) + n * 20 * sizeof(double);
+  return bytes;
 }
 
 // ---- SpreadEpisodeRunner ----

@@ -69,6 +69,10 @@ struct ParticleTaskOptions {
 // `mixme envs`). Throws InputError as ParticleTask does.
 TaskSpec particle_task_spec(const ParticleTaskOptions& options);
 
+// One evaluation thread's memory, for the memory check: its team's packed MLPs (mlp_memory.h)
+// and its world's buffers.
+std::uint64_t particle_thread_bytes(const ParticleTaskOptions& options);
+
 // One thread's episode machinery: the world, the team's MLPs and buffers, sized once.
 class SpreadEpisodeRunner {
  public:

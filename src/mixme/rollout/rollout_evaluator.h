@@ -20,9 +20,11 @@
 // atomic counter; each thread owns its mjData and policy, reused across episodes. The step
 // loop allocates nothing, and a terminated episode costs nothing further.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "mixme/core/evaluator.h"
@@ -61,6 +63,23 @@ struct EpisodeResults {
   }
 };
 
+// Thrown by a RolloutEvaluator whose cancel flag was raised during a call (set_cancel_flag).
+class EvaluationCancelled : public std::runtime_error {
+ public:
+  EvaluationCancelled() : std::runtime_error("rollout: evaluation cancelled") {}
+};
+
+// Evaluation threads a RolloutEvaluator accepts.
+inline constexpr int kMaxRolloutThreads = 4096;
+// Bytes one evaluation thread allocates: its team's packed MLPs and its mjData (estimate).
+std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentView>& views,
+                                   const std::vector<std::size_t>& hidden);
+// Throws InputError when threads x rollout_thread_bytes exceeds the machine's memory: every
+// entry point (the CLI's memory check, Python's Evaluator and MapElites) is refused before
+// the threads allocate, instead of crashing (issue 26).
+void check_thread_memory(const Robot& robot, const std::vector<AgentView>& views,
+                         const std::vector<std::size_t>& hidden, int threads);
+
 class RolloutEvaluator : public Evaluator {
  public:
   // views: agent_views(*robot, ...); throws InputError for invalid options or views, or a
@@ -89,6 +108,12 @@ class RolloutEvaluator : public Evaluator {
   void evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
                          std::uint64_t seed, int episodes, EpisodeResults* out,
                          std::uint64_t first_episode = 0);
+
+  // Cancellation (Ctrl-C in Python): once *flag reads true, no further item of the running
+  // call starts (a team in evaluate(), an episode in evaluate_episodes()); the items already
+  // running finish their episode and the call throws EvaluationCancelled, its output
+  // undefined. nullptr (the default) = never cancelled. Results are unchanged otherwise.
+  void set_cancel_flag(const std::atomic<bool>* flag);
 
  private:
   class Pool;
