@@ -12,6 +12,7 @@
 #include "mixme/core/text_file.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/reevaluate.h"
+#include "mixme/particles/particle_task.h"
 #include "mixme/robots/registry.h"
 
 namespace mixme {
@@ -178,7 +179,8 @@ StudyPlan read_study_plan(const std::string& path) {
 
   if (!root["robots"]) throw InputError(where + ": 'robots' is missing");
   plan.robots = string_list(root["robots"], where + ": robots");
-  const auto robots = robot_names();
+  auto robots = robot_names();
+  for (const std::string& name : particle_task_names()) robots.push_back(name);  // simple_spread
   for (const auto& r : plan.robots) {
     if (std::find(robots.begin(), robots.end(), r) == robots.end()) {
       fail_unknown_in(where, "robot", r, robots);
