@@ -19,7 +19,8 @@ __version__ = "0.1.0"
 
 _API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
         "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
-        "partitions", "integrator_names", "TeamEvaluator", "Trajectory", "view")
+        "partitions", "integrator_names", "TeamEvaluator", "Trajectory", "view",
+        "ParticleEnv")
 __all__ = list(_API) + ["read"]
 
 
@@ -47,5 +48,6 @@ else:
     from .evaluation import Evaluation, Evaluator
     from .algorithm import Archive, MapElites, config_keys, resolve_config, resume, train
     from .runs import Run, load_run
+    from .particles import ParticleEnv
     from .team import TeamEvaluator, Trajectory
     from .explorer import view

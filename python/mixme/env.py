@@ -36,6 +36,11 @@ def integrator_names() -> list:
     return list(_ext.integrator_names())
 
 
+def _particle_env(**options):
+    from .particles import ParticleEnv
+    return ParticleEnv(**options)
+
+
 class Env:
     """One robot, split into agents by a partition (MaMuJoCo's obsk factorisation).
 
@@ -293,15 +298,26 @@ class TeamPolicy:
         return next(iter(infos.values()))["episode"]
 
 
-def make_env(robot: str, partition: _Optional[str] = None, episode_length: int = 300,
-             gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
-             single_agent: bool = False, descriptor: str = "feet_contact",
-             reward: str = "forward", integrator: str = "default") -> Env:
+def make_env(robot: str, partition: _Optional[str] = None,
+             episode_length: _Optional[int] = None, gravity: float = 1.0,
+             leg_strength: float = 1.0, contact_forces: bool = False, single_agent: bool = False,
+             descriptor: str = "feet_contact", reward: str = "forward",
+             integrator: str = "default", *, agents: int = 3, actions: str = "continuous",
+             local_ratio: float = 0.5):
     """A robot as a PettingZoo-style parallel environment (see Env). gravity and leg_strength
     multiply gravity and the dysfunction leg's gears (the generalisation study); descriptor
     (feet_contact | final_xy), reward (forward | omni) and integrator (integrator_names():
     default | euler | rk4 | implicit) are the config keys descriptor, reward and
-    robot.integrator. With single_agent, partition only sizes a many-agent robot's body."""
+    robot.integrator. With single_agent, partition only sizes a many-agent robot's body.
+    episode_length defaults to 300 (robots) or 25 (simple_spread).
+
+    make_env("simple_spread", agents=N, actions="continuous" | "discrete", local_ratio=0.5)
+    gives the particle world instead (mixme.particles.ParticleEnv, docs/TASKS.md)."""
+    if robot == "simple_spread":
+        return _particle_env(agents=agents, actions=actions, local_ratio=local_ratio,
+                             episode_length=25 if episode_length is None else episode_length)
+    if episode_length is None:
+        episode_length = 300
     return Env(robot, partition=partition, episode_length=episode_length, gravity=gravity,
                leg_strength=leg_strength, contact_forces=contact_forces,
                single_agent=single_agent, descriptor=descriptor, reward=reward,

@@ -52,3 +52,38 @@ class _Box:
 
 # gymnasium.spaces.Box if Gymnasium is installed, else the minimal one above.
 Box = _GymBox if _GymBox is not None else _Box
+
+try:  # pragma: no cover - depends on the machine
+    from gymnasium.spaces import Discrete as _GymDiscrete
+except ImportError:
+    _GymDiscrete = None
+
+
+class _Discrete:
+    """The integers 0 .. n-1; the subset of gymnasium.spaces.Discrete the environments use."""
+
+    def __init__(self, n: int, seed=None):
+        self.n = int(n)
+        self.shape = ()
+        self.dtype = np.dtype(np.int64)
+        self._rng = np.random.default_rng(seed)
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self):
+        return int(self._rng.integers(self.n))
+
+    def contains(self, x) -> bool:
+        return isinstance(x, (int, np.integer)) and not isinstance(x, bool) and 0 <= x < self.n
+
+    __contains__ = contains
+
+    def __repr__(self):
+        return f"Discrete({self.n})"
+
+    def __eq__(self, other):
+        return isinstance(other, _Discrete) and self.n == other.n
+
+
+Discrete = _GymDiscrete if _GymDiscrete is not None else _Discrete

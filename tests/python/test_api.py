@@ -12,7 +12,7 @@ import mixme
 PUBLIC = {"make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites",
           "Archive", "train", "resume", "resolve_config", "config_keys", "load_run", "Run",
           "robot_names", "partitions", "integrator_names", "read", "TeamEvaluator",
-          "Trajectory", "view"}
+          "Trajectory", "view", "ParticleEnv"}
 
 
 def test_dir_shows_only_the_public_api():

@@ -78,5 +78,6 @@ void bind_evaluator(py::module_& m);
 void bind_map_elites(py::module_& m);
 void bind_runs(py::module_& m);
 void bind_team_mlp(py::module_& m);
+void bind_particles(py::module_& m);  // particles.cc
 
 }  // namespace mixme::python

@@ -208,5 +208,6 @@ PYBIND11_MODULE(_mixme, m) {
   bind_map_elites(m);
   bind_runs(m);
   bind_team_mlp(m);
+  bind_particles(m);
   bind_view(m);
 }
