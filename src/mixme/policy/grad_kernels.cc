@@ -1,0 +1,117 @@
+// Highway runtime dispatch: this file is compiled once per target (foreach_target.h) and
+// HWY_DYNAMIC_DISPATCH picks the best one the CPU supports at run time.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "mixme/policy/grad_kernels.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+// Must follow foreach_target.h.
+#include "hwy/highway.h"
+#include "mixme/policy/grad_kernels.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace mixme {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Rows [r, r + MR) x columns [c, c + NR * lanes) of C: MR * NR accumulators stay in
+// registers while k streams by; each step broadcasts MR entries of A and loads NR vectors of
+// one row of B.
+template <std::size_t MR, std::size_t NR>
+HWY_INLINE void GemmBlock(std::size_t k, const float* HWY_RESTRICT a, std::size_t lda,
+                          const float* HWY_RESTRICT b, std::size_t ldb, float* HWY_RESTRICT c,
+                          std::size_t ldc, const float* HWY_RESTRICT bias, bool relu,
+                          bool accumulate) {
+  const hn::ScalableTag<float> d;
+  const std::size_t n = hn::Lanes(d);
+  using V = hn::Vec<decltype(d)>;
+  V acc[MR][NR];
+  for (std::size_t r = 0; r < MR; ++r) {
+    for (std::size_t j = 0; j < NR; ++j) {
+      if (accumulate) {
+        acc[r][j] = hn::Load(d, c + r * ldc + j * n);
+      } else if (bias != nullptr) {
+        acc[r][j] = hn::Load(d, bias + j * n);
+      } else {
+        acc[r][j] = hn::Zero(d);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    V bv[NR];
+    for (std::size_t j = 0; j < NR; ++j) bv[j] = hn::Load(d, b + i * ldb + j * n);
+    for (std::size_t r = 0; r < MR; ++r) {
+      const V av = hn::Set(d, a[r * lda + i]);
+      for (std::size_t j = 0; j < NR; ++j) acc[r][j] = hn::MulAdd(av, bv[j], acc[r][j]);
+    }
+  }
+  if (relu) {
+    const V zero = hn::Zero(d);
+    for (std::size_t r = 0; r < MR; ++r) {
+      for (std::size_t j = 0; j < NR; ++j) acc[r][j] = hn::Max(acc[r][j], zero);
+    }
+  }
+  for (std::size_t r = 0; r < MR; ++r) {
+    for (std::size_t j = 0; j < NR; ++j) hn::Store(acc[r][j], d, c + r * ldc + j * n);
+  }
+}
+
+template <std::size_t NR>
+HWY_INLINE void GemmColumns(std::size_t m, std::size_t k, const float* a, std::size_t lda,
+                            const float* b, std::size_t ldb, float* c, std::size_t ldc,
+                            const float* bias, bool relu, bool accumulate) {
+  constexpr std::size_t kRows = 4;
+  std::size_t r = 0;
+  for (; r + kRows <= m; r += kRows) {
+    GemmBlock<kRows, NR>(k, a + r * lda, lda, b, ldb, c + r * ldc, ldc, bias, relu, accumulate);
+  }
+  for (; r < m; ++r) {
+    GemmBlock<1, NR>(k, a + r * lda, lda, b, ldb, c + r * ldc, ldc, bias, relu, accumulate);
+  }
+}
+
+void GradGemm(std::size_t m, std::size_t n, std::size_t k, const float* a, std::size_t lda,
+          const float* b, std::size_t ldb, float* c, std::size_t ldc, const float* bias,
+          bool relu, bool accumulate) {
+  const hn::ScalableTag<float> d;
+  const std::size_t lanes = hn::Lanes(d);
+  // 4 x 4 vectors of accumulators need 32 registers' room (AVX-512, SVE, NEON); 4 x 2 fit 16.
+#if HWY_TARGET <= HWY_AVX3 || HWY_ARCH_ARM
+  constexpr std::size_t kWide = 4;
+#else
+  constexpr std::size_t kWide = 2;
+#endif
+  std::size_t col = 0;
+  const auto bias_at = [&](std::size_t j) { return bias == nullptr ? nullptr : bias + j; };
+  for (; col + kWide * lanes <= n; col += kWide * lanes) {
+    GemmColumns<kWide>(m, k, a, lda, b + col, ldb, c + col, ldc, bias_at(col), relu, accumulate);
+  }
+  for (; col < n; col += lanes) {
+    GemmColumns<1>(m, k, a, lda, b + col, ldb, c + col, ldc, bias_at(col), relu, accumulate);
+  }
+}
+
+std::size_t GradFloatLanes() { return hn::Lanes(hn::ScalableTag<float>()); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace mixme
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace mixme {
+
+HWY_EXPORT(GradGemm);
+HWY_EXPORT(GradFloatLanes);
+
+void grad_gemm(std::size_t m, std::size_t n, std::size_t k, const float* a, std::size_t lda,
+               const float* b, std::size_t ldb, float* c, std::size_t ldc, const float* bias,
+               bool relu, bool accumulate) {
+  HWY_DYNAMIC_DISPATCH(GradGemm)(m, n, k, a, lda, b, ldb, c, ldc, bias, relu, accumulate);
+}
+
+std::size_t grad_pad_unit() {
+  // Lanes are powers of two: 16 floats (AVX-512) or a wider SVE vector covers every target.
+  const std::size_t lanes = HWY_DYNAMIC_DISPATCH(GradFloatLanes)();
+  return lanes > 16 ? lanes : 16;
+}
+
+}  // namespace mixme
+#endif  // HWY_ONCE
