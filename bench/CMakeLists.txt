@@ -17,3 +17,12 @@ foreach(_src ${_benches})
                          ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models;MIXME_BENCH_SMOKE=1")
   endif()
 endforeach()
+
+# libtorch as the gradient benchmark's reference (gradients_bench.cc): optional, off by
+# default so the normal build needs neither libtorch-dev nor its compile time.
+option(MIXME_BENCH_TORCH "Compare bench/gradients_bench.cc against libtorch (needs libtorch-dev)" OFF)
+if(MIXME_BENCH_TORCH)
+  find_package(Torch REQUIRED)
+  target_link_libraries(mixme_bench_gradients PRIVATE ${TORCH_LIBRARIES})
+  target_compile_definitions(mixme_bench_gradients PRIVATE MIXME_BENCH_TORCH=1)
+endif()
