@@ -20,6 +20,7 @@ endforeach()
 
 # libtorch as the gradient benchmark's reference (gradients_bench.cc): optional, off by
 # default so the normal build needs neither libtorch-dev nor its compile time.
+target_link_libraries(mixme_bench_gradients PRIVATE Eigen3::Eigen)  # its Eigen variant
 option(MIXME_BENCH_TORCH "Compare bench/gradients_bench.cc against libtorch (needs libtorch-dev)" OFF)
 if(MIXME_BENCH_TORCH)
   find_package(Torch REQUIRED)

@@ -16,14 +16,19 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "mixme/core/rng.h"
 #include "mixme/policy/adam.h"
+#include "mixme/policy/mlp.h"
 #include "mixme/policy/mlp_grad.h"
 #include "mixme/policy/mlp_shape.h"
 
@@ -76,6 +81,58 @@ void BM_CriticStep_mixme(benchmark::State& state) {
   }
 }
 MIXME_GRAD_BENCH(BM_CriticStep_mixme);
+
+// The same critic step on Eigen (products at the bench's compile flags, the project's
+// baseline: no -march, so SSE2 on x86-64), its matrices mapped onto the genes' layout: the
+// Eigen-or-own-kernels decision of docs/PERFORMANCE.md.
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using MapMat = Eigen::Map<RowMat>;
+using MapRow = Eigen::Map<Eigen::RowVectorXf>;
+
+void BM_CriticStep_eigen(benchmark::State& state) {
+  const std::vector<float> input_data = uniform(kBatch * kCritic.input, 1);
+  const std::vector<float> target_data = uniform(kBatch, 2);
+  const Eigen::Map<const RowMat> x(input_data.data(), kBatch, kCritic.input);
+  const Eigen::Map<const Eigen::VectorXf> target(target_data.data(), kBatch);
+  std::vector<Gene> params[2] = {init(kCritic, 3), init(kCritic, 4)};
+  Adam adam[2] = {Adam(kCritic.parameter_count(), AdamConfig{kAdamCriticLearningRate}),
+                  Adam(kCritic.parameter_count(), AdamConfig{kAdamCriticLearningRate})};
+  std::vector<Gene> grad(kCritic.parameter_count());
+  const auto kernel = [](Gene* p, std::size_t l) {
+    return MapMat(p + kCritic.kernel_offset(l), kCritic.layer_inputs(l), kCritic.layer_outputs(l));
+  };
+  const auto bias = [](Gene* p, std::size_t l) {
+    return MapRow(p + kCritic.bias_offset(l), kCritic.layer_outputs(l));
+  };
+  RowMat h1(kBatch, 256), h2(kBatch, 256), q(kBatch, 1), g3(kBatch, 1), g2(kBatch, 256),
+      g1(kBatch, 256);
+  for (auto _ : state) {
+    for (int h = 0; h < 2; ++h) {
+      Gene* p = params[h].data();
+      Gene* g = grad.data();
+      h1.noalias() = x * kernel(p, 0);
+      h1 = (h1.rowwise() + bias(p, 0)).cwiseMax(0.0f);
+      h2.noalias() = h1 * kernel(p, 1);
+      h2 = (h2.rowwise() + bias(p, 1)).cwiseMax(0.0f);
+      q.noalias() = h2 * kernel(p, 2);
+      q.array() += bias(p, 2)(0);
+      g3 = (q - target) * (2.0f / kBatch);
+      kernel(g, 2).noalias() = h2.transpose() * g3;
+      bias(g, 2) = g3.colwise().sum();
+      g2.noalias() = g3 * kernel(p, 2).transpose();
+      g2 = (h2.array() > 0.0f).select(g2, 0.0f);
+      kernel(g, 1).noalias() = h1.transpose() * g2;
+      bias(g, 1) = g2.colwise().sum();
+      g1.noalias() = g2 * kernel(p, 1).transpose();
+      g1 = (h1.array() > 0.0f).select(g1, 0.0f);
+      kernel(g, 0).noalias() = x.transpose() * g1;
+      bias(g, 0) = g1.colwise().sum();
+      adam[h].step(p, g);
+    }
+    benchmark::DoNotOptimize(params[0].data());
+  }
+}
+MIXME_GRAD_BENCH(BM_CriticStep_eigen);
 
 void policy_grad_mixme(benchmark::State& state, bool through_critic) {
   const std::vector<float> obs = uniform(kBatch * kState, 1);
@@ -185,6 +242,7 @@ MIXME_GRAD_BENCH(BM_PolicyOnlyStep_torch);
 // Console output as usual, and each benchmark's time kept for the ratios.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  RatioReporter() : ConsoleReporter(isatty(STDOUT_FILENO) ? OO_Defaults : OO_Tabular) {}
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       const std::string name = run.run_name.function_name;
@@ -192,25 +250,38 @@ class RatioReporter : public benchmark::ConsoleReporter {
         single_[name] = {run.GetAdjustedRealTime(), run.GetAdjustedCPUTime()};
       } else if (run.aggregate_name == "min") {
         min_[name] = {run.GetAdjustedRealTime(), run.GetAdjustedCPUTime()};
+      } else if (run.aggregate_name == "median") {
+        median_[name] = {run.GetAdjustedRealTime(), run.GetAdjustedCPUTime()};
       }
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void Ratios() const {
-    const auto& times = min_.empty() ? single_ : min_;
-    for (const auto& [name, mixme] : times) {
-      const auto suffix = name.rfind("_mixme");
-      if (suffix == std::string::npos) continue;
-      const auto torch = times.find(name.substr(0, suffix) + "_torch");
-      if (torch == times.end()) continue;
-      std::printf("ratio %s torch/mixme (%s): real %.2f, cpu %.2f\n",
-                  name.substr(3, suffix - 3).c_str(), min_.empty() ? "single run" : "min",
-                  torch->second.first / mixme.first, torch->second.second / mixme.second);
+    std::printf("simd target: %s\n", mlp_simd_target().c_str());
+    if (min_.empty()) {
+      Ratios(single_, "single run");
+    } else {
+      Ratios(min_, "min");
+      Ratios(median_, "median");
     }
   }
 
  private:
-  std::map<std::string, std::pair<double, double>> single_, min_;
+  using Times = std::map<std::string, std::pair<double, double>>;
+  static void Ratios(const Times& times, const char* what) {
+    for (const auto& [name, mixme] : times) {
+      const auto suffix = name.rfind("_mixme");
+      if (suffix == std::string::npos) continue;
+      for (const char* other : {"torch", "eigen"}) {
+        const auto it = times.find(name.substr(0, suffix) + "_" + other);
+        if (it == times.end()) continue;
+        std::printf("ratio %s %s/mixme (%s): real %.2f, cpu %.2f\n",
+                    name.substr(3, suffix - 3).c_str(), other, what,
+                    it->second.first / mixme.first, it->second.second / mixme.second);
+      }
+    }
+  }
+  Times single_, min_, median_;
 };
 
 }  // namespace
