@@ -81,6 +81,8 @@ mixme_component(robots    DEPS mixme_core mujoco::mujoco)
 # TeamPolicy gathers observations by the robots' AgentView (robots/observation.h) from
 # mjModel/mjData fields (MuJoCo's headers, through mixme_robots).
 mixme_component(policy    DEPS mixme_core mixme_robots hwy::hwy)
+# The gradient kernels' Adam step must not fuse a*b+c either (their GEMM asks for FMA itself).
+set_source_files_properties(src/mixme/policy/grad_kernels.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set(_rollout_deps mixme_robots mixme_policy Threads::Threads)
 set(_rollout_defs "")
 if(MIXME_WITH_MPI)

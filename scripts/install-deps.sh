@@ -12,6 +12,8 @@ PACKAGES=(
   python3-dev pybind11-dev python3-pytest python3-tqdm
   zlib1g-dev libjs-three chromium
 )
+# Optional: libtorch, only the reference of bench/gradients_bench.cc (cmake -DMIXME_BENCH_TORCH=ON).
+if [ "${MIXME_BENCH_TORCH:-0}" = 1 ]; then PACKAGES+=(libtorch-dev); fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,6 +33,24 @@ TEST(AdamTest, TwoStepsByHand) {
   EXPECT_NEAR(adam.first_moment()[1], -0.07, 1e-8);
   EXPECT_NEAR(adam.second_moment()[0], 2.5975e-4, 1e-10);
   EXPECT_EQ(adam.steps(), 2u);
+}
+
+// The vector lanes and the one-lane tail apply the same operations: 37 genes in one optimiser
+// equal 37 optimisers of one gene each, bit for bit.
+TEST(AdamTest, VectorAndTailAgree) {
+  std::vector<Gene> p(37), g(37);
+  for (std::size_t i = 0; i < 37; ++i) {
+    p[i] = 0.01f * static_cast<float>(i) - 0.2f;
+    g[i] = std::sin(static_cast<float>(i));
+  }
+  std::vector<Gene> q = p;
+  Adam all(37, AdamConfig{3e-4});
+  std::vector<Adam> one(37, Adam(1, AdamConfig{3e-4}));
+  for (int s = 0; s < 3; ++s) {
+    all.step(p.data(), g.data());
+    for (std::size_t i = 0; i < 37; ++i) one[i].step(&q[i], &g[i]);
+  }
+  EXPECT_EQ(p, q);
 }
 
 TEST(AdamTest, DefaultsAreQDaxs) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -182,6 +183,12 @@ TEST(MlpGradTest, ForwardMatchesTheEngineMlp) {
       EXPECT_NEAR(scale_action(pre[b * 6 + o], -1.0, 1.0), ref[o], 1e-12);
     }
   }
+}
+
+TEST(MlpGradTest, BackwardNeedsAForward) {
+  MlpGrad net(MlpShape{2, {4}, 1}, MlpHead::kLinear);
+  const float up = 1.0f;
+  EXPECT_THROW(net.backward(&up, nullptr, nullptr), std::logic_error);
 }
 
 TEST(MlpGradTest, BatchRowsAreIndependent) {

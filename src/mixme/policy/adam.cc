@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mixme/core/error.h"
+#include "mixme/policy/grad_kernels.h"
 
 namespace mixme {
 
@@ -54,19 +55,11 @@ void Adam::step(Gene* params, const Gene* grad) {
   const double t = static_cast<double>(t_);
   const double c1 = 1.0 / (1.0 - std::pow(config_.beta1, t));
   const double c2 = 1.0 / (1.0 - std::pow(config_.beta2, t));
-  const float b1 = static_cast<float>(config_.beta1), b2 = static_cast<float>(config_.beta2);
-  const float a1 = static_cast<float>(1.0 - config_.beta1);
-  const float a2 = static_cast<float>(1.0 - config_.beta2);
-  const double lr = config_.learning_rate, eps = config_.epsilon;
-  for (std::size_t i = 0; i < m_.size(); ++i) {
-    const float g = grad[i];
-    m_[i] = b1 * m_[i] + a1 * g;
-    v_[i] = b2 * v_[i] + a2 * (g * g);
-    const double m_hat = static_cast<double>(m_[i]) * c1;
-    const double v_hat = static_cast<double>(v_[i]) * c2;
-    params[i] = static_cast<float>(static_cast<double>(params[i]) -
-                                   lr * m_hat / (std::sqrt(v_hat) + eps));
-  }
+  grad_adam_step(m_.size(), params, grad, m_.data(), v_.data(),
+                 static_cast<float>(config_.beta1), static_cast<float>(1.0 - config_.beta1),
+                 static_cast<float>(config_.beta2), static_cast<float>(1.0 - config_.beta2),
+                 static_cast<float>(c1), static_cast<float>(c2),
+                 static_cast<float>(config_.learning_rate), static_cast<float>(config_.epsilon));
 }
 
 void Adam::save(std::ostream& out) const {

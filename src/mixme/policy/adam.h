@@ -4,7 +4,9 @@
 //   p <- p - lr * (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps).
 // QDax's PGA-ME uses lr 3e-4 for the critic and the greedy actor and lr 1e-3 for the
 // policy-gradient offspring (shared/reference/PGA-ME.md); b1 0.9, b2 0.999, eps 1e-8.
-// The state (m, v, t) is serialisable, for the checkpoint.
+// The state (m, v, t) is serialisable, for the checkpoint. Computed in float32 (as optax and
+// torch) with the bias corrections in double; the same bits on every SIMD target
+// (grad_adam_step in grad_kernels.h).
 
 #include <cstddef>
 #include <cstdint>

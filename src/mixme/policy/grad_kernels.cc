@@ -89,6 +89,38 @@ void GradGemm(std::size_t m, std::size_t n, std::size_t k, const float* a, std::
   }
 }
 
+// Lanes [i, i + Lanes(d)) of one Adam step; d is the full vector or one lane for the tail, so
+// every gene goes through the same operations.
+template <class D>
+HWY_INLINE void AdamLanes(D d, std::size_t i, float* HWY_RESTRICT params,
+                          const float* HWY_RESTRICT grad, float* HWY_RESTRICT m,
+                          float* HWY_RESTRICT v, float b1, float a1, float b2, float a2, float c1,
+                          float c2, float lr, float eps) {
+  const auto g = hn::LoadU(d, grad + i);
+  const auto mi =
+      hn::Add(hn::Mul(hn::Set(d, b1), hn::LoadU(d, m + i)), hn::Mul(hn::Set(d, a1), g));
+  const auto vi = hn::Add(hn::Mul(hn::Set(d, b2), hn::LoadU(d, v + i)),
+                          hn::Mul(hn::Set(d, a2), hn::Mul(g, g)));
+  hn::StoreU(mi, d, m + i);
+  hn::StoreU(vi, d, v + i);
+  const auto den = hn::Add(hn::Sqrt(hn::Mul(vi, hn::Set(d, c2))), hn::Set(d, eps));
+  const auto step = hn::Div(hn::Mul(hn::Set(d, lr), hn::Mul(mi, hn::Set(d, c1))), den);
+  hn::StoreU(hn::Sub(hn::LoadU(d, params + i), step), d, params + i);
+}
+
+void GradAdamStep(std::size_t n, float* HWY_RESTRICT params, const float* HWY_RESTRICT grad,
+                  float* HWY_RESTRICT m, float* HWY_RESTRICT v, float b1, float a1, float b2,
+                  float a2, float c1, float c2, float lr, float eps) {
+  const hn::ScalableTag<float> d;
+  const hn::CappedTag<float, 1> d1;
+  const std::size_t lanes = hn::Lanes(d);
+  std::size_t i = 0;
+  for (; i + lanes <= n; i += lanes) {
+    AdamLanes(d, i, params, grad, m, v, b1, a1, b2, a2, c1, c2, lr, eps);
+  }
+  for (; i < n; ++i) AdamLanes(d1, i, params, grad, m, v, b1, a1, b2, a2, c1, c2, lr, eps);
+}
+
 std::size_t GradFloatLanes() { return hn::Lanes(hn::ScalableTag<float>()); }
 
 }  // namespace HWY_NAMESPACE
@@ -100,6 +132,13 @@ namespace mixme {
 
 HWY_EXPORT(GradGemm);
 HWY_EXPORT(GradFloatLanes);
+HWY_EXPORT(GradAdamStep);
+
+void grad_adam_step(std::size_t n, float* params, const float* grad, float* m, float* v,
+                    float b1, float a1, float b2, float a2, float c1, float c2, float lr,
+                    float eps) {
+  HWY_DYNAMIC_DISPATCH(GradAdamStep)(n, params, grad, m, v, b1, a1, b2, a2, c1, c2, lr, eps);
+}
 
 void grad_gemm(std::size_t m, std::size_t n, std::size_t k, const float* a, std::size_t lda,
                const float* b, std::size_t ldb, float* c, std::size_t ldc, const float* bias,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "mixme/policy/grad_kernels.h"
@@ -95,7 +96,7 @@ void MlpGrad::forward(const Gene* params, const float* input, std::size_t batch,
 }
 
 void MlpGrad::backward(const float* grad_output, Gene* grad_params, float* grad_input) {
-  if (!have_forward_) return;
+  if (!have_forward_) throw std::logic_error("MlpGrad::backward called before forward");
   const std::size_t layers = shape_.num_layers();
   const std::size_t batch = batch_;
   float* g = grad_a_.get();

@@ -45,6 +45,7 @@ class MlpGrad {
   // overwritten; nullptr skips the parameter gradient) and, if grad_input is not nullptr,
   // d(loss)/d(inputs) into it (batch x shape().input floats). The loss is whatever the
   // upstream gradient says: for a mean over the batch, scale grad_output by 1 / batch.
+  // Throws std::logic_error before the first forward().
   void backward(const float* grad_output, Gene* grad_params, float* grad_input);
 
   std::size_t batch() const { return batch_; }
