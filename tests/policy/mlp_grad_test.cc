@@ -71,6 +71,7 @@ struct GradCase {
   MlpShape shape;
   MlpHead head;
   std::size_t batch;
+  std::size_t stride = 1;  // checks every stride-th gene and input (wide cases: a sample)
 };
 
 class MlpGradCheck : public ::testing::TestWithParam<GradCase> {};
@@ -108,7 +109,7 @@ TEST_P(MlpGradCheck, ParametersAndInputsMatchFiniteDifferences) {
   }
   const double h = 1e-6;
   const auto tol = [](double fd) { return 1e-4 + 1e-3 * std::abs(fd); };
-  for (std::size_t j = 0; j < p.size(); ++j) {
+  for (std::size_t j = 0; j < p.size(); j += gc.stride) {
     const double keep = p[j];
     p[j] = keep + h;
     const double up = reference_loss(shape, gc.head, p, x, upstream, batch);
@@ -118,7 +119,7 @@ TEST_P(MlpGradCheck, ParametersAndInputsMatchFiniteDifferences) {
     const double fd = (up - down) / (2 * h);
     ASSERT_NEAR(grad[j], fd, tol(fd)) << gc.name << " gene " << j;
   }
-  for (std::size_t j = 0; j < x.size(); ++j) {
+  for (std::size_t j = 0; j < x.size(); j += gc.stride) {
     const double keep = x[j];
     x[j] = keep + h;
     const double up = reference_loss(shape, gc.head, p, x, upstream, batch);
@@ -139,7 +140,14 @@ INSTANTIATE_TEST_SUITE_P(
                       GradCase{"h2_tanh_b1", MlpShape{7, {8, 5}, 3}, MlpHead::kTanh, 1},
                       GradCase{"h2_tanh_b17", MlpShape{7, {8, 5}, 3}, MlpHead::kTanh, 17},
                       GradCase{"h2_linear_b1", MlpShape{23, {20, 18}, 1}, MlpHead::kLinear, 1},
-                      GradCase{"h2_linear_b17", MlpShape{23, {20, 18}, 1}, MlpHead::kLinear, 17}),
+                      GradCase{"h2_linear_b17", MlpShape{23, {20, 18}, 1}, MlpHead::kLinear, 17},
+                      // Widths past 64 floats: the kernel's 4-vector column blocks, their
+                      // one-vector remainder and a row remainder (batch 6 = 4 + 2); every 7th
+                      // gene (7 is coprime to the 16-float blocks, so all offsets are hit).
+                      GradCase{"wide_linear_b17", MlpShape{23, {70, 40}, 1}, MlpHead::kLinear,
+                               17, 7},
+                      GradCase{"wide_tanh_b6", MlpShape{17, {66, 130}, 6}, MlpHead::kTanh, 6,
+                               7}),
     [](const ::testing::TestParamInfo<GradCase>& info) { return info.param.name; });
 
 // Inputs only (no parameter gradient), as the actor gradient through a fixed critic asks.

@@ -9,7 +9,7 @@
 // mlp_shape.h, so a gradient step is a plain loop over the genes (adam.h).
 //
 // Forward/backward run on grad_gemm (grad_kernels.h, Highway runtime dispatch); the workspace
-// is allocated on the first use of a batch size and reused, so a training loop allocates
+// grows to the largest batch seen and is reused, so a training loop allocates
 // nothing after its first step. Results are deterministic: every sum has a fixed order
 // (fused multiply-adds in increasing index order), so on FMA targets they are identical
 // for every vector width. Not thread-safe: one MlpGrad per thread.
