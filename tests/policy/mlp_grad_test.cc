@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,6 +74,8 @@ struct GradCase {
   std::size_t batch;
   std::size_t stride = 1;  // checks every stride-th gene and input (wide cases: a sample)
 };
+
+void PrintTo(const GradCase& c, std::ostream* os) { *os << c.name; }
 
 class MlpGradCheck : public ::testing::TestWithParam<GradCase> {};
 
