@@ -1,6 +1,7 @@
 #include "mixme/core/text_file.h"
 
 #include <fstream>
+#include <iterator>
 
 #include "mixme/core/error.h"
 
@@ -22,6 +23,12 @@ std::string read_text_file(const std::string& path, const std::string& what,
     text.append(buffer, got);
   }
   if (in.bad()) throw InputError(what + " cannot be read");
+  return text;
+}
+
+std::string read_own_file_or_empty(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return text;
 }
 

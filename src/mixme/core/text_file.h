@@ -16,4 +16,8 @@ inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
 std::string read_text_file(const std::string& path, const std::string& what,
                            std::size_t max_bytes = kMaxTextFileBytes);
 
+// The bytes of a file the program wrote itself (a run folder's metrics.csv, summary.json):
+// "" when it is missing or unreadable.
+std::string read_own_file_or_empty(const std::string& path);
+
 }  // namespace mixme

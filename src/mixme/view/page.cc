@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/build_info.h"
 
 namespace mixme {
@@ -21,12 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& p) { return read_own_file_or_empty(p.string()); }
 
 std::string base64(const std::string& bytes) {
   static const char kAlphabet[] =

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/study_plan.h"
 #include "mixme/view/page.h"
 
@@ -19,12 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& p) { return read_own_file_or_empty(p.string()); }
 
 // generalise_<perturbation>.csv files of a folder, perturbation -> text.
 json generalise_csvs(const fs::path& dir) {
