@@ -48,7 +48,9 @@ class Run:
 
     @property
     def is_robot(self) -> bool:
-        return bool(self.config.get("env"))
+        """A run of a MuJoCo robot (not of the particle world, a benchmark or a problem)."""
+        options = self._core.task_options
+        return options is not None and "robot" in options
 
     @property
     def hidden(self) -> tuple:
@@ -86,22 +88,43 @@ class Run:
 
     def _require_robot(self):
         if not self.is_robot:
-            raise ValueError(f"{self.path} is a run of task '{self.config.get('task')}', "
-                             f"not of a robot")
+            what = "the particle world" if self.is_particles else \
+                f"task '{self.config.get('task')}'"
+            raise ValueError(f"{self.path} is a run of {what}, not of a robot")
 
     @property
+    def is_particles(self) -> bool:
+        """A run of the particle world (simple_spread, docs/TASKS.md)."""
+        options = self._core.task_options
+        return options is not None and "task" in options
+    @property
     def task_options(self) -> dict:
-        """The robot options the run trained with, derived from its config as training
-        derives them: robot, single_agent, partition, episode_length, hidden, episodes,
-        contact_forces, integrator, descriptor, reward (ValueError for a benchmark run)."""
-        self._require_robot()
-        return dict(self._core.task_options)
+        """The task options the run trained with, derived from its config as training
+        derives them. A robot run: robot, single_agent, partition, episode_length, hidden,
+        episodes, contact_forces, integrator, descriptor, reward. A particle run: task,
+        agents, actions, local_ratio, single_agent, episode_length, hidden, episodes,
+        descriptor, reset_states. ValueError for a benchmark or external-problem run."""
+        options = self._core.task_options
+        if options is None:
+            raise ValueError(f"{self.path} is a run of task '{self.config.get('task')}', "
+                             f"which has no robot or particle-world options")
+        return dict(options)
 
-    def make_env(self, gravity: float = 1.0, leg_strength: float = 1.0) -> Env:
-        """The run's robot as an Env: its partition, episode length, contact forces,
-        integrator, descriptor and reward (Run.task_options), so a replay of an elite through
-        it equals Run.evaluate's episodes and the training evaluation."""
+    def make_env(self, gravity: float = 1.0, leg_strength: float = 1.0):
+        """The run's task as an environment. A robot run: an Env with its partition, episode
+        length, contact forces, integrator, descriptor and reward (Run.task_options), so a
+        replay of an elite through it equals Run.evaluate's episodes and the training
+        evaluation. A particle run: a ParticleEnv (PettingZoo parallel API) with its agents,
+        actions, local_ratio and episode length; gravity and leg_strength apply to robots
+        only."""
         o = self.task_options
+        if "task" in o:
+            if gravity != 1.0 or leg_strength != 1.0:
+                raise ValueError("gravity and leg_strength apply to robot runs only; "
+                                 f"{self.path} is a run of {o['task']}")
+            from .particles import ParticleEnv
+            return ParticleEnv(agents=o["agents"], actions=o["actions"],
+                               local_ratio=o["local_ratio"], episode_length=o["episode_length"])
         return _make_env(o["robot"], partition=o["partition"] or None,
                          episode_length=o["episode_length"], gravity=gravity,
                          leg_strength=leg_strength, contact_forces=o["contact_forces"],
@@ -109,14 +132,18 @@ class Run:
                          reward=o["reward"], integrator=o["integrator"])
 
     def policy(self, cell: _Optional[int] = None, env: _Optional[Env] = None) -> TeamPolicy:
-        """The team policy of an elite (default: the best) for env (default: make_env())."""
+        """The team policy of an elite (default: the best) for env (default: make_env()).
+        Robot runs only (a particle run's elites are scored by Run.evaluate)."""
+        self._require_robot()
         env = env or self.make_env()
         genes = self.best_team() if cell is None else self.team(cell)
         return TeamPolicy(env, genes, self.hidden)
 
     def evaluator(self, threads: int = 0) -> Evaluator:
         """An Evaluator of the run's task (Run.task_options: partition, hidden, episode length
-        and episodes, contact forces, integrator, descriptor, reward)."""
+        and episodes, contact forces, integrator, descriptor, reward). Robot runs only (a
+        particle run's elites are scored by Run.evaluate)."""
+        self._require_robot()
         o = self.task_options
         return Evaluator(o["robot"], partition=o["partition"] or None, hidden=o["hidden"],
                          threads=threads, episode_length=o["episode_length"],

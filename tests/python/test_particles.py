@@ -86,3 +86,31 @@ def test_bad_arguments_name_the_problem():
         env.step({"agent_0": 7, "agent_1": 0})
     with pytest.raises(KeyError, match="no action for agent_1"):
         env.step({"agent_0": 1})
+
+
+def test_a_particle_run_loads_with_its_task(tmp_path):
+    """load_run() of a simple_spread run: task_options by the training route, make_env() a
+    ParticleEnv of the run's agents and actions, evaluate() re-scores an elite, and the
+    robot-only calls name the problem."""
+    config = {"env": "simple_spread", "method": "mixme", "agents": 4, "iterations": 2,
+              "batch_size": 8, "policy": {"hidden": [8]},
+              "archive": {"type": "cvt", "cells": 16, "cvt_samples": 1000},
+              "particles": {"actions": "discrete", "local_ratio": 0.25}, "threads": 1}
+    mixme.train(config, out=tmp_path / "run", overrides={"checkpoint_every": 0})
+    run = mixme.load_run(tmp_path / "run")
+    assert run.is_particles and not run.is_robot
+    o = run.task_options
+    assert o["task"] == "simple_spread" and o["agents"] == 4
+    assert o["actions"] == "discrete" and o["local_ratio"] == 0.25
+    assert o["hidden"] == [8] and o["episode_length"] == 25
+    assert o["descriptor"] == "landmark_distance" and o["reset_states"] == "per_episode"
+    env = run.make_env()
+    assert isinstance(env, mixme.ParticleEnv)
+    assert env.num_agents == 4 and env.actions == "discrete" and env.local_ratio == 0.25
+    result = run.evaluate(run.best_cell(), episodes=2)
+    assert result["archived_fitness"] == pytest.approx(float(run.archive.fitness[run.best_cell()]))
+    assert len(result["mean_descriptor"]) == 4
+    with pytest.raises(ValueError, match="particle world, not of a robot"):
+        run.evaluator()
+    with pytest.raises(ValueError, match="robot runs only"):
+        run.make_env(gravity=0.5)

@@ -12,6 +12,7 @@
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/external_task.h"
+#include "mixme/experiment/particle_options.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_identity.h"
@@ -158,6 +159,22 @@ void bind_runs(py::module_& m) {
             // The robot task the run trained on, from its config by the route training takes
             // (robot_task_options), so an Env or Evaluator built from it is the run's.
             const ExperimentConfig& cfg = r.run().config;
+            if (is_particle_config(cfg)) {
+              // The particle task, by the same route (particle_task_options).
+              const ParticleTaskOptions o = particle_task_options(cfg);
+              py::dict d;
+              d["task"] = o.task;
+              d["agents"] = o.agents;
+              d["actions"] = std::string(spread_actions_name(o.actions));
+              d["local_ratio"] = o.local_ratio;
+              d["single_agent"] = o.single_agent;
+              d["episode_length"] = o.episode_length;
+              d["hidden"] = o.hidden;
+              d["episodes"] = o.episodes;
+              d["descriptor"] = std::string(spread_descriptor_name(o.descriptor));
+              d["reset_states"] = std::string(reset_states_name(o.reset_states));
+              return d;
+            }
             if (!cfg.is_robot()) return py::none();
             const RobotTaskOptions o = robot_task_options(cfg);
             py::dict d;
