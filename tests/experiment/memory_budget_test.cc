@@ -39,13 +39,26 @@ TEST(MemoryBudget, GenesMatchTheTaskLayout) {
     const MemoryEstimate e = estimate_memory(cfg);
     EXPECT_EQ(e.genes_per_team, make_task(cfg)->spec().layout.total());
     EXPECT_EQ(e.cells, cfg.archive_cells);
-    // The archive and its checkpoint copy hold cells x genes floats.
+    // The archive holds cells x genes floats; writing a checkpoint two more copies (the
+    // HDF5 image and the sealed file bytes).
     EXPECT_GE(e.archive, e.cells * e.genes_per_team * sizeof(Gene));
-    EXPECT_GE(e.checkpoint, e.cells * e.genes_per_team * sizeof(Gene));
+    EXPECT_GE(e.checkpoint, 2 * e.cells * e.genes_per_team * sizeof(Gene));
     EXPECT_GE(e.batch, cfg.batch_size * e.genes_per_team * sizeof(Gene));
     EXPECT_EQ(e.threads, 2u);
     EXPECT_GE(e.policies, 2 * e.genes_per_team * sizeof(float));  // a packed copy per thread
   }
+}
+
+TEST(MemoryBudget, ParticleThreadsAreCounted) {
+  ExperimentConfig cfg;
+  cfg.env = "simple_spread";
+  cfg.agents = 12;
+  cfg.threads = 3;
+  validate_config(&cfg);
+  const MemoryEstimate e = estimate_memory(cfg);
+  EXPECT_EQ(e.genes_per_team, make_task(cfg)->spec().layout.total());
+  EXPECT_EQ(e.threads, 3u);
+  EXPECT_GE(e.policies, 3 * e.genes_per_team * sizeof(float));
 }
 
 TEST(MemoryBudget, BenchmarkGenesAreTheDimension) {

@@ -44,14 +44,16 @@ std::uint64_t fnv1a64(const char* data, std::size_t size) {
   return h;
 }
 
-// Puts the digest header in front of an HDF5 image (version 3). HDF5 looks for its superblock
-// at offsets 0, 512, 1024, ... and takes addresses relative to where it finds it, so the
-// result is an HDF5 file with a 512-byte user block.
+// Fills the digest header (version 3) into the first kUserBlock bytes of bytes, which hold
+// an HDF5 image after them. HDF5 looks for its superblock at offsets 0, 512, 1024, ... and
+// takes addresses relative to where it finds it, so the result is an HDF5 file with a 512-byte
+// user block.
 void seal_image(std::string* bytes) {
   char header[kUserBlock] = {};
-  std::snprintf(header, sizeof(header), "%s%zu %016llx\n", kDigestMagic, bytes->size(),
-                static_cast<unsigned long long>(fnv1a64(bytes->data(), bytes->size())));
-  bytes->insert(0, header, kUserBlock);
+  const std::size_t body = bytes->size() - kUserBlock;
+  std::snprintf(header, sizeof(header), "%s%zu %016llx\n", kDigestMagic, body,
+                static_cast<unsigned long long>(fnv1a64(bytes->data() + kUserBlock, body)));
+  std::memcpy(bytes->data(), header, kUserBlock);
 }
 
 // Which reader a file's first bytes call for.
@@ -65,23 +67,42 @@ Envelope envelope_of(const std::string& bytes) {
   return Envelope::kOther;
 }
 
-// Throws InputError unless the user block's size and digest match the bytes after it.
-void check_seal(const std::string& bytes, const std::string& path) {
+// Throws InputError unless the user block's size and digest match the bytes after it. Reads
+// the file in pieces (a checkpoint can be many GiB: no copy of it is held in memory).
+void check_seal(std::istream& in, std::uint64_t file_size, const std::string& path) {
   const std::string restore = "; restore the run folder from a backup";
   unsigned long long size = 0, digest = 0;
-  const std::string header = bytes.substr(0, std::min(bytes.size(), kUserBlock));
-  if (bytes.size() < kUserBlock ||
+  std::string header(kUserBlock, '\0');
+  in.seekg(0);
+  in.read(header.data(), static_cast<std::streamsize>(kUserBlock));
+  header.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  if (file_size < kUserBlock ||
       std::sscanf(header.c_str() + std::strlen(kDigestMagic), "%llu %llx", &size, &digest) != 2) {
     throw InputError("checkpoint '" + path + "' is corrupt: its digest header is damaged" +
                      restore);
   }
-  const std::size_t body = bytes.size() - kUserBlock;
+  const std::uint64_t body = file_size - kUserBlock;
   if (size != body) {
     throw InputError("checkpoint '" + path + "' is corrupt: " + std::to_string(body) +
                      " bytes after its header, the header says " + std::to_string(size) +
                      " (truncated or extended)" + restore);
   }
-  if (digest != fnv1a64(bytes.data() + kUserBlock, body)) {
+  std::uint64_t h = 1469598103934665603ull;
+  std::vector<char> piece(std::size_t{1} << 20);
+  std::uint64_t done = 0;
+  while (done < body) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(piece.size(), body - done));
+    in.read(piece.data(), static_cast<std::streamsize>(want));
+    if (static_cast<std::size_t>(in.gcount()) != want) {
+      throw InputError("checkpoint '" + path + "' cannot be read (it shrank while being read)");
+    }
+    for (std::size_t i = 0; i < want; ++i) {
+      h ^= static_cast<unsigned char>(piece[i]);
+      h *= 1099511628211ull;
+    }
+    done += want;
+  }
+  if (digest != h) {
     throw InputError("checkpoint '" + path +
                      "' is corrupt: its bytes do not match the digest written with them" + restore);
   }
@@ -272,7 +293,11 @@ void restore_archive(const Checkpoint& ckpt, Archive* archive) {
   }
 }
 
-std::string encode_checkpoint(const Checkpoint& ckpt) {
+namespace {
+
+// The sealed image of ckpt. If release is ckpt itself, each agent's genes are freed as soon
+// as HDF5 holds them, so the image does not sit beside a second full copy of the archive.
+std::string encode_image(const Checkpoint& ckpt, Checkpoint* release) {
   static std::atomic<unsigned> image_counter{0};
   const hsize_t cells = ckpt.num_cells;
   const hsize_t dim = ckpt.descriptor_dim;
@@ -327,13 +352,16 @@ std::string encode_checkpoint(const Checkpoint& ckpt) {
       for (std::size_t i = 0; i < ckpt.agents.size(); ++i) {
         write_dataset(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, ckpt.agents[i],
                       {cells, static_cast<hsize_t>(ckpt.agent_sizes[i])});
+        if (release != nullptr) std::vector<Gene>().swap(release->agents[i]);
       }
     }
     file.flush(H5F_SCOPE_GLOBAL);
     const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
     if (size < 0) throw std::runtime_error("HDF5 could not size the checkpoint image");
-    std::string bytes(static_cast<std::size_t>(size), '\0');
-    if (H5Fget_file_image(file.getId(), bytes.data(), bytes.size()) != size) {
+    // The image goes straight behind the room for the digest header (no second copy).
+    std::string bytes(kUserBlock + static_cast<std::size_t>(size), '\0');
+    if (H5Fget_file_image(file.getId(), bytes.data() + kUserBlock,
+                          static_cast<std::size_t>(size)) != size) {
       throw std::runtime_error("HDF5 could not copy the checkpoint image");
     }
     file.close();
@@ -344,8 +372,16 @@ std::string encode_checkpoint(const Checkpoint& ckpt) {
   }
 }
 
+}  // namespace
+
+std::string encode_checkpoint(const Checkpoint& ckpt) { return encode_image(ckpt, nullptr); }
+
 void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
-  write_file_atomically(path, encode_checkpoint(ckpt));
+  write_file_atomically(path, encode_image(ckpt, nullptr));
+}
+
+void write_checkpoint(const std::string& path, Checkpoint&& ckpt) {
+  write_file_atomically(path, encode_image(ckpt, &ckpt));
 }
 
 namespace {
@@ -500,14 +536,19 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("checkpoint '" + path + "' cannot be opened");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw InputError("checkpoint '" + path + "' cannot be read");
-  const Envelope envelope = envelope_of(bytes);
+  const std::uint64_t file_size = fs::file_size(path, ec);
+  if (ec) throw InputError("checkpoint '" + path + "' cannot be read");
+  std::string head(kUserBlock, '\0');  // the envelope is told by the first bytes
+  in.read(head.data(), static_cast<std::streamsize>(kUserBlock));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  if (in.bad()) throw InputError("checkpoint '" + path + "' cannot be read");
+  in.clear();
+  const Envelope envelope = envelope_of(head);
   if (envelope == Envelope::kOther) {
     throw InputError("checkpoint '" + path + "' is not an HDF5 file (truncated or foreign)");
   }
   if (envelope == Envelope::kSealed) {
-    check_seal(bytes, path);
+    check_seal(in, file_size, path);
   } else {
     probe_unsealed_checkpoint(path);
   }

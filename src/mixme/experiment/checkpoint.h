@@ -53,6 +53,10 @@ std::string encode_checkpoint(const Checkpoint& ckpt);
 // Writes path atomically: path.tmp, fsync, rename over path, fsync the folder. Throws
 // std::runtime_error (path untouched, no path.tmp left) if a write fails.
 void write_checkpoint(const std::string& path, const Checkpoint& ckpt);
+// The same, consuming ckpt: each agent's genes are freed once the in-memory HDF5 image holds
+// them, so writing costs about two copies of the archive's genes (the image and the sealed
+// file bytes, docs/RELIABILITY.md) rather than three.
+void write_checkpoint(const std::string& path, Checkpoint&& ckpt);
 // Reads and checks a checkpoint. Throws InputError for a missing, truncated, corrupt or
 // foreign file (one without /format = mixme-checkpoint), an unsupported version, a version 3
 // file whose bytes do not match its digest (checked before HDF5 sees them), a dataset that

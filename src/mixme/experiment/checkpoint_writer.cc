@@ -1,5 +1,7 @@
 #include "mixme/experiment/checkpoint_writer.h"
 
+#include <utility>
+
 namespace mixme {
 
 CheckpointWriter::CheckpointWriter(std::string path)
@@ -38,9 +40,9 @@ void CheckpointWriter::drain() {
   rethrow_failure();
 }
 
-void CheckpointWriter::write_now(const Checkpoint& ckpt) {
+void CheckpointWriter::write_now(Checkpoint ckpt) {
   drain();
-  write_checkpoint(path_, ckpt);
+  write_checkpoint(path_, std::move(ckpt));
   std::lock_guard<std::mutex> lock(mutex_);
   ++written_;
 }
@@ -71,7 +73,7 @@ void CheckpointWriter::run() {
     lock.unlock();
     std::exception_ptr failure;
     try {
-      write_checkpoint(path_, snapshot);
+      write_checkpoint(path_, std::move(snapshot));
     } catch (...) {
       failure = std::current_exception();
     }

@@ -26,7 +26,7 @@ class CheckpointWriter {
   // write, if one failed (the file then still holds the last good checkpoint).
   void submit(Checkpoint snapshot);
   // Waits for the queue to drain, then writes ckpt in the calling thread. Throws on failure.
-  void write_now(const Checkpoint& ckpt);
+  void write_now(Checkpoint ckpt);
   // Waits until nothing is queued or being written; throws a background write's error.
   void drain();
   // Throws the error of a background write that failed (once), else nothing.

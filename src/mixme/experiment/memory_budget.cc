@@ -57,7 +57,7 @@ std::string format_bytes(std::uint64_t bytes) {
 
 std::string MemoryEstimate::breakdown() const {
   return "archive " + format_bytes(archive) + " (" + std::to_string(cells) + " cells x " +
-         std::to_string(genes_per_team) + " genes) + checkpoint copy " + format_bytes(checkpoint) +
+         std::to_string(genes_per_team) + " genes) + checkpoint writing " + format_bytes(checkpoint) +
          " + batch " + format_bytes(batch) + " + CVT samples " + format_bytes(centroids) +
          " + policies " + format_bytes(policies) + " (" + std::to_string(threads) +
          " threads) = " + format_bytes(total());
@@ -85,7 +85,8 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   }
   // Per evaluation thread: its team's packed MLPs and its MuJoCo data.
   const std::uint64_t policy_per_thread = shape.thread_bytes;
-  e.threads = cfg.is_robot() ? (cfg.threads > 0 ? cfg.threads : hardware_threads()) : 0;
+  // Tasks whose evaluation threads hold memory of their own (robots, the particle world).
+  e.threads = policy_per_thread > 0 ? (cfg.threads > 0 ? cfg.threads : hardware_threads()) : 0;
   ExperimentConfig resolved = cfg;
   resolve_archive_defaults(spec, &resolved);
   const ArchiveConfig archive =
@@ -102,7 +103,9 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   const std::uint64_t per_cell =
       add(team_bytes, add(mul(spec.descriptor_dim, sizeof(double)), sizeof(double) + 1));
   e.archive = add(mul(cells, per_cell), mul(agents, 2 * sizeof(std::size_t)));
-  e.checkpoint = mul(cells, per_cell);
+  // Writing a checkpoint: the archive's snapshot moves into HDF5's in-memory image, which is
+  // then copied once into the sealed file bytes (write_checkpoint): two copies at the peak.
+  e.checkpoint = mul(2, mul(cells, per_cell));
   const std::uint64_t initial =
       cfg.initial_batch_size > 0 ? cfg.initial_batch_size : cfg.batch_size;
   const std::uint64_t teams = std::max(initial, cfg.batch_size);

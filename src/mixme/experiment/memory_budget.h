@@ -22,13 +22,13 @@ struct MemoryEstimate {
   std::uint64_t genes_per_team = 0;
   std::uint64_t cells = 0;
   std::uint64_t archive = 0;     // cells x (genes x 4 + descriptor + fitness)
-  std::uint64_t checkpoint = 0;  // the archive's copy made when a checkpoint is written
+  std::uint64_t checkpoint = 0;  // writing a checkpoint: its HDF5 image and file bytes (2 copies)
   std::uint64_t batch = 0;       // the largest offspring batch (initial or per iteration)
   std::uint64_t centroids = 0;   // CVT k-means samples and centroids
   std::uint64_t policies = 0;    // per evaluation thread: packed MLP weights, activations, mjData
   std::uint64_t threads = 0;     // evaluation threads the policies are counted for
   std::uint64_t total() const;
-  // "archive 1.2 GiB + checkpoint copy ... = total"
+  // "archive 1.2 GiB + checkpoint writing ... = total"
   std::string breakdown() const;
 };
 

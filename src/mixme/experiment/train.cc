@@ -107,6 +107,9 @@ TrainResult run_loop(Experiment& exp, RunFolder& folder, MetricsCsv& csv, double
         owed = false;
       }
     }
+    // The last snapshot is taken once the writer is idle: never two copies of the archive
+    // at once beside it (docs/RELIABILITY.md, "Memory").
+    writer.drain();
     writer.write_now(snapshot());
     if (me.iteration() < cfg.iterations) {
       progress.update(result.last, true);  // the iteration the run stopped at
