@@ -2,7 +2,8 @@
 // sphere example "map_elites_line": 100 x 100 grid over [-256, 256]^2, 555 offspring per
 // iteration (15 emitters x 37), isoline only with pyribs' defaults iso_sigma 0.01 and
 // line_sigma 0.2, 10,000 iterations. Reports evaluations per second and the final QD score.
-// MIXME_BENCH_SMOKE=1: 50 iterations.
+// MIXME_BENCH_SMOKE=1: 50 iterations; MIXME_BENCH_ITERATIONS=N: N iterations (for profilers such
+// as callgrind, whose instruction counts per evaluation need no full run).
 
 #include <benchmark/benchmark.h>
 
@@ -32,7 +33,10 @@ bool smoke() {
 }
 
 void BM_SphereLoop(benchmark::State& state) {
-  const std::size_t iterations = smoke() ? 50 : 10000;
+  const char* iterations_env = std::getenv("MIXME_BENCH_ITERATIONS");
+  const std::size_t iterations = iterations_env ? std::strtoul(iterations_env, nullptr, 10)
+                                 : smoke()      ? 50
+                                                : 10000;
   const std::size_t batch = 555;
   auto task = make_benchmark_task("sphere");
   const TaskSpec& spec = task->spec();
@@ -64,9 +68,10 @@ void BM_SphereLoop(benchmark::State& state) {
   state.counters["coverage"] = last.stats.coverage;
   state.counters["max_fitness"] = last.stats.max_fitness;
   std::printf(
-      "sphere 100-D, %zu iterations x %zu: %.3g evaluations/s wall, %.3g per CPU "
-      "second, QD score %.1f, coverage %.4f, max %.3f\n",
-      iterations, batch, static_cast<double>(evaluations) / seconds,
+      "sphere 100-D, %zu iterations x %zu (%llu evaluations): %.3g evaluations/s wall, %.3g per "
+      "CPU second, QD score %.1f, coverage %.4f, max %.3f\n",
+      iterations, batch, static_cast<unsigned long long>(evaluations),
+      static_cast<double>(evaluations) / seconds,
       static_cast<double>(evaluations) / cpu_seconds, last.stats.qd_score, last.stats.coverage,
       last.stats.max_fitness);
 }

@@ -7,6 +7,10 @@
 
 #include "mixme/variation/cpu_dispatch.h"
 
+#if MIXME_AVX2_DISPATCH
+#include <immintrin.h>
+#endif
+
 namespace mixme {
 namespace {
 
@@ -126,43 +130,154 @@ inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_
 }
 
 // xoshiro256++ (Rng::next) on kLockstepStreams states at once, lane s = stream s, in GCC
-// vector types (one zmm register per state word with AVX-512, two ymm with AVX2).
-using Lanes = std::uint64_t __attribute__((vector_size(8 * kLockstepStreams)));
-
+// vector types of W 64-bit lanes (the target's register: W = 8 is one zmm per state word with
+// AVX-512, W = 4 one ymm with AVX2, W = 2 one xmm for the baseline), kLockstepStreams / W
+// registers per state word. A vector type wider than the target's registers is split by GCC
+// through the stack (the AVX2 copy of a 64-byte type cost about 135 instructions per step
+// instead of about 32), so each copy uses its own width.
 struct LockstepState {
-  Lanes s0, s1, s2, s3;
+  std::uint64_t s[4][kLockstepStreams];  // s[k][stream] = state word k of the stream
+};
+
+// The vector type of W 64-bit lanes (spelled out: GCC drops vector_size on a dependent alias).
+template <std::size_t W>
+struct LaneVector;
+template <>
+struct LaneVector<2> {
+  typedef std::uint64_t type __attribute__((vector_size(16)));
+};
+template <>
+struct LaneVector<4> {
+  typedef std::uint64_t type __attribute__((vector_size(32)));
+};
+template <>
+struct LaneVector<8> {
+  typedef std::uint64_t type __attribute__((vector_size(64)));
 };
 
 // Writes words[w * kLockstepStreams + s], word w of stream s, for w < count.
+template <std::size_t W>
 inline __attribute__((always_inline)) void lockstep_words(LockstepState& st, std::size_t count,
                                                           std::uint64_t* __restrict words) {
-  Lanes s0 = st.s0, s1 = st.s1, s2 = st.s2, s3 = st.s3;
-  for (std::size_t w = 0; w < count; ++w) {
-    const Lanes sum = s0 + s3;
-    const Lanes result = ((sum << 23) | (sum >> 41)) + s0;
-    const Lanes t = s1 << 17;
-    s2 ^= s0;
-    s3 ^= s1;
-    s1 ^= s2;
-    s0 ^= s3;
-    s2 ^= t;
-    s3 = (s3 << 45) | (s3 >> 19);
-    std::memcpy(words + w * kLockstepStreams, &result, sizeof(result));
+  using Lanes = typename LaneVector<W>::type;
+  static_assert(sizeof(Lanes) == 8 * W);
+  constexpr std::size_t kGroups = kLockstepStreams / W;
+  static_assert(kGroups * W == kLockstepStreams);
+  Lanes s0[kGroups], s1[kGroups], s2[kGroups], s3[kGroups];
+  for (std::size_t g = 0; g < kGroups; ++g) {
+    std::memcpy(&s0[g], st.s[0] + g * W, sizeof(Lanes));
+    std::memcpy(&s1[g], st.s[1] + g * W, sizeof(Lanes));
+    std::memcpy(&s2[g], st.s[2] + g * W, sizeof(Lanes));
+    std::memcpy(&s3[g], st.s[3] + g * W, sizeof(Lanes));
   }
-  st = {s0, s1, s2, s3};
+  for (std::size_t w = 0; w < count; ++w) {
+#pragma GCC unroll 8
+    for (std::size_t g = 0; g < kGroups; ++g) {
+      const Lanes sum = s0[g] + s3[g];
+      const Lanes result = ((sum << 23) | (sum >> 41)) + s0[g];
+      const Lanes t = s1[g] << 17;
+      s2[g] ^= s0[g];
+      s3[g] ^= s1[g];
+      s1[g] ^= s2[g];
+      s0[g] ^= s3[g];
+      s2[g] ^= t;
+      s3[g] = (s3[g] << 45) | (s3[g] >> 19);
+      std::memcpy(words + w * kLockstepStreams + g * W, &result, sizeof(result));
+    }
+  }
+  for (std::size_t g = 0; g < kGroups; ++g) {
+    std::memcpy(st.s[0] + g * W, &s0[g], sizeof(Lanes));
+    std::memcpy(st.s[1] + g * W, &s1[g], sizeof(Lanes));
+    std::memcpy(st.s[2] + g * W, &s2[g], sizeof(Lanes));
+    std::memcpy(st.s[3] + g * W, &s3[g], sizeof(Lanes));
+  }
 }
 
-// Up to kLockstepStreams fills of n normals each, every round's words made in lockstep.
+// Stream s's P words of a round as 2P halves in memory order: the first P/2 words (the radius
+// halves) into radius[s * P, (s + 1) * P), the next P/2 (the angle halves) into angle[...].
+// A transpose of the word-major rows words[w * kLockstepStreams + s]. Plain loops (the AVX-512
+// copy is vectorised by GCC with vpermt2q).
+inline __attribute__((always_inline)) void split_words(const std::uint64_t* __restrict words,
+                                                       std::size_t streams, std::size_t pairs,
+                                                       std::uint32_t* __restrict radius,
+                                                       std::uint32_t* __restrict angle) {
+  const std::uint64_t* angle_words = words + (pairs / 2) * kLockstepStreams;
+  for (std::size_t s = 0; s < streams; ++s) {
+    std::uint32_t* r = radius + s * pairs;
+    std::uint32_t* a = angle + s * pairs;
+    for (std::size_t w = 0; w < pairs / 2; ++w) {
+      const std::uint64_t rw = words[w * kLockstepStreams + s];
+      const std::uint64_t aw = angle_words[w * kLockstepStreams + s];
+      r[2 * w] = static_cast<std::uint32_t>(rw);  // low half first, as in memory
+      r[2 * w + 1] = static_cast<std::uint32_t>(rw >> 32);
+      a[2 * w] = static_cast<std::uint32_t>(aw);
+      a[2 * w + 1] = static_cast<std::uint32_t>(aw >> 32);
+    }
+  }
+}
+
+#if MIXME_AVX2_DISPATCH
+// split_words in 4 x 4 blocks of 64-bit words (GCC leaves the strided loop above scalar for
+// AVX2): rows w..w+3 of streams b..b+3 in, one 32-byte column per stream out. A word stored
+// whole keeps its low half first, as r[2w], r[2w + 1] above. All 8 streams' rows are written
+// (radius and angle have room for kLockstepStreams * P halves); only the first `streams` are read.
+MIXME_TARGET_AVX2 inline void transpose_words_avx2(const std::uint64_t* __restrict rows,
+                                                   std::size_t words_per_stream,
+                                                   std::uint32_t* __restrict out,
+                                                   std::size_t out_stride) {
+  for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
+    for (std::size_t w = 0; w < words_per_stream; w += 4) {
+      const std::uint64_t* p = rows + w * kLockstepStreams + b;
+      const __m256i r0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+      const __m256i r1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(p + kLockstepStreams));
+      const __m256i r2 =
+          _mm256_load_si256(reinterpret_cast<const __m256i*>(p + 2 * kLockstepStreams));
+      const __m256i r3 =
+          _mm256_load_si256(reinterpret_cast<const __m256i*>(p + 3 * kLockstepStreams));
+      const __m256i t0 = _mm256_unpacklo_epi64(r0, r1);  // r0[0] r1[0] r0[2] r1[2]
+      const __m256i t1 = _mm256_unpackhi_epi64(r0, r1);  // r0[1] r1[1] r0[3] r1[3]
+      const __m256i t2 = _mm256_unpacklo_epi64(r2, r3);
+      const __m256i t3 = _mm256_unpackhi_epi64(r2, r3);
+      std::uint32_t* o = out + b * out_stride + 2 * w;
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o), _mm256_permute2x128_si256(t0, t2, 0x20));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + out_stride),
+                          _mm256_permute2x128_si256(t1, t3, 0x20));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + 2 * out_stride),
+                          _mm256_permute2x128_si256(t0, t2, 0x31));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + 3 * out_stride),
+                          _mm256_permute2x128_si256(t1, t3, 0x31));
+    }
+  }
+}
+
+MIXME_TARGET_AVX2 inline void split_words_avx2(const std::uint64_t* __restrict words,
+                                               std::size_t /*streams*/, std::size_t pairs,
+                                               std::uint32_t* __restrict radius,
+                                               std::uint32_t* __restrict angle) {
+  // pairs is a multiple of kNormalBlock / 2 = 8, so pairs / 2 words is a multiple of 4.
+  transpose_words_avx2(words, pairs / 2, radius, pairs);
+  transpose_words_avx2(words + (pairs / 2) * kLockstepStreams, pairs / 2, angle, pairs);
+}
+#else
+inline void split_words_avx2(const std::uint64_t* words, std::size_t streams, std::size_t pairs,
+                             std::uint32_t* radius, std::uint32_t* angle) {
+  split_words(words, streams, pairs, radius, angle);
+}
+#endif
+
+using SplitWords = void (*)(const std::uint64_t*, std::size_t, std::size_t, std::uint32_t*,
+                            std::uint32_t*);
+
+// Up to kLockstepStreams fills of n normals each, every round's words made in lockstep
+// (W lanes per register) and split by `split`.
+template <std::size_t W, SplitWords split>
 inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* out,
                                                       std::size_t streams, std::size_t n) {
   LockstepState st{};  // unused lanes step an all-zero state, which stays zero
   for (std::size_t s = 0; s < streams; ++s) {
     std::uint64_t state[4];
     rngs[s].get_state(state);
-    st.s0[s] = state[0];
-    st.s1[s] = state[1];
-    st.s2[s] = state[2];
-    st.s3[s] = state[3];
+    for (std::size_t k = 0; k < 4; ++k) st.s[k][s] = state[k];
   }
   alignas(64) std::uint64_t words[kMaxPairs * kLockstepStreams];
   // One flat Box-Muller pass over the pairs of every stream: stream s's pairs are
@@ -175,20 +290,8 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
   while (done < n) {
     const std::size_t left = n - done;
     const std::size_t pairs = round_pairs(left);  // even: a multiple of kNormalBlock / 2
-    lockstep_words(st, pairs, words);
-    const std::uint64_t* angle_words = words + (pairs / 2) * kLockstepStreams;
-    for (std::size_t s = 0; s < streams; ++s) {
-      std::uint32_t* r = radius + s * pairs;
-      std::uint32_t* a = angle + s * pairs;
-      for (std::size_t w = 0; w < pairs / 2; ++w) {
-        const std::uint64_t rw = words[w * kLockstepStreams + s];
-        const std::uint64_t aw = angle_words[w * kLockstepStreams + s];
-        r[2 * w] = static_cast<std::uint32_t>(rw);  // low half first, as in memory
-        r[2 * w + 1] = static_cast<std::uint32_t>(rw >> 32);
-        a[2 * w] = static_cast<std::uint32_t>(aw);
-        a[2 * w + 1] = static_cast<std::uint32_t>(aw >> 32);
-      }
-    }
+    lockstep_words<W>(st, pairs, words);
+    split(words, streams, pairs, radius, angle);
     box_muller(radius, angle, streams * pairs, cosines, sines);
     const std::size_t made = std::min(left, 2 * pairs);
     for (std::size_t s = 0; s < streams; ++s) {
@@ -199,15 +302,17 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
     done += made;
   }
   for (std::size_t s = 0; s < streams; ++s) {
-    const std::uint64_t state[4] = {st.s0[s], st.s1[s], st.s2[s], st.s3[s]};
+    const std::uint64_t state[4] = {st.s[0][s], st.s[1][s], st.s[2][s], st.s[3][s]};
     rngs[s].set_state(state);
   }
 }
 
+template <std::size_t W, SplitWords split>
 inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* out,
                                                      std::size_t streams, std::size_t n) {
   for (std::size_t first = 0; first < streams; first += kLockstepStreams) {
-    fill_group(rngs + first, out + first, std::min(kLockstepStreams, streams - first), n);
+    fill_group<W, split>(rngs + first, out + first, std::min(kLockstepStreams, streams - first),
+                         n);
   }
 }
 
@@ -215,11 +320,11 @@ MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) { fill(rng
 MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
 MIXME_TARGET_AVX2 void fill_many_avx2(Rng* rngs, float* const* out, std::size_t streams,
                                       std::size_t n) {
-  fill_many(rngs, out, streams, n);
+  fill_many<4, split_words_avx2>(rngs, out, streams, n);
 }
 MIXME_TARGET_AVX512 void fill_many_avx512(Rng* rngs, float* const* out, std::size_t streams,
                                           std::size_t n) {
-  fill_many(rngs, out, streams, n);
+  fill_many<8, split_words>(rngs, out, streams, n);
 }
 
 }  // namespace
@@ -228,7 +333,7 @@ namespace detail {
 void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n) {
-  fill_many(rngs, out, streams, n);
+  fill_many<2, split_words>(rngs, out, streams, n);
 }
 }  // namespace detail
 
@@ -255,7 +360,7 @@ void fill_standard_normal_many(Rng* rngs, float* const* out, std::size_t streams
       fill_many_avx2(rngs, out, streams, n);
       break;
     case SimdLevel::kBaseline:
-      fill_many(rngs, out, streams, n);
+      fill_many<2, split_words>(rngs, out, streams, n);
       break;
   }
 }
