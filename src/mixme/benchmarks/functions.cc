@@ -180,11 +180,65 @@ inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::si
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-// AVX2 without FMA: bit-identical to the baseline copy (see above).
-__attribute__((target("avx2,no-fma"))) double sphere_fused_avx2(const Gene* x, std::size_t n,
-                                                                double* descriptor) {
-  return sphere_fused(x, n, descriptor);
+#define MIXME_AVX2 __attribute__((target("avx2,no-fma")))
+
+// sphere_lanes in two ymm registers per accumulator (lanes 0-3 and 4-7), the AVX2 twin of
+// sphere_lanes_avx512 below: per lane the same IEEE operations in the same order as the
+// baseline copy (convert, subtract, multiply, add; a masked-out term is +0.0 as in
+// sphere_gene), so the bits are the baseline's. GCC's auto-vectorised copy of sphere_lanes
+// cost about 820 instructions per 100-gene sphere (callgrind), this one about a third.
+MIXME_AVX2 inline bool sphere_lanes_avx2(const Gene* __restrict x, std::size_t begin,
+                                         std::size_t end, double* cost_out, double* fold_out) {
+  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
+  const __m256d shift = _mm256_set1_pd(kOptimumShift);
+  const __m256i magnitude = _mm256_set1_epi64x(INT64_MAX);
+  const __m256i bound = _mm256_set1_epi64x(kBoundBits);
+  __m256d cost_lo = _mm256_setzero_pd(), cost_hi = _mm256_setzero_pd();
+  __m256d fold_lo = _mm256_setzero_pd(), fold_hi = _mm256_setzero_pd();
+  __m256i outside = _mm256_setzero_si256();
+  // One half (4 lanes): valid is all ones or zero per lane, v is +0.0 where it is zero.
+  auto add = [&](__m256d v, __m256i valid, __m256d& cost, __m256d& fold) MIXME_AVX2 {
+    const __m256d y = _mm256_sub_pd(v, shift);
+    cost = _mm256_add_pd(cost, _mm256_and_pd(_mm256_mul_pd(y, y), _mm256_castsi256_pd(valid)));
+    const __m256i out = _mm256_cmpgt_epi64(
+        _mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);  // |v| > 5.12 or NaN
+    const __m256i keep = _mm256_andnot_si256(out, valid);
+    fold = _mm256_add_pd(fold, _mm256_and_pd(v, _mm256_castsi256_pd(keep)));
+    outside = _mm256_or_si256(outside, _mm256_and_si256(out, valid));
+  };
+  const __m256i all = _mm256_set1_epi64x(-1);
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes) {
+    add(_mm256_cvtps_pd(_mm_loadu_ps(x + i)), all, cost_lo, fold_lo);
+    add(_mm256_cvtps_pd(_mm_loadu_ps(x + i + 4)), all, cost_hi, fold_hi);
+  }
+  if (i < end) {
+    alignas(32) std::int32_t valid32[kLanes];
+    alignas(64) std::int64_t valid64[kLanes];
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      valid32[k] = -static_cast<std::int32_t>(i + k < end);
+      valid64[k] = valid32[k];
+    }
+    const __m128i m_lo = _mm_load_si128(reinterpret_cast<const __m128i*>(valid32));
+    const __m128i m_hi = _mm_load_si128(reinterpret_cast<const __m128i*>(valid32 + 4));
+    // Masked loads read nothing past end and give +0.0 in the masked-out lanes.
+    add(_mm256_cvtps_pd(_mm_maskload_ps(x + i, m_lo)),
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(valid64)), cost_lo, fold_lo);
+    add(_mm256_cvtps_pd(_mm_maskload_ps(x + i + 4, m_hi)),
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(valid64 + 4)), cost_hi, fold_hi);
+  }
+  _mm256_storeu_pd(cost_out, cost_lo);
+  _mm256_storeu_pd(cost_out + 4, cost_hi);
+  _mm256_storeu_pd(fold_out, fold_lo);
+  _mm256_storeu_pd(fold_out + 4, fold_hi);
+  return !_mm256_testz_si256(outside, outside);
 }
+
+// AVX2 without FMA: bit-identical to the baseline copy (see above).
+MIXME_AVX2 double sphere_fused_avx2(const Gene* x, std::size_t n, double* descriptor) {
+  return sphere_fused_with<sphere_lanes_avx2>(x, n, descriptor);
+}
+#undef MIXME_AVX2
 
 #define MIXME_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma")))
 
