@@ -89,6 +89,109 @@ inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __res
   }
 }
 
+using BoxMuller = void (*)(const std::uint32_t*, const std::uint32_t*, std::size_t, float*,
+                          float*);
+
+inline __attribute__((always_inline)) void box_muller_generic(
+    const std::uint32_t* __restrict radius_bits,
+                               const std::uint32_t* __restrict angle_bits, std::size_t count,
+                               float* __restrict cos_out, float* __restrict sin_out) {
+  box_muller(radius_bits, angle_bits, count, cos_out, sin_out);
+}
+
+#if MIXME_AVX2_DISPATCH
+// box_muller in AVX2 intrinsics, 8 pairs per iteration: each lane performs the float
+// operations of box_muller above in the same order (float + and * commute bit for bit, so
+// only the grouping has to match), and the branch-free selects become blends on the sign bit
+// of a shifted angle word. GCC's auto-vectorised copy needed 113 instructions per 8 pairs
+// (16 ymm registers do not hold its constants, and select() is four integer operations);
+// this one about 90. The rest of `count` (below 8) goes through box_muller itself.
+MIXME_TARGET_AVX2 inline __m256 f32(float v) { return _mm256_set1_ps(v); }
+MIXME_TARGET_AVX2 inline __m256i i32(std::uint32_t v) {
+  return _mm256_set1_epi32(static_cast<int>(v));
+}
+
+MIXME_TARGET_AVX2 inline void box_muller_avx2(
+    const std::uint32_t* __restrict radius_bits,
+                                              const std::uint32_t* __restrict angle_bits,
+                                              std::size_t count, float* __restrict cos_out,
+                                              float* __restrict sin_out) {
+  std::size_t k = 0;
+  for (; k + 8 <= count; k += 8) {
+    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(radius_bits + k));
+    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(angle_bits + k));
+    // u = (float(hi >> 9) + 0.5) 2^-23
+    const __m256 u = _mm256_mul_ps(
+        _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(hi, 9)), f32(0.5f)), f32(0x1.0p-23f));
+    // fast_log(u)
+    const __m256i bits = _mm256_castps_si256(u);
+    __m256i e = _mm256_sub_epi32(_mm256_srli_epi32(bits, 23), i32(127));
+    __m256 m = _mm256_castsi256_ps(
+        _mm256_or_si256(_mm256_and_si256(bits, i32(0x007fffffu)), i32(0x3f800000u)));
+    const __m256 high = _mm256_cmp_ps(m, f32(1.41421356f), _CMP_GT_OQ);
+    m = _mm256_blendv_ps(m, _mm256_mul_ps(m, f32(0.5f)), high);
+    e = _mm256_sub_epi32(e, _mm256_castps_si256(high));  // e += high (high is 0 or -1)
+    const __m256 t = _mm256_div_ps(_mm256_sub_ps(m, f32(1.0f)), _mm256_add_ps(m, f32(1.0f)));
+    const __m256 t2 = _mm256_mul_ps(t, t);
+    __m256 series = _mm256_add_ps(f32(1.0f / 7.0f), _mm256_mul_ps(t2, f32(1.0f / 9.0f)));
+    series = _mm256_add_ps(f32(1.0f / 5.0f), _mm256_mul_ps(t2, series));
+    series = _mm256_add_ps(f32(1.0f / 3.0f), _mm256_mul_ps(t2, series));
+    series = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(t2, series));
+    const __m256 log_u =
+        _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(e), f32(0.693147180f)),
+                      _mm256_mul_ps(_mm256_mul_ps(f32(2.0f), t), series));
+    // r = sqrt_positive(-2 log u)
+    const __m256 x = _mm256_mul_ps(f32(-2.0f), log_u);
+    __m256 y = _mm256_castsi256_ps(
+        _mm256_sub_epi32(i32(0x5f375a86u), _mm256_srli_epi32(_mm256_castps_si256(x), 1)));
+    const __m256 half_x = _mm256_mul_ps(f32(0.5f), x);
+    for (int step = 0; step < 3; ++step) {
+      y = _mm256_mul_ps(y, _mm256_sub_ps(f32(1.5f), _mm256_mul_ps(_mm256_mul_ps(half_x, y), y)));
+    }
+    const __m256 r = _mm256_mul_ps(x, y);
+    // The angle inside its quadrant, then the sine and cosine polynomials.
+    const __m256 f = _mm256_sub_ps(
+        _mm256_mul_ps(
+            _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(lo, 7),
+                                                              i32(0x7fffffu))),
+                          f32(0.5f)),
+            f32(0x1.0p-23f)),
+        f32(0.5f));
+    const __m256 a = _mm256_mul_ps(f, f32(1.57079633f));
+    const __m256 a2 = _mm256_mul_ps(a, a);
+    __m256 ps = _mm256_sub_ps(f32(1.0f / 5040.0f), _mm256_mul_ps(a2, f32(1.0f / 362880.0f)));
+    ps = _mm256_sub_ps(f32(1.0f / 120.0f), _mm256_mul_ps(a2, ps));
+    ps = _mm256_sub_ps(f32(1.0f / 6.0f), _mm256_mul_ps(a2, ps));
+    ps = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, ps));
+    const __m256 sine = _mm256_mul_ps(a, ps);
+    __m256 pc = _mm256_sub_ps(f32(1.0f / 40320.0f), _mm256_mul_ps(a2, f32(1.0f / 3628800.0f)));
+    pc = _mm256_sub_ps(f32(1.0f / 720.0f), _mm256_mul_ps(a2, pc));
+    pc = _mm256_sub_ps(f32(1.0f / 24.0f), _mm256_mul_ps(a2, pc));
+    pc = _mm256_sub_ps(f32(0.5f), _mm256_mul_ps(a2, pc));
+    const __m256 cosine = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, pc));
+    // Quadrant q = lo >> 30: q odd (bit 30, the sign of lo << 1) swaps; the cosine's sign
+    // flips for q in {1, 2} (bit 30 xor bit 31), the sine's for q in {2, 3} (bit 31).
+    const __m256 odd = _mm256_castsi256_ps(_mm256_slli_epi32(lo, 1));
+    const __m256 ca = _mm256_blendv_ps(cosine, sine, odd);
+    const __m256 sb = _mm256_blendv_ps(sine, cosine, odd);
+    const __m256i sign = i32(0x80000000u);
+    const __m256i cos_sign =
+        _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo), sign);
+    const __m256i sin_sign = _mm256_and_si256(lo, sign);
+    _mm256_storeu_ps(cos_out + k,
+                     _mm256_mul_ps(r, _mm256_xor_ps(ca, _mm256_castsi256_ps(cos_sign))));
+    _mm256_storeu_ps(sin_out + k,
+                     _mm256_mul_ps(r, _mm256_xor_ps(sb, _mm256_castsi256_ps(sin_sign))));
+  }
+  if (k < count) box_muller(radius_bits + k, angle_bits + k, count - k, cos_out + k, sin_out + k);
+}
+#else
+inline void box_muller_avx2(const std::uint32_t* radius_bits, const std::uint32_t* angle_bits,
+                            std::size_t count, float* cos_out, float* sin_out) {
+  box_muller(radius_bits, angle_bits, count, cos_out, sin_out);
+}
+#endif
+
 // The fill loop, instantiated once per target (see cpu_dispatch.h). Each round makes P pairs
 // (P a multiple of kNormalBlock / 2, at most kMaxPairs, just enough for what is left) from P
 // rng words: of their 2P 32-bit halves in memory order the first P give the radii, the next
@@ -102,18 +205,20 @@ inline std::size_t round_pairs(std::size_t left) {
 }
 
 // One round from its P words (as 2P halves): min(left, 2P) normals into out.
+template <BoxMuller pairs_to_normals>
 inline __attribute__((always_inline)) void round_normals(const std::uint32_t* halves,
                                                          std::size_t pairs, std::size_t left,
                                                          float* out) {
   if (left >= 2 * pairs) {
-    box_muller(halves, halves + pairs, pairs, out, out + pairs);
+    pairs_to_normals(halves, halves + pairs, pairs, out, out + pairs);
   } else {
     float tail[2 * kMaxPairs];
-    box_muller(halves, halves + pairs, pairs, tail, tail + pairs);
+    pairs_to_normals(halves, halves + pairs, pairs, tail, tail + pairs);
     std::memcpy(out, tail, left * sizeof(float));
   }
 }
 
+template <BoxMuller pairs_to_normals>
 inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_t n) {
   alignas(64) std::uint32_t halves[2 * kMaxPairs];
   std::size_t done = 0;
@@ -124,7 +229,7 @@ inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_
       const std::uint64_t word = rng.next();
       std::memcpy(halves + 2 * w, &word, sizeof(word));  // low half first, as in memory
     }
-    round_normals(halves, pairs, left, out + done);
+    round_normals<pairs_to_normals>(halves, pairs, left, out + done);
     done += std::min(left, 2 * pairs);
   }
 }
@@ -270,7 +375,7 @@ using SplitWords = void (*)(const std::uint64_t*, std::size_t, std::size_t, std:
 
 // Up to kLockstepStreams fills of n normals each, every round's words made in lockstep
 // (W lanes per register) and split by `split`.
-template <std::size_t W, SplitWords split>
+template <std::size_t W, SplitWords split, BoxMuller pairs_to_normals>
 inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* out,
                                                       std::size_t streams, std::size_t n) {
   LockstepState st{};  // unused lanes step an all-zero state, which stays zero
@@ -292,7 +397,7 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
     const std::size_t pairs = round_pairs(left);  // even: a multiple of kNormalBlock / 2
     lockstep_words<W>(st, pairs, words);
     split(words, streams, pairs, radius, angle);
-    box_muller(radius, angle, streams * pairs, cosines, sines);
+    pairs_to_normals(radius, angle, streams * pairs, cosines, sines);
     const std::size_t made = std::min(left, 2 * pairs);
     for (std::size_t s = 0; s < streams; ++s) {
       float* o = out[s] + done;
@@ -307,33 +412,39 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
   }
 }
 
-template <std::size_t W, SplitWords split>
+template <std::size_t W, SplitWords split, BoxMuller pairs_to_normals>
 inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* out,
                                                      std::size_t streams, std::size_t n) {
   for (std::size_t first = 0; first < streams; first += kLockstepStreams) {
-    fill_group<W, split>(rngs + first, out + first, std::min(kLockstepStreams, streams - first),
+    fill_group<W, split, pairs_to_normals>(rngs + first, out + first, std::min(kLockstepStreams, streams - first),
                          n);
   }
 }
 
-MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
-MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) {
+  fill<box_muller_avx2>(rng, out, n);
+}
+MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) {
+  fill<box_muller_generic>(rng, out, n);
+}
 MIXME_TARGET_AVX2 void fill_many_avx2(Rng* rngs, float* const* out, std::size_t streams,
                                       std::size_t n) {
-  fill_many<4, split_words_avx2>(rngs, out, streams, n);
+  fill_many<4, split_words_avx2, box_muller_avx2>(rngs, out, streams, n);
 }
 MIXME_TARGET_AVX512 void fill_many_avx512(Rng* rngs, float* const* out, std::size_t streams,
                                           std::size_t n) {
-  fill_many<8, split_words>(rngs, out, streams, n);
+  fill_many<8, split_words, box_muller_generic>(rngs, out, streams, n);
 }
 
 }  // namespace
 
 namespace detail {
-void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) {
+  fill<box_muller_generic>(rng, out, n);
+}
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n) {
-  fill_many<2, split_words>(rngs, out, streams, n);
+  fill_many<2, split_words, box_muller_generic>(rngs, out, streams, n);
 }
 }  // namespace detail
 
@@ -346,7 +457,7 @@ void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
       fill_avx2(rng, out, n);
       break;
     case SimdLevel::kBaseline:
-      fill(rng, out, n);
+      fill<box_muller_generic>(rng, out, n);
       break;
   }
 }
@@ -360,7 +471,7 @@ void fill_standard_normal_many(Rng* rngs, float* const* out, std::size_t streams
       fill_many_avx2(rngs, out, streams, n);
       break;
     case SimdLevel::kBaseline:
-      fill_many<2, split_words>(rngs, out, streams, n);
+      fill_many<2, split_words, box_muller_generic>(rngs, out, streams, n);
       break;
   }
 }
