@@ -206,26 +206,35 @@ MIXME_AVX2 inline bool sphere_lanes_avx2(const Gene* __restrict x, std::size_t b
     fold = _mm256_add_pd(fold, _mm256_and_pd(v, _mm256_castsi256_pd(keep)));
     outside = _mm256_or_si256(outside, _mm256_and_si256(out, valid));
   };
-  const __m256i all = _mm256_set1_epi64x(-1);
+  // add() with every lane valid (the and with an all-ones mask dropped; GCC keeps it).
+  auto add_full = [&](__m256d v, __m256d& cost, __m256d& fold) MIXME_AVX2 {
+    const __m256d y = _mm256_sub_pd(v, shift);
+    cost = _mm256_add_pd(cost, _mm256_mul_pd(y, y));
+    const __m256i out =
+        _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);
+    fold = _mm256_add_pd(fold, _mm256_andnot_pd(_mm256_castsi256_pd(out), v));
+    outside = _mm256_or_si256(outside, out);
+  };
   std::size_t i = begin;
   for (; i + kLanes <= end; i += kLanes) {
-    add(_mm256_cvtps_pd(_mm_loadu_ps(x + i)), all, cost_lo, fold_lo);
-    add(_mm256_cvtps_pd(_mm_loadu_ps(x + i + 4)), all, cost_hi, fold_hi);
+    add_full(_mm256_cvtps_pd(_mm_loadu_ps(x + i)), cost_lo, fold_lo);
+    add_full(_mm256_cvtps_pd(_mm_loadu_ps(x + i + 4)), cost_hi, fold_hi);
   }
   if (i < end) {
-    alignas(32) std::int32_t valid32[kLanes];
-    alignas(64) std::int64_t valid64[kLanes];
-    for (std::size_t k = 0; k < kLanes; ++k) {
-      valid32[k] = -static_cast<std::int32_t>(i + k < end);
-      valid64[k] = valid32[k];
-    }
-    const __m128i m_lo = _mm_load_si128(reinterpret_cast<const __m128i*>(valid32));
-    const __m128i m_hi = _mm_load_si128(reinterpret_cast<const __m128i*>(valid32 + 4));
+    // Lane k is valid if k < end - i (1 to 7): masks from a sliding window of the table.
+    // A half with no valid lane would only add +0.0 (see sphere_gene), so it is skipped.
+    static constexpr std::int32_t kWindow[2 * kLanes] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                                         0,  0,  0,  0,  0,  0,  0,  0};
+    const std::int32_t* window = kWindow + kLanes - (end - i);
+    const __m128i m_lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window));
     // Masked loads read nothing past end and give +0.0 in the masked-out lanes.
-    add(_mm256_cvtps_pd(_mm_maskload_ps(x + i, m_lo)),
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(valid64)), cost_lo, fold_lo);
-    add(_mm256_cvtps_pd(_mm_maskload_ps(x + i + 4, m_hi)),
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(valid64 + 4)), cost_hi, fold_hi);
+    add(_mm256_cvtps_pd(_mm_maskload_ps(x + i, m_lo)), _mm256_cvtepi32_epi64(m_lo), cost_lo,
+        fold_lo);
+    if (end - i > 4) {
+      const __m128i m_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4));
+      add(_mm256_cvtps_pd(_mm_maskload_ps(x + i + 4, m_hi)), _mm256_cvtepi32_epi64(m_hi),
+          cost_hi, fold_hi);
+    }
   }
   _mm256_storeu_pd(cost_out, cost_lo);
   _mm256_storeu_pd(cost_out + 4, cost_hi);
