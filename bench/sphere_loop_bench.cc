@@ -71,9 +71,8 @@ void BM_SphereLoop(benchmark::State& state) {
       "sphere 100-D, %zu iterations x %zu (%llu evaluations): %.3g evaluations/s wall, %.3g per "
       "CPU second, QD score %.1f, coverage %.4f, max %.3f\n",
       iterations, batch, static_cast<unsigned long long>(evaluations),
-      static_cast<double>(evaluations) / seconds,
-      static_cast<double>(evaluations) / cpu_seconds, last.stats.qd_score, last.stats.coverage,
-      last.stats.max_fitness);
+      static_cast<double>(evaluations) / seconds, static_cast<double>(evaluations) / cpu_seconds,
+      last.stats.qd_score, last.stats.coverage, last.stats.max_fitness);
 }
 BENCHMARK(BM_SphereLoop)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 

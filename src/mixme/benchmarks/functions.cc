@@ -200,8 +200,8 @@ MIXME_AVX2 inline bool sphere_lanes_avx2(const Gene* __restrict x, std::size_t b
   auto add = [&](__m256d v, __m256i valid, __m256d& cost, __m256d& fold) MIXME_AVX2 {
     const __m256d y = _mm256_sub_pd(v, shift);
     cost = _mm256_add_pd(cost, _mm256_and_pd(_mm256_mul_pd(y, y), _mm256_castsi256_pd(valid)));
-    const __m256i out = _mm256_cmpgt_epi64(
-        _mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);  // |v| > 5.12 or NaN
+    const __m256i out = _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude),
+                                           bound);  // |v| > 5.12 or NaN
     const __m256i keep = _mm256_andnot_si256(out, valid);
     fold = _mm256_add_pd(fold, _mm256_and_pd(v, _mm256_castsi256_pd(keep)));
     outside = _mm256_or_si256(outside, _mm256_and_si256(out, valid));
@@ -232,8 +232,8 @@ MIXME_AVX2 inline bool sphere_lanes_avx2(const Gene* __restrict x, std::size_t b
         fold_lo);
     if (end - i > 4) {
       const __m128i m_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4));
-      add(_mm256_cvtps_pd(_mm_maskload_ps(x + i + 4, m_hi)), _mm256_cvtepi32_epi64(m_hi),
-          cost_hi, fold_hi);
+      add(_mm256_cvtps_pd(_mm_maskload_ps(x + i + 4, m_hi)), _mm256_cvtepi32_epi64(m_hi), cost_hi,
+          fold_hi);
     }
   }
   _mm256_storeu_pd(cost_out, cost_lo);

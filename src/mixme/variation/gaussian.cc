@@ -89,13 +89,11 @@ inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __res
   }
 }
 
-using BoxMuller = void (*)(const std::uint32_t*, const std::uint32_t*, std::size_t, float*,
-                          float*);
+using BoxMuller = void (*)(const std::uint32_t*, const std::uint32_t*, std::size_t, float*, float*);
 
 inline __attribute__((always_inline)) void box_muller_generic(
-    const std::uint32_t* __restrict radius_bits,
-                               const std::uint32_t* __restrict angle_bits, std::size_t count,
-                               float* __restrict cos_out, float* __restrict sin_out) {
+    const std::uint32_t* __restrict radius_bits, const std::uint32_t* __restrict angle_bits,
+    std::size_t count, float* __restrict cos_out, float* __restrict sin_out) {
   box_muller(radius_bits, angle_bits, count, cos_out, sin_out);
 }
 
@@ -111,8 +109,7 @@ MIXME_TARGET_AVX2 inline __m256i i32(std::uint32_t v) {
   return _mm256_set1_epi32(static_cast<int>(v));
 }
 
-MIXME_TARGET_AVX2 inline void box_muller_avx2(
-    const std::uint32_t* __restrict radius_bits,
+MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict radius_bits,
                                               const std::uint32_t* __restrict angle_bits,
                                               std::size_t count, float* __restrict cos_out,
                                               float* __restrict sin_out) {
@@ -137,9 +134,8 @@ MIXME_TARGET_AVX2 inline void box_muller_avx2(
     series = _mm256_add_ps(f32(1.0f / 5.0f), _mm256_mul_ps(t2, series));
     series = _mm256_add_ps(f32(1.0f / 3.0f), _mm256_mul_ps(t2, series));
     series = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(t2, series));
-    const __m256 log_u =
-        _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(e), f32(0.693147180f)),
-                      _mm256_mul_ps(_mm256_mul_ps(f32(2.0f), t), series));
+    const __m256 log_u = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(e), f32(0.693147180f)),
+                                       _mm256_mul_ps(_mm256_mul_ps(f32(2.0f), t), series));
     // r = sqrt_positive(-2 log u)
     const __m256 x = _mm256_mul_ps(f32(-2.0f), log_u);
     __m256 y = _mm256_castsi256_ps(
@@ -150,13 +146,12 @@ MIXME_TARGET_AVX2 inline void box_muller_avx2(
     }
     const __m256 r = _mm256_mul_ps(x, y);
     // The angle inside its quadrant, then the sine and cosine polynomials.
-    const __m256 f = _mm256_sub_ps(
-        _mm256_mul_ps(
-            _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(lo, 7),
-                                                              i32(0x7fffffu))),
-                          f32(0.5f)),
-            f32(0x1.0p-23f)),
-        f32(0.5f));
+    const __m256 f =
+        _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(
+                                                      _mm256_srli_epi32(lo, 7), i32(0x7fffffu))),
+                                                  f32(0.5f)),
+                                    f32(0x1.0p-23f)),
+                      f32(0.5f));
     const __m256 a = _mm256_mul_ps(f, f32(1.57079633f));
     const __m256 a2 = _mm256_mul_ps(a, a);
     __m256 ps = _mm256_sub_ps(f32(1.0f / 5040.0f), _mm256_mul_ps(a2, f32(1.0f / 362880.0f)));
@@ -175,8 +170,7 @@ MIXME_TARGET_AVX2 inline void box_muller_avx2(
     const __m256 ca = _mm256_blendv_ps(cosine, sine, odd);
     const __m256 sb = _mm256_blendv_ps(sine, cosine, odd);
     const __m256i sign = i32(0x80000000u);
-    const __m256i cos_sign =
-        _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo), sign);
+    const __m256i cos_sign = _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo), sign);
     const __m256i sin_sign = _mm256_and_si256(lo, sign);
     _mm256_storeu_ps(cos_out + k,
                      _mm256_mul_ps(r, _mm256_xor_ps(ca, _mm256_castsi256_ps(cos_sign))));
@@ -260,10 +254,12 @@ struct LaneVector<8> {
   typedef std::uint64_t type __attribute__((vector_size(64)));
 };
 
-// Writes words[w * kLockstepStreams + s], word w of stream s, for w < count.
+// Writes word w of stream s, for w < count, as the 64-bit word at index w * kLockstepStreams + s
+// of `words` (an array of uint64_t, or of twice as many uint32_t halves, low half first).
 template <std::size_t W>
 inline __attribute__((always_inline)) void lockstep_words(LockstepState& st, std::size_t count,
-                                                          std::uint64_t* __restrict words) {
+                                                          void* __restrict words) {
+  auto* bytes = static_cast<unsigned char*>(words);
   using Lanes = typename LaneVector<W>::type;
   static_assert(sizeof(Lanes) == 8 * W);
   constexpr std::size_t kGroups = kLockstepStreams / W;
@@ -287,7 +283,8 @@ inline __attribute__((always_inline)) void lockstep_words(LockstepState& st, std
       s0[g] ^= s3[g];
       s2[g] ^= t;
       s3[g] = (s3[g] << 45) | (s3[g] >> 19);
-      std::memcpy(words + w * kLockstepStreams + g * W, &result, sizeof(result));
+      std::memcpy(bytes + (w * kLockstepStreams + g * W) * sizeof(std::uint64_t), &result,
+                  sizeof(result));
     }
   }
   for (std::size_t g = 0; g < kGroups; ++g) {
@@ -321,61 +318,9 @@ inline __attribute__((always_inline)) void split_words(const std::uint64_t* __re
   }
 }
 
-#if MIXME_AVX2_DISPATCH
-// split_words in 4 x 4 blocks of 64-bit words (GCC leaves the strided loop above scalar for
-// AVX2): rows w..w+3 of streams b..b+3 in, one 32-byte column per stream out. A word stored
-// whole keeps its low half first, as r[2w], r[2w + 1] above. All 8 streams' rows are written
-// (radius and angle have room for kLockstepStreams * P halves); only the first `streams` are read.
-MIXME_TARGET_AVX2 inline void transpose_words_avx2(const std::uint64_t* __restrict rows,
-                                                   std::size_t words_per_stream,
-                                                   std::uint32_t* __restrict out,
-                                                   std::size_t out_stride) {
-  for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
-    for (std::size_t w = 0; w < words_per_stream; w += 4) {
-      const std::uint64_t* p = rows + w * kLockstepStreams + b;
-      const __m256i r0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
-      const __m256i r1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(p + kLockstepStreams));
-      const __m256i r2 =
-          _mm256_load_si256(reinterpret_cast<const __m256i*>(p + 2 * kLockstepStreams));
-      const __m256i r3 =
-          _mm256_load_si256(reinterpret_cast<const __m256i*>(p + 3 * kLockstepStreams));
-      const __m256i t0 = _mm256_unpacklo_epi64(r0, r1);  // r0[0] r1[0] r0[2] r1[2]
-      const __m256i t1 = _mm256_unpackhi_epi64(r0, r1);  // r0[1] r1[1] r0[3] r1[3]
-      const __m256i t2 = _mm256_unpacklo_epi64(r2, r3);
-      const __m256i t3 = _mm256_unpackhi_epi64(r2, r3);
-      std::uint32_t* o = out + b * out_stride + 2 * w;
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o), _mm256_permute2x128_si256(t0, t2, 0x20));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + out_stride),
-                          _mm256_permute2x128_si256(t1, t3, 0x20));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + 2 * out_stride),
-                          _mm256_permute2x128_si256(t0, t2, 0x31));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + 3 * out_stride),
-                          _mm256_permute2x128_si256(t1, t3, 0x31));
-    }
-  }
-}
-
-MIXME_TARGET_AVX2 inline void split_words_avx2(const std::uint64_t* __restrict words,
-                                               std::size_t /*streams*/, std::size_t pairs,
-                                               std::uint32_t* __restrict radius,
-                                               std::uint32_t* __restrict angle) {
-  // pairs is a multiple of kNormalBlock / 2 = 8, so pairs / 2 words is a multiple of 4.
-  transpose_words_avx2(words, pairs / 2, radius, pairs);
-  transpose_words_avx2(words + (pairs / 2) * kLockstepStreams, pairs / 2, angle, pairs);
-}
-#else
-inline void split_words_avx2(const std::uint64_t* words, std::size_t streams, std::size_t pairs,
-                             std::uint32_t* radius, std::uint32_t* angle) {
-  split_words(words, streams, pairs, radius, angle);
-}
-#endif
-
-using SplitWords = void (*)(const std::uint64_t*, std::size_t, std::size_t, std::uint32_t*,
-                            std::uint32_t*);
-
 // Up to kLockstepStreams fills of n normals each, every round's words made in lockstep
-// (W lanes per register) and split by `split`.
-template <std::size_t W, SplitWords split, BoxMuller pairs_to_normals>
+// (W lanes per register) and split into stream-major halves.
+template <std::size_t W>
 inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* out,
                                                       std::size_t streams, std::size_t n) {
   LockstepState st{};  // unused lanes step an all-zero state, which stays zero
@@ -396,8 +341,8 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
     const std::size_t left = n - done;
     const std::size_t pairs = round_pairs(left);  // even: a multiple of kNormalBlock / 2
     lockstep_words<W>(st, pairs, words);
-    split(words, streams, pairs, radius, angle);
-    pairs_to_normals(radius, angle, streams * pairs, cosines, sines);
+    split_words(words, streams, pairs, radius, angle);
+    box_muller(radius, angle, streams * pairs, cosines, sines);
     const std::size_t made = std::min(left, 2 * pairs);
     for (std::size_t s = 0; s < streams; ++s) {
       float* o = out[s] + done;
@@ -412,12 +357,101 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
   }
 }
 
-template <std::size_t W, SplitWords split, BoxMuller pairs_to_normals>
+#if MIXME_AVX2_DISPATCH
+// The AVX2 fill_group: no split into stream-major halves and no copy out. Box-Muller runs on
+// the round's words where lockstep_words left them (word-major: pair 2w + h of stream s is
+// half h of word w * kLockstepStreams + s, radius from the first P/2 words, angle from the
+// next P/2), which pairs the same radius and angle halves as fill_group, and the cosines and
+// sines go from that order straight to each stream's output by 4 x 4 transposes of float
+// pairs. The same IEEE operations per pair, the same normals in the same places.
+
+// dst[s][0, count) = the floats of stream s in src (word-major float pairs, as above), for
+// the 8 streams (dst of an unused stream points to scratch). count <= P, so the rows read
+// (ceil(count / 8) * 4 of them) are rows of the round.
+MIXME_TARGET_AVX2 inline void scatter_pairs_avx2(const float* __restrict src, float* const* dst,
+                                                 std::size_t count) {
+  static constexpr std::int32_t kWindow[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                               0,  0,  0,  0,  0,  0,  0,  0};
+  constexpr std::size_t kRow = 2 * kLockstepStreams;  // floats per word-major row
+  for (std::size_t p = 0; p < count; p += 8) {        // 8 floats: rows w..w+3 of a stream
+    const std::size_t w = p / 2;
+    const bool full = p + 8 <= count;
+    const __m256i mask = _mm256_loadu_si256(
+        reinterpret_cast<const __m256i*>(kWindow + (full ? 0 : 8 - (count - p))));
+    for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
+      const float* q = src + w * kRow + 2 * b;
+      const __m256d r0 = _mm256_load_pd(reinterpret_cast<const double*>(q));
+      const __m256d r1 = _mm256_load_pd(reinterpret_cast<const double*>(q + kRow));
+      const __m256d r2 = _mm256_load_pd(reinterpret_cast<const double*>(q + 2 * kRow));
+      const __m256d r3 = _mm256_load_pd(reinterpret_cast<const double*>(q + 3 * kRow));
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // pairs of streams b, b + 2
+      const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // b + 1, b + 3
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3);
+      const __m256d t3 = _mm256_unpackhi_pd(r2, r3);
+      const __m256 c[4] = {_mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x20)),
+                           _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x20)),
+                           _mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x31)),
+                           _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x31))};
+      for (std::size_t j = 0; j < 4; ++j) {
+        if (full) {
+          _mm256_storeu_ps(dst[b + j] + p, c[j]);
+        } else {
+          _mm256_maskstore_ps(dst[b + j] + p, mask, c[j]);  // writes only [p, count)
+        }
+      }
+    }
+  }
+}
+
+MIXME_TARGET_AVX2 void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams,
+                                       std::size_t n) {
+  LockstepState st{};  // unused lanes step an all-zero state, which stays zero
+  for (std::size_t s = 0; s < streams; ++s) {
+    std::uint64_t state[4];
+    rngs[s].get_state(state);
+    for (std::size_t k = 0; k < 4; ++k) st.s[k][s] = state[k];
+  }
+  alignas(64) std::uint32_t halves[2 * kMaxPairs * kLockstepStreams];
+  alignas(64) float cosines[kMaxPairs * kLockstepStreams];
+  alignas(64) float sines[kMaxPairs * kLockstepStreams];
+  alignas(32) float scratch[kMaxPairs];
+  float* dst[kLockstepStreams];
+  std::size_t done = 0;
+  while (done < n) {
+    const std::size_t left = n - done;
+    const std::size_t pairs = round_pairs(left);  // a multiple of kNormalBlock / 2 = 8
+    lockstep_words<4>(st, pairs, halves);
+    // Radius halves: words [0, 4P) of the round, angle halves: words [4P, 8P).
+    box_muller_avx2(halves, halves + pairs * kLockstepStreams, pairs * kLockstepStreams, cosines,
+                    sines);
+    const std::size_t made = std::min(left, 2 * pairs);
+    for (std::size_t s = 0; s < kLockstepStreams; ++s)
+      dst[s] = s < streams ? out[s] + done : scratch;
+    scatter_pairs_avx2(cosines, dst, std::min(made, pairs));
+    if (made > pairs) {
+      for (std::size_t s = 0; s < streams; ++s) dst[s] += pairs;
+      scatter_pairs_avx2(sines, dst, made - pairs);
+    }
+    done += made;
+  }
+  for (std::size_t s = 0; s < streams; ++s) {
+    const std::uint64_t state[4] = {st.s[0][s], st.s[1][s], st.s[2][s], st.s[3][s]};
+    rngs[s].set_state(state);
+  }
+}
+#else
+inline void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams, std::size_t n) {
+  fill_group<4>(rngs, out, streams, n);
+}
+#endif
+
+using FillGroup = void (*)(Rng*, float* const*, std::size_t, std::size_t);
+
+template <FillGroup group>
 inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* out,
                                                      std::size_t streams, std::size_t n) {
   for (std::size_t first = 0; first < streams; first += kLockstepStreams) {
-    fill_group<W, split, pairs_to_normals>(rngs + first, out + first, std::min(kLockstepStreams, streams - first),
-                         n);
+    group(rngs + first, out + first, std::min(kLockstepStreams, streams - first), n);
   }
 }
 
@@ -429,11 +463,11 @@ MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) {
 }
 MIXME_TARGET_AVX2 void fill_many_avx2(Rng* rngs, float* const* out, std::size_t streams,
                                       std::size_t n) {
-  fill_many<4, split_words_avx2, box_muller_avx2>(rngs, out, streams, n);
+  fill_many<fill_group_avx2>(rngs, out, streams, n);
 }
 MIXME_TARGET_AVX512 void fill_many_avx512(Rng* rngs, float* const* out, std::size_t streams,
                                           std::size_t n) {
-  fill_many<8, split_words, box_muller_generic>(rngs, out, streams, n);
+  fill_many<fill_group<8>>(rngs, out, streams, n);
 }
 
 }  // namespace
@@ -444,7 +478,7 @@ void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) {
 }
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n) {
-  fill_many<2, split_words, box_muller_generic>(rngs, out, streams, n);
+  fill_many<fill_group<2>>(rngs, out, streams, n);
 }
 }  // namespace detail
 
@@ -471,7 +505,7 @@ void fill_standard_normal_many(Rng* rngs, float* const* out, std::size_t streams
       fill_many_avx2(rngs, out, streams, n);
       break;
     case SimdLevel::kBaseline:
-      fill_many<2, split_words, box_muller_generic>(rngs, out, streams, n);
+      fill_many<fill_group<2>>(rngs, out, streams, n);
       break;
   }
 }
