@@ -7,6 +7,10 @@
 
 #include "mixme/variation/cpu_dispatch.h"
 
+#if MIXME_AVX2_DISPATCH
+#include <immintrin.h>
+#endif
+
 namespace mixme {
 namespace {
 
@@ -85,6 +89,103 @@ inline __attribute__((always_inline)) void box_muller(const std::uint32_t* __res
   }
 }
 
+using BoxMuller = void (*)(const std::uint32_t*, const std::uint32_t*, std::size_t, float*, float*);
+
+inline __attribute__((always_inline)) void box_muller_generic(
+    const std::uint32_t* __restrict radius_bits, const std::uint32_t* __restrict angle_bits,
+    std::size_t count, float* __restrict cos_out, float* __restrict sin_out) {
+  box_muller(radius_bits, angle_bits, count, cos_out, sin_out);
+}
+
+#if MIXME_AVX2_DISPATCH
+// box_muller in AVX2 intrinsics, 8 pairs per iteration: each lane performs the float
+// operations of box_muller above in the same order (float + and * commute bit for bit, so
+// only the grouping has to match), and the branch-free selects become blends on the sign bit
+// of a shifted angle word. GCC's auto-vectorised copy needed 113 instructions per 8 pairs
+// (16 ymm registers do not hold its constants, and select() is four integer operations);
+// this one about 90. The rest of `count` (below 8) goes through box_muller itself.
+MIXME_TARGET_AVX2 inline __m256 f32(float v) { return _mm256_set1_ps(v); }
+MIXME_TARGET_AVX2 inline __m256i i32(std::uint32_t v) {
+  return _mm256_set1_epi32(static_cast<int>(v));
+}
+
+MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict radius_bits,
+                                              const std::uint32_t* __restrict angle_bits,
+                                              std::size_t count, float* __restrict cos_out,
+                                              float* __restrict sin_out) {
+  std::size_t k = 0;
+  for (; k + 8 <= count; k += 8) {
+    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(radius_bits + k));
+    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(angle_bits + k));
+    // u = (float(hi >> 9) + 0.5) 2^-23
+    const __m256 u = _mm256_mul_ps(
+        _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(hi, 9)), f32(0.5f)), f32(0x1.0p-23f));
+    // fast_log(u)
+    const __m256i bits = _mm256_castps_si256(u);
+    __m256i e = _mm256_sub_epi32(_mm256_srli_epi32(bits, 23), i32(127));
+    __m256 m = _mm256_castsi256_ps(
+        _mm256_or_si256(_mm256_and_si256(bits, i32(0x007fffffu)), i32(0x3f800000u)));
+    const __m256 high = _mm256_cmp_ps(m, f32(1.41421356f), _CMP_GT_OQ);
+    m = _mm256_blendv_ps(m, _mm256_mul_ps(m, f32(0.5f)), high);
+    e = _mm256_sub_epi32(e, _mm256_castps_si256(high));  // e += high (high is 0 or -1)
+    const __m256 t = _mm256_div_ps(_mm256_sub_ps(m, f32(1.0f)), _mm256_add_ps(m, f32(1.0f)));
+    const __m256 t2 = _mm256_mul_ps(t, t);
+    __m256 series = _mm256_add_ps(f32(1.0f / 7.0f), _mm256_mul_ps(t2, f32(1.0f / 9.0f)));
+    series = _mm256_add_ps(f32(1.0f / 5.0f), _mm256_mul_ps(t2, series));
+    series = _mm256_add_ps(f32(1.0f / 3.0f), _mm256_mul_ps(t2, series));
+    series = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(t2, series));
+    const __m256 log_u = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(e), f32(0.693147180f)),
+                                       _mm256_mul_ps(_mm256_mul_ps(f32(2.0f), t), series));
+    // r = sqrt_positive(-2 log u)
+    const __m256 x = _mm256_mul_ps(f32(-2.0f), log_u);
+    __m256 y = _mm256_castsi256_ps(
+        _mm256_sub_epi32(i32(0x5f375a86u), _mm256_srli_epi32(_mm256_castps_si256(x), 1)));
+    const __m256 half_x = _mm256_mul_ps(f32(0.5f), x);
+    for (int step = 0; step < 3; ++step) {
+      y = _mm256_mul_ps(y, _mm256_sub_ps(f32(1.5f), _mm256_mul_ps(_mm256_mul_ps(half_x, y), y)));
+    }
+    const __m256 r = _mm256_mul_ps(x, y);
+    // The angle inside its quadrant, then the sine and cosine polynomials.
+    const __m256 f =
+        _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(
+                                                      _mm256_srli_epi32(lo, 7), i32(0x7fffffu))),
+                                                  f32(0.5f)),
+                                    f32(0x1.0p-23f)),
+                      f32(0.5f));
+    const __m256 a = _mm256_mul_ps(f, f32(1.57079633f));
+    const __m256 a2 = _mm256_mul_ps(a, a);
+    __m256 ps = _mm256_sub_ps(f32(1.0f / 5040.0f), _mm256_mul_ps(a2, f32(1.0f / 362880.0f)));
+    ps = _mm256_sub_ps(f32(1.0f / 120.0f), _mm256_mul_ps(a2, ps));
+    ps = _mm256_sub_ps(f32(1.0f / 6.0f), _mm256_mul_ps(a2, ps));
+    ps = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, ps));
+    const __m256 sine = _mm256_mul_ps(a, ps);
+    __m256 pc = _mm256_sub_ps(f32(1.0f / 40320.0f), _mm256_mul_ps(a2, f32(1.0f / 3628800.0f)));
+    pc = _mm256_sub_ps(f32(1.0f / 720.0f), _mm256_mul_ps(a2, pc));
+    pc = _mm256_sub_ps(f32(1.0f / 24.0f), _mm256_mul_ps(a2, pc));
+    pc = _mm256_sub_ps(f32(0.5f), _mm256_mul_ps(a2, pc));
+    const __m256 cosine = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, pc));
+    // Quadrant q = lo >> 30: q odd (bit 30, the sign of lo << 1) swaps; the cosine's sign
+    // flips for q in {1, 2} (bit 30 xor bit 31), the sine's for q in {2, 3} (bit 31).
+    const __m256 odd = _mm256_castsi256_ps(_mm256_slli_epi32(lo, 1));
+    const __m256 ca = _mm256_blendv_ps(cosine, sine, odd);
+    const __m256 sb = _mm256_blendv_ps(sine, cosine, odd);
+    const __m256i sign = i32(0x80000000u);
+    const __m256i cos_sign = _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo), sign);
+    const __m256i sin_sign = _mm256_and_si256(lo, sign);
+    _mm256_storeu_ps(cos_out + k,
+                     _mm256_mul_ps(r, _mm256_xor_ps(ca, _mm256_castsi256_ps(cos_sign))));
+    _mm256_storeu_ps(sin_out + k,
+                     _mm256_mul_ps(r, _mm256_xor_ps(sb, _mm256_castsi256_ps(sin_sign))));
+  }
+  if (k < count) box_muller(radius_bits + k, angle_bits + k, count - k, cos_out + k, sin_out + k);
+}
+#else
+inline void box_muller_avx2(const std::uint32_t* radius_bits, const std::uint32_t* angle_bits,
+                            std::size_t count, float* cos_out, float* sin_out) {
+  box_muller(radius_bits, angle_bits, count, cos_out, sin_out);
+}
+#endif
+
 // The fill loop, instantiated once per target (see cpu_dispatch.h). Each round makes P pairs
 // (P a multiple of kNormalBlock / 2, at most kMaxPairs, just enough for what is left) from P
 // rng words: of their 2P 32-bit halves in memory order the first P give the radii, the next
@@ -98,18 +199,20 @@ inline std::size_t round_pairs(std::size_t left) {
 }
 
 // One round from its P words (as 2P halves): min(left, 2P) normals into out.
+template <BoxMuller pairs_to_normals>
 inline __attribute__((always_inline)) void round_normals(const std::uint32_t* halves,
                                                          std::size_t pairs, std::size_t left,
                                                          float* out) {
   if (left >= 2 * pairs) {
-    box_muller(halves, halves + pairs, pairs, out, out + pairs);
+    pairs_to_normals(halves, halves + pairs, pairs, out, out + pairs);
   } else {
     float tail[2 * kMaxPairs];
-    box_muller(halves, halves + pairs, pairs, tail, tail + pairs);
+    pairs_to_normals(halves, halves + pairs, pairs, tail, tail + pairs);
     std::memcpy(out, tail, left * sizeof(float));
   }
 }
 
+template <BoxMuller pairs_to_normals>
 inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_t n) {
   alignas(64) std::uint32_t halves[2 * kMaxPairs];
   std::size_t done = 0;
@@ -120,49 +223,111 @@ inline __attribute__((always_inline)) void fill(Rng& rng, float* out, std::size_
       const std::uint64_t word = rng.next();
       std::memcpy(halves + 2 * w, &word, sizeof(word));  // low half first, as in memory
     }
-    round_normals(halves, pairs, left, out + done);
+    round_normals<pairs_to_normals>(halves, pairs, left, out + done);
     done += std::min(left, 2 * pairs);
   }
 }
 
 // xoshiro256++ (Rng::next) on kLockstepStreams states at once, lane s = stream s, in GCC
-// vector types (one zmm register per state word with AVX-512, two ymm with AVX2).
-using Lanes = std::uint64_t __attribute__((vector_size(8 * kLockstepStreams)));
-
+// vector types of W 64-bit lanes (the target's register: W = 8 is one zmm per state word with
+// AVX-512, W = 4 one ymm with AVX2, W = 2 one xmm for the baseline), kLockstepStreams / W
+// registers per state word. A vector type wider than the target's registers is split by GCC
+// through the stack (the AVX2 copy of a 64-byte type cost about 135 instructions per step
+// instead of about 32), so each copy uses its own width.
 struct LockstepState {
-  Lanes s0, s1, s2, s3;
+  std::uint64_t s[4][kLockstepStreams];  // s[k][stream] = state word k of the stream
 };
 
-// Writes words[w * kLockstepStreams + s], word w of stream s, for w < count.
+// The vector type of W 64-bit lanes (spelled out: GCC drops vector_size on a dependent alias).
+template <std::size_t W>
+struct LaneVector;
+template <>
+struct LaneVector<2> {
+  typedef std::uint64_t type __attribute__((vector_size(16)));
+};
+template <>
+struct LaneVector<4> {
+  typedef std::uint64_t type __attribute__((vector_size(32)));
+};
+template <>
+struct LaneVector<8> {
+  typedef std::uint64_t type __attribute__((vector_size(64)));
+};
+
+// Writes word w of stream s, for w < count, as the 64-bit word at index w * kLockstepStreams + s
+// of `words` (an array of uint64_t, or of twice as many uint32_t halves, low half first).
+template <std::size_t W>
 inline __attribute__((always_inline)) void lockstep_words(LockstepState& st, std::size_t count,
-                                                          std::uint64_t* __restrict words) {
-  Lanes s0 = st.s0, s1 = st.s1, s2 = st.s2, s3 = st.s3;
-  for (std::size_t w = 0; w < count; ++w) {
-    const Lanes sum = s0 + s3;
-    const Lanes result = ((sum << 23) | (sum >> 41)) + s0;
-    const Lanes t = s1 << 17;
-    s2 ^= s0;
-    s3 ^= s1;
-    s1 ^= s2;
-    s0 ^= s3;
-    s2 ^= t;
-    s3 = (s3 << 45) | (s3 >> 19);
-    std::memcpy(words + w * kLockstepStreams, &result, sizeof(result));
+                                                          void* __restrict words) {
+  auto* bytes = static_cast<unsigned char*>(words);
+  using Lanes = typename LaneVector<W>::type;
+  static_assert(sizeof(Lanes) == 8 * W);
+  constexpr std::size_t kGroups = kLockstepStreams / W;
+  static_assert(kGroups * W == kLockstepStreams);
+  Lanes s0[kGroups], s1[kGroups], s2[kGroups], s3[kGroups];
+  for (std::size_t g = 0; g < kGroups; ++g) {
+    std::memcpy(&s0[g], st.s[0] + g * W, sizeof(Lanes));
+    std::memcpy(&s1[g], st.s[1] + g * W, sizeof(Lanes));
+    std::memcpy(&s2[g], st.s[2] + g * W, sizeof(Lanes));
+    std::memcpy(&s3[g], st.s[3] + g * W, sizeof(Lanes));
   }
-  st = {s0, s1, s2, s3};
+  for (std::size_t w = 0; w < count; ++w) {
+#pragma GCC unroll 8
+    for (std::size_t g = 0; g < kGroups; ++g) {
+      const Lanes sum = s0[g] + s3[g];
+      const Lanes result = ((sum << 23) | (sum >> 41)) + s0[g];
+      const Lanes t = s1[g] << 17;
+      s2[g] ^= s0[g];
+      s3[g] ^= s1[g];
+      s1[g] ^= s2[g];
+      s0[g] ^= s3[g];
+      s2[g] ^= t;
+      s3[g] = (s3[g] << 45) | (s3[g] >> 19);
+      std::memcpy(bytes + (w * kLockstepStreams + g * W) * sizeof(std::uint64_t), &result,
+                  sizeof(result));
+    }
+  }
+  for (std::size_t g = 0; g < kGroups; ++g) {
+    std::memcpy(st.s[0] + g * W, &s0[g], sizeof(Lanes));
+    std::memcpy(st.s[1] + g * W, &s1[g], sizeof(Lanes));
+    std::memcpy(st.s[2] + g * W, &s2[g], sizeof(Lanes));
+    std::memcpy(st.s[3] + g * W, &s3[g], sizeof(Lanes));
+  }
 }
 
-// Up to kLockstepStreams fills of n normals each, every round's words made in lockstep.
+// Stream s's P words of a round as 2P halves in memory order: the first P/2 words (the radius
+// halves) into radius[s * P, (s + 1) * P), the next P/2 (the angle halves) into angle[...].
+// A transpose of the word-major rows words[w * kLockstepStreams + s]. Plain loops (the AVX-512
+// copy is vectorised by GCC with vpermt2q).
+inline __attribute__((always_inline)) void split_words(const std::uint64_t* __restrict words,
+                                                       std::size_t streams, std::size_t pairs,
+                                                       std::uint32_t* __restrict radius,
+                                                       std::uint32_t* __restrict angle) {
+  const std::uint64_t* angle_words = words + (pairs / 2) * kLockstepStreams;
+  for (std::size_t s = 0; s < streams; ++s) {
+    std::uint32_t* r = radius + s * pairs;
+    std::uint32_t* a = angle + s * pairs;
+    for (std::size_t w = 0; w < pairs / 2; ++w) {
+      const std::uint64_t rw = words[w * kLockstepStreams + s];
+      const std::uint64_t aw = angle_words[w * kLockstepStreams + s];
+      r[2 * w] = static_cast<std::uint32_t>(rw);  // low half first, as in memory
+      r[2 * w + 1] = static_cast<std::uint32_t>(rw >> 32);
+      a[2 * w] = static_cast<std::uint32_t>(aw);
+      a[2 * w + 1] = static_cast<std::uint32_t>(aw >> 32);
+    }
+  }
+}
+
+// Up to kLockstepStreams fills of n normals each, every round's words made in lockstep
+// (W lanes per register) and split into stream-major halves.
+template <std::size_t W>
 inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* out,
                                                       std::size_t streams, std::size_t n) {
   LockstepState st{};  // unused lanes step an all-zero state, which stays zero
   for (std::size_t s = 0; s < streams; ++s) {
     std::uint64_t state[4];
     rngs[s].get_state(state);
-    st.s0[s] = state[0];
-    st.s1[s] = state[1];
-    st.s2[s] = state[2];
-    st.s3[s] = state[3];
+    for (std::size_t k = 0; k < 4; ++k) st.s[k][s] = state[k];
   }
   alignas(64) std::uint64_t words[kMaxPairs * kLockstepStreams];
   // One flat Box-Muller pass over the pairs of every stream: stream s's pairs are
@@ -175,20 +340,8 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
   while (done < n) {
     const std::size_t left = n - done;
     const std::size_t pairs = round_pairs(left);  // even: a multiple of kNormalBlock / 2
-    lockstep_words(st, pairs, words);
-    const std::uint64_t* angle_words = words + (pairs / 2) * kLockstepStreams;
-    for (std::size_t s = 0; s < streams; ++s) {
-      std::uint32_t* r = radius + s * pairs;
-      std::uint32_t* a = angle + s * pairs;
-      for (std::size_t w = 0; w < pairs / 2; ++w) {
-        const std::uint64_t rw = words[w * kLockstepStreams + s];
-        const std::uint64_t aw = angle_words[w * kLockstepStreams + s];
-        r[2 * w] = static_cast<std::uint32_t>(rw);  // low half first, as in memory
-        r[2 * w + 1] = static_cast<std::uint32_t>(rw >> 32);
-        a[2 * w] = static_cast<std::uint32_t>(aw);
-        a[2 * w + 1] = static_cast<std::uint32_t>(aw >> 32);
-      }
-    }
+    lockstep_words<W>(st, pairs, words);
+    split_words(words, streams, pairs, radius, angle);
     box_muller(radius, angle, streams * pairs, cosines, sines);
     const std::size_t made = std::min(left, 2 * pairs);
     for (std::size_t s = 0; s < streams; ++s) {
@@ -199,36 +352,133 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
     done += made;
   }
   for (std::size_t s = 0; s < streams; ++s) {
-    const std::uint64_t state[4] = {st.s0[s], st.s1[s], st.s2[s], st.s3[s]};
+    const std::uint64_t state[4] = {st.s[0][s], st.s[1][s], st.s[2][s], st.s[3][s]};
     rngs[s].set_state(state);
   }
 }
 
-inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* out,
-                                                     std::size_t streams, std::size_t n) {
-  for (std::size_t first = 0; first < streams; first += kLockstepStreams) {
-    fill_group(rngs + first, out + first, std::min(kLockstepStreams, streams - first), n);
+#if MIXME_AVX2_DISPATCH
+// The AVX2 fill_group: no split into stream-major halves and no copy out. Box-Muller runs on
+// the round's words where lockstep_words left them (word-major: pair 2w + h of stream s is
+// half h of word w * kLockstepStreams + s, radius from the first P/2 words, angle from the
+// next P/2), which pairs the same radius and angle halves as fill_group, and the cosines and
+// sines go from that order straight to each stream's output by 4 x 4 transposes of float
+// pairs. The same IEEE operations per pair, the same normals in the same places.
+
+// dst[s][0, count) = the floats of stream s in src (word-major float pairs, as above), for
+// the 8 streams (dst of an unused stream points to scratch). count <= P, so the rows read
+// (ceil(count / 8) * 4 of them) are rows of the round.
+MIXME_TARGET_AVX2 inline void scatter_pairs_avx2(const float* __restrict src, float* const* dst,
+                                                 std::size_t count) {
+  static constexpr std::int32_t kWindow[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                               0,  0,  0,  0,  0,  0,  0,  0};
+  constexpr std::size_t kRow = 2 * kLockstepStreams;  // floats per word-major row
+  for (std::size_t p = 0; p < count; p += 8) {        // 8 floats: rows w..w+3 of a stream
+    const std::size_t w = p / 2;
+    const bool full = p + 8 <= count;
+    const __m256i mask = _mm256_loadu_si256(
+        reinterpret_cast<const __m256i*>(kWindow + (full ? 0 : 8 - (count - p))));
+    for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
+      const float* q = src + w * kRow + 2 * b;
+      const __m256d r0 = _mm256_load_pd(reinterpret_cast<const double*>(q));
+      const __m256d r1 = _mm256_load_pd(reinterpret_cast<const double*>(q + kRow));
+      const __m256d r2 = _mm256_load_pd(reinterpret_cast<const double*>(q + 2 * kRow));
+      const __m256d r3 = _mm256_load_pd(reinterpret_cast<const double*>(q + 3 * kRow));
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // pairs of streams b, b + 2
+      const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // b + 1, b + 3
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3);
+      const __m256d t3 = _mm256_unpackhi_pd(r2, r3);
+      const __m256 c[4] = {_mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x20)),
+                           _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x20)),
+                           _mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x31)),
+                           _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x31))};
+      for (std::size_t j = 0; j < 4; ++j) {
+        if (full) {
+          _mm256_storeu_ps(dst[b + j] + p, c[j]);
+        } else {
+          _mm256_maskstore_ps(dst[b + j] + p, mask, c[j]);  // writes only [p, count)
+        }
+      }
+    }
   }
 }
 
-MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
-MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+MIXME_TARGET_AVX2 void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams,
+                                       std::size_t n) {
+  LockstepState st{};  // unused lanes step an all-zero state, which stays zero
+  for (std::size_t s = 0; s < streams; ++s) {
+    std::uint64_t state[4];
+    rngs[s].get_state(state);
+    for (std::size_t k = 0; k < 4; ++k) st.s[k][s] = state[k];
+  }
+  alignas(64) std::uint32_t halves[2 * kMaxPairs * kLockstepStreams];
+  alignas(64) float cosines[kMaxPairs * kLockstepStreams];
+  alignas(64) float sines[kMaxPairs * kLockstepStreams];
+  alignas(32) float scratch[kMaxPairs];
+  float* dst[kLockstepStreams];
+  std::size_t done = 0;
+  while (done < n) {
+    const std::size_t left = n - done;
+    const std::size_t pairs = round_pairs(left);  // a multiple of kNormalBlock / 2 = 8
+    lockstep_words<4>(st, pairs, halves);
+    // Radius halves: words [0, 4P) of the round, angle halves: words [4P, 8P).
+    box_muller_avx2(halves, halves + pairs * kLockstepStreams, pairs * kLockstepStreams, cosines,
+                    sines);
+    const std::size_t made = std::min(left, 2 * pairs);
+    for (std::size_t s = 0; s < kLockstepStreams; ++s)
+      dst[s] = s < streams ? out[s] + done : scratch;
+    scatter_pairs_avx2(cosines, dst, std::min(made, pairs));
+    if (made > pairs) {
+      for (std::size_t s = 0; s < streams; ++s) dst[s] += pairs;
+      scatter_pairs_avx2(sines, dst, made - pairs);
+    }
+    done += made;
+  }
+  for (std::size_t s = 0; s < streams; ++s) {
+    const std::uint64_t state[4] = {st.s[0][s], st.s[1][s], st.s[2][s], st.s[3][s]};
+    rngs[s].set_state(state);
+  }
+}
+#else
+inline void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams, std::size_t n) {
+  fill_group<4>(rngs, out, streams, n);
+}
+#endif
+
+using FillGroup = void (*)(Rng*, float* const*, std::size_t, std::size_t);
+
+template <FillGroup group>
+inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* out,
+                                                     std::size_t streams, std::size_t n) {
+  for (std::size_t first = 0; first < streams; first += kLockstepStreams) {
+    group(rngs + first, out + first, std::min(kLockstepStreams, streams - first), n);
+  }
+}
+
+MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) {
+  fill<box_muller_avx2>(rng, out, n);
+}
+MIXME_TARGET_AVX512 void fill_avx512(Rng& rng, float* out, std::size_t n) {
+  fill<box_muller_generic>(rng, out, n);
+}
 MIXME_TARGET_AVX2 void fill_many_avx2(Rng* rngs, float* const* out, std::size_t streams,
                                       std::size_t n) {
-  fill_many(rngs, out, streams, n);
+  fill_many<fill_group_avx2>(rngs, out, streams, n);
 }
 MIXME_TARGET_AVX512 void fill_many_avx512(Rng* rngs, float* const* out, std::size_t streams,
                                           std::size_t n) {
-  fill_many(rngs, out, streams, n);
+  fill_many<fill_group<8>>(rngs, out, streams, n);
 }
 
 }  // namespace
 
 namespace detail {
-void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) { fill(rng, out, n); }
+void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) {
+  fill<box_muller_generic>(rng, out, n);
+}
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n) {
-  fill_many(rngs, out, streams, n);
+  fill_many<fill_group<2>>(rngs, out, streams, n);
 }
 }  // namespace detail
 
@@ -241,7 +491,7 @@ void fill_standard_normal(Rng& rng, float* out, std::size_t n) {
       fill_avx2(rng, out, n);
       break;
     case SimdLevel::kBaseline:
-      fill(rng, out, n);
+      fill<box_muller_generic>(rng, out, n);
       break;
   }
 }
@@ -255,7 +505,7 @@ void fill_standard_normal_many(Rng* rngs, float* const* out, std::size_t streams
       fill_many_avx2(rngs, out, streams, n);
       break;
     case SimdLevel::kBaseline:
-      fill_many(rngs, out, streams, n);
+      fill_many<fill_group<2>>(rngs, out, streams, n);
       break;
   }
 }
