@@ -103,9 +103,11 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   const std::uint64_t per_cell =
       add(team_bytes, add(mul(spec.descriptor_dim, sizeof(double)), sizeof(double) + 1));
   e.archive = add(mul(cells, per_cell), mul(agents, 2 * sizeof(std::size_t)));
-  // Writing a checkpoint: the archive's snapshot moves into HDF5's in-memory image, which is
-  // then copied once into the sealed file bytes (write_checkpoint): two copies at the peak.
-  e.checkpoint = mul(2, mul(cells, per_cell));
+  // Writing a checkpoint: the archive's snapshot moves into HDF5's in-memory image (allocated
+  // with 1/8 to spare), which is then copied once into the sealed file bytes
+  // (write_checkpoint): two copies and the spare at the peak.
+  e.checkpoint = mul(cells, per_cell);
+  e.checkpoint = add(mul(2, e.checkpoint), e.checkpoint / 8);
   const std::uint64_t initial =
       cfg.initial_batch_size > 0 ? cfg.initial_batch_size : cfg.batch_size;
   const std::uint64_t teams = std::max(initial, cfg.batch_size);
