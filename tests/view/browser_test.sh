@@ -4,7 +4,7 @@
 # with the page's test hook (?autotest=1: hover and click a cell through the map's own event
 # handlers, play two frames of its replay, compare the canvas's pixels), fails on any console
 # message or page error, and saves a screenshot into the build tree.
-# Usage: browser_test.sh MIXME BUILD_OUT CASE   (CASE: hopper | halfcheetah4096 | study)
+# Usage: browser_test.sh MIXME BUILD_OUT CASE   (CASE: hopper | halfcheetah4096 | particles | study)
 set -euo pipefail
 MIXME="$1"
 OUT="$2"
@@ -35,6 +35,14 @@ case "$CASE" in
       --set archive.cvt_samples=20000 --set 'policy.hidden=[8]' --set threads=2 >/dev/null 2>&1
     "$MIXME" view --run "$WORK/run" --out "$WORK/page.html" --replays 16
     LIMIT_MS=1000
+    ;;
+  particles)
+    # the particle world: agents and landmarks drawn as spheres, seen from above
+    "$MIXME" train --env simple_spread --set agents=4 --method mixme --seed 1 --out "$WORK/run" \
+      --set iterations=3 --set batch_size=32 --set archive.cells=32 \
+      --set archive.cvt_samples=2000 --set 'policy.hidden=[8]' --set threads=2 >/dev/null 2>&1
+    "$MIXME" view --run "$WORK/run" --out "$WORK/page.html" --replays 4
+    LIMIT_MS=""
     ;;
   study)
     # `mixme study view`: a 2-robot x 2-method plan, one unit's run folder removed (its tab

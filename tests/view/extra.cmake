@@ -1,5 +1,5 @@
 # The archive explorer in headless Chromium (tests/view/browser_test.sh <case>), label "browser".
-foreach(_case hopper halfcheetah4096 study)
+foreach(_case hopper halfcheetah4096 particles study)
   add_test(NAME view.browser_${_case}
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/browser_test.sh $<TARGET_FILE:mixme_cli>
                    ${PROJECT_BINARY_DIR}/view_browser ${_case})

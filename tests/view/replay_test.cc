@@ -76,6 +76,64 @@ TEST(ReplayTest, EqualsTheEngineEvaluationOfTheCellBitForBit) {
   }
 }
 
+// A simple_spread run of 4 agents: 3 iterations of 16 teams, a 16-cell CVT.
+const std::string& tiny_particle_run() {
+  static UniqueTempDir root("view_particles");
+  static const std::string dir = [] {
+    ExperimentConfig cfg;
+    cfg.env = "simple_spread";
+    cfg.agents = 4;
+    cfg.method = "mixme";
+    cfg.iterations = 3;
+    cfg.batch_size = 16;
+    cfg.archive_type = "cvt";
+    cfg.archive_cells = 16;
+    cfg.archive_cvt_samples = 2000;
+    cfg.policy_hidden = {8};
+    cfg.threads = 1;
+    cfg.seed = 3;
+    validate_config(&cfg);
+    const std::string d = root.file("spread");
+    train_new_run(cfg, d, {.quiet = true});
+    return d;
+  }();
+  return dir;
+}
+
+TEST(ReplayTest, ParticleReplaysEqualTheEngineEvaluationAndDrawEveryParticle) {
+  const StoredRun run = load_run(tiny_particle_run());
+  std::vector<CellIndex> cells = spread_stored_elites(run.checkpoint, 3);
+  ASSERT_GE(cells.size(), 2u);
+  const Replays recorded = record_replays(run, cells, 2);
+  const auto evals = evaluate_elites(run, cells, 1, run.checkpoint.seed, {}, 2);
+  // World, 4 agents (their colours), 4 landmarks; a floor and one sphere per particle.
+  ASSERT_EQ(recorded.model.body_names.size(), 9u);
+  EXPECT_EQ(recorded.model.robot, "simple_spread");
+  EXPECT_EQ(recorded.model.agent_names.size(), 4u);
+  EXPECT_EQ(recorded.model.body_agent, (std::vector<int>{-1, 0, 1, 2, 3, -1, -1, -1, -1}));
+  ASSERT_EQ(recorded.model.geoms.size(), 9u);
+  EXPECT_EQ(recorded.model.descriptor_names.size(), 4u);
+  for (std::size_t t = 0; t < cells.size(); ++t) {
+    const Replay& r = recorded.replays[t];
+    SCOPED_TRACE("cell " + std::to_string(cells[t]));
+    EXPECT_TRUE(same_bits(r.total_reward, evals[t].episode_fitness[0]))
+        << r.total_reward << " vs " << evals[t].episode_fitness[0];
+    ASSERT_EQ(r.descriptor.size(), evals[t].mean_descriptor.size());
+    for (std::size_t k = 0; k < r.descriptor.size(); ++k) {
+      EXPECT_TRUE(same_bits(r.descriptor[k], evals[t].mean_descriptor[k]));
+    }
+    EXPECT_EQ(r.steps, 25);
+    ASSERT_EQ(r.num_frames(), 26);
+    // Agents move; landmarks stay; everything lies in the plane z = 0.
+    const auto at = [&](int f, int b, int k) { return r.frames[(f * 9 + b) * 7 + k]; };
+    EXPECT_NE(at(0, 1, 0), at(25, 1, 0));
+    EXPECT_EQ(at(0, 5, 0), at(25, 5, 0));
+    for (int f = 0; f < 26; ++f) {
+      for (int b = 0; b < 9; ++b) EXPECT_EQ(at(f, b, 2), 0.0);
+    }
+  }
+}
+
 TEST(ReplayTest, FramesMoveAndBodiesAreColouredByTheirAgent) {
   const StoredRun run = load_run(tiny_hopper_run());
   const CellIndex best = best_stored_elite(run.checkpoint);

@@ -164,12 +164,14 @@ void SpreadEpisodeRunner::act(double* actions) {
   }
 }
 
-double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2]) {
+double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2],
+                                 const std::function<void()>& on_state) {
   const std::size_t n = options_.agents;
   const int steps = options_.episode_length;
   const double nd = static_cast<double>(n);
   const double lr = options_.local_ratio;
   world_.reset(rng);
+  if (on_state) on_state();
   std::vector<double>& sums = impl_->sums;
   std::fill(sums.begin(), sums.end(), 0.0);
   double spread = 0.0, colliding = 0.0;
@@ -201,6 +203,7 @@ double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2]) 
       spread += total / (nd * (nd - 1.0) / 2.0);
       colliding += static_cast<double>(in_collision) / nd;
     }
+    if (on_state) on_state();
   }
   const double ts = static_cast<double>(steps);
   if (options_.descriptor == SpreadDescriptor::kLandmarkDistance) {

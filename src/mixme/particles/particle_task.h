@@ -17,6 +17,7 @@
 // Rng::stream(seed, kEvaluation, cell, episode). Results do not depend on the thread count.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -84,8 +85,10 @@ class SpreadEpisodeRunner {
   // Loads a team (layout of particle_task_spec(options)).
   void set_team(const Gene* team);
   // One episode from the reset state drawn from rng: returns the fitness (floored), writes the
-  // descriptor and the terms (distance, collision) of the episode.
-  double play(Rng& rng, double* descriptor, double terms[2]);
+  // descriptor and the terms (distance, collision) of the episode. on_state, if set, is called
+  // after the reset and after every step (world() then holds that state: replays).
+  double play(Rng& rng, double* descriptor, double terms[2],
+              const std::function<void()>& on_state = nullptr);
   // The team's per-agent actions ([N x 5]) for the world's current state (the policy alone).
   void act(double* actions);
   SpreadWorld& world() { return world_; }

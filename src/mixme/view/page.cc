@@ -15,6 +15,7 @@
 #include "mixme/core/error.h"
 #include "mixme/core/text_file.h"
 #include "mixme/experiment/build_info.h"
+#include "mixme/experiment/particle_options.h"
 
 namespace mixme {
 namespace {
@@ -274,7 +275,7 @@ nlohmann::json view_run_data(const StoredRun& run, const ViewOptions& options, V
                  {"evaluations", ckpt.counters.evaluations},
                  {"episode_length", cfg.episode_length},
                  {"qd_offset", ckpt.qd_offset},
-                 {"descriptor", cfg.descriptor},
+                 {"descriptor", is_particle_config(cfg) ? cfg.particles_descriptor : cfg.descriptor},
                  {"mixme_commit", build_commit()}};
   std::vector<double> low = cfg.archive_low, high = cfg.archive_high;
   if (low.size() == 1) low.assign(dim, low[0]);

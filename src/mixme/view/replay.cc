@@ -7,6 +7,7 @@
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/particles/particle_task.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/robots/registry.h"
 #include "mixme/rollout/episode_runner.h"
@@ -56,6 +57,94 @@ ReplayModel describe_model(const Robot& robot, const std::vector<AgentView>& vie
   return out;
 }
 
+namespace {
+
+// The particle world drawn as the page draws a robot: a floor, one sphere body per agent (its
+// colour, radius 0.15) and one per landmark (grey, radius 0.05), in the plane z = 0.
+ReplayModel describe_particles(const ParticleTaskOptions& o) {
+  ReplayModel out;
+  out.robot = o.task;
+  out.dt = SpreadConstants::kDt;
+  const int n = static_cast<int>(o.agents);
+  out.body_names.push_back("world");
+  out.body_agent.push_back(-1);
+  ReplayGeom floor;
+  floor.type = mjGEOM_PLANE;
+  floor.size[0] = floor.size[1] = 3.0;
+  floor.size[2] = 0.05;
+  floor.pos[2] = -SpreadConstants::kAgentSize;
+  out.geoms.push_back(floor);
+  for (int i = 0; i < 2 * n; ++i) {
+    const bool agent = i < n;
+    out.body_names.push_back(agent ? "agent_" + std::to_string(i) : "landmark_" + std::to_string(i - n));
+    out.body_agent.push_back(agent ? i : -1);
+    if (agent) out.agent_names.push_back("agent_" + std::to_string(i));
+    ReplayGeom g;
+    g.type = mjGEOM_SPHERE;
+    g.body = i + 1;
+    g.size[0] = agent ? SpreadConstants::kAgentSize : SpreadConstants::kLandmarkSize;
+    if (agent) {
+      agent_colour(i, g.rgba);
+    } else {
+      g.rgba[0] = g.rgba[1] = g.rgba[2] = 0.25f;
+    }
+    out.geoms.push_back(g);
+  }
+  if (o.descriptor == SpreadDescriptor::kLandmarkDistance) {
+    for (const std::string& a : out.agent_names) out.descriptor_names.push_back(a + " landmark distance");
+  } else {
+    out.descriptor_names = {"mean pairwise distance", "agents colliding per step"};
+  }
+  return out;
+}
+
+// Particle runs: the episode ParticleTask::evaluate_episodes plays for (cell, episode), every
+// agent and landmark recorded as a body at (x, y, 0) with the identity orientation.
+Replays record_particle_replays(const ParticleTask& task, const Checkpoint& ckpt,
+                                const TeamBatch& teams, const std::vector<CellIndex>& cells,
+                                std::uint64_t episode, int length) {
+  ParticleTaskOptions options = task.options();
+  if (length > 0) options.episode_length = length;
+  Replays out;
+  out.model = describe_particles(options);
+  SpreadEpisodeRunner runner(options);
+  const SpreadWorld& world = runner.world();
+  const std::size_t n = options.agents;
+  const std::size_t dim = ckpt.descriptor_dim;
+  for (std::size_t t = 0; t < cells.size(); ++t) {
+    Replay r;
+    r.cell = cells[t];
+    r.episode = episode;
+    r.seed = ckpt.seed;
+    r.archived_fitness = ckpt.fitness[cells[t]];
+    r.archived_descriptor.assign(ckpt.descriptors.begin() + cells[t] * dim,
+                                 ckpt.descriptors.begin() + (cells[t] + 1) * dim);
+    r.num_bodies = static_cast<int>(2 * n + 1);
+    r.frames.reserve(static_cast<std::size_t>(options.episode_length + 1) * r.num_bodies * 7);
+    auto record = [&] {
+      const double origin[7] = {0, 0, 0, 1, 0, 0, 0};
+      r.frames.insert(r.frames.end(), origin, origin + 7);
+      for (const std::vector<double>* xy : {&world.agent_pos(), &world.landmark_pos()}) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const double body[7] = {(*xy)[2 * i], (*xy)[2 * i + 1], 0, 1, 0, 0, 0};
+          r.frames.insert(r.frames.end(), body, body + 7);
+        }
+      }
+    };
+    runner.set_team(teams.team(t));
+    Rng rng = Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]),
+                          episode);
+    r.descriptor.assign(dim, 0.0);
+    double terms[2];
+    r.total_reward = runner.play(rng, r.descriptor.data(), terms, record);
+    r.steps = options.episode_length;
+    out.replays.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
 Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells,
                        std::uint64_t episode, int length) {
   ExperimentConfig cfg = run.config;
@@ -69,12 +158,15 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
   cfg.threads = 1;  // episodes one by one: no thread pool
   // The task `mixme eval` builds (reevaluate.cc's evaluate_elites: make_task of the config).
   std::unique_ptr<Task> task = make_task(cfg);
-  auto* robot_task = dynamic_cast<RobotTask*>(task.get());
-  if (robot_task == nullptr) throw InputError("run '" + run.dir + "' is not a robot task");
   if (!(task->spec().layout == teams.layout())) {
     throw InputError("run " + run.dir + ": the stored teams do not fit " + cfg.target() +
                      " as this build defines it (agent parameter counts differ)");
   }
+  if (const auto* particles = dynamic_cast<const ParticleTask*>(task.get())) {
+    return record_particle_replays(*particles, ckpt, teams, cells, episode, length);
+  }
+  auto* robot_task = dynamic_cast<RobotTask*>(task.get());
+  if (robot_task == nullptr) throw InputError("run '" + run.dir + "' is not a robot task");
   const Robot& robot = robot_task->robot();
   Replays out;
   out.model = describe_model(robot, robot_task->views());

@@ -4,7 +4,8 @@
 // --cell C` uses for that episode (Rng::stream(run seed, kEvaluation, C, episode)), recorded
 // as every body's world position and orientation per frame (the initial state, then the state
 // after each control step), plus the model's geoms, each coloured by the agent that drives its
-// body.
+// body. A particle-world run (simple_spread) is drawn the same way: one sphere body per agent
+// and per landmark in the plane z = 0, above a floor.
 
 #include <cstdint>
 #include <string>

@@ -612,6 +612,8 @@
     if (m === model) return;
     if (robotRoot) scene.remove(robotRoot);
     model = m;
+    // a particle world has no torso to follow: its camera stays fixed above it
+    if (m.robot === "simple_spread") document.getElementById("camera").value = "orbit";
     robotRoot = new THREE.Group();
     scene.add(robotRoot);
     bodyObjects = model.bodies.map((_, b) => {
@@ -681,7 +683,13 @@
     const radius = Math.max(0.3, box.getSize(new THREE.Vector3()).length() / 2);
     const d = 2.6 * radius + 0.4;
     controls.target.set(centre.x, centre.y, Math.max(0.2, centre.z));
-    camera.position.set(centre.x + 0.3 * d, centre.y - d, centre.z + 0.35 * d);
+    if (model.robot === "simple_spread") {
+      // the particle world is flat: look down on it from high above its -y side
+      controls.target.set(centre.x, centre.y, 0);
+      camera.position.set(centre.x, centre.y - 0.9 * d, 2.4 * d);
+    } else {
+      camera.position.set(centre.x + 0.3 * d, centre.y - d, centre.z + 0.35 * d);
+    }
     controls.update();
   }
   function episodeTable(mv, r) {
