@@ -96,7 +96,10 @@ endif()
 # The particle world (simple_spread): its own world and evaluator; the MLPs of policy/ and
 # the reset-state and episode-result types of rollout/.
 mixme_component(particles DEPS mixme_core mixme_policy mixme_rollout Threads::Threads)
-mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout mixme_particles
+# PGA-ME's replay buffer, TD3 critic and policy-gradient variation (the GradientLearner of
+# variation/gradient_learner.h), on the differentiable MLPs of policy/.
+mixme_component(pga       DEPS mixme_policy mixme_variation)
+mixme_component(experiment DEPS mixme_algorithm mixme_benchmarks mixme_rollout mixme_particles mixme_pga
                 yaml-cpp fmt::fmt hdf5::hdf5_cpp hdf5::hdf5 nlohmann_json::nlohmann_json)
 # build_commit(): the source tree's git commit, refreshed at every build.
 set(_commit_cc ${PROJECT_BINARY_DIR}/generated/build_commit.cc)

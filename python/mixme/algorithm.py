@@ -428,6 +428,18 @@ class MapElites:
         """ask + evaluate + tell; evaluator: anything with evaluate(genes, seed=,
         iteration=) returning an Evaluation (e.g. a mixme.TeamEvaluator), called with the
         run's seed and the pending iteration; default: the task's own evaluate()."""
+        if self._core.uses_gradients:
+            # PGA-ME methods (mix.pg > 0) learn from the episodes' transitions, which only
+            # the task's own evaluator, run inside the engine, records.
+            if evaluator is not None:
+                raise ValueError(f"method {self.config.get('method')} learns from the transitions of the "
+                                 "task's own rollouts: call step() without an evaluator")
+            self._require_not_done("step()")
+            held = self._archive_ref() if self._archive_ref is not None else None
+            if held is not None:
+                held._fetch_all()
+            self._archive_ref = None
+            return self._core.step()
         genes = self.ask()
         if evaluator is None:
             return self.tell(self.evaluate(genes))

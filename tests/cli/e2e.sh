@@ -211,6 +211,32 @@ PY
     expect_exit 0 "$MIXME" generalise --run run --perturbation leg --multipliers 0 --episodes 1
     [ -s run/generalise_leg.csv ] || fail "default generalise output missing"
     ;;
+  pga)
+    # The three PGA-ME methods on hopper with a tiny critic: train from the CLI, from a config
+    # file, a resume, eval; a bad pga key is refused with its range.
+    tiny=(--set iterations=2 --set batch_size=8 --set episode_length=20 --set policy.hidden=8
+          --set archive.cells=16 --set archive.cvt_samples=400 --set threads=2
+          --set td3.critic_steps=4 --set td3.hidden=16 --set td3.batch=16 --set td3.buffer=500
+          --set pg.steps=2 --set pg.batch=16)
+    for method in pga-single pga-naive pga-mixme; do
+      expect_exit 0 "$MIXME" train --env hopper --method "$method" "${tiny[@]}" --out "run_$method" --quiet
+      [ "$(lines "run_$method/metrics.csv")" = 4 ] || fail "$method: metrics rows: $(cat "run_$method/metrics.csv")"
+      head -1 "run_$method/metrics.csv" | grep -q 'emitted_pg' || fail "$method: no emitted_pg column"
+      grep -q "method: $method" "run_$method/config.yaml" || fail "$method: config.yaml"
+      grep -q 'td3.critic_steps: 4\|critic_steps: 4' "run_$method/config.yaml" || fail "$method: td3 keys not in config.yaml"
+    done
+    printf 'env: hopper\nmethod: pga-naive\npg:\n  steps: 2\n  batch: 16\n  agents: 1\ntd3:\n  critic_steps: 4\n  hidden: 16\n  batch: 16\n  buffer: 500\n' >pga.yaml
+    expect_exit 0 "$MIXME" train --config pga.yaml --set iterations=1 --set batch_size=8 \
+      --set episode_length=20 --set policy.hidden=8 --set archive.cells=16 \
+      --set archive.cvt_samples=400 --set threads=1 --out run_file --quiet
+    expect_exit 0 "$MIXME" train --resume run_file --set iterations=2 --quiet
+    [ "$(lines run_file/metrics.csv)" = 4 ] || fail "resumed pga run: $(cat run_file/metrics.csv)"
+    expect_exit 0 "$MIXME" eval --run run_pga-mixme --best --episodes 1
+    expect_exit 2 "$MIXME" train --env hopper --method pga-mixme --set td3.tau=2 --out bad --quiet
+    grep -q 'td3.tau' err.txt || fail "bad td3.tau not named: $(cat err.txt)"
+    expect_exit 2 "$MIXME" train --task sphere --method pga-naive --out bad2 --quiet
+    grep -q 'mix.pg' err.txt || fail "pga on a benchmark not refused clearly: $(cat err.txt)"
+    ;;
   omni)
     # Ant omni (QDax's ant_omni): final x-y descriptor, reward without the forward term.
     expect_exit 0 "$MIXME" train --env ant --method mixme --set descriptor=final_xy \

@@ -1,6 +1,6 @@
 # End-to-end runs of the mixme command (tests/cli/e2e.sh <case>), label "cli".
 set(_mixme_e2e_cases train_sphere paper_example no_clobber unknown_env envs resume interrupt
-    eval robot omni sweep seeds bad_inputs every_robot reset_states correct)
+    eval robot pga omni sweep seeds bad_inputs every_robot reset_states correct)
 foreach(_case ${_mixme_e2e_cases})
   add_test(NAME cli.${_case}
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/e2e.sh $<TARGET_FILE:mixme_cli>

@@ -72,6 +72,10 @@ std::vector<Case> cases() {
   for (const char* task : {"sphere", "rastrigin", "arm"}) {
     for (const char* method : {"single", "naive", "mixme"}) out.push_back({task, false, method});
   }
+  // The PGA-ME methods (robots only), with a small critic (pga_scale below).
+  for (const char* method : {"pga-single", "pga-naive", "pga-mixme"}) {
+    out.push_back({"hopper", true, method});
+  }
   return out;
 }
 
@@ -90,6 +94,14 @@ ExperimentConfig config_for(const Case& c) {
     cfg.archive_cells = 32;
     cfg.archive_cvt_samples = 2000;
     cfg.threads = 2;
+    if (c.method.rfind("pga-", 0) == 0) {  // pga_scale: a critic that trains in milliseconds
+      cfg.variation.td3_critic_steps = 4;
+      cfg.variation.td3_hidden = 16;
+      cfg.variation.td3_batch = 16;
+      cfg.variation.td3_buffer = 2000;
+      cfg.variation.pg_steps = 2;
+      cfg.variation.pg_batch = 16;
+    }
   } else {
     cfg.task = c.target;
     cfg.batch_size = 64;

@@ -3,7 +3,7 @@
 if(MIXME_BUILD_PYTHON AND TARGET mixme_python)
   set(_mixme_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
       "MIXME_BIN=$<TARGET_FILE:mixme_cli>;MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")
-  foreach(_file env evaluator algorithm runs api problem particles)
+  foreach(_file env evaluator algorithm runs api problem particles pga)
     add_test(NAME python.${_file}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_LIST_DIR}/test_${_file}.py)

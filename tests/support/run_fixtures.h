@@ -81,7 +81,7 @@ inline void expect_same_archive(const Checkpoint& a, const Checkpoint& b) {
 }
 
 // Two checkpoint files hold the same run state (everything but the wall time): iteration,
-// counters, config and the archive.
+// counters, config, the archive and a gradient method's learned state.
 inline void expect_same_run_state(const std::string& a_path, const std::string& b_path) {
   const Checkpoint a = read_checkpoint(a_path);
   const Checkpoint b = read_checkpoint(b_path);
@@ -90,6 +90,7 @@ inline void expect_same_run_state(const std::string& a_path, const std::string& 
   EXPECT_EQ(a.counters.env_steps, b.counters.env_steps);
   EXPECT_EQ(a.config_yaml, b.config_yaml);
   expect_same_archive(a, b);
+  EXPECT_TRUE(a.gradient_state == b.gradient_state) << "the gradient states differ";
 }
 
 }  // namespace mixme::test_support

@@ -24,7 +24,8 @@ const TeamBatch& MapElites::ask() {
     batch_ = TeamBatch(task_->spec().layout, n);
     task_->initialise(&batch_, options_.seed);
   } else {
-    emitter_.ask(*archive_, options_.seed, iteration_ + 1, options_.batch_size, &batch_, &ops_);
+    emitter_.ask(*archive_, options_.seed, iteration_ + 1, options_.batch_size, &batch_, &ops_,
+                 learner_.get());
   }
   asked_ = true;
   return batch_;
@@ -40,6 +41,7 @@ IterationMetrics MapElites::tell(const Evaluations& evals) {
     throw std::logic_error("MapElites::tell: " + std::to_string(evals.size()) +
                            " evaluations for a batch of " + std::to_string(batch_.size()));
   }
+  if (learner_) learner_->learn(batch_, evals, options_.seed, initialised_ ? iteration_ + 1 : 0);
   archive_->add(batch_, evals, &outcomes_);
   asked_ = false;
   if (!initialised_) {
@@ -53,6 +55,7 @@ IterationMetrics MapElites::tell(const Evaluations& evals) {
 
 IterationMetrics MapElites::step(Evaluator& evaluator) {
   ask();
+  evals_.record_transitions = learner_ != nullptr;
   evaluator.evaluate(batch_, evaluation_key(), &evals_);
   return tell(evals_);
 }

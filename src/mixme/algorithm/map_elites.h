@@ -66,6 +66,14 @@ class MapElites {
   // then counts as initialised.
   void restore(std::uint64_t iteration, const Counters& counters);
 
+  // A gradient method's learned state (PGA-ME; variation/gradient_learner.h), or nullptr.
+  // With one, step() asks the evaluator for transitions, tell() hands each evaluated batch
+  // to learner->learn before inserting it (so a tell whose evaluations carry no transitions
+  // throws its InputError and changes nothing), and ask() gives it to the policy-gradient
+  // operator. Set before the first ask().
+  void set_gradient_learner(std::unique_ptr<GradientLearner> learner) { learner_ = std::move(learner); }
+  GradientLearner* gradient_learner() const { return learner_.get(); }
+
  private:
   IterationMetrics record(const Evaluations& evals, const std::vector<AddOutcome>& outcomes,
                           const std::vector<Operator>* ops);
@@ -82,6 +90,7 @@ class MapElites {
   std::vector<AddOutcome> outcomes_;
   bool initialised_ = false;
   bool asked_ = false;
+  std::unique_ptr<GradientLearner> learner_;
 };
 
 }  // namespace mixme

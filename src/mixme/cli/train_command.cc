@@ -81,6 +81,13 @@ TrainResult run_maybe_distributed(const std::function<TrainResult(const TrainOpt
   if (MpiSession::launched_by_mpi()) {
     MpiSession session;
     if (session.size() > 1) {
+      if (uses_gradients(cfg_for_workers())) {
+        throw InputError("method " + cfg_for_workers().method +
+                         " (mix.pg > 0) cannot run under MPI with " +
+                         std::to_string(session.size()) +
+                         " ranks: its replay buffer is filled from the transitions of this "
+                         "process's own rollouts; run it without mpirun (threads scale it)");
+      }
       if (session.rank() != 0) {
         install_stop_handlers();  // a forwarded signal is rank 0's to act on
         std::unique_ptr<Task> task = make_task(cfg_for_workers());

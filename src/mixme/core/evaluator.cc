@@ -9,6 +9,12 @@ void Evaluations::resize(std::size_t batch, std::size_t dim) {
   length.assign(batch, 0);
   terms.assign(batch * term_names.size(), 0.0);
   env_steps = 0;
+  if (record_transitions) {
+    transitions.resize(batch);
+    for (Transitions& t : transitions) t.clear();
+  } else {
+    transitions.clear();
+  }
 }
 
 }  // namespace mixme

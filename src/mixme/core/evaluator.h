@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mixme/core/team.h"
+#include "mixme/core/transitions.h"
 
 namespace mixme {
 
@@ -29,6 +30,12 @@ struct Evaluations {
   std::vector<std::string> term_names;  // names of the reward terms, e.g. "forward"
   std::vector<double> terms;            // [B x term_names.size()], summed over the episode
   std::uint64_t env_steps = 0;          // control steps simulated for the whole batch
+  // Asked by the caller before evaluate() (the gradient methods): an evaluator that can
+  // (the rollout evaluator) then fills transitions[b] with every step of team b's episodes
+  // (core/transitions.h); others leave it empty. Off by default: recording costs nothing
+  // unless asked. resize() keeps the flag.
+  bool record_transitions = false;
+  std::vector<Transitions> transitions;  // [B] when recorded
 
   std::size_t size() const { return fitness.size(); }
   const double* descriptor(std::size_t b) const { return descriptors.data() + b * descriptor_dim; }

@@ -22,6 +22,9 @@ enum class Purpose : std::uint64_t {
   kTask = 10,          // task-specific randomness (a, b chosen by the task)
   kGaussian = 11,      // Gaussian mutation (a = iteration, b = offspring)
   kSbx = 12,           // simulated binary crossover (a = iteration, b = offspring)
+  kPolicyGradient = 13,  // policy-gradient variation: agent subset (a = iteration, b = offspring)
+  kPgaBatch = 14,        // its minibatches, shared by the batch (a = iteration, b = step)
+  kCritic = 15,          // TD3 critic training: minibatch and noise (a = iteration, b = step)
 };
 
 // xoshiro256++ seeded through splitmix64 from the stream name. Cheap to construct (a few ns),

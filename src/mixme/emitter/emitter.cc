@@ -97,7 +97,8 @@ void Emitter::check_layout(const TeamLayout& layout) const {
 }
 
 void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iteration,
-                  std::size_t batch_size, TeamBatch* out, std::vector<Operator>* ops) const {
+                  std::size_t batch_size, TeamBatch* out, std::vector<Operator>* ops,
+                  GradientLearner* learner) const {
   const TeamLayout& layout = archive.layout();
   check_layout(layout);
   if (archive.num_filled() == 0) throw std::logic_error("Emitter::ask: the archive is empty");
@@ -117,8 +118,9 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   for (std::size_t k = 0; k < kNumOperators; ++k) {
     num_parents_of[k] = parents_of(k, agents);
     stride = std::max(stride, num_parents_of[k]);
-    group_slots = std::max(group_slots, kOperatorTable[k]->max_group);
-    group_parents = std::max(group_parents, kOperatorTable[k]->max_group * num_parents_of[k]);
+    const std::size_t group = std::min(kOperatorTable[k]->max_group, std::max<std::size_t>(batch_size, 1));
+    group_slots = std::max(group_slots, group);
+    group_parents = std::max(group_parents, group * num_parents_of[k]);
   }
   group_parents_.resize(group_parents);
   group_children_.resize(group_slots);
@@ -173,7 +175,7 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
       group_rngs_[k] = Rng::stream_at(prefixes[op], b + k);
     }
     def.make({count, num_parents, group_parents_.data(), group_children_.data(), &layout, &params_,
-              group_rngs_.data()});
+              group_rngs_.data(), learner, seed, iteration});
     b += count;
   }
 }

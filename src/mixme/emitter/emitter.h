@@ -11,6 +11,7 @@
 
 #include "mixme/archive/archive.h"
 #include "mixme/core/team.h"
+#include "mixme/variation/gradient_learner.h"
 #include "mixme/variation/operator_table.h"
 #include "mixme/variation/variation_params.h"
 
@@ -39,8 +40,11 @@ class Emitter {
   // Rng::stream(seed, kParents, iteration, b) (the operator's number of parents, drawn
   // uniformly), its operator draws from Rng::stream(seed, <operator's purpose>, iteration,
   // b). Throws InputError (check_layout) for an operator the layout has too few agents for.
+  // learner: the run's gradient learner, handed to the policy-gradient operator (which
+  // needs one when it has slots: std::logic_error otherwise).
   void ask(const Archive& archive, std::uint64_t seed, std::uint64_t iteration,
-           std::size_t batch_size, TeamBatch* out, std::vector<Operator>* ops) const;
+           std::size_t batch_size, TeamBatch* out, std::vector<Operator>* ops,
+           GradientLearner* learner = nullptr) const;
 
   const VariationParams& params() const { return params_; }
   const Proportions& proportions() const { return proportions_; }

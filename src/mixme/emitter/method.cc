@@ -19,6 +19,10 @@ constexpr MethodDef kMethods[] = {
     {Method::kSingle, "single", true, {{0.5, 0.5, 0.0}}},
     {Method::kNaive, "naive", false, {{0.5, 0.5, 0.0}}},
     {Method::kMixMe, "mixme", false, {{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}}},
+    // PGA-ME (shares: mutation, isoline, crossover, gaussian, sbx, pg).
+    {Method::kPgaSingle, "pga-single", true, {{0.0, 0.5, 0.0, 0.0, 0.0, 0.5}}},
+    {Method::kPgaNaive, "pga-naive", false, {{0.25, 0.25, 0.0, 0.0, 0.0, 0.5}}},
+    {Method::kPgaMixMe, "pga-mixme", false, {{1.0 / 6.0, 1.0 / 6.0, 1.0 / 6.0, 0.0, 0.0, 0.5}}},
 };
 
 const MethodDef& def(Method method) {

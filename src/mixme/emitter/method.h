@@ -10,9 +10,10 @@
 
 namespace mixme {
 
-enum class Method { kSingle, kNaive, kMixMe };
+enum class Method { kSingle, kNaive, kMixMe, kPgaSingle, kPgaNaive, kPgaMixMe };
 
-// "single", "naive", "mixme"; parse throws InputError listing the valid names.
+// "single", "naive", "mixme", "pga-single", "pga-naive", "pga-mixme"; parse throws
+// InputError listing the valid names.
 Method parse_method(const std::string& name);
 std::string method_name(Method method);
 std::vector<std::string> method_names();
@@ -21,7 +22,11 @@ std::vector<std::string> method_names();
 bool single_agent(Method method);
 
 // Default proportions: single and naive 1/2 mutation + 1/2 isoline; mixme 1/3 each of
-// mutation, isoline and crossover. Every other operator of the table gets 0.
+// mutation, isoline and crossover. The PGA-ME methods give half the batch to policy
+// gradients (pg, one slot of it the greedy actor team) and the other half to a GA:
+// pga-single QDax's PGA-ME (isoline, one agent over the whole robot), pga-naive naive's
+// operators (1/4 mutation + 1/4 isoline), pga-mixme Mix-ME's (1/6 each of mutation,
+// isoline and crossover). Every other operator of the table gets 0.
 Proportions default_proportions(Method method);
 
 }  // namespace mixme

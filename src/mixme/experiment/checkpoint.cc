@@ -287,6 +287,7 @@ std::string encode_checkpoint(const Checkpoint& ckpt) {
                                 ckpt.descriptors.size() + ckpt.fill_order.size()) +
                            ckpt.filled.size();
     for (const auto& agent : ckpt.agents) estimate += sizeof(Gene) * agent.size();
+    estimate += ckpt.gradient_state.size();
     access.setCore(estimate + estimate / 8, false);  // one allocation for the whole file
     H5::H5File file("mixme-checkpoint-image-" + std::to_string(image_counter++), H5F_ACC_TRUNC,
                     H5::FileCreatPropList::DEFAULT, access);
@@ -327,6 +328,12 @@ std::string encode_checkpoint(const Checkpoint& ckpt) {
       for (std::size_t i = 0; i < ckpt.agents.size(); ++i) {
         write_dataset(agents, std::to_string(i), H5::PredType::NATIVE_FLOAT, ckpt.agents[i],
                       {cells, static_cast<hsize_t>(ckpt.agent_sizes[i])});
+      }
+      if (!ckpt.gradient_state.empty()) {
+        const std::vector<std::uint8_t> state(ckpt.gradient_state.begin(),
+                                              ckpt.gradient_state.end());
+        write_dataset(root, "gradient_state", H5::PredType::NATIVE_UINT8, state,
+                      {static_cast<hsize_t>(state.size())});
       }
     }
     file.flush(H5F_SCOPE_GLOBAL);
@@ -441,6 +448,11 @@ Checkpoint parse_hdf5_checkpoint(const std::string& path, Envelope envelope) {
       const auto metrics =
           read(root, "/metrics_csv", H5::PredType::NATIVE_UINT8, &dims, std::uint8_t{});
       ckpt.metrics_rows.assign(metrics.begin(), metrics.end());
+    }
+    if (root.nameExists("gradient_state")) {
+      const auto state =
+          read(root, "/gradient_state", H5::PredType::NATIVE_UINT8, &dims, std::uint8_t{});
+      ckpt.gradient_state.assign(state.begin(), state.end());
     }
 
     H5::Group agents = file.openGroup("agents");

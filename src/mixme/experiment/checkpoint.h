@@ -39,6 +39,9 @@ struct Checkpoint {
   std::vector<std::int64_t> fill_order;   // filled cells in the archive's insertion order
   std::vector<std::size_t> agent_sizes;   // [agents]
   std::vector<std::vector<Gene>> agents;  // [agent][cells x agent_size], 0 where empty
+  // A gradient method's learned state (GradientLearner::save: replay buffer, critic, greedy
+  // actor, optimisers); dataset /gradient_state, present only when non-empty.
+  std::string gradient_state;
 };
 
 // Copies the archive's content into checkpoint fields (archive_type .. agents).

@@ -555,6 +555,15 @@ void validate_config(ExperimentConfig* cfg) {
     }
   }
   require(total > 0.0, "mix.mutation", mix_keys + " must be > 0");
+  {
+    const Operator pg = parse_operator(kPolicyGradientOperator.name);
+    if (c.mix[pg] > 0.0) {
+      require(c.is_robot() && !is_particle_config(c), "mix.pg",
+              "(method " + c.method + ") needs a MuJoCo robot (env: " + join_choices(robot_names()) +
+                  "): the policy gradients learn from the episodes' transitions");
+      kPolicyGradientOperator.check(c.variation);  // whole numbers (pg.steps, td3.buffer, ...)
+    }
+  }
   if (single_agent(method) && !is_particle_config(c)) {
     require(c.agents <= 1, "agents", "must be 0 or 1 for method " + c.method);
   }

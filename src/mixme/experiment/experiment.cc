@@ -7,6 +7,7 @@
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
 #include "mixme/experiment/particle_options.h"
+#include "mixme/pga/pga_learner.h"
 #include "mixme/rollout/reset_states.h"
 
 namespace mixme {
@@ -60,6 +61,8 @@ TaskShape task_shape(const ExperimentConfig& cfg) {
     shape.spec = std::move(robot.spec);
     shape.views = std::move(robot.views);
     shape.thread_bytes = robot.thread_bytes;
+    shape.full_view = std::move(robot.full_view);
+    shape.num_actuators = robot.num_actuators;
   } else {
     shape.spec = make_benchmark_task(cfg.task, benchmark_options(cfg))->spec();
   }
@@ -106,11 +109,33 @@ ArchiveConfig archive_config(const ExperimentConfig& cfg) {
 
 Emitter make_emitter(const ExperimentConfig& cfg) { return Emitter(cfg.variation, {cfg.mix}); }
 
+bool uses_gradients(const ExperimentConfig& cfg) {
+  const Operator pg = parse_operator(kPolicyGradientOperator.name);
+  return cfg.mix[pg] > 0.0;
+}
+
 std::vector<Operator> metrics_operators(const ExperimentConfig& cfg) {
   return reported_operators({cfg.mix});
 }
 
 namespace {
+
+// The gradient learner of a pga run (nullptr otherwise): a robot task's views and actuators.
+std::unique_ptr<GradientLearner> make_learner(const ExperimentConfig& cfg, Task& task) {
+  if (!uses_gradients(cfg)) return nullptr;
+  auto* robot_task = dynamic_cast<RobotTask*>(&task);
+  if (robot_task == nullptr) {
+    throw InputError("mix.pg (method " + cfg.method +
+                     ") needs a MuJoCo robot (env): it learns from the episodes' transitions");
+  }
+  const Robot& robot = robot_task->robot();
+  const std::vector<AgentView>& views = robot_task->views();
+  const std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
+  return std::make_unique<PgaLearner>(
+      pga_agents(views, hidden),
+      pga_transition_shape(robot.full_view(), views, static_cast<std::size_t>(robot.num_actuators())),
+      cfg.variation);
+}
 
 MapElitesOptions loop_options(const ExperimentConfig& cfg) {
   MapElitesOptions o;
@@ -143,6 +168,7 @@ Experiment build_experiment(ExperimentConfig cfg, std::unique_ptr<Task> task) {
       make_tessellation(archive_config(cfg), spec.descriptor_dim), spec.layout);
   exp.algorithm = std::make_unique<MapElites>(*exp.task, std::move(archive), make_emitter(cfg),
                                               loop_options(cfg));
+  exp.algorithm->set_gradient_learner(make_learner(cfg, *exp.task));
   exp.config = std::move(cfg);
   return exp;
 }
@@ -170,6 +196,14 @@ Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cf
   exp.algorithm = std::make_unique<MapElites>(*exp.task, std::move(archive), make_emitter(cfg),
                                               loop_options(cfg));
   exp.algorithm->restore(ckpt.iteration, ckpt.counters);
+  exp.algorithm->set_gradient_learner(make_learner(cfg, *exp.task));
+  if (GradientLearner* learner = exp.algorithm->gradient_learner()) {
+    if (ckpt.gradient_state.empty()) {
+      throw InputError("the checkpoint holds no gradient state (replay buffer, critic) but "
+                       "method " + cfg.method + " needs one: it was written by a run without mix.pg");
+    }
+    learner->load(ckpt.gradient_state);
+  }
   return exp;
 }
 
@@ -183,6 +217,9 @@ Checkpoint make_checkpoint(const Experiment& exp, double wall_time) {
   ckpt.wall_time = wall_time;
   ckpt.qd_offset = exp.task->spec().qd_offset;
   capture_archive(exp.algorithm->archive(), &ckpt);
+  if (const GradientLearner* learner = exp.algorithm->gradient_learner()) {
+    ckpt.gradient_state = learner->save();
+  }
   return ckpt;
 }
 

@@ -32,6 +32,8 @@ struct TaskShape {
   TaskSpec spec;
   std::vector<AgentView> views;  // robots only; empty for benchmarks
   std::uint64_t thread_bytes = 0;  // robots: one evaluation thread's policies and mjData
+  AgentView full_view;             // robots: the full observation (a gradient method's state)
+  std::size_t num_actuators = 0;   // robots
 };
 TaskShape task_shape(const ExperimentConfig& cfg);
 
@@ -49,6 +51,9 @@ ExperimentConfig resolved_config(ExperimentConfig cfg);
 // The archive config of a resolved cfg.
 ArchiveConfig archive_config(const ExperimentConfig& cfg);
 Emitter make_emitter(const ExperimentConfig& cfg);
+// True if cfg gives the policy-gradient operator a share (mix.pg > 0: the pga-* methods):
+// the run then has a gradient learner (PGA-ME's replay buffer and TD3 critic, pga/).
+bool uses_gradients(const ExperimentConfig& cfg);
 // The operators with metrics.csv columns in a run of cfg (reported_operators of its mix).
 std::vector<Operator> metrics_operators(const ExperimentConfig& cfg);
 

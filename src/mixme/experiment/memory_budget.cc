@@ -17,6 +17,7 @@
 #include "mixme/core/system_memory.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/pga/pga_learner.h"
 #include "mixme/policy/mlp_memory.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"
@@ -34,7 +35,7 @@ std::uint64_t hardware_threads() { return std::max(1u, std::thread::hardware_con
 }  // namespace
 
 std::uint64_t MemoryEstimate::total() const {
-  return add(add(add(archive, checkpoint), add(batch, centroids)), policies);
+  return add(add(add(add(archive, checkpoint), add(batch, centroids)), policies), gradients);
 }
 
 std::string format_bytes(std::uint64_t bytes) {
@@ -60,7 +61,8 @@ std::string MemoryEstimate::breakdown() const {
          std::to_string(genes_per_team) + " genes) + checkpoint copy " + format_bytes(checkpoint) +
          " + batch " + format_bytes(batch) + " + CVT samples " + format_bytes(centroids) +
          " + policies " + format_bytes(policies) + " (" + std::to_string(threads) +
-         " threads) = " + format_bytes(total());
+         " threads)" + (gradients > 0 ? " + replay buffer and critic " + format_bytes(gradients) : "") +
+         " = " + format_bytes(total());
 }
 
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
@@ -108,6 +110,11 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   const std::uint64_t teams = std::max(initial, cfg.batch_size);
   e.batch = mul(teams, add(team_bytes, mul(add(spec.descriptor_dim, 2), sizeof(double))));
   e.policies = mul(e.threads, policy_per_thread);
+  if (uses_gradients(cfg) && !shape.views.empty()) {
+    std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
+    const TransitionShape rows = pga_transition_shape(shape.full_view, shape.views, shape.num_actuators);
+    e.gradients = pga_learner_bytes(rows, pga_agents(shape.views, hidden), cfg.variation);
+  }
   return e;
 }
 
@@ -186,7 +193,7 @@ void check_memory_budget(const ExperimentConfig& cfg, const TaskShape& shape) {
                    " of memory but the limit is " + format_bytes(limit) + " (" + source +
                    "): " + e.breakdown() +
                    ". Lower policy.hidden, archive.cells (or archive.grid_shape), batch_size or "
-                   "threads, or raise memory_limit / MIXME_MEMORY_LIMIT (docs/USAGE.md)");
+                   "threads (with mix.pg: td3.buffer), or raise memory_limit / MIXME_MEMORY_LIMIT (docs/USAGE.md)");
 }
 
 }  // namespace mixme

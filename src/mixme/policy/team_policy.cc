@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "mixme/core/error.h"
+#include "mixme/policy/observation_gather.h"
 
 namespace mixme {
 
@@ -25,24 +26,6 @@ int field_size(const mjModel* m, ObsField field) {
       return 6 * m->nbody;
   }
   return 0;
-}
-
-const double* field_data(const mjData* d, ObsField field) {
-  switch (field) {
-    case ObsField::kQpos:
-      return d->qpos;
-    case ObsField::kQvel:
-      return d->qvel;
-    case ObsField::kQfrcActuator:
-      return d->qfrc_actuator;
-    case ObsField::kCinert:
-      return d->cinert;
-    case ObsField::kCvel:
-      return d->cvel;
-    case ObsField::kCfrcExt:
-      return d->cfrc_ext;
-  }
-  return nullptr;
 }
 
 }  // namespace
@@ -110,7 +93,7 @@ void TeamPolicy::bind(const mjData* d) {
   std::size_t k = 0;
   for (const AgentView& view : views_) {
     for (const ObsSource& source : view.observation) {
-      sources_[k++] = field_data(d, source.field) + source.index;
+      sources_[k++] = observation_field(d, source.field) + source.index;
     }
   }
 }

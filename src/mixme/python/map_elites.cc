@@ -175,6 +175,32 @@ class MapElitesCore {
     return row;
   }
 
+  // ask + the task's own evaluator + tell in C++ (MapElites::step): the evaluations keep the
+  // episodes' transitions, which the gradient methods (mix.pg) learn from. Returns what
+  // tell() returns.
+  py::dict step() {
+    if (pending()) throw py::value_error("step() with a pending ask(): tell() its evaluations first");
+    IterationMetrics m;
+    std::vector<AddOutcome> outcomes;
+    std::atomic<bool> cancel{false};
+    auto* robot_task = dynamic_cast<RobotTask*>(exp_.task.get());
+    run_interruptible(&cancel, [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::optional<CancelScope> scope;
+      if (robot_task != nullptr) scope.emplace(robot_task->rollout(), &cancel);
+      m = exp_.algorithm->step(exp_.task->evaluator());
+      ++version_;
+      outcomes = exp_.algorithm->last_outcomes();
+      rows_ += metrics_csv_row(m, wall_time(), metrics_operators(exp_.config)) + '\n';
+    });
+    py::dict row = metrics_to_dict(m);
+    auto [status, cells] = outcome_arrays(outcomes);
+    row["add_status"] = status;
+    row["add_cell"] = cells;
+    return row;
+  }
+  bool uses_gradients() const { return exp_.algorithm->gradient_learner() != nullptr; }
+
   // Inserts given solutions into the archive as tell() inserts a batch (the best of the
   // batch per cell competes; it replaces the elite only if strictly better), outside the
   // loop: no iteration, counter or metrics row changes. Returns (add_status, add_cell).
@@ -476,6 +502,8 @@ void bind_map_elites(py::module_& m) {
       .def("tell", &MapElitesCore::tell, py::arg("fitness"), py::arg("descriptors"),
            py::arg("lengths"), py::arg("env_steps"))
       .def("evaluate", &MapElitesCore::evaluate, py::arg("genes"))
+      .def("step", &MapElitesCore::step)
+      .def_property_readonly("uses_gradients", &MapElitesCore::uses_gradients)
       .def("archive", &MapElitesCore::archive)
       .def_property_readonly("version", &MapElitesCore::version)
       .def(

@@ -58,6 +58,8 @@ RobotTaskShape robot_task_shape(const RobotTaskOptions& options) {
   const std::unique_ptr<Robot> robot = build_robot(options);
   RobotTaskShape shape = describe(options, *robot);
   shape.thread_bytes = rollout_thread_bytes(*robot, shape.views, options.hidden);
+  shape.full_view = robot->full_view();
+  shape.num_actuators = static_cast<std::size_t>(robot->num_actuators());
   return shape;
 }
 

@@ -37,6 +37,8 @@ struct RobotTaskShape {
   TaskSpec spec;
   std::vector<AgentView> views;
   std::uint64_t thread_bytes = 0;  // one evaluation thread's allocation (rollout_thread_bytes)
+  AgentView full_view;             // the robot's full observation (a gradient method's state)
+  std::size_t num_actuators = 0;
 };
 RobotTaskShape robot_task_shape(const RobotTaskOptions& options);
 

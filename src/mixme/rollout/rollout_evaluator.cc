@@ -15,6 +15,7 @@
 #include "mixme/core/rng.h"
 #include "mixme/core/system_memory.h"
 #include "mixme/policy/mlp_memory.h"
+#include "mixme/policy/observation_gather.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/rollout/episode_runner.h"
 
@@ -30,14 +31,67 @@ struct Worker {
       : runner(robot, descriptor),
         policy(robot.model(), views, hidden),
         action(robot.num_actuators(), 0.0),
-        episode_descriptor(descriptor.dim(), 0.0) {
+        episode_descriptor(descriptor.dim(), 0.0),
+        state_gather({robot.full_view()}),
+        obs_gather(views) {
     policy.bind(runner.data());
+    state_gather.bind(runner.data());
+    obs_gather.bind(runner.data());
+    const mjModel* m = robot.model();
+    for (int a = 0; a < m->nu; ++a) {
+      const bool limited = m->actuator_ctrllimited[a] != 0;
+      action_low.push_back(limited ? m->actuator_ctrlrange[2 * a] : -1.0);
+      action_high.push_back(limited ? m->actuator_ctrlrange[2 * a + 1] : 1.0);
+    }
+    shape.state = state_gather.size();
+    shape.obs = obs_gather.size();
+    shape.action = static_cast<std::size_t>(m->nu);
+    current.assign(shape.state + shape.obs, 0.0f);
   }
   EpisodeRunner runner;
   TeamPolicy policy;
   std::vector<double> action;
   std::vector<double> episode_descriptor;
+  // Transition recording (Evaluations::record_transitions): the global state and the agents'
+  // observations before the step, and each actuator's range (to map actions back to [-1, 1]).
+  ObservationGather state_gather, obs_gather;
+  std::vector<double> action_low, action_high;
+  TransitionShape shape;
+  std::vector<float> current;  // state, then obs, of the step about to be taken
 };
+
+// The same episode, every non-diverged step appended to *out as a transition row.
+EpisodeOutcome play_recorded(Worker& w, Rng& reset_rng, int episode_length, Transitions* out) {
+  w.runner.reset(reset_rng);
+  out->shape = w.shape;
+  const TransitionShape& sh = w.shape;
+  out->rows.reserve(out->rows.size() + static_cast<std::size_t>(episode_length) * sh.row());
+  w.state_gather.gather(w.current.data());
+  w.obs_gather.gather(w.current.data() + sh.state);
+  const EpisodeOutcome outcome = run_episode(
+      w.runner, w.policy, w.action.data(), episode_length, [&](const StepResult& result) {
+        if (result.diverged) return;
+        const std::size_t at = out->rows.size();
+        out->rows.resize(at + sh.row());
+        float* row = out->rows.data() + at;
+        std::copy(w.current.begin(), w.current.end(), row);
+        for (std::size_t a = 0; a < sh.action; ++a) {
+          const double low = w.action_low[a], high = w.action_high[a];
+          row[sh.action_at() + a] =
+              static_cast<float>(std::clamp(2.0 * (w.action[a] - low) / (high - low) - 1.0, -1.0, 1.0));
+        }
+        row[sh.reward_at()] = static_cast<float>(result.reward);
+        w.state_gather.gather(row + sh.next_state_at());
+        w.obs_gather.gather(row + sh.next_obs_at());
+        row[sh.done_at()] = result.terminated ? 1.0f : 0.0f;
+        row[sh.truncated_at()] =
+            !result.terminated && w.runner.steps() >= episode_length ? 1.0f : 0.0f;
+        std::copy(row + sh.next_state_at(), row + sh.next_state_at() + sh.state + sh.obs,
+                  w.current.begin());
+      });
+  w.runner.write_descriptor(w.episode_descriptor.data());
+  return outcome;
+}
 
 // One episode of the team loaded in w.policy; fills w.episode_descriptor.
 EpisodeOutcome play(Worker& w, Rng& reset_rng, int episode_length) {
@@ -248,6 +302,7 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
   const int episode_length = options_.episode_length;
   const std::uint64_t reset_iteration =
       options_.reset_states == ResetStates::kPerSlot ? 0 : key.iteration;
+  const bool record = out->record_transitions;
   pool_->run(batch, [&](Worker& w, std::size_t b) {
     w.policy.set_team(teams.team(b));
     double fitness = 0.0;
@@ -256,7 +311,9 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
     for (int e = 0; e < episodes; ++e) {
       Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, reset_iteration,
                             (key.first_index + b) * episodes + e);
-      const EpisodeOutcome outcome = play(w, rng, episode_length);
+      const EpisodeOutcome outcome = record
+                                         ? play_recorded(w, rng, episode_length, &out->transitions[b])
+                                         : play(w, rng, episode_length);
       fitness += outcome.fitness;
       steps[b] += outcome.length;
       for (std::size_t f = 0; f < dim; ++f) descriptor[f] += w.episode_descriptor[f];

@@ -38,6 +38,9 @@ std::string param_error(const OperatorParam& param, double value);
 // num_parents (whole teams of layout.total() genes, drawn uniformly from the archive by the
 // emitter), with rngs[k] = Rng::stream(seed, purpose, iteration, slot of child k). Children
 // never alias parents.
+// The gradient operator also gets the run's learner (nullptr for every other operator, and
+// when the run has none), the seed and the iteration.
+class GradientLearner;
 struct OperatorCall {
   std::size_t count;
   std::size_t num_parents;
@@ -46,6 +49,9 @@ struct OperatorCall {
   const TeamLayout* layout;
   const VariationParams* params;
   Rng* rngs;
+  GradientLearner* learner = nullptr;
+  std::uint64_t seed = 0;
+  std::uint64_t iteration = 0;
 };
 
 struct OperatorDef {

@@ -15,6 +15,7 @@
 #include "mixme/variation/gaussian_mutation.h"
 #include "mixme/variation/isoline.h"
 #include "mixme/variation/operator.h"
+#include "mixme/variation/policy_gradient.h"
 #include "mixme/variation/polynomial_mutation.h"
 #include "mixme/variation/sbx.h"
 #include "mixme/variation/team_crossover.h"
@@ -27,6 +28,7 @@ inline constexpr const OperatorDef* kOperatorTable[] = {
     &kTeamCrossoverOperator,       // "crossover"
     &kGaussianMutationOperator,    // "gaussian"
     &kSbxOperator,                 // "sbx"
+    &kPolicyGradientOperator,      // "pg"
 };
 inline constexpr std::size_t kNumOperators = std::size(kOperatorTable);
 

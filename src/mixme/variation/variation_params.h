@@ -18,6 +18,23 @@ struct VariationParams {
   // Simulated binary crossover (Deb & Agrawal 1995).
   double sbx_eta = 15.0;  // [sbx.eta] distribution index
   double sbx_rate = 0.5;  // [sbx.rate] probability that a gene is crossed
+  // Policy-gradient variation (PGA-ME, pga/): Adam steps of a parent's agents on the TD3
+  // critic, and the critic's own training. Whole numbers are checked as such.
+  double pg_steps = 100.0;           // [pg.steps] Adam steps per offspring
+  double pg_learning_rate = 1e-3;    // [pg.learning_rate]
+  double pg_batch = 256.0;           // [pg.batch] transitions per step (shared by the batch)
+  double pg_agents = 0.0;            // [pg.agents] agents varied per offspring; 0 = all
+  double td3_critic_steps = 300.0;   // [td3.critic_steps] critic steps per iteration
+  double td3_batch = 256.0;          // [td3.batch] transitions per critic step
+  double td3_hidden = 256.0;         // [td3.hidden] width of the critic's two hidden layers
+  double td3_critic_lr = 3e-4;       // [td3.critic_lr]
+  double td3_actor_lr = 3e-4;        // [td3.actor_lr] the greedy actor team's Adam
+  double td3_discount = 0.99;        // [td3.discount]
+  double td3_tau = 0.005;            // [td3.tau] soft update of the target networks
+  double td3_noise = 0.2;            // [td3.noise] target policy smoothing
+  double td3_noise_clip = 0.5;       // [td3.noise_clip]
+  double td3_policy_delay = 2.0;     // [td3.policy_delay] critic steps per actor step
+  double td3_buffer = 1e6;           // [td3.buffer] replay buffer capacity (transitions)
 };
 
 // Throws InputError naming the key and its valid range for any parameter outside its

@@ -1,0 +1,145 @@
+#include "mixme/pga/pga_learner.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "mixme/core/error.h"
+#include "mixme/core/system_memory.h"
+#include "mixme/variation/operator.h"
+
+namespace mixme {
+namespace {
+
+Td3Config td3_config(const VariationParams& p) {
+  Td3Config c;
+  c.hidden = static_cast<std::size_t>(p.td3_hidden);
+  c.critic_lr = p.td3_critic_lr;
+  c.actor_lr = p.td3_actor_lr;
+  c.discount = p.td3_discount;
+  c.tau = p.td3_tau;
+  c.noise = p.td3_noise;
+  c.noise_clip = p.td3_noise_clip;
+  c.policy_delay = static_cast<std::size_t>(p.td3_policy_delay);
+  c.batch = static_cast<std::size_t>(p.td3_batch);
+  return c;
+}
+
+}  // namespace
+
+std::vector<PgaAgent> pga_agents(const std::vector<AgentView>& views,
+                                 const std::vector<std::size_t>& hidden) {
+  std::vector<PgaAgent> agents;
+  std::size_t obs = 0;
+  for (const AgentView& v : views) {
+    PgaAgent a;
+    a.shape.input = v.observation.size();
+    a.shape.hidden = hidden;
+    a.shape.output = v.actuators.size();
+    a.obs_offset = obs;
+    for (int c : v.actuators) a.actuators.push_back(static_cast<std::size_t>(c));
+    obs += a.shape.input;
+    agents.push_back(std::move(a));
+  }
+  return agents;
+}
+
+TransitionShape pga_transition_shape(const AgentView& full_view,
+                                     const std::vector<AgentView>& views, std::size_t num_actuators) {
+  TransitionShape s;
+  s.state = full_view.observation.size();
+  for (const AgentView& v : views) s.obs += v.observation.size();
+  s.action = num_actuators;
+  return s;
+}
+
+std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<PgaAgent>& agents,
+                                const VariationParams& params) {
+  const auto capacity = static_cast<std::uint64_t>(params.td3_buffer);
+  std::uint64_t bytes = ReplayBuffer::bytes_for(shape, capacity);
+  MlpShape head;
+  head.input = shape.state + shape.action;
+  const auto h = static_cast<std::size_t>(params.td3_hidden);
+  head.hidden = {h, h};
+  head.output = 1;
+  std::uint64_t genes = 0;
+  for (const PgaAgent& a : agents) genes = saturating_add(genes, a.shape.parameter_count());
+  // Critic and actor: the networks, their targets, gradients and two Adam moments; the
+  // MlpGrad copies and activations (about three more copies and batch x widths).
+  const std::uint64_t critic = saturating_mul(2, head.parameter_count());
+  bytes = saturating_add(bytes, saturating_mul(saturating_add(critic, genes), 8 * sizeof(float)));
+  const auto batch = static_cast<std::uint64_t>(std::max(params.td3_batch, params.pg_batch));
+  bytes = saturating_add(bytes, saturating_mul(saturating_mul(batch, 4 * (h + shape.row())), sizeof(float)));
+  return bytes;
+}
+
+PgaLearner::PgaLearner(std::vector<PgaAgent> agents, TransitionShape shape,
+                       const VariationParams& params)
+    : params_(params),
+      buffer_(shape, static_cast<std::size_t>(params.td3_buffer)),
+      td3_(std::move(agents), shape, td3_config(params)) {}
+
+void PgaLearner::learn(const TeamBatch& batch, const Evaluations& evals, std::uint64_t seed,
+                       std::uint64_t iteration) {
+  if (!evals.record_transitions || evals.transitions.size() != batch.size()) {
+    throw InputError(
+        "the policy-gradient operator (mix.pg > 0, methods pga-*) learns from the transitions "
+        "of the task's own rollouts, and these evaluations carry none: evaluate with the "
+        "task's evaluator (mixme train; in Python MapElites.step() or run() without an "
+        "evaluator); MPI runs are not supported");
+  }
+  for (const Transitions& t : evals.transitions) buffer_.add(t);
+  if (!td3_.initialised()) td3_.initialise(batch.team(0), seed);
+  td3_.train(buffer_, seed, iteration, static_cast<std::size_t>(params_.td3_critic_steps));
+}
+
+void PgaLearner::vary(const OperatorCall& call, std::uint64_t seed, std::uint64_t iteration) {
+  if (!td3_.initialised()) throw std::logic_error("PgaLearner::vary before the first learn()");
+  const auto steps = static_cast<std::size_t>(params_.pg_steps);
+  const auto n = static_cast<std::size_t>(params_.pg_batch);
+  const std::size_t agents = call.layout->num_agents();
+  // The first pg slot of the batch (the learner gets all of them in one call): the actor.
+  std::copy(td3_.actor().begin(), td3_.actor().end(), call.children[0]);
+  if (call.count < 2) return;
+  batches_.resize(steps * n);
+  std::vector<std::size_t> rows;
+  for (std::size_t s = 0; s < steps && buffer_.size() > 0; ++s) {
+    Rng rng = Rng::stream(seed, Purpose::kPgaBatch, iteration, s);
+    buffer_.sample(rng, n, &rows);
+    std::copy(rows.begin(), rows.end(), batches_.begin() + s * n);
+  }
+  const auto chosen = static_cast<std::size_t>(params_.pg_agents);
+  std::vector<std::uint8_t> vary(agents, 1);
+  std::vector<std::size_t> order(agents);
+  for (std::size_t k = 1; k < call.count; ++k) {
+    if (chosen > 0 && chosen < agents) {
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      for (std::size_t j = 0; j < chosen; ++j) {  // partial Fisher-Yates
+        const std::size_t pick = j + static_cast<std::size_t>(call.rngs[k].below(agents - j));
+        std::swap(order[j], order[pick]);
+      }
+      std::fill(vary.begin(), vary.end(), 0);
+      for (std::size_t j = 0; j < chosen; ++j) vary[order[j]] = 1;
+    }
+    td3_.policy_gradient(buffer_, batches_, n, buffer_.size() > 0 ? steps : 0,
+                         params_.pg_learning_rate, vary, call.parents[k], call.children[k]);
+  }
+}
+
+std::string PgaLearner::save() const {
+  std::string out = "MXPGA001";
+  td3_.save(&out);
+  buffer_.save(&out);
+  return out;
+}
+
+void PgaLearner::load(const std::string& bytes) {
+  if (bytes.compare(0, 8, "MXPGA001") != 0) {
+    throw InputError("gradient state: not a PGA-ME state (its header is missing or damaged)");
+  }
+  std::size_t pos = 8;
+  td3_.load(bytes, &pos);
+  buffer_.load(bytes, &pos);
+  if (pos != bytes.size()) throw InputError("gradient state: trailing bytes after the replay buffer");
+}
+
+}  // namespace mixme

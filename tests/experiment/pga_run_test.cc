@@ -1,0 +1,167 @@
+// PGA-ME runs end to end (pga/, methods pga-*): resume with a full replay buffer, thread-count
+// invariance, the memory estimate, and the refusals.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "../support/run_fixtures.h"
+#include "../support/unique_temp_dir.h"
+#include "mixme/core/error.h"
+#include "mixme/experiment/checkpoint.h"
+#include "mixme/experiment/config.h"
+#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/memory_budget.h"
+#include "mixme/experiment/train.h"
+#include "mixme/pga/pga_learner.h"
+
+namespace mixme {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::expect_same_run_state;
+using test_support::metrics_without_time;
+using test_support::read_text;
+using ::testing::HasSubstr;
+
+fs::path fresh_dir(const std::string& name) {
+  static const test_support::UniqueTempDir root("pga_run");
+  return test_support::fresh_subdir(root, name);
+}
+
+// A tiny PGA run on hopper: 8 offspring of 50 steps, a 300-transition buffer (full after the
+// first batch), a 16-wide critic.
+ExperimentConfig pga_config(const std::string& method, std::uint64_t iterations,
+                            std::uint64_t threads = 2) {
+  ExperimentConfig cfg;
+  cfg.env = "hopper";
+  cfg.method = method;
+  cfg.batch_size = 8;
+  cfg.iterations = iterations;
+  cfg.episode_length = 50;
+  cfg.policy_hidden = {8};
+  cfg.archive_cells = 16;
+  cfg.archive_cvt_samples = 500;
+  cfg.threads = threads;
+  cfg.seed = 5;
+  cfg.variation.td3_buffer = 300;
+  cfg.variation.td3_critic_steps = 6;
+  cfg.variation.td3_batch = 16;
+  cfg.variation.td3_hidden = 16;
+  cfg.variation.pg_steps = 3;
+  cfg.variation.pg_batch = 16;
+  validate_config(&cfg);
+  return cfg;
+}
+
+TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
+  const fs::path whole = fresh_dir("whole");
+  const fs::path parts = fresh_dir("parts");
+  ASSERT_EQ(train_new_run(pga_config("pga-mixme", 3), whole.string(), {.quiet = true}).status,
+            RunStatus::kFinished);
+  train_new_run(pga_config("pga-mixme", 1), parts.string(), {.quiet = true});
+  resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
+  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
+  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
+            metrics_without_time(parts / "metrics.csv"));
+  // The buffer was full (and overwriting) at the resume point and at the end.
+  const Checkpoint ckpt = read_checkpoint((parts / "checkpoint.h5").string());
+  ASSERT_FALSE(ckpt.gradient_state.empty());
+  ExperimentConfig cfg = pga_config("pga-mixme", 3);
+  const Experiment exp = restore_experiment(ckpt, cfg);
+  const auto* learner = dynamic_cast<const PgaLearner*>(exp.algorithm->gradient_learner());
+  ASSERT_NE(learner, nullptr);
+  EXPECT_EQ(learner->buffer().size(), 300u);
+  EXPECT_GT(learner->buffer().inserted(), 600u);
+  EXPECT_EQ(learner->td3().critic_steps(), 4u * 6u);  // iterations 0..3
+  EXPECT_THAT(read_text(whole / "metrics.csv"), HasSubstr("emitted_pg"));
+}
+
+TEST(PgaRun, ResultsDoNotDependOnTheThreadCount) {
+  const fs::path one = fresh_dir("one");
+  const fs::path two = fresh_dir("two");
+  ExperimentConfig a = pga_config("pga-naive", 2, 1), b = pga_config("pga-naive", 2, 3);
+  train_new_run(a, one.string(), {.quiet = true});
+  train_new_run(b, two.string(), {.quiet = true});
+  const Checkpoint ca = read_checkpoint((one / "checkpoint.h5").string());
+  const Checkpoint cb = read_checkpoint((two / "checkpoint.h5").string());
+  test_support::expect_same_archive(ca, cb);
+  EXPECT_TRUE(ca.gradient_state == cb.gradient_state);
+}
+
+TEST(PgaRun, GradientOffspringDifferFromTheirParentsAndTheActorIsInjected) {
+  Experiment exp = build_experiment(pga_config("pga-single", 1));
+  MapElites& me = *exp.algorithm;
+  me.step(exp.task->evaluator());
+  const TeamBatch& batch = me.ask();
+  const auto& ops = me.emitter().split(batch.size());
+  // Slots in table order: isoline 4, pg 4 (the first of them the greedy actor).
+  const Operator pg = parse_operator("pg");
+  ASSERT_EQ(ops[pg], 4u);
+  const auto* learner = dynamic_cast<const PgaLearner*>(me.gradient_learner());
+  const std::size_t first_pg = 4;
+  const Gene* actor = batch.team(first_pg);
+  EXPECT_TRUE(std::equal(learner->td3().actor().begin(), learner->td3().actor().end(), actor));
+  // Every other pg child differs from every archived team (it moved).
+  for (std::size_t b = first_pg + 1; b < batch.size(); ++b) {
+    for (CellIndex c : me.archive().filled_cells()) {
+      EXPECT_FALSE(std::equal(batch.team(b), batch.team(b) + batch.layout().total(),
+                              me.archive().team(c)));
+    }
+  }
+}
+
+TEST(PgaRun, TellWithoutTransitionsIsRefusedAndChangesNothing) {
+  Experiment exp = build_experiment(pga_config("pga-naive", 1));
+  MapElites& me = *exp.algorithm;
+  const TeamBatch& batch = me.ask();
+  Evaluations evals;
+  exp.task->evaluator().evaluate(batch, me.evaluation_key(), &evals);  // no transitions asked
+  EXPECT_THROW(me.tell(evals), InputError);
+  EXPECT_EQ(me.archive().num_filled(), 0u);
+  EXPECT_TRUE(me.pending());
+}
+
+TEST(PgaRun, MemoryEstimateCountsTheFullReplayBuffer) {
+  ExperimentConfig cfg = pga_config("pga-naive", 1);
+  cfg.variation.td3_buffer = 1e6;
+  const MemoryEstimate e = estimate_memory(cfg);
+  // Hopper: state 11 floats; every agent's observation together; 3 actions.
+  EXPECT_GT(e.gradients, 1'000'000ull * (2 * 11 + 3 + 3) * 4);
+  EXPECT_THAT(e.breakdown(), HasSubstr("replay buffer"));
+  ExperimentConfig plain = cfg;
+  plain.method = "naive";
+  plain.mix.fill(std::numeric_limits<double>::quiet_NaN());
+  validate_config(&plain);
+  EXPECT_EQ(estimate_memory(plain).gradients, 0u);
+}
+
+TEST(PgaRun, ConfigRefusesGradientsWithoutARobotAndFractionalCounts) {
+  ExperimentConfig sphere;
+  sphere.task = "sphere";
+  sphere.method = "pga-naive";
+  try {
+    validate_config(&sphere);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("mix.pg"));
+    EXPECT_THAT(e.what(), HasSubstr("hopper"));
+  }
+  ExperimentConfig frac;
+  frac.env = "hopper";
+  frac.method = "pga-mixme";
+  frac.variation.pg_steps = 2.5;
+  try {
+    validate_config(&frac);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("pg.steps"));
+  }
+}
+
+}  // namespace
+}  // namespace mixme
