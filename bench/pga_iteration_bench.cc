@@ -3,15 +3,18 @@
 // and method it runs the initial batch, then times `iterations` iterations of
 // MapElites::step split into its phases: ask (variation; for pga-* the policy-gradient
 // offspring), evaluate (the rollouts, recording transitions for pga-*) and tell (archive
-// insertion; for pga-* the replay buffer and the critic's training). It prints seconds per
-// iteration per phase and the ratio of each method's iteration to mixme's.
+// insertion; for pga-* the replay buffer and the critic's training). It prints CPU seconds
+// (core-seconds) per iteration per phase, the ratio of each method's iteration to mixme's and
+// the learning overhead (ask + tell beyond mixme's), which does not depend on how long the
+// episodes are.
 //
 //   mixme_bench_pga_iteration [--robots hopper,halfcheetah] [--methods mixme,pga-mixme,...]
 //       [--iterations 3] [--set key=value ...]
 // Every unit uses the config defaults < --set < threads 1. MIXME_BENCH_SMOKE=1 (the test
 // suite's smoke run, which also passes --benchmark_* flags, ignored) makes it tiny.
 
-#include <chrono>
+#include <time.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -24,9 +27,12 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
+// CPU seconds of this thread (every unit runs on the calling thread: threads 1), so the
+// numbers are core-seconds whatever else loads the machine.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -83,11 +89,11 @@ int main(int argc, char** argv) {
     }
   }
   if (iterations < 1) iterations = 1;
-  std::printf("%-12s %-11s %9s %9s %9s %9s %8s\n", "robot", "method", "ask_s", "eval_s",
-              "tell_s", "iter_s", "x_mixme");
+  std::printf("%-12s %-11s %9s %9s %9s %9s %8s %10s\n", "robot", "method", "ask_s", "eval_s",
+              "tell_s", "iter_s", "x_mixme", "overhead_s");
   try {
     for (const std::string& robot : robots) {
-      std::map<std::string, double> per_iteration;
+      std::map<std::string, double> per_iteration, learning;
       for (const std::string& method : methods) {
         mixme::ExperimentConfig cfg;
         cfg.env = robot;
@@ -103,24 +109,26 @@ int main(int argc, char** argv) {
         mixme::Evaluations evals;
         evals.record_transitions = me.gradient_learner() != nullptr;
         for (int it = 0; it < iterations; ++it) {
-          auto t = Clock::now();
+          double t = cpu_now();
           const mixme::TeamBatch& batch = me.ask();
-          p.ask += seconds_since(t);
-          t = Clock::now();
+          p.ask += cpu_now() - t;
+          t = cpu_now();
           evaluator.evaluate(batch, me.evaluation_key(), &evals);
-          p.evaluate += seconds_since(t);
-          t = Clock::now();
+          p.evaluate += cpu_now() - t;
+          t = cpu_now();
           me.tell(evals);
-          p.tell += seconds_since(t);
+          p.tell += cpu_now() - t;
         }
         const double n = iterations;
         per_iteration[method] = p.total() / n;
+        learning[method] = (p.ask + p.tell) / n;
         const auto base = per_iteration.find("mixme");
-        std::printf("%-12s %-11s %9.3f %9.3f %9.3f %9.3f %8s\n", robot.c_str(), method.c_str(),
-                    p.ask / n, p.evaluate / n, p.tell / n, p.total() / n,
-                    base == per_iteration.end()
-                        ? "-"
-                        : (std::to_string(p.total() / n / base->second).substr(0, 5)).c_str());
+        const bool have_base = base != per_iteration.end();
+        std::printf("%-12s %-11s %9.3f %9.3f %9.3f %9.3f %8s %10s\n", robot.c_str(),
+                    method.c_str(), p.ask / n, p.evaluate / n, p.tell / n, p.total() / n,
+                    have_base ? std::to_string(p.total() / n / base->second).substr(0, 5).c_str() : "-",
+                    have_base ? std::to_string(learning[method] - learning["mixme"]).substr(0, 6).c_str()
+                              : "-");
         std::fflush(stdout);
       }
     }

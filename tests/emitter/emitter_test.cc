@@ -104,13 +104,15 @@ TEST(Emitter, CrossoverOnOneAgentTeamIsAnError) {
 }
 
 TEST(Method, NamesParseAndDefaults) {
-  EXPECT_EQ(method_names(), (std::vector<std::string>{"single", "naive", "mixme"}));
+  EXPECT_EQ(method_names(), (std::vector<std::string>{"single", "naive", "mixme", "pga-single",
+                                                      "pga-naive", "pga-mixme"}));
+  EXPECT_EQ(paper_method_names(), (std::vector<std::string>{"single", "naive", "mixme"}));
   for (const auto& name : method_names()) EXPECT_EQ(method_name(parse_method(name)), name);
   try {
     parse_method("mix-me");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("single, naive, mixme"));
+    EXPECT_THAT(e.what(), HasSubstr("single, naive, mixme, pga-single, pga-naive, pga-mixme"));
   }
   const auto naive = default_proportions(Method::kNaive);
   EXPECT_DOUBLE_EQ(naive.share[0], 0.5);  // mutation
@@ -123,6 +125,20 @@ TEST(Method, NamesParseAndDefaults) {
       EXPECT_EQ(default_proportions(method).share[k], 0.0) << operator_name(k);
     }
   }
+  // The PGA-ME presets: half the batch to pg, the rest the GA of single / naive / mixme.
+  const Operator pg = parse_operator("pg");
+  EXPECT_TRUE(single_agent(Method::kPgaSingle));
+  EXPECT_FALSE(single_agent(Method::kPgaNaive));
+  for (const auto method : {Method::kPgaSingle, Method::kPgaNaive, Method::kPgaMixMe}) {
+    const auto p = default_proportions(method);
+    EXPECT_DOUBLE_EQ(p.share[pg], 0.5);
+    double ga = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) ga += p.share[k];
+    EXPECT_NEAR(ga, 0.5, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(default_proportions(Method::kPgaSingle).share[1], 0.5);
+  EXPECT_DOUBLE_EQ(default_proportions(Method::kPgaNaive).share[0], 0.25);
+  EXPECT_DOUBLE_EQ(default_proportions(Method::kPgaMixMe).share[2], 1.0 / 6.0);
 }
 
 TEST(Emitter, OffspringAreDeterministicInSeedIterationAndArchive) {

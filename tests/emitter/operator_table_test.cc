@@ -95,6 +95,20 @@ TEST(OperatorTable, ExistingOperatorsKeepTheirOrderAndStreams) {
   for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(kOperatorTable[k]->always_in_metrics);
 }
 
+TEST(OperatorTable, AnOperatorThatNeedsALearnerRefusesToWorkWithoutOne) {
+  const TeamLayout layout({4});
+  std::vector<Gene> parent(4, 0.5f), child(4, 0.0f);
+  const Gene* parents[] = {parent.data()};
+  Gene* children[] = {child.data()};
+  const VariationParams params;
+  Rng rng(1);
+  for (const OperatorDef* def : kOperatorTable) {
+    if (!def->needs_learner) continue;
+    EXPECT_THROW(def->make({1, 1, parents, children, &layout, &params, &rng}), std::logic_error)
+        << def->name;
+  }
+}
+
 TEST(OperatorTable, ParamErrorNamesKeyAndRange) {
   for (const OperatorParam* p : operator_params()) {
     const double bad = std::isinf(p->low) ? NAN : p->low - 1.0;
@@ -140,6 +154,7 @@ TEST_P(EveryOperator, ShareIsCheckedUnderItsMixKey) {
 }
 
 TEST_P(EveryOperator, OffspringDependOnlyOnSeedIterationSlotAndArchive) {
+  if (def().needs_learner) GTEST_SKIP() << "needs a gradient learner: tests/experiment/pga_run_test.cc";
   const auto archive = make_archive(layout(), 30);
   const auto copy = make_archive(layout(), 30);
   const Emitter e({}, only(GetParam()));
@@ -159,6 +174,7 @@ TEST_P(EveryOperator, OffspringDependOnlyOnSeedIterationSlotAndArchive) {
 }
 
 TEST_P(EveryOperator, ChildrenComeFromTheirParentsStreamAndOperator) {
+  if (def().needs_learner) GTEST_SKIP() << "needs a gradient learner: tests/experiment/pga_run_test.cc";
   // Rebuild slot s by hand from the contract: parents from stream (seed, kParents, it, s),
   // the operator's draws from stream (seed, purpose, it, s).
   const auto archive = make_archive(layout(), 30);

@@ -71,8 +71,7 @@ TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
   // The buffer was full (and overwriting) at the resume point and at the end.
   const Checkpoint ckpt = read_checkpoint((parts / "checkpoint.h5").string());
   ASSERT_FALSE(ckpt.gradient_state.empty());
-  ExperimentConfig cfg = pga_config("pga-mixme", 3);
-  const Experiment exp = restore_experiment(ckpt, cfg);
+  const Experiment exp = restore_experiment(ckpt, config_from_yaml(ckpt.config_yaml, "checkpoint"));
   const auto* learner = dynamic_cast<const PgaLearner*>(exp.algorithm->gradient_learner());
   ASSERT_NE(learner, nullptr);
   EXPECT_EQ(learner->buffer().size(), 300u);

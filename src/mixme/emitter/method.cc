@@ -40,6 +40,15 @@ std::vector<std::string> method_names() {
   return names;
 }
 
+std::vector<std::string> paper_method_names() {
+  const Operator pg = parse_operator(kPolicyGradientOperator.name);
+  std::vector<std::string> names;
+  for (const MethodDef& m : kMethods) {
+    if (m.mix.share[pg] == 0.0) names.push_back(m.name);
+  }
+  return names;
+}
+
 Method parse_method(const std::string& name) {
   for (const MethodDef& m : kMethods) {
     if (name == m.name) return m.method;

@@ -17,6 +17,9 @@ enum class Method { kSingle, kNaive, kMixMe, kPgaSingle, kPgaNaive, kPgaMixMe };
 Method parse_method(const std::string& name);
 std::string method_name(Method method);
 std::vector<std::string> method_names();
+// The paper's three (single, naive, mixme: every method without policy gradients), the
+// methods a study plan without `methods:` runs.
+std::vector<std::string> paper_method_names();
 
 // True for methods whose team is one agent over the whole robot (or benchmark genotype).
 bool single_agent(Method method);

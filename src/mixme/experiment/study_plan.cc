@@ -187,7 +187,7 @@ StudyPlan read_study_plan(const std::string& path) {
     }
   }
   plan.methods =
-      root["methods"] ? string_list(root["methods"], where + ": methods") : method_names();
+      root["methods"] ? string_list(root["methods"], where + ": methods") : paper_method_names();
   for (const auto& m : plan.methods) {
     const auto valid = method_names();
     if (std::find(valid.begin(), valid.end(), m) == valid.end()) {

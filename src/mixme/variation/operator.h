@@ -77,6 +77,10 @@ struct OperatorDef {
   // The paper's three operators have metrics.csv columns even at share 0 (the format of
   // existing run folders); others only when their share is > 0.
   bool always_in_metrics = false;
+  // True for an operator that works through the run's GradientLearner (OperatorCall::learner;
+  // policy gradient): its children depend on the learned state and share its minibatches, so
+  // the per-slot contract above holds for its random streams only (pga/pga_learner.h).
+  bool needs_learner = false;
 };
 
 }  // namespace mixme

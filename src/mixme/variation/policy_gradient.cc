@@ -75,6 +75,7 @@ constinit const OperatorDef kPolicyGradientOperator = {
     .make = make,
     .params = kParams,
     .check = check,
+    .needs_learner = true,
 };
 
 }  // namespace mixme

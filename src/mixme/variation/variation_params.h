@@ -20,12 +20,14 @@ struct VariationParams {
   double sbx_rate = 0.5;  // [sbx.rate] probability that a gene is crossed
   // Policy-gradient variation (PGA-ME, pga/): Adam steps of a parent's agents on the TD3
   // critic, and the critic's own training. Whole numbers are checked as such.
-  double pg_steps = 100.0;           // [pg.steps] Adam steps per offspring
+  // Defaults: QDax's PGA-ME, except four scaled for a CPU budget (docs/ALGORITHM-NOTES.md,
+  // "PGA-ME at CPU scale": QDax's values cost 16-22x a Mix-ME iteration on one core).
+  double pg_steps = 10.0;            // [pg.steps] Adam steps per offspring (QDax: 100)
   double pg_learning_rate = 1e-3;    // [pg.learning_rate]
-  double pg_batch = 256.0;           // [pg.batch] transitions per step (shared by the batch)
+  double pg_batch = 64.0;            // [pg.batch] transitions per step, shared (QDax: 256)
   double pg_agents = 0.0;            // [pg.agents] agents varied per offspring; 0 = all
-  double td3_critic_steps = 300.0;   // [td3.critic_steps] critic steps per iteration
-  double td3_batch = 256.0;          // [td3.batch] transitions per critic step
+  double td3_critic_steps = 100.0;   // [td3.critic_steps] per iteration (QDax: 300)
+  double td3_batch = 128.0;          // [td3.batch] transitions per critic step (QDax: 256)
   double td3_hidden = 256.0;         // [td3.hidden] width of the critic's two hidden layers
   double td3_critic_lr = 3e-4;       // [td3.critic_lr]
   double td3_actor_lr = 3e-4;        // [td3.actor_lr] the greedy actor team's Adam
