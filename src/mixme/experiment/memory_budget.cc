@@ -113,7 +113,12 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   if (uses_gradients(cfg) && !shape.views.empty()) {
     std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
     const TransitionShape rows = pga_transition_shape(shape.full_view, shape.views, shape.num_actuators);
-    e.gradients = pga_learner_bytes(rows, pga_agents(shape.views, hidden), cfg.variation);
+    // The learner, plus two copies of its full buffer while a checkpoint is written (the
+    // saved bytes and the HDF5 image).
+    const std::uint64_t buffer =
+        ReplayBuffer::bytes_for(rows, static_cast<std::uint64_t>(cfg.variation.td3_buffer));
+    e.gradients = add(pga_learner_bytes(rows, pga_agents(shape.views, hidden), cfg.variation),
+                      mul(2, buffer));
   }
   return e;
 }

@@ -27,7 +27,8 @@ struct MemoryEstimate {
   std::uint64_t centroids = 0;   // CVT k-means samples and centroids
   std::uint64_t policies = 0;    // per evaluation thread: packed MLP weights, activations, mjData
   std::uint64_t threads = 0;     // evaluation threads the policies are counted for
-  std::uint64_t gradients = 0;   // mix.pg: the full replay buffer (td3.buffer), critic, actor
+  std::uint64_t gradients = 0;   // mix.pg: the full replay buffer (td3.buffer) and its two
+                                 // checkpoint copies, the critic and the actor
   std::uint64_t total() const;
   // "archive 1.2 GiB + checkpoint copy ... = total"
   std::string breakdown() const;
