@@ -28,6 +28,8 @@
 # about 0.45 x the evaluation cost: ~1.3 core-hours): ~5.2 core-hours <= 8. If the PGA
 # methods' episodes all ran to full length (no falls) the evaluations would cost at most
 # hopper 250, walker2d 264 core-s per unit, and the study ~7.9 core-hours.
+# Disk: a PGA unit's checkpoint holds its replay buffer (1e6 rows of 312-588 bytes), so the
+# run folders under runs/pga-cpu-scale/ take up to ~18 GB (docs/PERFORMANCE.md).
 name: pga-cpu-scale
 description: PGA-ME for teams at CPU scale, Mix-ME vs Mix-PGA-ME vs multi-agent PGA-ME vs single-agent PGA-ME, 3 robots x 4 methods x 5 seeds
 robots: [hopper, walker2d, halfcheetah]

@@ -92,7 +92,7 @@ TEST(PgaRun, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_TRUE(ca.gradient_state == cb.gradient_state);
 }
 
-TEST(PgaRun, GradientOffspringDifferFromTheirParentsAndTheActorIsInjected) {
+TEST(PgaRun, GradientOffspringMoveUpTheCriticFromTheirParentsAndTheActorIsInjected) {
   Experiment exp = build_experiment(pga_config("pga-single", 1));
   MapElites& me = *exp.algorithm;
   me.step(exp.task->evaluator());
@@ -105,12 +105,22 @@ TEST(PgaRun, GradientOffspringDifferFromTheirParentsAndTheActorIsInjected) {
   const std::size_t first_pg = 4;
   const Gene* actor = batch.team(first_pg);
   EXPECT_TRUE(std::equal(learner->td3().actor().begin(), learner->td3().actor().end(), actor));
-  // Every other pg child differs from every archived team (it moved).
+  // Every other pg child differs from every archived team (it moved), and moved up the
+  // critic: its mean Q1 over the whole buffer beats its parent's (drawn as every operator's,
+  // from stream (seed, kParents, iteration, slot)).
+  Td3& td3 = const_cast<PgaLearner*>(learner)->td3();
+  std::vector<std::size_t> rows(learner->buffer().size());
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
   for (std::size_t b = first_pg + 1; b < batch.size(); ++b) {
     for (CellIndex c : me.archive().filled_cells()) {
       EXPECT_FALSE(std::equal(batch.team(b), batch.team(b) + batch.layout().total(),
                               me.archive().team(c)));
     }
+    Rng parent_rng = Rng::stream(exp.config.seed, Purpose::kParents, 1, b);
+    const Gene* parent = me.archive().team(me.archive().sample(parent_rng));
+    EXPECT_GT(td3.mean_q1(learner->buffer(), rows, batch.team(b)),
+              td3.mean_q1(learner->buffer(), rows, parent))
+        << "slot " << b;
   }
 }
 

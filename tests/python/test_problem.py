@@ -91,8 +91,9 @@ def test_every_operator_with_its_parameters():
                                        batch_size=50, overrides=dict(ALL_OPERATORS,
                                                                      **{"archive.cvt_samples": 3000}))
     c = algo.config
+    # pg (policy gradients) needs a robot's transitions: 0 on a problem of your own.
     assert c["mix"] == {"mutation": 0.2, "isoline": 0.2, "crossover": 0.2, "gaussian": 0.2,
-                        "sbx": 0.2}
+                        "sbx": 0.2, "pg": 0.0}
     assert (c["iso_sigma"], c["line_sigma"], c["eta"], c["gaussian"]["sigma"],
             c["sbx"]["eta"], c["sbx"]["rate"]) == (0.02, 0.1, 20, 0.05, 10, 0.4)
     assert c["archive"]["type"] == "cvt" and c["archive"]["cells"] == 50
