@@ -134,7 +134,7 @@ std::unique_ptr<GradientLearner> make_learner(const ExperimentConfig& cfg, Task&
   return std::make_unique<PgaLearner>(
       pga_agents(views, hidden),
       pga_transition_shape(robot.full_view(), views, static_cast<std::size_t>(robot.num_actuators())),
-      cfg.variation);
+      cfg.variation, robot_task->rollout().threads());
 }
 
 MapElitesOptions loop_options(const ExperimentConfig& cfg) {

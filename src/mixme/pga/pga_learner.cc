@@ -1,7 +1,9 @@
 #include "mixme/pga/pga_learner.h"
 
 #include <algorithm>
+#include <exception>
 #include <numeric>
+#include <thread>
 
 #include "mixme/core/error.h"
 #include "mixme/core/system_memory.h"
@@ -73,10 +75,15 @@ std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<
 }
 
 PgaLearner::PgaLearner(std::vector<PgaAgent> agents, TransitionShape shape,
-                       const VariationParams& params)
+                       const VariationParams& params, int threads)
     : params_(params),
       buffer_(shape, static_cast<std::size_t>(params.td3_buffer)),
-      td3_(std::move(agents), shape, td3_config(params)) {}
+      td3_(agents, shape, td3_config(params)),
+      agents_(std::move(agents)),
+      shape_(shape) {
+  threads_ = threads > 0 ? static_cast<std::size_t>(threads)
+                         : std::max<std::size_t>(1, std::thread::hardware_concurrency());
+}
 
 void PgaLearner::learn(const TeamBatch& batch, const Evaluations& evals, std::uint64_t seed,
                        std::uint64_t iteration) {
@@ -108,20 +115,50 @@ void PgaLearner::vary(const OperatorCall& call, std::uint64_t seed, std::uint64_
     std::copy(rows.begin(), rows.end(), batches_.begin() + s * n);
   }
   const auto chosen = static_cast<std::size_t>(params_.pg_agents);
-  std::vector<std::uint8_t> vary(agents, 1);
-  std::vector<std::size_t> order(agents);
-  for (std::size_t k = 1; k < call.count; ++k) {
-    if (chosen > 0 && chosen < agents) {
-      std::iota(order.begin(), order.end(), std::size_t{0});
-      for (std::size_t j = 0; j < chosen; ++j) {  // partial Fisher-Yates
-        const std::size_t pick = j + static_cast<std::size_t>(call.rngs[k].below(agents - j));
-        std::swap(order[j], order[pick]);
+  // Children 1, 1 + T, 1 + 2T, ... on thread 0 (td3_), the others on worker copies of the
+  // critic; every child depends only on its parent, its stream and the shared minibatches.
+  const std::size_t children = call.count - 1;
+  const std::size_t threads = std::min(threads_, children);
+  auto work = [&](Td3& td3, std::size_t t) {
+    std::vector<std::uint8_t> vary(agents, 1);
+    std::vector<std::size_t> order(agents);
+    for (std::size_t k = 1 + t; k < call.count; k += threads) {
+      if (chosen > 0 && chosen < agents) {
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        for (std::size_t j = 0; j < chosen; ++j) {  // partial Fisher-Yates
+          const std::size_t pick = j + static_cast<std::size_t>(call.rngs[k].below(agents - j));
+          std::swap(order[j], order[pick]);
+        }
+        std::fill(vary.begin(), vary.end(), 0);
+        for (std::size_t j = 0; j < chosen; ++j) vary[order[j]] = 1;
       }
-      std::fill(vary.begin(), vary.end(), 0);
-      for (std::size_t j = 0; j < chosen; ++j) vary[order[j]] = 1;
+      td3.policy_gradient(buffer_, batches_, n, buffer_.size() > 0 ? steps : 0,
+                          params_.pg_learning_rate, vary, call.parents[k], call.children[k]);
     }
-    td3_.policy_gradient(buffer_, batches_, n, buffer_.size() > 0 ? steps : 0,
-                         params_.pg_learning_rate, vary, call.parents[k], call.children[k]);
+  };
+  while (workers_.size() + 1 < threads) {
+    workers_.push_back(std::make_unique<Td3>(agents_, shape_, td3_config(params_)));
+  }
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> errors(threads);
+  for (std::size_t t = 1; t < threads; ++t) {
+    workers_[t - 1]->copy_critic_from(td3_);
+    pool.emplace_back([&, t] {
+      try {
+        work(*workers_[t - 1], t);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    });
+  }
+  try {
+    work(td3_, 0);
+  } catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
   }
 }
 

@@ -13,6 +13,7 @@
 // the same rows for every child of the batch.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,11 @@ std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<
 
 class PgaLearner : public GradientLearner {
  public:
-  PgaLearner(std::vector<PgaAgent> agents, TransitionShape shape, const VariationParams& params);
+  // threads: how many threads make the policy-gradient offspring (0 = every hardware thread;
+  // offspring k of a call goes to thread (k - 1) % threads, each child computed alone, so the
+  // results are the same bits for any count). The critic trains on the calling thread.
+  PgaLearner(std::vector<PgaAgent> agents, TransitionShape shape, const VariationParams& params,
+             int threads = 1);
 
   void learn(const TeamBatch& batch, const Evaluations& evals, std::uint64_t seed,
              std::uint64_t iteration) override;
@@ -55,6 +60,10 @@ class PgaLearner : public GradientLearner {
   ReplayBuffer buffer_;
   Td3 td3_;
   std::vector<std::size_t> batches_;
+  std::vector<PgaAgent> agents_;
+  TransitionShape shape_;
+  std::size_t threads_ = 1;
+  std::vector<std::unique_ptr<Td3>> workers_;  // threads_ - 1 critics for vary(), made on use
 };
 
 }  // namespace mixme

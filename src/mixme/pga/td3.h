@@ -18,8 +18,8 @@
 // differentiates only its own MLP, the others act by their current parameters.
 //
 // Every minibatch and noise draw comes from a stream named by (seed, iteration, step), the
-// arithmetic is single-threaded with a fixed order: results are the same bits for any
-// thread count. Not thread-safe (one Td3 per run).
+// arithmetic of one call is single-threaded with a fixed order: results are the same bits for
+// any thread count. Not thread-safe: one Td3 per thread (copy_critic_from for workers).
 
 #include <cstddef>
 #include <cstdint>
@@ -87,6 +87,9 @@ class Td3 {
   // Q1 and Q2 of the current critic at given (state, action) rows: input n x
   // (state + action) floats, out n x 2.
   void q_values(const float* input, std::size_t n, float* out);
+
+  // critic() <- other's (same shapes): a worker copy for policy_gradient on another thread.
+  void copy_critic_from(const Td3& other) { critic_ = other.critic_; }
 
   // Bytes of everything (networks, targets, optimisers, step counter); load needs the same
   // agents, shape and config (InputError otherwise).
