@@ -358,6 +358,7 @@ std::string encode_image(const Checkpoint& ckpt, Checkpoint* release) {
       if (!ckpt.gradient_state.empty()) {
         const std::vector<std::uint8_t> state(ckpt.gradient_state.begin(),
                                               ckpt.gradient_state.end());
+        if (release != nullptr) std::string().swap(release->gradient_state);
         write_dataset(root, "gradient_state", H5::PredType::NATIVE_UINT8, state,
                       {static_cast<hsize_t>(state.size())});
       }
