@@ -1,70 +1,20 @@
 #include "mixme/cli/python_script.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdlib>
-#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
 #include "mixme/core/error.h"
-
-extern char** environ;
+#include "mixme/core/process.h"
 
 namespace mixme::cli {
-namespace {
 
 namespace fs = std::filesystem;
-
-fs::path executable_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : exe.parent_path();
-}
-
-// Runs argv, passing stdout through; returns the exit status and the captured stderr.
-int run_capturing_stderr(const std::vector<std::string>& args, std::string* err) {
-  int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) throw std::runtime_error(std::string("pipe: ") + strerror(errno));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
-  posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  std::cout.flush();
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(pipe_fds[1]);
-  if (spawned != 0) {
-    close(pipe_fds[0]);
-    throw InputError("cannot run " + args[0] + ": " + strerror(spawned) +
-                     " (set --python or MIXME_PYTHON to a python3 with matplotlib, pandas, "
-                     "h5py, numpy and yaml)");
-  }
-  char buffer[4096];
-  ssize_t n = 0;
-  while ((n = read(pipe_fds[0], buffer, sizeof buffer)) > 0) err->append(buffer, n);
-  close(pipe_fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-}  // namespace
 
 fs::path find_python_script(const std::string& file_name) {
   std::vector<fs::path> places;
   if (const char* dir = std::getenv("MIXME_PYTHON_DIR")) places.emplace_back(dir);
-  const fs::path exe_dir = executable_dir();
+  const fs::path exe_dir = executable_path().parent_path();
   if (!exe_dir.empty()) places.push_back(exe_dir / ".." / "share" / "mixme" / "python");
 #ifdef MIXME_SOURCE_DIR
   places.push_back(fs::path(MIXME_SOURCE_DIR) / "python");
@@ -87,8 +37,16 @@ std::string python_interpreter(const std::string& option) {
 
 void run_python_script(const std::vector<std::string>& args, const std::string& prefix,
                        const std::string& what) {
-  std::string err;
-  const int status = run_capturing_stderr(args, &err);
+  ProcessResult run;
+  try {
+    run = run_process(args, /*capture_stderr=*/true);
+  } catch (const SpawnError& e) {
+    throw InputError(std::string(e.what()) +
+                     " (set --python or MIXME_PYTHON to a python3 with matplotlib, pandas, "
+                     "h5py, numpy and yaml)");
+  }
+  const int status = run.status;
+  std::string& err = run.err;
   while (!err.empty() && err.back() == '\n') err.pop_back();
   if (err.rfind(prefix, 0) == 0) err.erase(0, prefix.size());
   if (status == 2) throw InputError(err);  // the script's own message about bad input

@@ -26,10 +26,16 @@ std::string read_text_file(const std::string& path, const std::string& what,
   return text;
 }
 
-std::string read_own_file_or_empty(const std::string& path) {
+std::optional<std::string> read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return std::nullopt;
   return text;
+}
+
+std::string read_own_file_or_empty(const std::string& path) {
+  return read_whole_file(path).value_or(std::string());
 }
 
 }  // namespace mixme

@@ -3,6 +3,7 @@
 // /dev/zero or a huge file is refused with an InputError instead of filling the memory.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 namespace mixme {
@@ -15,6 +16,9 @@ inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
 // or holds more than max_bytes.
 std::string read_text_file(const std::string& path, const std::string& what,
                            std::size_t max_bytes = kMaxTextFileBytes);
+
+// The bytes of the file at path; nullopt when it cannot be opened or read to the end.
+std::optional<std::string> read_whole_file(const std::string& path);
 
 // The bytes of a file the program wrote itself (a run folder's metrics.csv, summary.json):
 // "" when it is missing or unreadable.

@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/run_folder.h"
 
 namespace mixme {
@@ -498,10 +499,9 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (fs::is_directory(path, ec)) {
     throw InputError("checkpoint '" + path + "' is a folder, not a checkpoint file");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("checkpoint '" + path + "' cannot be opened");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw InputError("checkpoint '" + path + "' cannot be read");
+  const std::optional<std::string> read = read_whole_file(path);
+  if (!read) throw InputError("checkpoint '" + path + "' cannot be read");
+  const std::string& bytes = *read;
   const Envelope envelope = envelope_of(bytes);
   if (envelope == Envelope::kOther) {
     throw InputError("checkpoint '" + path + "' is not an HDF5 file (truncated or foreign)");

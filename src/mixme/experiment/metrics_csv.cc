@@ -14,6 +14,7 @@
 
 #include "mixme/core/error.h"
 #include "mixme/core/number_text.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/run_folder.h"
 
 namespace mixme {
@@ -105,10 +106,7 @@ MetricsRepair check_metrics_for_resume(const std::string& path, std::uint64_t la
     repair.note = "metrics.csv was missing; rebuilt rows 0.." + it_k + " from the checkpoint";
     return repair;
   }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::vector<std::string> lines = whole_lines(text.str());
+  const std::vector<std::string> lines = whole_lines(read_own_file_or_empty(path));
   if (lines.empty() || lines[0] != metrics_csv_header(operators)) {
     throw InputError("'" + path +
                      "' does not start with the metrics.csv header; nothing was changed. If it "

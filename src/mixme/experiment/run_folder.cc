@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "mixme/core/error.h"
+#include "mixme/core/utc_time.h"
 
 namespace mixme {
 
@@ -34,16 +35,15 @@ const char* run_status_name(RunStatus status) {
 
 namespace {
 
-std::string utc_stamp(const char* format) {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char stamp[32];
-  std::strftime(stamp, sizeof(stamp), format, &utc);
-  return stamp;
-}
-
 std::string system_error(const std::string& what) { return what + ": " + std::strerror(errno); }
+
+// The first whitespace-separated word of a one-word file (run_id, status); "" if missing.
+std::string first_word(const std::string& path) {
+  std::ifstream in(path);
+  std::string word;
+  in >> word;
+  return word;
+}
 
 }  // namespace
 
@@ -52,7 +52,7 @@ std::string new_run_id() {
   const std::uint64_t bits = (static_cast<std::uint64_t>(entropy()) << 32) ^ entropy();
   char hex[17];
   std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(bits));
-  return utc_stamp("%Y%m%dT%H%M%SZ") + "-" + hex;
+  return utc_timestamp("%Y%m%dT%H%M%SZ") + "-" + hex;
 }
 
 void fsync_path(const std::string& path) {
@@ -159,12 +159,7 @@ void RunFolder::lock() {
   if (!lock_) lock_.emplace(RunLock::acquire(dir_));
 }
 
-std::string RunFolder::run_id() const {
-  std::ifstream in(run_id_path());
-  std::string id;
-  in >> id;
-  return id;
-}
+std::string RunFolder::run_id() const { return first_word(run_id_path()); }
 
 void RunFolder::write_run_id(const std::string& id) const {
   write_file_atomically(run_id_path(), id + "\n");
@@ -191,12 +186,7 @@ void RunFolder::write_failed_status() const noexcept {
   ::close(fd);
 }
 
-std::string RunFolder::read_status() const {
-  std::ifstream in(status_path());
-  std::string word;
-  in >> word;
-  return word;
-}
+std::string RunFolder::read_status() const { return first_word(status_path()); }
 
 void RunFolder::write_config(const std::string& yaml) const {
   write_file_atomically(config_path(), yaml);
@@ -209,7 +199,7 @@ void RunFolder::log(const std::string& line) const {
     // Appended piece by piece: GCC 12's -Wrestrict misfires on "'" + std::string + "'".
     std::string where(1, '\'');
     where.append(log_path()).push_back('\'');
-    write_all(fd, utc_stamp("%Y-%m-%dT%H:%M:%SZ") + " " + line + "\n", where);
+    write_all(fd, utc_timestamp() + " " + line + "\n", where);
   } catch (...) {
     ::close(fd);
     throw;

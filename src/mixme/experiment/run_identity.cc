@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/config.h"
 
 namespace mixme {
@@ -46,18 +47,16 @@ RunIdentity check_checkpoint_identity(const RunFolder& folder, const Checkpoint&
                      "run in its own folder");
   }
   // Legacy folder: the config it was trained with must be the checkpoint's.
-  std::ifstream in(folder.config_path());
-  if (!in) {
+  const std::optional<std::string> text = read_whole_file(folder.config_path());
+  if (!text) {
     throw InputError(where +
                      " has no run_id file (made before run ids) and no config.yaml to check "
                      "its checkpoint against" +
                      nothing + "Restore config.yaml from a backup");
   }
-  std::stringstream text;
-  text << in.rdbuf();
   ExperimentConfig on_disk, stored;
   try {
-    on_disk = config_from_yaml(text.str(), folder.config_path());
+    on_disk = config_from_yaml(*text, folder.config_path());
   } catch (const InputError& e) {
     throw InputError(where +
                      " (made before run ids) has a config.yaml that cannot be read, so "

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "mixme/core/error.h"
+#include "mixme/core/utc_time.h"
 
 namespace mixme {
 namespace {
@@ -29,12 +30,7 @@ std::string read_holder(int fd) {
 std::string holder_text() {
   char host[256] = {};
   if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "?");
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char stamp[32];
-  std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return "pid=" + std::to_string(::getpid()) + " host=" + host + " since=" + stamp + "\n";
+  return "pid=" + std::to_string(::getpid()) + " host=" + host + " since=" + utc_timestamp() + "\n";
 }
 
 }  // namespace

@@ -8,27 +8,18 @@
 #include <vector>
 
 #include "mixme/core/error.h"
+#include "mixme/core/process.h"
 
 namespace mixme {
-namespace {
 
 namespace fs = std::filesystem;
-
-// Directory of the running executable, or empty if /proc/self/exe cannot be read.
-fs::path exe_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : exe.parent_path();
-}
-
-}  // namespace
 
 std::string find_model_file(const std::string& file) {
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("MIXME_MODELS"); env && *env) {
     candidates.push_back(fs::path(env) / file);
   }
-  if (const fs::path dir = exe_dir(); !dir.empty()) {
+  if (const fs::path dir = executable_path().parent_path(); !dir.empty()) {
     candidates.push_back(dir / ".." / "share" / "mixme" / "models" / file);
     candidates.push_back(dir / ".." / "models" / file);
   }
