@@ -41,6 +41,14 @@ class StudyTest : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = unique_dir(); }
   void TearDown() override { fs::remove_all(dir_); }
+  // Results and run folders in the test's folder, no progress lines.
+  StudyOptions quiet_options() const {
+    StudyOptions o;
+    o.results_dir = (dir_ / "results").string();
+    o.runs_dir = (dir_ / "runs").string();
+    o.quiet = true;
+    return o;
+  }
   fs::path plan(const std::string& text) {
     const fs::path p = dir_ / "studies" / "plan.yaml";
     write(p, text);
@@ -193,10 +201,7 @@ TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
       "      archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 2}\n"
       "generalisation: {episodes: 3, elites: 2, multipliers: {gravity: [0.5, 1.0], leg: [1.0]}}\n";
   const StudyPlan p = read_study_plan(plan(text).string());
-  StudyOptions o;
-  o.results_dir = (dir_ / "results").string();
-  o.runs_dir = (dir_ / "runs").string();
-  o.quiet = true;
+  StudyOptions o = quiet_options();
   std::vector<std::string> recorded;
   o.on_recorded = [&](const StudyUnit& u, const std::string&) { recorded.push_back(u.id()); };
 
@@ -273,10 +278,7 @@ TEST_F(StudyTest, RefusesARunFolderTrainedWithAnotherConfig) {
       "name: tiny\nrobots: [hopper]\nmethods: [naive]\nseeds: 1\n"
       "set: {iterations: 2, batch_size: 8, episode_length: 20, checkpoint_every: 1,\n"
       "      archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 1}\n";
-  StudyOptions o;
-  o.results_dir = (dir_ / "results").string();
-  o.runs_dir = (dir_ / "runs").string();
-  o.quiet = true;
+  StudyOptions o = quiet_options();
   o.print = [](const std::string& line) {
     if (line.find("training") != std::string::npos) request_stop(SIGINT);
   };
@@ -303,10 +305,7 @@ TEST_F(StudyTest, LeavesAUnitWhoseRunFolderAnotherProcessHoldsAndCleansStaleTmp)
       "set: {iterations: 1, batch_size: 4, episode_length: 10, archive: {cells: 8, "
       "cvt_samples: 200}, policy.hidden: [4], threads: 1}\n";
   const StudyPlan p = read_study_plan(plan(text).string());
-  StudyOptions o;
-  o.results_dir = (dir_ / "results").string();
-  o.runs_dir = (dir_ / "runs").string();
-  o.quiet = true;
+  StudyOptions o = quiet_options();
   std::vector<std::string> lines;
   o.print = [&](const std::string& l) { lines.push_back(l); };
   const fs::path unit_run = dir_ / "runs" / "hopper" / "naive" / "seed1";

@@ -1,23 +1,17 @@
 // `mixme train`: a new run (one seed, or several in DIR/seed_<s>) or the resume of one.
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include <memory>
 
 #include "mixme/cli/commands.h"
 #include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
-#include "mixme/experiment/experiment.h"
+#include "mixme/experiment/mpi_training.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/sweep.h"
 #include "mixme/experiment/train.h"
-#ifdef MIXME_WITH_MPI
-#include "mixme/rollout/mpi_evaluator.h"
-#include "mixme/rollout/mpi_session.h"
-#endif
 
 namespace mixme::cli {
 namespace {
@@ -71,69 +65,9 @@ std::vector<std::string> seed_folders(const std::string& dir) {
   return out;
 }
 
-// Runs one training run; under mpirun with several ranks, rank 0 runs it with an
-// MpiEvaluator while the other ranks serve evaluations with the same task (and write nothing).
-// cfg_for_workers gives the config the workers build their task from.
-TrainResult run_maybe_distributed(const std::function<TrainResult(const TrainOptions&)>& train,
-                                  const std::function<ExperimentConfig()>& cfg_for_workers,
-                                  TrainOptions options) {
-#ifdef MIXME_WITH_MPI
-  if (MpiSession::launched_by_mpi()) {
-    MpiSession session;
-    if (session.size() > 1) {
-      if (session.rank() != 0) {
-        install_stop_handlers();  // a forwarded signal is rank 0's to act on
-        std::unique_ptr<Task> task = make_task(cfg_for_workers());
-        mpi_worker_loop(task->evaluator());
-        TrainResult none;
-        none.status = RunStatus::kFinished;
-        return none;
-      }
-      std::unique_ptr<MpiEvaluator> mpi;
-      options.evaluator_for = [&mpi](Task& task) -> Evaluator* {
-        if (!mpi) mpi = std::make_unique<MpiEvaluator>(task.evaluator());
-        return mpi.get();
-      };
-      try {
-        TrainResult r = train(options);
-        if (mpi) mpi->stop();
-        return r;
-      } catch (const std::exception& e) {
-        // The workers wait for batches: end the whole job rather than leave them hanging.
-        mpi_abort_job(e.what());
-      }
-    }
-  }
-#else
-  (void)cfg_for_workers;
-#endif
-  return train(options);
-}
-
-bool is_mpi_worker() {
-#ifdef MIXME_WITH_MPI
-  if (!MpiSession::launched_by_mpi()) return false;
-  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "SLURM_PROCID"}) {
-    if (const char* v = std::getenv(var)) return std::string(v) != "0";
-  }
-#endif
-  return false;
-}
-
-// True under a launcher that started more than one rank.
-bool under_mpi() {
-#ifdef MIXME_WITH_MPI
-  if (!MpiSession::launched_by_mpi()) return false;
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_NTASKS"}) {
-    if (const char* v = std::getenv(var)) return std::atoi(v) > 1;
-  }
-#endif
-  return false;
-}
-
 void run_train(const TrainCommand& c) {
   TrainOptions options;
-  options.quiet = c.quiet || is_mpi_worker();
+  options.quiet = c.quiet || is_mpi_worker_rank();
   if (!c.resume.empty()) {
     if (has_config_input(c.config) || !c.out.empty() || !c.seeds.empty()) {
       throw InputError(
@@ -143,13 +77,14 @@ void run_train(const TrainCommand& c) {
     install_stop_handlers();
     const auto seeds = seed_folders(c.resume);
     if (seeds.empty()) {
-      const TrainResult r = run_maybe_distributed(
+      const TrainResult r = train_on_ranks(
           [&](const TrainOptions& o) { return resume_run(c.resume, c.config.sets, o); },
           [&] { return load_run(c.resume).config; }, options);
-      if (!is_mpi_worker()) finish(r);
+      if (!is_mpi_worker_rank()) finish(r);
       return;
     }
-    if (under_mpi()) throw InputError("--resume of several seeds: run one mpirun job per seed_<s>");
+    if (launched_on_several_ranks())
+      throw InputError("--resume of several seeds: run one mpirun job per seed_<s>");
     for (const auto& dir : seeds) finish(resume_run(dir, c.config.sets, options));
     return;
   }
@@ -161,12 +96,13 @@ void run_train(const TrainCommand& c) {
   install_stop_handlers();
   if (c.seeds.empty()) {
     const TrainResult r =
-        run_maybe_distributed([&](const TrainOptions& o) { return train_new_run(cfg, c.out, o); },
-                              [&] { return cfg; }, options);
-    if (!is_mpi_worker()) finish(r);
+        train_on_ranks([&](const TrainOptions& o) { return train_new_run(cfg, c.out, o); },
+                       [&] { return cfg; }, options);
+    if (!is_mpi_worker_rank()) finish(r);
     return;
   }
-  if (under_mpi()) throw InputError("--seeds under mpirun: run one mpirun job per seed");
+  if (launched_on_several_ranks())
+    throw InputError("--seeds under mpirun: run one mpirun job per seed");
   TrainResult interrupted;
   run_seeds(cfg, parse_seeds(c.seeds), c.out, options, print_summary, &interrupted);
   if (interrupted.status == RunStatus::kInterrupted) exit_interrupted(interrupted);
