@@ -69,11 +69,12 @@ class Run:
         return self.archive.team(cell)
 
     def evaluate(self, cell, episodes: int = 10, seed: _Optional[int] = None,
-                 gravity: float = 1.0, leg_strength: float = 1.0):
+                 gravity: float = 1.0, leg_strength: float = 1.0, csv=None):
         """Re-evaluates the elite of cell (or of each cell of a list) over fresh episodes, as
         `mixme eval --cell C --episodes N` (seed defaults to the run's): a dict with cell,
         archived_fitness, archived_descriptor, fitness (mean, std, median, min, max),
-        mean_descriptor, episodes, diverged; a list of them for a list of cells."""
+        mean_descriptor, episodes, diverged; a list of them for a list of cells. csv (a path)
+        also writes them as the table of `mixme eval --csv` (docs/FORMATS.md)."""
         many = isinstance(cell, (list, tuple, _np.ndarray))
         cells = [_check.integer("cell", c, -_check.INT32_MAX - 1, _check.INT32_MAX)
                  for c in (cell if many else [cell])]
@@ -81,7 +82,8 @@ class Run:
         results = self._core.evaluate(cells, _check.integer("episodes", episodes, 1,
                                                             _check.INT32_MAX),
                                       seed, _check.real("gravity", gravity, low=0.0),
-                                      _check.real("leg_strength", leg_strength, low=0.0))
+                                      _check.real("leg_strength", leg_strength, low=0.0),
+                                      "" if csv is None else _os.fspath(csv))
         return results if many else results[0]
 
     def _require_robot(self):

@@ -63,21 +63,39 @@ def test_evaluate_equals_cli_and_env_replay(trained):
         run.evaluate(empty)
 
 
+def test_evaluate_writes_the_cli_eval_csv(trained, tmp_path):
+    run = mixme.load_run(trained)
+    cells = [int(c) for c in np.flatnonzero(run.archive.filled)[:3]]
+    results = run.evaluate(cells, episodes=2, csv=tmp_path / "py.csv")
+    args = ["eval", "--run", trained, "--episodes", 2, "--csv", tmp_path / "cli.csv"]
+    for c in cells:
+        args += ["--cell", c]
+    run_cli(*args)
+    with open(tmp_path / "py.csv") as f:
+        py_text = f.read()
+    with open(tmp_path / "cli.csv") as f:
+        assert py_text == f.read()
+    lines = py_text.splitlines()
+    assert lines[0].split(",")[:3] == ["cell", "archived_fitness", "mean"]
+    assert len(lines) == 1 + len(cells)
+    for line, r in zip(lines[1:], results):
+        row = line.split(",")
+        assert int(row[0]) == r["cell"] and float(row[2]) == r["fitness"]["mean"]
+        assert int(row[7]) == 2 and row[9].startswith("[")
+
+
 def test_foreign_and_missing_folders(tmp_path):
-    foreign = tmp_path / "foreign"
-    foreign.mkdir()
-    (foreign / "notes.txt").write_text("not a run")
-    msg = cli_error("eval", "--run", foreign, "--best")
-    with pytest.raises(ValueError) as e:
-        mixme.load_run(foreign)
-    assert str(e.value) == msg
-    bad = tmp_path / "bad"
-    bad.mkdir()
-    (bad / "checkpoint.h5").write_text("not hdf5")
-    msg = cli_error("eval", "--run", bad, "--best")
-    with pytest.raises(ValueError) as e:
-        mixme.load_run(bad)
-    assert str(e.value) == msg
+    # A folder that is not a run, and one whose checkpoint is not HDF5: Python's ValueError
+    # is the CLI's message.
+    for name, file, text in [("foreign", "notes.txt", "not a run"),
+                             ("bad", "checkpoint.h5", "not hdf5")]:
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / file).write_text(text)
+        msg = cli_error("eval", "--run", folder, "--best")
+        with pytest.raises(ValueError) as e:
+            mixme.load_run(folder)
+        assert str(e.value) == msg
     missing = tmp_path / "missing"
     msg = cli_error("eval", "--run", missing, "--best")
     with pytest.raises(FileNotFoundError) as e:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -294,6 +295,31 @@ std::string generalisation_csv(const std::string& perturbation,
            std::to_string(r.best_cell) + "," + num(r.best_archived_fitness) + "," +
            num(r.mean_median) + "," + num(r.median_median) + "," + std::to_string(r.num_elites) +
            "," + std::to_string(r.episodes) + "," + std::to_string(r.diverged) + "\n";
+  }
+  return csv;
+}
+
+std::string descriptor_text(const std::vector<double>& values) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%s%.3f", i ? " " : "", values[i]);
+    s += buf;
+  }
+  return s + "]";
+}
+
+std::string elite_evaluations_csv(const std::vector<EliteEvaluation>& results) {
+  std::string csv =
+      "cell,archived_fitness,mean,std,median,min,max,episodes,diverged,archived_descriptor,"
+      "mean_descriptor\n";
+  for (const auto& r : results) {
+    char row[512];
+    std::snprintf(row, sizeof(row), "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%zu,",
+                  static_cast<long long>(r.cell), r.archived_fitness, r.fitness.mean, r.fitness.std,
+                  r.fitness.median, r.fitness.min, r.fitness.max, r.episodes, r.diverged);
+    csv += row + descriptor_text(r.archived_descriptor) + "," +
+           descriptor_text(r.mean_descriptor) + "\n";
   }
   return csv;
 }

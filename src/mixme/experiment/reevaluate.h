@@ -63,6 +63,12 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
                                              std::uint64_t first_episode = 0,
                                              const std::atomic<bool>* cancel = nullptr);
 
+// "[0.125 0.500]": a descriptor with three decimals, as `mixme eval` prints it.
+std::string descriptor_text(const std::vector<double>& values);
+// The `mixme eval --csv` table, with a header (columns in docs/FORMATS.md): one row per
+// result, numbers in full precision (%.17g), descriptors as descriptor_text.
+std::string elite_evaluations_csv(const std::vector<EliteEvaluation>& results);
+
 // The perturbations of the generalisation study and their default multipliers:
 // gravity 0.25, 0.75, ..., 4.75; leg 0.0, 0.5, ..., 4.5.
 std::vector<std::string> perturbation_names();

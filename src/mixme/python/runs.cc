@@ -85,9 +85,10 @@ class StoredRunCore {
   bool external() const { return external_; }
 
   // Each cell's elite for `episodes` fresh episodes (cell c, episode e: stream (seed,
-  // kEvaluation, c, e)), as `mixme eval` reports them.
+  // kEvaluation, c, e)), as `mixme eval` reports them; csv (unless empty) gets the table of
+  // `mixme eval --csv` (elite_evaluations_csv).
   py::list evaluate(const std::vector<CellIndex>& cells, int episodes, std::uint64_t seed,
-                    double gravity, double leg_strength) {
+                    double gravity, double leg_strength, const std::string& csv) {
     const std::size_t num_cells = run_.checkpoint.num_cells;
     for (CellIndex c : cells) {
       if (c < 0 || static_cast<std::size_t>(c) >= num_cells) {
@@ -113,6 +114,7 @@ class StoredRunCore {
     run_interruptible(&cancel, [&] {
       results = evaluate_elites(run_, cells, episodes, seed, perturbation, 0, &cancel);
     });
+    if (!csv.empty()) write_file_atomically(csv, elite_evaluations_csv(results));
     py::list out;
     for (const EliteEvaluation& r : results) {
       py::dict d;
@@ -211,7 +213,7 @@ void bind_runs(py::module_& m) {
           },
           py::arg("name"))
       .def("evaluate", &StoredRunCore::evaluate, py::arg("cells"), py::arg("episodes"),
-           py::arg("seed"), py::arg("gravity"), py::arg("leg_strength"));
+           py::arg("seed"), py::arg("gravity"), py::arg("leg_strength"), py::arg("csv") = "");
 }
 
 }  // namespace mixme::python
