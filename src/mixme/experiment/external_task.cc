@@ -268,15 +268,13 @@ void ExternalTask::initialise(TeamBatch* teams, std::uint64_t seed) const {
   }
   const std::string kind = problem_.init_kind();
   const std::vector<MlpShape> shapes = problem_mlp_shapes(problem_, single_agent_);
+  if (kind == "lecun_uniform") {
+    lecun_uniform_teams(shapes, seed, teams);
+    return;
+  }
   const std::size_t n = spec_.layout.total();
   for (std::size_t b = 0; b < teams->size(); ++b) {
     Rng rng = Rng::stream(seed, Purpose::kInitialTeams, 0, b);
-    if (kind == "lecun_uniform") {
-      for (std::size_t i = 0; i < shapes.size(); ++i) {
-        lecun_uniform_init(shapes[i], rng, teams->agent(b, i));
-      }
-      continue;
-    }
     Gene* x = teams->team(b);
     for (std::size_t g = 0; g < n; ++g) {
       x[g] = kind == "uniform"
@@ -307,13 +305,21 @@ std::string problem_to_yaml(const ExternalProblem& p) {
   return std::string(out.c_str()) + "\n";
 }
 
-ExternalProblem problem_from_yaml(const std::string& yaml_text, const std::string& origin) {
-  YAML::Node root;
+namespace {
+
+// The YAML document of yaml_text; InputError naming origin if it is not valid YAML.
+YAML::Node load_yaml(const std::string& yaml_text, const std::string& origin) {
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw InputError(origin + ": not valid YAML: " + e.what());
   }
+}
+
+}  // namespace
+
+ExternalProblem problem_from_yaml(const std::string& yaml_text, const std::string& origin) {
+  const YAML::Node root = load_yaml(yaml_text, origin);
   if (!root.IsMap() || !root["problem"]) {
     throw InputError(origin + ": expected a mapping with a 'problem' entry");
   }
@@ -322,12 +328,7 @@ ExternalProblem problem_from_yaml(const std::string& yaml_text, const std::strin
 
 RunConfigText split_problem(const std::string& yaml_text, const std::string& origin) {
   RunConfigText out;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(origin + ": not valid YAML: " + e.what());
-  }
+  YAML::Node root = load_yaml(yaml_text, origin);
   if (!root.IsMap() || !root["problem"]) {
     out.config_yaml = yaml_text;
     return out;

@@ -1,17 +1,13 @@
 #include "mixme/particles/particle_task.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <functional>
-#include <mutex>
 #include <thread>
 #include <utility>
 
 #include "hwy/aligned_allocator.h"
 #include "mixme/core/error.h"
+#include "mixme/core/worker_pool.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/policy/mlp_memory.h"
 #include "mixme/policy/mlp_shape.h"
@@ -218,30 +214,16 @@ double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2]) 
 
 class ParticleTask::Evaluation : public Evaluator {
  public:
-  using Job = std::function<void(SpreadEpisodeRunner&, std::size_t)>;
-
   Evaluation(const ParticleTaskOptions& options, TeamLayout layout)
-      : options_(options), layout_(std::move(layout)) {
-    threads_ = options.threads > 0
-                   ? options.threads
-                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    for (int t = 0; t < threads_; ++t) {
-      runners_.push_back(std::make_unique<SpreadEpisodeRunner>(options_));
-    }
-    for (int t = 1; t < threads_; ++t) helpers_.emplace_back([this, t] { helper_loop(t); });
-  }
+      : options_(options),
+        layout_(std::move(layout)),
+        pool_(options.threads > 0
+                  ? options.threads
+                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+              [this] { return std::make_unique<SpreadEpisodeRunner>(options_); }) {}
 
-  ~Evaluation() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    start_.notify_all();
-    for (std::thread& thread : helpers_) thread.join();
-  }
-
-  int parallelism() const override { return threads_; }
-  int threads() const { return threads_; }
+  int parallelism() const override { return pool_.threads(); }
+  int threads() const { return pool_.threads(); }
 
   void evaluate(const TeamBatch& teams, const EvaluationKey& key, Evaluations* out) override {
     if (!(teams.layout() == layout_)) {
@@ -256,7 +238,7 @@ class ParticleTask::Evaluation : public Evaluator {
     out->resize(batch, dim);
     const std::uint64_t reset_iteration =
         options_.reset_states == ResetStates::kPerSlot ? 0 : key.iteration;
-    run(batch, [&](SpreadEpisodeRunner& runner, std::size_t b) {
+    pool_.run(batch, [&](SpreadEpisodeRunner& runner, std::size_t b) {
       runner.set_team(teams.team(b));
       std::vector<double> d(dim, 0.0);
       double* descriptor = out->descriptor(b);
@@ -286,96 +268,24 @@ class ParticleTask::Evaluation : public Evaluator {
   void evaluate_episodes(const TeamBatch& teams, const std::vector<std::uint64_t>& cells,
                          std::uint64_t seed, int episodes, std::uint64_t first_episode,
                          EpisodeResults* out) {
-    if (!(teams.layout() == layout_)) {
-      throw InputError("simple_spread: the teams' layout does not match the task's");
-    }
-    if (cells.size() != teams.size()) {
-      throw std::invalid_argument("simple_spread: one cell id per team expected");
-    }
-    if (episodes < 1) throw InputError("episodes must be >= 1, got " + std::to_string(episodes));
-    const std::size_t num_teams = teams.size();
-    const std::size_t per_team = static_cast<std::size_t>(episodes);
     const std::size_t dim = descriptor_dim(options_);
-    out->num_teams = num_teams;
-    out->episodes = per_team;
-    out->descriptor_dim = dim;
-    out->fitness.assign(num_teams * per_team, 0.0);
-    out->descriptors.assign(num_teams * per_team * dim, 0.0);
-    out->length.assign(num_teams * per_team, options_.episode_length);
-    run(num_teams * per_team, [&](SpreadEpisodeRunner& runner, std::size_t item) {
+    const std::size_t items =
+        out->start(teams, layout_, cells, episodes, dim, options_.episode_length, "simple_spread");
+    const std::size_t per_team = out->episodes;
+    pool_.run(items, [&](SpreadEpisodeRunner& runner, std::size_t item) {
       const std::size_t t = item / per_team, e = item % per_team;
       runner.set_team(teams.team(t));
       Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], first_episode + e);
       double terms[2];
       out->fitness[item] = runner.play(rng, out->descriptors.data() + item * dim, terms);
     });
-    out->env_steps = static_cast<std::uint64_t>(num_teams * per_team) * options_.episode_length;
+    out->env_steps = static_cast<std::uint64_t>(items) * options_.episode_length;
   }
 
  private:
-  // Runs job(runner, item) for every item in [0, items) on every thread; rethrows the first
-  // exception.
-  void run(std::size_t items, const Job& job) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      job_ = &job;
-      items_ = items;
-      next_.store(0);
-      error_ = nullptr;
-      running_ = static_cast<int>(helpers_.size());
-      ++generation_;
-    }
-    start_.notify_all();
-    drain(*runners_[0]);
-    std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return running_ == 0; });
-    job_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
-  }
-
-  void helper_loop(int index) {
-    std::uint64_t seen = 0;
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
-      }
-      drain(*runners_[index]);
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (--running_ == 0) done_.notify_one();
-    }
-  }
-
-  void drain(SpreadEpisodeRunner& runner) {
-    for (;;) {
-      const std::size_t item = next_.fetch_add(1);
-      if (item >= items_) return;
-      try {
-        (*job_)(runner, item);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (!error_) error_ = std::current_exception();
-        next_.store(items_);
-      }
-    }
-  }
-
   ParticleTaskOptions options_;
   TeamLayout layout_;
-  int threads_ = 1;
-  std::vector<std::unique_ptr<SpreadEpisodeRunner>> runners_;
-  std::vector<std::thread> helpers_;
-  std::mutex mutex_;
-  std::condition_variable start_, done_;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
-  int running_ = 0;
-  const Job* job_ = nullptr;
-  std::size_t items_ = 0;
-  std::atomic<std::size_t> next_{0};
-  std::exception_ptr error_;
+  WorkerPool<SpreadEpisodeRunner> pool_;  // one runner per thread
 };
 
 // ---- ParticleTask ----
@@ -395,13 +305,7 @@ void ParticleTask::initialise(TeamBatch* teams, std::uint64_t seed) const {
   if (!(teams->layout() == spec_.layout)) {
     throw InputError("task " + spec_.name + ": the batch's team layout does not match");
   }
-  const std::vector<MlpShape> shapes = agent_shapes(options_);
-  for (std::size_t b = 0; b < teams->size(); ++b) {
-    Rng rng = Rng::stream(seed, Purpose::kInitialTeams, 0, b);
-    for (std::size_t i = 0; i < shapes.size(); ++i) {
-      lecun_uniform_init(shapes[i], rng, teams->agent(b, i));
-    }
-  }
+  lecun_uniform_teams(agent_shapes(options_), seed, teams);
 }
 
 EpisodeResults ParticleTask::evaluate_episodes(const TeamBatch& teams,

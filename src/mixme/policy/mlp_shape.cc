@@ -40,4 +40,14 @@ void lecun_uniform_init(const MlpShape& shape, Rng& rng, Gene* params) {
   }
 }
 
+void lecun_uniform_teams(const std::vector<MlpShape>& shapes, std::uint64_t seed,
+                         TeamBatch* teams) {
+  for (std::size_t b = 0; b < teams->size(); ++b) {
+    Rng rng = Rng::stream(seed, Purpose::kInitialTeams, 0, b);
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      lecun_uniform_init(shapes[i], rng, teams->agent(b, i));
+    }
+  }
+}
+
 }  // namespace mixme

@@ -9,9 +9,11 @@
 // Hidden layers apply ReLU; the output layer applies tanh, mapped onto the actuator ctrlrange.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "mixme/core/rng.h"
+#include "mixme/core/team.h"
 #include "mixme/core/types.h"
 
 namespace mixme {
@@ -41,5 +43,10 @@ struct MlpShape {
 // Lecun-uniform initialisation: every kernel weight ~ U(-sqrt(3 / in_l), +sqrt(3 / in_l)),
 // every bias 0. Writes shape.parameter_count() genes.
 void lecun_uniform_init(const MlpShape& shape, Rng& rng, Gene* params);
+
+// The random initial teams of the MLP tasks: the team of slot b has agent i's genes from
+// lecun_uniform_init(shapes[i]), the agents in order, all from the one stream
+// Rng::stream(seed, Purpose::kInitialTeams, 0, b). shapes are the agents of teams' layout.
+void lecun_uniform_teams(const std::vector<MlpShape>& shapes, std::uint64_t seed, TeamBatch* teams);
 
 }  // namespace mixme

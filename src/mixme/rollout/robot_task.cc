@@ -83,12 +83,7 @@ void RobotTask::initialise(TeamBatch* teams, std::uint64_t seed) const {
   for (const AgentView& view : evaluator_->views()) {
     shapes.push_back(agent_mlp_shape(view, options_.hidden));
   }
-  for (std::size_t b = 0; b < teams->size(); ++b) {
-    Rng rng = Rng::stream(seed, Purpose::kInitialTeams, 0, b);
-    for (std::size_t i = 0; i < shapes.size(); ++i) {
-      lecun_uniform_init(shapes[i], rng, teams->agent(b, i));
-    }
-  }
+  lecun_uniform_teams(shapes, seed, teams);
 }
 
 EpisodeResults RobotTask::evaluate_episodes(const TeamBatch& teams,

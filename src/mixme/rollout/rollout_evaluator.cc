@@ -2,18 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <condition_variable>
-#include <exception>
-#include <functional>
 #include <limits>
-#include <mutex>
 #include <string>
 #include <thread>
-#include <utility>
 
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/core/system_memory.h"
+#include "mixme/core/worker_pool.h"
 #include "mixme/policy/mlp_memory.h"
 #include "mixme/policy/team_policy.h"
 #include "mixme/rollout/episode_runner.h"
@@ -49,126 +45,40 @@ EpisodeOutcome play(Worker& w, Rng& reset_rng, int episode_length) {
 
 }  // namespace
 
-// Persistent threads that share out the items of one job at a time; the calling thread works
-// too (as worker 0), so a pool of one thread runs everything inline.
-class RolloutEvaluator::Pool {
+// One Worker per thread (core/worker_pool.h).
+class RolloutEvaluator::Pool : public WorkerPool<Worker> {
  public:
-  using Task = std::function<void(Worker&, std::size_t)>;
+  using WorkerPool<Worker>::WorkerPool;
 
-  // Each helper thread builds its own Worker, so that worker's memory comes from that
-  // thread's malloc arena: no cache line is shared between two threads' step-loop data.
-  Pool(int threads, const Robot& robot, const Descriptor& descriptor,
-       const std::vector<AgentView>& views, const std::vector<std::size_t>& hidden)
-      : workers_(threads) {
-    workers_[0] = std::make_unique<Worker>(robot, descriptor, views, hidden);
-    for (int t = 1; t < threads; ++t) {
-      helpers_.emplace_back([this, t, &robot, &descriptor, &views, &hidden] {
-        try {
-          auto worker = std::make_unique<Worker>(robot, descriptor, views, hidden);
-          std::lock_guard<std::mutex> lock(mutex_);
-          workers_[t] = std::move(worker);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (!error_) error_ = std::current_exception();
-        }
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          ++constructed_;
-        }
-        done_.notify_all();
-        helper_loop(t);
-      });
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return constructed_ == threads - 1; });
-    if (error_) {
-      const std::exception_ptr error = error_;
-      stop_ = true;
-      lock.unlock();
-      start_.notify_all();
-      for (std::thread& thread : helpers_) thread.join();
-      std::rethrow_exception(error);
-    }
-  }
-
-  ~Pool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    start_.notify_all();
-    for (std::thread& thread : helpers_) thread.join();
-  }
-
-  // Runs task(worker, item) for every item in [0, items), then rethrows the first exception.
-  void run(std::size_t items, const Task& task) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      task_ = &task;
-      items_ = items;
-      next_.store(0);
-      error_ = nullptr;
-      running_ = static_cast<int>(helpers_.size());
-      ++generation_;
-    }
-    start_.notify_all();
-    drain(*workers_[0]);
-    std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return running_ == 0; });
-    task_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
+  // run(), then EvaluationCancelled if the cancel flag stopped it.
+  void run_cancellable(std::size_t items, const Job& job) {
+    run(items, job);
     if (cancelled()) throw EvaluationCancelled();
   }
-
-  void set_cancel(const std::atomic<bool>* flag) { cancel_ = flag; }
-
- private:
-  void helper_loop(int index) {
-    std::uint64_t seen = 0;
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
-      }
-      drain(*workers_[index]);
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (--running_ == 0) done_.notify_one();
-    }
-  }
-
-  bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
-
-  void drain(Worker& worker) {
-    for (;;) {
-      if (cancelled()) return;
-      const std::size_t item = next_.fetch_add(1);
-      if (item >= items_) return;
-      try {
-        (*task_)(worker, item);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (!error_) error_ = std::current_exception();
-        next_.store(items_);
-      }
-    }
-  }
-
-  std::vector<std::unique_ptr<Worker>> workers_;
-  std::vector<std::thread> helpers_;
-  std::mutex mutex_;
-  std::condition_variable start_, done_;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
-  int running_ = 0;
-  int constructed_ = 0;  // helper threads done building their Worker
-  const Task* task_ = nullptr;
-  std::size_t items_ = 0;
-  std::atomic<std::size_t> next_{0};
-  std::exception_ptr error_;
-  const std::atomic<bool>* cancel_ = nullptr;  // set_cancel_flag
 };
+
+std::size_t EpisodeResults::start(const TeamBatch& teams, const TeamLayout& layout,
+                                  const std::vector<std::uint64_t>& cells, int episodes_per_team,
+                                  std::size_t dim, std::int32_t episode_length,
+                                  const std::string& who) {
+  if (!(teams.layout() == layout)) {
+    throw InputError(who + ": the teams' layout does not match the task's");
+  }
+  if (cells.size() != teams.size()) {
+    throw std::invalid_argument(who + ": one cell id per team expected");
+  }
+  if (episodes_per_team < 1) {
+    throw InputError("episodes must be >= 1, got " + std::to_string(episodes_per_team));
+  }
+  num_teams = teams.size();
+  episodes = static_cast<std::size_t>(episodes_per_team);
+  descriptor_dim = dim;
+  const std::size_t items = num_teams * episodes;
+  fitness.assign(items, 0.0);
+  descriptors.assign(items * dim, 0.0);
+  length.assign(items, episode_length);
+  return items;
+}
 
 std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentView>& views,
                                    const std::vector<std::size_t>& hidden) {
@@ -224,7 +134,9 @@ RolloutEvaluator::RolloutEvaluator(std::shared_ptr<const Robot> robot, std::vect
   threads_ = options_.threads;
   if (threads_ == 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   check_thread_memory(*robot_, views_, options_.hidden, threads_);
-  pool_ = std::make_unique<Pool>(threads_, *robot_, descriptor_, views_, options_.hidden);
+  pool_ = std::make_unique<Pool>(threads_, [this] {
+    return std::make_unique<Worker>(*robot_, descriptor_, views_, options_.hidden);
+  });
 }
 
 RolloutEvaluator::~RolloutEvaluator() = default;
@@ -248,7 +160,7 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
   const int episode_length = options_.episode_length;
   const std::uint64_t reset_iteration =
       options_.reset_states == ResetStates::kPerSlot ? 0 : key.iteration;
-  pool_->run(batch, [&](Worker& w, std::size_t b) {
+  pool_->run_cancellable(batch, [&](Worker& w, std::size_t b) {
     w.policy.set_team(teams.team(b));
     double fitness = 0.0;
     double* descriptor = out->descriptor(b);
@@ -280,24 +192,11 @@ void RolloutEvaluator::evaluate_episodes(const TeamBatch& teams,
                                          const std::vector<std::uint64_t>& cells,
                                          std::uint64_t seed, int episodes, EpisodeResults* out,
                                          std::uint64_t first_episode) {
-  if (!(teams.layout() == layout_)) {
-    throw InputError("rollout: the teams' layout does not match the task's");
-  }
-  if (cells.size() != teams.size()) {
-    throw std::invalid_argument("rollout: one cell id per team expected");
-  }
-  if (episodes < 1) throw InputError("episodes must be >= 1, got " + std::to_string(episodes));
-  const std::size_t num_teams = teams.size();
-  const std::size_t per_team = static_cast<std::size_t>(episodes);
   const std::size_t dim = descriptor_dim();
-  out->num_teams = num_teams;
-  out->episodes = per_team;
-  out->descriptor_dim = dim;
-  out->fitness.assign(num_teams * per_team, 0.0);
-  out->descriptors.assign(num_teams * per_team * dim, 0.0);
-  out->length.assign(num_teams * per_team, 0);
+  const std::size_t items = out->start(teams, layout_, cells, episodes, dim, 0, "rollout");
+  const std::size_t per_team = out->episodes;
   const int episode_length = options_.episode_length;
-  pool_->run(num_teams * per_team, [&](Worker& w, std::size_t item) {
+  pool_->run_cancellable(items, [&](Worker& w, std::size_t item) {
     const std::size_t t = item / per_team, e = item % per_team;
     w.policy.set_team(teams.team(t));
     Rng rng = Rng::stream(seed, Purpose::kEvaluation, cells[t], first_episode + e);

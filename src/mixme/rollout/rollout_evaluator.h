@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mixme/core/evaluator.h"
@@ -61,6 +62,14 @@ struct EpisodeResults {
   const double* episode_descriptor(std::size_t team, std::size_t episode) const {
     return descriptors.data() + (team * episodes + episode) * descriptor_dim;
   }
+
+  // The start of an evaluate_episodes call by the evaluator `who` ("rollout"): checks its
+  // arguments (teams of `layout`, one cell per team: std::invalid_argument; episodes >= 1:
+  // InputError) and sizes every array for teams x episodes x dim, fitness and descriptors 0,
+  // every length `length`. Returns the number of episodes.
+  std::size_t start(const TeamBatch& teams, const TeamLayout& layout,
+                    const std::vector<std::uint64_t>& cells, int episodes, std::size_t dim,
+                    std::int32_t length, const std::string& who);
 };
 
 // Thrown by a RolloutEvaluator whose cancel flag was raised during a call (set_cancel_flag).
