@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mixme/robots/forward_control_rules.h"
+#include "mixme/robots/planar_views.h"
 
 namespace mixme {
 namespace {
@@ -29,10 +30,7 @@ class HalfCheetah final : public ForwardControlRobot {
 
     const mjModel* m = model_.get();
     // v5 observation: qpos[1:] (rootz, rooty, six joints) then qvel (all nine), unclipped.
-    full_view_.name = "halfcheetah";
-    for (int i = 1; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
-    for (int i = 0; i < m->nv; ++i) full_view_.observation.push_back({ObsField::kQvel, i});
-    for (int i = 0; i < m->nu; ++i) full_view_.actuators.push_back(i);
+    full_view_ = planar_full_view("halfcheetah", m);
 
     // MaMuJoCo chain bfoot - bshin - bthigh - fthigh - fshin - ffoot.
     graph_.nodes = {"bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"};
@@ -48,11 +46,7 @@ class HalfCheetah final : public ForwardControlRobot {
     graph_.default_partition = "6x1";
     graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
     // Root height and pitch, root velocities (x, z, pitch).
-    graph_.globals = {{ObsField::kQpos, 1},
-                      {ObsField::kQpos, 2},
-                      {ObsField::kQvel, 0},
-                      {ObsField::kQvel, 1},
-                      {ObsField::kQvel, 2}};
+    graph_.globals = planar_root_globals();
     graph_.obsk = 1;
 
     set_feet({"bfoot", "ffoot"});

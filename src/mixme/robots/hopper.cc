@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mixme/robots/healthy_forward_rules.h"
+#include "mixme/robots/planar_views.h"
 
 namespace mixme {
 namespace {
@@ -30,11 +31,7 @@ class Hopper : public HealthyForwardRobot {
     term_names_ = {"forward", "healthy", "control"};
     const mjModel* m = model_.get();
 
-    full_view_.name = "hopper";
-    for (int i = 1; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
-    for (int i = 0; i < m->nv; ++i)
-      full_view_.observation.push_back({ObsField::kQvel, i, kVelocityClip});
-    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+    full_view_ = planar_full_view("hopper", m, kVelocityClip);
 
     graph_.nodes = {"thigh_joint", "leg_joint", "foot_joint"};
     graph_.hyperedges = {{"foot_joint", "leg_joint"}, {"leg_joint", "thigh_joint"}};
@@ -44,11 +41,7 @@ class Hopper : public HealthyForwardRobot {
     // MaMuJoCo clips Hopper's joint velocities as Gymnasium clips the single-agent qvel.
     graph_.field_clip = {{ObsField::kQvel, kVelocityClip}};
     // Torso height and pitch, then the root velocities (x, z, pitch), clipped as observed.
-    graph_.globals = {{ObsField::kQpos, 1},
-                      {ObsField::kQpos, 2},
-                      {ObsField::kQvel, 0, kVelocityClip},
-                      {ObsField::kQvel, 1, kVelocityClip},
-                      {ObsField::kQvel, 2, kVelocityClip}};
+    graph_.globals = planar_root_globals(kVelocityClip);
 
     set_feet({"foot"});
     set_leg({"foot_joint"});

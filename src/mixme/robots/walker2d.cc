@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mixme/robots/healthy_forward_rules.h"
+#include "mixme/robots/planar_views.h"
 
 namespace mixme {
 namespace {
@@ -30,11 +31,7 @@ class Walker2d : public HealthyForwardRobot {
     term_names_ = {"forward", "healthy", "control"};
     const mjModel* m = model_.get();
 
-    full_view_.name = "walker2d";
-    for (int i = 1; i < m->nq; ++i) full_view_.observation.push_back({ObsField::kQpos, i});
-    for (int i = 0; i < m->nv; ++i)
-      full_view_.observation.push_back({ObsField::kQvel, i, kVelocityClip});
-    for (int a = 0; a < m->nu; ++a) full_view_.actuators.push_back(a);
+    full_view_ = planar_full_view("walker2d", m, kVelocityClip);
 
     graph_.nodes = {"thigh_joint",      "leg_joint",      "foot_joint",
                     "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
@@ -50,11 +47,7 @@ class Walker2d : public HealthyForwardRobot {
     graph_.default_partition = "2x3";
     graph_.categories = {{ObsField::kQpos, ObsField::kQvel}, {ObsField::kQpos}};
     // Torso height and pitch, then the root velocities (x, z, pitch).
-    graph_.globals = {{ObsField::kQpos, 1},
-                      {ObsField::kQpos, 2},
-                      {ObsField::kQvel, 0},
-                      {ObsField::kQvel, 1},
-                      {ObsField::kQvel, 2}};
+    graph_.globals = planar_root_globals();
 
     set_feet({"foot", "foot_left"});
     set_leg({"thigh_left_joint", "leg_left_joint", "foot_left_joint"});
