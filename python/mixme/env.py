@@ -41,6 +41,25 @@ def _particle_env(**options):
     return ParticleEnv(**options)
 
 
+
+def robot_task(robot_argument: str, robot, partition, episode_length, gravity, leg_strength,
+               contact_forces, single_agent, descriptor, reward, integrator) -> dict:
+    """The robot task arguments of Env and Evaluator, checked, as the dict the engine reads
+    (robot_task_from_python in the bindings); robot_argument names the robot's argument."""
+    _check.string(robot_argument, robot)
+    if partition is not None:
+        _check.string("partition", partition)
+    return {
+        "robot": robot, "partition": partition or "", "single_agent": bool(single_agent),
+        "episode_length": _check.integer("episode_length", episode_length, 1, _check.INT32_MAX),
+        "gravity": _check.real("gravity", gravity, low=0.0),
+        "leg_strength": _check.real("leg_strength", leg_strength, low=0.0),
+        "contact_forces": bool(contact_forces),
+        "descriptor": _check.string("descriptor", descriptor),
+        "reward": _check.string("reward", reward),
+        "integrator": _check.string("integrator", integrator),
+    }
+
 class Env:
     """One robot, split into agents by a partition (MaMuJoCo's obsk factorisation).
 
@@ -65,17 +84,10 @@ class Env:
                  gravity: float = 1.0, leg_strength: float = 1.0, contact_forces: bool = False,
                  single_agent: bool = False, descriptor: str = "feet_contact",
                  reward: str = "forward", integrator: str = "default"):
-        _check.string("robot", robot)
-        if partition is not None:
-            _check.string("partition", partition)
-        episode_length = _check.integer("episode_length", episode_length, 1, _check.INT32_MAX)
-        gravity = _check.real("gravity", gravity, low=0.0)
-        leg_strength = _check.real("leg_strength", leg_strength, low=0.0)
-        self._core = _ext.EnvCore(robot, partition or "", bool(single_agent), episode_length,
-                                  gravity, leg_strength, bool(contact_forces),
-                                  _check.string("descriptor", descriptor),
-                                  _check.string("reward", reward),
-                                  _check.string("integrator", integrator))
+        task = robot_task("robot", robot, partition, episode_length, gravity, leg_strength,
+                          contact_forces, single_agent, descriptor, reward, integrator)
+        gravity, leg_strength = task["gravity"], task["leg_strength"]
+        self._core = _ext.EnvCore(task)
         self.robot = self._core.robot
         self.partition = self._core.partition
         self.episode_length = self._core.episode_length

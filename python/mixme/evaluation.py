@@ -9,6 +9,7 @@ import numpy as _np
 
 from . import _check
 from ._core import ext as _ext
+from .env import robot_task as _robot_task
 
 __all__ = ["Evaluation", "Evaluator"]
 
@@ -56,21 +57,14 @@ class Evaluator:
                  single_agent: bool = False, gravity: float = 1.0, leg_strength: float = 1.0,
                  contact_forces: bool = False, descriptor: str = "feet_contact",
                  reward: str = "forward", integrator: str = "default"):
-        _check.string("env", env)
-        if partition is not None:
-            _check.string("partition", partition)
+        task = _robot_task("env", env, partition, episode_length, gravity, leg_strength,
+                           contact_forces, single_agent, descriptor, reward, integrator)
         hidden = _check.hidden_layers(hidden)
-        threads = _check.integer("threads", threads, 0, _check.INT32_MAX)
-        episode_length = _check.integer("episode_length", episode_length, 1, _check.INT32_MAX)
-        episodes = _check.integer("episodes", episodes, 1, _check.INT32_MAX)
-        gravity = _check.real("gravity", gravity, low=0.0)
-        leg_strength = _check.real("leg_strength", leg_strength, low=0.0)
-        self._core = _ext.EvaluatorCore(env, partition or "", bool(single_agent), hidden,
-                                        threads, episode_length, episodes, gravity, leg_strength,
-                                        bool(contact_forces),
-                                        _check.string("descriptor", descriptor),
-                                        _check.string("reward", reward),
-                                        _check.string("integrator", integrator))
+        task["hidden"] = hidden
+        task["threads"] = _check.integer("threads", threads, 0, _check.INT32_MAX)
+        task["episodes"] = episodes = _check.integer("episodes", episodes, 1, _check.INT32_MAX)
+        episode_length = task["episode_length"]
+        self._core = _ext.EvaluatorCore(task)
         self.env = env
         self.hidden = tuple(hidden)
         self.episode_length = int(episode_length)

@@ -14,4 +14,16 @@ struct ArchiveStats {
   double mean_fitness = 0.0;  // 0 when empty
 };
 
+// Calls f(name, value) for each statistic, in the order of metrics.csv's columns: qd_score,
+// qd_score_raw, coverage, max_fitness, mean_fitness (double), num_elites (std::size_t).
+template <class F>
+void for_each_archive_stat(const ArchiveStats& s, F&& f) {
+  f("qd_score", s.qd_score);
+  f("qd_score_raw", s.qd_score_raw);
+  f("coverage", s.coverage);
+  f("max_fitness", s.max_fitness);
+  f("mean_fitness", s.mean_fitness);
+  f("num_elites", s.num_elites);
+}
+
 }  // namespace mixme

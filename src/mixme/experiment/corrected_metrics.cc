@@ -92,12 +92,7 @@ std::string corrected_metrics_json(const CorrectedMetrics& m) {
   j["episodes"] = m.episodes;
   j["max_episodes"] = m.max_episodes;
   j["seed"] = m.seed;
-  j["qd_score"] = m.corrected.qd_score;
-  j["qd_score_raw"] = m.corrected.qd_score_raw;
-  j["coverage"] = m.corrected.coverage;
-  j["max_fitness"] = m.corrected.max_fitness;
-  j["mean_fitness"] = m.corrected.mean_fitness;
-  j["num_elites"] = m.corrected.num_elites;
+  for_each_archive_stat(m.corrected, [&j](const char* name, auto value) { j[name] = value; });
   j["archived_elites"] = m.archived_elites;
   j["diverged_elites"] = m.diverged_elites;
   j["qd_offset"] = m.qd_offset;

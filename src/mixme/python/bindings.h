@@ -18,6 +18,7 @@
 #include "mixme/core/team.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/robots/robot.h"
+#include "mixme/rollout/robot_task.h"
 #include "mixme/rollout/rollout_evaluator.h"
 
 namespace mixme::python {
@@ -40,6 +41,14 @@ DoubleArray require_doubles(const py::handle& obj, const std::string& what,
 // The integrator named by a Python `integrator=` argument (integrator_names()); InputError
 // (ValueError) naming the argument and the valid choices otherwise.
 Integrator parse_python_integrator(const std::string& name);
+
+// The robot task of the dict Python's Env and Evaluator pass (mixme/env.py, robot_task()):
+// robot, partition ("" = the robot's default), single_agent, episode_length, gravity,
+// leg_strength, contact_forces, descriptor, reward and integrator (names, parsed here:
+// ValueError naming the valid choices), and, for an Evaluator, hidden, threads and episodes
+// (else RobotTaskOptions' defaults). With single_agent the partition only sizes a many-agent
+// robot's body, but it must still be one of the robot's partitions.
+RobotTaskOptions robot_task_from_python(const py::dict& task);
 
 // Runs work (which must not touch Python objects) on a new thread while the calling thread,
 // GIL released, checks for signals every 20 ms (PyErr_CheckSignals; only the main thread

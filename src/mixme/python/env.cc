@@ -37,33 +37,16 @@ TeamLayout checked_policy_layout(const std::vector<AgentView>& views,
   return team_policy_layout(views, hidden);
 }
 
-struct EnvOptions {
-  std::string robot;
-  std::string partition;  // "" = the robot's default
-  bool single_agent = false;
-  int episode_length = 300;
-  double gravity = 1.0;
-  double leg_strength = 1.0;
-  bool contact_forces = false;
-  std::string descriptor = "feet_contact";  // feet_contact | final_xy
-  std::string reward = "forward";           // forward | omni
-  std::string integrator = "default";       // robot.integrator: integrator_names()
-};
-
 class EnvCore {
  public:
-  explicit EnvCore(const EnvOptions& options) : options_(options) {
+  // The task's robot, views and descriptor (its policy, threads and episodes are not used).
+  explicit EnvCore(const RobotTaskOptions& options) : options_(options) {
     if (options_.episode_length < 1) {
       throw InputError("episode_length must be >= 1, got " +
                        std::to_string(options_.episode_length));
     }
-    RobotOptions robot_options;
-    robot_options.contact_forces = options_.contact_forces;
-    robot_options.perturbation.gravity = options_.gravity;
-    robot_options.perturbation.leg_strength = options_.leg_strength;
+    RobotOptions robot_options = options_.robot_options;
     robot_options.partition = options_.partition;
-    robot_options.reward = parse_reward_kind(options_.reward);
-    robot_options.integrator = parse_python_integrator(options_.integrator);
     robot_ = make_robot(options_.robot, robot_options);
     // With single_agent the partition only sizes a many-agent robot's body, as in training;
     // it must still be one of the robot's partitions.
@@ -74,13 +57,13 @@ class EnvCore {
     // TeamPolicy checks the views as the engine does (observes something, drives something).
     TeamPolicy check(robot_->model(), views_, {1});
     runner_ = std::make_unique<EpisodeRunner>(
-        *robot_, make_descriptor(*robot_, parse_descriptor_kind(options_.descriptor)));
+        *robot_, make_descriptor(*robot_, options_.descriptor));
     action_.assign(robot_->num_actuators(), 0.0);
   }
 
   const Robot& robot() const { return *robot_; }
   const std::vector<AgentView>& views() const { return views_; }
-  const EnvOptions& options() const { return options_; }
+  const RobotTaskOptions& options() const { return options_; }
   std::string partition() const {
     if (options_.single_agent) return "single";
     return options_.partition.empty() ? robot_->joint_graph().default_partition
@@ -202,7 +185,7 @@ class EnvCore {
     started_ = true;
   }
 
-  EnvOptions options_;
+  RobotTaskOptions options_;
   std::shared_ptr<const Robot> robot_;
   std::vector<AgentView> views_;
   std::unique_ptr<EpisodeRunner> runner_;
@@ -276,30 +259,16 @@ void bind_env(py::module_& m) {
       py::arg("robot"));
 
   py::class_<EnvCore>(m, "EnvCore")
-      .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
-                       int episode_length, double gravity, double leg_strength, bool contact_forces,
-                       const std::string& descriptor, const std::string& reward,
-                       const std::string& integrator) {
-             EnvOptions o;
-             o.integrator = integrator;
-             o.descriptor = descriptor;
-             o.reward = reward;
-             o.robot = robot;
-             o.partition = partition;
-             o.single_agent = single_agent;
-             o.episode_length = episode_length;
-             o.gravity = gravity;
-             o.leg_strength = leg_strength;
-             o.contact_forces = contact_forces;
-             return std::make_unique<EnvCore>(o);
+      .def(py::init([](const py::dict& task) {
+             return std::make_unique<EnvCore>(robot_task_from_python(task));
            }),
-           py::arg("robot"), py::arg("partition"), py::arg("single_agent"),
-           py::arg("episode_length"), py::arg("gravity"), py::arg("leg_strength"),
-           py::arg("contact_forces"), py::arg("descriptor") = "feet_contact",
-           py::arg("reward") = "forward", py::arg("integrator") = "default")
+           py::arg("task"))
       .def_property_readonly("robot", [](const EnvCore& e) { return e.robot().name(); })
       .def_property_readonly("integrator",
-                             [](const EnvCore& e) { return e.options().integrator; })
+                             [](const EnvCore& e) {
+                               return std::string(
+                                   integrator_name(e.options().robot_options.integrator));
+                             })
       .def_property_readonly("partition", &EnvCore::partition)
       .def_property_readonly("episode_length",
                              [](const EnvCore& e) { return e.options().episode_length; })

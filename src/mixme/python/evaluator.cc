@@ -62,33 +62,12 @@ class EvaluatorCore {
 
 void bind_evaluator(py::module_& m) {
   py::class_<EvaluatorCore>(m, "EvaluatorCore")
-      .def(py::init([](const std::string& robot, const std::string& partition, bool single_agent,
-                       const std::vector<std::size_t>& hidden, int threads, int episode_length,
-                       int episodes, double gravity, double leg_strength, bool contact_forces,
-                       const std::string& descriptor, const std::string& reward,
-                       const std::string& integrator) {
-             RobotTaskOptions o;
-             o.robot_options.integrator = parse_python_integrator(integrator);
-             o.descriptor = parse_descriptor_kind(descriptor);
-             o.robot_options.reward = parse_reward_kind(reward);
-             o.robot = robot;
-             o.partition = partition;
-             o.single_agent = single_agent;
-             o.hidden = hidden;
-             o.threads = threads;
-             o.episode_length = episode_length;
-             o.episodes = episodes;
-             o.robot_options.contact_forces = contact_forces;
-             o.robot_options.perturbation.gravity = gravity;
-             o.robot_options.perturbation.leg_strength = leg_strength;
+      .def(py::init([](const py::dict& task) {
+             const RobotTaskOptions o = robot_task_from_python(task);
              py::gil_scoped_release release;  // the thread pool starts here
              return std::make_unique<EvaluatorCore>(o);
            }),
-           py::arg("robot"), py::arg("partition"), py::arg("single_agent"), py::arg("hidden"),
-           py::arg("threads"), py::arg("episode_length"), py::arg("episodes"), py::arg("gravity"),
-           py::arg("leg_strength"), py::arg("contact_forces"),
-           py::arg("descriptor") = "feet_contact", py::arg("reward") = "forward",
-           py::arg("integrator") = "default")
+           py::arg("task"))
       .def_property_readonly("task_name",
                              [](const EvaluatorCore& e) { return e.task().spec().name; })
       .def_property_readonly(

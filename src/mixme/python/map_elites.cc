@@ -32,27 +32,21 @@
 namespace mixme::python {
 namespace {
 
-// defaults < YAML (text or file) < overrides, validated: what `--config F --set k=v` gives.
+// defaults < YAML (text or file) < overrides, validated: what `--config F --set k=v` gives;
+// with external, for a problem of the user's own (external_task.h): the same keys, checked as
+// for a benchmark, with task "external".
 ExperimentConfig build_config(const std::string& yaml_text, const std::string& origin,
-                              const std::string& path, const std::vector<std::string>& sets) {
+                              const std::string& path, const std::vector<std::string>& sets,
+                              bool external = false) {
   ExperimentConfig cfg;
   if (!path.empty()) apply_config_file(path, &cfg);
   if (!yaml_text.empty()) apply_config_yaml(yaml_text, origin, &cfg);
   for (const std::string& s : sets) apply_config_override(s, &cfg);
-  validate_config(&cfg);
-  return cfg;
-}
-
-// defaults < YAML < overrides for a problem of the user's own (external_task.h): the same
-// keys, checked as for a benchmark, with task "external".
-ExperimentConfig build_external_config(const std::string& yaml_text, const std::string& origin,
-                                       const std::string& path,
-                                       const std::vector<std::string>& sets) {
-  ExperimentConfig cfg;
-  if (!path.empty()) apply_config_file(path, &cfg);
-  if (!yaml_text.empty()) apply_config_yaml(yaml_text, origin, &cfg);
-  for (const std::string& s : sets) apply_config_override(s, &cfg);
-  validate_external_config(&cfg);
+  if (external) {
+    validate_external_config(&cfg);
+  } else {
+    validate_config(&cfg);
+  }
   return cfg;
 }
 
@@ -435,7 +429,8 @@ void bind_map_elites(py::module_& m) {
                        const std::string& problem_yaml) {
              if (!problem_yaml.empty()) {
                const ExternalProblem problem = problem_from_yaml(problem_yaml, "problem");
-               const ExperimentConfig cfg = build_external_config(yaml_text, origin, path, sets);
+               const ExperimentConfig cfg =
+                   build_config(yaml_text, origin, path, sets, /*external=*/true);
                py::gil_scoped_release release;  // CVT k-means
                return std::make_unique<MapElitesCore>(cfg, problem);
              }

@@ -14,12 +14,15 @@
 #include <string>
 #include <thread>
 
+#include "mixme/archive/archive_stats.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/metrics_csv.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/python/bindings.h"
+#include "mixme/robots/descriptor.h"
+#include "mixme/robots/reward_kind.h"
 
 namespace mixme::python {
 void bind_view(py::module_& m);  // view.cc
@@ -90,6 +93,24 @@ Integrator parse_python_integrator(const std::string& name) {
     fail_unknown("integrator", name, names);
   }
   return parse_integrator(name);
+}
+
+RobotTaskOptions robot_task_from_python(const py::dict& task) {
+  RobotTaskOptions o;
+  o.robot = task["robot"].cast<std::string>();
+  o.partition = task["partition"].cast<std::string>();
+  o.single_agent = task["single_agent"].cast<bool>();
+  o.episode_length = task["episode_length"].cast<int>();
+  o.robot_options.perturbation.gravity = task["gravity"].cast<double>();
+  o.robot_options.perturbation.leg_strength = task["leg_strength"].cast<double>();
+  o.robot_options.contact_forces = task["contact_forces"].cast<bool>();
+  o.descriptor = parse_descriptor_kind(task["descriptor"].cast<std::string>());
+  o.robot_options.reward = parse_reward_kind(task["reward"].cast<std::string>());
+  o.robot_options.integrator = parse_python_integrator(task["integrator"].cast<std::string>());
+  if (task.contains("hidden")) o.hidden = task["hidden"].cast<std::vector<std::size_t>>();
+  if (task.contains("threads")) o.threads = task["threads"].cast<int>();
+  if (task.contains("episodes")) o.episodes = task["episodes"].cast<int>();
+  return o;
 }
 
 void run_interruptible(std::atomic<bool>* cancel, const std::function<void()>& work) {
@@ -166,12 +187,7 @@ py::dict metrics_to_dict(const IterationMetrics& m) {
   row["iteration"] = m.iteration;
   row["evaluations"] = m.counters.evaluations;
   row["env_steps"] = m.counters.env_steps;
-  row["qd_score"] = m.stats.qd_score;
-  row["qd_score_raw"] = m.stats.qd_score_raw;
-  row["coverage"] = m.stats.coverage;
-  row["max_fitness"] = m.stats.max_fitness;
-  row["mean_fitness"] = m.stats.mean_fitness;
-  row["num_elites"] = m.stats.num_elites;
+  for_each_archive_stat(m.stats, [&row](const char* name, auto value) { row[name] = value; });
   for (std::size_t k = 0; k < kNumOperators; ++k) {
     row[py::str(std::string("emitted_") + operator_name(static_cast<Operator>(k)))] = m.emitted[k];
   }
