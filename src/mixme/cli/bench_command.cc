@@ -23,13 +23,9 @@ namespace {
 
 struct BenchArgs {
   std::string robot = "all";
-  std::string partition;  // "" = each robot's default; sizes a many-agent robot
-  double seconds = 2.0;
-  int rounds = 5;
-  int threads = 0;
-  int episode_length = 300;
-  std::vector<std::size_t> hidden = {64, 64};
-  bool single_agent = false;
+  // --partition ("" = each robot's default; sizes a many-agent robot), --seconds, --rounds,
+  // --threads, --episode-length, --hidden, --single-agent; robot and integrator per robot.
+  ThroughputOptions measure;
   bool episode_length_given = false;
   bool mpi = false;
   bool simd = false;
@@ -45,13 +41,13 @@ void run_particle_bench(const BenchArgs& args) {
     SpreadThroughputOptions o;
     o.task.agents = n;
     o.task.actions = parse_spread_actions(args.actions);
-    o.task.single_agent = args.single_agent;
-    o.task.hidden = args.hidden;
-    o.task.episode_length =
-        args.episode_length_given ? args.episode_length : SpreadConstants::kDefaultEpisodeLength;
-    o.seconds = args.seconds;
-    o.rounds = args.rounds;
-    o.threads = args.threads;
+    o.task.single_agent = args.measure.single_agent;
+    o.task.hidden = args.measure.hidden;
+    o.task.episode_length = args.episode_length_given ? args.measure.episode_length
+                                                      : SpreadConstants::kDefaultEpisodeLength;
+    o.seconds = args.measure.seconds;
+    o.rounds = args.measure.rounds;
+    o.threads = args.measure.threads;
     results.push_back(measure_spread_throughput(o));
     std::fprintf(stderr, "measured simple_spread N=%zu\n", n);
   }
@@ -69,23 +65,16 @@ std::vector<std::string> robots_to_measure(const std::string& robot) {
 }
 
 ThroughputOptions throughput_options(const BenchArgs& args, const std::string& robot) {
-  ThroughputOptions options;
+  ThroughputOptions options = args.measure;
   options.robot = robot;
-  options.single_agent = args.single_agent;
-  options.partition = args.partition;
-  options.hidden = args.hidden;
-  options.episode_length = args.episode_length;
-  options.seconds = args.seconds;
-  options.rounds = args.rounds;
-  options.threads = args.threads;
   options.integrator = parse_integrator(args.integrator);
   return options;
 }
 
 void run_bench(const BenchArgs& args) {
-  if (!(args.seconds > 0.0)) throw InputError("--seconds must be > 0");
-  if (args.threads < 0) throw InputError("--threads must be >= 0 (0 = all cores)");
-  if (args.rounds < 1) throw InputError("--rounds must be >= 1");
+  if (!(args.measure.seconds > 0.0)) throw InputError("--seconds must be > 0");
+  if (args.measure.threads < 0) throw InputError("--threads must be >= 0 (0 = all cores)");
+  if (args.measure.rounds < 1) throw InputError("--rounds must be >= 1");
   if (is_particle_task(args.robot)) {
     if (args.mpi || args.simd) throw InputError("--mpi and --simd measure robots only");
     run_particle_bench(args);
@@ -101,7 +90,7 @@ void run_bench(const BenchArgs& args) {
     }
     for (const std::string& robot : robots) {
       BenchArgs per_rank = args;
-      if (per_rank.threads == 0) per_rank.threads = 1;
+      if (per_rank.measure.threads == 0) per_rank.measure.threads = 1;
       const auto result = measure_mpi_throughput(throughput_options(per_rank, robot));
       if (result) {
         std::printf("%-12s %6d %9d %12.0f %12.0f %12.0f %8.3f %8.3f\n", result->robot.c_str(),
@@ -147,7 +136,9 @@ void run_bench(const BenchArgs& args) {
     results.push_back(measure_throughput(throughput_options(args, robot)));
     std::fprintf(stderr, "measured %s\n", robot.c_str());
   }
-  std::fputs(format_throughput_table(results, args.episode_length, args.rounds).c_str(), stdout);
+  std::fputs(
+      format_throughput_table(results, args.measure.episode_length, args.measure.rounds).c_str(),
+      stdout);
 }
 
 }  // namespace
@@ -169,33 +160,26 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--actions", args->actions, "simple_spread: continuous | discrete")
       ->capture_default_str();
-  cmd->add_option("--seconds", args->seconds, "seconds per measurement")
-      ->check(number_in(0.001, 86400.0))
-      ->capture_default_str();
-  cmd->add_option("--rounds", args->rounds,
-                  "interleaved rounds per measurement; each rate is the best round")
-      ->check(whole_number(1, 1000000))
-      ->capture_default_str();
-  cmd->add_option("--threads", args->threads,
-                  "threads for (c), or per rank with --mpi (0 = all cores; --mpi: 1)")
-      ->check(whole_number(0, 4096))
-      ->capture_default_str();
-  cmd->add_option("--episode-length", args->episode_length,
+  add_number_option(cmd, "--seconds", &args->measure.seconds, "seconds per measurement", 0.001,
+                    86400.0);
+  add_whole_option(cmd, "--rounds", &args->measure.rounds,
+                   "interleaved rounds per measurement; each rate is the best round", 1, 1000000);
+  add_whole_option(cmd, "--threads", &args->measure.threads,
+                   "threads for (c), or per rank with --mpi (0 = all cores; --mpi: 1)", 0, 4096);
+  cmd->add_option("--episode-length", args->measure.episode_length,
                   "control steps per episode (simple_spread: 25 unless given)")
       ->check(whole_number(1, 10000000))
       ->each([args](const std::string&) { args->episode_length_given = true; })
       ->capture_default_str();
-  cmd->add_option("--hidden", args->hidden,
-                  "hidden layer sizes of every agent's MLP (1..4096 each)")
-      ->check(whole_number(1, 4096))
-      ->capture_default_str();
-  cmd->add_option("--partition", args->partition,
+  add_whole_option(cmd, "--hidden", &args->measure.hidden,
+                   "hidden layer sizes of every agent's MLP (1..4096 each)", 1, 4096);
+  cmd->add_option("--partition", args->measure.partition,
                   "partition into agents (default: each robot's); for manyagent_swimmer and "
                   "manyagent_ant AxS also sizes the body, e.g. 16x1");
   cmd->add_option("--integrator", args->integrator,
                   "physics integrator, as robot.integrator: default | euler | rk4 | implicit")
       ->capture_default_str();
-  cmd->add_flag("--single-agent", args->single_agent,
+  cmd->add_flag("--single-agent", args->measure.single_agent,
                 "one MLP over the full observation instead of the default partition");
   cmd->add_flag("--mpi", args->mpi,
                 "run under mpirun: the MPI evaluator over all ranks vs rank 0's physics limit");

@@ -18,25 +18,22 @@ namespace mixme::cli {
 namespace {
 
 struct CorrectCommand {
-  std::string run;
-  int episodes = 8;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::uint64_t> threads;
+  StoredRunOptions stored{8};
   double max_step_share = 0.0;  // 0 = no budget
   std::string out;  // default <run>/corrected.json
   bool force = false;
 };
 
 void run_correct(const CorrectCommand& c) {
-  const std::string out = c.out.empty() ? c.run + "/corrected.json" : c.out;
+  const std::string out = c.out.empty() ? c.stored.run + "/corrected.json" : c.out;
   if (!c.out.empty()) check_output_file(out, c.force, "--out");
-  StoredRun run = load_run(c.run);
-  if (c.threads) run.config.threads = *c.threads;
-  const CorrectedMetrics m =
-      corrected_metrics(run, c.episodes, c.seed.value_or(kCorrectionSeed), c.max_step_share);
+  const StoredRun run = load_stored_run(c.stored);
+  const CorrectedMetrics m = corrected_metrics(run, c.stored.episodes,
+                                               c.stored.seed.value_or(kCorrectionSeed),
+                                               c.max_step_share);
   std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite (of %d asked), seed %llu, "
               "%llu control steps\n",
-              c.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
+              c.stored.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
               static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes,
               m.max_episodes, static_cast<unsigned long long>(m.seed),
               static_cast<unsigned long long>(m.env_steps));
@@ -64,21 +61,15 @@ void add_correct_command(CLI::App& app) {
       "correct",
       "corrected metrics of a run's archive: every elite re-evaluated K times, re-inserted with "
       "its median fitness and mean descriptor (uncertain QD)");
-  cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
-  cmd->add_option("--episodes", c->episodes, "re-evaluations per elite (K)")
-      ->check(whole_number(1, 100000))
-      ->capture_default_str();
-  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default 1668248178)")
-      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
-  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
-      ->check(whole_number(0, 4096));
+  add_stored_run_options(cmd, &c->stored, "re-evaluations per elite (K)", 100000,
+                         std::to_string(kCorrectionSeed));
   cmd->add_option("--max-step-share", c->max_step_share,
                   "hold the re-evaluation to this share of the run's training steps (K lowered, "
                   "at least 1); 0 = no limit")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
-  cmd->add_option("--out", c->out, "write the JSON here instead of <run>/corrected.json");
-  cmd->add_flag("--force", c->force, "overwrite the --out file if it exists");
+  add_output_file_options(cmd, "--out", &c->out,
+                          "write the JSON here instead of <run>/corrected.json", &c->force);
   cmd->callback([c] { run_correct(*c); });
 }
 

@@ -21,13 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 
 struct GeneraliseCommand {
-  std::string run;
+  StoredRunOptions stored{100};
   std::string perturbation;
   std::string multipliers;
-  int episodes = 100;
   std::size_t elites = 0;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::uint64_t> threads;
   std::string out;
   bool force = false;
 };
@@ -49,29 +46,29 @@ std::vector<double> parse_multipliers(const std::string& text) {
 }
 
 void run_generalise(const GeneraliseCommand& c) {
-  StoredRun run = load_run(c.run);
-  if (c.threads) run.config.threads = *c.threads;
+  const StoredRun run = load_stored_run(c.stored);
   const std::vector<double> multipliers = c.multipliers.empty()
                                               ? default_multipliers(c.perturbation)
                                               : parse_multipliers(c.multipliers);
   if (!run.config.is_robot()) {
-    throw InputError("generalise needs a robot run; " + c.run + " trained " + run.config.target());
+    throw InputError("generalise needs a robot run; " + c.stored.run + " trained " +
+                     run.config.target());
   }
   for (double m : multipliers) make_perturbation(c.perturbation, m);
-  if (c.episodes < 1) throw InputError("--episodes must be at least 1");
-  const std::uint64_t seed = c.seed.value_or(run.checkpoint.seed);
+  if (c.stored.episodes < 1) throw InputError("--episodes must be at least 1");
+  const std::uint64_t seed = c.stored.seed.value_or(run.checkpoint.seed);
   const std::string out =
-      c.out.empty() ? (fs::path(c.run) / ("generalise_" + c.perturbation + ".csv")).string()
+      c.out.empty() ? (fs::path(c.stored.run) / ("generalise_" + c.perturbation + ".csv")).string()
                     : c.out;
   check_output_file(out, c.force, c.out.empty() ? "the default output" : "--out");
-  std::printf("%s: %s, method %s; %s x {%s}, %d episodes per elite\n", c.run.c_str(),
+  std::printf("%s: %s, method %s; %s x {%s}, %d episodes per elite\n", c.stored.run.c_str(),
               run.config.target().c_str(), run.config.method.c_str(), c.perturbation.c_str(),
-              c.multipliers.empty() ? "defaults" : c.multipliers.c_str(), c.episodes);
+              c.multipliers.empty() ? "defaults" : c.multipliers.c_str(), c.stored.episodes);
   std::printf("%10s %18s %9s %14s %8s %8s\n", "multiplier", "max_median_fitness", "best_cell",
               "mean_median", "elites", "diverged");
   std::fflush(stdout);
   const auto rows = generalise(
-      run, c.perturbation, multipliers, c.episodes, seed,
+      run, c.perturbation, multipliers, c.stored.episodes, seed,
       [](const GeneralisationRow& r) {
         std::printf("%10.3f %18.4f %9lld %14.4f %8zu %8zu\n", r.multiplier, r.max_median_fitness,
                     static_cast<long long>(r.best_cell), r.mean_median, r.num_elites, r.diverged);
@@ -90,7 +87,8 @@ void add_generalise_command(CLI::App& app) {
       "generalise",
       "few-shot generalisation: every elite under scaled gravity or a weakened leg, median "
       "fitness per elite, max over elites, per multiplier");
-  cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
+  add_stored_run_options(cmd, &c->stored, "episodes per elite and multiplier", 1000000,
+                         "the run's");
   cmd->add_option("--perturbation", c->perturbation,
                   "what to perturb: " + join_choices(perturbation_names()))
       ->required()
@@ -98,18 +96,11 @@ void add_generalise_command(CLI::App& app) {
   cmd->add_option("--multipliers", c->multipliers,
                   "comma-separated multipliers (default gravity 0.25,0.75,...,4.75; leg "
                   "0.0,0.5,...,4.5)");
-  cmd->add_option("--episodes", c->episodes, "episodes per elite and multiplier")
-      ->check(whole_number(1, 1000000))
-      ->capture_default_str();
   cmd->add_option("--elites", c->elites,
                   "evaluate only the K elites of highest archived fitness (0 = every elite)")
       ->capture_default_str();
-  cmd->add_option("--seed", c->seed, "seed of the episodes' initial states (default: the run's)")
-      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
-  cmd->add_option("--threads", c->threads, "evaluation threads (default: the run's config)")
-      ->check(whole_number(0, 4096));
-  cmd->add_option("--out", c->out, "CSV file (default: RUN/generalise_<perturbation>.csv)");
-  cmd->add_flag("--force", c->force, "overwrite the --out file if it exists");
+  add_output_file_options(cmd, "--out", &c->out,
+                          "CSV file (default: RUN/generalise_<perturbation>.csv)", &c->force);
   cmd->callback([c] { run_generalise(*c); });
 }
 

@@ -97,7 +97,7 @@ void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "render", "Video / PNG frames of an elite's episode (headless OSMesa + ffmpeg)");
-  cmd->add_option("--run", o->run, "run folder (with checkpoint.h5)")->required();
+  add_run_option(cmd, &o->run);
   auto* cell = cmd->add_option("--cell", o->cell, "archive cell of the elite")
                    ->check(whole_number(0, std::numeric_limits<std::int64_t>::max()));
   auto* best = cmd->add_flag("--best", o->best, "the best elite (default if --cell is not given)");
@@ -106,37 +106,23 @@ void add_render_command(CLI::App& app) {
                   "video file (.mp4 = H.264; other extensions as ffmpeg "
                   "infers them)");
   cmd->add_option("--frames-dir", o->frames_dir, "also write PNG frames frame_00000.png, ...");
-  cmd->add_option("--width", o->width, "image width")
-      ->check(whole_number(1, 16384))
-      ->capture_default_str();
-  cmd->add_option("--height", o->height, "image height")
-      ->check(whole_number(1, 16384))
-      ->capture_default_str();
-  cmd->add_option("--fps", o->fps, "frames per second (0 = real time, 1 / control dt)")
-      ->check(number_in(0.0, 10000.0))
-      ->capture_default_str();
-  cmd->add_option("--length", o->length, "control steps at most (0 = the run's episode_length)")
-      ->check(whole_number(0, std::numeric_limits<int>::max()))
-      ->capture_default_str();
-  cmd->add_option("--episode", o->episode,
-                  "initial-state stream: Rng::stream(seed, kEvaluation, cell, episode)")
-      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
-      ->capture_default_str();
-  cmd->add_option("--gravity", o->gravity, "gravity multiplier")
-      ->check(number_in(0.0, 1000.0))
-      ->capture_default_str();
-  cmd->add_option("--leg-strength", o->leg_strength, "dysfunction-leg gear multiplier")
-      ->check(number_in(0.0, 1000.0))
-      ->capture_default_str();
-  cmd->add_option("--distance", o->distance, "camera distance (0 = 3 x the robot's radius)")
-      ->check(number_in(0.0, 1e6))
-      ->capture_default_str();
-  cmd->add_option("--azimuth", o->azimuth, "camera azimuth (degrees)")
-      ->check(number_in(-1e6, 1e6))
-      ->capture_default_str();
-  cmd->add_option("--elevation", o->elevation, "camera elevation (degrees)")
-      ->check(number_in(-1e6, 1e6))
-      ->capture_default_str();
+  add_whole_option(cmd, "--width", &o->width, "image width", 1, 16384);
+  add_whole_option(cmd, "--height", &o->height, "image height", 1, 16384);
+  add_number_option(cmd, "--fps", &o->fps, "frames per second (0 = real time, 1 / control dt)", 0.0,
+                    10000.0);
+  add_whole_option(cmd, "--length", &o->length,
+                   "control steps at most (0 = the run's episode_length)", 0,
+                   std::numeric_limits<int>::max());
+  add_whole_option(cmd, "--episode", &o->episode,
+                   "initial-state stream: Rng::stream(seed, kEvaluation, cell, episode)", 0,
+                   std::numeric_limits<std::uint64_t>::max());
+  add_number_option(cmd, "--gravity", &o->gravity, "gravity multiplier", 0.0, 1000.0);
+  add_number_option(cmd, "--leg-strength", &o->leg_strength, "dysfunction-leg gear multiplier", 0.0,
+                    1000.0);
+  add_number_option(cmd, "--distance", &o->distance, "camera distance (0 = 3 x the robot's radius)",
+                    0.0, 1e6);
+  add_number_option(cmd, "--azimuth", &o->azimuth, "camera azimuth (degrees)", -1e6, 1e6);
+  add_number_option(cmd, "--elevation", &o->elevation, "camera elevation (degrees)", -1e6, 1e6);
   cmd->callback([o] { run_render(*o); });
 }
 

@@ -63,6 +63,34 @@ void check_output_file(const std::string& path, bool force, const std::string& o
   }
 }
 
+void add_run_option(CLI::App* cmd, std::string* run) {
+  cmd->add_option("--run", *run, "run folder (with checkpoint.h5)")->required();
+}
+
+void add_stored_run_options(CLI::App* cmd, StoredRunOptions* o, const std::string& episodes_help,
+                            std::uint64_t max_episodes, const std::string& seed_default) {
+  add_run_option(cmd, &o->run);
+  add_whole_option(cmd, "--episodes", &o->episodes, episodes_help, 1, max_episodes);
+  cmd->add_option("--seed", o->seed,
+                  "seed of the episodes' initial states (default: " + seed_default + ")")
+      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()));
+  cmd->add_option("--threads", o->threads, "evaluation threads (default: the run's config)")
+      ->check(whole_number(0, 4096));
+}
+
+StoredRun load_stored_run(const StoredRunOptions& o) {
+  StoredRun run = load_run(o.run);
+  if (o.threads) run.config.threads = *o.threads;
+  return run;
+}
+
+CLI::Option* add_output_file_options(CLI::App* cmd, const std::string& name, std::string* path,
+                                     const std::string& help, bool* force) {
+  CLI::Option* option = cmd->add_option(name, *path, help);
+  cmd->add_flag("--force", *force, "overwrite the " + name + " file if it exists");
+  return option;
+}
+
 void add_config_options(CLI::App* cmd, ConfigOptions* o, bool with_seed) {
   cmd->add_option("--config", o->config_file, "YAML config file (keys: docs/USAGE.md)");
   cmd->add_option("--set", o->sets, "override a config key: --set key=value (repeatable)")

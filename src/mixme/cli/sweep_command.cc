@@ -10,7 +10,6 @@
 #include "mixme/cli/commands.h"
 #include "mixme/cli/run_options.h"
 #include "mixme/core/error.h"
-#include "mixme/experiment/memory_budget.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/sweep.h"
@@ -34,13 +33,6 @@ void run_sweep_command(const SweepCommand& c) {
   std::vector<SweepAxis> axes;
   for (const auto& g : c.grid) axes.push_back(parse_sweep_axis(g));
   const std::vector<std::uint64_t> seeds = parse_seeds(c.seeds);
-  // Every point must fit in memory before the first run starts.
-  for (const SweepPoint& point : sweep_points(axes)) {
-    ExperimentConfig cfg = base;
-    for (const auto& assignment : point.assignments) apply_config_override(assignment, &cfg);
-    validate_config(&cfg);
-    check_memory_budget(cfg);
-  }
   const std::size_t points = sweep_points(axes).size();
   std::printf("sweep: %zu points x %zu seeds = %zu runs of %s into %s\n", points, seeds.size(),
               points * seeds.size(), base.target().c_str(), c.out.c_str());

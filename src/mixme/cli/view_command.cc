@@ -20,22 +20,14 @@ namespace {
 struct ViewCommand {
   std::string run;
   std::string out;
-  std::vector<CellIndex> cells;
-  std::size_t replays = 16;
-  std::uint64_t episode = 0;
-  int length = 0;
+  ViewOptions view;  // --cells, --replays, --episode, --length
   bool force = false;
 };
 
 void run_view(const ViewCommand& c) {
   check_output_file(c.out, c.force, "--out");
   const StoredRun run = load_run(c.run);
-  ViewOptions options;
-  options.cells = c.cells;
-  options.replays = c.replays;
-  options.episode = c.episode;
-  options.length = c.length;
-  const ViewPage page = view_page(run, options);
+  const ViewPage page = view_page(run, c.view);
   write_file_atomically(c.out, page.html);
   std::printf("wrote %s: %.2f MB (three.js %.2f MB, %zu replays %.2f MB), cells", c.out.c_str(),
               page.html.size() / 1e6, page.library_bytes / 1e6, page.replay_cells.size(),
@@ -45,24 +37,16 @@ void run_view(const ViewCommand& c) {
 }
 
 struct StudyViewCommand {
+  StudyViewCommand() { study.replays.replays = 4; }
   std::string plan;
   std::string out;
-  std::string results_dir, runs_dir;
-  std::uint64_t seed = 0;
-  std::size_t replays = 4;
-  int length = 0;
+  StudyViewOptions study;  // --results, --runs, --seed, --replays, --length
   bool force = false;
 };
 
 void run_study_view(const StudyViewCommand& c) {
   check_output_file(c.out, c.force, "--out");
-  StudyViewOptions options;
-  options.results_dir = c.results_dir;
-  options.runs_dir = c.runs_dir;
-  options.seed = c.seed;
-  options.replays.replays = c.replays;
-  options.replays.length = c.length;
-  const StudyViewPage page = study_view_page(c.plan, options);
+  const StudyViewPage page = study_view_page(c.plan, c.study);
   write_file_atomically(c.out, page.html);
   std::printf(
       "wrote %s: %.2f MB (replays %.2f MB); %zu runs with archives and replays, %zu from recorded "
@@ -80,19 +64,17 @@ void add_study_view_command(CLI::App& study) {
       "write a study's explorer: one offline HTML file, a tab per robot with its methods' "
       "archives (one colour scale), replays and curves side by side");
   cmd->add_option("--plan", c->plan, "the study plan (YAML)")->required();
-  cmd->add_option("--out", c->out, "the HTML file to write")->required();
-  cmd->add_option("--results", c->results_dir, "recorded results (default results/<plan name>)");
-  cmd->add_option("--runs", c->runs_dir, "run folders (default runs/<plan name>)");
-  cmd->add_option("--seed", c->seed,
+  add_output_file_options(cmd, "--out", &c->out, "the HTML file to write", &c->force)->required();
+  cmd->add_option("--results", c->study.results_dir,
+                  "recorded results (default results/<plan name>)");
+  cmd->add_option("--runs", c->study.runs_dir, "run folders (default runs/<plan name>)");
+  cmd->add_option("--seed", c->study.seed,
                   "the seed shown per robot and method (default: the first with a run folder)")
       ->check(whole_number(1, std::numeric_limits<std::uint64_t>::max()));
-  cmd->add_option("--replays", c->replays, "replays per shown run (the best elite first)")
-      ->check(whole_number(1, 10000))
-      ->capture_default_str();
-  cmd->add_option("--length", c->length, "control steps per replay at most (0: the run's episode_length)")
-      ->check(whole_number(0, 1000000))
-      ->capture_default_str();
-  cmd->add_flag("--force", c->force, "overwrite --out if it exists");
+  add_whole_option(cmd, "--replays", &c->study.replays.replays,
+                   "replays per shown run (the best elite first)", 1, 10000);
+  add_whole_option(cmd, "--length", &c->study.replays.length,
+                   "control steps per replay at most (0: the run's episode_length)", 0, 1000000);
   cmd->callback([c] { run_study_view(*c); });
 }
 
@@ -102,24 +84,20 @@ void add_view_command(CLI::App& app) {
       "view",
       "write a run's archive explorer: one offline HTML file (archive map, click a cell to "
       "watch its team's replay in 3D, learning curves)");
-  cmd->add_option("--run", c->run, "run folder (with checkpoint.h5)")->required();
-  cmd->add_option("--out", c->out, "the HTML file to write")->required();
-  cmd->add_option("--cells", c->cells,
+  add_run_option(cmd, &c->run);
+  add_output_file_options(cmd, "--out", &c->out, "the HTML file to write", &c->force)->required();
+  cmd->add_option("--cells", c->view.cells,
                   "replay these cells too (repeatable; the best elite is always replayed)")
       ->check(whole_number(0, std::numeric_limits<std::int64_t>::max()))
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--replays", c->replays,
-                  "replays in all: the best, --cells, then elites spread over the archive")
-      ->check(whole_number(1, 100000))
-      ->capture_default_str();
-  cmd->add_option("--episode", c->episode,
-                  "the episode index of the initial states (mixme eval's first episode: 0)")
-      ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
-      ->capture_default_str();
-  cmd->add_option("--length", c->length, "control steps per replay at most (0: the run's episode_length)")
-      ->check(whole_number(0, 1000000))
-      ->capture_default_str();
-  cmd->add_flag("--force", c->force, "overwrite --out if it exists");
+  add_whole_option(cmd, "--replays", &c->view.replays,
+                   "replays in all: the best, --cells, then elites spread over the archive", 1,
+                   100000);
+  add_whole_option(cmd, "--episode", &c->view.episode,
+                   "the episode index of the initial states (mixme eval's first episode: 0)", 0,
+                   std::numeric_limits<std::uint64_t>::max());
+  add_whole_option(cmd, "--length", &c->view.length,
+                   "control steps per replay at most (0: the run's episode_length)", 0, 1000000);
   cmd->callback([c] { run_view(*c); });
 }
 

@@ -10,6 +10,7 @@
 #include "mixme/core/number_text.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/experiment/memory_budget.h"
 #include "mixme/experiment/run_folder.h"
 
 namespace mixme {
@@ -182,13 +183,14 @@ std::vector<SweepResult> run_sweep(const ExperimentConfig& base, const std::vect
                                    const std::string& out_dir, const TrainOptions& options,
                                    const std::function<void(const RunSummary&)>& on_run,
                                    TrainResult* interrupted) {
-  // Validate every point before the first run starts.
+  // Every point valid and fitting in memory before the first run starts.
   const std::vector<SweepPoint> points = sweep_points(axes);
   std::vector<ExperimentConfig> configs;
   for (const auto& p : points) {
     ExperimentConfig cfg = base;
     for (const auto& a : p.assignments) apply_config_override(a, &cfg);
     validate_config(&cfg);
+    check_memory_budget(cfg);
     configs.push_back(cfg);
   }
   std::vector<SweepResult> results;

@@ -60,7 +60,8 @@ struct SweepResult {
 };
 
 // The whole sweep in out_dir/<point>/seed_<s>; results ranked by mean final QD score (best
-// first). *interrupted is set (and the sweep stops) if a run was interrupted by a signal.
+// first). Every point is validated and checked to fit in memory (InputError) before the
+// first run starts. *interrupted is set (and the sweep stops) if a run was interrupted by a signal.
 std::vector<SweepResult> run_sweep(const ExperimentConfig& base, const std::vector<SweepAxis>& axes,
                                    const std::vector<std::uint64_t>& seeds,
                                    const std::string& out_dir, const TrainOptions& options,
