@@ -1,20 +1,9 @@
 #!/usr/bin/env bash
 # End-to-end checks of the mixme command: e2e.sh <mixme binary> <source dir> <scratch dir> <case>.
 set -uo pipefail
-MIXME="$1"; SRC="$2"; CASE="$4"
-# A fresh folder per run (mktemp -d), so concurrent runs never share a file; removed on success.
-mkdir -p "$3"; WORK="$(mktemp -d "$3/$4.XXXXXX")"; cd "$WORK"
-export MIXME_CACHE_DIR="$WORK/cvt_cache"  # not the user's ~/.cache
-trap 'status=$?; cd /; [ "$status" = 0 ] && rm -rf "$WORK"' EXIT
-
-fail() { echo "FAIL ($CASE): $*" >&2; exit 1; }
-# expect_exit CODE cmd...: runs cmd, stdout -> out.txt, stderr -> err.txt, checks its exit code.
-expect_exit() {
-  local want="$1"; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" = "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
-}
-lines() { wc -l <"$1" | tr -d ' '; }
+MIXME="$1"; SRC="$2"; CASE="$4"; TAG="$CASE"
+source "$(dirname "$0")/lib.sh"
+scratch "$3" "$4"
 
 case "$CASE" in
   every_robot)

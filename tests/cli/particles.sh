@@ -2,19 +2,9 @@
 # End-to-end checks of the mixme command on the particle world (simple_spread):
 # particles.sh <mixme binary> <source dir> <scratch dir> <case>.
 set -uo pipefail
-MIXME="$1"; SRC="$2"; CASE="$4"
-# A fresh folder per run (mktemp -d), so concurrent runs never share a file; removed on success.
-mkdir -p "$3"; WORK="$(mktemp -d "$3/$4.XXXXXX")"; cd "$WORK"
-export MIXME_CACHE_DIR="$WORK/cvt_cache"  # not the user's ~/.cache
-trap 'status=$?; cd /; [ "$status" = 0 ] && rm -rf "$WORK"' EXIT
-
-fail() { echo "FAIL (particles $CASE): $*" >&2; exit 1; }
-expect_exit() {
-  local want="$1"; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" = "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
-}
-lines() { wc -l <"$1" | tr -d ' '; }
+MIXME="$1"; SRC="$2"; CASE="$4"; TAG="particles $CASE"
+source "$(dirname "$0")/lib.sh"
+scratch "$3" "$4"
 SMALL=(--set iterations=3 --set batch_size=16 --set policy.hidden=8 --set archive.cells=32
        --set archive.cvt_samples=2000 --set threads=1)
 

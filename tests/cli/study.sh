@@ -6,15 +6,9 @@
 #   mpi     - mpirun: ranks side by side (--ranks-per-unit 1), one unit over 2 ranks, and 4 ranks
 #             as 2 groups of 2 side by side, all bit-identical to one process (needs MIXME_MPIEXEC)
 set -uo pipefail
-MIXME="$1"; WORK="$2/$3"; CASE="$3"
-rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
-
-fail() { echo "FAIL (study $CASE): $*" >&2; exit 1; }
-expect_exit() {
-  local want="$1"; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" = "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
-}
+MIXME="$1"; CASE="$3"; TAG="study $CASE"
+source "$(dirname "$0")/lib.sh"
+scratch "$2" "$3"
 # metrics.csv without the wall-clock column, for bit-for-bit comparisons.
 nowall() { cut -d, -f1-3,5- "$1"; }
 same_results() {  # same_results DIR_A DIR_B: every unit's metrics, generalisation, config

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/archive/archive_factory.h"
 #include "mixme/core/error.h"
@@ -47,13 +48,20 @@ EliteEvaluation noisy_elite(std::size_t i, std::size_t cells, int episodes, doub
   return e;
 }
 
+// n elites of `genes` genes on a line of n cells (noisy_elite: `episodes` draws of spread
+// sigma, from Rng(seed)), re-inserted with qd_offset.
+ArchiveStats reinserted_line(std::size_t n, std::size_t genes, int episodes, double sigma,
+                             std::uint64_t seed, double qd_offset) {
+  TeamBatch teams(TeamLayout({genes}), n);
+  Rng rng(seed);
+  std::vector<EliteEvaluation> evals;
+  for (std::size_t i = 0; i < n; ++i) evals.push_back(noisy_elite(i, n, episodes, sigma, rng));
+  return reinserted_stats(line_of_cells(n), teams, evals, qd_offset);
+}
+
 TEST(CorrectedMetrics, NoiselessElitesCorrectToThemselves) {
   const std::size_t n = 10;
-  TeamBatch teams(TeamLayout({3}), n);
-  Rng rng(1);
-  std::vector<EliteEvaluation> evals;
-  for (std::size_t i = 0; i < n; ++i) evals.push_back(noisy_elite(i, n, 5, 0.0, rng));
-  const ArchiveStats s = reinserted_stats(line_of_cells(n), teams, evals, 100.0);
+  const ArchiveStats s = reinserted_line(n, 3, 5, 0.0, 1, 100.0);
   EXPECT_EQ(s.num_elites, n);
   EXPECT_DOUBLE_EQ(s.coverage, 1.0);
   EXPECT_DOUBLE_EQ(s.qd_score_raw, 45.0);
@@ -64,11 +72,7 @@ TEST(CorrectedMetrics, NoiselessElitesCorrectToThemselves) {
 TEST(CorrectedMetrics, NoisyElitesCorrectToTheirKnownMean) {
   // Archived values would be the luckiest draws; the median of many episodes is the truth.
   const std::size_t n = 20;
-  TeamBatch teams(TeamLayout({2}), n);
-  Rng rng(7);
-  std::vector<EliteEvaluation> evals;
-  for (std::size_t i = 0; i < n; ++i) evals.push_back(noisy_elite(i, n, 401, 2.0, rng));
-  const ArchiveStats s = reinserted_stats(line_of_cells(n), teams, evals, 0.0);
+  const ArchiveStats s = reinserted_line(n, 2, 401, 2.0, 7, 0.0);
   EXPECT_EQ(s.num_elites, n);
   // 20 medians of 401 N(0, 2) draws: each within ~0.13 sd; their sum within ~0.6 sd.
   EXPECT_NEAR(s.qd_score_raw, 190.0, 2.0);
@@ -92,15 +96,7 @@ TEST(CorrectedMetrics, DivergedAndCollidingElitesAreHandled) {
 class TrainedRun : public ::testing::Test {
  protected:
   static ExperimentConfig hopper(const std::string& reset_states) {
-    ExperimentConfig cfg;
-    cfg.env = "hopper";
-    cfg.batch_size = 8;
-    cfg.iterations = 2;
-    cfg.episode_length = 40;
-    cfg.policy_hidden = {8};
-    cfg.archive_cells = 16;
-    cfg.archive_cvt_samples = 400;
-    cfg.threads = 2;
+    ExperimentConfig cfg = test_support::small_hopper_config(2, 40, 16, 400);
     cfg.reset_states = reset_states;
     validate_config(&cfg);
     return cfg;

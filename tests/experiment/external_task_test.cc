@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/rollout/robot_task.h"
 
@@ -27,12 +28,7 @@ ExternalProblem genes_problem() {
 }
 
 std::string error_of(const ExternalProblem& p) {
-  try {
-    validate_problem(p);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test_support::error_of([&] { validate_problem(p); });
 }
 
 TEST(ExternalTask, SpecLayoutAndSingleAgentFromAgentSizes) {
@@ -116,7 +112,7 @@ TEST(ExternalTask, ValidationNamesTheKey) {
   p = genes_problem();
   p.qd_offset = std::nan("");
   EXPECT_THAT(error_of(p), HasSubstr("problem.qd_offset"));
-  EXPECT_EQ(error_of(genes_problem()), "");
+  EXPECT_EQ(error_of(genes_problem()), "(no InputError)");
 }
 
 TEST(ExternalTask, ProblemYamlRoundTripsAndSplitsFromTheConfig) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/experiment.h"
 
@@ -25,12 +26,7 @@ ExperimentConfig hopper(std::vector<std::uint64_t> hidden) {
 }
 
 std::string budget_error(const ExperimentConfig& cfg) {
-  try {
-    check_memory_budget(cfg);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
+  return test_support::error_of([&] { check_memory_budget(cfg); });
 }
 
 TEST(MemoryBudget, GenesMatchTheTaskLayout) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/reevaluate.h"
@@ -99,16 +100,7 @@ TEST(ReevaluateTest, DefaultMultipliersFollowThePaper) {
 TEST(ReevaluateTest, GeneraliseTakesTheMaxOfPerEliteMedians) {
   const test_support::UniqueTempDir scratch("generalise_test");
   const fs::path dir = scratch.path() / "run";
-  ExperimentConfig cfg;
-  cfg.env = "hopper";
-  cfg.batch_size = 8;
-  cfg.iterations = 1;
-  cfg.episode_length = 30;
-  cfg.policy_hidden = {8};
-  cfg.archive_cells = 8;
-  cfg.archive_cvt_samples = 200;
-  cfg.threads = 2;
-  validate_config(&cfg);
+  const ExperimentConfig cfg = test_support::small_hopper_config(1, 30, 8, 200);
   train_new_run(cfg, dir.string(), {.quiet = true});
   const StoredRun run = load_run(dir.string());
   const auto cells = stored_elites(run.checkpoint);

@@ -112,26 +112,21 @@ TEST_P(MlpGradCheck, ParametersAndInputsMatchFiniteDifferences) {
   }
   const double h = 1e-6;
   const auto tol = [](double fd) { return 1e-4 + 1e-3 * std::abs(fd); };
-  for (std::size_t j = 0; j < p.size(); j += gc.stride) {
-    const double keep = p[j];
-    p[j] = keep + h;
-    const double up = reference_loss(shape, gc.head, p, x, upstream, batch);
-    p[j] = keep - h;
-    const double down = reference_loss(shape, gc.head, p, x, upstream, batch);
-    p[j] = keep;
-    const double fd = (up - down) / (2 * h);
-    ASSERT_NEAR(grad[j], fd, tol(fd)) << gc.name << " gene " << j;
-  }
-  for (std::size_t j = 0; j < x.size(); j += gc.stride) {
-    const double keep = x[j];
-    x[j] = keep + h;
-    const double up = reference_loss(shape, gc.head, p, x, upstream, batch);
-    x[j] = keep - h;
-    const double down = reference_loss(shape, gc.head, p, x, upstream, batch);
-    x[j] = keep;
-    const double fd = (up - down) / (2 * h);
-    ASSERT_NEAR(grad_in[j], fd, tol(fd)) << gc.name << " input " << j;
-  }
+  // Central differences of the reference loss in every stride-th entry of v (p or x).
+  const auto expect_gradient = [&](auto& v, const auto& analytic, const char* what) {
+    for (std::size_t j = 0; j < v.size(); j += gc.stride) {
+      const auto keep = v[j];
+      v[j] = keep + h;
+      const double up = reference_loss(shape, gc.head, p, x, upstream, batch);
+      v[j] = keep - h;
+      const double down = reference_loss(shape, gc.head, p, x, upstream, batch);
+      v[j] = keep;
+      const double fd = (up - down) / (2 * h);
+      ASSERT_NEAR(analytic[j], fd, tol(fd)) << gc.name << " " << what << " " << j;
+    }
+  };
+  expect_gradient(p, grad, "gene");
+  expect_gradient(x, grad_in, "input");
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -51,6 +51,23 @@ inline ExperimentConfig small_sphere_config(std::uint64_t iterations, std::uint6
   return cfg;
 }
 
+// A validated Hopper run of seconds: batches of 8, one hidden layer of 8, two threads, a CVT
+// of `cells` cells from `cvt_samples` samples.
+inline ExperimentConfig small_hopper_config(std::uint64_t iterations, std::uint64_t episode_length,
+                                            std::uint64_t cells, std::uint64_t cvt_samples) {
+  ExperimentConfig cfg;
+  cfg.env = "hopper";
+  cfg.batch_size = 8;
+  cfg.iterations = iterations;
+  cfg.episode_length = episode_length;
+  cfg.policy_hidden = {8};
+  cfg.archive_cells = cells;
+  cfg.archive_cvt_samples = cvt_samples;
+  cfg.threads = 2;
+  validate_config(&cfg);
+  return cfg;
+}
+
 // metrics.csv without the wall_time column (the one column that differs between equal runs).
 inline std::string metrics_without_time(const std::filesystem::path& p) {
   std::stringstream in(read_text(p));
