@@ -144,11 +144,11 @@ void run_bench(const BenchArgs& args) {
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
-  auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "bench",
+  const auto [cmd, args] = add_command<BenchArgs>(
+      app, "bench",
       "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
-      "on all threads (c), ratios and the paper workload's core-hours");
+      "on all threads (c), ratios and the paper workload's core-hours",
+      run_bench);
   cmd->add_option("--robot", args->robot,
                   "robot name or 'all' (the robots), or simple_spread (the particle world: "
                   "engine vs policy-only bound, --agents)")
@@ -185,7 +185,6 @@ void add_bench_command(CLI::App& app) {
                 "run under mpirun: the MPI evaluator over all ranks vs rank 0's physics limit");
   cmd->add_flag("--simd", args->simd,
                 "instead: the team policy's cost on every SIMD target this CPU runs");
-  cmd->callback([args] { run_bench(*args); });
 }
 
 }  // namespace mixme::cli

@@ -56,11 +56,11 @@ void run_correct(const CorrectCommand& c) {
 }  // namespace
 
 void add_correct_command(CLI::App& app) {
-  auto c = std::make_shared<CorrectCommand>();
-  CLI::App* cmd = app.add_subcommand(
-      "correct",
+  const auto [cmd, c] = add_command<CorrectCommand>(
+      app, "correct",
       "corrected metrics of a run's archive: every elite re-evaluated K times, re-inserted with "
-      "its median fitness and mean descriptor (uncertain QD)");
+      "its median fitness and mean descriptor (uncertain QD)",
+      run_correct);
   add_stored_run_options(cmd, &c->stored, "re-evaluations per elite (K)", 100000,
                          std::to_string(kCorrectionSeed));
   cmd->add_option("--max-step-share", c->max_step_share,
@@ -70,7 +70,6 @@ void add_correct_command(CLI::App& app) {
       ->capture_default_str();
   add_output_file_options(cmd, "--out", &c->out,
                           "write the JSON here instead of <run>/corrected.json", &c->force);
-  cmd->callback([c] { run_correct(*c); });
 }
 
 }  // namespace mixme::cli

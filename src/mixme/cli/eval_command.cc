@@ -78,9 +78,9 @@ void run_eval(const EvalCommand& c) {
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
-  auto c = std::make_shared<EvalCommand>();
-  CLI::App* cmd = app.add_subcommand(
-      "eval", "re-evaluate a run's elites over fresh episodes: fitness mean/std/median/min/max");
+  const auto [cmd, c] = add_command<EvalCommand>(
+      app, "eval",
+      "re-evaluate a run's elites over fresh episodes: fitness mean/std/median/min/max", run_eval);
   add_stored_run_options(cmd, &c->stored, "episodes per elite", 1000000, "the run's");
   cmd->add_flag("--best", c->best, "the elite with the highest archived fitness (the default)");
   cmd->add_option("--cell", c->cells, "these archive cells (repeatable)")
@@ -93,7 +93,6 @@ void add_eval_command(CLI::App& app) {
                   "(robot.integrator: default | euler | rk4 | implicit)");
   add_output_file_options(cmd, "--csv", &c->csv, "also write the table as CSV to this file",
                           &c->force);
-  cmd->callback([c] { run_eval(*c); });
 }
 
 }  // namespace mixme::cli

@@ -82,11 +82,11 @@ void run_generalise(const GeneraliseCommand& c) {
 }  // namespace
 
 void add_generalise_command(CLI::App& app) {
-  auto c = std::make_shared<GeneraliseCommand>();
-  CLI::App* cmd = app.add_subcommand(
-      "generalise",
+  const auto [cmd, c] = add_command<GeneraliseCommand>(
+      app, "generalise",
       "few-shot generalisation: every elite under scaled gravity or a weakened leg, median "
-      "fitness per elite, max over elites, per multiplier");
+      "fitness per elite, max over elites, per multiplier",
+      run_generalise);
   add_stored_run_options(cmd, &c->stored, "episodes per elite and multiplier", 1000000,
                          "the run's");
   cmd->add_option("--perturbation", c->perturbation,
@@ -101,7 +101,6 @@ void add_generalise_command(CLI::App& app) {
       ->capture_default_str();
   add_output_file_options(cmd, "--out", &c->out,
                           "CSV file (default: RUN/generalise_<perturbation>.csv)", &c->force);
-  cmd->callback([c] { run_generalise(*c); });
 }
 
 }  // namespace mixme::cli

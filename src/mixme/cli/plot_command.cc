@@ -68,9 +68,9 @@ void run_plot(const PlotOptions& o) {
 }  // namespace
 
 void add_plot_command(CLI::App& app) {
-  auto options = std::make_shared<PlotOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "plot", "Figures (PNG, SVG + JSON description) from run folders or generalise CSVs");
+  const auto [cmd, options] = add_command<PlotOptions>(
+      app, "plot", "Figures (PNG, SVG + JSON description) from run folders or generalise CSVs",
+      run_plot);
   cmd->add_option("--kind", options->kind,
                   "curves | archive | relative | generalisation | policy-size")
       ->capture_default_str();
@@ -94,7 +94,6 @@ void add_plot_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--python", options->python,
                   "python3 with matplotlib (default $MIXME_PYTHON or /usr/bin/python3)");
-  cmd->callback([options] { run_plot(*options); });
 }
 
 }  // namespace mixme::cli

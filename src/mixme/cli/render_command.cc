@@ -94,9 +94,9 @@ void run_render(const RenderCommandOptions&) {
 }  // namespace
 
 void add_render_command(CLI::App& app) {
-  auto o = std::make_shared<RenderCommandOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "Video / PNG frames of an elite's episode (headless OSMesa + ffmpeg)");
+  const auto [cmd, o] = add_command<RenderCommandOptions>(
+      app, "render", "Video / PNG frames of an elite's episode (headless OSMesa + ffmpeg)",
+      run_render);
   add_run_option(cmd, &o->run);
   auto* cell = cmd->add_option("--cell", o->cell, "archive cell of the elite")
                    ->check(whole_number(0, std::numeric_limits<std::int64_t>::max()));
@@ -123,7 +123,6 @@ void add_render_command(CLI::App& app) {
                     0.0, 1e6);
   add_number_option(cmd, "--azimuth", &o->azimuth, "camera azimuth (degrees)", -1e6, 1e6);
   add_number_option(cmd, "--elevation", &o->elevation, "camera elevation (degrees)", -1e6, 1e6);
-  cmd->callback([o] { run_render(*o); });
 }
 
 }  // namespace mixme::cli

@@ -70,9 +70,10 @@ void run_sweep_command(const SweepCommand& c) {
 }  // namespace
 
 void add_sweep_command(CLI::App& app) {
-  auto c = std::make_shared<SweepCommand>();
-  CLI::App* cmd = app.add_subcommand(
-      "sweep", "grid search over config keys with several seeds, ranked by mean final QD score");
+  const auto [cmd, c] = add_command<SweepCommand>(
+      app, "sweep",
+      "grid search over config keys with several seeds, ranked by mean final QD score",
+      run_sweep_command);
   add_config_options(cmd, &c->config, false);
   cmd->add_option("--grid", c->grid,
                   "an axis: key=v1,v2,... (repeatable); list values join elements with 'x', "
@@ -83,7 +84,6 @@ void add_sweep_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", c->out, "sweep folder: <point>/seed_<s> runs and sweep.csv")->required();
   cmd->add_flag("--progress", c->progress, "show every run's progress lines on stderr");
-  cmd->callback([c] { run_sweep_command(*c); });
 }
 
 }  // namespace mixme::cli

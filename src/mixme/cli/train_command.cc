@@ -111,9 +111,9 @@ void run_train(const TrainCommand& c) {
 }  // namespace
 
 void add_train_command(CLI::App& app) {
-  auto c = std::make_shared<TrainCommand>();
-  CLI::App* cmd = app.add_subcommand(
-      "train", "run MAP-Elites (single, naive or mixme) on a robot or a benchmark task");
+  const auto [cmd, c] = add_command<TrainCommand>(
+      app, "train", "run MAP-Elites (single, naive or mixme) on a robot or a benchmark task",
+      run_train);
   add_config_options(cmd, &c->config, true);
   cmd->add_option("--out", c->out, "run folder to create (must not exist or be empty)");
   cmd->add_option("--seeds", c->seeds,
@@ -122,7 +122,6 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--resume", c->resume,
                   "continue the run in this folder (or every --out/seed_<s> in it) exactly");
   cmd->add_flag("--quiet", c->quiet, "no progress lines on stderr (log.txt still has them)");
-  cmd->callback([c] { run_train(*c); });
 }
 
 }  // namespace mixme::cli

@@ -58,11 +58,11 @@ void run_study_view(const StudyViewCommand& c) {
 }  // namespace
 
 void add_study_view_command(CLI::App& study) {
-  auto c = std::make_shared<StudyViewCommand>();
-  CLI::App* cmd = study.add_subcommand(
-      "view",
+  const auto [cmd, c] = add_command<StudyViewCommand>(
+      study, "view",
       "write a study's explorer: one offline HTML file, a tab per robot with its methods' "
-      "archives (one colour scale), replays and curves side by side");
+      "archives (one colour scale), replays and curves side by side",
+      run_study_view);
   cmd->add_option("--plan", c->plan, "the study plan (YAML)")->required();
   add_output_file_options(cmd, "--out", &c->out, "the HTML file to write", &c->force)->required();
   cmd->add_option("--results", c->study.results_dir,
@@ -75,15 +75,14 @@ void add_study_view_command(CLI::App& study) {
                    "replays per shown run (the best elite first)", 1, 10000);
   add_whole_option(cmd, "--length", &c->study.replays.length,
                    "control steps per replay at most (0: the run's episode_length)", 0, 1000000);
-  cmd->callback([c] { run_study_view(*c); });
 }
 
 void add_view_command(CLI::App& app) {
-  auto c = std::make_shared<ViewCommand>();
-  CLI::App* cmd = app.add_subcommand(
-      "view",
+  const auto [cmd, c] = add_command<ViewCommand>(
+      app, "view",
       "write a run's archive explorer: one offline HTML file (archive map, click a cell to "
-      "watch its team's replay in 3D, learning curves)");
+      "watch its team's replay in 3D, learning curves)",
+      run_view);
   add_run_option(cmd, &c->run);
   add_output_file_options(cmd, "--out", &c->out, "the HTML file to write", &c->force)->required();
   cmd->add_option("--cells", c->view.cells,
@@ -98,7 +97,6 @@ void add_view_command(CLI::App& app) {
                    std::numeric_limits<std::uint64_t>::max());
   add_whole_option(cmd, "--length", &c->view.length,
                    "control steps per replay at most (0: the run's episode_length)", 0, 1000000);
-  cmd->callback([c] { run_view(*c); });
 }
 
 }  // namespace mixme::cli
