@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "mixme/core/error.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/run_folder.h"
 
 namespace mixme {
