@@ -1,0 +1,101 @@
+"""Which report a set of study folders gets (main, with variant and policy size, or
+scaling), and writing it with its figures."""
+
+from __future__ import annotations
+
+import os
+from typing import Optional
+
+from .constants import ALPHA, PLAN_FILE, REPORT
+from .errors import StudyError
+from .figures import (figure_generalisation, figure_learning_curves, figure_policy_size, figure_relative)
+from .report import protocol_of, read_notes, render_report
+from .scaling import report_scaling
+from .units import is_scaling_study, read_study
+
+
+# the source tree: python/mixme_study/ -> python/ -> the repository
+SOURCE_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def _studies_dir(results: str, override: Optional[str]) -> Optional[str]:
+    if override:
+        return override
+    # results/<plan> lives in the repository beside studies/
+    for candidate in (os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(results))),
+                                   "studies"),
+                      os.path.join(SOURCE_DIR, "studies")):
+        if os.path.isdir(candidate):
+            return candidate
+    return None
+
+
+def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
+           studies_dir: Optional[str] = None, alpha: float = ALPHA) -> dict:
+    """Reads the study folders, writes figures and the Markdown report; returns the paths."""
+    studies = [read_study(r) for r in results]
+    scaling = [s for s in studies if is_scaling_study(s)]
+    if scaling:
+        if len(studies) > 1:
+            raise StudyError(f"{scaling[0].folder}: a scaling study (variants that change the "
+                             f"number of agents) is reported on its own; give only its "
+                             f"--results (or --plan)")
+        if os.path.basename(out) == "RESULTS.md":
+            # `mixme study report` defaults to --out RESULTS.md, the main study's report
+            raise StudyError(f"{scaling[0].folder} is a scaling study: its report does not "
+                             f"replace RESULTS.md; give --out docs/SCALING.md (and --figures "
+                             f"docs/figures/scaling)")
+        sdir = _studies_dir(scaling[0].folder, studies_dir)
+        notes_path = os.path.join(sdir, f"{scaling[0].name}-notes.md") if sdir else None
+        notes = None
+        if notes_path and os.path.isfile(notes_path):
+            with open(notes_path) as f:
+                notes = f.read()
+        return report_scaling(scaling[0], out, figures_dir, x, alpha, notes)
+    mains = [s for s in studies if not s.is_policy_size]
+    policies = [s for s in studies if s.is_policy_size]
+    # the main study: the one recorded under the paper's evaluation protocol (per-slot reset
+    # states), else the first; a second non-policy-size study is the variant
+    main_study = next((s for s in mains if protocol_of(s) == "per_slot"),
+                      mains[0] if mains else studies[0])
+    variant = next((s for s in mains if s is not main_study), None)
+
+    def policy_for(s):
+        same = [p for p in policies if protocol_of(p) == protocol_of(s)]
+        return same[0] if same else None
+    policy = policy_for(main_study) if variant else (policies[0] if policies else None)
+    if main_study.is_policy_size and policy is None:
+        policy = main_study
+    variant_policy = policy_for(variant) if variant else None
+    figures = {}
+    for name, make in (("learning_curves", lambda: figure_learning_curves(main_study,
+                                                                          figures_dir, x)),
+                       ("relative_qd", lambda: figure_relative(main_study, figures_dir)),
+                       ("generalisation", lambda: figure_generalisation(main_study,
+                                                                        figures_dir)),
+                       ("policy_size", lambda: figure_policy_size(policy or variant_policy,
+                                                                  figures_dir)
+                        if (policy or variant_policy) else [])):
+        written = make()
+        png = next((p for p in written if p.endswith(".png")), None)
+        if png:
+            figures[name] = png
+
+    def notes_of(s):
+        sdir = _studies_dir(s.folder, studies_dir)
+        notes = read_notes(os.path.join(sdir, f"{s.name}-notes.md")) if sdir else {}
+        deviations = None
+        if sdir and os.path.isfile(os.path.join(sdir, f"{s.name}-deviations.md")):
+            with open(os.path.join(sdir, f"{s.name}-deviations.md")) as f:
+                deviations = f.read()
+        return notes, deviations
+    notes, deviations = notes_of(main_study)
+    vnotes, vdeviations = notes_of(variant) if variant else ({}, None)
+    plans = " ".join(f"--plan {PLAN_FILE.format(plan=x.name)}" for x in studies)
+    command = REPORT.format(plans=plans, out=out, figures=figures_dir)
+    text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha,
+                         variant, variant_policy, vnotes, vdeviations)
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    with open(out, "w") as f:
+        f.write(text)
+    return {"report": out, **figures}
