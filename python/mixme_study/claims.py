@@ -13,7 +13,7 @@ from .constants import ALPHA, METRICS_NEEDED, MIN_SEEDS, PERTURBATIONS
 from .curves import pair_trend
 from .groups import group_label, group_sort_key
 from .stats import holm, spearman_permutation_p, spearman_rho
-from .units import Study, plan_generalisation
+from .units import Study, plan_perturbations
 from .verdicts import (A_HIGHER, B_HIGHER, Claim, Comparison, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED,
     VERSION_LABELS, decide_family, family_members, finals, finish_claim, join_versions,
     measure, unit_value)
@@ -186,7 +186,7 @@ def build_claims(study: Study, policy: Optional[Study], alpha: float = ALPHA) ->
               "best single noisy episode). All comparisons must hold.")
     claims.append(c)
 
-    perts = [p for p in PERTURBATIONS if p in plan_generalisation(study.plan)] or \
+    perts = [p for p in PERTURBATIONS if p in plan_perturbations(study.plan)] or \
         sorted({p for u in study.units for p in u.generalisation})
     gen_many = [r for r in SCOPE_GENERALISATION if r in SCOPE_MANY]
     g_in, _ = split_scope(study, SCOPE_GENERALISATION)
@@ -326,7 +326,7 @@ def claim_gravity_mixed(study: Study, scope: list, alpha: float) -> Claim:
               "drops significantly more and on another significantly less; not reproduced: "
               "every robot decided and none disagree in direction (one direction everywhere, or "
               "equal; needs two robots); inconclusive otherwise.")
-    if "gravity" not in plan_generalisation(study.plan) and \
+    if "gravity" not in plan_perturbations(study.plan) and \
             not any("gravity" in u.generalisation for u in study.units):
         c.note = " No gravity generalisation in this study."
         return c

@@ -49,6 +49,9 @@ def plan_summary_lines(study: Study) -> list:
     if plan.get("description"):
         lines.insert(0, f"- {plan['description']}.")
 
+    def listed(v) -> str:  # a list of the plan as written: [a, b]
+        return "[" + ", ".join(map(str, v)) + "]" if isinstance(v, list) else str(v)
+
     def settings(mapping: dict) -> str:
         return ", ".join(f"{k} = {v}" for k, v in mapping.items())
 
@@ -64,7 +67,7 @@ def plan_summary_lines(study: Study) -> list:
         parts = []
         for k, v in gen.items():
             if isinstance(v, dict):
-                parts.append(f"{k}: " + "; ".join(f"{kk} = {vv}" for kk, vv in v.items()))
+                parts.append(f"{k}: " + "; ".join(f"{kk} = {listed(vv)}" for kk, vv in v.items()))
             elif isinstance(v, list):
                 parts.append(f"{k} = {', '.join(map(str, v))}")
             else:

@@ -12,7 +12,7 @@ from typing import Any, Iterable, Optional
 
 import numpy as np
 
-from .constants import GENERALISATION_NEEDED, METRICS_NEEDED, PERTURBATIONS, SUMMARY_KEYS
+from .constants import GENERALISATION_NEEDED, METRICS_NEEDED, SUMMARY_KEYS
 from .errors import StudyError
 from .groups import group_sort_key
 
@@ -117,96 +117,84 @@ class Study:
             not is_scaling_study(self)
 
 
-def _names(value, what: str, plan_path: str) -> list:
-    """A plan list of names: a list of strings, a list of mappings with a name, or a mapping
-    name -> settings."""
-    if value is None:
-        return []
-    if isinstance(value, dict):
-        return [str(k) for k in value]
-    if isinstance(value, (list, tuple)):
-        out = []
-        for item in value:
-            if isinstance(item, dict):
-                name = next((item[k] for k in ("name", "robot", "method", "variant", "id")
-                             if k in item), None)
-                if name is None:
-                    raise StudyError(f"{plan_path}: an entry of '{what}' has no name: {item}")
-                out.append(str(name))
-            else:
-                out.append(str(item))
-        return out
-    if isinstance(value, str):
-        return [s.strip() for s in value.split(",") if s.strip()]
-    raise StudyError(f"{plan_path}: '{what}' must be a list or mapping, not {value!r}")
+UNITS_FORMAT = 1           # the units.json format this report reads
+UNITS_KEYS = ("name", "robots", "methods", "variants", "seeds", "units", "plan_text")
+UNIT_KEYS = ("id", "robot", "method", "variant", "seed")
 
 
+# The plan as units.json describes it (study_units.h): lists the C++ parser expanded, and the
+# plan's settings as written (every scalar a string).
 def plan_robots(plan: dict) -> list:
-    return _names(plan.get("robots"), "robots", plan.get("_path", "plan.yaml"))
+    return list(plan["robots"])
 
 
 def plan_methods(plan: dict) -> list:
-    return _names(plan.get("methods"), "methods", plan.get("_path", "plan.yaml"))
+    return list(plan["methods"])
 
 
 def plan_variants(plan: dict) -> list:
-    return _names(plan.get("variants"), "variants", plan.get("_path", "plan.yaml"))
+    return list(plan["variants"])
 
 
 def plan_seeds(plan: dict) -> list:
-    value = plan.get("seeds")
-    path = plan.get("_path", "plan.yaml")
-    if value is None:
-        return []
-    if isinstance(value, bool):
-        raise StudyError(f"{path}: 'seeds' must be a count, a list or a range 'a-b'")
-    if isinstance(value, int):
-        return list(range(1, value + 1))
-    if isinstance(value, (list, tuple)):
-        try:
-            return [int(s) for s in value]
-        except (TypeError, ValueError):
-            raise StudyError(f"{path}: 'seeds' must list integers, not {value!r}") from None
-    if isinstance(value, str):
-        out = []
-        for part in value.split(","):
-            part = part.strip()
-            m = re.fullmatch(r"(\d+)\s*-\s*(\d+)", part)
-            if m:
-                out.extend(range(int(m.group(1)), int(m.group(2)) + 1))
-            elif part.isdigit():
-                out.append(int(part))
-            else:
-                raise StudyError(f"{path}: bad seed '{part}' in 'seeds' (valid: a count, a "
-                                 f"list, or ranges like 1-10)")
-        return out
-    raise StudyError(f"{path}: 'seeds' must be a count, a list or a range 'a-b'")
+    return [int(s) for s in plan["seeds"]]
 
 
-def plan_generalisation(plan: dict) -> dict:
-    """perturbation -> multipliers (empty when the plan has no generalisation)."""
-    g = plan.get("generalisation") or plan.get("generalization") or {}
-    if not isinstance(g, dict) or not g:
-        return {}
-    mult = g.get("multipliers")
-    if isinstance(mult, dict):
-        return {str(k): list(v) if isinstance(v, (list, tuple)) else v for k, v in mult.items()}
-    perts = g.get("perturbations") or list(PERTURBATIONS)
-    return {str(p): mult for p in _names(perts, "generalisation.perturbations", "plan.yaml")}
+def plan_perturbations(plan: dict) -> list:
+    """The perturbations the report expects a generalise_<p>.csv of: those the plan gives
+    multipliers for when it gives any, else all the plan's perturbations. (The first rule is
+    the former plan reader's: a plan that sets multipliers for gravity alone, as
+    paper-protocol, is read as a gravity-only generalisation.)"""
+    given = plan.get("generalisation")
+    multipliers = given.get("multipliers") if isinstance(given, dict) else None
+    if isinstance(multipliers, dict):
+        return [str(p) for p in multipliers]
+    return [str(p) for p in plan.get("perturbations") or []]
 
 
-def _read_yaml(path: str) -> tuple[Any, str]:
-    import yaml
+def read_units_json(folder: str) -> dict:
+    """<folder>/units.json, checked: the plan's units as the C++ study driver expanded them."""
+    path = os.path.join(folder, "units.json")
+    if not os.path.isfile(path):
+        raise StudyError(f"results folder lacks units.json (the plan's units; `mixme study "
+                         f"run` writes it, and for recorded results `mixme study units --plan "
+                         f"studies/<plan>.yaml`): {path}")
     try:
         with open(path) as f:
-            text = f.read()
-        return yaml.safe_load(text), text
-    except OSError as e:
-        raise StudyError(f"cannot read {path}: {e.strerror}") from None
-    except UnicodeDecodeError:
-        raise StudyError(f"{path} is not a text file (a plan is YAML)") from None
-    except yaml.YAMLError as e:
-        raise StudyError(f"{path} is not valid YAML: {str(e).splitlines()[0]}") from None
+            plan = json.load(f)
+    except json.JSONDecodeError as e:
+        raise StudyError(f"{path} is not valid JSON: {e.msg} (line {e.lineno})") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise StudyError(f"cannot read {path}: {e}") from None
+    if not isinstance(plan, dict):
+        raise StudyError(f"{path} is not a JSON object")
+    if plan.get("format") != UNITS_FORMAT:
+        raise StudyError(f"{path}: format {plan.get('format')!r}, this report reads format "
+                         f"{UNITS_FORMAT} (rewrite it with `mixme study units`)")
+    missing = [k for k in UNITS_KEYS if k not in plan]
+    if missing:
+        raise StudyError(f"{path} lacks {', '.join(missing)}")
+    for k in ("robots", "methods", "variants", "seeds", "units"):
+        if not isinstance(plan[k], list):
+            raise StudyError(f"{path}: '{k}' must be a list, not {plan[k]!r}")
+    for u in plan["units"]:
+        if not isinstance(u, dict) or any(k not in u for k in UNIT_KEYS):
+            raise StudyError(f"{path}: a unit lacks one of {', '.join(UNIT_KEYS)}: {u!r}")
+    plan["_path"] = path
+    return plan
+
+
+def expected_units(plan: dict) -> list:
+    """The ids of the plan's units, robot-major (robots, methods, variants, seeds in the plan's
+    order)."""
+    order = [{v: k for k, v in enumerate(plan[key])} for key in ("robots", "methods")]
+    variants = {v: k for k, v in enumerate(plan["variants"])}
+    seeds = {int(v): k for k, v in enumerate(plan["seeds"])}
+
+    def key(u):
+        return (order[0].get(u["robot"], 0), order[1].get(u["method"], 0),
+                variants.get(u["variant"], -1), seeds.get(int(u["seed"]), 0))
+    return [str(u["id"]) for u in sorted(plan["units"], key=key)]
 
 
 def _read_csv(path: str, needed: Iterable[str]):
@@ -276,18 +264,9 @@ def read_study(folder: str) -> Study:
     folder = os.path.normpath(folder)
     if not os.path.isdir(folder):
         raise StudyError(f"results folder not found: {folder}")
-    plan_path = os.path.join(folder, "plan.yaml")
-    if not os.path.isfile(plan_path):
-        raise StudyError(f"results folder lacks plan.yaml (expected "
-                         f"results/<plan>/plan.yaml): {plan_path}")
-    plan, plan_text = _read_yaml(plan_path)
-    if plan is None:
-        plan = {}
-    if not isinstance(plan, dict):
-        raise StudyError(f"{plan_path} is not a mapping")
-    plan["_path"] = plan_path
-    name = str(plan.get("name") or os.path.basename(folder))
-    perturbations = list(plan_generalisation(plan))
+    plan = read_units_json(folder)
+    name = str(plan["name"] or os.path.basename(folder))
+    perturbations = plan_perturbations(plan)
     units, unfinished, gen_missing = [], [], []
     for root, dirs, files in os.walk(folder):
         dirs.sort()
@@ -304,14 +283,11 @@ def read_study(folder: str) -> Study:
                              f"folder is {rel}")
         units.append(unit)
         gen_missing.extend((unit.unit_id, p) for p in absent)
-    robots, methods, seeds = plan_robots(plan), plan_methods(plan), plan_seeds(plan)
-    variants = plan_variants(plan) or [None]
-    expected = [f"{r}/{unit_group(m, v)}/seed{s}" for r in robots for m in methods
-                for v in variants for s in seeds]
+    expected = expected_units(plan)
     if not units and not expected:
         raise StudyError(f"{folder}: no finished units (seed<k>/summary.json) and the plan "
                          f"lists no robots x methods x seeds")
-    return Study(name, folder, plan, plan_text, units, expected, unfinished, gen_missing)
+    return Study(name, folder, plan, str(plan["plan_text"]), units, expected, unfinished, gen_missing)
 
 
 def partition_agents(value) -> Optional[int]:
@@ -323,14 +299,12 @@ def partition_agents(value) -> Optional[int]:
 
 def plan_variant_agents(plan: dict) -> dict:
     """variant -> number of agents, for the plan's variants that set `partition: AxS`."""
-    variants = plan.get("variants")
     out = {}
-    if isinstance(variants, dict):
-        for name, settings in variants.items():
-            if isinstance(settings, dict):
-                agents = partition_agents(settings.get("partition"))
-                if agents is not None:
-                    out[str(name)] = agents
+    for name, settings in (plan.get("variant_settings") or {}).items():
+        if isinstance(settings, dict):
+            agents = partition_agents(settings.get("partition"))
+            if agents is not None:
+                out[str(name)] = agents
     return out
 
 

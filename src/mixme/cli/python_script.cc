@@ -79,6 +79,16 @@ fs::path find_python_script(const std::string& file_name) {
                    "\n(set MIXME_PYTHON_DIR to the folder holding it)");
 }
 
+std::vector<std::string> python_module_command(const std::string& interpreter,
+                                               const std::string& package) {
+  const fs::path dir = find_python_script(package + "/__main__.py").parent_path().parent_path();
+  const char* old = std::getenv("PYTHONPATH");
+  std::string path = dir.string();
+  if (old != nullptr && *old != '\0') path.append(":").append(old);
+  setenv("PYTHONPATH", path.c_str(), 1);
+  return {interpreter, "-m", package};
+}
+
 std::string python_interpreter(const std::string& option) {
   if (!option.empty()) return option;
   const char* env = std::getenv("MIXME_PYTHON");

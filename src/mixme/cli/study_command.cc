@@ -1,5 +1,6 @@
-// `mixme study`: run a study plan unit by unit (run), show what is recorded (status), and
-// rebuild RESULTS.md and its figures from the recorded data (report). docs/STUDY.md.
+// `mixme study`: run a study plan unit by unit (run), show what is recorded (status), list its
+// units for the report (units), and rebuild RESULTS.md and its figures from the recorded data
+// (report). docs/STUDY.md.
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -23,6 +24,7 @@
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/study.h"
 #include "mixme/experiment/study_slurm.h"
+#include "mixme/experiment/study_units.h"
 #ifdef MIXME_WITH_MPI
 #include "mixme/rollout/mpi_evaluator.h"
 #include "mixme/rollout/mpi_session.h"
@@ -280,9 +282,9 @@ void report_command(const StudyCommand& c) {
   if (!c.results.empty() && plans.size() > 1) {
     throw InputError("--results names one plan's results folder; give one --plan with it");
   }
-  std::vector<std::string> args = {python_interpreter(c.python),
-                                   find_python_script("mixme_study.py").string(), "report", "--out",
-                                   c.out};
+  std::vector<std::string> args = python_module_command(python_interpreter(c.python),
+                                                        "mixme_study");
+  args.insert(args.end(), {"report", "--out", c.out});
   if (!c.figures.empty()) args.insert(args.end(), {"--figures", c.figures});
   for (const auto& plan : plans) {
     const std::string dir =
@@ -291,9 +293,18 @@ void report_command(const StudyCommand& c) {
       throw InputError("no recorded results of plan " + plan.name + " in '" + dir +
                        "' (run `mixme study run --plan " + plan.path + "` first)");
     }
+    write_study_units(plan, dir);  // the report reads the units from it, not the plan
     args.insert(args.end(), {"--results", dir});
   }
   run_python_script(args, "mixme: error: ", "study report script");
+}
+
+void units_command(const StudyCommand& c) {
+  const auto plans = read_plans(c);
+  const StudyPlan& plan = the_plan(plans, "units");
+  const std::string dir =
+      c.results.empty() ? (fs::path("results") / plan.name).string() : c.results;
+  std::printf("wrote %s\n", write_study_units(plan, dir).c_str());
 }
 
 fs::path executable_path() {
@@ -392,6 +403,12 @@ void add_study_command(CLI::App& app) {
   report->add_option("--figures", c->figures, "figures folder (default: beside --out)");
   report->add_option("--python", c->python, "python3 with matplotlib, pandas and numpy");
   report->callback([c] { report_command(*c); });
+
+  CLI::App* units = study->add_subcommand(
+      "units", "write results/<plan>/units.json (the plan's units, read by the report) "
+               "without running anything");
+  add_common(units, c.get());
+  units->callback([c] { units_command(*c); });
 
   CLI::App* slurm = study->add_subcommand(
       "slurm",

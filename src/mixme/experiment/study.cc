@@ -25,6 +25,7 @@
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_lock.h"
 #include "mixme/experiment/stop_signal.h"
+#include "mixme/experiment/study_units.h"
 #include "mixme/experiment/train.h"
 
 namespace mixme {
@@ -259,6 +260,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     write_file_atomically(tmp.string(), slurp(plan.path));
     fs::rename(tmp, results / "plan.yaml");
   }
+  write_study_units(plan, results.string());  // the report's list of the plan's units
 
   StudyResult out;
   out.units = units.size();
