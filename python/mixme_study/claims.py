@@ -14,9 +14,10 @@ from .curves import pair_trend
 from .groups import group_label, group_sort_key
 from .stats import holm, spearman_permutation_p, spearman_rho
 from .units import Study, plan_perturbations
-from .verdicts import (A_HIGHER, B_HIGHER, Claim, Comparison, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED,
-    VERSION_LABELS, decide_family, family_members, finals, finish_claim, join_versions,
-    measure, unit_value)
+from .verdicts import (
+    A_HIGHER, B_HIGHER, Claim, Comparison, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED,
+    VERSION_LABELS, decide_family, family_members, finals, finish_claim, join_versions, measure,
+    unit_value)
 
 
 PAPER = "paper.tex"

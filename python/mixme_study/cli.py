@@ -31,7 +31,7 @@ def main(argv: Optional[list] = None) -> int:
                      help="a study folder results/<plan> (repeat: e.g. the policy-size plan)")
     rep.add_argument("--out", required=True, help="the Markdown report to write")
     rep.add_argument("--figures", help="folder for the figures (PNG + SVG; default: "
-                                        "figures/ beside --out)")
+                     "figures/ beside --out)")
     rep.add_argument("--x", default="env_steps", choices=("env_steps", "evaluations"),
                      help="x axis of the learning curves")
     rep.add_argument("--studies", help="folder with <plan>-notes.md and <plan>-deviations.md "

@@ -53,7 +53,7 @@ def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> 
                 mean, lo, hi = mean_band(table)
                 colour = colour_of(g, groups)
                 ax.plot(grid, mean, color=colour, lw=1.5, label=f"{group_label(g)} "
-                                                                 f"(n={len(units)})")
+                        f"(n={len(units)})")
                 if len(units) > 1:
                     ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
             agents = study.agents(robot)

@@ -11,7 +11,8 @@ from typing import Optional
 import numpy as np
 
 from .claims import PAPER, build_claims
-from .constants import (ALPHA, CONFIDENCE, END_WINDOW, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT,
+from .constants import (
+    ALPHA, CONFIDENCE, END_WINDOW, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT,
     RUN_STUDY, RUN_UNIT)
 from .groups import group_label
 from .stats import t_interval, t_power, t_ppf
@@ -80,6 +81,7 @@ def plan_summary_lines(study: Study) -> list:
     if recorded:
         lines.append("- Recorded batch size x episode length (summary.json): " + "; ".join(
             f"{r} {b} x {e}" for r, b, e in recorded) + ".")
+
     def hidden_text(v) -> str:
         return "x".join(map(str, v)) if isinstance(v, (list, tuple)) else str(v)
 
@@ -475,7 +477,7 @@ def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: d
         if c.extensions:
             L += ["Extensions (robots outside the sentence's scope; not counted, Holm within "
                   "the extensions): " + (f"they would give **{c.extension_verdict}**."
-                                          if c.extension_verdict else ""), "",
+                                         if c.extension_verdict else ""), "",
                   *comparison_rows(c.extensions), ""]
         nearest = sorted({x.label for x in c.comparisons + c.extensions
                           if "no f(1) recorded" in x.label})

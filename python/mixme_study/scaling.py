@@ -10,13 +10,15 @@ from typing import Optional
 
 import numpy as np
 
-from .constants import (ALPHA, BOOTSTRAP_SEED, END_WINDOW, EXTRA_COLOURS, METHOD_COLOURS, METHOD_ORDER, METRICS,
+from .constants import (
+    ALPHA, BOOTSTRAP_SEED, END_WINDOW, EXTRA_COLOURS, METHOD_COLOURS, METHOD_ORDER, METRICS,
     MIN_SEEDS, PLAN_FILE, REPORT, RUN_STUDY, RUN_UNIT)
 from .curves import mean_band, pair_trend, seed_curves
 from .figures import _save, plt
 from .groups import group_label
 from .report import fmt, fmt_ci, fmt_pct, hours, plan_summary_lines, unit_core_seconds, unit_list
-from .stats import (_rng, mann_whitney_u, min_exact_p, spearman_permutation_p, spearman_rho, t_interval, welch)
+from .stats import (
+    _rng, mann_whitney_u, min_exact_p, spearman_permutation_p, spearman_rho, t_interval, welch)
 from .units import Study, plan_methods, plan_seeds, plan_variants, unit_group, variant_agents
 from .verdicts import INCONCLUSIVE, finals
 
@@ -83,7 +85,7 @@ def scaling_points(study: Study) -> list:
         pending = {m: [int(p.split("/")[2][4:]) for p in study.pending
                        if p.startswith(f"{robot}/{unit_group(m, v)}/")] for m in METHOD_ORDER}
         points.append(ScalingPoint(agents[v], v, finals_, {m: [u.seed for u in us]
-                                                          for m, us in units.items()},
+                                                           for m, us in units.items()},
                                    pending, units))
     points.sort(key=lambda p: (p.agents, p.variant))
     return points

@@ -287,7 +287,8 @@ def read_study(folder: str) -> Study:
     if not units and not expected:
         raise StudyError(f"{folder}: no finished units (seed<k>/summary.json) and the plan "
                          f"lists no robots x methods x seeds")
-    return Study(name, folder, plan, str(plan["plan_text"]), units, expected, unfinished, gen_missing)
+    return Study(name, folder, plan, str(plan["plan_text"]), units, expected, unfinished,
+                 gen_missing)
 
 
 def partition_agents(value) -> Optional[int]:

@@ -68,7 +68,7 @@ class Comparison:
     a: str
     b: str
     relation: str                 # "greater" (a > b), "at least" (a >= b: beats or
-                                  # non-inferior), "at most" (a <= b) or "direction"
+    # non-inferior), "at most" (a <= b) or "direction"
     values_a: np.ndarray
     values_b: np.ndarray
     trend: Trend
@@ -80,9 +80,9 @@ class Comparison:
     margin: float = math.nan      # the equivalence margin (EQUIVALENCE_SD pooled seed SDs)
     p_diff: float = math.nan      # two-sided Welch p
     p_eq: float = math.nan        # TOST p ("greater", "direction") or one-sided
-                                  # non-inferiority p ("at least", "at most")
+    # non-inferiority p ("at least", "at most")
     outcomes: dict = dataclasses.field(default_factory=dict)  # family -> (verdict, reason,
-                                                              # Holm p_diff, Holm p_eq)
+    # Holm p_diff, Holm p_eq)
     pending: str = ""
 
     @property
@@ -148,7 +148,7 @@ def _outcome(c: Comparison, pd: float, pe: float, alpha: float) -> tuple:
         if eq:
             return EQUAL, "TOST within the margin, Holm p < alpha"
     return INCONCLUSIVE, (f"Holm p = {pd:.3g}" + (f", equivalence Holm p = {pe:.3g}"
-                                                   if math.isfinite(pe) else ""))
+                                                  if math.isfinite(pe) else ""))
 
 
 def decide_family(comps: list, alpha: float = ALPHA, family: str = "all") -> None:

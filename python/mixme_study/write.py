@@ -8,7 +8,8 @@ from typing import Optional
 
 from .constants import ALPHA, PLAN_FILE, REPORT
 from .errors import StudyError
-from .figures import (figure_generalisation, figure_learning_curves, figure_policy_size, figure_relative)
+from .figures import (
+    figure_generalisation, figure_learning_curves, figure_policy_size, figure_relative)
 from .report import protocol_of, read_notes, render_report
 from .scaling import report_scaling
 from .units import is_scaling_study, read_study

@@ -321,9 +321,11 @@ PY
     MIXME_MEMORY_LIMIT=1M expect_error "MIXME_MEMORY_LIMIT" "$MIXME" train --env hopper --out r
     [ ! -e r ] || fail "a refused run left a folder"
     # A report script's own message keeps one "mixme: error: " prefix.
-    mkdir -p noplan/results/cpu-scale
-    expect_error "lacks plan.yaml" "$MIXME" study report --plan "$SRC/studies/cpu-scale.yaml" \
-      --results noplan/results/cpu-scale --out noplan/R.md
+    mkdir -p noplan/results/cpu-scale/hopper/single/seed1
+    printf '{not json' >noplan/results/cpu-scale/hopper/single/seed1/summary.json
+    expect_error "summary.json is not valid JSON" "$MIXME" study report \
+      --plan "$SRC/studies/cpu-scale.yaml" --results noplan/results/cpu-scale --out noplan/R.md
+    [ -s noplan/results/cpu-scale/units.json ] || fail "study report wrote no units.json"
     ! grep -q 'mixme: error: mixme: error' err.txt || fail "doubled prefix: $(cat err.txt)"
     # --config DIR, duplicate keys.
     mkdir cfgdir

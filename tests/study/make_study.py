@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes synthetic study folders (results/<plan>/...) in the layout `mixme study run` records,
-for the report tests:
+units.json included, for the report tests:
 
     /usr/bin/python3 tests/study/make_study.py OUT_DIR     # OUT_DIR/results/{toy,toy-policy}
 
@@ -101,8 +101,45 @@ def write_plan(root, name, robots, methods, seeds, variants=None, generalisation
     if generalisation:
         plan["generalisation"] = {"perturbations": list(MULTIPLIERS), "episodes": 5,
                                   "elites": 8, "multipliers": MULTIPLIERS}
+    write_plan_files(root, plan)
+
+
+def as_written(value):
+    """A plan value as units.json holds it (study_units.cc): every scalar as its YAML text."""
+    if isinstance(value, dict):
+        return {str(k): as_written(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [as_written(v) for v in value]
+    if value is None:
+        return None
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def write_plan_files(root, plan, header=""):
+    """plan.yaml, and units.json as `mixme study units` writes it: the units robots x methods x
+    variants x seeds (seed-major), the settings as written, the plan's text."""
+    text = header + yaml.safe_dump(plan, sort_keys=False)
     with open(os.path.join(root, "plan.yaml"), "w") as f:
-        yaml.safe_dump(plan, f, sort_keys=False)
+        f.write(text)
+    variants = plan.get("variants") or {}
+    units = [{"id": f"{r}/{m}-{v}/seed{s}" if v else f"{r}/{m}/seed{s}", "robot": r, "method": m,
+              "variant": v, "seed": s}
+             for s in plan["seeds"] for r in plan["robots"] for m in plan["methods"]
+             for v in (list(variants) or [""])]
+    gen = plan.get("generalisation")
+    doc = {"format": 1, "name": plan["name"], "description": plan.get("description", ""),
+           "robots": plan["robots"], "methods": plan["methods"], "seeds": plan["seeds"],
+           "variants": list(variants),
+           "variant_settings": {v: as_written({k: x for k, x in settings.items() if k != "base"})
+                                for v, settings in variants.items()},
+           "set": as_written(plan.get("set") or {}), "budget": as_written(plan.get("budget")),
+           "generalisation": as_written(gen),
+           "perturbations": list(gen.get("perturbations", ["gravity", "leg"])) if gen else [],
+           "units": units, "plan_text": text}
+    with open(os.path.join(root, "units.json"), "w") as f:
+        json.dump(doc, f, indent=2)
 
 
 # The toy study: ant (4 agents) where mixme > naive > single in QD score and single has the

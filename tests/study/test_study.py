@@ -1,11 +1,12 @@
 #!/usr/bin/python3
-"""Checks python/mixme_study.py (the study report) on synthetic results folders written by
+"""Checks the study report (python/mixme_study/) on synthetic results folders written by
 make_study.py: the statistics against hand-computed values, the verdict rule on constructed
 cases, the tables of a partial study, the figures (through their JSON descriptions), notes and
-deviations, and the errors on bad input. Run with Debian's python (unittest; pytest runs these
-too where it is installed):
+deviations, and the errors on bad input. Every test writes only into its own pytest tmp_path
+(a class's shared study: its own tmp_path_factory folder). Run with Debian's python (ctest -L
+study runs one test per class):
 
-    /usr/bin/python3 -m unittest discover -s tests/study -p 'test_*.py'
+    PYTHONPATH=python /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/study
 """
 
 import contextlib
@@ -17,19 +18,27 @@ import re
 import shutil
 import subprocess
 import sys
-import tempfile
-import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(SOURCE, "python"))
-sys.path.insert(0, HERE)
+import numpy as np
+import pytest
 
-import numpy as np  # noqa: E402
+import make_study as ms
+from mixme_study.claims import generalisation_values
+from mixme_study.cli import main
+from mixme_study.constants import CURVE_POINTS
+from mixme_study.coverage import coverage_check
+from mixme_study.curves import Trend, curve_trend
+from mixme_study.figures import FIGURE_FORMATS
+from mixme_study.report import cost_lines, hours
+from mixme_study.stats import (
+    _exact_u_counts, holm, mann_whitney_u, min_exact_p, one_sided_p, spearman_permutation_p,
+    spearman_rho, t_cdf, t_interval, t_power, t_ppf, tost_p, welch)
+from mixme_study.units import Unit, read_study
+from mixme_study.verdicts import (
+    A_HIGHER, B_HIGHER, DEPENDS, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, Comparison,
+    combine, decide, decide_family, join_versions, measure)
 
-import make_study as ms  # noqa: E402
-import mixme_study as st  # noqa: E402
-
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPT = os.path.join(SOURCE, "python", "mixme_study.py")
 
 
@@ -39,20 +48,20 @@ def run_report(*args):
 
 
 def run_in_process(*args, figures=False):
-    """st.main in this process (faster than a subprocess); figures=False writes only the
+    """main in this process (faster than a subprocess); figures=False writes only the
     JSON descriptions. Returns (exit code, stderr)."""
-    saved = list(st.FIGURE_FORMATS)
+    saved = list(FIGURE_FORMATS)
     if not figures:
-        st.FIGURE_FORMATS[:] = []
+        FIGURE_FORMATS[:] = []
     err = io.StringIO()
     try:
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
             try:
-                code = st.main(["report", *args])
+                code = main(["report", *args])
             except SystemExit as e:
                 code = e.code
     finally:
-        st.FIGURE_FORMATS[:] = saved
+        FIGURE_FORMATS[:] = saved
     return code, err.getvalue()
 
 
@@ -65,166 +74,163 @@ def section(text, heading):
     return heading + (rest[:m.start()] if m else rest)
 
 
-class StatisticsTest(unittest.TestCase):
+class TestStatistics:
     def test_exact_u_without_ties(self):
         # all 20 orderings of 3 vs 3 equally likely; U = 0 is the single most extreme one
-        t = st.mann_whitney_u([1, 2, 3], [4, 5, 6])
-        self.assertEqual((t.u, t.method), (0.0, "exact"))
-        self.assertAlmostEqual(t.p, 2 / 20)
-        t = st.mann_whitney_u([6, 5, 4], [1, 2, 3])
-        self.assertEqual(t.u, 9.0)
-        self.assertAlmostEqual(t.p, 0.1)
+        t = mann_whitney_u([1, 2, 3], [4, 5, 6])
+        assert (t.u, t.method) == (0.0, "exact")
+        assert round(t.p - (2 / 20), 7) == 0
+        t = mann_whitney_u([6, 5, 4], [1, 2, 3])
+        assert t.u == 9.0
+        assert round(t.p - 0.1, 7) == 0
         # 5 vs 5 fully separated: 2 / C(10, 5)
-        self.assertAlmostEqual(st.mann_whitney_u(range(5), range(5, 10)).p, 2 / 252)
+        assert round(mann_whitney_u(range(5), range(5, 10)).p - (2 / 252), 7) == 0
         # a = [1, 4], b = [2, 3]: U = 2 = the mean, p = 1
-        t = st.mann_whitney_u([1, 4], [2, 3])
-        self.assertEqual(t.u, 2.0)
-        self.assertAlmostEqual(t.p, 1.0)
+        t = mann_whitney_u([1, 4], [2, 3])
+        assert t.u == 2.0
+        assert round(t.p - 1.0, 7) == 0
         # a = [1, 2, 5], b = [3, 4, 6]: U = 2; P(U <= 2) = (1 + 1 + 2) / 20
-        t = st.mann_whitney_u([1, 2, 5], [3, 4, 6])
-        self.assertEqual(t.u, 2.0)
-        self.assertAlmostEqual(t.p, 2 * 4 / 20)
+        t = mann_whitney_u([1, 2, 5], [3, 4, 6])
+        assert t.u == 2.0
+        assert round(t.p - (2 * 4 / 20), 7) == 0
 
     def test_exact_null_distribution(self):
-        self.assertEqual(list(st._exact_u_counts(2, 2)), [1, 1, 2, 1, 1])
-        counts = st._exact_u_counts(4, 6)
-        self.assertEqual(sum(counts), math.comb(10, 4))
-        self.assertEqual(list(counts), list(counts[::-1]))
-        self.assertAlmostEqual(st.min_exact_p(3, 3), 0.1)
-        self.assertAlmostEqual(st.min_exact_p(4, 4), 2 / 70)
+        assert list(_exact_u_counts(2, 2)) == [1, 1, 2, 1, 1]
+        counts = _exact_u_counts(4, 6)
+        assert sum(counts) == math.comb(10, 4)
+        assert list(counts) == list(counts[::-1])
+        assert round(min_exact_p(3, 3) - 0.1, 7) == 0
+        assert round(min_exact_p(4, 4) - (2 / 70), 7) == 0
 
     def test_normal_u_with_ties(self):
         # a = [1, 2, 2], b = [2, 3, 3]: U = 0 + 0.5 + 0.5 = 1; ties: 2 (x3), 3 (x2)
         # var = 9/12 * (7 - (24 + 6) / 30) = 4.5, mu = 4.5, z = (3.5 - 0.5) / sqrt(4.5) = sqrt 2
         # p = 2 * (1 - Phi(sqrt 2)) = erfc(1)
-        t = st.mann_whitney_u([1, 2, 2], [2, 3, 3])
-        self.assertEqual((t.u, t.method), (1.0, "normal"))
-        self.assertAlmostEqual(t.p, math.erfc(1.0), places=12)
-        t = st.mann_whitney_u([5, 5], [5, 5])
-        self.assertEqual((t.u, t.p), (2.0, 1.0))
+        t = mann_whitney_u([1, 2, 2], [2, 3, 3])
+        assert (t.u, t.method) == (1.0, "normal")
+        assert round(t.p - math.erfc(1.0), 12) == 0
+        t = mann_whitney_u([5, 5], [5, 5])
+        assert (t.u, t.p) == (2.0, 1.0)
 
     def test_t_distribution(self):
         # hand-checkable: df = 1 is Cauchy, df = 2 has a closed form
-        self.assertAlmostEqual(st.t_cdf(0.0, 5), 0.5, places=12)
-        self.assertAlmostEqual(st.t_cdf(1.0, 1), 0.75, places=12)
-        self.assertAlmostEqual(st.t_cdf(2.0, 2), 0.5 + 2 / (2 * math.sqrt(6)), places=12)
-        self.assertAlmostEqual(st.t_cdf(-2.0, 2), 0.5 - 2 / (2 * math.sqrt(6)), places=12)
+        assert round(t_cdf(0.0, 5) - 0.5, 12) == 0
+        assert round(t_cdf(1.0, 1) - 0.75, 12) == 0
+        assert round(t_cdf(2.0, 2) - (0.5 + 2 / (2 * math.sqrt(6))), 12) == 0
+        assert round(t_cdf(-2.0, 2) - (0.5 - 2 / (2 * math.sqrt(6))), 12) == 0
         # table quantiles
-        self.assertAlmostEqual(st.t_ppf(0.975, 2), 4.302652729911275, places=9)
-        self.assertAlmostEqual(st.t_ppf(0.975, 8), 2.3060041350333704, places=9)
-        self.assertAlmostEqual(st.t_ppf(0.025, 8), -2.3060041350333704, places=9)
-        self.assertAlmostEqual(st.t_cdf(st.t_ppf(0.9, 3.7), 3.7), 0.9, places=10)
+        assert round(t_ppf(0.975, 2) - 4.302652729911275, 9) == 0
+        assert round(t_ppf(0.975, 8) - 2.3060041350333704, 9) == 0
+        assert round(t_ppf(0.025, 8) - (-2.3060041350333704), 9) == 0
+        assert round(t_cdf(t_ppf(0.9, 3.7), 3.7) - 0.9, 10) == 0
 
     def test_t_interval(self):
-        lo, hi = st.t_interval([1.0, 2.0, 3.0])   # mean 2, s = 1, n = 3
+        lo, hi = t_interval([1.0, 2.0, 3.0])   # mean 2, s = 1, n = 3
         half = 4.302652729911275 / math.sqrt(3)
-        self.assertAlmostEqual(lo, 2 - half, places=9)
-        self.assertAlmostEqual(hi, 2 + half, places=9)
-        self.assertEqual(st.t_interval([3.0, 3.0, 3.0]), (3.0, 3.0))
-        self.assertEqual(st.t_interval([5.0]), (5.0, 5.0))
-        self.assertTrue(all(math.isnan(v) for v in st.t_interval([])))
+        assert round(lo - (2 - half), 9) == 0
+        assert round(hi - (2 + half), 9) == 0
+        assert t_interval([3.0, 3.0, 3.0]) == (3.0, 3.0)
+        assert t_interval([5.0]) == (5.0, 5.0)
+        assert all(math.isnan(v) for v in t_interval([]))
 
     def test_welch(self):
         # a = 1, 2, 3 (s^2 = 1); b = 4, 6, 8 (s^2 = 4): se^2 = 1/3 + 4/3, df = 50 / 17
-        w = st.welch([1, 2, 3], [4, 6, 8])
-        self.assertEqual(w.diff, -4.0)
-        self.assertAlmostEqual(w.se, math.sqrt(5 / 3), places=12)
-        self.assertAlmostEqual(w.df, 50 / 17, places=12)
-        self.assertAlmostEqual(w.t, -3.0983866769659336, places=10)
-        self.assertAlmostEqual(w.p, 0.05478676604107639, places=9)
-        half = st.t_ppf(0.975, 50 / 17) * math.sqrt(5 / 3)
-        self.assertAlmostEqual(w.diff_ci[0], -4 - half, places=9)
+        w = welch([1, 2, 3], [4, 6, 8])
+        assert w.diff == -4.0
+        assert round(w.se - math.sqrt(5 / 3), 12) == 0
+        assert round(w.df - (50 / 17), 12) == 0
+        assert round(w.t - (-3.0983866769659336), 10) == 0
+        assert round(w.p - 0.05478676604107639, 9) == 0
+        half = t_ppf(0.975, 50 / 17) * math.sqrt(5 / 3)
+        assert round(w.diff_ci[0] - (-4 - half), 9) == 0
         # relative: -4 / 6 with delta-method se sqrt(1 / (3 * 36) + 4 * 4 / (3 * 6 ** 4))
-        self.assertAlmostEqual(w.rel, -2 / 3, places=12)
+        assert round(w.rel - (-2 / 3), 12) == 0
         rse = math.sqrt(1 / 108 + 16 / 3888)
         rdf = (1 / 108 + 16 / 3888) ** 2 / ((1 / 108) ** 2 / 2 + (16 / 3888) ** 2 / 2)
-        self.assertAlmostEqual(w.rel_ci[1], -2 / 3 + st.t_ppf(0.975, rdf) * rse, places=9)
-        self.assertAlmostEqual(w.sd_pooled, math.sqrt(2.5), places=12)
+        assert round(w.rel_ci[1] - (-2 / 3 + t_ppf(0.975, rdf) * rse), 9) == 0
+        assert round(w.sd_pooled - math.sqrt(2.5), 12) == 0
         # no spread: the difference is exact
-        w = st.welch([12.0, 12.0], [10.0, 10.0])
-        self.assertEqual((w.diff, w.diff_ci, w.p), (2.0, (2.0, 2.0), 0.0))
-        self.assertTrue(math.isnan(st.welch([1.0, 3.0], [0.0, 0.0]).rel))
+        w = welch([12.0, 12.0], [10.0, 10.0])
+        assert (w.diff, w.diff_ci, w.p) == (2.0, (2.0, 2.0), 0.0)
+        assert math.isnan(welch([1.0, 3.0], [0.0, 0.0]).rel)
 
     def test_tost_and_one_sided(self):
         # 9, 10, 11 against itself: diff 0, se = sqrt(2 / 3), df = 4; margin 2:
         # TOST p = P(T4 > 2 / se) = 0.0352...
-        w = st.welch([9, 10, 11], [9, 10, 11])
-        self.assertAlmostEqual(w.df, 4.0)
-        self.assertAlmostEqual(st.tost_p(w, 2.0), 0.03524199845510997, places=9)
-        self.assertEqual(st.tost_p(w, 0.0), 1.0)
+        w = welch([9, 10, 11], [9, 10, 11])
+        assert round(w.df - 4.0, 7) == 0
+        assert round(tost_p(w, 2.0) - 0.03524199845510997, 9) == 0
+        assert tost_p(w, 0.0) == 1.0
         # one-sided: H1 diff > -2 has the same p here; H1 diff < 2 too
-        self.assertAlmostEqual(st.one_sided_p(w, -2.0, upper=False), 0.03524199845510997,
-                               places=9)
-        self.assertAlmostEqual(st.one_sided_p(w, 2.0, upper=True), 0.03524199845510997,
-                               places=9)
+        assert round(one_sided_p(w, -2.0, upper=False) - 0.03524199845510997, 9) == 0
+        assert round(one_sided_p(w, 2.0, upper=True) - 0.03524199845510997, 9) == 0
 
     def test_holm(self):
         # sorted 0.01, 0.03, 0.04: 3 x 0.01, max(0.03, 2 x 0.03), max(0.06, 1 x 0.04)
-        self.assertEqual(st.holm([0.01, 0.04, 0.03]), [0.03, 0.06, 0.06])
-        adj = st.holm([0.02, math.nan, 0.5])
-        self.assertEqual(adj[0], 0.04)
-        self.assertTrue(math.isnan(adj[1]))
-        self.assertEqual(adj[2], 0.5)
-        self.assertEqual(st.holm([0.6, 0.9]), [1.0, 1.0])
+        assert holm([0.01, 0.04, 0.03]) == [0.03, 0.06, 0.06]
+        adj = holm([0.02, math.nan, 0.5])
+        assert adj[0] == 0.04
+        assert math.isnan(adj[1])
+        assert adj[2] == 0.5
+        assert holm([0.6, 0.9]) == [1.0, 1.0]
 
     def test_coverage_check_runs(self):
         # a tiny run of the simulation docs/STUDY.md quotes (2,000 studies per row there)
-        rows = st.coverage_check(reps=30, boot=40)
-        self.assertEqual(len(rows), 24)
-        self.assertTrue(all(0.0 <= r[3] <= 1.0 for r in rows))
-        self.assertEqual({(r[0], r[1]) for r in rows},
-                         {(d, n) for d in ("normal", "skewed") for n in (5, 10)})
+        rows = coverage_check(reps=30, boot=40)
+        assert len(rows) == 24
+        assert all(0.0 <= r[3] <= 1.0 for r in rows)
+        assert {(r[0], r[1]) for r in rows} \
+            == {(d, n) for d in ("normal", "skewed") for n in (5, 10)}
 
     def test_power(self):
         # against the noncentral t (scipy.stats.nct): 0.549385597..., 0.886970202...
-        self.assertAlmostEqual(st.t_power(1.5, 5), 0.5493855978, places=6)
-        self.assertAlmostEqual(st.t_power(1.5, 10), 0.8869702023, places=6)
-        self.assertAlmostEqual(st.t_power(0.0, 5), 0.05, places=6)
+        assert round(t_power(1.5, 5) - 0.5493855978, 6) == 0
+        assert round(t_power(1.5, 10) - 0.8869702023, 6) == 0
+        assert round(t_power(0.0, 5) - 0.05, 6) == 0
 
     def test_spearman(self):
-        self.assertAlmostEqual(st.spearman_rho([2, 3, 4, 6], [0.1, 0.2, 0.5, 0.9]), 1.0)
-        self.assertAlmostEqual(st.spearman_rho([1, 2, 3], [3, 2, 1]), -1.0)
-        self.assertAlmostEqual(st.spearman_permutation_p([2, 3, 4, 6], [1, 2, 3, 4]), 2 / 24)
-        self.assertAlmostEqual(st.spearman_permutation_p(range(5), range(5)), 2 / 120)
+        assert round(spearman_rho([2, 3, 4, 6], [0.1, 0.2, 0.5, 0.9]) - 1.0, 7) == 0
+        assert round(spearman_rho([1, 2, 3], [3, 2, 1]) - (-1.0), 7) == 0
+        assert round(spearman_permutation_p([2, 3, 4, 6], [1, 2, 3, 4]) - (2 / 24), 7) == 0
+        assert round(spearman_permutation_p(range(5), range(5)) - (2 / 120), 7) == 0
         # tied agent counts (2, 2, 3, 4, 6): rho of a perfect order is below 1, and the
         # exact p counts every permutation of y
-        rho = st.spearman_rho([2, 2, 3, 4, 6], [1, 2, 3, 4, 5])
-        self.assertAlmostEqual(rho, 0.9746794344808963, places=9)
-        self.assertAlmostEqual(st.spearman_permutation_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5]),
-                               4 / 120)
+        rho = spearman_rho([2, 2, 3, 4, 6], [1, 2, 3, 4, 5])
+        assert round(rho - 0.9746794344808963, 9) == 0
+        assert round(spearman_permutation_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5]) - (4 / 120), 7) == 0
 
 
-class TrendTest(unittest.TestCase):
+class TestTrend:
     t = np.linspace(0, 1, 101)
 
     def test_stable(self):
-        tr = st.curve_trend(self.t, 2 * (1 - np.exp(-5 * self.t)), 1 - np.exp(-5 * self.t))
-        self.assertEqual(tr.status, "stable")
-        self.assertGreater(tr.gap_end, 0)
-        self.assertGreater(tr.slope_a, tr.slope_b)
+        tr = curve_trend(self.t, 2 * (1 - np.exp(-5 * self.t)), 1 - np.exp(-5 * self.t))
+        assert tr.status == "stable"
+        assert tr.gap_end > 0
+        assert tr.slope_a > tr.slope_b
 
     def test_crossing(self):
-        tr = st.curve_trend(self.t, 10 * self.t ** 4, 9 * (1 - np.exp(-8 * self.t)))
-        self.assertEqual(tr.status, "crossing")
+        tr = curve_trend(self.t, 10 * self.t ** 4, 9 * (1 - np.exp(-8 * self.t)))
+        assert tr.status == "crossing"
 
     def test_converging(self):
         # a leads by 0.1 at the end, b gains 0.1 per 10% of the budget: closes in one window
-        tr = st.curve_trend(self.t, np.full_like(self.t, 5.0), 4.9 - (1 - self.t) * 1.0)
-        self.assertEqual(tr.status, "converging")
-        self.assertAlmostEqual(tr.slope_b, 0.1)
-        self.assertAlmostEqual(tr.slope_a, 0.0)
+        tr = curve_trend(self.t, np.full_like(self.t, 5.0), 4.9 - (1 - self.t) * 1.0)
+        assert tr.status == "converging"
+        assert round(tr.slope_b - 0.1, 7) == 0
+        assert round(tr.slope_a - 0.0, 7) == 0
         # the same gap closing ten times slower stays stable
-        tr = st.curve_trend(self.t, np.full_like(self.t, 5.0), 4.9 - (1 - self.t) * 0.1)
-        self.assertEqual(tr.status, "stable")
+        tr = curve_trend(self.t, np.full_like(self.t, 5.0), 4.9 - (1 - self.t) * 0.1)
+        assert tr.status == "stable"
 
 
 def comparison(a, b, relation="greater", trend="stable"):
-    tr = st.Trend(trend, 0.0, 0.0, 0.0, "")
-    return st.decide(st.Comparison("ant", "qd_score", "mixme", "naive", relation,
-                                   np.asarray(a, float), np.asarray(b, float), tr))
+    tr = Trend(trend, 0.0, 0.0, 0.0, "")
+    return decide(Comparison("ant", "qd_score", "mixme", "naive", relation,
+                             np.asarray(a, float), np.asarray(b, float), tr))
 
 
-class VerdictTest(unittest.TestCase):
+class TestVerdict:
     win = [110, 111, 112, 113, 114]
     base = [100, 101, 102, 103, 104]
     # ten seeds whose means are equal: TOST at one pooled SD can establish equivalence
@@ -233,108 +239,105 @@ class VerdictTest(unittest.TestCase):
 
     def test_clear_win(self):
         c = comparison(self.win, self.base)
-        self.assertEqual(c.verdict, st.REPRODUCED)
-        self.assertAlmostEqual(c.test.p, 2 / 252)   # U is shown beside the Welch test
-        self.assertAlmostEqual(c.welch.diff, 10.0)
-        self.assertLess(c.p_diff, 1e-5)
-        self.assertGreater(c.welch.diff_ci[0], 0)
-        self.assertAlmostEqual(c.margin, math.sqrt(2.5))   # one pooled seed SD
+        assert c.verdict == REPRODUCED
+        assert round(c.test.p - 2 / 252, 7) == 0   # U is shown beside the Welch test
+        assert round(c.welch.diff - 10.0, 7) == 0
+        assert c.p_diff < 1e-5
+        assert c.welch.diff_ci[0] > 0
+        assert round(c.margin - math.sqrt(2.5), 7) == 0   # one pooled seed SD
 
     def test_clear_loss(self):
         c = comparison(self.base, self.win)
-        self.assertEqual(c.verdict, st.NOT_REPRODUCED)
-        self.assertIn("opposite direction", c.reason)
+        assert c.verdict == NOT_REPRODUCED
+        assert "opposite direction" in c.reason
 
     def test_end_of_budget_never_changes_a_verdict(self):
         for trend in ("crossing", "converging"):
-            self.assertEqual(comparison(self.win, self.base, trend=trend).verdict,
-                             st.REPRODUCED)
-            self.assertEqual(comparison(self.base, self.win, trend=trend).verdict,
-                             st.NOT_REPRODUCED)
+            assert comparison(self.win, self.base, trend=trend).verdict == REPRODUCED
+            assert comparison(self.base, self.win, trend=trend).verdict == NOT_REPRODUCED
 
     def test_missing_units(self):
         c = comparison([110], self.base)
-        self.assertEqual(c.verdict, st.INCONCLUSIVE)
-        self.assertIn("pending", c.reason)
-        self.assertIsNone(c.test)
-        self.assertEqual(comparison([], []).verdict, st.INCONCLUSIVE)
+        assert c.verdict == INCONCLUSIVE
+        assert "pending" in c.reason
+        assert c.test is None
+        assert comparison([], []).verdict == INCONCLUSIVE
 
     def test_three_seeds_decide_with_the_t_test(self):
         # fully separated 3 vs 3: U's p cannot go below 0.1, Welch's t = 12.2 on 4 df can
         c = comparison([110, 111, 112], [100, 101, 102])
-        self.assertAlmostEqual(c.test.p, 0.1)
-        self.assertEqual(c.verdict, st.REPRODUCED)
+        assert round(c.test.p - 0.1, 7) == 0
+        assert c.verdict == REPRODUCED
 
     def test_equal_needs_tost(self):
         # five seeds: t x se alone exceeds one SD, so equivalence cannot be shown
         a, b = [100.0, 100.5, 101.0, 99.5, 100.2], [100.1, 100.4, 99.8, 100.9, 99.9]
         c = comparison(a, b)
-        self.assertEqual(c.verdict, st.INCONCLUSIVE)
-        self.assertGreater(c.p_eq, 0.05)
-        self.assertEqual(comparison(a, b, "direction").verdict, st.INCONCLUSIVE)
+        assert c.verdict == INCONCLUSIVE
+        assert c.p_eq > 0.05
+        assert comparison(a, b, "direction").verdict == INCONCLUSIVE
         # ten seeds, equal means: TOST p = P(T18 > 1 / sqrt(2 / 10)) < 0.05 -> equal
         c = comparison(self.ten, self.ten_b)
-        self.assertEqual(c.welch.diff, 0.0)
-        self.assertAlmostEqual(c.p_eq, 1 - st.t_cdf(1 / math.sqrt(0.2), 18), places=9)
-        self.assertEqual(c.verdict, st.NOT_REPRODUCED)
-        self.assertIn("equal: TOST", c.reason)
-        self.assertEqual(comparison(self.ten, self.ten_b, "direction").verdict, st.EQUAL)
+        assert c.welch.diff == 0.0
+        assert round(c.p_eq - (1 - t_cdf(1 / math.sqrt(0.2), 18)), 9) == 0
+        assert c.verdict == NOT_REPRODUCED
+        assert "equal: TOST" in c.reason
+        assert comparison(self.ten, self.ten_b, "direction").verdict == EQUAL
 
     def test_noisy_overlap_is_inconclusive(self):
         c = comparison([80, 130, 95, 120, 105], [90, 125, 100, 85, 110])
-        self.assertEqual(c.verdict, st.INCONCLUSIVE)
+        assert c.verdict == INCONCLUSIVE
 
     def test_at_least_and_at_most(self):
-        self.assertEqual(comparison(self.ten, self.ten_b, "at least").verdict, st.REPRODUCED)
-        self.assertIn("non-inferior", comparison(self.ten, self.ten_b, "at least").reason)
-        self.assertEqual(comparison(self.base, self.win, "at least").verdict,
-                         st.NOT_REPRODUCED)
-        self.assertEqual(comparison(self.win, self.base, "at least").verdict, st.REPRODUCED)
-        self.assertEqual(comparison(self.ten, self.ten_b, "at most").verdict, st.REPRODUCED)
-        self.assertEqual(comparison(self.win, self.base, "at most").verdict,
-                         st.NOT_REPRODUCED)
-        self.assertEqual(comparison(self.base, self.win, "at most").verdict, st.REPRODUCED)
+        assert comparison(self.ten, self.ten_b, "at least").verdict == REPRODUCED
+        assert "non-inferior" in comparison(self.ten, self.ten_b, "at least").reason
+        assert comparison(self.base, self.win, "at least").verdict == NOT_REPRODUCED
+        assert comparison(self.win, self.base, "at least").verdict == REPRODUCED
+        assert comparison(self.ten, self.ten_b, "at most").verdict == REPRODUCED
+        assert comparison(self.win, self.base, "at most").verdict == NOT_REPRODUCED
+        assert comparison(self.base, self.win, "at most").verdict == REPRODUCED
         # four seeds, equal means: non-inferiority p = P(T6 > 1 / sqrt(1 / 2)) = 0.103
         four = [100.0, 100.5, 101.0, 100.3]
         c = comparison(four, four[::-1], "at least")
-        self.assertAlmostEqual(c.p_eq, 1 - st.t_cdf(math.sqrt(2), 6), places=9)
-        self.assertEqual(c.verdict, st.INCONCLUSIVE)
+        assert round(c.p_eq - (1 - t_cdf(math.sqrt(2), 6)), 9) == 0
+        assert c.verdict == INCONCLUSIVE
 
     def test_direction(self):
-        self.assertEqual(comparison(self.win, self.base, "direction").verdict, st.A_HIGHER)
-        self.assertEqual(comparison(self.base, self.win, "direction").verdict, st.B_HIGHER)
+        assert comparison(self.win, self.base, "direction").verdict == A_HIGHER
+        assert comparison(self.base, self.win, "direction").verdict == B_HIGHER
 
     def test_holm_within_a_family(self):
         # Welch p = 0.0369 alone (t = 2.5 on 8 df): reproduced; two such in one family:
         # Holm p = 2 x 0.0369 = 0.0739 for both, inconclusive
         a, b = [2.5, 3.5, 4.5, 5.5, 6.5], [0.0, 1.0, 2.0, 3.0, 4.0]
-        self.assertAlmostEqual(comparison(a, b).p_diff, 0.03694203771362407, places=9)
-        self.assertEqual(comparison(a, b).verdict, st.REPRODUCED)
-        tr = st.Trend("stable", 0.0, 0.0, 0.0, "")
-        comps = [st.measure(st.Comparison("ant", "qd_score", "mixme", "naive", "greater",
-                                          np.asarray(a, float), np.asarray(b, float), tr))
+        assert round(comparison(a, b).p_diff - 0.03694203771362407, 9) == 0
+        assert comparison(a, b).verdict == REPRODUCED
+        tr = Trend("stable", 0.0, 0.0, 0.0, "")
+        comps = [measure(Comparison("ant", "qd_score", "mixme", "naive", "greater",
+                                    np.asarray(a, float), np.asarray(b, float), tr))
                  for _ in range(2)]
-        st.decide_family(comps)
+        decide_family(comps)
         for c in comps:
-            self.assertEqual(c.verdict, st.INCONCLUSIVE)
-            self.assertAlmostEqual(c.outcomes["all"][2], 2 * 0.03694203771362407, places=9)
+            assert c.verdict == INCONCLUSIVE
+            assert round(c.outcomes["all"][2] - (2 * 0.03694203771362407), 9) == 0
 
     def test_combine(self):
-        R, N, I = st.REPRODUCED, st.NOT_REPRODUCED, st.INCONCLUSIVE
-        self.assertEqual(st.combine([R, R]), R)
-        self.assertEqual(st.combine([R, I]), I)
-        self.assertEqual(st.combine([R, I, N]), N)
-        self.assertEqual(st.combine([]), I)
-        self.assertEqual(st.join_versions({"offset": R, "raw": R}), R)
-        self.assertEqual(st.join_versions({"offset": R, "raw": I}), st.DEPENDS)
+        R, N, INC = REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE
+        assert combine([R, R]) == R
+        assert combine([R, INC]) == INC
+        assert combine([R, INC, N]) == N
+        assert combine([]) == INC
+        assert join_versions({"offset": R, "raw": R}) == R
+        assert join_versions({"offset": R, "raw": INC}) == DEPENDS
 
 
-class ToyStudyTest(unittest.TestCase):
+class TestToyStudy:
     """The partial toy study (3 seeds planned, 3 units pending) and its policy-size plan."""
 
-    @classmethod
-    def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+    @pytest.fixture(autouse=True, scope="class")
+    def _set_up_class(self, request, tmp_path_factory):
+        cls = request.cls
+        cls.tmp = str(tmp_path_factory.mktemp("study"))
         cls.toy, cls.policy = ms.main(cls.tmp)
         studies = os.path.join(cls.tmp, "studies")
         os.makedirs(studies)
@@ -353,174 +356,168 @@ class ToyStudyTest(unittest.TestCase):
     def figure(self, name):
         for ext in ("png", "svg"):
             path = os.path.join(self.figures, f"{name}.{ext}")
-            self.assertGreater(os.path.getsize(path), 1000, path)
+            assert os.path.getsize(path) > 1000, path
         with open(os.path.join(self.figures, f"{name}.json")) as f:
             return json.load(f)["axes"]
 
     def test_runs(self):
-        self.assertEqual(self.result.returncode, 0, self.result.stderr)
-        self.assertIn(self.out, self.result.stdout)
+        assert self.result.returncode == 0, self.result.stderr
+        assert self.out in self.result.stdout
 
     def test_results_table(self):
         ant = section(self.text, "### ant (4 agents)")
         # seeds 1-3 scale by 0.99, 1.00, 1.01: mean 100, s = 1, 100 +- 4.3027 / sqrt(3)
-        row = next(l for l in ant.splitlines() if l.startswith("| SA-ME |"))
-        self.assertTrue(row.startswith("| SA-ME | 3 | 100 [97.52, 102.5] | 99 [96.52, 101.5] |"),
-                        row)
+        row = next(line for line in ant.splitlines() if line.startswith("| SA-ME |"))
+        assert row.startswith("| SA-ME | 3 | 100 [97.52, 102.5] | 99 [96.52, 101.5] |"), row
         # offset share (qd - raw) / qd = 1 / qd; no corrected metrics: a dash
-        self.assertIn("| 1.0% [1.0%, 1.0%] |", row)
-        self.assertTrue(row.endswith("| — | - |"), row)
+        assert "| 1.0% [1.0%, 1.0%] |" in row
+        assert row.endswith("| — | - |"), row
         # two seeds 158.4, 160: 159.2 +- 12.706 x 1.1314 / sqrt(2)
-        row = next(l for l in ant.splitlines() if l.startswith("| Mix-ME |"))
-        self.assertTrue(row.startswith("| Mix-ME | 2 | 159.2 [149, 169.4] |"), row)
-        self.assertTrue(row.endswith("| 3 |"), row)  # pending seed
-        self.assertIn("| method | n | QD score (offset) | raw QD (sum of f) | mean elite fitness | "
-                      "offset share | coverage | max fitness archived | max fitness corrected | "
-                      "pending seeds |", ant)
+        row = next(line for line in ant.splitlines() if line.startswith("| Mix-ME |"))
+        assert row.startswith("| Mix-ME | 2 | 159.2 [149, 169.4] |"), row
+        assert row.endswith("| 3 |"), row  # pending seed
+        assert ("| method | n | QD score (offset) | raw QD (sum of f) | mean elite fitness | "
+                "offset share | coverage | max fitness archived | max fitness corrected | "
+                "pending seeds |") in ant
         walker = section(self.text, "### walker2d (2 agents)")
-        row = next(l for l in walker.splitlines() if l.startswith("| Naive MA-ME |"))
-        self.assertIn("| 2 |", row)
+        row = next(line for line in walker.splitlines() if line.startswith("| Naive MA-ME |"))
+        assert "| 2 |" in row
         # the policy-size plan gets its own table per robot, one row per method and size
         policy = section(self.text, "### Policy-size study `toy-policy`")
-        rows = [l for l in section(policy, "#### ant (4 agents)").splitlines()
-                if l.startswith("| SA-ME h") or l.startswith("| Mix-ME h")]
-        self.assertEqual([r.split(" | ")[0] for r in rows],
-                         ["| SA-ME h16", "| SA-ME h64", "| Mix-ME h16", "| Mix-ME h64"])
-        self.assertTrue(all(r.split(" | ")[1] == "2" for r in rows), rows)
+        rows = [line for line in section(policy, "#### ant (4 agents)").splitlines()
+                if line.startswith("| SA-ME h") or line.startswith("| Mix-ME h")]
+        assert [r.split(" | ")[0] for r in rows] \
+            == ["| SA-ME h16", "| SA-ME h64", "| Mix-ME h16", "| Mix-ME h64"]
+        assert all(r.split(" | ")[1] == "2" for r in rows), rows
 
     def test_pending_units(self):
         pending = section(self.text, "## Pending units")
         for unit in ("ant/mixme/seed3", "walker2d/single/seed3", "walker2d/naive/seed3"):
-            self.assertIn(f"`{unit}`", pending)
-        self.assertIn("Started, unfinished: `walker2d/naive/seed3`", pending)
-        self.assertNotIn("tmp-4242", self.text)  # a unit folder still being recorded
-        self.assertIn("Finished units: 15 of 18 the plan lists; pending: 3.", self.text)
+            assert f"`{unit}`" in pending
+        assert "Started, unfinished: `walker2d/naive/seed3`" in pending
+        assert "tmp-4242" not in self.text  # a unit folder still being recorded
+        assert "Finished units: 15 of 18 the plan lists; pending: 3." in self.text
 
     def test_protocol_and_cost(self):
         cost = section(self.text, "## Protocol and cost")
         # 15 finished units of 60 + 6 core-seconds
-        self.assertEqual((st.hours(15 * 66), st.hours(15 * 6), st.hours(3 * 66)),
-                         ("0.28", "0.025", "0.055"))
-        self.assertIn("**0.28** in total (0.25 training, 0.025 generalisation)", cost)
-        self.assertIn("| ant | 0.055 (3) | 0.055 (3) | 0.037 (2) | 0.15 |", cost)
-        self.assertIn("multipliers: gravity = [0.5, 1.0, 1.5]", cost)
-        self.assertIn("mixme study run --plan studies/toy.yaml --only ant/mixme/seed3",
-                      self.text)
-        self.assertIn("mixme study run --plan studies/toy-policy.yaml   # the policy-size study",
-                      section(self.text, "## How to rerun"))
-        self.assertIn("Policy-size study `toy-policy`", cost)
+        assert (hours(15 * 66), hours(15 * 6), hours(3 * 66)) == ("0.28", "0.025", "0.055")
+        assert "**0.28** in total (0.25 training, 0.025 generalisation)" in cost
+        assert "| ant | 0.055 (3) | 0.055 (3) | 0.037 (2) | 0.15 |" in cost
+        assert "multipliers: gravity = [0.5, 1.0, 1.5]" in cost
+        assert "mixme study run --plan studies/toy.yaml --only ant/mixme/seed3" in self.text
+        assert "mixme study run --plan studies/toy-policy.yaml   # the policy-size study" \
+            in section(self.text, "## How to rerun")
+        assert "Policy-size study `toy-policy`" in cost
         # the 3 pending units stand in for their group's finished units (66 core-s each)
-        self.assertIn("Estimated cost of 3 of the 3 pending units (the mean of the finished "
-                      "units of the same robot and method, else of the same robot, else of the "
-                      f"same method): 0.055 core-hours, so the study comes to about "
-                      f"{st.hours(18 * 66)} core-hours.", cost)
-        self.assertIn("- Budget per robot: ant: iterations = 40, batch_size = 32, "
-                      "episode_length = 100; walker2d: ", cost)
-        self.assertIn("iterations 40, cells 128, hidden 16x16; iterations 40, cells 128, "
-                      "hidden 64x64", cost)
-        self.assertIn("mixme study report --plan studies/toy.yaml --plan "
-                      "studies/toy-policy.yaml --out", self.text)
+        assert ("Estimated cost of 3 of the 3 pending units (the mean of the finished "
+                "units of the same robot and method, else of the same robot, else of the "
+                f"same method): 0.055 core-hours, so the study comes to about "
+                f"{hours(18 * 66)} core-hours.") in cost
+        assert ("- Budget per robot: ant: iterations = 40, batch_size = 32, "
+                "episode_length = 100; walker2d: ") in cost
+        assert ("iterations 40, cells 128, hidden 16x16; iterations 40, cells 128, "
+                "hidden 64x64") in cost
+        assert ("mixme study report --plan studies/toy.yaml --plan "
+                "studies/toy-policy.yaml --out") in self.text
 
-    def test_cost_estimate_of_groups_without_a_finished_unit(self):
+    def test_cost_estimate_of_groups_without_a_finished_unit(self, tmp_path):
         # a policy-size plan whose Mix-ME sizes have not started: their units are estimated
         # from the same robot's finished units, not left out of the estimate
-        with tempfile.TemporaryDirectory(prefix="mixme-study-cost-") as tmp:
-            folder = os.path.join(tmp, "toy-policy")
-            shutil.copytree(self.policy, folder)
-            for h in (16, 64):
-                shutil.rmtree(os.path.join(folder, "ant", f"mixme-h{h}"))
-            lines = "\n".join(st.cost_lines(st.read_study(folder)))
-        self.assertIn("Core-hours of the 4 finished units", lines)
-        self.assertIn("Estimated cost of 4 of the 4 pending units", lines)
-        self.assertIn(f"{st.hours(4 * 66)} core-hours, so the study comes to about "
-                      f"{st.hours(8 * 66)} core-hours.", lines)
+        tmp = str(tmp_path)
+        folder = os.path.join(tmp, "toy-policy")
+        shutil.copytree(self.policy, folder)
+        for h in (16, 64):
+            shutil.rmtree(os.path.join(folder, "ant", f"mixme-h{h}"))
+        lines = "\n".join(cost_lines(read_study(folder)))
+        assert "Core-hours of the 4 finished units" in lines
+        assert "Estimated cost of 4 of the 4 pending units" in lines
+        assert (f"{hours(4 * 66)} core-hours, so the study comes to about "
+                f"{hours(8 * 66)} core-hours.") in lines
 
     def test_claims(self):
         for n in range(1, 10):
-            self.assertIn(f"### Claim {n}: ", self.text)
-        self.assertIn("Power per comparison with n = 3 seeds per method", self.text)
+            assert f"### Claim {n}: " in self.text
+        assert "Power per comparison with n = 3 seeds per method" in self.text
         # the Welch t test decides from 2-3 seeds when the spread is small (1%)
         claim1 = section(self.text, "### Claim 1: ")
-        self.assertTrue(claim1.startswith("### Claim 1: reproduced"), claim1)
-        self.assertIn("> First, we see that across environments with more than 2 agents (Ant, "
-                      "HalfCheetah, Hopper), Mix-ME consistently outperforms the naive "
-                      "multi-agent baseline on every metric. (paper.tex L350-352)", claim1)
-        self.assertIn("Scope (counted in the verdict): ant; not in this study: halfcheetah, "
-                      "hopper.", claim1)
-        self.assertIn("Provisional: 1 units this claim needs are pending (`ant/mixme/seed3`)",
-                      claim1)
-        self.assertEqual(claim1.count("| ant | "), 4)   # QD offset, raw QD, coverage, max
+        assert claim1.startswith("### Claim 1: reproduced"), claim1
+        assert ("> First, we see that across environments with more than 2 agents (Ant, "
+                "HalfCheetah, Hopper), Mix-ME consistently outperforms the naive "
+                "multi-agent baseline on every metric. (paper.tex L350-352)") in claim1
+        assert ("Scope (counted in the verdict): ant; not in this study: halfcheetah, "
+                "hopper.") in claim1
+        assert "Provisional: 1 units this claim needs are pending (`ant/mixme/seed3`)" in claim1
+        assert claim1.count("| ant | ") == 4   # QD offset, raw QD, coverage, max
         # each QD definition's family: its QD score, coverage and max fitness
-        self.assertIn("Holm family size: 3 (QD score with offset), 3 (raw sum of fitnesses)",
-                      claim1)
+        assert "Holm family size: 3 (QD score with offset), 3 (raw sum of fitnesses)" in claim1
         # claim 2 is Walker2d's; claim 5 Ant's: walker2d's max fitness is an extension
         claim5 = section(self.text, "### Claim 5: ")
-        self.assertIn("Extensions (robots outside the sentence's scope", claim5)
-        self.assertIn("| walker2d | max fitness (archived) |",
-                      claim5.split("Extensions")[1])
-        self.assertNotIn("| walker2d |", claim5.split("Extensions")[0])
+        assert "Extensions (robots outside the sentence's scope" in claim5
+        assert "| walker2d | max fitness (archived) |" in claim5.split("Extensions")[1]
+        assert "| walker2d |" not in claim5.split("Extensions")[0]
         # claim 9: SA-ME's QD at the larger size against the smaller one (L438)
         claim9 = section(self.text, "### Claim 9: ")
-        self.assertIn("SA-ME h64 <= SA-ME h16", claim9)
-        self.assertIn("(paper.tex L438)", claim9)
+        assert "SA-ME h64 <= SA-ME h16" in claim9
+        assert "(paper.tex L438)" in claim9
 
     def test_notes_and_deviations(self):
         claim3 = section(self.text, "### Claim 3: ")
-        self.assertIn(self.note3, claim3)
-        self.assertNotIn("Five.", claim3)
-        self.assertIn("Five.", section(self.text, "### Claim 5: "))
-        self.assertNotIn("Intro.", self.text)
-        self.assertIn("- 40 iterations instead of 1000.",
-                      section(self.text, "## Deviations the results depend on"))
+        assert self.note3 in claim3
+        assert "Five." not in claim3
+        assert "Five." in section(self.text, "### Claim 5: ")
+        assert "Intro." not in self.text
+        assert "- 40 iterations instead of 1000." \
+            in section(self.text, "## Deviations the results depend on")
 
     def test_figures_linked(self):
         for name in ("learning_curves", "relative_qd", "generalisation", "policy_size"):
-            self.assertIn(f"![{name}](results/figures/{name}.png)", self.text)
+            assert f"![{name}](results/figures/{name}.png)" in self.text
 
     def test_learning_curves_figure(self):
         axes = self.figure("learning_curves")
         titles = [a["title"] for a in axes]
-        self.assertEqual(titles, [f"{r}: {m}" for r in ("ant (4 agents)", "walker2d (2 agents)")
-                                  for m in ("QD score", "coverage", "max fitness")])
+        assert titles == ([f"{r}: {m}" for r in ("ant (4 agents)", "walker2d (2 agents)")
+                           for m in ("QD score", "coverage", "max fitness")])
         for a in axes:
-            self.assertEqual(a["xlabel"], "environment steps")
-            self.assertEqual(a["bands"], 3)
-            self.assertEqual([ln["points"] for ln in a["lines"]], [st.CURVE_POINTS] * 3)
-        self.assertEqual([ln["label"] for ln in axes[0]["lines"]],
-                         ["SA-ME (n=3)", "Naive MA-ME (n=3)", "Mix-ME (n=2)"])
+            assert a["xlabel"] == "environment steps"
+            assert a["bands"] == 3
+            assert [ln["points"] for ln in a["lines"]] == [CURVE_POINTS] * 3
+        assert [ln["label"] for ln in axes[0]["lines"]] \
+            == ["SA-ME (n=3)", "Naive MA-ME (n=3)", "Mix-ME (n=2)"]
 
     def test_relative_figure(self):
         ax, raw = self.figure("relative_qd")
-        self.assertIn("QD score (with offset)", ax["title"])
-        self.assertIn("raw sum of fitnesses", raw["title"])
+        assert "QD score (with offset)" in ax["title"]
+        assert "raw sum of fitnesses" in raw["title"]
         # ordered by agents: walker2d (2) before ant (4)
-        self.assertEqual(ax["xticklabels"], ["walker2d\n(2 agents)", "ant\n(4 agents)"])
+        assert ax["xticklabels"] == ["walker2d\n(2 agents)", "ant\n(4 agents)"]
         heights = {b["label"]: b["heights"] for b in ax["bars"]}
-        self.assertAlmostEqual(heights["Naive MA-ME"][1], 30.0, places=6)
-        self.assertAlmostEqual(heights["Mix-ME"][0], 100 * (110 / 89.55 - 1), places=6)
+        assert round(heights["Naive MA-ME"][1] - 30.0, 6) == 0
+        assert round(heights["Mix-ME"][0] - (100 * (110 / 89.55 - 1)), 6) == 0
 
     def test_generalisation_figure(self):
         axes = self.figure("generalisation")
-        self.assertEqual([a["title"] for a in axes],
-                         ["ant: gravity", "ant: leg", "walker2d: gravity", "walker2d: leg"])
-        self.assertEqual([ln["points"] for ln in axes[0]["lines"]], [3, 3, 3])
-        self.assertEqual(axes[1]["xlabel"], "leg strength multiplier")
+        assert [a["title"] for a in axes] \
+            == ["ant: gravity", "ant: leg", "walker2d: gravity", "walker2d: leg"]
+        assert [ln["points"] for ln in axes[0]["lines"]] == [3, 3, 3]
+        assert axes[1]["xlabel"] == "leg strength multiplier"
 
     def test_policy_size_figure(self):
         (ax,) = self.figure("policy_size")
-        self.assertEqual(ax["title"], "ant: final QD score")
-        self.assertEqual(ax["errorbars"], ["SA-ME", "Mix-ME"])
-        self.assertEqual(ax["xticklabels"], ["16", "64"])
+        assert ax["title"] == "ant: final QD score"
+        assert ax["errorbars"] == ["SA-ME", "Mix-ME"]
+        assert ax["xticklabels"] == ["16", "64"]
 
     def test_deterministic(self):
         out = os.path.join(self.tmp, "again.md")
         r = run_report("--results", self.toy, "--results", self.policy, "--out", out,
                        "--figures", self.figures)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        assert r.returncode == 0, r.stderr
         with open(out) as f:
             again = f.read()
         strip = lambda t: re.sub(r"--out \S+", "", t)  # noqa: E731
-        self.assertEqual(strip(again), strip(self.text))
+        assert strip(again) == strip(self.text)
 
 
 def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=(), extra=None,
@@ -552,9 +549,10 @@ def claim_verdict(text, n):
     return re.search(rf"^### Claim {n}: (.+)$", text, flags=re.M).group(1)
 
 
-class VerdictEndToEndTest(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+class TestVerdictEndToEnd:
+    @pytest.fixture(autouse=True)
+    def _set_up(self, tmp_path):
+        self.tmp = str(tmp_path)
 
     def report(self, **kw):
         root = os.path.join(self.tmp, "results", "clear")
@@ -562,20 +560,20 @@ class VerdictEndToEndTest(unittest.TestCase):
         out = os.path.join(self.tmp, "RESULTS.md")
         code, err = run_in_process("--results", root, "--out", out, "--figures",
                                    os.path.join(self.tmp, "figures"))
-        self.assertEqual(code, 0, err)
+        assert code == 0, err
         with open(out) as f:
             return f.read()
 
     def test_clear_win(self):
         text = self.report()
         for n in (1, 2, 3, 5):
-            self.assertEqual(claim_verdict(text, n), "reproduced", section(
-                text, f"### Claim {n}: "))
+            assert claim_verdict(text, n) == "reproduced", section(
+                text, f"### Claim {n}: ")
         # 3 robots: the permutation test of rho cannot reach 0.05
-        self.assertEqual(claim_verdict(text, 4), "inconclusive")
-        self.assertIn("No comparison could be made. The plan has no generalisation",
-                      section(text, "### Claim 6: "))
-        self.assertIn("No policy-size study under this protocol", section(text, "### Claim 9: "))
+        assert claim_verdict(text, 4) == "inconclusive"
+        assert "No comparison could be made. The plan has no generalisation" \
+            in section(text, "### Claim 6: ")
+        assert "No policy-size study under this protocol" in section(text, "### Claim 9: ")
 
     def test_x_axis_evaluations(self):
         root = os.path.join(self.tmp, "results", "clear")
@@ -583,62 +581,65 @@ class VerdictEndToEndTest(unittest.TestCase):
         code, err = run_in_process("--results", root, "--out", os.path.join(self.tmp, "R.md"),
                                    "--figures", os.path.join(self.tmp, "figures"), "--x",
                                    "evaluations")
-        self.assertEqual(code, 0, err)
+        assert code == 0, err
         with open(os.path.join(self.tmp, "figures", "learning_curves.json")) as f:
             axes = json.load(f)["axes"]
-        self.assertEqual(len(axes), 9)
-        self.assertEqual({a["xlabel"] for a in axes}, {"evaluations"})
+        assert len(axes) == 9
+        assert {a["xlabel"] for a in axes} == {"evaluations"}
 
     def test_clear_loss(self):
         text = self.report(mixme_ant=110.0)
-        self.assertEqual(claim_verdict(text, 1), "not reproduced")
+        assert claim_verdict(text, 1) == "not reproduced"
         claim1 = section(text, "### Claim 1: ")
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | QD score (offset)"))
-        self.assertIn("**not reproduced**: opposite direction", row)
+        row = next(line for line in claim1.splitlines()
+                   if line.startswith("| ant | QD score (offset)"))
+        assert "**not reproduced**: opposite direction" in row
 
     def test_crossing_curves(self):
         # Mix-ME ends above naive MA-ME on ant, but only overtakes it in the last 10%: the
         # trend is reported and does not change the verdict
         text = self.report(mixme_kind="late")
-        self.assertEqual(claim_verdict(text, 1), "reproduced")
+        assert claim_verdict(text, 1) == "reproduced"
         claim1 = section(text, "### Claim 1: ")
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | QD score (offset)"))
-        self.assertIn("crossing", row)
-        self.assertIn("**reproduced**", row)
-        self.assertIn("End of budget (reported, not used in the verdict): still changing on ant "
-                      "QD score (offset) (crossing", claim1)
+        row = next(line for line in claim1.splitlines()
+                   if line.startswith("| ant | QD score (offset)"))
+        assert "crossing" in row
+        assert "**reproduced**" in row
+        assert ("End of budget (reported, not used in the verdict): still changing on ant "
+                "QD score (offset) (crossing") in claim1
 
     def test_missing_units(self):
         skip = {("hopper", "mixme", s) for s in range(1, 6)} | {("ant", "naive", 5)}
         text = self.report(skip=skip)
         # hopper's Mix-ME has no seed: its comparisons are pending, so claim 1 cannot hold
-        self.assertEqual(claim_verdict(text, 1), "inconclusive")
+        assert claim_verdict(text, 1) == "inconclusive"
         claim1 = section(text, "### Claim 1: ")
-        self.assertIn("pending: 0 vs 5 seeds", claim1)
-        self.assertIn("`hopper/mixme/seed1`", claim1)
+        assert "pending: 0 vs 5 seeds" in claim1
+        assert "`hopper/mixme/seed1`" in claim1
         hopper = section(text, "### hopper (3 agents)")
-        self.assertIn("| Mix-ME | 0 | " + "missing | " * 7 + "1, 2, 3, 4, 5 |", hopper)
+        assert "| Mix-ME | 0 | " + "missing | " * 7 + "1, 2, 3, 4, 5 |" in hopper
 
     def test_robot_without_units_blocks_reproduced(self):
         skip = {("hopper", m, s) for m in ("single", "naive", "mixme") for s in range(1, 6)}
         text = self.report(skip=skip)
-        self.assertEqual(claim_verdict(text, 1), "inconclusive")
-        self.assertIn("| hopper | QD score (offset) | Mix-ME > Naive MA-ME | - (0) | - (0) |",
-                      section(text, "### Claim 1: "))
-        self.assertIn("pending: 0 vs 0 seeds", section(text, "### Claim 1: "))
+        assert claim_verdict(text, 1) == "inconclusive"
+        assert "| hopper | QD score (offset) | Mix-ME > Naive MA-ME | - (0) | - (0) |" \
+            in section(text, "### Claim 1: ")
+        assert "pending: 0 vs 0 seeds" in section(text, "### Claim 1: ")
 
 
-class ClaimRulesEndToEndTest(unittest.TestCase):
+class TestClaimRulesEndToEnd:
     """Claims 4, 6, 7 and 8 on studies built to make them hold."""
 
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+    @pytest.fixture(autouse=True)
+    def _set_up(self, tmp_path):
+        self.tmp = str(tmp_path)
 
     def report(self, root):
         out = os.path.join(self.tmp, "RESULTS.md")
         code, err = run_in_process("--results", root, "--out", out, "--figures",
                                    os.path.join(self.tmp, "figures"))
-        self.assertEqual(code, 0, err)
+        assert code == 0, err
         with open(out) as f:
             return f.read()
 
@@ -654,11 +655,10 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
                                   agents=1 if method == "single" else n,
                                   qd=100 * (1 + gain * n) * (1 + 0.002 * seed))
         text = self.report(root)
-        self.assertEqual(claim_verdict(text, 4), "reproduced", section(text, "### Claim 4: "))
+        assert claim_verdict(text, 4) == "reproduced", section(text, "### Claim 4: ")
         claim4 = section(text, "### Claim 4: ")
-        self.assertIn("| +1.00 | 0.0167 | 0.0333 | stable on every robot | **reproduced**",
-                      claim4)
-        self.assertIn("r2 (2: +10.0%)", claim4)
+        assert "| +1.00 | 0.0167 | 0.0333 | stable on every robot | **reproduced**" in claim4
+        assert "r2 (2: +10.0%)" in claim4
 
     def test_generalisation_claims(self):
         root = os.path.join(self.tmp, "results", "gen")
@@ -684,34 +684,31 @@ class ClaimRulesEndToEndTest(unittest.TestCase):
                                   max_fitness=f1, generalisation=gen)
         text = self.report(root)
         for n in (6, 7, 8):
-            self.assertEqual(claim_verdict(text, n), "reproduced",
-                             section(text, f"### Claim {n}: "))
+            assert claim_verdict(text, n) == "reproduced", section(text, f"### Claim {n}: ")
         claim8 = section(text, "### Claim 8: ")
-        self.assertIn("ant: SA-ME drops more; walker2d: SA-ME drops less", claim8)
+        assert "ant: SA-ME drops more; walker2d: SA-ME drops less" in claim8
         # drops: SA-ME (1 - (0.2 + 0.2) / 2) = 0.8, MA 0.3
-        row = next(l for l in section(text, "### Claim 7: ").splitlines()
-                   if l.startswith("| ant | leg") and "Naive" in l)
-        self.assertIn("| ant | leg: relative drop from f(1) |", row)
-        self.assertIn("| 0.8 (5) | 0.3 (5) | 0.5 [0.5, 0.5] |", row)
-        self.assertNotIn("No f(1) recorded", text)
+        row = next(line for line in section(text, "### Claim 7: ").splitlines()
+                   if line.startswith("| ant | leg") and "Naive" in line)
+        assert "| ant | leg: relative drop from f(1) |" in row
+        assert "| 0.8 (5) | 0.3 (5) | 0.5 [0.5, 0.5] |" in row
+        assert "No f(1) recorded" not in text
 
 
-class OffsetAndProtocolTest(unittest.TestCase):
+class TestOffsetAndProtocol:
     """QD claims on both QD definitions, f(1) provenance, and a paper-protocol main study with
     the fresh-reset study as its variant."""
 
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
-
-    def tearDown(self):
-        shutil.rmtree(self.tmp, ignore_errors=True)
+    @pytest.fixture(autouse=True)
+    def _set_up(self, tmp_path):
+        self.tmp = str(tmp_path)
 
     def run_report(self, *roots):
         out = os.path.join(self.tmp, "RESULTS.md")
         args = [x for r in roots for x in ("--results", r)]
         code, err = run_in_process(*args, "--out", out, "--figures",
                                    os.path.join(self.tmp, "figures"))
-        self.assertEqual(code, 0, err)
+        assert code == 0, err
         with open(out) as f:
             return f.read()
 
@@ -729,29 +726,30 @@ class OffsetAndProtocolTest(unittest.TestCase):
                               coverage=cov * j, max_fitness=fit * j,
                               summary_extra={"qd_score_raw": raw * j})
         text = self.run_report(root)
-        self.assertEqual(claim_verdict(text, 1), st.DEPENDS)
+        assert claim_verdict(text, 1) == DEPENDS
         claim1 = section(text, "### Claim 1: ")
-        self.assertIn("Verdict per QD definition: QD score with offset: reproduced; raw sum of "
-                      "fitnesses: not reproduced.", claim1)
-        row = next(l for l in claim1.splitlines() if l.startswith("| ant | raw QD (sum of f)"))
-        self.assertIn("**not reproduced**: opposite direction", row)
+        assert ("Verdict per QD definition: QD score with offset: reproduced; raw sum of "
+                "fitnesses: not reproduced.") in claim1
+        row = next(line for line in claim1.splitlines()
+                   if line.startswith("| ant | raw QD (sum of f)"))
+        assert "**not reproduced**: opposite direction" in row
         # offset share (160 - 20) / 160 = 87.5%
-        self.assertIn("| 87.5% [", section(text, "### ant (4 agents)"))
+        assert "| 87.5% [" in section(text, "### ant (4 agents)")
 
     def test_drop_from_the_nearest_multiplier_is_said(self):
         def unit(mult, values):
-            return st.Unit("u", {}, None, {"gravity": {"multiplier": np.array(mult, float),
-                                                       "value": np.array(values, float)}})
+            return Unit("u", {}, None, {"gravity": {"multiplier": np.array(mult, float),
+                                                    "value": np.array(values, float)}})
         # no 1.0 in the grid: f(1) taken at 0.75 and reported as such
-        v, nearest = st.generalisation_values([unit([0.25, 0.75, 1.25], [5, 10, 6])],
-                                              "gravity", "drop")
-        self.assertEqual(nearest, [0.75])
-        self.assertAlmostEqual(v[0], (10 - 5.5) / 10)
+        v, nearest = generalisation_values([unit([0.25, 0.75, 1.25], [5, 10, 6])],
+                                           "gravity", "drop")
+        assert nearest == [0.75]
+        assert round(v[0] - ((10 - 5.5) / 10), 7) == 0
         # the unperturbed row present: used, nothing to report
-        v, nearest = st.generalisation_values([unit([0.25, 0.75, 1.0, 1.25], [5, 9, 10, 6])],
-                                              "gravity", "drop")
-        self.assertEqual(nearest, [])
-        self.assertAlmostEqual(v[0], (10 - 20 / 3) / 10)
+        v, nearest = generalisation_values([unit([0.25, 0.75, 1.0, 1.25], [5, 9, 10, 6])],
+                                           "gravity", "drop")
+        assert nearest == []
+        assert round(v[0] - ((10 - 20 / 3) / 10), 7) == 0
 
     def test_prefix_units_are_not_independent(self):
         toy, policy = ms.main(self.tmp)
@@ -760,10 +758,10 @@ class OffsetAndProtocolTest(unittest.TestCase):
         with open(os.path.join(policy, "ant", "single-h64", "seed1", "metrics.csv"), "w") as f:
             f.write("\n".join(head) + "\n")
         text = self.run_report(toy, policy)
-        self.assertIn("Not independent data: 1 units of this study repeat the first iterations "
-                      "of a main-study unit bit for bit", text)
-        self.assertIn("`ant/single-h64/seed1` = the first 10 rows of `ant/single/seed1`'s "
-                      "metrics.csv", text)
+        assert ("Not independent data: 1 units of this study repeat the first iterations "
+                "of a main-study unit bit for bit") in text
+        assert ("`ant/single-h64/seed1` = the first 10 rows of `ant/single/seed1`'s "
+                "metrics.csv") in text
 
     def test_paper_protocol_main_and_fresh_reset_variant(self):
         old = os.path.join(self.tmp, "results", "clear")
@@ -781,36 +779,36 @@ class OffsetAndProtocolTest(unittest.TestCase):
         # partially recorded: hopper's Mix-ME seed 5 pending
         clear_study(new, extra=extra, plan="paper", skip={("hopper", "mixme", 5)})
         text = self.run_report(old, new)   # order does not matter: per_slot is the main study
-        self.assertTrue(text.startswith("# Mix-ME study results: paper"), text[:80])
-        self.assertIn("Variant: `clear`, fresh reset per episode", text)
-        self.assertIn("- Evaluation protocol: the paper's evaluation protocol (reset states "
-                      "drawn once per batch slot and reused every iteration)", text)
+        assert text.startswith("# Mix-ME study results: paper"), text[:80]
+        assert "Variant: `clear`, fresh reset per episode" in text
+        assert ("- Evaluation protocol: the paper's evaluation protocol (reset states "
+                "drawn once per batch slot and reused every iteration)") in text
         both = section(text, "### Verdicts under both protocols")
-        self.assertIn("| claim | `paper` (per slot, 5 seeds) | `clear` (per episode, 5 seeds) |",
-                      both)
-        self.assertEqual(len([l for l in both.splitlines() if re.match(r"^\| \d\. ", l)]), 9)
-        self.assertIn("## Variant: `clear` (per episode)", text)
-        self.assertIn("`hopper/mixme/seed5`", section(text, "## Pending units"))
+        assert "| claim | `paper` (per slot, 5 seeds) | `clear` (per episode, 5 seeds) |" in both
+        assert len([line for line in both.splitlines() if re.match(r"^\| \d\. ", line)]) == 9
+        assert "## Variant: `clear` (per episode)" in text
+        assert "`hopper/mixme/seed5`" in section(text, "## Pending units")
         # corrected max fitness: shown in the table and used by claim 5
         ant = section(text, "### ant (4 agents)")
-        self.assertIn("| 10 [", next(l for l in ant.splitlines() if l.startswith("| SA-ME |")))
+        assert "| 10 [" in next(line for line in ant.splitlines() if line.startswith("| SA-ME |"))
         claim5 = section(text, "### Claim 5: ")
-        self.assertIn("| ant | max fitness (corrected) |", claim5)
+        assert "| ant | max fitness (corrected) |" in claim5
         variant5 = section(text.split("## Variant: ")[1], "#### Claim 5: ")
-        self.assertIn("| ant | max fitness (archived) |", variant5)
+        assert "| ant | max fitness (archived) |" in variant5
         # one unit at another commit: the cell's commits are listed
-        self.assertIn("- Mix-ME: units differ in commit: seeds 1, 2, 3, 5 at `0123456789ab`; "
-                      "seed 4 at `fedcba987654`.", ant)
-        self.assertIn("K = 8", text)
+        assert ("- Mix-ME: units differ in commit: seeds 1, 2, 3, 5 at `0123456789ab`; "
+                "seed 4 at `fedcba987654`.") in ant
+        assert "K = 8" in text
         # the old folders alone still make the old main report
         text = self.run_report(old)
-        self.assertTrue(text.startswith("# Mix-ME study results: clear"))
-        self.assertNotIn("Verdicts under both protocols", text)
+        assert text.startswith("# Mix-ME study results: clear")
+        assert "Verdicts under both protocols" not in text
 
 
-class ErrorTest(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="mixme-study-")
+class TestError:
+    @pytest.fixture(autouse=True)
+    def _set_up(self, tmp_path):
+        self.tmp = str(tmp_path)
         self.root = os.path.join(self.tmp, "results", "toy")
         ms.make_toy(os.path.join(self.tmp, "results"))
 
@@ -818,21 +816,21 @@ class ErrorTest(unittest.TestCase):
         code, err = run_in_process("--results", root or self.root, "--out",
                                    os.path.join(self.tmp, "R.md"), "--figures",
                                    os.path.join(self.tmp, "f"), *args)
-        self.assertEqual(code, 2, err)
-        self.assertIn("mixme: error: ", err)
-        self.assertIn(fragment, err)
-        self.assertNotIn("Traceback", err)
+        assert code == 2, err
+        assert "mixme: error: " in err
+        assert fragment in err
+        assert "Traceback" not in err
 
     def test_error_from_the_command_line(self):
         with open(self.unit_file("metrics.csv"), "wb") as f:
             f.write(b"\x00\x01garbage\xff\n\x02,\x03\n")
         r = run_report("--results", self.root, "--out", os.path.join(self.tmp, "R.md"),
                        "--figures", os.path.join(self.tmp, "f"))
-        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
-        self.assertTrue(r.stderr.startswith("mixme: error: "), r.stderr)
-        self.assertIn("metrics.csv", r.stderr)
-        self.assertNotIn("Traceback", r.stderr)
-        self.assertFalse(os.path.exists(os.path.join(self.tmp, "R.md")))
+        assert r.returncode == 2, r.stdout + r.stderr
+        assert r.stderr.startswith("mixme: error: "), r.stderr
+        assert "metrics.csv" in r.stderr
+        assert "Traceback" not in r.stderr
+        assert not os.path.exists(os.path.join(self.tmp, "R.md"))
 
     def unit_file(self, name, unit=("ant", "single", "seed1")):
         return os.path.join(self.root, *unit, name)
@@ -840,17 +838,36 @@ class ErrorTest(unittest.TestCase):
     def test_missing_folder(self):
         self.assertError("results folder not found", root=os.path.join(self.tmp, "nope"))
 
-    def test_missing_plan(self):
-        os.remove(os.path.join(self.root, "plan.yaml"))
-        self.assertError("lacks plan.yaml")
+    def test_missing_units_json(self):
+        os.remove(os.path.join(self.root, "units.json"))
+        self.assertError("lacks units.json")
+        self.assertError("mixme study units --plan")
 
-    def test_bad_plan(self):
+    def test_bad_units_json(self):
+        path = os.path.join(self.root, "units.json")
+        with open(path) as f:
+            doc = json.load(f)
+        with open(path, "w") as f:
+            f.write("{not json")
+        self.assertError("units.json is not valid JSON")
+        for change, fragment in ((dict(format=2), "format 2, this report reads format 1"),
+                                 (dict(units="all"), "'units' must be a list"),
+                                 (dict(units=[{"id": "ant/single/seed1"}]), "a unit lacks one of")):
+            with open(path, "w") as f:
+                json.dump({**doc, **change}, f)
+            self.assertError(fragment)
+        del doc["plan_text"]
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        self.assertError("lacks plan_text")
+
+    def test_plan_yaml_is_not_read(self):
+        # the report reads the plan from units.json alone
         with open(os.path.join(self.root, "plan.yaml"), "w") as f:
             f.write("robots: [ant\n  - : :\n")
-        self.assertError("is not valid YAML")
-        with open(os.path.join(self.root, "plan.yaml"), "w") as f:
-            f.write("robots: [ant]\nseeds: one-two\n")
-        self.assertError("bad seed 'one-two'")
+        code, err = run_in_process("--results", self.root, "--out", os.path.join(self.tmp, "R.md"),
+                                   "--figures", os.path.join(self.tmp, "f"))
+        assert code == 0, err
 
     def test_garbage_metrics(self):
         with open(self.unit_file("metrics.csv"), "wb") as f:
@@ -892,9 +909,5 @@ class ErrorTest(unittest.TestCase):
         self.assertError("--alpha must be in (0, 1)", "--alpha", "3")
         r = subprocess.run([sys.executable, SCRIPT, "report", "--out", "x"],
                            capture_output=True, text=True)
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("mixme: error: ", r.stderr)
-
-
-if __name__ == "__main__":
-    unittest.main()
+        assert r.returncode == 2
+        assert "mixme: error: " in r.stderr
