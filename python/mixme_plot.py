@@ -86,8 +86,8 @@ def _curve_x(runs: list, x: str) -> tuple[str, str]:
     return x, labels[x]
 
 
-def seed_statistics(runs: list, x: str, metric: str) -> tuple[np.ndarray, np.ndarray,
-                                                                np.ndarray]:
+def seed_statistics(runs: list, x: str,
+                    metric: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(x grid, mean, std) of metric across runs. Runs sharing their x values are averaged
     point by point; otherwise each run is interpolated linearly onto CURVE_POINTS points over
     the x range every run covers."""
@@ -534,8 +534,8 @@ def describe_figure(fig: plt.Figure) -> dict:
                    "filled": int(np.isfinite(np.ma.filled(im.get_array().astype(float),
                                                           np.nan)).sum())}
                   for im in ax.get_images()]
-        bands = sum(1 for c in ax.collections if type(c).__name__ in ("PolyCollection",
-                                                                     "FillBetweenPolyCollection"))
+        bands = sum(1 for c in ax.collections
+                    if type(c).__name__ in ("PolyCollection", "FillBetweenPolyCollection"))
         axes.append({"title": ax.get_title(), "xlabel": ax.get_xlabel(),
                      "ylabel": ax.get_ylabel(), "lines": lines, "bars": bars,
                      "errorbars": errorbars, "images": images, "bands": bands,

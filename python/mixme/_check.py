@@ -34,8 +34,8 @@ def integer(name: str, value, low: int = 0, high: int = UINT64_MAX) -> int:
 def real(name: str, value, low: float = -math.inf, finite: bool = True) -> float:
     """value as a float: TypeError for a non-number, ValueError if not finite (finite=True)
     or below low."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating,
-                                                                      np.integer)):
+    if isinstance(value, (bool, np.bool_)) or \
+            not isinstance(value, (numbers.Real, np.floating, np.integer)):
         raise TypeError(f"{name} must be a number, got {value!r} ({type(value).__name__})")
     v = float(value)
     if (finite and not math.isfinite(v)) or v < low:

@@ -391,7 +391,8 @@ class MapElites:
         self._require_not_done("ask()")
         return self._core.ask()
 
-    def tell(self, fitness, descriptors=None, lengths=None, env_steps: _Optional[int] = None) -> dict:
+    def tell(self, fitness, descriptors=None, lengths=None,
+             env_steps: _Optional[int] = None) -> dict:
         """Inserts the evaluations of the last ask() and returns the iteration's metrics (a row
         of metrics.csv without wall_time) plus, per solution of the batch, "add_status"
         (int8: ADD_NEW 2, ADD_IMPROVED 1, ADD_DISCARDED 0, ADD_REJECTED -1) and "add_cell"

@@ -31,6 +31,7 @@ __all__ = [
 def __dir__():
     return list(__all__)
 
+
 # metrics.csv of a run with the paper's three operators (every run folder written before the
 # operator table). A run that gives another operator a share (mix.gaussian, mix.sbx, ...)
 # has emitted_<op> and added_<op> columns for it as well: see metrics_columns() and
@@ -188,7 +189,8 @@ def read_metrics(run_dir: str):
     # Every column is a number (NaN written as "nan"): a row with text in it is damage.
     for column in frame.columns:
         values = pd.to_numeric(frame[column], errors="coerce")
-        bad = values.isna() & frame[column].notna() & (frame[column].astype(str).str.lower() != "nan")
+        bad = values.isna() & frame[column].notna() & \
+            (frame[column].astype(str).str.lower() != "nan")
         if bad.any():
             row = int(bad.to_numpy().nonzero()[0][0])
             raise RunError(f"metrics.csv row {row + 2}, column {column}: "

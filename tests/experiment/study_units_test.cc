@@ -69,9 +69,9 @@ TEST_F(StudyUnitsTest, ListsTheUnitsSeedMajorWithThePlanAsWritten) {
   EXPECT_EQ(units[8]["seed"], 2);
   EXPECT_EQ(units[1]["variant"], "a3");
   EXPECT_EQ(units[1]["hidden"], nlohmann::json({8, 8}));
-  EXPECT_EQ(units[0]["batch_size"], 16);     // the hopper budget
-  EXPECT_EQ(units[0]["iterations"], 5);      // set
-  EXPECT_EQ(units[4]["batch_size"], 128);    // walker2d: the default
+  EXPECT_EQ(units[0]["batch_size"], 16);   // the hopper budget
+  EXPECT_EQ(units[0]["iterations"], 5);    // set
+  EXPECT_EQ(units[4]["batch_size"], 128);  // walker2d: the default
   EXPECT_EQ(units[0]["reset_states"], "per_episode");
 }
 

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-import mixme
+import mixme  # noqa: F401  (fails at collection when the package is not on PYTHONPATH)
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

@@ -200,7 +200,8 @@ def test_integer_arguments_name_the_parameter():
         (TypeError, r"seed must be an integer .* got 1.0", lambda: env.reset(seed=1.0)),
         (ValueError, r"options\['index'\] .* got -4",
          lambda: env.reset(seed=1, options={"index": -4})),
-        (ValueError, r"options\['cell'\] .* got -1", lambda: env.reset(seed=1, options={"cell": -1})),
+        (ValueError, r"options\['cell'\] .* got -1",
+         lambda: env.reset(seed=1, options={"cell": -1})),
         (ValueError, r"gravity must be a finite number >= 0, got -1.0",
          lambda: mixme.make_env("hopper", gravity=-1)),
         (TypeError, r"gravity must be a number", lambda: mixme.make_env("hopper", gravity="x")),
@@ -222,7 +223,8 @@ def test_docstrings():
         assert method.__doc__ and len(method.__doc__) > 40, method
     for robot in mixme.robot_names():
         assert robot in mixme.robot_names.__doc__, robot
-    assert "final_xy" in mixme.Env.descriptor.__doc__ and "feet_contact" in mixme.Env.descriptor.__doc__
+    doc = mixme.Env.descriptor.__doc__
+    assert "final_xy" in doc and "feet_contact" in doc
     env = mixme.make_env("ant", descriptor="final_xy", reward="omni", single_agent=True,
                          episode_length=3)
     env.reset(seed=1)

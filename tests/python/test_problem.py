@@ -3,8 +3,6 @@ descriptor space, archive, QD offset, every method and operator), add(), save / 
 in the run-folder format, Archive.to_dataframe(), and TeamEvaluator over PettingZoo-style
 environments (the project's own Env and a pure-Python one written here)."""
 
-import os
-
 import h5py
 import numpy as np
 import pytest
@@ -13,7 +11,7 @@ import yaml
 import mixme
 from mixme.algorithm import ADD_DISCARDED, ADD_IMPROVED, ADD_NEW, ADD_REJECTED
 
-from conftest import SMALL_HOPPER, run_cli
+from conftest import run_cli
 
 
 @pytest.fixture(autouse=True)
@@ -88,8 +86,9 @@ def test_agent_sizes_every_method(method):
 def test_every_operator_with_its_parameters():
     algo = mixme.MapElites.for_problem(agent_sizes=[6, 6], ranges=[(0, 1), (0, 1)],
                                        archive="cvt", cells=50, seed=4, iterations=4,
-                                       batch_size=50, overrides=dict(ALL_OPERATORS,
-                                                                     **{"archive.cvt_samples": 3000}))
+                                       batch_size=50,
+                                       overrides=dict(ALL_OPERATORS,
+                                                      **{"archive.cvt_samples": 3000}))
     c = algo.config
     assert c["mix"] == {"mutation": 0.2, "isoline": 0.2, "crossover": 0.2, "gaussian": 0.2,
                         "sbx": 0.2}
@@ -375,7 +374,8 @@ class PointMass:
         return Box(-1.0, 1.0, (2,))
 
     def _obs(self):
-        return {"agent_0": np.concatenate([self.pos[0], self.pos[1]]), "agent_1": self.pos[1].copy()}
+        return {"agent_0": np.concatenate([self.pos[0], self.pos[1]]),
+                "agent_1": self.pos[1].copy()}
 
     def reset(self, seed=None, options=None):
         self.resets += 1

@@ -282,8 +282,8 @@ void report_command(const StudyCommand& c) {
   if (!c.results.empty() && plans.size() > 1) {
     throw InputError("--results names one plan's results folder; give one --plan with it");
   }
-  std::vector<std::string> args = python_module_command(python_interpreter(c.python),
-                                                        "mixme_study");
+  std::vector<std::string> args =
+      python_module_command(python_interpreter(c.python), "mixme_study");
   args.insert(args.end(), {"report", "--out", c.out});
   if (!c.figures.empty()) args.insert(args.end(), {"--figures", c.figures});
   for (const auto& plan : plans) {
@@ -405,8 +405,9 @@ void add_study_command(CLI::App& app) {
   report->callback([c] { report_command(*c); });
 
   CLI::App* units = study->add_subcommand(
-      "units", "write results/<plan>/units.json (the plan's units, read by the report) "
-               "without running anything");
+      "units",
+      "write results/<plan>/units.json (the plan's units, read by the report) "
+      "without running anything");
   add_common(units, c.get());
   units->callback([c] { units_command(*c); });
 

@@ -31,7 +31,9 @@ Json as_written(const YAML::Node& node) {
   return out;
 }
 
-Json as_written(const std::string& yaml) { return yaml.empty() ? Json::object() : as_written(YAML::Load(yaml)); }
+Json as_written(const std::string& yaml) {
+  return yaml.empty() ? Json::object() : as_written(YAML::Load(yaml));
+}
 
 }  // namespace
 
@@ -56,8 +58,8 @@ std::string study_units_json(const StudyPlan& plan) {
   j["set"] = as_written(plan.set_yaml);
   j["budget"] = as_written(root["budget"]);
   j["generalisation"] = as_written(root["generalisation"]);
-  j["perturbations"] = plan.has_generalisation ? Json(plan.generalisation.perturbations)
-                                               : Json::array();
+  j["perturbations"] =
+      plan.has_generalisation ? Json(plan.generalisation.perturbations) : Json::array();
   Json units = Json::array();
   for (const StudyUnit& u : study_units(plan)) {
     const ExperimentConfig& c = u.config;
