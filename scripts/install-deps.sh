@@ -11,6 +11,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-h5py python3-pandas python3-numpy python3-yaml
   python3-dev pybind11-dev python3-pytest python3-tqdm
   zlib1g-dev libjs-three chromium
+  flake8 clang-format-14 clang-tidy-14
 )
 # Optional: libtorch, only the reference of bench/gradients_bench.cc (cmake -DMIXME_BENCH_TORCH=ON).
 if [ "${MIXME_BENCH_TORCH:-0}" = 1 ]; then PACKAGES+=(libtorch-dev); fi
