@@ -9,7 +9,7 @@ import numpy as np
 
 from .constants import CONFIDENCE, CURVE_POINTS, END_WINDOW
 from .errors import StudyError
-from .stats import _clean, t_ppf
+from .stats import t_ppf, zero_noise
 
 
 @dataclasses.dataclass
@@ -25,7 +25,7 @@ class Trend:
 def _slope_per_tenth(t: np.ndarray, y: np.ndarray) -> float:
     if len(t) < 2 or np.ptp(t) == 0:
         return 0.0
-    return _clean(np.polyfit(t, y, 1)[0] * 0.1, np.max(np.abs(y)))
+    return zero_noise(np.polyfit(t, y, 1)[0] * 0.1, np.max(np.abs(y)))
 
 
 def curve_trend(t: np.ndarray, a: np.ndarray, b: np.ndarray) -> Trend:

@@ -216,8 +216,8 @@ def welch(a, b, level: float = CONFIDENCE) -> Welch:
     ma, mb = float(a.mean()), float(b.mean())
     va, vb = float(a.var(ddof=1)), float(b.var(ddof=1))
     scale = max(abs(ma), abs(mb))
-    va, vb = _clean(va, scale * scale), _clean(vb, scale * scale)
-    diff = _clean(ma - mb, scale)
+    va, vb = zero_noise(va, scale * scale), zero_noise(vb, scale * scale)
+    diff = zero_noise(ma - mb, scale)
     ca, cb = va / na, vb / nb
     se = math.sqrt(ca + cb)
     df = _welch_df(ca, cb, na, nb)
@@ -226,7 +226,7 @@ def welch(a, b, level: float = CONFIDENCE) -> Welch:
         t = diff / se
         p = 2.0 * t_cdf(-abs(t), df)
         half = t_ppf(q, df) * se
-        diff_ci = (_clean(diff - half, scale), _clean(diff + half, scale))
+        diff_ci = (zero_noise(diff - half, scale), zero_noise(diff + half, scale))
     else:
         t = math.inf if diff > 0 else -math.inf if diff < 0 else 0.0
         p = 0.0 if diff != 0 else 1.0
@@ -236,8 +236,8 @@ def welch(a, b, level: float = CONFIDENCE) -> Welch:
         ra, rb = va / (na * mb * mb), ma * ma * vb / (nb * mb ** 4)
         rse = math.sqrt(ra + rb)
         rhalf = t_ppf(q, _welch_df(ra, rb, na, nb)) * rse if rse > 0 else 0.0
-        rel_ci = (_clean(rel - rhalf, 1.0), _clean(rel + rhalf, 1.0))
-        rel = _clean(rel, 1.0)
+        rel_ci = (zero_noise(rel - rhalf, 1.0), zero_noise(rel + rhalf, 1.0))
+        rel = zero_noise(rel, 1.0)
     else:
         rel, rel_ci = math.nan, (math.nan, math.nan)
     sd = math.sqrt(((na - 1) * va + (nb - 1) * vb) / (na + nb - 2)) if na + nb > 2 else 0.0
@@ -297,6 +297,6 @@ def t_power(d: float, n: int, alpha: float = ALPHA) -> float:
     return float(np.sum(w * reject) / np.sum(w))
 
 
-def _clean(v: float, scale: float) -> float:
+def zero_noise(v: float, scale: float) -> float:
     """v with floating-point noise (below 1e-9 of scale) set to 0."""
     return 0.0 if abs(v) <= 1e-9 * abs(scale) else float(v)

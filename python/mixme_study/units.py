@@ -180,7 +180,6 @@ def read_units_json(folder: str) -> dict:
     for u in plan["units"]:
         if not isinstance(u, dict) or any(k not in u for k in UNIT_KEYS):
             raise StudyError(f"{path}: a unit lacks one of {', '.join(UNIT_KEYS)}: {u!r}")
-    plan["_path"] = path
     return plan
 
 
