@@ -63,7 +63,8 @@ void linear_projection(const Gene* x, std::size_t n, double* descriptor) {
 }
 
 double linear_projection_bound(std::size_t n) {
-  return kProjectionBound * static_cast<double>(n - n / 2);
+  const std::size_t second_half = n - n / 2;  // the larger half's genes (linear_projection)
+  return kProjectionBound * static_cast<double>(second_half);
 }
 
 namespace {

@@ -16,7 +16,7 @@ EpisodeSummary render_episode(const Robot& robot, const Descriptor& descriptor, 
   OffscreenContext context(width, height);
   SceneRenderer renderer(robot.model(), width, height, video.camera);
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(width) * height * 3);
-  const EpisodeSummary summary =
+  EpisodeSummary summary =  // not const: returned by move
       play_episode(robot, descriptor, policy, team, episode, [&](const mjData* d, int) {
         renderer.render(d, rgb.data());
         encoder.add_frame(rgb.data());
