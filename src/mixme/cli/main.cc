@@ -8,7 +8,7 @@
 #include "mixme/cli/commands.h"
 #include "mixme/core/error.h"
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "Mix-ME: MAP-Elites quality-diversity search over teams of cooperating agents.\n"
       "Guide: docs/USAGE.md",
@@ -41,4 +41,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+} catch (...) {  // building the commands failed (e.g. out of memory): no exception escapes
+  std::fprintf(stderr, "mixme: error: the command line could not be set up\n");
+  return 1;
 }

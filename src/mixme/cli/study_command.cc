@@ -58,6 +58,7 @@ struct StudyCommand {
 // Runs argv (searching PATH), returns its exit status.
 int spawn_wait(const std::vector<std::string>& args) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;

@@ -91,6 +91,7 @@ VideoEncoder::VideoEncoder(const VideoOutput& output) : output_(output) {
   posix_spawn_file_actions_addclose(&actions, fds[1]);
   const std::vector<std::string> args = ffmpeg_arguments(output);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const int spawned = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
