@@ -152,8 +152,8 @@ KeyDef uint_key(std::string name, std::string help, Field field) {
 }
 
 // allow_auto: the value "auto" (or nothing) leaves the key unset (NaN) for later resolution.
-KeyDef double_key(std::string name, std::string help, std::function<double&(ExperimentConfig&)> ref,
-                  bool allow_auto = false) {
+KeyDef double_key(const std::string& name, std::string help,
+                  const std::function<double&(ExperimentConfig&)>& ref, bool allow_auto = false) {
   return {name, std::move(help),
           [name, ref, allow_auto](ExperimentConfig& c, const YAML::Node& n, const std::string& o) {
             if (allow_auto && (n.IsNull() || (n.IsScalar() && n.Scalar() == "auto"))) {

@@ -130,9 +130,7 @@ std::uint64_t parse_memory_size(const std::string& text, const std::string& orig
   for (char ch : unit) u += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   if (u.size() >= 2 && u.substr(u.size() - 2) == "IB")
     u.erase(u.size() - 2);
-  else if (u.size() >= 1 && u.back() == 'B')
-    u.pop_back();
-  else if (u.size() >= 1 && u.back() == 'I')
+  else if (!u.empty() && (u.back() == 'B' || u.back() == 'I'))
     u.pop_back();
   double scale = 1.0;
   if (u.empty())

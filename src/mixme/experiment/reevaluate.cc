@@ -185,7 +185,7 @@ std::vector<EliteEvaluation> evaluate_elites(const StoredRun& run,
 }
 
 std::vector<CellIndex> spread_stored_elites(const Checkpoint& ckpt, std::size_t max_elites) {
-  const std::vector<CellIndex> filled = stored_elites(ckpt);
+  std::vector<CellIndex> filled = stored_elites(ckpt);  // not const: returned by move
   if (max_elites == 0 || max_elites >= filled.size()) return filled;
   const std::size_t dim = ckpt.descriptor_dim;
   auto distance2 = [&](CellIndex a, CellIndex b) {

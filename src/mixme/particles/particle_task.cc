@@ -34,7 +34,8 @@ std::vector<MlpShape> agent_shapes(const ParticleTaskOptions& o) {
 
 void check_options(const ParticleTaskOptions& o) {
   if (!is_particle_task(o.task)) fail_unknown("particle task", o.task, particle_task_names());
-  SpreadWorld(o.agents, o.local_ratio);  // InputError for agents or local_ratio
+  // Building the world throws InputError for a bad agents or local_ratio.
+  [[maybe_unused]] const SpreadWorld check(o.agents, o.local_ratio);
   if (o.hidden.empty()) {
     throw InputError("policy.hidden must list at least one hidden layer size, e.g. [64, 64]");
   }
