@@ -42,10 +42,10 @@ lint_tidy() {
   # .clang-tidy sets WarningsAsErrors, so a finding fails its file and so the run.
   local log rc=0
   log="$(mktemp)"
-  # -Wno-ignored-optimization-argument: clang does not know gcc's -fno-fat-lto-objects (LTO of
-  # the Python module's sources).
+  # The compile commands are gcc's: clang does not know -fno-fat-lto-objects (LTO of the Python
+  # module's sources) and warns on pybind11's `{n}` shape arguments, which gcc accepts.
   run-clang-tidy-14 -p "$BUILD" -j "$JOBS" -quiet -extra-arg=-Wno-ignored-optimization-argument \
-    "$ROOT/src/" >"$log" 2>&1 || rc=$?
+    -extra-arg=-Wno-braced-scalar-init "$ROOT/src/" >"$log" 2>&1 || rc=$?
   # the findings only, without the per-file command lines and warning counts
   grep -v -E '^(clang-tidy-14 |[0-9]+ warnings? (and [0-9]+ errors? )?(generated|treated)|Suppressed [0-9]+ warnings|Use -header-filter)' "$log" || true
   rm -f "$log"

@@ -188,6 +188,7 @@ PYBIND11_MODULE(_mixme, m) {
   using namespace mixme;
   using namespace mixme::python;
   m.doc() = "Mix-ME engine bindings; use the `mixme` package, not this module directly.";
+  // NOLINTNEXTLINE(performance-unnecessary-value-param): the signature pybind11 requires
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
