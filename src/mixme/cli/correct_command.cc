@@ -23,7 +23,7 @@ struct CorrectCommand {
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> threads;
   double max_step_share = 0.0;  // 0 = no budget
-  std::string out;              // default <run>/corrected.json
+  std::string out;  // default <run>/corrected.json
   bool force = false;
 };
 
@@ -34,12 +34,12 @@ void run_correct(const CorrectCommand& c) {
   if (c.threads) run.config.threads = *c.threads;
   const CorrectedMetrics m =
       corrected_metrics(run, c.episodes, c.seed.value_or(kCorrectionSeed), c.max_step_share);
-  std::printf(
-      "%s: %s, method %s, iteration %llu; %d episodes per elite (of %d asked), seed %llu, "
-      "%llu control steps\n",
-      c.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
-      static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes, m.max_episodes,
-      static_cast<unsigned long long>(m.seed), static_cast<unsigned long long>(m.env_steps));
+  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite (of %d asked), seed %llu, "
+              "%llu control steps\n",
+              c.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
+              static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes,
+              m.max_episodes, static_cast<unsigned long long>(m.seed),
+              static_cast<unsigned long long>(m.env_steps));
   std::printf("%-14s %16s %16s\n", "", "archived", "corrected");
   auto row = [](const char* name, double a, double b) {
     std::printf("%-14s %16.6g %16.6g\n", name, a, b);

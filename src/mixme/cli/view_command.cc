@@ -67,8 +67,8 @@ void run_study_view(const StudyViewCommand& c) {
   std::printf(
       "wrote %s: %.2f MB (replays %.2f MB); %zu runs with archives and replays, %zu from recorded "
       "results only, %zu missing\n",
-      c.out.c_str(), page.html.size() / 1e6, page.replay_bytes / 1e6, page.runs, page.results_only,
-      page.missing);
+      c.out.c_str(), page.html.size() / 1e6, page.replay_bytes / 1e6, page.runs,
+      page.results_only, page.missing);
 }
 
 }  // namespace
@@ -89,8 +89,7 @@ void add_study_view_command(CLI::App& study) {
   cmd->add_option("--replays", c->replays, "replays per shown run (the best elite first)")
       ->check(whole_number(1, 10000))
       ->capture_default_str();
-  cmd->add_option("--length", c->length,
-                  "control steps per replay at most (0: the run's episode_length)")
+  cmd->add_option("--length", c->length, "control steps per replay at most (0: the run's episode_length)")
       ->check(whole_number(0, 1000000))
       ->capture_default_str();
   cmd->add_flag("--force", c->force, "overwrite --out if it exists");
@@ -117,8 +116,7 @@ void add_view_command(CLI::App& app) {
                   "the episode index of the initial states (mixme eval's first episode: 0)")
       ->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
-  cmd->add_option("--length", c->length,
-                  "control steps per replay at most (0: the run's episode_length)")
+  cmd->add_option("--length", c->length, "control steps per replay at most (0: the run's episode_length)")
       ->check(whole_number(0, 1000000))
       ->capture_default_str();
   cmd->add_flag("--force", c->force, "overwrite --out if it exists");

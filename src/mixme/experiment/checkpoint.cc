@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -482,9 +482,10 @@ void probe_unsealed_checkpoint(const std::string& path) {
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     throw InputError("checkpoint '" + path + "' is damaged: reading it " +
-                     (sig == SIGALRM
-                          ? "hung the HDF5 library (no answer in " + std::to_string(seconds) + " s)"
-                          : "crashed the HDF5 library (signal " + std::to_string(sig) + ")") +
+                     (sig == SIGALRM ? "hung the HDF5 library (no answer in " +
+                                           std::to_string(seconds) + " s)"
+                                     : "crashed the HDF5 library (signal " +
+                                           std::to_string(sig) + ")") +
                      "; restore the run folder from a backup");
   }
 }

@@ -16,16 +16,16 @@
 #include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
-#include "mixme/core/number_text.h"
 #include "mixme/core/text_file.h"
+#include "mixme/core/number_text.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
 #include "mixme/experiment/particle_options.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/registry.h"
+#include "mixme/rollout/reset_states.h"
 #include "mixme/robots/reward_kind.h"
 #include "mixme/robots/robot.h"
-#include "mixme/rollout/reset_states.h"
 
 namespace mixme {
 namespace {
@@ -257,8 +257,7 @@ const std::vector<KeyDef>& key_table() {
                                 &C::archive_high));
     t.push_back(uint_key("archive.cvt_samples", "uniform samples for the CVT k-means",
                          &C::archive_cvt_samples));
-    t.push_back(uint_key("episode_length",
-                         "control steps per episode (simple_spread: 25 unless set)",
+    t.push_back(uint_key("episode_length", "control steps per episode (simple_spread: 25 unless set)",
                          &C::episode_length));
     t.back().set = [set = t.back().set](C& c, const YAML::Node& n, const std::string& o) {
       set(c, n, o);
@@ -412,8 +411,7 @@ void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
   try {
     root = YAML::Load(yaml_text);
     if (YAML::LoadAll(yaml_text).size() > 1) {
-      throw InputError(origin +
-                       ": holds more than one YAML document ('---'); a config is one "
+      throw InputError(origin + ": holds more than one YAML document ('---'); a config is one "
                        "mapping of config keys");
     }
   } catch (const YAML::Exception& e) {

@@ -79,8 +79,8 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
     const std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
     e.genes_per_team = 0;
     for (const AgentView& view : shape.views) {
-      e.genes_per_team = add(
-          e.genes_per_team, mlp_cost(view.observation.size(), hidden, view.actuators.size()).genes);
+      e.genes_per_team =
+          add(e.genes_per_team, mlp_cost(view.observation.size(), hidden, view.actuators.size()).genes);
     }
   }
   // Per evaluation thread: its team's packed MLPs and its MuJoCo data.

@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "mixme/core/error.h"
-#include "mixme/core/number_text.h"
 #include "mixme/core/text_file.h"
+#include "mixme/core/number_text.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/external_task.h"
 #include "mixme/experiment/run_folder.h"
@@ -52,8 +52,7 @@ StoredRun load_run(const std::string& dir) {
     if (const auto diff = first_line_difference(config_to_yaml(stored), config_to_yaml(on_disk))) {
       throw InputError("run folder " + dir +
                        ": config.yaml no longer matches the config its checkpoint was trained "
-                       "with (checkpoint '" +
-                       diff->a + "', config.yaml '" + diff->b +
+                       "with (checkpoint '" + diff->a + "', config.yaml '" + diff->b +
                        "'); the checkpoint is the truth: restore config.yaml, or start a new "
                        "run from the edited file with --config");
     }

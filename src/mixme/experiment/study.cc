@@ -5,9 +5,9 @@
 
 #include <cerrno>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -272,9 +272,9 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     ++out.recorded_total;
     try {
       const Json j = Json::parse(slurp(results / u.id() / "summary.json"));
-      const double w = j["wall_seconds"].value("train", 0.0) +
-                       j["wall_seconds"].value("generalise", 0.0) +
-                       j["wall_seconds"].value("correct", 0.0);
+      const double w =
+          j["wall_seconds"].value("train", 0.0) + j["wall_seconds"].value("generalise", 0.0) +
+          j["wall_seconds"].value("correct", 0.0);
       unit_wall[u.robot].push_back(w);
       all_wall.push_back(w);
     } catch (const std::exception&) {
@@ -403,8 +403,9 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
               " elites x " + std::to_string(g.episodes) + " episodes)");
         const double gcore0 = process_cpu_seconds();
         const double gwall0 = wall_seconds();
-        const auto rows = generalise(run, p, g.multipliers.at(p), g.episodes, run.checkpoint.seed,
-                                     {}, g.elites, g.spread);
+        const auto rows =
+            generalise(run, p, g.multipliers.at(p), g.episodes, run.checkpoint.seed, {}, g.elites,
+                       g.spread);
         write_file_atomically(csv.string(), generalisation_csv(p, rows));
         cost.generalise_core += process_cpu_seconds() - gcore0;
         cost.generalise_wall += wall_seconds() - gwall0;
@@ -501,8 +502,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
                   "time left ~%s",
                   tag.c_str(), num("qd_score"), num("coverage"), num("max_fitness"),
                   cost.train_core + cost.generalise_core + cost.correct_core, cost.train_core,
-                  cost.generalise_core, cost.correct_core, wall, out.recorded_total, units.size(),
-                  estimate_left(k + 1).c_str());
+                  cost.generalise_core, cost.correct_core, wall, out.recorded_total, units.size(), estimate_left(k + 1).c_str());
     print(line);
     if (options.on_recorded) options.on_recorded(unit, unit_results.string());
     if (stop_signal() != 0) {

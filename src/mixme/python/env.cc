@@ -298,7 +298,8 @@ void bind_env(py::module_& m) {
            py::arg("contact_forces"), py::arg("descriptor") = "feet_contact",
            py::arg("reward") = "forward", py::arg("integrator") = "default")
       .def_property_readonly("robot", [](const EnvCore& e) { return e.robot().name(); })
-      .def_property_readonly("integrator", [](const EnvCore& e) { return e.options().integrator; })
+      .def_property_readonly("integrator",
+                             [](const EnvCore& e) { return e.options().integrator; })
       .def_property_readonly("partition", &EnvCore::partition)
       .def_property_readonly("episode_length",
                              [](const EnvCore& e) { return e.options().episode_length; })

@@ -7,8 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <cstdint>
 #include <limits>
+#include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -89,9 +89,7 @@ class MapElitesCore {
   // The run a run folder's checkpoint holds (MapElites.load).
   MapElitesCore(Experiment exp, std::optional<ExternalProblem> problem, std::string rows,
                 double wall_time)
-      : exp_(std::move(exp)),
-        problem_(std::move(problem)),
-        rows_(std::move(rows)),
+      : exp_(std::move(exp)), problem_(std::move(problem)), rows_(std::move(rows)),
         wall_offset_(wall_time) {}
 
   static std::unique_ptr<MapElitesCore> load(const std::string& dir,
@@ -105,9 +103,8 @@ class MapElitesCore {
     for (const std::string& assignment : sets) {
       const std::string key = override_key(assignment);
       if (!resume_may_set(key)) {
-        throw InputError(key +
-                         ": a loaded run keeps its config; only iterations, "
-                         "checkpoint_every and checkpoint_seconds may change");
+        throw InputError(key + ": a loaded run keeps its config; only iterations, "
+                               "checkpoint_every and checkpoint_seconds may change");
       }
       apply_config_override(assignment, &cfg);
     }
@@ -120,8 +117,8 @@ class MapElitesCore {
         folder.metrics_path(), ckpt.iteration, ckpt.metrics_rows, metrics_operators(cfg));
     Experiment exp = text.problem ? restore_external_experiment(ckpt, cfg, *text.problem)
                                   : restore_experiment(ckpt, cfg);
-    auto core =
-        std::make_unique<MapElitesCore>(std::move(exp), text.problem, repair.rows, ckpt.wall_time);
+    auto core = std::make_unique<MapElitesCore>(std::move(exp), text.problem, repair.rows,
+                                                ckpt.wall_time);
     core->saved_dirs_.push_back(dir);  // its own folder, even a legacy one without a run id
     return core;
   }
@@ -132,7 +129,9 @@ class MapElitesCore {
     return problem_ ? external_config_yaml(exp_.config, *problem_) : config_to_yaml(exp_.config);
   }
   bool external() const { return problem_.has_value(); }
-  std::string metrics_header() const { return metrics_csv_header(metrics_operators(exp_.config)); }
+  std::string metrics_header() const {
+    return metrics_csv_header(metrics_operators(exp_.config));
+  }
   const std::string& metrics_rows() const { return rows_; }
   double wall_time() const {
     return wall_offset_ + std::chrono::duration<double>(Clock::now() - start_).count();
@@ -182,8 +181,8 @@ class MapElitesCore {
   py::tuple add(const py::handle& genes, const py::handle& fitness, const py::handle& descriptors) {
     const GeneArray array = require_teams(genes, spec());
     const auto n = static_cast<std::size_t>(array.shape(0));
-    const Evaluations evals =
-        evaluations_from_numpy(fitness, descriptors, py::none(), 0, n, spec().descriptor_dim);
+    const Evaluations evals = evaluations_from_numpy(fitness, descriptors, py::none(), 0, n,
+                                                     spec().descriptor_dim);
     std::vector<AddOutcome> outcomes;
     {
       py::gil_scoped_release release;
@@ -202,9 +201,8 @@ class MapElitesCore {
   void save(const std::string& dir) {
     const bool done = exp_.algorithm->iteration() >= exp_.config.iterations;
     if (!exp_.algorithm->initialised()) {
-      throw InputError(
-          "save() before the initial batch is told: a run folder starts after "
-          "iteration 0 (ask(), evaluate, tell())");
+      throw InputError("save() before the initial batch is told: a run folder starts after "
+                       "iteration 0 (ask(), evaluate, tell())");
     }
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -231,8 +229,9 @@ class MapElitesCore {
     write_checkpoint(folder->checkpoint_path(), ckpt);
     folder->write_status(done ? RunStatus::kFinished : RunStatus::kInterrupted);
     folder->log((fresh ? "mixme.MapElites: run " + exp_.run_id + " " + exp_.config.target() +
-                             " method=" + exp_.config.method + " seed=" +
-                             std::to_string(exp_.config.seed) + " task=" + spec().name + "; saved"
+                             " method=" + exp_.config.method +
+                             " seed=" + std::to_string(exp_.config.seed) +
+                             " task=" + spec().name + "; saved"
                        : std::string("mixme.MapElites: saved")) +
                 " at iteration " + std::to_string(exp_.algorithm->iteration()) + " of " +
                 std::to_string(exp_.config.iterations) +
@@ -296,8 +295,7 @@ class MapElitesCore {
       DoubleArray out({cells, dim});
       double* d = out.mutable_data();
       std::fill(d, d + cells * dim, kNaN);
-      for (CellIndex c : a.filled_cells())
-        std::copy(a.descriptor(c), a.descriptor(c) + dim, d + c * dim);
+      for (CellIndex c : a.filled_cells()) std::copy(a.descriptor(c), a.descriptor(c) + dim, d + c * dim);
       return out;
     }
     if (name == "genes") {
@@ -455,7 +453,8 @@ void bind_map_elites(py::module_& m) {
           },
           py::arg("dir"), py::arg("sets"))
       .def("save", &MapElitesCore::save, py::arg("dir"))
-      .def("add", &MapElitesCore::add, py::arg("genes"), py::arg("fitness"), py::arg("descriptors"))
+      .def("add", &MapElitesCore::add, py::arg("genes"), py::arg("fitness"),
+           py::arg("descriptors"))
       .def_property_readonly("external", &MapElitesCore::external)
       .def_property_readonly("metrics_header", &MapElitesCore::metrics_header)
       .def_property_readonly("metrics_rows", &MapElitesCore::metrics_rows)
@@ -485,9 +484,10 @@ void bind_map_elites(py::module_& m) {
             return self.cast<MapElitesCore&>().archive_field(name, self);
           },
           py::arg("name"))
-      .def_property_readonly("archive_type", [](MapElitesCore& c) {
-        return c.experiment().algorithm->archive().tessellation().type();
-      });
+      .def_property_readonly("archive_type",
+                             [](MapElitesCore& c) {
+                               return c.experiment().algorithm->archive().tessellation().type();
+                             });
 
   m.def(
       "train",

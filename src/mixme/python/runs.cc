@@ -69,8 +69,7 @@ StoredRun load_stored_run(const std::string& dir, bool* external) {
   if (const auto diff = first_line_difference(stored, edited)) {
     throw InputError("run folder " + dir +
                      ": config.yaml no longer matches the config its checkpoint was trained "
-                     "with (checkpoint '" +
-                     diff->a + "', config.yaml '" + diff->b +
+                     "with (checkpoint '" + diff->a + "', config.yaml '" + diff->b +
                      "'); the checkpoint is the truth: restore config.yaml");
   }
   apply_config_yaml(text.config_yaml, origin, &run.config);
@@ -153,28 +152,27 @@ void bind_runs(py::module_& m) {
       .def_property_readonly("seed", [](const StoredRunCore& r) { return r.run().checkpoint.seed; })
       .def_property_readonly("qd_offset",
                              [](const StoredRunCore& r) { return r.run().checkpoint.qd_offset; })
-      .def_property_readonly("task_options",
-                             [](const StoredRunCore& r) -> py::object {
-                               // The robot task the run trained on, from its config by the route
-                               // training takes (robot_task_options), so an Env or Evaluator built
-                               // from it is the run's.
-                               const ExperimentConfig& cfg = r.run().config;
-                               if (!cfg.is_robot()) return py::none();
-                               const RobotTaskOptions o = robot_task_options(cfg);
-                               py::dict d;
-                               d["robot"] = o.robot;
-                               d["single_agent"] = o.single_agent;
-                               d["partition"] = o.partition;
-                               d["episode_length"] = o.episode_length;
-                               d["hidden"] = o.hidden;
-                               d["episodes"] = o.episodes;
-                               d["contact_forces"] = o.robot_options.contact_forces;
-                               d["integrator"] =
-                                   std::string(integrator_name(o.robot_options.integrator));
-                               d["descriptor"] = std::string(descriptor_kind_name(o.descriptor));
-                               d["reward"] = std::string(reward_kind_name(o.robot_options.reward));
-                               return d;
-                             })
+      .def_property_readonly(
+          "task_options",
+          [](const StoredRunCore& r) -> py::object {
+            // The robot task the run trained on, from its config by the route training takes
+            // (robot_task_options), so an Env or Evaluator built from it is the run's.
+            const ExperimentConfig& cfg = r.run().config;
+            if (!cfg.is_robot()) return py::none();
+            const RobotTaskOptions o = robot_task_options(cfg);
+            py::dict d;
+            d["robot"] = o.robot;
+            d["single_agent"] = o.single_agent;
+            d["partition"] = o.partition;
+            d["episode_length"] = o.episode_length;
+            d["hidden"] = o.hidden;
+            d["episodes"] = o.episodes;
+            d["contact_forces"] = o.robot_options.contact_forces;
+            d["integrator"] = std::string(integrator_name(o.robot_options.integrator));
+            d["descriptor"] = std::string(descriptor_kind_name(o.descriptor));
+            d["reward"] = std::string(reward_kind_name(o.robot_options.reward));
+            return d;
+          })
       .def_property_readonly(
           "best_cell", [](const StoredRunCore& r) { return best_stored_elite(r.run().checkpoint); })
       .def("archive", [](const StoredRunCore& r) { return archive_to_dict(r.run().checkpoint); })

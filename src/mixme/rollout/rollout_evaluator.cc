@@ -175,8 +175,8 @@ std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentVi
   const std::vector<std::uint64_t> sizes(hidden.begin(), hidden.end());
   std::uint64_t bytes = 0;
   for (const AgentView& view : views) {
-    bytes = saturating_add(
-        bytes, mlp_cost(view.observation.size(), sizes, view.actuators.size()).packed_bytes);
+    bytes = saturating_add(bytes,
+                           mlp_cost(view.observation.size(), sizes, view.actuators.size()).packed_bytes);
   }
   // MuJoCo's mjData: its arrays (nbuffer bytes) and its stack (nstack mjtNums; 1.28 M for
   // hopper, about 10 MiB: it dominates).
@@ -191,11 +191,11 @@ void check_thread_memory(const Robot& robot, const std::vector<AgentView>& views
                          const std::vector<std::size_t>& hidden, int threads) {
   const auto memory = machine_memory();
   if (!memory) return;
-  const std::uint64_t need = saturating_mul(rollout_thread_bytes(robot, views, hidden),
-                                            static_cast<std::uint64_t>(threads));
+  const std::uint64_t need =
+      saturating_mul(rollout_thread_bytes(robot, views, hidden), static_cast<std::uint64_t>(threads));
   if (need > *memory) {
-    throw InputError("the evaluator's " + std::to_string(threads) + " threads need about " +
-                     std::to_string(need >> 20) +
+    throw InputError("the evaluator's " + std::to_string(threads) +
+                     " threads need about " + std::to_string(need >> 20) +
                      " MiB (each its own policies and simulation data) but the machine has " +
                      std::to_string(*memory >> 20) + " MiB: lower threads or the hidden sizes");
   }

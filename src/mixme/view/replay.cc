@@ -61,11 +61,12 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
   ExperimentConfig cfg = run.config;
   if (!cfg.is_robot()) {
     throw InputError("run '" + run.dir + "' optimised the benchmark task '" + cfg.task +
-                     "'; only robot runs have replays (env: " + join_choices(robot_names()) + ")");
+                     "'; only robot runs have replays (env: " + join_choices(robot_names()) +
+                     ")");
   }
   const Checkpoint& ckpt = run.checkpoint;
   const TeamBatch teams = stored_teams(ckpt, cells);  // checks each cell holds an elite
-  cfg.threads = 1;                                    // episodes one by one: no thread pool
+  cfg.threads = 1;  // episodes one by one: no thread pool
   // The task `mixme eval` builds (reevaluate.cc's evaluate_elites: make_task of the config).
   std::unique_ptr<Task> task = make_task(cfg);
   auto* robot_task = dynamic_cast<RobotTask*>(task.get());
@@ -78,8 +79,7 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
   Replays out;
   out.model = describe_model(robot, robot_task->views());
   out.model.descriptor_names = robot_task->descriptor().names;
-  const int steps_max =
-      length > 0 ? length : static_cast<int>(robot_task->options().episode_length);
+  const int steps_max = length > 0 ? length : static_cast<int>(robot_task->options().episode_length);
   TeamPolicy policy(robot.model(), robot_task->views(), robot_task->options().hidden);
   EpisodeRunner runner(robot, robot_task->descriptor());
   policy.bind(runner.data());
@@ -105,8 +105,8 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
       }
     };
     policy.set_team(teams.team(t));
-    Rng rng =
-        Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]), episode);
+    Rng rng = Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]),
+                          episode);
     runner.reset(rng);
     record();
     const EpisodeOutcome outcome =
