@@ -28,6 +28,7 @@
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_lock.h"
 #include "mixme/experiment/stop_signal.h"
+#include "mixme/experiment/study_units.h"
 #include "mixme/experiment/train.h"
 
 namespace mixme {
@@ -562,6 +563,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
   fs::create_directories(results);
   fs::create_directories(runs);
   copy_plan(plan, results);
+  write_study_units(plan, results.string());  // the report's list of the plan's units
 
   StudyResult out;
   out.units = units.size();

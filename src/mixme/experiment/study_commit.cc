@@ -17,9 +17,11 @@ bool commit_study_unit(const std::string& plan_name, const std::string& unit_id,
   const fs::path plan_copy = fs::path(dir).parent_path().parent_path().parent_path() / "plan.yaml";
   std::vector<std::string> add = {"git", "-C", dir, "add", "--", "."};
   std::vector<std::string> commit = {"git", "-C", dir, "commit", "-q", "-m", message, "--", "."};
-  if (fs::exists(plan_copy)) {
-    add.push_back(fs::absolute(plan_copy).string());
-    commit.push_back(fs::absolute(plan_copy).string());
+  // The plan's copy and its unit list (units.json, the report's input) go with the unit.
+  for (const fs::path& extra : {plan_copy, plan_copy.parent_path() / "units.json"}) {
+    if (!fs::exists(extra)) continue;
+    add.push_back(fs::absolute(extra).string());
+    commit.push_back(fs::absolute(extra).string());
   }
   for (int attempt = 0; attempt < 20; ++attempt) {
     if (attempt > 0) usleep(250000);  // git's index may be locked by a side-by-side commit
