@@ -11,6 +11,8 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/robots/descriptor.h"
+#include "mixme/robots/reward_kind.h"
 
 namespace mixme {
 namespace {
@@ -24,8 +26,8 @@ TEST(DescriptorConfigTest, DefaultsAreFeetContactAndForward) {
   EXPECT_EQ(cfg.descriptor, "feet_contact");
   EXPECT_EQ(cfg.reward, "forward");
   const RobotTaskOptions o = robot_task_options(cfg);
-  EXPECT_EQ(o.descriptor, DescriptorKind::kFeetContact);
-  EXPECT_EQ(o.robot_options.reward, RewardKind::kForward);
+  EXPECT_EQ(o.descriptor, parse_descriptor_kind("feet_contact"));
+  EXPECT_EQ(o.robot_options.reward, parse_reward_kind("forward"));
 }
 
 TEST(DescriptorConfigTest, KeysRoundTripThroughTheRunsYaml) {
@@ -35,16 +37,16 @@ TEST(DescriptorConfigTest, KeysRoundTripThroughTheRunsYaml) {
   EXPECT_EQ(again.descriptor, "final_xy");
   EXPECT_EQ(again.reward, "omni");
   const RobotTaskOptions o = robot_task_options(again);
-  EXPECT_EQ(o.descriptor, DescriptorKind::kFinalXy);
-  EXPECT_EQ(o.robot_options.reward, RewardKind::kOmni);
+  EXPECT_EQ(o.descriptor, parse_descriptor_kind("final_xy"));
+  EXPECT_EQ(o.robot_options.reward, parse_reward_kind("omni"));
 }
 
 TEST(DescriptorConfigTest, ErrorsNameTheKeyAndTheValidChoices) {
   ExperimentConfig cfg;
   EXPECT_THAT(error_of([&] { apply_config_override("descriptor=feet", &cfg); }),
-              AllOf(HasSubstr("descriptor 'feet'"), HasSubstr("feet_contact, final_xy")));
+              AllOf(HasSubstr("descriptor 'feet'"), HasSubstr(join_choices(descriptor_kind_names()))));
   EXPECT_THAT(error_of([&] { apply_config_override("reward=fast", &cfg); }),
-              AllOf(HasSubstr("reward 'fast'"), HasSubstr("forward, omni")));
+              AllOf(HasSubstr("reward 'fast'"), HasSubstr(join_choices(reward_kind_names()))));
   EXPECT_THAT(error_of([] { config_from_yaml("task: sphere\ndescriptor: final_xy\n", "t"); }),
               HasSubstr("robots (env) only"));
   EXPECT_THAT(error_of([] { config_from_yaml("task: sphere\nreward: omni\n", "t"); }),
@@ -53,7 +55,7 @@ TEST(DescriptorConfigTest, ErrorsNameTheKeyAndTheValidChoices) {
   ExperimentConfig coded;
   coded.env = "ant";
   coded.descriptor = "xy";
-  EXPECT_THAT(error_of([&] { validate_config(&coded); }), HasSubstr("feet_contact, final_xy"));
+  EXPECT_THAT(error_of([&] { validate_config(&coded); }), HasSubstr(join_choices(descriptor_kind_names())));
   // A planar robot has no x-y position to describe.
   const ExperimentConfig hopper = config_from_yaml("env: hopper\ndescriptor: final_xy\n", "t");
   EXPECT_THAT(error_of([&] { build_experiment(hopper); }), HasSubstr("x-y plane"));

@@ -133,7 +133,7 @@ TEST(VideoEncoderTest, WritesEveryFrameToVideoAndPngs) {
 
 TEST(EpisodePlayerTest, FramesAreInitialStatePlusSteps) {
   auto robot = make_robot("hopper");
-  const Descriptor feet = make_descriptor(*robot, DescriptorKind::kFeetContact);
+  const Descriptor feet = make_descriptor(*robot, parse_descriptor_kind("feet_contact"));
   const std::vector<std::size_t> hidden = {8, 8};
   TeamPolicy policy(robot->model(), agent_views(*robot, false, ""), hidden);
   EXPECT_EQ(policy.num_agents(), 3u);
@@ -193,7 +193,7 @@ TEST(SceneRendererTest, ImagesShowTheStateAndChangeWhenItMoves) {
 TEST(EpisodeVideoTest, RendersOneFramePerStateAndTheyDiffer) {
   TempDir tmp;
   auto robot = make_robot("halfcheetah");
-  const Descriptor feet = make_descriptor(*robot, DescriptorKind::kFeetContact);
+  const Descriptor feet = make_descriptor(*robot, parse_descriptor_kind("feet_contact"));
   const std::vector<std::size_t> hidden = {16, 16};
   TeamPolicy policy(robot->model(), agent_views(*robot, false, ""), hidden);
   const std::vector<Gene> team = random_team(policy, hidden, 4);
@@ -229,7 +229,7 @@ TEST(EpisodePlayerTest, EqualsTheEvaluatorWithContactForcesObserved) {
   o.hidden = {8};
   o.threads = 1;
   o.robot_options.contact_forces = true;
-  for (DescriptorKind kind : {DescriptorKind::kFeetContact, DescriptorKind::kFinalXy}) {
+  for (DescriptorKind kind : descriptor_table()) {
     o.descriptor = kind;
     RobotTask task(o);
     TeamBatch teams(task.spec().layout, 2);

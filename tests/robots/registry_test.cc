@@ -16,10 +16,15 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
+// The paper's five robots first, then the many-agent ones; a robot added later is appended.
 TEST(Registry, NamesTheRobots) {
-  EXPECT_THAT(robot_names(), ElementsAre("ant", "halfcheetah", "hopper", "walker2d", "humanoid",
-                                         "manyagent_swimmer", "manyagent_ant"));
+  const std::vector<std::string> names = robot_names();
+  ASSERT_GE(names.size(), 7u);
+  EXPECT_THAT(std::vector<std::string>(names.begin(), names.begin() + 7),
+              ElementsAre("ant", "halfcheetah", "hopper", "walker2d", "humanoid",
+                          "manyagent_swimmer", "manyagent_ant"));
   EXPECT_TRUE(sized_robot_examples("ant").empty());
+  EXPECT_TRUE(sized_robot_examples("no_such_robot").empty());
   EXPECT_EQ(sized_robot_examples("manyagent_swimmer").front(), "10x2");
   EXPECT_EQ(sized_robot_examples("manyagent_ant").front(), "2x3");
 }
@@ -30,9 +35,12 @@ TEST(Registry, UnknownRobotListsValidNames) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'cheetah'"));
-    EXPECT_THAT(e.what(), HasSubstr("ant, halfcheetah, hopper, walker2d, humanoid, "
-                                    "manyagent_swimmer, manyagent_ant"));
+    EXPECT_THAT(e.what(), HasSubstr(join_choices(robot_names())));
   }
+}
+
+TEST(Registry, ANameIsRegisteredOnce) {
+  EXPECT_THROW(register_robot({"ant", nullptr}), std::logic_error);
 }
 
 TEST(Registry, MakesEveryRobotByName) {
@@ -47,7 +55,8 @@ TEST(Registry, MakesEveryRobotByName) {
 
 TEST(Summary, DescribesEveryRobot) {
   const auto summaries = robot_summaries();
-  ASSERT_EQ(summaries.size(), 5u + 5u + 5u);  // five robots, five sizes of each many-agent one
+  // The seven robots first (five sizes of each many-agent one); a robot added later follows.
+  ASSERT_GE(summaries.size(), 5u + 5u + 5u);
   const RobotSummary& ant = summaries[0];
   EXPECT_EQ(ant.name, "ant");
   EXPECT_EQ(ant.default_partition, "4x2");
@@ -58,7 +67,7 @@ TEST(Summary, DescribesEveryRobot) {
   EXPECT_EQ(ant.descriptor.size(), 4u);
   const std::vector<size_t> dims = {4, 2, 1, 2, 2, 10, 2, 4, 8, 16, 12, 4, 8, 8, 16};
   const std::vector<size_t> feet = {4, 2, 1, 2, 2, 0, 0, 0, 0, 0, 12, 4, 8, 8, 16};
-  for (size_t i = 0; i < summaries.size(); ++i) {
+  for (size_t i = 0; i < dims.size(); ++i) {
     EXPECT_EQ(summaries[i].descriptor.size(), dims[i]) << summaries[i].name;
     EXPECT_EQ(summaries[i].feet.size(), feet[i]) << summaries[i].name;
     EXPECT_GT(summaries[i].qd_offset_per_step, 0.0);

@@ -20,21 +20,23 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(RewardOmniTest, NamesParseAndUnknownOnesListTheChoices) {
-  EXPECT_EQ(parse_reward_kind("forward"), RewardKind::kForward);
-  EXPECT_EQ(parse_reward_kind("omni"), RewardKind::kOmni);
+  EXPECT_EQ(parse_reward_kind("forward"), default_reward_kind());
+  EXPECT_STREQ(parse_reward_kind("omni")->name, "omni");
+  EXPECT_TRUE(parse_reward_kind("forward")->pays_forward);
+  EXPECT_FALSE(parse_reward_kind("omni")->pays_forward);
   try {
     parse_reward_kind("fast");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("reward 'fast'"));
-    EXPECT_THAT(e.what(), HasSubstr("forward, omni"));
+    EXPECT_THAT(e.what(), HasSubstr(join_choices(reward_kind_names())));
   }
 }
 
 TEST(RewardOmniTest, DropsTheForwardTermOnTheSameTrajectory) {
   for (const std::string& name : robot_names()) {
     RobotOptions omni_options;
-    omni_options.reward = RewardKind::kOmni;
+    omni_options.reward = parse_reward_kind("omni");
     const auto forward = make_robot(name);
     const auto omni = make_robot(name, omni_options);
     ASSERT_EQ(forward->term_names().front(), "forward") << name;
@@ -68,7 +70,7 @@ TEST(RewardOmniTest, DropsTheForwardTermOnTheSameTrajectory) {
 
 TEST(RewardOmniTest, MinRewardHasNoBackwardSpeedAllowance) {
   RobotOptions omni_options;
-  omni_options.reward = RewardKind::kOmni;
+  omni_options.reward = parse_reward_kind("omni");
   const auto ant = make_robot("ant", omni_options);
   // healthy >= 0, control <= 0.5 x 8, contact <= 5e-4 x 6 x (nbody - 1): 4.039.
   EXPECT_EQ(ant->min_reward_per_step(), ant_v5::min_reward_per_step(ant->model(), 0.0));

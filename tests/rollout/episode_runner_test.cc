@@ -43,7 +43,7 @@ void expect_same(double a, double b, const std::string& what) {
 
 // evaluate_episodes equals the runner driven by hand, bit for bit, for every descriptor.
 TEST(EpisodeRunnerTest, EvaluatorResultsAreTheRunnersBitForBit) {
-  for (DescriptorKind kind : {DescriptorKind::kFeetContact, DescriptorKind::kFinalXy}) {
+  for (DescriptorKind kind : descriptor_table()) {
     for (bool contact_forces : {false, true}) {
       RobotTask task(ant_options(kind, contact_forces));
       TeamBatch teams(task.spec().layout, 3);
@@ -84,7 +84,7 @@ TEST(EpisodeRunnerTest, ResetLeavesContactForcesValidWhenObserved) {
   options.contact_forces = true;
   const auto ant = make_robot("ant", options);
   ASSERT_TRUE(ant->full_view().needs_contact_forces());
-  EpisodeRunner runner(*ant, make_descriptor(*ant, DescriptorKind::kFeetContact));
+  EpisodeRunner runner(*ant, make_descriptor(*ant, parse_descriptor_kind("feet_contact")));
   const mjModel* m = ant->model();
   std::vector<double> after_reset(6 * m->nbody), recomputed(6 * m->nbody);
   bool any_force = false;
@@ -109,7 +109,7 @@ TEST(EpisodeRunnerTest, ResetLeavesContactForcesValidWhenObserved) {
 // final_xy = the torso's x-y position after the last step, clipped to [-30, 30].
 TEST(EpisodeRunnerTest, FinalXyIsTheTorsoAfterTheLastStepClipped) {
   const auto ant = make_robot("ant");
-  EpisodeRunner runner(*ant, make_descriptor(*ant, DescriptorKind::kFinalXy));
+  EpisodeRunner runner(*ant, make_descriptor(*ant, parse_descriptor_kind("final_xy")));
   Rng rng = Rng::stream(4, Purpose::kEvaluation, 0, 0);
   runner.reset(rng);
   std::vector<double> action(ant->num_actuators());
@@ -135,7 +135,7 @@ TEST(EpisodeRunnerTest, FinalXyIsTheTorsoAfterTheLastStepClipped) {
 // feet_contact = fraction of the steps taken with each event; before any step, zeros.
 TEST(EpisodeRunnerTest, FeetContactCountsEventsPerStepTaken) {
   const auto ant = make_robot("ant");
-  EpisodeRunner runner(*ant, make_descriptor(*ant, DescriptorKind::kFeetContact));
+  EpisodeRunner runner(*ant, make_descriptor(*ant, parse_descriptor_kind("feet_contact")));
   Rng rng = Rng::stream(4, Purpose::kEvaluation, 0, 0);
   runner.reset(rng);
   std::vector<double> descriptor(4, -1.0), zero(ant->num_actuators(), 0.0);
@@ -159,18 +159,18 @@ TEST(EpisodeRunnerTest, FeetContactCountsEventsPerStepTaken) {
 
 // The task's spec follows the descriptor and the reward.
 TEST(EpisodeRunnerTest, TaskSpecHasTheDescriptorBoundsAndTheRewardsOffset) {
-  RobotTaskOptions o = ant_options(DescriptorKind::kFinalXy, false);
+  RobotTaskOptions o = ant_options(parse_descriptor_kind("final_xy"), false);
   o.episode_length = 300;
   o.threads = 1;
-  o.robot_options.reward = RewardKind::kOmni;
+  o.robot_options.reward = parse_reward_kind("omni");
   RobotTask omni(o);
   EXPECT_EQ(omni.spec().descriptor_dim, 2u);
   EXPECT_EQ(omni.spec().descriptor_low, std::vector<double>(2, -30.0));
   EXPECT_EQ(omni.spec().descriptor_high, std::vector<double>(2, 30.0));
   EXPECT_EQ(omni.spec().qd_offset, 300 * -omni.robot().min_reward_per_step());
   EXPECT_NEAR(omni.spec().qd_offset, 300 * (4.0 + 5e-4 * 6 * 13), 1e-9);
-  o.descriptor = DescriptorKind::kFeetContact;
-  o.robot_options.reward = RewardKind::kForward;
+  o.descriptor = parse_descriptor_kind("feet_contact");
+  o.robot_options.reward = parse_reward_kind("forward");
   RobotTask forward(o);
   EXPECT_EQ(forward.spec().descriptor_dim, 4u);
   EXPECT_NEAR(forward.spec().qd_offset, 300 * (2.0 + 4.0 + 5e-4 * 6 * 13), 1e-9);
@@ -178,7 +178,7 @@ TEST(EpisodeRunnerTest, TaskSpecHasTheDescriptorBoundsAndTheRewardsOffset) {
   RobotTaskOptions planar;
   planar.robot = "hopper";
   planar.threads = 1;
-  planar.descriptor = DescriptorKind::kFinalXy;
+  planar.descriptor = parse_descriptor_kind("final_xy");
   EXPECT_THROW(RobotTask{planar}, InputError);
 }
 

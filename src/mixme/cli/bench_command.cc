@@ -193,7 +193,7 @@ void add_bench_command(CLI::App& app) {
                   "partition into agents (default: each robot's); for manyagent_swimmer and "
                   "manyagent_ant AxS also sizes the body, e.g. 16x1");
   cmd->add_option("--integrator", args->integrator,
-                  "physics integrator, as robot.integrator: default | euler | rk4 | implicit")
+                  "physics integrator, as robot.integrator: " + integrator_help())
       ->capture_default_str();
   cmd->add_flag("--single-agent", args->single_agent,
                 "one MLP over the full observation instead of the default partition");

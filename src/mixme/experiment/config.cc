@@ -275,7 +275,7 @@ const std::vector<KeyDef>& key_table() {
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
     t.push_back(
         {"robot.integrator",
-         "physics integrator: " + alternatives(integrator_names()) + " (default: the model's)",
+         "physics integrator: " + integrator_help(),
          [](C& c, const YAML::Node& n, const std::string& o) {
            const std::string name =
                scalar_text(n, "robot.integrator", o, "one of " + join_choices(integrator_names()));
@@ -283,21 +283,18 @@ const std::vector<KeyDef>& key_table() {
            c.robot_integrator = name;
          },
          [](const C& c) { return YAML::Node(c.robot_integrator); }});
-    t.push_back({"descriptor",
-                 "robots: feet_contact (fraction of steps each foot touches the floor) | "
-                 "final_xy (the torso's final x-y position, QDax's omni tasks)",
+    t.push_back({"descriptor", "robots: " + descriptor_kind_help(),
                  [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name =
-                       scalar_text(n, "descriptor", o, "feet_contact or final_xy");
+                   const std::string name = scalar_text(
+                       n, "descriptor", o, "one of " + join_choices(descriptor_kind_names()));
                    parse_descriptor_kind(name);  // InputError naming the valid choices
                    c.descriptor = name;
                  },
                  [](const C& c) { return YAML::Node(c.descriptor); }});
-    t.push_back({"reward",
-                 "robots: forward (the Gymnasium v5 reward) | omni (without its forward term: "
-                 "survival and control costs, QDax's omni tasks)",
+    t.push_back({"reward", "robots: " + reward_kind_help(),
                  [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name = scalar_text(n, "reward", o, "forward or omni");
+                   const std::string name = scalar_text(n, "reward", o,
+                                                        "one of " + join_choices(reward_kind_names()));
                    parse_reward_kind(name);  // InputError naming the valid choices
                    c.reward = name;
                  },
@@ -475,8 +472,8 @@ void validate_config(ExperimentConfig* cfg) {
     require_choice("env (robot or particle task)", c.env, envs);
   } else {
     require_choice("task", c.task, benchmark_task_names());
-    if (c.descriptor != descriptor_kind_name(DescriptorKind::kFeetContact) ||
-        c.reward != reward_kind_name(RewardKind::kForward)) {
+    if (c.descriptor != descriptor_kind_name(default_descriptor_kind()) ||
+        c.reward != reward_kind_name(default_reward_kind())) {
       throw InputError("descriptor and reward apply to robots (env) only; benchmark task '" +
                        c.task + "' has its own descriptor and fitness");
     }

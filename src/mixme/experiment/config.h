@@ -53,13 +53,12 @@ struct ExperimentConfig {
   std::uint64_t threads = 0;    // evaluation threads; 0 = all hardware threads
   std::uint64_t episodes = 1;   // episodes per evaluation (fitness = mean)
   bool contact_forces = false;  // Ant: observe contact forces
-  // robot.integrator: default (the model's) | euler | rk4 | implicit
+  // robot.integrator: integrator_names() (robots/integrator.h); default = the model's
   std::string robot_integrator = "default";
-  // descriptor: feet_contact (fraction of steps each foot touches the floor) | final_xy (the
-  // torso's final x-y position in [-30, 30]^2, QDax's omni tasks); see docs/ROBOTS.md.
+  // descriptor: descriptor_kind_names() (robots/descriptor.h: feet_contact, final_xy, ...);
+  // see docs/ROBOTS.md.
   std::string descriptor = "feet_contact";
-  // reward: forward (the robot's Gymnasium v5 reward) | omni (the same without its forward
-  // speed term, QDax's NoForwardRewardWrapper).
+  // reward: reward_kind_names() (robots/reward_kind.h: forward, omni).
   std::string reward = "forward";
   // reset_states: per_episode (a fresh initial state for every training episode) | per_slot
   // (the paper's code: one state per batch slot, reused by every iteration); reset_states.h.

@@ -1,83 +1,109 @@
 #include "mixme/robots/descriptor.h"
 
-#include <cmath>
+#include <stdexcept>
 
 #include "mixme/core/error.h"
+#include "mixme/robots/registry.h"
 
 namespace mixme {
+
+// The built-in descriptors, one entry each, defined in <name>_descriptor.cc. The first is
+// the default. Append only: the order is the one users see.
+extern const DescriptorDef kFeetContactDescriptor;
+extern const DescriptorDef kFinalXyDescriptor;
+constexpr DescriptorKind kDescriptorTable[] = {
+    &kFeetContactDescriptor,
+    &kFinalXyDescriptor,
+};
+
 namespace {
 
-// Largest number of events StepResult::event_mask holds.
-constexpr std::size_t kMaxEvents = 32;
+std::vector<DescriptorKind>& registered() {
+  static std::vector<DescriptorKind> defs;
+  return defs;
+}
 
-// True if body's joints let it translate along both x and y: a free joint, or slide joints
-// whose axes span the x-y plane.
-bool translates_in_xy(const mjModel* m, int body) {
-  bool along_x = false, along_y = false;
-  for (int j = m->body_jntadr[body]; j >= 0 && j < m->body_jntadr[body] + m->body_jntnum[body];
-       ++j) {
-    if (m->jnt_type[j] == mjJNT_FREE) return true;
-    if (m->jnt_type[j] != mjJNT_SLIDE) continue;
-    const mjtNum* axis = m->jnt_axis + 3 * j;
-    along_x |= std::abs(axis[0]) > 1e-9;
-    along_y |= std::abs(axis[1]) > 1e-9;
-  }
-  return along_x && along_y;
+std::string join_names(const std::vector<std::string>& names) {
+  return names.empty() ? std::string("none") : join_choices(names);
 }
 
 }  // namespace
 
-std::vector<std::string> descriptor_kind_names() { return {"feet_contact", "final_xy"}; }
-
-const char* descriptor_kind_name(DescriptorKind kind) {
-  switch (kind) {
-    case DescriptorKind::kFeetContact:
-      return "feet_contact";
-    case DescriptorKind::kFinalXy:
-      return "final_xy";
-  }
-  return "unknown";
+std::vector<DescriptorKind> descriptor_table() {
+  std::vector<DescriptorKind> table(std::begin(kDescriptorTable), std::end(kDescriptorTable));
+  table.insert(table.end(), registered().begin(), registered().end());
+  return table;
 }
 
+std::vector<std::string> descriptor_kind_names() {
+  std::vector<std::string> names;
+  for (DescriptorKind kind : descriptor_table()) names.push_back(kind->name);
+  return names;
+}
+
+const char* descriptor_kind_name(DescriptorKind kind) { return kind ? kind->name : "unknown"; }
+
+std::string descriptor_kind_help() {
+  std::string help;
+  for (DescriptorKind kind : descriptor_table()) {
+    if (!help.empty()) help += " | ";
+    help += std::string(kind->name) + " (" + kind->help + ")";
+  }
+  return help;
+}
+
+DescriptorKind default_descriptor_kind() { return kDescriptorTable[0]; }
+
 DescriptorKind parse_descriptor_kind(const std::string& name) {
-  for (DescriptorKind kind : {DescriptorKind::kFeetContact, DescriptorKind::kFinalXy}) {
-    if (name == descriptor_kind_name(kind)) return kind;
+  for (DescriptorKind kind : descriptor_table()) {
+    if (name == kind->name) return kind;
   }
   fail_unknown("descriptor", name, descriptor_kind_names());
 }
 
-Descriptor make_descriptor(const Robot& robot, DescriptorKind kind) {
+void register_descriptor(const DescriptorDef& def) {
+  for (DescriptorKind kind : descriptor_table()) {
+    if (std::string(kind->name) == def.name) {
+      throw std::logic_error(std::string("descriptor '") + def.name + "' is registered twice");
+    }
+  }
+  registered().push_back(&def);
+}
+
+bool try_make_descriptor(const Robot& robot, DescriptorKind kind, Descriptor* out) {
   Descriptor d;
   d.kind = kind;
-  switch (kind) {
-    case DescriptorKind::kFeetContact:
-      if (robot.event_names().empty()) {
-        throw InputError("descriptor feet_contact: robot '" + robot.name() +
-                         "' has no feet or events; use descriptor final_xy");
-      }
-      if (robot.event_names().size() > kMaxEvents) {
-        throw InputError("descriptor feet_contact: robot '" + robot.name() + "' has " +
-                         std::to_string(robot.event_names().size()) +
-                         " events, more than the 32 a step's event mask holds");
-      }
-      d.names = robot.event_names();
-      d.low.assign(d.dim(), 0.0);
-      d.high.assign(d.dim(), 1.0);
-      break;
-    case DescriptorKind::kFinalXy:
-      if (!translates_in_xy(robot.model(), robot.main_body())) {
-        throw InputError("descriptor final_xy: robot '" + robot.name() +
-                         "' does not move in the x-y plane (its torso has no free joint nor "
-                         "slide joints along x and y); use descriptor feet_contact, or an "
-                         "x-y robot: ant, humanoid, manyagent_ant, manyagent_swimmer");
-      }
-      d.names = {"x", "y"};
-      d.low.assign(2, -kFinalXyBound);
-      d.high.assign(2, kFinalXyBound);
-      d.body = robot.main_body();
-      break;
+  if (!kind->define(robot, &d).empty()) return false;
+  if (d.low.size() != d.dim() || d.high.size() != d.dim()) {
+    throw std::logic_error(std::string("descriptor ") + kind->name +
+                           ": define() gave bounds of another size than its names");
   }
-  return d;
+  *out = std::move(d);
+  return true;
+}
+
+std::vector<std::string> robots_providing(DescriptorKind kind) {
+  std::vector<std::string> robots;
+  for (const std::string& name : robot_names()) {
+    Descriptor unused;
+    if (kind->define(*make_robot(name), &unused).empty()) robots.push_back(name);
+  }
+  return robots;
+}
+
+Descriptor make_descriptor(const Robot& robot, DescriptorKind kind) {
+  Descriptor d;
+  if (try_make_descriptor(robot, kind, &d)) return d;
+  const std::string reason = kind->define(robot, &d);
+  std::vector<std::string> provided;
+  for (DescriptorKind other : descriptor_table()) {
+    Descriptor unused;
+    if (other != kind && other->define(robot, &unused).empty()) provided.push_back(other->name);
+  }
+  throw InputError("descriptor " + std::string(kind->name) + ": robot '" + robot.name() + "' " +
+                   reason + "; descriptors " + robot.name() + " provides: " +
+                   join_names(provided) + "; robots that provide " + kind->name + ": " +
+                   join_names(robots_providing(kind)));
 }
 
 }  // namespace mixme

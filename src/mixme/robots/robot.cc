@@ -74,30 +74,6 @@ std::uint64_t mujoco_warning_count() { return g_warning_count.load(std::memory_o
 
 DataPtr Robot::make_data() const { return DataPtr(mj_makeData(model_.get()), mj_deleteData); }
 
-std::vector<std::string> integrator_names() { return {"default", "euler", "rk4", "implicit"}; }
-
-const char* integrator_name(Integrator integrator) {
-  switch (integrator) {
-    case Integrator::kModel:
-      return "default";
-    case Integrator::kEuler:
-      return "euler";
-    case Integrator::kRk4:
-      return "rk4";
-    case Integrator::kImplicit:
-      return "implicit";
-  }
-  return "unknown";
-}
-
-Integrator parse_integrator(const std::string& name) {
-  for (Integrator i :
-       {Integrator::kModel, Integrator::kEuler, Integrator::kRk4, Integrator::kImplicit}) {
-    if (name == integrator_name(i)) return i;
-  }
-  fail_unknown("robot.integrator", name, integrator_names());
-}
-
 namespace {
 
 void check_perturbation(const Perturbation& p) {
@@ -114,19 +90,7 @@ void check_perturbation(const Perturbation& p) {
 // Gravity multiplier and integrator choice of the options, applied to a freshly loaded model.
 void apply_model_options(mjModel* m, const RobotOptions& options) {
   for (int k = 0; k < 3; ++k) m->opt.gravity[k] *= options.perturbation.gravity;
-  switch (options.integrator) {
-    case Integrator::kModel:
-      break;
-    case Integrator::kEuler:
-      m->opt.integrator = mjINT_EULER;
-      break;
-    case Integrator::kRk4:
-      m->opt.integrator = mjINT_RK4;
-      break;
-    case Integrator::kImplicit:
-      m->opt.integrator = mjINT_IMPLICIT;
-      break;
-  }
+  apply_integrator(options.integrator, m);
 }
 
 }  // namespace
@@ -238,13 +202,6 @@ bool Robot::observes_contact_forces() const {
     if (std::find(depth.begin(), depth.end(), ObsField::kCfrcExt) != depth.end()) return true;
   }
   return false;
-}
-
-void Robot::drop_forward_term(StepResult* result, double* terms) const {
-  terms[0] = 0.0;
-  double reward = terms[1];
-  for (std::size_t t = 2; t < term_names_.size(); ++t) reward += terms[t];
-  result->reward = reward;
 }
 
 }  // namespace mixme

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mixme/core/rng.h"
+#include "mixme/robots/integrator.h"
 #include "mixme/robots/joint_graph.h"
 #include "mixme/robots/observation.h"
 #include "mixme/robots/perturbation.h"
@@ -20,25 +21,17 @@
 
 namespace mixme {
 
-// The physics integrator (config key robot.integrator): kModel keeps the model file's choice
-// (as in Gymnasium: RK4 for Ant, Hopper, Walker2d and Humanoid, Euler for HalfCheetah); the
-// rest are MuJoCo 2.2.2's mjtIntegrator values (Euler is semi-implicit, as Brax integrates).
-enum class Integrator { kModel, kEuler, kRk4, kImplicit };
-std::vector<std::string> integrator_names();  // "default", "euler", "rk4", "implicit"
-const char* integrator_name(Integrator integrator);
-// Throws InputError naming robot.integrator and the valid choices for an unknown name.
-Integrator parse_integrator(const std::string& name);
-
 struct RobotOptions {
   bool contact_forces = false;  // Ant: append clip(cfrc_ext[1:], +-1) to the observation
   Perturbation perturbation;
   // The partition the robot will be factorised with. A many-agent robot builds the body it
   // names ("AxS": A agents of S segments, A*S segments); "" = its default. Others ignore it.
   std::string partition;
-  Integrator integrator = Integrator::kModel;
-  // The reward (config key `reward`): forward = the robot's Gymnasium v5 reward; omni = the
-  // same without its forward term (term 0 reads 0), as QDax's NoForwardRewardWrapper.
-  RewardKind reward = RewardKind::kForward;
+  Integrator integrator = kModelIntegrator;  // config key robot.integrator (integrator.h)
+  // The reward (config key `reward`, reward_kind.h): forward = the robot's Gymnasium v5
+  // reward; omni = the same without its forward term (term 0 reads 0), as QDax's
+  // NoForwardRewardWrapper.
+  RewardKind reward = default_reward_kind();
 };
 
 struct StepResult {
@@ -90,12 +83,15 @@ class Robot {
   // when the observation reads it, so callers never apply that rule themselves.
   void reset(mjData* d, Rng& rng) const;
   // ctrl = action (num_actuators values), frame_skip substeps, then the reward terms
-  // (term_names() order) into terms (step_rules()); reward omni then zeroes term 0 and sums
-  // the rest. A non-finite state terminates. Like reset(), leaves cfrc_ext valid when the
-  // reward or the observation reads it.
+  // (term_names() order) into terms (step_rules()); the reward entry then rewrites a step
+  // that did not diverge (omni zeroes term 0 and sums the rest). A non-finite state
+  // terminates. Like reset(), leaves cfrc_ext valid when the reward or the observation reads
+  // it.
   StepResult step(mjData* d, const double* action, double* terms) const {
     StepResult result = step_rules(d, action, terms);
-    if (options_.reward == RewardKind::kOmni && !result.diverged) drop_forward_term(&result, terms);
+    if (options_.reward->apply && !result.diverged) {
+      options_.reward->apply(&result, terms, term_names_.size());
+    }
     return result;
   }
 
@@ -127,10 +123,8 @@ class Robot {
   // else it adds its reward terms and its healthy termination.
   StepResult simulate(mjData* d, const double* action) const;
   // The backward speed bound (m/s) a subclass's min_reward_per_step allows for: `bound` under
-  // reward forward, 0 under reward omni (no forward term). Call after load_model.
-  double backward_bound(double bound) const {
-    return options_.reward == RewardKind::kOmni ? 0.0 : bound;
-  }
+  // a reward that pays the forward term (forward), 0 otherwise (omni). Call after load_model.
+  double backward_bound(double bound) const { return options_.reward->pays_forward ? bound : 0.0; }
 
   std::string name_;
   ModelPtr model_;
@@ -150,8 +144,6 @@ class Robot {
  private:
   // True if the observation (the full view or a node category) reads cfrc_ext.
   bool observes_contact_forces() const;
-  // Reward omni: term 0 (forward) = 0, reward = the sum of the other terms in order.
-  void drop_forward_term(StepResult* result, double* terms) const;
 };
 
 // Number of MuJoCo warnings raised in this process (all threads). Robot routes MuJoCo's

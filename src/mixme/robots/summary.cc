@@ -56,18 +56,14 @@ RobotSummary summarise_robot(const std::string& name, const std::string& partiti
   s.num_actuators = robot->num_actuators();
   for (int body : robot->foot_bodies()) s.feet.emplace_back(mj_id2name(m, mjOBJ_BODY, body));
   s.descriptor = robot->event_names();
-  for (const std::string& kind : descriptor_kind_names()) {
-    try {
-      make_descriptor(*robot, parse_descriptor_kind(kind));
-      s.descriptors.push_back(kind);
-    } catch (const InputError&) {
-      // this robot does not provide it
-    }
+  for (DescriptorKind kind : descriptor_table()) {
+    Descriptor unused;
+    if (try_make_descriptor(*robot, kind, &unused)) s.descriptors.push_back(kind->name);
   }
   for (int a : robot->leg_actuators())
     s.leg_actuators.emplace_back(mj_id2name(m, mjOBJ_ACTUATOR, a));
   s.qd_offset_per_step = -robot->min_reward_per_step();
-  options.reward = RewardKind::kOmni;
+  options.reward = parse_reward_kind("omni");
   s.omni_offset_per_step = -make_robot(name, options)->min_reward_per_step();
   return s;
 }
@@ -108,12 +104,15 @@ std::string format_robot_table(const std::vector<RobotSummary>& summaries, int e
     for (size_t c = 0; c < row.size(); ++c) line += fmt::format("{:<{}}  ", row[c], width[c]);
     out += line.substr(0, line.find_last_not_of(' ') + 1) + "\n";
   }
-  out +=
+  std::string descriptors;
+  for (DescriptorKind kind : descriptor_table()) {
+    descriptors += fmt::format("{}{} = {}", descriptors.empty() ? "" : ", ", kind->name, kind->help);
+  }
+  out += fmt::format(
       "obs/act per agent: default partition (MaMuJoCo obsk=1); full obs: single-agent view; "
-      "descriptors (config key descriptor): feet_contact = fraction of steps each foot touches "
-      "the floor (manyagent_swimmer: each agent's section bends left), final_xy = the torso's "
-      "final x-y position in [-30, 30]^2; offset = QD score offset (-min reward per step; omni: "
-      "under reward omni)\n";
+      "descriptors (config key descriptor): {}; offset = QD score offset (-min reward per step; "
+      "omni: under reward omni)\n",
+      descriptors);
   std::vector<std::string> listed;
   for (const RobotSummary& s : summaries) {
     if (std::find(listed.begin(), listed.end(), s.name) != listed.end()) continue;

@@ -8,10 +8,10 @@
 // from then on, and the step adds nothing else. Per episode:
 //   fitness = sum of the rewards up to and including the terminal step;
 //   terms   = each reward term summed the same way;
-//   descriptor (Descriptor::kind): feet_contact = entry i = (steps with event i) / steps
-//     taken (a diverged step counts as taken, without events); final_xy = the main body's x-y
-//     position after the last step that did not diverge (the initial one before any), clipped
-//     to [low, high].
+//   descriptor = what its table entry (Descriptor::kind, robots/descriptor.h) computes: the
+//     runner keeps its state_size doubles, calls its reset() after Robot::reset, its step()
+//     after each step that did not diverge and its write() for the value (steps taken, a
+//     diverged one included).
 // Nothing is allocated after construction.
 
 #include <mujoco/mujoco.h>
@@ -55,12 +55,7 @@ class EpisodeRunner {
     fitness_ += result.reward;
     const std::size_t num_terms = step_terms_.size();
     for (std::size_t t = 0; t < num_terms; ++t) episode_terms_[t] += step_terms_[t];
-    if (descriptor_.kind == DescriptorKind::kFeetContact) {
-      const std::size_t num_events = event_steps_.size();
-      for (std::size_t f = 0; f < num_events; ++f) event_steps_[f] += (result.event_mask >> f) & 1u;
-    } else {
-      read_position();
-    }
+    descriptor_.kind->step(descriptor_, data_.get(), result, descriptor_state_.data());
     return result;
   }
 
@@ -72,22 +67,17 @@ class EpisodeRunner {
   const std::vector<double>& episode_terms() const { return episode_terms_; }
   // The descriptor of the steps so far into out[0 .. descriptor().dim()) (feet_contact: zeros
   // before the first step).
-  void write_descriptor(double* out) const;
-
- private:
-  void read_position() {
-    const mjtNum* p = data_->xpos + 3 * descriptor_.body;
-    position_[0] = p[0];
-    position_[1] = p[1];
+  void write_descriptor(double* out) const {
+    descriptor_.kind->write(descriptor_, descriptor_state_.data(), steps_, out);
   }
 
+ private:
   const Robot* robot_;
   Descriptor descriptor_;
   DataPtr data_;
   std::vector<double> step_terms_;
   std::vector<double> episode_terms_;
-  std::vector<std::int64_t> event_steps_;  // feet_contact: steps with each event
-  double position_[2] = {0.0, 0.0};        // final_xy: the last non-diverged x-y position
+  std::vector<double> descriptor_state_;  // the descriptor's state (Descriptor::state_size)
   double fitness_ = 0.0;
   int steps_ = 0;
   bool diverged_ = false;

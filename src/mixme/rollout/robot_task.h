@@ -24,7 +24,7 @@ struct RobotTaskOptions {
   std::vector<std::size_t> hidden = {64, 64};
   int threads = 0;  // 0 = all cores
   int episodes = 1;
-  DescriptorKind descriptor = DescriptorKind::kFeetContact;
+  DescriptorKind descriptor = default_descriptor_kind();
   ResetStates reset_states = ResetStates::kPerEpisode;  // training evaluation's initial states
   RobotOptions robot_options;  // robot_options.reward: forward | omni
 };

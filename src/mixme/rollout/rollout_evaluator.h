@@ -41,7 +41,7 @@ struct RolloutOptions {
   std::vector<std::size_t> hidden = {64, 64};  // hidden layers of every agent's MLP
   int threads = 0;                             // 0 = std::thread::hardware_concurrency()
   int episodes = 1;                            // episodes per team in evaluate(), >= 1
-  DescriptorKind descriptor = DescriptorKind::kFeetContact;
+  DescriptorKind descriptor = default_descriptor_kind();
   ResetStates reset_states = ResetStates::kPerEpisode;
 };
 

@@ -32,7 +32,7 @@ struct ThroughputOptions {
   int rounds = 5;
   int threads = 0;  // for (c); 0 = all cores
   std::uint64_t seed = 1;
-  Integrator integrator = Integrator::kModel;  // robot.integrator
+  Integrator integrator = kModelIntegrator;  // robot.integrator
 };
 
 struct ThroughputResult {
