@@ -19,7 +19,7 @@ __version__ = "0.1.0"
 
 _API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
         "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
-        "partitions", "integrator_names", "TeamEvaluator", "Trajectory", "view",
+        "partitions", "integrator_names", "descriptor_names", "reward_names", "TeamEvaluator", "Trajectory", "view",
         "ParticleEnv")
 __all__ = list(_API) + ["read"]
 
@@ -44,7 +44,8 @@ except ImportError as _error:  # the readers still work without the extension
         raise AttributeError(f"module 'mixme' has no attribute '{name}'")
 else:
     from .spaces import Box
-    from .env import Env, TeamPolicy, make_env, partitions, robot_names, integrator_names
+    from .env import (Env, TeamPolicy, make_env, partitions, robot_names, integrator_names,
+                      descriptor_names, reward_names)
     from .evaluation import Evaluation, Evaluator
     from .algorithm import Archive, MapElites, config_keys, resolve_config, resume, train
     from .runs import Run, load_run

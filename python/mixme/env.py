@@ -14,7 +14,8 @@ from . import _check
 from ._core import ext as _ext
 from .spaces import Box
 
-__all__ = ["Env", "TeamPolicy", "make_env", "robot_names", "partitions", "integrator_names"]
+__all__ = ["Env", "TeamPolicy", "make_env", "robot_names", "partitions", "integrator_names",
+           "descriptor_names", "reward_names"]
 
 
 def robot_names() -> list:
@@ -34,6 +35,18 @@ def integrator_names() -> list:
     """The physics integrators the `integrator=` options and the config key robot.integrator
     accept: default (the model file's), euler (semi-implicit, as Brax), rk4, implicit."""
     return list(_ext.integrator_names())
+
+
+def descriptor_names() -> list:
+    """The descriptors the `descriptor=` options and the config key descriptor accept, from
+    the engine's descriptor table: feet_contact (the default), final_xy, ..."""
+    return list(_ext.descriptor_names())
+
+
+def reward_names() -> list:
+    """The rewards the `reward=` options and the config key reward accept, from the engine's
+    reward table: forward (the default), omni."""
+    return list(_ext.reward_names())
 
 
 def _particle_env(**options):
@@ -306,9 +319,9 @@ def make_env(robot: str, partition: _Optional[str] = None,
              local_ratio: float = 0.5):
     """A robot as a PettingZoo-style parallel environment (see Env). gravity and leg_strength
     multiply gravity and the dysfunction leg's gears (the generalisation study); descriptor
-    (feet_contact | final_xy), reward (forward | omni) and integrator (integrator_names():
-    default | euler | rk4 | implicit) are the config keys descriptor, reward and
-    robot.integrator. With single_agent, partition only sizes a many-agent robot's body.
+    (descriptor_names(): feet_contact | final_xy), reward (reward_names(): forward | omni) and
+    integrator (integrator_names(): default | euler | rk4 | implicit) are the config keys
+    descriptor, reward and robot.integrator. With single_agent, partition only sizes a many-agent robot's body.
     episode_length defaults to 300 (robots) or 25 (simple_spread).
 
     make_env("simple_spread", agents=N, actions="continuous" | "discrete", local_ratio=0.5)

@@ -76,7 +76,7 @@ TEST(MapElites, MetricsCountEvaluationsAndOperators) {
   const auto init = loop.step(task->evaluator());  // the initial batch
   EXPECT_EQ(init.iteration, 0u);
   EXPECT_EQ(init.counters.evaluations, 50u);
-  EXPECT_EQ(init.emitted, (std::array<std::uint64_t, kNumOperators>{}));
+  EXPECT_EQ(init.emitted, (std::array<std::uint64_t, kMaxOperators>{}));
   EXPECT_EQ(init.added_total, init.stats.num_elites);  // all initial additions are new cells
   std::size_t elites = init.stats.num_elites;
   for (std::uint64_t it = 1; it <= 5; ++it) {
@@ -84,7 +84,7 @@ TEST(MapElites, MetricsCountEvaluationsAndOperators) {
     EXPECT_EQ(m.iteration, it);
     EXPECT_EQ(loop.iteration(), it);
     EXPECT_EQ(m.counters.evaluations, 50 + 30 * it);
-    EXPECT_EQ(m.emitted, (std::array<std::uint64_t, kNumOperators>{10, 10, 10, 0, 0}));
+    EXPECT_EQ(m.emitted, (std::array<std::uint64_t, kMaxOperators>{10, 10, 10, 0, 0}));
     EXPECT_EQ(m.added[0] + m.added[1] + m.added[2], m.added_total);
     EXPECT_GE(m.added_total, m.stats.num_elites - elites);  // new cells are additions
     for (std::size_t k = 0; k < kNumOperators; ++k) EXPECT_LE(m.added[k], m.emitted[k]);
@@ -224,7 +224,7 @@ TEST(MapElites, MixMeRunsOnArmAndUsesCrossover) {
   MapElites loop(*task, grid_archive(task->spec()), Emitter(p, default_proportions(Method::kMixMe)),
                  {.seed = 2, .batch_size = 90});
   loop.step(task->evaluator());  // the initial batch
-  std::array<std::uint64_t, kNumOperators> added{};
+  std::array<std::uint64_t, kMaxOperators> added{};
   IterationMetrics m;
   for (int i = 0; i < 50; ++i) {
     m = loop.step(task->evaluator());

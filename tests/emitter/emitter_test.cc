@@ -45,7 +45,7 @@ std::string error_of(const VariationParams& params, const Proportions& proportio
 
 TEST(EmitterSplit, LargestRemainderInOperatorOrder) {
   const Emitter mixme({}, default_proportions(Method::kMixMe));
-  using Counts = std::array<std::size_t, kNumOperators>;
+  using Counts = std::array<std::size_t, kMaxOperators>;
   EXPECT_EQ(mixme.split(555), (Counts{185, 185, 185, 0, 0}));
   EXPECT_EQ(mixme.split(10), (Counts{4, 3, 3, 0, 0}));
   EXPECT_EQ(mixme.split(11), (Counts{4, 4, 3, 0, 0}));

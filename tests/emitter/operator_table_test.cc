@@ -53,7 +53,8 @@ bool same(const TeamBatch& a, std::size_t slot_a, const TeamBatch& b, std::size_
 TEST(OperatorTable, NamesParamsAndStreamsAreDistinct) {
   std::set<std::string> names, keys;
   std::set<std::uint64_t> purposes;
-  for (const OperatorDef* def : kOperatorTable) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
+    const OperatorDef* def = &operator_def(k);
     EXPECT_TRUE(names.insert(def->name).second) << def->name;
     EXPECT_TRUE(purposes.insert(static_cast<std::uint64_t>(def->purpose)).second) << def->name;
     EXPECT_NE(def->make, nullptr) << def->name;
@@ -65,7 +66,7 @@ TEST(OperatorTable, NamesParamsAndStreamsAreDistinct) {
       EXPECT_EQ(param_error(p, VariationParams{}.*p.field), "") << p.key;
     }
   }
-  EXPECT_EQ(names.size(), kNumOperators);
+  EXPECT_EQ(names.size(), num_operators());
   for (const auto& n : operator_names()) EXPECT_EQ(operator_name(parse_operator(n)), n);
   EXPECT_THAT(
       [] {
@@ -76,7 +77,7 @@ TEST(OperatorTable, NamesParamsAndStreamsAreDistinct) {
         }
         return std::string();
       }(),
-      HasSubstr("mutation, isoline, crossover, gaussian, sbx"));
+      HasSubstr(join_choices(operator_names())));
 }
 
 TEST(OperatorTable, ExistingOperatorsKeepTheirOrderAndStreams) {
@@ -109,7 +110,7 @@ TEST(OperatorTable, ParamErrorNamesKeyAndRange) {
 
 class EveryOperator : public ::testing::TestWithParam<std::size_t> {
  protected:
-  const OperatorDef& def() const { return *kOperatorTable[GetParam()]; }
+  const OperatorDef& def() const { return operator_def(GetParam()); }
   // A layout with enough agents for the operator.
   TeamLayout layout() const { return TeamLayout({40, 30, 30}); }
 };
@@ -118,14 +119,14 @@ TEST_P(EveryOperator, SplitGivesItTheWholeBatchAndItsShareInMixes) {
   const Emitter alone({}, only(GetParam()));
   for (std::size_t batch : {1u, 7u, 64u}) {
     const auto counts = alone.split(batch);
-    for (std::size_t k = 0; k < kNumOperators; ++k) {
+    for (std::size_t k = 0; k < num_operators(); ++k) {
       EXPECT_EQ(counts[k], k == GetParam() ? batch : 0u) << def().name << " " << batch;
     }
   }
   Proportions even;
   even.share.fill(1.0);
-  const auto counts = Emitter({}, even).split(10 * kNumOperators);
-  for (std::size_t k = 0; k < kNumOperators; ++k) EXPECT_EQ(counts[k], 10u);
+  const auto counts = Emitter({}, even).split(10 * num_operators());
+  for (std::size_t k = 0; k < num_operators(); ++k) EXPECT_EQ(counts[k], 10u);
 }
 
 TEST_P(EveryOperator, ShareIsCheckedUnderItsMixKey) {
@@ -199,9 +200,9 @@ TEST_P(EveryOperator, TooFewAgentsIsAnInputErrorNamingItsKey) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Table, EveryOperator, ::testing::Range<std::size_t>(0, kNumOperators),
+INSTANTIATE_TEST_SUITE_P(Table, EveryOperator, ::testing::Range<std::size_t>(0, num_operators()),
                          [](const ::testing::TestParamInfo<std::size_t>& info) {
-                           return std::string(kOperatorTable[info.param]->name);
+                           return std::string(operator_def(info.param).name);
                          });
 
 TEST(ReportedOperators, PapersThreeAlwaysOthersWhenUsed) {

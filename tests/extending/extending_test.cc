@@ -1,8 +1,9 @@
-// The test-only robot (tiny_robot.cc) and descriptor (mean_height_descriptor.cc), each added
-// by docs/EXTENDING.md's steps alone, reach every list users see and train through the
-// normal config route (config -> task -> run folder). The generic suites
-// (robot_properties_test.cc, descriptor_test.cc) are compiled into this binary too and
-// cover them as the guide says they do. A stale step of the guide fails here.
+// The test-only robot (tiny_robot.cc), operator (uniform_crossover_operator.cc) and
+// descriptor (mean_height_descriptor.cc), each added by docs/EXTENDING.md's steps alone,
+// reach every list users see and train through the normal config route (config -> task ->
+// run folder). The generic suites (robot_properties_test.cc, descriptor_test.cc,
+// operator_table_test.cc) are compiled into this binary too and cover them as the guide says
+// they do. A stale step of the guide fails here.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
+#include "mixme/experiment/metrics_csv.h"
 #include "mixme/experiment/train.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/registry.h"
@@ -54,6 +56,10 @@ ExperimentConfig small_config(const std::string& yaml) {
 
 TEST(ExtendingTest, TheTestOnlyPartsAreInEveryList) {
   EXPECT_THAT(robot_names(), Contains("tiny"));
+  EXPECT_THAT(operator_names(), Contains("uniform"));
+  EXPECT_THAT(config_key_help("mix.uniform"), HasSubstr("uniform team crossover"));
+  EXPECT_THAT(error_of([] { small_config("env: tiny\nmethod: single\nmix.uniform: 1\n"); }),
+              HasSubstr("mix.uniform"));
   EXPECT_THAT(descriptor_kind_names(), Contains("mean_torso_height"));
   // The config's help and errors.
   EXPECT_THAT(config_key_help("descriptor"), HasSubstr("mean_torso_height ("));
@@ -111,6 +117,8 @@ TEST(ExtendingTest, TrainsThroughTheConfig) {
       {"env: hopper\nmethod: naive\ndescriptor: mean_torso_height\n", 1, 0.0, 2.0},
       {"env: tiny\nmethod: single\ndescriptor: mean_torso_height\n", 1, 0.0, 2.0},
       {"env: tiny\nmethod: mixme\ndescriptor: final_xy\nreward: omni\n", 2, -30.0, 30.0},
+      {"env: hopper\nmix:\n  uniform: 1\n  mutation: 1\n", 1, 0.0, 1.0},
+      {"env: tiny\ndescriptor: mean_torso_height\nmix:\n  uniform: 1\n", 1, 0.0, 2.0},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const ExperimentConfig cfg = small_config(cases[k].yaml);
@@ -127,6 +135,11 @@ TEST(ExtendingTest, TrainsThroughTheConfig) {
       EXPECT_EQ(e.task->spec().descriptor_high[d], cases[k].high);
     }
     EXPECT_GT(r.last.stats.num_elites, 0u) << cases[k].yaml;
+    // The operator's share reaches the batch split and the metrics.
+    const std::string header = read_text(root.path() / std::to_string(k) / "metrics.csv");
+    const bool uniform = cases[k].yaml.find("uniform") != std::string::npos;
+    EXPECT_EQ(header.find("emitted_uniform") != std::string::npos, uniform) << cases[k].yaml;
+    if (uniform) EXPECT_GT(r.last.emitted[parse_operator("uniform")], 0u);
   }
 }
 
@@ -158,6 +171,7 @@ TEST(ExtendingGuide, NamesOnlyFilesThatExist) {
     }
   }
   for (const char* example : {"tests/extending/tiny_robot.cc",
+                              "tests/extending/uniform_crossover_operator.cc",
                               "tests/extending/mean_height_descriptor.cc"}) {
     EXPECT_NE(guide.find(example), std::string::npos) << "docs/EXTENDING.md does not cite " << example;
   }

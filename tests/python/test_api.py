@@ -11,7 +11,8 @@ import mixme
 
 PUBLIC = {"make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites",
           "Archive", "train", "resume", "resolve_config", "config_keys", "load_run", "Run",
-          "robot_names", "partitions", "integrator_names", "read", "TeamEvaluator",
+          "robot_names", "partitions", "integrator_names", "descriptor_names", "reward_names",
+          "read", "TeamEvaluator",
           "Trajectory", "view", "ParticleEnv"}
 
 

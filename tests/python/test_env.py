@@ -93,7 +93,9 @@ def test_omni_final_xy_and_contact_forces_equal_engine(contact_forces):
             assert next(iter(infos.values()))["reward_terms"]["forward"] == 0.0
         assert env.episode_return == result.fitness[b]
         assert np.array_equal(env.descriptor(), result.descriptors[b])
-    with pytest.raises(ValueError, match="feet_contact, final_xy"):
+    assert mixme.descriptor_names()[:2] == ["feet_contact", "final_xy"]
+    assert mixme.reward_names() == ["forward", "omni"]
+    with pytest.raises(ValueError, match=", ".join(mixme.descriptor_names())):
         mixme.make_env("ant", descriptor="xy")
     with pytest.raises(ValueError, match="x-y plane"):
         mixme.make_env("hopper", descriptor="final_xy")

@@ -21,8 +21,8 @@ struct IterationMetrics {
   ArchiveStats stats;
   // This iteration, per operator (index = Operator): offspring emitted / entered the archive
   // (new cell or improvement). Zero for the initial batch.
-  std::array<std::uint64_t, kNumOperators> emitted{};
-  std::array<std::uint64_t, kNumOperators> added{};
+  std::array<std::uint64_t, kMaxOperators> emitted{};
+  std::array<std::uint64_t, kMaxOperators> added{};
   std::uint64_t added_total = 0;  // includes the initial batch's additions
 };
 

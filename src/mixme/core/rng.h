@@ -22,6 +22,9 @@ enum class Purpose : std::uint64_t {
   kTask = 10,          // task-specific randomness (a, b chosen by the task)
   kGaussian = 11,      // Gaussian mutation (a = iteration, b = offspring)
   kSbx = 12,           // simulated binary crossover (a = iteration, b = offspring)
+  // Values from here on are left to operators registered outside the library
+  // (register_operator, variation/operator_table.h); the library's never reach them.
+  kFirstExternal = 1000,
 };
 
 // xoshiro256++ seeded through splitmix64 from the stream name. Cheap to construct (a few ns),

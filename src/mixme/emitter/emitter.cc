@@ -10,11 +10,11 @@
 namespace mixme {
 namespace {
 
-std::string mix_key(std::size_t k) { return std::string("mix.") + kOperatorTable[k]->name; }
+std::string mix_key(std::size_t k) { return std::string("mix.") + operator_def(k).name; }
 
 // Parents per offspring of operator k on a team of `agents` agents.
 std::size_t parents_of(std::size_t k, std::size_t agents) {
-  const std::size_t n = kOperatorTable[k]->parents;
+  const std::size_t n = operator_def(k).parents;
   return n == 0 ? agents : n;
 }
 
@@ -22,8 +22,8 @@ std::size_t parents_of(std::size_t k, std::size_t agents) {
 
 std::vector<Operator> reported_operators(const Proportions& proportions) {
   std::vector<Operator> ops;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
-    if (kOperatorTable[k]->always_in_metrics || proportions.share[k] > 0.0) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
+    if (operator_def(k).always_in_metrics || proportions.share[k] > 0.0) {
       ops.push_back(static_cast<Operator>(k));
     }
   }
@@ -34,7 +34,7 @@ Emitter::Emitter(VariationParams params, Proportions proportions)
     : params_(params), proportions_(proportions) {
   validate(params_);
   double total = 0.0;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
     const double s = proportions_.share[k];
     if (!std::isfinite(s) || s < 0.0) {
       throw InputError(mix_key(k) + " = " + std::to_string(s) +
@@ -44,19 +44,20 @@ Emitter::Emitter(VariationParams params, Proportions proportions)
   }
   if (!(total > 0.0)) {
     std::string keys;
-    for (std::size_t k = 0; k < kNumOperators; ++k) keys += (k ? ", " : "") + mix_key(k);
+    for (std::size_t k = 0; k < num_operators(); ++k) keys += (k ? ", " : "") + mix_key(k);
     throw InputError(keys + " are all 0 (at least one must be > 0)");
   }
 }
 
-std::array<std::size_t, kNumOperators> Emitter::split(std::size_t batch_size) const {
+std::array<std::size_t, kMaxOperators> Emitter::split(std::size_t batch_size) const {
   const auto& s = proportions_.share;
+  const std::size_t num_ops = num_operators();
   double total = 0.0;
-  for (std::size_t k = 0; k < kNumOperators; ++k) total += s[k];
-  std::array<std::size_t, kNumOperators> counts{};
-  std::array<double, kNumOperators> remainder{};
+  for (std::size_t k = 0; k < num_ops; ++k) total += s[k];
+  std::array<std::size_t, kMaxOperators> counts{};
+  std::array<double, kMaxOperators> remainder{};
   std::size_t assigned = 0;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_ops; ++k) {
     const double quota = static_cast<double>(batch_size) * s[k] / total;
     // Snap quotas that are integers up to rounding (e.g. 3 * (1/3) / 1).
     double whole = std::floor(quota + 1e-9);
@@ -66,7 +67,7 @@ std::array<std::size_t, kNumOperators> Emitter::split(std::size_t batch_size) co
   }
   while (assigned < batch_size) {
     std::size_t best = 0;
-    for (std::size_t k = 1; k < kNumOperators; ++k) {
+    for (std::size_t k = 1; k < num_ops; ++k) {
       if (remainder[k] > remainder[best] + 1e-9) best = k;
     }
     ++counts[best];
@@ -74,7 +75,7 @@ std::array<std::size_t, kNumOperators> Emitter::split(std::size_t batch_size) co
     ++assigned;
   }
   while (assigned > batch_size) {  // only possible through the snap above
-    for (std::size_t k = kNumOperators; k-- > 0;) {
+    for (std::size_t k = num_ops; k-- > 0;) {
       if (counts[k] > 0 && assigned > batch_size) {
         --counts[k];
         --assigned;
@@ -85,8 +86,8 @@ std::array<std::size_t, kNumOperators> Emitter::split(std::size_t batch_size) co
 }
 
 void Emitter::check_layout(const TeamLayout& layout) const {
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
-    const OperatorDef& def = *kOperatorTable[k];
+  for (std::size_t k = 0; k < num_operators(); ++k) {
+    const OperatorDef& def = operator_def(k);
     if (proportions_.share[k] > 0.0 && layout.num_agents() < def.min_agents) {
       throw InputError(mix_key(k) + " = " + std::to_string(proportions_.share[k]) +
                        " needs a team of at least " + std::to_string(def.min_agents) +
@@ -110,15 +111,15 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   const std::size_t genes = layout.total();
   const auto counts = split(batch_size);
   const std::size_t agents = layout.num_agents();
-  std::array<std::size_t, kNumOperators> num_parents_of;
+  std::array<std::size_t, kMaxOperators> num_parents_of;
   std::size_t stride = 1;       // parent cells kept per slot
   std::size_t group_slots = 1;  // most children of one make() call
   std::size_t group_parents = 1;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
     num_parents_of[k] = parents_of(k, agents);
     stride = std::max(stride, num_parents_of[k]);
-    group_slots = std::max(group_slots, kOperatorTable[k]->max_group);
-    group_parents = std::max(group_parents, kOperatorTable[k]->max_group * num_parents_of[k]);
+    group_slots = std::max(group_slots, operator_def(k).max_group);
+    group_parents = std::max(group_parents, operator_def(k).max_group * num_parents_of[k]);
   }
   group_parents_.resize(group_parents);
   group_children_.resize(group_slots);
@@ -127,7 +128,7 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   // Pass 1: slot operators and parents (stream kParents, iteration, b).
   parent_cells_.resize(batch_size * stride);
   const std::uint64_t parents_prefix = Rng::stream_prefix(seed, Purpose::kParents, iteration);
-  for (std::size_t k = 0, b = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0, b = 0; k < num_operators(); ++k) {
     const std::size_t num_parents = num_parents_of[k];
     for (std::size_t j = 0; j < counts[k]; ++j, ++b) {
       (*ops)[b] = static_cast<Operator>(k);
@@ -150,9 +151,9 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
       for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(team + off);
     }
   };
-  std::array<std::uint64_t, kNumOperators> prefixes;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
-    prefixes[k] = Rng::stream_prefix(seed, kOperatorTable[k]->purpose, iteration);
+  std::array<std::uint64_t, kMaxOperators> prefixes;
+  for (std::size_t k = 0; k < num_operators(); ++k) {
+    prefixes[k] = Rng::stream_prefix(seed, operator_def(k).purpose, iteration);
   }
   std::size_t prefetched = 0;  // slots [0, prefetched) have been prefetched
   auto prefetch_until = [&](std::size_t end) {

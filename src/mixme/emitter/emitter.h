@@ -19,7 +19,7 @@ namespace mixme {
 // Share of the batch per operator (index = Operator, table order); must be >= 0 and sum to
 // > 0 (normalised on use). Aggregate: Proportions{0.5, 0.5} gives the later operators 0.
 struct Proportions {
-  std::array<double, kNumOperators> share{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+  std::array<double, kMaxOperators> share{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
 };
 
 // The operators that get metrics.csv columns: those with always_in_metrics (the paper's
@@ -47,7 +47,7 @@ class Emitter {
   // Number of slots each operator gets in a batch of batch_size: largest remainder rounding
   // of batch_size * share; equal remainders (within 1e-9) go to the earlier operator. Slots
   // are laid out in table order (mutation, isoline, crossover, gaussian, sbx).
-  std::array<std::size_t, kNumOperators> split(std::size_t batch_size) const;
+  std::array<std::size_t, kMaxOperators> split(std::size_t batch_size) const;
   // Throws InputError naming mix.<name> if an operator has a share and the layout has fewer
   // agents than it needs (crossover: 2).
   void check_layout(const TeamLayout& layout) const;

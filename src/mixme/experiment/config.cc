@@ -237,9 +237,9 @@ const std::vector<KeyDef>& key_table() {
       t.push_back(double_key(param->key, std::string(param->help) + "; valid " + range_text(*param),
                              [field](C& c) -> double& { return c.variation.*field; }));
     }
-    for (std::size_t k = 0; k < kNumOperators; ++k) {
+    for (std::size_t k = 0; k < num_operators(); ++k) {
       t.push_back(double_key(
-          std::string("mix.") + kOperatorTable[k]->name, kOperatorTable[k]->help,
+          std::string("mix.") + operator_def(k).name, operator_def(k).help,
           [k](C& c) -> double& { return c.mix[k]; }, true));
     }
     t.push_back(string_key(
@@ -536,19 +536,20 @@ void validate_config(ExperimentConfig* cfg) {
   const Proportions defaults = default_proportions(method);
   double total = 0.0;
   std::string mix_keys;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
-    const std::string key = std::string("mix.") + kOperatorTable[k]->name;
+  for (std::size_t k = num_operators(); k < kMaxOperators; ++k) c.mix[k] = 0.0;
+  for (std::size_t k = 0; k < num_operators(); ++k) {
+    const std::string key = std::string("mix.") + operator_def(k).name;
     if (std::isnan(c.mix[k])) c.mix[k] = any_mix ? 0.0 : defaults.share[k];
     require(std::isfinite(c.mix[k]) && c.mix[k] >= 0.0 && c.mix[k] <= kMaxShare, key,
             "= " + format_double(c.mix[k]) + " is out of range (valid: 0 .. " +
                 format_double(kMaxShare) + "; shares are normalised)");
     total += c.mix[k];
     if (k > 0) mix_keys += (mix_keys.empty() ? "+ " : " + ") + key;
-    if (single_agent(method) && kOperatorTable[k]->min_agents > 1) {
+    if (single_agent(method) && operator_def(k).min_agents > 1) {
       require(c.mix[k] == 0.0, key,
               "must be 0 for method " + c.method + " (one agent; " +
-                  std::string(kOperatorTable[k]->name) + " needs a team of at least " +
-                  std::to_string(kOperatorTable[k]->min_agents) + " agents)");
+                  std::string(operator_def(k).name) + " needs a team of at least " +
+                  std::to_string(operator_def(k).min_agents) + " agents)");
     }
   }
   require(total > 0.0, "mix.mutation", mix_keys + " must be > 0");

@@ -34,8 +34,8 @@ struct ExperimentConfig {
   VariationParams variation;
   // Batch share per operator (index = Operator, key mix.<name>). NaN until resolved: if none
   // is set, the method's defaults; if some are set, the unset ones are 0 (the user described
-  // the whole mix).
-  std::array<double, kNumOperators> mix;
+  // the whole mix). Entries from num_operators() on are 0 once resolved.
+  std::array<double, kMaxOperators> mix;
 
   // Archive. "auto" / empty fields are filled from the task by resolve_archive_defaults():
   // benchmarks use their own grid, robots a CVT over the descriptor bounds ([0,1]^feet, or

@@ -45,8 +45,8 @@ struct EnvOptions {
   double gravity = 1.0;
   double leg_strength = 1.0;
   bool contact_forces = false;
-  std::string descriptor = "feet_contact";  // feet_contact | final_xy
-  std::string reward = "forward";           // forward | omni
+  std::string descriptor = "feet_contact";  // descriptor_kind_names()
+  std::string reward = "forward";           // reward_kind_names()
   std::string integrator = "default";       // robot.integrator: integrator_names()
 };
 
@@ -265,6 +265,8 @@ class PolicyCore {
 void bind_env(py::module_& m) {
   m.def("robot_names", &robot_names);
   m.def("integrator_names", &integrator_names);
+  m.def("descriptor_names", &descriptor_kind_names);
+  m.def("reward_names", &reward_kind_names);
   m.def(
       "partitions",
       [](const std::string& robot) {

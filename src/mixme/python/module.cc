@@ -172,10 +172,10 @@ py::dict metrics_to_dict(const IterationMetrics& m) {
   row["max_fitness"] = m.stats.max_fitness;
   row["mean_fitness"] = m.stats.mean_fitness;
   row["num_elites"] = m.stats.num_elites;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
     row[py::str(std::string("emitted_") + operator_name(static_cast<Operator>(k)))] = m.emitted[k];
   }
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
     row[py::str(std::string("added_") + operator_name(static_cast<Operator>(k)))] = m.added[k];
   }
   row["added_total"] = m.added_total;
