@@ -43,8 +43,9 @@ TEST(DescriptorConfigTest, KeysRoundTripThroughTheRunsYaml) {
 
 TEST(DescriptorConfigTest, ErrorsNameTheKeyAndTheValidChoices) {
   ExperimentConfig cfg;
-  EXPECT_THAT(error_of([&] { apply_config_override("descriptor=feet", &cfg); }),
-              AllOf(HasSubstr("descriptor 'feet'"), HasSubstr(join_choices(descriptor_kind_names()))));
+  EXPECT_THAT(
+      error_of([&] { apply_config_override("descriptor=feet", &cfg); }),
+      AllOf(HasSubstr("descriptor 'feet'"), HasSubstr(join_choices(descriptor_kind_names()))));
   EXPECT_THAT(error_of([&] { apply_config_override("reward=fast", &cfg); }),
               AllOf(HasSubstr("reward 'fast'"), HasSubstr(join_choices(reward_kind_names()))));
   EXPECT_THAT(error_of([] { config_from_yaml("task: sphere\ndescriptor: final_xy\n", "t"); }),
@@ -55,7 +56,8 @@ TEST(DescriptorConfigTest, ErrorsNameTheKeyAndTheValidChoices) {
   ExperimentConfig coded;
   coded.env = "ant";
   coded.descriptor = "xy";
-  EXPECT_THAT(error_of([&] { validate_config(&coded); }), HasSubstr(join_choices(descriptor_kind_names())));
+  EXPECT_THAT(error_of([&] { validate_config(&coded); }),
+              HasSubstr(join_choices(descriptor_kind_names())));
   // A planar robot has no x-y position to describe.
   const ExperimentConfig hopper = config_from_yaml("env: hopper\ndescriptor: final_xy\n", "t");
   EXPECT_THAT(error_of([&] { build_experiment(hopper); }), HasSubstr("x-y plane"));

@@ -74,8 +74,9 @@ TEST(ExtendingTest, TheTestOnlyPartsAreInEveryList) {
   EXPECT_THAT(table, HasSubstr("mean_torso_height = the torso's height"));
   // The robot list inside another descriptor's error: tiny slides in x and y.
   EXPECT_THAT(robots_providing(parse_descriptor_kind("final_xy")), Contains("tiny"));
-  EXPECT_THAT(error_of([] { make_descriptor(*make_robot("hopper"), parse_descriptor_kind("final_xy")); }),
-              HasSubstr("tiny"));
+  EXPECT_THAT(
+      error_of([] { make_descriptor(*make_robot("hopper"), parse_descriptor_kind("final_xy")); }),
+      HasSubstr("tiny"));
 }
 
 // The runner keeps the descriptor's state: the mean of the initial and every later torso
@@ -126,8 +127,7 @@ TEST(ExtendingTest, TrainsThroughTheConfig) {
         train_new_run(cfg, (root.path() / std::to_string(k)).string(), {.quiet = true});
     EXPECT_EQ(r.status, RunStatus::kFinished) << cases[k].yaml;
     EXPECT_EQ(r.iteration, 3u);
-    EXPECT_THAT(read_text(root.path() / std::to_string(k) / "config.yaml"),
-                HasSubstr(cfg.env));
+    EXPECT_THAT(read_text(root.path() / std::to_string(k) / "config.yaml"), HasSubstr(cfg.env));
     Experiment e = build_experiment(cfg);
     ASSERT_EQ(e.task->spec().descriptor_dim, cases[k].dim) << cases[k].yaml;
     for (std::size_t d = 0; d < cases[k].dim; ++d) {
@@ -170,10 +170,11 @@ TEST(ExtendingGuide, NamesOnlyFilesThatExist) {
       EXPECT_TRUE(fs::exists(source / p)) << "docs/EXTENDING.md names " << p;
     }
   }
-  for (const char* example : {"tests/extending/tiny_robot.cc",
-                              "tests/extending/uniform_crossover_operator.cc",
-                              "tests/extending/mean_height_descriptor.cc"}) {
-    EXPECT_NE(guide.find(example), std::string::npos) << "docs/EXTENDING.md does not cite " << example;
+  for (const char* example :
+       {"tests/extending/tiny_robot.cc", "tests/extending/uniform_crossover_operator.cc",
+        "tests/extending/mean_height_descriptor.cc"}) {
+    EXPECT_NE(guide.find(example), std::string::npos)
+        << "docs/EXTENDING.md does not cite " << example;
   }
 }
 

@@ -82,7 +82,8 @@ class TinyRobot : public Robot {
   void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();
     mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
+    for (int i = 0; i < m->nq; ++i)
+      d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
     for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
     mj_forward(m, d);
   }

@@ -118,7 +118,8 @@ void add_eval_command(CLI::App& app) {
       ->check(whole_number(0, 4096));
   cmd->add_option("--integrator", c->integrator,
                   "re-evaluate under this physics integrator instead of the run's "
-                  "(robot.integrator: " + integrator_help() + ")");
+                  "(robot.integrator: " +
+                      integrator_help() + ")");
   cmd->add_option("--csv", c->csv, "also write the table as CSV to this file");
   cmd->add_flag("--force", c->force, "overwrite the --csv file if it exists");
   cmd->callback([c] { run_eval(*c); });

@@ -1,6 +1,8 @@
 #include "mixme/robots/descriptor.h"
 
+#include <iterator>
 #include <stdexcept>
+#include <utility>
 
 #include "mixme/core/error.h"
 #include "mixme/robots/registry.h"
@@ -101,8 +103,8 @@ Descriptor make_descriptor(const Robot& robot, DescriptorKind kind) {
     if (other != kind && other->define(robot, &unused).empty()) provided.push_back(other->name);
   }
   throw InputError("descriptor " + std::string(kind->name) + ": robot '" + robot.name() + "' " +
-                   reason + "; descriptors " + robot.name() + " provides: " +
-                   join_names(provided) + "; robots that provide " + kind->name + ": " +
+                   reason + "; descriptors " + robot.name() + " provides: " + join_names(provided) +
+                   "; robots that provide " + kind->name + ": " +
                    join_names(robots_providing(kind)));
 }
 

@@ -30,8 +30,9 @@ using DescriptorKind = const DescriptorDef*;
 // One robot's descriptor: its entries' names and bounds, and what the episode runner keeps.
 struct Descriptor {
   DescriptorKind kind = nullptr;
-  std::vector<std::string> names;  // one per entry: feet_contact: the robot's events; final_xy: x, y
-  std::vector<double> low;         // per entry; the archive's default bounds
+  std::vector<std::string>
+      names;                // one per entry: feet_contact: the robot's events; final_xy: x, y
+  std::vector<double> low;  // per entry; the archive's default bounds
   std::vector<double> high;
   int body = -1;               // the body it reads, if any (final_xy: Robot::main_body())
   std::size_t state_size = 0;  // doubles the episode runner keeps for it per episode

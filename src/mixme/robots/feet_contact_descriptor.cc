@@ -15,8 +15,7 @@ std::string define(const Robot& robot, Descriptor* out) {
   const std::size_t events = robot.event_names().size();
   if (events == 0) return "has no feet or events";
   if (events > kMaxEvents) {
-    return "has " + std::to_string(events) +
-           " events, more than the 32 a step's event mask holds";
+    return "has " + std::to_string(events) + " events, more than the 32 a step's event mask holds";
   }
   out->names = robot.event_names();
   out->low.assign(events, 0.0);
@@ -34,7 +33,8 @@ void step(const Descriptor& descriptor, const mjData*, const StepResult& result,
 }
 
 void write(const Descriptor& descriptor, const double* state, int steps, double* out) {
-  for (std::size_t f = 0; f < descriptor.state_size; ++f) out[f] = steps > 0 ? state[f] / steps : 0.0;
+  for (std::size_t f = 0; f < descriptor.state_size; ++f)
+    out[f] = steps > 0 ? state[f] / steps : 0.0;
 }
 
 }  // namespace
@@ -42,8 +42,9 @@ void write(const Descriptor& descriptor, const double* state, int steps, double*
 extern const DescriptorDef kFeetContactDescriptor;
 constinit const DescriptorDef kFeetContactDescriptor = {
     .name = "feet_contact",
-    .help = "fraction of the steps in which each of the robot's events happened: a foot "
-            "touching the floor (manyagent_swimmer: an agent's section bending left)",
+    .help =
+        "fraction of the steps in which each of the robot's events happened: a foot "
+        "touching the floor (manyagent_swimmer: an agent's section bending left)",
     .define = define,
     .reset = reset,
     .step = step,

@@ -5,15 +5,14 @@
 
 #include <mujoco/mujoco.h>
 
-#include <iterator>
 #include <string>
 #include <vector>
 
 namespace mixme {
 
 struct IntegratorDef {
-  const char* name;  // the config value
-  const char* help;  // one line for help texts and docs
+  const char* name;   // the config value
+  const char* help;   // one line for help texts and docs
   int mj_integrator;  // the mjtIntegrator set on a loaded model; -1 keeps the model file's
 };
 

@@ -1,7 +1,5 @@
 #include "mixme/robots/reward_kind.h"
 
-#include <iterator>
-
 #include "mixme/core/error.h"
 #include "mixme/robots/robot.h"
 
@@ -19,8 +17,7 @@ void drop_forward_term(StepResult* result, double* terms, std::size_t num_terms)
 // Append only: an entry's address is the kind, its position the order users see.
 constexpr RewardDef kRewardTable[] = {
     {"forward", "the Gymnasium v5 reward", nullptr, true},
-    {"omni",
-     "without its forward term: survival and control costs, QDax's omni tasks",
+    {"omni", "without its forward term: survival and control costs, QDax's omni tasks",
      drop_forward_term, false},
 };
 

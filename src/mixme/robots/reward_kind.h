@@ -25,7 +25,7 @@ struct RewardDef {
   bool pays_forward;
 };
 
-// An reward kind is its table entry.
+// A reward kind is its table entry.
 using RewardKind = const RewardDef*;
 
 std::vector<std::string> reward_kind_names();  // table order: "forward", "omni", ...

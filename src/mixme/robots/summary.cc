@@ -63,8 +63,11 @@ RobotSummary summarise_robot(const std::string& name, const std::string& partiti
   for (int a : robot->leg_actuators())
     s.leg_actuators.emplace_back(mj_id2name(m, mjOBJ_ACTUATOR, a));
   s.qd_offset_per_step = -robot->min_reward_per_step();
-  options.reward = parse_reward_kind("omni");
-  s.omni_offset_per_step = -make_robot(name, options)->min_reward_per_step();
+  for (const std::string& reward : reward_kind_names()) {
+    if (parse_reward_kind(reward) == default_reward_kind()) continue;
+    options.reward = parse_reward_kind(reward);
+    s.other_reward_offsets_per_step.push_back(-make_robot(name, options)->min_reward_per_step());
+  }
   return s;
 }
 
@@ -82,15 +85,21 @@ std::vector<RobotSummary> robot_summaries() {
 std::string format_robot_table(const std::vector<RobotSummary>& summaries, int episode_length) {
   std::vector<std::vector<std::string>> rows = {
       {"robot", "partition", "agents", "obs/agent", "act/agent", "full obs", "actuators",
-       "feet_contact", "descriptors", "leg (dysfunction)", "offset/step", "omni offset/step"}};
+       "feet_contact", "descriptors", "leg (dysfunction)", "offset/step"}};
+  for (const std::string& reward : reward_kind_names()) {
+    if (parse_reward_kind(reward) != default_reward_kind())
+      rows[0].push_back(reward + " offset/step");
+  }
   if (episode_length > 0) rows[0].push_back(fmt::format("offset/{}", episode_length));
   for (const RobotSummary& s : summaries) {
     rows.push_back({s.name, s.default_partition, std::to_string(s.agent_obs_sizes.size()),
                     join(s.agent_obs_sizes, ","), join(s.agent_act_sizes, ","),
                     std::to_string(s.full_obs_size), std::to_string(s.num_actuators),
                     descriptor_text(s), join(s.descriptors, ","), join(s.leg_actuators, ","),
-                    fmt::format("{:.4g}", s.qd_offset_per_step),
-                    fmt::format("{:.4g}", s.omni_offset_per_step)});
+                    fmt::format("{:.4g}", s.qd_offset_per_step)});
+    for (double offset : s.other_reward_offsets_per_step) {
+      rows.back().push_back(fmt::format("{:.4g}", offset));
+    }
     if (episode_length > 0)
       rows.back().push_back(fmt::format("{:.6g}", s.qd_offset_per_step * episode_length));
   }
@@ -106,13 +115,14 @@ std::string format_robot_table(const std::vector<RobotSummary>& summaries, int e
   }
   std::string descriptors;
   for (DescriptorKind kind : descriptor_table()) {
-    descriptors += fmt::format("{}{} = {}", descriptors.empty() ? "" : ", ", kind->name, kind->help);
+    descriptors +=
+        fmt::format("{}{} = {}", descriptors.empty() ? "" : ", ", kind->name, kind->help);
   }
   out += fmt::format(
       "obs/act per agent: default partition (MaMuJoCo obsk=1); full obs: single-agent view; "
-      "descriptors (config key descriptor): {}; offset = QD score offset (-min reward per step; "
-      "omni: under reward omni)\n",
-      descriptors);
+      "descriptors (config key descriptor): {}; offset = QD score offset (-min reward per step "
+      "under reward {}; '<reward> offset/step': under that reward, config key reward)\n",
+      descriptors, reward_kind_name(default_reward_kind()));
   std::vector<std::string> listed;
   for (const RobotSummary& s : summaries) {
     if (std::find(listed.begin(), listed.end(), s.name) != listed.end()) continue;

@@ -21,7 +21,8 @@ struct RobotSummary {
   std::vector<std::string> descriptors;    // the descriptor kinds it provides (descriptor.h)
   std::vector<std::string> leg_actuators;  // scaled by Perturbation::leg_strength
   double qd_offset_per_step = 0.0;         // -min_reward_per_step(); x episode length = QD offset
-  double omni_offset_per_step = 0.0;       // the same under reward omni
+  // The same under every other reward of the reward table (reward_kind.h), in table order.
+  std::vector<double> other_reward_offsets_per_step;
 };
 
 // One summary per robot_names() entry, built from the robots themselves (default options),

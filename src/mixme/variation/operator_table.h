@@ -48,7 +48,8 @@ using Operator = std::uint8_t;
 // The built-in operators and the registered ones: ids [0, num_operators()).
 inline std::size_t num_operators() { return kNumOperators + detail::num_registered_operators; }
 inline const OperatorDef& operator_def(std::size_t op) {
-  return op < kNumOperators ? *kOperatorTable[op] : *detail::registered_operators[op - kNumOperators];
+  return op < kNumOperators ? *kOperatorTable[op]
+                            : *detail::registered_operators[op - kNumOperators];
 }
 const char* operator_name(Operator op);
 // Every operator name in table order.
