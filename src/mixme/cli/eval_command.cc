@@ -90,7 +90,8 @@ void add_eval_command(CLI::App& app) {
   cmd->add_flag("--all", c->all, "every elite");
   cmd->add_option("--integrator", c->integrator,
                   "re-evaluate under this physics integrator instead of the run's "
-                  "(robot.integrator: default | euler | rk4 | implicit)");
+                  "(robot.integrator: " +
+                      integrator_help() + ")");
   add_output_file_options(cmd, "--csv", &c->csv, "also write the table as CSV to this file",
                           &c->force);
 }

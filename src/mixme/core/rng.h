@@ -25,6 +25,9 @@ enum class Purpose : std::uint64_t {
   kPolicyGradient = 13,  // policy-gradient variation: agent subset (a = iteration, b = offspring)
   kPgaBatch = 14,        // its minibatches, shared by the batch (a = iteration, b = step)
   kCritic = 15,          // TD3 critic training: minibatch and noise (a = iteration, b = step)
+  // Values from here on are left to operators registered outside the library
+  // (register_operator, variation/operator_table.h); the library's never reach them.
+  kFirstExternal = 1000,
 };
 
 // xoshiro256++ seeded through splitmix64 from the stream name. Cheap to construct (a few ns),

@@ -237,9 +237,9 @@ const std::vector<KeyDef>& key_table() {
       t.push_back(double_key(param->key, std::string(param->help) + "; valid " + range_text(*param),
                              [field](C& c) -> double& { return c.variation.*field; }));
     }
-    for (std::size_t k = 0; k < kNumOperators; ++k) {
+    for (std::size_t k = 0; k < num_operators(); ++k) {
       t.push_back(double_key(
-          std::string("mix.") + kOperatorTable[k]->name, kOperatorTable[k]->help,
+          std::string("mix.") + operator_def(k).name, operator_def(k).help,
           [k](C& c) -> double& { return c.mix[k]; }, true));
     }
     t.push_back(string_key(
@@ -275,7 +275,7 @@ const std::vector<KeyDef>& key_table() {
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
     t.push_back(
         {"robot.integrator",
-         "physics integrator: " + alternatives(integrator_names()) + " (default: the model's)",
+         "physics integrator: " + integrator_help(),
          [](C& c, const YAML::Node& n, const std::string& o) {
            const std::string name =
                scalar_text(n, "robot.integrator", o, "one of " + join_choices(integrator_names()));
@@ -283,21 +283,18 @@ const std::vector<KeyDef>& key_table() {
            c.robot_integrator = name;
          },
          [](const C& c) { return YAML::Node(c.robot_integrator); }});
-    t.push_back({"descriptor",
-                 "robots: feet_contact (fraction of steps each foot touches the floor) | "
-                 "final_xy (the torso's final x-y position, QDax's omni tasks)",
+    t.push_back({"descriptor", "robots: " + descriptor_kind_help(),
                  [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name =
-                       scalar_text(n, "descriptor", o, "feet_contact or final_xy");
+                   const std::string name = scalar_text(
+                       n, "descriptor", o, "one of " + join_choices(descriptor_kind_names()));
                    parse_descriptor_kind(name);  // InputError naming the valid choices
                    c.descriptor = name;
                  },
                  [](const C& c) { return YAML::Node(c.descriptor); }});
-    t.push_back({"reward",
-                 "robots: forward (the Gymnasium v5 reward) | omni (without its forward term: "
-                 "survival and control costs, QDax's omni tasks)",
+    t.push_back({"reward", "robots: " + reward_kind_help(),
                  [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name = scalar_text(n, "reward", o, "forward or omni");
+                   const std::string name = scalar_text(n, "reward", o,
+                                                        "one of " + join_choices(reward_kind_names()));
                    parse_reward_kind(name);  // InputError naming the valid choices
                    c.reward = name;
                  },
@@ -475,8 +472,8 @@ void validate_config(ExperimentConfig* cfg) {
     require_choice("env (robot or particle task)", c.env, envs);
   } else {
     require_choice("task", c.task, benchmark_task_names());
-    if (c.descriptor != descriptor_kind_name(DescriptorKind::kFeetContact) ||
-        c.reward != reward_kind_name(RewardKind::kForward)) {
+    if (c.descriptor != descriptor_kind_name(default_descriptor_kind()) ||
+        c.reward != reward_kind_name(default_reward_kind())) {
       throw InputError("descriptor and reward apply to robots (env) only; benchmark task '" +
                        c.task + "' has its own descriptor and fitness");
     }
@@ -539,19 +536,20 @@ void validate_config(ExperimentConfig* cfg) {
   const Proportions defaults = default_proportions(method);
   double total = 0.0;
   std::string mix_keys;
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
-    const std::string key = std::string("mix.") + kOperatorTable[k]->name;
+  for (std::size_t k = num_operators(); k < kMaxOperators; ++k) c.mix[k] = 0.0;
+  for (std::size_t k = 0; k < num_operators(); ++k) {
+    const std::string key = std::string("mix.") + operator_def(k).name;
     if (std::isnan(c.mix[k])) c.mix[k] = any_mix ? 0.0 : defaults.share[k];
     require(std::isfinite(c.mix[k]) && c.mix[k] >= 0.0 && c.mix[k] <= kMaxShare, key,
             "= " + format_double(c.mix[k]) + " is out of range (valid: 0 .. " +
                 format_double(kMaxShare) + "; shares are normalised)");
     total += c.mix[k];
     if (k > 0) mix_keys += (mix_keys.empty() ? "+ " : " + ") + key;
-    if (single_agent(method) && kOperatorTable[k]->min_agents > 1) {
+    if (single_agent(method) && operator_def(k).min_agents > 1) {
       require(c.mix[k] == 0.0, key,
               "must be 0 for method " + c.method + " (one agent; " +
-                  std::string(kOperatorTable[k]->name) + " needs a team of at least " +
-                  std::to_string(kOperatorTable[k]->min_agents) + " agents)");
+                  std::string(operator_def(k).name) + " needs a team of at least " +
+                  std::to_string(operator_def(k).min_agents) + " agents)");
     }
   }
   require(total > 0.0, "mix.mutation", mix_keys + " must be > 0");

@@ -248,6 +248,8 @@ class PolicyCore {
 void bind_env(py::module_& m) {
   m.def("robot_names", &robot_names);
   m.def("integrator_names", &integrator_names);
+  m.def("descriptor_names", &descriptor_kind_names);
+  m.def("reward_names", &reward_kind_names);
   m.def(
       "partitions",
       [](const std::string& robot) {

@@ -188,10 +188,10 @@ py::dict metrics_to_dict(const IterationMetrics& m) {
   row["evaluations"] = m.counters.evaluations;
   row["env_steps"] = m.counters.env_steps;
   for_each_archive_stat(m.stats, [&row](const char* name, auto value) { row[name] = value; });
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
     row[py::str(std::string("emitted_") + operator_name(static_cast<Operator>(k)))] = m.emitted[k];
   }
-  for (std::size_t k = 0; k < kNumOperators; ++k) {
+  for (std::size_t k = 0; k < num_operators(); ++k) {
     row[py::str(std::string("added_") + operator_name(static_cast<Operator>(k)))] = m.added[k];
   }
   row["added_total"] = m.added_total;
