@@ -15,16 +15,14 @@
 //   PolicyOnlyStep: as PolicyGradStep with a fixed d(loss)/d(action) instead of the critic.
 
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mixme/core/rng.h"
 #include "mixme/policy/adam.h"
@@ -163,8 +161,8 @@ void policy_grad_mixme(benchmark::State& state, bool through_critic) {
         q1.forward(critic.data(), sa.data(), kBatch, q.data());
         q1.backward(up.data(), nullptr, dsa.data());
         for (std::size_t b = 0; b < kBatch; ++b) {
-          std::copy(dsa.data() + b * kCritic.input + kState,
-                    dsa.data() + (b + 1) * kCritic.input, da.data() + b * kAction);
+          std::copy(dsa.data() + b * kCritic.input + kState, dsa.data() + (b + 1) * kCritic.input,
+                    da.data() + b * kAction);
         }
         upstream = da.data();
       }
@@ -197,8 +195,8 @@ void BM_CriticStep_torch(benchmark::State& state) {
   torch::optim::Adam opt(params, torch::optim::AdamOptions(kAdamCriticLearningRate));
   for (auto _ : state) {
     opt.zero_grad();
-    auto loss = torch::mse_loss(c1->forward(input), target) +
-                torch::mse_loss(c2->forward(input), target);
+    auto loss =
+        torch::mse_loss(c1->forward(input), target) + torch::mse_loss(c2->forward(input), target);
     loss.backward();
     opt.step();
   }
@@ -276,8 +274,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
         const auto it = times.find(name.substr(0, suffix) + "_" + other);
         if (it == times.end()) continue;
         std::printf("ratio %s %s/mixme (%s): real %.2f, cpu %.2f\n",
-                    name.substr(3, suffix - 3).c_str(), other, what,
-                    it->second.first / mixme.first, it->second.second / mixme.second);
+                    name.substr(3, suffix - 3).c_str(), other, what, it->second.first / mixme.first,
+                    it->second.second / mixme.second);
       }
     }
   }

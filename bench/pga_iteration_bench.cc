@@ -58,9 +58,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   if (smoke) {
     robots = {"hopper"};
-    sets = {"batch_size=8", "episode_length=20", "archive.cells=16", "archive.cvt_samples=500",
-            "td3.critic_steps=2", "td3.hidden=16", "td3.batch=16", "pg.steps=2", "pg.batch=16",
-            "td3.buffer=1000", "policy.hidden=[8]"};
+    sets = {
+        "batch_size=8",       "episode_length=20", "archive.cells=16", "archive.cvt_samples=500",
+        "td3.critic_steps=2", "td3.hidden=16",     "td3.batch=16",     "pg.steps=2",
+        "pg.batch=16",        "td3.buffer=1000",   "policy.hidden=[8]"};
   }
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -82,8 +83,7 @@ int main(int argc, char** argv) {
     } else if (a.rfind("--benchmark_", 0) == 0) {
       continue;  // the smoke run's google-benchmark flags
     } else {
-      std::fprintf(stderr,
-                   "unknown option %s (valid: --robots, --methods, --iterations, --set)\n",
+      std::fprintf(stderr, "unknown option %s (valid: --robots, --methods, --iterations, --set)\n",
                    a.c_str());
       return 2;
     }
@@ -124,11 +124,12 @@ int main(int argc, char** argv) {
         learning[method] = (p.ask + p.tell) / n;
         const auto base = per_iteration.find("mixme");
         const bool have_base = base != per_iteration.end();
-        std::printf("%-12s %-11s %9.3f %9.3f %9.3f %9.3f %8s %10s\n", robot.c_str(),
-                    method.c_str(), p.ask / n, p.evaluate / n, p.tell / n, p.total() / n,
-                    have_base ? std::to_string(p.total() / n / base->second).substr(0, 5).c_str() : "-",
-                    have_base ? std::to_string(learning[method] - learning["mixme"]).substr(0, 6).c_str()
-                              : "-");
+        std::printf(
+            "%-12s %-11s %9.3f %9.3f %9.3f %9.3f %8s %10s\n", robot.c_str(), method.c_str(),
+            p.ask / n, p.evaluate / n, p.tell / n, p.total() / n,
+            have_base ? std::to_string(p.total() / n / base->second).substr(0, 5).c_str() : "-",
+            have_base ? std::to_string(learning[method] - learning["mixme"]).substr(0, 6).c_str()
+                      : "-");
         std::fflush(stdout);
       }
     }

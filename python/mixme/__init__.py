@@ -19,8 +19,8 @@ __version__ = "0.1.0"
 
 _API = ("make_env", "Env", "Box", "TeamPolicy", "Evaluator", "Evaluation", "MapElites", "Archive",
         "train", "resume", "resolve_config", "config_keys", "load_run", "Run", "robot_names",
-        "partitions", "integrator_names", "descriptor_names", "reward_names", "TeamEvaluator", "Trajectory", "view",
-        "ParticleEnv")
+        "partitions", "integrator_names", "descriptor_names", "reward_names", "TeamEvaluator",
+        "Trajectory", "view", "ParticleEnv")
 __all__ = list(_API) + ["read"]
 
 

@@ -433,8 +433,8 @@ class MapElites:
             # PGA-ME methods (mix.pg > 0) learn from the episodes' transitions, which only
             # the task's own evaluator, run inside the engine, records.
             if evaluator is not None:
-                raise ValueError(f"method {self.config.get('method')} learns from the transitions of the "
-                                 "task's own rollouts: call step() without an evaluator")
+                raise ValueError(f"method {self.config.get('method')} learns from the transitions "
+                                 "of the task's own rollouts: call step() without an evaluator")
             self._require_not_done("step()")
             held = self._archive_ref() if self._archive_ref is not None else None
             if held is not None:

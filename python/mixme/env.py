@@ -54,7 +54,6 @@ def _particle_env(**options):
     return ParticleEnv(**options)
 
 
-
 def robot_task(robot_argument: str, robot, partition, episode_length, gravity, leg_strength,
                contact_forces, single_agent, descriptor, reward, integrator) -> dict:
     """The robot task arguments of Env and Evaluator, checked, as the dict the engine reads
@@ -72,6 +71,7 @@ def robot_task(robot_argument: str, robot, partition, episode_length, gravity, l
         "reward": _check.string("reward", reward),
         "integrator": _check.string("integrator", integrator),
     }
+
 
 class Env:
     """One robot, split into agents by a partition (MaMuJoCo's obsk factorisation).
@@ -333,7 +333,8 @@ def make_env(robot: str, partition: _Optional[str] = None,
     multiply gravity and the dysfunction leg's gears (the generalisation study); descriptor
     (descriptor_names(): feet_contact | final_xy), reward (reward_names(): forward | omni) and
     integrator (integrator_names(): default | euler | rk4 | implicit) are the config keys
-    descriptor, reward and robot.integrator. With single_agent, partition only sizes a many-agent robot's body.
+    descriptor, reward and robot.integrator. With single_agent, partition only sizes a many-agent
+    robot's body.
     episode_length defaults to 300 (robots) or 25 (simple_spread).
 
     make_env("simple_spread", agents=N, actions="continuous" | "discrete", local_ratio=0.5)

@@ -99,6 +99,7 @@ class Run:
         """A run of the particle world (simple_spread, docs/TASKS.md)."""
         options = self._core.task_options
         return options is not None and "task" in options
+
     @property
     def task_options(self) -> dict:
         """The task options the run trained with, derived from its config as training

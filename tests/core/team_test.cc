@@ -34,8 +34,8 @@ TEST(TeamBatchTest, TeamsAreContiguousAndAgentsAddressed) {
   for (std::size_t b = 0; b < 4; ++b) {
     for (std::size_t g = 0; g < 5; ++g) batch.team(b)[g] = static_cast<Gene>(10 * b + g);
   }
-  EXPECT_EQ(batch.data()[7], 12.0f);        // team 1, gene 2
-  EXPECT_EQ(batch.agent(2, 1)[0], 22.0f);   // team 2, agent 1 starts at gene 2
+  EXPECT_EQ(batch.data()[7], 12.0f);       // team 1, gene 2
+  EXPECT_EQ(batch.agent(2, 1)[0], 22.0f);  // team 2, agent 1 starts at gene 2
   EXPECT_EQ(batch.team_span(3).size(), 5u);
   batch.resize(2);
   EXPECT_EQ(batch.data().size(), 10u);

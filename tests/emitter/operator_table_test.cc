@@ -155,7 +155,8 @@ TEST_P(EveryOperator, ShareIsCheckedUnderItsMixKey) {
 }
 
 TEST_P(EveryOperator, OffspringDependOnlyOnSeedIterationSlotAndArchive) {
-  if (def().needs_learner) GTEST_SKIP() << "needs a gradient learner: tests/experiment/pga_run_test.cc";
+  if (def().needs_learner)
+    GTEST_SKIP() << "needs a gradient learner: tests/experiment/pga_run_test.cc";
   const auto archive = make_archive(layout(), 30);
   const auto copy = make_archive(layout(), 30);
   const Emitter e({}, only(GetParam()));
@@ -175,7 +176,8 @@ TEST_P(EveryOperator, OffspringDependOnlyOnSeedIterationSlotAndArchive) {
 }
 
 TEST_P(EveryOperator, ChildrenComeFromTheirParentsStreamAndOperator) {
-  if (def().needs_learner) GTEST_SKIP() << "needs a gradient learner: tests/experiment/pga_run_test.cc";
+  if (def().needs_learner)
+    GTEST_SKIP() << "needs a gradient learner: tests/experiment/pga_run_test.cc";
   // Rebuild slot s by hand from the contract: parents from stream (seed, kParents, it, s),
   // the operator's draws from stream (seed, purpose, it, s).
   const auto archive = make_archive(layout(), 30);

@@ -113,8 +113,8 @@ TEST(PgaRun, GradientOffspringMoveUpTheCriticFromTheirParentsAndTheActorIsInject
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i;
   for (std::size_t b = first_pg + 1; b < batch.size(); ++b) {
     for (CellIndex c : me.archive().filled_cells()) {
-      EXPECT_FALSE(std::equal(batch.team(b), batch.team(b) + batch.layout().total(),
-                              me.archive().team(c)));
+      EXPECT_FALSE(
+          std::equal(batch.team(b), batch.team(b) + batch.layout().total(), me.archive().team(c)));
     }
     Rng parent_rng = Rng::stream(exp.config.seed, Purpose::kParents, 1, b);
     const Gene* parent = me.archive().team(me.archive().sample(parent_rng));

@@ -5,15 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <algorithm>
 #include <map>
+#include <sstream>
 #include <utility>
 #include <vector>
-#include <sstream>
 
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/train.h"

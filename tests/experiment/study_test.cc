@@ -115,8 +115,10 @@ TEST_F(StudyTest, BadPlansNameTheProblemAndTheChoices) {
               HasSubstr("unknown key 'bugdet' (valid: name, description, robots"));
   EXPECT_THAT(error_of("name: t\nrobots: [hoper]\nseeds: 2\n"),
               HasSubstr("unknown robot 'hoper' (valid: ant, halfcheetah, hopper"));
-  EXPECT_THAT(error_of("name: t\nrobots: [hopper]\nmethods: [mix]\nseeds: 2\n"),
-              HasSubstr("unknown method 'mix' (valid: single, naive, mixme, pga-single, pga-naive, pga-mixme)"));
+  EXPECT_THAT(
+      error_of("name: t\nrobots: [hopper]\nmethods: [mix]\nseeds: 2\n"),
+      HasSubstr(
+          "unknown method 'mix' (valid: single, naive, mixme, pga-single, pga-naive, pga-mixme)"));
   EXPECT_THAT(error_of("name: t\nrobots: [hopper]\n"), HasSubstr("'seeds' is missing"));
   EXPECT_THAT(error_of("robots: [hopper]\nseeds: 1\n"), HasSubstr("'name' is missing"));
   EXPECT_THAT(error_of("name: a/b\nrobots: [hopper]\nseeds: 1\n"), HasSubstr("may only hold"));

@@ -2,6 +2,8 @@
 // (threads, per_slot reset states), its fitness against the world stepped by hand, the
 // fitness floor, both action types.
 
+#include "mixme/particles/particle_task.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +14,6 @@
 
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
-#include "mixme/particles/particle_task.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/policy/mlp_shape.h"
 
@@ -196,8 +197,7 @@ TEST(ParticleTask, SpreadCollisionsDescriptorByHand) {
       }
       colliding += hit / 5.0;
     }
-    EXPECT_NEAR(ev.descriptor(b)[0], std::fmin(spread / 25.0 / (2.0 * std::sqrt(2.0)), 1.0),
-                1e-12);
+    EXPECT_NEAR(ev.descriptor(b)[0], std::fmin(spread / 25.0 / (2.0 * std::sqrt(2.0)), 1.0), 1e-12);
     EXPECT_NEAR(ev.descriptor(b)[1], colliding / 25.0, 1e-12);
   }
 }

@@ -1,6 +1,8 @@
 // The particle world's pieces one by one: constants, action forces, contact force, reset
 // draws, observation layout, rewards.
 
+#include "mixme/particles/spread_world.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
-#include "mixme/particles/spread_world.h"
 
 namespace mixme {
 namespace {
@@ -119,11 +120,11 @@ TEST(SpreadWorld, ObservationLayoutIsTheReferences) {
   world.set_state(pos, vel, lm);
   std::vector<double> o(18);
   world.observe(1, o.data());
-  const std::vector<double> want = {3,         4,         -0.3,       0.4,  // own vel, pos
-                                    0.9 + 0.3, 0.8 - 0.4, 0.7 + 0.3,  0.6 - 0.4,
-                                    0.5 + 0.3, 0.4 - 0.4,             // landmarks - own
-                                    0.1 + 0.3, 0.2 - 0.4, 0.5 + 0.3,  -0.6 - 0.4,  // others
-                                    0,         0,         0,          0};  // their comm
+  const std::vector<double> want = {3,         4,         -0.3,      0.4,  // own vel, pos
+                                    0.9 + 0.3, 0.8 - 0.4, 0.7 + 0.3, 0.6 - 0.4,
+                                    0.5 + 0.3, 0.4 - 0.4,                         // landmarks - own
+                                    0.1 + 0.3, 0.2 - 0.4, 0.5 + 0.3, -0.6 - 0.4,  // others
+                                    0,         0,         0,         0};          // their comm
   for (std::size_t k = 0; k < 18; ++k) EXPECT_DOUBLE_EQ(o[k], want[k]) << k;
 }
 

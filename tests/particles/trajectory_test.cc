@@ -51,24 +51,42 @@ VectorFile load(const std::string& name) {
     std::istringstream line(text);
     std::string key;
     line >> key;
-    if (key == "agents") line >> v.agents;
-    else if (key == "actions") line >> v.actions;
-    else if (key == "local_ratio") line >> v.local_ratio;
-    else if (key == "steps") line >> v.steps;
-    else if (key == "initial_agent_pos") v.pos = read_values(line);
-    else if (key == "initial_agent_vel") v.vel = read_values(line);
-    else if (key == "landmark_pos") v.landmarks = read_values(line);
-    else if (key == "initial_obs") v.obs = read_values(line);
-    else if (key == "step") v.trajectory.emplace_back();
-    else if (key == "action") v.trajectory.back().action = read_values(line);
-    else if (key == "pos") v.trajectory.back().pos = read_values(line);
-    else if (key == "vel") v.trajectory.back().vel = read_values(line);
-    else if (key == "obs") v.trajectory.back().obs = read_values(line);
-    else if (key == "rewards") v.trajectory.back().rewards = read_values(line);
-    else if (key == "team") line >> v.trajectory.back().team;
-    else if (key == "colliding") line >> v.trajectory.back().colliding;
-    else if (key == "end") ended = true;
-    else ADD_FAILURE() << "unknown line " << key;
+    if (key == "agents")
+      line >> v.agents;
+    else if (key == "actions")
+      line >> v.actions;
+    else if (key == "local_ratio")
+      line >> v.local_ratio;
+    else if (key == "steps")
+      line >> v.steps;
+    else if (key == "initial_agent_pos")
+      v.pos = read_values(line);
+    else if (key == "initial_agent_vel")
+      v.vel = read_values(line);
+    else if (key == "landmark_pos")
+      v.landmarks = read_values(line);
+    else if (key == "initial_obs")
+      v.obs = read_values(line);
+    else if (key == "step")
+      v.trajectory.emplace_back();
+    else if (key == "action")
+      v.trajectory.back().action = read_values(line);
+    else if (key == "pos")
+      v.trajectory.back().pos = read_values(line);
+    else if (key == "vel")
+      v.trajectory.back().vel = read_values(line);
+    else if (key == "obs")
+      v.trajectory.back().obs = read_values(line);
+    else if (key == "rewards")
+      v.trajectory.back().rewards = read_values(line);
+    else if (key == "team")
+      line >> v.trajectory.back().team;
+    else if (key == "colliding")
+      line >> v.trajectory.back().colliding;
+    else if (key == "end")
+      ended = true;
+    else
+      ADD_FAILURE() << "unknown line " << key;
   }
   EXPECT_TRUE(ended) << path << " is cut short";
   return v;

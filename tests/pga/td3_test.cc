@@ -106,7 +106,8 @@ TEST(Td3, CriticFitsAKnownQAndIgnoresTruncatedRows) {
   for (int p = 0; p < points; ++p) {
     const float s = static_cast<float>(rng.uniform(-1.0, 1.0));
     input[p * (1 + n)] = s;
-    for (std::size_t i = 0; i < n; ++i) input[p * (1 + n) + 1 + i] = static_cast<float>(rng.uniform(-1.0, 1.0));
+    for (std::size_t i = 0; i < n; ++i)
+      input[p * (1 + n) + 1 + i] = static_cast<float>(rng.uniform(-1.0, 1.0));
     r[p] = toy_reward(s, input.data() + p * (1 + n) + 1, n);
   }
   td3.q_values(input.data(), points, q.data());

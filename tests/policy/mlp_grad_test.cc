@@ -142,10 +142,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // Widths past 64 floats: the kernel's 4-vector column blocks, their
                       // one-vector remainder and a row remainder (batch 6 = 4 + 2); every 7th
                       // gene (7 is coprime to the 16-float blocks, so all offsets are hit).
-                      GradCase{"wide_linear_b17", MlpShape{23, {70, 40}, 1}, MlpHead::kLinear,
-                               17, 7},
-                      GradCase{"wide_tanh_b6", MlpShape{17, {66, 130}, 6}, MlpHead::kTanh, 6,
-                               7}),
+                      GradCase{"wide_linear_b17", MlpShape{23, {70, 40}, 1}, MlpHead::kLinear, 17,
+                               7},
+                      GradCase{"wide_tanh_b6", MlpShape{17, {66, 130}, 6}, MlpHead::kTanh, 6, 7}),
     [](const ::testing::TestParamInfo<GradCase>& info) { return info.param.name; });
 
 // Inputs only (no parameter gradient), as the actor gradient through a fixed critic asks.

@@ -1,7 +1,6 @@
 """mixme.MapElites with a PGA-ME method (mix.pg > 0): step()/run() learn from the task's own
 rollouts and equal `mixme train` bit for bit; a tell() of outside evaluations is refused."""
 
-import numpy as np
 import pytest
 
 import mixme

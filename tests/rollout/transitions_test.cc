@@ -82,11 +82,12 @@ TEST(Transitions, RowsChainWithinAnEpisodeAndFlagTheirEnd) {
       }
       const bool last = r + 1 == t.size();
       EXPECT_EQ(row[sh.done_at()] != 0.0f, last && t.size() < static_cast<std::size_t>(length));
-      EXPECT_EQ(row[sh.truncated_at()] != 0.0f, last && t.size() == static_cast<std::size_t>(length));
+      EXPECT_EQ(row[sh.truncated_at()] != 0.0f,
+                last && t.size() == static_cast<std::size_t>(length));
       if (!last) {  // the next row starts where this one ended
         const float* next = row + sh.row();
-        EXPECT_TRUE(std::equal(row + sh.next_state_at(), row + sh.next_state_at() + sh.state + sh.obs,
-                               next));
+        EXPECT_TRUE(std::equal(row + sh.next_state_at(),
+                               row + sh.next_state_at() + sh.state + sh.obs, next));
       }
     }
     const float* end = t.rows.data() + (t.size() - 1) * sh.row();

@@ -2,6 +2,8 @@
 // is the episode `mixme eval --cell C` plays, bit for bit; frames survive the page's encoding
 // within its quantisation; the page carries the run's data and nothing that ends a script.
 
+#include "mixme/view/replay.h"
+
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -10,13 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/train.h"
 #include "mixme/view/page.h"
-#include "mixme/view/replay.h"
-#include "../support/unique_temp_dir.h"
 
 namespace mixme {
 namespace {
@@ -186,7 +187,8 @@ TEST(ReplayTest, EncodingRoundTripsWithinTheQuantisation) {
         const double x = r.frames[(static_cast<std::size_t>(f) * r.num_bodies + b) * 7 + k];
         const double y = back[(static_cast<std::size_t>(f) * nb + b - 1) * 7 + k];
         const double step = k < 3 ? (e.hi[k] - e.lo[k]) / 65534.0 : 1.0 / 32767.0;
-        ASSERT_LE(std::abs(x - y), 0.5 * step + 1e-12) << "frame " << f << " body " << b << " k " << k;
+        ASSERT_LE(std::abs(x - y), 0.5 * step + 1e-12)
+            << "frame " << f << " body " << b << " k " << k;
       }
     }
   }
@@ -206,12 +208,13 @@ TEST(ViewPageTest, HoldsTheRunAndItsReplaysAndOneScriptPerAsset) {
   EXPECT_EQ(page.replay_cells[1], other);
   EXPECT_EQ(page.replay_cells.size(), std::min<std::size_t>(5, filled.size()));
   EXPECT_NE(page.html.find("\"cell\":" + std::to_string(other)), std::string::npos);
-  EXPECT_NE(page.html.find("REVISION=\"111\""), std::string::npos);  // three.js inlined
+  EXPECT_NE(page.html.find("REVISION=\"111\""), std::string::npos);         // three.js inlined
   EXPECT_NE(page.html.find("Upstream-Name: three.js"), std::string::npos);  // and its licence
   // one <script> per asset: nothing inside a script ends it early
   std::size_t opens = 0, closes = 0;
   for (std::size_t at = 0; (at = page.html.find("<script", at)) != std::string::npos; ++at) ++opens;
-  for (std::size_t at = 0; (at = page.html.find("</script", at)) != std::string::npos; ++at) ++closes;
+  for (std::size_t at = 0; (at = page.html.find("</script", at)) != std::string::npos; ++at)
+    ++closes;
   EXPECT_EQ(opens, 4u);
   EXPECT_EQ(closes, 4u);
   EXPECT_EQ(page.html.find("src=\"http"), std::string::npos);  // nothing fetched

@@ -71,7 +71,9 @@ class MapElites {
   // to learner->learn before inserting it (so a tell whose evaluations carry no transitions
   // throws its InputError and changes nothing), and ask() gives it to the policy-gradient
   // operator. Set before the first ask().
-  void set_gradient_learner(std::unique_ptr<GradientLearner> learner) { learner_ = std::move(learner); }
+  void set_gradient_learner(std::unique_ptr<GradientLearner> learner) {
+    learner_ = std::move(learner);
+  }
   GradientLearner* gradient_learner() const { return learner_.get(); }
 
  private:

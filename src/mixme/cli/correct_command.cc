@@ -20,7 +20,7 @@ namespace {
 struct CorrectCommand {
   StoredRunOptions stored{8};
   double max_step_share = 0.0;  // 0 = no budget
-  std::string out;  // default <run>/corrected.json
+  std::string out;              // default <run>/corrected.json
   bool force = false;
 };
 
@@ -28,15 +28,14 @@ void run_correct(const CorrectCommand& c) {
   const std::string out = c.out.empty() ? c.stored.run + "/corrected.json" : c.out;
   if (!c.out.empty()) check_output_file(out, c.force, "--out");
   const StoredRun run = load_stored_run(c.stored);
-  const CorrectedMetrics m = corrected_metrics(run, c.stored.episodes,
-                                               c.stored.seed.value_or(kCorrectionSeed),
-                                               c.max_step_share);
-  std::printf("%s: %s, method %s, iteration %llu; %d episodes per elite (of %d asked), seed %llu, "
-              "%llu control steps\n",
-              c.stored.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
-              static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes,
-              m.max_episodes, static_cast<unsigned long long>(m.seed),
-              static_cast<unsigned long long>(m.env_steps));
+  const CorrectedMetrics m = corrected_metrics(
+      run, c.stored.episodes, c.stored.seed.value_or(kCorrectionSeed), c.max_step_share);
+  std::printf(
+      "%s: %s, method %s, iteration %llu; %d episodes per elite (of %d asked), seed %llu, "
+      "%llu control steps\n",
+      c.stored.run.c_str(), run.config.target().c_str(), run.config.method.c_str(),
+      static_cast<unsigned long long>(run.checkpoint.iteration), m.episodes, m.max_episodes,
+      static_cast<unsigned long long>(m.seed), static_cast<unsigned long long>(m.env_steps));
   std::printf("%-14s %16s %16s\n", "", "archived", "corrected");
   auto row = [](const char* name, double a, double b) {
     std::printf("%-14s %16.6g %16.6g\n", name, a, b);

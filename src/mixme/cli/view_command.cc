@@ -51,8 +51,8 @@ void run_study_view(const StudyViewCommand& c) {
   std::printf(
       "wrote %s: %.2f MB (replays %.2f MB); %zu runs with archives and replays, %zu from recorded "
       "results only, %zu missing\n",
-      c.out.c_str(), page.html.size() / 1e6, page.replay_bytes / 1e6, page.runs,
-      page.results_only, page.missing);
+      c.out.c_str(), page.html.size() / 1e6, page.replay_bytes / 1e6, page.runs, page.results_only,
+      page.missing);
 }
 
 }  // namespace

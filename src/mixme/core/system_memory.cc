@@ -40,7 +40,8 @@ std::optional<std::uint64_t> machine_memory() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page_size = ::sysconf(_SC_PAGE_SIZE);
   if (pages > 0 && page_size > 0) {
-    memory = saturating_mul(static_cast<std::uint64_t>(pages), static_cast<std::uint64_t>(page_size));
+    memory =
+        saturating_mul(static_cast<std::uint64_t>(pages), static_cast<std::uint64_t>(page_size));
   }
   if (auto cgroup = read_cgroup_limit(); cgroup && (!memory || *cgroup < *memory)) memory = cgroup;
   return memory;

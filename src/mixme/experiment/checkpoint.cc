@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -92,7 +92,8 @@ void check_seal(std::istream& in, std::uint64_t file_size, const std::string& pa
   std::vector<char> piece(std::size_t{1} << 20);
   std::uint64_t done = 0;
   while (done < body) {
-    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(piece.size(), body - done));
+    const std::size_t want =
+        static_cast<std::size_t>(std::min<std::uint64_t>(piece.size(), body - done));
     in.read(piece.data(), static_cast<std::streamsize>(want));
     if (static_cast<std::size_t>(in.gcount()) != want) {
       throw InputError("checkpoint '" + path + "' cannot be read (it shrank while being read)");
@@ -532,10 +533,9 @@ void probe_unsealed_checkpoint(const std::string& path) {
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     throw InputError("checkpoint '" + path + "' is damaged: reading it " +
-                     (sig == SIGALRM ? "hung the HDF5 library (no answer in " +
-                                           std::to_string(seconds) + " s)"
-                                     : "crashed the HDF5 library (signal " +
-                                           std::to_string(sig) + ")") +
+                     (sig == SIGALRM
+                          ? "hung the HDF5 library (no answer in " + std::to_string(seconds) + " s)"
+                          : "crashed the HDF5 library (signal " + std::to_string(sig) + ")") +
                      "; restore the run folder from a backup");
   }
 }

@@ -16,16 +16,16 @@
 #include "mixme/archive/archive_factory.h"
 #include "mixme/benchmarks/benchmark_tasks.h"
 #include "mixme/core/error.h"
-#include "mixme/core/text_file.h"
 #include "mixme/core/number_text.h"
+#include "mixme/core/text_file.h"
 #include "mixme/emitter/method.h"
 #include "mixme/experiment/memory_budget.h"
 #include "mixme/experiment/particle_options.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/registry.h"
-#include "mixme/rollout/reset_states.h"
 #include "mixme/robots/reward_kind.h"
 #include "mixme/robots/robot.h"
+#include "mixme/rollout/reset_states.h"
 
 namespace mixme {
 namespace {
@@ -257,7 +257,8 @@ const std::vector<KeyDef>& key_table() {
                                 &C::archive_high));
     t.push_back(uint_key("archive.cvt_samples", "uniform samples for the CVT k-means",
                          &C::archive_cvt_samples));
-    t.push_back(uint_key("episode_length", "control steps per episode (simple_spread: 25 unless set)",
+    t.push_back(uint_key("episode_length",
+                         "control steps per episode (simple_spread: 25 unless set)",
                          &C::episode_length));
     t.back().set = [set = t.back().set](C& c, const YAML::Node& n, const std::string& o) {
       set(c, n, o);
@@ -273,16 +274,14 @@ const std::vector<KeyDef>& key_table() {
                        scalar_text(n, "contact_forces", o, "true or false"), "contact_forces", o);
                  },
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
-    t.push_back(
-        {"robot.integrator",
-         "physics integrator: " + integrator_help(),
-         [](C& c, const YAML::Node& n, const std::string& o) {
-           const std::string name =
-               scalar_text(n, "robot.integrator", o, "one of " + join_choices(integrator_names()));
-           parse_integrator(name);  // InputError naming the valid choices
-           c.robot_integrator = name;
-         },
-         [](const C& c) { return YAML::Node(c.robot_integrator); }});
+    t.push_back({"robot.integrator", "physics integrator: " + integrator_help(),
+                 [](C& c, const YAML::Node& n, const std::string& o) {
+                   const std::string name = scalar_text(
+                       n, "robot.integrator", o, "one of " + join_choices(integrator_names()));
+                   parse_integrator(name);  // InputError naming the valid choices
+                   c.robot_integrator = name;
+                 },
+                 [](const C& c) { return YAML::Node(c.robot_integrator); }});
     t.push_back({"descriptor", "robots: " + descriptor_kind_help(),
                  [](C& c, const YAML::Node& n, const std::string& o) {
                    const std::string name = scalar_text(
@@ -293,8 +292,8 @@ const std::vector<KeyDef>& key_table() {
                  [](const C& c) { return YAML::Node(c.descriptor); }});
     t.push_back({"reward", "robots: " + reward_kind_help(),
                  [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name = scalar_text(n, "reward", o,
-                                                        "one of " + join_choices(reward_kind_names()));
+                   const std::string name =
+                       scalar_text(n, "reward", o, "one of " + join_choices(reward_kind_names()));
                    parse_reward_kind(name);  // InputError naming the valid choices
                    c.reward = name;
                  },
@@ -408,7 +407,8 @@ void apply_config_yaml(const std::string& yaml_text, const std::string& origin,
   try {
     root = YAML::Load(yaml_text);
     if (YAML::LoadAll(yaml_text).size() > 1) {
-      throw InputError(origin + ": holds more than one YAML document ('---'); a config is one "
+      throw InputError(origin +
+                       ": holds more than one YAML document ('---'); a config is one "
                        "mapping of config keys");
     }
   } catch (const YAML::Exception& e) {
@@ -557,7 +557,8 @@ void validate_config(ExperimentConfig* cfg) {
     const Operator pg = parse_operator(kPolicyGradientOperator.name);
     if (c.mix[pg] > 0.0) {
       require(c.is_robot() && !is_particle_config(c), "mix.pg",
-              "(method " + c.method + ") needs a MuJoCo robot (env: " + join_choices(robot_names()) +
+              "(method " + c.method +
+                  ") needs a MuJoCo robot (env: " + join_choices(robot_names()) +
                   "): the policy gradients learn from the episodes' transitions");
       kPolicyGradientOperator.check(c.variation);  // whole numbers (pg.steps, td3.buffer, ...)
     }

@@ -78,9 +78,8 @@ CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes, std::uint
       m.env_steps += more[t].env_steps;
     }
   }
-  m.corrected =
-      reinserted_stats(tessellation_from_centroids(config, dim, ckpt.centroids), teams, evals,
-                       m.qd_offset);
+  m.corrected = reinserted_stats(tessellation_from_centroids(config, dim, ckpt.centroids), teams,
+                                 evals, m.qd_offset);
   for (const EliteEvaluation& e : evals) {
     if (!std::isfinite(e.fitness.median)) ++m.diverged_elites;
   }

@@ -19,14 +19,14 @@
 namespace mixme {
 
 struct CorrectedMetrics {
-  int episodes = 0;            // K, per elite (after the step budget, see below)
-  int max_episodes = 0;        // K asked for
-  std::uint64_t seed = 0;      // episode e of cell c starts from stream (seed, kEvaluation, c, e)
+  int episodes = 0;        // K, per elite (after the step budget, see below)
+  int max_episodes = 0;    // K asked for
+  std::uint64_t seed = 0;  // episode e of cell c starts from stream (seed, kEvaluation, c, e)
   std::size_t archived_elites = 0;
   std::size_t diverged_elites = 0;  // elites whose median episode diverged (not re-inserted)
   double qd_offset = 0.0;
-  ArchiveStats archived;       // the stored archive's stats, same offset
-  ArchiveStats corrected;      // the re-inserted archive's
+  ArchiveStats archived;        // the stored archive's stats, same offset
+  ArchiveStats corrected;       // the re-inserted archive's
   std::uint64_t env_steps = 0;  // control steps the re-evaluation simulated
 };
 
@@ -49,8 +49,8 @@ CorrectedMetrics corrected_metrics(const StoredRun& run, int episodes,
                                    double max_step_share = 0.0);
 
 // The JSON object recorded in corrected.json and a study unit's summary.json ("corrected"):
-// episodes, max_episodes, seed, qd_score, qd_score_raw, coverage, max_fitness, mean_fitness, num_elites,
-// archived_elites, diverged_elites, env_steps (docs/FORMATS.md).
+// episodes, max_episodes, seed, qd_score, qd_score_raw, coverage, max_fitness, mean_fitness,
+// num_elites, archived_elites, diverged_elites, env_steps (docs/FORMATS.md).
 std::string corrected_metrics_json(const CorrectedMetrics& m);
 
 }  // namespace mixme

@@ -133,7 +133,8 @@ std::unique_ptr<GradientLearner> make_learner(const ExperimentConfig& cfg, Task&
   const std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
   return std::make_unique<PgaLearner>(
       pga_agents(views, hidden),
-      pga_transition_shape(robot.full_view(), views, static_cast<std::size_t>(robot.num_actuators())),
+      pga_transition_shape(robot.full_view(), views,
+                           static_cast<std::size_t>(robot.num_actuators())),
       cfg.variation, robot_task->rollout().threads());
 }
 
@@ -199,8 +200,10 @@ Experiment restore_experiment(const Checkpoint& ckpt, const ExperimentConfig& cf
   exp.algorithm->set_gradient_learner(make_learner(cfg, *exp.task));
   if (GradientLearner* learner = exp.algorithm->gradient_learner()) {
     if (ckpt.gradient_state.empty()) {
-      throw InputError("the checkpoint holds no gradient state (replay buffer, critic) but "
-                       "method " + cfg.method + " needs one: it was written by a run without mix.pg");
+      throw InputError(
+          "the checkpoint holds no gradient state (replay buffer, critic) but "
+          "method " +
+          cfg.method + " needs one: it was written by a run without mix.pg");
     }
     learner->load(ckpt.gradient_state);
   }

@@ -30,7 +30,7 @@ std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation&
 // no evaluator, threads or policies (the memory check's view of the task).
 struct TaskShape {
   TaskSpec spec;
-  std::vector<AgentView> views;  // robots only; empty for benchmarks
+  std::vector<AgentView> views;    // robots only; empty for benchmarks
   std::uint64_t thread_bytes = 0;  // robots: one evaluation thread's policies and mjData
   AgentView full_view;             // robots: the full observation (a gradient method's state)
   std::size_t num_actuators = 0;   // robots

@@ -58,11 +58,12 @@ std::string format_bytes(std::uint64_t bytes) {
 
 std::string MemoryEstimate::breakdown() const {
   return "archive " + format_bytes(archive) + " (" + std::to_string(cells) + " cells x " +
-         std::to_string(genes_per_team) + " genes) + checkpoint writing " + format_bytes(checkpoint) +
-         " + batch " + format_bytes(batch) + " + CVT samples " + format_bytes(centroids) +
-         " + policies " + format_bytes(policies) + " (" + std::to_string(threads) +
-         " threads)" + (gradients > 0 ? " + replay buffer and critic " + format_bytes(gradients) : "") +
-         " = " + format_bytes(total());
+         std::to_string(genes_per_team) + " genes) + checkpoint writing " +
+         format_bytes(checkpoint) + " + batch " + format_bytes(batch) + " + CVT samples " +
+         format_bytes(centroids) + " + policies " + format_bytes(policies) + " (" +
+         std::to_string(threads) + " threads)" +
+         (gradients > 0 ? " + replay buffer and critic " + format_bytes(gradients) : "") + " = " +
+         format_bytes(total());
 }
 
 MemoryEstimate estimate_memory(const ExperimentConfig& cfg) {
@@ -81,8 +82,8 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
     const std::vector<std::uint64_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
     e.genes_per_team = 0;
     for (const AgentView& view : shape.views) {
-      e.genes_per_team =
-          add(e.genes_per_team, mlp_cost(view.observation.size(), hidden, view.actuators.size()).genes);
+      e.genes_per_team = add(
+          e.genes_per_team, mlp_cost(view.observation.size(), hidden, view.actuators.size()).genes);
     }
   }
   // Per evaluation thread: its team's packed MLPs and its MuJoCo data.
@@ -117,7 +118,8 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   e.policies = mul(e.threads, policy_per_thread);
   if (uses_gradients(cfg) && !shape.views.empty()) {
     std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
-    const TransitionShape rows = pga_transition_shape(shape.full_view, shape.views, shape.num_actuators);
+    const TransitionShape rows =
+        pga_transition_shape(shape.full_view, shape.views, shape.num_actuators);
     // The learner, plus two copies of its full buffer while a checkpoint is written (the
     // saved bytes and the HDF5 image).
     const std::uint64_t buffer =
@@ -201,7 +203,8 @@ void check_memory_budget(const ExperimentConfig& cfg, const TaskShape& shape) {
                    " of memory but the limit is " + format_bytes(limit) + " (" + source +
                    "): " + e.breakdown() +
                    ". Lower policy.hidden, archive.cells (or archive.grid_shape), batch_size or "
-                   "threads (with mix.pg: td3.buffer), or raise memory_limit / MIXME_MEMORY_LIMIT (docs/USAGE.md)");
+                   "threads (with mix.pg: td3.buffer), or raise memory_limit / MIXME_MEMORY_LIMIT "
+                   "(docs/USAGE.md)");
 }
 
 }  // namespace mixme

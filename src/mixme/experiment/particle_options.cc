@@ -38,17 +38,20 @@ void validate_particle_config(ExperimentConfig* cfg) {
     if (c.particles_actions != defaults.particles_actions ||
         c.particles_local_ratio != defaults.particles_local_ratio ||
         c.particles_descriptor != defaults.particles_descriptor) {
-      throw InputError("particles.actions, particles.local_ratio and particles.descriptor apply "
-                       "to env " + join_choices(particle_task_names()) + " only; " + c.target() +
-                       " has its own actions, reward and descriptor");
+      throw InputError(
+          "particles.actions, particles.local_ratio and particles.descriptor apply "
+          "to env " +
+          join_choices(particle_task_names()) + " only; " + c.target() +
+          " has its own actions, reward and descriptor");
     }
     return;
   }
   parse_spread_actions(c.particles_actions);        // InputError naming the valid choices
   parse_spread_descriptor(c.particles_descriptor);  // likewise
   if (!(c.particles_local_ratio >= 0.0 && c.particles_local_ratio <= 1.0)) {
-    throw InputError("config key 'particles.local_ratio' must be in [0, 1] (the weight of the "
-                     "collision reward; the distance reward gets 1 - local_ratio)");
+    throw InputError(
+        "config key 'particles.local_ratio' must be in [0, 1] (the weight of the "
+        "collision reward; the distance reward gets 1 - local_ratio)");
   }
   if (c.agents != 0 && (c.agents < kMinSpreadAgents || c.agents > kMaxSpreadAgents)) {
     throw InputError("config key 'agents' = " + std::to_string(c.agents) + ": " + c.env +

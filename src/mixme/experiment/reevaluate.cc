@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "mixme/core/error.h"
-#include "mixme/core/text_file.h"
 #include "mixme/core/number_text.h"
+#include "mixme/core/text_file.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/external_task.h"
 #include "mixme/experiment/run_folder.h"
@@ -53,7 +53,8 @@ StoredRun load_run(const std::string& dir) {
     if (const auto diff = first_line_difference(config_to_yaml(stored), config_to_yaml(on_disk))) {
       throw InputError("run folder " + dir +
                        ": config.yaml no longer matches the config its checkpoint was trained "
-                       "with (checkpoint '" + diff->a + "', config.yaml '" + diff->b +
+                       "with (checkpoint '" +
+                       diff->a + "', config.yaml '" + diff->b +
                        "'); the checkpoint is the truth: restore config.yaml, or start a new "
                        "run from the edited file with --config");
     }
@@ -318,8 +319,8 @@ std::string elite_evaluations_csv(const std::vector<EliteEvaluation>& results) {
     std::snprintf(row, sizeof(row), "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%zu,",
                   static_cast<long long>(r.cell), r.archived_fitness, r.fitness.mean, r.fitness.std,
                   r.fitness.median, r.fitness.min, r.fitness.max, r.episodes, r.diverged);
-    csv += row + descriptor_text(r.archived_descriptor) + "," +
-           descriptor_text(r.mean_descriptor) + "\n";
+    csv += row + descriptor_text(r.archived_descriptor) + "," + descriptor_text(r.mean_descriptor) +
+           "\n";
   }
   return csv;
 }

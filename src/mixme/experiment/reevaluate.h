@@ -47,8 +47,8 @@ struct EliteEvaluation {
   SampleStats fitness;
   std::vector<double> mean_descriptor;  // over the episodes
   std::size_t episodes = 0;
-  std::size_t diverged = 0;  // episodes whose state became non-finite
-  std::uint64_t env_steps = 0;  // control steps of its episodes
+  std::size_t diverged = 0;             // episodes whose state became non-finite
+  std::uint64_t env_steps = 0;          // control steps of its episodes
   std::vector<double> episode_fitness;  // per episode, in order (NaN: diverged)
 };
 

@@ -116,12 +116,15 @@ RunFolder RunFolder::create(const std::string& dir) {
   std::error_code ec;
   auto refuse_used = [&dir] {
     std::error_code e;
-    if (fs::exists(fs::path(dir) / "run_id", e) && !fs::exists(fs::path(dir) / "checkpoint.h5", e)) {
+    if (fs::exists(fs::path(dir) / "run_id", e) &&
+        !fs::exists(fs::path(dir) / "checkpoint.h5", e)) {
       // A run stopped before its first checkpoint: nothing in it can be resumed.
       throw InputError("run folder '" + dir +
                        "' already exists and holds no checkpoint (a run stopped before its "
                        "first one: nothing in it can be resumed); nothing was changed. Move or "
-                       "remove it (e.g. `mv " + dir + " " + dir + ".incomplete`) and start "
+                       "remove it (e.g. `mv " +
+                       dir + " " + dir +
+                       ".incomplete`) and start "
                        "again, or choose another --out");
     }
     throw InputError("run folder '" + dir +
@@ -150,7 +153,8 @@ RunFolder RunFolder::open_existing(const std::string& dir) {
     throw InputError("run folder '" + dir + "' has no checkpoint (" + folder.checkpoint_path() +
                      " is missing: the run stopped before its first one, so nothing in it can "
                      "be resumed); move or remove the folder and start the run again with "
-                     "`mixme train ... --out " + dir + "`");
+                     "`mixme train ... --out " +
+                     dir + "`");
   }
   return folder;
 }

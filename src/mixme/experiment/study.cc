@@ -5,9 +5,9 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -343,8 +343,8 @@ void check_unit_config(const Checkpoint& ck, const ExperimentConfig& cfg, const 
   const std::string stored = comparable(config_to_yaml(stored_cfg));
   if (planned != stored) {
     throw InputError("run folder " + run.string() +
-                     " was trained with another config than the plan now gives unit " +
-                     unit.id() + " (" + first_difference(planned, stored) +
+                     " was trained with another config than the plan now gives unit " + unit.id() +
+                     " (" + first_difference(planned, stored) +
                      "); move the folder away to rerun the unit, or restore the plan");
   }
 }
@@ -404,9 +404,8 @@ void timed(const std::function<void()>& work, double* core, double* wall) {
 
 // Generalisation of the final archive, one CSV per perturbation in the run folder (a CSV
 // already there is kept). Returns the stop signal that ended it early, or 0.
-int generalise_unit(const StudyGeneralisation& g, const UnitPlaces& at,
-                    const StudyOptions& options, const std::string& tag, const Print& print,
-                    UnitCost* cost) {
+int generalise_unit(const StudyGeneralisation& g, const UnitPlaces& at, const StudyOptions& options,
+                    const std::string& tag, const Print& print, UnitCost* cost) {
   for (const std::string& p : g.perturbations) {
     const fs::path csv = at.run / ("generalise_" + p + ".csv");
     std::error_code ec;
@@ -421,8 +420,8 @@ int generalise_unit(const StudyGeneralisation& g, const UnitPlaces& at,
           " elites x " + std::to_string(g.episodes) + " episodes)");
     timed(
         [&] {
-          const auto rows = generalise(run, p, g.multipliers.at(p), g.episodes,
-                                       run.checkpoint.seed, {}, g.elites, g.spread);
+          const auto rows = generalise(run, p, g.multipliers.at(p), g.episodes, run.checkpoint.seed,
+                                       {}, g.elites, g.spread);
           write_file_atomically(csv.string(), generalisation_csv(p, rows));
         },
         &cost->generalise_core, &cost->generalise_wall);

@@ -21,8 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& plan_keys() {
-  static const std::vector<std::string> keys = {"name",   "description",   "robots", "methods",
-                                                "seeds",  "variants",      "base",   "set",
+  static const std::vector<std::string> keys = {"name",   "description",    "robots",    "methods",
+                                                "seeds",  "variants",       "base",      "set",
                                                 "budget", "generalisation", "correction"};
   return keys;
 }

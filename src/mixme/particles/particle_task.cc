@@ -82,9 +82,9 @@ double spread_min_team_reward(std::size_t agents, double local_ratio) {
 TaskSpec particle_task_spec(const ParticleTaskOptions& options) {
   check_options(options);
   TaskSpec spec;
-  spec.name = options.task + "/" +
-              (options.single_agent ? std::string("single")
-                                    : std::to_string(options.agents) + "x1");
+  spec.name =
+      options.task + "/" +
+      (options.single_agent ? std::string("single") : std::to_string(options.agents) + "x1");
   std::vector<std::size_t> sizes;
   for (const MlpShape& s : agent_shapes(options)) sizes.push_back(s.parameter_count());
   spec.layout = TeamLayout(std::move(sizes));

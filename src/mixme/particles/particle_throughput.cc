@@ -1,11 +1,11 @@
 #include "mixme/particles/particle_throughput.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
-
-#include <time.h>
 
 #include "hwy/aligned_allocator.h"
 #include "mixme/core/error.h"
@@ -146,9 +146,9 @@ SpreadThroughputResult measure_spread_throughput(const SpreadThroughputOptions& 
 std::string format_spread_throughput_table(const std::vector<SpreadThroughputResult>& results) {
   std::string out;
   char line[320];
-  std::snprintf(line, sizeof line, "%-14s %6s %-10s %-6s %13s %13s %7s %7s %13s %8s %8s\n",
-                "task", "agents", "actions", "method", "(a) policy/s", "(b) engine/s", "b/a",
-                "threads", "(c) thr/s", "scaling", "cpu-eff");
+  std::snprintf(line, sizeof line, "%-14s %6s %-10s %-6s %13s %13s %7s %7s %13s %8s %8s\n", "task",
+                "agents", "actions", "method", "(a) policy/s", "(b) engine/s", "b/a", "threads",
+                "(c) thr/s", "scaling", "cpu-eff");
   out += line;
   for (const SpreadThroughputResult& r : results) {
     std::snprintf(line, sizeof line,

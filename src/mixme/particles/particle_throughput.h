@@ -25,8 +25,8 @@ struct SpreadThroughputOptions {
   ParticleTaskOptions task;  // agents, actions, single_agent, hidden, episode_length
   double seconds = 1.0;      // per measurement and round
   int rounds = 3;
-  int threads = 0;           // for (c); 0 = all cores
-  std::size_t batch = 0;     // teams per evaluate call; 0 = 8 per thread
+  int threads = 0;        // for (c); 0 = all cores
+  std::size_t batch = 0;  // teams per evaluate call; 0 = 8 per thread
 };
 
 struct SpreadThroughputResult {
@@ -34,11 +34,11 @@ struct SpreadThroughputResult {
   bool single_agent = false;
   std::string actions;
   int threads = 1;
-  double policy_steps_per_second = 0.0;   // (a) team-steps per thread CPU-second
-  double engine_steps_per_second = 0.0;   // (b) team-steps per thread CPU-second
-  double threads_steps_per_second = 0.0;  // (c) team-steps per wall-clock second, all threads
+  double policy_steps_per_second = 0.0;         // (a) team-steps per thread CPU-second
+  double engine_steps_per_second = 0.0;         // (b) team-steps per thread CPU-second
+  double threads_steps_per_second = 0.0;        // (c) team-steps per wall-clock second, all threads
   double policy_wall = 0.0, engine_wall = 0.0;  // (a), (b) per wall-clock second
-  double threads_cpu = 0.0;  // (c) team-steps per process CPU-second
+  double threads_cpu = 0.0;                     // (c) team-steps per process CPU-second
   double vs_policy() const { return engine_steps_per_second / policy_steps_per_second; }
   double scaling() const { return threads_steps_per_second / (engine_wall * threads); }
   double cpu_efficiency() const { return threads_cpu / engine_steps_per_second; }

@@ -79,8 +79,8 @@ void spread_action_force(SpreadActions actions, const double* a, double u[2]) {
 SpreadWorld::SpreadWorld(std::size_t n, double local_ratio) : n_(n), local_ratio_(local_ratio) {
   if (n < kMinSpreadAgents || n > kMaxSpreadAgents) {
     throw InputError("config key 'agents' = " + std::to_string(n) + ": simple_spread takes " +
-                     std::to_string(kMinSpreadAgents) + " to " +
-                     std::to_string(kMaxSpreadAgents) + " agents");
+                     std::to_string(kMinSpreadAgents) + " to " + std::to_string(kMaxSpreadAgents) +
+                     " agents");
   }
   if (!(local_ratio >= 0.0 && local_ratio <= 1.0)) {
     throw InputError("config key 'particles.local_ratio' must be in [0, 1], got " +

@@ -36,7 +36,7 @@ struct SpreadConstants {
   static constexpr double kContactMargin = 1e-3;
   static constexpr double kAgentSize = 0.15;
   static constexpr double kLandmarkSize = 0.05;
-  static constexpr double kSensitivity = 5.0;  // simple_env.py: u *= 5 (agent.accel is None)
+  static constexpr double kSensitivity = 5.0;       // simple_env.py: u *= 5 (agent.accel is None)
   static constexpr int kDefaultEpisodeLength = 25;  // max_cycles
   static constexpr double kDefaultLocalRatio = 0.5;
   static constexpr std::size_t kActionSize = 5;  // outputs of each agent's policy
@@ -71,11 +71,11 @@ double logaddexp0(double x);
 
 // Per-step quantities of the rewards, after a step.
 struct SpreadRewards {
-  double global = 0.0;                // -sum_l min_i |p_i - l|
-  std::vector<double> local;          // [N] -collisions of agent i
-  std::vector<double> agent;          // [N] reward_i
-  double team = 0.0;                  // sum_i reward_i (in agent order)
-  std::size_t colliding_pairs = 0;    // pairs i < j with |p_i - p_j| < 2 r
+  double global = 0.0;              // -sum_l min_i |p_i - l|
+  std::vector<double> local;        // [N] -collisions of agent i
+  std::vector<double> agent;        // [N] reward_i
+  double team = 0.0;                // sum_i reward_i (in agent order)
+  std::size_t colliding_pairs = 0;  // pairs i < j with |p_i - p_j| < 2 r
 };
 
 class SpreadWorld {

@@ -46,7 +46,8 @@ std::vector<PgaAgent> pga_agents(const std::vector<AgentView>& views,
 }
 
 TransitionShape pga_transition_shape(const AgentView& full_view,
-                                     const std::vector<AgentView>& views, std::size_t num_actuators) {
+                                     const std::vector<AgentView>& views,
+                                     std::size_t num_actuators) {
   TransitionShape s;
   s.state = full_view.observation.size();
   for (const AgentView& v : views) s.obs += v.observation.size();
@@ -70,7 +71,8 @@ std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<
   const std::uint64_t critic = saturating_mul(2, head.parameter_count());
   bytes = saturating_add(bytes, saturating_mul(saturating_add(critic, genes), 8 * sizeof(float)));
   const auto batch = static_cast<std::uint64_t>(std::max(params.td3_batch, params.pg_batch));
-  bytes = saturating_add(bytes, saturating_mul(saturating_mul(batch, 4 * (h + shape.row())), sizeof(float)));
+  bytes = saturating_add(
+      bytes, saturating_mul(saturating_mul(batch, 4 * (h + shape.row())), sizeof(float)));
   return bytes;
 }
 
@@ -176,7 +178,8 @@ void PgaLearner::load(const std::string& bytes) {
   std::size_t pos = 8;
   td3_.load(bytes, &pos);
   buffer_.load(bytes, &pos);
-  if (pos != bytes.size()) throw InputError("gradient state: trailing bytes after the replay buffer");
+  if (pos != bytes.size())
+    throw InputError("gradient state: trailing bytes after the replay buffer");
 }
 
 }  // namespace mixme

@@ -31,7 +31,8 @@ std::vector<PgaAgent> pga_agents(const std::vector<AgentView>& views,
 // The transition rows of a robot: its full observation as the state, the views' observations
 // together, num_actuators actions.
 TransitionShape pga_transition_shape(const AgentView& full_view,
-                                     const std::vector<AgentView>& views, std::size_t num_actuators);
+                                     const std::vector<AgentView>& views,
+                                     std::size_t num_actuators);
 // Bytes a learner of these settings may hold: the full replay buffer, the networks and their
 // optimisers (the memory estimate's "gradients" entry).
 std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<PgaAgent>& agents,

@@ -18,7 +18,8 @@ void put_u64(std::string* out, std::uint64_t v) {
 std::uint64_t get_u64(const std::string& in, std::size_t* pos) {
   if (in.size() < *pos + 8) throw InputError("gradient state: truncated bytes");
   std::uint64_t v = 0;
-  for (int k = 0; k < 8; ++k) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in[*pos + k])) << (8 * k);
+  for (int k = 0; k < 8; ++k)
+    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in[*pos + k])) << (8 * k);
   *pos += 8;
   return v;
 }
@@ -45,7 +46,8 @@ ReplayBuffer::ReplayBuffer(TransitionShape shape, std::size_t capacity)
 
 void ReplayBuffer::add(const Transitions& t) {
   if (t.size() == 0) return;
-  if (!(t.shape == shape_)) throw std::invalid_argument("ReplayBuffer: transitions of another shape");
+  if (!(t.shape == shape_))
+    throw std::invalid_argument("ReplayBuffer: transitions of another shape");
   const std::size_t w = shape_.row();
   for (std::size_t r = 0; r < t.size(); ++r) {
     const float* src = t.rows.data() + r * w;

@@ -49,8 +49,9 @@ void put_genes(std::string* out, const std::vector<Gene>& genes) {
 
 void get_genes(const std::string& in, std::size_t* pos, std::vector<Gene>* genes) {
   if (get_u64(in, pos) != genes->size()) {
-    throw InputError("gradient state: stored networks of another size (policy.hidden or "
-                     "td3.hidden changed?)");
+    throw InputError(
+        "gradient state: stored networks of another size (policy.hidden or "
+        "td3.hidden changed?)");
   }
   get_floats(in, pos, genes->data(), genes->size());
 }
@@ -67,14 +68,17 @@ Td3::Td3(std::vector<PgaAgent> agents, TransitionShape shape, Td3Config config)
   std::size_t obs = 0;
   for (const PgaAgent& a : agents_) {
     if (a.obs_offset != obs || a.shape.output != a.actuators.size()) {
-      throw std::invalid_argument("Td3: agents' observations must tile obs in order, one output per actuator");
+      throw std::invalid_argument(
+          "Td3: agents' observations must tile obs in order, one output per actuator");
     }
     obs += a.shape.input;
     for (std::size_t c : a.actuators) {
-      if (c >= shape_.action) throw std::invalid_argument("Td3: actuator column outside the joint action");
+      if (c >= shape_.action)
+        throw std::invalid_argument("Td3: actuator column outside the joint action");
     }
   }
-  if (obs != shape_.obs) throw std::invalid_argument("Td3: agents' observations do not make shape.obs");
+  if (obs != shape_.obs)
+    throw std::invalid_argument("Td3: agents' observations do not make shape.obs");
   if (config_.batch == 0 || config_.policy_delay == 0 || config_.hidden == 0) {
     throw std::invalid_argument("Td3: batch, policy_delay and hidden must be >= 1");
   }
@@ -152,7 +156,8 @@ void Td3::act(const Gene* team, const float* obs, std::size_t n, float* joint) {
     }
     agent_nets_[i].forward(team + layout_.agent_offset(i), x.data(), n, y.data());
     for (std::size_t b = 0; b < n; ++b) {
-      for (std::size_t j = 0; j < out; ++j) joint[b * shape_.action + ag.actuators[j]] = y[b * out + j];
+      for (std::size_t j = 0; j < out; ++j)
+        joint[b * shape_.action + ag.actuators[j]] = y[b * out + j];
     }
   }
 }
@@ -235,7 +240,8 @@ void Td3::train(const ReplayBuffer& buffer, std::uint64_t seed, std::uint64_t it
         std::vector<float>& g = agent_grad_[i];
         g.resize(n * out);
         for (std::size_t b = 0; b < n; ++b) {
-          for (std::size_t k = 0; k < out; ++k) g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
+          for (std::size_t k = 0; k < out; ++k)
+            g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
         }
         agent_nets_[i].backward(g.data(), grad_team_.data() + layout_.agent_offset(i), nullptr);
       }
@@ -269,7 +275,8 @@ void Td3::policy_gradient(const ReplayBuffer& buffer, const std::vector<std::siz
       std::vector<float>& g = agent_grad_[i];
       g.resize(n * out);
       for (std::size_t b = 0; b < n; ++b) {
-        for (std::size_t k = 0; k < out; ++k) g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
+        for (std::size_t k = 0; k < out; ++k)
+          g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
       }
       Gene* grad = grad_team_.data() + layout_.agent_offset(i);
       agent_nets_[i].backward(g.data(), grad, nullptr);

@@ -28,9 +28,9 @@
 
 #include "mixme/core/team.h"
 #include "mixme/core/transitions.h"
+#include "mixme/pga/replay_buffer.h"
 #include "mixme/policy/adam.h"
 #include "mixme/policy/mlp_grad.h"
-#include "mixme/pga/replay_buffer.h"
 
 namespace mixme {
 

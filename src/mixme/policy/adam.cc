@@ -32,9 +32,8 @@ void check(const AdamConfig& c) {
   if (!(c.learning_rate > 0.0) || !(c.beta1 >= 0.0 && c.beta1 < 1.0) ||
       !(c.beta2 >= 0.0 && c.beta2 < 1.0) || !(c.epsilon > 0.0)) {
     throw InputError("adam: learning rate " + std::to_string(c.learning_rate) + ", betas " +
-                     std::to_string(c.beta1) + " and " + std::to_string(c.beta2) +
-                     ", epsilon " + std::to_string(c.epsilon) +
-                     ": need lr > 0, 0 <= beta < 1, epsilon > 0");
+                     std::to_string(c.beta1) + " and " + std::to_string(c.beta2) + ", epsilon " +
+                     std::to_string(c.epsilon) + ": need lr > 0, 0 <= beta < 1, epsilon > 0");
   }
 }
 
@@ -55,11 +54,11 @@ void Adam::step(Gene* params, const Gene* grad) {
   const double t = static_cast<double>(t_);
   const double c1 = 1.0 / (1.0 - std::pow(config_.beta1, t));
   const double c2 = 1.0 / (1.0 - std::pow(config_.beta2, t));
-  grad_adam_step(m_.size(), params, grad, m_.data(), v_.data(),
-                 static_cast<float>(config_.beta1), static_cast<float>(1.0 - config_.beta1),
-                 static_cast<float>(config_.beta2), static_cast<float>(1.0 - config_.beta2),
-                 static_cast<float>(c1), static_cast<float>(c2),
-                 static_cast<float>(config_.learning_rate), static_cast<float>(config_.epsilon));
+  grad_adam_step(m_.size(), params, grad, m_.data(), v_.data(), static_cast<float>(config_.beta1),
+                 static_cast<float>(1.0 - config_.beta1), static_cast<float>(config_.beta2),
+                 static_cast<float>(1.0 - config_.beta2), static_cast<float>(c1),
+                 static_cast<float>(c2), static_cast<float>(config_.learning_rate),
+                 static_cast<float>(config_.epsilon));
 }
 
 void Adam::save(std::ostream& out) const {
@@ -67,8 +66,7 @@ void Adam::save(std::ostream& out) const {
   const std::uint64_t size = m_.size();
   write_raw(out, &size, 1);
   write_raw(out, &t_, 1);
-  const double config[4] = {config_.learning_rate, config_.beta1, config_.beta2,
-                            config_.epsilon};
+  const double config[4] = {config_.learning_rate, config_.beta1, config_.beta2, config_.epsilon};
   write_raw(out, config, 4);
   write_raw(out, m_.data(), m_.size());
   write_raw(out, v_.data(), v_.size());

@@ -69,8 +69,8 @@ HWY_INLINE void GemmColumns(std::size_t m, std::size_t k, const float* a, std::s
 }
 
 void GradGemm(std::size_t m, std::size_t n, std::size_t k, const float* a, std::size_t lda,
-          const float* b, std::size_t ldb, float* c, std::size_t ldc, const float* bias,
-          bool relu, bool accumulate) {
+              const float* b, std::size_t ldb, float* c, std::size_t ldc, const float* bias,
+              bool relu, bool accumulate) {
   const hn::ScalableTag<float> d;
   const std::size_t lanes = hn::Lanes(d);
   // 4 x 4 vectors of accumulators need 32 registers' room (AVX-512, SVE, NEON); 4 x 2 fit 16.
@@ -97,10 +97,9 @@ HWY_INLINE void AdamLanes(D d, std::size_t i, float* HWY_RESTRICT params,
                           float* HWY_RESTRICT v, float b1, float a1, float b2, float a2, float c1,
                           float c2, float lr, float eps) {
   const auto g = hn::LoadU(d, grad + i);
-  const auto mi =
-      hn::Add(hn::Mul(hn::Set(d, b1), hn::LoadU(d, m + i)), hn::Mul(hn::Set(d, a1), g));
-  const auto vi = hn::Add(hn::Mul(hn::Set(d, b2), hn::LoadU(d, v + i)),
-                          hn::Mul(hn::Set(d, a2), hn::Mul(g, g)));
+  const auto mi = hn::Add(hn::Mul(hn::Set(d, b1), hn::LoadU(d, m + i)), hn::Mul(hn::Set(d, a1), g));
+  const auto vi =
+      hn::Add(hn::Mul(hn::Set(d, b2), hn::LoadU(d, v + i)), hn::Mul(hn::Set(d, a2), hn::Mul(g, g)));
   hn::StoreU(mi, d, m + i);
   hn::StoreU(vi, d, v + i);
   const auto den = hn::Add(hn::Sqrt(hn::Mul(vi, hn::Set(d, c2))), hn::Set(d, eps));
@@ -134,9 +133,8 @@ HWY_EXPORT(GradGemm);
 HWY_EXPORT(GradFloatLanes);
 HWY_EXPORT(GradAdamStep);
 
-void grad_adam_step(std::size_t n, float* params, const float* grad, float* m, float* v,
-                    float b1, float a1, float b2, float a2, float c1, float c2, float lr,
-                    float eps) {
+void grad_adam_step(std::size_t n, float* params, const float* grad, float* m, float* v, float b1,
+                    float a1, float b2, float a2, float c1, float c2, float lr, float eps) {
   HWY_DYNAMIC_DISPATCH(GradAdamStep)(n, params, grad, m, v, b1, a1, b2, a2, c1, c2, lr, eps);
 }
 

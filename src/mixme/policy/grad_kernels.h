@@ -21,9 +21,8 @@ void grad_gemm(std::size_t m, std::size_t n, std::size_t k, const float* a, std:
 // p -= lr * (m c1) / (sqrt(v c2) + eps), with c1 = 1 / (1 - b1^t), c2 = 1 / (1 - b2^t).
 // Separate multiplies and adds (no fused ones), and IEEE sqrt and division: the same bits on
 // every target. Any alignment.
-void grad_adam_step(std::size_t n, float* params, const float* grad, float* m, float* v,
-                    float b1, float a1, float b2, float a2, float c1, float c2, float lr,
-                    float eps);
+void grad_adam_step(std::size_t n, float* params, const float* grad, float* m, float* v, float b1,
+                    float a1, float b2, float a2, float c1, float c2, float lr, float eps);
 
 // The padding unit (floats) of grad_gemm's n and leading dimensions: a multiple of every
 // dispatched target's float lanes.

@@ -123,8 +123,8 @@ void MlpGrad::backward(const float* grad_output, Gene* grad_params, float* grad_
       for (std::size_t b = 0; b < batch; ++b) {
         for (std::size_t i = 0; i < in; ++i) xt[i * batch + b] = x[b * ld_in + i];
       }
-      grad_gemm(in, ld_out, batch, xt, batch, g, ld_out, grad_kernel_.get(), ld_out, nullptr,
-                false, false);
+      grad_gemm(in, ld_out, batch, xt, batch, g, ld_out, grad_kernel_.get(), ld_out, nullptr, false,
+                false);
       Gene* dk = grad_params + shape_.kernel_offset(l);
       for (std::size_t i = 0; i < in; ++i) {
         std::copy(grad_kernel_.get() + i * ld_out, grad_kernel_.get() + i * ld_out + out,

@@ -28,7 +28,8 @@ MlpCost mlp_cost(std::uint64_t input, const std::vector<std::uint64_t>& hidden,
     widest = std::max(widest, padded);
     in = out;
   }
-  cost.packed_bytes = saturating_mul(saturating_add(packed, saturating_mul(2, widest)), sizeof(float));
+  cost.packed_bytes =
+      saturating_mul(saturating_add(packed, saturating_mul(2, widest)), sizeof(float));
   return cost;
 }
 

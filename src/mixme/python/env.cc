@@ -56,8 +56,8 @@ class EnvCore {
     views_ = agent_views(*robot_, options_.single_agent, options_.partition);
     // TeamPolicy checks the views as the engine does (observes something, drives something).
     TeamPolicy check(robot_->model(), views_, {1});
-    runner_ = std::make_unique<EpisodeRunner>(
-        *robot_, make_descriptor(*robot_, options_.descriptor));
+    runner_ =
+        std::make_unique<EpisodeRunner>(*robot_, make_descriptor(*robot_, options_.descriptor));
     action_.assign(robot_->num_actuators(), 0.0);
   }
 
@@ -266,11 +266,11 @@ void bind_env(py::module_& m) {
            }),
            py::arg("task"))
       .def_property_readonly("robot", [](const EnvCore& e) { return e.robot().name(); })
-      .def_property_readonly("integrator",
-                             [](const EnvCore& e) {
-                               return std::string(
-                                   integrator_name(e.options().robot_options.integrator));
-                             })
+      .def_property_readonly(
+          "integrator",
+          [](const EnvCore& e) {
+            return std::string(integrator_name(e.options().robot_options.integrator));
+          })
       .def_property_readonly("partition", &EnvCore::partition)
       .def_property_readonly("episode_length",
                              [](const EnvCore& e) { return e.options().episode_length; })

@@ -17,7 +17,6 @@
 namespace mixme::python {
 namespace {
 
-
 class EvaluatorCore {
  public:
   explicit EvaluatorCore(const RobotTaskOptions& options) : task_(options) {
@@ -84,11 +83,11 @@ void bind_evaluator(py::module_& m) {
                                return py::make_tuple(e.task().spec().descriptor_low,
                                                      e.task().spec().descriptor_high);
                              })
-      .def_property_readonly("integrator",
-                             [](const EvaluatorCore& e) {
-                               return std::string(
-                                   integrator_name(e.task().options().robot_options.integrator));
-                             })
+      .def_property_readonly(
+          "integrator",
+          [](const EvaluatorCore& e) {
+            return std::string(integrator_name(e.task().options().robot_options.integrator));
+          })
       .def_property_readonly("qd_offset",
                              [](const EvaluatorCore& e) { return e.task().spec().qd_offset; })
       .def_property_readonly(

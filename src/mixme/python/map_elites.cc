@@ -7,8 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -83,7 +83,9 @@ class MapElitesCore {
   // The run a run folder's checkpoint holds (MapElites.load).
   MapElitesCore(Experiment exp, std::optional<ExternalProblem> problem, std::string rows,
                 double wall_time)
-      : exp_(std::move(exp)), problem_(std::move(problem)), rows_(std::move(rows)),
+      : exp_(std::move(exp)),
+        problem_(std::move(problem)),
+        rows_(std::move(rows)),
         wall_offset_(wall_time) {}
 
   static std::unique_ptr<MapElitesCore> load(const std::string& dir,
@@ -97,8 +99,9 @@ class MapElitesCore {
     for (const std::string& assignment : sets) {
       const std::string key = override_key(assignment);
       if (!resume_may_set(key)) {
-        throw InputError(key + ": a loaded run keeps its config; only iterations, "
-                               "checkpoint_every and checkpoint_seconds may change");
+        throw InputError(key +
+                         ": a loaded run keeps its config; only iterations, "
+                         "checkpoint_every and checkpoint_seconds may change");
       }
       apply_config_override(assignment, &cfg);
     }
@@ -111,8 +114,8 @@ class MapElitesCore {
         folder.metrics_path(), ckpt.iteration, ckpt.metrics_rows, metrics_operators(cfg));
     Experiment exp = text.problem ? restore_external_experiment(ckpt, cfg, *text.problem)
                                   : restore_experiment(ckpt, cfg);
-    auto core = std::make_unique<MapElitesCore>(std::move(exp), text.problem, repair.rows,
-                                                ckpt.wall_time);
+    auto core =
+        std::make_unique<MapElitesCore>(std::move(exp), text.problem, repair.rows, ckpt.wall_time);
     core->saved_dirs_.push_back(dir);  // its own folder, even a legacy one without a run id
     return core;
   }
@@ -123,9 +126,7 @@ class MapElitesCore {
     return problem_ ? external_config_yaml(exp_.config, *problem_) : config_to_yaml(exp_.config);
   }
   bool external() const { return problem_.has_value(); }
-  std::string metrics_header() const {
-    return metrics_csv_header(metrics_operators(exp_.config));
-  }
+  std::string metrics_header() const { return metrics_csv_header(metrics_operators(exp_.config)); }
   const std::string& metrics_rows() const { return rows_; }
   double wall_time() const {
     return wall_offset_ + std::chrono::duration<double>(Clock::now() - start_).count();
@@ -173,7 +174,8 @@ class MapElitesCore {
   // episodes' transitions, which the gradient methods (mix.pg) learn from. Returns what
   // tell() returns.
   py::dict step() {
-    if (pending()) throw py::value_error("step() with a pending ask(): tell() its evaluations first");
+    if (pending())
+      throw py::value_error("step() with a pending ask(): tell() its evaluations first");
     IterationMetrics m;
     std::vector<AddOutcome> outcomes;
     std::atomic<bool> cancel{false};
@@ -201,8 +203,8 @@ class MapElitesCore {
   py::tuple add(const py::handle& genes, const py::handle& fitness, const py::handle& descriptors) {
     const GeneArray array = require_teams(genes, spec());
     const auto n = static_cast<std::size_t>(array.shape(0));
-    const Evaluations evals = evaluations_from_numpy(fitness, descriptors, py::none(), 0, n,
-                                                     spec().descriptor_dim);
+    const Evaluations evals =
+        evaluations_from_numpy(fitness, descriptors, py::none(), 0, n, spec().descriptor_dim);
     std::vector<AddOutcome> outcomes;
     {
       py::gil_scoped_release release;
@@ -221,8 +223,9 @@ class MapElitesCore {
   void save(const std::string& dir) {
     const bool done = exp_.algorithm->iteration() >= exp_.config.iterations;
     if (!exp_.algorithm->initialised()) {
-      throw InputError("save() before the initial batch is told: a run folder starts after "
-                       "iteration 0 (ask(), evaluate, tell())");
+      throw InputError(
+          "save() before the initial batch is told: a run folder starts after "
+          "iteration 0 (ask(), evaluate, tell())");
     }
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -249,9 +252,8 @@ class MapElitesCore {
     write_checkpoint(folder->checkpoint_path(), ckpt);
     folder->write_status(done ? RunStatus::kFinished : RunStatus::kInterrupted);
     folder->log((fresh ? "mixme.MapElites: run " + exp_.run_id + " " + exp_.config.target() +
-                             " method=" + exp_.config.method +
-                             " seed=" + std::to_string(exp_.config.seed) +
-                             " task=" + spec().name + "; saved"
+                             " method=" + exp_.config.method + " seed=" +
+                             std::to_string(exp_.config.seed) + " task=" + spec().name + "; saved"
                        : std::string("mixme.MapElites: saved")) +
                 " at iteration " + std::to_string(exp_.algorithm->iteration()) + " of " +
                 std::to_string(exp_.config.iterations) +
@@ -315,7 +317,8 @@ class MapElitesCore {
       DoubleArray out({cells, dim});
       double* d = out.mutable_data();
       std::fill(d, d + cells * dim, kNaN);
-      for (CellIndex c : a.filled_cells()) std::copy(a.descriptor(c), a.descriptor(c) + dim, d + c * dim);
+      for (CellIndex c : a.filled_cells())
+        std::copy(a.descriptor(c), a.descriptor(c) + dim, d + c * dim);
       return out;
     }
     if (name == "genes") {
@@ -474,8 +477,7 @@ void bind_map_elites(py::module_& m) {
           },
           py::arg("dir"), py::arg("sets"))
       .def("save", &MapElitesCore::save, py::arg("dir"))
-      .def("add", &MapElitesCore::add, py::arg("genes"), py::arg("fitness"),
-           py::arg("descriptors"))
+      .def("add", &MapElitesCore::add, py::arg("genes"), py::arg("fitness"), py::arg("descriptors"))
       .def_property_readonly("external", &MapElitesCore::external)
       .def_property_readonly("metrics_header", &MapElitesCore::metrics_header)
       .def_property_readonly("metrics_rows", &MapElitesCore::metrics_rows)
@@ -507,10 +509,9 @@ void bind_map_elites(py::module_& m) {
             return self.cast<MapElitesCore&>().archive_field(name, self);
           },
           py::arg("name"))
-      .def_property_readonly("archive_type",
-                             [](MapElitesCore& c) {
-                               return c.experiment().algorithm->archive().tessellation().type();
-                             });
+      .def_property_readonly("archive_type", [](MapElitesCore& c) {
+        return c.experiment().algorithm->archive().tessellation().type();
+      });
 
   m.def(
       "train",

@@ -33,8 +33,9 @@ void bind_particles(py::module_& m) {
           "reset",
           [](SpreadWorld& w, std::uint64_t seed, std::uint64_t iteration, std::uint64_t index,
              bool evaluation_stream) {
-            Rng rng = Rng::stream(seed, evaluation_stream ? Purpose::kEvaluation : Purpose::kEnvReset,
-                                  iteration, index);
+            Rng rng =
+                Rng::stream(seed, evaluation_stream ? Purpose::kEvaluation : Purpose::kEnvReset,
+                            iteration, index);
             w.reset(rng);
           },
           py::arg("seed"), py::arg("iteration"), py::arg("index"), py::arg("evaluation_stream"))
@@ -72,8 +73,10 @@ void bind_particles(py::module_& m) {
       .def("team_reward", [](const SpreadWorld& w) { return w.rewards().team; })
       .def("colliding_pairs", [](const SpreadWorld& w) { return w.rewards().colliding_pairs; })
       .def("nearest_landmark_distance", &SpreadWorld::nearest_landmark_distance)
-      .def("agent_pos", [](const SpreadWorld& w) { return to_array(w.agent_pos(), w.num_agents(), 2); })
-      .def("agent_vel", [](const SpreadWorld& w) { return to_array(w.agent_vel(), w.num_agents(), 2); })
+      .def("agent_pos",
+           [](const SpreadWorld& w) { return to_array(w.agent_pos(), w.num_agents(), 2); })
+      .def("agent_vel",
+           [](const SpreadWorld& w) { return to_array(w.agent_vel(), w.num_agents(), 2); })
       .def("landmark_pos",
            [](const SpreadWorld& w) { return to_array(w.landmark_pos(), w.num_agents(), 2); });
 }

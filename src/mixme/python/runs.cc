@@ -70,7 +70,8 @@ StoredRun load_stored_run(const std::string& dir, bool* external) {
   if (const auto diff = first_line_difference(stored, edited)) {
     throw InputError("run folder " + dir +
                      ": config.yaml no longer matches the config its checkpoint was trained "
-                     "with (checkpoint '" + diff->a + "', config.yaml '" + diff->b +
+                     "with (checkpoint '" +
+                     diff->a + "', config.yaml '" + diff->b +
                      "'); the checkpoint is the truth: restore config.yaml");
   }
   apply_config_yaml(text.config_yaml, origin, &run.config);

@@ -39,8 +39,8 @@ void bind_view(py::module_& m) {
         info["replay_cells"] = page.replay_cells;
         return info;
       },
-      py::arg("run_dir"), py::arg("out"), py::arg("cells"), py::arg("replays"),
-      py::arg("episode"), py::arg("length"),
+      py::arg("run_dir"), py::arg("out"), py::arg("cells"), py::arg("replays"), py::arg("episode"),
+      py::arg("length"),
       "Writes the archive explorer of run_dir to out; returns its sizes and replayed cells.");
 }
 

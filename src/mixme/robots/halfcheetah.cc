@@ -62,7 +62,6 @@ class HalfCheetah final : public ForwardControlRobot {
         -(kForwardWeight * backward_bound(kBackwardSpeedBound) + kControlWeight * m->nu);
   }
 
-
  protected:
   void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();

@@ -78,7 +78,6 @@ class ManyAgentSwimmer final : public ForwardControlRobot {
         -(kForwardWeight * backward_bound(backward_speed_bound(n)) + kControlWeight * m->nu);
   }
 
-
  protected:
   void reset_state(mjData* d, Rng& rng) const override {
     const mjModel* m = model_.get();

@@ -26,7 +26,7 @@ struct RobotTaskOptions {
   int episodes = 1;
   DescriptorKind descriptor = default_descriptor_kind();
   ResetStates reset_states = ResetStates::kPerEpisode;  // training evaluation's initial states
-  RobotOptions robot_options;  // robot_options.reward: forward | omni
+  RobotOptions robot_options;                           // robot_options.reward: forward | omni
 };
 
 // What a RobotTask of these options is, without building its evaluator (no threads, no

@@ -73,8 +73,8 @@ EpisodeOutcome play_recorded(Worker& w, Rng& reset_rng, int episode_length, Tran
         std::copy(w.current.begin(), w.current.end(), row);
         for (std::size_t a = 0; a < sh.action; ++a) {
           const double low = w.action_low[a], high = w.action_high[a];
-          row[sh.action_at() + a] =
-              static_cast<float>(std::clamp(2.0 * (w.action[a] - low) / (high - low) - 1.0, -1.0, 1.0));
+          row[sh.action_at() + a] = static_cast<float>(
+              std::clamp(2.0 * (w.action[a] - low) / (high - low) - 1.0, -1.0, 1.0));
         }
         row[sh.reward_at()] = static_cast<float>(result.reward);
         w.state_gather.gather(row + sh.next_state_at());
@@ -139,8 +139,8 @@ std::uint64_t rollout_thread_bytes(const Robot& robot, const std::vector<AgentVi
   const std::vector<std::uint64_t> sizes(hidden.begin(), hidden.end());
   std::uint64_t bytes = 0;
   for (const AgentView& view : views) {
-    bytes = saturating_add(bytes,
-                           mlp_cost(view.observation.size(), sizes, view.actuators.size()).packed_bytes);
+    bytes = saturating_add(
+        bytes, mlp_cost(view.observation.size(), sizes, view.actuators.size()).packed_bytes);
   }
   // MuJoCo's mjData: its arrays (nbuffer bytes) and its stack (nstack mjtNums; 1.28 M for
   // hopper, about 10 MiB: it dominates).
@@ -155,11 +155,11 @@ void check_thread_memory(const Robot& robot, const std::vector<AgentView>& views
                          const std::vector<std::size_t>& hidden, int threads) {
   const auto memory = machine_memory();
   if (!memory) return;
-  const std::uint64_t need =
-      saturating_mul(rollout_thread_bytes(robot, views, hidden), static_cast<std::uint64_t>(threads));
+  const std::uint64_t need = saturating_mul(rollout_thread_bytes(robot, views, hidden),
+                                            static_cast<std::uint64_t>(threads));
   if (need > *memory) {
-    throw InputError("the evaluator's " + std::to_string(threads) +
-                     " threads need about " + std::to_string(need >> 20) +
+    throw InputError("the evaluator's " + std::to_string(threads) + " threads need about " +
+                     std::to_string(need >> 20) +
                      " MiB (each its own policies and simulation data) but the machine has " +
                      std::to_string(*memory >> 20) + " MiB: lower threads or the hidden sizes");
   }
@@ -223,9 +223,9 @@ void RolloutEvaluator::evaluate(const TeamBatch& teams, const EvaluationKey& key
     for (int e = 0; e < episodes; ++e) {
       Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, reset_iteration,
                             (key.first_index + b) * episodes + e);
-      const EpisodeOutcome outcome = record
-                                         ? play_recorded(w, rng, episode_length, &out->transitions[b])
-                                         : play(w, rng, episode_length);
+      const EpisodeOutcome outcome =
+          record ? play_recorded(w, rng, episode_length, &out->transitions[b])
+                 : play(w, rng, episode_length);
       fitness += outcome.fitness;
       steps[b] += outcome.length;
       for (std::size_t f = 0; f < dim; ++f) descriptor[f] += w.episode_descriptor[f];

@@ -22,21 +22,21 @@ struct VariationParams {
   // critic, and the critic's own training. Whole numbers are checked as such.
   // Defaults: QDax's PGA-ME, except four scaled for a CPU budget (docs/ALGORITHM-NOTES.md,
   // "PGA-ME at CPU scale": QDax's values cost 16-22x a Mix-ME iteration on one core).
-  double pg_steps = 10.0;            // [pg.steps] Adam steps per offspring (QDax: 100)
-  double pg_learning_rate = 1e-3;    // [pg.learning_rate]
-  double pg_batch = 64.0;            // [pg.batch] transitions per step, shared (QDax: 256)
-  double pg_agents = 0.0;            // [pg.agents] agents varied per offspring; 0 = all
-  double td3_critic_steps = 100.0;   // [td3.critic_steps] per iteration (QDax: 300)
-  double td3_batch = 128.0;          // [td3.batch] transitions per critic step (QDax: 256)
-  double td3_hidden = 256.0;         // [td3.hidden] width of the critic's two hidden layers
-  double td3_critic_lr = 3e-4;       // [td3.critic_lr]
-  double td3_actor_lr = 3e-4;        // [td3.actor_lr] the greedy actor team's Adam
-  double td3_discount = 0.99;        // [td3.discount]
-  double td3_tau = 0.005;            // [td3.tau] soft update of the target networks
-  double td3_noise = 0.2;            // [td3.noise] target policy smoothing
-  double td3_noise_clip = 0.5;       // [td3.noise_clip]
-  double td3_policy_delay = 2.0;     // [td3.policy_delay] critic steps per actor step
-  double td3_buffer = 1e6;           // [td3.buffer] replay buffer capacity (transitions)
+  double pg_steps = 10.0;           // [pg.steps] Adam steps per offspring (QDax: 100)
+  double pg_learning_rate = 1e-3;   // [pg.learning_rate]
+  double pg_batch = 64.0;           // [pg.batch] transitions per step, shared (QDax: 256)
+  double pg_agents = 0.0;           // [pg.agents] agents varied per offspring; 0 = all
+  double td3_critic_steps = 100.0;  // [td3.critic_steps] per iteration (QDax: 300)
+  double td3_batch = 128.0;         // [td3.batch] transitions per critic step (QDax: 256)
+  double td3_hidden = 256.0;        // [td3.hidden] width of the critic's two hidden layers
+  double td3_critic_lr = 3e-4;      // [td3.critic_lr]
+  double td3_actor_lr = 3e-4;       // [td3.actor_lr] the greedy actor team's Adam
+  double td3_discount = 0.99;       // [td3.discount]
+  double td3_tau = 0.005;           // [td3.tau] soft update of the target networks
+  double td3_noise = 0.2;           // [td3.noise] target policy smoothing
+  double td3_noise_clip = 0.5;      // [td3.noise_clip]
+  double td3_policy_delay = 2.0;    // [td3.policy_delay] critic steps per actor step
+  double td3_buffer = 1e6;          // [td3.buffer] replay buffer capacity (transitions)
 };
 
 // Throws InputError naming the key and its valid range for any parameter outside its

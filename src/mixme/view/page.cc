@@ -57,12 +57,18 @@ std::string unbase64(const std::string& text) {
   int bits = 0;
   for (const char c : text) {
     int x;
-    if (c >= 'A' && c <= 'Z') x = c - 'A';
-    else if (c >= 'a' && c <= 'z') x = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') x = c - '0' + 52;
-    else if (c == '+') x = 62;
-    else if (c == '/') x = 63;
-    else continue;
+    if (c >= 'A' && c <= 'Z')
+      x = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      x = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      x = c - '0' + 52;
+    else if (c == '+')
+      x = 62;
+    else if (c == '/')
+      x = 63;
+    else
+      continue;
     v = (v << 6) | static_cast<unsigned>(x);
     bits += 6;
     if (bits >= 8) {
@@ -108,8 +114,10 @@ json vector_json(const std::vector<double>& v) {
 json float_array(const double* v, std::size_t n) {
   json a = json::array();
   for (std::size_t i = 0; i < n; ++i) {
-    if (std::isfinite(v[i])) a.push_back(static_cast<float>(v[i]));
-    else a.push_back(nullptr);
+    if (std::isfinite(v[i]))
+      a.push_back(static_cast<float>(v[i]));
+    else
+      a.push_back(nullptr);
   }
   return a;
 }
@@ -135,10 +143,14 @@ std::string script_safe(std::string_view text) {
 std::string html_escape(std::string_view text) {
   std::string out;
   for (const char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -209,8 +221,10 @@ EncodedFrames encode_frames(const Replay& replay) {
         if (std::isfinite(x)) {
           if (k < 3) {
             const double span = e.hi[k] - e.lo[k];
-            code = span > 0 ? static_cast<std::int32_t>(std::lround((x - e.lo[k]) / span * 65534.0)) - 32767
-                            : 0;
+            code =
+                span > 0
+                    ? static_cast<std::int32_t>(std::lround((x - e.lo[k]) / span * 65534.0)) - 32767
+                    : 0;
           } else {
             code = static_cast<std::int32_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0));
           }
@@ -234,15 +248,17 @@ EncodedFrames encode_frames(const Replay& replay) {
 
 std::vector<double> decode_frames(const EncodedFrames& encoded, int num_bodies, int num_frames) {
   const int nb = num_bodies - 1;
-  const std::string raw = inflate(unbase64(encoded.base64), static_cast<std::size_t>(nb) * 7 * num_frames * 2);
+  const std::string raw =
+      inflate(unbase64(encoded.base64), static_cast<std::size_t>(nb) * 7 * num_frames * 2);
   std::vector<double> out(static_cast<std::size_t>(num_frames) * nb * 7);
   for (int c = 0; c < nb * 7; ++c) {
     std::int16_t code = 0;
     const int b = c / 7, k = c % 7;
     for (int f = 0; f < num_frames; ++f) {
       const std::size_t i = static_cast<std::size_t>(c) * num_frames + f;
-      const auto delta = static_cast<std::uint16_t>(static_cast<unsigned char>(raw[2 * i]) |
-                                                    (static_cast<unsigned char>(raw[2 * i + 1]) << 8));
+      const auto delta =
+          static_cast<std::uint16_t>(static_cast<unsigned char>(raw[2 * i]) |
+                                     (static_cast<unsigned char>(raw[2 * i + 1]) << 8));
       code = static_cast<std::int16_t>(static_cast<std::uint16_t>(code) + delta);
       double x;
       if (k < 3) {
@@ -265,18 +281,19 @@ nlohmann::json view_run_data(const StoredRun& run, const ViewOptions& options, V
 
   json data;
   const std::size_t dim = ckpt.descriptor_dim;
-  data["run"] = {{"dir", fs::absolute(run.dir).lexically_normal().string()},
-                 {"run_id", ckpt.run_id},
-                 {"env", cfg.env},
-                 {"method", cfg.method},
-                 {"partition", cfg.partition},
-                 {"seed", ckpt.seed},
-                 {"iteration", ckpt.iteration},
-                 {"evaluations", ckpt.counters.evaluations},
-                 {"episode_length", cfg.episode_length},
-                 {"qd_offset", ckpt.qd_offset},
-                 {"descriptor", is_particle_config(cfg) ? cfg.particles_descriptor : cfg.descriptor},
-                 {"mixme_commit", build_commit()}};
+  data["run"] = {
+      {"dir", fs::absolute(run.dir).lexically_normal().string()},
+      {"run_id", ckpt.run_id},
+      {"env", cfg.env},
+      {"method", cfg.method},
+      {"partition", cfg.partition},
+      {"seed", ckpt.seed},
+      {"iteration", ckpt.iteration},
+      {"evaluations", ckpt.counters.evaluations},
+      {"episode_length", cfg.episode_length},
+      {"qd_offset", ckpt.qd_offset},
+      {"descriptor", is_particle_config(cfg) ? cfg.particles_descriptor : cfg.descriptor},
+      {"mixme_commit", build_commit()}};
   std::vector<double> low = cfg.archive_low, high = cfg.archive_high;
   if (low.size() == 1) low.assign(dim, low[0]);
   if (high.size() == 1) high.assign(dim, high[0]);
@@ -353,9 +370,12 @@ nlohmann::json view_run_data(const StoredRun& run, const ViewOptions& options, V
     agent_colour(static_cast<int>(a), rgb);
     agent_colours.push_back({rgb[0], rgb[1], rgb[2]});
   }
-  data["model"] = {{"robot", model.robot},          {"dt", model.dt},
-                   {"bodies", model.body_names},    {"body_agent", model.body_agent},
-                   {"agents", model.agent_names},   {"agent_colours", agent_colours},
+  data["model"] = {{"robot", model.robot},
+                   {"dt", model.dt},
+                   {"bodies", model.body_names},
+                   {"body_agent", model.body_agent},
+                   {"agents", model.agent_names},
+                   {"agent_colours", agent_colours},
                    {"geoms", geoms}};
   json replays = json::array();
   for (const Replay& r : recorded.replays) {
@@ -398,8 +418,9 @@ std::string view_html(const nlohmann::json& data, std::size_t* library_bytes) {
   html = replace_once(html, "/*MIXME_THREE*/", script_safe(three));
   html = replace_once(html, "/*MIXME_ORBIT*/", script_safe(orbit));
   // invalid UTF-8 (a path or CSV with other bytes) becomes U+FFFD rather than an exception
-  html = replace_once(html, "/*MIXME_DATA*/",
-                      script_safe(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
+  html = replace_once(
+      html, "/*MIXME_DATA*/",
+      script_safe(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
   html = replace_once(html, "/*MIXME_EXPLORER*/", script_safe(view_asset("explorer.js")));
   return html;
 }

@@ -7,8 +7,8 @@
 // channel along time, deflated (zlib) and base64-encoded.
 
 #include <cstddef>
-#include <nlohmann/json.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -59,9 +59,9 @@ struct StudyViewOptions {
 };
 struct StudyViewPage {
   std::string html;
-  std::size_t runs = 0;        // shown with archive and replays
+  std::size_t runs = 0;          // shown with archive and replays
   std::size_t results_only = 0;  // shown from results/ alone
-  std::size_t missing = 0;     // neither a run folder nor recorded results
+  std::size_t missing = 0;       // neither a run folder nor recorded results
   std::size_t replay_bytes = 0;
 };
 StudyViewPage study_view_page(const std::string& plan_path, const StudyViewOptions& options);

@@ -76,7 +76,8 @@ ReplayModel describe_particles(const ParticleTaskOptions& o) {
   out.geoms.push_back(floor);
   for (int i = 0; i < 2 * n; ++i) {
     const bool agent = i < n;
-    out.body_names.push_back(agent ? "agent_" + std::to_string(i) : "landmark_" + std::to_string(i - n));
+    out.body_names.push_back(agent ? "agent_" + std::to_string(i)
+                                   : "landmark_" + std::to_string(i - n));
     out.body_agent.push_back(agent ? i : -1);
     if (agent) out.agent_names.push_back("agent_" + std::to_string(i));
     ReplayGeom g;
@@ -91,7 +92,8 @@ ReplayModel describe_particles(const ParticleTaskOptions& o) {
     out.geoms.push_back(g);
   }
   if (o.descriptor == SpreadDescriptor::kLandmarkDistance) {
-    for (const std::string& a : out.agent_names) out.descriptor_names.push_back(a + " landmark distance");
+    for (const std::string& a : out.agent_names)
+      out.descriptor_names.push_back(a + " landmark distance");
   } else {
     out.descriptor_names = {"mean pairwise distance", "agents colliding per step"};
   }
@@ -132,8 +134,8 @@ Replays record_particle_replays(const ParticleTask& task, const Checkpoint& ckpt
       }
     };
     runner.set_team(teams.team(t));
-    Rng rng = Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]),
-                          episode);
+    Rng rng =
+        Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]), episode);
     r.descriptor.assign(dim, 0.0);
     double terms[2];
     r.total_reward = runner.play(rng, r.descriptor.data(), terms, record);
@@ -150,12 +152,11 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
   ExperimentConfig cfg = run.config;
   if (!cfg.is_robot()) {
     throw InputError("run '" + run.dir + "' optimised the benchmark task '" + cfg.task +
-                     "'; only robot runs have replays (env: " + join_choices(robot_names()) +
-                     ")");
+                     "'; only robot runs have replays (env: " + join_choices(robot_names()) + ")");
   }
   const Checkpoint& ckpt = run.checkpoint;
   const TeamBatch teams = stored_teams(ckpt, cells);  // checks each cell holds an elite
-  cfg.threads = 1;  // episodes one by one: no thread pool
+  cfg.threads = 1;                                    // episodes one by one: no thread pool
   // The task `mixme eval` builds (reevaluate.cc's evaluate_elites: make_task of the config).
   std::unique_ptr<Task> task = make_task(cfg);
   if (!(task->spec().layout == teams.layout())) {
@@ -171,7 +172,8 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
   Replays out;
   out.model = describe_model(robot, robot_task->views());
   out.model.descriptor_names = robot_task->descriptor().names;
-  const int steps_max = length > 0 ? length : static_cast<int>(robot_task->options().episode_length);
+  const int steps_max =
+      length > 0 ? length : static_cast<int>(robot_task->options().episode_length);
   TeamPolicy policy(robot.model(), robot_task->views(), robot_task->options().hidden);
   EpisodeRunner runner(robot, robot_task->descriptor());
   policy.bind(runner.data());
@@ -197,8 +199,8 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
       }
     };
     policy.set_team(teams.team(t));
-    Rng rng = Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]),
-                          episode);
+    Rng rng =
+        Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]), episode);
     runner.reset(rng);
     record();
     const EpisodeOutcome outcome =

@@ -31,9 +31,10 @@ struct ReplayGeom {
 // What the page draws of a robot: its geoms, and which agent drives each body.
 struct ReplayModel {
   std::string robot;
-  double dt = 0.0;  // seconds per control step (one frame)
+  double dt = 0.0;                      // seconds per control step (one frame)
   std::vector<std::string> body_names;  // [nbody], body 0 = world
-  std::vector<int> body_agent;          // [nbody]: the agent whose actuator moves a joint of the body, -1 if none
+  std::vector<int>
+      body_agent;  // [nbody]: the agent whose actuator moves a joint of the body, -1 if none
   std::vector<std::string> agent_names;
   std::vector<ReplayGeom> geoms;
   std::vector<std::string> descriptor_names;  // the task's descriptor entries (feet, or x, y)
@@ -61,7 +62,9 @@ struct Replay {
   // [frames x nbody x 7]: xpos (3) then xquat (w x y z) of every body, frames = steps + 1.
   std::vector<double> frames;
   int num_bodies = 0;
-  int num_frames() const { return num_bodies ? static_cast<int>(frames.size() / (7 * num_bodies)) : 0; }
+  int num_frames() const {
+    return num_bodies ? static_cast<int>(frames.size() / (7 * num_bodies)) : 0;
+  }
 };
 
 struct Replays {

@@ -44,8 +44,8 @@ json generalise_csvs(const fs::path& dir) {
 StudyViewPage study_view_page(const std::string& plan_path, const StudyViewOptions& options) {
   const StudyPlan plan = read_study_plan(plan_path);
   const std::vector<StudyUnit> units = study_units(plan);
-  const fs::path results = options.results_dir.empty() ? fs::path("results") / plan.name
-                                                       : fs::path(options.results_dir);
+  const fs::path results =
+      options.results_dir.empty() ? fs::path("results") / plan.name : fs::path(options.results_dir);
   const fs::path runs =
       options.runs_dir.empty() ? fs::path("runs") / plan.name : fs::path(options.runs_dir);
   if (options.seed != 0 &&
