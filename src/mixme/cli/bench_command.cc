@@ -169,7 +169,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--episode-length", args->measure.episode_length,
                   "control steps per episode (simple_spread: 25 unless given)")
       ->check(whole_number(1, 10000000))
-      ->each([args](const std::string&) { args->episode_length_given = true; })
+      ->each([state = args](const std::string&) { state->episode_length_given = true; })
       ->capture_default_str();
   add_whole_option(cmd, "--hidden", &args->measure.hidden,
                    "hidden layer sizes of every agent's MLP (1..4096 each)", 1, 4096);

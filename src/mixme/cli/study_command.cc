@@ -123,8 +123,8 @@ void report_command(const StudyCommand& c) {
 void units_command(const StudyCommand& c) {
   const auto plans = read_plans(c);
   const StudyPlan& plan = the_plan(plans, "units");
-  const std::string dir =
-      c.results.empty() ? (fs::path("results") / plan.name).string() : c.results;
+  const std::string dir = c.study.results_dir.empty() ? (fs::path("results") / plan.name).string()
+                                                      : c.study.results_dir;
   std::printf("wrote %s\n", write_study_units(plan, dir).c_str());
 }
 

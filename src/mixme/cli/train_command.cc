@@ -97,7 +97,8 @@ void run_train(const TrainCommand& c) {
   if (c.seeds.empty()) {
     const TrainResult r =
         train_on_ranks([&](const TrainOptions& o) { return train_new_run(cfg, c.out, o); },
-                       [&] { return cfg; }, options);
+                       [&] { return cfg; },  // NOLINT(performance-no-automatic-move): a copy
+                       options);
     if (!is_mpi_worker_rank()) finish(r);
     return;
   }

@@ -33,6 +33,7 @@ ProcessResult run_process(const std::vector<std::string>& args, bool capture_std
     posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
   }
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   std::cout.flush();

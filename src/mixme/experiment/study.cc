@@ -516,7 +516,7 @@ Json record_unit(const StudyPlan& plan, const StudyUnit& unit, const ExperimentC
     }
   }
   const Checkpoint ck = read_checkpoint((at.run / "checkpoint.h5").string());
-  const Json summary = unit_summary(plan, unit, cfg, ck, last_metrics_row(metrics), cost, at.run);
+  Json summary = unit_summary(plan, unit, cfg, ck, last_metrics_row(metrics), cost, at.run);
   write_file_atomically((tmp / "summary.json").string(), summary.dump(2) + "\n");
   std::error_code ec;
   if (fs::exists(at.results, ec)) fs::remove_all(at.results);  // a stale partial copy

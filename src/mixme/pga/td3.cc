@@ -15,6 +15,7 @@ namespace {
 
 std::vector<std::size_t> agent_sizes(const std::vector<PgaAgent>& agents) {
   std::vector<std::size_t> sizes;
+  sizes.reserve(agents.size());
   for (const PgaAgent& a : agents) sizes.push_back(a.shape.parameter_count());
   return sizes;
 }
