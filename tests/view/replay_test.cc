@@ -26,26 +26,37 @@ using test_support::UniqueTempDir;
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
+// A run of cfg (validated here) in a folder of this test binary's own, trained once.
+std::string train_tiny(ExperimentConfig cfg, const std::string& name) {
+  static UniqueTempDir root("view");
+  validate_config(&cfg);
+  const std::string d = root.file(name);
+  train_new_run(cfg, d, {.quiet = true});
+  return d;
+}
+
+// The common part of the tiny runs: 3 iterations, a small CVT archive, one hidden layer of 8.
+ExperimentConfig tiny_config(const std::string& env, std::uint64_t seed) {
+  ExperimentConfig cfg;
+  cfg.env = env;
+  cfg.method = "mixme";
+  cfg.iterations = 3;
+  cfg.archive_type = "cvt";
+  cfg.policy_hidden = {8};
+  cfg.seed = seed;
+  return cfg;
+}
+
 // A Hopper run of a few seconds: 3 iterations of 32 teams, 80-step episodes, a 64-cell CVT.
 const std::string& tiny_hopper_run() {
-  static UniqueTempDir root("view");
   static const std::string dir = [] {
-    ExperimentConfig cfg;
-    cfg.env = "hopper";
-    cfg.method = "mixme";
-    cfg.iterations = 3;
+    ExperimentConfig cfg = tiny_config("hopper", 5);
     cfg.batch_size = 32;
     cfg.episode_length = 80;
-    cfg.archive_type = "cvt";
     cfg.archive_cells = 64;
     cfg.archive_cvt_samples = 4000;
-    cfg.policy_hidden = {8};
     cfg.threads = 2;
-    cfg.seed = 5;
-    validate_config(&cfg);
-    const std::string d = root.file("hopper");
-    train_new_run(cfg, d, {.quiet = true});
-    return d;
+    return train_tiny(cfg, "hopper");
   }();
   return dir;
 }
@@ -79,24 +90,14 @@ TEST(ReplayTest, EqualsTheEngineEvaluationOfTheCellBitForBit) {
 
 // A simple_spread run of 4 agents: 3 iterations of 16 teams, a 16-cell CVT.
 const std::string& tiny_particle_run() {
-  static UniqueTempDir root("view_particles");
   static const std::string dir = [] {
-    ExperimentConfig cfg;
-    cfg.env = "simple_spread";
+    ExperimentConfig cfg = tiny_config("simple_spread", 3);
     cfg.agents = 4;
-    cfg.method = "mixme";
-    cfg.iterations = 3;
     cfg.batch_size = 16;
-    cfg.archive_type = "cvt";
     cfg.archive_cells = 16;
     cfg.archive_cvt_samples = 2000;
-    cfg.policy_hidden = {8};
     cfg.threads = 1;
-    cfg.seed = 3;
-    validate_config(&cfg);
-    const std::string d = root.file("spread");
-    train_new_run(cfg, d, {.quiet = true});
-    return d;
+    return train_tiny(cfg, "spread");
   }();
   return dir;
 }

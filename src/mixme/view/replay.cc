@@ -59,6 +59,23 @@ ReplayModel describe_model(const Robot& robot, const std::vector<AgentView>& vie
 
 namespace {
 
+// A replay of cell's elite with the archive's record of it, its frames reserved for `steps`
+// control steps of num_bodies bodies.
+Replay start_replay(const Checkpoint& ckpt, CellIndex cell, std::uint64_t episode, int num_bodies,
+                    int steps) {
+  const std::size_t dim = ckpt.descriptor_dim;
+  Replay r;
+  r.cell = cell;
+  r.episode = episode;
+  r.seed = ckpt.seed;
+  r.archived_fitness = ckpt.fitness[cell];
+  r.archived_descriptor.assign(ckpt.descriptors.begin() + cell * dim,
+                               ckpt.descriptors.begin() + (cell + 1) * dim);
+  r.num_bodies = num_bodies;
+  r.frames.reserve(static_cast<std::size_t>(steps + 1) * num_bodies * 7);
+  return r;
+}
+
 // The particle world drawn as the page draws a robot: a floor, one sphere body per agent (its
 // colour, radius 0.15) and one per landmark (grey, radius 0.05), in the plane z = 0.
 ReplayModel describe_particles(const ParticleTaskOptions& o) {
@@ -112,17 +129,9 @@ Replays record_particle_replays(const ParticleTask& task, const Checkpoint& ckpt
   SpreadEpisodeRunner runner(options);
   const SpreadWorld& world = runner.world();
   const std::size_t n = options.agents;
-  const std::size_t dim = ckpt.descriptor_dim;
   for (std::size_t t = 0; t < cells.size(); ++t) {
-    Replay r;
-    r.cell = cells[t];
-    r.episode = episode;
-    r.seed = ckpt.seed;
-    r.archived_fitness = ckpt.fitness[cells[t]];
-    r.archived_descriptor.assign(ckpt.descriptors.begin() + cells[t] * dim,
-                                 ckpt.descriptors.begin() + (cells[t] + 1) * dim);
-    r.num_bodies = static_cast<int>(2 * n + 1);
-    r.frames.reserve(static_cast<std::size_t>(options.episode_length + 1) * r.num_bodies * 7);
+    Replay r =
+        start_replay(ckpt, cells[t], episode, static_cast<int>(2 * n + 1), options.episode_length);
     auto record = [&] {
       const double origin[7] = {0, 0, 0, 1, 0, 0, 0};
       r.frames.insert(r.frames.end(), origin, origin + 7);
@@ -136,7 +145,7 @@ Replays record_particle_replays(const ParticleTask& task, const Checkpoint& ckpt
     runner.set_team(teams.team(t));
     Rng rng =
         Rng::stream(ckpt.seed, Purpose::kEvaluation, static_cast<std::uint64_t>(cells[t]), episode);
-    r.descriptor.assign(dim, 0.0);
+    r.descriptor.assign(ckpt.descriptor_dim, 0.0);
     double terms[2];
     r.total_reward = runner.play(rng, r.descriptor.data(), terms, record);
     r.steps = options.episode_length;
@@ -179,18 +188,9 @@ Replays record_replays(const StoredRun& run, const std::vector<CellIndex>& cells
   policy.bind(runner.data());
   std::vector<double> action(robot.num_actuators(), 0.0);
   const int nbody = robot.model()->nbody;
-  const std::size_t dim = ckpt.descriptor_dim;
 
   for (std::size_t t = 0; t < cells.size(); ++t) {
-    Replay r;
-    r.cell = cells[t];
-    r.episode = episode;
-    r.seed = ckpt.seed;
-    r.archived_fitness = ckpt.fitness[cells[t]];
-    r.archived_descriptor.assign(ckpt.descriptors.begin() + cells[t] * dim,
-                                 ckpt.descriptors.begin() + (cells[t] + 1) * dim);
-    r.num_bodies = nbody;
-    r.frames.reserve(static_cast<std::size_t>(steps_max + 1) * nbody * 7);
+    Replay r = start_replay(ckpt, cells[t], episode, nbody, steps_max);
     const mjData* d = runner.data();
     auto record = [&] {
       for (int b = 0; b < nbody; ++b) {
