@@ -110,18 +110,20 @@ add_custom_target(mixme_build_commit
   COMMENT "Recording the git commit")
 target_sources(mixme_experiment PRIVATE ${_commit_cc})
 add_dependencies(mixme_experiment mixme_build_commit)
+# Campaigns of runs: study plans, their units, SLURM scripts and commits, sweeps.
+mixme_component(study     DEPS mixme_experiment)
 if(MIXME_WITH_RENDER)
   mixme_component(render DEPS mixme_experiment PkgConfig::OSMESA
                   DEFINES MIXME_WITH_RENDER=1)
 endif()
 
 # The archive explorer (mixme view): replays and the self-contained HTML page (cmake/MixmeView.cmake).
-mixme_component(view DEPS mixme_experiment ZLIB::ZLIB)
+mixme_component(view DEPS mixme_study ZLIB::ZLIB)
 include(cmake/MixmeView.cmake)
 
 # The umbrella target others link: mixme::mixme.
 add_library(mixme INTERFACE)
-target_link_libraries(mixme INTERFACE mixme_experiment mixme_view)
+target_link_libraries(mixme INTERFACE mixme_experiment mixme_study mixme_view)
 if(MIXME_WITH_RENDER)
   target_link_libraries(mixme INTERFACE mixme_render)  # a plain name, so the export namespaces it
 endif()

@@ -1,4 +1,4 @@
-# The Python package `import mixme`: the pybind11 extension mixme._mixme (src/mixme/python/)
+# The Python package `import mixme`: the pybind11 extension mixme._mixme (src/mixme/bindings/)
 # plus the pure-Python modules of python/mixme/, assembled in <build>/python/mixme so that
 # PYTHONPATH=<build>/python imports it from the build tree. Built against Debian's python3
 # (pybind11-dev, python3-dev); installed into MIXME_PYTHON_INSTALL_DIR.
@@ -14,7 +14,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 set(MIXME_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python/mixme)
-file(GLOB _mixme_py_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mixme/python/*.cc)
+file(GLOB _mixme_py_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/mixme/bindings/*.cc)
 pybind11_add_module(mixme_python MODULE ${_mixme_py_sources})
 # pybind11 links the module with -flto, which GCC 12 runs serially with a warning
 # ("using serial compilation of 8 LTRANS jobs"); -flto=auto uses the make jobserver: no warning.

@@ -1,4 +1,4 @@
-# Type stubs of the compiled extension mixme._mixme (src/mixme/python/). The public API is the
+# Type stubs of the compiled extension mixme._mixme (src/mixme/bindings/). The public API is the
 # pure-Python package around it (python/mixme/, inline annotations, py.typed); these cores
 # are its private engine objects. tests/python/test_api.py checks that every name here exists
 # in the module and the other way round.

@@ -14,3 +14,11 @@ else()
   mixme_pytest_classes(study_scaling_python ${CMAKE_CURRENT_LIST_DIR}/test_scaling.py
                        LABELS study)
 endif()
+# A recorded paper-protocol unit of each robot rerun from its config.yaml (about a minute once
+# all five robots are recorded: their CVTs): label "long", run by CI.
+add_test(NAME StudyRepro.paper_protocol_each_robot
+         COMMAND mixme_study_tests
+                 --gtest_filter=StudyRepro.DISABLED_PaperProtocolUnitOfEachRobotRepeatsBitForBit
+                 --gtest_also_run_disabled_tests)
+set_tests_properties(StudyRepro.paper_protocol_each_robot PROPERTIES LABELS "study;long"
+                     TIMEOUT 900 ENVIRONMENT "MIXME_MODELS=${PROJECT_SOURCE_DIR}/models")

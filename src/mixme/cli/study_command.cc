@@ -13,13 +13,13 @@
 #include "mixme/cli/python_script.h"
 #include "mixme/core/error.h"
 #include "mixme/core/process.h"
-#include "mixme/experiment/mpi_training.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/stop_signal.h"
-#include "mixme/experiment/study.h"
-#include "mixme/experiment/study_commit.h"
-#include "mixme/experiment/study_slurm.h"
-#include "mixme/experiment/study_units.h"
+#include "mixme/study/study.h"
+#include "mixme/study/study_commit.h"
+#include "mixme/study/study_on_ranks.h"
+#include "mixme/study/study_slurm.h"
+#include "mixme/study/study_units.h"
 
 namespace mixme::cli {
 namespace {

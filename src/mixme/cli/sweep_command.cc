@@ -12,7 +12,7 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/stop_signal.h"
-#include "mixme/experiment/sweep.h"
+#include "mixme/study/sweep.h"
 
 namespace mixme::cli {
 namespace {

@@ -10,8 +10,8 @@
 #include "mixme/experiment/mpi_training.h"
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/stop_signal.h"
-#include "mixme/experiment/sweep.h"
 #include "mixme/experiment/train.h"
+#include "mixme/study/sweep.h"
 
 namespace mixme::cli {
 namespace {

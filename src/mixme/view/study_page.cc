@@ -11,7 +11,7 @@
 
 #include "mixme/core/error.h"
 #include "mixme/core/text_file.h"
-#include "mixme/experiment/study_plan.h"
+#include "mixme/study/study_plan.h"
 #include "mixme/view/page.h"
 
 namespace mixme {

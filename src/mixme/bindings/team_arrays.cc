@@ -1,4 +1,4 @@
-#include "mixme/python/team_arrays.h"
+#include "mixme/bindings/team_arrays.h"
 
 #include <algorithm>
 #include <cmath>

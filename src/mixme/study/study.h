@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "mixme/core/evaluator.h"
-#include "mixme/experiment/study_plan.h"
+#include "mixme/study/study_plan.h"
 
 namespace mixme {
 

@@ -15,12 +15,12 @@
 #include <thread>
 
 #include "mixme/archive/archive_stats.h"
+#include "mixme/bindings/bindings.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/metrics_csv.h"
 #include "mixme/policy/mlp.h"
-#include "mixme/python/bindings.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/reward_kind.h"
 

@@ -1,4 +1,4 @@
-#include "mixme/experiment/study_commit.h"
+#include "mixme/study/study_commit.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "mixme/experiment/study.h"
+#include "mixme/study/study.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -28,8 +28,8 @@
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_lock.h"
 #include "mixme/experiment/stop_signal.h"
-#include "mixme/experiment/study_units.h"
 #include "mixme/experiment/train.h"
+#include "mixme/study/study_units.h"
 
 namespace mixme {
 namespace {

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <optional>
 
+#include "mixme/bindings/bindings.h"
 #include "mixme/core/evaluator.h"
 #include "mixme/core/task.h"
 #include "mixme/core/team.h"
-#include "mixme/python/bindings.h"
 
 namespace mixme::python {
 

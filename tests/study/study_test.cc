@@ -1,4 +1,4 @@
-#include "mixme/experiment/study.h"
+#include "mixme/study/study.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@
 #include "mixme/core/error.h"
 #include "mixme/experiment/run_lock.h"
 #include "mixme/experiment/stop_signal.h"
-#include "mixme/experiment/study_plan.h"
+#include "mixme/study/study_plan.h"
 
 namespace mixme {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "mixme/experiment/study_plan.h"
+#include "mixme/study/study_plan.h"
 
 namespace mixme {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "mixme/bindings/bindings.h"
 #include "mixme/core/error.h"
 #include "mixme/policy/mlp.h"
-#include "mixme/python/bindings.h"
 
 namespace mixme::python {
 namespace {

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "mixme/bindings/bindings.h"
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/policy/team_policy.h"
-#include "mixme/python/bindings.h"
 #include "mixme/robots/descriptor.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/registry.h"

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mixme/bindings/bindings.h"
 #include "mixme/core/error.h"
 #include "mixme/core/text_file.h"
 #include "mixme/experiment/config.h"
@@ -16,7 +17,6 @@
 #include "mixme/experiment/reevaluate.h"
 #include "mixme/experiment/run_folder.h"
 #include "mixme/experiment/run_identity.h"
-#include "mixme/python/bindings.h"
 
 namespace mixme::python {
 namespace {

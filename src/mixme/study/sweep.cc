@@ -1,4 +1,4 @@
-#include "mixme/experiment/sweep.h"
+#include "mixme/study/sweep.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "mixme/experiment/study_plan.h"
+#include "mixme/study/study_plan.h"
 
 #include <yaml-cpp/yaml.h>
 

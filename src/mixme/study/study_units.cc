@@ -1,4 +1,4 @@
-#include "mixme/experiment/study_units.h"
+#include "mixme/study/study_units.h"
 
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>

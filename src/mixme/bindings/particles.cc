@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <vector>
 
+#include "mixme/bindings/bindings.h"
 #include "mixme/core/rng.h"
 #include "mixme/particles/spread_world.h"
-#include "mixme/python/bindings.h"
 
 namespace mixme::python {
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "mixme/bindings/bindings.h"
+#include "mixme/bindings/team_arrays.h"
 #include "mixme/core/error.h"
-#include "mixme/python/bindings.h"
-#include "mixme/python/team_arrays.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/rollout/robot_task.h"
 

@@ -1,4 +1,4 @@
-#include "mixme/experiment/study_slurm.h"
+#include "mixme/study/study_slurm.h"
 
 #include <regex>
 

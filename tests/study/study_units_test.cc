@@ -1,5 +1,5 @@
 // results/<plan>/units.json (study_units.h): what the study report reads instead of the plan.
-#include "mixme/experiment/study_units.h"
+#include "mixme/study/study_units.h"
 
 #include <gtest/gtest.h>
 

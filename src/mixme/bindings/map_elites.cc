@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "mixme/bindings/bindings.h"
+#include "mixme/bindings/team_arrays.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/config.h"
@@ -25,8 +27,6 @@
 #include "mixme/experiment/run_identity.h"
 #include "mixme/experiment/stop_signal.h"
 #include "mixme/experiment/train.h"
-#include "mixme/python/bindings.h"
-#include "mixme/python/team_arrays.h"
 #include "mixme/rollout/robot_task.h"
 
 namespace mixme::python {
