@@ -297,14 +297,31 @@ def partition_agents(value) -> Optional[int]:
     return int(m.group(1)) if m else None
 
 
+AGENT_KEYS = ("partition", "agents")   # the settings that choose the number of agents
+
+
 def plan_variant_agents(plan: dict) -> dict:
-    """variant -> number of agents, for the plan's variants that set `partition: AxS`."""
+    """variant -> number of agents, for the plan's variants that set `partition: AxS` (the
+    many-agent robots) or `agents: N` (the particle world)."""
     out = {}
     for name, settings in (plan.get("variant_settings") or {}).items():
         if isinstance(settings, dict):
             agents = partition_agents(settings.get("partition"))
+            if agents is None and re.fullmatch(r"\s*\d+\s*", str(settings.get("agents", ""))):
+                agents = int(settings["agents"])
             if agents is not None:
                 out[str(name)] = agents
+    return out
+
+
+def plan_variant_series(plan: dict) -> dict:
+    """variant -> the settings it makes besides the number of agents, as "key=value, ..."
+    ("" for none): variants of one series differ only in their number of agents."""
+    out = {}
+    for name, settings in (plan.get("variant_settings") or {}).items():
+        rest = settings if isinstance(settings, dict) else {}
+        out[str(name)] = ", ".join(f"{k}={rest[k]}" for k in sorted(rest)
+                                   if k not in AGENT_KEYS)
     return out
 
 

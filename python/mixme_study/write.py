@@ -37,22 +37,26 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
     studies = [read_study(r) for r in results]
     scaling = [s for s in studies if is_scaling_study(s)]
     if scaling:
-        if len(studies) > 1:
+        if len(scaling) < len(studies):
+            other = next(s for s in studies if not is_scaling_study(s))
             raise StudyError(f"{scaling[0].folder}: a scaling study (variants that change the "
-                             f"number of agents) is reported on its own; give only its "
-                             f"--results (or --plan)")
+                             f"number of agents) is reported with other scaling studies only, "
+                             f"not with {other.folder}; give only scaling plans' --results "
+                             f"(or --plan)")
         if os.path.basename(out) == "RESULTS.md":
             # `mixme study report` defaults to --out RESULTS.md, the main study's report
             raise StudyError(f"{scaling[0].folder} is a scaling study: its report does not "
                              f"replace RESULTS.md; give --out docs/SCALING.md (and --figures "
                              f"docs/figures/scaling)")
-        sdir = _studies_dir(scaling[0].folder, studies_dir)
-        notes_path = os.path.join(sdir, f"{scaling[0].name}-notes.md") if sdir else None
-        notes = None
-        if notes_path and os.path.isfile(notes_path):
-            with open(notes_path) as f:
-                notes = f.read()
-        return report_scaling(scaling[0], out, figures_dir, x, alpha, notes)
+        notes = {}
+        for s in scaling:
+            sdir = _studies_dir(s.folder, studies_dir)
+            notes_path = os.path.join(sdir, f"{s.name}-notes.md") if sdir else None
+            if notes_path and os.path.isfile(notes_path):
+                with open(notes_path) as f:
+                    notes[s.name] = f.read()
+        return report_scaling(scaling if len(scaling) > 1 else scaling[0], out, figures_dir, x,
+                              alpha, notes)
     mains = [s for s in studies if not s.is_policy_size]
     policies = [s for s in studies if s.is_policy_size]
     # the main study: the one recorded under the paper's evaluation protocol (per-slot reset

@@ -19,7 +19,8 @@ import pytest
 import make_study as ms
 import mixme_study.scaling as scaling_module
 from mixme_study.report import fmt_ci, fmt_pct
-from mixme_study.scaling import PERMUTATION_RESAMPLES, gap_trend, scaling_points, spearman_p
+from mixme_study.scaling import (
+    PERMUTATION_RESAMPLES, gap_trend, scaling_points, scaling_series, spearman_p)
 from mixme_study.stats import mann_whitney_u, spearman_permutation_p, t_interval, welch
 from mixme_study.units import is_scaling_study, partition_agents, read_study, variant_agents
 from test_study import run_in_process, run_report, section
@@ -83,8 +84,13 @@ class TestScalingTwoCounts:
                                           TWO, [2, 4])
         cls.out = os.path.join(cls.tmp, "docs", "SCALING.md")
         cls.figures = os.path.join(cls.tmp, "docs", "figures", "scaling")
-        code, err = run_in_process("--results", cls.results, "--out", cls.out, "--figures",
-                                   cls.figures, figures=True)
+        # a plan's core-hour budget comes from the report's table of plans
+        scaling_module.SCALING_BUDGETS["toy-scaling"] = (2.0, "issue 13")
+        try:
+            code, err = run_in_process("--results", cls.results, "--out", cls.out,
+                                       "--figures", cls.figures, figures=True)
+        finally:
+            del scaling_module.SCALING_BUDGETS["toy-scaling"]
         assert code == 0, err
         with open(cls.out) as f:
             cls.text = f.read()
@@ -120,18 +126,18 @@ class TestScalingTwoCounts:
         assert round(d.df - 4.0, 7) == 0
         assert round(d.diff_ci[1] - (100 + 2.7764451051977987 * se), 6) == 0
         # fully separated 3 vs 3: U = 9, exact p = 2 / 20
-        assert (f"| 4 | Mix-ME - Naive MA-ME | 300 (3) | 200 (3) | 100 "
+        assert (f"| 4 (a4) | Mix-ME - Naive MA-ME | 300 (3) | 200 (3) | 100 "
                 f"{fmt_ci(d.diff_ci)} | +50.0% [{fmt_pct(d.rel_ci[0])}, "
                 f"{fmt_pct(d.rel_ci[1])}] | {d.p:.3g} | 9 | 0.1 | stable |") in rows
         # 2 agents: mixme [100, 110, 120] vs naive [90, 100, 110]: U = 3 + 2.5 + 1.5... ties
         d2 = welch([100, 110, 120], [90, 100, 110])
         t2 = mann_whitney_u([100, 110, 120], [90, 100, 110])
         assert t2.u == 7.0  # 3 + 2.5 + 1.5 pairs above (two ties of 1/2)
-        assert (f"| 2 | Mix-ME - Naive MA-ME | 110 (3) | 100 (3) | 10 "
+        assert (f"| 2 (a2) | Mix-ME - Naive MA-ME | 110 (3) | 100 (3) | 10 "
                 f"{fmt_ci(d2.diff_ci)} | +10.0% [") in rows
         assert f"| {d2.p:.3g} | 7 | {t2.p:.3g} (normal) |" in rows
         d3 = welch([280, 300, 320], [50, 60, 70])
-        assert (f"| 4 | Mix-ME - SA-ME | 300 (3) | 60 (3) | 240 {fmt_ci(d3.diff_ci)} "
+        assert (f"| 4 (a4) | Mix-ME - SA-ME | 300 (3) | 60 (3) | 240 {fmt_ci(d3.diff_ci)} "
                 f"| +400.0% [") in rows
 
     def test_verdict_pending_with_two_counts(self):
@@ -141,14 +147,15 @@ class TestScalingTwoCounts:
         assert "4 agents +50.0% [" in verdict
         assert ("Caveats: 3 seeds per method and agent count in the plan. Per agent count "
                 "the Mann-Whitney test of 3 vs 3 seeds cannot go below p = 0.1") in verdict
-        assert ("| Mix-ME vs Naive MA-ME | 2, 4 | - | - | - | - | pending (need 3 agent "
-                "counts) |") in self.text
+        for version in ("QD score (offset)", "raw QD (sum of f)"):
+            assert (f"| Mix-ME vs Naive MA-ME | {version} | 2, 4 | - | - | - | - | pending "
+                    f"(need 3 agent counts) |") in self.text
 
     def test_cost_and_commands(self):
         cost = section(self.text, "## Protocol and cost")
         # 18 units of 100 core-seconds
         assert ("**0.50 core-hours** = 1,800 core-seconds (1,800 training, 0 "
-                "generalisation)") in cost
+                "generalisation, 0 corrected metrics)") in cost
         assert "| 2 (a2) | 300.0 (3) | 300.0 (3) | 300.0 (3) | 900.0 |" in cost
         assert "The whole study took 0.50 core-hours, within the budget of 2 core-hours" in cost
         assert "- Budget per robot: manyagent_swimmer: iterations = 40" in cost
@@ -201,33 +208,36 @@ class TestScalingTrend:
         assert trend.verdict == "grows"
         assert round(trend.mean_rho - 1.0, 7) == 0
         assert round(trend.mean_p - (2 / 24), 7) == 0   # 4 counts, exact
-        assert "**Verdict: supported** at this budget." in text
-        assert f"is {trend.rho:+.2f} (two-sided permutation p = {trend.p:.3g})" in text
-        assert (f"| Mix-ME vs Naive MA-ME | 2, 4, 8, 16 | {trend.rho:+.2f} | {trend.p:.3g} "
-                f"| +1.00 | 0.0833 |") in text
-        assert re.search(r"\| Mix-ME vs Naive MA-ME \| 2, 4, 8, 16 \|[^\n]*\| grows \|", text)
+        # the raw sums are the scores - 1 here: both QD versions agree
+        assert "**Verdict: supported** at this budget, on both QD scores." in text
+        assert f"is {trend.rho:+.2f} (two-sided permutation p = {trend.p:.3g}, Holm" in text
+        assert (f"| Mix-ME vs Naive MA-ME | QD score (offset) | 2, 4, 8, 16 | "
+                f"{trend.rho:+.2f} | {trend.p:.3g} | +1.00 | 0.0833 |") in text
+        assert re.search(r"\| Mix-ME vs Naive MA-ME \| QD score \(offset\) \| 2, 4, 8, 16 "
+                         r"\|[^\n]*\| grows \|", text)
 
     def test_shrinking_gap_contradicts(self):
         text, _ = self.report([0.6, 0.3, 0.1, 0.0])
-        assert "**Verdict: contradicted** at this budget." in text
+        assert "**Verdict: contradicted** at this budget, on both QD scores." in text
         assert "shrinks with the number of agents" in text
 
     def test_flat_gap_not_shown(self):
         text, study = self.report([0.2, 0.25, 0.15, 0.2])
         trend = gap_trend(scaling_points(study), "mixme", "naive")
         assert trend.p > 0.05
-        assert "**Verdict: not shown** at this budget." in text
+        assert "**Verdict: not shown** at this budget, on both QD scores." in text
         assert re.search(r"\| Mix-ME vs Naive MA-ME \|[^\n]*\| no significant trend \|", text)
 
-    def test_partial_study(self):
+    def test_partial_study(self, monkeypatch):
+        monkeypatch.setitem(scaling_module.SCALING_BUDGETS, "toy-scaling", (2.0, "issue 13"))
         pending = {(16, "mixme", 1), (16, "mixme", 2), (16, "mixme", 3), (8, "naive", 3)}
         text, _ = self.report([0.0, 0.1, 0.3, 0.6], pending)
         assert "Finished units: 32 of 36 the plan lists; pending: 4." in text
         assert "`manyagent_swimmer/mixme-a16/seed1`" in section(text, "## Pending units")
-        assert "| 16 (a16) | Mix-ME | 0 | missing | missing | missing | 1, 2, 3 |" in text
+        assert "| 16 (a16) | Mix-ME | 0 | - | - | - | - | - | - | - | 1, 2, 3 |" in text
         assert "| 8 (a8) | Naive MA-ME | 2 |" in text
-        assert ("| 16 | Mix-ME - Naive MA-ME | - (0) | 100 (3) | pending: 0 vs 3 seeds "
-                "(need 2) |") in text
+        assert ("| 16 (a16) | Mix-ME - Naive MA-ME | - (0) | 100 (3) | pending: 0 vs 3 "
+                "seeds (need 2) |") in text
         # three counts remain: the test runs on 9 points (more than 8: Monte Carlo p)
         assert "of the 9 per-seed relative gaps" in text
         assert "Provisional: 4 Mix-ME or naive MA-ME units are pending" in text
@@ -285,7 +295,7 @@ class TestScalingStatistics:
         r = run_report("--results", toy, "--results", scaling, "--out", out)
         assert r.returncode == 2
         assert "mixme: error: " in r.stderr
-        assert "is reported on its own" in r.stderr
+        assert "is reported with other scaling studies only" in r.stderr
         assert not os.path.exists(out)
 
     def test_scaling_report_does_not_replace_results_md(self, tmp_path):
@@ -342,3 +352,120 @@ class TestScalingStatistics:
         assert "**scaling** — not drawn (no data yet)." in text
         assert "No unit has finished yet." in text
         assert "**Verdict: pending.**" in text
+
+
+def write_series_study(root, gaps, discrete_gaps, name="toy-series", raw_of=None):
+    """A particle-world-shaped scaling study: variants n<A> = {agents: A} (the main series at
+    2, 4, 8 and 16 agents) and d<A> = {agents: A, particles.actions: discrete} at 2 and 8.
+    Mix-ME's seeds are naive's mean (100) x (1 + gap) + jitter; raw_of(qd, agents, method)
+    gives each unit's raw sum of fitnesses (default qd - 1)."""
+    robot = "simple_spread"
+    variants = {f"n{a}": {"agents": a} for a in (2, 4, 8, 16)}
+    variants.update({f"d{a}": {"agents": a, "particles.actions": "discrete"} for a in (2, 8)})
+    plan = {"name": name, "robots": [robot], "methods": list(METHODS), "seeds": [1, 2, 3],
+            "variants": variants, "set": {"archive.cells": ms.CELLS},
+            "budget": {robot: {"iterations": ms.ITERATIONS, "batch_size": ms.BATCH,
+                               "episode_length": ms.EPISODE}},
+            "generalisation": None}
+    os.makedirs(root, exist_ok=True)
+    ms.write_plan_files(root, plan, header="# a synthetic particle scaling study\n")
+    series = [(f"n{a}", a, g) for a, g in zip((2, 4, 8, 16), gaps)]
+    series += [(f"d{a}", a, g) for a, g in zip((2, 8), discrete_gaps)]
+    for variant, a, g in series:
+        values = {"single": [80.0, 81.0, 82.0], "naive": [99.0, 100.0, 101.0],
+                  "mixme": [100 * (1 + g) + d for d in (-1.0, 0.0, 1.0)]}
+        for m in METHODS:
+            for seed, qd in enumerate(values[m], start=1):
+                raw = raw_of(qd, a, m) if raw_of else qd - 1
+                ms.write_unit(root, robot, m, seed, variant=variant,
+                              agents=1 if m == "single" else a, qd=qd, coverage=qd / 1000,
+                              max_fitness=qd / 10, core=(10.0, 0.0), plan=name,
+                              summary_extra={"cells": ms.CELLS, "qd_score_raw": raw})
+    return root
+
+
+class TestScalingSeries:
+    """Variants that change more than the agent count (the particle world's discrete actions)
+    form their own series: the trend runs over the main series only, the others beside it."""
+
+    def report(self, tmp_path, gaps, discrete_gaps, raw_of=None):
+        tmp = str(tmp_path)
+        results = write_series_study(os.path.join(tmp, "results", "toy-series"), gaps,
+                                     discrete_gaps, raw_of=raw_of)
+        out = os.path.join(tmp, "docs", "SCALING.md")
+        figures = os.path.join(tmp, "docs", "figures")
+        code, err = run_in_process("--results", results, "--out", out, "--figures", figures,
+                                   figures=True)
+        assert code == 0, err
+        with open(out) as f:
+            return f.read(), read_study(results), figures
+
+    def test_series_and_agents_key(self, tmp_path):
+        # the discrete series shrinks sharply: pooled with the main series it would drag
+        # the trend down; kept apart, the main series' growing gap decides
+        text, study, figures = self.report(tmp_path, [0.0, 0.1, 0.3, 0.6], [0.9, -0.5])
+        assert variant_agents(study) == {"n2": 2, "n4": 4, "n8": 8, "n16": 16, "d2": 2, "d8": 8}
+        points = scaling_points(study)
+        assert scaling_series(points) == ["", "particles.actions=discrete"]
+        main = gap_trend(points, "mixme", "naive")
+        assert main.counts == [2, 4, 8, 16]
+        assert main.verdict == "grows"
+        side = gap_trend(points, "mixme", "naive", series="particles.actions=discrete")
+        assert side.counts == [2, 8]
+        verdict = section(text, "## Verdict: does mixing elites pay more as agents grow?")
+        assert ("**Verdict: supported** at this budget (series: the plan's settings), on both "
+                "QD scores.") in verdict
+        assert ("Beside it, not counted in the verdict: the series particles.actions=discrete "
+                "(2, 8 agents).") in verdict
+        assert "2 agents +90.0% [" in verdict
+        assert "With 2 agent counts it has no trend test (3 are needed)" in verdict
+        assert "| 2 (d2) | Mix-ME | 3 | 190 " in text
+        assert ("| Mix-ME vs Naive MA-ME | particles.actions=discrete | QD score (offset) | "
+                "2, 8 | - | - | - | - | pending (need 3 agent counts) |") in text
+        with open(os.path.join(figures, "scaling.json")) as f:
+            assert "Mix-ME (particles.actions=discrete)" in json.dumps(json.load(f))
+
+    def test_offset_and_raw_disagree(self, tmp_path):
+        # the raw sums of Mix-ME fall behind naive's as agents grow (negative fitnesses and a
+        # growing share of filled cells, say), while the offset score's gap grows
+        def raw_of(qd, agents, method):
+            return -qd * (1 + 0.2 * math.log2(agents)) if method == "mixme" else -qd
+        text, _, _ = self.report(tmp_path, [0.0, 0.1, 0.3, 0.6], [0.1, 0.1], raw_of)
+        verdict = section(text, "## Verdict: does mixing elites pay more as agents grow?")
+        assert ("**Verdict: depends on the offset** (series: the plan's settings): supported "
+                "on the QD score with the offset, contradicted on the raw sum of "
+                "fitnesses.") in verdict
+        assert "On the raw QD (sum of f), Mix-ME's relative gap" in verdict
+        assert "Holm-adjusted over the two QD scores" in verdict
+        assert "| offset share |" in text
+
+
+class TestSeveralScalingStudies:
+    def test_one_document_with_a_section_each(self, tmp_path):
+        tmp = str(tmp_path)
+        agents, qd = gap_study([0.0, 0.1, 0.3, 0.6])
+        swim = write_scaling_study(os.path.join(tmp, "results", "toy-scaling"), qd, agents)
+        particles = write_series_study(os.path.join(tmp, "results", "toy-series"),
+                                       [0.2, 0.2, 0.2, 0.2], [0.1, 0.1])
+        out = os.path.join(tmp, "docs", "SCALING.md")
+        figures = os.path.join(tmp, "docs", "figures", "scaling")
+        code, err = run_in_process("--results", swim, "--results", particles, "--out", out,
+                                   "--figures", figures, figures=True)
+        assert code == 0, err
+        with open(out) as f:
+            text = f.read()
+        assert text.startswith("# Mix-ME scaling studies\n")
+        assert ("Generated from the recorded files alone by `mixme study report --plan "
+                "studies/toy-scaling.yaml --plan studies/toy-series.yaml") in text
+        assert "- [toy-scaling](#mix-me-scaling-study-toy-scaling)" in text
+        first = section(text, "## Mix-ME scaling study: toy-scaling")
+        second = section(text, "## Mix-ME scaling study: toy-series")
+        assert "**Verdict: supported** at this budget, on both QD scores." in first
+        assert "**Verdict: not shown** at this budget (series: the plan's settings)" in second
+        assert "### Verdict: does mixing elites pay more as agents grow?" in first
+        # each study's figures in its own folder; the YAML comments inside the fenced plan
+        # are not demoted
+        for name in ("toy-scaling", "toy-series"):
+            assert os.path.isfile(os.path.join(figures, name, "scaling.png"))
+            assert f"![scaling](figures/scaling/{name}/scaling.png)" in text
+        assert "```yaml\n# a synthetic scaling study\nname: toy-scaling" in text
