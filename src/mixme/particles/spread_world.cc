@@ -1,5 +1,6 @@
 #include "mixme/particles/spread_world.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mixme/core/error.h"
@@ -206,28 +207,36 @@ void SpreadWorld::compute_rewards() {
   rewards_.team = team;
 }
 
+namespace {
+
+// out[2k], out[2k + 1] = xy[2k] - px, xy[2k + 1] - py for k < pairs: the positions of xy
+// relative to (px, py), converted once. Straight-line pairs, so the compiler vectorises it.
+template <typename T>
+void relative_positions(const double* xy, std::size_t pairs, double px, double py, T* out) {
+  for (std::size_t k = 0; k < pairs; ++k) {
+    out[2 * k] = static_cast<T>(xy[2 * k] - px);
+    out[2 * k + 1] = static_cast<T>(xy[2 * k + 1] - py);
+  }
+}
+
+}  // namespace
+
 template <typename T>
 void SpreadWorld::observe_as(std::size_t i, T* out, bool communication) const {
   const double px = pos_[2 * i], py = pos_[2 * i + 1];
-  std::size_t o = 0;
-  out[o++] = static_cast<T>(vel_[2 * i]);
-  out[o++] = static_cast<T>(vel_[2 * i + 1]);
-  out[o++] = static_cast<T>(px);
-  out[o++] = static_cast<T>(py);
-  for (std::size_t l = 0; l < n_; ++l) {
-    out[o++] = static_cast<T>(landmarks_[2 * l] - px);
-    out[o++] = static_cast<T>(landmarks_[2 * l + 1] - py);
-  }
-  for (std::size_t j = 0; j < n_; ++j) {
-    if (j == i) continue;
-    out[o++] = static_cast<T>(pos_[2 * j] - px);
-    out[o++] = static_cast<T>(pos_[2 * j + 1] - py);
-  }
+  out[0] = static_cast<T>(vel_[2 * i]);
+  out[1] = static_cast<T>(vel_[2 * i + 1]);
+  out[2] = static_cast<T>(px);
+  out[3] = static_cast<T>(py);
+  T* o = out + 4;
+  relative_positions(landmarks_.data(), n_, px, py, o);  // every landmark
+  o += 2 * n_;
+  relative_positions(pos_.data(), i, px, py, o);  // the other agents, in index order
+  o += 2 * i;
+  relative_positions(pos_.data() + 2 * (i + 1), n_ - i - 1, px, py, o);
+  o += 2 * (n_ - i - 1);
   if (!communication) return;
-  for (std::size_t j = 0; j + 1 < n_; ++j) {  // silent agents: communication zeros
-    out[o++] = T(0);
-    out[o++] = T(0);
-  }
+  std::fill(o, o + 2 * (n_ - 1), T(0));  // silent agents: communication zeros
 }
 
 void SpreadWorld::observe(std::size_t i, double* out) const { observe_as(i, out, true); }
