@@ -99,6 +99,69 @@ TEST(SpreadWorld, FarAgentsFeelNoContactAtAll) {
   EXPECT_EQ(100.0 * 1e-3 * logaddexp0(-(1.06 - 0.3) / 1e-3), 0.0);
 }
 
+// The reference's step, pair by pair with no shortcut (PettingZoo's apply_environment_force
+// and integrate_state, as SpreadWorld::step documents them), for the bit-for-bit check below.
+void reference_step(std::size_t n, std::vector<double>& pos, std::vector<double>& vel,
+                    const std::vector<double>& u) {
+  std::vector<double> force = u;
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const double dx = pos[2 * a] - pos[2 * b], dy = pos[2 * a + 1] - pos[2 * b + 1];
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const double penetration = logaddexp0(-(dist - 0.3) / 1e-3) * 1e-3;
+      const double fx = 100.0 * dx / dist * penetration, fy = 100.0 * dy / dist * penetration;
+      force[2 * a] = fx + force[2 * a];
+      force[2 * a + 1] = fy + force[2 * a + 1];
+      force[2 * b] = -fx + force[2 * b];
+      force[2 * b + 1] = -fy + force[2 * b + 1];
+    }
+  }
+  for (std::size_t i = 0; i < 2 * n; ++i) {
+    vel[i] = vel[i] * (1.0 - 0.25);
+    vel[i] += (force[i] / 1.0) * 0.1;
+    pos[i] += vel[i] * 0.1;
+  }
+}
+
+TEST(SpreadWorld, SkippedContactsChangeNoBit) {
+  // The step skips pairs whose contact force provably rounds away (spread_world.cc,
+  // contact_is_negligible). Against the reference with every pair computed: crowded and
+  // sparse worlds, forces of every size, exact zeros (a clipped continuous action, a
+  // discrete one), 24-step episodes; the states must agree to the last bit.
+  Rng rng = Rng::stream(11, Purpose::kTask, 0);
+  std::size_t skipped_somewhere = 0;
+  for (std::size_t n : {2u, 3u, 6u, 24u, 48u}) {
+    for (int episode = 0; episode < 40; ++episode) {
+      SpreadWorld world(n, 0.5);
+      const double box = episode % 4 == 0 ? 0.3 : 1.0;  // a quarter of them crowded
+      std::vector<double> pos(2 * n), vel(2 * n), lm(2 * n);
+      for (double& p : pos) p = rng.uniform(-box, box);
+      for (double& v : vel) v = rng.uniform(-0.1, 0.1);
+      for (double& l : lm) l = rng.uniform(-1.0, 1.0);
+      world.set_state(pos.data(), vel.data(), lm.data());
+      for (int t = 0; t < 24; ++t) {
+        std::vector<double> u(2 * n);
+        for (double& f : u) {
+          const double r = rng.uniform(0.0, 1.0);
+          const double scale = std::ldexp(1.0, static_cast<int>(rng.uniform(-70.0, 12.0)));
+          f = r < 0.2 ? 0.0 : (r < 0.6 ? 5.0 * (r - 0.6) : scale * (r - 0.8));
+        }
+        for (std::size_t a = 0; a + 1 < n; ++a) {
+          const double dx = pos[2 * a] - pos[2 * a + 2], dy = pos[2 * a + 1] - pos[2 * a + 3];
+          if (dx * dx + dy * dy > 0.35 * 0.35 && u[2 * a] != 0.0) ++skipped_somewhere;
+        }
+        world.step(u.data());
+        reference_step(n, pos, vel, u);
+        for (std::size_t i = 0; i < 2 * n; ++i) {
+          ASSERT_EQ(world.agent_pos()[i], pos[i]) << "n " << n << " episode " << episode;
+          ASSERT_EQ(world.agent_vel()[i], vel[i]) << "n " << n << " episode " << episode;
+        }
+      }
+    }
+  }
+  EXPECT_GT(skipped_somewhere, 1000u);  // the shortcut's region was visited
+}
+
 TEST(SpreadWorld, ResetDrawsAgentsThenLandmarksUniformInTheBox) {
   SpreadWorld world(4, 0.5);
   Rng rng = Rng::stream(7, Purpose::kEnvReset, 3, 11);

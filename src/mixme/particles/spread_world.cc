@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "mixme/core/error.h"
 
@@ -15,6 +17,49 @@ using C = SpreadConstants;
 // pen = k * log1p(exp(-(d - 2r) / k)) and exp underflows to 0 once (d - 2r) / k > 745.2, i.e.
 // d > 2r + 0.7452. Skipping those pairs changes no bit.
 constexpr double kContactCutoff = 2.0 * C::kAgentSize + 0.75;
+
+// A pair's contact force, judged without computing it (no sqrt, division or exp): whether
+// adding it (the x, y components, +- to the two agents) would leave all four force
+// components unchanged, so that skipping the pair gives the same bits.
+//
+// Let g >= 2^e be the smallest |component| of the two agents' forces so far. For
+// d2 >= T(e)^2 with T(e) = 2r + k ln2 (55.5 - e) (k = 0.001 the contact margin), the
+// reference computes dist = sqrt(d2) >= T(e) (1 - 2^-52) and x = -(dist - 2r) / k with
+// -x log2(e) > 54 - e, so logaddexp0(x) <= exp(x) < 2^-(54 - e) (exp's 1-ulp error is far
+// inside the factor 2 of slack), the penetration exp(x) k < 2^-(54 - e) 2^-9 and each
+// component |100 dx / dist * penetration| < 2^7 2^-9 2^-(54 - e) = 2^(e - 56) <= g 2^-56:
+// below half an ulp of every component (ulp(g) / 2 > g 2^-54), which rounds g + f back to g.
+// Only e in [kMinExponent, kMaxExponent] is used (a zero, subnormal, huge or non-finite
+// component: the pair is computed). Most pairs of a crowded world are a few agent sizes
+// apart, where exp(x) ~ 1e-30 against forces ~ 1.
+constexpr int kMinExponent = -64, kMaxExponent = 16;
+
+struct NegligibleContactTable {
+  double min_d2[kMaxExponent - kMinExponent + 1];
+  NegligibleContactTable() {
+    for (int e = kMinExponent; e <= kMaxExponent; ++e) {
+      const double t = 2.0 * C::kAgentSize + C::kContactMargin * M_LN2 * (55.5 - e);
+      min_d2[e - kMinExponent] = t * t;
+    }
+  }
+};
+
+// The exponent e of the smallest |component| (2^e <= g < 2^(e+1)), or kMaxExponent + 1
+// when it is outside [kMinExponent, kMaxExponent] (zero, subnormal, huge, inf, NaN).
+int smallest_force_exponent(const double* fa, const double* fb) {
+  const double g = std::fmin(std::fmin(std::fabs(fa[0]), std::fabs(fa[1])),
+                             std::fmin(std::fabs(fb[0]), std::fabs(fb[1])));
+  std::uint64_t bits;
+  std::memcpy(&bits, &g, sizeof(bits));
+  const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  return (g >= 0.0 && e >= kMinExponent && e <= kMaxExponent) ? e : kMaxExponent + 1;
+}
+
+bool contact_is_negligible(double d2, const double* fa, const double* fb) {
+  static const NegligibleContactTable table;
+  const int e = smallest_force_exponent(fa, fb);
+  return e <= kMaxExponent && d2 >= table.min_d2[e - kMinExponent];
+}
 
 }  // namespace
 
@@ -133,6 +178,7 @@ void SpreadWorld::step(const double* u) {
       const double dy = pos_[2 * a + 1] - pos_[2 * b + 1];
       const double d2 = dx * dx + dy * dy;
       if (d2 > kContactCutoff * kContactCutoff) continue;  // the force is exactly 0
+      if (contact_is_negligible(d2, &force_[2 * a], &force_[2 * b])) continue;
       const double dist = std::sqrt(d2);
       const double penetration = logaddexp0(-(dist - dist_min) / k) * k;
       const double fx = C::kContactForce * dx / dist * penetration;
