@@ -43,10 +43,15 @@ MIN_SEEDS = 2            # fewer seeds on either side: no test, the comparison i
 METHOD_ORDER = ("single", "naive", "mixme")
 
 
-METHOD_LABELS = {"single": "SA-ME", "naive": "Naive MA-ME", "mixme": "Mix-ME"}
+GRADIENT_METHODS = ("pga-mixme", "pga-naive", "pga-single")   # PGA-ME for teams (docs/PGA.md)
 
 
-METHOD_COLOURS = {"single": "#1f77b4", "naive": "#ff7f0e", "mixme": "#2ca02c"}
+METHOD_LABELS = {"single": "SA-ME", "naive": "Naive MA-ME", "mixme": "Mix-ME",
+                 "pga-mixme": "Mix-PGA-ME", "pga-naive": "MA-PGA-ME", "pga-single": "SA-PGA-ME"}
+
+
+METHOD_COLOURS = {"single": "#1f77b4", "naive": "#ff7f0e", "mixme": "#2ca02c",
+                  "pga-mixme": "#d62728", "pga-naive": "#9467bd", "pga-single": "#8c564b"}
 
 
 EXTRA_COLOURS = ("#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf")

@@ -12,7 +12,7 @@ from typing import Any, Iterable, Optional
 
 import numpy as np
 
-from .constants import GENERALISATION_NEEDED, METRICS_NEEDED, SUMMARY_KEYS
+from .constants import GENERALISATION_NEEDED, GRADIENT_METHODS, METRICS_NEEDED, SUMMARY_KEYS
 from .errors import StudyError
 from .groups import group_sort_key
 
@@ -340,3 +340,10 @@ def is_scaling_study(study: Study) -> bool:
     """One robot whose variants have at least two different numbers of agents."""
     counts = set(variant_agents(study).values())
     return len(counts) >= 2 and len(set(study.robots())) == 1
+
+
+def is_gradient_study(study: Study) -> bool:
+    """A plan (or finished units) with a gradient-assisted method: pga-mixme, pga-naive or
+    pga-single (docs/PGA.md)."""
+    methods = set(plan_methods(study.plan)) | {u.method for u in study.units}
+    return bool(methods & set(GRADIENT_METHODS))

@@ -1,5 +1,5 @@
-"""Which report a set of study folders gets (main, with variant and policy size, or
-scaling), and writing it with its figures."""
+"""Which report a set of study folders gets (main, with variant and policy size, scaling, or
+gradient), and writing it with its figures."""
 
 from __future__ import annotations
 
@@ -10,9 +10,10 @@ from .constants import ALPHA, PLAN_FILE, REPORT
 from .errors import StudyError
 from .figures import (
     figure_generalisation, figure_learning_curves, figure_policy_size, figure_relative)
+from .gradient import report_gradient
 from .report import protocol_of, read_notes, render_report
 from .scaling import report_scaling
-from .units import is_scaling_study, read_study
+from .units import is_gradient_study, is_scaling_study, read_study
 
 
 # the source tree: python/mixme_study/ -> python/ -> the repository
@@ -31,10 +32,36 @@ def _studies_dir(results: str, override: Optional[str]) -> Optional[str]:
     return None
 
 
+def _notes_texts(studies: list, studies_dir: Optional[str]) -> dict:
+    """plan name -> the text of studies/<plan>-notes.md, for the plans that have one."""
+    notes = {}
+    for s in studies:
+        sdir = _studies_dir(s.folder, studies_dir)
+        notes_path = os.path.join(sdir, f"{s.name}-notes.md") if sdir else None
+        if notes_path and os.path.isfile(notes_path):
+            with open(notes_path) as f:
+                notes[s.name] = f.read()
+    return notes
+
+
 def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
            studies_dir: Optional[str] = None, alpha: float = ALPHA) -> dict:
     """Reads the study folders, writes figures and the Markdown report; returns the paths."""
     studies = [read_study(r) for r in results]
+    gradient = [s for s in studies if is_gradient_study(s)]
+    if gradient:
+        if len(gradient) < len(studies):
+            other = next(s for s in studies if not is_gradient_study(s))
+            raise StudyError(f"{gradient[0].folder}: a gradient study (methods pga-*) is "
+                             f"reported with other gradient studies only, not with "
+                             f"{other.folder}; give only gradient plans' --results (or --plan)")
+        if os.path.basename(out) == "RESULTS.md":
+            # `mixme study report` defaults to --out RESULTS.md, the main study's report
+            raise StudyError(f"{gradient[0].folder} is a gradient study (methods pga-*): its "
+                             f"report does not replace RESULTS.md; give --out docs/PGA.md (and "
+                             f"--figures docs/figures/pga)")
+        return report_gradient(gradient if len(gradient) > 1 else gradient[0], out,
+                               figures_dir, x, alpha, _notes_texts(gradient, studies_dir))
     scaling = [s for s in studies if is_scaling_study(s)]
     if scaling:
         if len(scaling) < len(studies):
@@ -48,15 +75,8 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
             raise StudyError(f"{scaling[0].folder} is a scaling study: its report does not "
                              f"replace RESULTS.md; give --out docs/SCALING.md (and --figures "
                              f"docs/figures/scaling)")
-        notes = {}
-        for s in scaling:
-            sdir = _studies_dir(s.folder, studies_dir)
-            notes_path = os.path.join(sdir, f"{s.name}-notes.md") if sdir else None
-            if notes_path and os.path.isfile(notes_path):
-                with open(notes_path) as f:
-                    notes[s.name] = f.read()
         return report_scaling(scaling if len(scaling) > 1 else scaling[0], out, figures_dir, x,
-                              alpha, notes)
+                              alpha, _notes_texts(scaling, studies_dir))
     mains = [s for s in studies if not s.is_policy_size]
     policies = [s for s in studies if s.is_policy_size]
     # the main study: the one recorded under the paper's evaluation protocol (per-slot reset
