@@ -167,6 +167,10 @@ def _p(p: float) -> str:
     return f"{p:.3g}" if p is not None and math.isfinite(p) else "-"
 
 
+def _units(n: int) -> str:
+    return f"{n} unit{'s' if n != 1 else ''}"
+
+
 def _seeds(r: PairResult, c) -> str:
     return f"{len(c.values_a)} vs {len(c.values_b)} seeds"
 
@@ -176,7 +180,7 @@ def verdict_cell(r: PairResult, key: str) -> str:
     v, pd, pe = r.verdicts[key]
     c = r.comps["max" if key == "max" else "qd_score" if key == "qd" else key]
     if v == PENDING:
-        return (f"pending ({_seeds(r, c)}" + (f"; {len(r.waiting)} units pending"
+        return (f"pending ({_seeds(r, c)}" + (f"; {_units(len(r.waiting))} pending"
                                               if r.waiting else "") + ")")
     if key == "qd":
         if v == DEPENDS:
@@ -236,7 +240,7 @@ def comparison_rows(q: Question, rs: list, m: int, alpha: float) -> list:
                 stats, u, power, tost = "- | - | - | -", "-", "-", "-"
             label = QUANTITY_LABELS.get(c.quantity, c.quantity)
             why = ("" if v != PENDING else
-                   f" ({len(r.waiting)} units pending)" if r.waiting else f" ({c.pending})")
+                   f" ({_units(len(r.waiting))} pending)" if r.waiting else f" ({c.pending})")
             lines.append(f"| {r.robot} | {label} | {group_label(r.a)} vs {group_label(r.b)} | "
                          f"{ma} ({na}) | {mb} ({nb}) | {stats} | {_p(pd)} | {tost} | {_p(pe)} | "
                          f"{u} | {power} | **{v}**{why} |")
@@ -244,6 +248,7 @@ def comparison_rows(q: Question, rs: list, m: int, alpha: float) -> list:
 
 
 def summary_sentence(q: Question, rs: list) -> str:
+    """The question's verdicts in one sentence, robots grouped by verdict."""
     parts = []
     for what, key in (("QD score", "qd"), ("max fitness", "max")):
         counts = {}
@@ -253,7 +258,8 @@ def summary_sentence(q: Question, rs: list) -> str:
                            else ""))
         parts.append(f"{what}: " + "; ".join(f"{v} on {', '.join(where)}"
                                              for v, where in counts.items()))
-    return "So far: " + ". ".join(parts) + "."
+    waiting = any(r.waiting for r in rs)
+    return ("So far: " if waiting else "Verdicts: ") + ". ".join(parts) + "."
 
 
 def rule_lines(study: Study, alpha: float, n: int) -> list:
@@ -316,7 +322,7 @@ def papers_lines() -> list:
             "with a conjecture about performance and max fitness and no experiment. Every "
             "question below is therefore an **extension** of the paper, not a claim of it.",
             "",
-            "The PGA-ME paper (Nilsson and Cully 2021, `nilsson2021policy` above) is a "
+            "The PGA-ME paper (Nilsson and Cully 2021, `nilsson2021policy` above) describes a "
             "single-agent method; its text is not among this project's references, so this "
             "report quotes none of its results. What is known (shared/reference/PGA-ME.md): "
             "QDax's PGA-ME, whose settings this implementation follows except for four scaled "

@@ -41,9 +41,11 @@ def shape(kind, t):
 
 def write_unit(root, robot, method, seed, *, variant=None, agents=1, qd=100.0, coverage=0.5,
                max_fitness=10.0, kind="saturating", generalisation=None, hidden=64,
-               core=(60.0, 6.0), plan="toy", metrics_text=None, summary_extra=None):
+               core=(60.0, 6.0), plan="toy", metrics_text=None, summary_extra=None,
+               extra_columns=None):
     """One finished unit folder; generalisation: perturbation -> max-of-median values at
-    MULTIPLIERS[perturbation] (None: no CSVs)."""
+    MULTIPLIERS[perturbation] (None: no CSVs); extra_columns: name -> one value per metrics row
+    (ITERATIONS + 1), appended after COLUMNS."""
     group = f"{method}-{variant}" if variant else method
     folder = os.path.join(root, robot, group, f"seed{seed}")
     os.makedirs(folder, exist_ok=True)
@@ -54,12 +56,13 @@ def write_unit(root, robot, method, seed, *, variant=None, agents=1, qd=100.0, c
         yaml.safe_dump(config, f)
     it = np.arange(ITERATIONS + 1)
     t = it / ITERATIONS
-    rows = [",".join(COLUMNS)]
+    extra_columns = extra_columns or {}
+    rows = [",".join(COLUMNS + list(extra_columns))]
     for i, ti in zip(it, t):
         s = float(shape(kind, ti))
         values = [i, (i + 1) * BATCH, (i + 1) * BATCH * EPISODE, 0.5 * i, qd * s, qd * s - 1,
                   coverage * s, max_fitness * s, max_fitness * s / 2, int(CELLS * coverage * s),
-                  BATCH, 0, 0, 1, 0, 0, 1]
+                  BATCH, 0, 0, 1, 0, 0, 1] + [v[i] for v in extra_columns.values()]
         rows.append(",".join(f"{v:.10g}" for v in values))
     with open(os.path.join(folder, "metrics.csv"), "w") as f:
         f.write(metrics_text if metrics_text is not None else "\n".join(rows) + "\n")
@@ -199,6 +202,43 @@ def make_toy_policy(results):
                 write_unit(root, "ant", method, seed, variant=f"h{h}", hidden=h,
                            agents=4 if method == "mixme" else 1, qd=qd, plan="toy-policy")
     return root
+
+
+# A gradient study (studies/pga-cpu-scale.yaml's shape): Mix-ME and the three PGA methods.
+PGA_METHODS = ["mixme", "pga-mixme", "pga-naive", "pga-single"]
+
+
+def write_pga_plan(root, robots, seeds, name="toy-pga"):
+    """plan.yaml and units.json of a gradient plan: robots x PGA_METHODS x seeds, corrected
+    metrics, no generalisation."""
+    os.makedirs(root, exist_ok=True)
+    plan = {"name": name, "description": f"synthetic gradient study {name}", "robots": robots,
+            "methods": PGA_METHODS, "seeds": list(seeds),
+            "base": "../configs/paper/{robot}-mixme.yaml", "set": {"checkpoint_every": 10},
+            "budget": {r: {"iterations": ITERATIONS, "batch_size": BATCH,
+                           "episode_length": EPISODE} for r in robots},
+            "correction": {"episodes": 8, "max_step_share": 0.45}}
+    write_plan_files(root, plan, header="# a synthetic gradient study\n# Estimated cost: about "
+                                        "1 core-hour\n")
+
+
+def write_pga_unit(root, robot, method, seed, qd, raw, max_fitness, corrected_max,
+                   core=(100.0, 0.0, 10.0), agents=None, plan="toy-pga", extra_columns=None):
+    """A finished unit of a gradient study with the given final values; core = core-seconds
+    of (training, generalisation, corrected metrics)."""
+    agents = agents if agents is not None else 1 if method == "pga-single" else 3
+    cells = int(CELLS * 0.5)
+    corrected = {"episodes": 8, "qd_score": 0.8 * qd, "qd_score_raw": 0.8 * raw,
+                 "coverage": 0.4, "max_fitness": corrected_max, "num_elites": cells,
+                 "core_seconds": core[2]}
+    extra = {"qd_score_raw": raw, "num_elites": cells, "mean_fitness": raw / cells,
+             "reset_states": "per_episode", "corrected": corrected,
+             "core_seconds": {"train": core[0], "generalise": core[1], "correct": core[2]},
+             "wall_seconds": {"train": core[0] / 2, "generalise": core[1] / 2,
+                              "correct": core[2] / 2}}
+    return write_unit(root, robot, method, seed, agents=agents, qd=qd, coverage=0.5,
+                      max_fitness=max_fitness, plan=plan, summary_extra=extra,
+                      extra_columns=extra_columns)
 
 
 def main(out):
