@@ -320,7 +320,8 @@ def papers_lines() -> list:
     return [f"> {PAPER_FUTURE_WORK[0]} ({PAPER} {PAPER_FUTURE_WORK[1]})", "",
             "That is the only place the Mix-ME paper speaks of policy gradients: as future work, "
             "with a conjecture about performance and max fitness and no experiment. Every "
-            "question below is therefore an **extension** of the paper, not a claim of it.",
+            "question of this report is therefore an **extension** of the paper, not a claim of "
+            "it.",
             "",
             "The PGA-ME paper (Nilsson and Cully 2021, `nilsson2021policy` above) describes a "
             "single-agent method; its text is not among this project's references, so this "
