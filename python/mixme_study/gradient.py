@@ -654,8 +654,9 @@ def render_gradient_report(study: Study, figures: dict, sources: dict, out_path:
         pairs = " and ".join(f"{group_label(a)} vs {group_label(b)}" for a, b in q.pairs)
         L += [f"{q.number}. **{q.title}** {pairs}, on each robot ({len(study.robots())}): QD "
               f"score with the offset and the raw sum of fitnesses (one QD verdict), and max "
-              f"fitness; Holm over m = {family_size(q, study)} comparisons per QD definition. "
-              f"{q.paper}"]
+              f"fitness: {3 * len(q.pairs) * len(study.robots())} comparisons, Holm over m = "
+              f"{family_size(q, study)} comparisons per QD definition (its QD comparisons on "
+              f"that definition and the max fitness ones). {q.paper}"]
     L += ["", "### Verdicts", "",
           "Each cell: the verdict, the relative difference of means (A - B) / |B| with its 95% "
           "delta-method t interval and the Holm-adjusted p (the rule below; every comparison "

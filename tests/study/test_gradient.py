@@ -177,8 +177,8 @@ class TestGradientStudy:
         assert head.index("1. **Does adding policy gradients help Mix-ME?** Mix-PGA-ME vs "
                           "Mix-ME") < head.index("2. **Does Mix-ME's crossover help PGA-ME?**")
         assert "MA-PGA-ME vs SA-PGA-ME and Mix-PGA-ME vs SA-PGA-ME" in head
-        assert "Holm over m = 4 comparisons per QD definition" in head      # 2 robots x 1 pair
-        assert "Holm over m = 8 comparisons per QD definition" in head      # 2 robots x 2 pairs
+        assert "fitness: 6 comparisons, Holm over m = 4 comparisons per QD definition" in head
+        assert "fitness: 12 comparisons, Holm over m = 8 comparisons per QD definition" in head
         assert "paper.tex L453-454" in head
         assert "an **extension** of the paper, not a claim of it" in self.text
         assert "Another avenue to explore is multi-agent extensions" in self.text
