@@ -78,8 +78,8 @@ QUESTIONS = (
              (("pga-naive", "pga-single"), ("pga-mixme", "pga-single")),
              "No paper claims it. The Mix-ME paper's comparisons of multi-agent and "
              "single-agent policies (RESULTS.md) are of MAP-Elites without gradients; "
-             "single-agent PGA-ME is QDax's algorithm, whose own paper compares it with "
-             "single-agent MAP-Elites, a pair this plan does not hold."),
+             "single-agent PGA-ME is QDax's algorithm, and single-agent MAP-Elites (SA-ME), "
+             "the baseline a gradient method would be set against, is not in this plan."),
 )
 
 
