@@ -1,6 +1,6 @@
 // Run by mpirun (see extra.cmake, 2 and 8 ranks). Checks that MpiEvaluator over all ranks gives
 // bitwise the results of one process, for uneven, tiny and empty batches (fewer teams than
-// ranks included), on the fixture and a real robot.
+// ranks included), on the fixture and a real robot, with and without transitions.
 // With --fail-on-rank R, rank R's evaluator throws: the job must abort with the message.
 #include <cstdio>
 #include <cstring>
@@ -36,6 +36,7 @@ bool same(const Evaluations& a, const Evaluations& b, const std::string& what) {
   // Compare bits, not values: NaN fitness must match too.
   bool bits = a.fitness.size() == b.fitness.size();
   for (std::size_t i = 0; bits && i < a.fitness.size(); ++i) {
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bits, NaN included
     bits = std::memcmp(&a.fitness[i], &b.fitness[i], sizeof(double)) == 0;
   }
   std::printf("%-40s %zu teams, %llu steps: %s\n", what.c_str(), a.size(),
@@ -116,6 +117,29 @@ int main(int argc, char** argv) {
       mpi.evaluate(teams, {5, 9, 70}, &distributed);
       hopper.evaluator().evaluate(teams, {5, 9, 70}, &single);
       ok &= same(distributed, single, "hopper, batch of " + std::to_string(n));
+    }
+    // With transitions (the gradient methods): every team's rows come back to rank 0, the
+    // bits and order of one process's.
+    for (std::size_t n : {7u, 61u}) {
+      TeamBatch teams(hopper.spec().layout, n);
+      hopper.initialise(&teams, 4);
+      Evaluations distributed, single;
+      distributed.record_transitions = single.record_transitions = true;
+      mpi.evaluate(teams, {6, 2, 30}, &distributed);
+      hopper.evaluator().evaluate(teams, {6, 2, 30}, &single);
+      bool rows = distributed.record_transitions && distributed.transitions.size() == n &&
+                  single.transitions.size() == n;
+      std::size_t count = 0;
+      for (std::size_t b = 0; rows && b < n; ++b) {
+        const Transitions &d = distributed.transitions[b], &s = single.transitions[b];
+        rows = d.shape == s.shape && d.rows.size() == s.rows.size() && s.size() > 0 &&
+               std::memcmp(d.rows.data(), s.rows.data(), s.rows.size() * sizeof(float)) == 0;
+        count += s.size();
+      }
+      std::printf("%-40s %zu transitions: %s\n",
+                  ("hopper transitions, batch of " + std::to_string(n)).c_str(), count,
+                  rows ? "identical" : "DIFFERENT");
+      ok &= rows && same(distributed, single, "hopper recording, batch of " + std::to_string(n));
     }
   }
   std::printf("%s\n", ok ? "MPI CHECK PASSED" : "MPI CHECK FAILED");

@@ -12,6 +12,10 @@
 // of Open MPI's spinning, so they leave the cores to the busy ranks. A chunk
 // [begin, begin + n) is evaluated with EvaluationKey{seed, iteration, first_index + begin},
 // so the results are bitwise those of a single process for any rank count and any schedule.
+// When the caller asks for transitions (Evaluations::record_transitions, the gradient
+// methods), every rank records its chunks' and a worker sends a chunk's rows right after its
+// results; rank 0 places team b's rows at transitions[b], so the batch's transitions are
+// bitwise the single process's too, and its replay buffer fills in the same order.
 // An exception on any rank prints "mixme: MPI rank <r>: <what>" and aborts the whole job
 // (MPI_Abort) instead of leaving the other ranks waiting.
 
