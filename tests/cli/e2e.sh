@@ -293,12 +293,14 @@ PY
     expect_exit 0 "$MIXME" train --resume one --set iterations=4 --quiet
     cut -d, -f1-3,5- one/metrics.csv >one.csv; cut -d, -f1-3,5- two/metrics.csv >two.csv
     cmp -s one.csv two.csv || fail "metrics differ after resume"
-    # A PGA-ME method is refused under several ranks, with the reason.
-    $MIXME_MPIEXEC -n 2 --allow-run-as-root --oversubscribe "$MIXME" train --env hopper \
-      --method pga-naive --set iterations=1 --set batch_size=4 --set episode_length=5 \
-      --set policy.hidden=4 --set archive.cells=8 --set archive.cvt_samples=100 --set threads=1 \
-      --out pga --quiet >out.txt 2>err.txt && fail "pga-naive under 2 ranks was not refused"
-    grep -q "cannot run under MPI" err.txt || fail "MPI refusal not explained: $(cat err.txt)"
+    # A PGA-ME method over 2 ranks: the run of one process (transitions travel to rank 0).
+    pga=(train --env hopper --method pga-naive --set iterations=2 --set batch_size=4
+         --set episode_length=5 --set policy.hidden=4 --set archive.cells=8
+         --set archive.cvt_samples=100 --set threads=1 --seed 2 --quiet)
+    expect_exit 0 "$MIXME" "${pga[@]}" --out pga_one
+    expect_exit 0 $MIXME_MPIEXEC -n 2 --allow-run-as-root --oversubscribe "$MIXME" "${pga[@]}" --out pga_two
+    cut -d, -f1-3,5- pga_one/metrics.csv >one.csv; cut -d, -f1-3,5- pga_two/metrics.csv >two.csv
+    cmp -s one.csv two.csv || { diff one.csv two.csv >&2; fail "pga-naive differs between 1 and 2 ranks"; }
     ;;
   bad_inputs)
     # expect_error PATTERN cmd...: exit 2 with "mixme: error:" and PATTERN on stderr.

@@ -106,6 +106,22 @@ SRUN
     grep -q 'group 1: ' out.txt || fail "group 1 ran no unit"
     [ "$(find four -name summary.json | wc -l)" = 4 ] || fail "4 ranks in 2 groups did not record all 4 units"
     same_results one four
+    # A PGA-ME unit over 2 ranks: its transitions travel to the leader, the unit is one process's.
+    cat > studies/tiny-pga.yaml <<'PLAN'
+name: tiny-pga
+robots: [hopper]
+methods: [pga-mixme]
+seeds: 1
+set: {iterations: 2, batch_size: 8, episode_length: 25, checkpoint_every: 1, threads: 1,
+      policy.hidden: [8], archive: {cells: 16, cvt_samples: 500}, td3.buffer: 300,
+      td3.critic_steps: 6, td3.batch: 16, td3.hidden: 16, pg.steps: 3, pg.batch: 16}
+generalisation: {episodes: 2, elites: 2, multipliers: {gravity: [0.5]}}
+PLAN
+    expect_exit 0 "$MIXME" study run --plan studies/tiny-pga.yaml --quiet --results pga_one \
+      --runs pga_one_runs
+    expect_exit 0 "${MPI[@]}" "$MIXME" study run --plan studies/tiny-pga.yaml --quiet \
+      --results pga_two --runs pga_two_runs --ranks-per-unit 2
+    same_results pga_one pga_two
     expect_exit 2 "${MPI[@]}" "$MIXME" study run --plan studies/tiny.yaml --ranks-per-unit 3
     grep -q "give a divisor of the job's 2 ranks" err.txt out.txt || fail "--ranks-per-unit 3 of 2 accepted"
     expect_exit 2 "$MIXME" study run --plan studies/tiny.yaml --ranks-per-unit 2

@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "mixme/core/error.h"
 #include "mixme/experiment/experiment.h"
 #include "mixme/experiment/stop_signal.h"
 #ifdef MIXME_WITH_MPI
@@ -132,13 +131,6 @@ TrainResult train_on_ranks(const std::function<TrainResult(const TrainOptions&)>
   if (MpiSession::launched_by_mpi()) {
     MpiSession session;
     if (session.size() > 1) {
-      const ExperimentConfig cfg = worker_config();
-      if (uses_gradients(cfg)) {
-        throw InputError("method " + cfg.method + " (mix.pg > 0) cannot run under MPI with " +
-                         std::to_string(session.size()) +
-                         " ranks: its replay buffer is filled from the transitions of this "
-                         "process's own rollouts; run it without mpirun (threads scale it)");
-      }
       TrainResult result;
       result.status = RunStatus::kFinished;  // what a worker rank returns
       lead_or_serve(

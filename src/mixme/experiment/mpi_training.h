@@ -22,7 +22,8 @@ bool is_mpi_worker_rank();
 // train(options) once. Under an MPI launch of several ranks, rank 0 runs it with its batches
 // scored over every rank (options.evaluator_for: an MpiEvaluator), and the other ranks serve
 // them with the task of worker_config(), writing nothing, and return status kFinished at
-// iteration 0.
+// iteration 0. Every method runs so, the gradient ones (mix.pg > 0) too: their transitions
+// come back with the results, and their replay buffer and gradient steps live on rank 0.
 TrainResult train_on_ranks(const std::function<TrainResult(const TrainOptions&)>& train,
                            const std::function<ExperimentConfig()>& worker_config,
                            TrainOptions options);

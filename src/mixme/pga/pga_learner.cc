@@ -93,8 +93,8 @@ void PgaLearner::learn(const TeamBatch& batch, const Evaluations& evals, std::ui
     throw InputError(
         "the policy-gradient operator (mix.pg > 0, methods pga-*) learns from the transitions "
         "of the task's own rollouts, and these evaluations carry none: evaluate with the "
-        "task's evaluator (mixme train; in Python MapElites.step() or run() without an "
-        "evaluator); MPI runs are not supported");
+        "task's evaluator (mixme train, also under mpirun; in Python MapElites.step() or run() "
+        "without an evaluator)");
   }
   for (const Transitions& t : evals.transitions) buffer_.add(t);
   if (!td3_.initialised()) td3_.initialise(batch.team(0), seed);
