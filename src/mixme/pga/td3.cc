@@ -187,6 +187,20 @@ void Td3::q1_action_gradient(const Gene* critic, std::size_t n) {
   }
 }
 
+Gene* Td3::agent_backward(std::size_t i, std::size_t n) {
+  const PgaAgent& ag = agents_[i];
+  const std::size_t out = ag.shape.output;
+  std::vector<float>& g = agent_grad_[i];
+  g.resize(n * out);
+  for (std::size_t b = 0; b < n; ++b) {
+    for (std::size_t k = 0; k < out; ++k)
+      g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
+  }
+  Gene* grad = grad_team_.data() + layout_.agent_offset(i);
+  agent_nets_[i].backward(g.data(), grad, nullptr);
+  return grad;
+}
+
 void Td3::train(const ReplayBuffer& buffer, std::uint64_t seed, std::uint64_t iteration,
                 std::size_t steps) {
   if (!initialised_) throw std::logic_error("Td3::train before initialise");
@@ -235,17 +249,7 @@ void Td3::train(const ReplayBuffer& buffer, std::uint64_t seed, std::uint64_t it
       act(actor_.data(), o_.data(), n, joint_.data());
       critic_input(s_.data(), joint_.data(), n);
       q1_action_gradient(critic_.data(), n);
-      for (std::size_t i = 0; i < agents_.size(); ++i) {
-        const PgaAgent& ag = agents_[i];
-        const std::size_t out = ag.shape.output;
-        std::vector<float>& g = agent_grad_[i];
-        g.resize(n * out);
-        for (std::size_t b = 0; b < n; ++b) {
-          for (std::size_t k = 0; k < out; ++k)
-            g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
-        }
-        agent_nets_[i].backward(g.data(), grad_team_.data() + layout_.agent_offset(i), nullptr);
-      }
+      for (std::size_t i = 0; i < agents_.size(); ++i) agent_backward(i, n);
       actor_adam_.step(actor_.data(), grad_team_.data());
       soft_update(&target_actor_, actor_, config_.tau);
     }
@@ -270,18 +274,7 @@ void Td3::policy_gradient(const ReplayBuffer& buffer, const std::vector<std::siz
     critic_input(s_.data(), joint_.data(), n);
     q1_action_gradient(critic_.data(), n);
     for (std::size_t i = 0; i < agents_.size(); ++i) {
-      if (!vary[i]) continue;
-      const PgaAgent& ag = agents_[i];
-      const std::size_t out = ag.shape.output;
-      std::vector<float>& g = agent_grad_[i];
-      g.resize(n * out);
-      for (std::size_t b = 0; b < n; ++b) {
-        for (std::size_t k = 0; k < out; ++k)
-          g[b * out + k] = grad_joint_[b * shape_.action + ag.actuators[k]];
-      }
-      Gene* grad = grad_team_.data() + layout_.agent_offset(i);
-      agent_nets_[i].backward(g.data(), grad, nullptr);
-      adams[i].step(child + layout_.agent_offset(i), grad);
+      if (vary[i]) adams[i].step(child + layout_.agent_offset(i), agent_backward(i, n));
     }
   }
 }

@@ -107,6 +107,9 @@ class Td3 {
   void critic_input(const float* state, const float* joint, std::size_t n);
   // d(-mean Q1)/d(joint action) at input_ (n rows) into grad_joint_ (n x action).
   void q1_action_gradient(const Gene* critic, std::size_t n);
+  // Agent i's columns of grad_joint_ (n rows) back through its network (the activations of
+  // the last act()) into its part of grad_team_, which it returns.
+  Gene* agent_backward(std::size_t i, std::size_t n);
 
   std::vector<PgaAgent> agents_;
   TransitionShape shape_;
