@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "../pga/pga_run_config.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -25,37 +26,13 @@ namespace {
 namespace fs = std::filesystem;
 using test_support::expect_same_run_state;
 using test_support::metrics_without_time;
+using test_support::pga_config;
 using test_support::read_text;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
   static const test_support::UniqueTempDir root("pga_run");
   return test_support::fresh_subdir(root, name);
-}
-
-// A tiny PGA run on hopper: 8 offspring of 50 steps, a 300-transition buffer (full after the
-// first batch), a 16-wide critic.
-ExperimentConfig pga_config(const std::string& method, std::uint64_t iterations,
-                            std::uint64_t threads = 2) {
-  ExperimentConfig cfg;
-  cfg.env = "hopper";
-  cfg.method = method;
-  cfg.batch_size = 8;
-  cfg.iterations = iterations;
-  cfg.episode_length = 50;
-  cfg.policy_hidden = {8};
-  cfg.archive_cells = 16;
-  cfg.archive_cvt_samples = 500;
-  cfg.threads = threads;
-  cfg.seed = 5;
-  cfg.variation.td3_buffer = 300;
-  cfg.variation.td3_critic_steps = 6;
-  cfg.variation.td3_batch = 16;
-  cfg.variation.td3_hidden = 16;
-  cfg.variation.pg_steps = 3;
-  cfg.variation.pg_batch = 16;
-  validate_config(&cfg);
-  return cfg;
 }
 
 TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
