@@ -89,13 +89,25 @@ std::vector<Gene> random_team(const std::vector<PgaAgent>& agents, std::uint64_t
   return team;
 }
 
+// A Td3 over n agents (hidden 8) on toy_buffer(n, 2000, truncated_junk): its greedy actor
+// from random_team(agents, 1), then `steps` critic steps of stream 7.
+struct ToyCritic {
+  ToyCritic(std::size_t n, std::size_t truncated_junk, std::size_t steps)
+      : buffer(toy_buffer(n, 2000, truncated_junk)),
+        agents(agents_of(n, 8)),
+        td3(agents, buffer.shape(), small_config()) {
+    td3.initialise(random_team(agents, 1).data(), 7);
+    td3.train(buffer, 7, 1, steps);
+  }
+  ReplayBuffer buffer;
+  std::vector<PgaAgent> agents;
+  Td3 td3;
+};
+
 TEST(Td3, CriticFitsAKnownQAndIgnoresTruncatedRows) {
   const std::size_t n = 2;
-  const ReplayBuffer buffer = toy_buffer(n, 2000, 400);
-  const std::vector<PgaAgent> agents = agents_of(n, 8);
-  Td3 td3(agents, buffer.shape(), small_config());
-  td3.initialise(random_team(agents, 1).data(), 7);
-  td3.train(buffer, 7, 1, 1500);
+  ToyCritic toy(n, 400, 1500);
+  Td3& td3 = toy.td3;
   EXPECT_EQ(td3.critic_steps(), 1500u);
   // Fresh points: both heads within a small error of r (variance of r about 0.5).
   Rng rng(99);
@@ -124,11 +136,10 @@ TEST(Td3, CriticFitsAKnownQAndIgnoresTruncatedRows) {
 
 TEST(Td3, PolicyGradientStepRaisesTheCriticsValueOfTheVariedAgentsOnly) {
   const std::size_t n = 2;
-  const ReplayBuffer buffer = toy_buffer(n, 2000, 0);
-  const std::vector<PgaAgent> agents = agents_of(n, 8);
-  Td3 td3(agents, buffer.shape(), small_config());
-  td3.initialise(random_team(agents, 1).data(), 7);
-  td3.train(buffer, 7, 1, 1000);
+  ToyCritic toy(n, 0, 1000);
+  const ReplayBuffer& buffer = toy.buffer;
+  const std::vector<PgaAgent>& agents = toy.agents;
+  Td3& td3 = toy.td3;
   const std::vector<Gene> parent = random_team(agents, 5);
   std::vector<std::size_t> all(buffer.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
