@@ -31,9 +31,7 @@ constinit const OperatorDef kUniformCrossoverOperator = {
     .parents = 2,
     .min_agents = 2,
     .purpose = static_cast<Purpose>(static_cast<std::uint64_t>(Purpose::kFirstExternal) + 1),
-    .max_group = 1,
-    .make = make,
-    .params = {}};
+    .make = make};
 
 // Registered (in the library: one line in operator_table.h).
 const OperatorRegistration kRegistration(kUniformCrossoverOperator);

@@ -91,8 +91,6 @@ void gaussian_mutation_many(std::size_t count, const Gene* const* parent, Gene* 
 constinit const OperatorDef kGaussianMutationOperator = {
     .name = "gaussian",
     .help = "batch share of Gaussian mutation (default: 0)",
-    .parents = 1,
-    .min_agents = 1,
     .purpose = Purpose::kGaussian,
     .max_group = kLockstepStreams,
     .make = make,

@@ -153,7 +153,6 @@ constinit const OperatorDef kIsolineOperator = {
     .name = "isoline",
     .help = "batch share of isoline (default: method)",
     .parents = 2,
-    .min_agents = 1,
     .purpose = Purpose::kIsoline,
     .max_group = kLockstepStreams,
     .make = make,

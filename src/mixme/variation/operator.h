@@ -54,23 +54,26 @@ struct OperatorCall {
   std::uint64_t iteration = 0;
 };
 
+// An entry is written with designated initialisers naming only what differs from the
+// defaults: one parent per offspring, any team size, one offspring per make() call, no
+// parameters, no check, metrics columns only at a share > 0, no learner.
 struct OperatorDef {
   // Names the mix.<name> share key, the emitted_<name>/added_<name> metrics columns and
   // the operator in messages.
   const char* name;
   const char* help;  // help of the mix.<name> key
   // Parents per offspring; 0 = one per agent of the team.
-  std::size_t parents;
+  std::size_t parents = 1;
   // Smallest team the operator works on (crossover: 2); mix.<name> > 0 with fewer agents is
   // an InputError.
-  std::size_t min_agents;
+  std::size_t min_agents = 1;
   // Stream of the operator's draws: Rng::stream(seed, purpose, iteration, slot).
   Purpose purpose;
   // Most offspring one make() call takes; > 1 lets an operator step several random streams
   // in lockstep (isoline). Consecutive slots of the operator are grouped up to this size.
-  std::size_t max_group;
-  void (*make)(const OperatorCall& call);
-  std::span<const OperatorParam> params;
+  std::size_t max_group = 1;
+  void (*make)(const OperatorCall& call) = nullptr;
+  std::span<const OperatorParam> params = {};  // none by default
   // Checks between parameters beyond their ranges (nullptr: none); throws InputError
   // naming the key.
   void (*check)(const VariationParams& params) = nullptr;

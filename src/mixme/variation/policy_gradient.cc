@@ -69,8 +69,6 @@ void check(const VariationParams& p) {
 constinit const OperatorDef kPolicyGradientOperator = {
     .name = "pg",
     .help = "batch share of policy-gradient variation, PGA-ME (default: 0; robots only)",
-    .parents = 1,
-    .min_agents = 1,
     .purpose = Purpose::kPolicyGradient,
     .max_group = std::numeric_limits<std::size_t>::max() / 4,
     .make = make,

@@ -48,9 +48,7 @@ constinit const OperatorDef kSbxOperator = {
     .name = "sbx",
     .help = "batch share of simulated binary crossover (default: 0)",
     .parents = 2,
-    .min_agents = 1,
     .purpose = Purpose::kSbx,
-    .max_group = 1,
     .make = make,
     .params = kParams,
 };

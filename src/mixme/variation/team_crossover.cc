@@ -29,9 +29,7 @@ constinit const OperatorDef kTeamCrossoverOperator = {
     .parents = 0,
     .min_agents = 2,
     .purpose = Purpose::kCrossover,
-    .max_group = 1,
     .make = make,
-    .params = {},
     .always_in_metrics = true,
 };
 
