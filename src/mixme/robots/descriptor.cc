@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "mixme/core/error.h"
+#include "mixme/core/name_table.h"
 #include "mixme/robots/registry.h"
 
 namespace mixme {
@@ -37,22 +38,11 @@ std::vector<DescriptorKind> descriptor_table() {
   return table;
 }
 
-std::vector<std::string> descriptor_kind_names() {
-  std::vector<std::string> names;
-  for (DescriptorKind kind : descriptor_table()) names.push_back(kind->name);
-  return names;
-}
+std::vector<std::string> descriptor_kind_names() { return table_names(descriptor_table()); }
 
 const char* descriptor_kind_name(DescriptorKind kind) { return kind ? kind->name : "unknown"; }
 
-std::string descriptor_kind_help() {
-  std::string help;
-  for (DescriptorKind kind : descriptor_table()) {
-    if (!help.empty()) help += " | ";
-    help += std::string(kind->name) + " (" + kind->help + ")";
-  }
-  return help;
-}
+std::string descriptor_kind_help() { return table_help(descriptor_table()); }
 
 DescriptorKind default_descriptor_kind() { return kDescriptorTable[0]; }
 

@@ -1,27 +1,17 @@
 #include "mixme/robots/integrator.h"
 
 #include "mixme/core/error.h"
+#include "mixme/core/name_table.h"
 
 namespace mixme {
 
-std::vector<std::string> integrator_names() {
-  std::vector<std::string> names;
-  for (const IntegratorDef& def : kIntegratorTable) names.push_back(def.name);
-  return names;
-}
+std::vector<std::string> integrator_names() { return table_names(kIntegratorTable); }
 
 const char* integrator_name(Integrator integrator) {
   return integrator ? integrator->name : "unknown";
 }
 
-std::string integrator_help() {
-  std::string help;
-  for (const IntegratorDef& def : kIntegratorTable) {
-    if (!help.empty()) help += " | ";
-    help += std::string(def.name) + " (" + def.help + ")";
-  }
-  return help;
-}
+std::string integrator_help() { return table_help(kIntegratorTable); }
 
 Integrator parse_integrator(const std::string& name) {
   for (const IntegratorDef& def : kIntegratorTable) {

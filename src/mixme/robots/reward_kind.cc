@@ -1,6 +1,7 @@
 #include "mixme/robots/reward_kind.h"
 
 #include "mixme/core/error.h"
+#include "mixme/core/name_table.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme {
@@ -23,22 +24,11 @@ constexpr RewardDef kRewardTable[] = {
 
 }  // namespace
 
-std::vector<std::string> reward_kind_names() {
-  std::vector<std::string> names;
-  for (const RewardDef& def : kRewardTable) names.push_back(def.name);
-  return names;
-}
+std::vector<std::string> reward_kind_names() { return table_names(kRewardTable); }
 
 const char* reward_kind_name(RewardKind kind) { return kind ? kind->name : "unknown"; }
 
-std::string reward_kind_help() {
-  std::string help;
-  for (const RewardDef& def : kRewardTable) {
-    if (!help.empty()) help += " | ";
-    help += std::string(def.name) + " (" + def.help + ")";
-  }
-  return help;
-}
+std::string reward_kind_help() { return table_help(kRewardTable); }
 
 RewardKind default_reward_kind() { return &kRewardTable[0]; }
 
