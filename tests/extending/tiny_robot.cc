@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mixme/robots/registry.h"
+#include "mixme/robots/reset_noise.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme {
@@ -80,12 +81,8 @@ class TinyRobot : public Robot {
  protected:
   // Step 4, the rules.
   void reset_state(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i)
-      d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
-    mj_forward(m, d);
+    mj_resetData(model_.get(), d);
+    apply_reset_noise(model_.get(), d, rng, kResetNoise, kResetNoise, VelocityNoise::kUniform);
   }
 
   StepResult step_rules(mjData* d, const double* action, double* terms) const override {

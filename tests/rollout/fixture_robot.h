@@ -15,6 +15,7 @@
 #include <string>
 
 #include "../support/unique_temp_dir.h"
+#include "mixme/robots/reset_noise.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme::testing {
@@ -91,11 +92,8 @@ class FixtureRobot final : public Robot {
 
  protected:
   void reset_state(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + rng.uniform(-0.1, 0.1);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0.1 * rng.normal();
-    mj_forward(m, d);
+    mj_resetData(model_.get(), d);
+    apply_reset_noise(model_.get(), d, rng, 0.1, 0.1, VelocityNoise::kNormal);
   }
 
   StepResult step_rules(mjData* d, const double* action, double* terms) const override {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "mixme/robots/reset_noise.h"
+
 namespace mixme::ant_v5 {
 
 void step_terms(const mjModel* m, const mjData* d, const double* action, double x_before, double dt,
@@ -40,10 +42,7 @@ StepResult AntV5Robot::step_rules(mjData* d, const double* action, double* terms
 }
 
 void AntV5Robot::add_reset_noise(mjData* d, Rng& rng) const {
-  const mjModel* m = model_.get();
-  for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-kQposNoise, kQposNoise);
-  for (int i = 0; i < m->nv; ++i) d->qvel[i] = kQvelNoise * rng.normal();
-  mj_forward(m, d);
+  apply_reset_noise(model_.get(), d, rng, kQposNoise, kQvelNoise, VelocityNoise::kNormal);
 }
 
 void AntV5Robot::set_v5_full_view(bool contact_forces) {

@@ -4,6 +4,7 @@
 
 #include "mixme/robots/forward_control_rules.h"
 #include "mixme/robots/planar_views.h"
+#include "mixme/robots/reset_noise.h"
 
 namespace mixme {
 namespace {
@@ -64,13 +65,8 @@ class HalfCheetah final : public ForwardControlRobot {
 
  protected:
   void reset_state(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) {
-      d->qpos[i] = m->qpos0[i] + rng.uniform(-kPositionNoise, kPositionNoise);
-    }
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = kVelocityNoise * rng.normal();
-    mj_forward(m, d);
+    mj_resetData(model_.get(), d);
+    apply_reset_noise(model_.get(), d, rng, kPositionNoise, kVelocityNoise, VelocityNoise::kNormal);
   }
 };
 

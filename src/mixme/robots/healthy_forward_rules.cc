@@ -2,14 +2,26 @@
 
 #include <algorithm>
 
+#include "mixme/robots/planar_views.h"
+#include "mixme/robots/reset_noise.h"
+
 namespace mixme {
 
+HealthyForwardRobot::HealthyForwardRobot(const std::string& name, const RobotOptions& options) {
+  name_ = name;
+  load_model(name + ".xml", options);
+  frame_skip_ = 4;
+  term_names_ = {"forward", "healthy", "control"};
+  full_view_ = planar_full_view(name, model_.get(), kVelocityClip);
+}
+
+double HealthyForwardRobot::min_reward_bound(double backward_speed_bound) const {
+  return -(backward_bound(backward_speed_bound) + kControlWeight * model_->nu);
+}
+
 void HealthyForwardRobot::reset_state(mjData* d, Rng& rng) const {
-  const mjModel* m = model_.get();
-  mj_resetData(m, d);
-  for (int i = 0; i < m->nq; ++i) d->qpos[i] += rng.uniform(-reset_noise_, reset_noise_);
-  for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-reset_noise_, reset_noise_);
-  mj_forward(m, d);
+  mj_resetData(model_.get(), d);
+  apply_reset_noise(model_.get(), d, rng, kResetNoise, kResetNoise, VelocityNoise::kUniform);
 }
 
 StepResult HealthyForwardRobot::step_rules(mjData* d, const double* action, double* terms) const {
@@ -23,9 +35,9 @@ StepResult HealthyForwardRobot::step_rules(mjData* d, const double* action, doub
   double control = 0.0;
   for (int i = 0; i < m->nu; ++i) control += action[i] * action[i];
   const bool healthy = is_healthy(d);
-  terms[0] = forward_weight_ * (d->qpos[0] - x_before) / dt();
-  terms[1] = healthy ? healthy_reward_ : 0.0;
-  terms[2] = -control_weight_ * control;
+  terms[0] = kForwardWeight * (d->qpos[0] - x_before) / dt();
+  terms[1] = healthy ? kHealthyReward : 0.0;
+  terms[2] = -kControlWeight * control;
   result.reward = terms[0] + terms[1] + terms[2];
   result.terminated = !healthy;
   return result;

@@ -7,21 +7,33 @@
 
 #include <mujoco/mujoco.h>
 
+#include <string>
+
 #include "mixme/core/rng.h"
 #include "mixme/robots/robot.h"
 
 namespace mixme {
 
-// A robot stepped by these rules; term_names() must be {"forward", "healthy", "control"}. The
-// subclass loads the model, sets the views, feet and leg, and says what healthy means.
+// A robot stepped by these rules. The constructor does what both robots share; the subclass
+// sets the joint graph, feet and leg, and says what healthy means.
 class HealthyForwardRobot : public Robot {
  protected:
-  HealthyForwardRobot(double forward_weight, double healthy_reward, double control_weight,
-                      double reset_noise)
-      : forward_weight_(forward_weight),
-        healthy_reward_(healthy_reward),
-        control_weight_(control_weight),
-        reset_noise_(reset_noise) {}
+  // Gymnasium v5's constants, the same for Hopper-v5 and Walker2d-v5.
+  static constexpr double kForwardWeight = 1.0;
+  static constexpr double kHealthyReward = 1.0;
+  static constexpr double kControlWeight = 1e-3;
+  static constexpr double kVelocityClip = 10.0;  // observed qvel clipped to +-10
+  static constexpr double kResetNoise = 5e-3;    // qpos += U(+-5e-3), qvel = U(+-5e-3)
+
+  // Sets name_, loads models/<name>.xml, frame_skip_ = 4, term_names_ {"forward", "healthy",
+  // "control"} and the single-agent view (planar_full_view, qvel clipped to kVelocityClip).
+  HealthyForwardRobot(const std::string& name, const RobotOptions& options);
+
+  // A lower bound of one step's reward for actions in [-1, 1]: forward >= -backward_speed_bound
+  // on average over an episode (the forward terms telescope to its x displacement / dt),
+  // healthy >= 0, control <= kControlWeight * nu; so episode_length * -bound keeps an
+  // episode's return non-negative.
+  double min_reward_bound(double backward_speed_bound) const;
 
   // The subclass's healthy bounds on the state after a step.
   virtual bool is_healthy(const mjData* d) const = 0;
@@ -30,12 +42,6 @@ class HealthyForwardRobot : public Robot {
   // Robot::simulate, then terms[0] = forward, terms[1] = healthy, terms[2] = -control (all 0
   // if diverged).
   StepResult step_rules(mjData* d, const double* action, double* terms) const override;
-
- private:
-  double forward_weight_;
-  double healthy_reward_;
-  double control_weight_;
-  double reset_noise_;
 };
 
 }  // namespace mixme

@@ -8,31 +8,17 @@
 namespace mixme {
 namespace {
 
-// Gymnasium v5 Hopper-v5 constants.
-constexpr double kForwardWeight = 1.0;
-constexpr double kHealthyReward = 1.0;
-constexpr double kControlWeight = 1e-3;
+// Gymnasium v5 Hopper-v5 constants (the weights: HealthyForwardRobot).
 constexpr double kStateBound = 100.0;     // |qpos[2:]|, |qvel| < 100 while healthy
 constexpr double kMinHealthyZ = 0.7;      // qpos[1] > 0.7
 constexpr double kMaxHealthyAngle = 0.2;  // |qpos[2]| < 0.2
-constexpr double kVelocityClip = 10.0;    // observed qvel clipped to +-10
-constexpr double kResetNoise = 5e-3;      // qpos += U(+-5e-3), qvel = U(+-5e-3)
 // Largest average backward speed (m/s) over an episode that min_reward_per_step allows for;
 // see docs/ROBOTS.md ("Hopper", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 1.5;
 
 class Hopper : public HealthyForwardRobot {
  public:
-  explicit Hopper(const RobotOptions& options)
-      : HealthyForwardRobot(kForwardWeight, kHealthyReward, kControlWeight, kResetNoise) {
-    name_ = "hopper";
-    load_model("hopper.xml", options);
-    frame_skip_ = 4;
-    term_names_ = {"forward", "healthy", "control"};
-    const mjModel* m = model_.get();
-
-    full_view_ = planar_full_view("hopper", m, kVelocityClip);
-
+  explicit Hopper(const RobotOptions& options) : HealthyForwardRobot("hopper", options) {
     graph_.nodes = {"thigh_joint", "leg_joint", "foot_joint"};
     graph_.hyperedges = {{"foot_joint", "leg_joint"}, {"leg_joint", "thigh_joint"}};
     graph_.partitions = {{"3x1", {{"thigh_joint"}, {"leg_joint"}, {"foot_joint"}}}};
@@ -46,13 +32,8 @@ class Hopper : public HealthyForwardRobot {
     set_feet({"foot"});
     set_leg({"foot_joint"});
 
-    // One step's reward is forward + healthy - control with
-    //   forward >= -kBackwardSpeedBound on average over an episode (the forward terms of an
-    //            episode telescope to its x displacement / dt),
-    //   healthy >= 0,
-    //   control <= 1e-3 * nu * 1^2 = 0.003 for actions in the ctrlrange [-1, 1],
-    // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(backward_bound(kBackwardSpeedBound) + kControlWeight * m->nu);
+    // control <= 1e-3 * nu * 1^2 = 0.003 for actions in the ctrlrange [-1, 1].
+    min_reward_per_step_ = min_reward_bound(kBackwardSpeedBound);
   }
 
  protected:

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mixme/robots/reset_noise.h"
+
 namespace mixme {
 namespace {
 
@@ -131,13 +133,9 @@ class Humanoid final : public Robot {
 
  protected:
   void reset_state(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i) {
-      d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
-    }
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
-    mj_forward(m, d);  // Robot::reset adds cfrc_ext (the observation reads it)
+    mj_resetData(model_.get(), d);
+    // Robot::reset adds cfrc_ext (the observation reads it).
+    apply_reset_noise(model_.get(), d, rng, kResetNoise, kResetNoise, VelocityNoise::kUniform);
   }
 
   StepResult step_rules(mjData* d, const double* action, double* terms) const override {

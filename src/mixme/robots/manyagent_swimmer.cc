@@ -5,6 +5,7 @@
 
 #include "mixme/robots/forward_control_rules.h"
 #include "mixme/robots/many_segment_mjcf.h"
+#include "mixme/robots/reset_noise.h"
 #include "mixme/robots/segment_partition.h"
 
 namespace mixme {
@@ -80,12 +81,8 @@ class ManyAgentSwimmer final : public ForwardControlRobot {
 
  protected:
   void reset_state(mjData* d, Rng& rng) const override {
-    const mjModel* m = model_.get();
-    mj_resetData(m, d);
-    for (int i = 0; i < m->nq; ++i)
-      d->qpos[i] = m->qpos0[i] + rng.uniform(-kResetNoise, kResetNoise);
-    for (int i = 0; i < m->nv; ++i) d->qvel[i] = rng.uniform(-kResetNoise, kResetNoise);
-    mj_forward(m, d);
+    mj_resetData(model_.get(), d);
+    apply_reset_noise(model_.get(), d, rng, kResetNoise, kResetNoise, VelocityNoise::kUniform);
   }
 
   // Swimmer-v5's step, plus the descriptor: bit k = agent k's section bends left.

@@ -8,31 +8,17 @@
 namespace mixme {
 namespace {
 
-// Gymnasium v5 Walker2d-v5 constants.
-constexpr double kForwardWeight = 1.0;
-constexpr double kHealthyReward = 1.0;
-constexpr double kControlWeight = 1e-3;
+// Gymnasium v5 Walker2d-v5 constants (the weights: HealthyForwardRobot).
 constexpr double kMinHealthyZ = 0.8;  // 0.8 < qpos[1] < 2.0 while healthy
 constexpr double kMaxHealthyZ = 2.0;
 constexpr double kMaxHealthyAngle = 1.0;  // -1 < qpos[2] < 1
-constexpr double kVelocityClip = 10.0;    // observed qvel clipped to +-10
-constexpr double kResetNoise = 5e-3;      // qpos += U(+-5e-3), qvel = U(+-5e-3)
 // Largest average backward speed (m/s) over an episode that min_reward_per_step allows for;
 // see docs/ROBOTS.md ("Walker2d", offsets) for the measurement behind it.
 constexpr double kBackwardSpeedBound = 3.0;
 
 class Walker2d : public HealthyForwardRobot {
  public:
-  explicit Walker2d(const RobotOptions& options)
-      : HealthyForwardRobot(kForwardWeight, kHealthyReward, kControlWeight, kResetNoise) {
-    name_ = "walker2d";
-    load_model("walker2d.xml", options);
-    frame_skip_ = 4;
-    term_names_ = {"forward", "healthy", "control"};
-    const mjModel* m = model_.get();
-
-    full_view_ = planar_full_view("walker2d", m, kVelocityClip);
-
+  explicit Walker2d(const RobotOptions& options) : HealthyForwardRobot("walker2d", options) {
     graph_.nodes = {"thigh_joint",      "leg_joint",      "foot_joint",
                     "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
     graph_.hyperedges = {{"foot_joint", "leg_joint"},
@@ -52,13 +38,8 @@ class Walker2d : public HealthyForwardRobot {
     set_feet({"foot", "foot_left"});
     set_leg({"thigh_left_joint", "leg_left_joint", "foot_left_joint"});
 
-    // One step's reward is forward + healthy - control with
-    //   forward >= -kBackwardSpeedBound on average over an episode (the forward terms of an
-    //            episode telescope to its x displacement / dt),
-    //   healthy >= 0,
-    //   control <= 1e-3 * nu * 1^2 = 0.006 for actions in the ctrlrange [-1, 1],
-    // so episode_length * -min_reward_per_step keeps an episode's return non-negative.
-    min_reward_per_step_ = -(backward_bound(kBackwardSpeedBound) + kControlWeight * m->nu);
+    // control <= 1e-3 * nu * 1^2 = 0.006 for actions in the ctrlrange [-1, 1].
+    min_reward_per_step_ = min_reward_bound(kBackwardSpeedBound);
   }
 
  protected:
