@@ -12,6 +12,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "mixme/core/enum_names.h"
 #include "mixme/core/error.h"
 #include "mixme/core/utc_time.h"
 
@@ -19,19 +20,15 @@ namespace mixme {
 
 namespace fs = std::filesystem;
 
-const char* run_status_name(RunStatus status) {
-  switch (status) {
-    case RunStatus::kRunning:
-      return "running";
-    case RunStatus::kInterrupted:
-      return "interrupted";
-    case RunStatus::kFinished:
-      return "finished";
-    case RunStatus::kFailed:
-      return "failed";
-  }
-  return "failed";
-}
+// The words of the status file.
+constexpr EnumName<RunStatus> kRunStatusNames[] = {
+    {RunStatus::kRunning, "running"},
+    {RunStatus::kInterrupted, "interrupted"},
+    {RunStatus::kFinished, "finished"},
+    {RunStatus::kFailed, "failed"},
+};
+
+const char* run_status_name(RunStatus status) { return enum_name(kRunStatusNames, status); }
 
 namespace {
 

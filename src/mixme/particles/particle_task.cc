@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "hwy/aligned_allocator.h"
+#include "mixme/core/enum_names.h"
 #include "mixme/core/error.h"
 #include "mixme/core/worker_pool.h"
 #include "mixme/policy/mlp.h"
@@ -60,18 +61,19 @@ bool is_particle_task(const std::string& name) {
   return false;
 }
 
-std::vector<std::string> spread_descriptor_names() {
-  return {"landmark_distance", "spread_collisions"};
-}
+constexpr EnumName<SpreadDescriptor> kSpreadDescriptorNames[] = {
+    {SpreadDescriptor::kLandmarkDistance, "landmark_distance"},
+    {SpreadDescriptor::kSpreadCollisions, "spread_collisions"},
+};
+
+std::vector<std::string> spread_descriptor_names() { return enum_names(kSpreadDescriptorNames); }
 
 const char* spread_descriptor_name(SpreadDescriptor value) {
-  return value == SpreadDescriptor::kSpreadCollisions ? "spread_collisions" : "landmark_distance";
+  return enum_name(kSpreadDescriptorNames, value);
 }
 
 SpreadDescriptor parse_spread_descriptor(const std::string& name) {
-  if (name == "landmark_distance") return SpreadDescriptor::kLandmarkDistance;
-  if (name == "spread_collisions") return SpreadDescriptor::kSpreadCollisions;
-  fail_unknown("particles.descriptor", name, spread_descriptor_names());
+  return parse_enum(kSpreadDescriptorNames, "particles.descriptor", name);
 }
 
 double spread_min_team_reward(std::size_t agents, double local_ratio) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "mixme/core/enum_names.h"
 #include "mixme/core/error.h"
 
 namespace mixme {
@@ -17,16 +18,19 @@ constexpr double kContactCutoff = 2.0 * C::kAgentSize + 0.75;
 
 }  // namespace
 
-std::vector<std::string> spread_actions_names() { return {"continuous", "discrete"}; }
+constexpr EnumName<SpreadActions> kSpreadActionsNames[] = {
+    {SpreadActions::kContinuous, "continuous"},
+    {SpreadActions::kDiscrete, "discrete"},
+};
+
+std::vector<std::string> spread_actions_names() { return enum_names(kSpreadActionsNames); }
 
 const char* spread_actions_name(SpreadActions value) {
-  return value == SpreadActions::kDiscrete ? "discrete" : "continuous";
+  return enum_name(kSpreadActionsNames, value);
 }
 
 SpreadActions parse_spread_actions(const std::string& name) {
-  if (name == "continuous") return SpreadActions::kContinuous;
-  if (name == "discrete") return SpreadActions::kDiscrete;
-  fail_unknown("particles.actions", name, spread_actions_names());
+  return parse_enum(kSpreadActionsNames, "particles.actions", name);
 }
 
 double logaddexp0(double x) {

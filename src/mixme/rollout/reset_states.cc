@@ -1,19 +1,24 @@
 #include "mixme/rollout/reset_states.h"
 
-#include "mixme/core/error.h"
+#include "mixme/core/enum_names.h"
 
 namespace mixme {
 
-std::vector<std::string> reset_states_names() { return {"per_episode", "per_slot"}; }
+namespace {
 
-const char* reset_states_name(ResetStates value) {
-  return value == ResetStates::kPerSlot ? "per_slot" : "per_episode";
-}
+constexpr EnumName<ResetStates> kResetStatesNames[] = {
+    {ResetStates::kPerEpisode, "per_episode"},
+    {ResetStates::kPerSlot, "per_slot"},
+};
+
+}  // namespace
+
+std::vector<std::string> reset_states_names() { return enum_names(kResetStatesNames); }
+
+const char* reset_states_name(ResetStates value) { return enum_name(kResetStatesNames, value); }
 
 ResetStates parse_reset_states(const std::string& name) {
-  if (name == "per_episode") return ResetStates::kPerEpisode;
-  if (name == "per_slot") return ResetStates::kPerSlot;
-  throw InputError("reset_states: unknown value '" + name + "' (valid: per_episode, per_slot)");
+  return parse_enum(kResetStatesNames, "reset_states", name);
 }
 
 }  // namespace mixme

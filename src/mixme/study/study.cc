@@ -16,6 +16,7 @@
 #include <sstream>
 #include <utility>
 
+#include "mixme/core/enum_names.h"
 #include "mixme/core/error.h"
 #include "mixme/core/text_file.h"
 #include "mixme/core/utc_time.h"
@@ -130,17 +131,13 @@ std::string first_difference(const std::string& planned, const std::string& stor
 
 }  // namespace
 
-const char* unit_state_name(UnitState state) {
-  switch (state) {
-    case UnitState::kRecorded:
-      return "recorded";
-    case UnitState::kInProgress:
-      return "in progress";
-    case UnitState::kPending:
-      return "pending";
-  }
-  return "?";
-}
+constexpr EnumName<UnitState> kUnitStateNames[] = {
+    {UnitState::kRecorded, "recorded"},
+    {UnitState::kInProgress, "in progress"},
+    {UnitState::kPending, "pending"},
+};
+
+const char* unit_state_name(UnitState state) { return enum_name(kUnitStateNames, state); }
 
 double process_cpu_seconds() {
   rusage u{};
