@@ -177,6 +177,22 @@ KeyDef string_key(std::string name, std::string help, Field field) {
           [field](const ExperimentConfig& c) { return YAML::Node(c.*field); }};
 }
 
+// A key naming one of choices() (read when the key is set: tables take registrations): the
+// field keeps the name; parse(name) checks it (the table's parse function, which throws
+// InputError listing the valid choices).
+template <typename Field, typename Parse>
+KeyDef choice_key(std::string name, std::string help, Field field,
+                  std::vector<std::string> (*choices)(), Parse parse) {
+  return {name, std::move(help),
+          [name, field, choices, parse](ExperimentConfig& c, const YAML::Node& n,
+                                        const std::string& o) {
+            const std::string value = scalar_text(n, name, o, "one of " + join_choices(choices()));
+            parse(value);
+            c.*field = value;
+          },
+          [field](const ExperimentConfig& c) { return YAML::Node(c.*field); }};
+}
+
 template <typename Field>
 KeyDef uint_list_key(std::string name, std::string help, Field field) {
   return {name, std::move(help),
@@ -274,41 +290,17 @@ const std::vector<KeyDef>& key_table() {
                        scalar_text(n, "contact_forces", o, "true or false"), "contact_forces", o);
                  },
                  [](const C& c) { return YAML::Node(c.contact_forces ? "true" : "false"); }});
-    t.push_back({"robot.integrator", "physics integrator: " + integrator_help(),
-                 [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name = scalar_text(
-                       n, "robot.integrator", o, "one of " + join_choices(integrator_names()));
-                   parse_integrator(name);  // InputError naming the valid choices
-                   c.robot_integrator = name;
-                 },
-                 [](const C& c) { return YAML::Node(c.robot_integrator); }});
-    t.push_back({"descriptor", "robots: " + descriptor_kind_help(),
-                 [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name = scalar_text(
-                       n, "descriptor", o, "one of " + join_choices(descriptor_kind_names()));
-                   parse_descriptor_kind(name);  // InputError naming the valid choices
-                   c.descriptor = name;
-                 },
-                 [](const C& c) { return YAML::Node(c.descriptor); }});
-    t.push_back({"reward", "robots: " + reward_kind_help(),
-                 [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name =
-                       scalar_text(n, "reward", o, "one of " + join_choices(reward_kind_names()));
-                   parse_reward_kind(name);  // InputError naming the valid choices
-                   c.reward = name;
-                 },
-                 [](const C& c) { return YAML::Node(c.reward); }});
-    t.push_back({"reset_states",
-                 "robots: per_episode (a fresh initial state for every training episode) | "
-                 "per_slot (the paper's protocol: one initial state per batch slot, drawn once "
-                 "and reused by every iteration)",
-                 [](C& c, const YAML::Node& n, const std::string& o) {
-                   const std::string name =
-                       scalar_text(n, "reset_states", o, "per_episode or per_slot");
-                   parse_reset_states(name);  // InputError naming the valid choices
-                   c.reset_states = name;
-                 },
-                 [](const C& c) { return YAML::Node(c.reset_states); }});
+    t.push_back(choice_key("robot.integrator", "physics integrator: " + integrator_help(),
+                           &C::robot_integrator, integrator_names, parse_integrator));
+    t.push_back(choice_key("descriptor", "robots: " + descriptor_kind_help(), &C::descriptor,
+                           descriptor_kind_names, parse_descriptor_kind));
+    t.push_back(choice_key("reward", "robots: " + reward_kind_help(), &C::reward, reward_kind_names,
+                           parse_reward_kind));
+    t.push_back(choice_key("reset_states",
+                           "robots: per_episode (a fresh initial state for every training "
+                           "episode) | per_slot (the paper's protocol: one initial state per "
+                           "batch slot, drawn once and reused by every iteration)",
+                           &C::reset_states, reset_states_names, parse_reset_states));
     t.push_back(uint_key("dimension", "benchmark genotype size; 0 = task default", &C::dimension));
     t.push_back(uint_key("agents",
                          "benchmark agents (contiguous gene blocks); 0 = 1 for single, "
