@@ -159,15 +159,9 @@ class MapElitesCore {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
       m = exp_.algorithm->tell(evals);
-      ++version_;
-      outcomes = exp_.algorithm->last_outcomes();
-      rows_ += metrics_csv_row(m, wall_time(), metrics_operators(exp_.config)) + '\n';
+      outcomes = record_iteration(m);
     }
-    py::dict row = metrics_to_dict(m);
-    auto [status, cells] = outcome_arrays(outcomes);
-    row["add_status"] = status;
-    row["add_cell"] = cells;
-    return row;
+    return iteration_dict(m, outcomes);
   }
 
   // ask + the task's own evaluator + tell in C++ (MapElites::step): the evaluations keep the
@@ -185,15 +179,9 @@ class MapElitesCore {
       std::optional<CancelScope> scope;
       if (robot_task != nullptr) scope.emplace(robot_task->rollout(), &cancel);
       m = exp_.algorithm->step(exp_.task->evaluator());
-      ++version_;
-      outcomes = exp_.algorithm->last_outcomes();
-      rows_ += metrics_csv_row(m, wall_time(), metrics_operators(exp_.config)) + '\n';
+      outcomes = record_iteration(m);
     });
-    py::dict row = metrics_to_dict(m);
-    auto [status, cells] = outcome_arrays(outcomes);
-    row["add_status"] = status;
-    row["add_cell"] = cells;
-    return row;
+    return iteration_dict(m, outcomes);
   }
   bool uses_gradients() const { return exp_.algorithm->gradient_learner() != nullptr; }
 
@@ -333,6 +321,24 @@ class MapElitesCore {
   }
 
  private:
+  // After an iteration's tell (under mutex_): a new version, the iteration's metrics.csv
+  // row; returns the batch's add outcomes.
+  std::vector<AddOutcome> record_iteration(const IterationMetrics& m) {
+    ++version_;
+    rows_ += metrics_csv_row(m, wall_time(), metrics_operators(exp_.config)) + '\n';
+    return exp_.algorithm->last_outcomes();
+  }
+
+  // What tell() and step() return: the metrics row plus add_status and add_cell per team.
+  static py::dict iteration_dict(const IterationMetrics& m,
+                                 const std::vector<AddOutcome>& outcomes) {
+    py::dict row = metrics_to_dict(m);
+    auto [status, cells] = outcome_arrays(outcomes);
+    row["add_status"] = status;
+    row["add_cell"] = cells;
+    return row;
+  }
+
   // A legacy folder (no run id) may only be updated by the run that was saved to it.
   bool saved_here(const std::string& dir) const {
     return std::find(saved_dirs_.begin(), saved_dirs_.end(), dir) != saved_dirs_.end();
