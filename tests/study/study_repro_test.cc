@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/read_text.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/train.h"
 
@@ -23,12 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_text;
 
 // iteration -> row without the wall_time column.
 std::map<std::uint64_t, std::string> rows_by_iteration(const std::string& csv) {
@@ -51,7 +47,7 @@ std::map<std::uint64_t, std::string> rows_by_iteration(const std::string& csv) {
 // Reruns the first iterations of a recorded unit (its folder) from its own config.yaml and
 // checks its recorded metrics rows bit for bit: up to max_rows rows, at most iteration 4.
 void expect_unit_first_rows_repeat(const fs::path& unit, int max_rows = 3) {
-  const auto recorded = rows_by_iteration(slurp(unit / "metrics.csv"));
+  const auto recorded = rows_by_iteration(read_text(unit / "metrics.csv"));
   // The recorded rows of the first iterations (thinned files keep every k-th), so the check
   // stays short.
   std::uint64_t last = 0;
@@ -63,14 +59,14 @@ void expect_unit_first_rows_repeat(const fs::path& unit, int max_rows = 3) {
   }
   ASSERT_GE(rows, 2) << unit << " keeps too few early rows";
 
-  ExperimentConfig cfg = config_from_yaml(slurp(unit / "config.yaml"), unit.string());
+  ExperimentConfig cfg = config_from_yaml(read_text(unit / "config.yaml"), unit.string());
   cfg.iterations = last;
   cfg.threads = 2;
   std::string templ = (fs::temp_directory_path() / "mixme_repro_XXXXXX").string();
   ASSERT_NE(mkdtemp(templ.data()), nullptr);
   const fs::path run = fs::path(templ) / "run";
   ASSERT_EQ(train_new_run(cfg, run.string(), {.quiet = true}).status, RunStatus::kFinished);
-  const auto rerun = rows_by_iteration(slurp(run / "metrics.csv"));
+  const auto rerun = rows_by_iteration(read_text(run / "metrics.csv"));
   fs::remove_all(templ);
   for (const auto& [it, row] : recorded) {
     if (it > last) break;
@@ -112,7 +108,7 @@ std::vector<fs::path> first_unit_per_robot(const fs::path& plan_dir) {
 // The descriptor dimension and cells of a recorded unit's archive (config.yaml): a rerun's
 // cost is dominated by its CVT k-means (each test process has its own centroid cache).
 std::pair<std::size_t, std::uint64_t> archive_size(const fs::path& unit) {
-  const ExperimentConfig cfg = config_from_yaml(slurp(unit / "config.yaml"), unit.string());
+  const ExperimentConfig cfg = config_from_yaml(read_text(unit / "config.yaml"), unit.string());
   return {cfg.archive_low.size(), cfg.archive_cells};
 }
 
@@ -124,7 +120,7 @@ TEST(StudyRepro, DISABLED_PaperProtocolUnitOfEachRobotRepeatsBitForBit) {
   if (units.empty()) GTEST_SKIP() << "no paper-protocol unit is committed yet";
   for (const fs::path& unit : units) {
     SCOPED_TRACE(unit.string());
-    EXPECT_NE(slurp(unit / "config.yaml").find("reset_states: per_slot"), std::string::npos);
+    EXPECT_NE(read_text(unit / "config.yaml").find("reset_states: per_slot"), std::string::npos);
     expect_unit_first_rows_repeat(unit, 2);
   }
 }

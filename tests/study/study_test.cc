@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../support/read_text.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/run_lock.h"
@@ -22,25 +23,15 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// A unique folder per test (ctest -j runs tests in parallel processes).
-fs::path unique_dir() { return test_support::make_unique_dir("study"); }
-
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_text;
 
 class StudyTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = unique_dir(); }
-  void TearDown() override { fs::remove_all(dir_); }
   // Results and run folders in the test's folder, no progress lines.
   StudyOptions quiet_options() const {
     StudyOptions o;
@@ -62,7 +53,8 @@ class StudyTest : public ::testing::Test {
     }
     return "(no error)";
   }
-  fs::path dir_;
+  test_support::UniqueTempDir tmp_{"study"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(StudyTest, UnitsAreSeedMajorAndLayerBaseSetBudgetVariant) {
@@ -221,7 +213,7 @@ TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
   }
   EXPECT_FALSE(fs::exists(unit / "checkpoint.h5"));  // checkpoints are never recorded
   EXPECT_TRUE(fs::is_regular_file(dir_ / "results" / "plan.yaml"));
-  const auto s = nlohmann::json::parse(slurp(unit / "summary.json"));
+  const auto s = nlohmann::json::parse(read_text(unit / "summary.json"));
   EXPECT_EQ(s["unit"], "hopper/naive/seed1");
   EXPECT_EQ(s["agents"], 3);
   EXPECT_EQ(s["iterations"], 3);
@@ -231,10 +223,10 @@ TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
   EXPECT_GT(s["core_seconds"]["generalise"].get<double>(), 0.0);
   EXPECT_FALSE(s["commit"].get<std::string>().empty());
   // The summary is the last metrics row.
-  const std::string metrics = slurp(unit / "metrics.csv");
+  const std::string metrics = read_text(unit / "metrics.csv");
   const std::string last = metrics.substr(metrics.rfind('\n', metrics.size() - 2) + 1);
   EXPECT_EQ(std::stod(last.substr(0, last.find(','))), 3.0);
-  const std::string gravity = slurp(unit / "generalise_gravity.csv");
+  const std::string gravity = read_text(unit / "generalise_gravity.csv");
   EXPECT_EQ(std::count(gravity.begin(), gravity.end(), '\n'), 3);  // header + 2 multipliers
   EXPECT_THAT(gravity, HasSubstr(",2,3,"));                        // 2 elites, 3 episodes
 
@@ -253,12 +245,12 @@ TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
   // ...and the third resumes it; the recorded unit is left alone.
   install_stop_handlers();
   o.print = {};
-  const std::string naive_summary = slurp(unit / "summary.json");
+  const std::string naive_summary = read_text(unit / "summary.json");
   r = run_study(p, o);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.recorded_now, 1u);
   EXPECT_EQ(r.recorded_total, 2u);
-  EXPECT_EQ(slurp(unit / "summary.json"), naive_summary);
+  EXPECT_EQ(read_text(unit / "summary.json"), naive_summary);
   EXPECT_EQ(study_status(p, o).recorded, 2u);
 
   // The resumed unit equals an uninterrupted run of it.
@@ -269,10 +261,10 @@ TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
   run_study(p, fresh);
   const fs::path a = dir_ / "results" / "hopper" / "mixme" / "seed1";
   const fs::path b = dir_ / "results2" / "hopper" / "mixme" / "seed1";
-  EXPECT_EQ(rows_without_wall(slurp(a / "metrics.csv")),
-            rows_without_wall(slurp(b / "metrics.csv")));
-  EXPECT_EQ(slurp(a / "generalise_leg.csv"), slurp(b / "generalise_leg.csv"));
-  EXPECT_EQ(slurp(a / "config.yaml"), slurp(b / "config.yaml"));
+  EXPECT_EQ(rows_without_wall(read_text(a / "metrics.csv")),
+            rows_without_wall(read_text(b / "metrics.csv")));
+  EXPECT_EQ(read_text(a / "generalise_leg.csv"), read_text(b / "generalise_leg.csv"));
+  EXPECT_EQ(read_text(a / "config.yaml"), read_text(b / "config.yaml"));
 }
 
 TEST_F(StudyTest, RefusesARunFolderTrainedWithAnotherConfig) {

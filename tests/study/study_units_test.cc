@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../support/read_text.h"
 #include "../support/unique_temp_dir.h"
 
 namespace mixme {
@@ -15,18 +16,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_text;
 
 class StudyUnitsTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = test_support::make_unique_dir("study-units"); }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  test_support::UniqueTempDir tmp_{"study-units"};
+  const fs::path dir_ = tmp_.path();
 };
 
 constexpr const char* kPlan =
@@ -45,7 +40,7 @@ TEST_F(StudyUnitsTest, ListsTheUnitsSeedMajorWithThePlanAsWritten) {
   const StudyPlan plan = read_study_plan(plan_path.string());
   const fs::path results = dir_ / "results" / "t";
   EXPECT_EQ(write_study_units(plan, results.string()), (results / "units.json").string());
-  const auto j = nlohmann::json::parse(slurp(results / "units.json"));
+  const auto j = nlohmann::json::parse(read_text(results / "units.json"));
   EXPECT_EQ(j["format"], 1);
   EXPECT_EQ(j["name"], "t");
   EXPECT_EQ(j["description"], "two robots");
@@ -81,9 +76,9 @@ TEST_F(StudyUnitsTest, TheSamePlanGivesTheSameBytesAndNoTemporaryFile) {
   const StudyPlan plan = read_study_plan(plan_path.string());
   const fs::path results = dir_ / "r";
   write_study_units(plan, results.string());
-  const std::string first = slurp(results / "units.json");
+  const std::string first = read_text(results / "units.json");
   write_study_units(plan, results.string());
-  EXPECT_EQ(slurp(results / "units.json"), first);
+  EXPECT_EQ(read_text(results / "units.json"), first);
   EXPECT_EQ(first, study_units_json(plan));
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(results)) files += e.is_regular_file() ? 1 : 0;

@@ -15,6 +15,7 @@
 
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/config.h"
+#include "read_text.h"
 #include "unique_temp_dir.h"
 
 namespace mixme::test_support {
@@ -26,14 +27,6 @@ inline std::filesystem::path fresh_subdir(const UniqueTempDir& root, const std::
   std::filesystem::remove_all(dir);
   if (create) std::filesystem::create_directories(dir);
   return dir;
-}
-
-// The bytes of a file ("" if it cannot be read).
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A validated sphere run that takes well under a second: 20 genes, batches of 64, a 20 x 20
