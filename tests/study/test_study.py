@@ -545,6 +545,17 @@ def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()
                               if extra else None)
 
 
+def report_text(tmp, root):
+    """RESULTS.md of the results folder root, written in process into tmp (figures in
+    tmp/figures); fails the test if the report fails."""
+    out = os.path.join(tmp, "RESULTS.md")
+    code, err = run_in_process("--results", root, "--out", out, "--figures",
+                               os.path.join(tmp, "figures"))
+    assert code == 0, err
+    with open(out) as f:
+        return f.read()
+
+
 def claim_verdict(text, n):
     return re.search(rf"^### Claim {n}: (.+)$", text, flags=re.M).group(1)
 
@@ -557,12 +568,7 @@ class TestVerdictEndToEnd:
     def report(self, **kw):
         root = os.path.join(self.tmp, "results", "clear")
         clear_study(root, **kw)
-        out = os.path.join(self.tmp, "RESULTS.md")
-        code, err = run_in_process("--results", root, "--out", out, "--figures",
-                                   os.path.join(self.tmp, "figures"))
-        assert code == 0, err
-        with open(out) as f:
-            return f.read()
+        return report_text(self.tmp, root)
 
     def test_clear_win(self):
         text = self.report()
@@ -636,12 +642,7 @@ class TestClaimRulesEndToEnd:
         self.tmp = str(tmp_path)
 
     def report(self, root):
-        out = os.path.join(self.tmp, "RESULTS.md")
-        code, err = run_in_process("--results", root, "--out", out, "--figures",
-                                   os.path.join(self.tmp, "figures"))
-        assert code == 0, err
-        with open(out) as f:
-            return f.read()
+        return report_text(self.tmp, root)
 
     def test_advantage_grows_with_agents(self):
         root = os.path.join(self.tmp, "results", "agents")
