@@ -1,3 +1,18 @@
+# mixme_python_lacks(VAR WHAT MODULE...): VAR is true, with a warning "/usr/bin/python3 lacks
+# MODULE/...: WHAT skipped", unless Debian's python3 imports every MODULE; false otherwise.
+function(mixme_python_lacks var what)
+  string(REPLACE ";" ", " _imports "${ARGN}")
+  execute_process(COMMAND /usr/bin/python3 -c "import ${_imports}"
+                  RESULT_VARIABLE _missing OUTPUT_QUIET ERROR_QUIET)
+  if(_missing)
+    string(REPLACE ";" "/" _names "${ARGN}")
+    message(WARNING "/usr/bin/python3 lacks ${_names}: ${what} skipped")
+    set(${var} TRUE PARENT_SCOPE)
+  else()
+    set(${var} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
+
 # mixme_python_unittests(PREFIX FILE [LABELS l...] [ENVIRONMENT e...] [TIMEOUT s]): one ctest per
 # unittest.TestCase class of FILE (a tests/*/test_*.py), named PREFIX.<Class>, so `ctest -j`
 # runs the classes of one file side by side instead of one long process.
