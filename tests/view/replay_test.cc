@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,88 +27,108 @@ using test_support::UniqueTempDir;
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
-// A run of cfg (validated here) in a folder of this test binary's own, trained once.
-std::string train_tiny(ExperimentConfig cfg, const std::string& name) {
-  static UniqueTempDir root("view");
-  validate_config(&cfg);
-  const std::string d = root.file(name);
-  train_new_run(cfg, d, {.quiet = true});
-  return d;
+// A replay of one episode scores what the engine's evaluation of that episode scored: its
+// return and descriptor bit for bit, and as many control steps.
+void expect_replay_equals_evaluation(const Replay& r, const EliteEvaluation& e) {
+  EXPECT_TRUE(same_bits(r.total_reward, e.episode_fitness[0]))
+      << r.total_reward << " vs " << e.episode_fitness[0];
+  ASSERT_EQ(r.descriptor.size(), e.mean_descriptor.size());
+  for (std::size_t k = 0; k < r.descriptor.size(); ++k) {
+    EXPECT_TRUE(same_bits(r.descriptor[k], e.mean_descriptor[k]))
+        << r.descriptor[k] << " vs " << e.mean_descriptor[k];
+  }
+  EXPECT_EQ(static_cast<std::uint64_t>(r.steps), e.env_steps);
 }
 
-// The common part of the tiny runs: 3 iterations, a small CVT archive, one hidden layer of 8.
-ExperimentConfig tiny_config(const std::string& env, std::uint64_t seed) {
+// Up to `count` spread elites of a run (at least two), their replays of episode `episode` and
+// the engine's evaluation of that episode (mixme eval --cell C: the run's seed).
+struct ReplaysAndEvaluations {
+  std::vector<CellIndex> cells;
+  Replays recorded;
+  std::vector<EliteEvaluation> evals;
+};
+ReplaysAndEvaluations replay_and_evaluate(const StoredRun& run, std::size_t count,
+                                          std::uint64_t episode) {
+  ReplaysAndEvaluations out;
+  out.cells = spread_stored_elites(run.checkpoint, count);
+  EXPECT_GE(out.cells.size(), 2u);
+  out.recorded = record_replays(run, out.cells, episode);
+  out.evals = evaluate_elites(run, out.cells, 1, run.checkpoint.seed, {}, episode);
+  EXPECT_EQ(out.recorded.replays.size(), out.cells.size());
+  EXPECT_EQ(out.evals.size(), out.cells.size());
+  return out;
+}
+
+// A tiny run: mixme, 3 iterations, a small CVT archive, one hidden layer of 8; 0 leaves the
+// task's default.
+struct TinyRun {
+  const char* env;
+  std::uint64_t seed;
+  std::uint64_t batch_size;
+  std::uint64_t cells;        // of the CVT
+  std::uint64_t cvt_samples;  // for its k-means
+  std::uint64_t threads;
+  std::uint64_t episode_length = 0;
+  std::uint64_t agents = 0;
+};
+
+// The folder of run r, trained once per test binary (as `name`) in a folder of its own.
+const std::string& trained_once(const TinyRun& r, const std::string& name) {
+  static UniqueTempDir root("view");
+  static std::map<std::string, std::string> dirs;
+  if (const auto it = dirs.find(name); it != dirs.end()) return it->second;
   ExperimentConfig cfg;
-  cfg.env = env;
+  cfg.env = r.env;
   cfg.method = "mixme";
   cfg.iterations = 3;
   cfg.archive_type = "cvt";
   cfg.policy_hidden = {8};
-  cfg.seed = seed;
-  return cfg;
+  cfg.seed = r.seed;
+  cfg.batch_size = r.batch_size;
+  cfg.archive_cells = r.cells;
+  cfg.archive_cvt_samples = r.cvt_samples;
+  cfg.threads = r.threads;
+  if (r.episode_length != 0) cfg.episode_length = r.episode_length;
+  if (r.agents != 0) cfg.agents = r.agents;
+  validate_config(&cfg);
+  const std::string dir = root.file(name);
+  train_new_run(cfg, dir, {.quiet = true});
+  return dirs[name] = dir;
 }
 
-// A Hopper run of a few seconds: 3 iterations of 32 teams, 80-step episodes, a 64-cell CVT.
-const std::string& tiny_hopper_run() {
-  static const std::string dir = [] {
-    ExperimentConfig cfg = tiny_config("hopper", 5);
-    cfg.batch_size = 32;
-    cfg.episode_length = 80;
-    cfg.archive_cells = 64;
-    cfg.archive_cvt_samples = 4000;
-    cfg.threads = 2;
-    return train_tiny(cfg, "hopper");
-  }();
-  return dir;
-}
+// The tiny runs of these tests (TinyRun's fields in order):
+// a Hopper run of a few seconds, 32 teams, 80-step episodes, a 64-cell CVT;
+constexpr TinyRun kHopperRun{"hopper", 5, 32, 64, 4000, 2, 80, 0};
+// a simple_spread run of 4 agents, 16 teams, a 16-cell CVT.
+constexpr TinyRun kParticleRun{"simple_spread", 3, 16, 16, 2000, 1, 0, 4};
+
+const std::string& tiny_hopper_run() { return trained_once(kHopperRun, "hopper"); }
+const std::string& tiny_particle_run() { return trained_once(kParticleRun, "spread"); }
 
 TEST(ReplayTest, EqualsTheEngineEvaluationOfTheCellBitForBit) {
   const StoredRun run = load_run(tiny_hopper_run());
-  std::vector<CellIndex> cells = spread_stored_elites(run.checkpoint, 4);
-  ASSERT_GE(cells.size(), 2u);
   for (const std::uint64_t episode : {0ull, 3ull}) {
-    const Replays recorded = record_replays(run, cells, episode);
-    // mixme eval --cell C: evaluate_elites with the run's seed; its episode `episode`.
-    const auto evals = evaluate_elites(run, cells, 1, run.checkpoint.seed, {}, episode);
-    ASSERT_EQ(recorded.replays.size(), cells.size());
+    const ReplaysAndEvaluations both = replay_and_evaluate(run, 4, episode);
+    const std::vector<CellIndex>& cells = both.cells;
+    const std::vector<EliteEvaluation>& evals = both.evals;
+    ASSERT_GE(cells.size(), 2u);
+    ASSERT_EQ(both.recorded.replays.size(), cells.size());
     for (std::size_t t = 0; t < cells.size(); ++t) {
-      const Replay& r = recorded.replays[t];
+      const Replay& r = both.recorded.replays[t];
       SCOPED_TRACE("cell " + std::to_string(cells[t]) + " episode " + std::to_string(episode));
       EXPECT_EQ(r.cell, cells[t]);
-      EXPECT_TRUE(same_bits(r.total_reward, evals[t].episode_fitness[0]))
-          << r.total_reward << " vs " << evals[t].episode_fitness[0];
-      ASSERT_EQ(r.descriptor.size(), evals[t].mean_descriptor.size());
-      for (std::size_t k = 0; k < r.descriptor.size(); ++k) {
-        EXPECT_TRUE(same_bits(r.descriptor[k], evals[t].mean_descriptor[k]))
-            << r.descriptor[k] << " vs " << evals[t].mean_descriptor[k];
-      }
-      EXPECT_EQ(static_cast<std::uint64_t>(r.steps), evals[t].env_steps);
+      expect_replay_equals_evaluation(r, evals[t]);
       EXPECT_EQ(r.num_frames(), r.steps + 1);
       EXPECT_TRUE(same_bits(r.archived_fitness, run.checkpoint.fitness[cells[t]]));
     }
   }
 }
 
-// A simple_spread run of 4 agents: 3 iterations of 16 teams, a 16-cell CVT.
-const std::string& tiny_particle_run() {
-  static const std::string dir = [] {
-    ExperimentConfig cfg = tiny_config("simple_spread", 3);
-    cfg.agents = 4;
-    cfg.batch_size = 16;
-    cfg.archive_cells = 16;
-    cfg.archive_cvt_samples = 2000;
-    cfg.threads = 1;
-    return train_tiny(cfg, "spread");
-  }();
-  return dir;
-}
-
 TEST(ReplayTest, ParticleReplaysEqualTheEngineEvaluationAndDrawEveryParticle) {
   const StoredRun run = load_run(tiny_particle_run());
-  std::vector<CellIndex> cells = spread_stored_elites(run.checkpoint, 3);
+  const auto [cells, recorded, evals] = replay_and_evaluate(run, 3, 2);
   ASSERT_GE(cells.size(), 2u);
-  const Replays recorded = record_replays(run, cells, 2);
-  const auto evals = evaluate_elites(run, cells, 1, run.checkpoint.seed, {}, 2);
+  ASSERT_EQ(recorded.replays.size(), cells.size());
   // World, 4 agents (their colours), 4 landmarks; a floor and one sphere per particle.
   ASSERT_EQ(recorded.model.body_names.size(), 9u);
   EXPECT_EQ(recorded.model.robot, "simple_spread");
@@ -118,12 +139,7 @@ TEST(ReplayTest, ParticleReplaysEqualTheEngineEvaluationAndDrawEveryParticle) {
   for (std::size_t t = 0; t < cells.size(); ++t) {
     const Replay& r = recorded.replays[t];
     SCOPED_TRACE("cell " + std::to_string(cells[t]));
-    EXPECT_TRUE(same_bits(r.total_reward, evals[t].episode_fitness[0]))
-        << r.total_reward << " vs " << evals[t].episode_fitness[0];
-    ASSERT_EQ(r.descriptor.size(), evals[t].mean_descriptor.size());
-    for (std::size_t k = 0; k < r.descriptor.size(); ++k) {
-      EXPECT_TRUE(same_bits(r.descriptor[k], evals[t].mean_descriptor[k]));
-    }
+    expect_replay_equals_evaluation(r, evals[t]);
     EXPECT_EQ(r.steps, 25);
     ASSERT_EQ(r.num_frames(), 26);
     // Agents move; landmarks stay; everything lies in the plane z = 0.
