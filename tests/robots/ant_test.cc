@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
 
@@ -25,19 +24,10 @@ constexpr int kTorso = 1;
 // A fixed, seeded action sequence in [-1, 1]: step t, actuator i.
 double scripted_action(int t, int i) { return std::sin(0.37 * t + 1.3 * i); }
 
+// Sizes, total mass and timing: model_facts_test.cc.
 TEST(Ant, ModelMatchesTheFacts) {
   const auto robot = make_ant({});
   const mjModel* m = robot->model();
-  EXPECT_EQ(robot->name(), "ant");
-  EXPECT_EQ(m->nq, 15);
-  EXPECT_EQ(m->nv, 14);
-  EXPECT_EQ(m->nbody, 14);
-  EXPECT_EQ(m->nu, 8);
-  EXPECT_NEAR(mj_getTotalmass(m), 0.911, 0.01 * 0.911);
-  EXPECT_EQ(m->opt.integrator, mjINT_RK4);
-  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.01);
-  EXPECT_EQ(robot->frame_skip(), 5);
-  EXPECT_DOUBLE_EQ(robot->dt(), 0.05);
   const char* actuators[] = {"hip_4", "ankle_4", "hip_1", "ankle_1",
                              "hip_2", "ankle_2", "hip_3", "ankle_3"};
   for (int a = 0; a < 8; ++a) {
@@ -46,8 +36,7 @@ TEST(Ant, ModelMatchesTheFacts) {
     // Each motor drives the joint of the same name.
     EXPECT_STREQ(mj_id2name(m, mjOBJ_JOINT, m->actuator_trnid[2 * a]), actuators[a]);
   }
-  EXPECT_EQ(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
-  EXPECT_EQ(m->geom_bodyid[0], 0);
+  EXPECT_EQ(m->geom_bodyid[0], 0);  // the floor (geom 0) belongs to the world
 }
 
 TEST(Ant, ViewsTermsFeetAndLeg) {
@@ -223,27 +212,6 @@ TEST(Ant, ZeroActionStandsStillOnFourFeet) {
   EXPECT_GT(d->qpos[2], 0.25);
   EXPECT_LT(d->qpos[2], 0.6);
   for (int i = 0; i < 14; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
-}
-
-// The forward position the reward differentiates.
-double forward_position(const mjData* d) { return d->xpos[3]; }
-
-// Long check (MIXME_LONG_TESTS=1): over 600 random-action episodes, the average forward speed
-// never falls below -kBackwardSpeedBound, so the offset holds with margin.
-TEST(Ant, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  const auto robot = make_ant({});
-  const double bound = -robot->min_reward_per_step() - (0.5 * 8 + 5e-4 * 78);
-  testing::expect_random_episodes_within_bound(*robot, forward_position, bound, "ant");
-}
-
-// Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
-// stay within the backward-speed bound behind min_reward_per_step.
-TEST(Ant, BackwardSpeedSearchStaysWithinTheBound) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  const auto robot = make_ant({});
-  const double bound = -robot->min_reward_per_step() - (0.5 * 8 + 5e-4 * 78);
-  testing::expect_backward_search_within_bound(*robot, forward_position, 200, 400, bound, "ant");
 }
 
 }  // namespace

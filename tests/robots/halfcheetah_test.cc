@@ -31,18 +31,8 @@ class HalfCheetahTest : public ::testing::Test {
   const mjModel* m_ = robot_->model();
 };
 
-TEST_F(HalfCheetahTest, ModelMatchesTheReferenceSizesAndMass) {
-  EXPECT_EQ(robot_->name(), "halfcheetah");
-  EXPECT_EQ(m_->nq, 9);
-  EXPECT_EQ(m_->nv, 9);
-  EXPECT_EQ(m_->nbody, 8);
-  EXPECT_EQ(m_->nu, 6);
-  EXPECT_NEAR(mj_getTotalmass(m_), 14.0, 0.14);
-  EXPECT_EQ(m_->opt.timestep, 0.01);
-  EXPECT_EQ(m_->opt.integrator, mjINT_EULER);
-  EXPECT_EQ(robot_->frame_skip(), 5);
-  EXPECT_DOUBLE_EQ(robot_->dt(), 0.05);
-  EXPECT_EQ(mj_name2id(m_, mjOBJ_GEOM, "floor"), 0);
+// Sizes, total mass and timing: model_facts_test.cc.
+TEST_F(HalfCheetahTest, ModelMatchesTheReferenceActuators) {
   const char* actuators[] = {"bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"};
   const double gears[] = {120, 90, 60, 120, 60, 30};
   for (int i = 0; i < 6; ++i) {

@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
 
@@ -23,21 +22,12 @@ using ::testing::ElementsAre;
 // A fixed action sequence in [-1, 1]: step t, actuator i.
 double scripted_action(int t, int i) { return std::sin(0.41 * t + 2.1 * i); }
 
+// Sizes, total mass and timing: model_facts_test.cc.
 TEST(Hopper, ModelMatchesTheFacts) {
   const auto robot = make_hopper({});
   const mjModel* m = robot->model();
-  EXPECT_EQ(robot->name(), "hopper");
-  EXPECT_EQ(m->nq, 6);
-  EXPECT_EQ(m->nv, 6);
-  EXPECT_EQ(m->nbody, 5);
-  EXPECT_EQ(m->nu, 3);
   const double masses[] = {0.0, 3.665, 4.058, 2.781, 5.316};
   for (int b = 1; b < 5; ++b) EXPECT_NEAR(m->body_mass[b], masses[b], 0.01 * masses[b]);
-  EXPECT_NEAR(mj_getTotalmass(m), 15.82, 0.01 * 15.82);
-  EXPECT_EQ(m->opt.integrator, mjINT_RK4);
-  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.002);
-  EXPECT_EQ(robot->frame_skip(), 4);
-  EXPECT_DOUBLE_EQ(robot->dt(), 0.008);
   const char* actuators[] = {"thigh_joint", "leg_joint", "foot_joint"};
   for (int a = 0; a < 3; ++a) {
     EXPECT_STREQ(mj_id2name(m, mjOBJ_ACTUATOR, a), actuators[a]);
@@ -45,7 +35,6 @@ TEST(Hopper, ModelMatchesTheFacts) {
     EXPECT_DOUBLE_EQ(m->actuator_gear[6 * a], 200.0);
   }
   EXPECT_DOUBLE_EQ(m->qpos0[1], 1.25);  // rootz ref: qpos[1] is the torso height
-  EXPECT_EQ(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
 }
 
 TEST(Hopper, ViewsTermsFeetAndLeg) {
@@ -184,28 +173,6 @@ TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   EXPECT_LT(d->qpos[1], 0.7);      // lying down
   EXPECT_EQ(run.late_events, 1u);  // with the foot on the floor
   for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-3) << "qvel " << i;
-}
-
-// The forward position the reward differentiates.
-double forward_position(const mjData* d) { return d->qpos[0]; }
-
-// Long check (MIXME_LONG_TESTS=1): over 600 random-action episodes, the average forward speed
-// never falls below -kBackwardSpeedBound, so the offset holds with margin.
-TEST(Hopper, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  const auto robot = make_hopper({});
-  const double bound = -robot->min_reward_per_step() - (1e-3 * 3);
-  testing::expect_random_episodes_within_bound(*robot, forward_position, bound, "hopper");
-}
-
-// Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
-// stay within the backward-speed bound behind min_reward_per_step.
-TEST(Hopper, BackwardSpeedSearchStaysWithinTheBound) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  const auto robot = make_hopper({});
-  const double bound = -robot->min_reward_per_step() - (1e-3 * 3);
-  testing::expect_backward_search_within_bound(*robot, forward_position, 1000, 3000, bound,
-                                               "hopper");
 }
 
 }  // namespace

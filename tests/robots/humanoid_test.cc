@@ -47,20 +47,10 @@ class HumanoidTest : public ::testing::Test {
   std::vector<double> zero_ = std::vector<double>(17, 0.0);
 };
 
-TEST_F(HumanoidTest, ModelMatchesTheReferenceSizesAndMass) {
-  EXPECT_EQ(robot_->name(), "humanoid");
-  EXPECT_EQ(m_->nq, 24);
-  EXPECT_EQ(m_->nv, 23);
-  EXPECT_EQ(m_->nbody, 14);
-  EXPECT_EQ(m_->nu, 17);
-  EXPECT_NEAR(mj_getTotalmass(m_), 42.1, 0.421);
-  EXPECT_EQ(m_->opt.timestep, 0.003);
-  EXPECT_EQ(m_->opt.integrator, mjINT_RK4);
+// Sizes, total mass and timing: model_facts_test.cc.
+TEST_F(HumanoidTest, ModelMatchesTheReferenceSolverAndActuators) {
   EXPECT_EQ(m_->opt.solver, mjSOL_PGS);
   EXPECT_EQ(m_->opt.iterations, 50);
-  EXPECT_EQ(robot_->frame_skip(), 5);
-  EXPECT_DOUBLE_EQ(robot_->dt(), 0.015);
-  EXPECT_EQ(mj_name2id(m_, mjOBJ_GEOM, "floor"), 0);
   // Actuator order abdomen_y, abdomen_z, abdomen_x, ...; joint order has abdomen_z first.
   EXPECT_EQ(mj_name2id(m_, mjOBJ_ACTUATOR, "abdomen_y"), 0);
   EXPECT_EQ(mj_name2id(m_, mjOBJ_ACTUATOR, "left_elbow"), 16);

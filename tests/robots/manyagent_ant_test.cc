@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "backward_speed.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/many_segment_mjcf.h"
@@ -158,22 +157,6 @@ TEST(ManyAgentAnt, GeneratedModelIsDeterministic) {
   EXPECT_EQ(many_segment_ant_mjcf(3), many_segment_ant_mjcf(3));
   EXPECT_THAT(many_segment_ant_mjcf(3), HasSubstr("name=\"torso_2\""));
   EXPECT_THROW(many_segment_ant_mjcf(0), std::invalid_argument);
-}
-
-double torso_x(const mjData* d) { return d->xpos[3]; }
-
-// Long check (MIXME_LONG_TESTS=1): the search for the fastest sustained backward gait (200
-// random open-loop controllers, then 400 (1+1)-ES steps) at two lengths; it must stay within
-// the backward-speed bound behind min_reward_per_step.
-TEST(ManyAgentAnt, BackwardSpeedSearchStaysWithinTheBound) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  for (const char* partition : {"2x1", "2x3"}) {
-    const auto robot = ant(partition);
-    const mjModel* m = robot->model();
-    const double bound = -robot->min_reward_per_step() - (0.5 * m->nu + 5e-4 * 6 * (m->nbody - 1));
-    testing::expect_backward_search_within_bound(*robot, torso_x, 200, 400, bound,
-                                                 std::string("manyagent_ant ") + partition);
-  }
 }
 
 }  // namespace

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "backward_speed.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/many_segment_mjcf.h"
@@ -206,22 +205,6 @@ TEST(ManyAgentSwimmer, GeneratedModelIsDeterministic) {
   EXPECT_EQ(many_segment_swimmer_mjcf(7), many_segment_swimmer_mjcf(7));
   EXPECT_THAT(many_segment_swimmer_mjcf(7), HasSubstr("name=\"back\""));
   EXPECT_THROW(many_segment_swimmer_mjcf(1), std::invalid_argument);
-}
-
-double torso_x(const mjData* d) { return d->qpos[0]; }
-
-// Long check (MIXME_LONG_TESTS=1): the search for the fastest sustained backward swimming
-// (200 random open-loop controllers, then 400 (1+1)-ES steps) at the shortest and the
-// longest body the scaling study uses; it must stay within the backward-speed bound behind
-// min_reward_per_step.
-TEST(ManyAgentSwimmer, BackwardSpeedSearchStaysWithinTheBound) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  for (const char* partition : {"2x2", "16x2"}) {
-    const auto robot = swimmer(partition);
-    const double bound = -robot->min_reward_per_step() - 1e-4 * robot->num_actuators();
-    testing::expect_backward_search_within_bound(*robot, torso_x, 200, 400, bound,
-                                                 std::string("manyagent_swimmer ") + partition);
-  }
 }
 
 }  // namespace

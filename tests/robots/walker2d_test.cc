@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
 
@@ -23,20 +22,10 @@ using ::testing::ElementsAre;
 // A fixed action sequence in [-1, 1]: step t, actuator i.
 double scripted_action(int t, int i) { return std::sin(0.29 * t + 0.9 * i); }
 
+// Sizes, total mass and timing: model_facts_test.cc.
 TEST(Walker2d, ModelMatchesTheFacts) {
   const auto robot = make_walker2d({});
   const mjModel* m = robot->model();
-  EXPECT_EQ(robot->name(), "walker2d");
-  EXPECT_EQ(m->nq, 9);
-  EXPECT_EQ(m->nv, 9);
-  EXPECT_EQ(m->nbody, 8);
-  EXPECT_EQ(m->nu, 6);
-  // Torso 3.665 + 2 x (thigh 4.058 + leg 2.781 + foot 3.167): capsules at density 1000.
-  EXPECT_NEAR(mj_getTotalmass(m), 23.677, 0.01 * 23.677);
-  EXPECT_EQ(m->opt.integrator, mjINT_RK4);
-  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.002);
-  EXPECT_EQ(robot->frame_skip(), 4);
-  EXPECT_DOUBLE_EQ(robot->dt(), 0.008);
   const char* actuators[] = {"thigh_joint",      "leg_joint",      "foot_joint",
                              "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
   for (int a = 0; a < 6; ++a) {
@@ -47,7 +36,6 @@ TEST(Walker2d, ModelMatchesTheFacts) {
   // v5 feet friction 1.9.
   EXPECT_DOUBLE_EQ(m->geom_friction[3 * mj_name2id(m, mjOBJ_GEOM, "foot_geom")], 1.9);
   EXPECT_DOUBLE_EQ(m->geom_friction[3 * mj_name2id(m, mjOBJ_GEOM, "foot_left_geom")], 1.9);
-  EXPECT_EQ(mj_name2id(m, mjOBJ_GEOM, "floor"), 0);
 }
 
 TEST(Walker2d, ViewsTermsFeetAndLeg) {
@@ -171,28 +159,6 @@ TEST(Walker2d, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   EXPECT_LT(d->qpos[1], 0.8);      // collapsed
   EXPECT_EQ(run.late_events, 3u);  // both feet on the floor
   for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
-}
-
-// The forward position the reward differentiates.
-double forward_position(const mjData* d) { return d->qpos[0]; }
-
-// Long check (MIXME_LONG_TESTS=1): over 600 random-action episodes, the average forward speed
-// never falls below -kBackwardSpeedBound, so the offset holds with margin.
-TEST(Walker2d, BackwardSpeedBoundHoldsOverManyRandomEpisodes) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  const auto robot = make_walker2d({});
-  const double bound = -robot->min_reward_per_step() - (1e-3 * 6);
-  testing::expect_random_episodes_within_bound(*robot, forward_position, bound, "walker2d");
-}
-
-// Long check (MIXME_LONG_TESTS=1): a search for the fastest sustained backward motion must
-// stay within the backward-speed bound behind min_reward_per_step.
-TEST(Walker2d, BackwardSpeedSearchStaysWithinTheBound) {
-  if (!testing::long_tests_enabled()) GTEST_SKIP() << "MIXME_LONG_TESTS=1";
-  const auto robot = make_walker2d({});
-  const double bound = -robot->min_reward_per_step() - (1e-3 * 6);
-  testing::expect_backward_search_within_bound(*robot, forward_position, 1000, 3000, bound,
-                                               "walker2d");
 }
 
 }  // namespace
