@@ -21,24 +21,25 @@ using test_support::error_of;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-TEST(DescriptorConfigTest, DefaultsAreFeetContactAndForward) {
-  const ExperimentConfig cfg = config_from_yaml("env: ant\n", "test");
-  EXPECT_EQ(cfg.descriptor, "feet_contact");
-  EXPECT_EQ(cfg.reward, "forward");
+// cfg names this descriptor and reward, and the robot task built from it uses them.
+void expect_descriptor_and_reward(const ExperimentConfig& cfg, const std::string& descriptor,
+                                  const std::string& reward) {
+  EXPECT_EQ(cfg.descriptor, descriptor);
+  EXPECT_EQ(cfg.reward, reward);
   const RobotTaskOptions o = robot_task_options(cfg);
-  EXPECT_EQ(o.descriptor, parse_descriptor_kind("feet_contact"));
-  EXPECT_EQ(o.robot_options.reward, parse_reward_kind("forward"));
+  EXPECT_EQ(o.descriptor, parse_descriptor_kind(descriptor));
+  EXPECT_EQ(o.robot_options.reward, parse_reward_kind(reward));
+}
+
+TEST(DescriptorConfigTest, DefaultsAreFeetContactAndForward) {
+  expect_descriptor_and_reward(config_from_yaml("env: ant\n", "test"), "feet_contact", "forward");
 }
 
 TEST(DescriptorConfigTest, KeysRoundTripThroughTheRunsYaml) {
   const ExperimentConfig cfg =
       config_from_yaml("env: ant\ndescriptor: final_xy\nreward: omni\n", "test");
-  const ExperimentConfig again = config_from_yaml(config_to_yaml(cfg), "round trip");
-  EXPECT_EQ(again.descriptor, "final_xy");
-  EXPECT_EQ(again.reward, "omni");
-  const RobotTaskOptions o = robot_task_options(again);
-  EXPECT_EQ(o.descriptor, parse_descriptor_kind("final_xy"));
-  EXPECT_EQ(o.robot_options.reward, parse_reward_kind("omni"));
+  expect_descriptor_and_reward(config_from_yaml(config_to_yaml(cfg), "round trip"), "final_xy",
+                               "omni");
 }
 
 TEST(DescriptorConfigTest, ErrorsNameTheKeyAndTheValidChoices) {
