@@ -6,6 +6,7 @@
 #include <set>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/registry.h"
@@ -13,6 +14,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using testing_fixture::FixtureRobot;
@@ -101,30 +104,15 @@ TEST(FactorisationFixture, BodyCategoriesReadEachBodyOncePerAgent) {
 
 TEST(FactorisationFixture, EveryActuatorInExactlyOneAgent) {
   FixtureRobot robot;
-  try {
-    factorise(robot, "missing");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("belongs to 0 agents"));
-  }
-  try {
-    factorise(robot, "twice");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("m_knee"));
-    EXPECT_THAT(e.what(), HasSubstr("belongs to 2 agents"));
-  }
+  EXPECT_THAT(error_of([&] { factorise(robot, "missing"); }), HasSubstr("belongs to 0 agents"));
+  EXPECT_THAT(error_of([&] { factorise(robot, "twice"); }),
+              AllOf(HasSubstr("m_knee"), HasSubstr("belongs to 2 agents")));
 }
 
 TEST(FactorisationFixture, UnknownPartitionListsPartitions) {
   FixtureRobot robot;
-  try {
-    factorise(robot, "5x1");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("'5x1'"));
-    EXPECT_THAT(e.what(), HasSubstr("3, missing, twice"));
-  }
+  EXPECT_THAT(error_of([&] { factorise(robot, "5x1"); }),
+              AllOf(HasSubstr("'5x1'"), HasSubstr("3, missing, twice")));
 }
 
 TEST(FactorisationFixture, UnknownNodeNamesTheJoints) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "../support/input_error.h"
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/model_path.h"
@@ -13,6 +14,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -30,13 +33,8 @@ TEST(Registry, NamesTheRobots) {
 }
 
 TEST(Registry, UnknownRobotListsValidNames) {
-  try {
-    make_robot("cheetah");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("'cheetah'"));
-    EXPECT_THAT(e.what(), HasSubstr(join_choices(robot_names())));
-  }
+  EXPECT_THAT(error_of([&] { make_robot("cheetah"); }),
+              AllOf(HasSubstr("'cheetah'"), HasSubstr(join_choices(robot_names()))));
 }
 
 TEST(Registry, ANameIsRegisteredOnce) {
@@ -89,17 +87,12 @@ TEST(Summary, DescribesEveryRobot) {
 
 TEST(ModelPath, MissingFileListsSearchedPlaces) {
   testing_fixture::ScopedModelsDir models;
-  try {
-    find_model_file("no_such_robot.xml");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_THAT(what, HasSubstr("no_such_robot.xml"));
-    EXPECT_THAT(what, HasSubstr(std::filesystem::path(models.dir()).lexically_normal().string()));
-    EXPECT_THAT(what, HasSubstr("share/mixme/models"));
-    EXPECT_THAT(what, HasSubstr(std::string(MIXME_SOURCE_DIR) + "/models"));
-    EXPECT_THAT(what, HasSubstr("MIXME_MODELS"));
-  }
+  const std::string what = error_of([] { find_model_file("no_such_robot.xml"); });
+  EXPECT_THAT(what, HasSubstr("no_such_robot.xml"));
+  EXPECT_THAT(what, HasSubstr(std::filesystem::path(models.dir()).lexically_normal().string()));
+  EXPECT_THAT(what, HasSubstr("share/mixme/models"));
+  EXPECT_THAT(what, HasSubstr(std::string(MIXME_SOURCE_DIR) + "/models"));
+  EXPECT_THAT(what, HasSubstr("MIXME_MODELS"));
 }
 
 TEST(ModelPath, EnvironmentFolderWinsThenSourceTree) {
@@ -143,13 +136,8 @@ TEST(Integrator, DefaultKeepsTheModelAndTheOthersSetMujocosIntegrator) {
 }
 
 TEST(Integrator, UnknownNameListsTheChoices) {
-  try {
-    parse_integrator("rk45");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("robot.integrator"));
-    EXPECT_THAT(e.what(), HasSubstr("default, euler, rk4, implicit"));
-  }
+  EXPECT_THAT(error_of([&] { parse_integrator("rk45"); }),
+              AllOf(HasSubstr("robot.integrator"), HasSubstr("default, euler, rk4, implicit")));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
 #include "mixme/robots/ant_rules.h"
@@ -17,6 +18,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 TEST(RewardOmniTest, NamesParseAndUnknownOnesListTheChoices) {
@@ -24,13 +27,8 @@ TEST(RewardOmniTest, NamesParseAndUnknownOnesListTheChoices) {
   EXPECT_STREQ(parse_reward_kind("omni")->name, "omni");
   EXPECT_TRUE(parse_reward_kind("forward")->pays_forward);
   EXPECT_FALSE(parse_reward_kind("omni")->pays_forward);
-  try {
-    parse_reward_kind("fast");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("reward 'fast'"));
-    EXPECT_THAT(e.what(), HasSubstr(join_choices(reward_kind_names())));
-  }
+  EXPECT_THAT(error_of([&] { parse_reward_kind("fast"); }),
+              AllOf(HasSubstr("reward 'fast'"), HasSubstr(join_choices(reward_kind_names()))));
 }
 
 TEST(RewardOmniTest, DropsTheForwardTermOnTheSameTrajectory) {

@@ -10,12 +10,15 @@
 #include <thread>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
 
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using testing_fixture::FixtureRobot;
 
@@ -32,30 +35,18 @@ TEST(RobotBase, ModelThatDoesNotCompileReportsMuJoCosMessage) {
   testing_fixture::ScopedModelsDir models;
   std::ofstream(models.dir() + "/mixme_broken.xml")
       << "<mujoco><worldbody><body><joint type=\"bogus\"/></body></worldbody></mujoco>";
-  try {
-    BrokenRobot robot("mixme_broken.xml");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("mixme_broken.xml"));
-    EXPECT_THAT(e.what(), HasSubstr("bogus"));
-  }
+  EXPECT_THAT(error_of([&] { BrokenRobot robot("mixme_broken.xml"); }),
+              AllOf(HasSubstr("mixme_broken.xml"), HasSubstr("bogus")));
 }
 
 TEST(RobotBase, MissingFootOrLegNamesTheModelsChoices) {
   FixtureRobot robot;
-  try {
-    robot.set_feet({"foot", "paw"});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("'paw'"));
-    EXPECT_THAT(e.what(), HasSubstr("world, base, head, upper, lower, foot, tail"));
-  }
-  try {
-    robot.set_leg({"m_elbow"});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("m_knee, m_wag, m_ankle, m_hip"));
-  }
+  EXPECT_THAT(error_of([&] {
+                robot.set_feet({"foot", "paw"});
+              }),
+              AllOf(HasSubstr("'paw'"), HasSubstr("world, base, head, upper, lower, foot, tail")));
+  EXPECT_THAT(error_of([&] { robot.set_leg({"m_elbow"}); }),
+              HasSubstr("m_knee, m_wag, m_ankle, m_hip"));
 }
 
 TEST(RobotBase, ResolvesFeetAndLeg) {
