@@ -7,6 +7,7 @@
 #include <numbers>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/benchmarks/functions.h"
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
@@ -14,6 +15,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 Evaluations evaluate_one(Task& task, const std::vector<Gene>& genes) {
@@ -156,26 +159,13 @@ TEST(BenchmarkTasks, GenesSplitIntoAgents) {
 
 TEST(BenchmarkTasks, NamesAndErrors) {
   EXPECT_EQ(benchmark_task_names(), (std::vector<std::string>{"sphere", "rastrigin", "arm"}));
-  try {
-    make_benchmark_task("sphree");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("sphree"));
-    EXPECT_THAT(e.what(), HasSubstr("sphere, rastrigin, arm"));
-  }
+  EXPECT_THAT(error_of([&] { make_benchmark_task("sphree"); }),
+              AllOf(HasSubstr("sphree"), HasSubstr("sphere, rastrigin, arm")));
   EXPECT_THROW(make_benchmark_task("sphere", {.dimension = 1}), InputError);
-  try {
-    make_benchmark_task("arm", {.dimension = 4, .num_agents = 5});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("num_agents"));
-  }
-  try {
-    make_benchmark_task("arm", {.link_length = -1});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("link_length"));
-  }
+  EXPECT_THAT(error_of([&] { make_benchmark_task("arm", {.dimension = 4, .num_agents = 5}); }),
+              HasSubstr("num_agents"));
+  EXPECT_THAT(error_of([&] { make_benchmark_task("arm", {.link_length = -1}); }),
+              HasSubstr("link_length"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
@@ -108,12 +109,8 @@ TEST(Method, NamesParseAndDefaults) {
                                                       "pga-naive", "pga-mixme"}));
   EXPECT_EQ(paper_method_names(), (std::vector<std::string>{"single", "naive", "mixme"}));
   for (const auto& name : method_names()) EXPECT_EQ(method_name(parse_method(name)), name);
-  try {
-    parse_method("mix-me");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("single, naive, mixme, pga-single, pga-naive, pga-mixme"));
-  }
+  EXPECT_THAT(test_support::error_of([&] { parse_method("mix-me"); }),
+              HasSubstr("single, naive, mixme, pga-single, pga-naive, pga-mixme"));
   const auto naive = default_proportions(Method::kNaive);
   EXPECT_DOUBLE_EQ(naive.share[0], 0.5);  // mutation
   EXPECT_DOUBLE_EQ(naive.share[2], 0.0);  // crossover

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/input_error.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/emitter.h"
@@ -21,6 +22,7 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
 using ::testing::HasSubstr;
 
 // A 1-D grid archive of `cells` cells whose cell c holds a team with distinct genes.
@@ -146,12 +148,7 @@ TEST_P(EveryOperator, SplitGivesItTheWholeBatchAndItsShareInMixes) {
 TEST_P(EveryOperator, ShareIsCheckedUnderItsMixKey) {
   Proportions p;
   p.share[GetParam()] = -1.0;
-  try {
-    Emitter e({}, p);
-    FAIL() << def().name;
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(std::string("mix.") + def().name));
-  }
+  EXPECT_THAT(error_of([&] { Emitter e({}, p); }), HasSubstr(std::string("mix.") + def().name));
 }
 
 TEST_P(EveryOperator, OffspringDependOnlyOnSeedIterationSlotAndArchive) {

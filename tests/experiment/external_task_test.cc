@@ -82,12 +82,9 @@ TEST(ExternalTask, EvaluatorRefusesToEvaluate) {
   ExternalTask task(genes_problem(), false);
   TeamBatch batch(task.spec().layout, 1);
   Evaluations evals;
-  try {
-    task.evaluator().evaluate(batch, EvaluationKey{}, &evals);
-    FAIL() << "evaluate() must throw";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("problem of your own"));
-  }
+  EXPECT_THAT(
+      test_support::error_of([&] { task.evaluator().evaluate(batch, EvaluationKey{}, &evals); }),
+      HasSubstr("problem of your own"));
 }
 
 TEST(ExternalTask, ValidationNamesTheKey) {
@@ -158,12 +155,8 @@ TEST(ExternalTask, BuildChecksTheMemoryBudget) {
   cfg.archive_type = "grid";
   cfg.archive_grid_shape = {1000, 1000};
   cfg.memory_limit = "16M";
-  try {
-    build_external_experiment(cfg, genes_problem());
-    FAIL() << "a 10^6-cell archive must not fit in 16 MiB";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the limit is 16.0 MiB"));
-  }
+  EXPECT_THAT(test_support::error_of([&] { build_external_experiment(cfg, genes_problem()); }),
+              HasSubstr("the limit is 16.0 MiB"));
 }
 
 TEST(ExternalTask, BuildAndRestoreAnExperiment) {

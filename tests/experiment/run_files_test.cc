@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -17,6 +18,7 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
 namespace fs = std::filesystem;
 using test_support::read_text;
 using ::testing::HasSubstr;
@@ -58,12 +60,7 @@ TEST(RunFolderTest, OpenExistingNeedsACheckpoint) {
   const fs::path dir = fresh_dir("open");
   EXPECT_THROW(RunFolder::open_existing(dir.string()), InputError);
   fs::create_directories(dir);
-  try {
-    RunFolder::open_existing(dir.string());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("checkpoint"));
-  }
+  EXPECT_THAT(error_of([&] { RunFolder::open_existing(dir.string()); }), HasSubstr("checkpoint"));
 }
 
 IterationMetrics metrics(std::uint64_t it) {

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
@@ -34,6 +35,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 namespace fs = std::filesystem;
 using test_support::expect_same_archive;
 using test_support::metrics_without_time;
@@ -200,13 +203,8 @@ TEST(RunIdentityTest, AnotherRunsCheckpointIsRefusedAndNothingChanges) {
   fs::copy_file(other / "checkpoint.h5", mine / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
   const auto before = folder_state(mine);
-  try {
-    resume_run(mine.string(), {"iterations=10"}, {.quiet = true});
-    FAIL() << "resume accepted another run's checkpoint";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("belongs to run"));
-    EXPECT_THAT(e.what(), HasSubstr("nothing was changed"));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(mine.string(), {"iterations=10"}, {.quiet = true}); }),
+              AllOf(HasSubstr("belongs to run"), HasSubstr("nothing was changed")));
   EXPECT_EQ(folder_state(mine), before);
   // eval and generalise read through load_run: refused too.
   EXPECT_THROW(load_run(mine.string()), InputError);
@@ -262,13 +260,9 @@ TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
   fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
   const auto before = folder_state(base / "a");
-  try {
-    resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("another config"));
-    EXPECT_THAT(e.what(), HasSubstr("seed"));
-  }
+  EXPECT_THAT(
+      error_of([&] { resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true}); }),
+      AllOf(HasSubstr("another config"), HasSubstr("seed")));
   EXPECT_EQ(folder_state(base / "a"), before);
   EXPECT_THROW(load_run((base / "a").string()), InputError);
   fs::remove_all(base);
@@ -281,12 +275,9 @@ TEST(RunIdentityTest, IdFolderRefusesAnOldCheckpointWithoutId) {
   make_legacy(base / "b");
   fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
-  try {
-    resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("has no run id"));
-  }
+  EXPECT_THAT(
+      error_of([&] { resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true}); }),
+      HasSubstr("has no run id"));
   fs::remove_all(base);
 }
 
@@ -303,12 +294,8 @@ TEST(RunLockTest, SecondWriterIsRefusedNamingTheHolderAndKillNineLosesOnlyUnsave
   EXPECT_THAT(holder, HasSubstr("host="));
 
   // In process: refused, naming the holder.
-  try {
-    resume_run(dir.string(), {}, {.quiet = true});
-    FAIL() << "a second writer got the run folder";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("in use by pid=" + std::to_string(first)));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(dir.string(), {}, {.quiet = true}); }),
+              HasSubstr("in use by pid=" + std::to_string(first)));
   // Another process, at once: exit 2 with the same message; a new run into it too.
   EXPECT_EQ(run_mixme({"train", "--resume", dir.string(), "--quiet"}, base / "second.log"), 2);
   EXPECT_THAT(read_text(base / "second.log"),
@@ -377,13 +364,9 @@ TEST(MetricsRepairTest, MetricsThatDisagreeWithTheCheckpointAreRefused) {
   text.replace(text.find(',', row2 + 2) + 1, 1, "9");  // edit row 2's evaluations
   std::ofstream(dir / "metrics.csv", std::ios::trunc | std::ios::binary) << text;
   const auto before = folder_state(dir);
-  try {
-    resume_run(dir.string(), {"iterations=9"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("(iteration 2) differs from the checkpoint"));
-    EXPECT_THAT(e.what(), HasSubstr("Move it away"));
-  }
+  EXPECT_THAT(
+      error_of([&] { resume_run(dir.string(), {"iterations=9"}, {.quiet = true}); }),
+      AllOf(HasSubstr("(iteration 2) differs from the checkpoint"), HasSubstr("Move it away")));
   EXPECT_EQ(folder_state(dir), before);
   fs::remove_all(dir.parent_path());
 }
@@ -394,13 +377,8 @@ TEST(MetricsRepairTest, LegacyCheckpointRefusesAGapItCannotFill) {
   make_legacy(dir);
   cut_metrics(dir / "metrics.csv", 3, false);
   const auto before = folder_state(dir);
-  try {
-    resume_run(dir.string(), {"iterations=9"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot rebuild them"));
-    EXPECT_THAT(e.what(), HasSubstr("iteration 6"));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(dir.string(), {"iterations=9"}, {.quiet = true}); }),
+              AllOf(HasSubstr("cannot rebuild them"), HasSubstr("iteration 6")));
   EXPECT_EQ(folder_state(dir), before);
   fs::remove_all(dir.parent_path());
 }
@@ -619,12 +597,8 @@ TEST(ChecksumTest, AChangedByteOfAVersion3FileNeverReachesHdf5) {
     const std::string bytes = read_text(base / "stripped.h5");
     std::ofstream(base / "stripped.h5", std::ios::trunc | std::ios::binary) << bytes.substr(512);
   }
-  try {
-    read_checkpoint((base / "stripped.h5").string());
-    FAIL() << "a version 3 file without its digest header was read";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("without its digest header"));
-  }
+  EXPECT_THAT(error_of([&] { read_checkpoint((base / "stripped.h5").string()); }),
+              HasSubstr("without its digest header"));
   fs::remove_all(base);
 }
 

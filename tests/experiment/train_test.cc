@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -18,6 +19,8 @@
 namespace mixme {
 namespace {
 
+using test_support::error_of;
+using ::testing::AllOf;
 namespace fs = std::filesystem;
 using test_support::expect_same_run_state;
 using test_support::metrics_without_time;
@@ -117,13 +120,8 @@ TEST(TrainTest, ResumeAcceptsOnlyIterations) {
   const fs::path dir = fresh_dir("resume_keys");
   train_new_run(small_sphere_config(2), dir.string(), {.quiet = true});
   const std::string before = read_text(dir / "metrics.csv");
-  try {
-    resume_run(dir.string(), {"batch_size=3"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("batch_size"));
-    EXPECT_THAT(e.what(), HasSubstr("only iterations"));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(dir.string(), {"batch_size=3"}, {.quiet = true}); }),
+              AllOf(HasSubstr("batch_size"), HasSubstr("only iterations")));
   // Already finished: nothing to do, nothing touched.
   EXPECT_EQ(resume_run(dir.string(), {}, {.quiet = true}).status, RunStatus::kFinished);
   EXPECT_EQ(read_text(dir / "metrics.csv"), before);
@@ -137,12 +135,8 @@ TEST(TrainTest, BadCheckpointFailsWithoutTouchingTheFolder) {
   const std::string metrics = read_text(dir / "metrics.csv");
   const std::string config = read_text(dir / "config.yaml");
   const auto size = fs::file_size(ckpt);
-  try {
-    resume_run(dir.string(), {"iterations=6"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("checkpoint.h5"));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(dir.string(), {"iterations=6"}, {.quiet = true}); }),
+              HasSubstr("checkpoint.h5"));
   EXPECT_EQ(read_text(dir / "metrics.csv"), metrics);
   EXPECT_EQ(read_text(dir / "config.yaml"), config);
   EXPECT_EQ(read_text(dir / "status"), "finished\n");

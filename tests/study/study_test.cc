@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../support/input_error.h"
 #include "../support/read_text.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -21,6 +22,7 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 void write(const fs::path& p, const std::string& text) {
@@ -132,12 +134,8 @@ TEST_F(StudyTest, BadPlansNameTheProblemAndTheChoices) {
               ::testing::AnyOf(HasSubstr("appears twice"), HasSubstr("not valid YAML")));
   EXPECT_THAT(error_of("name: t\nrobots: [hopper]\nseeds: 1\nset: {iterations: -1}\n"),
               HasSubstr("iterations"));
-  try {
-    read_study_plan((dir_ / "missing.yaml").string());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("is not a readable file"));
-  }
+  EXPECT_THAT(test_support::error_of([&] { read_study_plan((dir_ / "missing.yaml").string()); }),
+              HasSubstr("is not a readable file"));
 }
 
 TEST(StudyThinning, KeepsFirstLastAndEvenlySpacedRowsWhole) {
@@ -282,13 +280,9 @@ TEST_F(StudyTest, RefusesARunFolderTrainedWithAnotherConfig) {
   o.print = {};
   std::string changed = text;
   changed.replace(changed.find("batch_size: 8"), 13, "batch_size: 9");
-  try {
-    run_study(read_study_plan(plan(changed).string()), o);
-    FAIL() << "expected a refusal";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("was trained with another config"));
-    EXPECT_THAT(e.what(), HasSubstr("batch_size"));
-  }
+  EXPECT_THAT(
+      test_support::error_of([&] { run_study(read_study_plan(plan(changed).string()), o); }),
+      AllOf(HasSubstr("was trained with another config"), HasSubstr("batch_size")));
 }
 
 TEST_F(StudyTest, LeavesAUnitWhoseRunFolderAnotherProcessHoldsAndCleansStaleTmp) {
