@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../support/input_error.h"
@@ -88,27 +89,27 @@ TEST(ExternalTask, EvaluatorRefusesToEvaluate) {
 }
 
 TEST(ExternalTask, ValidationNamesTheKey) {
-  ExternalProblem p = genes_problem();
-  p.observation_sizes = {2};
-  EXPECT_THAT(error_of(p), HasSubstr("both given"));
-  p = genes_problem();
-  p.agent_sizes = {3, 0};
-  EXPECT_THAT(error_of(p), HasSubstr("problem.agent_sizes"));
-  p = genes_problem();
-  p.descriptor_high = {1.0};
-  EXPECT_THAT(error_of(p), HasSubstr("problem.descriptor_high"));
-  p = genes_problem();
-  p.descriptor_low = {0.0, 0.5};
-  EXPECT_THAT(error_of(p), HasSubstr("problem.descriptor_low[1]"));
-  p = genes_problem();
-  p.init = "lecun_uniform";
-  EXPECT_THAT(error_of(p), HasSubstr("needs an MLP genome"));
-  p = genes_problem();
-  p.init = "zeros";
-  EXPECT_THAT(error_of(p), HasSubstr("unknown problem.init 'zeros'"));
-  p = genes_problem();
-  p.qd_offset = std::nan("");
-  EXPECT_THAT(error_of(p), HasSubstr("problem.qd_offset"));
+  // One fault each, on the valid genes_problem(), and what its error must name.
+  const std::pair<void (*)(ExternalProblem&), const char*> faults[] = {
+      {[](ExternalProblem& p) { p.observation_sizes = {2}; }, "both given"},
+      {[](ExternalProblem& p) {
+         p.agent_sizes = {3, 0};
+       },
+       "problem.agent_sizes"},
+      {[](ExternalProblem& p) { p.descriptor_high = {1.0}; }, "problem.descriptor_high"},
+      {[](ExternalProblem& p) {
+         p.descriptor_low = {0.0, 0.5};
+       },
+       "problem.descriptor_low[1]"},
+      {[](ExternalProblem& p) { p.init = "lecun_uniform"; }, "needs an MLP genome"},
+      {[](ExternalProblem& p) { p.init = "zeros"; }, "unknown problem.init 'zeros'"},
+      {[](ExternalProblem& p) { p.qd_offset = std::nan(""); }, "problem.qd_offset"},
+  };
+  for (const auto& [fault, message] : faults) {
+    ExternalProblem p = genes_problem();
+    fault(p);
+    EXPECT_THAT(error_of(p), HasSubstr(message));
+  }
   EXPECT_EQ(error_of(genes_problem()), "(no InputError)");
 }
 
