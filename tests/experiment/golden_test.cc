@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/run_fixtures.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/train.h"
@@ -122,14 +123,7 @@ std::string run_case(const Case& c, const fs::path& dir) {
   Digest metrics;
   std::string last_row;
   while (std::getline(in, line)) {
-    // Drop the 4th column (wall_time).
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(f);
-    fields.erase(fields.begin() + 3);
-    std::string row;
-    for (const auto& x : fields) row += (row.empty() ? "" : ",") + x;
+    const std::string row = test_support::row_without_time(line);
     metrics.bytes(row.data(), row.size());
     metrics.bytes("\n", 1);
     last_row = row;

@@ -61,19 +61,24 @@ inline ExperimentConfig small_hopper_config(std::uint64_t iterations, std::uint6
   return cfg;
 }
 
-// metrics.csv without the wall_time column (the one column that differs between equal runs).
+// One metrics.csv line without its 4th column, wall_time (the one column that differs
+// between equal runs), the other fields joined by ','.
+inline std::string row_without_time(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ls(line);
+  std::string cell;
+  while (std::getline(ls, cell, ',')) fields.push_back(cell);
+  fields.erase(fields.begin() + 3);
+  std::string row;
+  for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
+  return row;
+}
+
+// metrics.csv without the wall_time column, each line ending in ",\n".
 inline std::string metrics_without_time(const std::filesystem::path& p) {
   std::stringstream in(read_text(p));
   std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    f.erase(f.begin() + 3);
-    for (auto& c : f) out += c + ",";
-    out += "\n";
-  }
+  while (std::getline(in, line)) out += row_without_time(line) + ",\n";
   return out;
 }
 
