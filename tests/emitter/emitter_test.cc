@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../support/input_error.h"
+#include "line_archive.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
@@ -20,19 +21,12 @@ using ::testing::HasSubstr;
 // A 1-D grid archive of `cells` cells whose cell c holds a team with genes c + g / 100.
 std::unique_ptr<Archive> make_archive(const TeamLayout& layout, std::size_t cells,
                                       std::size_t filled) {
-  auto archive = std::make_unique<Archive>(
-      std::make_unique<GridTessellation>(std::vector<std::size_t>{cells}, std::vector<double>{0.0},
-                                         std::vector<double>{static_cast<double>(cells)}),
-      layout);
-  std::vector<Gene> genes(layout.total());
-  for (std::size_t c = 0; c < filled; ++c) {
-    for (std::size_t g = 0; g < genes.size(); ++g) {
-      genes[g] = static_cast<Gene>(0.01 * c + 0.0001 * g);
-    }
-    const double d = c + 0.5;
-    archive->set_cell(static_cast<CellIndex>(c), static_cast<double>(c), &d, genes.data());
-  }
-  return archive;
+  return test_support::line_archive(layout, cells, filled,
+                                    [](std::size_t c, std::vector<Gene>& genes) {
+                                      for (std::size_t g = 0; g < genes.size(); ++g) {
+                                        genes[g] = static_cast<Gene>(0.01 * c + 0.0001 * g);
+                                      }
+                                    });
 }
 
 std::string error_of(const VariationParams& params, const Proportions& proportions) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../support/input_error.h"
+#include "line_archive.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/emitter.h"
@@ -27,18 +28,13 @@ using ::testing::HasSubstr;
 
 // A 1-D grid archive of `cells` cells whose cell c holds a team with distinct genes.
 std::unique_ptr<Archive> make_archive(const TeamLayout& layout, std::size_t cells) {
-  auto archive = std::make_unique<Archive>(
-      std::make_unique<GridTessellation>(std::vector<std::size_t>{cells}, std::vector<double>{0.0},
-                                         std::vector<double>{static_cast<double>(cells)}),
-      layout);
-  std::vector<Gene> genes(layout.total());
-  for (std::size_t c = 0; c < cells; ++c) {
-    Rng rng(1000 + c);
-    for (auto& g : genes) g = static_cast<Gene>(rng.uniform(-1.0, 1.0));
-    const double d = c + 0.5;
-    archive->set_cell(static_cast<CellIndex>(c), static_cast<double>(c), &d, genes.data());
-  }
-  return archive;
+  return test_support::line_archive(layout, cells, cells,
+                                    [](std::size_t c, std::vector<Gene>& genes) {
+                                      Rng rng(1000 + c);
+                                      for (auto& g : genes) {
+                                        g = static_cast<Gene>(rng.uniform(-1.0, 1.0));
+                                      }
+                                    });
 }
 
 Proportions only(std::size_t k) {
