@@ -18,8 +18,8 @@
 namespace mixme {
 namespace {
 
-using test_support::error_of;
 namespace fs = std::filesystem;
+using test_support::error_of;
 using test_support::read_text;
 using ::testing::HasSubstr;
 

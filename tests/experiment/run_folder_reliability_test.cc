@@ -35,13 +35,13 @@
 namespace mixme {
 namespace {
 
-using test_support::error_of;
-using ::testing::AllOf;
 namespace fs = std::filesystem;
+using test_support::error_of;
 using test_support::expect_same_archive;
 using test_support::metrics_without_time;
 using test_support::read_text;
 using test_support::small_sphere_config;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -251,14 +251,20 @@ TEST(RunIdentityTest, LegacyFolderResumesExactlyAndIsAdopted) {
   fs::remove_all(base);
 }
 
-TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
-  const fs::path base = unique_dir();
+// Runs base/a (seed 1) and base/b (seed b_seed) of 4 iterations, b made legacy (and a too
+// if a_legacy), then b's checkpoint copied over a's: a folder holding a foreign checkpoint.
+void put_b_checkpoint_into_a(const fs::path& base, std::uint64_t b_seed, bool a_legacy) {
   train_new_run(small_sphere_config(4, 1), (base / "a").string(), {.quiet = true});
-  train_new_run(small_sphere_config(4, 2), (base / "b").string(), {.quiet = true});
-  make_legacy(base / "a");
+  train_new_run(small_sphere_config(4, b_seed), (base / "b").string(), {.quiet = true});
+  if (a_legacy) make_legacy(base / "a");
   make_legacy(base / "b");
   fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
+}
+
+TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
+  const fs::path base = unique_dir();
+  put_b_checkpoint_into_a(base, 2, true);
   const auto before = folder_state(base / "a");
   EXPECT_THAT(
       error_of([&] { resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true}); }),
@@ -270,11 +276,7 @@ TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
 
 TEST(RunIdentityTest, IdFolderRefusesAnOldCheckpointWithoutId) {
   const fs::path base = unique_dir();
-  train_new_run(small_sphere_config(4, 1), (base / "a").string(), {.quiet = true});
-  train_new_run(small_sphere_config(4, 1), (base / "b").string(), {.quiet = true});
-  make_legacy(base / "b");
-  fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
-                fs::copy_options::overwrite_existing);
+  put_b_checkpoint_into_a(base, 1, false);
   EXPECT_THAT(
       error_of([&] { resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true}); }),
       HasSubstr("has no run id"));

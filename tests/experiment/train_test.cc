@@ -19,13 +19,13 @@
 namespace mixme {
 namespace {
 
-using test_support::error_of;
-using ::testing::AllOf;
 namespace fs = std::filesystem;
+using test_support::error_of;
 using test_support::expect_same_run_state;
 using test_support::metrics_without_time;
 using test_support::read_text;
 using test_support::small_sphere_config;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
