@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace mixme {
 namespace {
@@ -19,6 +20,25 @@ constexpr const char* kVisualAssets = R"(  <asset>
 constexpr const char* kLight =
     R"(    <light cutoff="100" diffuse="1 1 1" dir="-0 0 -1.3" directional="true" exponent="1" pos="0 0 1.3" specular=".1 .1 .1"/>
 )";
+
+// The document both generated models share: `model` names it, `prelude` holds its compiler,
+// option and default elements, `floor_and_torso` the floor geom and the torso's opening lines
+// (its body closes after the chain), `chain` the segments and `motors` the actuator lines;
+// texrepeat is the floor texture's repeat.
+std::string mjcf_document(const std::string& model, const char* prelude, const char* texrepeat,
+                          const char* floor_and_torso, const std::string& chain,
+                          const std::string& motors) {
+  return fmt::format(R"(<mujoco model="{}">
+{}{}  <worldbody>
+{}{}{}    </body>
+  </worldbody>
+  <actuator>
+{}  </actuator>
+</mujoco>
+)",
+                     model, prelude, fmt::format(fmt::runtime(kVisualAssets), texrepeat), kLight,
+                     floor_and_torso, chain, motors);
+}
 
 // One swimmer link: a unit capsule hanging back from its joint.
 std::string swimmer_link(const std::string& body, int joint, int axis_z) {
@@ -49,29 +69,25 @@ std::string many_segment_swimmer_mjcf(int segments) {
 )",
         i);
   }
-  return fmt::format(R"(<mujoco model="manyagent_swimmer_{}">
-  <compiler angle="degree" inertiafromgeom="true"/>
+  return mjcf_document(
+      "manyagent_swimmer_" + std::to_string(segments),
+      R"(  <compiler angle="degree" inertiafromgeom="true"/>
   <option density="4000" integrator="RK4" timestep="0.01" viscosity="0.1"/>
   <default>
     <geom conaffinity="0" condim="1" contype="0" material="geom" rgba="0.8 0.6 .4 1"/>
     <joint armature="0.1"/>
   </default>
-{}  <worldbody>
-{}    <geom condim="3" material="MatPlane" name="floor" pos="0 0 -0.1" rgba="0.8 0.9 0.8 1" size="40 40 0.1" type="plane"/>
+)",
+      "30 30",
+      R"(    <geom condim="3" material="MatPlane" name="floor" pos="0 0 -0.1" rgba="0.8 0.9 0.8 1" size="40 40 0.1" type="plane"/>
     <body name="torso" pos="0 0 0">
       <camera name="track" mode="trackcom" pos="0 -3 3" xyaxes="1 0 0 0 1 1"/>
       <geom density="1000" fromto="1.5 0 0 0.5 0 0" size="0.1" type="capsule"/>
       <joint axis="1 0 0" name="slider1" pos="0 0 0" type="slide"/>
       <joint axis="0 1 0" name="slider2" pos="0 0 0" type="slide"/>
       <joint axis="0 0 1" name="rot" pos="0 0 0" type="hinge"/>
-{}    </body>
-  </worldbody>
-  <actuator>
-{}  </actuator>
-</mujoco>
 )",
-                     segments, fmt::format(fmt::runtime(kVisualAssets), "30 30"), kLight, chain,
-                     motors);
+      chain, motors);
 }
 
 namespace {
@@ -130,26 +146,22 @@ std::string many_segment_ant_mjcf(int segments) {
           joint, s);
     }
   }
-  return fmt::format(R"(<mujoco model="manyagent_ant_{}">
-  <compiler angle="degree" inertiafromgeom="true"/>
+  return mjcf_document(
+      "manyagent_ant_" + std::to_string(segments),
+      R"(  <compiler angle="degree" inertiafromgeom="true"/>
   <option integrator="RK4" timestep="0.01"/>
   <default>
     <joint armature="1" damping="1" limited="true"/>
     <geom conaffinity="0" condim="3" density="5.0" friction="1 0.5 0.5" margin="0.01" rgba="0.8 0.6 0.4 1"/>
   </default>
-{}  <worldbody>
-{}    <geom conaffinity="1" condim="3" material="MatPlane" name="floor" pos="0 0 0" rgba="0.8 0.9 0.8 1" size="40 40 40" type="plane"/>
+)",
+      "60 60",
+      R"(    <geom conaffinity="1" condim="3" material="MatPlane" name="floor" pos="0 0 0" rgba="0.8 0.9 0.8 1" size="40 40 40" type="plane"/>
     <body name="torso_0" pos="0 0 0.75">
       <camera name="track" mode="trackcom" pos="0 -3 0.3" xyaxes="1 0 0 0 0 1"/>
       <joint armature="0" damping="0" limited="false" margin="0.01" name="root" pos="0 0 0" type="free"/>
-{}    </body>
-  </worldbody>
-  <actuator>
-{}  </actuator>
-</mujoco>
 )",
-                     segments, fmt::format(fmt::runtime(kVisualAssets), "60 60"), kLight, chain,
-                     motors);
+      chain, motors);
 }
 
 }  // namespace mixme
