@@ -1,11 +1,13 @@
 #include "mixme/archive/nearest_centroid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <nanoflann.hpp>
 #include <stdexcept>
+#include <utility>
 
 namespace mixme {
 namespace {
@@ -60,24 +62,20 @@ CellIndex scan_fixed(const double* points, std::size_t n, const double* q, doubl
   return best_index;
 }
 
+using ScanFn = CellIndex (*)(const double* points, std::size_t n, const double* q,
+                             double* best_out);
+
+// scan_fixed<1> .. scan_fixed<kMaxFixedDim>, indexed by dim - 1.
+constexpr int kMaxFixedDim = 6;
+template <int... kDims>
+constexpr std::array<ScanFn, sizeof...(kDims)> fixed_scans(std::integer_sequence<int, kDims...>) {
+  return {&scan_fixed<kDims + 1>...};
+}
+constexpr auto kFixedScans = fixed_scans(std::make_integer_sequence<int, kMaxFixedDim>{});
+
 CellIndex scan(const double* points, std::size_t n, std::size_t dim, const double* q,
                double* best_out) {
-  switch (dim) {
-    case 1:
-      return scan_fixed<1>(points, n, q, best_out);
-    case 2:
-      return scan_fixed<2>(points, n, q, best_out);
-    case 3:
-      return scan_fixed<3>(points, n, q, best_out);
-    case 4:
-      return scan_fixed<4>(points, n, q, best_out);
-    case 5:
-      return scan_fixed<5>(points, n, q, best_out);
-    case 6:
-      return scan_fixed<6>(points, n, q, best_out);
-    default:
-      break;
-  }
+  if (dim >= 1 && dim <= kFixedScans.size()) return kFixedScans[dim - 1](points, n, q, best_out);
   double best = std::numeric_limits<double>::infinity();
   CellIndex best_index = 0;
   for (std::size_t i = 0; i < n; ++i) {
