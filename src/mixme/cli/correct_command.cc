@@ -48,8 +48,7 @@ void run_correct(const CorrectCommand& c) {
   row("num_elites", static_cast<double>(m.archived.num_elites),
       static_cast<double>(m.corrected.num_elites));
   if (m.diverged_elites) std::printf("%zu elites diverged (not re-inserted)\n", m.diverged_elites);
-  write_file_atomically(out, corrected_metrics_json(m));
-  std::printf("wrote %s\n", out.c_str());
+  write_output_file(out, corrected_metrics_json(m));
 }
 
 }  // namespace

@@ -70,8 +70,7 @@ void run_eval(const EvalCommand& c) {
                 descriptor_text(r.mean_descriptor).c_str());
   }
   if (!c.csv.empty()) {
-    write_file_atomically(c.csv, elite_evaluations_csv(results));
-    std::printf("wrote %s\n", c.csv.c_str());
+    write_output_file(c.csv, elite_evaluations_csv(results));
   }
 }
 

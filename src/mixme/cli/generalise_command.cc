@@ -75,8 +75,7 @@ void run_generalise(const GeneraliseCommand& c) {
         std::fflush(stdout);
       },
       c.elites);
-  write_file_atomically(out, generalisation_csv(c.perturbation, rows));
-  std::printf("wrote %s\n", out.c_str());
+  write_output_file(out, generalisation_csv(c.perturbation, rows));
 }
 
 }  // namespace

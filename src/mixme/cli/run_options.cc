@@ -2,11 +2,13 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
 #include "mixme/core/error.h"
 #include "mixme/experiment/memory_budget.h"
+#include "mixme/experiment/run_folder.h"
 
 namespace mixme::cli {
 
@@ -82,6 +84,11 @@ StoredRun load_stored_run(const StoredRunOptions& o) {
   StoredRun run = load_run(o.run);
   if (o.threads) run.config.threads = *o.threads;
   return run;
+}
+
+void write_output_file(const std::string& path, const std::string& text) {
+  write_file_atomically(path, text);
+  std::printf("wrote %s\n", path.c_str());
 }
 
 CLI::Option* add_output_file_options(CLI::App* cmd, const std::string& name, std::string* path,

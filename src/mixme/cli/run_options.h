@@ -66,6 +66,8 @@ CLI::Option* add_output_file_options(CLI::App* cmd, const std::string& name, std
 // Refuses (InputError) an output file path that is a folder, sits in a missing folder, or
 // exists while force is false. option names the option in the message ("--csv").
 void check_output_file(const std::string& path, bool force, const std::string& option);
+// Writes text to path atomically (write_file_atomically) and prints "wrote <path>".
+void write_output_file(const std::string& path, const std::string& text);
 
 // Adds the options to cmd; with_seed adds --seed.
 void add_config_options(CLI::App* cmd, ConfigOptions* options, bool with_seed);
