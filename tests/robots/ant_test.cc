@@ -139,22 +139,19 @@ TEST(Ant, ContactCostDoesNotDependOnTheObservationFlag) {
   with_forces.contact_forces = true;
   const auto plain = make_ant({});
   const auto observed = make_ant(with_forces);
-  auto d1 = plain->make_data();
-  auto d2 = observed->make_data();
-  Rng r1 = Rng::stream(6, Purpose::kEnvReset, 0, 0);
-  Rng r2 = Rng::stream(6, Purpose::kEnvReset, 0, 0);
-  plain->reset(d1.get(), r1);
-  observed->reset(d2.get(), r2);
+  const testing::TwinStates twins = testing::reset_twins(*plain, *observed, 6);
+  mjData* d1 = twins.a.get();
+  mjData* d2 = twins.b.get();
   double action[8], t1[4], t2[4];
   for (int t = 0; t < 10; ++t) {
     for (int i = 0; i < 8; ++i) action[i] = scripted_action(t, i);
-    plain->step(d1.get(), action, t1);
-    observed->step(d2.get(), action, t2);
+    plain->step(d1, action, t1);
+    observed->step(d2, action, t2);
     for (int k = 0; k < 4; ++k) EXPECT_EQ(t1[k], t2[k]);
   }
   // The observed contact forces are the clipped cfrc_ext rows of the bodies (no world row).
   std::vector<double> obs(105);
-  gather_observation(d2.get(), observed->full_view(), obs.data());
+  gather_observation(d2, observed->full_view(), obs.data());
   for (int i = 0; i < 78; ++i) EXPECT_EQ(obs[27 + i], std::clamp(d2->cfrc_ext[6 + i], -1.0, 1.0));
 }
 

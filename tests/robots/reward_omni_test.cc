@@ -14,6 +14,7 @@
 #include "mixme/robots/ant_rules.h"
 #include "mixme/robots/registry.h"
 #include "mixme/robots/reward_kind.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -38,19 +39,16 @@ TEST(RewardOmniTest, DropsTheForwardTermOnTheSameTrajectory) {
     const auto forward = make_robot(name);
     const auto omni = make_robot(name, omni_options);
     ASSERT_EQ(forward->term_names().front(), "forward") << name;
-    auto d1 = forward->make_data();
-    auto d2 = omni->make_data();
-    Rng r1 = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-    Rng r2 = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-    forward->reset(d1.get(), r1);
-    omni->reset(d2.get(), r2);
+    const testing::TwinStates twins = testing::reset_twins(*forward, *omni, 3);
+    mjData* d1 = twins.a.get();
+    mjData* d2 = twins.b.get();
     const std::size_t n = forward->term_names().size();
     std::vector<double> action(forward->num_actuators()), t1(n), t2(n);
     bool moved = false;
     for (int t = 0; t < 30; ++t) {
       for (std::size_t i = 0; i < action.size(); ++i) action[i] = 0.8 * std::sin(0.3 * t + i);
-      const StepResult a = forward->step(d1.get(), action.data(), t1.data());
-      const StepResult b = omni->step(d2.get(), action.data(), t2.data());
+      const StepResult a = forward->step(d1, action.data(), t1.data());
+      const StepResult b = omni->step(d2, action.data(), t2.data());
       ASSERT_EQ(d1->qpos[0], d2->qpos[0]) << name << " step " << t;  // same physics
       EXPECT_EQ(b.terminated, a.terminated) << name;
       EXPECT_EQ(t2[0], 0.0) << name;

@@ -1,6 +1,7 @@
 #pragma once
 // Episodes the robot tests share: zero action from a seeded reset (does the robot fall, settle,
-// come to rest?) or from qpos0 (how far does its centre of mass sink?), and the forward +
+// come to rest?) or from qpos0 (how far does its centre of mass sink?), two robots reset
+// alike to be stepped side by side, and the forward +
 // healthy - control terms of Hopper-v5 and Walker2d-v5 recomputed from the state. Each robot's test
 // asserts its own numbers on what they return.
 
@@ -44,6 +45,21 @@ inline ZeroActionRun run_zero_action(const Robot& robot, mjData* d, std::uint64_
   }
   run.last_terms = terms;
   return run;
+}
+
+// Two robots (the same model under other options) reset from the same stream (seed,
+// kEnvReset, 0, 0): their data, ready to be stepped side by side.
+struct TwinStates {
+  DataPtr a;
+  DataPtr b;
+};
+inline TwinStates reset_twins(const Robot& a, const Robot& b, std::uint64_t seed) {
+  TwinStates twins{a.make_data(), b.make_data()};
+  Rng ra = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
+  Rng rb = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
+  a.reset(twins.a.get(), ra);
+  b.reset(twins.b.get(), rb);
+  return twins;
 }
 
 // How far the whole-model centre of mass sinks over `steps` zero-action control steps from
