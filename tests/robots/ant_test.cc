@@ -86,9 +86,7 @@ TEST(Ant, FactorisedViewsHaveMaMuJoCoSizes) {
 
 TEST(Ant, ResetStartsNearTheStandingPose) {
   const auto robot = make_ant({});
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 3);
   const double pose[15] = {0, 0, 0.55, 1, 0, 0, 0, 0, 1, 0, -1, 0, -1, 0, 1};
   for (int i = 0; i < 15; ++i) EXPECT_NEAR(d->qpos[i], pose[i], 0.1) << "qpos " << i;
   double sum_sq = 0.0;
@@ -101,9 +99,7 @@ TEST(Ant, ResetStartsNearTheStandingPose) {
 TEST(Ant, RewardTermsEqualARecomputationFromTheState) {
   const auto robot = make_ant({});
   const mjModel* m = robot->model();
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(5, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 5);
   double action[8], terms[4];
   double largest_contact = 0.0;
   for (int t = 0; t < 60; ++t) {

@@ -46,9 +46,7 @@ TEST_F(HalfCheetahTest, FullViewIsTheV5Observation) {
   ASSERT_EQ(view.obs_size(), 17);
   EXPECT_EQ(view.act_size(), 6);
   EXPECT_FALSE(view.needs_contact_forces());
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot_, 3);
   std::vector<double> obs(17);
   gather_observation(d.get(), view, obs.data());
   for (int i = 0; i < 8; ++i) EXPECT_EQ(obs[i], d->qpos[i + 1]);
@@ -89,9 +87,7 @@ TEST_F(HalfCheetahTest, ResetAddsBoundedNoise) {
 }
 
 TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot_, 1);
   std::vector<double> terms(2);
   double moved = 0.0;
   for (int t = 0; t < 40; ++t) {
@@ -110,9 +106,7 @@ TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
 }
 
 TEST_F(HalfCheetahTest, NeverTerminatesOnAFiniteState) {
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot_, 1);
   d->qpos[1] = 5.0;    // far above the floor
   d->qpos[2] = 3.14;   // upside down
   d->qvel[0] = -20.0;  // flying backwards

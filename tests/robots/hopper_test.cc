@@ -50,9 +50,7 @@ TEST(Hopper, ViewsTermsFeetAndLeg) {
   EXPECT_NEAR(robot->min_reward_per_step(), -(1.5 + 1e-3 * 3), 1e-12);
 
   // Observation: qpos[1:], then qvel clipped to +-10.
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 1);
   d->qvel[0] = 25.0;
   d->qvel[4] = -12.0;
   std::vector<double> obs(11);
@@ -84,9 +82,7 @@ TEST(Hopper, FactorisedViewsHaveMaMuJoCoSizes) {
 
 TEST(Hopper, ResetAddsSmallUniformNoise) {
   const auto robot = make_hopper({});
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 2);
   const double qpos0[] = {0, 1.25, 0, 0, 0, 0};
   bool any_noise = false;
   for (int i = 0; i < 6; ++i) {

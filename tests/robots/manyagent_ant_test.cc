@@ -97,9 +97,7 @@ TEST(ManyAgentAnt, BadPartitionsNameTheRule) {
 TEST(ManyAgentAnt, RewardTermsEqualARecomputationFromTheState) {
   const auto robot = ant("2x1");
   const mjModel* m = robot->model();
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 3);
   std::vector<double> action(8), terms(4);
   int steps = 0;
   for (; steps < 200; ++steps) {

@@ -12,6 +12,7 @@
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/many_segment_mjcf.h"
+#include "step_checks.h"
 
 namespace mixme {
 namespace {
@@ -111,9 +112,7 @@ TEST(ManyAgentSwimmer, BadPartitionsNameTheRule) {
 
 TEST(ManyAgentSwimmer, ResetAddsUniformNoiseToPositionsAndVelocities) {
   const auto robot = swimmer("4x2");
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 2);
   double spread = 0.0;
   for (int i = 0; i < robot->model()->nq; ++i) {
     EXPECT_LE(std::abs(d->qpos[i]), 0.1);
@@ -126,9 +125,7 @@ TEST(ManyAgentSwimmer, ResetAddsUniformNoiseToPositionsAndVelocities) {
 TEST(ManyAgentSwimmer, RewardTermsAndBendEventsEqualARecomputation) {
   const auto robot = swimmer("4x2");
   const mjModel* m = robot->model();
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 3);
   std::vector<double> action(8), terms(2);
   unsigned seen = 0;
   for (int t = 0; t < 300; ++t) {

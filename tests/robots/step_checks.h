@@ -17,6 +17,14 @@
 
 namespace mixme::testing {
 
+// A robot's data after a reset drawn from stream (seed, kEnvReset, 0, 0).
+inline DataPtr reset_data(const Robot& robot, std::uint64_t seed) {
+  DataPtr d = robot.make_data();
+  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
+  robot.reset(d.get(), rng);
+  return d;
+}
+
 // What `steps` zero-action steps did from the reset drawn from stream (seed, kEnvReset, 0, 0).
 struct ZeroActionRun {
   int first_termination = -1;      // the first step that terminated, -1 if none
@@ -54,12 +62,7 @@ struct TwinStates {
   DataPtr b;
 };
 inline TwinStates reset_twins(const Robot& a, const Robot& b, std::uint64_t seed) {
-  TwinStates twins{a.make_data(), b.make_data()};
-  Rng ra = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
-  Rng rb = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
-  a.reset(twins.a.get(), ra);
-  b.reset(twins.b.get(), rb);
-  return twins;
+  return {reset_data(a, seed), reset_data(b, seed)};
 }
 
 // How far the whole-model centre of mass sinks over `steps` zero-action control steps from
@@ -85,10 +88,8 @@ inline double com_height_drop(const Robot& robot, int steps) {
 inline int expect_forward_healthy_control_terms(
     const Robot& robot, const std::function<double(int t, int i)>& action_at,
     const std::function<bool(const mjData*)>& healthy_rule) {
-  auto data = robot.make_data();
+  auto data = reset_data(robot, 3);
   mjData* d = data.get();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot.reset(d, rng);
   const int nu = robot.num_actuators();
   std::vector<double> action(nu), terms(3);
   int steps = 0;

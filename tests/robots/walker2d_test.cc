@@ -51,9 +51,7 @@ TEST(Walker2d, ViewsTermsFeetAndLeg) {
   // Offset: backward-speed bound + largest control cost (+ contact cost).
   EXPECT_NEAR(robot->min_reward_per_step(), -(3.0 + 1e-3 * 6), 1e-12);
 
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 1);
   d->qvel[2] = -30.0;
   std::vector<double> obs(17);
   gather_observation(d.get(), robot->full_view(), obs.data());
@@ -80,9 +78,7 @@ TEST(Walker2d, FactorisedViewsHaveMaMuJoCoSizes) {
 
 TEST(Walker2d, ResetAddsSmallUniformNoise) {
   const auto robot = make_walker2d({});
-  auto d = robot->make_data();
-  Rng rng = Rng::stream(2, Purpose::kEnvReset, 0, 0);
-  robot->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot, 2);
   const mjModel* m = robot->model();
   for (int i = 0; i < 9; ++i) {
     EXPECT_LE(std::abs(d->qpos[i] - m->qpos0[i]), 5e-3);
