@@ -3,6 +3,7 @@
 // any range whose entries, or pointers to entries, have `const char* name` and
 // `const char* help`. One place spells out how such a table reads in messages and help.
 
+#include <iterator>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -25,6 +26,7 @@ const auto& table_entry(const Entry& entry) {
 template <class Table>
 std::vector<std::string> table_names(const Table& table) {
   std::vector<std::string> names;
+  names.reserve(std::size(table));
   for (const auto& entry : table) names.emplace_back(detail::table_entry(entry).name);
   return names;
 }
