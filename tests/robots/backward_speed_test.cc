@@ -9,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include "mixme/robots/registry.h"
@@ -34,6 +35,9 @@ struct BackwardSpeedCase {
   int random_controllers;
   int es_steps;
 };
+
+// gtest names an instance by its label (not by the bytes of the case).
+void PrintTo(const BackwardSpeedCase& c, std::ostream* os) { *os << c.label; }
 
 constexpr BackwardSpeedCase kCases[] = {
     {"hopper", "hopper", "", root_x, 1e-3, 0.0, true, 1000, 3000},

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <ostream>
 #include <string>
 
 #include "mixme/robots/registry.h"
@@ -22,6 +23,9 @@ struct ModelFacts {
   int frame_skip;
   double dt;  // timestep x frame_skip
 };
+
+// gtest names an instance by its robot (not by the bytes of the row).
+void PrintTo(const ModelFacts& f, std::ostream* os) { *os << f.robot; }
 
 constexpr ModelFacts kFacts[] = {
     {"hopper", 6, 6, 5, 3, 15.82, 0.002, mjINT_RK4, 4, 0.008},
