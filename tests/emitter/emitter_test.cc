@@ -7,6 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include "../support/input_error.h"
+#include "line_archive.h"
 #include "mixme/archive/grid.h"
 #include "mixme/core/error.h"
 #include "mixme/emitter/method.h"
@@ -19,19 +21,12 @@ using ::testing::HasSubstr;
 // A 1-D grid archive of `cells` cells whose cell c holds a team with genes c + g / 100.
 std::unique_ptr<Archive> make_archive(const TeamLayout& layout, std::size_t cells,
                                       std::size_t filled) {
-  auto archive = std::make_unique<Archive>(
-      std::make_unique<GridTessellation>(std::vector<std::size_t>{cells}, std::vector<double>{0.0},
-                                         std::vector<double>{static_cast<double>(cells)}),
-      layout);
-  std::vector<Gene> genes(layout.total());
-  for (std::size_t c = 0; c < filled; ++c) {
-    for (std::size_t g = 0; g < genes.size(); ++g) {
-      genes[g] = static_cast<Gene>(0.01 * c + 0.0001 * g);
-    }
-    const double d = c + 0.5;
-    archive->set_cell(static_cast<CellIndex>(c), static_cast<double>(c), &d, genes.data());
-  }
-  return archive;
+  return test_support::line_archive(layout, cells, filled,
+                                    [](std::size_t c, std::vector<Gene>& genes) {
+                                      for (std::size_t g = 0; g < genes.size(); ++g) {
+                                        genes[g] = static_cast<Gene>(0.01 * c + 0.0001 * g);
+                                      }
+                                    });
 }
 
 std::string error_of(const VariationParams& params, const Proportions& proportions) {
@@ -108,12 +103,8 @@ TEST(Method, NamesParseAndDefaults) {
                                                       "pga-naive", "pga-mixme"}));
   EXPECT_EQ(paper_method_names(), (std::vector<std::string>{"single", "naive", "mixme"}));
   for (const auto& name : method_names()) EXPECT_EQ(method_name(parse_method(name)), name);
-  try {
-    parse_method("mix-me");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("single, naive, mixme, pga-single, pga-naive, pga-mixme"));
-  }
+  EXPECT_THAT(test_support::error_of([&] { parse_method("mix-me"); }),
+              HasSubstr("single, naive, mixme, pga-single, pga-naive, pga-mixme"));
   const auto naive = default_proportions(Method::kNaive);
   EXPECT_DOUBLE_EQ(naive.share[0], 0.5);  // mutation
   EXPECT_DOUBLE_EQ(naive.share[2], 0.0);  // crossover

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../support/input_error.h"
@@ -82,36 +83,33 @@ TEST(ExternalTask, EvaluatorRefusesToEvaluate) {
   ExternalTask task(genes_problem(), false);
   TeamBatch batch(task.spec().layout, 1);
   Evaluations evals;
-  try {
-    task.evaluator().evaluate(batch, EvaluationKey{}, &evals);
-    FAIL() << "evaluate() must throw";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("problem of your own"));
-  }
+  EXPECT_THAT(
+      test_support::error_of([&] { task.evaluator().evaluate(batch, EvaluationKey{}, &evals); }),
+      HasSubstr("problem of your own"));
 }
 
 TEST(ExternalTask, ValidationNamesTheKey) {
-  ExternalProblem p = genes_problem();
-  p.observation_sizes = {2};
-  EXPECT_THAT(error_of(p), HasSubstr("both given"));
-  p = genes_problem();
-  p.agent_sizes = {3, 0};
-  EXPECT_THAT(error_of(p), HasSubstr("problem.agent_sizes"));
-  p = genes_problem();
-  p.descriptor_high = {1.0};
-  EXPECT_THAT(error_of(p), HasSubstr("problem.descriptor_high"));
-  p = genes_problem();
-  p.descriptor_low = {0.0, 0.5};
-  EXPECT_THAT(error_of(p), HasSubstr("problem.descriptor_low[1]"));
-  p = genes_problem();
-  p.init = "lecun_uniform";
-  EXPECT_THAT(error_of(p), HasSubstr("needs an MLP genome"));
-  p = genes_problem();
-  p.init = "zeros";
-  EXPECT_THAT(error_of(p), HasSubstr("unknown problem.init 'zeros'"));
-  p = genes_problem();
-  p.qd_offset = std::nan("");
-  EXPECT_THAT(error_of(p), HasSubstr("problem.qd_offset"));
+  // One fault each, on the valid genes_problem(), and what its error must name.
+  const std::pair<void (*)(ExternalProblem&), const char*> faults[] = {
+      {[](ExternalProblem& p) { p.observation_sizes = {2}; }, "both given"},
+      {[](ExternalProblem& p) {
+         p.agent_sizes = {3, 0};
+       },
+       "problem.agent_sizes"},
+      {[](ExternalProblem& p) { p.descriptor_high = {1.0}; }, "problem.descriptor_high"},
+      {[](ExternalProblem& p) {
+         p.descriptor_low = {0.0, 0.5};
+       },
+       "problem.descriptor_low[1]"},
+      {[](ExternalProblem& p) { p.init = "lecun_uniform"; }, "needs an MLP genome"},
+      {[](ExternalProblem& p) { p.init = "zeros"; }, "unknown problem.init 'zeros'"},
+      {[](ExternalProblem& p) { p.qd_offset = std::nan(""); }, "problem.qd_offset"},
+  };
+  for (const auto& [fault, message] : faults) {
+    ExternalProblem p = genes_problem();
+    fault(p);
+    EXPECT_THAT(error_of(p), HasSubstr(message));
+  }
   EXPECT_EQ(error_of(genes_problem()), "(no InputError)");
 }
 
@@ -158,12 +156,8 @@ TEST(ExternalTask, BuildChecksTheMemoryBudget) {
   cfg.archive_type = "grid";
   cfg.archive_grid_shape = {1000, 1000};
   cfg.memory_limit = "16M";
-  try {
-    build_external_experiment(cfg, genes_problem());
-    FAIL() << "a 10^6-cell archive must not fit in 16 MiB";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("the limit is 16.0 MiB"));
-  }
+  EXPECT_THAT(test_support::error_of([&] { build_external_experiment(cfg, genes_problem()); }),
+              HasSubstr("the limit is 16.0 MiB"));
 }
 
 TEST(ExternalTask, BuildAndRestoreAnExperiment) {

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
@@ -35,10 +36,12 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::error_of;
 using test_support::expect_same_archive;
 using test_support::metrics_without_time;
 using test_support::read_text;
 using test_support::small_sphere_config;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -200,13 +203,8 @@ TEST(RunIdentityTest, AnotherRunsCheckpointIsRefusedAndNothingChanges) {
   fs::copy_file(other / "checkpoint.h5", mine / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
   const auto before = folder_state(mine);
-  try {
-    resume_run(mine.string(), {"iterations=10"}, {.quiet = true});
-    FAIL() << "resume accepted another run's checkpoint";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("belongs to run"));
-    EXPECT_THAT(e.what(), HasSubstr("nothing was changed"));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(mine.string(), {"iterations=10"}, {.quiet = true}); }),
+              AllOf(HasSubstr("belongs to run"), HasSubstr("nothing was changed")));
   EXPECT_EQ(folder_state(mine), before);
   // eval and generalise read through load_run: refused too.
   EXPECT_THROW(load_run(mine.string()), InputError);
@@ -253,22 +251,24 @@ TEST(RunIdentityTest, LegacyFolderResumesExactlyAndIsAdopted) {
   fs::remove_all(base);
 }
 
-TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
-  const fs::path base = unique_dir();
+// Runs base/a (seed 1) and base/b (seed b_seed) of 4 iterations, b made legacy (and a too
+// if a_legacy), then b's checkpoint copied over a's: a folder holding a foreign checkpoint.
+void put_b_checkpoint_into_a(const fs::path& base, std::uint64_t b_seed, bool a_legacy) {
   train_new_run(small_sphere_config(4, 1), (base / "a").string(), {.quiet = true});
-  train_new_run(small_sphere_config(4, 2), (base / "b").string(), {.quiet = true});
-  make_legacy(base / "a");
+  train_new_run(small_sphere_config(4, b_seed), (base / "b").string(), {.quiet = true});
+  if (a_legacy) make_legacy(base / "a");
   make_legacy(base / "b");
   fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
                 fs::copy_options::overwrite_existing);
+}
+
+TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
+  const fs::path base = unique_dir();
+  put_b_checkpoint_into_a(base, 2, true);
   const auto before = folder_state(base / "a");
-  try {
-    resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("another config"));
-    EXPECT_THAT(e.what(), HasSubstr("seed"));
-  }
+  EXPECT_THAT(
+      error_of([&] { resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true}); }),
+      AllOf(HasSubstr("another config"), HasSubstr("seed")));
   EXPECT_EQ(folder_state(base / "a"), before);
   EXPECT_THROW(load_run((base / "a").string()), InputError);
   fs::remove_all(base);
@@ -276,17 +276,10 @@ TEST(RunIdentityTest, LegacyFolderRefusesACheckpointOfAnotherConfig) {
 
 TEST(RunIdentityTest, IdFolderRefusesAnOldCheckpointWithoutId) {
   const fs::path base = unique_dir();
-  train_new_run(small_sphere_config(4, 1), (base / "a").string(), {.quiet = true});
-  train_new_run(small_sphere_config(4, 1), (base / "b").string(), {.quiet = true});
-  make_legacy(base / "b");
-  fs::copy_file(base / "b" / "checkpoint.h5", base / "a" / "checkpoint.h5",
-                fs::copy_options::overwrite_existing);
-  try {
-    resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("has no run id"));
-  }
+  put_b_checkpoint_into_a(base, 1, false);
+  EXPECT_THAT(
+      error_of([&] { resume_run((base / "a").string(), {"iterations=8"}, {.quiet = true}); }),
+      HasSubstr("has no run id"));
   fs::remove_all(base);
 }
 
@@ -303,12 +296,8 @@ TEST(RunLockTest, SecondWriterIsRefusedNamingTheHolderAndKillNineLosesOnlyUnsave
   EXPECT_THAT(holder, HasSubstr("host="));
 
   // In process: refused, naming the holder.
-  try {
-    resume_run(dir.string(), {}, {.quiet = true});
-    FAIL() << "a second writer got the run folder";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("in use by pid=" + std::to_string(first)));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(dir.string(), {}, {.quiet = true}); }),
+              HasSubstr("in use by pid=" + std::to_string(first)));
   // Another process, at once: exit 2 with the same message; a new run into it too.
   EXPECT_EQ(run_mixme({"train", "--resume", dir.string(), "--quiet"}, base / "second.log"), 2);
   EXPECT_THAT(read_text(base / "second.log"),
@@ -377,13 +366,9 @@ TEST(MetricsRepairTest, MetricsThatDisagreeWithTheCheckpointAreRefused) {
   text.replace(text.find(',', row2 + 2) + 1, 1, "9");  // edit row 2's evaluations
   std::ofstream(dir / "metrics.csv", std::ios::trunc | std::ios::binary) << text;
   const auto before = folder_state(dir);
-  try {
-    resume_run(dir.string(), {"iterations=9"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("(iteration 2) differs from the checkpoint"));
-    EXPECT_THAT(e.what(), HasSubstr("Move it away"));
-  }
+  EXPECT_THAT(
+      error_of([&] { resume_run(dir.string(), {"iterations=9"}, {.quiet = true}); }),
+      AllOf(HasSubstr("(iteration 2) differs from the checkpoint"), HasSubstr("Move it away")));
   EXPECT_EQ(folder_state(dir), before);
   fs::remove_all(dir.parent_path());
 }
@@ -394,13 +379,8 @@ TEST(MetricsRepairTest, LegacyCheckpointRefusesAGapItCannotFill) {
   make_legacy(dir);
   cut_metrics(dir / "metrics.csv", 3, false);
   const auto before = folder_state(dir);
-  try {
-    resume_run(dir.string(), {"iterations=9"}, {.quiet = true});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot rebuild them"));
-    EXPECT_THAT(e.what(), HasSubstr("iteration 6"));
-  }
+  EXPECT_THAT(error_of([&] { resume_run(dir.string(), {"iterations=9"}, {.quiet = true}); }),
+              AllOf(HasSubstr("cannot rebuild them"), HasSubstr("iteration 6")));
   EXPECT_EQ(folder_state(dir), before);
   fs::remove_all(dir.parent_path());
 }
@@ -619,12 +599,8 @@ TEST(ChecksumTest, AChangedByteOfAVersion3FileNeverReachesHdf5) {
     const std::string bytes = read_text(base / "stripped.h5");
     std::ofstream(base / "stripped.h5", std::ios::trunc | std::ios::binary) << bytes.substr(512);
   }
-  try {
-    read_checkpoint((base / "stripped.h5").string());
-    FAIL() << "a version 3 file without its digest header was read";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("without its digest header"));
-  }
+  EXPECT_THAT(error_of([&] { read_checkpoint((base / "stripped.h5").string()); }),
+              HasSubstr("without its digest header"));
   fs::remove_all(base);
 }
 

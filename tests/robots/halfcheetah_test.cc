@@ -31,18 +31,8 @@ class HalfCheetahTest : public ::testing::Test {
   const mjModel* m_ = robot_->model();
 };
 
-TEST_F(HalfCheetahTest, ModelMatchesTheReferenceSizesAndMass) {
-  EXPECT_EQ(robot_->name(), "halfcheetah");
-  EXPECT_EQ(m_->nq, 9);
-  EXPECT_EQ(m_->nv, 9);
-  EXPECT_EQ(m_->nbody, 8);
-  EXPECT_EQ(m_->nu, 6);
-  EXPECT_NEAR(mj_getTotalmass(m_), 14.0, 0.14);
-  EXPECT_EQ(m_->opt.timestep, 0.01);
-  EXPECT_EQ(m_->opt.integrator, mjINT_EULER);
-  EXPECT_EQ(robot_->frame_skip(), 5);
-  EXPECT_DOUBLE_EQ(robot_->dt(), 0.05);
-  EXPECT_EQ(mj_name2id(m_, mjOBJ_GEOM, "floor"), 0);
+// Sizes, total mass and timing: model_facts_test.cc.
+TEST_F(HalfCheetahTest, ModelMatchesTheReferenceActuators) {
   const char* actuators[] = {"bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"};
   const double gears[] = {120, 90, 60, 120, 60, 30};
   for (int i = 0; i < 6; ++i) {
@@ -56,9 +46,7 @@ TEST_F(HalfCheetahTest, FullViewIsTheV5Observation) {
   ASSERT_EQ(view.obs_size(), 17);
   EXPECT_EQ(view.act_size(), 6);
   EXPECT_FALSE(view.needs_contact_forces());
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot_, 3);
   std::vector<double> obs(17);
   gather_observation(d.get(), view, obs.data());
   for (int i = 0; i < 8; ++i) EXPECT_EQ(obs[i], d->qpos[i + 1]);
@@ -99,9 +87,7 @@ TEST_F(HalfCheetahTest, ResetAddsBoundedNoise) {
 }
 
 TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot_, 1);
   std::vector<double> terms(2);
   double moved = 0.0;
   for (int t = 0; t < 40; ++t) {
@@ -120,9 +106,7 @@ TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
 }
 
 TEST_F(HalfCheetahTest, NeverTerminatesOnAFiniteState) {
-  auto d = robot_->make_data();
-  Rng rng = Rng::stream(1, Purpose::kEnvReset, 0, 0);
-  robot_->reset(d.get(), rng);
+  auto d = testing::reset_data(*robot_, 1);
   d->qpos[1] = 5.0;    // far above the floor
   d->qpos[2] = 3.14;   // upside down
   d->qvel[0] = -20.0;  // flying backwards

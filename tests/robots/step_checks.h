@@ -1,6 +1,7 @@
 #pragma once
 // Episodes the robot tests share: zero action from a seeded reset (does the robot fall, settle,
-// come to rest?) or from qpos0 (how far does its centre of mass sink?), and the forward +
+// come to rest?) or from qpos0 (how far does its centre of mass sink?), two robots reset
+// alike to be stepped side by side, and the forward +
 // healthy - control terms of Hopper-v5 and Walker2d-v5 recomputed from the state. Each robot's test
 // asserts its own numbers on what they return.
 
@@ -15,6 +16,14 @@
 #include "mixme/robots/robot.h"
 
 namespace mixme::testing {
+
+// A robot's data after a reset drawn from stream (seed, kEnvReset, 0, 0).
+inline DataPtr reset_data(const Robot& robot, std::uint64_t seed) {
+  DataPtr d = robot.make_data();
+  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
+  robot.reset(d.get(), rng);
+  return d;
+}
 
 // What `steps` zero-action steps did from the reset drawn from stream (seed, kEnvReset, 0, 0).
 struct ZeroActionRun {
@@ -46,6 +55,16 @@ inline ZeroActionRun run_zero_action(const Robot& robot, mjData* d, std::uint64_
   return run;
 }
 
+// Two robots (the same model under other options) reset from the same stream (seed,
+// kEnvReset, 0, 0): their data, ready to be stepped side by side.
+struct TwinStates {
+  DataPtr a;
+  DataPtr b;
+};
+inline TwinStates reset_twins(const Robot& a, const Robot& b, std::uint64_t seed) {
+  return {reset_data(a, seed), reset_data(b, seed)};
+}
+
 // How far the whole-model centre of mass sinks over `steps` zero-action control steps from
 // qpos0 (positive = down).
 inline double com_height_drop(const Robot& robot, int steps) {
@@ -69,10 +88,8 @@ inline double com_height_drop(const Robot& robot, int steps) {
 inline int expect_forward_healthy_control_terms(
     const Robot& robot, const std::function<double(int t, int i)>& action_at,
     const std::function<bool(const mjData*)>& healthy_rule) {
-  auto data = robot.make_data();
+  auto data = reset_data(robot, 3);
   mjData* d = data.get();
-  Rng rng = Rng::stream(3, Purpose::kEnvReset, 0, 0);
-  robot.reset(d, rng);
   const int nu = robot.num_actuators();
   std::vector<double> action(nu), terms(3);
   int steps = 0;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "mixme/core/enum_names.h"
 #include "mixme/core/error.h"
 
 namespace mixme {
@@ -63,16 +64,19 @@ bool contact_is_negligible(double d2, const double* fa, const double* fb) {
 
 }  // namespace
 
-std::vector<std::string> spread_actions_names() { return {"continuous", "discrete"}; }
+constexpr EnumName<SpreadActions> kSpreadActionsNames[] = {
+    {SpreadActions::kContinuous, "continuous"},
+    {SpreadActions::kDiscrete, "discrete"},
+};
+
+std::vector<std::string> spread_actions_names() { return enum_names(kSpreadActionsNames); }
 
 const char* spread_actions_name(SpreadActions value) {
-  return value == SpreadActions::kDiscrete ? "discrete" : "continuous";
+  return enum_name(kSpreadActionsNames, value);
 }
 
 SpreadActions parse_spread_actions(const std::string& name) {
-  if (name == "continuous") return SpreadActions::kContinuous;
-  if (name == "discrete") return SpreadActions::kDiscrete;
-  fail_unknown("particles.actions", name, spread_actions_names());
+  return parse_enum(kSpreadActionsNames, "particles.actions", name);
 }
 
 double logaddexp0(double x) {
