@@ -28,10 +28,6 @@ const double* Archive::descriptor(CellIndex c) const {
   return descriptors_.data() + static_cast<std::size_t>(c) * descriptor_dim();
 }
 
-const Gene* Archive::team(CellIndex c) const {
-  return genes_.data() + static_cast<std::size_t>(c) * layout_.total();
-}
-
 void Archive::add(const TeamBatch& teams, const Evaluations& evals,
                   std::vector<AddOutcome>* outcomes) {
   const std::size_t n = teams.size();

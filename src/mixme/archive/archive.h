@@ -33,7 +33,10 @@ class Archive {
   bool filled(CellIndex c) const { return filled_[c] != 0; }
   double fitness(CellIndex c) const { return fitness_[c]; }
   const double* descriptor(CellIndex c) const;
-  const Gene* team(CellIndex c) const;
+  // Inline: the emitter calls it for every parent of every offspring.
+  const Gene* team(CellIndex c) const {
+    return genes_.data() + static_cast<std::size_t>(c) * layout_.total();
+  }
   // Filled cells in insertion order (for uniform parent sampling).
   const std::vector<CellIndex>& filled_cells() const { return filled_cells_; }
   // A filled cell drawn uniformly; archive must not be empty.

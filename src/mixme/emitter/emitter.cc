@@ -128,8 +128,8 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   group_children_.resize(group_slots);
   group_rngs_.resize(group_slots, Rng(0));
 
-  // Pass 1: slot operators and parents (stream kParents, iteration, b).
-  parent_cells_.resize(batch_size * stride);
+  // Pass 1: slot operators and parents (stream kParents, iteration, b), kept as team pointers.
+  parent_teams_.resize(batch_size * stride);
   const std::uint64_t parents_prefix = Rng::stream_prefix(seed, Purpose::kParents, iteration);
   for (std::size_t k = 0, b = 0; k < num_operators(); ++k) {
     const std::size_t num_parents = num_parents_of[k];
@@ -137,21 +137,42 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
       (*ops)[b] = static_cast<Operator>(k);
       Rng rng = Rng::stream_at(parents_prefix, b);
       for (std::size_t p = 0; p < num_parents; ++p) {
-        parent_cells_[b * stride + p] = archive.sample(rng);
+        parent_teams_[b * stride + p] = archive.team(archive.sample(rng));
       }
     }
   }
 
   // Pass 2: the offspring, in groups of consecutive slots of one operator (up to its
-  // max_group); the parents of slot b + kLookahead are fetched meanwhile.
+  // max_group); the parents of slot b + kLookahead are fetched meanwhile: the first
+  // kPrefetchBytes of each (the hardware prefetcher does the rest), four lines per step.
   constexpr std::size_t kLookahead = 4;
-  constexpr std::size_t kPrefetchBytes = 1024;  // the hardware prefetcher does the rest
+  constexpr std::size_t kPrefetchBytes = 1024;
+  constexpr std::size_t kLine = 64;
+  const std::size_t lines = (std::min(kPrefetchBytes, genes * sizeof(Gene)) + kLine - 1) / kLine;
   auto prefetch = [&](std::size_t b) {
     const std::size_t num_parents = num_parents_of[(*ops)[b]];
     for (std::size_t p = 0; p < num_parents; ++p) {
-      const auto* team = reinterpret_cast<const char*>(archive.team(parent_cells_[b * stride + p]));
-      const std::size_t bytes = std::min(kPrefetchBytes, genes * sizeof(Gene));
-      for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(team + off);
+      const auto* team = reinterpret_cast<const char*>(parent_teams_[b * stride + p]);
+      std::size_t line = 0;
+      for (; line + 4 <= lines; line += 4, team += 4 * kLine) {
+        __builtin_prefetch(team);
+        __builtin_prefetch(team + kLine);
+        __builtin_prefetch(team + 2 * kLine);
+        __builtin_prefetch(team + 3 * kLine);
+      }
+      switch (lines - line) {
+        case 3:
+          __builtin_prefetch(team + 2 * kLine);
+          [[fallthrough]];
+        case 2:
+          __builtin_prefetch(team + kLine);
+          [[fallthrough]];
+        case 1:
+          __builtin_prefetch(team);
+          break;
+        default:
+          break;
+      }
     }
   };
   std::array<std::uint64_t, kMaxOperators> prefixes;
@@ -171,7 +192,7 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
     prefetch_until(b + count + kLookahead);
     for (std::size_t k = 0; k < count; ++k) {
       for (std::size_t p = 0; p < num_parents; ++p) {
-        group_parents_[k * num_parents + p] = archive.team(parent_cells_[(b + k) * stride + p]);
+        group_parents_[k * num_parents + p] = parent_teams_[(b + k) * stride + p];
       }
       group_children_[k] = out->team(b + k);
       group_rngs_[k] = Rng::stream_at(prefixes[op], b + k);

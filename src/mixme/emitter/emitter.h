@@ -59,10 +59,10 @@ class Emitter {
  private:
   VariationParams params_;
   Proportions proportions_;
-  // Scratch of ask(): the parent cells of every slot, drawn before any offspring is made so
+  // Scratch of ask(): the parent teams of every slot, drawn before any offspring is made so
   // that the parents of later slots can be prefetched, and the pointers and streams of one
   // group of slots. ask() is not safe to call concurrently on one Emitter.
-  mutable std::vector<CellIndex> parent_cells_;
+  mutable std::vector<const Gene*> parent_teams_;
   mutable std::vector<const Gene*> group_parents_;
   mutable std::vector<Gene*> group_children_;
   mutable std::vector<Rng> group_rngs_;
