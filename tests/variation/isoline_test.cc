@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
+
+#include "mixme/variation/gaussian.h"
 
 namespace mixme {
 namespace {
@@ -69,7 +73,7 @@ namespace {
 
 TEST(Isoline, ManyChildrenMatchOneAtATimeBitForBit) {
   const std::size_t count = 11;  // a group of 8 and a rest
-  for (std::size_t n : {1u, 100u, 257u, 600u}) {
+  for (std::size_t n : {1u, 2u, 6u, 7u, 8u, 9u, 15u, 16u, 17u, 100u, 255u, 256u, 257u, 600u}) {
     std::vector<std::vector<Gene>> x1(count, std::vector<Gene>(n)), x2 = x1, one = x1, many = x1;
     std::vector<const Gene*> p1, p2;
     std::vector<Gene*> out;
@@ -90,6 +94,49 @@ TEST(Isoline, ManyChildrenMatchOneAtATimeBitForBit) {
     for (std::size_t k = 0; k < count; ++k) {
       EXPECT_EQ(std::memcmp(one[k].data(), many[k].data(), n * sizeof(Gene)), 0) << n << k;
       EXPECT_EQ(rngs_one[k].next(), rngs_many[k].next());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mixme
+
+namespace mixme {
+namespace {
+
+// isoline_many against the definition on the baseline normals, for children of one chunk
+// (the AVX2 copy combines those as the normals are made): child = x1 + iso z[i + 1] +
+// (line_sigma z[0]) (x2 - x1) in float, z the n + 1 normals of the child's stream.
+TEST(Isoline, ManyChildrenMatchTheDefinitionOnBaselineNormals) {
+  const std::size_t count = 13;  // a group of 8 and a rest of 5
+  const float iso = static_cast<float>(0.1), line_sigma = static_cast<float>(0.2);
+  for (std::size_t n : {1u, 5u, 7u, 8u, 9u, 23u, 100u, 127u, 128u, 129u, 250u, 256u}) {
+    std::vector<std::vector<Gene>> x1(count, std::vector<Gene>(n)), x2 = x1, many = x1;
+    std::vector<const Gene*> p1, p2;
+    std::vector<Gene*> out;
+    std::vector<Rng> rngs;
+    for (std::size_t k = 0; k < count; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        x1[k][i] = static_cast<Gene>(std::sin(0.7 * i + k));
+        x2[k][i] = static_cast<Gene>(3.0 * std::cos(0.2 * i - k));
+      }
+      p1.push_back(x1[k].data());
+      p2.push_back(x2[k].data());
+      out.push_back(many[k].data());
+      rngs.push_back(Rng::stream(5, Purpose::kIsoline, n, k));
+    }
+    std::vector<Rng> rngs_many = rngs;
+    isoline_many(count, p1.data(), p2.data(), out.data(), n, 0.1, 0.2, rngs_many.data());
+    for (std::size_t k = 0; k < count; ++k) {
+      std::vector<float> z(n + 1);
+      detail::fill_standard_normal_baseline(rngs[k], z.data(), n + 1);
+      const float line = line_sigma * z[0];
+      for (std::size_t i = 0; i < n; ++i) {
+        const Gene want = x1[k][i] + iso * z[i + 1] + line * (x2[k][i] - x1[k][i]);
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(many[k][i]), std::bit_cast<std::uint32_t>(want))
+            << "n " << n << " child " << k << " gene " << i;
+      }
+      EXPECT_EQ(rngs[k].next(), rngs_many[k].next());
     }
   }
 }

@@ -365,46 +365,140 @@ inline __attribute__((always_inline)) void fill_group(Rng* rngs, float* const* o
 // sines go from that order straight to each stream's output by 4 x 4 transposes of float
 // pairs. The same IEEE operations per pair, the same normals in the same places.
 
-// dst[s][0, count) = the floats of stream s in src (word-major float pairs, as above), for
-// the 8 streams (dst of an unused stream points to scratch). count <= P, so the rows read
-// (ceil(count / 8) * 4 of them) are rows of the round.
-MIXME_TARGET_AVX2 inline void scatter_pairs_avx2(const float* __restrict src, float* const* dst,
-                                                 std::size_t count) {
-  static constexpr std::int32_t kWindow[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
-                                               0,  0,  0,  0,  0,  0,  0,  0};
+// The normals of 8 consecutive indices [q, q + 8) of the streams b..b + 3 of a round:
+// c[j] = stream b + j's floats at pairs [p, p + 8) of src (word-major float pairs, as above),
+// a 4 x 4 transpose of float pairs. p < P, so the rows read are rows of the round.
+MIXME_TARGET_AVX2 inline void transpose_pairs_avx2(const float* __restrict src, std::size_t p,
+                                                   std::size_t b, __m256 c[4]) {
   constexpr std::size_t kRow = 2 * kLockstepStreams;  // floats per word-major row
-  for (std::size_t p = 0; p < count; p += 8) {        // 8 floats: rows w..w+3 of a stream
-    const std::size_t w = p / 2;
-    const bool full = p + 8 <= count;
-    const __m256i mask = _mm256_loadu_si256(
-        reinterpret_cast<const __m256i*>(kWindow + (full ? 0 : 8 - (count - p))));
-    for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
-      const float* q = src + w * kRow + 2 * b;
-      const __m256d r0 = _mm256_load_pd(reinterpret_cast<const double*>(q));
-      const __m256d r1 = _mm256_load_pd(reinterpret_cast<const double*>(q + kRow));
-      const __m256d r2 = _mm256_load_pd(reinterpret_cast<const double*>(q + 2 * kRow));
-      const __m256d r3 = _mm256_load_pd(reinterpret_cast<const double*>(q + 3 * kRow));
-      const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // pairs of streams b, b + 2
-      const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // b + 1, b + 3
-      const __m256d t2 = _mm256_unpacklo_pd(r2, r3);
-      const __m256d t3 = _mm256_unpackhi_pd(r2, r3);
-      const __m256 c[4] = {_mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x20)),
-                           _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x20)),
-                           _mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x31)),
-                           _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x31))};
-      for (std::size_t j = 0; j < 4; ++j) {
-        if (full) {
-          _mm256_storeu_ps(dst[b + j] + p, c[j]);
-        } else {
-          _mm256_maskstore_ps(dst[b + j] + p, mask, c[j]);  // writes only [p, count)
-        }
+  const float* q = src + (p / 2) * kRow + 2 * b;
+  const __m256d r0 = _mm256_load_pd(reinterpret_cast<const double*>(q));
+  const __m256d r1 = _mm256_load_pd(reinterpret_cast<const double*>(q + kRow));
+  const __m256d r2 = _mm256_load_pd(reinterpret_cast<const double*>(q + 2 * kRow));
+  const __m256d r3 = _mm256_load_pd(reinterpret_cast<const double*>(q + 3 * kRow));
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // pairs of streams b, b + 2
+  const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // b + 1, b + 3
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3);
+  const __m256d t3 = _mm256_unpackhi_pd(r2, r3);
+  c[0] = _mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x20));
+  c[1] = _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x20));
+  c[2] = _mm256_castpd_ps(_mm256_permute2f128_pd(t0, t2, 0x31));
+  c[3] = _mm256_castpd_ps(_mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+// Lanes [0, k) of a mask, k in [0, 8], from a sliding window.
+alignas(64) constexpr std::int32_t kLaneWindow[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                                      0,  0,  0,  0,  0,  0,  0,  0};
+MIXME_TARGET_AVX2 inline __m256i first_lanes(std::size_t k) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kLaneWindow + 8 - k));
+}
+
+// Hands the normals [base, base + count) of every stream (count <= P, a round's cosines or
+// sines, base a multiple of 8) to the sink in blocks of 8: sink.put(s, q, z, full, mask) for
+// block [q, q + 8) of stream s, full if all 8 are below sink.normals (the stream's normals in
+// all), else mask = the lanes below it. A sink with kFirstSpecial gets block 0 through
+// put_first(s, z) instead.
+template <class Sink>
+MIXME_TARGET_AVX2 inline void scatter_pairs_avx2(const float* __restrict src, std::size_t count,
+                                                 std::size_t base, Sink& sink) {
+  std::size_t p = 0;
+  if constexpr (Sink::kFirstSpecial) {
+    if (base == 0 && count > 0) {
+      for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
+        __m256 c[4];
+        transpose_pairs_avx2(src, 0, b, c);
+        for (std::size_t j = 0; j < 4; ++j) sink.put_first(b + j, c[j]);
       }
+      p = 8;
+    }
+  }
+  for (; p < count; p += 8) {
+    const std::size_t q = base + p;
+    const bool full = q + 8 <= sink.normals;
+    const __m256i mask = first_lanes(full ? 8 : sink.normals - q);
+    for (std::size_t b = 0; b < kLockstepStreams; b += 4) {
+      __m256 c[4];
+      transpose_pairs_avx2(src, p, b, c);
+      for (std::size_t j = 0; j < 4; ++j) sink.put(b + j, q, c[j], full, mask);
     }
   }
 }
 
-MIXME_TARGET_AVX2 void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams,
-                                       std::size_t n) {
+// The sink of fill_standard_normal_many: block [q, q + 8) of stream s into out[s] (scratch
+// for an unused stream, rebased every round so it needs only a round's normals).
+struct NormalSink {
+  static constexpr bool kFirstSpecial = false;
+  float* const* out;
+  std::size_t streams;
+  std::size_t normals;
+  float* scratch;                     // 2 * kMaxPairs floats
+  float* dst[kLockstepStreams] = {};  // normal `round` of the stream
+  std::size_t round = 0;
+  MIXME_TARGET_AVX2 void begin_round(std::size_t done) {
+    round = done;
+    for (std::size_t s = 0; s < kLockstepStreams; ++s)
+      dst[s] = s < streams ? out[s] + done : scratch;
+  }
+  MIXME_TARGET_AVX2 void put(std::size_t s, std::size_t q, __m256 z, bool full,
+                             __m256i mask) const {
+    float* at = dst[s] + (q - round);
+    if (full) {
+      _mm256_storeu_ps(at, z);
+    } else {
+      _mm256_maskstore_ps(at, mask, z);  // writes only [q, normals)
+    }
+  }
+  MIXME_TARGET_AVX2 void put_first(std::size_t, __m256) const {}
+};
+
+// The sink of the isoline (detail::isoline_group_avx2): normal 0 of stream s is its line
+// scalar, normal i + 1 the noise of gene i, so block [q, q + 8) makes genes [q - 1, q + 7):
+// child = x1 + iso z + line (x2 - x1) in the grouping of isoline.cc's combine, float + and *
+// commuting bit for bit.
+struct IsolineSink {
+  static constexpr bool kFirstSpecial = true;
+  const Gene* x1[kLockstepStreams];
+  const Gene* x2[kLockstepStreams];
+  Gene* child[kLockstepStreams];
+  std::size_t normals;  // genes + 1
+  __m256 iso;
+  float line_sigma;
+  __m256 line[kLockstepStreams];
+  MIXME_TARGET_AVX2 __m256 combine(std::size_t s, __m256 a, __m256 b, __m256 z) const {
+    return _mm256_add_ps(_mm256_add_ps(a, _mm256_mul_ps(iso, z)),
+                         _mm256_mul_ps(line[s], _mm256_sub_ps(b, a)));
+  }
+  // Block 0: the line scalar, then genes [0, min(7, genes)) from lanes 1..7.
+  MIXME_TARGET_AVX2 void put_first(std::size_t s, __m256 z) {
+    line[s] = _mm256_set1_ps(line_sigma * _mm256_cvtss_f32(z));
+    const __m256 shifted = _mm256_permutevar8x32_ps(z, _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 7));
+    const __m256i mask = first_lanes(std::min<std::size_t>(normals, 8) - 1);
+    const __m256 a = _mm256_maskload_ps(x1[s], mask);
+    const __m256 b = _mm256_maskload_ps(x2[s], mask);
+    _mm256_maskstore_ps(child[s], mask, combine(s, a, b, shifted));
+  }
+  // q >= 8: genes [q - 1, q + 7), those below normals - 1 if not full.
+  MIXME_TARGET_AVX2 void put(std::size_t s, std::size_t q, __m256 z, bool full,
+                             __m256i mask) const {
+    const Gene* a_at = x1[s] + (q - 1);
+    const Gene* b_at = x2[s] + (q - 1);
+    Gene* out_at = child[s] + (q - 1);
+    if (full) {
+      _mm256_storeu_ps(out_at, combine(s, _mm256_loadu_ps(a_at), _mm256_loadu_ps(b_at), z));
+    } else {
+      _mm256_maskstore_ps(
+          out_at, mask,
+          combine(s, _mm256_maskload_ps(a_at, mask), _mm256_maskload_ps(b_at, mask), z));
+    }
+  }
+};
+
+// fill_group for AVX2: the round's words stay word-major, Box-Muller runs on them in place,
+// and each round's cosines, then sines, go to the sink (block [q, q + 8) of a stream is its
+// normals q..q + 7, counted from the first normal of the fill).
+template <class Sink>
+MIXME_TARGET_AVX2 inline void fill_group_avx2_to(Rng* rngs, std::size_t streams, std::size_t n,
+                                                 Sink& sink) {
   LockstepState st{};  // unused lanes step an all-zero state, which stays zero
   for (std::size_t s = 0; s < streams; ++s) {
     std::uint64_t state[4];
@@ -414,8 +508,6 @@ MIXME_TARGET_AVX2 void fill_group_avx2(Rng* rngs, float* const* out, std::size_t
   alignas(64) std::uint32_t halves[2 * kMaxPairs * kLockstepStreams];
   alignas(64) float cosines[kMaxPairs * kLockstepStreams];
   alignas(64) float sines[kMaxPairs * kLockstepStreams];
-  alignas(32) float scratch[kMaxPairs];
-  float* dst[kLockstepStreams];
   std::size_t done = 0;
   while (done < n) {
     const std::size_t left = n - done;
@@ -425,19 +517,42 @@ MIXME_TARGET_AVX2 void fill_group_avx2(Rng* rngs, float* const* out, std::size_t
     box_muller_avx2(halves, halves + pairs * kLockstepStreams, pairs * kLockstepStreams, cosines,
                     sines);
     const std::size_t made = std::min(left, 2 * pairs);
-    for (std::size_t s = 0; s < kLockstepStreams; ++s)
-      dst[s] = s < streams ? out[s] + done : scratch;
-    scatter_pairs_avx2(cosines, dst, std::min(made, pairs));
-    if (made > pairs) {
-      for (std::size_t s = 0; s < streams; ++s) dst[s] += pairs;
-      scatter_pairs_avx2(sines, dst, made - pairs);
-    }
+    if constexpr (requires { sink.begin_round(done); }) sink.begin_round(done);
+    scatter_pairs_avx2(cosines, std::min(made, pairs), done, sink);
+    if (made > pairs) scatter_pairs_avx2(sines, made - pairs, done + pairs, sink);
     done += made;
   }
   for (std::size_t s = 0; s < streams; ++s) {
     const std::uint64_t state[4] = {st.s[0][s], st.s[1][s], st.s[2][s], st.s[3][s]};
     rngs[s].set_state(state);
   }
+}
+
+MIXME_TARGET_AVX2 void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams,
+                                       std::size_t n) {
+  alignas(32) float scratch[2 * kMaxPairs];
+  NormalSink sink{out, streams, n, scratch};
+  fill_group_avx2_to(rngs, streams, n, sink);
+}
+
+// detail::isoline_group_avx2 for one group of up to kLockstepStreams children.
+MIXME_TARGET_AVX2 void isoline_group_avx2_impl(std::size_t count, const Gene* const* x1,
+                                               const Gene* const* x2, Gene* const* child,
+                                               std::size_t n, float iso, float line_sigma,
+                                               Rng* rngs) {
+  // Unused lanes read zeros and write scratch (genes [q - 1, q + 7) for q < n + 1).
+  alignas(32) static constexpr Gene kZeros[detail::kIsolineGroupMaxGenes + 8] = {};
+  alignas(32) Gene scratch[detail::kIsolineGroupMaxGenes + 8];
+  IsolineSink sink;
+  for (std::size_t k = 0; k < kLockstepStreams; ++k) {
+    sink.x1[k] = k < count ? x1[k] : kZeros;
+    sink.x2[k] = k < count ? x2[k] : kZeros;
+    sink.child[k] = k < count ? child[k] : scratch;
+  }
+  sink.normals = n + 1;
+  sink.iso = _mm256_set1_ps(iso);
+  sink.line_sigma = line_sigma;
+  fill_group_avx2_to(rngs, count, n + 1, sink);
 }
 #else
 inline void fill_group_avx2(Rng* rngs, float* const* out, std::size_t streams, std::size_t n) {
@@ -479,6 +594,17 @@ void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) {
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n) {
   fill_many<fill_group<2>>(rngs, out, streams, n);
+}
+}  // namespace detail
+
+namespace detail {
+void isoline_group_avx2(std::size_t count, const Gene* const* x1, const Gene* const* x2,
+                        Gene* const* child, std::size_t n, float iso, float line_sigma, Rng* rngs) {
+#if MIXME_AVX2_DISPATCH
+  if (n > 0) isoline_group_avx2_impl(count, x1, x2, child, n, iso, line_sigma, rngs);
+#else
+  (void)count, (void)x1, (void)x2, (void)child, (void)n, (void)iso, (void)line_sigma, (void)rngs;
+#endif
 }
 }  // namespace detail
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "mixme/core/rng.h"
+#include "mixme/core/types.h"
 
 namespace mixme {
 
@@ -29,6 +30,15 @@ namespace detail {
 void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n);
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n);
+
+// The isoline (isoline.h) of count <= kLockstepStreams children of n <= kIsolineGroupMaxGenes
+// genes, for the AVX2 copy of isoline_many: the n + 1 normals of each child are those of
+// fill_standard_normal_many(rngs, z, count, n + 1), normal 0 the line scalar, and each block
+// of 8 is combined into the child as the fill transposes it (no noise buffer). Only on a CPU
+// with AVX2 (the caller checks simd_level()); a no-op where AVX2 copies are not built.
+inline constexpr std::size_t kIsolineGroupMaxGenes = 256;
+void isoline_group_avx2(std::size_t count, const Gene* const* x1, const Gene* const* x2,
+                        Gene* const* child, std::size_t n, float iso, float line_sigma, Rng* rngs);
 }  // namespace detail
 
 }  // namespace mixme

@@ -81,10 +81,21 @@ MIXME_TARGET_AVX512 void run_avx512(const Gene* x1, const Gene* x2, Gene* child,
                                     float iso, float line_sigma, Rng& rng) {
   run(x1, x2, child, n, iso, line_sigma, rng);
 }
+// AVX2: a child of at most one chunk is combined as its normals are made
+// (detail::isoline_group_avx2: the same normals, the same operations per gene, no noise
+// buffer); longer children go chunk by chunk as above.
 MIXME_TARGET_AVX2 void run_many_avx2(std::size_t count, const Gene* const* x1,
                                      const Gene* const* x2, Gene* const* child, std::size_t n,
                                      float iso, float line_sigma, Rng* rngs) {
-  run_many(count, x1, x2, child, n, iso, line_sigma, rngs);
+  static_assert(kChunk <= detail::kIsolineGroupMaxGenes);
+  if (n > kChunk) {
+    run_many(count, x1, x2, child, n, iso, line_sigma, rngs);
+    return;
+  }
+  for (std::size_t k = 0; k < count; k += kLockstepStreams) {
+    detail::isoline_group_avx2(std::min(kLockstepStreams, count - k), x1 + k, x2 + k, child + k, n,
+                               iso, line_sigma, rngs + k);
+  }
 }
 MIXME_TARGET_AVX512 void run_many_avx512(std::size_t count, const Gene* const* x1,
                                          const Gene* const* x2, Gene* const* child, std::size_t n,
