@@ -226,3 +226,41 @@ TEST(LinearProjection, FusedSphereIsTheLaneSumBitForBit) {
 
 }  // namespace
 }  // namespace mixme
+
+namespace mixme {
+namespace {
+
+// The batch entry of the evaluator: every team as the documented lane sum, bit for bit, and
+// as the one-team entry; halves with and without genes outside the domain, full and partial
+// vectors.
+TEST(LinearProjection, FusedSphereBatchIsTheLaneSumBitForBit) {
+  Rng rng(9);
+  for (std::size_t n : {2u, 7u, 9u, 16u, 17u, 50u, 100u, 101u, 333u}) {
+    const std::size_t count = 6;
+    std::vector<Gene> x(count * n);
+    for (std::size_t b = 0; b < count; ++b) {
+      const double low = b % 3 == 0 ? -5.0 : (b % 3 == 1 ? -12.0 : -5.2);
+      for (std::size_t i = 0; i < n; ++i) {
+        x[b * n + i] = static_cast<Gene>(rng.uniform(low, b % 2 ? 9.0 : 5.0));
+      }
+    }
+    std::vector<double> fitness(count), descriptors(2 * count);
+    sphere_objective_and_projection_many(x.data(), n, count, fitness.data(), descriptors.data());
+    for (std::size_t b = 0; b < count; ++b) {
+      const Gene* team = x.data() + b * n;
+      double expected[2], cost_first, cost_second, one[2];
+      expected[0] = lane_reference_half(team, n / 2, &cost_first);
+      expected[1] = lane_reference_half(team + n / 2, n - n / 2, &cost_second);
+      const double f = normalised_objective(cost_first + cost_second, sphere_worst_cost(n));
+      EXPECT_EQ(descriptors[2 * b], expected[0]) << n << " " << b;
+      EXPECT_EQ(descriptors[2 * b + 1], expected[1]) << n << " " << b;
+      EXPECT_EQ(fitness[b], f) << n << " " << b;
+      EXPECT_EQ(sphere_objective_and_projection(team, n, one), f) << n << " " << b;
+      EXPECT_EQ(one[0], expected[0]);
+      EXPECT_EQ(one[1], expected[1]);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mixme

@@ -20,6 +20,13 @@ class BenchmarkEvaluator : public Evaluator {
   void evaluate(const TeamBatch& teams, const EvaluationKey& /*key*/, Evaluations* out) override {
     out->resize(teams.size(), 2);
     const std::size_t n = teams.layout().total();
+    if (kind_ == Kind::kSphere) {  // the teams of a TeamBatch are contiguous
+      if (teams.size() > 0) {
+        sphere_objective_and_projection_many(teams.team(0), n, teams.size(), out->fitness.data(),
+                                             out->descriptor(0));
+      }
+      return;
+    }
     for (std::size_t b = 0; b < teams.size(); ++b) {
       const Gene* x = teams.team(b);
       double* d = out->descriptor(b);

@@ -38,6 +38,12 @@ double clamp_angle(Gene a) {
 
 }  // namespace
 
+// sphere_worst_cost, inline for the lane passes below.
+inline double sphere_worst_cost_inline(std::size_t n) {
+  const double y = -kProjectionBound - kOptimumShift;
+  return static_cast<double>(n) * y * y;
+}
+
 double sphere_cost(const Gene* x, std::size_t n) {
   return sum_terms(x, 0, n, [](double v) {
     const double y = v - kOptimumShift;
@@ -47,10 +53,7 @@ double sphere_cost(const Gene* x, std::size_t n) {
 
 double rastrigin_cost(const Gene* x, std::size_t n) { return sum_terms(x, 0, n, rastrigin_term); }
 
-double sphere_worst_cost(std::size_t n) {
-  const double y = -kProjectionBound - kOptimumShift;
-  return static_cast<double>(n) * y * y;
-}
+double sphere_worst_cost(std::size_t n) { return sphere_worst_cost_inline(n); }
 
 double rastrigin_worst_cost(std::size_t n) {
   return static_cast<double>(n) * rastrigin_term(-kProjectionBound);
@@ -150,17 +153,24 @@ inline __attribute__((always_inline)) double folded_outside(const Gene* __restri
   return total;
 }
 
+// 0.0 + acc[0] + ... + acc[7] in this order. The first addition is left out: a lane sum from
+// a pass is never -0.0 (see sphere_gene), so 0.0 + acc[0] is acc[0] bit for bit.
 inline double lane_sum(const double* acc) {
-  double s = 0.0;
-  for (std::size_t k = 0; k < kLanes; ++k) s += acc[k];
+  double s = acc[0];
+  for (std::size_t k = 1; k < kLanes; ++k) s += acc[k];
   return s;
 }
 
 using LanePass = bool (*)(const Gene*, std::size_t, std::size_t, double*, double*);
+using FoldPass = double (*)(const Gene*, std::size_t, std::size_t);
+
+inline double folded_outside_generic(const Gene* x, std::size_t begin, std::size_t end) {
+  return folded_outside(x, begin, end);
+}
 
 // The sphere and its projection from a lane pass (sphere_lanes or a SIMD copy of it), lane
 // sums in a fixed order.
-template <LanePass lanes>
+template <LanePass lanes, FoldPass folded = folded_outside_generic>
 inline __attribute__((always_inline)) double sphere_fused_with(const Gene* x, std::size_t n,
                                                                double* descriptor) {
   double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
@@ -169,10 +179,21 @@ inline __attribute__((always_inline)) double sphere_fused_with(const Gene* x, st
   const bool outside_second = lanes(x, half, n, cost_second, second);
   descriptor[0] = lane_sum(first);
   descriptor[1] = lane_sum(second);
-  if (outside_first) descriptor[0] += folded_outside(x, 0, half);
-  if (outside_second) descriptor[1] += folded_outside(x, half, n);
+  if (outside_first) descriptor[0] += folded(x, 0, half);
+  if (outside_second) descriptor[1] += folded(x, half, n);
   const double cost = lane_sum(cost_first) + lane_sum(cost_second);
-  return normalised_objective(cost, sphere_worst_cost(n));
+  return normalised_objective(cost, sphere_worst_cost_inline(n));
+}
+
+// sphere_fused_with for `count` teams of n genes one after another (a TeamBatch), in one
+// call per batch: fitness[b] and descriptors[2b, 2b + 2) as sphere_fused_with gives them.
+template <LanePass lanes, FoldPass folded = folded_outside_generic>
+inline __attribute__((always_inline)) void sphere_many_with(const Gene* x, std::size_t n,
+                                                            std::size_t count, double* fitness,
+                                                            double* descriptors) {
+  for (std::size_t b = 0; b < count; ++b) {
+    fitness[b] = sphere_fused_with<lanes, folded>(x + b * n, n, descriptors + 2 * b);
+  }
 }
 
 inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::size_t n,
@@ -291,6 +312,58 @@ MIXME_AVX512 double sphere_fused_avx512(const Gene* x, std::size_t n, double* de
 }
 #undef MIXME_AVX512
 
+// folded_outside in two ymm registers (lanes 0-3, 4-7): per lane the same operations in the
+// same order (convert, 5.12 / v masked to the genes outside the domain, add); the lanes of a
+// last partial vector past `end` load +0.0, which is inside the domain and adds +0.0, and a
+// lane sum is never -0.0 (it starts at +0.0), so they change nothing. GCC left the batch
+// loop's copy of folded_outside scalar.
+__attribute__((target("avx2,no-fma"))) inline double folded_outside_avx2(const Gene* __restrict x,
+                                                                         std::size_t begin,
+                                                                         std::size_t end) {
+  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
+  const __m256d bound_value = _mm256_set1_pd(kProjectionBound);
+  const __m256i magnitude = _mm256_set1_epi64x(INT64_MAX);
+  const __m256i bound = _mm256_set1_epi64x(kBoundBits);
+  __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();
+  auto add = [&](__m128 g, __m256d & acc) __attribute__((target("avx2,no-fma"))) {
+    const __m256d v = _mm256_cvtps_pd(g);
+    const __m256i out =
+        _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);
+    acc =
+        _mm256_add_pd(acc, _mm256_and_pd(_mm256_div_pd(bound_value, v), _mm256_castsi256_pd(out)));
+  };
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes) {
+    add(_mm_loadu_ps(x + i), lo);
+    add(_mm_loadu_ps(x + i + 4), hi);
+  }
+  if (i < end) {
+    static constexpr std::int32_t kWindow[2 * kLanes] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                                         0,  0,  0,  0,  0,  0,  0,  0};
+    const std::int32_t* window = kWindow + kLanes - (end - i);
+    add(_mm_maskload_ps(x + i, _mm_loadu_si128(reinterpret_cast<const __m128i*>(window))), lo);
+    add(_mm_maskload_ps(x + i + 4, _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4))),
+        hi);
+  }
+  alignas(32) double sum[kLanes];
+  _mm256_store_pd(sum, lo);
+  _mm256_store_pd(sum + 4, hi);
+  double total = 0.0;
+  for (std::size_t k = 0; k < kLanes; ++k) total += sum[k];
+  return total;
+}
+
+// The batch loops per target (the per-team entry, its dispatch and its prologue once per batch).
+__attribute__((target("avx2,no-fma"))) void sphere_many_avx2(const Gene* x, std::size_t n,
+                                                             std::size_t count, double* fitness,
+                                                             double* descriptors) {
+  sphere_many_with<sphere_lanes_avx2, folded_outside_avx2>(x, n, count, fitness, descriptors);
+}
+__attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma"))) void sphere_many_avx512(
+    const Gene* x, std::size_t n, std::size_t count, double* fitness, double* descriptors) {
+  sphere_many_with<sphere_lanes_avx512>(x, n, count, fitness, descriptors);
+}
+
 bool env_set(const char* name) {
   const char* value = std::getenv(name);
   return value && value[0] == '1';
@@ -319,6 +392,16 @@ double sphere_objective_and_projection(const Gene* x, std::size_t n, double* des
   if (level == 1) return sphere_fused_avx2(x, n, descriptor);
 #endif
   return sphere_fused(x, n, descriptor);
+}
+
+void sphere_objective_and_projection_many(const Gene* x, std::size_t n, std::size_t count,
+                                          double* fitness, double* descriptors) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  const int level = cpu_level();
+  if (level == 2) return sphere_many_avx512(x, n, count, fitness, descriptors);
+  if (level == 1) return sphere_many_avx2(x, n, count, fitness, descriptors);
+#endif
+  sphere_many_with<sphere_lanes>(x, n, count, fitness, descriptors);
 }
 
 double arm_fitness(const Gene* angles, std::size_t n) {

@@ -38,6 +38,11 @@ double linear_projection_bound(std::size_t n);
 // benchmark). Sums in eight interleaved lanes, so values agree with the functions above to
 // rounding (~1e-12 relative), not bit for bit; results are the same bits on every CPU.
 double sphere_objective_and_projection(const Gene* x, std::size_t n, double* descriptor);
+// sphere_objective_and_projection for `count` teams of n genes stored one after another:
+// fitness[b] = sphere_objective_and_projection(x + b n, n, descriptors + 2 b), the same bits,
+// in one call (the benchmark evaluator's batch).
+void sphere_objective_and_projection_many(const Gene* x, std::size_t n, std::size_t count,
+                                          double* fitness, double* descriptors);
 
 // Planar arm (Cully et al. 2015, Vassiliades et al. 2018, pyribs' arm_repertoire): gene j is
 // the angle of joint j relative to the previous link, clamped to [-pi, pi] before use (pyribs

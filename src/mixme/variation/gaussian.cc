@@ -154,16 +154,22 @@ MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict ra
                       f32(0.5f));
     const __m256 a = _mm256_mul_ps(f, f32(1.57079633f));
     const __m256 a2 = _mm256_mul_ps(a, a);
-    __m256 ps = _mm256_sub_ps(f32(1.0f / 5040.0f), _mm256_mul_ps(a2, f32(1.0f / 362880.0f)));
-    ps = _mm256_sub_ps(f32(1.0f / 120.0f), _mm256_mul_ps(a2, ps));
-    ps = _mm256_sub_ps(f32(1.0f / 6.0f), _mm256_mul_ps(a2, ps));
-    ps = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, ps));
-    const __m256 sine = _mm256_mul_ps(a, ps);
-    __m256 pc = _mm256_sub_ps(f32(1.0f / 40320.0f), _mm256_mul_ps(a2, f32(1.0f / 3628800.0f)));
-    pc = _mm256_sub_ps(f32(1.0f / 720.0f), _mm256_mul_ps(a2, pc));
-    pc = _mm256_sub_ps(f32(1.0f / 24.0f), _mm256_mul_ps(a2, pc));
-    pc = _mm256_sub_ps(f32(0.5f), _mm256_mul_ps(a2, pc));
-    const __m256 cosine = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, pc));
+    // Horner steps c - a2 p, every other one computed negated as a2 p - c: the constant is
+    // then the memory operand (c - y needs c in a register, and 16 ymm registers do not hold
+    // them all), and the next step c' - a2 (-q) = c' + a2 q. In round-to-nearest
+    // fl(c - y) = -fl(y - c) unless c == y, and no step here is 0 (|a2| <= (pi/4)^2, every c
+    // is far above a2 p), so each step gives the bits of box_muller's.
+    const __m256 ns1 = _mm256_sub_ps(_mm256_mul_ps(a2, f32(1.0f / 362880.0f)), f32(1.0f / 5040.0f));
+    const __m256 ps2 = _mm256_add_ps(f32(1.0f / 120.0f), _mm256_mul_ps(a2, ns1));
+    const __m256 ns3 = _mm256_sub_ps(_mm256_mul_ps(a2, ps2), f32(1.0f / 6.0f));
+    const __m256 ps4 = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(a2, ns3));
+    const __m256 sine = _mm256_mul_ps(a, ps4);
+    const __m256 nc1 =
+        _mm256_sub_ps(_mm256_mul_ps(a2, f32(1.0f / 3628800.0f)), f32(1.0f / 40320.0f));
+    const __m256 pc2 = _mm256_add_ps(f32(1.0f / 720.0f), _mm256_mul_ps(a2, nc1));
+    const __m256 nc3 = _mm256_sub_ps(_mm256_mul_ps(a2, pc2), f32(1.0f / 24.0f));
+    const __m256 pc4 = _mm256_add_ps(f32(0.5f), _mm256_mul_ps(a2, nc3));
+    const __m256 cosine = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, pc4));
     // Quadrant q = lo >> 30: q odd (bit 30, the sign of lo << 1) swaps; the cosine's sign
     // flips for q in {1, 2} (bit 30 xor bit 31), the sine's for q in {2, 3} (bit 31).
     const __m256 odd = _mm256_castsi256_ps(_mm256_slli_epi32(lo, 1));
