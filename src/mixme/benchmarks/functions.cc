@@ -163,6 +163,17 @@ inline double lane_sum(const double* acc) {
 
 using LanePass = bool (*)(const Gene*, std::size_t, std::size_t, double*, double*);
 using FoldPass = double (*)(const Gene*, std::size_t, std::size_t);
+// The four lane sums of a team: descriptor[0], [1] from the fold lanes of the two halves,
+// *cost = the sum of the two halves' cost lane sums.
+using LaneSums = void (*)(const double*, const double*, const double*, const double*, double*,
+                          double*);
+
+inline void lane_sums_generic(const double* first, const double* second, const double* cost_first,
+                              const double* cost_second, double* descriptor, double* cost) {
+  descriptor[0] = lane_sum(first);
+  descriptor[1] = lane_sum(second);
+  *cost = lane_sum(cost_first) + lane_sum(cost_second);
+}
 
 inline double folded_outside_generic(const Gene* x, std::size_t begin, std::size_t end) {
   return folded_outside(x, begin, end);
@@ -170,29 +181,30 @@ inline double folded_outside_generic(const Gene* x, std::size_t begin, std::size
 
 // The sphere and its projection from a lane pass (sphere_lanes or a SIMD copy of it), lane
 // sums in a fixed order.
-template <LanePass lanes, FoldPass folded = folded_outside_generic>
+template <LanePass lanes, FoldPass folded = folded_outside_generic,
+          LaneSums sums = lane_sums_generic>
 inline __attribute__((always_inline)) double sphere_fused_with(const Gene* x, std::size_t n,
                                                                double* descriptor) {
   double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
   const std::size_t half = n / 2;
   const bool outside_first = lanes(x, 0, half, cost_first, first);
   const bool outside_second = lanes(x, half, n, cost_second, second);
-  descriptor[0] = lane_sum(first);
-  descriptor[1] = lane_sum(second);
+  double cost;
+  sums(first, second, cost_first, cost_second, descriptor, &cost);
   if (outside_first) descriptor[0] += folded(x, 0, half);
   if (outside_second) descriptor[1] += folded(x, half, n);
-  const double cost = lane_sum(cost_first) + lane_sum(cost_second);
   return normalised_objective(cost, sphere_worst_cost_inline(n));
 }
 
 // sphere_fused_with for `count` teams of n genes one after another (a TeamBatch), in one
 // call per batch: fitness[b] and descriptors[2b, 2b + 2) as sphere_fused_with gives them.
-template <LanePass lanes, FoldPass folded = folded_outside_generic>
+template <LanePass lanes, FoldPass folded = folded_outside_generic,
+          LaneSums sums = lane_sums_generic>
 inline __attribute__((always_inline)) void sphere_many_with(const Gene* x, std::size_t n,
                                                             std::size_t count, double* fitness,
                                                             double* descriptors) {
   for (std::size_t b = 0; b < count; ++b) {
-    fitness[b] = sphere_fused_with<lanes, folded>(x + b * n, n, descriptors + 2 * b);
+    fitness[b] = sphere_fused_with<lanes, folded, sums>(x + b * n, n, descriptors + 2 * b);
   }
 }
 
@@ -353,11 +365,36 @@ __attribute__((target("avx2,no-fma"))) inline double folded_outside_avx2(const G
   return total;
 }
 
+// lane_sums_generic with the four sums side by side in one ymm register: the accumulators
+// transposed (two 4 x 4 transposes), then lanes 0..7 added in order, so each sum performs the
+// additions of lane_sum in its order.
+__attribute__((target("avx2,no-fma"))) inline void lane_sums_avx2(
+    const double* first, const double* second, const double* cost_first, const double* cost_second,
+    double* descriptor, double* cost) {
+  __m256d col[kLanes];
+  for (std::size_t h = 0; h < kLanes; h += 4) {
+    const __m256d a = _mm256_loadu_pd(first + h), b = _mm256_loadu_pd(second + h);
+    const __m256d c = _mm256_loadu_pd(cost_first + h), d = _mm256_loadu_pd(cost_second + h);
+    const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+    const __m256d t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+    col[h] = _mm256_permute2f128_pd(t0, t2, 0x20);  // lane h of a, b, c, d
+    col[h + 1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+    col[h + 2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+    col[h + 3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+  }
+  __m256d sum = col[0];
+  for (std::size_t k = 1; k < kLanes; ++k) sum = _mm256_add_pd(sum, col[k]);
+  _mm_storeu_pd(descriptor, _mm256_castpd256_pd128(sum));
+  const __m128d costs = _mm256_extractf128_pd(sum, 1);
+  *cost = _mm_cvtsd_f64(_mm_add_sd(costs, _mm_unpackhi_pd(costs, costs)));
+}
+
 // The batch loops per target (the per-team entry, its dispatch and its prologue once per batch).
 __attribute__((target("avx2,no-fma"))) void sphere_many_avx2(const Gene* x, std::size_t n,
                                                              std::size_t count, double* fitness,
                                                              double* descriptors) {
-  sphere_many_with<sphere_lanes_avx2, folded_outside_avx2>(x, n, count, fitness, descriptors);
+  sphere_many_with<sphere_lanes_avx2, folded_outside_avx2, lane_sums_avx2>(x, n, count, fitness,
+                                                                           descriptors);
 }
 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma"))) void sphere_many_avx512(
     const Gene* x, std::size_t n, std::size_t count, double* fitness, double* descriptors) {

@@ -72,8 +72,18 @@ class Rng {
   void set_state(const std::uint64_t in[4]) {
     for (int k = 0; k < 4; ++k) s_[k] = in[k];
   }
+  // The generator in state `in` with no spare normal, as a stream is when just named:
+  // from_state(s) with s from stream(...).get_state(s) is that stream. For code that seeds
+  // several streams at once in vector registers (stream_at's words computed lane-wise).
+  static Rng from_state(const std::uint64_t in[4]) {
+    Rng rng{Unseeded{}};
+    rng.set_state(in);
+    return rng;
+  }
 
  private:
+  struct Unseeded {};
+  explicit Rng(Unseeded /*unused*/) : s_{} {}
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
   double spare_ = 0.0;

@@ -6,9 +6,74 @@
 #include <string>
 
 #include "mixme/core/error.h"
+#include "mixme/variation/cpu_dispatch.h"
+
+#if MIXME_AVX2_DISPATCH
+#include <immintrin.h>
+#endif
 
 namespace mixme {
 namespace {
+
+constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;  // the increments of Rng and mix64
+constexpr std::uint64_t kNoState[4] = {};                 // placeholder state, overwritten
+
+#if MIXME_AVX2_DISPATCH
+// x * c mod 2^64 per 64-bit lane (AVX2 has no 64-bit multiply): lo(x) lo(c) + (hi(x) lo(c) +
+// lo(x) hi(c)) 2^32, the high product dropping out mod 2^64.
+MIXME_TARGET_AVX2 inline __m256i mul_const_avx2(__m256i x, std::uint64_t c) {
+  const __m256i c_lo = _mm256_set1_epi64x(static_cast<long long>(c & 0xffffffffULL));
+  const __m256i c_hi = _mm256_set1_epi64x(static_cast<long long>(c >> 32));
+  const __m256i cross =
+      _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(x, 32), c_lo), _mm256_mul_epu32(x, c_hi));
+  return _mm256_add_epi64(_mm256_mul_epu32(x, c_lo), _mm256_slli_epi64(cross, 32));
+}
+
+// mix64 (core/rng.h) per lane.
+MIXME_TARGET_AVX2 inline __m256i mix64_avx2(__m256i x) {
+  x = _mm256_add_epi64(x, _mm256_set1_epi64x(static_cast<long long>(kGolden)));
+  x = mul_const_avx2(_mm256_xor_si256(x, _mm256_srli_epi64(x, 30)), 0xbf58476d1ce4e5b9ULL);
+  x = mul_const_avx2(_mm256_xor_si256(x, _mm256_srli_epi64(x, 27)), 0x94d049bb133111ebULL);
+  return _mm256_xor_si256(x, _mm256_srli_epi64(x, 31));
+}
+
+// The states of Rng::stream_at(prefix, b + j), j < 4, lane j: stream_at is Rng(mix64(prefix ^
+// b)), and Rng(seed)'s word k is mix64(seed + (k + 1) kGolden).
+MIXME_TARGET_AVX2 void stream_states_avx2(std::uint64_t prefix, std::uint64_t b,
+                                          std::uint64_t states[4][4]) {
+  const __m256i index = _mm256_add_epi64(_mm256_set1_epi64x(static_cast<long long>(b)),
+                                         _mm256_setr_epi64x(0, 1, 2, 3));
+  __m256i x =
+      mix64_avx2(_mm256_xor_si256(index, _mm256_set1_epi64x(static_cast<long long>(prefix))));
+  __m256i w[4];  // w[k] lane j: word k of stream j
+  for (std::size_t k = 0; k < 4; ++k) {
+    x = _mm256_add_epi64(x, _mm256_set1_epi64x(static_cast<long long>(kGolden)));
+    w[k] = mix64_avx2(x);
+  }
+  // 4 x 4 transpose: row j = the 4 words of stream j.
+  const __m256i t0 = _mm256_unpacklo_epi64(w[0], w[1]), t1 = _mm256_unpackhi_epi64(w[0], w[1]);
+  const __m256i t2 = _mm256_unpacklo_epi64(w[2], w[3]), t3 = _mm256_unpackhi_epi64(w[2], w[3]);
+  const __m256i rows[4] = {
+      _mm256_permute2x128_si256(t0, t2, 0x20), _mm256_permute2x128_si256(t1, t3, 0x20),
+      _mm256_permute2x128_si256(t0, t2, 0x31), _mm256_permute2x128_si256(t1, t3, 0x31)};
+  for (std::size_t j = 0; j < 4; ++j) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(states[j]), rows[j]);
+  }
+}
+#endif
+
+// rngs[j] = Rng::stream_at(prefix, b + j) for j < count (<= 4), four at once with AVX2.
+inline void streams_at(std::uint64_t prefix, std::uint64_t b, std::size_t count, Rng* rngs) {
+#if MIXME_AVX2_DISPATCH
+  if (use_avx2()) {
+    std::uint64_t states[4][4];
+    stream_states_avx2(prefix, b, states);
+    for (std::size_t j = 0; j < count; ++j) rngs[j] = Rng::from_state(states[j]);
+    return;
+  }
+#endif
+  for (std::size_t j = 0; j < count; ++j) rngs[j] = Rng::stream_at(prefix, b + j);
+}
 
 std::string mix_key(std::size_t k) { return std::string("mix.") + operator_def(k).name; }
 
@@ -132,12 +197,17 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
   parent_teams_.resize(batch_size * stride);
   const std::uint64_t parents_prefix = Rng::stream_prefix(seed, Purpose::kParents, iteration);
   for (std::size_t k = 0, b = 0; k < num_operators(); ++k) {
-    const std::size_t num_parents = num_parents_of[k];
-    for (std::size_t j = 0; j < counts[k]; ++j, ++b) {
-      (*ops)[b] = static_cast<Operator>(k);
-      Rng rng = Rng::stream_at(parents_prefix, b);
-      for (std::size_t p = 0; p < num_parents; ++p) {
-        parent_teams_[b * stride + p] = archive.team(archive.sample(rng));
+    for (std::size_t j = 0; j < counts[k]; ++j, ++b) (*ops)[b] = static_cast<Operator>(k);
+  }
+  for (std::size_t first = 0; first < batch_size; first += 4) {
+    const std::size_t n = std::min<std::size_t>(4, batch_size - first);
+    Rng rngs[4] = {Rng::from_state(kNoState), Rng::from_state(kNoState), Rng::from_state(kNoState),
+                   Rng::from_state(kNoState)};
+    streams_at(parents_prefix, first, n, rngs);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t b = first + j;
+      for (std::size_t p = 0; p < num_parents_of[(*ops)[b]]; ++p) {
+        parent_teams_[b * stride + p] = archive.team(archive.sample(rngs[j]));
       }
     }
   }
@@ -195,7 +265,9 @@ void Emitter::ask(const Archive& archive, std::uint64_t seed, std::uint64_t iter
         group_parents_[k * num_parents + p] = parent_teams_[(b + k) * stride + p];
       }
       group_children_[k] = out->team(b + k);
-      group_rngs_[k] = Rng::stream_at(prefixes[op], b + k);
+    }
+    for (std::size_t k = 0; k < count; k += 4) {
+      streams_at(prefixes[op], b + k, std::min<std::size_t>(4, count - k), group_rngs_.data() + k);
     }
     def.make({count, num_parents, group_parents_.data(), group_children_.data(), &layout, &params_,
               group_rngs_.data(), learner, seed, iteration});
