@@ -111,11 +111,39 @@ ArchiveStats Archive::stats(double qd_offset) const {
   s.coverage = static_cast<double>(s.num_elites) / static_cast<double>(num_cells());
   if (s.num_elites == 0) return s;
   double max_fitness = -std::numeric_limits<double>::infinity();
-  for (CellIndex c : filled_cells_) {
-    const double f = fitness_[c];
-    s.qd_score_raw += f;
-    s.qd_score += f + qd_offset;
-    max_fitness = std::max(max_fitness, f);
+  const CellIndex* cells = filled_cells_.data();
+  const double* fitness = fitness_.data();
+  const std::size_t n = filled_cells_.size();
+  if (qd_offset == 0.0) {
+    // f + 0.0 is f except that -0.0 becomes +0.0, and adding either zero to a sum that started
+    // at +0.0 (never -0.0 in round-to-nearest) gives the same sum: the QD score is the raw sum.
+    // Four cells per step, summed in insertion order as below (called every iteration on
+    // every elite).
+    double raw = 0.0;
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      const double f0 = fitness[cells[i]], f1 = fitness[cells[i + 1]];
+      const double f2 = fitness[cells[i + 2]], f3 = fitness[cells[i + 3]];
+      raw += f0;
+      raw += f1;
+      raw += f2;
+      raw += f3;
+      max_fitness = std::max(std::max(std::max(std::max(max_fitness, f0), f1), f2), f3);
+    }
+    for (; i < n; ++i) {
+      const double f = fitness[cells[i]];
+      raw += f;
+      max_fitness = std::max(max_fitness, f);
+    }
+    s.qd_score_raw = raw;
+    s.qd_score = raw;
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double f = fitness[cells[i]];
+      s.qd_score_raw += f;
+      s.qd_score += f + qd_offset;
+      max_fitness = std::max(max_fitness, f);
+    }
   }
   s.max_fitness = max_fitness;
   s.mean_fitness = s.qd_score_raw / static_cast<double>(s.num_elites);
