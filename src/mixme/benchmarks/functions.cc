@@ -396,10 +396,6 @@ __attribute__((target("avx2,no-fma"))) void sphere_many_avx2(const Gene* x, std:
   sphere_many_with<sphere_lanes_avx2, folded_outside_avx2, lane_sums_avx2>(x, n, count, fitness,
                                                                            descriptors);
 }
-__attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma"))) void sphere_many_avx512(
-    const Gene* x, std::size_t n, std::size_t count, double* fitness, double* descriptors) {
-  sphere_many_with<sphere_lanes_avx512>(x, n, count, fitness, descriptors);
-}
 
 bool env_set(const char* name) {
   const char* value = std::getenv(name);
@@ -435,7 +431,12 @@ void sphere_objective_and_projection_many(const Gene* x, std::size_t n, std::siz
                                           double* fitness, double* descriptors) {
 #if defined(__x86_64__) && defined(__GNUC__)
   const int level = cpu_level();
-  if (level == 2) return sphere_many_avx512(x, n, count, fitness, descriptors);
+  if (level == 2) {  // per team: the batch loop made GCC's AVX-512 copy no faster
+    for (std::size_t b = 0; b < count; ++b) {
+      fitness[b] = sphere_fused_avx512(x + b * n, n, descriptors + 2 * b);
+    }
+    return;
+  }
   if (level == 1) return sphere_many_avx2(x, n, count, fitness, descriptors);
 #endif
   sphere_many_with<sphere_lanes>(x, n, count, fitness, descriptors);
