@@ -22,7 +22,7 @@ from .figures import _save, plt
 from .groups import colour_of, group_label
 from .report import (
     PROTOCOL_LABELS, corrected_line, fmt, fmt_ci, fmt_pct, hours, offset_line,
-    plan_summary_lines, protocol_of, robot_tables, unit_core_seconds, unit_list)
+    pending_section, plan_summary_lines, protocol_of, robot_tables, unit_core_seconds)
 from .scaling import _demote
 from .stats import holm, t_power, t_ppf, welch
 from .units import Study
@@ -700,15 +700,7 @@ def render_gradient_report(study: Study, figures: dict, sources: dict, out_path:
     if study.units:
         L += ["<details><summary>Cost of every finished unit (core-seconds)</summary>", "",
               *unit_cost_rows(study), "", "</details>", ""]
-    if study.pending or study.unfinished:
-        L += ["## Pending units", ""]
-        if study.pending:
-            L.append(f"{len(study.pending)} units have no summary.json yet: "
-                     + unit_list(study.pending, limit=len(study.pending)) + ".")
-        if study.unfinished:
-            L.append("Started, unfinished: " + ", ".join(f"`{p}`" for p in study.unfinished)
-                     + ".")
-        L.append("")
+    L += pending_section(study)
     protocol = protocol_of(study)
     L += ["## Protocol", "", *plan_summary_lines(study),
           f"- Evaluation protocol: {PROTOCOL_LABELS.get(protocol, protocol)} (summary.json "

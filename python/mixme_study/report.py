@@ -286,6 +286,20 @@ def claim_pending(claim: Claim, study: Study, policy: Optional[Study]) -> list:
     return [p for p in study.pending if tuple(p.split("/")[:2]) in pairs]
 
 
+def pending_section(study) -> list:
+    """The "## Pending units" section of a scaling or gradient report: every pending unit and
+    every started, unfinished one ([] when there are none)."""
+    if not (study.pending or study.unfinished):
+        return []
+    L = ["## Pending units", ""]
+    if study.pending:
+        L.append(f"{len(study.pending)} units have no summary.json yet: "
+                 + ", ".join(f"`{p}`" for p in study.pending) + ".")
+    if study.unfinished:
+        L.append("Started, unfinished: " + ", ".join(f"`{p}`" for p in study.unfinished) + ".")
+    return L + [""]
+
+
 def unit_list(ids: list, limit: int = 12) -> str:
     shown = ", ".join(f"`{p}`" for p in ids[:limit])
     return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")

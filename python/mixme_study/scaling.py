@@ -16,7 +16,8 @@ from .constants import (
 from .curves import mean_band, pair_trend, seed_curves
 from .figures import _save, plt
 from .groups import group_label
-from .report import fmt, fmt_ci, fmt_pct, hours, plan_summary_lines, unit_core_seconds, unit_list
+from .report import (
+    fmt, fmt_ci, fmt_pct, hours, pending_section, plan_summary_lines, unit_core_seconds, unit_list)
 from .stats import (
     _rng, holm, mann_whitney_u, min_exact_p, spearman_permutation_p, spearman_rho, t_interval,
     welch)
@@ -610,15 +611,7 @@ def render_scaling_report(study: Study, figures: dict, out_path: str, command: s
           "relative gaps of means across agent counts with its exact permutation p (with k "
           "counts p >= 2 / k!: 0.083 for 4; no bootstrap interval of rho, which with 4 points "
           "takes a handful of values).", "", *trend_rows(trends), ""]
-    if study.pending or study.unfinished:
-        L += ["## Pending units", ""]
-        if study.pending:
-            L.append(f"{len(study.pending)} units have no summary.json yet: "
-                     + ", ".join(f"`{p}`" for p in study.pending) + ".")
-        if study.unfinished:
-            L.append("Started, unfinished: " + ", ".join(f"`{p}`" for p in study.unfinished)
-                     + ".")
-        L.append("")
+    L += pending_section(study)
     L += ["## Protocol and cost", "", *plan_summary_lines(study), "",
           *scaling_cost_lines(study, points), "",
           "## How to rerun", "",

@@ -48,35 +48,28 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
            studies_dir: Optional[str] = None, alpha: float = ALPHA) -> dict:
     """Reads the study folders, writes figures and the Markdown report; returns the paths."""
     studies = [read_study(r) for r in results]
-    gradient = [s for s in studies if is_gradient_study(s)]
-    if gradient:
-        if len(gradient) < len(studies):
-            other = next(s for s in studies if not is_gradient_study(s))
-            raise StudyError(f"{gradient[0].folder}: a gradient study (methods pga-*) is "
-                             f"reported with other gradient studies only, not with "
-                             f"{other.folder}; give only gradient plans' --results (or --plan)")
-        if os.path.basename(out) == "RESULTS.md":
-            # `mixme study report` defaults to --out RESULTS.md, the main study's report
-            raise StudyError(f"{gradient[0].folder} is a gradient study (methods pga-*): its "
-                             f"report does not replace RESULTS.md; give --out docs/PGA.md (and "
-                             f"--figures docs/figures/pga)")
-        return report_gradient(gradient if len(gradient) > 1 else gradient[0], out,
-                               figures_dir, x, alpha, _notes_texts(gradient, studies_dir))
-    scaling = [s for s in studies if is_scaling_study(s)]
-    if scaling:
-        if len(scaling) < len(studies):
-            other = next(s for s in studies if not is_scaling_study(s))
-            raise StudyError(f"{scaling[0].folder}: a scaling study (variants that change the "
-                             f"number of agents) is reported with other scaling studies only, "
-                             f"not with {other.folder}; give only scaling plans' --results "
+    # (test, kind, what it is, its short name, its document, figures folder, writer)
+    for is_kind, kind, what, short, doc, figures_hint, write in (
+            (is_gradient_study, "gradient", "a gradient study (methods pga-*)",
+             "a gradient study (methods pga-*)", "docs/PGA.md", "docs/figures/pga",
+             report_gradient),
+            (is_scaling_study, "scaling", "a scaling study (variants that change the number of "
+             "agents)", "a scaling study", "docs/SCALING.md", "docs/figures/scaling",
+             report_scaling)):
+        alone = [s for s in studies if is_kind(s)]
+        if not alone:
+            continue
+        if len(alone) < len(studies):
+            other = next(s for s in studies if not is_kind(s))
+            raise StudyError(f"{alone[0].folder}: {what} is reported with other {kind} studies "
+                             f"only, not with {other.folder}; give only {kind} plans' --results "
                              f"(or --plan)")
         if os.path.basename(out) == "RESULTS.md":
             # `mixme study report` defaults to --out RESULTS.md, the main study's report
-            raise StudyError(f"{scaling[0].folder} is a scaling study: its report does not "
-                             f"replace RESULTS.md; give --out docs/SCALING.md (and --figures "
-                             f"docs/figures/scaling)")
-        return report_scaling(scaling if len(scaling) > 1 else scaling[0], out, figures_dir, x,
-                              alpha, _notes_texts(scaling, studies_dir))
+            raise StudyError(f"{alone[0].folder} is {short}: its report does not replace "
+                             f"RESULTS.md; give --out {doc} (and --figures {figures_hint})")
+        return write(alone if len(alone) > 1 else alone[0], out, figures_dir, x, alpha,
+                     _notes_texts(alone, studies_dir))
     mains = [s for s in studies if not s.is_policy_size]
     policies = [s for s in studies if s.is_policy_size]
     # the main study: the one recorded under the paper's evaluation protocol (per-slot reset
