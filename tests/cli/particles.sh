@@ -7,6 +7,9 @@ source "$(dirname "$0")/lib.sh"
 scratch "$3" "$4"
 SMALL=(--set iterations=3 --set batch_size=16 --set policy.hidden=8 --set archive.cells=32
        --set archive.cvt_samples=2000 --set threads=1)
+# The gradient methods' learner, small: a 2,000-row buffer, a 16-wide critic, few steps.
+SMALL_PGA=(--set td3.buffer=2000 --set td3.hidden=16 --set td3.critic_steps=4 --set td3.batch=32
+           --set pg.steps=2 --set pg.batch=32)
 
 case "$CASE" in
   envs)
@@ -31,6 +34,12 @@ case "$CASE" in
           fail "$actions $method: an empty archive"
       done
     done
+    # The gradient methods (continuous actions), each from its name.
+    for method in pga-single pga-naive pga-mixme; do
+      expect_exit 0 "$MIXME" train --env simple_spread --method "$method" --set agents=6 \
+        "${SMALL[@]}" "${SMALL_PGA[@]}" --seed 2 --out "r_$method" --quiet
+      head -1 "r_$method/metrics.csv" | grep -q 'emitted_pg' || fail "$method: no pg column"
+    done
     # The team-level descriptor: a 2-D archive at 24 agents.
     expect_exit 0 "$MIXME" train --env simple_spread --set agents=24 \
       --set particles.descriptor=spread_collisions "${SMALL[@]}" --seed 1 --out r24 --quiet
@@ -44,6 +53,10 @@ case "$CASE" in
     expect_exit 0 "$MIXME" sweep --config "$cfg" --grid particles.local_ratio=0.25,0.75 \
       "${SMALL[@]}" --seeds 1 --out sweep
     [ "$(find sweep -name metrics.csv | wc -l)" = 2 ] || fail "sweep: expected 2 runs"
+    # The shipped gradient config.
+    expect_exit 0 "$MIXME" train --config "$SRC/configs/quick/simple_spread-pga-mixme.yaml" \
+      "${SMALL[@]}" "${SMALL_PGA[@]}" --seed 1 --out quick_pga --quiet
+    grep -q '^method: pga-mixme$' quick_pga/config.yaml || fail "pga config: method lost"
     ;;
   eval_resume)
     expect_exit 0 "$MIXME" train --env simple_spread --set agents=3 "${SMALL[@]}" --seed 4 \
@@ -80,6 +93,9 @@ case "$CASE" in
     grep -q "continuous, discrete" err.txt || fail "actions: $(cat err.txt)"
     expect_exit 2 "$MIXME" train --env hopper --set particles.actions=discrete --out x --quiet
     expect_exit 2 "$MIXME" train --env simple_spread --set partition=2x1 --out x --quiet
+    expect_exit 2 "$MIXME" train --env simple_spread --method pga-mixme \
+      --set particles.actions=discrete --out x --quiet
+    grep -q "particles.actions: continuous" err.txt || fail "pga + discrete: $(cat err.txt)"
     ;;
   determinism)
     # The same seeded run at 1 and 2 threads: identical metrics (wall time aside) and archives.
@@ -108,6 +124,24 @@ YAML
     expect_exit 0 "$MIXME" study run --plan plan.yaml --results res
     expect_exit 0 "$MIXME" study status --plan plan.yaml --results res
     grep -q '6 of 6 units recorded' out.txt || fail "study status: $(cat out.txt)"
+    # The gradient methods in a plan.
+    cat >plan-pga.yaml <<'YAML'
+name: spread-tiny-pga
+robots: [simple_spread]
+methods: [pga-single, pga-mixme]
+seeds: [1]
+variants:
+  n3: {agents: 3}
+set: {policy.hidden: [8], archive.cells: 32, archive.cvt_samples: 2000, threads: 1,
+      td3.buffer: 2000, td3.hidden: 16, td3.critic_steps: 4, td3.batch: 32, pg.steps: 2,
+      pg.batch: 32}
+budget:
+  simple_spread: {iterations: 2, batch_size: 16, episode_length: 25}
+generalisation: null
+YAML
+    expect_exit 0 "$MIXME" study run --plan plan-pga.yaml --results res-pga
+    expect_exit 0 "$MIXME" study status --plan plan-pga.yaml --results res-pga
+    grep -q '2 of 2 units recorded' out.txt || fail "pga study status: $(cat out.txt)"
     ;;
   bench)
     expect_exit 0 "$MIXME" bench --robot simple_spread --agents 3 --seconds 0.05 --rounds 1 \

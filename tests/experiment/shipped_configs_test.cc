@@ -91,7 +91,7 @@ TEST(ShippedConfigsTest, QuickConfigsAreSmall) {
         << entry.path();
     ++count;
   }
-  EXPECT_EQ(count, 16);  // 5 robots x 3 methods + simple_spread-mixme
+  EXPECT_EQ(count, 17);  // 5 robots x 3 methods + simple_spread-mixme, simple_spread-pga-mixme
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 // checkpoint (archive, counters and the gradient state: replay buffer, critic, actor,
 // optimisers). So must a run stopped half-way and resumed over the ranks. Rank 0 makes the
 // one-process run itself, in its own temporary folder, before the ranks' runs.
-// Usage: mixme_pga_mpi_check --method pga-mixme|pga-naive|pga-single
+// Usage: mixme_pga_mpi_check --method pga-mixme|pga-naive|pga-single [--env simple_spread]
+// (simple_spread: the same run on the particle world, 4 agents, 25-step episodes).
 #include <mpi.h>
 
 #include <cstdint>
@@ -69,13 +70,27 @@ std::string broadcast_path(const std::string& path) {
   return std::string(text.begin(), text.end());
 }
 
+// pga_config's run, on Hopper or on simple_spread.
+ExperimentConfig check_config(const std::string& env, const std::string& method,
+                              std::uint64_t iterations, std::uint64_t threads) {
+  ExperimentConfig cfg = pga_config(method, iterations, threads);
+  if (env == "simple_spread") {
+    cfg.env = env;
+    cfg.agents = 4;
+    cfg.episode_length = 25;
+    validate_config(&cfg);
+  }
+  return cfg;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   MpiSession session(&argc, &argv);  // the train_on_ranks calls share it
-  std::string method = "pga-mixme";
+  std::string method = "pga-mixme", env = "hopper";
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--method") method = argv[i + 1];
+    if (std::string(argv[i]) == "--env") env = argv[i + 1];
   }
   try {
     const bool leader = session.rank() == 0;
@@ -86,11 +101,12 @@ int main(int argc, char** argv) {
     options.quiet = true;
     const fs::path one = root / "one", ranks = root / "ranks", parts = root / "parts";
     if (leader) {
-      std::printf("%s over %d ranks\n", method.c_str(), session.size());
-      train_new_run(pga_config(method, 4, 3), one.string(), options);  // one process, 3 threads
+      std::printf("%s on %s over %d ranks\n", method.c_str(), env.c_str(), session.size());
+      train_new_run(check_config(env, method, 4, 3), one.string(), options);  // 3 threads
     }
     // 2 threads a rank: chunks of 2 teams; 1 for the stopped run: chunks of 1.
-    const ExperimentConfig cfg = pga_config(method, 4, 2), half = pga_config(method, 2, 1);
+    const ExperimentConfig cfg = check_config(env, method, 4, 2);
+    const ExperimentConfig half = check_config(env, method, 2, 1);
     train_on_ranks([&](const TrainOptions& o) { return train_new_run(cfg, ranks.string(), o); },
                    [&] { return cfg; },  // NOLINT(performance-no-automatic-move): a copy
                    options);

@@ -1,5 +1,6 @@
-"""mixme.MapElites with a PGA-ME method (mix.pg > 0): step()/run() learn from the task's own
-rollouts and equal `mixme train` bit for bit; a tell() of outside evaluations is refused."""
+"""mixme.MapElites with a PGA-ME method (mix.pg > 0), on a robot and on the particle world:
+step()/run() learn from the task's own rollouts and equal `mixme train` bit for bit; a tell()
+of outside evaluations is refused."""
 
 import pytest
 
@@ -14,12 +15,15 @@ TINY_PGA = {
     "td3": {"critic_steps": 4, "hidden": 16, "batch": 16, "buffer": 500},
     "pg": {"steps": 2, "batch": 16},
 }
+# The same on simple_spread (continuous actions), 4 agents.
+TINY_SPREAD_PGA = dict(TINY_PGA, env="simple_spread", agents=4, episode_length=25)
 
 
-def test_map_elites_pga_run_equals_cli_and_saves_its_learned_state(tmp_path):
-    cfg_path = write_yaml(tmp_path / "pga.yaml", TINY_PGA)
+@pytest.mark.parametrize("config", [TINY_PGA, TINY_SPREAD_PGA], ids=["hopper", "simple_spread"])
+def test_map_elites_pga_run_equals_cli_and_saves_its_learned_state(tmp_path, config):
+    cfg_path = write_yaml(tmp_path / "pga.yaml", config)
     run_cli("train", "--config", cfg_path, "--out", tmp_path / "cli", "--quiet")
-    algo = mixme.MapElites(TINY_PGA)
+    algo = mixme.MapElites(config)
     rows = []
     algo.run(progress=rows.append)
     assert [r["iteration"] for r in rows] == [0, 1, 2]

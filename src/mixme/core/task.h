@@ -9,6 +9,7 @@
 
 #include "mixme/core/evaluator.h"
 #include "mixme/core/team.h"
+#include "mixme/core/transitions.h"
 
 namespace mixme {
 
@@ -31,6 +32,9 @@ class Task {
   virtual void initialise(TeamBatch* teams, std::uint64_t seed) const = 0;
   // The evaluator of this task in this process (threads as configured at construction).
   virtual Evaluator& evaluator() = 0;
+  // The transitions its evaluator records when asked (Evaluations::record_transitions), for
+  // the gradient methods; empty (the default) if it records none.
+  virtual TransitionLayout transition_layout() const { return {}; }
 };
 
 }  // namespace mixme

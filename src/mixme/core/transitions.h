@@ -38,4 +38,21 @@ struct Transitions {
   void clear() { rows.clear(); }
 };
 
+// One agent's part of a row: its observation (obs_size floats at obs_offset inside the row's
+// obs block) and its entries of the joint action (indices into the action block).
+struct TransitionAgent {
+  std::size_t obs_offset = 0;
+  std::size_t obs_size = 0;
+  std::vector<std::size_t> actions;
+};
+
+// What a task's evaluator records (Task::transition_layout): the row shape and the agents in
+// team order, their observations in order making up the obs block. No agents: the task's
+// evaluator records no transitions.
+struct TransitionLayout {
+  TransitionShape shape;
+  std::vector<TransitionAgent> agents;
+  bool empty() const { return agents.empty(); }
+};
+
 }  // namespace mixme

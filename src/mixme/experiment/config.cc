@@ -450,6 +450,11 @@ void apply_config_override(const std::string& assignment, ExperimentConfig* cfg)
   set_key(key, node, origin, cfg);
 }
 
+std::string gradient_task_choices() {
+  return "a MuJoCo robot (env: " + join_choices(robot_names()) +
+         ") or simple_spread with particles.actions: continuous";
+}
+
 void validate_config(ExperimentConfig* cfg) {
   ExperimentConfig& c = *cfg;
   if (c.env.empty() == c.task.empty()) {
@@ -548,10 +553,13 @@ void validate_config(ExperimentConfig* cfg) {
   {
     const Operator pg = parse_operator(kPolicyGradientOperator.name);
     if (c.mix[pg] > 0.0) {
-      require(c.is_robot() && !is_particle_config(c), "mix.pg",
-              "(method " + c.method +
-                  ") needs a MuJoCo robot (env: " + join_choices(robot_names()) +
-                  "): the policy gradients learn from the episodes' transitions");
+      const bool records = (c.is_robot() && !is_particle_config(c)) ||
+                           (is_particle_config(c) && c.particles_actions == "continuous");
+      require(records, "mix.pg",
+              "(method " + c.method + ") needs " + gradient_task_choices() +
+                  ": the policy gradients learn from the episodes' transitions and " +
+                  "differentiate the actions" +
+                  (is_particle_config(c) ? " (discrete actions are an argmax)" : ""));
       kPolicyGradientOperator.check(c.variation);  // whole numbers (pg.steps, td3.buffer, ...)
     }
   }

@@ -115,6 +115,11 @@ void apply_config_override(const std::string& assignment, ExperimentConfig* cfg)
 // The key of a "key=value" assignment; throws InputError if there is no '='.
 std::string override_key(const std::string& assignment);
 
+// The tasks whose evaluators record transitions (the gradient methods, mix.pg > 0), for
+// messages: "a MuJoCo robot (env: ant, ...) or simple_spread with particles.actions:
+// continuous".
+std::string gradient_task_choices();
+
 // Checks every value (ranges, names of methods, tasks, robots) and resolves the operator mix.
 // Throws InputError naming the key and, for names, listing the valid choices.
 void validate_config(ExperimentConfig* cfg);

@@ -56,13 +56,13 @@ TaskShape task_shape(const ExperimentConfig& cfg) {
   if (is_particle_config(cfg)) {
     shape.spec = particle_task_spec(particle_task_options(cfg));
     shape.thread_bytes = particle_thread_bytes(particle_task_options(cfg));
+    shape.transitions = particle_transition_layout(particle_task_options(cfg));
   } else if (cfg.is_robot()) {
     RobotTaskShape robot = robot_task_shape(robot_task_options(cfg));
     shape.spec = std::move(robot.spec);
     shape.views = std::move(robot.views);
     shape.thread_bytes = robot.thread_bytes;
-    shape.full_view = std::move(robot.full_view);
-    shape.num_actuators = robot.num_actuators;
+    shape.transitions = std::move(robot.transitions);
   } else {
     shape.spec = make_benchmark_task(cfg.task, benchmark_options(cfg))->spec();
   }
@@ -120,22 +120,18 @@ std::vector<Operator> metrics_operators(const ExperimentConfig& cfg) {
 
 namespace {
 
-// The gradient learner of a pga run (nullptr otherwise): a robot task's views and actuators.
+// The gradient learner of a pga run (nullptr otherwise), from the transitions the task's
+// evaluator records.
 std::unique_ptr<GradientLearner> make_learner(const ExperimentConfig& cfg, Task& task) {
   if (!uses_gradients(cfg)) return nullptr;
-  auto* robot_task = dynamic_cast<RobotTask*>(&task);
-  if (robot_task == nullptr) {
-    throw InputError("mix.pg (method " + cfg.method +
-                     ") needs a MuJoCo robot (env): it learns from the episodes' transitions");
+  const TransitionLayout layout = task.transition_layout();
+  if (layout.empty()) {
+    throw InputError("mix.pg (method " + cfg.method + ") needs a task that records transitions (" +
+                     gradient_task_choices() + "): task " + task.spec().name + " records none");
   }
-  const Robot& robot = robot_task->robot();
-  const std::vector<AgentView>& views = robot_task->views();
   const std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
-  return std::make_unique<PgaLearner>(
-      pga_agents(views, hidden),
-      pga_transition_shape(robot.full_view(), views,
-                           static_cast<std::size_t>(robot.num_actuators())),
-      cfg.variation, robot_task->rollout().threads());
+  return std::make_unique<PgaLearner>(pga_agents(layout, hidden), layout.shape, cfg.variation,
+                                      task.evaluator().parallelism());
 }
 
 MapElitesOptions loop_options(const ExperimentConfig& cfg) {

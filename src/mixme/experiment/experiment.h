@@ -31,9 +31,8 @@ std::unique_ptr<Task> make_task(const ExperimentConfig& cfg, const Perturbation&
 struct TaskShape {
   TaskSpec spec;
   std::vector<AgentView> views;    // robots only; empty for benchmarks
-  std::uint64_t thread_bytes = 0;  // robots: one evaluation thread's policies and mjData
-  AgentView full_view;             // robots: the full observation (a gradient method's state)
-  std::size_t num_actuators = 0;   // robots
+  std::uint64_t thread_bytes = 0;  // robots, particles: one evaluation thread's memory
+  TransitionLayout transitions;    // what its evaluator records (Task::transition_layout)
 };
 TaskShape task_shape(const ExperimentConfig& cfg);
 

@@ -116,15 +116,14 @@ MemoryEstimate estimate_memory(const ExperimentConfig& cfg, const TaskShape& sha
   const std::uint64_t teams = std::max(initial, cfg.batch_size);
   e.batch = mul(teams, add(team_bytes, mul(add(spec.descriptor_dim, 2), sizeof(double))));
   e.policies = mul(e.threads, policy_per_thread);
-  if (uses_gradients(cfg) && !shape.views.empty()) {
+  if (uses_gradients(cfg) && !shape.transitions.empty()) {
     std::vector<std::size_t> hidden(cfg.policy_hidden.begin(), cfg.policy_hidden.end());
-    const TransitionShape rows =
-        pga_transition_shape(shape.full_view, shape.views, shape.num_actuators);
+    const TransitionShape& rows = shape.transitions.shape;
     // The learner, plus two copies of its full buffer while a checkpoint is written (the
     // saved bytes and the HDF5 image).
     const std::uint64_t buffer =
         ReplayBuffer::bytes_for(rows, static_cast<std::uint64_t>(cfg.variation.td3_buffer));
-    e.gradients = add(pga_learner_bytes(rows, pga_agents(shape.views, hidden), cfg.variation),
+    e.gradients = add(pga_learner_bytes(rows, pga_agents(shape.transitions, hidden), cfg.variation),
                       mul(2, buffer));
   }
   return e;

@@ -98,6 +98,27 @@ TaskSpec particle_task_spec(const ParticleTaskOptions& options) {
   return spec;
 }
 
+TransitionLayout particle_transition_layout(const ParticleTaskOptions& options) {
+  check_options(options);
+  TransitionLayout layout;
+  if (options.actions != SpreadActions::kContinuous) return layout;
+  const std::size_t n = options.agents;
+  const std::size_t obs = spread_observation_size(n);
+  layout.shape.state = 6 * n;
+  layout.shape.obs = n * obs;
+  layout.shape.action = n * C::kActionSize;
+  const std::size_t agents = options.single_agent ? 1 : n;
+  for (std::size_t i = 0; i < agents; ++i) {
+    TransitionAgent agent;
+    agent.obs_offset = i * obs;
+    agent.obs_size = layout.shape.obs / agents;
+    const std::size_t actions = layout.shape.action / agents;
+    for (std::size_t a = 0; a < actions; ++a) agent.actions.push_back(i * actions + a);
+    layout.agents.push_back(std::move(agent));
+  }
+  return layout;
+}
+
 std::uint64_t particle_thread_bytes(const ParticleTaskOptions& options) {
   const std::vector<std::uint64_t> hidden(options.hidden.begin(), options.hidden.end());
   std::uint64_t bytes = 0;
@@ -163,8 +184,27 @@ void SpreadEpisodeRunner::act(double* actions) {
   }
 }
 
+namespace {
+
+// The global state of a transition row: positions, velocities, landmarks (floats).
+void write_spread_state(const SpreadWorld& world, float* out) {
+  const std::size_t n2 = 2 * world.num_agents();
+  for (std::size_t k = 0; k < n2; ++k) {
+    out[k] = static_cast<float>(world.agent_pos()[k]);
+    out[n2 + k] = static_cast<float>(world.agent_vel()[k]);
+    out[2 * n2 + k] = static_cast<float>(world.landmark_pos()[k]);
+  }
+}
+
+void write_spread_observations(const SpreadWorld& world, float* out) {
+  const std::size_t n = world.num_agents();
+  for (std::size_t i = 0; i < n; ++i) world.observe(i, out + i * world.observation_size());
+}
+
+}  // namespace
+
 double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2],
-                                 const std::function<void()>& on_state) {
+                                 const std::function<void()>& on_state, Transitions* record) {
   const std::size_t n = options_.agents;
   const int steps = options_.episode_length;
   const double nd = static_cast<double>(n);
@@ -176,10 +216,37 @@ double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2],
   double spread = 0.0, colliding = 0.0;
   double fitness = 0.0, distance_term = 0.0, collision_term = 0.0;
   const std::vector<double>& p = world_.agent_pos();
+  TransitionShape sh;
+  if (record != nullptr) {
+    sh = particle_transition_layout(options_).shape;
+    if (sh.row() == 0) throw InputError("simple_spread: discrete actions record no transitions");
+    record->shape = sh;
+    record->rows.reserve(record->rows.size() + static_cast<std::size_t>(steps) * sh.row());
+  }
   for (int t = 0; t < steps; ++t) {
+    float* row = nullptr;
+    if (record != nullptr) {
+      record->rows.resize(record->rows.size() + sh.row());
+      row = record->rows.data() + record->rows.size() - sh.row();
+      write_spread_state(world_, row);
+    }
     act(impl_->actions.data());
+    if (row != nullptr) {
+      std::copy(impl_->obs_f.get(), impl_->obs_f.get() + sh.obs, row + sh.obs_at());
+      for (std::size_t a = 0; a < sh.action; ++a) {
+        row[sh.action_at() + a] =
+            static_cast<float>(std::clamp(2.0 * impl_->actions[a] - 1.0, -1.0, 1.0));
+      }
+    }
     world_.step_actions(options_.actions, impl_->actions.data());
     const SpreadRewards& r = world_.rewards();
+    if (row != nullptr) {
+      row[sh.reward_at()] = static_cast<float>(r.team);
+      write_spread_state(world_, row + sh.next_state_at());
+      write_spread_observations(world_, row + sh.next_obs_at());
+      row[sh.done_at()] = 0.0f;
+      row[sh.truncated_at()] = t + 1 == steps ? 1.0f : 0.0f;
+    }
     fitness += r.team;
     distance_term += nd * (r.global * (1.0 - lr));
     double local = 0.0;
@@ -244,6 +311,7 @@ class ParticleTask::Evaluation : public Evaluator {
     out->resize(batch, dim);
     const std::uint64_t reset_iteration =
         options_.reset_states == ResetStates::kPerSlot ? 0 : key.iteration;
+    const bool record = out->record_transitions;
     pool_.run(batch, [&](SpreadEpisodeRunner& runner, std::size_t b) {
       runner.set_team(teams.team(b));
       std::vector<double> d(dim, 0.0);
@@ -254,7 +322,7 @@ class ParticleTask::Evaluation : public Evaluator {
         Rng rng = Rng::stream(key.seed, Purpose::kEnvReset, reset_iteration,
                               (key.first_index + b) * episodes + e);
         double t[2];
-        fitness += runner.play(rng, d.data(), t);
+        fitness += runner.play(rng, d.data(), t, nullptr, record ? &out->transitions[b] : nullptr);
         for (std::size_t f = 0; f < dim; ++f) descriptor[f] += d[f];
         terms[0] += t[0];
         terms[1] += t[1];
@@ -304,6 +372,10 @@ ParticleTask::ParticleTask(const ParticleTaskOptions& options)
 ParticleTask::~ParticleTask() = default;
 
 Evaluator& ParticleTask::evaluator() { return *evaluation_; }
+
+TransitionLayout ParticleTask::transition_layout() const {
+  return particle_transition_layout(options_);
+}
 
 int ParticleTask::threads() const { return evaluation_->threads(); }
 

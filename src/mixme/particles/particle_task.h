@@ -70,6 +70,15 @@ struct ParticleTaskOptions {
 // `mixme envs`). Throws InputError as ParticleTask does.
 TaskSpec particle_task_spec(const ParticleTaskOptions& options);
 
+// The rows the evaluator records for the gradient methods (Evaluations::record_transitions),
+// continuous actions only (empty for discrete ones: an argmax has no gradient). Global state:
+// agent positions, agent velocities, landmark positions ([N x 2] each, 6N floats); obs: every
+// agent's observation (agent-major, 6N each); action: every agent's 5 policy outputs in tanh's
+// [-1, 1] (2a - 1 of the action a in [0, 1]^5), agent i's at 5i .. 5i + 4; the single-agent
+// baseline is one agent reading all observations and writing all 5N actions. reward: the team
+// reward (unfloored); done never (episodes end at their length: truncated on the last step).
+TransitionLayout particle_transition_layout(const ParticleTaskOptions& options);
+
 // One evaluation thread's memory, for the memory check: its team's packed MLPs (mlp_memory.h)
 // and its world's buffers.
 std::uint64_t particle_thread_bytes(const ParticleTaskOptions& options);
@@ -86,9 +95,11 @@ class SpreadEpisodeRunner {
   void set_team(const Gene* team);
   // One episode from the reset state drawn from rng: returns the fitness (floored), writes the
   // descriptor and the terms (distance, collision) of the episode. on_state, if set, is called
-  // after the reset and after every step (world() then holds that state: replays).
+  // after the reset and after every step (world() then holds that state: replays). record, if
+  // set, gets every step appended as a row of particle_transition_layout(options); recording
+  // changes no result.
   double play(Rng& rng, double* descriptor, double terms[2],
-              const std::function<void()>& on_state = nullptr);
+              const std::function<void()>& on_state = nullptr, Transitions* record = nullptr);
   // The team's per-agent actions ([N x 5]) for the world's current state (the policy alone).
   void act(double* actions);
   SpreadWorld& world() { return world_; }
@@ -113,6 +124,7 @@ class ParticleTask : public Task {
   // Team b: every agent's MLP lecun-uniform from stream (seed, kInitialTeams, 0, b), in order.
   void initialise(TeamBatch* teams, std::uint64_t seed) const override;
   Evaluator& evaluator() override;
+  TransitionLayout transition_layout() const override;
   const ParticleTaskOptions& options() const { return options_; }
   int threads() const;
 

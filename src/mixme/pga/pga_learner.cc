@@ -28,31 +28,19 @@ Td3Config td3_config(const VariationParams& p) {
 
 }  // namespace
 
-std::vector<PgaAgent> pga_agents(const std::vector<AgentView>& views,
+std::vector<PgaAgent> pga_agents(const TransitionLayout& layout,
                                  const std::vector<std::size_t>& hidden) {
   std::vector<PgaAgent> agents;
-  std::size_t obs = 0;
-  for (const AgentView& v : views) {
+  for (const TransitionAgent& t : layout.agents) {
     PgaAgent a;
-    a.shape.input = v.observation.size();
+    a.shape.input = t.obs_size;
     a.shape.hidden = hidden;
-    a.shape.output = v.actuators.size();
-    a.obs_offset = obs;
-    for (int c : v.actuators) a.actuators.push_back(static_cast<std::size_t>(c));
-    obs += a.shape.input;
+    a.shape.output = t.actions.size();
+    a.obs_offset = t.obs_offset;
+    a.actuators = t.actions;
     agents.push_back(std::move(a));
   }
   return agents;
-}
-
-TransitionShape pga_transition_shape(const AgentView& full_view,
-                                     const std::vector<AgentView>& views,
-                                     std::size_t num_actuators) {
-  TransitionShape s;
-  s.state = full_view.observation.size();
-  for (const AgentView& v : views) s.obs += v.observation.size();
-  s.action = num_actuators;
-  return s;
 }
 
 std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<PgaAgent>& agents,

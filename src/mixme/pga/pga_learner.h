@@ -17,22 +17,18 @@
 #include <string>
 #include <vector>
 
+#include "mixme/core/transitions.h"
 #include "mixme/pga/replay_buffer.h"
 #include "mixme/pga/td3.h"
-#include "mixme/robots/observation.h"
 #include "mixme/variation/gradient_learner.h"
 #include "mixme/variation/variation_params.h"
 
 namespace mixme {
 
-// The agents of a team of these views (MLP shapes with `hidden`, observations in order).
-std::vector<PgaAgent> pga_agents(const std::vector<AgentView>& views,
+// The agents of a task's transitions (Task::transition_layout): MLP shapes with `hidden`, one
+// per agent, each reading its observation and writing its actions.
+std::vector<PgaAgent> pga_agents(const TransitionLayout& layout,
                                  const std::vector<std::size_t>& hidden);
-// The transition rows of a robot: its full observation as the state, the views' observations
-// together, num_actuators actions.
-TransitionShape pga_transition_shape(const AgentView& full_view,
-                                     const std::vector<AgentView>& views,
-                                     std::size_t num_actuators);
 // Bytes a learner of these settings may hold: the full replay buffer, the networks and their
 // optimisers (the memory estimate's "gradients" entry).
 std::uint64_t pga_learner_bytes(const TransitionShape& shape, const std::vector<PgaAgent>& agents,

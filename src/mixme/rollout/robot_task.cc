@@ -58,9 +58,27 @@ RobotTaskShape robot_task_shape(const RobotTaskOptions& options) {
   const std::unique_ptr<Robot> robot = build_robot(options);
   RobotTaskShape shape = describe(options, *robot);
   shape.thread_bytes = rollout_thread_bytes(*robot, shape.views, options.hidden);
-  shape.full_view = robot->full_view();
-  shape.num_actuators = static_cast<std::size_t>(robot->num_actuators());
+  shape.transitions = robot_transition_layout(*robot, shape.views);
   return shape;
+}
+
+TransitionLayout robot_transition_layout(const Robot& robot, const std::vector<AgentView>& views) {
+  TransitionLayout layout;
+  layout.shape.state = robot.full_view().observation.size();
+  layout.shape.action = static_cast<std::size_t>(robot.num_actuators());
+  for (const AgentView& view : views) {
+    TransitionAgent agent;
+    agent.obs_offset = layout.shape.obs;
+    agent.obs_size = view.observation.size();
+    for (int a : view.actuators) agent.actions.push_back(static_cast<std::size_t>(a));
+    layout.shape.obs += agent.obs_size;
+    layout.agents.push_back(std::move(agent));
+  }
+  return layout;
+}
+
+TransitionLayout RobotTask::transition_layout() const {
+  return robot_transition_layout(*robot_, evaluator_->views());
 }
 
 RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {

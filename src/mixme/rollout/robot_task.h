@@ -37,10 +37,14 @@ struct RobotTaskShape {
   TaskSpec spec;
   std::vector<AgentView> views;
   std::uint64_t thread_bytes = 0;  // one evaluation thread's allocation (rollout_thread_bytes)
-  AgentView full_view;             // the robot's full observation (a gradient method's state)
-  std::size_t num_actuators = 0;
+  TransitionLayout transitions;    // robot_transition_layout(robot, views)
 };
 RobotTaskShape robot_task_shape(const RobotTaskOptions& options);
+
+// The rows the rollout evaluator records for these views: the robot's full observation as the
+// global state, the views' observations together, every actuator's action (in [-1, 1]); agent
+// i's actions are view i's actuators.
+TransitionLayout robot_transition_layout(const Robot& robot, const std::vector<AgentView>& views);
 
 class RobotTask : public Task {
  public:
@@ -58,6 +62,7 @@ class RobotTask : public Task {
   // in order.
   void initialise(TeamBatch* teams, std::uint64_t seed) const override;
   Evaluator& evaluator() override { return *evaluator_; }
+  TransitionLayout transition_layout() const override;
 
   const RobotTaskOptions& options() const { return options_; }
   const Robot& robot() const { return *robot_; }

@@ -604,6 +604,11 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     print(recorded_line(tag, summary, cost, out.recorded_total, units.size(),
                         times.estimate(units, k + 1, results)));
     if (options.on_recorded) options.on_recorded(unit, at.results.string());
+    if (!plan.keep_checkpoints) {
+      std::error_code ec;
+      fs::remove(at.run / "checkpoint.h5", ec);
+      if (ec) print(tag + ": could not delete its checkpoint.h5: " + ec.message());
+    }
     if (stop_signal() != 0) {
       out.signal = stop_signal();
       return out;

@@ -21,9 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& plan_keys() {
-  static const std::vector<std::string> keys = {"name",   "description",    "robots",    "methods",
-                                                "seeds",  "variants",       "base",      "set",
-                                                "budget", "generalisation", "correction"};
+  static const std::vector<std::string> keys = {
+      "name", "description", "robots", "methods",        "seeds",      "variants",
+      "base", "set",         "budget", "generalisation", "correction", "keep_checkpoints"};
   return keys;
 }
 
@@ -244,6 +244,15 @@ StudyPlan read_study_plan(const std::string& path) {
     }
   }
   if (root["base"]) plan.base = root["base"].as<std::string>();
+  if (const YAML::Node keep = root["keep_checkpoints"]) {
+    bool value = true;
+    if (!keep.IsScalar() || !YAML::convert<bool>::decode(keep, value)) {
+      throw InputError(where +
+                       ": keep_checkpoints must be true or false (false: a recorded "
+                       "unit's run folder loses its checkpoint.h5)");
+    }
+    plan.keep_checkpoints = value;
+  }
   if (root["set"]) plan.set_yaml = overrides_yaml(root["set"], where + ": set");
   if (root["budget"]) {
     const YAML::Node budget = root["budget"];

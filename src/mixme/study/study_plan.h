@@ -62,6 +62,10 @@ struct StudyPlan {
   StudyGeneralisation generalisation;
   bool has_correction = false;
   StudyCorrection correction;
+  // false: once a unit is recorded, its run folder's checkpoint.h5 (the final archive) is
+  // deleted; the results folder keeps everything the reports read. For units whose archives
+  // do not fit on disk together (simple_spread at N = 48: 4.3 GB each).
+  bool keep_checkpoints = true;
 };
 
 struct StudyUnit {
