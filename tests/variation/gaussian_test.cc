@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -110,6 +111,42 @@ TEST(FillStandardNormal, ManyStreamsMatchOneStreamAtATimeBitForBit) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace mixme
+
+namespace mixme {
+namespace {
+
+// The AVX2 Box-Muller against the baseline copy on every input that matters: all 2^23 radius
+// values (the top 23 bits of the radius word) and all 2^25 angle values (2 bits of quadrant, 23
+// of position), the low bits of both words, which neither reads, set to varying junk. The AVX2
+// copy computes some steps differently (gaussian.cc says why they give the same bits); this
+// checks that for every word, not only for the words of a few fills.
+TEST(BoxMuller, Avx2CopyMatchesBaselineOnEveryRadiusAndAngle) {
+  constexpr std::size_t kAll = std::size_t{1} << 25, kChunk = std::size_t{1} << 16;
+  std::vector<std::uint32_t> radius(kChunk), angle(kChunk);
+  std::vector<float> c0(kChunk), s0(kChunk), c1(kChunk), s1(kChunk);
+  std::size_t mismatches = 0;
+  for (std::size_t first = 0; first < kAll; first += kChunk) {
+    for (std::size_t p = 0; p < kChunk; ++p) {
+      const auto i = static_cast<std::uint32_t>(first + p);
+      // i -> i * odd mod 2^23 is a bijection: each radius value 4 times, each with other angles.
+      const std::uint32_t r = (i * 0x9e3779b1u) & 0x7fffffu;
+      radius[p] = (r << 9) | (i * 0x85ebca6bu >> 23);
+      angle[p] = (i << 7) | (i * 0xc2b2ae35u >> 25);
+    }
+    // Odd count: the last pairs go through the scalar rest of the AVX2 copy.
+    const std::size_t count = first + kChunk == kAll ? kChunk - 3 : kChunk;
+    detail::box_muller_baseline(radius.data(), angle.data(), count, c0.data(), s0.data());
+    detail::box_muller_avx2(radius.data(), angle.data(), count, c1.data(), s1.data());
+    if (std::memcmp(c0.data(), c1.data(), count * sizeof(float)) != 0 ||
+        std::memcmp(s0.data(), s1.data(), count * sizeof(float)) != 0) {
+      ++mismatches;
+    }
+  }
+  EXPECT_EQ(mismatches, 0u);
 }
 
 }  // namespace

@@ -98,61 +98,94 @@ inline __attribute__((always_inline)) void box_muller_generic(
 }
 
 #if MIXME_AVX2_DISPATCH
-// box_muller in AVX2 intrinsics, 8 pairs per iteration: each lane performs the float
-// operations of box_muller above in the same order (float + and * commute bit for bit, so
-// only the grouping has to match), and the branch-free selects become blends on the sign bit
-// of a shifted angle word. GCC's auto-vectorised copy needed 113 instructions per 8 pairs
-// (16 ymm registers do not hold its constants, and select() is four integer operations);
-// this one about 90. The rest of `count` (below 8) goes through box_muller itself.
+// box_muller in AVX2 intrinsics: each lane performs the float operations of box_muller above
+// in the same order (float + and * commute bit for bit, so only the grouping has to match),
+// or operations proven to give the same bits (below; the test
+// GaussianAvx2.BoxMullerEveryRadiusAndAngle checks every radius and every angle word), and the
+// branch-free selects become blends on the sign bit of a shifted angle word. The rest of
+// `count` (below 16) goes through box_muller itself.
 MIXME_TARGET_AVX2 inline __m256 f32(float v) { return _mm256_set1_ps(v); }
 MIXME_TARGET_AVX2 inline __m256i i32(std::uint32_t v) {
   return _mm256_set1_epi32(static_cast<int>(v));
 }
 
-MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict radius_bits,
-                                              const std::uint32_t* __restrict angle_bits,
-                                              std::size_t count, float* __restrict cos_out,
-                                              float* __restrict sin_out) {
-  std::size_t k = 0;
-  for (; k + 8 <= count; k += 8) {
-    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(radius_bits + k));
-    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(angle_bits + k));
-    // u = (float(hi >> 9) + 0.5) 2^-23
-    const __m256 u = _mm256_mul_ps(
-        _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(hi, 9)), f32(0.5f)), f32(0x1.0p-23f));
-    // fast_log(u)
-    const __m256i bits = _mm256_castps_si256(u);
-    __m256i e = _mm256_sub_epi32(_mm256_srli_epi32(bits, 23), i32(127));
-    __m256 m = _mm256_castsi256_ps(
-        _mm256_or_si256(_mm256_and_si256(bits, i32(0x007fffffu)), i32(0x3f800000u)));
-    const __m256 high = _mm256_cmp_ps(m, f32(1.41421356f), _CMP_GT_OQ);
-    m = _mm256_blendv_ps(m, _mm256_mul_ps(m, f32(0.5f)), high);
-    e = _mm256_sub_epi32(e, _mm256_castps_si256(high));  // e += high (high is 0 or -1)
-    const __m256 t = _mm256_div_ps(_mm256_sub_ps(m, f32(1.0f)), _mm256_add_ps(m, f32(1.0f)));
-    const __m256 t2 = _mm256_mul_ps(t, t);
-    __m256 series = _mm256_add_ps(f32(1.0f / 7.0f), _mm256_mul_ps(t2, f32(1.0f / 9.0f)));
-    series = _mm256_add_ps(f32(1.0f / 5.0f), _mm256_mul_ps(t2, series));
-    series = _mm256_add_ps(f32(1.0f / 3.0f), _mm256_mul_ps(t2, series));
-    series = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(t2, series));
-    const __m256 log_u = _mm256_add_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(e), f32(0.693147180f)),
-                                       _mm256_mul_ps(_mm256_mul_ps(f32(2.0f), t), series));
-    // r = sqrt_positive(-2 log u)
-    const __m256 x = _mm256_mul_ps(f32(-2.0f), log_u);
-    __m256 y = _mm256_castsi256_ps(
-        _mm256_sub_epi32(i32(0x5f375a86u), _mm256_srli_epi32(_mm256_castps_si256(x), 1)));
-    const __m256 half_x = _mm256_mul_ps(f32(0.5f), x);
-    for (int step = 0; step < 3; ++step) {
-      y = _mm256_mul_ps(y, _mm256_sub_ps(f32(1.5f), _mm256_mul_ps(_mm256_mul_ps(half_x, y), y)));
+// fast_log's split of u = m 2^e in integer operations. u = (float(hi >> 9) + 0.5) 2^-23 is
+// (2 (hi >> 9) + 1) 2^-24 exactly, K = (hi >> 8) | 1 that odd integer (< 2^24, so float(K) is
+// exact) and u's bits are float(K)'s minus 24 << 23. fast_log takes mantissa M and exponent E
+// of u and, if M > kSqrt2Mantissa (m > 1.41421356f), halves m and adds 1 to e. Adding
+// 2^23 - (kSqrt2Mantissa + 1) to the bits carries into the exponent exactly then: the
+// exponent field becomes E + high and the mantissa field M + 2^23 - (kSqrt2Mantissa + 1)
+// - 2^23 high, so m's bits are that field + 0x3f000000 + kSqrt2Mantissa + 1 (0x3f800000 | M,
+// or 0x3f000000 | M = m / 2).
+constexpr std::uint32_t kSqrt2Mantissa = 0x3504f3u;  // 1.41421356f = 0x3fb504f3
+static_assert(std::bit_cast<std::uint32_t>(1.41421356f) == (0x3f800000u | kSqrt2Mantissa));
+constexpr std::uint32_t kLogCarry = 0x800000u - (kSqrt2Mantissa + 1) - (24u << 23);
+constexpr std::uint32_t kLogMantissa = 0x3f000000u + kSqrt2Mantissa + 1;
+
+// K vectors of 8 pairs at once, every step written for all K before the next: the steps of one
+// vector form a chain of about 60 dependent operations (the division, the series, three Newton
+// steps), and interleaving K independent chains lets the core overlap them (the out-of-order
+// window holds about two iterations of one chain).
+template <int K>
+MIXME_TARGET_AVX2 inline __attribute__((always_inline)) void box_muller_avx2_step(
+    const std::uint32_t* __restrict radius_bits, const std::uint32_t* __restrict angle_bits,
+    float* __restrict cos_out, float* __restrict sin_out) {
+  __m256 log_u[K], t[K], t2[K], series[K], m[K], ef[K];
+  for (int j = 0; j < K; ++j) {
+    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(radius_bits + 8 * j));
+    const __m256 k_odd = _mm256_cvtepi32_ps(_mm256_or_si256(_mm256_srli_epi32(hi, 8), i32(1)));
+    const __m256i b = _mm256_add_epi32(_mm256_castps_si256(k_odd), i32(kLogCarry));
+    ef[j] = _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_srli_epi32(b, 23), i32(127)));
+    m[j] = _mm256_castsi256_ps(
+        _mm256_add_epi32(_mm256_and_si256(b, i32(0x007fffffu)), i32(kLogMantissa)));
+  }
+  for (int j = 0; j < K; ++j) {
+    t[j] = _mm256_div_ps(_mm256_sub_ps(m[j], f32(1.0f)), _mm256_add_ps(m[j], f32(1.0f)));
+  }
+  for (int j = 0; j < K; ++j) t2[j] = _mm256_mul_ps(t[j], t[j]);
+  for (int j = 0; j < K; ++j) {
+    series[j] = _mm256_add_ps(f32(1.0f / 7.0f), _mm256_mul_ps(t2[j], f32(1.0f / 9.0f)));
+  }
+  for (int j = 0; j < K; ++j) {
+    series[j] = _mm256_add_ps(f32(1.0f / 5.0f), _mm256_mul_ps(t2[j], series[j]));
+  }
+  for (int j = 0; j < K; ++j) {
+    series[j] = _mm256_add_ps(f32(1.0f / 3.0f), _mm256_mul_ps(t2[j], series[j]));
+  }
+  for (int j = 0; j < K; ++j) {
+    series[j] = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(t2[j], series[j]));
+  }
+  for (int j = 0; j < K; ++j) {
+    log_u[j] = _mm256_add_ps(_mm256_mul_ps(ef[j], f32(0.693147180f)),
+                             _mm256_mul_ps(_mm256_mul_ps(f32(2.0f), t[j]), series[j]));
+  }
+  // r = sqrt_positive(x), x = -2 log u. Its 0.5 x is -log u exactly (scaling by powers of 2),
+  // and in round-to-nearest fl(-a y) = -fl(a y) and fl(1.5 - (-w)) = fl(1.5 + w), so each
+  // Newton step y (1.5 - (0.5 x y) y) is y (1.5 + (log u y) y) bit for bit.
+  __m256 x[K], y[K];
+  for (int j = 0; j < K; ++j) {
+    x[j] = _mm256_mul_ps(f32(-2.0f), log_u[j]);
+    y[j] = _mm256_castsi256_ps(
+        _mm256_sub_epi32(i32(0x5f375a86u), _mm256_srli_epi32(_mm256_castps_si256(x[j]), 1)));
+  }
+  for (int step = 0; step < 3; ++step) {
+    for (int j = 0; j < K; ++j) {
+      y[j] = _mm256_mul_ps(
+          y[j], _mm256_add_ps(f32(1.5f), _mm256_mul_ps(_mm256_mul_ps(log_u[j], y[j]), y[j])));
     }
-    const __m256 r = _mm256_mul_ps(x, y);
-    // The angle inside its quadrant, then the sine and cosine polynomials.
-    const __m256 f =
-        _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_and_si256(
-                                                      _mm256_srli_epi32(lo, 7), i32(0x7fffffu))),
-                                                  f32(0.5f)),
-                                    f32(0x1.0p-23f)),
-                      f32(0.5f));
-    const __m256 a = _mm256_mul_ps(f, f32(1.57079633f));
+  }
+  for (int j = 0; j < K; ++j) {
+    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(angle_bits + 8 * j));
+    const __m256 r = _mm256_mul_ps(x[j], y[j]);
+    // The angle inside its quadrant: box_muller's f = (float(k) + 0.5) 2^-23 - 0.5, k the 23
+    // bits (lo >> 7) & 0x7fffff, is (float(k - 2^22) + 0.5) 2^-23 exactly (the subtraction of
+    // 0.5 is exact), and x = f 1.57079633f is fl((k - 2^22 + 0.5) 2^-23 1.57079633f) =
+    // (float(k - 2^22) + 0.5) (1.57079633f 2^-23) bit for bit (one rounding of the same
+    // product). k - 2^22: the top bit of k flipped, read as a signed 23-bit number.
+    const __m256i centred =
+        _mm256_srai_epi32(_mm256_xor_si256(_mm256_slli_epi32(lo, 2), i32(0x80000000u)), 9);
+    const __m256 a = _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(centred), f32(0.5f)),
+                                   f32(1.57079633f * 0x1.0p-23f));
     const __m256 a2 = _mm256_mul_ps(a, a);
     // Horner steps c - a2 p, every other one computed negated as a2 p - c: the constant is
     // then the memory operand (c - y needs c in a register, and 16 ymm registers do not hold
@@ -178,10 +211,28 @@ MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict ra
     const __m256i sign = i32(0x80000000u);
     const __m256i cos_sign = _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo), sign);
     const __m256i sin_sign = _mm256_and_si256(lo, sign);
-    _mm256_storeu_ps(cos_out + k,
+    _mm256_storeu_ps(cos_out + 8 * j,
                      _mm256_mul_ps(r, _mm256_xor_ps(ca, _mm256_castsi256_ps(cos_sign))));
-    _mm256_storeu_ps(sin_out + k,
+    _mm256_storeu_ps(sin_out + 8 * j,
                      _mm256_mul_ps(r, _mm256_xor_ps(sb, _mm256_castsi256_ps(sin_sign))));
+  }
+}
+
+// Eight vectors (64 pairs) per step: on this VM's core (docs/PERFORMANCE.md) 1, 2, 4, 6 and 8
+// interleaved vectors ran the sphere loop at 4.8, 5.0, 5.2, 5.35 and 5.45 M evaluations per CPU
+// second (4.6 M before); eight spill a few registers (16 ymm), which costs less than it hides.
+// A round's count (8 streams x a multiple of 8 pairs) is a multiple of 64.
+MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict radius_bits,
+                                              const std::uint32_t* __restrict angle_bits,
+                                              std::size_t count, float* __restrict cos_out,
+                                              float* __restrict sin_out) {
+  constexpr int kK = 8;
+  std::size_t k = 0;
+  for (; k + 8 * kK <= count; k += 8 * kK) {
+    box_muller_avx2_step<kK>(radius_bits + k, angle_bits + k, cos_out + k, sin_out + k);
+  }
+  for (; k + 8 <= count; k += 8) {
+    box_muller_avx2_step<1>(radius_bits + k, angle_bits + k, cos_out + k, sin_out + k);
   }
   if (k < count) box_muller(radius_bits + k, angle_bits + k, count - k, cos_out + k, sin_out + k);
 }
@@ -576,6 +627,11 @@ inline __attribute__((always_inline)) void fill_many(Rng* rngs, float* const* ou
   }
 }
 
+MIXME_TARGET_AVX2 void box_muller_avx2_entry(const std::uint32_t* radius_bits,
+                                             const std::uint32_t* angle_bits, std::size_t count,
+                                             float* cos_out, float* sin_out) {
+  box_muller_avx2(radius_bits, angle_bits, count, cos_out, sin_out);
+}
 MIXME_TARGET_AVX2 void fill_avx2(Rng& rng, float* out, std::size_t n) {
   fill<box_muller_avx2>(rng, out, n);
 }
@@ -600,6 +656,18 @@ void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n) {
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n) {
   fill_many<fill_group<2>>(rngs, out, streams, n);
+}
+void box_muller_baseline(const std::uint32_t* radius, const std::uint32_t* angle, std::size_t count,
+                         float* cos_out, float* sin_out) {
+  box_muller_generic(radius, angle, count, cos_out, sin_out);
+}
+void box_muller_avx2(const std::uint32_t* radius, const std::uint32_t* angle, std::size_t count,
+                     float* cos_out, float* sin_out) {
+  if (use_avx2()) {
+    box_muller_avx2_entry(radius, angle, count, cos_out, sin_out);
+  } else {
+    box_muller_generic(radius, angle, count, cos_out, sin_out);
+  }
 }
 }  // namespace detail
 

@@ -3,6 +3,7 @@
 // tens of ns per draw; the operators need ~10^9 draws per run, so they use this instead.
 
 #include <cstddef>
+#include <cstdint>
 
 #include "mixme/core/rng.h"
 #include "mixme/core/types.h"
@@ -30,6 +31,14 @@ namespace detail {
 void fill_standard_normal_baseline(Rng& rng, float* out, std::size_t n);
 void fill_standard_normal_many_baseline(Rng* rngs, float* const* out, std::size_t streams,
                                         std::size_t n);
+
+// Box-Muller on `count` pairs of 32-bit words (pair p: radius word radius[p], angle word
+// angle[p]) into cos_out / sin_out, by the baseline copy or, where the CPU has AVX2 (else the
+// baseline again), the AVX2 copy: for the tests that both give the same bits for every word.
+void box_muller_baseline(const std::uint32_t* radius, const std::uint32_t* angle, std::size_t count,
+                         float* cos_out, float* sin_out);
+void box_muller_avx2(const std::uint32_t* radius, const std::uint32_t* angle, std::size_t count,
+                     float* cos_out, float* sin_out);
 
 // The isoline (isoline.h) of count <= kLockstepStreams children of n <= kIsolineGroupMaxGenes
 // genes, for the AVX2 copy of isoline_many: the n + 1 normals of each child are those of
