@@ -225,7 +225,7 @@ namespace {
 // vectors.
 TEST(LinearProjection, FusedSphereBatchIsTheLaneSumBitForBit) {
   Rng rng(9);
-  for (std::size_t n : {2u, 7u, 9u, 16u, 17u, 50u, 100u, 101u, 333u}) {
+  for (std::size_t n : {2u, 7u, 9u, 16u, 17u, 31u, 50u, 100u, 101u, 333u}) {
     const std::size_t count = 6;
     std::vector<Gene> x(count * n);
     for (std::size_t b = 0; b < count; ++b) {

@@ -216,72 +216,10 @@ inline __attribute__((always_inline)) double sphere_fused(const Gene* x, std::si
 #if defined(__x86_64__) && defined(__GNUC__)
 #define MIXME_AVX2 __attribute__((target("avx2,no-fma")))
 
-// sphere_lanes in two ymm registers per accumulator (lanes 0-3 and 4-7), the AVX2 twin of
-// sphere_lanes_avx512 below: per lane the same IEEE operations in the same order as the
-// baseline copy (convert, subtract, multiply, add; a masked-out term is +0.0 as in
-// sphere_gene), so the bits are the baseline's. GCC's auto-vectorised copy of sphere_lanes
-// cost about 820 instructions per 100-gene sphere (callgrind), this one about a third.
-MIXME_AVX2 inline bool sphere_lanes_avx2(const Gene* __restrict x, std::size_t begin,
-                                         std::size_t end, double* cost_out, double* fold_out) {
-  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
-  const __m256d shift = _mm256_set1_pd(kOptimumShift);
-  const __m256i magnitude = _mm256_set1_epi64x(INT64_MAX);
-  const __m256i bound = _mm256_set1_epi64x(kBoundBits);
-  __m256d cost_lo = _mm256_setzero_pd(), cost_hi = _mm256_setzero_pd();
-  __m256d fold_lo = _mm256_setzero_pd(), fold_hi = _mm256_setzero_pd();
-  __m256i outside = _mm256_setzero_si256();
-  // One half (4 lanes): valid is all ones or zero per lane, v is +0.0 where it is zero.
-  auto add = [&](__m256d v, __m256i valid, __m256d& cost, __m256d& fold) MIXME_AVX2 {
-    const __m256d y = _mm256_sub_pd(v, shift);
-    cost = _mm256_add_pd(cost, _mm256_and_pd(_mm256_mul_pd(y, y), _mm256_castsi256_pd(valid)));
-    const __m256i out = _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude),
-                                           bound);  // |v| > 5.12 or NaN
-    const __m256i keep = _mm256_andnot_si256(out, valid);
-    fold = _mm256_add_pd(fold, _mm256_and_pd(v, _mm256_castsi256_pd(keep)));
-    outside = _mm256_or_si256(outside, _mm256_and_si256(out, valid));
-  };
-  // add() with every lane valid (the and with an all-ones mask dropped; GCC keeps it).
-  auto add_full = [&](__m256d v, __m256d& cost, __m256d& fold) MIXME_AVX2 {
-    const __m256d y = _mm256_sub_pd(v, shift);
-    cost = _mm256_add_pd(cost, _mm256_mul_pd(y, y));
-    const __m256i out =
-        _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);
-    fold = _mm256_add_pd(fold, _mm256_andnot_pd(_mm256_castsi256_pd(out), v));
-    outside = _mm256_or_si256(outside, out);
-  };
-  std::size_t i = begin;
-  for (; i + kLanes <= end; i += kLanes) {
-    add_full(_mm256_cvtps_pd(_mm_loadu_ps(x + i)), cost_lo, fold_lo);
-    add_full(_mm256_cvtps_pd(_mm_loadu_ps(x + i + 4)), cost_hi, fold_hi);
-  }
-  if (i < end) {
-    // Lane k is valid if k < end - i (1 to 7): masks from a sliding window of the table.
-    // A half with no valid lane would only add +0.0 (see sphere_gene), so it is skipped.
-    static constexpr std::int32_t kWindow[2 * kLanes] = {-1, -1, -1, -1, -1, -1, -1, -1,
-                                                         0,  0,  0,  0,  0,  0,  0,  0};
-    const std::int32_t* window = kWindow + kLanes - (end - i);
-    const __m128i m_lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window));
-    // Masked loads read nothing past end and give +0.0 in the masked-out lanes.
-    add(_mm256_cvtps_pd(_mm_maskload_ps(x + i, m_lo)), _mm256_cvtepi32_epi64(m_lo), cost_lo,
-        fold_lo);
-    if (end - i > 4) {
-      const __m128i m_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4));
-      add(_mm256_cvtps_pd(_mm_maskload_ps(x + i + 4, m_hi)), _mm256_cvtepi32_epi64(m_hi), cost_hi,
-          fold_hi);
-    }
-  }
-  _mm256_storeu_pd(cost_out, cost_lo);
-  _mm256_storeu_pd(cost_out + 4, cost_hi);
-  _mm256_storeu_pd(fold_out, fold_lo);
-  _mm256_storeu_pd(fold_out + 4, fold_hi);
-  return !_mm256_testz_si256(outside, outside);
-}
-
-// AVX2 without FMA: bit-identical to the baseline copy (see above).
-MIXME_AVX2 double sphere_fused_avx2(const Gene* x, std::size_t n, double* descriptor) {
-  return sphere_fused_with<sphere_lanes_avx2>(x, n, descriptor);
-}
-#undef MIXME_AVX2
+// Masks of the lanes [0, k) of a last partial vector, k in [1, 8]: 8 int32 from lane_window(k).
+alignas(64) constexpr std::int32_t kLaneWindow[2 * kLanes] = {-1, -1, -1, -1, -1, -1, -1, -1,
+                                                              0,  0,  0,  0,  0,  0,  0,  0};
+inline const std::int32_t* lane_window(std::size_t k) { return kLaneWindow + kLanes - k; }
 
 #define MIXME_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,no-fma")))
 
@@ -329,15 +267,14 @@ MIXME_AVX512 double sphere_fused_avx512(const Gene* x, std::size_t n, double* de
 // last partial vector past `end` load +0.0, which is inside the domain and adds +0.0, and a
 // lane sum is never -0.0 (it starts at +0.0), so they change nothing. GCC left the batch
 // loop's copy of folded_outside scalar.
-__attribute__((target("avx2,no-fma"))) inline double folded_outside_avx2(const Gene* __restrict x,
-                                                                         std::size_t begin,
-                                                                         std::size_t end) {
+MIXME_AVX2 inline double folded_outside_avx2(const Gene* __restrict x, std::size_t begin,
+                                             std::size_t end) {
   constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
   const __m256d bound_value = _mm256_set1_pd(kProjectionBound);
   const __m256i magnitude = _mm256_set1_epi64x(INT64_MAX);
   const __m256i bound = _mm256_set1_epi64x(kBoundBits);
   __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();
-  auto add = [&](__m128 g, __m256d & acc) __attribute__((target("avx2,no-fma"))) {
+  auto add = [&](__m128 g, __m256d& acc) MIXME_AVX2 {
     const __m256d v = _mm256_cvtps_pd(g);
     const __m256i out =
         _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);
@@ -350,9 +287,7 @@ __attribute__((target("avx2,no-fma"))) inline double folded_outside_avx2(const G
     add(_mm_loadu_ps(x + i + 4), hi);
   }
   if (i < end) {
-    static constexpr std::int32_t kWindow[2 * kLanes] = {-1, -1, -1, -1, -1, -1, -1, -1,
-                                                         0,  0,  0,  0,  0,  0,  0,  0};
-    const std::int32_t* window = kWindow + kLanes - (end - i);
+    const std::int32_t* window = lane_window(end - i);
     add(_mm_maskload_ps(x + i, _mm_loadu_si128(reinterpret_cast<const __m128i*>(window))), lo);
     add(_mm_maskload_ps(x + i + 4, _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4))),
         hi);
@@ -368,9 +303,9 @@ __attribute__((target("avx2,no-fma"))) inline double folded_outside_avx2(const G
 // lane_sums_generic with the four sums side by side in one ymm register: the accumulators
 // transposed (two 4 x 4 transposes), then lanes 0..7 added in order, so each sum performs the
 // additions of lane_sum in its order.
-__attribute__((target("avx2,no-fma"))) inline void lane_sums_avx2(
-    const double* first, const double* second, const double* cost_first, const double* cost_second,
-    double* descriptor, double* cost) {
+MIXME_AVX2 inline void lane_sums_avx2(const double* first, const double* second,
+                                      const double* cost_first, const double* cost_second,
+                                      double* descriptor, double* cost) {
   __m256d col[kLanes];
   for (std::size_t h = 0; h < kLanes; h += 4) {
     const __m256d a = _mm256_loadu_pd(first + h), b = _mm256_loadu_pd(second + h);
@@ -389,13 +324,107 @@ __attribute__((target("avx2,no-fma"))) inline void lane_sums_avx2(
   *cost = _mm_cvtsd_f64(_mm_add_sd(costs, _mm_unpackhi_pd(costs, costs)));
 }
 
-// The batch loops per target (the per-team entry, its dispatch and its prologue once per batch).
-__attribute__((target("avx2,no-fma"))) void sphere_many_avx2(const Gene* x, std::size_t n,
-                                                             std::size_t count, double* fitness,
-                                                             double* descriptors) {
-  sphere_many_with<sphere_lanes_avx2, folded_outside_avx2, lane_sums_avx2>(x, n, count, fitness,
-                                                                           descriptors);
+// sphere_lanes over both halves of a team at once, in two ymm registers per accumulator (lanes
+// 0-3 and 4-7): per lane the same IEEE operations in the same order as the baseline copy
+// (convert, subtract, multiply, add; a masked-out term is +0.0 as in sphere_gene), so the bits
+// are the baseline's. The halves' accumulators are independent chains, interleaved gene vector
+// by gene vector so that the core overlaps them. A last partial vector is read by a masked
+// load, which gives +0.0 in the lanes past the end: inside the domain and adding +0.0 to the
+// fold, so only its cost terms need the mask. Returns whether each half has a gene outside the
+// domain (|x| > 5.12, inf or NaN, as in sphere_gene).
+struct HalfLanes {
+  __m256d cost_lo, cost_hi, fold_lo, fold_hi;
+  __m256i outside;
+};
+
+MIXME_AVX2 inline void sphere_halves_avx2(const Gene* __restrict x, std::size_t n, HalfLanes& a,
+                                          HalfLanes& b) {
+  constexpr std::int64_t kBoundBits = std::bit_cast<std::int64_t>(kProjectionBound);
+  const __m256d shift = _mm256_set1_pd(kOptimumShift);
+  const __m256i magnitude = _mm256_set1_epi64x(INT64_MAX);
+  const __m256i bound = _mm256_set1_epi64x(kBoundBits);
+  a = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(),
+       _mm256_setzero_si256()};
+  b = a;
+  // 4 genes into one accumulator set; valid masks the cost terms of a partial vector.
+  auto add4 = [&](__m256d v, __m256d& cost, __m256d& fold, __m256i& outside,
+                  const __m256d* valid) MIXME_AVX2 {
+    const __m256d y = _mm256_sub_pd(v, shift);
+    const __m256d term = _mm256_mul_pd(y, y);
+    cost = _mm256_add_pd(cost, valid ? _mm256_and_pd(term, *valid) : term);
+    const __m256i out =
+        _mm256_cmpgt_epi64(_mm256_and_si256(_mm256_castpd_si256(v), magnitude), bound);
+    fold = _mm256_add_pd(fold, _mm256_andnot_pd(_mm256_castsi256_pd(out), v));
+    outside = _mm256_or_si256(outside, out);
+  };
+  auto full = [&](const Gene* p, HalfLanes& h) MIXME_AVX2 {
+    add4(_mm256_cvtps_pd(_mm_loadu_ps(p)), h.cost_lo, h.fold_lo, h.outside, nullptr);
+    add4(_mm256_cvtps_pd(_mm_loadu_ps(p + 4)), h.cost_hi, h.fold_hi, h.outside, nullptr);
+  };
+  // The last left (0 to 7) genes; an upper half with no valid lane would only add +0.0 (see
+  // sphere_gene), so it is skipped.
+  auto tail = [&](const Gene* p, std::size_t left, HalfLanes& h) MIXME_AVX2 {
+    if (left == 0) return;
+    const std::int32_t* window = lane_window(left);
+    const __m128i m_lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window));
+    const __m256d valid_lo = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(m_lo));
+    add4(_mm256_cvtps_pd(_mm_maskload_ps(p, m_lo)), h.cost_lo, h.fold_lo, h.outside, &valid_lo);
+    if (left <= 4) return;
+    const __m128i m_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4));
+    const __m256d valid_hi = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(m_hi));
+    add4(_mm256_cvtps_pd(_mm_maskload_ps(p + 4, m_hi)), h.cost_hi, h.fold_hi, h.outside, &valid_hi);
+  };
+  const std::size_t half = n / 2;
+  const Gene* second = x + half;
+  std::size_t i = 0;
+  for (; i + kLanes <= half; i += kLanes) {
+    full(x + i, a);
+    full(second + i, b);
+  }
+  tail(x + i, half - i, a);
+  if (i + kLanes <= n - half) {  // the second half has one gene more: maybe one vector more
+    full(second + i, b);
+    i += kLanes;
+  }
+  tail(second + i, n - half - i, b);
 }
+
+// The sphere and its projection of one team from sphere_halves_avx2: the lane sums, then the
+// folded genes of a half that has any.
+MIXME_AVX2 inline double sphere_team_avx2(const Gene* x, std::size_t n, double worst,
+                                          double* descriptor) {
+  HalfLanes a, b;
+  sphere_halves_avx2(x, n, a, b);
+  alignas(32) double cost_first[kLanes], cost_second[kLanes], first[kLanes], second[kLanes];
+  _mm256_store_pd(cost_first, a.cost_lo);
+  _mm256_store_pd(cost_first + 4, a.cost_hi);
+  _mm256_store_pd(first, a.fold_lo);
+  _mm256_store_pd(first + 4, a.fold_hi);
+  _mm256_store_pd(cost_second, b.cost_lo);
+  _mm256_store_pd(cost_second + 4, b.cost_hi);
+  _mm256_store_pd(second, b.fold_lo);
+  _mm256_store_pd(second + 4, b.fold_hi);
+  double cost;
+  lane_sums_avx2(first, second, cost_first, cost_second, descriptor, &cost);
+  const std::size_t half = n / 2;
+  if (!_mm256_testz_si256(a.outside, a.outside)) descriptor[0] += folded_outside_avx2(x, 0, half);
+  if (!_mm256_testz_si256(b.outside, b.outside)) descriptor[1] += folded_outside_avx2(x, half, n);
+  return normalised_objective(cost, worst);
+}
+
+// AVX2 without FMA: bit-identical to the baseline copy (see above). The per-team entry, and the
+// batch loop (its dispatch and prologue once per batch).
+MIXME_AVX2 double sphere_fused_avx2(const Gene* x, std::size_t n, double* descriptor) {
+  return sphere_team_avx2(x, n, sphere_worst_cost_inline(n), descriptor);
+}
+MIXME_AVX2 void sphere_many_avx2(const Gene* x, std::size_t n, std::size_t count, double* fitness,
+                                 double* descriptors) {
+  const double worst = sphere_worst_cost_inline(n);
+  for (std::size_t b = 0; b < count; ++b) {
+    fitness[b] = sphere_team_avx2(x + b * n, n, worst, descriptors + 2 * b);
+  }
+}
+#undef MIXME_AVX2
 
 bool env_set(const char* name) {
   const char* value = std::getenv(name);
