@@ -122,6 +122,70 @@ static_assert(std::bit_cast<std::uint32_t>(1.41421356f) == (0x3f800000u | kSqrt2
 constexpr std::uint32_t kLogCarry = 0x800000u - (kSqrt2Mantissa + 1) - (24u << 23);
 constexpr std::uint32_t kLogMantissa = 0x3f000000u + kSqrt2Mantissa + 1;
 
+// The angles of J vectors of 8 pairs, interleaved as in box_muller_avx2_step, into the normals
+// r cos and r sin.
+template <int J>
+MIXME_TARGET_AVX2 inline __attribute__((always_inline)) void box_muller_avx2_angles(
+    const std::uint32_t* __restrict angle_bits, const __m256* r, float* __restrict cos_out,
+    float* __restrict sin_out) {
+  __m256i lo[J];
+  __m256 a[J], a2[J], sine[J], cosine[J];
+#pragma GCC unroll 8
+  for (int j = 0; j < J; ++j) {
+    lo[j] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(angle_bits + 8 * j));
+    // The angle inside its quadrant: box_muller's f = (float(k) + 0.5) 2^-23 - 0.5, k the 23
+    // bits (lo >> 7) & 0x7fffff, is (float(k - 2^22) + 0.5) 2^-23 exactly (the subtraction of
+    // 0.5 is exact), and x = f 1.57079633f is fl((k - 2^22 + 0.5) 2^-23 1.57079633f) =
+    // (float(k - 2^22) + 0.5) (1.57079633f 2^-23) bit for bit (one rounding of the same
+    // product). k - 2^22: the top bit of k flipped, read as a signed 23-bit number.
+    const __m256i centred =
+        _mm256_srai_epi32(_mm256_xor_si256(_mm256_slli_epi32(lo[j], 2), i32(0x80000000u)), 9);
+    a[j] = _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(centred), f32(0.5f)),
+                         f32(1.57079633f * 0x1.0p-23f));
+    a2[j] = _mm256_mul_ps(a[j], a[j]);
+  }
+  // Horner steps c - a2 p, every other one computed negated as a2 p - c: the constant is
+  // then the memory operand (c - y needs c in a register, and 16 ymm registers do not hold
+  // them all), and the next step c' - a2 (-q) = c' + a2 q. In round-to-nearest
+  // fl(c - y) = -fl(y - c) unless c == y, and no step here is 0 (|a2| <= (pi/4)^2, every c
+  // is far above a2 p), so each step gives the bits of box_muller's.
+#pragma GCC unroll 8
+  for (int j = 0; j < J; ++j) {
+    const __m256 ns1 =
+        _mm256_sub_ps(_mm256_mul_ps(a2[j], f32(1.0f / 362880.0f)), f32(1.0f / 5040.0f));
+    const __m256 nc1 =
+        _mm256_sub_ps(_mm256_mul_ps(a2[j], f32(1.0f / 3628800.0f)), f32(1.0f / 40320.0f));
+    const __m256 ps2 = _mm256_add_ps(f32(1.0f / 120.0f), _mm256_mul_ps(a2[j], ns1));
+    const __m256 pc2 = _mm256_add_ps(f32(1.0f / 720.0f), _mm256_mul_ps(a2[j], nc1));
+    const __m256 ns3 = _mm256_sub_ps(_mm256_mul_ps(a2[j], ps2), f32(1.0f / 6.0f));
+    const __m256 nc3 = _mm256_sub_ps(_mm256_mul_ps(a2[j], pc2), f32(1.0f / 24.0f));
+    const __m256 ps4 = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(a2[j], ns3));
+    const __m256 pc4 = _mm256_add_ps(f32(0.5f), _mm256_mul_ps(a2[j], nc3));
+    sine[j] = _mm256_mul_ps(a[j], ps4);
+    cosine[j] = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2[j], pc4));
+  }
+#pragma GCC unroll 8
+  for (int j = 0; j < J; ++j) {
+    // Quadrant q = lo >> 30: q odd (bit 30, the sign of lo << 1) swaps; the cosine's sign
+    // flips for q in {1, 2} (bit 30 xor bit 31), the sine's for q in {2, 3} (bit 31).
+    const __m256 odd = _mm256_castsi256_ps(_mm256_slli_epi32(lo[j], 1));
+    const __m256 ca = _mm256_blendv_ps(cosine[j], sine[j], odd);
+    const __m256 sb = _mm256_blendv_ps(sine[j], cosine[j], odd);
+    const __m256i sign = i32(0x80000000u);
+    const __m256i cos_sign =
+        _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo[j]), sign);
+    const __m256i sin_sign = _mm256_and_si256(lo[j], sign);
+    _mm256_storeu_ps(cos_out + 8 * j,
+                     _mm256_mul_ps(r[j], _mm256_xor_ps(ca, _mm256_castsi256_ps(cos_sign))));
+    _mm256_storeu_ps(sin_out + 8 * j,
+                     _mm256_mul_ps(r[j], _mm256_xor_ps(sb, _mm256_castsi256_ps(sin_sign))));
+  }
+}
+
+// Angles four vectors at a time: their chains (about 20 dependent operations) are shorter than
+// the radius's, and 8 at once spill more registers for no gain (docs/PERFORMANCE.md).
+constexpr int kAngleGroup = 4;
+
 // K vectors of 8 pairs at once, every step written for all K before the next: the steps of one
 // vector form a chain of about 60 dependent operations (the division, the series, three Newton
 // steps), and interleaving K independent chains lets the core overlap them (the out-of-order
@@ -174,53 +238,19 @@ MIXME_TARGET_AVX2 inline __attribute__((always_inline)) void box_muller_avx2_ste
           y[j], _mm256_add_ps(f32(1.5f), _mm256_mul_ps(_mm256_mul_ps(log_u[j], y[j]), y[j])));
     }
   }
-  for (int j = 0; j < K; ++j) {
-    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(angle_bits + 8 * j));
-    const __m256 r = _mm256_mul_ps(x[j], y[j]);
-    // The angle inside its quadrant: box_muller's f = (float(k) + 0.5) 2^-23 - 0.5, k the 23
-    // bits (lo >> 7) & 0x7fffff, is (float(k - 2^22) + 0.5) 2^-23 exactly (the subtraction of
-    // 0.5 is exact), and x = f 1.57079633f is fl((k - 2^22 + 0.5) 2^-23 1.57079633f) =
-    // (float(k - 2^22) + 0.5) (1.57079633f 2^-23) bit for bit (one rounding of the same
-    // product). k - 2^22: the top bit of k flipped, read as a signed 23-bit number.
-    const __m256i centred =
-        _mm256_srai_epi32(_mm256_xor_si256(_mm256_slli_epi32(lo, 2), i32(0x80000000u)), 9);
-    const __m256 a = _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(centred), f32(0.5f)),
-                                   f32(1.57079633f * 0x1.0p-23f));
-    const __m256 a2 = _mm256_mul_ps(a, a);
-    // Horner steps c - a2 p, every other one computed negated as a2 p - c: the constant is
-    // then the memory operand (c - y needs c in a register, and 16 ymm registers do not hold
-    // them all), and the next step c' - a2 (-q) = c' + a2 q. In round-to-nearest
-    // fl(c - y) = -fl(y - c) unless c == y, and no step here is 0 (|a2| <= (pi/4)^2, every c
-    // is far above a2 p), so each step gives the bits of box_muller's.
-    const __m256 ns1 = _mm256_sub_ps(_mm256_mul_ps(a2, f32(1.0f / 362880.0f)), f32(1.0f / 5040.0f));
-    const __m256 ps2 = _mm256_add_ps(f32(1.0f / 120.0f), _mm256_mul_ps(a2, ns1));
-    const __m256 ns3 = _mm256_sub_ps(_mm256_mul_ps(a2, ps2), f32(1.0f / 6.0f));
-    const __m256 ps4 = _mm256_add_ps(f32(1.0f), _mm256_mul_ps(a2, ns3));
-    const __m256 sine = _mm256_mul_ps(a, ps4);
-    const __m256 nc1 =
-        _mm256_sub_ps(_mm256_mul_ps(a2, f32(1.0f / 3628800.0f)), f32(1.0f / 40320.0f));
-    const __m256 pc2 = _mm256_add_ps(f32(1.0f / 720.0f), _mm256_mul_ps(a2, nc1));
-    const __m256 nc3 = _mm256_sub_ps(_mm256_mul_ps(a2, pc2), f32(1.0f / 24.0f));
-    const __m256 pc4 = _mm256_add_ps(f32(0.5f), _mm256_mul_ps(a2, nc3));
-    const __m256 cosine = _mm256_sub_ps(f32(1.0f), _mm256_mul_ps(a2, pc4));
-    // Quadrant q = lo >> 30: q odd (bit 30, the sign of lo << 1) swaps; the cosine's sign
-    // flips for q in {1, 2} (bit 30 xor bit 31), the sine's for q in {2, 3} (bit 31).
-    const __m256 odd = _mm256_castsi256_ps(_mm256_slli_epi32(lo, 1));
-    const __m256 ca = _mm256_blendv_ps(cosine, sine, odd);
-    const __m256 sb = _mm256_blendv_ps(sine, cosine, odd);
-    const __m256i sign = i32(0x80000000u);
-    const __m256i cos_sign = _mm256_and_si256(_mm256_xor_si256(_mm256_castps_si256(odd), lo), sign);
-    const __m256i sin_sign = _mm256_and_si256(lo, sign);
-    _mm256_storeu_ps(cos_out + 8 * j,
-                     _mm256_mul_ps(r, _mm256_xor_ps(ca, _mm256_castsi256_ps(cos_sign))));
-    _mm256_storeu_ps(sin_out + 8 * j,
-                     _mm256_mul_ps(r, _mm256_xor_ps(sb, _mm256_castsi256_ps(sin_sign))));
+  __m256 r[K];
+  for (int j = 0; j < K; ++j) r[j] = _mm256_mul_ps(x[j], y[j]);
+  constexpr int kJ = K < kAngleGroup ? K : kAngleGroup;
+  static_assert(K % kJ == 0);
+  for (int j = 0; j < K; j += kJ) {
+    box_muller_avx2_angles<kJ>(angle_bits + 8 * j, r + j, cos_out + 8 * j, sin_out + 8 * j);
   }
 }
 
 // Eight vectors (64 pairs) per step: on this VM's core (docs/PERFORMANCE.md) 1, 2, 4, 6 and 8
-// interleaved vectors ran the sphere loop at 4.8, 5.0, 5.2, 5.35 and 5.45 M evaluations per CPU
-// second (4.6 M before); eight spill a few registers (16 ymm), which costs less than it hides.
+// interleaved vectors (angles one vector at a time) ran the sphere loop at 4.8, 5.0, 5.2, 5.35
+// and 5.45 M evaluations per CPU second (4.6 M before), with the angles four at a time 4 and 8
+// vectors 5.4 and 5.75 M; eight spill some registers (16 ymm), which costs less than it hides.
 // A round's count (8 streams x a multiple of 8 pairs) is a multiple of 64.
 MIXME_TARGET_AVX2 inline void box_muller_avx2(const std::uint32_t* __restrict radius_bits,
                                               const std::uint32_t* __restrict angle_bits,
