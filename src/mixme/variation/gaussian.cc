@@ -101,9 +101,9 @@ inline __attribute__((always_inline)) void box_muller_generic(
 // box_muller in AVX2 intrinsics: each lane performs the float operations of box_muller above
 // in the same order (float + and * commute bit for bit, so only the grouping has to match),
 // or operations proven to give the same bits (below; the test
-// GaussianAvx2.BoxMullerEveryRadiusAndAngle checks every radius and every angle word), and the
-// branch-free selects become blends on the sign bit of a shifted angle word. The rest of
-// `count` (below 16) goes through box_muller itself.
+// BoxMuller.Avx2CopyMatchesBaselineOnEveryRadiusAndAngle checks every radius and every angle
+// word), and the branch-free selects become blends on the sign bit of a shifted angle word.
+// The rest of `count` (below 8) goes through box_muller itself.
 MIXME_TARGET_AVX2 inline __m256 f32(float v) { return _mm256_set1_ps(v); }
 MIXME_TARGET_AVX2 inline __m256i i32(std::uint32_t v) {
   return _mm256_set1_epi32(static_cast<int>(v));
@@ -188,8 +188,8 @@ constexpr int kAngleGroup = 4;
 
 // K vectors of 8 pairs at once, every step written for all K before the next: the steps of one
 // vector form a chain of about 60 dependent operations (the division, the series, three Newton
-// steps), and interleaving K independent chains lets the core overlap them (the out-of-order
-// window holds about two iterations of one chain).
+// steps), and interleaving K independent chains lets the core overlap them (one chain after
+// another, it overlaps them only as far as its out-of-order window reaches).
 template <int K>
 MIXME_TARGET_AVX2 inline __attribute__((always_inline)) void box_muller_avx2_step(
     const std::uint32_t* __restrict radius_bits, const std::uint32_t* __restrict angle_bits,
