@@ -5,12 +5,11 @@
 
 #include <regex>
 
+#include "../support/common_test_names.h"
 #include "mixme/core/utc_time.h"
 
 namespace mixme {
 namespace {
-
-using ::testing::HasSubstr;
 
 TEST(Process, ExitCodeAndCapturedStderr) {
   const ProcessResult r = run_process({"sh", "-c", "echo oops >&2; exit 3"}, true);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "line_archive.h"
 #include "mixme/archive/grid.h"
@@ -22,9 +23,6 @@
 
 namespace mixme {
 namespace {
-
-using test_support::error_of;
-using ::testing::HasSubstr;
 
 // A 1-D grid archive of `cells` cells whose cell c holds a team with distinct genes.
 std::unique_ptr<Archive> make_archive(const TeamLayout& layout, std::size_t cells) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
@@ -19,11 +20,9 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("ckpt");
-  return test_support::fresh_subdir(root, name, true);
+  return test_support::fresh_subdir("ckpt", name, true);
 }
 
 std::unique_ptr<Archive> make_archive() {

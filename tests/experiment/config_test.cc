@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/archive/archive_factory.h"
@@ -18,9 +19,6 @@
 
 namespace mixme {
 namespace {
-
-using test_support::error_of;
-using ::testing::HasSubstr;
 
 TEST(ConfigTest, DefaultsFileThenSetInPrecedence) {
   const test_support::UniqueTempDir dir("config_test");

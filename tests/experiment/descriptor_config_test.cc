@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
@@ -16,10 +17,6 @@
 
 namespace mixme {
 namespace {
-
-using test_support::error_of;
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 
 // cfg names this descriptor and reward, and the robot task built from it uses them.
 void expect_descriptor_and_reward(const ExperimentConfig& cfg, const std::string& descriptor,

@@ -15,6 +15,7 @@
 namespace mixme {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -142,13 +143,8 @@ TEST(ExternalTask, ConfigChecksNameTheExternalTask) {
   EXPECT_THROW(validate_external_config(&cfg), InputError);
   ExperimentConfig omni;
   omni.reward = "omni";
-  try {
-    validate_external_config(&omni);
-    FAIL() << "reward omni must be refused";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("task 'external'"));
-    EXPECT_THAT(e.what(), Not(HasSubstr("sphere")));
-  }
+  EXPECT_THAT(test_support::error_of([&] { validate_external_config(&omni); }),
+              AllOf(HasSubstr("task 'external'"), Not(HasSubstr("sphere"))));
 }
 
 TEST(ExternalTask, BuildChecksTheMemoryBudget) {

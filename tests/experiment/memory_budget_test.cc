@@ -7,14 +7,13 @@
 #include <cstdint>
 #include <limits>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/experiment.h"
 
 namespace mixme {
 namespace {
-
-using ::testing::HasSubstr;
 
 ExperimentConfig hopper(std::vector<std::uint64_t> hidden) {
   ExperimentConfig cfg;

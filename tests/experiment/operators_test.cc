@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
@@ -22,9 +23,6 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::error_of;
-using test_support::read_text;
-using ::testing::HasSubstr;
 using ::testing::Not;
 
 ExperimentConfig sphere(std::initializer_list<const char*> sets) {

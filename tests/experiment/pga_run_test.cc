@@ -10,6 +10,7 @@
 #include <string>
 
 #include "../pga/pga_run_config.h"
+#include "../support/common_test_names.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -27,13 +28,8 @@ namespace fs = std::filesystem;
 using test_support::expect_same_run_state;
 using test_support::metrics_without_time;
 using test_support::pga_config;
-using test_support::read_text;
-using ::testing::HasSubstr;
 
-fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("pga_run");
-  return test_support::fresh_subdir(root, name);
-}
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_subdir("pga_run", name); }
 
 TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
   const fs::path whole = fresh_dir("whole");
@@ -130,23 +126,13 @@ TEST(PgaRun, ConfigRefusesGradientsWithoutARobotAndFractionalCounts) {
   ExperimentConfig sphere;
   sphere.task = "sphere";
   sphere.method = "pga-naive";
-  try {
-    validate_config(&sphere);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("mix.pg"));
-    EXPECT_THAT(e.what(), HasSubstr("hopper"));
-  }
+  EXPECT_THAT(error_of([&] { validate_config(&sphere); }),
+              AllOf(HasSubstr("mix.pg"), HasSubstr("hopper")));
   ExperimentConfig frac;
   frac.env = "hopper";
   frac.method = "pga-mixme";
   frac.variation.pg_steps = 2.5;
-  try {
-    validate_config(&frac);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("pg.steps"));
-  }
+  EXPECT_THAT(error_of([&] { validate_config(&frac); }), HasSubstr("pg.steps"));
 }
 
 }  // namespace

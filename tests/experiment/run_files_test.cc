@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
@@ -19,13 +20,9 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::error_of;
-using test_support::read_text;
-using ::testing::HasSubstr;
 
 fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("run_files");
-  return test_support::fresh_subdir(root, name);
+  return test_support::fresh_subdir("run_files", name);
 }
 
 TEST(RunFolderTest, CreatesNewAndRefusesNonEmpty) {

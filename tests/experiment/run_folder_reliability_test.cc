@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "mixme/core/error.h"
@@ -36,13 +37,9 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::error_of;
 using test_support::expect_same_archive;
 using test_support::metrics_without_time;
-using test_support::read_text;
 using test_support::small_sphere_config;
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 using ::testing::Not;
 
 // A new, unique, empty folder for one test (ctest -j safe); the test removes it.

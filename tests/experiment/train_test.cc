@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
@@ -20,31 +21,16 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::error_of;
 using test_support::expect_same_run_state;
 using test_support::metrics_without_time;
-using test_support::read_text;
 using test_support::small_sphere_config;
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 
-fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("train");
-  return test_support::fresh_subdir(root, name);
-}
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_subdir("train", name); }
 
+// small_hopper_config with 50-step episodes and a 16-cell CVT, seed 5.
 ExperimentConfig hopper_config(std::uint64_t iterations) {
-  ExperimentConfig cfg;
-  cfg.env = "hopper";
-  cfg.batch_size = 8;
-  cfg.iterations = iterations;
-  cfg.episode_length = 50;
-  cfg.policy_hidden = {8};
-  cfg.archive_cells = 16;
-  cfg.archive_cvt_samples = 500;
-  cfg.threads = 2;
+  ExperimentConfig cfg = test_support::small_hopper_config(iterations, 50, 16, 500);
   cfg.seed = 5;
-  validate_config(&cfg);
   return cfg;
 }
 

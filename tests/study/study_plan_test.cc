@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/common_test_names.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/config.h"
@@ -41,7 +42,6 @@ TEST(StudyPlanCorrection, ParsesEpisodesPerRobotAndSelection) {
     }
     return "(no error)";
   };
-  using ::testing::HasSubstr;
   EXPECT_THAT(error_of("correction: {episodes: 0}\n"), HasSubstr("1..10000"));
   EXPECT_THAT(error_of("correction: {episodes: {walker2d: 2}}\n"), HasSubstr("hopper, ant"));
   EXPECT_THAT(error_of("correction: {k: 2}\n"), HasSubstr("episodes"));

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/read_text.h"
 #include "mixme/experiment/config.h"
 #include "mixme/experiment/train.h"
@@ -23,8 +24,6 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-
-using test_support::read_text;
 
 // iteration -> row without the wall_time column.
 std::map<std::uint64_t, std::string> rows_by_iteration(const std::string& csv) {

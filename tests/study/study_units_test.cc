@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../support/common_test_names.h"
 #include "../support/read_text.h"
 #include "../support/unique_temp_dir.h"
 
@@ -15,8 +16,6 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-
-using test_support::read_text;
 
 class StudyUnitsTest : public ::testing::Test {
  protected:

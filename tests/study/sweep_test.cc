@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/common_test_names.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -15,8 +16,6 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 TEST(SweepTest, SeedsAreACountOrAList) {
   EXPECT_THAT(parse_seeds("3"), ElementsAre(1, 2, 3));

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,10 +22,15 @@
 
 namespace mixme::test_support {
 
-// root/name, removed first so that a test starts from nothing; created if `create`.
-inline std::filesystem::path fresh_subdir(const UniqueTempDir& root, const std::string& name,
+// <suite's scratch root>/name, removed first so that a test starts from nothing; created if
+// `create`. A suite's root is a UniqueTempDir("<suite>") of this test program, made on first use
+// and removed at exit (tests of one program run one at a time).
+inline std::filesystem::path fresh_subdir(const std::string& suite, const std::string& name,
                                           bool create = false) {
-  const std::filesystem::path dir = root.path() / name;
+  static std::map<std::string, std::unique_ptr<UniqueTempDir>> roots;
+  std::unique_ptr<UniqueTempDir>& root = roots[suite];
+  if (!root) root = std::make_unique<UniqueTempDir>(suite);
+  const std::filesystem::path dir = root->path() / name;
   std::filesystem::remove_all(dir);
   if (create) std::filesystem::create_directories(dir);
   return dir;
