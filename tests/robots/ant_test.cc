@@ -11,18 +11,17 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
 
 namespace mixme {
 namespace {
 
-using ::testing::ElementsAre;
-
 constexpr int kTorso = 1;
 
-// A fixed, seeded action sequence in [-1, 1]: step t, actuator i.
-double scripted_action(int t, int i) { return std::sin(0.37 * t + 1.3 * i); }
+// The fixed action sequence of this test: step t, actuator i (testing::sine_action).
+double scripted_action(int t, int i) { return testing::sine_action(t, i, 0.37, 1.3); }
 
 // Sizes, total mass and timing: model_facts_test.cc.
 TEST(Ant, ModelMatchesTheFacts) {
@@ -153,12 +152,10 @@ TEST(Ant, ContactCostDoesNotDependOnTheObservationFlag) {
 
 // Sets the state to the standing pose with the torso at height z (and vertical speed vz).
 void place_torso(const Robot& robot, mjData* d, double z, double vz) {
-  Rng rng = Rng::stream(7, Purpose::kEnvReset, 0, 0);
-  robot.reset(d, rng);
-  mju_zero(d->qvel, robot.model()->nv);
-  d->qpos[2] = z;
-  d->qvel[2] = vz;
-  mj_forward(robot.model(), d);
+  testing::place_from_reset(robot, d, 7, [&](mjData* s) {
+    s->qpos[2] = z;
+    s->qvel[2] = vz;
+  });
 }
 
 TEST(Ant, TerminatesOutsideTheHealthyHeights) {

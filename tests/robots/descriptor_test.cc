@@ -6,16 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/registry.h"
 
 namespace mixme {
 namespace {
-
-using test_support::error_of;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 TEST(DescriptorTest, NamesParseAndUnknownOnesListTheChoices) {
   const std::vector<DescriptorKind> table = descriptor_table();

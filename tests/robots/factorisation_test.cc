@@ -6,6 +6,7 @@
 #include <set>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
@@ -14,10 +15,6 @@
 namespace mixme {
 namespace {
 
-using test_support::error_of;
-using ::testing::AllOf;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 using testing_fixture::FixtureRobot;
 
 // (field, index) pairs of a view, for compact expectations.

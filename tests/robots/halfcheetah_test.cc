@@ -11,19 +11,14 @@
 #include <utility>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
+#include "view_sizes.h"
 
 namespace mixme {
 namespace {
-
-// A fixed, varied action sequence: every actuator follows its own sinusoid in [-1, 1].
-std::vector<double> cheetah_action(int t, int nu) {
-  std::vector<double> action(nu);
-  for (int i = 0; i < nu; ++i) action[i] = std::sin(0.3 * t + 1.1 * i);
-  return action;
-}
 
 class HalfCheetahTest : public ::testing::Test {
  protected:
@@ -66,10 +61,8 @@ TEST_F(HalfCheetahTest, FactorisationGivesMaMuJoCoSizes) {
   EXPECT_EQ(robot_->joint_graph().default_partition, "6x1");
   const auto legs = factorise(*robot_, "2x3");
   ASSERT_EQ(legs.size(), 2u);
-  EXPECT_EQ(legs[0].obs_size(), 12);
-  EXPECT_EQ(legs[1].obs_size(), 12);
-  EXPECT_EQ(legs[0].act_size(), 3);
-  EXPECT_EQ(legs[1].act_size(), 3);
+  EXPECT_THAT(testing::obs_sizes(legs), ElementsAre(12, 12));
+  EXPECT_THAT(testing::act_sizes(legs), ElementsAre(3, 3));
 }
 
 TEST_F(HalfCheetahTest, ResetAddsBoundedNoise) {
@@ -91,7 +84,7 @@ TEST_F(HalfCheetahTest, RewardTermsMatchARecomputationFromTheState) {
   std::vector<double> terms(2);
   double moved = 0.0;
   for (int t = 0; t < 40; ++t) {
-    const auto action = cheetah_action(t, 6);
+    const auto action = testing::sine_actions(t, 6, 0.3, 1.1);
     const double x_before = d->qpos[0];
     const StepResult result = robot_->step(d.get(), action.data(), terms.data());
     double norm2 = 0.0;

@@ -11,16 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
 
 namespace mixme {
 namespace {
-
-using ::testing::ElementsAre;
-
-// A fixed action sequence in [-1, 1]: step t, actuator i.
-double scripted_action(int t, int i) { return std::sin(0.41 * t + 2.1 * i); }
 
 // Sizes, total mass and timing: model_facts_test.cc.
 TEST(Hopper, ModelMatchesTheFacts) {
@@ -103,21 +99,17 @@ bool healthy_rule(const mjData* d) {
 TEST(Hopper, RewardTermsEqualARecomputationFromTheState) {
   const auto robot = make_hopper({});
   const int steps = testing::expect_forward_healthy_control_terms(
-      *robot, [](int t, int i) { return 1.5 * scripted_action(t, i); }, healthy_rule);
+      *robot, [](int t, int i) { return 1.5 * testing::sine_action(t, i, 0.41, 2.1); },
+      healthy_rule);
   EXPECT_GT(steps, 10);
 }
 
 // Puts the hopper at rest in a given pose, in the air.
 void place(const Robot& robot, mjData* d, double z, double pitch, double thigh, double leg) {
-  Rng rng = Rng::stream(4, Purpose::kEnvReset, 0, 0);
-  robot.reset(d, rng);
-  mju_zero(d->qvel, robot.model()->nv);
-  d->qpos[1] = z;
-  d->qpos[2] = pitch;
-  d->qpos[3] = thigh;
-  d->qpos[4] = leg;
-  d->qpos[5] = 0.0;
-  mj_forward(robot.model(), d);
+  testing::place_from_reset(robot, d, 4, [&](mjData* s) {
+    const double pose[5] = {z, pitch, thigh, leg, 0.0};  // qpos[1..5]
+    mju_copy(s->qpos + 1, pose, 5);
+  });
 }
 
 TEST(Hopper, TerminatesAtTheHealthyBounds) {
@@ -159,16 +151,9 @@ TEST(Hopper, TerminatesAtTheHealthyBounds) {
 
 TEST(Hopper, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   const auto robot = make_hopper({});
-  auto d = robot->make_data();
-  // Keeps stepping after the termination on purpose.
-  const testing::ZeroActionRun run = testing::run_zero_action(*robot, d.get(), 5, 1500, 1400);
-  ASSERT_EQ(run.diverged_at, -1);
-  // An unactuated hopper tips over: it stands for a while, then the episode ends.
-  EXPECT_GT(run.first_termination, 20);
-  EXPECT_LT(run.first_termination, 300);
-  EXPECT_LT(d->qpos[1], 0.7);      // lying down
-  EXPECT_EQ(run.late_events, 1u);  // with the foot on the floor
-  for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(d->qvel[i]), 1e-3) << "qvel " << i;
+  // An unactuated hopper tips over: it stands for a while, then the episode ends; it comes to
+  // rest lying down (torso below 0.7 m) with the foot on the floor (event mask 1).
+  testing::expect_falls_and_comes_to_rest(*robot, 0.7, 1u, 1e-3);
 }
 
 }  // namespace

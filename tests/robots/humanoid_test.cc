@@ -11,19 +11,14 @@
 #include <utility>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "backward_speed.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
+#include "view_sizes.h"
 
 namespace mixme {
 namespace {
-
-// A fixed, varied action sequence in [-1, 1] (beyond ctrlrange +-0.4 on purpose).
-std::vector<double> humanoid_action(int t, int nu) {
-  std::vector<double> action(nu);
-  for (int i = 0; i < nu; ++i) action[i] = std::sin(0.2 * t + 0.7 * i);
-  return action;
-}
 
 // Gymnasium's mass_center, written out independently of the robot.
 double mass_center_x(const mjModel* m, const mjData* d) {
@@ -86,10 +81,8 @@ TEST_F(HumanoidTest, FullViewIsTheV5Observation) {
 TEST_F(HumanoidTest, FactorisationGivesMaMuJoCoSizes) {
   const auto agents = factorise(*robot_, "9|8");
   ASSERT_EQ(agents.size(), 2u);
-  EXPECT_EQ(agents[0].obs_size(), 242);
-  EXPECT_EQ(agents[1].obs_size(), 170);
-  EXPECT_EQ(agents[0].act_size(), 9);
-  EXPECT_EQ(agents[1].act_size(), 8);
+  EXPECT_THAT(testing::obs_sizes(agents), ElementsAre(242, 170));
+  EXPECT_THAT(testing::act_sizes(agents), ElementsAre(9, 8));
   std::vector<int> all = agents[0].actuators;
   all.insert(all.end(), agents[1].actuators.begin(), agents[1].actuators.end());
   std::sort(all.begin(), all.end());
@@ -126,7 +119,8 @@ TEST_F(HumanoidTest, RewardTermsMatchARecomputationFromTheState) {
   reset(d.get(), 1);
   double contact_seen = 0.0;
   for (int t = 0; t < 120; ++t) {  // upright, falling, then lying in contact with the floor
-    const auto action = humanoid_action(t, 17);
+    const auto action =
+        testing::sine_actions(t, 17, 0.2, 0.7);  // beyond ctrlrange +-0.4 on purpose
     const double x_before = mass_center_x(m_, d.get());
     const StepResult result = robot_->step(d.get(), action.data(), terms_.data());
     ASSERT_FALSE(result.diverged);

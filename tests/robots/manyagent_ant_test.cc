@@ -9,16 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/many_segment_mjcf.h"
 #include "step_checks.h"
+#include "view_sizes.h"
 
 namespace mixme {
 namespace {
-
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 std::unique_ptr<Robot> ant(const std::string& partition, bool contact_forces = false) {
   RobotOptions options;
@@ -77,9 +76,7 @@ TEST(ManyAgentAnt, PartitionNamesTheBodyAndTheAgents) {
   EXPECT_EQ(views[1].obs_size(), 24 + 2 + 11);
   EXPECT_EQ(views[1].actuators.front(), 12);
   const auto four = factorise(*ant("4x1"), "4x1");
-  std::vector<int> obs;
-  for (const AgentView& v : four) obs.push_back(v.obs_size());
-  EXPECT_THAT(obs, ElementsAre(21, 23, 23, 21));
+  EXPECT_THAT(testing::obs_sizes(four), ElementsAre(21, 23, 23, 21));
 }
 
 TEST(ManyAgentAnt, BadPartitionsNameTheRule) {

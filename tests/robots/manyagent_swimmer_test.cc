@@ -9,17 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
 #include "mixme/robots/many_segment_mjcf.h"
 #include "step_checks.h"
+#include "view_sizes.h"
 
 namespace mixme {
 namespace {
 
 using ::testing::Each;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 std::unique_ptr<Robot> swimmer(const std::string& partition) {
   RobotOptions options;
@@ -85,13 +85,9 @@ TEST(ManyAgentSwimmer, PartitionNamesTheBody) {
   EXPECT_EQ(robot->joint_graph().partitions.size(), 1u);
   const auto views = factorise(*robot, "8x2");
   ASSERT_EQ(views.size(), 8u);
-  std::vector<int> obs;
-  for (const AgentView& v : views) {
-    obs.push_back(v.obs_size());
-    EXPECT_EQ(v.act_size(), 2);
-  }
+  EXPECT_THAT(testing::act_sizes(views), Each(2));
   // Own joints (qpos, qvel), neighbours' qpos, no globals (MaMuJoCo).
-  EXPECT_THAT(obs, ElementsAre(5, 6, 6, 6, 6, 6, 6, 5));
+  EXPECT_THAT(testing::obs_sizes(views), ElementsAre(5, 6, 6, 6, 6, 6, 6, 5));
   EXPECT_THAT(views[3].actuators, ElementsAre(6, 7));
   EXPECT_THAT(robot->leg_actuators(), ElementsAre(0, 1));  // the head agent's joints
   EXPECT_NEAR(robot->min_reward_per_step(), -(0.25 + 0.045 * 16 + 1e-4 * 16), 1e-12);

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
@@ -13,11 +14,6 @@
 
 namespace mixme {
 namespace {
-
-using test_support::error_of;
-using ::testing::AllOf;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 // The paper's five robots first, then the many-agent ones; a robot added later is appended.
 TEST(Registry, NamesTheRobots) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "mixme/core/error.h"
 #include "mixme/core/rng.h"
@@ -18,10 +19,6 @@
 
 namespace mixme {
 namespace {
-
-using test_support::error_of;
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 
 TEST(RewardOmniTest, NamesParseAndUnknownOnesListTheChoices) {
   EXPECT_EQ(parse_reward_kind("forward"), default_reward_kind());

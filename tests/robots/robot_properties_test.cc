@@ -51,8 +51,8 @@ class RobotProperties : public ::testing::TestWithParam<RobotCase> {
   }
 };
 
-// A fixed action sequence in [-1, 1]: step t, actuator i.
-double scripted_action(int t, int i) { return std::sin(0.37 * t + 1.3 * i); }
+// The fixed action sequence of this test: step t, actuator i (testing::sine_action).
+double scripted_action(int t, int i) { return testing::sine_action(t, i, 0.37, 1.3); }
 
 // qpos after each of `steps` scripted steps from the reset drawn from `seed`; actuators not in
 // `driven` (if given) get 0.

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "fixture_robot.h"
 #include "mixme/core/error.h"
@@ -17,9 +18,6 @@
 namespace mixme {
 namespace {
 
-using test_support::error_of;
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 using testing_fixture::FixtureRobot;
 
 class BrokenRobot : public Robot {

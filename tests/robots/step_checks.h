@@ -1,13 +1,14 @@
 #pragma once
-// Episodes the robot tests share: zero action from a seeded reset (does the robot fall, settle,
-// come to rest?) or from qpos0 (how far does its centre of mass sink?), two robots reset
-// alike to be stepped side by side, and the forward +
-// healthy - control terms of Hopper-v5 and Walker2d-v5 recomputed from the state. Each robot's test
-// asserts its own numbers on what they return.
+// Episodes the robot tests share: a fixed sinusoidal action sequence, zero action from a seeded
+// reset (does the robot fall, settle, come to rest?) or from qpos0 (how far does its centre of mass
+// sink?), two robots reset alike to be stepped side by side, and the forward + healthy - control
+// terms of Hopper-v5 and Walker2d-v5 recomputed from the state. Each robot's test asserts its own
+// numbers on what they return.
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -17,12 +18,35 @@
 
 namespace mixme::testing {
 
+// A fixed, varied action sequence in [-1, 1]: at step t actuator i follows its own sinusoid,
+// sin(rate * t + phase * i). Each robot's test picks its own rate and phase.
+inline double sine_action(int t, int i, double rate, double phase) {
+  return std::sin(rate * t + phase * i);
+}
+// The sine_action of each of nu actuators at step t.
+inline std::vector<double> sine_actions(int t, int nu, double rate, double phase) {
+  std::vector<double> action(nu);
+  for (int i = 0; i < nu; ++i) action[i] = sine_action(t, i, rate, phase);
+  return action;
+}
+
 // A robot's data after a reset drawn from stream (seed, kEnvReset, 0, 0).
 inline DataPtr reset_data(const Robot& robot, std::uint64_t seed) {
   DataPtr d = robot.make_data();
   Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
   robot.reset(d.get(), rng);
   return d;
+}
+
+// A state placed by hand: the reset drawn from stream (seed, kEnvReset, 0, 0) with every
+// velocity zeroed, then place(d) (sets the qpos, or a qvel, under test), then mj_forward.
+inline void place_from_reset(const Robot& robot, mjData* d, std::uint64_t seed,
+                             const std::function<void(mjData*)>& place) {
+  Rng rng = Rng::stream(seed, Purpose::kEnvReset, 0, 0);
+  robot.reset(d, rng);
+  mju_zero(d->qvel, robot.model()->nv);
+  place(d);
+  mj_forward(robot.model(), d);
 }
 
 // What `steps` zero-action steps did from the reset drawn from stream (seed, kEnvReset, 0, 0).
@@ -53,6 +77,24 @@ inline ZeroActionRun run_zero_action(const Robot& robot, mjData* d, std::uint64_
   }
   run.last_terms = terms;
   return run;
+}
+
+// A planar robot (Hopper, Walker2d) without actuation: 1500 zero-action steps from the reset of
+// seed 5, on past the termination (run_zero_action). It never diverges, the episode ends between
+// steps 21 and 299, and it comes to rest on the floor: torso height qpos[1] < height, the event
+// mask of the last 100 steps is late_events, every |qvel| < speed.
+inline void expect_falls_and_comes_to_rest(const Robot& robot, double height, unsigned late_events,
+                                           double speed) {
+  auto d = robot.make_data();
+  const ZeroActionRun run = run_zero_action(robot, d.get(), 5, 1500, 1400);
+  ASSERT_EQ(run.diverged_at, -1);
+  EXPECT_GT(run.first_termination, 20);
+  EXPECT_LT(run.first_termination, 300);
+  EXPECT_LT(d->qpos[1], height);
+  EXPECT_EQ(run.late_events, late_events);
+  for (int i = 0; i < robot.model()->nv; ++i) {
+    EXPECT_LT(std::abs(d->qvel[i]), speed) << "qvel " << i;
+  }
 }
 
 // Two robots (the same model under other options) reset from the same stream (seed,

@@ -11,16 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/robots/factorisation.h"
 #include "step_checks.h"
 
 namespace mixme {
 namespace {
-
-using ::testing::ElementsAre;
-
-// A fixed action sequence in [-1, 1]: step t, actuator i.
-double scripted_action(int t, int i) { return std::sin(0.29 * t + 0.9 * i); }
 
 // Sizes, total mass and timing: model_facts_test.cc.
 TEST(Walker2d, ModelMatchesTheFacts) {
@@ -90,7 +86,7 @@ TEST(Walker2d, ResetAddsSmallUniformNoise) {
 TEST(Walker2d, RewardTermsEqualARecomputationFromTheState) {
   const auto robot = make_walker2d({});
   const int steps = testing::expect_forward_healthy_control_terms(
-      *robot, [](int t, int i) { return 1.3 * scripted_action(t, i); },
+      *robot, [](int t, int i) { return 1.3 * testing::sine_action(t, i, 0.29, 0.9); },
       [](const mjData* d) {
         const double z = d->qpos[1];
         return z > 0.8 && z < 2.0 && d->qpos[2] > -1.0 && d->qpos[2] < 1.0;
@@ -100,12 +96,10 @@ TEST(Walker2d, RewardTermsEqualARecomputationFromTheState) {
 
 // Puts the walker at rest in the air, both legs in the same pose.
 void place(const Robot& robot, mjData* d, double z, double pitch, double thigh, double leg) {
-  Rng rng = Rng::stream(4, Purpose::kEnvReset, 0, 0);
-  robot.reset(d, rng);
-  mju_zero(d->qvel, robot.model()->nv);
-  const double pose[9] = {0.0, z, pitch, thigh, leg, 0.0, thigh, leg, 0.0};
-  mju_copy(d->qpos, pose, 9);
-  mj_forward(robot.model(), d);
+  testing::place_from_reset(robot, d, 4, [&](mjData* s) {
+    const double pose[9] = {0.0, z, pitch, thigh, leg, 0.0, thigh, leg, 0.0};
+    mju_copy(s->qpos, pose, 9);
+  });
 }
 
 TEST(Walker2d, TerminatesAtTheHealthyBounds) {
@@ -146,15 +140,8 @@ TEST(Walker2d, TerminatesAtTheHealthyBounds) {
 
 TEST(Walker2d, ZeroActionFallsCleanlyAndComesToRestOnTheFloor) {
   const auto robot = make_walker2d({});
-  auto d = robot->make_data();
-  // Keeps stepping after the termination on purpose.
-  const testing::ZeroActionRun run = testing::run_zero_action(*robot, d.get(), 5, 1500, 1400);
-  ASSERT_EQ(run.diverged_at, -1);
-  EXPECT_GT(run.first_termination, 20);
-  EXPECT_LT(run.first_termination, 300);
-  EXPECT_LT(d->qpos[1], 0.8);      // collapsed
-  EXPECT_EQ(run.late_events, 3u);  // both feet on the floor
-  for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << "qvel " << i;
+  // It comes to rest collapsed (torso below 0.8 m) with both feet on the floor (event mask 3).
+  testing::expect_falls_and_comes_to_rest(*robot, 0.8, 3u, 0.05);
 }
 
 }  // namespace
