@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "mixme/robots/registry.h"
 #include "mixme/robots/reset_noise.h"
@@ -13,7 +14,8 @@
 namespace mixme {
 namespace {
 
-// Step 1, the model: generated text (load_model_xml); the torso is body 1.
+// Step 1, the model: generated text (load_model_xml); the torso is body 1. The two legs are
+// mirror images: one leg's text (kLegXml, kHipMotorXml) is written out for each SIDE.
 constexpr const char* kTinyXml = R"(<mujoco model="tiny">
   <option timestep="0.01"/>
   <worldbody>
@@ -23,28 +25,41 @@ constexpr const char* kTinyXml = R"(<mujoco model="tiny">
       <joint name="root_y" type="slide" axis="0 1 0"/>
       <joint name="root_z" type="slide" axis="0 0 1"/>
       <geom name="torso_geom" type="sphere" size="0.08" mass="1"/>
-      <body name="left_leg" pos="0 0.1 0">
-        <joint name="left_hip" type="hinge" axis="0 1 0" range="-60 60" limited="true"/>
-        <geom type="capsule" fromto="0 0 0 0 0 -0.15" size="0.02" mass="0.1"/>
-        <body name="left_foot" pos="0 0 -0.15">
-          <geom type="sphere" size="0.03" mass="0.05"/>
-        </body>
-      </body>
-      <body name="right_leg" pos="0 -0.1 0">
-        <joint name="right_hip" type="hinge" axis="0 1 0" range="-60 60" limited="true"/>
-        <geom type="capsule" fromto="0 0 0 0 0 -0.15" size="0.02" mass="0.1"/>
-        <body name="right_foot" pos="0 0 -0.15">
-          <geom type="sphere" size="0.03" mass="0.05"/>
-        </body>
-      </body>
-    </body>
+LEGS    </body>
   </worldbody>
   <actuator>
-    <motor name="left_hip" joint="left_hip" gear="2" ctrlrange="-1 1" ctrllimited="true"/>
-    <motor name="right_hip" joint="right_hip" gear="2" ctrlrange="-1 1" ctrllimited="true"/>
-  </actuator>
+MOTORS  </actuator>
 </mujoco>
 )";
+// A leg at y = OFFSET from the torso, its hip hinge SIDE_hip and its foot body SIDE_foot.
+constexpr const char* kLegXml = R"(      <body name="SIDE_leg" pos="0 OFFSET 0">
+        <joint name="SIDE_hip" type="hinge" axis="0 1 0" range="-60 60" limited="true"/>
+        <geom type="capsule" fromto="0 0 0 0 0 -0.15" size="0.02" mass="0.1"/>
+        <body name="SIDE_foot" pos="0 0 -0.15">
+          <geom type="sphere" size="0.03" mass="0.05"/>
+        </body>
+      </body>
+)";
+constexpr const char* kHipMotorXml =
+    R"(    <motor name="SIDE_hip" joint="SIDE_hip" gear="2" ctrlrange="-1 1" ctrllimited="true"/>
+)";
+
+// text with every `from` replaced by `to`.
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+std::string tiny_xml() {
+  std::string legs, motors;
+  for (const auto& [side, offset] : {std::pair{"left", "0.1"}, std::pair{"right", "-0.1"}}) {
+    legs += replace_all(replace_all(kLegXml, "SIDE", side), "OFFSET", offset);
+    motors += replace_all(kHipMotorXml, "SIDE", side);
+  }
+  return replace_all(replace_all(kTinyXml, "LEGS", legs), "MOTORS", motors);
+}
 
 constexpr double kControlWeight = 0.1;
 constexpr double kResetNoise = 0.01;
@@ -57,7 +72,7 @@ class TinyRobot : public Robot {
   explicit TinyRobot(const RobotOptions& options) {
     // Step 2, the constructor.
     name_ = "tiny";
-    load_model_xml(kTinyXml, "tiny", options);
+    load_model_xml(tiny_xml(), "tiny", options);
     frame_skip_ = 2;
     term_names_ = {"forward", "control"};
     const mjModel* m = model_.get();

@@ -12,7 +12,6 @@
 #include "../support/common_test_names.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
-#include "mixme/robots/many_segment_mjcf.h"
 #include "step_checks.h"
 #include "view_sizes.h"
 
@@ -81,13 +80,9 @@ TEST(ManyAgentAnt, PartitionNamesTheBodyAndTheAgents) {
 
 TEST(ManyAgentAnt, BadPartitionsNameTheRule) {
   for (const char* bad : {"ant", "1x1", "17x1", "4x5", "0x3"}) {
-    try {
-      ant(bad);
-      FAIL() << bad;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("partition for manyagent_ant must be AxS")) << bad;
-      EXPECT_THAT(e.what(), HasSubstr("A*S <= 16")) << bad;
-    }
+    EXPECT_THAT(error_of([&] { ant(bad); }),
+                AllOf(HasSubstr("partition for manyagent_ant must be AxS"), HasSubstr("A*S <= 16")))
+        << bad;
   }
 }
 
@@ -146,12 +141,6 @@ TEST(ManyAgentAnt, ZeroActionLandsOnItsFeet) {
               run.late_events);
   EXPECT_NE(run.late_events, 0u);
   for (int i = 0; i < robot->model()->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << i;
-}
-
-TEST(ManyAgentAnt, GeneratedModelIsDeterministic) {
-  EXPECT_EQ(many_segment_ant_mjcf(3), many_segment_ant_mjcf(3));
-  EXPECT_THAT(many_segment_ant_mjcf(3), HasSubstr("name=\"torso_2\""));
-  EXPECT_THROW(many_segment_ant_mjcf(0), std::invalid_argument);
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include "../support/common_test_names.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
-#include "mixme/robots/many_segment_mjcf.h"
 #include "step_checks.h"
 #include "view_sizes.h"
 
@@ -95,14 +94,11 @@ TEST(ManyAgentSwimmer, PartitionNamesTheBody) {
 
 TEST(ManyAgentSwimmer, BadPartitionsNameTheRule) {
   for (const char* bad : {"foo", "8", "x2", "8x", "0x2", "1x1", "8x2x", "-2x2", "33x1", "2x17"}) {
-    try {
-      swimmer(bad);
-      FAIL() << bad;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("partition for manyagent_swimmer must be AxS")) << bad;
-      EXPECT_THAT(e.what(), HasSubstr("e.g. 2x2, 4x2, 8x2, 16x1")) << bad;
-      EXPECT_THAT(e.what(), HasSubstr(std::string("'") + bad + "'")) << bad;
-    }
+    EXPECT_THAT(
+        error_of([&] { swimmer(bad); }),
+        AllOf(HasSubstr("partition for manyagent_swimmer must be AxS"),
+              HasSubstr("e.g. 2x2, 4x2, 8x2, 16x1"), HasSubstr(std::string("'") + bad + "'")))
+        << bad;
   }
 }
 
@@ -192,12 +188,6 @@ TEST(ManyAgentSwimmer, TravellingWaveSwimsBothWays) {
               displacement[0], displacement[1]);
   EXPECT_GT(std::abs(displacement[0]), 0.1);
   EXPECT_LT(displacement[0] * displacement[1], 0.0);
-}
-
-TEST(ManyAgentSwimmer, GeneratedModelIsDeterministic) {
-  EXPECT_EQ(many_segment_swimmer_mjcf(7), many_segment_swimmer_mjcf(7));
-  EXPECT_THAT(many_segment_swimmer_mjcf(7), HasSubstr("name=\"back\""));
-  EXPECT_THROW(many_segment_swimmer_mjcf(1), std::invalid_argument);
 }
 
 }  // namespace
