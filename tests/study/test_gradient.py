@@ -26,7 +26,7 @@ from mixme_study.gradient import (
 from mixme_study.groups import colour_of, group_label, group_sort_key
 from mixme_study.stats import t_cdf, t_power, t_ppf, tost_p, welch
 from mixme_study.units import is_gradient_study, is_scaling_study, read_study
-from test_study import run_in_process, section
+from test_study import run_in_process, section, written_report
 
 ROBOTS = ["hopper", "walker2d"]
 D = [-2.0, -1.0, 0.0, 1.0, 2.0]     # seed k's offset from the mean: mean 0, var 2.5
@@ -370,10 +370,7 @@ class TestEqualByTost:
         assert r.verdicts["qd"][0] == EQUAL
         assert r.verdicts["max"][0] == EQUAL
         out = os.path.join(str(tmp_path), "PGA.md")
-        code, err = run_in_process("--results", root, "--out", out)
-        assert code == 0, err
-        with open(out) as f:
-            text = f.read()
+        text = written_report(out, "--results", root)
         row = row_of(section(text, "### Verdicts"), "1", "hopper", "Mix-PGA-ME vs Mix-ME")
         a = [1001 + 10 * d for d in offsets]
         b = [1000 + 10 * d for d in offsets]
@@ -414,10 +411,7 @@ class TestGradientErrors:
         root = os.path.join(str(tmp_path), "results", "pga-empty")
         ms.write_pga_plan(root, ROBOTS, [1, 2], name="pga-empty")
         out = os.path.join(str(tmp_path), "docs", "PGA.md")
-        code, err = run_in_process("--results", root, "--out", out)
-        assert code == 0, err
-        with open(out) as f:
-            text = f.read()
+        text = written_report(out, "--results", root)
         assert "Finished units: 0 of 16 the plan lists; pending: 16." in text
         assert "**No unit has run yet**" in text
         assert "The plan's own estimate (its comments; the plan in full below):" in text
@@ -439,10 +433,7 @@ class TestGradientErrors:
                 json.dump(s, f)
         ms.write_pga_plan(b, ROBOTS, [1, 2, 3, 4, 5], name="toy-pga-2")
         out = os.path.join(str(tmp_path), "PGA.md")
-        code, err = run_in_process("--results", a, "--results", b, "--out", out)
-        assert code == 0, err
-        with open(out) as f:
-            text = f.read()
+        text = written_report(out, "--results", a, "--results", b)
         assert text.startswith("# PGA-ME for teams: several studies")
         assert "## PGA-ME for teams: toy-pga\n" in text and \
             "## PGA-ME for teams: toy-pga-2\n" in text

@@ -23,7 +23,7 @@ from mixme_study.scaling import (
     PERMUTATION_RESAMPLES, gap_trend, scaling_points, scaling_series, spearman_p)
 from mixme_study.stats import mann_whitney_u, spearman_permutation_p, t_interval, welch
 from mixme_study.units import is_scaling_study, partition_agents, read_study, variant_agents
-from test_study import run_in_process, run_report, section
+from test_study import run_in_process, run_report, section, written_report
 
 ROBOT = "manyagent_swimmer"
 METHODS = ("single", "naive", "mixme")
@@ -330,10 +330,7 @@ class TestScalingStatistics:
         scaling = write_scaling_study(os.path.join(tmp, "results", "toy-scaling"), TWO,
                                       [2, 4], pending)
         out = os.path.join(tmp, "SCALING.md")
-        code, err = run_in_process("--results", scaling, "--out", out)
-        assert code == 0, err
-        with open(out) as f:
-            text = f.read()
+        text = written_report(out, "--results", scaling)
         # seed 1: mixme 100 vs naive 90 at 2 agents, 280 vs 180 at 4
         assert ("0 have them so far. Mix-ME's relative gap over naive MA-ME in mean "
                 "final QD score so far, without CIs or tests: 2 agents +11.1% (1 vs 1 "
@@ -344,10 +341,7 @@ class TestScalingStatistics:
         root = os.path.join(tmp, "results", "toy-scaling")
         write_scaling_plan(root, [2, 4, 8])
         out = os.path.join(tmp, "SCALING.md")
-        code, err = run_in_process("--results", root, "--out", out)
-        assert code == 0, err
-        with open(out) as f:
-            text = f.read()
+        text = written_report(out, "--results", root)
         assert "Finished units: 0 of 27 the plan lists; pending: 27." in text
         assert "**scaling** — not drawn (no data yet)." in text
         assert "No unit has finished yet." in text

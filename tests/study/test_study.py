@@ -65,6 +65,14 @@ def run_in_process(*args, figures=False):
     return code, err.getvalue()
 
 
+def written_report(out, *args):
+    """The report run_in_process(*args, "--out", out) writes, asserting that it succeeds."""
+    code, err = run_in_process(*args, "--out", out)
+    assert code == 0, err
+    with open(out) as f:
+        return f.read()
+
+
 def section(text, heading):
     """The Markdown from `heading` to the next heading of the same or a higher level."""
     level = len(heading) - len(heading.lstrip("#"))
@@ -548,12 +556,8 @@ def clear_study(root, mixme_ant=160.0, mixme_kind="saturating", seeds=5, skip=()
 def report_text(tmp, root):
     """RESULTS.md of the results folder root, written in process into tmp (figures in
     tmp/figures); fails the test if the report fails."""
-    out = os.path.join(tmp, "RESULTS.md")
-    code, err = run_in_process("--results", root, "--out", out, "--figures",
-                               os.path.join(tmp, "figures"))
-    assert code == 0, err
-    with open(out) as f:
-        return f.read()
+    return written_report(os.path.join(tmp, "RESULTS.md"), "--results", root, "--figures",
+                          os.path.join(tmp, "figures"))
 
 
 def claim_verdict(text, n):
@@ -705,13 +709,9 @@ class TestOffsetAndProtocol:
         self.tmp = str(tmp_path)
 
     def run_report(self, *roots):
-        out = os.path.join(self.tmp, "RESULTS.md")
         args = [x for r in roots for x in ("--results", r)]
-        code, err = run_in_process(*args, "--out", out, "--figures",
-                                   os.path.join(self.tmp, "figures"))
-        assert code == 0, err
-        with open(out) as f:
-            return f.read()
+        return written_report(os.path.join(self.tmp, "RESULTS.md"), *args, "--figures",
+                              os.path.join(self.tmp, "figures"))
 
     def test_depends_on_the_offset(self):
         # Mix-ME fills more cells (higher QD with offset) but its elites are worse (lower raw
