@@ -25,8 +25,6 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::expect_same_run_state;
-using test_support::metrics_without_time;
 using test_support::pga_config;
 
 fs::path fresh_dir(const std::string& name) { return test_support::fresh_subdir("pga_run", name); }
@@ -38,9 +36,7 @@ TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
             RunStatus::kFinished);
   train_new_run(pga_config("pga-mixme", 1), parts.string(), {.quiet = true});
   resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  test_support::expect_same_run(whole, parts);
   // The buffer was full (and overwriting) at the resume point and at the end.
   const Checkpoint ckpt = read_checkpoint((parts / "checkpoint.h5").string());
   ASSERT_FALSE(ckpt.gradient_state.empty());

@@ -21,8 +21,7 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::expect_same_run_state;
-using test_support::metrics_without_time;
+using test_support::expect_same_run;
 using test_support::small_sphere_config;
 
 fs::path fresh_dir(const std::string& name) { return test_support::fresh_subdir("train", name); }
@@ -69,9 +68,7 @@ TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
   const TrainResult r = resume_run(parts.string(), {"iterations=10"}, {.quiet = true});
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.iteration, 10u);
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  expect_same_run(whole, parts);
   EXPECT_EQ(read_text(whole / "config.yaml"), read_text(parts / "config.yaml"));
 }
 
@@ -97,9 +94,7 @@ TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   EXPECT_EQ(resumed.status, RunStatus::kFinished);
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  expect_same_run(whole, parts);
 }
 
 TEST(TrainTest, ResumeAcceptsOnlyIterations) {
@@ -141,9 +136,7 @@ TEST(TrainTest, RobotResumeEqualsUninterruptedBitForBit) {
   EXPECT_GT(w.last.counters.env_steps, 0u);
   train_new_run(hopper_config(1), parts.string(), {.quiet = true});
   resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  expect_same_run(whole, parts);
   EXPECT_THAT(read_text(whole / "config.yaml"), HasSubstr("type: cvt"));
 }
 

@@ -115,4 +115,11 @@ inline void expect_same_run_state(const std::string& a_path, const std::string& 
   EXPECT_TRUE(a.gradient_state == b.gradient_state) << "the gradient states differ";
 }
 
+// Two run folders ended in the same state: their checkpoint.h5 (expect_same_run_state) and
+// their metrics.csv but the wall time (metrics_without_time).
+inline void expect_same_run(const std::filesystem::path& a, const std::filesystem::path& b) {
+  expect_same_run_state((a / "checkpoint.h5").string(), (b / "checkpoint.h5").string());
+  EXPECT_EQ(metrics_without_time(a / "metrics.csv"), metrics_without_time(b / "metrics.csv"));
+}
+
 }  // namespace mixme::test_support
