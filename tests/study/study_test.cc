@@ -47,9 +47,11 @@ class StudyTest : public ::testing::Test {
     write(p, text);
     return p;
   }
+  // The plan of `text`, read from the file plan() writes.
+  StudyPlan read_plan(const std::string& text) { return read_study_plan(plan(text).string()); }
   std::string error_of(const std::string& text) {
     try {
-      study_units(read_study_plan(plan(text).string()));
+      study_units(read_plan(text));
     } catch (const InputError& e) {
       return e.what();
     }
@@ -98,7 +100,7 @@ TEST_F(StudyTest, UnitsAreSeedMajorAndLayerBaseSetBudgetVariant) {
 }
 
 TEST_F(StudyTest, SeedCountMeansOneToN) {
-  const auto plan_ = read_study_plan(plan("name: t\nrobots: [hopper]\nseeds: 3\n").string());
+  const auto plan_ = read_plan("name: t\nrobots: [hopper]\nseeds: 3\n");
   EXPECT_EQ(plan_.seeds, std::vector<std::uint64_t>({1, 2, 3}));
   EXPECT_EQ(plan_.methods, std::vector<std::string>({"single", "naive", "mixme"}));
   EXPECT_FALSE(plan_.has_generalisation);
@@ -186,13 +188,22 @@ std::vector<std::string> rows_without_wall(const std::string& csv) {
   return out;
 }
 
+// The plan text of a one-seed Hopper study "tiny" with these methods, `set` keys and further
+// top-level lines.
+std::string tiny_hopper_plan(const std::string& methods, const std::string& set,
+                             const std::string& more = "") {
+  return "name: tiny\nrobots: [hopper]\nmethods: [" + methods + "]\nseeds: 1\nset: {" + set +
+         "}\n" + more;
+}
+
 TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
-  const std::string text =
-      "name: tiny\nrobots: [hopper]\nmethods: [naive, mixme]\nseeds: 1\n"
-      "set: {iterations: 3, batch_size: 8, episode_length: 30, checkpoint_every: 1,\n"
-      "      archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 2}\n"
+  const std::string generalisation =
       "generalisation: {episodes: 3, elites: 2, multipliers: {gravity: [0.5, 1.0], leg: [1.0]}}\n";
-  const StudyPlan p = read_study_plan(plan(text).string());
+  const StudyPlan p = read_plan(
+      tiny_hopper_plan("naive, mixme",
+                       "iterations: 3, batch_size: 8, episode_length: 30, checkpoint_every: 1, "
+                       "archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 2",
+                       generalisation));
   StudyOptions o = quiet_options();
   std::vector<std::string> recorded;
   o.on_recorded = [&](const StudyUnit& u, const std::string&) { recorded.push_back(u.id()); };
@@ -267,32 +278,30 @@ TEST_F(StudyTest, RunRecordsUnitsSkipsRecordedOnesAndResumesAnInterruptedOne) {
 
 TEST_F(StudyTest, RefusesARunFolderTrainedWithAnotherConfig) {
   const std::string text =
-      "name: tiny\nrobots: [hopper]\nmethods: [naive]\nseeds: 1\n"
-      "set: {iterations: 2, batch_size: 8, episode_length: 20, checkpoint_every: 1,\n"
-      "      archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 1}\n";
+      tiny_hopper_plan("naive",
+                       "iterations: 2, batch_size: 8, episode_length: 20, checkpoint_every: 1, "
+                       "archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 1");
   StudyOptions o = quiet_options();
   o.print = [](const std::string& line) {
     if (line.find("training") != std::string::npos) request_stop(SIGINT);
   };
   install_stop_handlers();
-  run_study(read_study_plan(plan(text).string()), o);
+  run_study(read_plan(text), o);
   install_stop_handlers();
   o.print = {};
   std::string changed = text;
   changed.replace(changed.find("batch_size: 8"), 13, "batch_size: 9");
-  EXPECT_THAT(
-      test_support::error_of([&] { run_study(read_study_plan(plan(changed).string()), o); }),
-      AllOf(HasSubstr("was trained with another config"), HasSubstr("batch_size")));
+  EXPECT_THAT(test_support::error_of([&] { run_study(read_plan(changed), o); }),
+              AllOf(HasSubstr("was trained with another config"), HasSubstr("batch_size")));
 }
 
 TEST_F(StudyTest, LeavesAUnitWhoseRunFolderAnotherProcessHoldsAndCleansStaleTmp) {
   // Issue 26: a second `study run` once moved a live unit's folder aside. A held folder is
   // skipped, never moved or written; a dead recorder's <unit>.tmp-<pid> is removed.
-  const std::string text =
-      "name: tiny\nrobots: [hopper]\nmethods: [naive]\nseeds: 1\n"
-      "set: {iterations: 1, batch_size: 4, episode_length: 10, archive: {cells: 8, "
-      "cvt_samples: 200}, policy.hidden: [4], threads: 1}\n";
-  const StudyPlan p = read_study_plan(plan(text).string());
+  const StudyPlan p = read_plan(tiny_hopper_plan(
+      "naive",
+      "iterations: 1, batch_size: 4, episode_length: 10, archive: {cells: 8, cvt_samples: 200}, "
+      "policy.hidden: [4], threads: 1"));
   StudyOptions o = quiet_options();
   std::vector<std::string> lines;
   o.print = [&](const std::string& l) { lines.push_back(l); };
