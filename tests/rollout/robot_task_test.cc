@@ -14,11 +14,7 @@ namespace mixme {
 namespace {
 
 RobotTaskOptions options_for(const std::string& robot, bool single = false, int threads = 2) {
-  RobotTaskOptions options;
-  options.robot = robot;
-  options.single_agent = single;
-  options.threads = threads;
-  return options;
+  return {.robot = robot, .single_agent = single, .threads = threads};
 }
 
 TEST(RobotTaskTest, SpecFollowsTheRobot) {

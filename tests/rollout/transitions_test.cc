@@ -33,11 +33,7 @@ TeamBatch teams_for(const std::vector<AgentView>& views, std::size_t size) {
 }
 
 RolloutOptions options(int threads, int length) {
-  RolloutOptions o;
-  o.episode_length = length;
-  o.hidden = kHidden;
-  o.threads = threads;
-  return o;
+  return {.episode_length = length, .hidden = kHidden, .threads = threads};
 }
 
 TEST(Transitions, RecordedOnlyWhenAskedAndEvaluationsUnchanged) {
