@@ -143,12 +143,8 @@ void run_bench(const BenchArgs& args) {
 
 }  // namespace
 
-void add_bench_command(CLI::App& app) {
-  const auto [cmd, args] = add_command<BenchArgs>(
-      app, "bench",
-      "Rollout throughput per robot: physics limit (a), engine on one thread (b) and "
-      "on all threads (c), ratios and the paper workload's core-hours",
-      run_bench);
+void add_bench_options(CLI::App* cmd) {
+  BenchArgs* args = bind_command(cmd, run_bench);
   cmd->add_option("--robot", args->robot,
                   "robot name or 'all' (the robots), or simple_spread (the particle world: "
                   "engine vs policy-only bound, --agents)")

@@ -53,12 +53,8 @@ void run_correct(const CorrectCommand& c) {
 
 }  // namespace
 
-void add_correct_command(CLI::App& app) {
-  const auto [cmd, c] = add_command<CorrectCommand>(
-      app, "correct",
-      "corrected metrics of a run's archive: every elite re-evaluated K times, re-inserted with "
-      "its median fitness and mean descriptor (uncertain QD)",
-      run_correct);
+void add_correct_options(CLI::App* cmd) {
+  CorrectCommand* c = bind_command(cmd, run_correct);
   add_stored_run_options(cmd, &c->stored, "re-evaluations per elite (K)", 100000,
                          std::to_string(kCorrectionSeed));
   cmd->add_option("--max-step-share", c->max_step_share,

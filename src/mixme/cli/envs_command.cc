@@ -10,10 +10,8 @@
 
 namespace mixme::cli {
 
-void add_envs_command(CLI::App& app) {
+void add_envs_options(CLI::App* cmd) {
   auto episode_length = std::make_shared<int>(300);
-  CLI::App* cmd = app.add_subcommand(
-      "envs", "list the robots and their multi-agent partitions, and the particle tasks");
   cmd->add_option("--episode-length", *episode_length,
                   "episode length for the QD offset column (0 hides it)")
       ->check(whole_number(0, 1000000000))

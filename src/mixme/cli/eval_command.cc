@@ -76,10 +76,8 @@ void run_eval(const EvalCommand& c) {
 
 }  // namespace
 
-void add_eval_command(CLI::App& app) {
-  const auto [cmd, c] = add_command<EvalCommand>(
-      app, "eval",
-      "re-evaluate a run's elites over fresh episodes: fitness mean/std/median/min/max", run_eval);
+void add_eval_options(CLI::App* cmd) {
+  EvalCommand* c = bind_command(cmd, run_eval);
   add_stored_run_options(cmd, &c->stored, "episodes per elite", 1000000, "the run's");
   cmd->add_flag("--best", c->best, "the elite with the highest archived fitness (the default)");
   cmd->add_option("--cell", c->cells, "these archive cells (repeatable)")

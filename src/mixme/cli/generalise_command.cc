@@ -80,12 +80,8 @@ void run_generalise(const GeneraliseCommand& c) {
 
 }  // namespace
 
-void add_generalise_command(CLI::App& app) {
-  const auto [cmd, c] = add_command<GeneraliseCommand>(
-      app, "generalise",
-      "few-shot generalisation: every elite under scaled gravity or a weakened leg, median "
-      "fitness per elite, max over elites, per multiplier",
-      run_generalise);
+void add_generalise_options(CLI::App* cmd) {
+  GeneraliseCommand* c = bind_command(cmd, run_generalise);
   add_stored_run_options(cmd, &c->stored, "episodes per elite and multiplier", 1000000,
                          "the run's");
   cmd->add_option("--perturbation", c->perturbation,

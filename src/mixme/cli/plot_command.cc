@@ -67,10 +67,8 @@ void run_plot(const PlotOptions& o) {
 
 }  // namespace
 
-void add_plot_command(CLI::App& app) {
-  const auto [cmd, options] = add_command<PlotOptions>(
-      app, "plot", "Figures (PNG, SVG + JSON description) from run folders or generalise CSVs",
-      run_plot);
+void add_plot_options(CLI::App* cmd) {
+  PlotOptions* options = bind_command(cmd, run_plot);
   cmd->add_option("--kind", options->kind,
                   "curves | archive | relative | generalisation | policy-size")
       ->capture_default_str();

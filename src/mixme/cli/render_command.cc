@@ -93,10 +93,8 @@ void run_render(const RenderCommandOptions&) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app) {
-  const auto [cmd, o] = add_command<RenderCommandOptions>(
-      app, "render", "Video / PNG frames of an elite's episode (headless OSMesa + ffmpeg)",
-      run_render);
+void add_render_options(CLI::App* cmd) {
+  RenderCommandOptions* o = bind_command(cmd, run_render);
   add_run_option(cmd, &o->run);
   auto* cell = cmd->add_option("--cell", o->cell, "archive cell of the elite")
                    ->check(whole_number(0, std::numeric_limits<std::int64_t>::max()));

@@ -193,68 +193,85 @@ void add_ranks_per_unit(CLI::App* cmd, StudyCommand* c, const std::string& help)
   cmd->add_option("--ranks-per-unit", c->ranks_per_unit, help)->capture_default_str();
 }
 
-}  // namespace
-
-void add_study_command(CLI::App& app) {
-  auto c = std::make_shared<StudyCommand>();
-  CLI::App* study = app.add_subcommand(
-      "study", "run a study plan (robots x methods x seeds) unit by unit and report it");
-  study->require_subcommand(1);
-
-  CLI::App* run = study->add_subcommand(
-      "run",
-      "run every unit not yet recorded; resumes an interrupted unit; records each finished "
-      "unit's config, metrics, generalisation and summary under results/<plan>/");
-  add_unit_selection(run, c.get());
-  run->add_option("--threads", c->study.threads, "evaluation threads (default: all)");
-  run->add_option("--max-units", c->study.max_units, "stop after recording this many units");
-  add_ranks_per_unit(run, c.get(),
+void add_run_options(CLI::App* cmd, StudyCommand* c) {
+  add_unit_selection(cmd, c);
+  cmd->add_option("--threads", c->study.threads, "evaluation threads (default: all)");
+  cmd->add_option("--max-units", c->study.max_units, "stop after recording this many units");
+  add_ranks_per_unit(cmd, c,
                      "under mpirun/srun: groups of R ranks run units side by side, each unit "
                      "trained by its group's first rank with the others evaluating (1 = every "
                      "rank its own units; the job's size = one unit at a time over all ranks)");
-  run->add_flag("--commit", c->commit, "git-commit each unit's results folder as it is recorded");
-  run->add_flag("--quiet", c->study.quiet, "no per-iteration progress lines");
-  run->callback([c] { run_command(*c); });
+  cmd->add_flag("--commit", c->commit, "git-commit each unit's results folder as it is recorded");
+  cmd->add_flag("--quiet", c->study.quiet, "no per-iteration progress lines");
+}
 
-  CLI::App* status =
-      study->add_subcommand("status", "list the plan's units: recorded, in progress, pending");
-  add_unit_selection(status, c.get());
-  status->callback([c] { status_command(*c); });
+void add_report_options(CLI::App* cmd, StudyCommand* c) {
+  add_common(cmd, c);
+  cmd->add_option("--out", c->out, "the Markdown report")->capture_default_str();
+  cmd->add_option("--figures", c->figures, "figures folder (default: beside --out)");
+  cmd->add_option("--python", c->python, "python3 with matplotlib, pandas and numpy");
+}
 
-  CLI::App* report = study->add_subcommand(
-      "report", "rebuild RESULTS.md and its figures from recorded results alone");
-  add_common(report, c.get());
-  report->add_option("--out", c->out, "the Markdown report")->capture_default_str();
-  report->add_option("--figures", c->figures, "figures folder (default: beside --out)");
-  report->add_option("--python", c->python, "python3 with matplotlib, pandas and numpy");
-  report->callback([c] { report_command(*c); });
-
-  CLI::App* units = study->add_subcommand(
-      "units",
-      "write results/<plan>/units.json (the plan's units, read by the report) "
-      "without running anything");
-  add_common(units, c.get());
-  units->callback([c] { units_command(*c); });
-
-  CLI::App* slurm = study->add_subcommand(
-      "slurm",
-      "write an sbatch script: one SLURM array task per unit not yet recorded (run it again "
-      "later to resubmit only what is unfinished)");
-  add_unit_selection(slurm, c.get());
-  slurm->add_option("--out", c->slurm_out, "the script (default slurm/<plan>.sbatch)");
-  add_ranks_per_unit(slurm, c.get(), "MPI ranks per unit (srun --ntasks)");
-  slurm->add_option("--threads", c->slurm.threads, "threads per rank (--cpus-per-task)")
+void add_slurm_options(CLI::App* cmd, StudyCommand* c) {
+  add_unit_selection(cmd, c);
+  cmd->add_option("--out", c->slurm_out, "the script (default slurm/<plan>.sbatch)");
+  add_ranks_per_unit(cmd, c, "MPI ranks per unit (srun --ntasks)");
+  cmd->add_option("--threads", c->slurm.threads, "threads per rank (--cpus-per-task)")
       ->capture_default_str();
-  slurm->add_option("--time", c->slurm.time, "time limit per task")->capture_default_str();
-  slurm->add_option("--partition", c->slurm.partition, "SLURM partition");
-  slurm->add_option("--account", c->slurm.account, "SLURM account");
-  slurm->add_option("--max-parallel", c->slurm.max_parallel,
-                    "at most this many tasks at once (0 = no limit)");
-  slurm->add_option("--logs", c->slurm.logs_dir, "task logs (default logs/<plan>)");
-  slurm->add_option("--job-name", c->slurm.job_name, "job name (default mixme-<plan>)");
-  slurm->add_option("--mixme", c->slurm.mixme, "mixme binary the tasks run (default this one)");
-  slurm->callback([c] { slurm_command(*c); });
-  add_study_view_command(*study);
+  cmd->add_option("--time", c->slurm.time, "time limit per task")->capture_default_str();
+  cmd->add_option("--partition", c->slurm.partition, "SLURM partition");
+  cmd->add_option("--account", c->slurm.account, "SLURM account");
+  cmd->add_option("--max-parallel", c->slurm.max_parallel,
+                  "at most this many tasks at once (0 = no limit)");
+  cmd->add_option("--logs", c->slurm.logs_dir, "task logs (default logs/<plan>)");
+  cmd->add_option("--job-name", c->slurm.job_name, "job name (default mixme-<plan>)");
+  cmd->add_option("--mixme", c->slurm.mixme, "mixme binary the tasks run (default this one)");
+}
+
+// A subcommand of `mixme study`: its name, help line, what it runs and the function that adds
+// its options. All of them write into one StudyCommand.
+struct StudySubcommand {
+  const char* name;
+  const char* help;
+  void (*run)(const StudyCommand& c);
+  void (*add_options)(CLI::App* cmd, StudyCommand* c);
+};
+
+// In `mixme study --help` order (`study view`, of view_command.cc, comes last).
+const StudySubcommand kStudySubcommands[] = {
+    {"run",
+     "run every unit not yet recorded; resumes an interrupted unit; records each finished "
+     "unit's config, metrics, generalisation and summary under results/<plan>/",
+     run_command, add_run_options},
+    {"status", "list the plan's units: recorded, in progress, pending", status_command,
+     add_unit_selection},
+    {"report", "rebuild RESULTS.md and its figures from recorded results alone", report_command,
+     add_report_options},
+    {"units",
+     "write results/<plan>/units.json (the plan's units, read by the report) without running "
+     "anything",
+     units_command, add_common},
+    {"slurm",
+     "write an sbatch script: one SLURM array task per unit not yet recorded (run it again "
+     "later to resubmit only what is unfinished)",
+     [](const StudyCommand& c) { slurm_command(c); },  // a copy: it completes c.slurm
+     add_slurm_options},
+};
+
+}  // namespace
+
+void add_study_options(CLI::App* study) {
+  auto c = std::make_shared<StudyCommand>();
+  study->require_subcommand(1);
+  for (const StudySubcommand& s : kStudySubcommands) {
+    CLI::App* cmd = study->add_subcommand(s.name, s.help);
+    s.add_options(cmd, c.get());
+    cmd->callback([c, run = s.run] { run(*c); });
+  }
+  add_study_view_options(study->add_subcommand(
+      "view",
+      "write a study's explorer: one offline HTML file, a tab per robot with its methods' archives "
+      "(one colour scale), replays and curves side by side"));
 }
 
 }  // namespace mixme::cli

@@ -69,11 +69,8 @@ void run_sweep_command(const SweepCommand& c) {
 
 }  // namespace
 
-void add_sweep_command(CLI::App& app) {
-  const auto [cmd, c] = add_command<SweepCommand>(
-      app, "sweep",
-      "grid search over config keys with several seeds, ranked by mean final QD score",
-      run_sweep_command);
+void add_sweep_options(CLI::App* cmd) {
+  SweepCommand* c = bind_command(cmd, run_sweep_command);
   add_config_options(cmd, &c->config, false);
   cmd->add_option("--grid", c->grid,
                   "an axis: key=v1,v2,... (repeatable); list values join elements with 'x', "

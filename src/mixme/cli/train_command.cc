@@ -111,10 +111,8 @@ void run_train(const TrainCommand& c) {
 
 }  // namespace
 
-void add_train_command(CLI::App& app) {
-  const auto [cmd, c] = add_command<TrainCommand>(
-      app, "train", "run MAP-Elites (single, naive or mixme) on a robot or a benchmark task",
-      run_train);
+void add_train_options(CLI::App* cmd) {
+  TrainCommand* c = bind_command(cmd, run_train);
   add_config_options(cmd, &c->config, true);
   cmd->add_option("--out", c->out, "run folder to create (must not exist or be empty)");
   cmd->add_option("--seeds", c->seeds,

@@ -57,12 +57,8 @@ void run_study_view(const StudyViewCommand& c) {
 
 }  // namespace
 
-void add_study_view_command(CLI::App& study) {
-  const auto [cmd, c] = add_command<StudyViewCommand>(
-      study, "view",
-      "write a study's explorer: one offline HTML file, a tab per robot with its methods' "
-      "archives (one colour scale), replays and curves side by side",
-      run_study_view);
+void add_study_view_options(CLI::App* cmd) {
+  StudyViewCommand* c = bind_command(cmd, run_study_view);
   cmd->add_option("--plan", c->plan, "the study plan (YAML)")->required();
   add_output_file_options(cmd, "--out", &c->out, "the HTML file to write", &c->force)->required();
   cmd->add_option("--results", c->study.results_dir,
@@ -77,12 +73,8 @@ void add_study_view_command(CLI::App& study) {
                    "control steps per replay at most (0: the run's episode_length)", 0, 1000000);
 }
 
-void add_view_command(CLI::App& app) {
-  const auto [cmd, c] = add_command<ViewCommand>(
-      app, "view",
-      "write a run's archive explorer: one offline HTML file (archive map, click a cell to "
-      "watch its team's replay in 3D, learning curves)",
-      run_view);
+void add_view_options(CLI::App* cmd) {
+  ViewCommand* c = bind_command(cmd, run_view);
   add_run_option(cmd, &c->run);
   add_output_file_options(cmd, "--out", &c->out, "the HTML file to write", &c->force)->required();
   cmd->add_option("--cells", c->view.cells,
