@@ -27,7 +27,7 @@ void add_envs_options(CLI::App* cmd);        // envs_command.cc
 void add_bench_options(CLI::App* cmd);       // bench_command.cc
 void add_plot_options(CLI::App* cmd);        // plot_command.cc
 void add_render_options(CLI::App* cmd);      // render_command.cc
-void add_study_options(CLI::App* cmd);       // study_command.cc: `mixme study` and its subcommands
+void add_study_options(CLI::App* study);     // study_command.cc: `mixme study` and its subcommands
 void add_view_options(CLI::App* cmd);        // view_command.cc
 void add_study_view_options(CLI::App* cmd);  // view_command.cc: `mixme study view`
 
