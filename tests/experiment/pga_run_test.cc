@@ -10,6 +10,7 @@
 #include <string>
 
 #include "../pga/pga_run_config.h"
+#include "../support/common_test_names.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
@@ -24,16 +25,9 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::expect_same_run_state;
-using test_support::metrics_without_time;
 using test_support::pga_config;
-using test_support::read_text;
-using ::testing::HasSubstr;
 
-fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("pga_run");
-  return test_support::fresh_subdir(root, name);
-}
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_subdir("pga_run", name); }
 
 TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
   const fs::path whole = fresh_dir("whole");
@@ -42,9 +36,7 @@ TEST(PgaRun, ResumeWithAFullReplayBufferEqualsUninterruptedBitForBit) {
             RunStatus::kFinished);
   train_new_run(pga_config("pga-mixme", 1), parts.string(), {.quiet = true});
   resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  test_support::expect_same_run(whole, parts);
   // The buffer was full (and overwriting) at the resume point and at the end.
   const Checkpoint ckpt = read_checkpoint((parts / "checkpoint.h5").string());
   ASSERT_FALSE(ckpt.gradient_state.empty());
@@ -130,23 +122,13 @@ TEST(PgaRun, ConfigRefusesGradientsWithoutARobotAndFractionalCounts) {
   ExperimentConfig sphere;
   sphere.task = "sphere";
   sphere.method = "pga-naive";
-  try {
-    validate_config(&sphere);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("mix.pg"));
-    EXPECT_THAT(e.what(), HasSubstr("hopper"));
-  }
+  EXPECT_THAT(error_of([&] { validate_config(&sphere); }),
+              AllOf(HasSubstr("mix.pg"), HasSubstr("hopper")));
   ExperimentConfig frac;
   frac.env = "hopper";
   frac.method = "pga-mixme";
   frac.variation.pg_steps = 2.5;
-  try {
-    validate_config(&frac);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("pg.steps"));
-  }
+  EXPECT_THAT(error_of([&] { validate_config(&frac); }), HasSubstr("pg.steps"));
 }
 
 }  // namespace

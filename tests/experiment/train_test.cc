@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/common_test_names.h"
 #include "../support/input_error.h"
 #include "../support/run_fixtures.h"
 #include "../support/unique_temp_dir.h"
@@ -20,31 +21,15 @@ namespace mixme {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::error_of;
-using test_support::expect_same_run_state;
-using test_support::metrics_without_time;
-using test_support::read_text;
+using test_support::expect_same_run;
 using test_support::small_sphere_config;
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 
-fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("train");
-  return test_support::fresh_subdir(root, name);
-}
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_subdir("train", name); }
 
+// small_hopper_config with 50-step episodes and a 16-cell CVT, seed 5.
 ExperimentConfig hopper_config(std::uint64_t iterations) {
-  ExperimentConfig cfg;
-  cfg.env = "hopper";
-  cfg.batch_size = 8;
-  cfg.iterations = iterations;
-  cfg.episode_length = 50;
-  cfg.policy_hidden = {8};
-  cfg.archive_cells = 16;
-  cfg.archive_cvt_samples = 500;
-  cfg.threads = 2;
+  ExperimentConfig cfg = test_support::small_hopper_config(iterations, 50, 16, 500);
   cfg.seed = 5;
-  validate_config(&cfg);
   return cfg;
 }
 
@@ -83,9 +68,7 @@ TEST(TrainTest, SphereResumeEqualsUninterruptedBitForBit) {
   const TrainResult r = resume_run(parts.string(), {"iterations=10"}, {.quiet = true});
   EXPECT_EQ(r.status, RunStatus::kFinished);
   EXPECT_EQ(r.iteration, 10u);
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  expect_same_run(whole, parts);
   EXPECT_EQ(read_text(whole / "config.yaml"), read_text(parts / "config.yaml"));
 }
 
@@ -111,9 +94,7 @@ TEST(TrainTest, StopSignalCheckpointsAndResumeContinuesExactly) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   EXPECT_EQ(resumed.status, RunStatus::kFinished);
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  expect_same_run(whole, parts);
 }
 
 TEST(TrainTest, ResumeAcceptsOnlyIterations) {
@@ -155,9 +136,7 @@ TEST(TrainTest, RobotResumeEqualsUninterruptedBitForBit) {
   EXPECT_GT(w.last.counters.env_steps, 0u);
   train_new_run(hopper_config(1), parts.string(), {.quiet = true});
   resume_run(parts.string(), {"iterations=3"}, {.quiet = true});
-  expect_same_run_state((whole / "checkpoint.h5").string(), (parts / "checkpoint.h5").string());
-  EXPECT_EQ(metrics_without_time(whole / "metrics.csv"),
-            metrics_without_time(parts / "metrics.csv"));
+  expect_same_run(whole, parts);
   EXPECT_THAT(read_text(whole / "config.yaml"), HasSubstr("type: cvt"));
 }
 

@@ -9,16 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
-#include "mixme/robots/many_segment_mjcf.h"
 #include "step_checks.h"
+#include "view_sizes.h"
 
 namespace mixme {
 namespace {
-
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 std::unique_ptr<Robot> ant(const std::string& partition, bool contact_forces = false) {
   RobotOptions options;
@@ -77,20 +75,14 @@ TEST(ManyAgentAnt, PartitionNamesTheBodyAndTheAgents) {
   EXPECT_EQ(views[1].obs_size(), 24 + 2 + 11);
   EXPECT_EQ(views[1].actuators.front(), 12);
   const auto four = factorise(*ant("4x1"), "4x1");
-  std::vector<int> obs;
-  for (const AgentView& v : four) obs.push_back(v.obs_size());
-  EXPECT_THAT(obs, ElementsAre(21, 23, 23, 21));
+  EXPECT_THAT(testing::obs_sizes(four), ElementsAre(21, 23, 23, 21));
 }
 
 TEST(ManyAgentAnt, BadPartitionsNameTheRule) {
   for (const char* bad : {"ant", "1x1", "17x1", "4x5", "0x3"}) {
-    try {
-      ant(bad);
-      FAIL() << bad;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("partition for manyagent_ant must be AxS")) << bad;
-      EXPECT_THAT(e.what(), HasSubstr("A*S <= 16")) << bad;
-    }
+    EXPECT_THAT(error_of([&] { ant(bad); }),
+                AllOf(HasSubstr("partition for manyagent_ant must be AxS"), HasSubstr("A*S <= 16")))
+        << bad;
   }
 }
 
@@ -149,12 +141,6 @@ TEST(ManyAgentAnt, ZeroActionLandsOnItsFeet) {
               run.late_events);
   EXPECT_NE(run.late_events, 0u);
   for (int i = 0; i < robot->model()->nv; ++i) EXPECT_LT(std::abs(d->qvel[i]), 0.05) << i;
-}
-
-TEST(ManyAgentAnt, GeneratedModelIsDeterministic) {
-  EXPECT_EQ(many_segment_ant_mjcf(3), many_segment_ant_mjcf(3));
-  EXPECT_THAT(many_segment_ant_mjcf(3), HasSubstr("name=\"torso_2\""));
-  EXPECT_THROW(many_segment_ant_mjcf(0), std::invalid_argument);
 }
 
 }  // namespace

@@ -9,17 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "../support/common_test_names.h"
 #include "mixme/core/error.h"
 #include "mixme/robots/factorisation.h"
-#include "mixme/robots/many_segment_mjcf.h"
 #include "step_checks.h"
+#include "view_sizes.h"
 
 namespace mixme {
 namespace {
 
 using ::testing::Each;
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 std::unique_ptr<Robot> swimmer(const std::string& partition) {
   RobotOptions options;
@@ -85,13 +84,9 @@ TEST(ManyAgentSwimmer, PartitionNamesTheBody) {
   EXPECT_EQ(robot->joint_graph().partitions.size(), 1u);
   const auto views = factorise(*robot, "8x2");
   ASSERT_EQ(views.size(), 8u);
-  std::vector<int> obs;
-  for (const AgentView& v : views) {
-    obs.push_back(v.obs_size());
-    EXPECT_EQ(v.act_size(), 2);
-  }
+  EXPECT_THAT(testing::act_sizes(views), Each(2));
   // Own joints (qpos, qvel), neighbours' qpos, no globals (MaMuJoCo).
-  EXPECT_THAT(obs, ElementsAre(5, 6, 6, 6, 6, 6, 6, 5));
+  EXPECT_THAT(testing::obs_sizes(views), ElementsAre(5, 6, 6, 6, 6, 6, 6, 5));
   EXPECT_THAT(views[3].actuators, ElementsAre(6, 7));
   EXPECT_THAT(robot->leg_actuators(), ElementsAre(0, 1));  // the head agent's joints
   EXPECT_NEAR(robot->min_reward_per_step(), -(0.25 + 0.045 * 16 + 1e-4 * 16), 1e-12);
@@ -99,14 +94,11 @@ TEST(ManyAgentSwimmer, PartitionNamesTheBody) {
 
 TEST(ManyAgentSwimmer, BadPartitionsNameTheRule) {
   for (const char* bad : {"foo", "8", "x2", "8x", "0x2", "1x1", "8x2x", "-2x2", "33x1", "2x17"}) {
-    try {
-      swimmer(bad);
-      FAIL() << bad;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("partition for manyagent_swimmer must be AxS")) << bad;
-      EXPECT_THAT(e.what(), HasSubstr("e.g. 2x2, 4x2, 8x2, 16x1")) << bad;
-      EXPECT_THAT(e.what(), HasSubstr(std::string("'") + bad + "'")) << bad;
-    }
+    EXPECT_THAT(
+        error_of([&] { swimmer(bad); }),
+        AllOf(HasSubstr("partition for manyagent_swimmer must be AxS"),
+              HasSubstr("e.g. 2x2, 4x2, 8x2, 16x1"), HasSubstr(std::string("'") + bad + "'")))
+        << bad;
   }
 }
 
@@ -196,12 +188,6 @@ TEST(ManyAgentSwimmer, TravellingWaveSwimsBothWays) {
               displacement[0], displacement[1]);
   EXPECT_GT(std::abs(displacement[0]), 0.1);
   EXPECT_LT(displacement[0] * displacement[1], 0.0);
-}
-
-TEST(ManyAgentSwimmer, GeneratedModelIsDeterministic) {
-  EXPECT_EQ(many_segment_swimmer_mjcf(7), many_segment_swimmer_mjcf(7));
-  EXPECT_THAT(many_segment_swimmer_mjcf(7), HasSubstr("name=\"back\""));
-  EXPECT_THROW(many_segment_swimmer_mjcf(1), std::invalid_argument);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,10 +22,15 @@
 
 namespace mixme::test_support {
 
-// root/name, removed first so that a test starts from nothing; created if `create`.
-inline std::filesystem::path fresh_subdir(const UniqueTempDir& root, const std::string& name,
+// <suite's scratch root>/name, removed first so that a test starts from nothing; created if
+// `create`. A suite's root is a UniqueTempDir("<suite>") of this test program, made on first use
+// and removed at exit (tests of one program run one at a time).
+inline std::filesystem::path fresh_subdir(const std::string& suite, const std::string& name,
                                           bool create = false) {
-  const std::filesystem::path dir = root.path() / name;
+  static std::map<std::string, std::unique_ptr<UniqueTempDir>> roots;
+  std::unique_ptr<UniqueTempDir>& root = roots[suite];
+  if (!root) root = std::make_unique<UniqueTempDir>(suite);
+  const std::filesystem::path dir = root->path() / name;
   std::filesystem::remove_all(dir);
   if (create) std::filesystem::create_directories(dir);
   return dir;
@@ -106,6 +113,13 @@ inline void expect_same_run_state(const std::string& a_path, const std::string& 
   EXPECT_EQ(a.config_yaml, b.config_yaml);
   expect_same_archive(a, b);
   EXPECT_TRUE(a.gradient_state == b.gradient_state) << "the gradient states differ";
+}
+
+// Two run folders ended in the same state: their checkpoint.h5 (expect_same_run_state) and
+// their metrics.csv but the wall time (metrics_without_time).
+inline void expect_same_run(const std::filesystem::path& a, const std::filesystem::path& b) {
+  expect_same_run_state((a / "checkpoint.h5").string(), (b / "checkpoint.h5").string());
+  EXPECT_EQ(metrics_without_time(a / "metrics.csv"), metrics_without_time(b / "metrics.csv"));
 }
 
 }  // namespace mixme::test_support
