@@ -16,17 +16,13 @@
 #include "mixme/core/rng.h"
 #include "mixme/policy/mlp.h"
 #include "mixme/policy/mlp_shape.h"
+#include "small_spread_options.h"
 
 namespace mixme {
 namespace {
 
 ParticleTaskOptions options(std::size_t n, SpreadActions actions = SpreadActions::kContinuous) {
-  ParticleTaskOptions o;
-  o.agents = n;
-  o.actions = actions;
-  o.hidden = {16};
-  o.threads = 1;
-  return o;
+  return test_support::small_spread_options(n, actions);
 }
 
 TeamBatch random_teams(const ParticleTask& task, std::size_t count, std::uint64_t seed) {

@@ -9,16 +9,14 @@
 
 #include "mixme/core/rng.h"
 #include "mixme/particles/particle_task.h"
+#include "small_spread_options.h"
 
 namespace mixme {
 namespace {
 
 ParticleTaskOptions options(std::size_t n, bool single = false) {
-  ParticleTaskOptions o;
-  o.agents = n;
+  ParticleTaskOptions o = test_support::small_spread_options(n, SpreadActions::kContinuous, 2);
   o.single_agent = single;
-  o.hidden = {16};
-  o.threads = 2;
   return o;
 }
 

@@ -83,13 +83,12 @@ TransitionLayout particle_transition_layout(const ParticleTaskOptions& options);
 // and its world's buffers.
 std::uint64_t particle_thread_bytes(const ParticleTaskOptions& options);
 
-// One thread's episode machinery: the world, the team's MLPs and buffers, sized once.
+// One thread's episode machinery: the world, the team's MLPs and buffers, sized once (not
+// copyable: it owns them through its Impl).
 class SpreadEpisodeRunner {
  public:
   explicit SpreadEpisodeRunner(const ParticleTaskOptions& options);
   ~SpreadEpisodeRunner();
-  SpreadEpisodeRunner(const SpreadEpisodeRunner&) = delete;
-  SpreadEpisodeRunner& operator=(const SpreadEpisodeRunner&) = delete;
 
   // Loads a team (layout of particle_task_spec(options)).
   void set_team(const Gene* team);

@@ -84,13 +84,12 @@ TransitionLayout RobotTask::transition_layout() const {
 RobotTask::RobotTask(const RobotTaskOptions& options) : options_(options) {
   robot_ = build_robot(options_);
   RobotTaskShape shape = describe(options_, *robot_);
-  RolloutOptions rollout;
-  rollout.episode_length = options_.episode_length;
-  rollout.hidden = options_.hidden;
-  rollout.threads = options_.threads;
-  rollout.episodes = options_.episodes;
-  rollout.descriptor = options_.descriptor;
-  rollout.reset_states = options_.reset_states;
+  const RolloutOptions rollout{.episode_length = options_.episode_length,
+                               .hidden = options_.hidden,
+                               .threads = options_.threads,
+                               .episodes = options_.episodes,
+                               .descriptor = options_.descriptor,
+                               .reset_states = options_.reset_states};
   evaluator_ = std::make_unique<RolloutEvaluator>(robot_, std::move(shape.views), rollout);
   spec_ = std::move(shape.spec);
 }

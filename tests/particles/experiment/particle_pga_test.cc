@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "../../support/run_fixtures.h"
-#include "../../support/unique_temp_dir.h"
 #include "mixme/core/error.h"
 #include "mixme/experiment/checkpoint.h"
 #include "mixme/experiment/config.h"
@@ -55,8 +54,7 @@ ExperimentConfig spread_pga(const std::string& method, std::uint64_t iterations,
 }
 
 fs::path fresh_dir(const std::string& name) {
-  static const test_support::UniqueTempDir root("particle_pga");
-  return test_support::fresh_subdir(root, name);
+  return test_support::fresh_subdir("particle_pga", name);
 }
 
 const PgaLearner& learner_of(const Experiment& exp) {
