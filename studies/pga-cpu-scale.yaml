@@ -29,7 +29,9 @@
 # methods' episodes all ran to full length (no falls) the evaluations would cost at most
 # hopper 250, walker2d 264 core-s per unit, and the study ~7.9 core-hours.
 # Disk: a PGA unit's checkpoint holds its replay buffer (1e6 rows of 312-588 bytes), so the
-# run folders under runs/pga-cpu-scale/ take up to ~18 GB (docs/PERFORMANCE.md).
+# run folders under runs/pga-cpu-scale/ would take up to ~18 GB (docs/PERFORMANCE.md);
+# keep_checkpoints: false deletes each unit's checkpoint.h5 once the unit is recorded (its
+# results keep what docs/PGA.md reads), so at most one unit's buffer is on disk at a time.
 name: pga-cpu-scale
 description: PGA-ME for teams at CPU scale, Mix-ME vs Mix-PGA-ME vs multi-agent PGA-ME vs single-agent PGA-ME, 3 robots x 4 methods x 5 seeds
 robots: [hopper, walker2d, halfcheetah]
@@ -45,3 +47,4 @@ budget:
 correction:
   episodes: 8
   max_step_share: 0.45
+keep_checkpoints: false
