@@ -23,7 +23,7 @@
 # 7,200 core-s = 2.0 core-hours, leaving half of the cap for the load the study runs under.
 # Measured (summary.json): the 90 units of N <= 24 took 0.84 core-hours; N = 24 units 96-148
 # core-s each with correction. N = 48 costs about 4x N = 24 (N MLPs of 6N inputs): ~500 core-s
-# a unit, ~2.1 core-hours for 15, so ~2.9 of the 4 in all. Its archives are 4.3 GB each
+# a unit, ~2.1 core-hours for 15, so ~2.9 of the 4 in all (measured: 1.73, 2.57 in all). Its archives are 4.3 GB each
 # (1024 cells x 48 MLPs of 23k genes), 65 GB for 15 units: keep_checkpoints: false deletes a
 # unit's checkpoint.h5 once it is recorded (the results keep what the report reads).
 name: particles-scaling
