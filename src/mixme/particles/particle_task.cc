@@ -139,6 +139,7 @@ struct SpreadEpisodeRunner::Impl {
   hwy::AlignedFreeUniquePtr<float[]> obs_f;  // every agent's observation, agent-major
   std::vector<double> actions;               // [N x 5]
   std::vector<double> sums;                  // descriptor accumulators
+  TransitionShape rows;                      // particle_transition_layout's (empty: discrete)
 };
 
 SpreadEpisodeRunner::SpreadEpisodeRunner(const ParticleTaskOptions& options)
@@ -158,6 +159,7 @@ SpreadEpisodeRunner::SpreadEpisodeRunner(const ParticleTaskOptions& options)
   std::fill(impl_->obs_f.get(), impl_->obs_f.get() + options_.agents * obs, 0.0f);
   impl_->actions.assign(options_.agents * C::kActionSize, 0.0);
   impl_->sums.assign(options_.agents, 0.0);
+  impl_->rows = particle_transition_layout(options_).shape;
 }
 
 SpreadEpisodeRunner::~SpreadEpisodeRunner() = default;
@@ -216,10 +218,9 @@ double SpreadEpisodeRunner::play(Rng& rng, double* descriptor, double terms[2],
   double spread = 0.0, colliding = 0.0;
   double fitness = 0.0, distance_term = 0.0, collision_term = 0.0;
   const std::vector<double>& p = world_.agent_pos();
-  TransitionShape sh;
+  const TransitionShape& sh = impl_->rows;
   if (record != nullptr) {
-    sh = particle_transition_layout(options_).shape;
-    if (sh.row() == 0) throw InputError("simple_spread: discrete actions record no transitions");
+    if (sh.state == 0) throw InputError("simple_spread: discrete actions record no transitions");
     record->shape = sh;
     record->rows.reserve(record->rows.size() + static_cast<std::size_t>(steps) * sh.row());
   }
