@@ -6,10 +6,11 @@ import math
 import os
 import re
 from collections import OrderedDict
-from typing import Optional
+from typing import Optional, Sequence
 
 import numpy as np
 
+from .budget import budget_section
 from .claims import PAPER, build_claims
 from .constants import (
     ALPHA, CONFIDENCE, END_WINDOW, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT,
@@ -140,7 +141,7 @@ def cost_lines(study: Study) -> list:
                 est += unit_core_seconds(same) / len(same)
             else:
                 unknown += 1
-        recorded = total_train + total_gen
+        recorded = total_train + total_gen + total_cor
         lines[-1] += (f"Estimated cost of {len(pending) - unknown} of the {len(pending)} "
                       f"pending units (the mean of the finished units of the same robot and "
                       f"method, else of the same robot, else of the same method): "
@@ -531,7 +532,9 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
                   command: str, notes: dict, deviations: Optional[str],
                   alpha: float = ALPHA, variant: Optional[Study] = None,
                   variant_policy: Optional[Study] = None, variant_notes: Optional[dict] = None,
-                  variant_deviations: Optional[str] = None) -> str:
+                  variant_deviations: Optional[str] = None,
+                  budget_points: Sequence = ()) -> str:
+    """budget_points: (study, budget_ratios) of the main study's budget points."""
     claims = build_claims(study, policy, alpha)
     out_dir = os.path.dirname(os.path.abspath(out_path))
 
@@ -549,7 +552,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
             policies.append(p)
     example_unit = next(iter(study.pending + study.expected + [u.unit_id for u in study.units]),
                         "ant/mixme/seed3")
-    everything = [study] + ([variant] if variant else []) + policies
+    points = [b for b, _ in budget_points]
+    everything = [study] + ([variant] if variant else []) + policies + points
     latest = max((str(u.summary.get("finished_utc") or "") for s in everything
                   for u in s.units), default="")
     commits = sorted({str(u.summary["commit"]) for u in study.units if u.summary.get("commit")})
@@ -576,6 +580,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
              f"variant study"] if variant else []),
           *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
             f"policy-size study" for p in policies],
+          *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
+            f"budget point" for p in points],
           f"{command}   # this report", "```", "",
           "## Protocol and cost", ""]
     L += study_header_lines(study)
@@ -586,6 +592,9 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
     if variant:
         L += [f"Variant study `{variant.name}`:", "", *study_header_lines(variant), "",
               *cost_lines(variant), ""]
+    for p in points:
+        L += [f"Budget point `{p.name}`: its cost and protocol are in its section "
+              f"(\"Budget point\"), {hours(unit_core_seconds(p.units))} core-hours so far.", ""]
     total = sum(unit_core_seconds(s.units) for s in everything)
     if len(everything) > 1:
         L += [f"All {len(everything)} studies together: {hours(total)} core-hours "
@@ -662,6 +671,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
             L.append(f"| {c.number}. {c.text} | {c.verdict} | {v.verdict} |")
         L.append("")
     L += claim_sections(claims, study, policy, notes)
+    for p, ratios in budget_points:
+        L += budget_section(p, study, ratios, link(f"budget_{p.name}"), alpha)
     L += ["## Deviations the results depend on", ""]
     L += [deviations.strip() if deviations else
           f"No deviations file (studies/{study.name}-deviations.md) was found.", ""]

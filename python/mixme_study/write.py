@@ -10,6 +10,7 @@ from .constants import ALPHA, PLAN_FILE, REPORT
 from .errors import StudyError
 from .figures import (
     figure_generalisation, figure_learning_curves, figure_policy_size, figure_relative)
+from .budget import budget_ratios, figure_budget
 from .gradient import report_gradient
 from .report import protocol_of, read_notes, render_report
 from .scaling import report_scaling
@@ -76,7 +77,11 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
     # states), else the first; a second non-policy-size study is the variant
     main_study = next((s for s in mains if protocol_of(s) == "per_slot"),
                       mains[0] if mains else studies[0])
-    variant = next((s for s in mains if s is not main_study), None)
+    # a budget point: main's units of some robots with more iterations, nothing else changed
+    budget_points = [(s, budget_ratios(s, main_study)) for s in mains if s is not main_study]
+    budget_points = [(s, r) for s, r in budget_points if r]
+    variant = next((s for s in mains if s is not main_study and
+                    not any(s is b for b, _ in budget_points)), None)
 
     def policy_for(s):
         same = [p for p in policies if protocol_of(p) == protocol_of(s)]
@@ -98,6 +103,11 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
         png = next((p for p in written if p.endswith(".png")), None)
         if png:
             figures[name] = png
+    for point, ratios in budget_points:
+        png = next((p for p in figure_budget(point, main_study, figures_dir, ratios)
+                    if p.endswith(".png")), None)
+        if png:
+            figures[f"budget_{point.name}"] = png
 
     def notes_of(s):
         sdir = _studies_dir(s.folder, studies_dir)
@@ -112,7 +122,7 @@ def report(results: list, out: str, figures_dir: str, x: str = "env_steps",
     plans = " ".join(f"--plan {PLAN_FILE.format(plan=x.name)}" for x in studies)
     command = REPORT.format(plans=plans, out=out, figures=figures_dir)
     text = render_report(main_study, policy, figures, out, command, notes, deviations, alpha,
-                         variant, variant_policy, vnotes, vdeviations)
+                         variant, variant_policy, vnotes, vdeviations, budget_points)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as f:
         f.write(text)

@@ -2,16 +2,18 @@
 # pandas, numpy and yaml. The tests build their own synthetic results folders in temporary
 # directories; no mixme binary is needed. test_study.py: the main report (RESULTS.md);
 # test_scaling.py: the scaling report (docs/SCALING.md); test_gradient.py: the gradient report
-# (docs/PGA.md).
+# (docs/PGA.md); test_budget.py: RESULTS.md's budget point.
 include(${PROJECT_SOURCE_DIR}/cmake/MixmePythonTests.cmake)
 mixme_python_lacks(_mixme_study_python_missing "study tests" matplotlib pandas numpy yaml pytest)
 if(NOT _mixme_study_python_missing)
   # One ctest per test class (study_python.<Name>, study_scaling_python.<Name>,
-  # study_gradient_python.<Name>).
+  # study_gradient_python.<Name>, study_budget_python.<Name>).
   mixme_pytest_classes(study_python ${CMAKE_CURRENT_LIST_DIR}/test_study.py LABELS study)
   mixme_pytest_classes(study_scaling_python ${CMAKE_CURRENT_LIST_DIR}/test_scaling.py
                        LABELS study)
   mixme_pytest_classes(study_gradient_python ${CMAKE_CURRENT_LIST_DIR}/test_gradient.py
+                       LABELS study)
+  mixme_pytest_classes(study_budget_python ${CMAKE_CURRENT_LIST_DIR}/test_budget.py
                        LABELS study)
 endif()
 # A recorded paper-protocol unit of each robot rerun from its config.yaml (about a minute once

@@ -127,8 +127,17 @@ def write_plan_files(root, plan, header=""):
     with open(os.path.join(root, "plan.yaml"), "w") as f:
         f.write(text)
     variants = plan.get("variants") or {}
+    budget = plan.get("budget") or {}
+    reset = (plan.get("set") or {}).get("reset_states", "per_episode")
+
+    def settings(robot):  # what the C++ driver writes per unit (study_units.cc)
+        b = budget.get(robot) or {}
+        return {"iterations": int(b.get("iterations", ITERATIONS)),
+                "batch_size": int(b.get("batch_size", BATCH)),
+                "episode_length": int(b.get("episode_length", EPISODE)),
+                "hidden": [64, 64], "reset_states": reset}
     units = [{"id": f"{r}/{m}-{v}/seed{s}" if v else f"{r}/{m}/seed{s}", "robot": r, "method": m,
-              "variant": v, "seed": s}
+              "variant": v, "seed": s, **settings(r)}
              for s in plan["seeds"] for r in plan["robots"] for m in plan["methods"]
              for v in (list(variants) or [""])]
     gen = plan.get("generalisation")
