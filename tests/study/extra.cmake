@@ -15,6 +15,10 @@ if(NOT _mixme_study_python_missing)
                        LABELS study)
   mixme_pytest_classes(study_budget_python ${CMAKE_CURRENT_LIST_DIR}/test_budget.py
                        LABELS study)
+  # RESULTS.md, docs/SCALING.md and docs/PGA.md rebuilt from the committed results/ into a
+  # temporary folder, byte for byte against the committed files (figures included)
+  mixme_pytest_classes(study_committed_reports ${CMAKE_CURRENT_LIST_DIR}/test_committed_reports.py
+                       LABELS study)
 endif()
 # A recorded paper-protocol unit of each robot rerun from its config.yaml (about a minute once
 # all five robots are recorded: their CVTs): label "long", run by CI.
