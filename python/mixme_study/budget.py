@@ -17,7 +17,7 @@ from typing import Optional
 import numpy as np
 
 from .constants import ALPHA, CONFIDENCE, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT
-from .curves import Trend, mean_band, seed_curves
+from .curves import Trend
 from .groups import colour_of, group_label, group_sort_key
 from .stats import holm, t_cdf, t_interval, t_power
 from .units import Study, plan_methods, plan_robots, plan_seeds, plan_variants
@@ -387,7 +387,7 @@ def answer_line(ms: list) -> str:
 
 def figure_budget(point: Study, main: Study, out_dir: str, ratios: dict) -> list:
     """The point's learning curves against evaluations, the main budget marked."""
-    from .figures import _save, plt
+    from .figures import _save, plot_mean_band, plt, style_curve_axes
     robots = [r for r in plan_robots(point.plan) if point.select(r)]
     if not robots:
         return []
@@ -406,21 +406,13 @@ def figure_budget(point: Study, main: Study, out_dir: str, ratios: dict) -> list
                 units = [u for u in point.select(robot, g) if metric in u.metrics.columns]
                 if not units:
                     continue
-                grid, table = seed_curves(units, "evaluations", metric)
-                mean, lo, hi = mean_band(table)
-                colour = colour_of(g, groups)
-                ax.plot(grid, mean, color=colour, lw=1.5,
-                        label=f"{group_label(g)} (n={len(units)})")
-                if len(units) > 1:
-                    ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
+                plot_mean_band(ax, units, "evaluations", metric, colour_of(g, groups),
+                               group_label(g))
             if at is not None:
                 ax.axvline(at, color="k", ls="--", lw=0.8,
                            label="main budget" if col == 0 else None)
-            ax.set_title(f"{robot} at {budget_label(ratios[robot])}: {label}")
-            ax.set_xlabel("evaluations")
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-            ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+            style_curve_axes(ax, f"{robot} at {budget_label(ratios[robot])}: {label}",
+                             "evaluations", label)
         axes[row][0].legend(fontsize="small")
     fig.tight_layout()
     return _save(fig, out_dir, f"budget_{point.name}", "study-budget")

@@ -32,6 +32,25 @@ def _save(fig, out_dir: str, name: str, kind: str) -> list:
     return mp.save_figure(fig, out_dir, name, kind, formats=FIGURE_FORMATS)
 
 
+def plot_mean_band(ax, units: list, x: str, metric: str, colour: str, label: str) -> None:
+    """The units' mean curve of `metric` against `x` with its 95% t band (none for one unit),
+    labelled "<label> (n=<units>)"."""
+    grid, table = seed_curves(units, x, metric)
+    mean, lo, hi = mean_band(table)
+    ax.plot(grid, mean, color=colour, lw=1.5, label=f"{label} (n={len(units)})")
+    if len(units) > 1:
+        ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
+
+
+def style_curve_axes(ax, title: str, x_label: str, y_label: str) -> None:
+    """Title, axis labels, a light grid and scientific tick labels of a learning-curve panel."""
+    ax.set_title(title)
+    ax.set_xlabel(x_label)
+    ax.set_ylabel(y_label)
+    ax.grid(alpha=0.3)
+    ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+
+
 def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> list:
     robots = [r for r in study.robots() if study.select(r)]
     if not robots:
@@ -49,20 +68,10 @@ def figure_learning_curves(study: Study, out_dir: str, x: str = "env_steps") -> 
                 units = study.select(robot, g)
                 if not units:
                     continue
-                grid, table = seed_curves(units, x, metric)
-                mean, lo, hi = mean_band(table)
-                colour = colour_of(g, groups)
-                ax.plot(grid, mean, color=colour, lw=1.5, label=f"{group_label(g)} "
-                        f"(n={len(units)})")
-                if len(units) > 1:
-                    ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
+                plot_mean_band(ax, units, x, metric, colour_of(g, groups), group_label(g))
             agents = study.agents(robot)
-            ax.set_title(f"{robot} ({agents} agents): {label}" if agents else
-                         f"{robot}: {label}")
-            ax.set_xlabel(x_label)
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-            ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+            style_curve_axes(ax, f"{robot} ({agents} agents): {label}" if agents else
+                             f"{robot}: {label}", x_label, label)
         axes[row][0].legend(fontsize="small")
     fig.tight_layout()
     return _save(fig, out_dir, "learning_curves", "study-curves")

@@ -17,8 +17,7 @@ from .claims import metric_comparison
 from .constants import (
     ALPHA, CONFIDENCE, EQUIVALENCE_SD, GRADIENT_METHODS, METRICS, MIN_SEEDS, PLAN_FILE,
     POWER_EFFECT, REPORT, RUN_STUDY, RUN_UNIT)
-from .curves import mean_band, seed_curves
-from .figures import _save, plt
+from .figures import _save, plot_mean_band, plt, style_curve_axes
 from .groups import colour_of, group_label
 from .report import (
     PROTOCOL_LABELS, corrected_line, fmt, fmt_ci, fmt_pct, hours, offset_line,
@@ -397,20 +396,10 @@ def figure_curves(study: Study, out_dir: str, x: str = "env_steps") -> tuple:
                     column = CORE_X
                 if not units:
                     continue
-                grid, table = seed_curves(units, column, metric)
-                mean, lo, hi = mean_band(table)
-                colour = colour_of(g, groups)
-                ax.plot(grid, mean, color=colour, lw=1.5,
-                        label=f"{group_label(g)} (n={len(units)})")
-                if len(units) > 1:
-                    ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
+                plot_mean_band(ax, units, column, metric, colour_of(g, groups), group_label(g))
             agents = study.agents(robot)
-            ax.set_title(f"{robot} ({agents} agents): {label}" if agents else
-                         f"{robot}: {label}")
-            ax.set_xlabel(x_label)
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-            ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+            style_curve_axes(ax, f"{robot} ({agents} agents): {label}" if agents else
+                             f"{robot}: {label}", x_label, label)
         axes[row][0].legend(fontsize="small")
     fig.tight_layout()
     name = "learning_curves_core_seconds" if x == "core_seconds" else "learning_curves"

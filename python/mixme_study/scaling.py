@@ -13,8 +13,8 @@ import numpy as np
 from .constants import (
     ALPHA, BOOTSTRAP_SEED, END_WINDOW, EXTRA_COLOURS, METHOD_COLOURS, METHOD_ORDER, METRICS,
     MIN_SEEDS, PLAN_FILE, REPORT, RUN_STUDY, RUN_UNIT)
-from .curves import mean_band, pair_trend, seed_curves
-from .figures import _save, plt
+from .curves import pair_trend
+from .figures import _save, plot_mean_band, plt, style_curve_axes
 from .groups import group_label
 from .report import (
     fmt, fmt_ci, fmt_pct, hours, pending_section, plan_summary_lines, unit_core_seconds, unit_list)
@@ -265,18 +265,11 @@ def figure_scaling_curves(study: Study, out_dir: str, x: str = "env_steps") -> l
                 units = pt.units[m]
                 if not units:
                     continue
-                grid, table = seed_curves(units, x, metric)
-                mean, lo, hi = mean_band(table)
-                colour = METHOD_COLOURS.get(m, EXTRA_COLOURS[0])
-                ax.plot(grid, mean, color=colour, lw=1.5,
-                        label=f"{group_label(m)} (n={len(units)})")
-                if len(units) > 1:
-                    ax.fill_between(grid, lo, hi, color=colour, alpha=0.2, lw=0)
-            ax.set_title(f"{pt.agents} agents ({pt.variant}): {label}")
-            ax.set_xlabel({"env_steps": "environment steps", "evaluations": "evaluations"}[x])
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-            ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
+                plot_mean_band(ax, units, x, metric, METHOD_COLOURS.get(m, EXTRA_COLOURS[0]),
+                               group_label(m))
+            style_curve_axes(ax, f"{pt.agents} agents ({pt.variant}): {label}",
+                             {"env_steps": "environment steps", "evaluations": "evaluations"}[x],
+                             label)
         axes[row][0].legend(fontsize="small")
     fig.tight_layout()
     return _save(fig, out_dir, "scaling_curves", "study-curves")
