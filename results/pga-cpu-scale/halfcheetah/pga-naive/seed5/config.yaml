@@ -1,0 +1,70 @@
+env: halfcheetah
+task: ""
+method: pga-naive
+partition: ""
+seed: 5
+iterations: 100
+batch_size: 256
+initial_batch_size: 0
+checkpoint_every: 10
+checkpoint_seconds: 60.0
+eta: 128.0
+mutation_rate: 0.1
+gene_low: -0.5
+gene_high: 0.5
+iso_sigma: 0.001
+line_sigma: 0.1
+gaussian:
+  sigma: 0.005
+sbx:
+  eta: 15.0
+  rate: 0.5
+pg:
+  steps: 10.0
+  learning_rate: 0.001
+  batch: 64.0
+  agents: 0.0
+td3:
+  critic_steps: 100.0
+  batch: 128.0
+  hidden: 256.0
+  critic_lr: 3e-04
+  actor_lr: 3e-04
+  discount: 0.99
+  tau: 0.005
+  noise: 0.2
+  noise_clip: 0.5
+  policy_delay: 2.0
+  buffer: 1e+06
+mix:
+  mutation: 0.25
+  isoline: 0.25
+  crossover: 0.0
+  gaussian: 0.0
+  sbx: 0.0
+  pg: 0.5
+archive:
+  type: cvt
+  cells: 4096
+  grid_shape: []
+  low: [0.0, 0.0]
+  high: [1.0, 1.0]
+  cvt_samples: 50000
+episode_length: 300
+policy:
+  hidden: [64, 64]
+threads: 1
+episodes: 1
+contact_forces: false
+robot:
+  integrator: default
+descriptor: feet_contact
+reward: forward
+reset_states: per_episode
+dimension: 0
+agents: 0
+memory_limit: auto
+particles:
+  actions: continuous
+  local_ratio: 0.5
+  descriptor: landmark_distance
