@@ -16,13 +16,15 @@ from typing import Optional
 
 import numpy as np
 
+from .claims import max_fitness_key
 from .constants import ALPHA, CONFIDENCE, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT
 from .curves import Trend
 from .groups import colour_of, group_label, group_sort_key
 from .stats import holm, t_cdf, t_interval, t_power
 from .units import Study, plan_methods, plan_robots, plan_seeds, plan_variants
 from .verdicts import (
-    A_HIGHER, B_HIGHER, EQUAL, INCONCLUSIVE, QUANTITY_LABELS, Comparison, measure, unit_value)
+    A_HIGHER, B_HIGHER, EQUAL, INCONCLUSIVE, QUANTITY_LABELS, Comparison, finals, measure,
+    unit_value)
 
 
 # the quantities whose ordering is tested (max fitness: corrected where every unit of both
@@ -124,18 +126,6 @@ def changes(point_units: list, main_units: list, key: str) -> np.ndarray:
     return v[np.isfinite(v)]
 
 
-def _key(quantity: str, units: list) -> str:
-    if quantity == "max_fitness" and units and all(
-            math.isfinite(unit_value(u, "corrected.max_fitness")) for u in units):
-        return "corrected.max_fitness"
-    return quantity
-
-
-def _finals(units: list, key: str) -> np.ndarray:
-    v = np.array([unit_value(u, key) for u in units], dtype=float)
-    return v[np.isfinite(v)]
-
-
 def method_pairs(methods: list) -> list:
     """(A, B) with A the later method of METHOD_ORDER: naive vs single, mixme vs single, mixme
     vs naive."""
@@ -167,12 +157,12 @@ def movements(point: Study, main: Study, alpha: float = ALPHA) -> list:
             ready = not _waiting(point, robot, (a, b), seeds) and \
                 not _waiting(main, robot, (a, b), seeds)
             for q in TESTED:
-                key = _key(q, pa + pb + ma + mb)
+                key = max_fitness_key(pa + pb, ma + mb) if q == "max_fitness" else q
                 label = QUANTITY_LABELS.get(key, key)
-                at_main = measure(Comparison(robot, key, a, b, "direction", _finals(ma, key),
-                                             _finals(mb, key), NO_TREND, label=label))
-                at_point = measure(Comparison(robot, key, a, b, "direction", _finals(pa, key),
-                                              _finals(pb, key), NO_TREND, label=label))
+                at_main = measure(Comparison(robot, key, a, b, "direction", finals(ma, key),
+                                             finals(mb, key), NO_TREND, label=label))
+                at_point = measure(Comparison(robot, key, a, b, "direction", finals(pa, key),
+                                              finals(pb, key), NO_TREND, label=label))
                 change = measure(Comparison(robot, key, a, b, "direction",
                                             changes(pa, ma, key), changes(pb, mb, key),
                                             NO_TREND, relative=False,
@@ -326,8 +316,8 @@ def values_rows(point: Study, main: Study, robot: str, label: str) -> list:
             pu, mu = point.select(robot, g), main_units(main, point, robot, g)
             pct = key == "offset_share"
             L.append(f"| {QUANTITY_LABELS.get(key, key)} | {group_label(g)} | "
-                     f"{value_cell(_finals(mu, key), pct)} | "
-                     f"{value_cell(_finals(pu, key), pct)} | "
+                     f"{value_cell(finals(mu, key), pct)} | "
+                     f"{value_cell(finals(pu, key), pct)} | "
                      f"{value_cell(changes(pu, mu, key), pct)} |")
     return L
 
