@@ -34,6 +34,9 @@ EQUIVALENCE_SD = 1.0     # TOST margin: one pooled seed standard deviation (docs
 POWER_EFFECT = 1.5       # the standardised effect d at which the report states the power
 
 
+RERUN_BUDGET_CORE_HOURS = 18.0   # the paper-protocol rerun and its follow-ups together (issue 20)
+
+
 CURVE_POINTS = 200
 
 

@@ -14,7 +14,7 @@ from .budget import budget_section
 from .claims import PAPER, build_claims
 from .constants import (
     ALPHA, CONFIDENCE, END_WINDOW, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT,
-    RUN_STUDY, RUN_UNIT)
+    RERUN_BUDGET_CORE_HOURS, RUN_STUDY, RUN_UNIT)
 from .groups import group_label
 from .stats import t_interval, t_power, t_ppf
 from .units import Study, plan_methods, plan_robots, plan_seeds, plan_variants
@@ -101,6 +101,21 @@ def unit_core_seconds(units: list) -> float:
                for u in units)
 
 
+def pending_estimate(study: Study) -> tuple:
+    """(core-seconds, count without estimate) of the pending units: each costs the mean of
+    the finished units of the same robot and method, else of the same robot, else of the same
+    method (physics dominates the cost); a unit with none of these has no estimate."""
+    est, unknown = 0.0, 0
+    for pid in study.pending:
+        robot, group, _ = pid.split("/")
+        same = study.select(robot, group) or study.select(robot) or study.select(group=group)
+        if same:
+            est += unit_core_seconds(same) / len(same)
+        else:
+            unknown += 1
+    return est, unknown
+
+
 def cost_lines(study: Study) -> list:
     units = study.units
     if not units:
@@ -131,16 +146,7 @@ def cost_lines(study: Study) -> list:
     lines += ["", "Cells: core-hours of the finished units (their number). "]
     pending = study.pending
     if pending:
-        # physics dominates the cost: a unit of the same robot stands in for a method or
-        # variant with no finished unit yet, and the same method on another robot comes last
-        est, unknown = 0.0, 0
-        for pid in pending:
-            robot, group, _ = pid.split("/")
-            same = study.select(robot, group) or study.select(robot) or study.select(group=group)
-            if same:
-                est += unit_core_seconds(same) / len(same)
-            else:
-                unknown += 1
+        est, unknown = pending_estimate(study)
         recorded = total_train + total_gen + total_cor
         lines[-1] += (f"Estimated cost of {len(pending) - unknown} of the {len(pending)} "
                       f"pending units (the mean of the finished units of the same robot and "
@@ -411,6 +417,31 @@ def prefix_duplicates(policy: Study, main: Optional[Study]) -> list:
     return out
 
 
+def protocol_budget_lines(studies: list) -> list:
+    """The cost of the studies under the paper's protocol (the rerun and its follow-ups)
+    against the budget they share (RERUN_BUDGET_CORE_HOURS): measured plus estimated."""
+    ours = [s for s in studies if protocol_of(s) == "per_slot"]
+    if not ours:
+        return []
+    measured = sum(unit_core_seconds(s.units) for s in ours)
+    estimates = [pending_estimate(s) for s in ours]
+    est = sum(e for e, _ in estimates)
+    unknown = sum(u for _, u in estimates)
+    pending = sum(len(s.pending) for s in ours)
+    names = ", ".join(f"`{s.name}`" for s in ours)
+    line = (f"Under the paper's protocol ({names}): **{hours(measured)}** core-hours measured "
+            f"for {sum(len(s.units) for s in ours)} units")
+    if pending:
+        line += (f", about {hours(est)} more for {pending - unknown} of the {pending} pending "
+                 f"units (estimated as above)"
+                 + (f", {unknown} with no finished unit to estimate from" if unknown else ""))
+    line += (f": about {hours(measured + est)} core-hours in all"
+             + (" without those" if unknown else "")
+             + f", of the {RERUN_BUDGET_CORE_HOURS:g} these studies may spend (issue 20, "
+               f"docs/STUDY.md).")
+    return [line, ""]
+
+
 def protocol_of(study: Study) -> str:
     """'per_slot' (the paper's: reset states drawn once per batch slot, reused) or
     'per_episode' (a fresh state per episode): the units' summary.json reset_states (absent:
@@ -600,6 +631,7 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
         L += [f"All {len(everything)} studies together: {hours(total)} core-hours "
               f"(training, generalisation and corrected metrics, summary.json core_seconds).",
               ""]
+    L += protocol_budget_lines(everything)
     L += ["<details><summary>plan.yaml</summary>", "", "```yaml", study.plan_text.rstrip(),
           "```", "", "</details>", ""]
     pending = study.pending + [x for p in policies for x in p.pending]

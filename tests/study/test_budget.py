@@ -19,7 +19,7 @@ import pytest
 import make_study as ms
 from test_study import section, written_report
 from mixme_study.budget import best_tost_p, budget_ratios, movements, tost_reach_line
-from mixme_study.report import cost_lines, hours
+from mixme_study.report import cost_lines, hours, protocol_budget_lines
 from mixme_study.units import read_study
 
 METHODS = ["single", "naive", "mixme"]
@@ -241,3 +241,21 @@ class TestBudgetPoint:
         assert "Core-hours of the 2 finished units" in lines
         assert (f"{hours(4 * 70)} core-hours, so the study comes to about "
                 f"{hours(6 * 70)} core-hours.") in lines
+
+    def test_protocol_budget_sums_the_paper_protocol_studies(self):
+        # main: 6 finished units of 70 core-s; its budget point: 5 of 6 finished at 250
+        # (240 training + 10 correction), the pending one estimated from its own units; a
+        # study under the per-episode protocol is not counted
+        write_pair(self.main, self.point, values_from(lambda m, b: (100, 0.2, 10)), [1, 2],
+                   skip={("main-4x", "mixme", 2)})
+        fresh = os.path.join(self.tmp, "results", "fresh")
+        ms.write_plan_files(_mk(fresh), plan("fresh", POINT_IT, [1], reset="per_episode"))
+        ms.write_unit(fresh, "ant", "single", 1, plan="fresh", agents=1, core=(500.0, 0.0))
+        studies = [read_study(f) for f in (self.main, fresh, self.point)]
+        line = "\n".join(protocol_budget_lines(studies))
+        assert line.startswith("Under the paper's protocol (`main`, `main-4x`): "
+                               f"**{hours(6 * 70 + 5 * 250)}** core-hours measured for 11 "
+                               f"units, about {hours(250)} more for 1 of the 1 pending units")
+        assert (f"about {hours(6 * 70 + 6 * 250)} core-hours in all, of the 18 these "
+                f"studies may spend") in line
+        assert protocol_budget_lines(studies[1:2]) == []
