@@ -17,6 +17,14 @@
 # trainings (summary.json core_seconds, RESULTS.md "Protocol and cost"); the correction adds
 # what the paper-protocol units measured for it, 25-40% of their training core-seconds
 # (hopper ~24 of ~66, halfcheetah ~95 of ~305): about 1.83 x 1.35 = 2.5 core-hours.
+#
+# The cut (fixed before any unit runs, so it cannot depend on results): with the rerun at
+# about 12.1 core-hours and the budget point at about 3.9, about 2 of issue 20's 18 remain,
+# not enough for 72 units. When the budget point has finished, its seeds list is cut to the
+# largest count whose estimate (this plan's per-unit estimate x 18 units per seed) fits in
+# what RESULTS.md's "Under the paper's protocol" line leaves of the 18; robots, methods and
+# sizes stay whole (claim 9 compares sizes within a method, so every size needs every seed).
+# The cut and the numbers it came from are written here in the same commit.
 name: paper-protocol-policy-size
 description: Policy size (hidden 16, 64, 128) on HalfCheetah and Hopper under the paper's evaluation protocol (reset states per batch slot)
 robots: [halfcheetah, hopper]
