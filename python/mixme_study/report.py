@@ -482,15 +482,25 @@ def offset_line(study: Study) -> str:
 
 
 def corrected_line(study: Study) -> str:
-    ks = sorted({str((u.summary.get("corrected") or {}).get("episodes")) for u in study.units
-                 if u.summary.get("corrected")})
-    have = sum(1 for u in study.units if u.summary.get("corrected"))
+    """Which units have corrected metrics and the K (episodes per elite) each robot got."""
+    have = [u for u in study.units if u.summary.get("corrected")]
     if not have:
         return ("- Corrected metrics: none recorded (max fitness is the archived value, the "
                 "best single noisy episode; claims about max fitness use it).")
+    per_robot = OrderedDict()
+    for u in sorted(have, key=lambda u: u.robot):
+        per_robot.setdefault(u.robot, set()).add(int(u.summary["corrected"]["episodes"]))
+    shown = ", ".join(f"{r} {min(k)}" + (f"-{max(k)}" if len(k) > 1 else "")
+                      for r, k in per_robot.items())
+    single = [r for r, k in per_robot.items() if 1 in k]
+    note = (f" K = 1 ({', '.join(single)}) is one fresh re-evaluation per elite, not a median: "
+            f"its corrected QD is biased low (3% below K >= 2 on the first Hopper unit, "
+            f"docs/STUDY.md \"choosing K\") and its corrected max fitness is the best of "
+            f"single episodes.") if single else ""
     return (f"- Corrected metrics (every elite re-evaluated K times, re-inserted with its "
             f"median fitness and mean descriptor into an empty archive of the same cells): "
-            f"{have} of {len(study.units)} units, K = {', '.join(ks)}.")
+            f"{len(have)} of {len(study.units)} units; K per robot (summary.json "
+            f"corrected.episodes): {shown}.{note}")
 
 
 def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: dict,

@@ -776,6 +776,8 @@ class TestOffsetAndProtocol:
                  "core_seconds": {"train": 60.0, "generalise": 6.0, "correct": 3.0}}
             if (robot, method, seed) == ("ant", "mixme", 4):
                 e["commit"] = "fedcba9876543210fedc"
+            if robot == "hopper" and seed == 1:
+                e["corrected"]["episodes"] = 1   # the cap on its steps left one episode
             return e
         # partially recorded: hopper's Mix-ME seed 5 pending
         clear_study(new, extra=extra, plan="paper", skip={("hopper", "mixme", 5)})
@@ -799,7 +801,9 @@ class TestOffsetAndProtocol:
         # one unit at another commit: the cell's commits are listed
         assert ("- Mix-ME: units differ in commit: seeds 1, 2, 3, 5 at `0123456789ab`; "
                 "seed 4 at `fedcba987654`.") in ant
-        assert "K = 8" in text
+        assert "K per robot (summary.json corrected.episodes): ant 8, " in text
+        assert ", hopper 1-8, " in text
+        assert "K = 1 (hopper) is one fresh re-evaluation per elite, not a median" in text
         # the old folders alone still make the old main report
         text = self.run_report(old)
         assert text.startswith("# Mix-ME study results: clear")
