@@ -16,13 +16,14 @@ import numpy as np
 from .claims import metric_comparison
 from .constants import (
     ALPHA, CONFIDENCE, EQUIVALENCE_SD, GRADIENT_METHODS, METRICS, MIN_SEEDS, PLAN_FILE,
-    POWER_EFFECT, REPORT, RUN_STUDY, RUN_UNIT)
+    POWER_EFFECT)
 from .figures import _save, plot_mean_band, plt, style_curve_axes
 from .groups import colour_of, group_label
 from .report import (
     PROTOCOL_LABELS, corrected_line, fmt, fmt_ci, fmt_pct, hours, offset_line,
-    pending_section, plan_summary_lines, protocol_of, robot_tables, unit_core_seconds)
-from .scaling import _demote
+    pending_section, plan_summary_lines, plan_text_lines, protocol_of, rerun_lines,
+    robot_tables, unit_core_seconds)
+from .scaling import write_study_reports
 from .stats import holm, t_power, t_ppf, welch
 from .units import Study
 from .verdicts import QUANTITY_LABELS
@@ -697,13 +698,8 @@ def render_gradient_report(study: Study, figures: dict, sources: dict, out_path:
     L += [x for x in (offset_line(study), corrected_line(study) if study.units else "",
                       evaluations_line(study)) if x]
     L += ["", "## How to rerun", "",
-          "```", f"{RUN_STUDY.format(plan_file=plan_file)} --commit   # the whole study "
-                 f"(finished units are kept)",
-          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
-          f"<robot>/<method>/seed<k>",
-          f"{command}   # this report", "```", "",
-          "<details><summary>plan.yaml (its comments give the cost estimate)</summary>", "",
-          "```yaml", study.plan_text.rstrip(), "```", "", "</details>", ""]
+          *rerun_lines(plan_file, example_unit, "<robot>/<method>/seed<k>", command),
+          *plan_text_lines(study, " (its comments give the cost estimate)")]
     return "\n".join(L)
 
 
@@ -723,27 +719,16 @@ def report_gradient(studies, out: str, figures_dir: str, x: str = "env_steps",
                     alpha: float = ALPHA, notes: Optional[dict] = None) -> dict:
     """The gradient report of one study or several (a section each, their figures in
     figures_dir/<plan>/); notes: plan name -> the text of studies/<plan>-notes.md."""
-    studies = studies if isinstance(studies, list) else [studies]
     notes = notes if isinstance(notes, dict) else {}
-    command = REPORT.format(plans=" ".join(f"--plan {PLAN_FILE.format(plan=s.name)}"
-                                           for s in studies), out=out, figures=figures_dir)
-    written, texts = {}, []
-    for study in studies:
-        folder = figures_dir if len(studies) == 1 else os.path.join(figures_dir, study.name)
+
+    def render(study, folder, command):
         figures, sources = _gradient_figures(study, folder, x)
-        written.update({(k if len(studies) == 1 else f"{study.name}/{k}"): v
-                        for k, v in figures.items()})
-        texts.append(render_gradient_report(study, figures, sources, out, command, alpha,
-                                            notes.get(study.name)))
-    if len(studies) == 1:
-        text = texts[0]
-    else:
-        text = "\n".join(["# PGA-ME for teams: several studies", "",
-                          "Each section is the report of one gradient plan; each plan's "
-                          "verdicts are its own (no result is pooled across them).", "",
-                          f"Generated from the recorded files alone by `{command}`.", ""]
-                         + [_demote(t) for t in texts])
-    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-    with open(out, "w") as f:
-        f.write(text)
-    return {"report": out, **written}
+        return (render_gradient_report(study, figures, sources, out, command, alpha,
+                                       notes.get(study.name)), figures)
+
+    def header(command, studies):
+        return ["# PGA-ME for teams: several studies", "",
+                "Each section is the report of one gradient plan; each plan's "
+                "verdicts are its own (no result is pooled across them).", "",
+                f"Generated from the recorded files alone by `{command}`.", ""]
+    return write_study_reports(studies, out, figures_dir, render, header)

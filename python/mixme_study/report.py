@@ -116,6 +116,22 @@ def pending_estimate(study: Study) -> tuple:
     return est, unknown
 
 
+def rerun_lines(plan_file: str, example_unit: str, unit_form: str, command: str,
+                more: Sequence = ()) -> list:
+    """The "How to rerun" code block: the whole study, one unit (unit_form: how a unit is
+    named), the lines of `more`, this report's command."""
+    return ["```", f"{RUN_STUDY.format(plan_file=plan_file)}   # the whole study (finished units "
+                   f"are kept)",
+            f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: {unit_form}",
+            *more, f"{command}   # this report", "```", ""]
+
+
+def plan_text_lines(study: Study, note: str = "") -> list:
+    """The plan verbatim in a collapsed block; note: what its comments hold."""
+    return [f"<details><summary>plan.yaml{note}</summary>", "", "```yaml",
+            study.plan_text.rstrip(), "```", "", "</details>", ""]
+
+
 def cost_lines(study: Study) -> list:
     units = study.units
     if not units:
@@ -613,17 +629,13 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
               f"shown beside the main ones (\"Verdicts under both protocols\") and in full at "
               f"the end.", ""]
     L += ["## How to rerun", "",
-          "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
-                 f"(finished units are kept)",
-          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
-          f"<robot>/<method>[-<variant>]/seed<k>",
-          *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=variant.name))}   # the "
-             f"variant study"] if variant else []),
-          *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
-            f"policy-size study" for p in policies],
-          *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
-            f"budget point" for p in points],
-          f"{command}   # this report", "```", "",
+          *rerun_lines(plan_file, example_unit, "<robot>/<method>[-<variant>]/seed<k>", command, [
+              *([f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=variant.name))}   # the "
+                 f"variant study"] if variant else []),
+              *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
+                f"policy-size study" for p in policies],
+              *[f"{RUN_STUDY.format(plan_file=PLAN_FILE.format(plan=p.name))}   # the "
+                f"budget point" for p in points]]),
           "## Protocol and cost", ""]
     L += study_header_lines(study)
     L += ["", *cost_lines(study), ""]
@@ -642,8 +654,7 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
               f"(training, generalisation and corrected metrics, summary.json core_seconds).",
               ""]
     L += protocol_budget_lines(everything)
-    L += ["<details><summary>plan.yaml</summary>", "", "```yaml", study.plan_text.rstrip(),
-          "```", "", "</details>", ""]
+    L += plan_text_lines(study)
     pending = study.pending + [x for p in policies for x in p.pending]
     if pending or study.unfinished or study.generalisation_missing:
         L += ["## Pending units", ""]

@@ -12,12 +12,13 @@ import numpy as np
 
 from .constants import (
     ALPHA, BOOTSTRAP_SEED, END_WINDOW, EXTRA_COLOURS, METHOD_COLOURS, METHOD_ORDER, METRICS,
-    MIN_SEEDS, PLAN_FILE, REPORT, RUN_STUDY, RUN_UNIT)
+    MIN_SEEDS, PLAN_FILE, REPORT)
 from .curves import pair_trend
 from .figures import _save, plot_mean_band, plt, style_curve_axes
 from .groups import group_label
 from .report import (
-    fmt, fmt_ci, fmt_pct, hours, pending_section, plan_summary_lines, unit_core_seconds, unit_list)
+    fmt, fmt_ci, fmt_pct, hours, pending_section, plan_summary_lines, plan_text_lines,
+    rerun_lines, unit_core_seconds, unit_list)
 from .stats import (
     _rng, holm, mann_whitney_u, min_exact_p, spearman_permutation_p, spearman_rho, t_interval,
     welch)
@@ -608,13 +609,8 @@ def render_scaling_report(study: Study, figures: dict, out_path: str, command: s
     L += ["## Protocol and cost", "", *plan_summary_lines(study), "",
           *scaling_cost_lines(study, points), "",
           "## How to rerun", "",
-          "```", f"{RUN_STUDY.format(plan_file=plan_file)}            # the whole study "
-                 f"(finished units are kept)",
-          f"{RUN_UNIT.format(plan_file=plan_file, unit=example_unit)}   # one unit: "
-          f"<robot>/<method>-<variant>/seed<k>",
-          f"{command}   # this report", "```", "",
-          "<details><summary>plan.yaml (its comments give the budget estimate)</summary>", "",
-          "```yaml", study.plan_text.rstrip(), "```", "", "</details>", ""]
+          *rerun_lines(plan_file, example_unit, "<robot>/<method>-<variant>/seed<k>", command),
+          *plan_text_lines(study, " (its comments give the budget estimate)")]
     return "\n".join(L)
 
 
@@ -639,37 +635,48 @@ def _demote(text: str) -> str:
     return "\n".join(out)
 
 
-def report_scaling(studies, out: str, figures_dir: str, x: str = "env_steps",
-                   alpha: float = ALPHA, notes: Optional[dict] = None) -> dict:
-    """The scaling report of one study (a Study) or of several (a list: one section each, their
-    figures in figures_dir/<plan>/); notes: plan name -> the text of studies/<plan>-notes.md."""
+def write_study_reports(studies, out: str, figures_dir: str, render, header) -> dict:
+    """The report of one study or several: render(study, folder, command) -> (Markdown, figures
+    written) for each, its figures in figures_dir (one study) or figures_dir/<plan>/; several
+    become sections below header(command, studies) (lines). Writes `out`; returns the report
+    and figure paths."""
     studies = studies if isinstance(studies, list) else [studies]
-    notes = notes if isinstance(notes, dict) else {}
     command = REPORT.format(plans=" ".join(f"--plan {PLAN_FILE.format(plan=s.name)}"
                                            for s in studies), out=out, figures=figures_dir)
     written, texts = {}, []
     for study in studies:
         folder = figures_dir if len(studies) == 1 else os.path.join(figures_dir, study.name)
-        figures = _scaling_figures(study, folder, x)
+        text, figures = render(study, folder, command)
         written.update({(k if len(studies) == 1 else f"{study.name}/{k}"): v
                         for k, v in figures.items()})
-        texts.append(render_scaling_report(study, figures, out, command, alpha,
-                                           notes.get(study.name)))
-    if len(studies) == 1:
-        text = texts[0]
-    else:
-        names = [s.name for s in studies]
-        text = "\n".join(
-            ["# Mix-ME scaling studies", "",
-             "Each section below is the report of one scaling plan: the methods' final values "
-             "against the number of agents and the test of the paper's hypothesis that mixing "
-             "elites pays more as the number of agents grows. The sections share the report's "
-             "rules (docs/STUDY.md); each plan's verdict is its own (different tasks, "
-             "budgets and seeds, so no result is pooled across them).", "",
-             f"Generated from the recorded files alone by `{command}`.", "",
-             *[f"- [{n}](#mix-me-scaling-study-{n.replace('_', '-')})" for n in names], ""]
-            + [_demote(t) for t in texts])
+        texts.append(text)
+    text = texts[0] if len(studies) == 1 else "\n".join(
+        header(command, studies) + [_demote(t) for t in texts])
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as f:
         f.write(text)
     return {"report": out, **written}
+
+
+def report_scaling(studies, out: str, figures_dir: str, x: str = "env_steps",
+                   alpha: float = ALPHA, notes: Optional[dict] = None) -> dict:
+    """The scaling report of one study (a Study) or of several (a list: one section each, their
+    figures in figures_dir/<plan>/); notes: plan name -> the text of studies/<plan>-notes.md."""
+    notes = notes if isinstance(notes, dict) else {}
+
+    def render(study, folder, command):
+        figures = _scaling_figures(study, folder, x)
+        return (render_scaling_report(study, figures, out, command, alpha,
+                                      notes.get(study.name)), figures)
+
+    def header(command, studies):
+        return ["# Mix-ME scaling studies", "",
+                "Each section below is the report of one scaling plan: the methods' final "
+                "values against the number of agents and the test of the paper's hypothesis "
+                "that mixing elites pays more as the number of agents grows. The sections share "
+                "the report's rules (docs/STUDY.md); each plan's verdict is its own (different "
+                "tasks, budgets and seeds, so no result is pooled across them).", "",
+                f"Generated from the recorded files alone by `{command}`.", "",
+                *[f"- [{s.name}](#mix-me-scaling-study-{s.name.replace('_', '-')})"
+                  for s in studies], ""]
+    return write_study_reports(studies, out, figures_dir, render, header)

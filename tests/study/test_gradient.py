@@ -295,7 +295,7 @@ class TestGradientStudy:
         assert "A hand-written note on the gradient study." in self.text
         assert "# a synthetic gradient study" in self.text              # the plan verbatim
         rerun = section(self.text, "## How to rerun")
-        assert "mixme study run --plan studies/toy-pga.yaml --commit" in rerun
+        assert "mixme study run --plan studies/toy-pga.yaml   # the whole study" in rerun
         assert "mixme study run --plan studies/toy-pga.yaml --only hopper/mixme/seed1" in rerun
         assert f"mixme study report --plan studies/toy-pga.yaml --out {self.out}" in rerun
         assert "## Pending units" not in self.text
