@@ -9,7 +9,7 @@ from typing import Optional
 
 import numpy as np
 
-from .constants import ALPHA, METRICS_NEEDED, MIN_SEEDS, PERTURBATIONS
+from .constants import ALPHA, MIN_SEEDS, PERTURBATIONS
 from .curves import pair_trend
 from .groups import group_label, group_sort_key
 from .stats import holm, spearman_permutation_p, spearman_rho
@@ -43,8 +43,8 @@ def metric_comparison(study: Study, robot: str, metric: str, a: str, b: str,
     key = max_fitness_key(ua, ub) if metric == "max_fitness" else metric
     version = {"qd_score": "offset", "qd_score_raw": "raw"}.get(metric)
     c = Comparison(robot, key, a, b, relation, finals(ua, key), finals(ub, key),
-                   pair_trend(ua, ub, "max_fitness" if key.startswith("corrected.") else
-                              metric if metric in METRICS_NEEDED else "qd_score"),
+                   # the corrected value has no curve: its trend is the archived curve's
+                   pair_trend(ua, ub, "max_fitness" if key.startswith("corrected.") else metric),
                    version=version)
     return measure(c)
 

@@ -268,7 +268,8 @@ def comparison_rows(comps: list) -> list:
                                 for (v, why), f in verdicts.items())
         t = c.trend
         trend = "n/a" if t.status == "n/a" else (
-            f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B {fmt(t.slope_b, 3)})")
+            f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B {fmt(t.slope_b, 3)}"
+            + ("; archived curve" if c.quantity.startswith("corrected.") else "") + ")")
         label = c.label or QUANTITY_LABELS.get(c.quantity, c.quantity)
         lines.append(f"| {c.robot} | {label} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
                      f"{diff} | {relative} | {margin} | {p} | {hp} | {he} | {u} | {trend} | "
@@ -562,7 +563,8 @@ def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: d
             L += [("End of budget (reported, not used in the verdict): " + (
                 f"every ordering is stable over the last {END_WINDOW:.0%} of the budget."
                 if not changing else "still changing on " + "; ".join(
-                    f"{x.robot} {x.label or QUANTITY_LABELS.get(x.quantity, x.quantity)} "
+                    f"{x.robot} {x.label or QUANTITY_LABELS.get(x.quantity, x.quantity)}, "
+                    f"{group_label(x.a)} vs {group_label(x.b)} "
                     f"({x.trend.status}: {x.trend.detail})" for x in changing) + ".")), ""]
         if c.number in notes:
             L += [f"Notes (studies/{study.name}-notes.md):", "", notes[c.number], ""]

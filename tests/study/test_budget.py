@@ -19,6 +19,7 @@ import pytest
 import make_study as ms
 from test_study import section, written_report
 from mixme_study.budget import best_tost_p, budget_ratios, movements, tost_reach_line
+from mixme_study.claims import metric_comparison
 from mixme_study.report import cost_lines, hours, protocol_budget_lines
 from mixme_study.units import read_study
 
@@ -259,3 +260,32 @@ class TestBudgetPoint:
         assert (f"about {hours(6 * 70 + 6 * 250)} core-hours in all, of the 18 these "
                 f"studies may spend") in line
         assert protocol_budget_lines(studies[1:2]) == []
+
+    def test_raw_qd_trend_reads_the_raw_curve(self):
+        # Mix-ME's QD score with offset leads SA-ME's from the start, its raw sum only
+        # overtakes in the last rows: each quantity's end-of-budget trend reads its own curve,
+        # and the corrected max fitness (no curve) reads the archived one
+        ms.write_plan_files(_mk(self.main), plan("main", MAIN_IT, [1, 2]))
+        for method, late in (("single", 0.0), ("mixme", 1.0)):
+            for seed in (1, 2):
+                rows = [",".join(ms.COLUMNS)]
+                for i in range(MAIN_IT + 1):
+                    t = i / MAIN_IT
+                    qd = (100 + 10 * late + seed) * t
+                    raw = 50 * t + (-5 + 20 * max(0.0, t - 0.9) * 10) * late * t
+                    rows.append(",".join(f"{v:.10g}" for v in (
+                        i, (i + 1) * ms.BATCH, (i + 1) * ms.BATCH * ms.EPISODE, 0.5 * i, qd,
+                        raw, 0.5 * t, 10 * t, 5 * t, int(ms.CELLS * 0.5 * t), ms.BATCH, 0, 0,
+                        1, 0, 0, 1)))
+                ms.write_unit(self.main, "ant", method, seed, plan="main", metrics_text=(
+                    "\n".join(rows) + "\n"), summary_extra={
+                        "corrected": {"episodes": 8, "max_fitness": 9.0, "qd_score": 1.0,
+                                      "coverage": 0.1}})
+        study = read_study(self.main)
+        offset = metric_comparison(study, "ant", "qd_score", "mixme", "single")
+        raw = metric_comparison(study, "ant", "qd_score_raw", "mixme", "single")
+        best = metric_comparison(study, "ant", "max_fitness", "mixme", "single")
+        assert offset.trend.status == "stable"
+        assert raw.trend.status == "crossing"
+        assert best.quantity == "corrected.max_fitness"
+        assert best.trend.status != "n/a"   # the archived max fitness curve

@@ -616,7 +616,7 @@ class TestVerdictEndToEnd:
         assert "crossing" in row
         assert "**reproduced**" in row
         assert ("End of budget (reported, not used in the verdict): still changing on ant "
-                "QD score (offset) (crossing") in claim1
+                "QD score (offset), Mix-ME vs Naive MA-ME (crossing") in claim1
 
     def test_missing_units(self):
         skip = {("hopper", "mixme", s) for s in range(1, 6)} | {("ant", "naive", 5)}
