@@ -269,7 +269,8 @@ def comparison_rows(comps: list) -> list:
         t = c.trend
         trend = "n/a" if t.status == "n/a" else (
             f"{t.status} (slopes per 10% budget: A {fmt(t.slope_a, 3)}, B {fmt(t.slope_b, 3)}"
-            + ("; archived curve" if c.quantity.startswith("corrected.") else "") + ")")
+            + ("; archived max-fitness curve" if c.quantity.startswith("corrected.")
+               or ":" in c.quantity else "") + ")")
         label = c.label or QUANTITY_LABELS.get(c.quantity, c.quantity)
         lines.append(f"| {c.robot} | {label} | {claim} | {ma} ({na}) | {mb} ({nb}) | "
                      f"{diff} | {relative} | {margin} | {p} | {hp} | {he} | {u} | {trend} | "
