@@ -12,7 +12,7 @@ import numpy as np
 from .constants import ALPHA, MIN_SEEDS, PERTURBATIONS
 from .curves import pair_trend
 from .groups import group_label, group_sort_key
-from .stats import holm, spearman_permutation_p, spearman_rho
+from .stats import holm, spearman_min_one_sided_p, spearman_one_sided_p, spearman_rho
 from .units import Study, plan_perturbations
 from .verdicts import (
     A_HIGHER, B_HIGHER, Claim, Comparison, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED,
@@ -248,15 +248,19 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
               "number of agents).", "relative_qd (bars ordered by agents)")
     c.rule = ("Per multi-agent method and QD definition: Spearman's rho between the number of "
               "agents and the relative final QD score (mean / |SA-ME mean| - 1) across robots, "
-              "with the two-sided exact permutation p-value (every permutation of the robots' "
-              "relative scores). Holm over the two methods within each QD definition. "
-              "Reproduced: rho > 0 and Holm p < alpha for both methods; not reproduced: rho < 0 "
-              "and Holm p < alpha for one; inconclusive otherwise. With 5 robots the smallest "
-              "p is 2 / 5! = 0.0167, so 5 robots are the least that can decide it after Holm. "
-              "No bootstrap interval of rho: with 5 points it takes a handful of values.")
-    rows = ["| QD definition | method | robots (agents: relative QD) | rho | exact p | Holm p "
-            "| end of budget (MA vs SA-ME QD) | verdict |",
-            "|---|---|---|---|---|---|---|---|"]
+              "with exact one-sided permutation p-values (every permutation of the robots' "
+              "relative scores) for each direction: the claimed one (rho > 0, the gap grows) "
+              "and the opposite (rho < 0). One-sided, because the paper states a direction; "
+              "each direction is Holm-corrected over the two methods within each QD "
+              "definition. Reproduced: rho > 0 and Holm p (grows) < alpha for both methods; "
+              "not reproduced: rho < 0 and Holm p (shrinks) < alpha for one; inconclusive "
+              "otherwise. No bootstrap interval of rho: with 5 points it takes a handful of "
+              "values.")
+    rows = ["| QD definition | method | robots (agents: relative QD) | rho | exact p, grows "
+            "(rho > 0) | Holm p | exact p, shrinks (rho < 0) | Holm p | end of budget (MA vs "
+            "SA-ME QD) | verdict |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    counts = set()
     for version, key in (("offset", "qd_score"), ("raw", "qd_score_raw")):
         results = []
         for method in ("naive", "mixme"):
@@ -272,32 +276,36 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
             points.sort()
             agents = [p[0] for p in points]
             if len(set(agents)) < 3:
-                results.append((method, points, trends, math.nan, math.nan))
+                results.append((method, points, trends, math.nan, math.nan, math.nan))
             else:
+                counts.add(tuple(agents))
                 rel = [p[2] for p in points]
                 results.append((method, points, trends, spearman_rho(agents, rel),
-                                spearman_permutation_p(agents, rel)))
-        adj = holm([r[4] for r in results])
+                                spearman_one_sided_p(agents, rel, greater=True),
+                                spearman_one_sided_p(agents, rel, greater=False)))
+        up = holm([r[4] for r in results])
+        down = holm([r[5] for r in results])
         verdicts = []
-        for (method, points, trends, rho, p), padj in zip(results, adj):
+        for (method, points, trends, rho, p_up, p_down), h_up, h_down in zip(results, up, down):
             desc = ", ".join(f"{r} ({n}: {v:+.1%})" for n, r, v in points) or "-"
-            if math.isnan(p):
+            if math.isnan(p_up):
                 v = INCONCLUSIVE
                 why = (f"pending: {len({q[0] for q in points})} distinct agent counts with >= "
                        f"{MIN_SEEDS} seeds, need 3")
-            elif rho > 0 and padj < alpha:
-                v, why = REPRODUCED, "rho > 0, Holm p < alpha"
-            elif rho < 0 and padj < alpha:
-                v, why = NOT_REPRODUCED, "rho < 0, Holm p < alpha"
+            elif rho > 0 and h_up < alpha:
+                v, why = REPRODUCED, "rho > 0, Holm p (grows) < alpha"
+            elif rho < 0 and h_down < alpha:
+                v, why = NOT_REPRODUCED, "rho < 0, Holm p (shrinks) < alpha"
             else:
-                v, why = INCONCLUSIVE, f"Holm p = {padj:.3g}" if math.isfinite(padj) else "-"
+                v, why = INCONCLUSIVE, (f"Holm p = {h_up:.3g} (grows), {h_down:.3g} (shrinks)")
             verdicts.append(v)
             changing = [r for r, t in trends if t.status in ("crossing", "converging")]
             trend_text = ("stable on every robot" if not changing else
                           "still changing on " + ", ".join(changing))
             rows.append(f"| {VERSION_LABELS[version]} | {group_label(method)} | {desc} | "
-                        + (f"{rho:+.2f} | {p:.3g} | {padj:.3g}" if math.isfinite(p) else
-                           "- | - | -") + f" | {trend_text} | **{v}**: {why} |")
+                        + (f"{rho:+.2f} | {p_up:.3g} | {h_up:.3g} | {p_down:.3g} | "
+                           f"{h_down:.3g}" if math.isfinite(p_up) else "- | - | - | - | -")
+                        + f" | {trend_text} | **{v}**: {why} |")
         if all(v == REPRODUCED for v in verdicts):
             c.by_version[version] = REPRODUCED
         elif NOT_REPRODUCED in verdicts:
@@ -305,10 +313,16 @@ def claim_agents_trend(study: Study, alpha: float) -> Claim:
         else:
             c.by_version[version] = INCONCLUSIVE
     c.verdict = join_versions(c.by_version)
-    floors = ", ".join(f"k = {k}: {2 / math.factorial(k):.3g}" for k in (3, 4, 5))
-    c.extra = rows + ["", f"With k robots the smallest two-sided permutation p-value is "
-                          f"2 / k!: {floors}. Robots with the same number of agents are tied "
-                          f"in rank."]
+    floors = []
+    for agents in sorted(counts, key=len):
+        low = spearman_min_one_sided_p(agents)
+        floors.append(f"agent counts {', '.join(map(str, agents))}: {low:.3g}, so Holm over "
+                      f"the two methods reaches {2 * low:.3g} at best")
+    c.extra = rows + ["", "The smallest one-sided permutation p-value is the share of the "
+                          "permutations that give the largest rho: 1 / k! for k robots of "
+                          "distinct agent counts, more when counts tie (robots with the same "
+                          "number of agents are tied in rank, and swapping them changes "
+                          "nothing). Here: " + ("; ".join(floors) or "no test yet") + "."]
     return c
 
 

@@ -99,6 +99,24 @@ def spearman_permutation_p(x, y) -> float:
     return float(np.mean([abs(r) >= abs(rho) - 1e-12 for r in perms]))
 
 
+def spearman_one_sided_p(x, y, greater: bool = True) -> float:
+    """Exact one-sided permutation p-value of Spearman's rho: the share of the permutations of
+    y whose rho is at least (greater) or at most (not greater) the observed one."""
+    rho = spearman_rho(x, y)
+    if math.isnan(rho):
+        return math.nan
+    perms = np.array([spearman_rho(x, p) for p in itertools.permutations(y)])
+    return float(np.mean(perms >= rho - 1e-12) if greater else np.mean(perms <= rho + 1e-12))
+
+
+def spearman_min_one_sided_p(x) -> float:
+    """The smallest one-sided permutation p-value any y can reach against x (y in x's order,
+    distinct): 1 / n! without ties in x, larger with them (tied x make permutations equal)."""
+    y = np.empty(len(x))
+    y[np.argsort(np.asarray(x, dtype=float), kind="stable")] = np.arange(len(x))
+    return spearman_one_sided_p(x, y, greater=True)
+
+
 def _betacf(a: float, b: float, x: float) -> float:
     """Continued fraction of the regularized incomplete beta function (modified Lentz)."""
     tiny, eps = 1e-300, 1e-15

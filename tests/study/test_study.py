@@ -31,8 +31,9 @@ from mixme_study.curves import Trend, curve_trend
 from mixme_study.figures import FIGURE_FORMATS
 from mixme_study.report import cost_lines, hours
 from mixme_study.stats import (
-    _exact_u_counts, holm, mann_whitney_u, min_exact_p, one_sided_p, spearman_permutation_p,
-    spearman_rho, t_cdf, t_interval, t_power, t_ppf, tost_p, welch)
+    _exact_u_counts, holm, mann_whitney_u, min_exact_p, one_sided_p, spearman_min_one_sided_p,
+    spearman_one_sided_p, spearman_permutation_p, spearman_rho, t_cdf, t_interval, t_power,
+    t_ppf, tost_p, welch)
 from mixme_study.units import Unit, read_study
 from mixme_study.verdicts import (
     A_HIGHER, B_HIGHER, DEPENDS, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, Comparison,
@@ -206,6 +207,14 @@ class TestStatistics:
         rho = spearman_rho([2, 2, 3, 4, 6], [1, 2, 3, 4, 5])
         assert round(rho - 0.9746794344808963, 9) == 0
         assert round(spearman_permutation_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5]) - (4 / 120), 7) == 0
+        # one-sided: the claimed direction alone; the tie doubles the floor of 1 / 5!
+        assert round(spearman_one_sided_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5]) - 2 / 120, 9) == 0
+        assert round(spearman_one_sided_p([2, 2, 3, 4, 6], [1, 2, 3, 4, 5], greater=False)
+                     - 1.0, 9) == 0
+        assert round(spearman_one_sided_p([2, 3, 4, 6], [4, 3, 2, 1], greater=False)
+                     - 1 / 24, 9) == 0
+        assert round(spearman_min_one_sided_p([2, 2, 3, 4, 6]) - 2 / 120, 9) == 0
+        assert round(spearman_min_one_sided_p([2, 3, 4, 5, 6]) - 1 / 120, 9) == 0
 
 
 class TestTrend:
@@ -662,8 +671,30 @@ class TestClaimRulesEndToEnd:
         text = self.report(root)
         assert claim_verdict(text, 4) == "reproduced", section(text, "### Claim 4: ")
         claim4 = section(text, "### Claim 4: ")
-        assert "| +1.00 | 0.0167 | 0.0333 | stable on every robot | **reproduced**" in claim4
+        assert ("| +1.00 | 0.00833 | 0.0167 | 1 | 1 | stable on every robot | **reproduced**"
+                in claim4)
         assert "r2 (2: +10.0%)" in claim4
+        assert "agent counts 2, 3, 4, 5, 6: 0.00833" in claim4
+
+    def test_advantage_grows_with_tied_agent_counts(self):
+        # the study's robots: Walker2d and Humanoid tie at 2 agents. A perfect ordering still
+        # decides the claim (one-sided p 2 / 5!, Holm 0.033); a two-sided test could not
+        root = os.path.join(self.tmp, "results", "agents")
+        robots = {"humanoid": 2, "walker2d": 2, "hopper": 3, "ant": 4, "halfcheetah": 6}
+        ms.write_plan(root, "agents", list(robots), ["single", "naive", "mixme"],
+                      [1, 2, 3, 4, 5], generalisation=False)
+        for robot, n in robots.items():
+            for method, gain in (("single", 0.0), ("naive", 0.05), ("mixme", 0.1)):
+                for seed in range(1, 6):
+                    bump = 0.01 if robot == "walker2d" else 0.0
+                    ms.write_unit(root, robot, method, seed, plan="agents",
+                                  agents=1 if method == "single" else n,
+                                  qd=100 * (1 + gain * (n + bump)) * (1 + 0.002 * seed))
+        claim4 = section(self.report(root), "### Claim 4: ")
+        assert "| +0.97 | 0.0167 | 0.0333 | 1 | 1 | stable on every robot | **reproduced**" \
+            in claim4, claim4
+        assert "agent counts 2, 2, 3, 4, 6: 0.0167, so Holm over the two methods reaches " \
+            "0.0333 at best" in claim4
 
     def test_generalisation_claims(self):
         root = os.path.join(self.tmp, "results", "gen")
