@@ -20,7 +20,7 @@ from .claims import max_fitness_key
 from .constants import ALPHA, CONFIDENCE, EQUIVALENCE_SD, MIN_SEEDS, PLAN_FILE, POWER_EFFECT
 from .curves import Trend
 from .groups import colour_of, group_label, group_sort_key
-from .stats import holm, t_cdf, t_interval, t_power
+from .stats import best_tost_p, holm, t_interval, t_power
 from .units import Study, plan_methods, plan_robots, plan_seeds, plan_variants
 from .verdicts import (
     A_HIGHER, B_HIGHER, EQUAL, INCONCLUSIVE, QUANTITY_LABELS, Comparison, finals, measure,
@@ -286,14 +286,6 @@ def rule_lines(point: Study, alpha: float, m: int) -> list:
         f"{t_power(POWER_EFFECT, n, alpha / m):.2f} at alpha / m.",
         tost_reach_line(n, alpha, m),
     ]
-
-
-def best_tost_p(n: int) -> float:
-    """The smallest TOST p two groups of n seeds can give at the margin of one pooled SD:
-    an observed difference of 0 with equal spreads (t = 1 / sqrt(2 / n), 2n - 2 df)."""
-    if n < 2:
-        return 1.0
-    return 1.0 - t_cdf(1.0 / math.sqrt(2.0 / n), 2 * n - 2)
 
 
 def tost_reach_line(n: int, alpha: float, m: int) -> str:

@@ -12,7 +12,7 @@ import numpy as np
 from .constants import ALPHA, MIN_SEEDS, PERTURBATIONS
 from .curves import pair_trend
 from .groups import group_label, group_sort_key
-from .stats import holm, spearman_min_one_sided_p, spearman_one_sided_p, spearman_rho
+from .stats import best_tost_p, holm, spearman_min_one_sided_p, spearman_one_sided_p, spearman_rho
 from .units import Study, plan_perturbations
 from .verdicts import (
     A_HIGHER, B_HIGHER, Claim, Comparison, EQUAL, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED,
@@ -437,6 +437,21 @@ def claim_policy_size(policy: Optional[Study], alpha: float) -> Claim:
                       f"contradict")
     c.verdict = join_versions(c.by_version)
     c.extra = ["Robots (SA-ME): " + "; ".join(counts) + "."]
+    seeds = [len(x.values_a) for x in c.comparisons] + [len(x.values_b) for x in c.comparisons]
+    m = len(family_members(c.comparisons, "offset"))
+    if seeds and min(seeds) >= 2 and m:
+        n, best = min(seeds), best_tost_p(min(seeds))
+        c.extra += ["", f"Reach: a comparison is supported by a significant drop or by "
+                        f"non-superiority within one pooled SD. At n = {n} seeds a flat "
+                        f"comparison (observed difference exactly zero) gives a one-sided p of "
+                        f"{best:.3g}, " + (
+                            f"below Holm's first threshold alpha / m = {alpha / m:.3g}: "
+                            f"\"stays the same\" can be established."
+                            if best < alpha / m else
+                            f"above Holm's first threshold alpha / m = {alpha / m:.3g} "
+                            f"(m = {m} per QD definition): \"stays the same\" cannot be "
+                            f"established at this seed count, so only significant drops can "
+                            f"support the sentence.")]
     if not c.comparisons:
         c.note = " The policy-size study has no SA-ME unit at two hidden sizes."
     return c

@@ -99,6 +99,14 @@ def spearman_permutation_p(x, y) -> float:
     return float(np.mean([abs(r) >= abs(rho) - 1e-12 for r in perms]))
 
 
+def best_tost_p(n: int) -> float:
+    """The smallest TOST p two groups of n seeds can give at the margin of one pooled SD:
+    an observed difference of 0 with equal spreads (t = 1 / sqrt(2 / n), 2n - 2 df)."""
+    if n < 2:
+        return 1.0
+    return 1.0 - t_cdf(1.0 / math.sqrt(2.0 / n), 2 * n - 2)
+
+
 def spearman_one_sided_p(x, y, greater: bool = True) -> float:
     """Exact one-sided permutation p-value of Spearman's rho: the share of the permutations of
     y whose rho is at least (greater) or at most (not greater) the observed one."""

@@ -18,9 +18,10 @@ import pytest
 
 import make_study as ms
 from test_study import section, written_report
-from mixme_study.budget import best_tost_p, budget_ratios, movements, tost_reach_line
+from mixme_study.budget import budget_ratios, movements, tost_reach_line
 from mixme_study.claims import metric_comparison
 from mixme_study.report import cost_lines, hours, protocol_budget_lines
+from mixme_study.stats import best_tost_p
 from mixme_study.units import read_study
 
 METHODS = ["single", "naive", "mixme"]

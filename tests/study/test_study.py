@@ -477,6 +477,9 @@ class TestToyStudy:
         claim9 = section(self.text, "### Claim 9: ")
         assert "SA-ME h64 <= SA-ME h16" in claim9
         assert "(paper.tex L438)" in claim9
+        # what its seed count can establish: a flat SA-ME cannot be shown flat at 1 SD
+        assert re.search(r"Reach: .* At n = \d+ seeds a flat comparison .* \"stays the same\" "
+                         r"cannot be established at this seed count", claim9), claim9
 
     def test_notes_and_deviations(self):
         claim3 = section(self.text, "### Claim 3: ")
