@@ -515,10 +515,18 @@ def corrected_line(study: Study) -> str:
             f"its corrected QD is biased low (3% below K >= 2 on the first Hopper unit, "
             f"docs/STUDY.md \"choosing K\") and its corrected max fitness is the best of "
             f"single episodes.") if single else ""
+    shares = [(u.core_seconds("correct") / u.core_seconds("train"), u.unit_id) for u in have
+              if u.core_seconds("train") > 0]
+    cost = ""
+    if shares:
+        top, where = max(shares)
+        cost = (f" Their cost against the unit's training (core_seconds correct / train): "
+                f"{np.mean([x for x, _ in shares]):.0%} on average, at most {top:.0%} "
+                f"(`{where}`).")
     return (f"- Corrected metrics (every elite re-evaluated K times, re-inserted with its "
             f"median fitness and mean descriptor into an empty archive of the same cells): "
             f"{len(have)} of {len(study.units)} units; K per robot (summary.json "
-            f"corrected.episodes): {shown}.{note}")
+            f"corrected.episodes): {shown}.{cost}{note}")
 
 
 def claim_sections(claims: list, study: Study, policy: Optional[Study], notes: dict,

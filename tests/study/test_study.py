@@ -837,6 +837,8 @@ class TestOffsetAndProtocol:
                 "seed 4 at `fedcba987654`.") in ant
         assert "K per robot (summary.json corrected.episodes): ant 8, " in text
         assert ", hopper 1-8, " in text
+        assert ("Their cost against the unit's training (core_seconds correct / train): 5% on "
+                "average, at most 5% (`") in text
         assert "K = 1 (hopper) is one fresh re-evaluation per elite, not a median" in text
         # the old folders alone still make the old main report
         text = self.run_report(old)
