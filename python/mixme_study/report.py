@@ -330,10 +330,24 @@ def unit_list(ids: list, limit: int = 12) -> str:
     return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
 
 
+def seed_counts(study: Study) -> list:
+    """The number of recorded seeds of every robot x method (or variant) with any."""
+    return [len(study.select(r, g)) for r in study.robots() for g in study.groups()
+            if study.select(r, g)]
+
+
 def seed_count(study: Study) -> int:
-    ns = [len(study.select(r, g)) for r in study.robots() for g in study.groups()
-          if study.select(r, g)]
+    """The most seeds of any robot x method recorded (the plan's count before any unit)."""
+    ns = seed_counts(study)
     return max(ns) if ns else len(plan_seeds(study.plan))
+
+
+def seed_range(study: Study) -> str:
+    """'3' when every robot x method has 3 recorded seeds, '2-3' when they differ."""
+    ns = seed_counts(study)
+    if not ns or min(ns) == max(ns):
+        return str(seed_count(study))
+    return f"{min(ns)}-{max(ns)}"
 
 
 def verdict_rule_lines(alpha: float, n: int) -> list:
@@ -395,8 +409,11 @@ def power_line(study: Study, claims: list, alpha: float) -> str:
     sizes = sorted({sum(1 for x in family_members(c.comparisons, f) if not x.pending)
                     for c in claims if c.comparisons for f in c.families(c.comparisons)} - {0})
     first = "; ".join(f"m = {m}: {t_power(POWER_EFFECT, n, alpha / m):.2f}" for m in sizes)
-    return (f"Power per comparison with n = {n} seeds per method (two-sided t test, normal "
-            f"data, true standardised effect d = {POWER_EFFECT:g}): "
+    fewer = ("" if seed_range(study) == str(n) else
+             f"recorded seeds per robot and method: {seed_range(study)}, the power is for the "
+             f"most; ")
+    return (f"Power per comparison with n = {n} seeds per method ({fewer}two-sided t test, "
+            f"normal data, true standardised effect d = {POWER_EFFECT:g}): "
             f"{t_power(POWER_EFFECT, n, alpha):.2f} at alpha = {alpha:g} (Holm's last step); "
             f"at Holm's first step alpha / m for the claims' family sizes m: {first}. With 10 "
             f"seeds: {t_power(POWER_EFFECT, 10, alpha):.2f} at alpha = {alpha:g}. A claim that "
@@ -728,8 +745,8 @@ def render_report(study: Study, policy: Optional[Study], figures: dict, out_path
     if variant:
         L += ["### Verdicts under both protocols", "",
               f"| claim | `{study.name}` ({protocol_of(study).replace('_', ' ')}, "
-              f"{seed_count(study)} seeds) | `{variant.name}` "
-              f"({protocol_of(variant).replace('_', ' ')}, {seed_count(variant)} seeds) |",
+              f"{seed_range(study)} seeds) | `{variant.name}` "
+              f"({protocol_of(variant).replace('_', ' ')}, {seed_range(variant)} seeds) |",
               "|---|---|---|"]
         for c, v in zip(claims, vclaims):
             L.append(f"| {c.number}. {c.text} | {c.verdict} | {v.verdict} |")

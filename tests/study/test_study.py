@@ -821,7 +821,7 @@ class TestOffsetAndProtocol:
         assert ("- Evaluation protocol: the paper's evaluation protocol (reset states "
                 "drawn once per batch slot and reused every iteration)") in text
         both = section(text, "### Verdicts under both protocols")
-        assert "| claim | `paper` (per slot, 5 seeds) | `clear` (per episode, 5 seeds) |" in both
+        assert "| claim | `paper` (per slot, 4-5 seeds) | `clear` (per episode, 5 seeds) |" in both
         assert len([line for line in both.splitlines() if re.match(r"^\| \d\. ", line)]) == 9
         assert "## Variant: `clear` (per episode)" in text
         assert "`hopper/mixme/seed5`" in section(text, "## Pending units")
