@@ -295,6 +295,37 @@ TEST_F(StudyTest, RefusesARunFolderTrainedWithAnotherConfig) {
               AllOf(HasSubstr("was trained with another config"), HasSubstr("batch_size")));
 }
 
+TEST_F(StudyTest, TimeLeftOfASelectionEstimatesFromEveryRecordedUnitOfThePlan) {
+  // A run of one seed (--only "*/seed2") once estimated every robot from the units of its own
+  // selection recorded so far (the cheapest robot first): seed 1's units of the same robot
+  // and method now set the estimate, else the robot's.
+  const StudyPlan p = read_plan(
+      "name: tiny\nrobots: [hopper, walker2d]\nmethods: [naive, mixme]\nseeds: 2\n"
+      "set: {iterations: 2, batch_size: 8, episode_length: 20, checkpoint_every: 1, "
+      "archive: {cells: 16, cvt_samples: 500}, policy.hidden: [8], threads: 1}\n");
+  const auto fake = [&](const std::string& unit, double train_wall) {
+    write(dir_ / "results" / unit / "summary.json",
+          "{\"wall_seconds\": {\"train\": " + std::to_string(train_wall) +
+              ", \"generalise\": 0, \"correct\": 0}}");
+  };
+  fake("hopper/naive/seed1", 100);
+  fake("hopper/mixme/seed1", 300);
+  fake("walker2d/naive/seed1", 1000);  // walker2d/mixme/seed1 not recorded: the robot's mean
+  StudyOptions o = quiet_options();
+  o.only = "*/seed2";
+  std::vector<std::string> lines;
+  o.print = [&](const std::string& line) {
+    lines.push_back(line);
+    request_stop(SIGINT);  // the estimate is all this test needs
+  };
+  install_stop_handlers();
+  run_study(p, o);
+  install_stop_handlers();
+  ASSERT_FALSE(lines.empty());
+  // 100 + 300 + 1000 + 1000 seconds
+  EXPECT_THAT(lines[0], AllOf(HasSubstr("4 units, 0 recorded"), HasSubstr("time left ~40m00s")));
+}
+
 TEST_F(StudyTest, LeavesAUnitWhoseRunFolderAnotherProcessHoldsAndCleansStaleTmp) {
   // Issue 26: a second `study run` once moved a live unit's folder aside. A held folder is
   // skipped, never moved or written; a dead recorder's <unit>.tmp-<pid> is removed.

@@ -257,11 +257,13 @@ void copy_plan(const StudyPlan& plan, const fs::path& results) {
 }
 
 // The "time left" of a study: each unit not yet recorded at the mean wall seconds of the
-// recorded units of its robot, or of all recorded units when its robot has none.
+// recorded units of its robot and method (variant included), else of its robot, else of all
+// recorded units.
 class TimeLeft {
  public:
-  void add(const std::string& robot, double wall_seconds) {
-    per_robot_[robot].push_back(wall_seconds);
+  void add(const StudyUnit& unit, double wall_seconds) {
+    per_group_[group_of(unit)].push_back(wall_seconds);
+    per_robot_[unit.robot].push_back(wall_seconds);
     all_.push_back(wall_seconds);
   }
 
@@ -273,35 +275,41 @@ class TimeLeft {
     const double all_mean = mean(all_);
     for (std::size_t k = from; k < units.size(); ++k) {
       if (is_recorded(results / units[k].id())) continue;
-      const auto it = per_robot_.find(units[k].robot);
-      total += it == per_robot_.end() ? all_mean : mean(it->second);
+      const auto group = per_group_.find(group_of(units[k]));
+      const auto robot = per_robot_.find(units[k].robot);
+      total += group != per_group_.end()   ? mean(group->second)
+               : robot != per_robot_.end() ? mean(robot->second)
+                                           : all_mean;
     }
     return format_duration(total);
   }
 
  private:
+  static std::string group_of(const StudyUnit& unit) {
+    return unit.robot + "/" + unit.method + "-" + unit.variant;
+  }
+
   static double mean(const std::vector<double>& values) {
     double m = 0;
     for (double w : values) m += w / static_cast<double>(values.size());
     return m;
   }
 
-  std::map<std::string, std::vector<double>> per_robot_;
+  std::map<std::string, std::vector<double>> per_group_, per_robot_;
   std::vector<double> all_;
 };
 
-// The recorded units' wall times (from their summary.json); counts them into *recorded.
-TimeLeft recorded_times(const std::vector<StudyUnit>& units, const fs::path& results,
-                        std::size_t* recorded) {
+// The wall times (from summary.json) of every recorded unit of the plan, whether or not a
+// run's --only selects it: a selection of one seed still estimates from the other seeds.
+TimeLeft recorded_times(const std::vector<StudyUnit>& plan_units, const fs::path& results) {
   TimeLeft times;
-  for (const auto& u : units) {
+  for (const auto& u : plan_units) {
     if (!is_recorded(results / u.id())) continue;
-    ++*recorded;
     try {
       const Json j = Json::parse(slurp(results / u.id() / "summary.json"));
       const Json& wall = j["wall_seconds"];
-      times.add(u.robot, wall.value("train", 0.0) + wall.value("generalise", 0.0) +
-                             wall.value("correct", 0.0));
+      times.add(
+          u, wall.value("train", 0.0) + wall.value("generalise", 0.0) + wall.value("correct", 0.0));
     } catch (const std::exception&) {
     }
   }
@@ -553,7 +561,8 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
   const Print print = [&](const std::string& line) {
     if (options.print) options.print(line);
   };
-  const std::vector<StudyUnit> units = filter_units(study_units(plan), options.only);
+  const std::vector<StudyUnit> every_unit = study_units(plan);
+  const std::vector<StudyUnit> units = filter_units(every_unit, options.only);
   const fs::path results = results_root(plan, options);
   const fs::path runs = runs_root(plan, options);
   fs::create_directories(results);
@@ -563,7 +572,8 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
 
   StudyResult out;
   out.units = units.size();
-  TimeLeft times = recorded_times(units, results, &out.recorded_total);
+  TimeLeft times = recorded_times(every_unit, results);
+  for (const auto& u : units) out.recorded_total += is_recorded(results / u.id()) ? 1 : 0;
   print("study " + plan.name + ": " + std::to_string(units.size()) + " units, " +
         std::to_string(out.recorded_total) + " recorded; results in " + results.string() +
         ", run folders in " + runs.string() + "; time left ~" + times.estimate(units, 0, results));
@@ -600,7 +610,7 @@ StudyResult run_study(const StudyPlan& plan, const StudyOptions& options) {
     const Json summary = record_unit(plan, unit, cfg, at, cost);
     ++out.recorded_now;
     ++out.recorded_total;
-    times.add(unit.robot, cost.train_wall + cost.generalise_wall + cost.correct_wall);
+    times.add(unit, cost.train_wall + cost.generalise_wall + cost.correct_wall);
     print(recorded_line(tag, summary, cost, out.recorded_total, units.size(),
                         times.estimate(units, k + 1, results)));
     if (options.on_recorded) options.on_recorded(unit, at.results.string());
