@@ -19,8 +19,9 @@
 # (hopper ~24 of ~66, halfcheetah ~95 of ~305): about 1.83 x 1.35 = 2.5 core-hours.
 #
 # The cut (fixed before any unit runs, so it cannot depend on results): with the rerun at
-# about 12.1 core-hours and the budget point at about 3.9, about 2 of issue 20's 18 remain,
-# not enough for 72 units. When the budget point has finished, its seeds list is cut to the
+# about 11.5 core-hours (94 of 150 units recorded) and the budget point at about 3.9, about
+# 2.6 of issue 20's 18 remain, about what 72 units cost. When the budget point has finished,
+# its seeds list is cut (if it must be) to the
 # largest count whose estimate (this plan's per-unit estimate x 18 units per seed) fits in
 # what RESULTS.md's "Under the paper's protocol" line leaves of the 18; robots, methods and
 # sizes stay whole (claim 9 compares sizes within a method, so every size needs every seed).

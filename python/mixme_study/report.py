@@ -368,7 +368,9 @@ def verdict_rule_lines(alpha: float, n: int) -> list:
         "covered 84% at 5 seeds.",
         "- **Test**: two-sided Welch t test of A - B. The Mann-Whitney U and its p are shown "
         "beside it for reference (at 5 vs 5 seeds its p cannot go below 0.0079, too coarse "
-        "for a Holm correction).",
+        "for a Holm correction). The test is on A - B alone; the relative interval also "
+        "carries the uncertainty of the denominator |B|, so where B's seeds spread widely it "
+        "can include 0 while A - B's interval and the test do not.",
         f"- **Multiplicity**: Holm's step-down correction within each claim, over the claim's "
         f"comparisons (the difference tests and the equivalence tests as two families). A "
         f"claim about QD score is decided twice, once on the QD score with its offset "
