@@ -21,10 +21,9 @@
 # The cut (fixed before any unit runs, so it cannot depend on results): with the rerun at
 # about 11.5 core-hours (94 of 150 units recorded) and the budget point at about 3.9, about
 # 2.6 of issue 20's 18 remain, about what 72 units cost. When the budget point has finished,
-# its seeds list is cut (if it must be) to the
-# largest count whose estimate (this plan's per-unit estimate x 18 units per seed) fits in
-# what RESULTS.md's "Under the paper's protocol" line leaves of the 18; robots, methods and
-# sizes stay whole (claim 9 compares sizes within a method, so every size needs every seed).
+# its seeds list is cut (if it must be) to the largest count whose estimate (this plan's
+# per-unit estimate x 18 units per seed) fits in what RESULTS.md's "Under the paper's
+# protocol" line leaves of the 18; robots, methods and sizes stay whole (claim 9 compares sizes within a method, so every size needs every seed).
 # The cut and the numbers it came from are written here in the same commit.
 name: paper-protocol-policy-size
 description: Policy size (hidden 16, 64, 128) on HalfCheetah and Hopper under the paper's evaluation protocol (reset states per batch slot)
