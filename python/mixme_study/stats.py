@@ -90,13 +90,17 @@ def spearman_rho(x, y) -> float:
     return float(np.corrcoef(rx, ry)[0, 1])
 
 
+def _permutation_rhos(x, y) -> np.ndarray:
+    """Spearman's rho of x against every permutation of y (the exact null distribution)."""
+    return np.array([spearman_rho(x, p) for p in itertools.permutations(y)])
+
+
 def spearman_permutation_p(x, y) -> float:
     """Two-sided exact permutation p-value of Spearman's rho (every permutation of y)."""
     rho = spearman_rho(x, y)
     if math.isnan(rho):
         return math.nan
-    perms = [spearman_rho(x, p) for p in itertools.permutations(y)]
-    return float(np.mean([abs(r) >= abs(rho) - 1e-12 for r in perms]))
+    return float(np.mean(np.abs(_permutation_rhos(x, y)) >= abs(rho) - 1e-12))
 
 
 def best_tost_p(n: int) -> float:
@@ -113,7 +117,7 @@ def spearman_one_sided_p(x, y, greater: bool = True) -> float:
     rho = spearman_rho(x, y)
     if math.isnan(rho):
         return math.nan
-    perms = np.array([spearman_rho(x, p) for p in itertools.permutations(y)])
+    perms = _permutation_rhos(x, y)
     return float(np.mean(perms >= rho - 1e-12) if greater else np.mean(perms <= rho + 1e-12))
 
 
